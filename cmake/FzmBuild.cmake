@@ -1,0 +1,70 @@
+# Build rules shared by every fuzzymotion target, in one place.
+
+set(FZM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference)
+
+if(FZM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# fzm_target_defaults(<target>): C++20, the project's warnings, -Werror on request.
+function(fzm_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_options(${target} PRIVATE ${FZM_WARNINGS})
+  if(FZM_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# fzm_library(<name> [INSTALL] SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# A library with headers under <dir>/include, installed and exported when
+# INSTALL is given (so find_package(fuzzymotion) users can link it).
+function(fzm_library name)
+  cmake_parse_arguments(ARG "INSTALL" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(${name} ${ARG_SOURCES})
+  add_library(fuzzymotion::${name} ALIAS ${name})
+  fzm_target_defaults(${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${name} PUBLIC
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  endif()
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  if(ARG_INSTALL)
+    install(TARGETS ${name} EXPORT fuzzymotionTargets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+      install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    endif()
+  endif()
+endfunction()
+
+# fzm_executable(<name> SOURCES ... [LIBS ...]): an installed program.
+function(fzm_executable name)
+  cmake_parse_arguments(ARG "NOINSTALL" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  fzm_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  if(NOT ARG_NOINSTALL)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endfunction()
+
+# fzm_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s])
+# One ctest entry per TEST, labelled unit / integration / system.
+function(fzm_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 60)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  fzm_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FZM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 30
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+endfunction()

@@ -1,0 +1,11 @@
+# common/: libraries every service shares. Each folder is one library:
+#   dds/      participant factory, topic catalogue, typed readers/writers
+#   app/      the process skeleton (options, signals, heartbeat, lifecycle)
+#   process/  child processes with process groups (launcher, test harness)
+#   fuzzy/    the fuzzy inference engine (no DDS)
+#   geometry/ shared 2-D geometry (no DDS)
+foreach(sub geometry fuzzy dds process app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

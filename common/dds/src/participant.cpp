@@ -1,0 +1,259 @@
+#include "fzm/dds/participant.hpp"
+
+#include <cstring>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <spdlog/spdlog.h>
+
+#include "fzm/dds/domain.hpp"
+
+namespace fzm::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+eprosima::fastrtps::Duration_t seconds(double s) {
+  const auto whole = static_cast<std::int32_t>(s);
+  return eprosima::fastrtps::Duration_t(whole, static_cast<std::uint32_t>((s - whole) * 1e9));
+}
+
+// The built-in transport: shared memory, and UDPv4 restricted to loopback.
+// Starting from a default-constructed QoS and switching the builtin
+// transports off means no environment variable or default XML profile can
+// add a transport that sends on another interface.
+fdds::DomainParticipantQos loopback_qos(const std::string& name) {
+  fdds::DomainParticipantQos qos;
+  qos.name(name);
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  qos.transport().user_transports.push_back(shm);
+  qos.transport().user_transports.push_back(udp);
+  // A crashed peer is forgotten within seconds rather than the default 20 s.
+  qos.wire_protocol().builtin.discovery_config.leaseDuration = seconds(4.0);
+  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = seconds(1.0);
+  return qos;
+}
+
+fdds::DomainParticipantQos profile_qos(const ParticipantOptions& options) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load Fast DDS profile file '" + options.profile_file + "'");
+  }
+  fdds::DomainParticipantQos qos;
+  if (options.profile_name.empty()) {
+    factory->get_default_participant_qos(qos);
+  } else if (factory->get_participant_qos_from_profile(options.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("profile '" + options.profile_name + "' not found in '" + options.profile_file + "'");
+  }
+  qos.name(options.name);
+  return qos;
+}
+
+template <class Status>
+void count_lost(std::atomic<std::uint64_t>& counter, const Status& status) {
+  counter.store(static_cast<std::uint64_t>(status.total_count));
+}
+
+void call_hook(const std::function<void()>& hook, const char* what) {
+  if (!hook) return;
+  try {
+    hook();
+  } catch (const std::exception& e) {
+    spdlog::error("{} hook threw: {}", what, e.what());
+  }
+}
+
+}  // namespace
+
+Participant::Participant(const ParticipantOptions& options)
+    : domain_id_(resolve_domain_id(options.domain_id)), name_(options.name) {
+  const auto qos = options.profile_file.empty() ? loopback_qos(options.name) : profile_qos(options);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create DDS participant '" + name_ + "' on domain " + std::to_string(domain_id_));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create publisher/subscriber for '" + name_ + "'");
+  }
+}
+
+Participant::~Participant() {
+  // Writers and readers are owned by their wrappers, which must be gone by
+  // now; delete whatever is left (topics, publisher, subscriber).
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic& Participant::topic(const TopicSpec& spec, fdds::TypeSupport type) {
+  std::lock_guard lock(topics_mutex_);
+  if (auto it = topics_.find(spec.name); it != topics_.end()) return *it->second;
+  if (participant_->find_type(type.get_type_name()).empty()) {
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot register type " + type.get_type_name());
+    }
+  }
+  auto* topic = participant_->create_topic(std::string(spec.name), type.get_type_name(), topic_qos(spec.qos));
+  if (topic == nullptr) throw DdsError("cannot create topic " + std::string(spec.name));
+  topics_.emplace(std::string(spec.name), topic);
+  return *topic;
+}
+
+// ---------------------------------------------------------------- writers
+
+class WriterBase::Listener : public fdds::DataWriterListener {
+ public:
+  Listener(WriterEvents& events, EventHooks hooks) : events_(events), hooks_(std::move(hooks)) {}
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    events_.matched.store(static_cast<std::size_t>(s.current_count));
+  }
+  void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& s) override {
+    count_lost(events_.deadline_missed, s);
+    call_hook(hooks_.on_deadline_missed, "deadline-missed");
+  }
+  void on_liveliness_lost(fdds::DataWriter*, const fdds::LivelinessLostStatus& s) override {
+    count_lost(events_.liveliness_lost, s);
+    call_hook(hooks_.on_liveliness_lost, "liveliness-lost");
+  }
+  void on_offered_incompatible_qos(fdds::DataWriter* w, const fdds::OfferedIncompatibleQosStatus& s) override {
+    count_lost(events_.incompatible_qos, s);
+    spdlog::warn("writer on {}: a reader requested incompatible QoS (policy id {})", w->get_topic()->get_name(),
+                 s.last_policy_id);
+  }
+
+ private:
+  WriterEvents& events_;
+  EventHooks hooks_;
+};
+
+WriterBase::WriterBase(Participant& participant, fdds::Topic& topic, const QosSpec& qos,
+                       const EndpointOptions& options)
+    : participant_(participant), listener_(std::make_unique<Listener>(events_, options.hooks)) {
+  QosSpec effective = qos;
+  if (options.deadline) effective.deadline = *options.deadline;
+  if (options.depth) effective.depth = *options.depth;
+  if (options.transient_local) effective.transient_local = *options.transient_local;
+  writer_ = participant_.publisher().create_datawriter(&topic, writer_qos(effective), listener_.get(),
+                                                       fdds::StatusMask::all());
+  if (writer_ == nullptr) throw DdsError("cannot create writer on " + topic.get_name());
+}
+
+WriterBase::~WriterBase() {
+  writer_->set_listener(nullptr);
+  participant_.publisher().delete_datawriter(writer_);
+}
+
+bool WriterBase::write_erased(void* sample) { return writer_->write(sample); }
+
+bool WriterBase::wait_for_matched(std::size_t count, std::chrono::milliseconds timeout) const {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (events_.matched.load() < count) {
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------- readers
+
+class ReaderBase::Listener : public fdds::DataReaderListener {
+ public:
+  Listener(ReaderBase& owner, EventHooks hooks) : owner_(owner), hooks_(std::move(hooks)) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    try {
+      owner_.on_data(*reader);
+    } catch (const std::exception& e) {
+      spdlog::error("reader on {}: sample handler threw: {}", reader->get_topicdescription()->get_name(), e.what());
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    owner_.events_.matched.store(static_cast<std::size_t>(s.current_count));
+  }
+  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& s) override {
+    count_lost(owner_.events_.deadline_missed, s);
+    call_hook(hooks_.on_deadline_missed, "deadline-missed");
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    owner_.events_.alive_writers.store(s.alive_count);
+    if (s.not_alive_count_change > 0) {
+      owner_.events_.liveliness_lost.fetch_add(static_cast<std::uint64_t>(s.not_alive_count_change));
+      call_hook(hooks_.on_liveliness_lost, "liveliness-lost");
+    }
+  }
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override {
+    count_lost(owner_.events_.samples_lost, s);
+    if (hooks_.on_sample_lost) {
+      try {
+        hooks_.on_sample_lost(static_cast<std::uint64_t>(s.total_count));
+      } catch (const std::exception& e) {
+        spdlog::error("sample-lost hook threw: {}", e.what());
+      }
+    }
+  }
+  void on_sample_rejected(fdds::DataReader*, const fdds::SampleRejectedStatus& s) override {
+    count_lost(owner_.events_.samples_rejected, s);
+  }
+  void on_requested_incompatible_qos(fdds::DataReader* r, const fdds::RequestedIncompatibleQosStatus& s) override {
+    count_lost(owner_.events_.incompatible_qos, s);
+    spdlog::warn("reader on {}: a writer offers incompatible QoS (policy id {})",
+                 r->get_topicdescription()->get_name(), s.last_policy_id);
+  }
+
+ private:
+  ReaderBase& owner_;
+  EventHooks hooks_;
+};
+
+ReaderBase::ReaderBase(Participant& participant, fdds::Topic& topic, const QosSpec&, const EndpointOptions& options)
+    : participant_(participant), topic_(topic), listener_(std::make_unique<Listener>(*this, options.hooks)) {}
+
+void ReaderBase::start(const QosSpec& qos, const EndpointOptions& options) {
+  QosSpec effective = qos;
+  if (options.deadline) effective.deadline = *options.deadline;
+  if (options.depth) effective.depth = *options.depth;
+  if (options.transient_local) effective.transient_local = *options.transient_local;
+  reader_ = participant_.subscriber().create_datareader(&topic_, reader_qos(effective), listener_.get(),
+                                                        fdds::StatusMask::all());
+  if (reader_ == nullptr) throw DdsError("cannot create reader on " + topic_.get_name());
+}
+
+void ReaderBase::stop() {
+  if (reader_ == nullptr) return;
+  reader_->set_listener(nullptr);
+  participant_.subscriber().delete_datareader(reader_);
+  reader_ = nullptr;
+}
+
+ReaderBase::~ReaderBase() { stop(); }
+
+bool ReaderBase::wait_for_matched(std::size_t count, std::chrono::milliseconds timeout) const {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (events_.matched.load() < count) {
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+SampleMeta ReaderBase::meta_of(const fdds::SampleInfo& info) {
+  SampleMeta meta;
+  meta.source_timestamp_ns = info.source_timestamp.to_ns();
+  meta.reception_timestamp_ns = info.reception_timestamp.to_ns();
+  const auto& guid = info.sample_identity.writer_guid();
+  std::memcpy(meta.writer_guid.data(), guid.guidPrefix.value, 12);
+  std::memcpy(meta.writer_guid.data() + 12, guid.entityId.value, 4);
+  meta.sequence_number = info.sample_identity.sequence_number().to64long();
+  return meta;
+}
+
+}  // namespace fzm::dds

@@ -1,0 +1,77 @@
+#include "fzm/dds/qos.hpp"
+
+#include <sstream>
+
+namespace fzm::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
+  const auto count = ms.count();
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(count / 1000),
+                                        static_cast<std::uint32_t>((count % 1000) * 1'000'000));
+}
+
+template <class Q>
+void apply_common(Q& q, const QosSpec& spec) {
+  q.reliability().kind = spec.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = spec.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  if (spec.depth == 0) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = spec.depth;
+  }
+  if (spec.deadline.count() > 0) q.deadline().period = to_duration(spec.deadline);
+  if (spec.liveliness_lease.count() > 0) {
+    q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = to_duration(spec.liveliness_lease);
+  }
+}
+
+}  // namespace
+
+std::string QosSpec::describe() const {
+  std::ostringstream out;
+  out << (reliable ? "reliable" : "best-effort") << ", " << (transient_local ? "transient-local" : "volatile")
+      << ", ";
+  if (depth == 0) {
+    out << "keep-all";
+  } else {
+    out << "keep-last " << depth;
+  }
+  if (deadline.count() > 0) out << ", deadline " << deadline.count() << " ms";
+  if (liveliness_lease.count() > 0) out << ", liveliness lease " << liveliness_lease.count() << " ms";
+  return out.str();
+}
+
+fdds::DataWriterQos writer_qos(const QosSpec& spec) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  apply_common(q, spec);
+  if (spec.liveliness_lease.count() > 0) {
+    q.liveliness().announcement_period = to_duration(spec.liveliness_lease / 4);
+  }
+  // Data sharing stays off: with it on, plain types bypass the configured
+  // transports, so an XML profile would no longer say how data travels.
+  q.data_sharing().off();
+  // Writers reuse their history buffers instead of allocating per sample.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return q;
+}
+
+fdds::DataReaderQos reader_qos(const QosSpec& spec) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  apply_common(q, spec);
+  q.data_sharing().off();
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return q;
+}
+
+fdds::TopicQos topic_qos(const QosSpec& spec) {
+  fdds::TopicQos q = fdds::TOPIC_QOS_DEFAULT;
+  apply_common(q, spec);
+  return q;
+}
+
+}  // namespace fzm::dds

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs every Debian package fuzzymotion needs to build, test and benchmark.
+# Idempotent: packages that `dpkg -s` already reports installed are skipped, and
+# `apt-get update` runs only when something is missing, so a second run takes
+# about a second.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake pkg-config git clang-format
+  # DDS: Fast DDS 2.9, its IDL generator and the `fastdds` tool
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # geometry and world model
+  libeigen3-dev libfcl-dev liboctomap-dev
+  # configuration, logging, command line, storage, figures
+  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev libcairo2-dev
+  # tests and benchmarks (fuzzylite and Boost.Graph are oracles/peers only)
+  libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libboost-graph-dev
+  # MCAP round-trip test runs the official TypeScript readers under Node
+  nodejs
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg -s "$p" >/dev/null 2>&1; then
+    missing+=("$p")
+  fi
+done
+
+# The machine's Node.js build bundles npm (and conflicts with Debian's npm
+# package); ask for Debian's only where no npm is on the PATH.
+command -v npm >/dev/null 2>&1 || missing+=(npm)
+
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  if [[ $(id -u) -ne 0 ]]; then
+    SUDO=sudo
+  else
+    SUDO=
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#PACKAGES[@]} Debian packages present"
+fi

@@ -1,0 +1,11 @@
+# Writes a C++ file holding each IDL file's text: fzm::msg::idl_source(name).
+set(body "#include \"fzm/msg/idl_sources.hpp\"\n\nnamespace fzm::msg {\nnamespace {\n")
+set(table "")
+foreach(f ${FILES})
+  file(READ ${IDL_DIR}/${f}.idl text)
+  string(APPEND body "constexpr const char* k_${f} = R\"fzmidl(${text})fzmidl\";\n")
+  string(APPEND table "    {\"${f}\", k_${f}},\n")
+endforeach()
+string(APPEND body "}  // namespace\n\nconst std::vector<IdlSource>& idl_sources() {\n  static const std::vector<IdlSource> sources{\n${table}  };\n  return sources;\n}\n\n}  // namespace fzm::msg\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)
