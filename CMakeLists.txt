@@ -63,6 +63,7 @@ add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(services)
 add_subdirectory(deploy)
+add_subdirectory(services/cli)  # last: links every area's fzm_<area>_cli
 if(FZM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

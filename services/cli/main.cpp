@@ -1,0 +1,18 @@
+// fzm: the user's entry point. Each area adds its own subcommands; see
+// include/fzm/cli/context.hpp for the contract.
+#include <CLI/CLI.hpp>
+
+#include "fzm/cli/context.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fuzzymotion: hierarchical fuzzy motion planning over DDS", "fzm"};
+  app.require_subcommand(1);
+  fzm::cli::Context context;
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return context.exit_code;
+}
