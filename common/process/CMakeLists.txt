@@ -1,0 +1,3 @@
+fzm_library(fzm_process INSTALL
+  SOURCES src/child.cpp src/line_splitter.cpp
+  PUBLIC_LIBS Threads::Threads)
