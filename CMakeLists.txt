@@ -24,6 +24,10 @@ if(FZM_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${FZM_CCACHE})
 endif()
 
+# Every program lands in build/bin, so tests and tools find each other
+# (fzm::testing::command_for) without knowing the source layout.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(FzmBuild)

@@ -2,12 +2,14 @@
 // include/fzm/cli/context.hpp for the contract.
 #include <CLI/CLI.hpp>
 
+#include "contracts_command.hpp"
 #include "fzm/cli/context.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"fuzzymotion: hierarchical fuzzy motion planning over DDS", "fzm"};
   app.require_subcommand(1);
   fzm::cli::Context context;
+  fzm::dds::add_contracts_commands(app, context);
 
   try {
     app.parse(argc, argv);

@@ -27,6 +27,7 @@ void apply_common(Q& q, const QosSpec& spec) {
   if (spec.liveliness_lease.count() > 0) {
     q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = to_duration(spec.liveliness_lease);
+    q.liveliness().announcement_period = to_duration(spec.liveliness_lease / 4);
   }
 }
 
@@ -49,9 +50,6 @@ std::string QosSpec::describe() const {
 fdds::DataWriterQos writer_qos(const QosSpec& spec) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, spec);
-  if (spec.liveliness_lease.count() > 0) {
-    q.liveliness().announcement_period = to_duration(spec.liveliness_lease / 4);
-  }
   // Data sharing stays off: with it on, plain types bypass the configured
   // transports, so an XML profile would no longer say how data travels.
   q.data_sharing().off();

@@ -1,0 +1,32 @@
+#include "fzm/dds/catalogue.hpp"
+
+#include <sstream>
+
+namespace fzm::dds {
+
+std::vector<TopicSpec> all_topic_specs() {
+  std::vector<TopicSpec> specs;
+  topics::for_each_topic([&](const auto& topic) { specs.push_back(topic.spec); });
+  return specs;
+}
+
+std::string topics_markdown() {
+  std::ostringstream out;
+  out << "# Topics\n\n"
+      << "Generated from `common/dds/include/fzm/dds/topics.hpp` by `fzm contracts --markdown`;\n"
+      << "a unit test keeps this file equal to the catalogue. Types are in `idl/`;\n"
+      << "keyed types carry a `@key` id so one topic serves many robots or arms.\n\n"
+      << "| topic | type (idl file) | keyed | QoS | rate | publishers | subscribers |\n"
+      << "|---|---|---|---|---|---|---|\n";
+  for (const auto& s : all_topic_specs()) {
+    out << "| `" << s.name << "` | `" << s.type_name << "` (" << s.idl_file << ".idl) | "
+        << (s.keyed ? "yes" : "no") << " | " << s.qos.describe() << " | " << s.rate << " | " << s.publishers
+        << " | " << s.subscribers << " |\n";
+  }
+  out << "\nAll participants come from `fzm::dds::Participant`: shared memory plus UDPv4 on\n"
+      << "127.0.0.1, builtin transports off, data sharing off. The fzm-logger records every\n"
+      << "topic with reliable keep-all readers.\n";
+  return out.str();
+}
+
+}  // namespace fzm::dds

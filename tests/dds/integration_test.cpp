@@ -1,0 +1,112 @@
+// DDS between separate processes, through the project's factory: keyed
+// samples, late joiners, deadlines, liveliness. Each test has its own domain.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <mutex>
+#include <set>
+
+#include "fzm/dds/participant.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace msg = fzm::msg;
+namespace topics = fzm::dds::topics;
+using fzm::testing::command_for;
+using fzm::testing::wait_until;
+
+struct Fixture : ::testing::Test {
+  fzm::testing::DomainLease domain;
+  fzm::testing::ProcessGroup procs{domain.id()};
+  fzm::dds::Participant participant{{.domain_id = domain.id(), .name = "integration-test"}};
+};
+
+TEST_F(Fixture, KeyedSamplesCrossProcessesPerInstance) {
+  std::mutex m;
+  std::map<std::string, std::vector<double>> xs;
+  fzm::dds::Reader<msg::MobileState> reader(participant, topics::kMobileState,
+                                            [&](const msg::MobileState& s, const fzm::dds::SampleMeta&) {
+                                              std::lock_guard lock(m);
+                                              xs[s.robot_id().to_string()].push_back(s.pose().x_m());
+                                            },
+                                            {.depth = 100});
+  procs.start("peer", command_for("fzm-test-peer", {"--mode", "keyed", "--count", "5"}));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(m);
+        return xs["r1"].size() == 5 && xs["r2"].size() == 5;
+      },
+      20s));
+  std::lock_guard lock(m);
+  EXPECT_EQ(xs.size(), 2u);
+  EXPECT_EQ(xs["r1"], (std::vector<double>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(xs["r2"], (std::vector<double>{-1, -2, -3, -4, -5}));
+}
+
+TEST_F(Fixture, TransientLocalSampleReachesLateJoiner) {
+  auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "latched"}), {},
+                           fzm::process::Output::kPipe);
+  ASSERT_TRUE(fzm::testing::wait_for_line(peer, "published", 20s));
+  // The reader is created only after the sample was written.
+  std::mutex m;
+  std::vector<msg::LocalGoal> goals;
+  fzm::dds::Reader<msg::LocalGoal> reader(participant, topics::kLocalGoal,
+                                          [&](const msg::LocalGoal& g, const fzm::dds::SampleMeta&) {
+                                            std::lock_guard lock(m);
+                                            goals.push_back(g);
+                                          });
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(m);
+        return !goals.empty();
+      },
+      20s));
+  std::lock_guard lock(m);
+  ASSERT_EQ(goals.size(), 1u);
+  EXPECT_EQ(goals[0].robot_id().to_string(), "r9");
+  EXPECT_EQ(goals[0].goal_id(), 42u);
+  EXPECT_DOUBLE_EQ(goals[0].position().x_m(), 3.5);
+  EXPECT_DOUBLE_EQ(goals[0].position().y_m(), -2.25);
+}
+
+TEST_F(Fixture, DeadlineMissedFiresWhenPublisherGoesSilent) {
+  std::atomic<int> received{0};
+  fzm::dds::Reader<msg::MobileState> reader(
+      participant, topics::kMobileState,
+      [&](const msg::MobileState&, const fzm::dds::SampleMeta&) { received.fetch_add(1); });
+  auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "silent-after", "--duration-ms", "600"}),
+                           {}, fzm::process::Output::kPipe);
+  ASSERT_TRUE(fzm::testing::wait_for_line(peer, "silent", 20s));
+  ASSERT_GT(received.load(), 0);
+  const auto missed_before = reader.events().deadline_missed.load();
+  // The stream's deadline is 2 s: it must be reported within a few seconds
+  // of the last sample, while the peer is still alive (matched).
+  EXPECT_TRUE(wait_until([&] { return reader.events().deadline_missed.load() > missed_before; }, 8s));
+  EXPECT_EQ(reader.matched(), 1u);
+}
+
+TEST_F(Fixture, KilledProcessLivelinessLossIsSeen) {
+  fzm::dds::Reader<msg::Heartbeat> reader(participant, topics::kHeartbeat,
+                                          [](const msg::Heartbeat&, const fzm::dds::SampleMeta&) {});
+  auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "idle"}), {}, fzm::process::Output::kPipe);
+  ASSERT_TRUE(fzm::testing::wait_for_line(peer, "alive", 20s));
+  ASSERT_TRUE(wait_until([&] { return reader.events().alive_writers.load() == 1; }, 20s));
+  EXPECT_EQ(reader.events().liveliness_lost.load(), 0u);
+  ::kill(peer.pid(), SIGKILL);
+  // Heartbeat lease is 1 s.
+  EXPECT_TRUE(wait_until([&] { return reader.events().liveliness_lost.load() >= 1; }, 6s));
+  EXPECT_EQ(reader.events().alive_writers.load(), 0);
+}
+
+TEST_F(Fixture, ServiceStopsCleanlyOnSigterm) {
+  auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "idle"}), {}, fzm::process::Output::kPipe);
+  ASSERT_TRUE(fzm::testing::wait_for_line(peer, "alive", 20s));
+  peer.signal_group(SIGTERM);
+  const auto status = peer.wait_for(10s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(status->success()) << status->describe();
+}
+
+}  // namespace

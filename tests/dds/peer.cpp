@@ -1,0 +1,99 @@
+// fzm-test-peer: the other side of the DDS integration tests. Each mode does
+// one thing a test checks from its own process; it is a real fzm service
+// (the same skeleton, factory and heartbeat as every other process).
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "fzm/app/service.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace msg = fzm::msg;
+namespace topics = fzm::dds::topics;
+
+void say(const char* line) {
+  std::printf("%s\n", line);
+  std::fflush(stdout);
+}
+
+class PeerService : public fzm::app::Service {
+ public:
+  void add_options(CLI::App& app) override {
+    app.add_option("--mode", mode_, "keyed | latched | silent-after | idle")->required()
+        ->check(CLI::IsMember({"keyed", "latched", "silent-after", "idle"}));
+    app.add_option("--count", count_, "samples per robot (keyed)")->capture_default_str();
+    app.add_option("--period-ms", period_ms_, "publishing period (silent-after)")->capture_default_str();
+    app.add_option("--duration-ms", duration_ms_, "how long to publish before going silent")->capture_default_str();
+  }
+
+  void configure(fzm::app::ServiceContext& ctx) override {
+    if (mode_ == "keyed" || mode_ == "silent-after") {
+      state_ = std::make_unique<fzm::dds::Writer<msg::MobileState>>(ctx.participant, topics::kMobileState);
+    } else if (mode_ == "latched") {
+      goal_ = std::make_unique<fzm::dds::Writer<msg::LocalGoal>>(ctx.participant, topics::kLocalGoal);
+    }
+  }
+
+  int run(fzm::app::ServiceContext& ctx) override {
+    if (mode_ == "keyed") {
+      if (!state_->wait_for_matched(1, 20s)) return 3;
+      for (int i = 0; i < count_; ++i) {
+        for (const char* id : {"r1", "r2"}) {
+          msg::MobileState s;
+          s.robot_id(id);
+          s.step(static_cast<std::uint64_t>(i));
+          s.pose().x_m(id[1] == '1' ? 1.0 + i : -1.0 - i);
+          state_->write(s);
+        }
+      }
+      say("published");
+    } else if (mode_ == "latched") {
+      msg::LocalGoal g;
+      g.robot_id("r9");
+      g.goal_id(42);
+      g.position().x_m(3.5);
+      g.position().y_m(-2.25);
+      g.active(true);
+      goal_->write(g);
+      say("published");
+    } else if (mode_ == "silent-after") {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(duration_ms_);
+      std::uint64_t step = 0;
+      while (std::chrono::steady_clock::now() < until && !ctx.shutdown.requested()) {
+        msg::MobileState s;
+        s.robot_id("r1");
+        s.step(step++);
+        state_->write(s);
+        std::this_thread::sleep_for(std::chrono::milliseconds(period_ms_));
+      }
+      say("silent");
+    } else {
+      say("alive");
+    }
+    ctx.shutdown.wait_for(120s);  // bounded even if nobody stops us
+    return 0;
+  }
+
+  void cleanup() override {
+    state_.reset();
+    goal_.reset();
+  }
+
+ private:
+  std::string mode_;
+  int count_ = 10;
+  int period_ms_ = 20;
+  int duration_ms_ = 500;
+  std::unique_ptr<fzm::dds::Writer<msg::MobileState>> state_;
+  std::unique_ptr<fzm::dds::Writer<msg::LocalGoal>> goal_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  PeerService service;
+  return fzm::app::run_service(argc, argv, {"fzm-test-peer", "Peer process for the DDS integration tests"},
+                               service);
+}

@@ -1,0 +1,134 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include "fzm/dds/catalogue.hpp"
+#include "fzm/dds/domain.hpp"
+#include "fzm/dds/participant.hpp"
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+TEST(Domain, ParsesValidIdsAndRejectsOthers) {
+  EXPECT_EQ(fzm::dds::parse_domain_id("0", "x"), 0);
+  EXPECT_EQ(fzm::dds::parse_domain_id("232", "x"), 232);
+  EXPECT_THROW(fzm::dds::parse_domain_id("233", "x"), std::invalid_argument);
+  EXPECT_THROW(fzm::dds::parse_domain_id("-1", "x"), std::invalid_argument);
+  EXPECT_THROW(fzm::dds::parse_domain_id("7a", "x"), std::invalid_argument);
+  EXPECT_THROW(fzm::dds::parse_domain_id("", "x"), std::invalid_argument);
+  try {
+    fzm::dds::parse_domain_id("abc", "FZM_DOMAIN");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("FZM_DOMAIN"), std::string::npos);
+  }
+}
+
+TEST(Domain, ExplicitWinsOverEnvironmentWhichWinsOverZero) {
+  ::unsetenv("FZM_DOMAIN");
+  EXPECT_EQ(fzm::dds::resolve_domain_id(std::nullopt), 0);
+  ::setenv("FZM_DOMAIN", "17", 1);
+  EXPECT_EQ(fzm::dds::resolve_domain_id(std::nullopt), 17);
+  EXPECT_EQ(fzm::dds::resolve_domain_id(5), 5);
+  ::setenv("FZM_DOMAIN", "999", 1);
+  EXPECT_THROW(fzm::dds::resolve_domain_id(std::nullopt), std::invalid_argument);
+  ::unsetenv("FZM_DOMAIN");
+}
+
+TEST(Qos, SpecMapsToFastDdsPolicies) {
+  const auto w = fzm::dds::writer_qos(fzm::dds::qos::kHeartbeat);
+  EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(w.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+  EXPECT_EQ(w.history().depth, 1);
+  EXPECT_EQ(w.deadline().period.seconds, 1);
+  EXPECT_EQ(w.deadline().period.nanosec, 500'000'000u);
+  EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
+  EXPECT_EQ(w.liveliness().lease_duration.seconds, 1);
+  EXPECT_EQ(w.data_sharing().kind(), fdds::OFF);
+
+  const auto r = fzm::dds::reader_qos({.reliable = true, .transient_local = true, .depth = 0});
+  EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(r.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+  EXPECT_EQ(r.data_sharing().kind(), fdds::OFF);
+}
+
+// The catalogue's type names and key-ness must be what fastddsgen generated,
+// or readers and writers on the topic would never match.
+TEST(Catalogue, MatchesGeneratedTypes) {
+  std::set<std::string_view> names;
+  fzm::dds::topics::for_each_topic([&](const auto& topic) {
+    using PubSub = typename std::decay_t<decltype(topic)>::PubSubType;
+    PubSub type;
+    SCOPED_TRACE(std::string(topic.spec.name));
+    EXPECT_EQ(std::string(type.getName()), topic.spec.type_name);
+    EXPECT_EQ(type.m_isGetKeyDefined, topic.spec.keyed);
+    EXPECT_TRUE(names.insert(topic.spec.name).second) << "duplicate topic name";
+    EXPECT_EQ(topic.spec.name.rfind("fzm/", 0), 0u);
+    EXPECT_EQ(std::count(topic.spec.name.begin(), topic.spec.name.end(), '/'), 2);
+  });
+  EXPECT_GE(names.size(), 18u);
+}
+
+TEST(Catalogue, DocsTopicsMdIsTheCatalogue) {
+  std::ifstream in(std::string(FZM_SOURCE_DIR) + "/docs/topics.md");
+  ASSERT_TRUE(in) << "docs/topics.md missing";
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), fzm::dds::topics_markdown())
+      << "docs/topics.md is stale: regenerate it with `fzm contracts --markdown > docs/topics.md`";
+}
+
+TEST(Participant, DefaultTransportIsLoopbackAndSharedMemoryOnly) {
+  fzm::dds::Participant participant({.domain_id = 231, .name = "unit"});
+  fdds::DomainParticipantQos qos = participant.native().get_qos();
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  ASSERT_EQ(qos.transport().user_transports.size(), 2u);
+  bool shm = false;
+  bool udp = false;
+  for (const auto& t : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) shm = true;
+    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      udp = true;
+      EXPECT_EQ(u->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
+    }
+  }
+  EXPECT_TRUE(shm);
+  EXPECT_TRUE(udp);
+  EXPECT_EQ(participant.domain_id(), 231);
+}
+
+TEST(Participant, MissingProfileFileIsAClearError) {
+  try {
+    fzm::dds::Participant p({.domain_id = 230, .name = "unit", .profile_file = "/nonexistent/profile.xml"});
+    FAIL();
+  } catch (const fzm::dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/profile.xml"), std::string::npos);
+  }
+}
+
+TEST(Participant, WriterAndReaderInOneProcessExchangeASample) {
+  fzm::dds::Participant participant({.domain_id = 229, .name = "unit"});
+  std::atomic<int> got{0};
+  fzm::dds::Reader<fzm::msg::ArmTarget> reader(
+      participant, fzm::dds::topics::kArmTarget,
+      [&](const fzm::msg::ArmTarget& t, const fzm::dds::SampleMeta& meta) {
+        if (t.arm_id().to_string() == "adept" && t.joint_target_rad().size() == 3 && meta.sequence_number == 1) got = 1;
+      });
+  fzm::dds::Writer<fzm::msg::ArmTarget> writer(participant, fzm::dds::topics::kArmTarget);
+  ASSERT_TRUE(writer.wait_for_matched(1, std::chrono::seconds(10)));
+  fzm::msg::ArmTarget t;
+  t.arm_id("adept");
+  t.joint_target_rad({0.1, 0.2, 0.3});
+  ASSERT_TRUE(writer.write(t));
+  for (int i = 0; i < 500 && got.load() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(got.load(), 1);
+}
+
+}  // namespace

@@ -1,0 +1,104 @@
+#include <poll.h>
+
+#include <cctype>
+#include <cstdlib>
+#include <sstream>
+#include <thread>
+#include <csignal>
+#include <stdexcept>
+
+#include "fzm/process/line_splitter.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace fzm::testing {
+
+std::string override_variable(const std::string& binary) {
+  std::string name = binary;
+  if (name.rfind("fzm-", 0) == 0) name = name.substr(4);
+  std::string var = "FZM_";
+  if (name != "fzm") {
+    for (char c : name) var += c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    var += "_";
+  }
+  return var + "BIN";
+}
+
+std::string bin_dir() { return FZM_BIN_DIR; }
+
+std::vector<std::string> command_for(const std::string& binary, const std::vector<std::string>& args) {
+  std::vector<std::string> command;
+  if (const char* over = std::getenv(override_variable(binary).c_str()); over != nullptr && *over != '\0') {
+    std::istringstream words(over);
+    for (std::string w; words >> w;) command.push_back(w);
+  } else {
+    command.push_back(bin_dir() + "/" + binary);
+  }
+  command.insert(command.end(), args.begin(), args.end());
+  return command;
+}
+
+ProcessGroup::ProcessGroup(int domain_id) : domain_id_(domain_id) {}
+
+ProcessGroup::~ProcessGroup() { stop_all(); }
+
+process::Child& ProcessGroup::start(const std::string& name, std::vector<std::string> argv,
+                                    std::map<std::string, std::string> env, process::Output output) {
+  env.emplace("FZM_DOMAIN", std::to_string(domain_id_));
+  process::Spec spec;
+  spec.argv = std::move(argv);
+  spec.env = std::move(env);
+  spec.output = output;
+  auto child = std::make_unique<process::Child>(process::Child::spawn(spec));
+  children_.emplace_back(name, std::move(child));
+  return *children_.back().second;
+}
+
+process::Child& ProcessGroup::get(const std::string& name) {
+  for (auto& [n, c] : children_) {
+    if (n == name) return *c;
+  }
+  throw std::out_of_range("no process named " + name);
+}
+
+std::map<std::string, process::ExitStatus> ProcessGroup::stop_all(std::chrono::milliseconds grace) {
+  std::map<std::string, process::ExitStatus> result;
+  for (auto& [name, child] : children_) child->signal_group(SIGTERM);
+  for (auto& [name, child] : children_) result[name] = child->terminate(grace);
+  children_.clear();
+  return result;
+}
+
+bool wait_until(const std::function<bool()>& condition, std::chrono::milliseconds timeout,
+                std::chrono::milliseconds poll) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (condition()) return true;
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(poll);
+  }
+}
+
+bool wait_for_line(process::Child& child, const std::string& line, std::chrono::milliseconds timeout,
+                   std::vector<std::string>* seen) {
+  if (child.stdout_fd() < 0) throw std::logic_error("wait_for_line needs a child started with Output::kPipe");
+  bool found = false;
+  process::LineSplitter splitter([&](std::string_view l) {
+    if (seen != nullptr) seen->emplace_back(l);
+    if (l == line) found = true;
+  });
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!found) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd pfd{child.stdout_fd(), POLLIN, 0};
+    if (::poll(&pfd, 1, static_cast<int>(left.count())) > 0) {
+      if (!splitter.read_from(child.stdout_fd())) {
+        splitter.flush();
+        return found;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace fzm::testing
