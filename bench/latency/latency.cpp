@@ -1,0 +1,92 @@
+#include "latency.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+
+namespace fzm::bench {
+namespace {
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+double rank(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  const auto idx = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size()))) - 1;
+  return sorted[std::min(idx, sorted.size() - 1)];
+}
+
+}  // namespace
+
+LatencyStats summarize(std::vector<double> rtt_us, std::size_t timeouts) {
+  std::sort(rtt_us.begin(), rtt_us.end());
+  LatencyStats s;
+  s.samples = rtt_us.size();
+  s.timeouts = timeouts;
+  s.median_us = rank(rtt_us, 0.5);
+  s.p90_us = rank(rtt_us, 0.9);
+  s.p99_us = rank(rtt_us, 0.99);
+  s.max_us = rtt_us.empty() ? 0 : rtt_us.back();
+  return s;
+}
+
+void run_pong(dds::Participant& participant, const std::function<bool()>& stop) {
+  dds::Writer<msg::PingSample> pong(participant, dds::topics::kPong);
+  // Echo from the listener thread: no extra hand-off on the measured path.
+  dds::Reader<msg::PingSample> ping(participant, dds::topics::kPing,
+                                    [&pong](const msg::PingSample& s, const dds::SampleMeta&) { pong.write(s); });
+  while (!stop()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
+LatencyStats run_ping(dds::Participant& participant, std::size_t payload_bytes, std::size_t warmup,
+                      std::size_t count, std::chrono::milliseconds timeout) {
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint64_t echoed = 0;
+  std::int64_t echoed_at = 0;
+  dds::Writer<msg::PingSample> ping(participant, dds::topics::kPing);
+  dds::Reader<msg::PingSample> pong(participant, dds::topics::kPong,
+                                    [&](const msg::PingSample& s, const dds::SampleMeta&) {
+                                      const auto t = now_ns();
+                                      {
+                                        std::lock_guard lock(m);
+                                        echoed = s.seq();
+                                        echoed_at = t;
+                                      }
+                                      cv.notify_one();
+                                    });
+  if (!ping.wait_for_matched(1, std::chrono::seconds(20)) || !pong.wait_for_matched(1, std::chrono::seconds(20))) {
+    throw std::runtime_error("latency: the pong side was not discovered within 20 s");
+  }
+  msg::PingSample sample;
+  sample.payload(std::vector<std::uint8_t>(payload_bytes, 0xA5));
+  std::vector<double> rtt;
+  rtt.reserve(count);
+  std::size_t timeouts = 0;
+  for (std::size_t i = 1; i <= warmup + count; ++i) {
+    sample.seq(i);
+    const auto t0 = now_ns();
+    sample.sent_ns(t0);
+    ping.write(sample);
+    std::unique_lock lock(m);
+    if (!cv.wait_for(lock, timeout, [&] { return echoed == i; })) {
+      ++timeouts;
+      continue;
+    }
+    if (i > warmup) rtt.push_back(static_cast<double>(echoed_at - t0) / 1000.0);
+  }
+  return summarize(std::move(rtt), timeouts);
+}
+
+std::string format_row(const std::string& label, const LatencyStats& s) {
+  char line[256];
+  std::snprintf(line, sizeof line, "| %-22s | %7zu | %9.1f | %9.1f | %9.1f | %9.1f | %5zu |", label.c_str(),
+                s.samples, s.median_us, s.p90_us, s.p99_us, s.max_us, s.timeouts);
+  return line;
+}
+
+}  // namespace fzm::bench

@@ -1,0 +1,36 @@
+#pragma once
+// Round-trip latency between two processes over the project's DDS factory:
+// the ping side writes a PingSample on fzm/bench/ping, the pong side echoes
+// it on fzm/bench/pong, the ping side waits for the echo before the next.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fzm/dds/participant.hpp"
+
+namespace fzm::bench {
+
+struct LatencyStats {
+  std::size_t samples = 0;
+  std::size_t timeouts = 0;
+  double median_us = 0;
+  double p90_us = 0;
+  double p99_us = 0;
+  double max_us = 0;
+};
+
+// Percentiles of round-trip times (microseconds), nearest-rank.
+LatencyStats summarize(std::vector<double> rtt_us, std::size_t timeouts);
+
+// Echoes every ping until `stop` returns true.
+void run_pong(dds::Participant& participant, const std::function<bool()>& stop);
+
+// `warmup` round trips, then `count` measured ones, `payload_bytes` each.
+LatencyStats run_ping(dds::Participant& participant, std::size_t payload_bytes, std::size_t warmup,
+                      std::size_t count, std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
+
+std::string format_row(const std::string& label, const LatencyStats& s);
+
+}  // namespace fzm::bench
