@@ -1,0 +1,10 @@
+# fzm_fuzzy: the fuzzy inference engine of the chapter (terms, Mamdani and
+# Sugeno inference, YAML and FLL controller files). No DDS, no fuzzylite.
+fzm_library(fzm_fuzzy INSTALL
+  SOURCES src/term.cpp src/model.cpp src/controller.cpp
+  PRIVATE_LIBS yaml-cpp)
+
+# fzm_fuzzy_cli: `fzm fuzzy eval|show|plot`, linked into services/cli.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// A compiled controller: evaluation without allocation, touching only the
+/// rules that can fire.
+
+#include <initializer_list>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "fzm/fuzzy/model.hpp"
+
+namespace fzm::fuzzy {
+
+namespace detail {
+struct Compiled;
+// Scratch space sized once at compile time; evaluate() only indexes into it.
+struct Workspace {
+  std::vector<double> x, mu, act_mu, prod, sum_wz, sum_w, fire, previous;
+  std::vector<unsigned> act_term, act_count, touched_mu, touched_term, sel, idx, cell;
+};
+}  // namespace detail
+
+struct CompileOptions {
+  /// Use the dense rule table when every rule names every input once and no
+  /// two rules share antecedents. Off: the general rule-list path.
+  bool use_table = true;
+};
+
+/// The evaluation path a controller uses (for show and the benchmarks).
+enum class EvalPath { Table, Rules };
+
+/// Compiled from a Model. Copies share the immutable compiled model and get
+/// their own scratch space: evaluate() is not safe to call concurrently on one
+/// object; give each thread its own copy.
+class Controller {
+ public:
+  /// Validates (throws ModelError) and compiles.
+  explicit Controller(Model model, CompileOptions options = {});
+  Controller(const Controller&);
+  Controller& operator=(const Controller&);
+  Controller(Controller&&) noexcept;
+  Controller& operator=(Controller&&) noexcept;
+  ~Controller();
+
+  const Model& model() const noexcept;
+  std::size_t input_count() const noexcept;
+  std::size_t output_count() const noexcept;
+  EvalPath path() const noexcept;
+
+  /// inputs.size() == input_count(), outputs.size() == output_count()
+  /// (asserted). Allocates nothing.
+  void evaluate(std::span<const double> inputs, std::span<double> outputs);
+  /// Single-output convenience. Precondition: output_count() == 1.
+  double evaluate(std::span<const double> inputs);
+  double evaluate(std::initializer_list<double> inputs) {
+    return evaluate(std::span<const double>(inputs.begin(), inputs.size()));
+  }
+
+  /// Reference evaluation of every rule with every term (no pruning). Same
+  /// results as evaluate() up to summation order; for tests and debugging.
+  void evaluate_exhaustive(std::span<const double> inputs, std::span<double> outputs);
+
+  /// Forget the previous outputs used by lock_previous.
+  void reset() noexcept;
+
+ private:
+  std::shared_ptr<const detail::Compiled> compiled_;
+  detail::Workspace ws_;
+};
+
+}  // namespace fzm::fuzzy
