@@ -8,6 +8,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake pkg-config git clang-format
+  # the no-leak test captures on the non-loopback interfaces
+  tcpdump iproute2
   # DDS: Fast DDS 2.9, its IDL generator and the `fastdds` tool
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # geometry and world model
