@@ -1,0 +1,119 @@
+#pragma once
+// The topological map (chapter §4.3): sectors with their own local metric map
+// and frame, gateways between two sectors with their pose in each sector's
+// frame, and named places. Loaded from YAML (format: docs/planner.md).
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fzm/planner/geometry.hpp"
+
+namespace fzm::planner {
+
+enum class SectorKind { kRoom, kCorridor, kJunction };
+enum class GatewayKind { kDoor, kOpening };
+
+std::string_view to_string(SectorKind kind);
+std::string_view to_string(GatewayKind kind);
+
+/// A known obstacle of a sector's local metric map, in the sector frame.
+struct Obstacle {
+  enum class Shape { kBox, kCircle };
+  std::string id;  ///< may be empty
+  Shape shape = Shape::kBox;
+  Pose2 pose;           ///< centre and rotation of a box; centre of a circle
+  Vec2 size;            ///< box extents along its own x and y (m)
+  double radius = 0.0;  ///< circle radius (m)
+};
+
+struct Sector {
+  std::string id;
+  SectorKind kind = SectorKind::kRoom;
+  Pose2 frame;                ///< the frame's pose in the map's reference: informative only
+  std::vector<Vec2> outline;  ///< free-space polygon (counter-clockwise), sector frame
+  std::vector<Obstacle> obstacles;
+  std::optional<std::size_t> default_place;  ///< index into places, for requests naming the sector
+  std::vector<std::size_t> gateways;         ///< indices of the gateways touching this sector
+  int line = 0;                              ///< line in the map file, for messages
+};
+
+/// One side of a gateway: the sector and the gateway's pose in that sector's
+/// frame. The pose's heading points INTO the sector (the inward normal).
+struct GatewaySide {
+  std::size_t sector = 0;
+  Pose2 pose;
+};
+
+struct Gateway {
+  std::string id;
+  GatewayKind kind = GatewayKind::kDoor;
+  double width_m = 0.0;
+  bool open = true;
+  std::array<GatewaySide, 2> sides;
+  int line = 0;
+
+  /// The side (0 or 1) lying in sector s, if any.
+  std::optional<int> side_in(std::size_t s) const;
+};
+
+struct Place {
+  std::string id;
+  std::size_t sector = 0;
+  Pose2 pose;  ///< where the robot goes, sector frame; heading = facing direction
+  int line = 0;
+};
+
+/// Bad map file: names the file, the line and the field.
+class MapError : public std::runtime_error {
+ public:
+  MapError(std::string file, int line, std::string field, const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }  ///< 1-based, 0 when unknown
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string field_;
+};
+
+/// An immutable, validated topological map. All ids (sectors, gateways,
+/// places) share one namespace and are unique.
+class TopologicalMap {
+ public:
+  TopologicalMap(std::string name, std::vector<Sector> sectors, std::vector<Gateway> gateways,
+                 std::vector<Place> places);
+
+  const std::string& name() const { return name_; }
+  const std::vector<Sector>& sectors() const { return sectors_; }
+  const std::vector<Gateway>& gateways() const { return gateways_; }
+  const std::vector<Place>& places() const { return places_; }
+
+  std::optional<std::size_t> find_sector(std::string_view id) const;
+  std::optional<std::size_t> find_gateway(std::string_view id) const;
+  std::optional<std::size_t> find_place(std::string_view id) const;
+
+  /// Maps a pose in the frame of gateway g's side `from_side` sector into the
+  /// frame of its other sector (the frame change at a gateway).
+  Pose2 across(std::size_t gateway, int from_side, const Pose2& pose_in_from) const;
+
+ private:
+  std::string name_;
+  std::vector<Sector> sectors_;
+  std::vector<Gateway> gateways_;
+  std::vector<Place> places_;
+};
+
+/// Parses map YAML text; `source` names it in error messages. Throws MapError.
+TopologicalMap parse_map(std::string_view yaml_text, const std::string& source);
+
+/// Loads a map file. Throws MapError (also when the file cannot be read).
+TopologicalMap load_map(const std::filesystem::path& file);
+
+}  // namespace fzm::planner

@@ -1,0 +1,10 @@
+# Planner core and `fzm plan`: unit tests, no DDS.
+fzm_gtest(planner_map_test SOURCES map_test.cpp geometry_test.cpp LIBS fzm_planner_core LABELS unit)
+fzm_gtest(planner_plan_test SOURCES plan_test.cpp LIBS fzm_planner_core LABELS unit)
+fzm_gtest(planner_cli_test SOURCES cli_test.cpp LIBS fzm_planner_cli LABELS unit)
+if(TARGET Boost::graph)
+  # Boost.Graph is the oracle here only; the product never links it.
+  fzm_gtest(planner_dijkstra_test SOURCES dijkstra_test.cpp LIBS fzm_planner_core Boost::graph LABELS unit)
+else()
+  message(WARNING "Boost.Graph not found: planner_dijkstra_test (Dijkstra vs Boost oracle) is not built")
+endif()

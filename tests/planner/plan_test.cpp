@@ -1,0 +1,221 @@
+#include "fzm/planner/planner.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "fzm/planner/polygon.hpp"
+
+namespace fzm::planner {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::ElementsAreArray;
+using ::testing::HasSubstr;
+
+const std::string kOfficeMap = std::string(FZM_SOURCE_DIR) + "/scenarios/office/map.yaml";
+
+class OfficePlans : public ::testing::Test {
+ protected:
+  OfficePlans() : map_(std::make_shared<const TopologicalMap>(load_map(kOfficeMap))), planner_(map_) {}
+
+  std::vector<std::string> steps(std::string_view from, std::string_view to,
+                                 const std::vector<std::string>& blocked = {}) {
+    const auto r = planner_.plan(from, to, blocked);
+    if (!r) {
+      ADD_FAILURE() << r.error().message;
+      return {};
+    }
+    std::vector<std::string> out;
+    for (const PlanStep& s : r.value().steps)
+      out.push_back(std::string(to_string(s.action)) + " " + s.object);
+    return out;
+  }
+
+  std::shared_ptr<const TopologicalMap> map_;
+  TopologicalPlanner planner_;
+};
+
+// The chapter's §5.3 plans, from the shipped map.
+TEST_F(OfficePlans, Experiment1CorridorC1ToTheDeskInR2) {
+  EXPECT_THAT(steps("start_c1", "R2/desk"),
+              ElementsAre("follow-corridor C1", "traverse-junction J1", "follow-corridor C2",
+                          "get-close-to D4", "cross D4", "traverse-room R2", "get-close-to desk"));
+}
+
+TEST_F(OfficePlans, Experiment2RoomR1ToAPlaceInC1) {
+  EXPECT_THAT(steps("R1/start_r1", "C1/c1_goal"),
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+                          "follow-corridor C1", "get-close-to c1_goal"));
+}
+
+TEST_F(OfficePlans, Experiments3And4RoomR1ToTheBookcaseInR4) {
+  EXPECT_THAT(steps("start_r1", "R4/bookcase"),
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+                          "follow-corridor C2", "get-close-to D7", "cross D7", "traverse-room R4",
+                          "get-close-to bookcase"));
+}
+
+TEST_F(OfficePlans, WithD7BlockedTheRouteGoesThroughR3) {
+  const auto r = planner_.plan("start_r1", "R4/bookcase", {"D7"});
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_THAT(r.value().blocked_gateways, ElementsAre("D7"));
+  std::vector<std::string> got;
+  for (const PlanStep& s : r.value().steps) got.push_back(std::string(to_string(s.action)) + " " + s.object);
+  EXPECT_THAT(got, ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+                               "follow-corridor C2", "get-close-to D5", "cross D5", "traverse-room R3",
+                               "get-close-to D6", "cross D6", "traverse-room R4", "get-close-to bookcase"));
+  EXPECT_GT(r.value().total_cost_m, 32.0);
+}
+
+TEST_F(OfficePlans, CostsAreTheFloorPlansRouteLengths) {
+  // docs/office.md: 15.2 for experiment 1, 26.2 for experiment 3.
+  const auto e1 = planner_.plan("start_c1", "desk");
+  ASSERT_TRUE(e1);
+  const double expected1 = 5.0 + std::hypot(1.0, 2.0) + std::hypot(4.0, 1.0) + 3.9;
+  EXPECT_NEAR(e1.value().total_cost_m, expected1, 1e-9);
+  double sum = 0;
+  for (const PlanStep& s : e1.value().steps) sum += s.cost_m;
+  EXPECT_NEAR(sum, e1.value().total_cost_m, 1e-9);
+  const auto e3 = planner_.plan("start_r1", "bookcase");
+  ASSERT_TRUE(e3);
+  EXPECT_NEAR(e3.value().total_cost_m,
+              std::hypot(3.5, 3.0) + std::hypot(2.0, 2.0) + 12.0 + std::hypot(4.6, 5.0), 1e-9);
+}
+
+TEST_F(OfficePlans, StepTargetsAreInTheStepsSectorFrame) {
+  const auto r = planner_.plan("start_c1", "desk");
+  ASSERT_TRUE(r);
+  const auto& s = r.value().steps;
+  ASSERT_EQ(s.size(), 7u);
+  for (const PlanStep& step : s) {
+    SCOPED_TRACE(step.object);
+    EXPECT_TRUE(contains(map_->sectors()[step.sector].outline, step.target.position()));
+  }
+  // follow-corridor C1 ends on opening O1 (C1 frame (6, 1)), heading out of C1 (north = C1's +x).
+  EXPECT_EQ(map_->sectors()[s[0].sector].id, "C1");
+  EXPECT_NEAR(s[0].target.x, 6.0, 1e-9);
+  EXPECT_NEAR(s[0].target.y, 1.0, 1e-9);
+  EXPECT_NEAR(s[0].target.theta, 0.0, 1e-9);
+  // follow-corridor C2 ends 1 m in front of D4 (C2 (4, 2)), facing it (north).
+  EXPECT_NEAR(s[2].target.x, 4.0, 1e-9);
+  EXPECT_NEAR(s[2].target.y, 1.0, 1e-9);
+  EXPECT_NEAR(s[2].target.theta, std::numbers::pi / 2, 1e-9);
+  // get-close-to D4: 0.5 m in front; cross D4: 0.6 m into R2, in R2's frame.
+  EXPECT_NEAR(s[3].target.y, 1.5, 1e-9);
+  EXPECT_EQ(map_->sectors()[s[4].sector].id, "R2");
+  EXPECT_NEAR(s[4].target.x, 4.0, 1e-9);
+  EXPECT_NEAR(s[4].target.y, 0.6, 1e-9);
+  // traverse-room R2 ends 1 m before the desk's place; get-close-to desk ends on it.
+  EXPECT_NEAR(s[5].target.y, 2.9, 1e-9);
+  EXPECT_NEAR(s[6].target.x, 4.0, 1e-9);
+  EXPECT_NEAR(s[6].target.y, 3.9, 1e-9);
+  EXPECT_NEAR(s[6].target.theta, std::numbers::pi / 2, 1e-9);
+}
+
+TEST_F(OfficePlans, RequestsBySectorAndByPose) {
+  // A sector with a default place goes there; one without goes to its outline's centroid.
+  EXPECT_THAT(steps("start_r1", "R2"),
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+                          "follow-corridor C2", "get-close-to D4", "cross D4", "traverse-room R2",
+                          "get-close-to desk"));
+  const auto c1 = resolve_location(*map_, "C1");
+  ASSERT_TRUE(c1);
+  EXPECT_EQ(c1.value().id, "C1");
+  EXPECT_NEAR(c1.value().pose.x, 3.0, 1e-12);
+  EXPECT_NEAR(c1.value().pose.y, 1.0, 1e-12);
+  const auto pose = resolve_location(*map_, "C1@2.5,1,90");
+  ASSERT_TRUE(pose) << pose.error().message;
+  EXPECT_EQ(pose.value().id, "C1@2.5,1,90");
+  EXPECT_NEAR(pose.value().pose.theta, std::numbers::pi / 2, 1e-12);
+  EXPECT_THAT(steps("start_r1", "C1@2.5,1"),
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+                          "follow-corridor C1", "get-close-to C1@2.5,1"));
+}
+
+TEST_F(OfficePlans, StartAndGoalInOneSector) {
+  EXPECT_THAT(steps("R4@1,1", "bookcase"), ElementsAre("traverse-room R4", "get-close-to bookcase"));
+}
+
+TEST_F(OfficePlans, BadRequestsSayWhy) {
+  const auto wrong_sector = resolve_location(*map_, "R3/desk");
+  ASSERT_FALSE(wrong_sector);
+  EXPECT_THAT(wrong_sector.error().message, HasSubstr("desk is in sector R2, not R3"));
+  EXPECT_THAT(resolve_location(*map_, "R9/desk").error().message, HasSubstr("no sector 'R9'"));
+  EXPECT_THAT(resolve_location(*map_, "sofa").error().message, HasSubstr("unknown place 'sofa'"));
+  EXPECT_THAT(resolve_location(*map_, "D4").error().message, HasSubstr("is a gateway"));
+  EXPECT_THAT(resolve_location(*map_, "C1@50,1").error().message, HasSubstr("outside sector C1"));
+  for (const char* bad : {"C1@", "C1@1", "C1@1,x", "C1@1,2,3,4", "C1@1,,2", "Q@1,1"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_FALSE(resolve_location(*map_, bad));
+  }
+  const auto gw = planner_.plan("start_r1", "desk", {"D99"});
+  ASSERT_FALSE(gw);
+  EXPECT_EQ(gw.error().code, PlanError::Code::kUnknownGateway);
+}
+
+TEST_F(OfficePlans, NoRouteWhenOnlyBlockedGatewaysConnect) {
+  // D1 is R1's only door.
+  const auto r = planner_.plan("start_r1", "desk", {"D1"});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, PlanError::Code::kNoRoute);
+  EXPECT_THAT(r.error().message, HasSubstr("no route from start_r1 (sector R1) to desk (sector R2)"));
+  EXPECT_THAT(r.error().message, HasSubstr("every route crosses a blocked gateway (blocked: D1"));
+  const auto r4 = planner_.plan("start_r1", "bookcase", {"D6", "D7"});
+  ASSERT_FALSE(r4);
+  EXPECT_THAT(r4.error().message, HasSubstr("blocked: D6, D7; the shortest route would cross D7"));
+}
+
+TEST(PlannerNoRoute, DisconnectedSectorAndDoorClosedInTheMap) {
+  const std::string text = R"(sectors:
+  - {id: A, kind: room, outline: [[0, 0], [4, 0], [4, 3], [0, 3]]}
+  - {id: B, kind: room, outline: [[0, 0], [4, 0], [4, 3], [0, 3]]}
+  - {id: Z, kind: room, outline: [[0, 0], [4, 0], [4, 3], [0, 3]]}
+gateways:
+  - id: D
+    kind: door
+    width: 1.0
+    open: false
+    sides:
+      - {sector: A, x: 4, y: 1.5, theta_deg: 180}
+      - {sector: B, x: 0, y: 1.5, theta_deg: 0}
+)";
+  const TopologicalPlanner planner(std::make_shared<const TopologicalMap>(parse_map(text, "t.yaml")));
+  const auto z = planner.plan("A", "Z");
+  ASSERT_FALSE(z);
+  EXPECT_THAT(z.error().message, HasSubstr("no chain of gateways connects sector A to sector Z"));
+  const auto b = planner.plan("A", "B");
+  ASSERT_FALSE(b);
+  EXPECT_THAT(b.error().message, HasSubstr("every route crosses a blocked gateway (blocked: D;"));
+}
+
+TEST(PlannerCosts, DoorPenaltyPrefersOpenings) {
+  // Two ways from A to C: one door straight (4 m) or two openings round B (6 m).
+  const std::string text = R"(sectors:
+  - {id: A, kind: room, outline: [[0, 0], [2, 0], [2, 2], [0, 2]]}
+  - {id: B, kind: corridor, outline: [[0, 0], [2, 0], [2, 4], [0, 4]]}
+  - {id: C, kind: room, outline: [[0, 0], [2, 0], [2, 2], [0, 2]]}
+gateways:
+  - {id: D, kind: door, width: 1, sides: [{sector: A, x: 1, y: 2, theta_deg: -90}, {sector: C, x: 1, y: 0, theta_deg: 90}]}
+  - {id: O, kind: opening, width: 1, sides: [{sector: A, x: 2, y: 1, theta_deg: 180}, {sector: B, x: 0, y: 1, theta_deg: 0}]}
+  - {id: P, kind: opening, width: 1, sides: [{sector: B, x: 0, y: 3, theta_deg: 0}, {sector: C, x: 2, y: 1, theta_deg: 180}]}
+)";
+  auto map = std::make_shared<const TopologicalMap>(parse_map(text, "t.yaml"));
+  auto names = [](const Plan& p) {
+    std::vector<std::string> out;
+    for (const auto& s : p.steps) out.push_back(std::string(to_string(s.action)) + " " + s.object);
+    return out;
+  };
+  const TopologicalPlanner plain(map);
+  EXPECT_THAT(names(plain.plan("A@1,1", "C@1,1").value()),
+              ElementsAreArray(
+                  {"traverse-room A", "get-close-to D", "cross D", "traverse-room C", "get-close-to C@1,1"}));
+  const TopologicalPlanner penalised(map, {}, std::make_shared<EuclideanCost>(5.0));
+  EXPECT_THAT(
+      names(penalised.plan("A@1,1", "C@1,1").value()),
+      ElementsAreArray({"traverse-room A", "follow-corridor B", "traverse-room C", "get-close-to C@1,1"}));
+}
+
+}  // namespace
+}  // namespace fzm::planner
