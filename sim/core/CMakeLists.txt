@@ -1,0 +1,8 @@
+# fzm_sim_core: the simulator without DDS — world and scenario files, the
+# OctoMap of static geometry, FCL proximity and collision, the robots, goals
+# and the state hash.
+fzm_library(fzm_sim_core INSTALL
+  SOURCES src/geometry.cpp src/world.cpp src/loader.cpp src/world_model.cpp src/robots.cpp
+          src/simulation.cpp src/summary.cpp
+  PUBLIC_LIBS Eigen3::Eigen
+  PRIVATE_LIBS fcl octomap yaml-cpp)

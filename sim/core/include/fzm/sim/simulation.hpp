@@ -1,0 +1,153 @@
+#pragma once
+// One running scenario, stepped by whoever owns the clock (the DDS node, a
+// test, a benchmark): world model, robots, arms, moving obstacles, scripted
+// and requested world changes, collisions, goals and the state hash. Pure
+// and deterministic: the same scenario and the same commands give the same
+// states, bit for bit.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fzm/sim/robots.hpp"
+#include "fzm/sim/scenario.hpp"
+#include "fzm/sim/world_model.hpp"
+
+namespace fzm::sim {
+
+// How a run ended; the value is fzm-sim's exit status.
+enum class EndReason : int {
+  kGoalsMet = 0,
+  kError = 1,
+  kBadConfig = 2,
+  kStepLimit = 3,
+  kTimeLimit = 4,
+  kInterrupted = 5,
+  kControllersSilent = 6,
+  kCollision = 7,
+};
+const char* to_string(EndReason reason);
+
+struct CollisionEventData {
+  std::uint64_t step = 0;
+  std::int64_t stamp_ns = 0;
+  std::string body_a;
+  std::string body_b;
+  Vec2 position;
+  double penetration_m = 0.0;
+  std::uint32_t total_count = 0;
+};
+
+struct GoalProgress {
+  std::string subject;  // "robot/r1", "arm/adept"
+  std::string kind;     // "position", "joints", "mission"
+  bool met = false;
+  std::uint64_t met_step = 0;
+  double distance = 0.0;  // m (robot), rad (arm: max joint error), m to the place (mission; -1 unknown)
+};
+
+struct RangeScanData {
+  double angle_min_rad = 0.0;
+  double angle_increment_rad = 0.0;
+  double range_min_m = 0.0;
+  double range_max_m = 0.0;
+  std::vector<double> ranges_m;  // +inf: no return
+};
+
+class Simulation {
+ public:
+  explicit Simulation(Scenario scenario);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  const Scenario& scenario() const { return scenario_; }
+  std::uint64_t step() const { return step_; }
+  std::int64_t time_ns() const { return static_cast<std::int64_t>(step_) * dt_ns_; }
+  double time_s() const { return static_cast<double>(time_ns()) * 1e-9; }
+  std::int64_t dt_ns() const { return dt_ns_; }
+
+  const std::vector<MobileRobot>& robots() const { return robots_; }
+  const std::vector<Arm>& arms() const { return arms_; }
+  const WorldModel& model() const { return *model_; }
+  const std::vector<Gateway>& gateways() const { return gateways_; }
+  int robot_index(const std::string& id) const;
+  int arm_index(const std::string& id) const;
+
+  // Applies the scenario's scripted changes due at the current step and the
+  // requested ones queued since; call before sensing each step. Returns the
+  // number of changes applied (errors of requested changes are logged by
+  // the caller through `errors`).
+  std::size_t begin_step(std::vector<std::string>* errors = nullptr);
+  // A change requested while running (the world_command topic): applied at
+  // the next begin_step().
+  void request_change(WorldChange change) { requested_.push_back(std::move(change)); }
+  // Applies one change now; an error message when it cannot be applied.
+  std::optional<std::string> apply(const WorldChange& change);
+  // Collisions present in the initial state (a scenario starting in contact).
+  const std::vector<CollisionEventData>& initial_events() const { return initial_events_; }
+  // Bumped whenever the world's bodies or gateways change.
+  std::uint64_t world_revision() const { return world_revision_; }
+  bool has_moving_obstacles() const { return !scenario_.world.moving_obstacles.empty(); }
+
+  // Sensor data of the current step.
+  void scan(std::size_t robot, RangeScanData& out) const;
+  const std::vector<LinkScan>& proximity(std::size_t arm);
+
+  // Commands for the current step; false when refused (counted by the robot).
+  bool command_robot(std::size_t robot, const DriveInput& cmd);
+  bool command_arm(std::size_t arm, const JointInput& cmd);
+
+  // Integrates one step; returns the collision events that began.
+  std::vector<CollisionEventData> advance();
+
+  // A mission goal reported arrived (by the planner's mission status).
+  void mission_arrived(const std::string& robot_id);
+
+  const std::vector<GoalProgress>& goals() const { return goal_progress_; }
+  bool all_goals_met() const;
+  std::uint32_t collision_count() const { return collision_count_; }
+  // The end condition reached at the current step, if any (goals, step
+  // limit, time limit, collision when the scenario ends on one).
+  std::optional<EndReason> end_reason() const;
+
+  // FNV-1a over every state of the run so far (step 0 to now): robots'
+  // poses and speeds, arms' joints, moving obstacles, counters.
+  std::uint64_t state_hash() const { return hash_; }
+  static std::string hex(std::uint64_t h);
+
+ private:
+  void hash_state();
+  void place_moving_obstacles();
+  void update_goals();
+  std::vector<CollisionEventData> detect_collisions();
+
+  Scenario scenario_;
+  std::int64_t dt_ns_;
+  double dt_s_;
+  std::uint64_t step_ = 0;
+  std::unique_ptr<WorldModel> model_;
+  std::vector<MobileRobot> robots_;
+  std::vector<Arm> arms_;
+  std::vector<Gateway> gateways_;
+  std::vector<std::string> robot_bodies_;
+  std::size_t next_event_ = 0;
+  std::vector<WorldChange> requested_;
+  std::uint64_t world_revision_ = 0;
+  std::vector<std::vector<LinkScan>> link_scans_;
+  // (world revision, step) each arm's cached scans were computed at
+  std::vector<std::optional<std::pair<std::uint64_t, std::uint64_t>>> link_scans_key_;
+  std::set<std::pair<std::string, std::string>> touching_;
+  std::uint32_t collision_count_ = 0;
+  std::vector<CollisionEventData> initial_events_;
+  bool collided_ = false;
+  std::vector<GoalProgress> goal_progress_;
+  std::set<std::string> missions_arrived_;
+  std::uint64_t hash_ = 1469598103934665603ull;
+};
+
+}  // namespace fzm::sim

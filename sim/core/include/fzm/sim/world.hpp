@@ -1,0 +1,161 @@
+#pragma once
+// The world as a file describes it (docs/sim.md): sectors, walls, gateways,
+// static and moving obstacles, named objects and places, mobile robots and
+// arms. Plain values, validated by the loader; the simulation builds its
+// OctoMap and FCL models from them.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fzm/sim/geometry.hpp"
+
+namespace fzm::sim {
+
+enum class ShapeKind { kBox, kCylinder, kPolygon };
+const char* to_string(ShapeKind kind);
+
+// A prism standing on the floor (z from 0 to height_m), posed in the world.
+struct Shape {
+  ShapeKind kind = ShapeKind::kBox;
+  double size_x_m = 0.0;      // box
+  double size_y_m = 0.0;      // box
+  double radius_m = 0.0;      // cylinder
+  std::vector<Vec2> polygon;  // polygon: convex, CCW, in the shape's own frame
+  double height_m = 1.0;
+  // Radius of the circle around the pose that contains the footprint.
+  double bounding_radius() const;
+  // Footprint outline in the world for `pose` (box/polygon; empty for a cylinder).
+  std::vector<Vec2> outline(const Pose2& pose) const;
+};
+
+struct Obstacle {
+  std::string id;
+  Shape shape;
+  Pose2 pose;
+};
+
+// A scripted moving obstacle: it follows `path` (world frame) at `speed_mps`,
+// starting after `start_delay_s`; looping back to the first waypoint when
+// `loop`, else stopping at the last one. Its heading stays `pose.theta`.
+struct MovingObstacle {
+  std::string id;
+  Shape shape;
+  double theta = 0.0;
+  std::vector<Vec2> path;
+  double speed_mps = 0.0;
+  bool loop = false;
+  double start_delay_s = 0.0;
+  // Position and velocity at simulated time t.
+  Vec2 position_at(double t_s) const;
+  Vec2 velocity_at(double t_s) const;
+  double cycle_length_m() const;
+};
+
+struct Wall {
+  std::string id;
+  Vec2 from;
+  Vec2 to;
+  double thickness_m = 0.1;
+  double height_m = 1.0;
+};
+
+enum class GatewayKind { kDoor, kOpening };
+struct Gateway {
+  std::string id;
+  GatewayKind kind = GatewayKind::kDoor;
+  std::vector<std::string> sectors;  // the two sectors it joins
+  Vec2 centre;
+  double width_m = 1.0;
+  double wall_direction = 0.0;  // rad: direction of the wall it sits in
+  bool open = true;             // openings are always open
+};
+
+enum class SectorKind { kRoom, kCorridor, kJunction };
+struct Sector {
+  std::string id;
+  SectorKind kind = SectorKind::kRoom;
+  Pose2 frame;                // the sector frame's pose in the world
+  std::vector<Vec2> outline;  // in the sector frame
+};
+
+// A named place: where a robot goes to "get close to" something.
+struct Place {
+  std::string id;
+  std::string sector;
+  Pose2 pose;  // world frame
+};
+
+struct RangeSensorSpec {
+  int count = 16;
+  double fov_rad = 2.0 * 3.14159265358979323846;  // centred on the direction of travel
+  double max_range_m = 5.0;
+  double min_range_m = 0.02;
+  double height_m = 0.3;      // above the floor
+  double ring_radius_m = -1;  // beams start on this ring; < 0: the footprint radius
+  double noise_std_m = 0.0;
+  std::uint64_t noise_seed = 1;
+};
+
+struct RobotSpec {
+  std::string id;
+  Pose2 start;  // theta = direction of travel
+  double start_speed_mps = 0.0;
+  double radius_m = 0.35;
+  double height_m = 0.6;
+  double max_speed_mps = 0.8;
+  double min_speed_mps = 0.0;  // < 0 allows backing up
+  double max_accel_mps2 = 0.8;
+  double max_turn_rate_radps = 1.5;
+  RangeSensorSpec sensors;
+};
+
+struct ArmSpec {
+  std::string id;
+  Pose2 base;
+  std::vector<double> links_m;  // link lengths, base outwards
+  double link_radius_m = 0.03;  // links are capsules of this radius
+  double link_z_m = 0.2;        // height of the links' axis above the floor
+  std::vector<double> joint_min_rad;
+  std::vector<double> joint_max_rad;
+  std::vector<double> max_joint_speed_radps;
+  double motor_time_constant_s = 0.05;  // first-order lag of the motor model
+  double scan_horizon_m = 0.3;
+  std::vector<double> start_rad;
+};
+
+struct World {
+  std::string name;
+  std::string source;             // file it came from (for messages)
+  double resolution_m = 0.05;     // OctoMap voxel size
+  double wall_thickness_m = 0.1;  // default for walls, and the thickness of door leaves
+  double wall_height_m = 1.0;
+  std::vector<Sector> sectors;
+  std::vector<Wall> walls;
+  std::vector<Gateway> gateways;
+  std::vector<Obstacle> obstacles;  // static obstacles and named objects' bodies
+  std::vector<MovingObstacle> moving_obstacles;
+  std::vector<Place> places;
+  std::vector<RobotSpec> robots;
+  std::vector<ArmSpec> arms;
+
+  const RobotSpec* find_robot(const std::string& id) const;
+  const ArmSpec* find_arm(const std::string& id) const;
+  const Gateway* find_gateway(const std::string& id) const;
+  const Place* find_place(const std::string& id) const;
+};
+
+// The wall pieces that remain once every gateway's gap is cut out of the
+// walls it sits on (a gateway sits on a wall when its centre is within half
+// the wall's thickness of the wall's line and it runs along it).
+std::vector<Wall> cut_gateways(const std::vector<Wall>& walls, const std::vector<Gateway>& gateways);
+
+// Why a shape is not acceptable (non-finite or non-positive sizes, a polygon
+// that is not convex and counter-clockwise), or nullopt.
+std::optional<std::string> check_shape(const Shape& shape);
+
+// A closed door's leaf: a box filling the gap, as thick as the wall it sits in.
+Obstacle door_leaf(const Gateway& gateway, double thickness_m, double height_m);
+
+}  // namespace fzm::sim

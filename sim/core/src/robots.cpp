@@ -1,0 +1,107 @@
+#include "fzm/sim/robots.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace fzm::sim {
+
+namespace {
+bool valid_validity(double v) {
+  return std::isfinite(v) && v > 0.0 && v <= kMaxCommandValidity_s;
+}
+}  // namespace
+
+std::optional<std::string> check_drive(const RobotSpec& spec, const DriveInput& cmd) {
+  if (!std::isfinite(cmd.delta_heading_rad) || !std::isfinite(cmd.delta_speed_mps)) return "not finite";
+  if (std::abs(cmd.delta_heading_rad) > std::numbers::pi) return "delta_heading_rad outside [-pi, pi]";
+  if (std::abs(cmd.delta_speed_mps) > spec.max_speed_mps - spec.min_speed_mps) {
+    return "delta_speed_mps larger than the robot's whole speed range";
+  }
+  if (!valid_validity(cmd.valid_for_s)) return "valid_for_s outside (0, 60]";
+  return std::nullopt;
+}
+
+std::optional<std::string> check_joint(const ArmSpec& spec, const JointInput& cmd) {
+  if (cmd.motor_command.size() != spec.links_m.size()) return "motor_command needs one value per joint";
+  for (double t : cmd.motor_command) {
+    if (!std::isfinite(t)) return "not finite";
+    if (std::abs(t) > 1.0) return "motor_command outside [-1, 1]";
+  }
+  if (!valid_validity(cmd.valid_for_s)) return "valid_for_s outside (0, 60]";
+  return std::nullopt;
+}
+
+MobileRobot::MobileRobot(const RobotSpec& spec)
+    : spec_(spec), pose_(spec.start), speed_(spec.start_speed_mps) {
+  pose_.theta = wrap_angle(pose_.theta);
+}
+
+bool MobileRobot::command(const DriveInput& cmd, double now_s) {
+  if (check_drive(spec_, cmd)) {
+    ++refused_;
+    return false;
+  }
+  pending_ = cmd;
+  valid_until_s_ = now_s + cmd.valid_for_s;
+  return true;
+}
+
+void MobileRobot::integrate(double now_s, double dt_s) {
+  const double max_turn = spec_.max_turn_rate_radps * dt_s;
+  const double max_dv = spec_.max_accel_mps2 * dt_s;
+  if (pending_) {
+    pose_.theta = wrap_angle(pose_.theta + std::clamp(pending_->delta_heading_rad, -max_turn, max_turn));
+    speed_ = std::clamp(speed_ + std::clamp(pending_->delta_speed_mps, -max_dv, max_dv), spec_.min_speed_mps,
+                        spec_.max_speed_mps);
+    pending_.reset();
+  } else if (now_s >= valid_until_s_) {
+    speed_ = speed_ > 0.0 ? std::max(0.0, speed_ - max_dv) : std::min(0.0, speed_ + max_dv);
+  }
+  const Vec2 step{speed_ * std::cos(pose_.theta) * dt_s, speed_ * std::sin(pose_.theta) * dt_s};
+  pose_.x += step.x;
+  pose_.y += step.y;
+  path_length_ += norm(step);
+}
+
+Arm::Arm(const ArmSpec& spec)
+    : spec_(spec), q_(spec.start_rad), qd_(spec.links_m.size(), 0.0), tau_(spec.links_m.size(), 0.0) {}
+
+bool Arm::command(const JointInput& cmd, double now_s) {
+  if (check_joint(spec_, cmd)) {
+    ++refused_;
+    return false;
+  }
+  tau_ = cmd.motor_command;
+  valid_until_s_ = now_s + cmd.valid_for_s;
+  return true;
+}
+
+void Arm::integrate(double now_s, double dt_s) {
+  if (now_s >= valid_until_s_) std::fill(tau_.begin(), tau_.end(), 0.0);
+  const double T = spec_.motor_time_constant_s;
+  const double blend = T > 0.0 ? 1.0 - std::exp(-dt_s / T) : 1.0;
+  for (std::size_t j = 0; j < q_.size(); ++j) {
+    qd_[j] += (tau_[j] * spec_.max_joint_speed_radps[j] - qd_[j]) * blend;
+    q_[j] += qd_[j] * dt_s;
+    if (q_[j] <= spec_.joint_min_rad[j]) {
+      q_[j] = spec_.joint_min_rad[j];
+      qd_[j] = std::max(qd_[j], 0.0);
+    } else if (q_[j] >= spec_.joint_max_rad[j]) {
+      q_[j] = spec_.joint_max_rad[j];
+      qd_[j] = std::min(qd_[j], 0.0);
+    }
+  }
+}
+
+std::vector<Vec2> Arm::joint_points() const {
+  std::vector<Vec2> pts{spec_.base.position()};
+  double angle = spec_.base.theta;
+  for (std::size_t j = 0; j < q_.size(); ++j) {
+    angle += q_[j];
+    pts.push_back(pts.back() + Vec2{std::cos(angle), std::sin(angle)} * spec_.links_m[j]);
+  }
+  return pts;
+}
+
+}  // namespace fzm::sim

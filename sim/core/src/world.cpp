@@ -1,0 +1,180 @@
+#include "fzm/sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fzm::sim {
+
+const char* to_string(ShapeKind kind) {
+  switch (kind) {
+    case ShapeKind::kBox:
+      return "box";
+    case ShapeKind::kCylinder:
+      return "cylinder";
+    case ShapeKind::kPolygon:
+      return "polygon";
+  }
+  return "?";
+}
+
+double Shape::bounding_radius() const {
+  switch (kind) {
+    case ShapeKind::kBox:
+      return 0.5 * std::hypot(size_x_m, size_y_m);
+    case ShapeKind::kCylinder:
+      return radius_m;
+    case ShapeKind::kPolygon: {
+      double r = 0.0;
+      for (const auto& p : polygon) r = std::max(r, norm(p));
+      return r;
+    }
+  }
+  return 0.0;
+}
+
+std::vector<Vec2> Shape::outline(const Pose2& pose) const {
+  std::vector<Vec2> out;
+  if (kind == ShapeKind::kBox) {
+    const double hx = 0.5 * size_x_m, hy = 0.5 * size_y_m;
+    for (Vec2 c : {Vec2{-hx, -hy}, Vec2{hx, -hy}, Vec2{hx, hy}, Vec2{-hx, hy}}) out.push_back(pose.apply(c));
+  } else if (kind == ShapeKind::kPolygon) {
+    for (const auto& p : polygon) out.push_back(pose.apply(p));
+  }
+  return out;
+}
+
+double MovingObstacle::cycle_length_m() const {
+  double len = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) len += norm(path[i] - path[i - 1]);
+  if (loop && path.size() > 1) len += norm(path.front() - path.back());
+  return len;
+}
+
+namespace {
+// Arc length travelled at time t, and the segment it falls on.
+struct PathPoint {
+  Vec2 position;
+  Vec2 velocity;
+};
+PathPoint locate(const MovingObstacle& o, double t) {
+  const double total = o.cycle_length_m();
+  if (o.path.size() < 2 || total <= 0.0 || o.speed_mps <= 0.0 || t <= o.start_delay_s) {
+    return {o.path.front(), {0.0, 0.0}};
+  }
+  double s = (t - o.start_delay_s) * o.speed_mps;
+  if (o.loop) {
+    s = std::fmod(s, total);
+  } else if (s >= total) {
+    return {o.path.back(), {0.0, 0.0}};
+  }
+  const std::size_t n = o.path.size();
+  const std::size_t segments = o.loop ? n : n - 1;
+  for (std::size_t i = 0; i < segments; ++i) {
+    const Vec2 a = o.path[i], b = o.path[(i + 1) % n];
+    const double len = norm(b - a);
+    if (s <= len || i + 1 == segments) {
+      if (len <= 0.0) continue;
+      const Vec2 u = (b - a) * (1.0 / len);
+      return {a + u * std::min(s, len), u * o.speed_mps};
+    }
+    s -= len;
+  }
+  return {o.path.back(), {0.0, 0.0}};
+}
+}  // namespace
+
+Vec2 MovingObstacle::position_at(double t_s) const {
+  return locate(*this, t_s).position;
+}
+Vec2 MovingObstacle::velocity_at(double t_s) const {
+  return locate(*this, t_s).velocity;
+}
+
+template <class T>
+static const T* find_by_id(const std::vector<T>& v, const std::string& id) {
+  auto it = std::find_if(v.begin(), v.end(), [&](const T& x) { return x.id == id; });
+  return it == v.end() ? nullptr : &*it;
+}
+const RobotSpec* World::find_robot(const std::string& id) const {
+  return find_by_id(robots, id);
+}
+const ArmSpec* World::find_arm(const std::string& id) const {
+  return find_by_id(arms, id);
+}
+const Gateway* World::find_gateway(const std::string& id) const {
+  return find_by_id(gateways, id);
+}
+const Place* World::find_place(const std::string& id) const {
+  return find_by_id(places, id);
+}
+
+std::vector<Wall> cut_gateways(const std::vector<Wall>& walls, const std::vector<Gateway>& gateways) {
+  std::vector<Wall> out;
+  for (const auto& wall : walls) {
+    const Vec2 d = wall.to - wall.from;
+    const double len = norm(d);
+    const Vec2 u = d * (1.0 / len);
+    // Gaps as intervals of arc length along the wall.
+    std::vector<std::pair<double, double>> gaps;
+    for (const auto& g : gateways) {
+      const Vec2 gu{std::cos(g.wall_direction), std::sin(g.wall_direction)};
+      if (std::abs(cross(u, gu)) > 1e-6) continue;  // not along this wall
+      const Vec2 rel = g.centre - wall.from;
+      if (std::abs(cross(u, rel)) > 0.5 * wall.thickness_m + 1e-9) continue;  // not on its line
+      const double s = dot(rel, u);
+      const double a = s - 0.5 * g.width_m, b = s + 0.5 * g.width_m;
+      if (b <= 0.0 || a >= len) continue;
+      gaps.emplace_back(std::max(0.0, a), std::min(len, b));
+    }
+    std::sort(gaps.begin(), gaps.end());
+    double s = 0.0;
+    int piece = 0;
+    auto emit = [&](double a, double b) {
+      if (b - a < 1e-9) return;
+      Wall w = wall;
+      w.from = wall.from + u * a;
+      w.to = wall.from + u * b;
+      if (!gaps.empty()) w.id = wall.id + "." + std::to_string(piece++);
+      out.push_back(w);
+    };
+    for (const auto& [a, b] : gaps) {
+      emit(s, a);
+      s = std::max(s, b);
+    }
+    emit(s, len);
+  }
+  return out;
+}
+
+std::optional<std::string> check_shape(const Shape& s) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(s.height_m)) return "height must be > 0";
+  switch (s.kind) {
+    case ShapeKind::kBox:
+      if (!positive(s.size_x_m) || !positive(s.size_y_m)) return "box sides must be > 0";
+      break;
+    case ShapeKind::kCylinder:
+      if (!positive(s.radius_m)) return "cylinder radius must be > 0";
+      break;
+    case ShapeKind::kPolygon:
+      for (const auto& p : s.polygon) {
+        if (!std::isfinite(p.x) || !std::isfinite(p.y)) return "polygon points must be finite";
+      }
+      if (!is_convex_ccw(s.polygon)) return "polygon must be convex, vertices counter-clockwise";
+      break;
+  }
+  return std::nullopt;
+}
+
+Obstacle door_leaf(const Gateway& g, double thickness_m, double height_m) {
+  Obstacle o;
+  o.id = g.id;
+  o.shape.kind = ShapeKind::kBox;
+  o.shape.size_x_m = g.width_m;
+  o.shape.size_y_m = thickness_m;
+  o.shape.height_m = height_m;
+  o.pose = {g.centre.x, g.centre.y, g.wall_direction};
+  return o;
+}
+
+}  // namespace fzm::sim

@@ -1,0 +1,3 @@
+# Simulator tests: unit (core, no DDS), integration (fzm-sim with a scripted
+# controller over DDS, lockstep, determinism), system (`fzm run`).
+fzm_gtest(test_sim_core SOURCES test_sim_core.cpp LIBS fzm_sim_core LABELS unit)
