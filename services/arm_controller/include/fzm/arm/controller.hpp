@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// The arm's fuzzy controller (chapter §3.1-3.2), without DDS: one unit per
+/// link j, fed Δθ_j = θ_j − θ_j,target and the signed distance to the
+/// nearest obstacle on the left, then on the right; the two commands are
+/// superposed. Proximal units also receive the distal links' distances on
+/// the same side (the rule form after Table 1).
+///
+/// Signs (chapter §3.2 and REP-103 agree): left = CCW side; left distances
+/// negative, right positive; Δθ > 0 when the target is CW ("on the right");
+/// τ > 0 turns the link CCW ("to the left").
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fzm/fuzzy/controller.hpp"
+
+namespace fzm::arm {
+
+/// The nearest obstacle on each side of one link inside its scan area, as
+/// the simulator reports it (fzm::msg::LinkDistance).
+struct LinkSense {
+  bool left_detected = false;
+  double left_m = 0.0;  ///< <= 0 when detected
+  bool right_detected = false;
+  double right_m = 0.0;  ///< >= 0 when detected
+};
+
+enum class Side { kLeft, kRight };
+
+/// One link's fuzzy unit: a controller whose inputs are, in order,
+/// Δθ_j [rad], d_j, d_{j+1}, …, d_n [m] (the distances of this link and
+/// every more distal one) and whose single output is τ_j.
+class LinkUnit {
+ public:
+  /// Checks the controller's shape for link `link` (0-based) of an arm of
+  /// `links` links; throws std::invalid_argument naming `source` otherwise.
+  LinkUnit(fuzzy::Controller controller, std::size_t link, std::size_t links, std::string source);
+
+  std::size_t link() const noexcept { return link_; }
+  /// Number of distance inputs (this link and the distal ones).
+  std::size_t distance_inputs() const noexcept { return distances_; }
+  const std::string& source() const noexcept { return source_; }
+
+  /// The value fed for "no obstacle" on `side` for distance input `k`
+  /// (0 = this link): the near end of the input's universe, i.e. its min
+  /// ("far left") or max ("far right").
+  double far_value(std::size_t k, Side side) const noexcept;
+
+  /// τ for one side: distances[k] is the (already encoded) distance of link
+  /// link()+k. Allocates nothing.
+  double evaluate(double delta_theta_rad, std::span<const double> distances);
+
+ private:
+  fuzzy::Controller controller_;
+  std::size_t link_;
+  std::size_t distances_;
+  std::string source_;
+  std::vector<double> far_left_, far_right_;
+  std::vector<double> inputs_;  // scratch, sized once
+};
+
+struct ControllerOptions {
+  bool propagation = true;
+  double output_gain = 1.0;
+};
+
+/// What one unit computed in one step (for tests, figures and logs).
+struct UnitTrace {
+  double left = 0.0;   ///< τ from the left pass
+  double right = 0.0;  ///< τ from the right pass
+  double tau = 0.0;    ///< clamp(gain · (left + right), -1, 1)
+};
+
+/// The whole arm: n units. step() allocates nothing.
+class ArmController {
+ public:
+  /// units[j] controls link j; throws std::invalid_argument if the units do
+  /// not form an arm (link indices 0..n-1 in order).
+  ArmController(std::vector<LinkUnit> units, ControllerOptions options);
+
+  std::size_t links() const noexcept { return units_.size(); }
+  const ControllerOptions& options() const noexcept { return options_; }
+  const LinkUnit& unit(std::size_t j) const { return units_.at(j); }
+
+  /// delta_theta[j] = θ_j − θ_j,target; senses[j] = link j's scan;
+  /// writes tau[j] and, if trace is not empty, trace[j]. Sizes must equal
+  /// links() (asserted).
+  void step(std::span<const double> delta_theta, std::span<const LinkSense> senses, std::span<double> tau,
+            std::span<UnitTrace> trace = {});
+
+  /// The encoded distance of link k for side `side` as unit j sees it: the
+  /// measured value when detected, else the far value; for k > j with
+  /// propagation off, always the far value.
+  double encoded_distance(std::size_t j, std::size_t k, Side side, const LinkSense& sense) const noexcept;
+
+ private:
+  std::vector<LinkUnit> units_;
+  ControllerOptions options_;
+  std::vector<double> scratch_;  // distances of one pass, sized n
+};
+
+/// Loads one unit per controller file (base outwards).
+std::vector<LinkUnit> load_units(const std::vector<std::filesystem::path>& files);
+
+}  // namespace fzm::arm

@@ -1,0 +1,298 @@
+// The arm controller's core without DDS: superposition, propagation, the
+// "no obstacle" encoding, arrival and stuck detection, parameters. Expected
+// values are worked out by hand from the small units in test_models.hpp.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "fzm/arm/params.hpp"
+#include "fzm/arm/session.hpp"
+#include "test_models.hpp"
+
+namespace fzm::arm {
+namespace {
+
+using namespace fzm::arm::testing;
+
+std::array<double, 1> tau1(ArmController& c, double dtheta, LinkSense s, UnitTrace* trace = nullptr) {
+  std::array<double, 1> dt{dtheta}, tau{};
+  std::array<LinkSense, 1> senses{s};
+  std::array<UnitTrace, 1> tr{};
+  c.step(dt, senses, tau, tr);
+  if (trace) *trace = tr[0];
+  return tau;
+}
+
+// Target far on the left (Δθ = -2: "left" 1), nothing seen: the left pass is
+// fed far left (-0.5), the right pass far right (+0.5); both give L = 0.3,
+// superposed 0.6.
+TEST(ArmCore, FreeSpaceAttractionFromBothPasses) {
+  ArmController c = one_link();
+  UnitTrace t;
+  const auto tau = tau1(c, -2.0, nothing(), &t);
+  EXPECT_DOUBLE_EQ(t.left, 0.3);
+  EXPECT_DOUBLE_EQ(t.right, 0.3);
+  EXPECT_DOUBLE_EQ(tau[0], 0.6);
+  // Target on the right: R + R.
+  EXPECT_DOUBLE_EQ(tau1(c, 2.0, nothing())[0], -0.6);
+}
+
+// Δθ = -0.5: left 0.5, contact 0.5. Each pass: (0.5 * 0.3 + 0.5 * 0) / 1 = 0.15.
+TEST(ArmCore, NearTargetTheContactRowSlowsDown) {
+  ArmController c = one_link();
+  EXPECT_DOUBLE_EQ(tau1(c, -0.5, nothing())[0], 0.3);
+  EXPECT_DOUBLE_EQ(tau1(c, 0.0, nothing())[0], 0.0);
+}
+
+// Left obstacle at -0.15: far_left 0.5, close_left 0.5; left pass
+// (0.5 * 0.3 + 0.5 * -1) / 1 = -0.35; right pass far right 0.3; sum -0.05.
+TEST(ArmCore, RepulsionFromTheLeftPass) {
+  ArmController c = one_link();
+  UnitTrace t;
+  const auto tau = tau1(c, -2.0, left_at(-0.15), &t);
+  EXPECT_DOUBLE_EQ(t.left, -0.35);
+  EXPECT_DOUBLE_EQ(t.right, 0.3);
+  EXPECT_NEAR(tau[0], -0.05, 1e-15);
+}
+
+// Close on both sides: the left pass says RB (-1), the right pass LB (+1);
+// superposed, the link holds instead of being pushed into the right obstacle
+// (which the left obstacle alone would do: RB + R from far right = -1).
+TEST(ArmCore, RepulsionFromOneSideDoesNotPushIntoTheOther) {
+  ArmController c = one_link();
+  EXPECT_DOUBLE_EQ(tau1(c, -2.0, both(-0.05, 0.05))[0], 0.0);
+  EXPECT_DOUBLE_EQ(tau1(c, -2.0, left_at(-0.05))[0], -0.7);
+  // Right obstacle nearer than the left one (0.05 vs -0.15): net motion is
+  // away from the right one, i.e. to the left.
+  EXPECT_GT(tau1(c, 2.0, both(-0.15, 0.05))[0], 0.0);
+}
+
+// Closed loop on a 1-D "link" between two walls with the target beyond the
+// left wall: the superposed command never lets it touch either wall.
+TEST(ArmCore, ClosedLoopBetweenTwoWallsStaysClear) {
+  for (const double wall_gap : {0.12, 0.2, 0.3}) {
+    for (const double dtheta : {-2.0, 2.0}) {
+      ArmController c = one_link();
+      double p = 0.0;  // lateral position, + to the left
+      const double left_wall = wall_gap / 2.0, right_wall = -wall_gap / 2.0;
+      double closest = 1.0;
+      for (int k = 0; k < 2000; ++k) {
+        const double dl = -(left_wall - p), dr = p - right_wall;
+        LinkSense s{dl > -0.5, dl, dr < 0.5, dr};
+        ASSERT_GT(dl, -0.5);
+        closest = std::min({closest, -dl, dr});
+        ASSERT_GT(-dl, 0.0) << "gap " << wall_gap << " step " << k;
+        ASSERT_GT(dr, 0.0) << "gap " << wall_gap << " step " << k;
+        p += tau1(c, dtheta, s)[0] * 0.005;  // a small step per iteration
+      }
+      EXPECT_GT(closest, 0.0);
+    }
+  }
+}
+
+// Propagation: link 2 sees an obstacle close on its left (-0.05), link 1
+// nothing, target of link 1 on the left. Link 1's left pass gets d1 = far
+// left, d2 = -0.05 -> RB (-1); its right pass (far right, far right) -> L
+// 0.3: link 1 reverses (-0.7). Without propagation d2 is fed far left: L + L.
+TEST(ArmCore, DistalDistancesInformProximalUnits) {
+  const std::array<double, 2> dtheta{-2.0, 0.0};
+  const std::array<LinkSense, 2> senses{nothing(), left_at(-0.05)};
+  std::array<double, 2> tau{};
+  ArmController on = two_links({.propagation = true});
+  on.step(dtheta, senses, tau);
+  EXPECT_DOUBLE_EQ(tau[0], -0.7);
+  EXPECT_DOUBLE_EQ(tau[1], 0.0);  // link 2 at its target: the contact row, nil
+  ArmController off = two_links({.propagation = false});
+  off.step(dtheta, senses, tau);
+  EXPECT_DOUBLE_EQ(tau[0], 0.6);
+  EXPECT_EQ(off.encoded_distance(0, 1, Side::kLeft, senses[1]), -0.5);
+  EXPECT_EQ(on.encoded_distance(0, 1, Side::kLeft, senses[1]), -0.05);
+}
+
+TEST(ArmCore, NoObstacleIsFedAsTheFarEndOfTheUniverse) {
+  ArmController c = one_link();
+  EXPECT_EQ(c.encoded_distance(0, 0, Side::kLeft, nothing()), -0.5);
+  EXPECT_EQ(c.encoded_distance(0, 0, Side::kRight, nothing()), 0.5);
+  // A detected value is fed as measured, with its sign forced to its side.
+  EXPECT_EQ(c.encoded_distance(0, 0, Side::kLeft, left_at(-0.12)), -0.12);
+  EXPECT_EQ(c.encoded_distance(0, 0, Side::kRight, LinkSense{false, 0, true, -0.001}), 0.0);
+}
+
+TEST(ArmCore, OutputGainAndClamp) {
+  ArmController c = one_link({.propagation = true, .output_gain = 2.0});
+  EXPECT_DOUBLE_EQ(tau1(c, -2.0, nothing())[0], 1.0);  // 2 * 0.6 clamped
+  EXPECT_DOUBLE_EQ(tau1(c, -0.5, nothing())[0], 0.6);  // 2 * 0.3
+}
+
+TEST(ArmCore, UnitShapeIsChecked) {
+  // The distal model given as link 1 of 2 lacks the d2 input.
+  EXPECT_THROW(LinkUnit(fuzzy::Controller(distal_unit()), 0, 2, "x"), std::invalid_argument);
+  fuzzy::Model unsigned_d = distal_unit();
+  unsigned_d.inputs[1].min = 0.0;
+  EXPECT_THROW(LinkUnit(fuzzy::Controller(unsigned_d), 0, 1, "x"), std::invalid_argument);
+  std::vector<LinkUnit> swapped;
+  swapped.emplace_back(fuzzy::Controller(distal_unit()), 0, 1, "a");
+  swapped.emplace_back(fuzzy::Controller(distal_unit()), 0, 1, "b");
+  EXPECT_THROW(ArmController(std::move(swapped), {}), std::invalid_argument);
+}
+
+// ---- motion monitor --------------------------------------------------------
+
+TEST(ArmMonitor, ArrivesWithinTolerance) {
+  MotionMonitor m(1.0, 0.01);
+  EXPECT_EQ(m.update(0.0, 0.5, 0.05), MotionState::kMoving);
+  EXPECT_EQ(m.update(0.1, 0.05, 0.05), MotionState::kArrived);
+  EXPECT_EQ(m.update(0.2, 0.2, 0.05), MotionState::kMoving);  // pushed off again
+}
+
+TEST(ArmMonitor, StuckAfterNoProgressForTheConfiguredTime) {
+  MotionMonitor m(1.0, 0.01);
+  EXPECT_EQ(m.update(0.0, 0.5, 0.05), MotionState::kMoving);
+  EXPECT_EQ(m.update(0.5, 0.495, 0.05), MotionState::kMoving);  // less than 0.01: no progress
+  EXPECT_EQ(m.update(0.99, 0.6, 0.05), MotionState::kMoving);
+  EXPECT_EQ(m.update(1.0, 0.6, 0.05), MotionState::kStuck);
+  EXPECT_EQ(m.update(1.5, 0.48, 0.05), MotionState::kMoving);  // progress again
+  EXPECT_EQ(m.update(2.4, 0.48, 0.05), MotionState::kMoving);
+  EXPECT_EQ(m.update(2.5, 0.48, 0.05), MotionState::kStuck);
+  m.reset();
+  EXPECT_EQ(m.update(3.0, 0.48, 0.05), MotionState::kMoving);
+}
+
+// ---- session ---------------------------------------------------------------
+
+ArmParams params() {
+  ArmParams p;
+  p.controllers = {"unused"};
+  p.stuck_time_s = 1.0;
+  return p;
+}
+
+TEST(ArmSessionTest, IdleWithoutTargetThenMovesAndArrives) {
+  ArmSession s(params(), one_link());
+  const std::array<double, 1> q{0.0};
+  const std::array<LinkSense, 1> senses{nothing()};
+  StepOutput out = s.step({.step = 3, .stamp_ns = 0, .joints_rad = q, .links = senses});
+  EXPECT_EQ(out.state, MotionState::kIdle);
+  EXPECT_EQ(out.step, 3u);
+  EXPECT_EQ(out.tau, std::vector<double>{0.0});
+
+  ASSERT_FALSE(s.set_target({.id = 7, .joints_rad = {2.0}, .tolerance_rad = 0.1}));
+  out = s.step({.step = 4, .stamp_ns = 50'000'000, .joints_rad = q, .links = senses});
+  EXPECT_EQ(out.state, MotionState::kMoving);
+  EXPECT_EQ(out.target_id, 7u);
+  EXPECT_DOUBLE_EQ(out.distance_rad, 2.0);
+  EXPECT_DOUBLE_EQ(out.tau[0], 0.6);  // Δθ = -2: target on the left, turn CCW
+
+  const std::array<double, 1> near{1.95};
+  out = s.step({.step = 5, .stamp_ns = 100'000'000, .joints_rad = near, .links = senses});
+  EXPECT_EQ(out.state, MotionState::kArrived);
+  EXPECT_NEAR(out.distance_rad, 0.05, 1e-12);
+}
+
+TEST(ArmSessionTest, DefaultToleranceFromParameters) {
+  ArmSession s(params(), one_link());
+  ASSERT_FALSE(s.set_target({.id = 1, .joints_rad = {0.03}, .tolerance_rad = 0.0}));
+  const std::array<double, 1> q{0.0};
+  const std::array<LinkSense, 1> senses{nothing()};
+  EXPECT_EQ(s.step({.joints_rad = q, .links = senses}).state, MotionState::kArrived);  // 0.03 <= 0.035
+}
+
+TEST(ArmSessionTest, BadInputsStopTheArmAndSayWhy) {
+  ArmSession s(params(), one_link());
+  EXPECT_TRUE(s.set_target({.id = 1, .joints_rad = {0.0, 1.0}}).has_value());
+  EXPECT_TRUE(s.set_target({.id = 1, .joints_rad = {std::nan("")}}).has_value());
+  ASSERT_FALSE(s.set_target({.id = 1, .joints_rad = {1.0}}));
+  const std::array<double, 2> q2{0.0, 0.0};
+  const std::array<LinkSense, 1> senses{nothing()};
+  StepOutput out = s.step({.joints_rad = q2, .links = senses});
+  EXPECT_EQ(out.state, MotionState::kStopped);
+  EXPECT_FALSE(out.error.empty());
+  EXPECT_EQ(out.tau, std::vector<double>{0.0});
+  const std::array<double, 1> qnan{std::nan("")};
+  out = s.step({.joints_rad = qnan, .links = senses});
+  EXPECT_EQ(out.state, MotionState::kStopped);
+  EXPECT_EQ(s.stopped(9).tau, std::vector<double>{0.0});
+  EXPECT_EQ(s.stopped(9).step, 9u);
+}
+
+TEST(ArmSessionTest, StuckWhenHeldAgainstAnObstacle) {
+  ArmSession s(params(), one_link());
+  ASSERT_FALSE(s.set_target({.id = 1, .joints_rad = {2.0}, .tolerance_rad = 0.05}));
+  const std::array<double, 1> q{0.0};
+  const std::array<LinkSense, 1> senses{left_at(-0.15)};
+  MotionState last = MotionState::kIdle;
+  for (int k = 0; k <= 20; ++k) {
+    last = s.step({.step = static_cast<std::uint64_t>(k),
+                   .stamp_ns = k * 50'000'000LL,
+                   .joints_rad = q,
+                   .links = senses})
+               .state;
+    if (k < 20) {
+      EXPECT_EQ(last, MotionState::kMoving) << k;
+    }
+  }
+  EXPECT_EQ(last, MotionState::kStuck);  // 1 s without progress
+}
+
+// ---- parameters ------------------------------------------------------------
+
+class ArmParamsFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(FZM_BINARY_DIR) / "tests-arm-params" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::filesystem::create_directories(dir_ / "units");
+    std::ofstream(dir_ / "units" / "l1.yaml") << "x";
+  }
+  std::filesystem::path write(const std::string& text) {
+    const auto p = dir_ / "arm.yaml";
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(ArmParamsFile, ReadsEveryFieldAndResolvesPathsAgainstTheFile) {
+  const ArmParams p = load_params(
+      write("controllers: [units/l1.yaml]\npropagation: false\narrival_tolerance_rad: 0.02\nstuck_time_s: 3\n"
+            "stuck_progress_rad: 0.005\ninput_deadline_s: 0.5\ncommand_validity_s: 0.1\noutput_gain: 0.8\n"));
+  ASSERT_EQ(p.controllers.size(), 1u);
+  EXPECT_EQ(p.controllers[0], (dir_ / "units" / "l1.yaml").lexically_normal());
+  EXPECT_FALSE(p.propagation);
+  EXPECT_DOUBLE_EQ(p.arrival_tolerance_rad, 0.02);
+  EXPECT_DOUBLE_EQ(p.stuck_time_s, 3.0);
+  EXPECT_DOUBLE_EQ(p.stuck_progress_rad, 0.005);
+  EXPECT_DOUBLE_EQ(p.input_deadline_s, 0.5);
+  EXPECT_DOUBLE_EQ(p.command_validity_s, 0.1);
+  EXPECT_DOUBLE_EQ(p.output_gain, 0.8);
+}
+
+void expect_error(const std::filesystem::path& file, const std::string& fragment) {
+  try {
+    load_params(file);
+    ADD_FAILURE() << "no error for " << fragment;
+  } catch (const ParamError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  }
+}
+
+TEST_F(ArmParamsFile, ErrorsNameTheFileLineAndField) {
+  expect_error(write("controllers: [units/l1.yaml]\nstuck_time: 3\n"),
+               ":2:1: unknown parameter 'stuck_time'");
+  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: soon\n"),
+               ":2:15: stuck_time_s: expected a number");
+  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: -1\n"), "stuck_time_s: must be a positive");
+  expect_error(write("controllers: [units/missing.yaml]\n"), ":1:15: controllers: no such file");
+  expect_error(write("propagation: yes\n"), "propagation: expected true or false");
+  expect_error(write("propagation: true\n"), "controllers: at least one");
+  expect_error(write("controllers: [a\n"), "arm.yaml:");
+  expect_error(dir_ / "absent.yaml", "cannot read");
+}
+
+}  // namespace
+}  // namespace fzm::arm
