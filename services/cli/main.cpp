@@ -4,12 +4,16 @@
 
 #include "contracts_command.hpp"
 #include "fzm/cli/context.hpp"
+#include "fzm/launcher/launch_cli.hpp"
+#include "fzm/planner/cli.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"fuzzymotion: hierarchical fuzzy motion planning over DDS", "fzm"};
   app.require_subcommand(1);
   fzm::cli::Context context;
   fzm::dds::add_contracts_commands(app, context);
+  fzm::launcher::add_launch_commands(app, context);
+  fzm::cli::add_planner_commands(app, context);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,162 @@
+#include "fzm/launcher/launch_cli.hpp"
+
+#include <unistd.h>
+
+#include <iostream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "fzm/app/heartbeat.hpp"
+#include "fzm/dds/domain.hpp"
+#include "fzm/dds/participant.hpp"
+#include "fzm/launcher/deployment.hpp"
+#include "fzm/launcher/runtime.hpp"
+#include "fzm/launcher/status_table.hpp"
+#include "heartbeat_watch.hpp"
+
+namespace fzm::launcher {
+namespace {
+
+static_assert(kMaxDomainId == dds::kMaxDomainId,
+              "fzm_launcher and fzm_dds disagree on the largest domain id");
+
+// One participant per (domain, profile) the deployment's services use, each
+// with a heartbeat watch feeding the poll loop's queue.
+struct Watch {
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<HeartbeatWatch> watch;
+};
+
+}  // namespace
+
+int launch(const LaunchOptions& options, std::ostream& out, std::ostream& err) {
+  ParseOptions parse;
+  Deployment deployment;
+  try {
+    parse.default_domain = dds::resolve_domain_id(options.domain);
+    deployment = load_deployment(options.file, parse);
+  } catch (const std::invalid_argument& e) {  // bad --domain or $FZM_DOMAIN
+    err << "fzm launch: " << e.what() << '\n';
+    return kExitBadDeployment;
+  } catch (const DeploymentError& e) {
+    err << "fzm launch: " << e.what() << "\nfzm launch: nothing started\n";
+    return kExitBadDeployment;
+  }
+  if (options.check) {
+    out << describe_deployment(deployment);
+    return kExitOk;
+  }
+
+  try {
+    // Before any thread: DDS threads must inherit the blocked mask.
+    SignalFd signals(launcher_signals());
+    HeartbeatQueue queue;
+    std::map<std::pair<int, std::string>, Watch> watches;
+    std::unique_ptr<app::HeartbeatPublisher> own;
+    if (options.heartbeats) {
+      std::vector<std::pair<int, std::string>> keys{{parse.default_domain, std::string()}};
+      for (const auto& p : deployment.processes) {
+        if (p.service) keys.emplace_back(p.domain, p.profile);
+      }
+      for (const auto& key : keys) {
+        if (watches.contains(key)) continue;
+        Watch w;
+        w.participant = std::make_unique<dds::Participant>(dds::ParticipantOptions{
+            .domain_id = key.first, .name = "fzm-launch", .profile_file = key.second, .profile_name = {}});
+        w.watch = std::make_unique<HeartbeatWatch>(
+            *w.participant, [&queue](const HeartbeatQueue::Event& e) { queue.push(e); });
+        watches.emplace(key, std::move(w));
+      }
+      auto& first = watches.at(keys.front());
+      own = std::make_unique<app::HeartbeatPublisher>(*first.participant, "fzm-launch");
+      own->set_state(msg::SERVICE_RUNNING, "deployment " + deployment.name + " (" + deployment.file + ")");
+    }
+    err << "[fzm launch] " << deployment.name << ": " << deployment.processes.size() << " process"
+        << (deployment.processes.size() == 1 ? "" : "es") << " from " << deployment.file << " (launcher pid "
+        << ::getpid() << ")\n"
+        << std::flush;
+    const int code = run_deployment(deployment, signals,
+                                    RuntimeOptions{&out, &err, options.heartbeats ? &queue : nullptr});
+    if (own) own->set_state(msg::SERVICE_STOPPING);
+    err << "[fzm launch] " << deployment.name << ": done, exit code " << code << '\n' << std::flush;
+    return code;
+  } catch (const std::exception& e) {
+    err << "[fzm launch] internal error: " << e.what() << '\n';
+    return kExitInternal;
+  }
+}
+
+int status(const StatusOptions& options, std::ostream& out, std::ostream& err) {
+  if (!(options.duration_s > 0.0 && options.duration_s <= 3600.0)) {
+    err << "fzm status: --duration must be in (0, 3600] seconds\n";
+    return 2;
+  }
+  int domain = 0;
+  try {
+    domain = dds::resolve_domain_id(options.domain);
+  } catch (const std::invalid_argument& e) {
+    err << "fzm status: " << e.what() << '\n';
+    return 2;
+  }
+  std::mutex mutex;  // guards seen
+  std::map<std::pair<std::string, pid_t>, HeartbeatSeen> seen;
+  try {
+    dds::Participant participant(
+        {.domain_id = domain, .name = "fzm-status", .profile_file = options.profile, .profile_name = {}});
+    HeartbeatWatch watch(participant, [&](const HeartbeatQueue::Event& e) {
+      std::lock_guard lock(mutex);
+      if (e.lost) {
+        for (auto& [key, h] : seen) {
+          if (key.second == e.sample.pid) h.lost = true;
+        }
+        return;
+      }
+      auto& h = seen[{e.sample.name, e.sample.pid}];
+      h.sample = e.sample;
+      h.received = Clock::now();
+      h.lost = false;
+    });
+    std::this_thread::sleep_for(std::chrono::duration<double>(options.duration_s));
+  } catch (const std::exception& e) {
+    err << "fzm status: " << e.what() << '\n';
+    return 4;
+  }
+  std::vector<HeartbeatSeen> rows;
+  for (auto& [key, h] : seen) rows.push_back(h);
+  if (rows.empty()) {
+    err << "fzm status: no heartbeat heard on domain " << domain << " in " << options.duration_s << " s\n";
+    return 1;
+  }
+  out << heartbeat_table(std::move(rows), Clock::now());
+  return 0;
+}
+
+void add_launch_commands(CLI::App& root, fzm::cli::Context& context) {
+  auto launch_opts = std::make_shared<LaunchOptions>();
+  CLI::App* l = root.add_subcommand("launch", "Start the processes of a deployment file and supervise them");
+  l->add_option("file", launch_opts->file, "deployment file (deploy/*.yaml; format in docs/launch.md)")
+      ->required();
+  l->add_option("--domain", launch_opts->domain,
+                "DDS domain of processes and files that name none (default: $FZM_DOMAIN, else 0)");
+  l->add_flag("--check", launch_opts->check, "check the file and print what would be started, start nothing");
+  l->add_flag_callback(
+      "--no-heartbeats", [launch_opts] { launch_opts->heartbeats = false; },
+      "do not use DDS: no heartbeat watch, no launcher heartbeat");
+  l->footer(
+      "Exit codes: 0 stopped on request or all ended successfully; 1 a required process failed; "
+      "2 bad deployment file or usage, nothing started; 3 an optional process failed for good; "
+      "4 internal error.\nSIGUSR1 prints the status table; SIGINT/SIGTERM stop all (twice: kill at once).");
+  l->callback([launch_opts, &context] { context.exit_code = launch(*launch_opts, std::cout, std::cerr); });
+
+  auto status_opts = std::make_shared<StatusOptions>();
+  CLI::App* s = root.add_subcommand("status", "Listen to heartbeats for a while and print who is alive");
+  s->add_option("--domain", status_opts->domain, "DDS domain id (default: $FZM_DOMAIN, else 0)");
+  s->add_option("--profile", status_opts->profile,
+                "Fast DDS XML profile instead of the built-in loopback transport")
+      ->check(CLI::ExistingFile);
+  s->add_option("--duration", status_opts->duration_s, "seconds to listen")->capture_default_str();
+  s->callback([status_opts, &context] { context.exit_code = status(*status_opts, std::cout, std::cerr); });
+}
+
+}  // namespace fzm::launcher

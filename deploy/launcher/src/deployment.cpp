@@ -1,0 +1,448 @@
+#include "fzm/launcher/deployment.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace fzm::launcher {
+namespace {
+
+namespace fs = std::filesystem;
+using Getenv = std::function<std::optional<std::string>(const std::string&)>;
+
+std::string compose(const std::string& file, int line, const std::string& field, const std::string& message) {
+  std::string out = file;
+  if (line > 0) out += ":" + std::to_string(line);
+  out += ": ";
+  if (!field.empty()) out += field + ": ";
+  return out + message;
+}
+
+std::optional<std::string> process_getenv(const std::string& name) {
+  const char* value = std::getenv(name.c_str());
+  if (value == nullptr) return std::nullopt;
+  return std::string(value);
+}
+
+bool default_is_executable(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
+}
+
+bool default_is_readable(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && ::access(path.c_str(), R_OK) == 0;
+}
+
+std::optional<std::string> default_find_executable(const std::string& command) {
+  std::vector<fs::path> dirs;
+  std::error_code ec;
+  // Installed, every fzm program sits beside `fzm`.
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(self.parent_path());
+  if (const char* path = std::getenv("PATH")) {
+    std::stringstream in(path);
+    std::string dir;
+    while (std::getline(in, dir, ':')) dirs.emplace_back(dir.empty() ? "." : dir);
+  }
+  for (const auto& dir : dirs) {
+    const fs::path candidate = dir / command;
+    if (default_is_executable(candidate.string())) return candidate.string();
+  }
+  return std::nullopt;
+}
+
+// Walks the YAML tree, naming every error with file, line and field path.
+class Parser {
+ public:
+  Parser(std::string file, const ParseOptions& options) : file_(std::move(file)), options_(options) {
+    if (!options_.getenv) options_.getenv = process_getenv;
+    if (!options_.find_executable) options_.find_executable = default_find_executable;
+    if (!options_.is_executable) options_.is_executable = default_is_executable;
+    if (!options_.is_readable) options_.is_readable = default_is_readable;
+    base_dir_ = fs::absolute(fs::path(file_)).parent_path();
+  }
+
+  Deployment parse(std::string_view text) {
+    // Const: operator[] on a non-const node may add entries.
+    const YAML::Node root = load(text);
+    if (!root.IsMap()) fail(root, "", "expected a mapping with a 'processes' list");
+    check_keys(root, "", {"name", "domain", "profile", "env", "stop_grace_s", "processes"});
+
+    Deployment d;
+    d.file = file_;
+    d.name = root["name"] ? name_of(root["name"], "name") : fs::path(file_).stem().string();
+    const int domain = root["domain"] ? domain_of(root["domain"], "domain") : options_.default_domain;
+    const std::string profile = root["profile"] ? profile_of(root["profile"], "profile") : std::string();
+    const auto env = root["env"] ? env_of(root["env"], "env") : std::map<std::string, std::string>{};
+    const auto grace = root["stop_grace_s"] ? seconds_of(root["stop_grace_s"], "stop_grace_s", false)
+                                            : std::chrono::milliseconds(3000);
+
+    const YAML::Node processes = root["processes"];
+    if (!processes) fail(root, "processes", "missing: a deployment needs a list of processes");
+    if (!processes.IsSequence() || processes.size() == 0) {
+      fail(processes, "processes", "expected a non-empty list of processes");
+    }
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < processes.size(); ++i) {
+      const YAML::Node node = processes[i];
+      const std::string field = "processes[" + std::to_string(i) + "]";
+      ProcessSpec p = process_of(node, field, domain, profile, env, grace);
+      if (!names.insert(p.name).second)
+        fail(node["name"], field + ".name", "duplicate process name '" + p.name + "'");
+      d.processes.push_back(std::move(p));
+    }
+    return d;
+  }
+
+ private:
+  YAML::Node load(std::string_view text) const {
+    try {
+      return YAML::Load(std::string(text));
+    } catch (const YAML::Exception& e) {
+      throw DeploymentError(file_, e.mark.is_null() ? 0 : e.mark.line + 1, "", "not valid YAML: " + e.msg);
+    }
+  }
+
+  ProcessSpec process_of(const YAML::Node& node, const std::string& field, int domain,
+                         const std::string& profile, const std::map<std::string, std::string>& env,
+                         std::chrono::milliseconds grace) {
+    if (!node.IsMap()) fail(node, field, "expected a mapping with at least 'name' and 'command'");
+    check_keys(node, field,
+               {"name", "command", "args", "env", "domain", "profile", "required", "service", "restart",
+                "stop_grace_s", "heartbeat_timeout_s", "working_dir"});
+    ProcessSpec p;
+    p.line = line_of(node);
+    if (!node["name"]) fail(node, field + ".name", "missing");
+    p.name = name_of(node["name"], field + ".name");
+    const std::string f = field + " (" + p.name + ")";
+    if (!node["command"]) fail(node, f + ".command", "missing");
+    p.command = string_of(node["command"], f + ".command");
+    if (p.command.empty()) fail(node["command"], f + ".command", "empty");
+    p.executable = resolve_command(node["command"], f + ".command", p.command);
+    if (const auto args = node["args"]) {
+      if (!args.IsSequence()) fail(args, f + ".args", "expected a list of strings");
+      for (std::size_t i = 0; i < args.size(); ++i) {
+        p.args.push_back(string_of(args[i], f + ".args[" + std::to_string(i) + "]"));
+      }
+    }
+    p.env = env;
+    if (node["env"]) {
+      for (auto& [k, v] : env_of(node["env"], f + ".env")) p.env[k] = v;
+    }
+    p.domain = node["domain"] ? domain_of(node["domain"], f + ".domain") : domain;
+    p.profile = node["profile"] ? profile_of(node["profile"], f + ".profile") : profile;
+    p.required = node["required"] ? bool_of(node["required"], f + ".required") : true;
+    p.service = node["service"] ? bool_of(node["service"], f + ".service") : true;
+    if (node["restart"]) p.restart = restart_of(node["restart"], f + ".restart");
+    p.stop_grace =
+        node["stop_grace_s"] ? seconds_of(node["stop_grace_s"], f + ".stop_grace_s", false) : grace;
+    if (node["heartbeat_timeout_s"]) {
+      p.heartbeat_timeout = seconds_of(node["heartbeat_timeout_s"], f + ".heartbeat_timeout_s", true);
+      if (!p.service && p.heartbeat_timeout.count() > 0) {
+        fail(node["heartbeat_timeout_s"], f + ".heartbeat_timeout_s",
+             "only a service (service: true) sends heartbeats");
+      }
+    }
+    if (node["working_dir"]) {
+      const YAML::Node wd = node["working_dir"];
+      fs::path dir(string_of(wd, f + ".working_dir"));
+      if (dir.is_relative()) dir = base_dir_ / dir;
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec))
+        fail(wd, f + ".working_dir", "no such directory '" + dir.string() + "'");
+      p.working_dir = dir.lexically_normal().string();
+    }
+    return p;
+  }
+
+  RestartPolicy restart_of(const YAML::Node& node, const std::string& field) {
+    RestartPolicy r;
+    if (node.IsMap()) {
+      check_keys(node, field, {"policy", "limit", "backoff_s", "backoff_factor", "backoff_max_s"});
+      if (!node["policy"]) fail(node, field + ".policy", "missing (never or on-failure)");
+    }
+    // (No Node assignment here: yaml-cpp's operator= writes through to the node.)
+    const YAML::Node policy = node.IsMap() ? node["policy"] : node;
+    const std::string pf = node.IsMap() ? field + ".policy" : field;
+    const std::string kind = string_of(policy, pf);
+    if (kind == "never") {
+      r.kind = RestartKind::kNever;
+    } else if (kind == "on-failure") {
+      r.kind = RestartKind::kOnFailure;
+    } else {
+      fail(policy, pf, "unknown policy '" + kind + "' (expected never or on-failure)");
+    }
+    if (!node.IsMap()) return r;
+    if (r.kind == RestartKind::kNever) {
+      for (const char* key : {"limit", "backoff_s", "backoff_factor", "backoff_max_s"}) {
+        if (node[key]) fail(node[key], field + "." + key, "only meaningful with policy on-failure");
+      }
+      return r;
+    }
+    if (const auto n = node["limit"]) {
+      const double v = number_of(n, field + ".limit");
+      if (v < 0 || v != std::floor(v) || v > 1e6) fail(n, field + ".limit", "expected a whole number >= 0");
+      r.limit = static_cast<int>(v);
+    }
+    if (const auto n = node["backoff_s"]) r.backoff = seconds_of(n, field + ".backoff_s", true);
+    if (const auto n = node["backoff_factor"]) {
+      r.backoff_factor = number_of(n, field + ".backoff_factor");
+      if (r.backoff_factor < 1.0 || r.backoff_factor > 100.0) {
+        fail(n, field + ".backoff_factor", "expected a number in [1, 100]");
+      }
+    }
+    if (const auto n = node["backoff_max_s"]) {
+      r.backoff_max = seconds_of(n, field + ".backoff_max_s", true);
+    } else {
+      r.backoff_max = std::max(r.backoff_max, r.backoff);
+    }
+    if (r.backoff_max < r.backoff) {
+      fail(node["backoff_max_s"], field + ".backoff_max_s", "must not be less than backoff_s");
+    }
+    return r;
+  }
+
+  std::string resolve_command(const YAML::Node& node, const std::string& field, const std::string& command) {
+    if (command.find('/') != std::string::npos) {
+      fs::path path(command);
+      if (path.is_relative()) path = base_dir_ / path;
+      const std::string s = path.lexically_normal().string();
+      if (!options_.is_executable(s)) fail(node, field, "'" + s + "' is not an executable file");
+      return s;
+    }
+    if (auto found = options_.find_executable(command)) return *found;
+    fail(node, field, "'" + command + "' not found beside fzm or on PATH");
+  }
+
+  std::map<std::string, std::string> env_of(const YAML::Node& node, const std::string& field) {
+    if (!node.IsMap()) fail(node, field, "expected a mapping of NAME: value");
+    std::map<std::string, std::string> env;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      const bool valid =
+          !key.empty() && (std::isalpha(static_cast<unsigned char>(key[0])) || key[0] == '_') &&
+          std::all_of(key.begin(), key.end(),
+                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+      if (!kv.first.IsScalar() || !valid) fail(kv.first, field, "'" + key + "' is not a valid variable name");
+      if (key == "FZM_DOMAIN") fail(kv.first, field + "." + key, "set the domain with 'domain:' instead");
+      if (!env.emplace(key, string_of(kv.second, field + "." + key)).second) {
+        fail(kv.first, field + "." + key, "given twice");
+      }
+    }
+    return env;
+  }
+
+  std::string profile_of(const YAML::Node& node, const std::string& field) {
+    fs::path path(string_of(node, field));
+    if (path.empty()) return {};
+    if (path.is_relative()) path = base_dir_ / path;
+    const std::string s = path.lexically_normal().string();
+    if (!options_.is_readable(s)) fail(node, field, "cannot read profile '" + s + "'");
+    return s;
+  }
+
+  int domain_of(const YAML::Node& node, const std::string& field) {
+    const double v = number_of(node, field);
+    if (v < 0 || v > kMaxDomainId || v != std::floor(v)) {
+      fail(node, field, "expected a whole number in [0, " + std::to_string(kMaxDomainId) + "]");
+    }
+    return static_cast<int>(v);
+  }
+
+  std::chrono::milliseconds seconds_of(const YAML::Node& node, const std::string& field, bool zero_ok) {
+    const double v = number_of(node, field);
+    if (v < 0 || (!zero_ok && v == 0) || v > 86400) {
+      fail(node, field, std::string("expected seconds in ") + (zero_ok ? "[0" : "(0") + ", 86400]");
+    }
+    return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(v * 1000.0)));
+  }
+
+  std::string name_of(const YAML::Node& node, const std::string& field) {
+    const std::string name = string_of(node, field);
+    const bool valid =
+        !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+        });
+    if (!valid) fail(node, field, "'" + name + "' is not a name (1-64 of A-Z a-z 0-9 - _ .)");
+    return name;
+  }
+
+  double number_of(const YAML::Node& node, const std::string& field) {
+    if (!node.IsScalar()) fail(node, field, "expected a number");
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, field, "expected a number, got '" + node.Scalar() + "'");
+    }
+  }
+
+  bool bool_of(const YAML::Node& node, const std::string& field) {
+    if (!node.IsScalar()) fail(node, field, "expected true or false");
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(node, field, "expected true or false, got '" + node.Scalar() + "'");
+    }
+  }
+
+  // A scalar with ${VAR} references expanded.
+  std::string string_of(const YAML::Node& node, const std::string& field) {
+    if (!node.IsScalar()) fail(node, field, "expected a string");
+    try {
+      return expand_variables(node.Scalar(), options_.getenv);
+    } catch (const std::invalid_argument& e) {
+      fail(node, field, e.what());
+    }
+  }
+
+  void check_keys(const YAML::Node& node, const std::string& field,
+                  std::initializer_list<std::string_view> allowed) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+      const std::string path = field.empty() ? key : field + "." + key;
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string list;
+        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(kv.first, path, "unknown key (expected one of: " + list + ")");
+      }
+      if (!seen.insert(key).second) fail(kv.first, path, "given twice");
+    }
+  }
+
+  static int line_of(const YAML::Node& node) {
+    const YAML::Mark mark = node.Mark();
+    return mark.is_null() ? 0 : mark.line + 1;
+  }
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& message) const {
+    throw DeploymentError(file_, node ? line_of(node) : 0, field, message);
+  }
+
+  std::string file_;
+  ParseOptions options_;
+  fs::path base_dir_;
+};
+
+}  // namespace
+
+DeploymentError::DeploymentError(std::string file, int line, std::string field, const std::string& message)
+    : std::runtime_error(compose(file, line, field, message)),
+      file_(std::move(file)),
+      line_(line),
+      field_(std::move(field)) {}
+
+std::chrono::milliseconds RestartPolicy::delay(int n) const {
+  double ms = static_cast<double>(backoff.count());
+  for (int i = 1; i < n && ms < static_cast<double>(backoff_max.count()); ++i) ms *= backoff_factor;
+  ms = std::min(ms, static_cast<double>(backoff_max.count()));
+  return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(ms)));
+}
+
+const char* to_string(RestartKind kind) {
+  return kind == RestartKind::kNever ? "never" : "on-failure";
+}
+
+std::vector<std::string> ProcessSpec::argv() const {
+  std::vector<std::string> out{executable};
+  if (service && !profile.empty()) {
+    out.emplace_back("--profile");
+    out.push_back(profile);
+  }
+  out.insert(out.end(), args.begin(), args.end());
+  return out;
+}
+
+std::map<std::string, std::string> ProcessSpec::environment() const {
+  auto out = env;
+  out["FZM_DOMAIN"] = std::to_string(domain);
+  if (!profile.empty()) out["FZM_PROFILE"] = profile;
+  out["FZM_LAUNCH_NAME"] = name;
+  return out;
+}
+
+std::string expand_variables(std::string_view text, const Getenv& getenv) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '$') {
+      out += text[i];
+      continue;
+    }
+    if (i + 1 < text.size() && text[i + 1] == '$') {
+      out += '$';
+      ++i;
+      continue;
+    }
+    if (i + 1 >= text.size() || text[i + 1] != '{') {
+      throw std::invalid_argument("a '$' must start ${NAME} (write $$ for a literal '$')");
+    }
+    const auto close = text.find('}', i + 2);
+    if (close == std::string_view::npos) throw std::invalid_argument("unterminated ${ reference");
+    const std::string_view ref = text.substr(i + 2, close - i - 2);
+    const auto sep = ref.find(":-");
+    const std::string name(ref.substr(0, sep));
+    if (name.empty()) throw std::invalid_argument("empty ${} reference");
+    auto value = getenv(name);
+    if (!value || (value->empty() && sep != std::string_view::npos)) {
+      if (sep == std::string_view::npos) {
+        throw std::invalid_argument("environment variable " + name + " is not set (write ${" + name +
+                                    ":-default} for a default)");
+      }
+      value = std::string(ref.substr(sep + 2));
+    }
+    out += *value;
+    i = close;
+  }
+  return out;
+}
+
+Deployment parse_deployment(std::string_view text, const std::string& file, const ParseOptions& options) {
+  return Parser(file, options).parse(text);
+}
+
+Deployment load_deployment(const std::string& file, const ParseOptions& options) {
+  std::ifstream in(file);
+  if (!in) throw DeploymentError(file, 0, "", "cannot open the deployment file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw DeploymentError(file, 0, "", "cannot read the deployment file");
+  return parse_deployment(buffer.str(), file, options);
+}
+
+}  // namespace fzm::launcher
+
+namespace fzm::launcher {
+
+std::string describe_deployment(const Deployment& d) {
+  std::string out = "deployment " + d.name + " (" + d.file + "): " + std::to_string(d.processes.size()) +
+                    " process" + (d.processes.size() == 1 ? "" : "es") + "\n";
+  for (const auto& p : d.processes) {
+    out += "  " + p.name + (p.required ? " (required)" : " (optional)") + ", line " + std::to_string(p.line) +
+           "\n";
+    out += "    argv:";
+    for (const auto& a : p.argv()) out += " " + a;
+    out += "\n    domain: " + std::to_string(p.domain) +
+           (p.profile.empty() ? "" : ", profile: " + p.profile) +
+           (p.service ? ", service" : ", plain program") + "\n";
+    out += "    restart: " + std::string(to_string(p.restart.kind));
+    if (p.restart.kind == RestartKind::kOnFailure) {
+      out += ", limit " + std::to_string(p.restart.limit) + ", back-off " +
+             std::to_string(p.restart.backoff.count()) + " ms x" +
+             std::to_string(p.restart.backoff_factor).substr(0, 4) + " up to " +
+             std::to_string(p.restart.backoff_max.count()) + " ms";
+    }
+    out += "; stop grace " + std::to_string(p.stop_grace.count()) + " ms\n";
+  }
+  return out;
+}
+
+}  // namespace fzm::launcher

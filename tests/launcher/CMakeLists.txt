@@ -1,0 +1,10 @@
+# The launcher: parser and supervisor policy without processes (unit), and
+# the real `fzm launch` / `fzm status` supervising real processes (integration).
+fzm_gtest(fzm_launcher_unit_test SOURCES deployment_test.cpp supervisor_test.cpp
+  LIBS fzm_launcher LABELS unit)
+
+fzm_executable(fzm-test-launchee NOINSTALL SOURCES launchee.cpp LIBS CLI11::CLI11)
+
+fzm_gtest(fzm_launcher_integration_test SOURCES launch_test.cpp
+  LIBS fzm_test_harness fzm_process LABELS integration TIMEOUT 90)
+add_dependencies(fzm_launcher_integration_test fzm fzm-test-launchee fzm-test-peer)

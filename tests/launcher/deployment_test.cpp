@@ -1,0 +1,291 @@
+// The deployment file parser: what it accepts, and that every refusal names
+// the file, the line and the field.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "fzm/launcher/deployment.hpp"
+
+namespace fzm::launcher {
+namespace {
+
+// Commands resolve to /bin/<name>; only paths listed in `executables` exist.
+ParseOptions fake_options(std::map<std::string, std::string> env = {}) {
+  ParseOptions o;
+  o.default_domain = 7;
+  o.getenv = [env](const std::string& name) -> std::optional<std::string> {
+    if (auto it = env.find(name); it != env.end()) return it->second;
+    return std::nullopt;
+  };
+  o.find_executable = [](const std::string& command) -> std::optional<std::string> {
+    if (command == "missing-program") return std::nullopt;
+    return "/bin/" + command;
+  };
+  o.is_executable = [](const std::string& path) {
+    return path == "/opt/fzm/bin/tool" || path == "/srv/d/helper";
+  };
+  o.is_readable = [](const std::string& path) {
+    return path == "/srv/d/profile.xml" || path == "/etc/p.xml";
+  };
+  return o;
+}
+
+Deployment parse(const std::string& text, std::map<std::string, std::string> env = {}) {
+  return parse_deployment(text, "/srv/d/test.yaml", fake_options(std::move(env)));
+}
+
+// Parses `text`, expecting a DeploymentError at `line` about `field`.
+DeploymentError refused(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const DeploymentError& e) {
+    EXPECT_EQ(e.file(), "/srv/d/test.yaml");
+    EXPECT_NE(std::string(e.what()).find("/srv/d/test.yaml"), std::string::npos) << e.what();
+    return e;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return DeploymentError("", 0, "", "");
+}
+
+TEST(DeploymentParse, MinimalProcessGetsDefaults) {
+  const auto d = parse("processes:\n  - name: sim\n    command: fzm-sim\n");
+  EXPECT_EQ(d.name, "test");  // the file's stem
+  ASSERT_EQ(d.processes.size(), 1u);
+  const auto& p = d.processes[0];
+  EXPECT_EQ(p.name, "sim");
+  EXPECT_EQ(p.executable, "/bin/fzm-sim");
+  EXPECT_EQ(p.domain, 7);
+  EXPECT_TRUE(p.required);
+  EXPECT_TRUE(p.service);
+  EXPECT_EQ(p.restart.kind, RestartKind::kNever);
+  EXPECT_EQ(p.stop_grace, std::chrono::milliseconds(3000));
+  EXPECT_EQ(p.line, 2);
+  EXPECT_EQ(p.argv(), std::vector<std::string>{"/bin/fzm-sim"});
+  const auto env = p.environment();
+  EXPECT_EQ(env.at("FZM_DOMAIN"), "7");
+  EXPECT_EQ(env.at("FZM_LAUNCH_NAME"), "sim");
+  EXPECT_FALSE(env.contains("FZM_PROFILE"));
+}
+
+TEST(DeploymentParse, FullFileWithOverrides) {
+  const auto d = parse(R"(name: office
+domain: 12
+profile: profile.xml
+env: {LEVEL: info, SHARED: "1"}
+stop_grace_s: 1.5
+processes:
+  - name: sim
+    command: ./helper
+    args: [--scenario, "${SCEN:-office}", "$$HOME"]
+    env: {LEVEL: debug}
+  - name: nav
+    command: /opt/fzm/bin/tool
+    domain: 3
+    profile: /etc/p.xml
+    required: false
+    service: true
+    restart: {policy: on-failure, limit: 5, backoff_s: 0.25, backoff_factor: 3, backoff_max_s: 2}
+    stop_grace_s: 0.5
+    heartbeat_timeout_s: 4
+  - name: plain
+    command: sleep
+    args: ["10"]
+    service: false
+    restart: on-failure
+)");
+  EXPECT_EQ(d.name, "office");
+  ASSERT_EQ(d.processes.size(), 3u);
+  const auto& sim = d.processes[0];
+  EXPECT_EQ(sim.executable, "/srv/d/helper");
+  EXPECT_EQ(sim.domain, 12);
+  EXPECT_EQ(sim.profile, "/srv/d/profile.xml");
+  EXPECT_EQ(sim.args, (std::vector<std::string>{"--scenario", "office", "$HOME"}));
+  EXPECT_EQ(sim.argv(), (std::vector<std::string>{"/srv/d/helper", "--profile", "/srv/d/profile.xml",
+                                                  "--scenario", "office", "$HOME"}));
+  EXPECT_EQ(sim.env.at("LEVEL"), "debug");
+  EXPECT_EQ(sim.env.at("SHARED"), "1");
+  EXPECT_EQ(sim.environment().at("FZM_PROFILE"), "/srv/d/profile.xml");
+  EXPECT_EQ(sim.stop_grace, std::chrono::milliseconds(1500));
+
+  const auto& nav = d.processes[1];
+  EXPECT_EQ(nav.domain, 3);
+  EXPECT_EQ(nav.profile, "/etc/p.xml");
+  EXPECT_FALSE(nav.required);
+  EXPECT_EQ(nav.restart.kind, RestartKind::kOnFailure);
+  EXPECT_EQ(nav.restart.limit, 5);
+  EXPECT_EQ(nav.restart.backoff, std::chrono::milliseconds(250));
+  EXPECT_EQ(nav.restart.backoff_max, std::chrono::milliseconds(2000));
+  EXPECT_EQ(nav.stop_grace, std::chrono::milliseconds(500));
+  EXPECT_EQ(nav.heartbeat_timeout, std::chrono::milliseconds(4000));
+
+  const auto& plain = d.processes[2];
+  EXPECT_EQ(plain.restart.kind, RestartKind::kOnFailure);
+  EXPECT_EQ(plain.restart.limit, 3);
+  // A plain program gets the profile only through FZM_PROFILE, not as an option.
+  EXPECT_EQ(plain.argv(), (std::vector<std::string>{"/bin/sleep", "10"}));
+}
+
+TEST(DeploymentParse, EnvironmentVariablesExpandInCommandAndArgs) {
+  const auto d = parse("processes:\n  - name: a\n    command: ${TOOL}\n    args: [\"x${N}y\"]\n",
+                       {{"TOOL", "/opt/fzm/bin/tool"}, {"N", "42"}});
+  EXPECT_EQ(d.processes[0].executable, "/opt/fzm/bin/tool");
+  EXPECT_EQ(d.processes[0].args[0], "x42y");
+}
+
+TEST(RestartPolicyDelay, GrowsByFactorAndCaps) {
+  RestartPolicy r;
+  r.kind = RestartKind::kOnFailure;
+  r.backoff = std::chrono::milliseconds(100);
+  r.backoff_factor = 2.0;
+  r.backoff_max = std::chrono::milliseconds(500);
+  EXPECT_EQ(r.delay(1), std::chrono::milliseconds(100));
+  EXPECT_EQ(r.delay(2), std::chrono::milliseconds(200));
+  EXPECT_EQ(r.delay(3), std::chrono::milliseconds(400));
+  EXPECT_EQ(r.delay(4), std::chrono::milliseconds(500));
+  EXPECT_EQ(r.delay(40), std::chrono::milliseconds(500));
+}
+
+TEST(ExpandVariables, DefaultsEscapesAndErrors) {
+  auto env = [](const std::string& n) -> std::optional<std::string> {
+    if (n == "SET") return std::string("v");
+    if (n == "EMPTY") return std::string();
+    return std::nullopt;
+  };
+  EXPECT_EQ(expand_variables("a${SET}b", env), "avb");
+  EXPECT_EQ(expand_variables("${UNSET:-d}", env), "d");
+  EXPECT_EQ(expand_variables("${EMPTY:-d}", env), "d");
+  EXPECT_EQ(expand_variables("${EMPTY}", env), "");
+  EXPECT_EQ(expand_variables("$$x", env), "$x");
+  EXPECT_THROW(expand_variables("${UNSET}", env), std::invalid_argument);
+  EXPECT_THROW(expand_variables("$SET", env), std::invalid_argument);
+  EXPECT_THROW(expand_variables("${SET", env), std::invalid_argument);
+}
+
+// Each refusal: the text, the line and the field it must name.
+struct BadCase {
+  const char* label;
+  const char* text;
+  int line;
+  const char* field;
+  const char* message_part;
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.label;
+}
+
+class DeploymentRefused : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(DeploymentRefused, NamesFileLineAndField) {
+  const BadCase& c = GetParam();
+  const DeploymentError e = refused(c.text);
+  EXPECT_EQ(e.line(), c.line) << e.what();
+  EXPECT_EQ(e.field(), c.field) << e.what();
+  EXPECT_NE(std::string(e.what()).find(c.message_part), std::string::npos) << e.what();
+  if (c.line > 0) {
+    EXPECT_NE(std::string(e.what()).find("/srv/d/test.yaml:" + std::to_string(c.line) + ":"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, DeploymentRefused,
+    ::testing::Values(
+        BadCase{"unknown_top_key", "name: x\nprocesess: []\n", 2, "procesess", "unknown key"},
+        BadCase{"unknown_process_key", "processes:\n  - name: a\n    command: sleep\n    restrat: never\n", 4,
+                "processes[0].restrat", "unknown key"},
+        BadCase{"missing_command", "processes:\n  - name: a\n    args: [x]\n", 2, "processes[0] (a).command",
+                "missing"},
+        BadCase{"empty_command", "processes:\n  - name: a\n    command: \"\"\n", 3,
+                "processes[0] (a).command", "empty"},
+        BadCase{"command_not_found", "processes:\n  - name: a\n    command: missing-program\n", 3,
+                "processes[0] (a).command", "not found"},
+        BadCase{"path_not_executable", "processes:\n  - name: a\n    command: ./nothing\n", 3,
+                "processes[0] (a).command", "not an executable"},
+        BadCase{"bad_policy", "processes:\n  - name: a\n    command: sleep\n    restart: sometimes\n", 4,
+                "processes[0] (a).restart", "unknown policy 'sometimes'"},
+        BadCase{"bad_policy_in_map",
+                "processes:\n  - name: a\n    command: sleep\n    restart:\n      policy: always\n", 5,
+                "processes[0] (a).restart.policy", "unknown policy 'always'"},
+        BadCase{"policy_missing",
+                "processes:\n  - name: a\n    command: sleep\n    restart:\n      limit: 2\n", 5,
+                "processes[0] (a).restart.policy", "missing"},
+        BadCase{"negative_limit",
+                "processes:\n  - name: a\n    command: sleep\n    restart:\n      policy: on-failure\n"
+                "      limit: -1\n",
+                6, "processes[0] (a).restart.limit", "whole number"},
+        BadCase{"limit_with_never",
+                "processes:\n  - name: a\n    command: sleep\n    restart: {policy: never, limit: 2}\n", 4,
+                "processes[0] (a).restart.limit", "on-failure"},
+        BadCase{"unknown_restart_key",
+                "processes:\n  - name: a\n    command: sleep\n    restart: {policy: on-failure, tries: 2}\n",
+                4, "processes[0] (a).restart.tries", "unknown key"},
+        BadCase{"factor_below_one",
+                "processes:\n  - name: a\n    command: sleep\n    restart: {policy: on-failure, "
+                "backoff_factor: 0.5}\n",
+                4, "processes[0] (a).restart.backoff_factor", "[1, 100]"},
+        BadCase{"max_below_backoff",
+                "processes:\n  - name: a\n    command: sleep\n"
+                "    restart: {policy: on-failure, backoff_s: 5, backoff_max_s: 1}\n",
+                4, "processes[0] (a).restart.backoff_max_s", "less than"},
+        BadCase{"backoff_not_number",
+                "processes:\n  - name: a\n    command: sleep\n    restart: {policy: on-failure, backoff_s: "
+                "soon}\n",
+                4, "processes[0] (a).restart.backoff_s", "expected a number"},
+        BadCase{"domain_out_of_range", "domain: 300\nprocesses:\n  - name: a\n    command: sleep\n", 1,
+                "domain", "[0, 232]"},
+        BadCase{"process_domain_fraction", "processes:\n  - name: a\n    command: sleep\n    domain: 1.5\n",
+                4, "processes[0] (a).domain", "whole number"},
+        BadCase{"required_not_bool", "processes:\n  - name: a\n    command: sleep\n    required: maybe\n", 4,
+                "processes[0] (a).required", "true or false"},
+        BadCase{"duplicate_name",
+                "processes:\n  - name: a\n    command: sleep\n  - name: a\n    command: sleep\n", 4,
+                "processes[1].name", "duplicate"},
+        BadCase{"bad_name", "processes:\n  - name: \"a b\"\n    command: sleep\n", 2, "processes[0].name",
+                "not a name"},
+        BadCase{"missing_name", "processes:\n  - command: sleep\n", 2, "processes[0].name", "missing"},
+        BadCase{"no_processes", "name: x\n", 1, "processes", "missing"},
+        BadCase{"empty_processes", "processes: []\n", 1, "processes", "non-empty"},
+        BadCase{"processes_not_list", "processes: {a: 1}\n", 1, "processes", "non-empty list"},
+        BadCase{"args_not_list", "processes:\n  - name: a\n    command: sleep\n    args: x\n", 4,
+                "processes[0] (a).args", "list"},
+        BadCase{"arg_not_scalar", "processes:\n  - name: a\n    command: sleep\n    args: [[1]]\n", 4,
+                "processes[0] (a).args[0]", "string"},
+        BadCase{"env_not_map", "processes:\n  - name: a\n    command: sleep\n    env: [A]\n", 4,
+                "processes[0] (a).env", "mapping"},
+        BadCase{"env_bad_name", "processes:\n  - name: a\n    command: sleep\n    env: {1A: x}\n", 4,
+                "processes[0] (a).env", "not a valid variable name"},
+        BadCase{"env_sets_domain", "env: {FZM_DOMAIN: \"3\"}\nprocesses:\n  - name: a\n    command: sleep\n",
+                1, "env.FZM_DOMAIN", "domain:"},
+        BadCase{"unset_variable", "processes:\n  - name: a\n    command: sleep\n    args: [\"${NOPE}\"]\n", 4,
+                "processes[0] (a).args[0]", "NOPE is not set"},
+        BadCase{"profile_unreadable", "profile: nowhere.xml\nprocesses:\n  - name: a\n    command: sleep\n",
+                1, "profile", "cannot read profile"},
+        BadCase{"grace_zero", "processes:\n  - name: a\n    command: sleep\n    stop_grace_s: 0\n", 4,
+                "processes[0] (a).stop_grace_s", "seconds"},
+        BadCase{
+            "heartbeat_timeout_on_plain",
+            "processes:\n  - name: a\n    command: sleep\n    service: false\n    heartbeat_timeout_s: 2\n",
+            5, "processes[0] (a).heartbeat_timeout_s", "service"},
+        BadCase{"working_dir_missing",
+                "processes:\n  - name: a\n    command: sleep\n    working_dir: /nonexistent/dir\n", 4,
+                "processes[0] (a).working_dir", "no such directory"},
+        BadCase{"duplicate_key", "processes:\n  - name: a\n    command: sleep\n    command: true\n", 4,
+                "processes[0].command", "twice"},
+        BadCase{"not_yaml", "processes: [\n  - name: a\n", 2, "", "not valid YAML"},
+        BadCase{"top_not_map", "- a\n- b\n", 1, "", "mapping"}),
+    [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.label); });
+
+TEST(DeploymentLoad, MissingFileIsRefusedWithItsName) {
+  try {
+    load_deployment("/nonexistent/dir/deploy.yaml", fake_options());
+    FAIL() << "accepted a missing file";
+  } catch (const DeploymentError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/dir/deploy.yaml");
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace fzm::launcher

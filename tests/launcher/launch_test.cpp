@@ -1,0 +1,359 @@
+// `fzm launch` and `fzm status` as users run them: the real fzm binary
+// supervising real processes over real DDS, each test on its own domain.
+// Restarts and orphans are checked by the pids the supervised processes
+// record and by process/group liveness, never by reading the launcher's log.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "fzm/testing/harness.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using fzm::testing::command_for;
+using fzm::testing::wait_until;
+
+// /proc/<pid>/stat's state letter and process group, if the process exists.
+struct ProcStat {
+  char state = '?';
+  long pgrp = 0;
+};
+std::optional<ProcStat> proc_stat(const std::string& pid) {
+  std::ifstream in("/proc/" + pid + "/stat");
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = content.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return std::nullopt;
+  std::istringstream rest(content.substr(close + 2));
+  ProcStat s;
+  long ppid = 0;
+  rest >> s.state >> ppid >> s.pgrp;
+  return s;
+}
+
+// True when `pid` no longer runs: gone, or a zombie not reaped yet (here
+// PID 1 reaps orphans only every second or so).
+bool gone(pid_t pid) {
+  const auto s = proc_stat(std::to_string(pid));
+  return !s || s->state == 'Z';
+}
+
+// True when no live process is left in process group `pgid`.
+bool group_gone(pid_t pgid) {
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::isdigit(static_cast<unsigned char>(name[0]))) continue;
+    const auto s = proc_stat(name);
+    if (s && s->pgrp == pgid && s->state != 'Z') return false;
+  }
+  return true;
+}
+
+struct Record {
+  std::vector<pid_t> starts;
+  std::vector<long long> start_ms;
+  std::vector<pid_t> grandchildren;
+};
+
+Record read_record(const fs::path& file) {
+  Record r;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string kind;
+    long long pid = 0;
+    words >> kind >> pid;
+    if (kind == "start") {
+      long long ms = 0;
+      words >> ms;
+      r.starts.push_back(static_cast<pid_t>(pid));
+      r.start_ms.push_back(ms);
+    } else if (kind == "grandchild") {
+      r.grandchildren.push_back(static_cast<pid_t>(pid));
+    }
+  }
+  return r;
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+class LaunchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/fzm-launch-test-XXXXXX";
+    ASSERT_NE(::mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    children_.clear();  // terminates (SIGTERM, then SIGKILL) and reaps what still runs
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  std::string launchee() const { return fzm::testing::bin_dir() + "/fzm-test-launchee"; }
+  fs::path record(const std::string& name) const { return dir_ / (name + ".record"); }
+
+  fs::path write(const std::string& name, const std::string& yaml) {
+    const fs::path file = dir_ / name;
+    std::ofstream(file) << yaml;
+    return file;
+  }
+
+  // Starts `fzm launch FILE`; its output (the children's too) goes to a file.
+  fzm::process::Child& launch(const fs::path& file, std::vector<std::string> extra = {}) {
+    auto argv = command_for("fzm", {"launch", file.string()});
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    output_ = dir_ / "launcher.out";
+    return start(argv, output_);
+  }
+
+  // Starts `argv` on the test's domain with its output appended to `output`;
+  // stopped and reaped at the end of the test whatever happens.
+  fzm::process::Child& start(std::vector<std::string> argv, const fs::path& output) {
+    fzm::process::Spec spec;
+    spec.argv = std::move(argv);
+    spec.env = {{"FZM_DOMAIN", domain_.str()}};
+    spec.output = fzm::process::Output::kFile;
+    spec.output_file = output.string();
+    children_.push_back(std::make_unique<fzm::process::Child>(fzm::process::Child::spawn(spec)));
+    return *children_.back();
+  }
+
+  // Every pid the launchees recorded, and their groups, are gone.
+  void expect_no_orphans(const std::vector<std::string>& names) {
+    for (const auto& name : names) {
+      const Record r = read_record(record(name));
+      for (pid_t pid : r.starts) {
+        EXPECT_TRUE(wait_until([&] { return gone(pid) && group_gone(pid); }, 5s)) << name << " pid " << pid;
+      }
+      for (pid_t pid : r.grandchildren) {
+        EXPECT_TRUE(wait_until([&] { return gone(pid); }, 5s)) << name << " grandchild " << pid;
+      }
+    }
+  }
+
+  fzm::testing::DomainLease domain_;
+  std::vector<std::unique_ptr<fzm::process::Child>> children_;
+  fs::path dir_;
+  fs::path output_;
+};
+
+TEST_F(LaunchTest, RestartsCrashingProcessWithBackoffUpToItsLimitThenStopsAll) {
+  const auto file = write("crash.yaml", R"(name: crash
+processes:
+  - name: crasher
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("crasher").string() +
+                                            R"(, --exit-after-ms, "50", --code, "3"]
+    service: false
+    restart: {policy: on-failure, limit: 2, backoff_s: 0.3, backoff_factor: 2}
+  - name: bystander
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("bystander").string() +
+                                            R"(, --grandchild]
+    service: false
+    required: false
+)");
+  auto& launcher = launch(file);
+  const auto status = launcher.wait_for(30s);
+  ASSERT_TRUE(status.has_value()) << slurp(output_);
+  EXPECT_EQ(status->shell_code(), 1) << "a required process failed for good\n" << slurp(output_);
+
+  const Record r = read_record(record("crasher"));
+  ASSERT_EQ(r.starts.size(), 3u) << "one start and two restarts\n" << slurp(output_);
+  // Each restart waits for its back-off after the 50 ms run: 300 ms, then 600 ms.
+  EXPECT_GE(r.start_ms[1] - r.start_ms[0], 50 + 300);
+  EXPECT_GE(r.start_ms[2] - r.start_ms[1], 50 + 600);
+  EXPECT_EQ(read_record(record("bystander")).starts.size(), 1u);
+  expect_no_orphans({"crasher", "bystander"});
+}
+
+TEST_F(LaunchTest, ProcessThatRecoversAfterRestartsKeepsRunningUntilSigterm) {
+  const auto file = write("recover.yaml", R"(processes:
+  - name: flaky
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("flaky").string() +
+                                              R"(, --exit-after-ms, "20", --fail-first, "2"]
+    service: false
+    restart: {policy: on-failure, limit: 5, backoff_s: 0.05}
+)");
+  auto& launcher = launch(file);
+  ASSERT_TRUE(wait_until([&] { return read_record(record("flaky")).starts.size() >= 3; }, 20s))
+      << slurp(output_);
+  const pid_t third = read_record(record("flaky")).starts.at(2);
+  // Its third run does not fail: no fourth start, and it stays up.
+  ASSERT_FALSE(wait_until([&] { return read_record(record("flaky")).starts.size() > 3 || gone(third); }, 1s));
+  ASSERT_TRUE(launcher.running());
+  ::kill(launcher.pid(), SIGTERM);
+  const auto status = launcher.wait_for(20s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->shell_code(), 0) << slurp(output_);
+  expect_no_orphans({"flaky"});
+}
+
+TEST_F(LaunchTest, SigtermStopsEveryGroupIncludingStubbornProcessesAndGrandchildren) {
+  const auto file = write("stop.yaml", R"(stop_grace_s: 0.5
+processes:
+  - name: polite
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("polite").string() +
+                                           R"(]
+    service: false
+  - name: stubborn
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("stubborn").string() +
+                                           R"(, --ignore-term]
+    service: false
+  - name: parent
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("parent").string() +
+                                           R"(, --grandchild]
+    service: false
+)");
+  auto& launcher = launch(file);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return read_record(record("polite")).starts.size() == 1 &&
+               read_record(record("stubborn")).starts.size() == 1 &&
+               read_record(record("parent")).grandchildren.size() == 1;
+      },
+      20s))
+      << slurp(output_);
+  const pid_t stubborn = read_record(record("stubborn")).starts[0];
+  ASSERT_FALSE(gone(stubborn));
+  ::kill(launcher.pid(), SIGTERM);
+  const auto status = launcher.wait_for(20s);
+  ASSERT_TRUE(status.has_value()) << slurp(output_);
+  EXPECT_EQ(status->shell_code(), 0) << slurp(output_);
+  expect_no_orphans({"polite", "stubborn", "parent"});
+}
+
+TEST_F(LaunchTest, RequiredProcessExitStopsTheOthers) {
+  const auto file = write("required.yaml", R"(processes:
+  - name: scenario
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("scenario").string() +
+                                               R"(, --exit-after-ms, "300", --code, "0"]
+    service: false
+  - name: worker
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("worker").string() +
+                                               R"(, --grandchild]
+    service: false
+    required: false
+)");
+  auto& launcher = launch(file);
+  const auto status = launcher.wait_for(30s);
+  ASSERT_TRUE(status.has_value()) << slurp(output_);
+  EXPECT_EQ(status->shell_code(), 0) << slurp(output_);
+  ASSERT_EQ(read_record(record("worker")).starts.size(), 1u);
+  expect_no_orphans({"scenario", "worker"});
+}
+
+TEST_F(LaunchTest, ChildrenDieWhenTheLauncherIsKilled) {
+  const auto file = write("kill.yaml", R"(processes:
+  - name: a
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("a").string() +
+                                           R"(]
+    service: false
+  - name: b
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("b").string() +
+                                           R"(, --ignore-term]
+    service: false
+)");
+  auto& launcher = launch(file);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return read_record(record("a")).starts.size() == 1 && read_record(record("b")).starts.size() == 1;
+      },
+      20s));
+  ::kill(launcher.pid(), SIGKILL);
+  ASSERT_TRUE(launcher.wait_for(10s).has_value());
+  expect_no_orphans({"a", "b"});
+}
+
+TEST_F(LaunchTest, BadDeploymentIsRefusedBeforeAnythingStarts) {
+  const auto file = write("bad.yaml", R"(processes:
+  - name: fine
+    command: )" + launchee() + R"(
+    args: [--record, )" + record("fine").string() +
+                                          R"(]
+  - name: broken
+    command: )" + launchee() + R"(
+    restart: {policy: sometimes}
+)");
+  auto& launcher = launch(file);
+  const auto status = launcher.wait_for(20s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->shell_code(), 2);
+  EXPECT_FALSE(fs::exists(record("fine"))) << "a process was started from a refused file";
+  const std::string out = slurp(output_);
+  EXPECT_NE(out.find(file.string() + ":7: processes[1] (broken).restart.policy"), std::string::npos) << out;
+}
+
+TEST_F(LaunchTest, StatusTableOnSigusr1AndFzmStatusShowTheServicesHeartbeat) {
+  const auto file = write("status.yaml", R"(name: status-demo
+processes:
+  - name: peer
+    command: )" + command_for("fzm-test-peer")[0] +
+                                             R"(
+    args: [--mode, idle, --name, launched-peer]
+)");
+  auto& launcher = launch(file);
+  // fzm status hears the peer (and the launcher's own heartbeat).
+  const fs::path status_out = dir_ / "status.out";
+  std::string table;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::error_code ec;
+        fs::remove(status_out, ec);
+        auto& s = start(command_for("fzm", {"status", "--duration", "1.5"}), status_out);
+        const auto code = s.wait_for(20s);
+        table = slurp(status_out);
+        return code && code->shell_code() == 0 && table.find("launched-peer") != std::string::npos &&
+               table.find("fzm-launch") != std::string::npos;
+      },
+      30s, 100ms))
+      << table;
+  EXPECT_NE(table.find("running"), std::string::npos) << table;
+
+  // SIGUSR1: the launcher prints its table, with the peer's heartbeat state.
+  ::kill(launcher.pid(), SIGUSR1);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string out = slurp(output_);
+        const auto at = out.find("== fzm launch status-demo");
+        if (at == std::string::npos) return false;
+        std::istringstream lines(out.substr(at));
+        for (std::string line; std::getline(lines, line);) {
+          std::istringstream cells(line);
+          std::vector<std::string> c;
+          for (std::string w; cells >> w;) c.push_back(w);
+          // NAME PID STATE RESTARTS HEARTBEAT ...
+          if (c.size() >= 5 && c[0] == "peer") return c[2] == "running" && c[3] == "0" && c[4] == "running";
+        }
+        return false;
+      },
+      10s))
+      << slurp(output_);
+  ::kill(launcher.pid(), SIGINT);
+  const auto status = launcher.wait_for(20s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->shell_code(), 0) << slurp(output_);
+}
+
+}  // namespace
