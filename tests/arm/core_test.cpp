@@ -296,3 +296,57 @@ TEST_F(ArmParamsFile, ErrorsNameTheFileLineAndField) {
 
 }  // namespace
 }  // namespace fzm::arm
+
+// ---- the shipped controllers (config/arm.yaml) ----------------------------
+namespace fzm::arm {
+namespace {
+
+ArmController shipped(bool propagation) {
+  ArmParams p = load_params(std::filesystem::path(FZM_SOURCE_DIR) / "config" / "arm.yaml");
+  return ArmController(load_units(p.controllers), {.propagation = propagation, .output_gain = p.output_gain});
+}
+
+std::array<double, 3> step3(ArmController& c, std::array<double, 3> dtheta, std::array<LinkSense, 3> s) {
+  std::array<double, 3> tau{};
+  c.step(dtheta, s, tau);
+  return tau;
+}
+
+// Table 1, row "far left" (Δθ <= -0.6), nothing seen: far left -> Ls and far
+// right -> Ls (0.3 each, the triangles' peaks); row "far right": Rs + Rs.
+TEST(ArmShipped, FreeSpaceIsTableOneTwice) {
+  ArmController c = shipped(true);
+  const LinkSense none{};
+  const auto tau = step3(c, {-1.0, -1.0, 1.0}, {none, none, none});
+  EXPECT_NEAR(tau[0], 0.6, 1e-12);
+  EXPECT_NEAR(tau[1], 0.6, 1e-12);
+  EXPECT_NEAR(tau[2], -0.6, 1e-12);
+  // The "contact" row: at the target, nil.
+  EXPECT_NEAR(step3(c, {0.0, 0.0, 0.0}, {none, none, none})[1], 0.0, 1e-12);
+}
+
+// Link 2 close on its left (-0.05: close_left 1): Rbb (-1) from the left
+// pass, Ls (0.3) from the right pass.
+TEST(ArmShipped, CloseLeftRepelsToTheRight) {
+  ArmController c = shipped(true);
+  const LinkSense none{};
+  const auto tau = step3(c, {0.0, -1.0, 0.0}, {none, LinkSense{true, -0.05, false, 0.0}, none});
+  EXPECT_NEAR(tau[1], -0.7, 1e-12);
+}
+
+// Link 3 close on its left (-0.04: close_left of link 3's sets 1), link 1
+// far from everything, target of link 1 far left. Left pass of unit 1: the
+// Table 1 rule (far left, far left) Ls 0.3 and the distal rule Rb -0.6, each
+// weight 1: -0.15; right pass Ls 0.3: total 0.15 (slowed from 0.6). Off:
+// Table 1 alone, 0.6.
+TEST(ArmShipped, DistalObstacleSlowsTheProximalLink) {
+  const LinkSense none{};
+  const std::array<LinkSense, 3> s{none, none, LinkSense{true, -0.04, false, 0.0}};
+  ArmController on = shipped(true);
+  EXPECT_NEAR(step3(on, {-1.0, 0.0, 0.0}, s)[0], 0.15, 1e-12);
+  ArmController off = shipped(false);
+  EXPECT_NEAR(step3(off, {-1.0, 0.0, 0.0}, s)[0], 0.6, 1e-12);
+}
+
+}  // namespace
+}  // namespace fzm::arm

@@ -60,7 +60,7 @@ inline fuzzy::Model distal_unit() {
   fuzzy::Model m;
   m.name = "test-distal";
   m.kind = fuzzy::EngineKind::Mamdani;
-  m.inputs = {delta_input(), distance_input("d")};
+  m.inputs = {delta_input(), distance_input("distance")};
   m.outputs = {tau_output()};
   const std::size_t table[3][4] = {{kL, kRB, kLB, kL}, {kNil, kNil, kNil, kNil}, {kR, kRB, kLB, kR}};
   for (std::size_t t = 0; t < 3; ++t) {
@@ -75,7 +75,7 @@ inline fuzzy::Model distal_unit() {
 inline fuzzy::Model proximal_unit() {
   fuzzy::Model m = distal_unit();
   m.name = "test-proximal";
-  m.inputs.push_back(distance_input("d2"));
+  m.inputs.push_back(distance_input("distal_distance_2"));
   std::vector<fuzzy::Rule> rules;
   for (auto r : m.rules) {
     for (const std::size_t d2 : {std::size_t{kFarLeft}, std::size_t{kFarRight}}) {

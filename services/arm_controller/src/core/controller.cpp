@@ -12,21 +12,37 @@ namespace fzm::arm {
 LinkUnit::LinkUnit(fuzzy::Controller controller, std::size_t link, std::size_t links, std::string source)
     : controller_(std::move(controller)), link_(link), distances_(links - link), source_(std::move(source)) {
   if (link >= links) throw std::invalid_argument(source_ + ": link index out of range");
-  const std::size_t want = 1 + distances_;
-  if (controller_.input_count() != want) {
-    throw std::invalid_argument(source_ + ": the unit of link " + std::to_string(link + 1) + " of a " +
-                                std::to_string(links) + "-link arm takes " + std::to_string(want) +
-                                " inputs (delta_theta, then the distances of links " +
-                                std::to_string(link + 1) + ".." + std::to_string(links) + "), the file has " +
+  const fuzzy::Model& model = controller_.model();
+  const auto name_list = [&] {
+    std::string names = "delta_theta, distance";
+    for (std::size_t k = link + 2; k <= links; ++k) names += ", distal_distance_" + std::to_string(k);
+    return names;
+  };
+  const std::string for_link =
+      "the unit of link " + std::to_string(link + 1) + " of a " + std::to_string(links) + "-link arm";
+  if (controller_.input_count() != 1 + distances_) {
+    throw std::invalid_argument(source_ + ": " + for_link + " takes " + std::to_string(1 + distances_) +
+                                " inputs (" + name_list() + "), the file has " +
                                 std::to_string(controller_.input_count()));
   }
   if (controller_.output_count() != 1) {
     throw std::invalid_argument(source_ + ": a link unit has one output (tau), the file has " +
                                 std::to_string(controller_.output_count()));
   }
-  const auto& inputs = controller_.model().inputs;
-  for (std::size_t k = 0; k < distances_; ++k) {
-    const auto& in = inputs[1 + k];
+  const auto find = [&](const std::string& name) {
+    const std::size_t i = fuzzy::find_input(model, name);
+    if (i == fuzzy::npos) {
+      throw std::invalid_argument(source_ + ": " + for_link + " needs an input named '" + name +
+                                  "' (inputs: " + name_list() + ")");
+    }
+    return i;
+  };
+  delta_index_ = find("delta_theta");
+  distance_index_.push_back(find("distance"));
+  for (std::size_t k = link + 2; k <= links; ++k)
+    distance_index_.push_back(find("distal_distance_" + std::to_string(k)));
+  for (const std::size_t i : distance_index_) {
+    const auto& in = model.inputs[i];
     if (!(in.min < 0.0 && in.max > 0.0)) {
       throw std::invalid_argument(source_ + ": input '" + in.name +
                                   "' is a signed distance: its range must contain negative (left) and "
@@ -35,7 +51,7 @@ LinkUnit::LinkUnit(fuzzy::Controller controller, std::size_t link, std::size_t l
     far_left_.push_back(in.min);
     far_right_.push_back(in.max);
   }
-  inputs_.resize(want);
+  inputs_.resize(1 + distances_);
 }
 
 double LinkUnit::far_value(std::size_t k, Side side) const noexcept {
@@ -44,8 +60,8 @@ double LinkUnit::far_value(std::size_t k, Side side) const noexcept {
 
 double LinkUnit::evaluate(double delta_theta_rad, std::span<const double> distances) {
   assert(distances.size() == distances_);
-  inputs_[0] = delta_theta_rad;
-  std::copy(distances.begin(), distances.end(), inputs_.begin() + 1);
+  inputs_[delta_index_] = delta_theta_rad;
+  for (std::size_t k = 0; k < distances_; ++k) inputs_[distance_index_[k]] = distances[k];
   const double tau = controller_.evaluate(std::span<const double>(inputs_));
   // A controller whose default is NaN yields NaN when no rule fires: no
   // rule means no opinion, i.e. no motion from this pass.

@@ -31,9 +31,12 @@ struct LinkSense {
 
 enum class Side { kLeft, kRight };
 
-/// One link's fuzzy unit: a controller whose inputs are, in order,
-/// Δθ_j [rad], d_j, d_{j+1}, …, d_n [m] (the distances of this link and
-/// every more distal one) and whose single output is τ_j.
+/// One link's fuzzy unit: a controller with one output τ_j and inputs found
+/// by name, in any order (config/controllers/arm_link*.yaml):
+///   `delta_theta`          Δθ_j [rad]
+///   `distance`             d_j [m], this link's signed distance
+///   `distal_distance_<k>`  d_k [m] for every more distal link k (1-based),
+///                          k = j+1 … n (the rule form after Table 1).
 class LinkUnit {
  public:
   /// Checks the controller's shape for link `link` (0-based) of an arm of
@@ -59,6 +62,8 @@ class LinkUnit {
   std::size_t link_;
   std::size_t distances_;
   std::string source_;
+  std::size_t delta_index_ = 0;              // model input of Δθ_j
+  std::vector<std::size_t> distance_index_;  // model input of d_{j+k}
   std::vector<double> far_left_, far_right_;
   std::vector<double> inputs_;  // scratch, sized once
 };

@@ -1,0 +1,24 @@
+# fzm-arm parameters (docs/arm.md). Paths are relative to this file.
+# One fuzzy unit per link, base outwards (chapter §3.1); each file names its
+# inputs delta_theta, distance and distal_distance_<k> for the distal links.
+controllers:
+  - controllers/arm_link1.yaml
+  - controllers/arm_link2.yaml
+  - controllers/arm_link3.yaml
+# Distal links' distances fed to proximal units (chapter §3.1). false: a
+# proximal unit is told "far" for every distal link.
+propagation: true
+# Arrival tolerance [rad] when an ArmTarget's tolerance_rad is 0.
+arrival_tolerance_rad: 0.035
+# ARM_STUCK after this much simulated time [s] without the distance to the
+# target falling by stuck_progress_rad.
+stuck_time_s: 4.0
+stuck_progress_rad: 0.01
+# Wall-clock deadline [s] on ArmState/LinkProximity: past it, zero motion
+# and ARM_STOPPED.
+input_deadline_s: 1.0
+# JointCommand.valid_for_s [s]: how long the simulator may hold a command.
+command_validity_s: 0.2
+# Scale of the superposed command (sum of the left and right passes) before
+# it is clamped to [-1, 1].
+output_gain: 1.0
