@@ -1,6 +1,14 @@
 # Unit tests of the fuzzy engine (no DDS). The oracle tests compare with
 # fuzzylite 6, a test-only dependency.
 fzm_gtest(fuzzy_test
-  SOURCES terms_test.cpp engine_test.cpp yaml_test.cpp
+  SOURCES terms_test.cpp engine_test.cpp yaml_test.cpp fll_test.cpp
   LIBS fzm_fuzzy
   LABELS unit)
+
+if(TARGET PkgConfig::FUZZYLITE)
+  fzm_gtest(fuzzy_oracle_test
+    SOURCES oracle_test.cpp
+    LIBS fzm_fuzzy PkgConfig::FUZZYLITE
+    LABELS unit
+    TIMEOUT 120)
+endif()

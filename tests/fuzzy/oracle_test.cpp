@@ -1,0 +1,251 @@
+// Oracle tests: the shipped controllers, fuzzylite-written files and random
+// controllers (random sets, random rule tables and rule lists, both engine
+// kinds) evaluated by fzm and by fuzzylite 6 on thousands of random inputs.
+// fuzzylite gets our model through our FLL export and its own importer.
+#include <fl/Headers.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "fl_engines.hpp"
+#include "fzm/fuzzy/io.hpp"
+
+namespace fzm::fuzzy {
+namespace {
+
+const std::string kConfig = std::string(FZM_SOURCE_DIR) + "/config/controllers/";
+const std::string kData = std::string(FZM_SOURCE_DIR) + "/tests/fuzzy/data/";
+
+class Oracle : public ::testing::Test {
+ protected:
+  // fuzzylite compares within macheps (1e-6 by default): a membership within
+  // 1e-6 of a vertex snaps, and rules firing below 1e-6 are dropped. Exact
+  // comparisons make it compute the textbook functions.
+  void SetUp() override {
+    saved_ = fl::fuzzylite::macheps();
+    fl::fuzzylite::setMachEps(0.0);
+  }
+  void TearDown() override { fl::fuzzylite::setMachEps(saved_); }
+  double saved_ = 0;
+};
+
+std::unique_ptr<fl::Engine> to_fuzzylite(const Model& m) {
+  const std::string text = to_fll(m);
+  std::unique_ptr<fl::Engine> e(fl::FllImporter().fromString(text));
+  std::string why;
+  EXPECT_TRUE(e->isReady(&why)) << why << "\n" << text;
+  return e;
+}
+
+// Compares on `samples` random inputs drawn over each input's range +-10 %.
+// Returns the largest difference seen.
+double compare(const Model& m, fl::Engine& fl_engine, int samples, std::uint64_t seed, double tol) {
+  Controller c(m);
+  std::mt19937_64 rng(seed);
+  std::vector<double> in(c.input_count()), out(c.output_count());
+  double worst = 0;
+  for (int k = 0; k < samples; ++k) {
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const double span = m.inputs[i].max - m.inputs[i].min;
+      in[i] = std::uniform_real_distribution<double>(m.inputs[i].min - 0.1 * span,
+                                                     m.inputs[i].max + 0.1 * span)(rng);
+      fl_engine.getInputVariable(i)->setValue(in[i]);
+    }
+    fl_engine.process();
+    c.evaluate(in, out);
+    for (std::size_t o = 0; o < out.size(); ++o) {
+      const double want = fl_engine.getOutputVariable(o)->getValue();
+      if (std::isnan(want) || std::isnan(out[o])) {
+        EXPECT_EQ(std::isnan(want), std::isnan(out[o]))
+            << "sample " << k << " fuzzylite " << want << " fzm " << out[o];
+        if (std::isnan(want) != std::isnan(out[o])) return 1e300;
+        continue;
+      }
+      const double diff = std::abs(want - out[o]);
+      worst = std::max(worst, diff);
+      if (diff > tol) {
+        ADD_FAILURE() << "sample " << k << ": fuzzylite " << want << " fzm " << out[o];
+        return diff;
+      }
+    }
+  }
+  return worst;
+}
+
+TEST_F(Oracle, ShippedSugenoControllers) {
+  for (const char* f : {"steering.yaml", "velocity.yaml"}) {
+    SCOPED_TRACE(f);
+    const Model m = load_model(kConfig + f);
+    auto e = to_fuzzylite(m);
+    EXPECT_LE(compare(m, *e, 5000, 1, 1e-9), 1e-9);
+  }
+}
+
+TEST_F(Oracle, ShippedArmUnitsEq5AndCentroid) {
+  for (const char* f : {"arm_link1.yaml", "arm_link2.yaml", "arm_link3.yaml"}) {
+    SCOPED_TRACE(f);
+    Model m = load_model(kConfig + f);
+    auto eq5 = to_fuzzylite(m);  // Eq. (5) exported as Takagi-Sugeno constants
+    EXPECT_LE(compare(m, *eq5, 5000, 2, 1e-9), 1e-9);
+    m.outputs[0].defuzzifier = Defuzzifier::Centroid;
+    for (Norm impl : {Norm::Minimum, Norm::Product}) {
+      for (int res : {100, 1000}) {
+        m.implication = impl;
+        m.outputs[0].resolution = res;
+        auto cen = to_fuzzylite(m);
+        EXPECT_LE(compare(m, *cen, 3000, 3, 1e-6), 1e-6);
+      }
+    }
+  }
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST_F(Oracle, FilesWrittenByFuzzylite) {
+  auto mam = testing::fl_mamdani();
+  auto ts = testing::fl_sugeno();
+  // The committed files are what fuzzylite's exporter writes for these engines.
+  EXPECT_EQ(read(kData + "fuzzylite_mamdani.fll"), fl::FllExporter().toString(mam.get()) + "\n");
+  EXPECT_EQ(read(kData + "fuzzylite_sugeno.fll"), fl::FllExporter().toString(ts.get()) + "\n");
+  EXPECT_LE(compare(load_model(kData + "fuzzylite_mamdani.fll"), *mam, 5000, 4, 1e-6), 1e-6);
+  EXPECT_LE(compare(load_model(kData + "fuzzylite_sugeno.fll"), *ts, 5000, 5, 1e-9), 1e-9);
+}
+
+Shape random_set(std::mt19937_64& rng, double lo, double hi) {
+  std::uniform_real_distribution<double> u(0, 1);
+  auto at = [&] { return lo + (hi - lo) * u(rng); };
+  double p[4] = {at(), at(), at(), at()};
+  std::sort(p, p + 4);
+  const double w = hi - lo;
+  switch (static_cast<int>(u(rng) * 8)) {
+    case 0:
+      return Trapezoid{p[0], p[1], p[2], p[3]};
+    case 1:
+      return Triangle{p[0], p[1], p[2]};
+    case 2:
+      return LeftShoulder{p[0], p[0] + 0.05 * w + (p[3] - p[0])};
+    case 3:
+      return RightShoulder{p[0], p[0] + 0.05 * w + (p[3] - p[0])};
+    case 4:
+      return Rectangle{p[0], p[2]};
+    case 5:
+      return Gaussian{p[1], 0.05 * w + 0.3 * w * u(rng)};
+    case 6:
+      return Bell{p[1], 0.05 * w + 0.3 * w * u(rng), 0.5 + 3 * u(rng)};
+    default:
+      return Sigmoid{p[1], (u(rng) < 0.5 ? -1 : 1) * (1 + 20 * u(rng)) / w};
+  }
+}
+
+Model random_model(std::mt19937_64& rng, EngineKind kind) {
+  std::uniform_real_distribution<double> u(0, 1);
+  Model m;
+  m.name = "random";
+  m.kind = kind;
+  m.conjunction = u(rng) < 0.5 ? Norm::Product : Norm::Minimum;
+  m.implication = u(rng) < 0.5 ? Norm::Product : Norm::Minimum;
+  const int n_in = 1 + static_cast<int>(u(rng) * 3);
+  for (int i = 0; i < n_in; ++i) {
+    InputVariable in;
+    in.name = "in" + std::to_string(i);
+    in.min = -1.0 - 2 * u(rng);
+    in.max = in.min + 0.5 + 4 * u(rng);
+    in.lock_range = u(rng) < 0.2;
+    const int n = 1 + static_cast<int>(u(rng) * 6);
+    for (int t = 0; t < n; ++t)
+      in.terms.push_back({"t" + std::to_string(t), random_set(rng, in.min, in.max), {}});
+    m.inputs.push_back(in);
+  }
+  const int n_out = 1 + static_cast<int>(u(rng) * 2);
+  for (int o = 0; o < n_out; ++o) {
+    OutputVariable out;
+    out.name = "out" + std::to_string(o);
+    out.min = -2;
+    out.max = 2;
+    out.lock_range = u(rng) < 0.2;
+    out.lock_previous = u(rng) < 0.2;
+    out.default_value = std::numeric_limits<double>::quiet_NaN();
+    const int n = 2 + static_cast<int>(u(rng) * 5);
+    if (kind == EngineKind::Mamdani) {
+      out.defuzzifier = Defuzzifier::Centroid;
+      const int res[] = {50, 100, 200};
+      out.resolution = res[static_cast<int>(u(rng) * 3)];
+      for (int t = 0; t < n; ++t) {
+        Shape s = random_set(rng, -2.0, 2.0);
+        if (const auto* r = std::get_if<Rectangle>(&s); r && r->end - r->start < 0.2)
+          s = Rectangle{r->start, r->start + 0.2};
+        if (const auto* tr = std::get_if<Triangle>(&s); tr && tr->c - tr->a < 0.2)
+          s = Triangle{tr->a, tr->a + 0.1, tr->a + 0.2};
+        if (const auto* tz = std::get_if<Trapezoid>(&s); tz && tz->mr - tz->ml < 0.2)
+          s = Trapezoid{tz->ml, tz->ml + 0.05, tz->ml + 0.1, tz->ml + 0.2};
+        out.terms.push_back({"o" + std::to_string(t), s, {}});
+      }
+    } else {
+      for (int t = 0; t < n; ++t) {
+        if (u(rng) < 0.3) {
+          Linear lin;
+          for (int i = 0; i < n_in; ++i) lin.coefficients.push_back(u(rng) * 2 - 1);
+          lin.constant = u(rng) - 0.5;
+          out.terms.push_back({"o" + std::to_string(t), lin, {}});
+        } else {
+          out.terms.push_back({"o" + std::to_string(t), Constant{u(rng) * 4 - 2}, {}});
+        }
+      }
+    }
+    m.outputs.push_back(out);
+  }
+  const bool table = u(rng) < 0.5;
+  std::vector<std::size_t> idx(m.inputs.size(), 0);
+  for (;;) {
+    if (u(rng) < 0.85) {
+      Rule r;
+      for (std::size_t i = 0; i < idx.size(); ++i) {
+        if (table || u(rng) < 0.7) r.antecedents.push_back({i, idx[i]});
+      }
+      if (r.antecedents.empty()) r.antecedents.push_back({0, idx[0]});
+      std::shuffle(r.antecedents.begin(), r.antecedents.end(), rng);
+      for (std::size_t o = 0; o < m.outputs.size(); ++o) {
+        if (o == 0 || u(rng) < 0.7)
+          r.consequents.push_back(
+              {o, static_cast<std::size_t>(u(rng) * static_cast<double>(m.outputs[o].terms.size()))});
+      }
+      if (u(rng) < 0.2) r.weight = u(rng);
+      m.rules.push_back(r);
+    }
+    std::size_t k = 0;
+    while (k < idx.size() && ++idx[k] == m.inputs[k].terms.size()) idx[k++] = 0;
+    if (k == idx.size()) break;
+  }
+  if (m.rules.empty()) m.rules.push_back({{{0, 0}}, {{0, 0}}, 1.0});
+  return m;
+}
+
+TEST_F(Oracle, RandomSugenoControllers) {
+  std::mt19937_64 rng(42);
+  for (int trial = 0; trial < 200; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const Model m = random_model(rng, EngineKind::Sugeno);
+    auto e = to_fuzzylite(m);
+    ASSERT_LE(compare(m, *e, 1000, 100 + static_cast<std::uint64_t>(trial), 1e-9), 1e-9) << to_fll(m);
+  }
+}
+
+TEST_F(Oracle, RandomMamdaniCentroidControllers) {
+  std::mt19937_64 rng(43);
+  for (int trial = 0; trial < 200; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const Model m = random_model(rng, EngineKind::Mamdani);
+    auto e = to_fuzzylite(m);
+    ASSERT_LE(compare(m, *e, 1000, 200 + static_cast<std::uint64_t>(trial), 1e-6), 1e-6) << to_fll(m);
+  }
+}
+
+}  // namespace
+}  // namespace fzm::fuzzy
