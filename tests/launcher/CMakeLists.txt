@@ -8,3 +8,8 @@ fzm_executable(fzm-test-launchee NOINSTALL SOURCES launchee.cpp LIBS CLI11::CLI1
 fzm_gtest(fzm_launcher_integration_test SOURCES launch_test.cpp
   LIBS fzm_test_harness fzm_process LABELS integration TIMEOUT 90)
 add_dependencies(fzm_launcher_integration_test fzm fzm-test-launchee fzm-test-peer)
+# The shipped deploy/latency.yaml runs the latency benchmark's two sides.
+if(FZM_BUILD_BENCHMARKS)
+  add_dependencies(fzm_launcher_integration_test fzm-bench-latency)
+  target_compile_definitions(fzm_launcher_integration_test PRIVATE FZM_HAVE_LATENCY_BENCH=1)
+endif()

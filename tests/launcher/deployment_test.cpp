@@ -2,6 +2,7 @@
 // the file, the line and the field.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 
 #include "fzm/launcher/deployment.hpp"
@@ -285,6 +286,27 @@ TEST(DeploymentLoad, MissingFileIsRefusedWithItsName) {
     EXPECT_EQ(e.file(), "/nonexistent/dir/deploy.yaml");
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
+}
+
+// The files in deploy/ stay valid as the format evolves. Commands are taken
+// as found (which binaries exist depends on what is built).
+TEST(ShippedDeployments, EveryDeployYamlParses) {
+  ParseOptions o;
+  o.find_executable = [](const std::string& command) -> std::optional<std::string> {
+    return "/bin/" + command;
+  };
+  o.is_executable = [](const std::string&) { return true; };
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(FZM_SOURCE_DIR) / "deploy")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    EXPECT_NO_THROW({
+      const auto d = load_deployment(entry.path().string(), o);
+      EXPECT_FALSE(d.processes.empty()) << entry.path();
+    }) << entry.path();
+  }
+  EXPECT_GE(files, 1);
 }
 
 }  // namespace

@@ -356,4 +356,20 @@ processes:
   EXPECT_EQ(status->shell_code(), 0) << slurp(output_);
 }
 
+TEST_F(LaunchTest, ShippedLatencyDeploymentRunsToTheEnd) {
+#ifndef FZM_HAVE_LATENCY_BENCH
+  GTEST_SKIP() << "fzm-bench-latency is not built (FZM_BUILD_BENCHMARKS=OFF)";
+#endif
+  // Short runs: the file takes its counts from the environment.
+  ::setenv("FZM_LATENCY_COUNT", "200", 1);
+  ::setenv("FZM_LATENCY_WARMUP", "20", 1);
+  auto& launcher = launch(fs::path(FZM_SOURCE_DIR) / "deploy" / "latency.yaml");
+  const auto status = launcher.wait_for(60s);
+  ASSERT_TRUE(status.has_value()) << slurp(output_);
+  // ping is required and exits 0 after measuring: the launch ends with 0.
+  EXPECT_EQ(status->shell_code(), 0) << slurp(output_);
+  const std::string out = slurp(output_);
+  EXPECT_NE(out.find("[ping] | 64 B payload           |     200 |"), std::string::npos) << out;
+}
+
 }  // namespace
