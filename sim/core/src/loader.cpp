@@ -551,6 +551,34 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
     sc.end.end_on_collision = e.opt<bool>("end_on_collision", false);
     e.finish();
   }
+  for_each_item(m, "starts", [&](Map& st) {
+    // Start states that differ from the world file's.
+    if (st.has("robot")) {
+      const auto id = st.req<std::string>("robot");
+      auto it = std::find_if(sc.world.robots.begin(), sc.world.robots.end(),
+                             [&](const RobotSpec& r) { return r.id == id; });
+      if (it == sc.world.robots.end())
+        st.fail(st.node()["robot"], st.field("robot"), "unknown robot '" + id + "'");
+      it->start = st.req<Pose2>("pose");
+    } else if (st.has("arm")) {
+      const auto id = st.req<std::string>("arm");
+      auto it = std::find_if(sc.world.arms.begin(), sc.world.arms.end(),
+                             [&](const ArmSpec& a) { return a.id == id; });
+      if (it == sc.world.arms.end()) st.fail(st.node()["arm"], st.field("arm"), "unknown arm '" + id + "'");
+      const auto deg = st.req<std::vector<double>>("joints_deg");
+      if (deg.size() != it->links_m.size())
+        st.fail(st.node()["joints_deg"], st.field("joints_deg"), "needs one angle per joint");
+      for (std::size_t j = 0; j < deg.size(); ++j) {
+        it->start_rad[j] = deg2rad(deg[j]);
+        if (it->start_rad[j] < it->joint_min_rad[j] || it->start_rad[j] > it->joint_max_rad[j]) {
+          st.fail(st.node()["joints_deg"], st.field("joints_deg"),
+                  "joint " + std::to_string(j + 1) + " outside its limits");
+        }
+      }
+    } else {
+      st.fail(st.node(), st.path(), "a start names a robot (with pose) or an arm (with joints_deg)");
+    }
+  });
   for_each_item(m, "processes", [&](Map& p) {
     ProcessRef ref;
     ref.name = p.req<std::string>("name");

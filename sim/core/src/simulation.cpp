@@ -285,6 +285,16 @@ bool Simulation::command_arm(std::size_t arm, const JointInput& cmd) {
   return arms_.at(arm).command(cmd, time_s());
 }
 
+void Simulation::place_robot(std::size_t robot, const Pose2& pose) {
+  robots_.at(robot).set_pose(pose);
+  model_->move(robot_bodies_[robot], pose);
+}
+
+void Simulation::place_arm(std::size_t arm, const std::vector<double>& joints_rad) {
+  arms_.at(arm).set_position(joints_rad);
+  link_scans_key_.at(arm).reset();
+}
+
 void Simulation::place_moving_obstacles() {
   const double t = time_s();
   for (const auto& m : scenario_.world.moving_obstacles) {

@@ -77,7 +77,7 @@ struct WorldModel::Entry {
 
 struct WorldModel::Fcl {
   fcl::DynamicAABBTreeCollisionManagerd manager;
-  fcl::DistanceRequestd request{true, true};
+  fcl::DistanceRequestd request{true, false};
 };
 
 WorldModel::WorldModel(double resolution_m, double octree_top_m)
@@ -252,6 +252,39 @@ void WorldModel::cast_ring(Vec2 centre, double ring_radius_m, double z_m, double
 
 namespace {
 
+// Distance between two objects with nearest points, by GJK; when they
+// overlap, the penetration depth comes from a contact query instead (FCL's
+// signed-distance EPA can assert on deep, degenerate overlaps).
+struct Distance {
+  double value;  // < 0 when penetrating: minus the depth (0 if unknown)
+  Vec2 on_first;
+  Vec2 on_second;
+};
+Distance signed_distance(const fcl::CollisionObjectd* a, const fcl::CollisionObjectd* b,
+                         const fcl::DistanceRequestd& request) {
+  fcl::DistanceResultd result;
+  fcl::distance(a, b, request, result);
+  if (result.min_distance >= 0.0) {
+    return {result.min_distance, v2(result.nearest_points[0]), v2(result.nearest_points[1])};
+  }
+  // Where they meet, failing better: the centre of their AABBs' overlap.
+  const auto& ba = a->getAABB();
+  const auto& bb = b->getAABB();
+  const Vec2 mid{0.5 * (std::max(ba.min_.x(), bb.min_.x()) + std::min(ba.max_.x(), bb.max_.x())),
+                 0.5 * (std::max(ba.min_.y(), bb.min_.y()) + std::min(ba.max_.y(), bb.max_.y()))};
+  fcl::CollisionRequestd creq(1, true);
+  fcl::CollisionResultd cres;
+  try {
+    if (fcl::collide(a, b, creq, cres) > 0 && cres.numContacts() > 0) {
+      const auto& c = cres.getContact(0);
+      return {-std::abs(c.penetration_depth), v2(c.pos), v2(c.pos)};
+    }
+  } catch (const std::exception&) {
+    // depth unknown: touching
+  }
+  return {0.0, mid, mid};
+}
+
 struct ContactQuery {
   const fcl::CollisionObjectd* self;
   const fcl::DistanceRequestd* request;
@@ -262,12 +295,10 @@ bool contact_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void
   auto* q = static_cast<ContactQuery*>(data);
   fcl::CollisionObjectd* other = o1 == q->self ? o2 : o1;
   if (other == q->self) return false;
-  fcl::DistanceResultd result;
-  fcl::distance(q->self, other, *q->request, result);
-  if (result.min_distance < kContactTolerance_m) {
+  const Distance d = signed_distance(q->self, other, *q->request);
+  if (d.value < kContactTolerance_m) {
     const auto* body = static_cast<const Body*>(other->getUserData());
-    q->out->push_back({body->name, result.min_distance,
-                       (v2(result.nearest_points[0]) + v2(result.nearest_points[1])) * 0.5});
+    q->out->push_back({body->name, d.value, (d.on_first + d.on_second) * 0.5});
   }
   return false;
 }

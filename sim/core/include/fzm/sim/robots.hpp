@@ -84,6 +84,7 @@ class Arm {
   // theta += w dt, stopped at the joint limits. tau holds while the last
   // command is valid, then drops to 0.
   void integrate(double now_s, double dt_s);
+  void set_position(const std::vector<double>& q) { q_ = q; }
   // The joint positions in the world: base, then the end of each link.
   std::vector<Vec2> joint_points() const;
 

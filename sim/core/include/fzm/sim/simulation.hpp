@@ -102,6 +102,12 @@ class Simulation {
   bool command_robot(std::size_t robot, const DriveInput& cmd);
   bool command_arm(std::size_t arm, const JointInput& cmd);
 
+  // Puts a robot somewhere without integrating (scenario tools and tests:
+  // e.g. probing which poses are free). Collisions are checked at the next advance().
+  void place_robot(std::size_t robot, const Pose2& pose);
+  // Sets an arm's joints likewise.
+  void place_arm(std::size_t arm, const std::vector<double>& joints_rad);
+
   // Integrates one step; returns the collision events that began.
   std::vector<CollisionEventData> advance();
 

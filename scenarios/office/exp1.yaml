@@ -1,0 +1,16 @@
+# Experiment 1 of §5.3: from corridor C1 to the desk in R2. Expected plan:
+# follow-corridor C1 to J1, traverse-junction J1, follow-corridor C2 to D4,
+# get-close-to D4, cross D4, traverse-room R2, get-close-to desk.
+name: office_exp1
+description: C1 -> R2/desk through J1, C2 and D4
+world: world.yaml
+clock: {dt_s: 0.05, mode: lockstep}
+end: {step_limit: 12000}
+processes:
+  - {name: planner, args: ["--map", "map.yaml"]}
+  - {name: navigator}
+lockstep: {robots: [r1]}
+starts:
+  - {robot: r1, pose: {x: 7, y: 1.0, theta_deg: 90}}
+goals:
+  - {robot: r1, place: R2/desk, tolerance_m: 0.5}

@@ -1,0 +1,16 @@
+# Experiment 2 of §5.3: from R1 to a position in corridor C1. Expected plan:
+# traverse-room R1, get-close-to D1, cross D1, traverse-junction J1,
+# follow-corridor C1, get-close-to the goal position.
+name: office_exp2
+description: R1 -> C1 (c1_goal) through D1 and J1
+world: world.yaml
+clock: {dt_s: 0.05, mode: lockstep}
+end: {step_limit: 12000}
+processes:
+  - {name: planner, args: ["--map", "map.yaml"]}
+  - {name: navigator}
+lockstep: {robots: [r1]}
+starts:
+  - {robot: r1, pose: {x: 2.5, y: 13, theta_deg: 0}}
+goals:
+  - {robot: r1, place: C1/c1_goal, tolerance_m: 0.5}

@@ -1,0 +1,33 @@
+# Robuter III, local scenario (b): a partition across the hall with a
+# 1.6 m passage off the straight line (robot 0.7 m wide), and a post
+# behind the passage.
+name: robuter_b
+description: Robuter III, narrow passage in a partition
+world:
+  name: robuter_b
+  resolution_m: 0.05
+  walls:                         # a 12 x 10 m hall
+    - {id: south, from: [0, 0], to: [12, 0]}
+    - {id: north, from: [0, 10], to: [12, 10]}
+    - {id: west, from: [0, 0], to: [0, 10]}
+    - {id: east, from: [12, 0], to: [12, 10]}
+  robots:
+    - id: r1                     # Robuter III-like omnidirectional platform
+      start: {x: 1.5, y: 5, theta_deg: 0}
+      radius_m: 0.35
+      height_m: 0.6
+      max_speed_mps: 0.6
+      max_accel_mps2: 0.5
+      max_turn_rate_dps: 90
+      sensors: {count: 16, fov_deg: 360, max_range_m: 5.0, min_range_m: 0.02, height_m: 0.3}
+  obstacles:
+    - {id: partition_south, shape: box, size: [0.3, 5.2], height_m: 1.0, pose: {x: 6, y: 2.6}}
+    - {id: partition_north, shape: box, size: [0.3, 3.2], height_m: 1.0, pose: {x: 6, y: 8.4}}
+    - {id: post, shape: cylinder, radius_m: 0.25, height_m: 1.0, pose: {x: 8, y: 5.2}}
+clock: {dt_s: 0.05, mode: lockstep}
+end: {step_limit: 6000}
+processes:
+  - {name: navigator}
+lockstep: {robots: [r1]}
+goals:
+  - {robot: r1, position: [10.5, 5], tolerance_m: 0.3, max_speed_mps: 0.6}

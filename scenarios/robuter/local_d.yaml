@@ -1,0 +1,35 @@
+# Robuter III, local scenario (d): moving obstacles — one crossing the
+# straight path back and forth, one coming head-on along it — and a box.
+name: robuter_d
+description: Robuter III, moving obstacles crossing and approaching
+world:
+  name: robuter_d
+  resolution_m: 0.05
+  walls:                         # a 12 x 10 m hall
+    - {id: south, from: [0, 0], to: [12, 0]}
+    - {id: north, from: [0, 10], to: [12, 10]}
+    - {id: west, from: [0, 0], to: [0, 10]}
+    - {id: east, from: [12, 0], to: [12, 10]}
+  robots:
+    - id: r1                     # Robuter III-like omnidirectional platform
+      start: {x: 1.5, y: 5, theta_deg: 0}
+      radius_m: 0.35
+      height_m: 0.6
+      max_speed_mps: 0.6
+      max_accel_mps2: 0.5
+      max_turn_rate_dps: 90
+      sensors: {count: 16, fov_deg: 360, max_range_m: 5.0, min_range_m: 0.02, height_m: 0.3}
+  obstacles:
+    - {id: box, shape: box, size: [0.8, 0.8], height_m: 0.8, pose: {x: 3.5, y: 4.2}}
+  moving_obstacles:
+    - {id: crosser, shape: cylinder, radius_m: 0.3, height_m: 0.8, path: [[6, 1.5], [6, 8.5]], speed_mps: 0.3,
+       loop: true}
+    - {id: walker, shape: cylinder, radius_m: 0.25, height_m: 0.8, path: [[10.5, 5.6], [2.5, 5.6]], speed_mps: 0.2,
+       start_delay_s: 5}
+clock: {dt_s: 0.05, mode: lockstep}
+end: {step_limit: 6000}
+processes:
+  - {name: navigator}
+lockstep: {robots: [r1]}
+goals:
+  - {robot: r1, position: [10.5, 5], tolerance_m: 0.3, max_speed_mps: 0.6}
