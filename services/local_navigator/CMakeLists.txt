@@ -1,0 +1,19 @@
+# fzm-navigator: the mobile local navigator (chapter §4.1-4.2).
+#   fzm_navigator_core  no DDS: scan reduction, the two fuzzy controllers,
+#                       behaviours (fuzzy seek, wall-following escape), stuck
+#                       detection, parameters
+#   fzm_navigator_node  the DDS edge: keyed topics in, commands and status out
+fzm_library(fzm_navigator_core INSTALL
+  SOURCES src/core/scan.cpp src/core/params.cpp src/core/controllers.cpp src/core/behavior.cpp
+          src/core/navigator.cpp
+  PUBLIC_LIBS fzm_fuzzy
+  PRIVATE_LIBS yaml-cpp)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/node.cpp)
+  fzm_library(fzm_navigator_node INSTALL
+    SOURCES src/dds/node.cpp src/dds/service.cpp
+    PUBLIC_LIBS fzm_navigator_core fzm_app)
+  target_compile_definitions(fzm_navigator_node PRIVATE
+    FZM_NAVIGATOR_DEFAULT_PARAMS="${PROJECT_SOURCE_DIR}/config/navigator.yaml")
+  fzm_executable(fzm-navigator SOURCES main.cpp LIBS fzm_navigator_node)
+endif()

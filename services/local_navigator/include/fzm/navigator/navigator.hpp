@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// One robot's local navigator: per step, the scan reduced to the nearest
+/// obstacle, the goal reduced to (d_g, theta), the active behaviour's motion,
+/// the navigator's limits, arrival, stuck detection and the escape switch.
+/// No DDS: the node (src/dds) converts messages to these structs.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "fzm/navigator/behavior.hpp"
+#include "fzm/navigator/controllers.hpp"
+#include "fzm/navigator/params.hpp"
+#include "fzm/navigator/progress.hpp"
+#include "fzm/navigator/scan.hpp"
+
+namespace fzm::navigator {
+
+/// Mirrors fzm::msg::NavState (same order; the node converts).
+enum class NavState { kIdle, kMoving, kArrived, kStuck, kEscaping, kStopped };
+std::string_view to_string(NavState state) noexcept;
+
+/// A step's inputs: robot state and scan of the same step.
+struct StepInput {
+  std::uint64_t step = 0;
+  double time_s = 0.0;  ///< simulated time
+  double x_m = 0.0, y_m = 0.0, heading_rad = 0.0, speed_mps = 0.0;
+  ScanView scan;
+};
+
+struct Goal {
+  std::uint32_t id = 0;
+  double x_m = 0.0, y_m = 0.0;
+  double tolerance_m = 0.0;    ///< <= 0: the navigator's arrival_tolerance_m
+  double max_speed_mps = 0.0;  ///< <= 0: the navigator's default_max_speed_mps
+  bool stop_at_goal = true;
+};
+
+struct StepOutput {
+  double delta_heading_rad = 0.0;  ///< CCW positive, within max_delta_heading_rad
+  double delta_speed_mps = 0.0;    ///< within max_delta_speed_mps; speed kept in [0, max speed]
+  NavState state = NavState::kIdle;
+  std::uint32_t goal_id = 0;
+  double distance_to_goal_m = 0.0;  ///< 0 without a goal
+  double nearest_obstacle_m = 0.0;  ///< +inf when nothing in the scan cylinder
+  double theta_rad = 0.0;           ///< alpha - beta (diagnostics)
+  double obstacle_angle_rad = 0.0;  ///< gamma (diagnostics)
+};
+
+/// Splits the ring once per geometry into the front sector the velocity
+/// controller looks at; reduces a scan to both nearest obstacles in one pass.
+class ScanReducer {
+ public:
+  ScanReducer(double radius_m, double front_sector_rad)
+      : radius_(radius_m), half_front_(front_sector_rad / 2) {}
+  struct Result {
+    NearestObstacle all;    ///< whole cylinder
+    NearestObstacle front;  ///< cylinder within the front sector
+  };
+  /// Allocation-free unless the ring's geometry changed since the last call.
+  Result reduce(const ScanView& scan);
+
+ private:
+  void prepare(const ScanView& scan);
+  double radius_, half_front_;
+  double cached_min_ = 0.0, cached_inc_ = 0.0;
+  std::size_t cached_n_ = 0;
+  std::vector<double> angle_;         // wrapped beam angles
+  std::vector<unsigned char> front_;  // beam inside the front sector
+};
+
+class Navigator {
+ public:
+  /// Builds the behaviours named by `params` from `registry`. Throws
+  /// ParamError for unknown behaviour ids.
+  Navigator(const NavigatorParams& params, const ControllerSet& controllers,
+            const BehaviorRegistry& registry = default_registry());
+
+  /// A new goal (or the same goal again: ignored when id and position match).
+  void set_goal(const Goal& goal);
+  /// Cancels the goal: the robot brakes, state idle.
+  void clear_goal();
+  const std::optional<Goal>& goal() const noexcept { return goal_; }
+
+  /// One step. Never throws; allocation-free in the steady state.
+  StepOutput step(const StepInput& in) noexcept;
+
+  /// The command and status for a step whose inputs are unusable or late:
+  /// brake, no turn, state stopped.
+  StepOutput stop(double speed_mps) const noexcept;
+
+  NavState state() const noexcept { return state_; }
+  const NavigatorParams& params() const noexcept { return params_; }
+  std::string_view active_behavior() const noexcept;
+
+ private:
+  double brake(double speed_mps) const noexcept;
+  StepOutput finish(StepOutput out, const Motion& m, double speed, double max_speed) const noexcept;
+
+  const NavigatorParams params_;
+  ScanReducer reducer_;
+  std::unique_ptr<Behavior> seek_;
+  std::unique_ptr<Behavior> escape_;  // null when the switch is off
+  ProgressMonitor progress_;
+  std::optional<Goal> goal_;
+  bool goal_started_ = false;  // progress monitor reset for this goal
+  bool arrived_ = false;       // latched per goal
+  bool escaping_ = false;
+  double escape_started_s_ = 0.0;
+  NavState state_ = NavState::kIdle;
+};
+
+}  // namespace fzm::navigator

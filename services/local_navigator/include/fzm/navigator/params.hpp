@@ -1,0 +1,117 @@
+#pragma once
+/// @file
+/// The navigator's parameters: one struct, defaults here, validated when
+/// loaded from its YAML file (config/navigator.yaml documents every field).
+/// The core receives an immutable copy.
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace fzm::navigator {
+
+/// A parameter file that cannot be used. what() is "file:line: field: problem"
+/// (line omitted when unknown).
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string file, int line, std::string field, const std::string& problem);
+  const std::string& file() const noexcept { return file_; }
+  int line() const noexcept { return line_; }
+  const std::string& field() const noexcept { return field_; }
+  const std::string& problem() const noexcept { return problem_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string field_;
+  std::string problem_;
+};
+
+enum class AngleUnit { kRadians, kDegrees };
+
+/// How the steering controller file's inputs and output map onto the
+/// navigator's quantities (names as the controller file declares them).
+struct SteeringBinding {
+  std::filesystem::path file;  ///< absolute once loaded (relative paths resolve from the parameter file)
+  std::string distance_input = "distance";              ///< d_j, metres
+  std::string goal_angle_input = "goal_angle";          ///< theta_j = alpha_j - beta_j
+  std::string obstacle_angle_input = "obstacle_angle";  ///< gamma_j
+  std::string output = "steering";                      ///< delta_theta_j, CCW positive
+  AngleUnit angle_unit = AngleUnit::kDegrees;           ///< of theta, gamma and delta_theta in the file
+};
+
+struct VelocityBinding {
+  std::filesystem::path file;
+  std::string distance_input = "distance";            ///< d_j, metres
+  std::string goal_distance_input = "goal_distance";  ///< d_gj, metres
+  std::string output = "acceleration";                ///< delta_v_j
+  double output_scale = 1.0;                          ///< file output units -> m/s of speed change per step
+  /// Full width of the frontal sector whose nearest obstacle feeds the
+  /// velocity controller's d_j (docs/navigator.md, "choices"); 360 = the
+  /// whole scan cylinder, as the chapter.
+  double obstacle_sector_deg = 180.0;
+};
+
+enum class SpeedMode {
+  kFuzzy,     ///< steering + velocity controllers (Fig. 9 (b))
+  kConstant,  ///< steering only, constant cruise speed (Fig. 9 (a))
+};
+
+struct StuckParams {
+  double window_s = 8.0;         ///< no progress for this long (simulated time) -> stuck
+  double min_progress_m = 0.25;  ///< progress = best distance to goal improving by this much
+};
+
+struct EscapeParams {
+  bool enabled = false;
+  std::string behavior = "wall_follow";  ///< registry id (behavior.hpp)
+  int side = +1;  ///< +1 keep the wall on the left, -1 on the right; alternates on each give-up
+  double wall_distance_m = 0.4;  ///< clearance to keep from the followed obstacle
+  double speed_mps = 0.25;
+  double gain_per_m = 1.5;       ///< heading correction per metre of clearance error (rad/m)
+  double follow_radius_m = 1.5;  ///< beyond this the wall is lost: arc towards the wall's side
+  double leave_margin_m = 0.3;   ///< leave when closer to the goal than where it got stuck by this much
+  double max_duration_s = 90.0;  ///< give up (state stuck) after this long
+};
+
+struct NavigatorParams {
+  std::string source;  ///< the file it came from ("<defaults>" otherwise)
+  SteeringBinding steering;
+  VelocityBinding velocity;
+  std::string seek_behavior = "fuzzy";
+  SpeedMode speed_mode = SpeedMode::kFuzzy;
+  double constant_speed_mps = 0.3;  ///< kConstant: cruise speed (capped by the goal's max speed)
+  double scan_radius_m = 1.5;       ///< radius of the scan cylinder (clearance from the sensor ring)
+  /// d_j fed when nothing is inside the scan cylinder; unset: the upper end
+  /// of the controllers' distance universe ("far").
+  std::optional<double> no_obstacle_distance_m;
+  double no_obstacle_angle_rad = 1.5707963267948966;  ///< gamma fed then ("far_left", as Table 2)
+  double arrival_tolerance_m = 0.2;                   ///< when the goal's own tolerance is <= 0
+  double default_max_speed_mps = 0.5;                 ///< when the goal's max speed is <= 0
+  double creep_speed_mps =
+      0.05;  ///< kFuzzy: floor on speed while the goal is not reached and the front is free
+  double creep_clearance_m = 0.3;      ///< front clearance needed to creep
+  double max_delta_heading_rad = 0.5;  ///< per step, before the robot's own limits
+  double max_delta_speed_mps = 0.1;    ///< per step, before the robot's own limits
+  double input_deadline_s = 0.5;       ///< wall clock: a step's inputs must complete within this
+  double command_valid_for_s = 0.5;    ///< DriveCommand.valid_for_s
+  StuckParams stuck;
+  EscapeParams escape;
+};
+
+/// Reads and validates a parameter file. Throws ParamError.
+NavigatorParams load_params(const std::filesystem::path& path);
+/// `text` parsed as if it were the file `name`; relative controller paths
+/// resolve from `base_dir`.
+NavigatorParams parse_params(std::string_view text, const std::string& name,
+                             const std::filesystem::path& base_dir);
+/// Checks ranges and consistency; throws ParamError naming the field.
+void validate(const NavigatorParams& params);
+
+std::string_view to_string(SpeedMode mode) noexcept;
+/// "fuzzy"/"steering_velocity" or "constant"/"steering_only"; nullopt otherwise.
+std::optional<SpeedMode> parse_speed_mode(std::string_view text) noexcept;
+
+}  // namespace fzm::navigator

@@ -1,0 +1,228 @@
+#include "fzm/navigator/navigator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fzm/navigator/conventions.hpp"
+
+namespace fzm::navigator {
+
+std::string_view to_string(NavState state) noexcept {
+  switch (state) {
+    case NavState::kIdle:
+      return "idle";
+    case NavState::kMoving:
+      return "moving";
+    case NavState::kArrived:
+      return "arrived";
+    case NavState::kStuck:
+      return "stuck";
+    case NavState::kEscaping:
+      return "escaping";
+    case NavState::kStopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+// -------------------------------------------------------------- ScanReducer
+
+void ScanReducer::prepare(const ScanView& scan) {
+  const std::size_t n = scan.ranges_m.size();
+  angle_.resize(n);
+  front_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    angle_[i] = wrap_angle(scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad);
+    front_[i] = std::abs(angle_[i]) <= half_front_ + 1e-12 ? 1 : 0;
+  }
+  cached_n_ = n;
+  cached_min_ = scan.angle_min_rad;
+  cached_inc_ = scan.angle_increment_rad;
+}
+
+ScanReducer::Result ScanReducer::reduce(const ScanView& scan) {
+  const std::size_t n = scan.ranges_m.size();
+  if (n != cached_n_ || scan.angle_min_rad != cached_min_ || scan.angle_increment_rad != cached_inc_) {
+    prepare(scan);
+  }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double best_all = kInf, best_front = kInf;
+  std::size_t i_all = n, i_front = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = usable_range(scan.ranges_m[i], scan.range_min_m);
+    if (r < best_all) {
+      best_all = r;
+      i_all = i;
+    }
+    if (front_[i] && r < best_front) {
+      best_front = r;
+      i_front = i;
+    }
+  }
+  Result out;
+  if (i_all < n && best_all <= radius_) out.all = {true, best_all, angle_[i_all], i_all};
+  if (i_front < n && best_front <= radius_) out.front = {true, best_front, angle_[i_front], i_front};
+  return out;
+}
+
+// ---------------------------------------------------------------- Navigator
+
+Navigator::Navigator(const NavigatorParams& params, const ControllerSet& controllers,
+                     const BehaviorRegistry& registry)
+    : params_(params),
+      reducer_(params.scan_radius_m, deg2rad(params.velocity.obstacle_sector_deg)),
+      progress_(params.stuck) {
+  const BehaviorContext context{params_, controllers};
+  seek_ = registry.create(params_.seek_behavior, context, "behaviors.seek");
+  if (params_.escape.enabled) escape_ = registry.create(params_.escape.behavior, context, "behaviors.escape");
+}
+
+std::string_view Navigator::active_behavior() const noexcept {
+  return escaping_ && escape_ ? escape_->type() : seek_->type();
+}
+
+void Navigator::set_goal(const Goal& goal) {
+  if (goal_ && goal_->id == goal.id && goal_->x_m == goal.x_m && goal_->y_m == goal.y_m) {
+    goal_ = goal;  // limits may change without restarting the goal
+    return;
+  }
+  clear_goal();
+  goal_ = goal;
+}
+
+void Navigator::clear_goal() {
+  if (escaping_ && escape_) escape_->deactivate();
+  goal_.reset();
+  goal_started_ = false;
+  arrived_ = false;
+  escaping_ = false;
+}
+
+double Navigator::brake(double speed_mps) const noexcept {
+  if (!std::isfinite(speed_mps)) return 0.0;
+  return -std::clamp(speed_mps, -params_.max_delta_speed_mps, params_.max_delta_speed_mps);
+}
+
+StepOutput Navigator::stop(double speed_mps) const noexcept {
+  StepOutput out;
+  out.delta_heading_rad = 0.0;
+  out.delta_speed_mps = brake(speed_mps);
+  out.state = NavState::kStopped;
+  out.goal_id = goal_ ? goal_->id : 0;
+  out.nearest_obstacle_m = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+StepOutput Navigator::finish(StepOutput out, const Motion& m, double speed, double max_speed) const noexcept {
+  const double dh = std::isfinite(m.delta_heading_rad) ? m.delta_heading_rad : 0.0;
+  out.delta_heading_rad = std::clamp(dh, -params_.max_delta_heading_rad, params_.max_delta_heading_rad);
+  if (!std::isfinite(m.delta_speed_mps)) {
+    out.delta_speed_mps = brake(speed);
+    return out;
+  }
+  // Keep the speed in [0, max_speed] (no backing up: the scan ring is the
+  // only sensor and the controllers reason about the direction of travel).
+  double dv = std::clamp(m.delta_speed_mps, -speed, std::max(max_speed - speed, -speed));
+  out.delta_speed_mps = std::clamp(dv, -params_.max_delta_speed_mps, params_.max_delta_speed_mps);
+  return out;
+}
+
+StepOutput Navigator::step(const StepInput& in) noexcept {
+  const bool finite_state = std::isfinite(in.x_m) && std::isfinite(in.y_m) && std::isfinite(in.heading_rad) &&
+                            std::isfinite(in.speed_mps) && std::isfinite(in.time_s);
+  if (!finite_state || check_scan(in.scan) != ScanProblem::kNone) {
+    state_ = NavState::kStopped;
+    return stop(finite_state ? in.speed_mps : 0.0);
+  }
+  const ScanReducer::Result near = reducer_.reduce(in.scan);
+  StepOutput out;
+  out.nearest_obstacle_m = near.all.detected ? near.all.distance_m : std::numeric_limits<double>::infinity();
+  out.obstacle_angle_rad = near.all.angle_rad;
+  if (!goal_) {
+    state_ = NavState::kIdle;
+    out.state = state_;
+    out.delta_speed_mps = brake(in.speed_mps);
+    return out;
+  }
+  const Goal& g = *goal_;
+  out.goal_id = g.id;
+
+  Perception p;
+  p.time_s = in.time_s;
+  p.x_m = in.x_m;
+  p.y_m = in.y_m;
+  p.heading_rad = in.heading_rad;
+  p.speed_mps = in.speed_mps;
+  p.scan = &in.scan;
+  p.nearest = near.all;
+  p.nearest_front = near.front;
+  p.goal_x_m = g.x_m;
+  p.goal_y_m = g.y_m;
+  const double dx = g.x_m - in.x_m, dy = g.y_m - in.y_m;
+  p.goal_distance_m = std::hypot(dx, dy);
+  p.theta_rad = goal_angle(in.heading_rad, std::atan2(dy, dx));
+  p.max_speed_mps = g.max_speed_mps > 0.0 ? g.max_speed_mps : params_.default_max_speed_mps;
+  const double tolerance = g.tolerance_m > 0.0 ? g.tolerance_m : params_.arrival_tolerance_m;
+  out.distance_to_goal_m = p.goal_distance_m;
+  out.theta_rad = p.theta_rad;
+
+  if (!goal_started_) {
+    progress_.reset(in.time_s, p.goal_distance_m);
+    seek_->activate(p);
+    goal_started_ = true;
+  }
+  if (!arrived_ && p.goal_distance_m <= tolerance) {
+    arrived_ = true;  // latched until the next goal
+    if (escaping_) {
+      escape_->deactivate();
+      escaping_ = false;
+    }
+  }
+  if (arrived_) {
+    state_ = NavState::kArrived;
+    out.state = state_;
+    if (g.stop_at_goal) {
+      out.delta_speed_mps = brake(in.speed_mps);
+      return out;
+    }
+    return finish(out, seek_->compute(p), in.speed_mps, p.max_speed_mps);
+  }
+
+  bool gave_up = false;
+  if (escaping_) {
+    if (escape_->done(p)) {
+      escape_->deactivate();
+      escaping_ = false;
+      progress_.reset(in.time_s, p.goal_distance_m);
+      seek_->activate(p);
+    } else if (in.time_s - escape_started_s_ >= params_.escape.max_duration_s) {
+      escape_->gave_up();
+      escape_->deactivate();
+      escaping_ = false;
+      gave_up = true;
+      progress_.reset(in.time_s, p.goal_distance_m);
+      seek_->activate(p);
+    } else {
+      state_ = NavState::kEscaping;
+      out.state = state_;
+      return finish(out, escape_->compute(p), in.speed_mps, p.max_speed_mps);
+    }
+  }
+
+  const bool stuck = progress_.update(in.time_s, p.goal_distance_m);
+  if (stuck && escape_) {
+    seek_->deactivate();
+    escape_->activate(p);
+    escaping_ = true;
+    escape_started_s_ = in.time_s;
+    state_ = NavState::kEscaping;
+    out.state = state_;
+    return finish(out, escape_->compute(p), in.speed_mps, p.max_speed_mps);
+  }
+  state_ = stuck || gave_up ? NavState::kStuck : NavState::kMoving;
+  out.state = state_;
+  return finish(out, seek_->compute(p), in.speed_mps, p.max_speed_mps);
+}
+
+}  // namespace fzm::navigator

@@ -1,0 +1,131 @@
+// The parameter file: fields, defaults, relative paths, and errors that
+// name the file, the line and the field.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "fzm/navigator/conventions.hpp"
+#include "fzm/navigator/params.hpp"
+
+namespace fzm::navigator {
+namespace {
+
+const char* kMinimal = R"(steering:
+  file: controllers/s.yaml
+velocity:
+  file: /abs/v.yaml
+)";
+
+TEST(NavParams, MinimalFileTakesDefaults) {
+  const NavigatorParams p = parse_params(kMinimal, "nav.yaml", "/etc/fzm");
+  EXPECT_EQ(p.source, "nav.yaml");
+  EXPECT_EQ(p.steering.file, "/etc/fzm/controllers/s.yaml");
+  EXPECT_EQ(p.velocity.file, "/abs/v.yaml");
+  const NavigatorParams d;
+  EXPECT_EQ(p.scan_radius_m, d.scan_radius_m);
+  EXPECT_EQ(p.speed_mode, SpeedMode::kFuzzy);
+  EXPECT_FALSE(p.escape.enabled);
+  EXPECT_FALSE(p.no_obstacle_distance_m.has_value());
+}
+
+TEST(NavParams, EveryField) {
+  const char* text = R"(steering:
+  file: s.yaml
+  inputs: {distance: d, goal_angle: th, obstacle_angle: ga}
+  output: dtheta
+  angle_unit: rad
+velocity:
+  file: v.yaml
+  inputs: {distance: d, goal_distance: dg}
+  output: dv
+  output_scale: 0.05
+  obstacle_sector_deg: 120
+behaviors: {seek: fuzzy, escape: wall_follow}
+speed_mode: steering_only
+constant_speed_mps: 0.4
+scan_radius_m: 2.0
+no_obstacle: {distance_m: 3.5, angle_deg: -90}
+arrival_tolerance_m: 0.25
+default_max_speed_mps: 0.6
+creep_speed_mps: 0.02
+creep_clearance_m: 0.4
+max_delta_heading_deg: 45
+max_delta_speed_mps: 0.08
+input_deadline_s: 0.3
+command_valid_for_s: 0.4
+stuck: {window_s: 6, min_progress_m: 0.2}
+escape:
+  enabled: true
+  side: right
+  wall_distance_m: 0.5
+  speed_mps: 0.2
+  gain_per_m: 2
+  follow_radius_m: 1.2
+  leave_margin_m: 0.4
+  max_duration_s: 50
+)";
+  const NavigatorParams p = parse_params(text, "all.yaml", "/x");
+  EXPECT_EQ(p.steering.goal_angle_input, "th");
+  EXPECT_EQ(p.steering.obstacle_angle_input, "ga");
+  EXPECT_EQ(p.steering.output, "dtheta");
+  EXPECT_EQ(p.steering.angle_unit, AngleUnit::kRadians);
+  EXPECT_EQ(p.velocity.goal_distance_input, "dg");
+  EXPECT_DOUBLE_EQ(p.velocity.output_scale, 0.05);
+  EXPECT_DOUBLE_EQ(p.velocity.obstacle_sector_deg, 120);
+  EXPECT_EQ(p.speed_mode, SpeedMode::kConstant);
+  EXPECT_DOUBLE_EQ(p.constant_speed_mps, 0.4);
+  EXPECT_DOUBLE_EQ(*p.no_obstacle_distance_m, 3.5);
+  EXPECT_DOUBLE_EQ(p.no_obstacle_angle_rad, deg2rad(-90));
+  EXPECT_DOUBLE_EQ(p.max_delta_heading_rad, deg2rad(45));
+  EXPECT_DOUBLE_EQ(p.stuck.window_s, 6);
+  EXPECT_TRUE(p.escape.enabled);
+  EXPECT_EQ(p.escape.side, -1);
+  EXPECT_DOUBLE_EQ(p.escape.follow_radius_m, 1.2);
+  EXPECT_DOUBLE_EQ(p.escape.max_duration_s, 50);
+}
+
+void expect_error(const std::string& text, const std::string& field, int line, const std::string& words) {
+  try {
+    parse_params(text, "bad.yaml", "/x");
+    FAIL() << "accepted:\n" << text;
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("bad.yaml", 0), 0u) << e.what();
+  }
+}
+
+TEST(NavParams, ErrorsNameFileLineAndField) {
+  const std::string base = kMinimal;
+  expect_error(base + "scan_radus_m: 1\n", "scan_radus_m", 5, "unknown key");
+  expect_error(base + "escape:\n  enabled: maybe\n", "escape.enabled", 6, "true or false");
+  expect_error(base + "speed_mode: fast\n", "speed_mode", 5, "steering_only");
+  expect_error(base + "scan_radius_m: one\n", "scan_radius_m", 5, "not a finite number");
+  expect_error(base + "scan_radius_m: -1\n", "scan_radius_m", 5, "must be > 0");
+  expect_error(base + "stuck:\n  window_s: 0\n", "stuck.window_s", 6, "must be > 0");
+  expect_error(base + "escape: {side: up}\n", "escape.side", 5, "left or right");
+  expect_error(base + "steering:\n  file: a\n", "steering", 5, "duplicate key");
+  expect_error("velocity:\n  file: v.yaml\n", "steering.file", 0, "missing");
+  expect_error("steering: [1, 2\n", "", 2, "");
+}
+
+TEST(NavParams, MissingFileNamed) {
+  try {
+    load_params("/nonexistent/navigator.yaml");
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/navigator.yaml: cannot open"), std::string::npos);
+  }
+}
+
+TEST(NavParams, SpeedModeNames) {
+  EXPECT_EQ(parse_speed_mode("steering_only"), SpeedMode::kConstant);
+  EXPECT_EQ(parse_speed_mode("steering_velocity"), SpeedMode::kFuzzy);
+  EXPECT_FALSE(parse_speed_mode("both").has_value());
+  EXPECT_EQ(to_string(SpeedMode::kConstant), "steering_only");
+}
+
+}  // namespace
+}  // namespace fzm::navigator
