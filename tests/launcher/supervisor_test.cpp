@@ -269,6 +269,12 @@ TEST_F(SupervisorTest, HeartbeatsAreMatchedByPid) {
   EXPECT_FALSE(st[1].heartbeat->lost);
   s.on_heartbeat_lost(101, t0_ + 2s);
   EXPECT_TRUE(s.status()[1].heartbeat->lost);
+  s.on_heartbeat(hb, t0_ + 2s);  // pid 999: still not ours
+  hb.pid = 100;
+  s.on_heartbeat(hb, t0_ + 3s);
+  EXPECT_FALSE(s.status()[0].heartbeat->lost);
+  s.on_exit(0, killed(SIGKILL), t0_ + 4s);
+  EXPECT_TRUE(s.status()[0].heartbeat->lost) << "a dead process's last heartbeat is not shown as alive";
 }
 
 TEST_F(SupervisorTest, HeartbeatTimeoutStopsAndRestartsAHungService) {

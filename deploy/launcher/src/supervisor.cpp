@@ -67,6 +67,7 @@ void Supervisor::on_exit(std::size_t index, const process::ExitStatus& status, T
   if (e.status.state != ProcState::kRunning && e.status.state != ProcState::kStopping) return;
   const ProcessSpec& spec = deployment_.processes[index];
   e.status.last_exit = status;
+  if (e.status.heartbeat) e.status.heartbeat->lost = true;  // before the lease says so
   if (e.status.state == ProcState::kStopping && !e.hung) {
     e.status.state = ProcState::kStopped;
     log(spec.name + ": stopped (" + status.describe() + (e.killed ? ", after SIGKILL)" : ")"));
