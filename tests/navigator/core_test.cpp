@@ -172,12 +172,16 @@ TEST(NavBindings, WrongInputCount) {
       ParamError);
 }
 
-// delta_v = 0.1 d + 0.01 d_g + 0.02 at d = 1, d_g = 5: 0.17; scaled by 0.5: 0.085.
+// delta_v = 0.1 d + 0.01 d_g + 0.02 at d = 1, d_g = 5: 0.17; scaled by 0.5:
+// 0.085 per step; read as an acceleration over a 0.05 s step: 0.00425.
 TEST(NavBindings, VelocityScaled) {
   auto b = testing::velocity_binding();
   b.output_scale = 0.5;
   VelocityController v(fuzzy::Controller(testing::velocity_linear(0.1, 0.01, 0.02)), b);
-  EXPECT_NEAR(v.delta_speed(1.0, 5.0), 0.085, 1e-12);
+  EXPECT_NEAR(v.delta_speed(1.0, 5.0, 0.05), 0.085, 1e-12);
+  b.output_unit = SpeedChangeUnit::kPerSecond;
+  VelocityController a(fuzzy::Controller(testing::velocity_linear(0.1, 0.01, 0.02)), b);
+  EXPECT_NEAR(a.delta_speed(1.0, 5.0, 0.05), 0.00425, 1e-12);
 }
 
 // ------------------------------------------------------------ navigator

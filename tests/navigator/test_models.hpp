@@ -51,11 +51,15 @@ inline fuzzy::Model velocity_linear(double k_d, double k_g, double c) {
 inline SteeringBinding steering_binding() {
   SteeringBinding b;
   b.file = "<steering-test>";
+  b.angle_unit = AngleUnit::kDegrees;
   return b;
 }
+// Output per step, so the test values are the speed changes themselves.
 inline VelocityBinding velocity_binding() {
   VelocityBinding b;
   b.file = "<velocity-test>";
+  b.distance_input = "distance";
+  b.output_unit = SpeedChangeUnit::kPerStep;
   return b;
 }
 

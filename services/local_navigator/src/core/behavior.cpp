@@ -68,7 +68,7 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
     return m;
   }
   const double dv_obstacle = p.nearest_front.detected ? p.nearest_front.distance_m : far_distance_velocity_;
-  m.delta_speed_mps = velocity_.delta_speed(dv_obstacle, p.goal_distance_m);
+  m.delta_speed_mps = velocity_.delta_speed(dv_obstacle, p.goal_distance_m, p.dt_s);
   // The velocity rules slow the robot to a halt near the goal and near
   // obstacles; at a halt only turning remains, and turning changes neither
   // input, so a halted robot would stay halted short of its goal. A small

@@ -82,15 +82,16 @@ VelocityController::VelocityController(fuzzy::Controller controller, const Veloc
   if (i_distance_ == i_goal_) throw ParamError(file, 0, "velocity.inputs", "the two inputs must differ");
   i_out_ = output_index(m, b.output, file, "velocity.output");
   scale_ = b.output_scale;
+  per_second_ = b.output_unit == SpeedChangeUnit::kPerSecond;
   distance_far_m_ = m.inputs[i_distance_].max;
 }
 
-double VelocityController::delta_speed(double distance_m, double goal_distance_m) noexcept {
+double VelocityController::delta_speed(double distance_m, double goal_distance_m, double dt_s) noexcept {
   in_[i_distance_] = distance_m;
   in_[i_goal_] = goal_distance_m;
   controller_.evaluate(std::span<const double>(in_),
                        std::span<double>(out_.data(), controller_.output_count()));
-  return out_[i_out_] * scale_;
+  return out_[i_out_] * scale_ * (per_second_ ? dt_s : 1.0);
 }
 
 ControllerSet load_controllers(const NavigatorParams& params) {

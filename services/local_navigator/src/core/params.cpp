@@ -150,8 +150,8 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   r.allow(root, "",
           {"steering", "velocity", "behaviors", "speed_mode", "constant_speed_mps", "scan_radius_m",
            "no_obstacle", "arrival_tolerance_m", "default_max_speed_mps", "creep_speed_mps",
-           "creep_clearance_m", "max_delta_heading_deg", "max_delta_speed_mps", "input_deadline_s",
-           "command_valid_for_s", "stuck", "escape"});
+           "creep_clearance_m", "max_delta_heading_deg", "max_delta_speed_mps", "default_dt_s",
+           "input_deadline_s", "command_valid_for_s", "stuck", "escape"});
 
   if (const YAML::Node s = root["steering"]) {
     r.allow(s, "steering", {"file", "inputs", "output", "angle_unit"});
@@ -168,7 +168,8 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   if (p.steering.file.empty()) throw ParamError(name, 0, "steering.file", "missing");
 
   if (const YAML::Node v = root["velocity"]) {
-    r.allow(v, "velocity", {"file", "inputs", "output", "output_scale", "obstacle_sector_deg"});
+    r.allow(v, "velocity",
+            {"file", "inputs", "output", "output_unit", "output_scale", "obstacle_sector_deg"});
     if (const YAML::Node f = v["file"]) p.velocity.file = resolve(base_dir, r.text(f, "velocity.file"));
     if (const YAML::Node in = v["inputs"]) {
       r.allow(in, "velocity.inputs", {"distance", "goal_distance"});
@@ -176,6 +177,16 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
       r.get(in, "velocity.inputs", "goal_distance", p.velocity.goal_distance_input);
     }
     r.get(v, "velocity", "output", p.velocity.output);
+    if (const YAML::Node u = v["output_unit"]) {
+      const std::string s = r.text(u, "velocity.output_unit");
+      if (s == "per_second") {
+        p.velocity.output_unit = SpeedChangeUnit::kPerSecond;
+      } else if (s == "per_step") {
+        p.velocity.output_unit = SpeedChangeUnit::kPerStep;
+      } else {
+        r.fail(u, "velocity.output_unit", "expected per_second (m/s^2) or per_step (m/s)");
+      }
+    }
     r.get(v, "velocity", "output_scale", p.velocity.output_scale);
     r.get(v, "velocity", "obstacle_sector_deg", p.velocity.obstacle_sector_deg);
   }
@@ -207,6 +218,7 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   r.get(root, "", "creep_clearance_m", p.creep_clearance_m);
   r.get_deg(root, "", "max_delta_heading_deg", p.max_delta_heading_rad);
   r.get(root, "", "max_delta_speed_mps", p.max_delta_speed_mps);
+  r.get(root, "", "default_dt_s", p.default_dt_s);
   r.get(root, "", "input_deadline_s", p.input_deadline_s);
   r.get(root, "", "command_valid_for_s", p.command_valid_for_s);
   if (const YAML::Node s = root["stuck"]) {
@@ -265,6 +277,7 @@ void validate(const NavigatorParams& p) {
   if (p.max_delta_heading_rad > std::numbers::pi)
     throw ParamError(f, 0, "max_delta_heading_deg", "must be <= 180");
   positive(p.max_delta_speed_mps, "max_delta_speed_mps");
+  positive(p.default_dt_s, "default_dt_s");
   positive(p.input_deadline_s, "input_deadline_s");
   positive(p.command_valid_for_s, "command_valid_for_s");
   if (p.command_valid_for_s > 60.0) throw ParamError(f, 0, "command_valid_for_s", "must be <= 60");

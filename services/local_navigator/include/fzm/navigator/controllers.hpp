@@ -40,14 +40,16 @@ class VelocityController {
  public:
   VelocityController(fuzzy::Controller controller, const VelocityBinding& binding);
 
-  /// delta_v in m/s (change of speed this step) for d (m) and d_g (m).
-  double delta_speed(double distance_m, double goal_distance_m) noexcept;
+  /// delta_v in m/s (change of speed this step) for d (m) and d_g (m), with
+  /// a step of dt_s (used when the file's output is an acceleration).
+  double delta_speed(double distance_m, double goal_distance_m, double dt_s) noexcept;
   double distance_far_m() const noexcept { return distance_far_m_; }
 
  private:
   fuzzy::Controller controller_;
   std::size_t i_distance_, i_goal_, i_out_;
   double scale_, distance_far_m_;
+  bool per_second_;
   std::array<double, 2> in_{};
   std::array<double, 4> out_{};
 };

@@ -27,6 +27,7 @@ std::string_view to_string(NavState state) noexcept;
 struct StepInput {
   std::uint64_t step = 0;
   double time_s = 0.0;  ///< simulated time
+  double dt_s = 0.0;    ///< step length; <= 0: the parameters' default_dt_s
   double x_m = 0.0, y_m = 0.0, heading_rad = 0.0, speed_mps = 0.0;
   ScanView scan;
 };

@@ -31,6 +31,12 @@ class ParamError : public std::runtime_error {
 
 enum class AngleUnit { kRadians, kDegrees };
 
+/// What the velocity controller's output means.
+enum class SpeedChangeUnit {
+  kPerSecond,  ///< an acceleration (m/s^2): delta_v = output * dt
+  kPerStep,    ///< a change of speed for this step (m/s)
+};
+
 /// How the steering controller file's inputs and output map onto the
 /// navigator's quantities (names as the controller file declares them).
 struct SteeringBinding {
@@ -39,15 +45,16 @@ struct SteeringBinding {
   std::string goal_angle_input = "goal_angle";          ///< theta_j = alpha_j - beta_j
   std::string obstacle_angle_input = "obstacle_angle";  ///< gamma_j
   std::string output = "steering";                      ///< delta_theta_j, CCW positive
-  AngleUnit angle_unit = AngleUnit::kDegrees;           ///< of theta, gamma and delta_theta in the file
+  AngleUnit angle_unit = AngleUnit::kRadians;           ///< of theta, gamma and delta_theta in the file
 };
 
 struct VelocityBinding {
   std::filesystem::path file;
-  std::string distance_input = "distance";            ///< d_j, metres
+  std::string distance_input = "obstacle_distance";   ///< d_j, metres
   std::string goal_distance_input = "goal_distance";  ///< d_gj, metres
   std::string output = "acceleration";                ///< delta_v_j
-  double output_scale = 1.0;                          ///< file output units -> m/s of speed change per step
+  SpeedChangeUnit output_unit = SpeedChangeUnit::kPerSecond;
+  double output_scale = 1.0;  ///< multiplies the output (after the unit conversion)
   /// Full width of the frontal sector whose nearest obstacle feeds the
   /// velocity controller's d_j (docs/navigator.md, "choices"); 360 = the
   /// whole scan cylinder, as the chapter.
@@ -95,6 +102,7 @@ struct NavigatorParams {
   double creep_clearance_m = 0.3;      ///< front clearance needed to creep
   double max_delta_heading_rad = 0.5;  ///< per step, before the robot's own limits
   double max_delta_speed_mps = 0.1;    ///< per step, before the robot's own limits
+  double default_dt_s = 0.05;          ///< step length until the clock tells
   double input_deadline_s = 0.5;       ///< wall clock: a step's inputs must complete within this
   double command_valid_for_s = 0.5;    ///< DriveCommand.valid_for_s
   StuckParams stuck;

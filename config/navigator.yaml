@@ -1,0 +1,62 @@
+# fzm-navigator parameters (docs/navigator.md). Units: SI, angles as named.
+# Paths are relative to this file.
+
+# The chapter's steering controller (section 4.2, Table 2): inputs d, theta, gamma.
+steering:
+  file: controllers/steering.yaml
+  inputs: {distance: distance, goal_angle: goal_angle, obstacle_angle: obstacle_angle}
+  output: steering
+  angle_unit: rad            # of theta, gamma and the output in that file
+
+# The chapter's velocity controller (Table 3): inputs d, d_g.
+velocity:
+  file: controllers/velocity.yaml
+  inputs: {distance: obstacle_distance, goal_distance: goal_distance}
+  output: acceleration
+  output_unit: per_second    # the file's output is m/s^2: delta_v = output * dt
+  output_scale: 1.0
+  # d for the velocity controller is the nearest obstacle in this frontal
+  # sector (full width); 360 = the whole scan cylinder, as the chapter.
+  obstacle_sector_deg: 180
+
+behaviors:
+  seek: fuzzy                # the chapter's navigator
+  escape: wall_follow        # used only when escape.enabled
+
+# steering_velocity: both controllers (Fig. 9 (b)); steering_only: constant
+# speed (Fig. 9 (a)).
+speed_mode: steering_velocity
+constant_speed_mps: 0.3
+
+# Radius of the scan cylinder, as clearance from the sensor ring. Beyond
+# 2.0 m the controllers' distance sets are all "very_far".
+scan_radius_m: 2.0
+# Fed when nothing is inside the cylinder: distance "auto" = the top of the
+# controllers' distance universe (3.0 m, "very_far"); angle far_left, the
+# slice of Table 2.
+no_obstacle: {distance_m: auto, angle_deg: 90}
+
+arrival_tolerance_m: 0.2     # when the goal gives none
+default_max_speed_mps: 0.5   # when the goal gives none
+creep_speed_mps: 0.05        # floor on speed while not arrived and the front is clear
+creep_clearance_m: 0.4
+max_delta_heading_deg: 35    # per step (the controller's largest output is 0.6 rad)
+max_delta_speed_mps: 0.1     # per step
+default_dt_s: 0.05           # until fzm/sim/clock says
+
+input_deadline_s: 0.5        # wall clock: a step's state + scan must both arrive within this
+command_valid_for_s: 0.5
+
+stuck:
+  window_s: 8.0              # simulated time without progress -> stuck
+  min_progress_m: 0.25
+
+escape:
+  enabled: false             # the plain navigator, as the chapter
+  side: left                 # wall on the left first; the other side after a give-up
+  wall_distance_m: 0.4
+  speed_mps: 0.25
+  gain_per_m: 1.5
+  follow_radius_m: 1.5
+  leave_margin_m: 0.3
+  max_duration_s: 90.0

@@ -1,0 +1,91 @@
+// The navigator with the shipped parameter file and the chapter's shipped
+// controllers (config/controllers/), on cases worked out by hand from the
+// sets and tables in those files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "fzm/navigator/navigator.hpp"
+
+namespace fzm::navigator {
+namespace {
+
+constexpr float kInfF = std::numeric_limits<float>::infinity();
+
+NavigatorParams shipped() {
+  return load_params(FZM_SOURCE_DIR "/config/navigator.yaml");
+}
+
+TEST(NavShipped, ParameterFileAndControllersLoad) {
+  const NavigatorParams p = shipped();
+  EXPECT_EQ(p.speed_mode, SpeedMode::kFuzzy);
+  EXPECT_FALSE(p.escape.enabled);
+  const ControllerSet c = load_controllers(p);
+  EXPECT_DOUBLE_EQ(c.steering.distance_far_m(), 3.0);
+  EXPECT_DOUBLE_EQ(c.velocity.distance_far_m(), 3.0);
+  Navigator nav(p, c);
+  EXPECT_EQ(nav.active_behavior(), "fuzzy");
+}
+
+// Steering, no obstacle (d = 3: very_far; gamma = far_left):
+//  theta = -1.5 (far_right: heading right of the goal) -> left_very_big +0.6;
+//  theta = -0.275: quite_right 0.5, close_right 0.5 -> (0.15 + 0.05) / 2 = 0.10;
+//  theta = +0.6: quite_left 0.5, left 0.5 -> (-0.15 - 0.35) / 2 = -0.25.
+TEST(NavShipped, SteeringTowardsTheGoal) {
+  ControllerSet c = load_controllers(shipped());
+  EXPECT_NEAR(c.steering.delta_heading(3.0, -1.5, std::numbers::pi / 2), 0.6, 1e-12);
+  EXPECT_NEAR(c.steering.delta_heading(3.0, -0.275, std::numbers::pi / 2), 0.10, 1e-12);
+  EXPECT_NEAR(c.steering.delta_heading(3.0, 0.6, std::numbers::pi / 2), -0.25, 1e-12);
+}
+
+// Obstacle dead ahead (gamma = 0: forward) very close (0.2), goal ahead:
+// right_very_big (-0.6); at 0.45 m (very_close 0.5, close 0.5):
+// (-0.6 - 0.35) / 2 = -0.475. Obstacle very close on the far left (Table 2),
+// goal far on the left (theta = -1.5): right_big (-0.35).
+TEST(NavShipped, SteeringAwayFromObstacles) {
+  ControllerSet c = load_controllers(shipped());
+  EXPECT_NEAR(c.steering.delta_heading(0.2, 0.0, 0.0), -0.6, 1e-12);
+  EXPECT_NEAR(c.steering.delta_heading(0.45, 0.0, 0.0), -0.475, 1e-12);
+  EXPECT_NEAR(c.steering.delta_heading(0.2, -1.5, std::numbers::pi / 2), -0.35, 1e-12);
+}
+
+// Velocity (m/s^2, times dt = 0.05 s):
+//  d = 3 (very_far), d_g = 5 (very_far): positive_high 1.0 -> +0.05 m/s;
+//  d = 3, d_g = 0.75: close 0.5 (nil), far 0.5 (positive 0.5) -> 0.25 -> +0.0125;
+//  d = 0.45 (very_close 0.5, close 0.5), d_g = 5: (-1 - 0.5) / 2 -> -0.0375.
+TEST(NavShipped, VelocityTable3) {
+  ControllerSet c = load_controllers(shipped());
+  EXPECT_NEAR(c.velocity.delta_speed(3.0, 5.0, 0.05), 0.05, 1e-12);
+  EXPECT_NEAR(c.velocity.delta_speed(3.0, 0.75, 0.05), 0.0125, 1e-12);
+  EXPECT_NEAR(c.velocity.delta_speed(0.45, 5.0, 0.05), -0.0375, 1e-12);
+}
+
+// A whole step: robot at the origin heading +x, goal at (0, 5) (beta = 90
+// deg, theta = -90 deg: far_right plateau), clear ring: +0.6 rad (within the
+// 35 deg limit), +0.05 m/s.
+TEST(NavShipped, WholeStep) {
+  const NavigatorParams p = shipped();
+  Navigator nav(p, load_controllers(p));
+  Goal g;
+  g.id = 3;
+  g.x_m = 0.0;
+  g.y_m = 5.0;
+  g.tolerance_m = 0.3;
+  g.max_speed_mps = 0.5;
+  nav.set_goal(g);
+  const std::vector<float> clear(16, kInfF);
+  StepInput in;
+  in.dt_s = 0.05;
+  in.scan = {0.0, 2 * std::numbers::pi / 16, 0.02, 5.0, clear};
+  const auto out = nav.step(in);
+  EXPECT_EQ(out.state, NavState::kMoving);
+  EXPECT_NEAR(out.delta_heading_rad, 0.6, 1e-12);
+  EXPECT_NEAR(out.delta_speed_mps, 0.05, 1e-12);
+  EXPECT_DOUBLE_EQ(out.distance_to_goal_m, 5.0);
+}
+
+}  // namespace
+}  // namespace fzm::navigator
