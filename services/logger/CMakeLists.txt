@@ -4,5 +4,14 @@
 #   fzm_logger_dds   raw-CDR type support, recorder, replayer, live echo/topics
 #   fzm_logger_cli   the `fzm record|log|echo|topics|replay` subcommands
 fzm_library(fzm_logger_core INSTALL
-  SOURCES src/core/idl.cpp src/core/cdr.cpp src/core/contracts.cpp
+  SOURCES src/core/idl.cpp src/core/cdr.cpp src/core/contracts.cpp src/core/format.cpp src/core/mcap.cpp
   PUBLIC_LIBS fzm_msgs SQLite::SQLite3 Threads::Threads)
+target_sources(fzm_logger_core PRIVATE src/core/store.cpp src/core/select.cpp)
+
+fzm_library(fzm_logger_dds INSTALL
+  SOURCES src/dds/raw_type.cpp src/dds/endpoints.cpp src/dds/recorder.cpp src/dds/service.cpp
+  PUBLIC_LIBS fzm_logger_core fzm_dds fzm_app)
+
+fzm_executable(fzm-logger SOURCES main.cpp LIBS fzm_logger_dds)
+# Load generator for the logger's tests and benchmark (not installed).
+fzm_executable(fzm-logger-pub NOINSTALL SOURCES tools/pub.cpp LIBS fzm_app)

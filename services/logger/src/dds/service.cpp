@@ -1,0 +1,113 @@
+#include "fzm/logger/service.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+namespace fzm::logger {
+
+void add_record_options(CLI::App& app, RecordSettings& s) {
+  app.add_option("-o,--output", s.output, "database file to create (default: fzm-<date>-<time>.db)");
+  app.add_option("--label", s.label, "label stored with the recording");
+  app.add_option("--include", s.include, "record only topics matching these patterns ('*' wildcard)");
+  app.add_option("--exclude", s.exclude, "do not record topics matching these patterns");
+  app.add_option("--split-mb", s.split_mb, "start a new file after this many MB of samples (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--split-s", s.split_s, "start a new file after this many seconds (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", s.duration_s, "stop after this many seconds (0: at SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--batch-samples", s.batch_samples, "commit at least every N samples")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--batch-ms", s.batch_ms, "commit a sample at most this many ms after it arrived")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+}
+
+RecorderOptions recorder_options(const RecordSettings& s) {
+  RecorderOptions o;
+  o.store.path = s.output;
+  if (o.store.path.empty()) {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char name[64];
+    std::strftime(name, sizeof name, "fzm-%Y%m%d-%H%M%S.db", &tm);
+    o.store.path = name;
+  }
+  o.store.label = s.label;
+  o.store.batch_max_samples = static_cast<std::size_t>(s.batch_samples);
+  o.store.queue_limit = static_cast<std::size_t>(s.batch_samples);
+  o.store.batch_max_age = std::chrono::milliseconds(s.batch_ms);
+  if (!std::isfinite(s.split_mb) || s.split_mb < 0) throw app::ConfigError("--split-mb must be >= 0");
+  o.store.split_bytes = static_cast<std::uint64_t>(s.split_mb * 1e6);
+  o.store.split_after = std::chrono::seconds(static_cast<std::int64_t>(std::llround(s.split_s)));
+  if (s.split_s > 0 && o.store.split_after.count() == 0)
+    throw app::ConfigError("--split-s must be >= 1 when set");
+  o.include = s.include;
+  o.exclude = s.exclude;
+  return o;
+}
+
+int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, const RecordSettings& settings,
+                 std::ostream& summary) {
+  const auto options = recorder_options(settings);
+  std::unique_ptr<Recorder> recorder;
+  try {
+    recorder = std::make_unique<Recorder>(participant, options);
+  } catch (const std::invalid_argument& e) {
+    throw app::ConfigError(e.what());
+  } catch (const StoreError& e) {
+    throw app::ConfigError(std::string("--output: ") + e.what());
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(settings.duration_s));
+  int code = 0;
+  auto last_report = start;
+  while (!shutdown.requested()) {
+    auto wait = std::chrono::milliseconds(200);
+    if (settings.duration_s > 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= deadline) break;
+      wait = std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now) +
+                                std::chrono::milliseconds(1));
+    }
+    if (shutdown.wait_for(wait)) break;
+    if (const auto error = recorder->store_error(); !error.empty()) {
+      spdlog::error("recording failed: {}", error);
+      code = 1;
+      break;
+    }
+    if (std::chrono::steady_clock::now() - last_report >= std::chrono::seconds(5)) {
+      last_report = std::chrono::steady_clock::now();
+      const auto stats = recorder->stats();
+      spdlog::info("{} samples committed in {} batches, {} writers matched", stats.committed, stats.batches,
+                   recorder->matched());
+    }
+  }
+  try {
+    recorder->stop();
+  } catch (const StoreError& e) {
+    spdlog::error("recording failed: {}", e.what());
+    code = 1;
+  }
+  const auto stats = recorder->stats();
+  summary << summary_table(recorder->topics(), stats);
+  for (const auto& f : stats.files) summary << "file: " << f << "\n";
+  summary.flush();
+  return code;
+}
+
+void LoggerService::configure(app::ServiceContext&) {
+  recorder_options(settings_);
+}
+
+int LoggerService::run(app::ServiceContext& context) {
+  return record_until(context.participant, context.shutdown, settings_, std::cout);
+}
+
+}  // namespace fzm::logger

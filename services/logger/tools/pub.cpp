@@ -1,0 +1,119 @@
+// fzm-logger-pub: a load generator for the logger's tests and benchmark.
+// Publishes --count samples on fzm/bench/ping (PingSample: seq 1..N, a
+// payload whose bytes are (seq + i) mod 256) or fzm/mobile/scan (RangeScan
+// of robot --id), from a keep-all reliable writer so the writer itself never
+// drops one, then waits until the readers have acknowledged everything.
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include "fzm/app/service.hpp"
+#include "fzm/dds/participant.hpp"
+
+namespace {
+
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+template <class T>
+bool write_blocking(fzm::dds::Writer<T>& writer, const T& sample, const fzm::app::ShutdownSignal& shutdown) {
+  // A keep-all writer whose history is full blocks, then times out: retry.
+  while (!writer.write(sample)) {
+    if (shutdown.requested()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Publishes a known sequence of samples (logger tests and benchmark)", "fzm-logger-pub"};
+  fzm::app::CommonOptions common;
+  fzm::app::add_common_options(app, common);
+  std::string topic = "ping";
+  std::uint64_t count = 1000;
+  std::size_t payload = 40;
+  double rate = 0;
+  std::size_t readers = 1;
+  double wait_s = 20;
+  std::string id = "pub";
+  app.add_option("--topic", topic, "ping (fzm/bench/ping) or scan (fzm/mobile/scan)")
+      ->check(CLI::IsMember({"ping", "scan"}))
+      ->capture_default_str();
+  app.add_option("--count", count, "samples to publish")->capture_default_str();
+  app.add_option("--payload", payload, "ping payload bytes / scan ranges")->capture_default_str();
+  app.add_option("--rate", rate, "samples per second (0: as fast as the readers take them)")
+      ->capture_default_str();
+  app.add_option("--readers", readers, "readers to wait for before publishing")->capture_default_str();
+  app.add_option("--wait", wait_s, "seconds to wait for readers and for acknowledgements")
+      ->capture_default_str();
+  app.add_option("--id", id, "robot id (scan)")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  fzm::app::ShutdownSignal shutdown;
+  try {
+    fzm::app::apply_logging(common, "fzm-logger-pub");
+    fzm::dds::Participant participant(fzm::app::participant_options(common, "fzm-logger-pub"));
+    fzm::dds::EndpointOptions keep_all;
+    keep_all.depth = 0;
+    const auto wait = std::chrono::milliseconds(static_cast<std::int64_t>(wait_s * 1000));
+    const auto period = rate > 0 ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate))
+                                 : std::chrono::nanoseconds(0);
+    const auto start = std::chrono::steady_clock::now();
+    auto run = [&](auto& writer, auto make) -> int {
+      if (!writer.wait_for_matched(readers, wait)) {
+        spdlog::error("{} reader(s) did not match within {} s", readers, wait_s);
+        return 1;
+      }
+      for (std::uint64_t seq = 1; seq <= count; ++seq) {
+        if (period.count() > 0)
+          std::this_thread::sleep_until(start + period * static_cast<std::int64_t>(seq - 1));
+        if (!write_blocking(writer, make(seq), shutdown)) return 1;
+      }
+      const auto s = static_cast<std::int32_t>(wait_s);
+      if (writer.native().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(s, 0)) !=
+          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        spdlog::error("not every sample was acknowledged within {} s", wait_s);
+        return 1;
+      }
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("published %llu samples in %.3f s\n", static_cast<unsigned long long>(count), secs);
+      return 0;
+    };
+    if (topic == "ping") {
+      fzm::dds::Writer<fzm::msg::PingSample> writer(participant, fzm::dds::topics::kPing, keep_all);
+      fzm::msg::PingSample sample;
+      sample.payload().resize(payload);
+      return run(writer, [&](std::uint64_t seq) -> const fzm::msg::PingSample& {
+        sample.seq(seq);
+        sample.sent_ns(monotonic_ns());
+        for (std::size_t i = 0; i < payload; ++i)
+          sample.payload()[i] = static_cast<std::uint8_t>((seq + i) & 0xff);
+        return sample;
+      });
+    }
+    fzm::dds::Writer<fzm::msg::RangeScan> writer(participant, fzm::dds::topics::kRangeScan, keep_all);
+    fzm::msg::RangeScan scan;
+    scan.robot_id(id);
+    scan.ranges_m().resize(payload);
+    return run(writer, [&](std::uint64_t seq) -> const fzm::msg::RangeScan& {
+      scan.step(seq);
+      scan.stamp_ns(static_cast<std::int64_t>(seq) * 50'000'000);
+      for (std::size_t i = 0; i < payload; ++i)
+        scan.ranges_m()[i] = static_cast<float>(seq % 97) + 0.5f * static_cast<float>(i);
+      return scan;
+    });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fzm-logger-pub: %s\n", e.what());
+    return 1;
+  }
+}

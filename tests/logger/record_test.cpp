@@ -1,0 +1,171 @@
+// fzm-logger as a process, over real DDS: several publisher processes at a
+// high rate, every sample in the database once and in order per writer; and
+// SIGKILL mid-run leaves a database holding every committed batch whole.
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "fzm/logger/cdr.hpp"
+#include "fzm/logger/contracts.hpp"
+#include "fzm/logger/store.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace fzm::logger;
+namespace fs = std::filesystem;
+using fzm::testing::command_for;
+
+fs::path scratch(const std::string& name) {
+  auto dir = fs::temp_directory_path() / ("fzm-logger-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct WriterRows {
+  std::string topic;
+  std::vector<std::uint64_t> sequence;  // in insertion order
+  std::vector<std::uint64_t> payload_seq;
+};
+
+// Every row, grouped by writer, checking each payload decodes.
+std::map<Guid, WriterRows> rows_by_writer(LogFile& log) {
+  std::map<std::int64_t, const StoredTopic*> by_id;
+  for (const auto& t : log.topics()) by_id[t.id] = &t;
+  std::map<Guid, WriterRows> out;
+  log.for_each_sample({}, [&](const StoredSample& s) {
+    const auto* topic = by_id.at(s.topic_id);
+    auto& w = out[s.writer_guid];
+    w.topic = topic->info.name;
+    w.sequence.push_back(s.sequence_number);
+    const auto decoded = decode_cdr(contract_registry(), topic->info.type_name, s.data, s.size);
+    EXPECT_TRUE(decoded) << decoded.error;
+    if (decoded) {
+      const auto* seq = decoded.value->field(topic->info.type_name == "fzm::msg::RangeScan" ? "step" : "seq");
+      w.payload_seq.push_back(seq != nullptr ? seq->u : 0);
+    }
+    return true;
+  });
+  return out;
+}
+
+bool consecutive_from_one(const std::vector<std::uint64_t>& v) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i] != i + 1) return false;
+  }
+  return true;
+}
+
+TEST(LoggerRecord, EverySampleFromSeveralProcessesIsStoredOnceInOrder) {
+  fzm::testing::DomainLease domain;
+  const auto dir = scratch("all");
+  const auto db = (dir / "rec.db").string();
+  constexpr int kPing = 30000;
+  constexpr int kScan = 8000;
+  fzm::testing::ProcessGroup procs(domain.id());
+  auto& logger = procs.start(
+      "logger", command_for("fzm-logger", {"-o", db, "--label", "loss test", "--include", "fzm/bench/*",
+                                           "--include", "fzm/mobile/scan", "--log-level", "warn"}));
+  std::vector<fzm::process::Child*> pubs;
+  for (int i = 0; i < 2; ++i) {
+    pubs.push_back(&procs.start("ping" + std::to_string(i),
+                                command_for("fzm-logger-pub", {"--count", std::to_string(kPing), "--wait",
+                                                               "40", "--log-level", "warn"})));
+  }
+  for (const char* id : {"r1", "r2"}) {
+    pubs.push_back(&procs.start(
+        std::string("scan-") + id,
+        command_for("fzm-logger-pub", {"--topic", "scan", "--id", id, "--count", std::to_string(kScan),
+                                       "--payload", "16", "--wait", "40", "--log-level", "warn"})));
+  }
+  for (auto* p : pubs) {
+    const auto status = p->wait_for(90s);
+    ASSERT_TRUE(status.has_value()) << "publisher did not finish";
+    ASSERT_TRUE(status->success()) << status->describe();
+  }
+  const auto status = logger.terminate(10s);
+  ASSERT_TRUE(status.success()) << status.describe();
+
+  LogFile log(db);
+  EXPECT_EQ(log.meta().at("label"), "loss test");
+  ASSERT_NE(log.find_topic("fzm/bench/ping"), nullptr);
+  ASSERT_EQ(log.find_topic("fzm/sim/clock"), nullptr) << "--include ignored";
+  EXPECT_EQ(log.find_topic("fzm/bench/ping")->samples, 2U * kPing);
+  EXPECT_EQ(log.find_topic("fzm/mobile/scan")->samples, 2U * kScan);
+  for (const auto& t : log.topics()) EXPECT_EQ(t.lost, 0U) << t.info.name;
+  const auto rows = log.count_rows();
+  EXPECT_EQ(rows.at(log.find_topic("fzm/bench/ping")->id), 2U * kPing);
+
+  const auto writers = rows_by_writer(log);
+  ASSERT_EQ(writers.size(), 4U);
+  for (const auto& [guid, w] : writers) {
+    SCOPED_TRACE(w.topic);
+    const std::size_t expected = w.topic == "fzm/bench/ping" ? kPing : kScan;
+    EXPECT_EQ(w.sequence.size(), expected);
+    EXPECT_TRUE(consecutive_from_one(w.sequence)) << "RTPS sequence numbers not 1..N in insertion order";
+    EXPECT_TRUE(consecutive_from_one(w.payload_seq)) << "payload counters not 1..N";
+  }
+  fs::remove_all(dir);
+}
+
+TEST(LoggerRecord, SigkillLeavesEveryCommittedBatchWhole) {
+  fzm::testing::DomainLease domain;
+  const auto dir = scratch("kill");
+  const auto db = (dir / "killed.db").string();
+  fzm::testing::ProcessGroup procs(domain.id());
+  auto& logger =
+      procs.start("logger", command_for("fzm-logger", {"-o", db, "--include", "fzm/bench/ping", "--batch-ms",
+                                                       "20", "--log-level", "warn"}));
+  procs.start("ping", command_for("fzm-logger-pub", {"--count", "1000000", "--rate", "20000", "--wait", "30",
+                                                     "--log-level", "warn"}));
+  // Wait until a good number of batches are committed, as seen by another
+  // connection, then kill the logger mid-stream.
+  std::uint64_t seen = 0;
+  ASSERT_TRUE(fzm::testing::wait_until(
+      [&] {
+        if (!fs::exists(db)) return false;
+        try {
+          LogFile peek(db);
+          seen = peek.find_topic("fzm/bench/ping")->samples;
+        } catch (const StoreError&) {
+          return false;
+        }
+        return seen >= 20000;
+      },
+      60s, 50ms));
+  logger.signal_group(SIGKILL);
+  const auto status = logger.wait_for(10s);
+  ASSERT_TRUE(status.has_value());
+  ASSERT_TRUE(status->signaled);
+  EXPECT_EQ(status->code, SIGKILL);
+
+  {
+    Database check(db, Database::Mode::kReadWrite);
+    Statement integrity(check, "PRAGMA integrity_check");
+    ASSERT_TRUE(integrity.step());
+    EXPECT_EQ(integrity.column_text(0), "ok");
+  }
+  LogFile log(db);
+  EXPECT_EQ(log.meta().count("ended_ns"), 0U) << "a killed logger cannot have closed the file";
+  const auto* ping = log.find_topic("fzm/bench/ping");
+  ASSERT_NE(ping, nullptr);
+  EXPECT_GE(ping->samples, seen);
+  // The per-topic count is updated in the same transaction as the rows.
+  EXPECT_EQ(log.count_rows().at(ping->id), ping->samples);
+  const auto writers = rows_by_writer(log);
+  ASSERT_EQ(writers.size(), 1U);
+  const auto& w = writers.begin()->second;
+  EXPECT_EQ(w.sequence.size(), ping->samples);
+  EXPECT_TRUE(consecutive_from_one(w.sequence)) << "a gap: a committed batch is not whole";
+  EXPECT_TRUE(consecutive_from_one(w.payload_seq));
+  procs.stop_all();
+  fs::remove_all(dir);
+}
+
+}  // namespace
