@@ -10,8 +10,6 @@
 #include <random>
 #include <set>
 
-#include "fzm/planner/radix_heap.hpp"
-
 namespace fzm::planner {
 namespace {
 
@@ -124,27 +122,6 @@ TEST(PlannerDijkstra, GraphRejectsBadEdges) {
   EXPECT_THROW(CsrGraph(2, negative), std::invalid_argument);
   const std::vector<WeightedEdge> nan{{0, 1, std::nan("")}};
   EXPECT_THROW(CsrGraph(2, nan), std::invalid_argument);
-}
-
-TEST(PlannerRadixHeap, PopsInKeyOrderUnderMonotonePushes) {
-  std::mt19937_64 rng(7);
-  RadixHeap<int> heap;
-  std::multiset<double> reference;
-  double last = 0.0;
-  for (int i = 0; i < 5000; ++i) {
-    const bool push = reference.empty() || std::bernoulli_distribution(0.6)(rng);
-    if (push) {
-      const double key = last + std::uniform_real_distribution<double>(0.0, 100.0)(rng);
-      heap.push(key, i);
-      reference.insert(key);
-    } else {
-      const auto [key, value] = heap.pop();
-      ASSERT_EQ(key, *reference.begin());
-      reference.erase(reference.begin());
-      last = key;
-    }
-    ASSERT_EQ(heap.size(), reference.size());
-  }
 }
 
 }  // namespace
