@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// The fzm-arm DDS node: many arms in one process through the keyed arm
+/// topics (docs/arm.md has the contract table).
+///
+///   in : fzm/arm/state (ArmState), fzm/arm/proximity (LinkProximity),
+///        fzm/arm/target (ArmTarget, latched)
+///   out: fzm/arm/joint_cmd (JointCommand, step == the state's step),
+///        fzm/arm/status (ArmStatus)
+///
+/// A step of an arm is answered once both its ArmState and its
+/// LinkProximity for that step have arrived (lockstep). Reader callbacks only
+/// copy samples into a guarded inbox; one worker thread runs the sessions and
+/// writes, so no exception can reach the middleware's threads.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fzm/arm/session.hpp"
+#include "fzm/dds/participant.hpp"
+
+namespace fzm::arm {
+
+struct NodeOptions {
+  /// Arms to serve; empty: every arm that publishes a state.
+  std::set<std::string> arms;
+};
+
+/// Counters, written by the worker and read anywhere.
+struct NodeCounters {
+  std::atomic<std::uint64_t> steps{0};    ///< commands answering a step
+  std::atomic<std::uint64_t> stopped{0};  ///< zero commands sent because inputs were late
+  std::atomic<std::uint64_t> errors{0};   ///< steps whose inputs did not fit the arm
+  std::atomic<std::uint64_t> callback_failures{0};
+};
+
+class ArmNode {
+ public:
+  ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeOptions options = {});
+  ~ArmNode();
+  ArmNode(const ArmNode&) = delete;
+  ArmNode& operator=(const ArmNode&) = delete;
+
+  const NodeCounters& counters() const noexcept { return counters_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  // Guarded by mutex_: the newest samples of one arm, as the readers got them.
+  struct Inbox {
+    std::optional<msg::ArmState> state;
+    std::optional<msg::LinkProximity> proximity;
+    std::optional<msg::ArmTarget> target;
+    bool target_changed = false;
+    Clock::time_point last_input{};
+  };
+  // Worker thread only.
+  struct Arm {
+    explicit Arm(ArmSession s) : session(std::move(s)) {}
+    ArmSession session;
+    std::optional<std::uint64_t> answered;  // last step answered
+    Clock::time_point last_input{};
+    Clock::time_point last_stopped{};
+    bool silent = false;
+    bool error_logged = false;
+    std::size_t joints = 0;  // as the arm last reported
+  };
+
+  bool wanted(const std::string& arm_id) const;
+  template <class F>
+  void guarded(F&& f) noexcept;
+  void worker();
+  void serve(const std::string& arm_id, Arm& arm, const Inbox& in);
+  void check_deadline(const std::string& arm_id, Arm& arm, Clock::time_point now);
+  void publish(const std::string& arm_id, const StepOutput& out, std::int64_t stamp_ns, std::size_t joints);
+
+  const ArmFactory& factory_;
+  const NodeOptions options_;
+  const std::chrono::nanoseconds deadline_;
+  NodeCounters counters_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<std::string, Inbox> inbox_;  // guarded by mutex_
+  bool stop_ = false;                   // guarded by mutex_
+  bool dirty_ = false;                  // guarded by mutex_: something arrived
+
+  std::map<std::string, Arm> arms_;  // worker only
+  dds::Writer<msg::JointCommand> command_writer_;
+  dds::Writer<msg::ArmStatus> status_writer_;
+  std::unique_ptr<dds::Reader<msg::ArmState>> state_reader_;
+  std::unique_ptr<dds::Reader<msg::LinkProximity>> proximity_reader_;
+  std::unique_ptr<dds::Reader<msg::ArmTarget>> target_reader_;
+  std::thread thread_;
+};
+
+/// Conversions at the edge (tested without a participant).
+LinkSense to_sense(const msg::LinkDistance& d);
+Target to_target(const msg::ArmTarget& t);
+msg::ArmMotionState to_msg(MotionState state);
+
+}  // namespace fzm::arm

@@ -1,0 +1,218 @@
+#include "fzm/arm/node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+namespace fzm::arm {
+
+LinkSense to_sense(const msg::LinkDistance& d) {
+  return LinkSense{d.left_detected(), d.left_m(), d.right_detected(), d.right_m()};
+}
+
+Target to_target(const msg::ArmTarget& t) {
+  return Target{t.target_id(), t.joint_target_rad(), t.tolerance_rad()};
+}
+
+msg::ArmMotionState to_msg(MotionState state) {
+  switch (state) {
+    case MotionState::kIdle:
+      return msg::ARM_IDLE;
+    case MotionState::kMoving:
+      return msg::ARM_MOVING;
+    case MotionState::kArrived:
+      return msg::ARM_ARRIVED;
+    case MotionState::kStuck:
+      return msg::ARM_STUCK;
+    case MotionState::kStopped:
+      return msg::ARM_STOPPED;
+  }
+  return msg::ARM_STOPPED;
+}
+
+ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeOptions options)
+    : factory_(factory),
+      options_(std::move(options)),
+      deadline_(std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::duration<double>(factory.params().input_deadline_s))),
+      command_writer_(participant, dds::topics::kJointCommand),
+      status_writer_(participant, dds::topics::kArmStatus) {
+  thread_ = std::thread([this] { worker(); });
+  // Readers last: their callbacks may run as soon as they exist.
+  state_reader_ = std::make_unique<dds::Reader<msg::ArmState>>(
+      participant, dds::topics::kArmState, [this](const msg::ArmState& s, const dds::SampleMeta&) {
+        guarded([&] {
+          const std::string id = s.arm_id().to_string();
+          if (!wanted(id)) return;
+          std::lock_guard lock(mutex_);
+          Inbox& in = inbox_[id];
+          in.state = s;
+          in.last_input = Clock::now();
+          dirty_ = true;
+          cv_.notify_one();
+        });
+      });
+  proximity_reader_ = std::make_unique<dds::Reader<msg::LinkProximity>>(
+      participant, dds::topics::kLinkProximity, [this](const msg::LinkProximity& p, const dds::SampleMeta&) {
+        guarded([&] {
+          const std::string id = p.arm_id().to_string();
+          if (!wanted(id)) return;
+          std::lock_guard lock(mutex_);
+          Inbox& in = inbox_[id];
+          in.proximity = p;
+          in.last_input = Clock::now();
+          dirty_ = true;
+          cv_.notify_one();
+        });
+      });
+  target_reader_ = std::make_unique<dds::Reader<msg::ArmTarget>>(
+      participant, dds::topics::kArmTarget, [this](const msg::ArmTarget& t, const dds::SampleMeta&) {
+        guarded([&] {
+          const std::string id = t.arm_id().to_string();
+          if (!wanted(id)) return;
+          std::lock_guard lock(mutex_);
+          Inbox& in = inbox_[id];
+          in.target = t;
+          in.target_changed = true;
+          dirty_ = true;
+          cv_.notify_one();
+        });
+      });
+}
+
+ArmNode::~ArmNode() {
+  // No callback runs once the readers are gone; then the worker may stop.
+  target_reader_.reset();
+  proximity_reader_.reset();
+  state_reader_.reset();
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool ArmNode::wanted(const std::string& arm_id) const {
+  return options_.arms.empty() || options_.arms.count(arm_id) != 0;
+}
+
+template <class F>
+void ArmNode::guarded(F&& f) noexcept {
+  try {
+    f();
+  } catch (...) {
+    // Never into the middleware: count it, the worker carries on.
+    counters_.callback_failures.fetch_add(1);
+  }
+}
+
+void ArmNode::worker() {
+  const auto poll = std::clamp(std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ / 4),
+                               std::chrono::milliseconds(5), std::chrono::milliseconds(100));
+  std::map<std::string, Inbox> snapshot;
+  for (;;) {
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait_for(lock, poll, [&] { return stop_ || dirty_; });
+      if (stop_) return;
+      dirty_ = false;
+      // Copy what is new; targets are consumed so each is applied once.
+      snapshot.clear();
+      for (auto& [id, in] : inbox_) {
+        snapshot[id] = in;
+        in.target_changed = false;
+      }
+    }
+    const auto now = Clock::now();
+    for (const auto& [id, in] : snapshot) {
+      try {
+        auto it = arms_.find(id);
+        if (it == arms_.end()) {
+          it = arms_.emplace(id, Arm(factory_.make_session())).first;
+          spdlog::info("arm '{}': serving ({} links)", id, it->second.session.links());
+        }
+        serve(id, it->second, in);
+        check_deadline(id, it->second, now);
+      } catch (const std::exception& e) {
+        counters_.errors.fetch_add(1);
+        spdlog::error("arm '{}': {}", id, e.what());
+      }
+    }
+  }
+}
+
+void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in) {
+  if (in.target_changed && in.target) {
+    if (const auto error = arm.session.set_target(to_target(*in.target))) {
+      spdlog::error("arm '{}': {}", arm_id, *error);
+    } else {
+      spdlog::info("arm '{}': target {} (tolerance {:.4f} rad)", arm_id, in.target->target_id(),
+                   in.target->tolerance_rad());
+    }
+  }
+  arm.last_input = std::max(arm.last_input, in.last_input);
+  if (!in.state || !in.proximity) return;
+  const msg::ArmState& s = *in.state;
+  const msg::LinkProximity& p = *in.proximity;
+  if (s.step() != p.step()) return;  // the other half of this step is on its way
+  if (arm.answered && *arm.answered >= s.step()) return;
+
+  std::vector<LinkSense> senses;
+  senses.reserve(p.links().size());
+  for (const auto& d : p.links()) senses.push_back(to_sense(d));
+  arm.joints = s.joint_position_rad().size();
+  StepOutput out = arm.session.step(
+      StepInput{s.step(), s.stamp_ns(), std::span<const double>(s.joint_position_rad()), senses});
+  if (!out.error.empty()) {
+    counters_.errors.fetch_add(1);
+    if (!arm.error_logged) spdlog::error("arm '{}': step {}: {}", arm_id, s.step(), out.error);
+    arm.error_logged = true;
+  }
+  if (arm.silent) spdlog::info("arm '{}': inputs back at step {}", arm_id, s.step());
+  arm.silent = false;
+  arm.answered = s.step();
+  publish(arm_id, out, s.stamp_ns(), arm.joints);
+  counters_.steps.fetch_add(1);
+}
+
+void ArmNode::check_deadline(const std::string& arm_id, Arm& arm, Clock::time_point now) {
+  if (arm.last_input == Clock::time_point{} || now - arm.last_input < deadline_) return;
+  if (arm.silent && now - arm.last_stopped < deadline_) return;
+  if (!arm.silent)
+    spdlog::warn("arm '{}': no state or proximity for {:.2f} s: zero motion", arm_id,
+                 std::chrono::duration<double>(now - arm.last_input).count());
+  arm.silent = true;
+  arm.last_stopped = now;
+  // Stamped with the last step answered: a late duplicate for a step the
+  // simulator has already passed is ignored there; the zero motion holds
+  // until the inputs come back.
+  const std::uint64_t step = arm.answered.value_or(0);
+  publish(arm_id, arm.session.stopped(step), 0, arm.joints ? arm.joints : arm.session.links());
+  counters_.stopped.fetch_add(1);
+}
+
+void ArmNode::publish(const std::string& arm_id, const StepOutput& out, std::int64_t stamp_ns,
+                      std::size_t joints) {
+  msg::JointCommand cmd;
+  cmd.arm_id(arm_id);
+  cmd.step(out.step);
+  cmd.stamp_ns(stamp_ns);
+  std::vector<double> tau = out.tau;
+  tau.resize(std::min<std::size_t>(joints, 8), 0.0);  // an arm that does not fit gets zeros of its own size
+  cmd.motor_command(tau);
+  cmd.valid_for_s(factory_.params().command_validity_s);
+  if (!command_writer_.write(cmd))
+    spdlog::warn("arm '{}': joint command for step {} refused", arm_id, out.step);
+
+  msg::ArmStatus st;
+  st.arm_id(arm_id);
+  st.step(out.step);
+  st.stamp_ns(stamp_ns);
+  st.target_id(out.target_id);
+  st.state(to_msg(out.state));
+  st.distance_to_target_rad(out.distance_rad);
+  status_writer_.write(st);
+}
+
+}  // namespace fzm::arm

@@ -1,0 +1,45 @@
+#include "fzm/arm/service.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace fzm::arm {
+
+void ArmService::add_options(CLI::App& app) {
+  app.add_option("--config", config_file_,
+                 "parameter file (default: " + default_params_file().string() + ")");
+  app.add_option("--arm", arms_, "serve only this arm id (repeatable; default: every arm)");
+  app.add_flag("--no-propagation", no_propagation_,
+               "do not feed distal links' distances to proximal units (overrides the file)");
+}
+
+void ArmService::configure(app::ServiceContext& context) {
+  const std::filesystem::path file =
+      config_file_.empty() ? default_params_file() : std::filesystem::path(config_file_);
+  try {
+    ArmParams params = load_params(file);
+    if (no_propagation_) params.propagation = false;
+    factory_ = std::make_unique<ArmFactory>(std::move(params));
+  } catch (const ParamError& e) {
+    throw app::ConfigError(e.what());
+  }
+  const ArmParams& p = factory_->params();
+  spdlog::info("{} link units from {}; propagation {}; input deadline {:.2f} s", factory_->links(), p.source,
+               p.propagation ? "on" : "off", p.input_deadline_s);
+  node_ = std::make_unique<ArmNode>(context.participant, *factory_,
+                                    NodeOptions{std::set<std::string>(arms_.begin(), arms_.end())});
+}
+
+int ArmService::run(app::ServiceContext& context) {
+  context.shutdown.wait();
+  const NodeCounters& c = node_->counters();
+  spdlog::info("answered {} steps, {} zero commands for late inputs, {} input errors", c.steps.load(),
+               c.stopped.load(), c.errors.load());
+  return 0;
+}
+
+void ArmService::cleanup() {
+  node_.reset();
+  factory_.reset();
+}
+
+}  // namespace fzm::arm
