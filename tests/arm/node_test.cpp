@@ -87,6 +87,12 @@ class SimPeer {
     return v;
   }
 
+  void clear_received() {
+    std::lock_guard lock(m_);
+    cmd_.clear();
+    status_by_step_.clear();
+  }
+
   std::optional<msg::JointCommand> command(const std::string& arm, std::uint64_t step) {
     std::lock_guard lock(m_);
     auto it = cmd_.find({arm, step});
@@ -280,4 +286,29 @@ TEST_F(ArmNode, ArmThatDoesNotFitIsStopped) {
   EXPECT_EQ(s->state(), msg::ARM_STOPPED);
 }
 
+}  // namespace
+
+namespace {
+// The simulator sends a step again while an answer is missing: the node
+// answers it again, with the same command.
+TEST_F(ArmNode, RepeatsTheAnswerToARepeatedStep) {
+  sim.target("solo", 1, {1.0, -1.0, 0.5}, 0.02);
+  std::optional<msg::ArmStatus> st;
+  std::uint64_t step = 0;
+  for (; step < 50; ++step) {
+    sim.state("solo", step, {0.0, 0.0, 0.0});
+    sim.proximity("solo", step, SimPeer::clear(3));
+    st = sim.wait_status("solo", step);
+    ASSERT_TRUE(st);
+    if (st->target_id() == 1u) break;
+  }
+  const auto first = sim.wait_command("solo", step);
+  ASSERT_TRUE(first);
+  sim.clear_received();
+  sim.state("solo", step, {0.0, 0.0, 0.0});
+  sim.proximity("solo", step, SimPeer::clear(3));
+  const auto again = sim.wait_command("solo", step);
+  ASSERT_TRUE(again) << "a repeated step was not answered again";
+  EXPECT_EQ(again->motor_command(), first->motor_command());
+}
 }  // namespace

@@ -47,6 +47,7 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
           std::lock_guard lock(mutex_);
           Inbox& in = inbox_[id];
           in.state = s;
+          ++in.seq;
           in.last_input = Clock::now();
           dirty_ = true;
           cv_.notify_one();
@@ -60,6 +61,7 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
           std::lock_guard lock(mutex_);
           Inbox& in = inbox_[id];
           in.proximity = p;
+          ++in.seq;
           in.last_input = Clock::now();
           dirty_ = true;
           cv_.notify_one();
@@ -156,7 +158,19 @@ void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in) {
   const msg::ArmState& s = *in.state;
   const msg::LinkProximity& p = *in.proximity;
   if (s.step() != p.step()) return;  // the other half of this step is on its way
-  if (arm.answered && *arm.answered >= s.step()) return;
+  const bool fresh = in.seq != arm.seen_seq;
+  arm.seen_seq = in.seq;
+  if (arm.answered && *arm.answered >= s.step()) {
+    // The simulator sends a step again when an answer is missing (a late
+    // match can lose it): repeat the same answer, without stepping the
+    // monitor twice.
+    // After a silence this also replaces the zero command sent meanwhile.
+    if (fresh && *arm.answered == s.step()) {
+      publish(arm_id, arm.last_output, arm.last_stamp_ns, arm.joints);
+      arm.silent = false;
+    }
+    return;
+  }
 
   std::vector<LinkSense> senses;
   senses.reserve(p.links().size());
@@ -173,6 +187,8 @@ void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in) {
   arm.silent = false;
   arm.answered = s.step();
   publish(arm_id, out, s.stamp_ns(), arm.joints);
+  arm.last_output = std::move(out);
+  arm.last_stamp_ns = s.stamp_ns();
   counters_.steps.fetch_add(1);
 }
 

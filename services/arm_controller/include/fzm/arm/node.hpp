@@ -61,6 +61,7 @@ class ArmNode {
     std::optional<msg::LinkProximity> proximity;
     std::optional<msg::ArmTarget> target;
     bool target_changed = false;
+    std::uint64_t seq = 0;  // bumped by every state or proximity sample
     Clock::time_point last_input{};
   };
   // Worker thread only.
@@ -68,6 +69,9 @@ class ArmNode {
     explicit Arm(ArmSession s) : session(std::move(s)) {}
     ArmSession session;
     std::optional<std::uint64_t> answered;  // last step answered
+    std::uint64_t seen_seq = 0;             // inbox seq last looked at
+    StepOutput last_output;                 // the answer to `answered`
+    std::int64_t last_stamp_ns = 0;
     Clock::time_point last_input{};
     Clock::time_point last_stopped{};
     bool silent = false;
