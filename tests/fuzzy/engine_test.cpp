@@ -282,3 +282,24 @@ TEST(Engine, PrunedPathsMatchExhaustiveReference) {
 
 }  // namespace
 }  // namespace fzm::fuzzy
+
+namespace fzm::fuzzy {
+namespace {
+
+// Above 2^22 term samples the centroid evaluates sets per sample instead of
+// precomputing them; both give the hand-computed value's limit.
+TEST(Engine, HighResolutionCentroidWithoutPrecomputedSamples) {
+  Model m = mamdani_centroid(Norm::Minimum);
+  m.outputs[0].resolution = 1000000;
+  m.outputs[0].terms.push_back({"C", Triangle{3, 3.5, 4}, {}});
+  m.outputs[0].terms.push_back({"D", Triangle{3, 3.5, 4}, {}});
+  m.outputs[0].terms.push_back({"E", Triangle{3, 3.5, 4}, {}});
+  Controller c(m);
+  // Continuous centroid of min(A, .75) U min(B, .25): A clipped is a trapezoid
+  // symmetric about 1 (area .75 * 1.25), B clipped symmetric about 3 (area .25 * 1.75).
+  const double a = 0.75 * (2 - 0.75), b = 0.25 * (2 - 0.25);
+  EXPECT_NEAR(c.evaluate({0.25}), (a * 1 + b * 3) / (a + b), 1e-9);
+}
+
+}  // namespace
+}  // namespace fzm::fuzzy

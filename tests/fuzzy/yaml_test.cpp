@@ -34,8 +34,8 @@ TEST(ShippedControllers, LoadWithDocumentedInputs) {
       {"arm_link1.yaml",
        {"distance", "distal_distance_2", "distal_distance_3", "delta_theta"},
        34,
-       EvalPath::Rules},
-      {"arm_link2.yaml", {"distance", "distal_distance_3", "delta_theta"}, 32, EvalPath::Rules},
+       EvalPath::Table},
+      {"arm_link2.yaml", {"distance", "distal_distance_3", "delta_theta"}, 32, EvalPath::Table},
       {"arm_link3.yaml", {"distance", "delta_theta"}, 30, EvalPath::Table},
   };
   for (const Expect& e : expected) {

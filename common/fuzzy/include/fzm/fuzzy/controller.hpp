@@ -16,18 +16,20 @@ namespace detail {
 struct Compiled;
 // Scratch space sized once at compile time; evaluate() only indexes into it.
 struct Workspace {
-  std::vector<double> x, mu, act_mu, prod, sum_wz, sum_w, fire, previous;
+  std::vector<double> x, mu, act_mu, prod, sum_wz, sum_w, fire, previous, samples;
   std::vector<unsigned> act_term, act_count, touched_mu, touched_term, sel, idx, cell;
 };
 }  // namespace detail
 
 struct CompileOptions {
-  /// Use the dense rule table when every rule names every input once and no
-  /// two rules share antecedents. Off: the general rule-list path.
+  /// Rules naming the same set of inputs form a dense table (indexed by the
+  /// product of their active terms) unless two of them share a cell. Off: every
+  /// rule takes the general rule-list path. Both are exact.
   bool use_table = true;
 };
 
-/// The evaluation path a controller uses (for show and the benchmarks).
+/// Table: every rule is in a dense table. Rules: some (or all) rules are
+/// evaluated from the rule list, indexed by one antecedent term each.
 enum class EvalPath { Table, Rules };
 
 /// Compiled from a Model. Copies share the immutable compiled model and get

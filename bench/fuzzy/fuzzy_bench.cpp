@@ -1,0 +1,151 @@
+// fzm vs fuzzylite 6 on the chapter's controllers, in one binary with the
+// same 1024 seeded input vectors cycled through. The table uses CPU time per
+// evaluation, which a loaded 2-core machine disturbs far less than wall time. Results are sunk into a
+// volatile (not benchmark::DoNotOptimize on a double, which GCC 12
+// miscompiles here, see TOOLCHAIN.md) and both engines' checksums over the
+// same inputs are printed so the computed values are checked, not assumed.
+//
+//   fzm-bench-fuzzy [--benchmark_min_time=1]
+#include <benchmark/benchmark.h>
+#include <fl/Headers.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fzm/fuzzy/io.hpp"
+
+namespace {
+
+using fzm::fuzzy::Controller;
+using fzm::fuzzy::Model;
+
+const std::string kConfig = std::string(FZM_SOURCE_DIR) + "/config/controllers/";
+constexpr std::size_t kInputs = 1024;
+
+struct Case {
+  std::string name;
+  Model model;
+  fzm::fuzzy::CompileOptions options;
+};
+
+Model with_centroid(Model m, int resolution) {
+  m.outputs[0].defuzzifier = fzm::fuzzy::Defuzzifier::Centroid;
+  m.outputs[0].resolution = resolution;
+  return m;
+}
+
+std::vector<Case> cases() {
+  const Model steering = fzm::fuzzy::load_model(kConfig + "steering.yaml");
+  const Model arm2 = fzm::fuzzy::load_model(kConfig + "arm_link2.yaml");
+  const Model arm3 = fzm::fuzzy::load_model(kConfig + "arm_link3.yaml");
+  return {
+      {"steering_252_rules", steering, {}},
+      {"steering_252_rules_rulelist", steering, {false}},
+      {"velocity_20_rules", fzm::fuzzy::load_model(kConfig + "velocity.yaml"), {}},
+      {"arm_link2_eq5", arm2, {}},
+      {"arm_link3_eq5", arm3, {}},
+      {"arm_link1_eq5", fzm::fuzzy::load_model(kConfig + "arm_link1.yaml"), {}},
+      {"arm_link2_centroid100", with_centroid(arm2, 100), {}},
+      {"arm_link3_centroid100", with_centroid(arm3, 100), {}},
+      {"arm_link2_centroid1000", with_centroid(arm2, 1000), {}},
+  };
+}
+
+std::vector<std::vector<double>> inputs_for(const Model& m) {
+  std::mt19937_64 rng(2026);
+  std::vector<std::vector<double>> rows(kInputs, std::vector<double>(m.inputs.size()));
+  for (auto& row : rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      row[i] = std::uniform_real_distribution<double>(m.inputs[i].min, m.inputs[i].max)(rng);
+    }
+  }
+  return rows;
+}
+
+volatile double g_sink = 0;
+std::map<std::string, double> g_checksum;
+
+void bench_fzm(benchmark::State& state, const Case& c) {
+  Controller ctl(c.model, c.options);
+  const auto rows = inputs_for(c.model);
+  double check = 0;
+  for (const auto& r : rows) check += ctl.evaluate(r);
+  g_checksum[c.name + "/fzm"] = check;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    g_sink = ctl.evaluate(rows[k]);
+    k = (k + 1) & (kInputs - 1);
+  }
+  state.SetLabel(ctl.path() == fzm::fuzzy::EvalPath::Table ? "table" : "rules");
+}
+
+void bench_fuzzylite(benchmark::State& state, const Case& c) {
+  std::unique_ptr<fl::Engine> e(fl::FllImporter().fromString(fzm::fuzzy::to_fll(c.model)));
+  const auto rows = inputs_for(c.model);
+  const std::size_t n = c.model.inputs.size();
+  std::vector<fl::InputVariable*> in(n);
+  for (std::size_t i = 0; i < n; ++i) in[i] = e->getInputVariable(i);
+  fl::OutputVariable* out = e->getOutputVariable(0);
+  auto eval = [&](const std::vector<double>& r) {
+    for (std::size_t i = 0; i < n; ++i) in[i]->setValue(r[i]);
+    e->process();
+    return out->getValue();
+  };
+  double check = 0;
+  for (const auto& r : rows) check += eval(r);
+  g_checksum[c.name + "/fuzzylite"] = check;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    g_sink = eval(rows[k]);
+    k = (k + 1) & (kInputs - 1);
+  }
+}
+
+class Collect : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Iteration) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> ns;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<Case> all = cases();
+  for (const Case& c : all) {
+    benchmark::RegisterBenchmark((c.name + "/fzm").c_str(), bench_fzm, c)->Unit(benchmark::kNanosecond);
+    if (c.name.find("rulelist") == std::string::npos)
+      benchmark::RegisterBenchmark((c.name + "/fuzzylite").c_str(), bench_fuzzylite, c)
+          ->Unit(benchmark::kNanosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  Collect reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+
+  std::printf(
+      "\n| controller | fzm CPU ns/eval | fuzzylite CPU ns/eval | speed-up | checksum fzm / fuzzylite (1024 "
+      "inputs) |\n");
+  std::printf("|---|---:|---:|---:|---|\n");
+  for (const Case& c : all) {
+    const auto f = reporter.ns.find(c.name + "/fzm");
+    if (f == reporter.ns.end()) continue;
+    const auto l = reporter.ns.find(c.name + "/fuzzylite");
+    if (l == reporter.ns.end()) {
+      std::printf("| %s | %.1f | | | %.12g |\n", c.name.c_str(), f->second, g_checksum[c.name + "/fzm"]);
+      continue;
+    }
+    std::printf("| %s | %.1f | %.1f | %.0fx | %.12g / %.12g |\n", c.name.c_str(), f->second, l->second,
+                l->second / f->second, g_checksum[c.name + "/fzm"], g_checksum[c.name + "/fuzzylite"]);
+  }
+  return 0;
+}
