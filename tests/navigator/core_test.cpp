@@ -359,7 +359,7 @@ TEST(Navigator, BadInputsStop) {
   const std::vector<float> none;
   auto out = nav.step(at(0, 0, 0, 0.3, ring(none)));
   EXPECT_EQ(out.state, NavState::kStopped);
-  EXPECT_DOUBLE_EQ(out.delta_speed_mps, -0.1);
+  EXPECT_DOUBLE_EQ(out.delta_speed_mps, -0.3);
   out = nav.step(at(std::nan(""), 0, 0, 0.3, ring(kClear)));
   EXPECT_EQ(out.state, NavState::kStopped);
   EXPECT_EQ(out.delta_speed_mps, 0.0);  // speed unknown: no change

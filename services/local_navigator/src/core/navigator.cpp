@@ -107,7 +107,8 @@ double Navigator::brake(double speed_mps) const noexcept {
 StepOutput Navigator::stop(double speed_mps) const noexcept {
   StepOutput out;
   out.delta_heading_rad = 0.0;
-  out.delta_speed_mps = brake(speed_mps);
+  // A stop asks for zero speed at once; the robot's own deceleration limit applies.
+  out.delta_speed_mps = std::isfinite(speed_mps) ? -speed_mps : 0.0;
   out.state = NavState::kStopped;
   out.goal_id = goal_ ? goal_->id : 0;
   out.nearest_obstacle_m = std::numeric_limits<double>::infinity();

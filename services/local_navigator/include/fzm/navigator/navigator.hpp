@@ -90,7 +90,7 @@ class Navigator {
   StepOutput step(const StepInput& in) noexcept;
 
   /// The command and status for a step whose inputs are unusable or late:
-  /// brake, no turn, state stopped.
+  /// zero speed asked at once (delta_v = -speed), no turn, state stopped.
   StepOutput stop(double speed_mps) const noexcept;
 
   NavState state() const noexcept { return state_; }

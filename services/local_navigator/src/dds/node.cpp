@@ -1,0 +1,254 @@
+#include "node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <limits>
+
+namespace fzm::navigator {
+
+namespace {
+
+msg::NavState to_msg(NavState s) {
+  switch (s) {
+    case NavState::kIdle:
+      return msg::NAV_IDLE;
+    case NavState::kMoving:
+      return msg::NAV_MOVING;
+    case NavState::kArrived:
+      return msg::NAV_ARRIVED;
+    case NavState::kStuck:
+      return msg::NAV_STUCK;
+    case NavState::kEscaping:
+      return msg::NAV_ESCAPING;
+    case NavState::kStopped:
+      return msg::NAV_STOPPED;
+  }
+  return msg::NAV_STOPPED;
+}
+
+}  // namespace
+
+struct NavigatorNode::Robot {
+  Robot(std::string robot_id, const NavigatorParams& params, const ControllerSet& controllers)
+      : id(std::move(robot_id)), nav(params, controllers) {}
+  std::string id;
+  Navigator nav;
+  std::optional<msg::MobileState> state;  // newest
+  std::optional<msg::RangeScan> scan;     // newest
+  std::optional<std::uint64_t> answered;  // newest step answered
+  std::optional<std::int64_t> previous_stamp_ns;
+  std::optional<std::uint64_t> previous_step;
+  bool pending = false;  // one of a step's two inputs is here, the other not yet
+  Clock::time_point pending_since{};
+  Clock::time_point last_input{};
+  bool silent_stop_sent = false;
+};
+
+template <class F>
+void NavigatorNode::guarded(F&& f) noexcept {
+  // Nothing may escape a DDS callback.
+  try {
+    f();
+  } catch (const std::exception& e) {
+    ++counters_.callback_errors;
+    spdlog::error("navigator: {}", e.what());
+  } catch (...) {
+    ++counters_.callback_errors;
+    spdlog::error("navigator: unknown error in a callback");
+  }
+}
+
+NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParams& params,
+                             const ControllerSet& controllers, NodeOptions options,
+                             app::ShutdownSignal* shutdown)
+    : params_(params), controllers_(controllers), options_(std::move(options)), shutdown_(shutdown) {
+  namespace topics = dds::topics;
+  command_ = std::make_unique<dds::Writer<msg::DriveCommand>>(participant, topics::kDriveCommand);
+  status_ = std::make_unique<dds::Writer<msg::NavigationStatus>>(participant, topics::kNavStatus);
+  goal_reader_ = std::make_unique<dds::Reader<msg::LocalGoal>>(
+      participant, topics::kLocalGoal,
+      [this](const msg::LocalGoal& g, const dds::SampleMeta&) { guarded([&] { on_goal(g); }); });
+  clock_reader_ = std::make_unique<dds::Reader<msg::Clock>>(
+      participant, topics::kClock,
+      [this](const msg::Clock& c, const dds::SampleMeta&) { guarded([&] { on_clock(c); }); });
+  state_reader_ = std::make_unique<dds::Reader<msg::MobileState>>(
+      participant, topics::kMobileState,
+      [this](const msg::MobileState& s, const dds::SampleMeta&) { guarded([&] { on_state(s); }); });
+  scan_reader_ = std::make_unique<dds::Reader<msg::RangeScan>>(
+      participant, topics::kRangeScan,
+      [this](const msg::RangeScan& s, const dds::SampleMeta&) { guarded([&] { on_scan(s); }); });
+}
+
+NavigatorNode::~NavigatorNode() {
+  // Readers first: no callback may run once the table and writers go.
+  scan_reader_.reset();
+  state_reader_.reset();
+  clock_reader_.reset();
+  goal_reader_.reset();
+  status_.reset();
+  command_.reset();
+}
+
+std::size_t NavigatorNode::robot_count() const {
+  std::lock_guard lock(mutex_);
+  return robots_.size();
+}
+
+std::size_t NavigatorNode::matched_inputs() const {
+  return std::min(state_reader_->matched(), scan_reader_->matched());
+}
+
+NavigatorNode::Robot* NavigatorNode::robot_locked(std::string_view id) {
+  if (!options_.robots.empty() && options_.robots.count(std::string(id)) == 0) return nullptr;
+  auto it = robots_.find(id);
+  if (it == robots_.end()) {
+    it = robots_.emplace(std::string(id), std::make_unique<Robot>(std::string(id), params_, controllers_))
+             .first;
+    spdlog::info("navigator: serving robot '{}'", id);
+  }
+  return it->second.get();
+}
+
+void NavigatorNode::on_goal(const msg::LocalGoal& g) {
+  std::lock_guard lock(mutex_);
+  Robot* r = robot_locked(g.robot_id().c_str());
+  if (!r) return;
+  if (!g.active()) {
+    r->nav.clear_goal();
+    spdlog::info("navigator: {}: goal {} cancelled", r->id, g.goal_id());
+    return;
+  }
+  Goal goal;
+  goal.id = g.goal_id();
+  goal.x_m = g.position().x_m();
+  goal.y_m = g.position().y_m();
+  goal.tolerance_m = g.tolerance_m();
+  goal.max_speed_mps = g.max_speed_mps();
+  goal.stop_at_goal = g.stop_at_goal();
+  if (!std::isfinite(goal.x_m) || !std::isfinite(goal.y_m)) {
+    spdlog::warn("navigator: {}: goal {} with a non-finite position ignored", r->id, goal.id);
+    return;
+  }
+  r->nav.set_goal(goal);
+  spdlog::info("navigator: {}: goal {} at ({:.3f}, {:.3f}), tolerance {:.2f} m", r->id, goal.id, goal.x_m,
+               goal.y_m, goal.tolerance_m);
+}
+
+void NavigatorNode::on_clock(const msg::Clock& c) {
+  if (c.dt_s() > 0.0 && std::isfinite(c.dt_s())) dt_s_.store(c.dt_s());
+  if (!c.running() && options_.exit_on_clock_end && shutdown_) {
+    spdlog::info("navigator: the clock stopped at step {}: exiting", c.step());
+    shutdown_->request();
+  }
+}
+
+void NavigatorNode::on_state(const msg::MobileState& s) {
+  std::lock_guard lock(mutex_);
+  Robot* r = robot_locked(s.robot_id().c_str());
+  if (!r) return;
+  r->state = s;
+  try_step_locked(*r, Clock::now());
+}
+
+void NavigatorNode::on_scan(const msg::RangeScan& s) {
+  std::lock_guard lock(mutex_);
+  Robot* r = robot_locked(s.robot_id().c_str());
+  if (!r) return;
+  r->scan = s;
+  try_step_locked(*r, Clock::now());
+}
+
+void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
+  r.last_input = now;
+  r.silent_stop_sent = false;
+  const bool both = r.state && r.scan && r.state->step() == r.scan->step();
+  if (!both) {
+    const std::uint64_t newest = std::max(r.state ? r.state->step() : 0, r.scan ? r.scan->step() : 0);
+    if (!r.answered || newest > *r.answered) {
+      if (!r.pending) r.pending_since = now;
+      r.pending = true;
+    }
+    return;
+  }
+  const std::uint64_t step = r.scan->step();
+  if (r.answered && step <= *r.answered) return;  // a repeat, or a step already given up on
+  r.pending = false;
+
+  const msg::MobileState& st = *r.state;
+  const msg::RangeScan& sc = *r.scan;
+  double dt = dt_s_.load();
+  if (!(dt > 0.0) && r.previous_stamp_ns && r.previous_step && step > *r.previous_step) {
+    dt = static_cast<double>(st.stamp_ns() - *r.previous_stamp_ns) * 1e-9 /
+         static_cast<double>(step - *r.previous_step);
+  }
+  r.previous_stamp_ns = st.stamp_ns();
+  r.previous_step = step;
+
+  StepInput in;
+  in.step = step;
+  in.time_s = static_cast<double>(st.stamp_ns()) * 1e-9;
+  in.dt_s = dt;
+  in.x_m = st.pose().x_m();
+  in.y_m = st.pose().y_m();
+  in.heading_rad = st.pose().theta_rad();
+  in.speed_mps = st.speed_mps();
+  in.scan.angle_min_rad = sc.angle_min_rad();
+  in.scan.angle_increment_rad = sc.angle_increment_rad();
+  in.scan.range_min_m = sc.range_min_m();
+  in.scan.range_max_m = sc.range_max_m();
+  in.scan.ranges_m = std::span<const float>(sc.ranges_m().data(), sc.ranges_m().size());
+  const StepOutput out = r.nav.step(in);
+  publish_locked(r, step, sc.stamp_ns(), out);
+  ++counters_.steps;
+}
+
+void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns,
+                                   const StepOutput& out) {
+  r.answered = step;
+  msg::DriveCommand cmd;
+  cmd.robot_id(r.id);
+  cmd.step(step);
+  cmd.stamp_ns(stamp_ns);
+  cmd.delta_heading_rad(out.delta_heading_rad);
+  cmd.delta_speed_mps(out.delta_speed_mps);
+  cmd.valid_for_s(params_.command_valid_for_s);
+  if (!command_->write(cmd)) ++counters_.write_failures;
+
+  msg::NavigationStatus status;
+  status.robot_id(r.id);
+  status.step(step);
+  status.stamp_ns(stamp_ns);
+  status.goal_id(out.goal_id);
+  status.state(to_msg(out.state));
+  status.distance_to_goal_m(out.distance_to_goal_m);
+  status.nearest_obstacle_m(out.nearest_obstacle_m);
+  if (!status_->write(status)) ++counters_.write_failures;
+}
+
+void NavigatorNode::poll(Clock::time_point now) {
+  std::lock_guard lock(mutex_);
+  const auto deadline =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params_.input_deadline_s));
+  for (auto& [id, rp] : robots_) {
+    Robot& r = *rp;
+    const double speed = r.state ? r.state->speed_mps() : 0.0;
+    if (r.pending && now - r.pending_since >= deadline) {
+      // Half a step's inputs: answer that step with a stop rather than not at all.
+      const std::uint64_t step = std::max(r.state ? r.state->step() : 0, r.scan ? r.scan->step() : 0);
+      const std::int64_t stamp = r.scan && r.scan->step() == step ? r.scan->stamp_ns() : r.state->stamp_ns();
+      r.pending = false;
+      publish_locked(r, step, stamp, r.nav.stop(speed));
+      ++counters_.late_stops;
+      spdlog::warn("navigator: {}: step {} incomplete after {:.2f} s: stop", id, step,
+                   params_.input_deadline_s);
+    } else if (r.answered && !r.silent_stop_sent && now - r.last_input >= deadline) {
+      r.silent_stop_sent = true;
+      publish_locked(r, *r.answered, r.scan ? r.scan->stamp_ns() : 0, r.nav.stop(speed));
+      ++counters_.silence_stops;
+      spdlog::warn("navigator: {}: inputs silent for {:.2f} s: stop", id, params_.input_deadline_s);
+    }
+  }
+}
+
+}  // namespace fzm::navigator

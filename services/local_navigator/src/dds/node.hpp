@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// The DDS edge of fzm-navigator: keyed MobileState, RangeScan and LocalGoal
+/// in (any number of robots in one process), DriveCommand and
+/// NavigationStatus out, one of each per robot per step, stamped with the
+/// step of the scan they answer. Messages become plain core structs here and
+/// nowhere else.
+///
+/// Threads: the readers' callbacks run on middleware threads; everything
+/// they share (the robots' table) is guarded by `mutex_`. poll() runs on the
+/// service's thread and takes the same lock. Counters are atomic.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "fzm/app/service.hpp"
+#include "fzm/dds/participant.hpp"
+#include "fzm/navigator/navigator.hpp"
+
+namespace fzm::navigator {
+
+struct NodeOptions {
+  std::set<std::string> robots;    ///< serve only these ids; empty = every robot seen
+  bool exit_on_clock_end = false;  ///< ask for shutdown when fzm/sim/clock says running = false
+};
+
+struct NodeCounters {
+  std::atomic<std::uint64_t> steps{0};          ///< commands answering a complete step
+  std::atomic<std::uint64_t> late_stops{0};     ///< a step's inputs incomplete past the deadline
+  std::atomic<std::uint64_t> silence_stops{0};  ///< a robot's inputs silent past the deadline
+  std::atomic<std::uint64_t> write_failures{0};
+  std::atomic<std::uint64_t> callback_errors{0};
+};
+
+class NavigatorNode {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  /// Creates the readers and writers; `shutdown` is asked to stop when the
+  /// clock ends (NodeOptions::exit_on_clock_end).
+  NavigatorNode(dds::Participant& participant, const NavigatorParams& params,
+                const ControllerSet& controllers, NodeOptions options,
+                app::ShutdownSignal* shutdown = nullptr);
+  ~NavigatorNode();
+  NavigatorNode(const NavigatorNode&) = delete;
+  NavigatorNode& operator=(const NavigatorNode&) = delete;
+
+  /// Deadline checks (wall clock): answers a step whose inputs are still
+  /// incomplete past input_deadline_s with a stop, and commands a stop once
+  /// when a robot's inputs go silent for that long.
+  void poll(Clock::time_point now);
+
+  const NodeCounters& counters() const { return counters_; }
+  std::size_t robot_count() const;
+  /// Matched writers on the state/scan topics (tests, diagnostics).
+  std::size_t matched_inputs() const;
+
+ private:
+  struct Robot;
+  Robot* robot_locked(std::string_view id);
+  void on_state(const msg::MobileState& s);
+  void on_scan(const msg::RangeScan& s);
+  void on_goal(const msg::LocalGoal& g);
+  void on_clock(const msg::Clock& c);
+  void try_step_locked(Robot& r, Clock::time_point now);
+  void publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out);
+  template <class F>
+  void guarded(F&& f) noexcept;
+
+  const NavigatorParams params_;
+  const ControllerSet controllers_;
+  const NodeOptions options_;
+  app::ShutdownSignal* shutdown_;
+  NodeCounters counters_;
+  std::atomic<double> dt_s_{0.0};  // from fzm/sim/clock; 0 until known
+
+  mutable std::mutex mutex_;  // guards robots_
+  std::map<std::string, std::unique_ptr<Robot>, std::less<>> robots_;
+
+  // Writers before readers: readers are destroyed first, so no callback
+  // runs against a destroyed writer.
+  std::unique_ptr<dds::Writer<msg::DriveCommand>> command_;
+  std::unique_ptr<dds::Writer<msg::NavigationStatus>> status_;
+  std::unique_ptr<dds::Reader<msg::MobileState>> state_reader_;
+  std::unique_ptr<dds::Reader<msg::RangeScan>> scan_reader_;
+  std::unique_ptr<dds::Reader<msg::LocalGoal>> goal_reader_;
+  std::unique_ptr<dds::Reader<msg::Clock>> clock_reader_;
+};
+
+/// fzm-navigator as an fzm::app::Service: options, parameter file, node,
+/// deadline loop.
+class NavigatorService final : public app::Service {
+ public:
+  void add_options(CLI::App& app) override;
+  void configure(app::ServiceContext& context) override;
+  int run(app::ServiceContext& context) override;
+  void cleanup() override;
+
+ private:
+  std::string params_file_;
+  std::string speed_mode_;
+  std::string escape_;
+  std::vector<std::string> robots_;
+  bool exit_on_clock_end_ = false;
+  std::unique_ptr<NavigatorNode> node_;
+};
+
+}  // namespace fzm::navigator

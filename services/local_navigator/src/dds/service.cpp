@@ -1,0 +1,62 @@
+#include <spdlog/spdlog.h>
+
+#include "node.hpp"
+
+#ifndef FZM_NAVIGATOR_DEFAULT_PARAMS
+#define FZM_NAVIGATOR_DEFAULT_PARAMS "config/navigator.yaml"
+#endif
+
+namespace fzm::navigator {
+
+void NavigatorService::add_options(CLI::App& app) {
+  params_file_ = FZM_NAVIGATOR_DEFAULT_PARAMS;
+  app.add_option("--params", params_file_, "navigator parameter file (YAML, docs/navigator.md)")
+      ->capture_default_str();
+  app.add_option("--speed-mode", speed_mode_,
+                 "override the file's speed_mode: steering_velocity (both controllers) or steering_only "
+                 "(constant speed)")
+      ->check(CLI::IsMember({"steering_velocity", "steering_only"}));
+  app.add_option("--escape", escape_, "override escape.enabled: on or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--robot", robots_, "serve only this robot id (repeatable; default: every robot seen)");
+  app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
+               "exit when fzm/sim/clock reports running = false (the end of a simulated run)");
+}
+
+void NavigatorService::configure(app::ServiceContext& context) {
+  NavigatorParams params;
+  try {
+    params = load_params(params_file_);
+    if (!speed_mode_.empty()) params.speed_mode = *parse_speed_mode(speed_mode_);
+    if (!escape_.empty()) params.escape.enabled = escape_ == "on";
+    const ControllerSet controllers = load_controllers(params);
+    // Build one navigator now so unknown behaviour ids fail at start-up.
+    Navigator probe(params, controllers);
+    NodeOptions options;
+    options.robots.insert(robots_.begin(), robots_.end());
+    options.exit_on_clock_end = exit_on_clock_end_;
+    node_ = std::make_unique<NavigatorNode>(context.participant, params, controllers, std::move(options),
+                                            &context.shutdown);
+  } catch (const ParamError& e) {
+    throw app::ConfigError(e.what());
+  }
+  spdlog::info("navigator: {} ({}, escape {}), scan radius {:.2f} m", params.source,
+               to_string(params.speed_mode), params.escape.enabled ? "on" : "off", params.scan_radius_m);
+}
+
+int NavigatorService::run(app::ServiceContext& context) {
+  using namespace std::chrono_literals;
+  // The deadline checks need a resolution well below input_deadline_s.
+  while (!context.shutdown.wait_for(20ms)) node_->poll(NavigatorNode::Clock::now());
+  const auto& c = node_->counters();
+  spdlog::info("navigator: {} steps, {} late stops, {} silence stops, {} write failures, {} callback errors",
+               c.steps.load(), c.late_stops.load(), c.silence_stops.load(), c.write_failures.load(),
+               c.callback_errors.load());
+  return 0;
+}
+
+void NavigatorService::cleanup() {
+  node_.reset();
+}
+
+}  // namespace fzm::navigator
