@@ -7,6 +7,7 @@ fzm_library(fzm_planner_core INSTALL
     src/core/map.cpp
     src/core/planner.cpp
     src/core/polygon.cpp
+    src/core/potential_field.cpp
   PRIVATE_LIBS yaml-cpp)
 
 # `fzm plan`, linked into the fzm CLI.
