@@ -2,3 +2,9 @@
 # (or a replacement: FZM_NAVIGATOR_BIN), and the §5.2 scenarios with fzm-sim.
 fzm_gtest(navigator_core_test SOURCES core_test.cpp params_test.cpp shipped_test.cpp
   LIBS fzm_navigator_core LABELS unit)
+
+if(TARGET fzm-navigator)
+  fzm_gtest(navigator_dds_test SOURCES dds_test.cpp
+    LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)
+  add_dependencies(navigator_dds_test fzm-navigator)
+endif()
