@@ -4,7 +4,9 @@
 
 #include "contracts_command.hpp"
 #include "fzm/cli/context.hpp"
+#include "fzm/fuzzy/cli.hpp"
 #include "fzm/launcher/launch_cli.hpp"
+#include "fzm/logger/cli.hpp"
 #include "fzm/planner/cli.hpp"
 
 int main(int argc, char** argv) {
@@ -13,7 +15,9 @@ int main(int argc, char** argv) {
   fzm::cli::Context context;
   fzm::dds::add_contracts_commands(app, context);
   fzm::launcher::add_launch_commands(app, context);
+  fzm::logger::add_logger_commands(app, context);
   fzm::cli::add_planner_commands(app, context);
+  fzm::fuzzy::add_fuzzy_commands(app, context);
 
   try {
     app.parse(argc, argv);

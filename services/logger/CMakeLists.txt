@@ -4,7 +4,7 @@
 #   fzm_logger_dds   raw-CDR type support, recorder, replayer, live echo/topics
 #   fzm_logger_cli   the `fzm record|log|echo|topics|replay` subcommands
 fzm_library(fzm_logger_core INSTALL
-  SOURCES src/core/idl.cpp src/core/cdr.cpp src/core/contracts.cpp src/core/format.cpp src/core/mcap.cpp
+  SOURCES src/core/idl.cpp src/core/cdr.cpp src/core/contracts.cpp src/core/format.cpp src/core/mcap.cpp src/core/readback.cpp
   PUBLIC_LIBS fzm_msgs SQLite::SQLite3 Threads::Threads)
 target_sources(fzm_logger_core PRIVATE src/core/store.cpp src/core/select.cpp)
 
@@ -15,3 +15,9 @@ fzm_library(fzm_logger_dds INSTALL
 fzm_executable(fzm-logger SOURCES main.cpp LIBS fzm_logger_dds)
 # Load generator for the logger's tests and benchmark (not installed).
 fzm_executable(fzm-logger-pub NOINSTALL SOURCES tools/pub.cpp LIBS fzm_app)
+target_sources(fzm_logger_dds PRIVATE src/dds/live.cpp src/dds/replay.cpp)
+
+# The `fzm` subcommands (wired into services/cli/main.cpp).
+fzm_library(fzm_logger_cli
+  SOURCES src/cli/commands.cpp
+  PUBLIC_LIBS fzm_logger_dds fzm_cli_api)

@@ -1,6 +1,6 @@
 # Logger tests: unit (core, no DDS), integration (real processes over DDS).
 fzm_gtest(fzm_logger_unit_test
-  SOURCES cdr_test.cpp store_test.cpp
+  SOURCES cdr_test.cpp store_test.cpp format_test.cpp
   LIBS fzm_logger_core fzm_dds
   LABELS unit)
 
@@ -10,3 +10,28 @@ fzm_gtest(fzm_logger_integration_test
   LABELS integration
   TIMEOUT 180)
 add_dependencies(fzm_logger_integration_test fzm-logger fzm-logger-pub)
+
+# MCAP read-back by the official TypeScript libraries under Node: the
+# packages are installed into the build tree by a fixture (npm ci from the
+# committed lock file), then the exported file is checked message by message.
+fzm_executable(fzm-logger-mcap-fixture NOINSTALL SOURCES mcap_fixture.cpp LIBS fzm_logger_dds)
+find_program(FZM_NODE node)
+find_program(FZM_NPM npm)
+if(FZM_NODE AND FZM_NPM)
+  set(mcap_dir ${CMAKE_CURRENT_BINARY_DIR}/mcap)
+  foreach(f package.json package-lock.json check_mcap.mjs)
+    configure_file(mcap/${f} ${mcap_dir}/${f} COPYONLY)
+  endforeach()
+  add_test(NAME LoggerMcap.InstallOfficialReaders
+    COMMAND ${FZM_NPM} ci --no-audit --no-fund --prefer-offline
+    WORKING_DIRECTORY ${mcap_dir})
+  set_tests_properties(LoggerMcap.InstallOfficialReaders PROPERTIES
+    FIXTURES_SETUP fzm_logger_npm LABELS integration TIMEOUT 300)
+  add_test(NAME LoggerMcap.OfficialReadersDecodeEveryTopicType
+    COMMAND sh -c "\"$0\" \"$1\" && \"$2\" \"$3\" \"$1/all.mcap\" \"$1/expected.json\""
+            $<TARGET_FILE:fzm-logger-mcap-fixture> ${mcap_dir}/out ${FZM_NODE} ${mcap_dir}/check_mcap.mjs)
+  set_tests_properties(LoggerMcap.OfficialReadersDecodeEveryTopicType PROPERTIES
+    FIXTURES_REQUIRED fzm_logger_npm LABELS integration TIMEOUT 120)
+else()
+  message(WARNING "node/npm not found: the MCAP read-back test is not built")
+endif()

@@ -21,14 +21,53 @@ std::int64_t monotonic_ns() {
       .count();
 }
 
+// A keep-all reliable writer tuned for throughput: a deep history and a
+// short heartbeat period, so acknowledgements free the history quickly
+// (Fast DDS's default heartbeat period is 3 s; a full keep-all history
+// would otherwise stall the writer until the next heartbeat).
 template <class T>
-bool write_blocking(fzm::dds::Writer<T>& writer, const T& sample, const fzm::app::ShutdownSignal& shutdown) {
-  // A keep-all writer whose history is full blocks, then times out: retry.
-  while (!writer.write(sample)) {
-    if (shutdown.requested()) return false;
+class FastWriter {
+ public:
+  FastWriter(fzm::dds::Participant& participant, const fzm::dds::Topic<T>& topic)
+      : participant_(participant) {
+    auto spec = topic.spec.qos;
+    spec.depth = 0;
+    auto qos = fzm::dds::writer_qos(spec);
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
+    qos.resource_limits().max_samples = 20000;
+    qos.resource_limits().allocated_samples = 20000;
+    qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
+    writer_ = participant.publisher().create_datawriter(&participant.topic(topic), qos);
+    if (writer_ == nullptr) throw fzm::dds::DdsError("cannot create writer");
   }
-  return true;
-}
+  ~FastWriter() { participant_.publisher().delete_datawriter(writer_); }
+  FastWriter(const FastWriter&) = delete;
+  FastWriter& operator=(const FastWriter&) = delete;
+
+  bool wait_for_matched(std::size_t n, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    while (writer_->get_publication_matched_status(status) ==
+               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+           static_cast<std::size_t>(status.current_count) < n) {
+      if (std::chrono::steady_clock::now() >= until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+  // A full history blocks, then times out: retry until written.
+  bool write(const T& sample, const fzm::app::ShutdownSignal& shutdown) {
+    while (!writer_->write(const_cast<T*>(&sample))) {
+      if (shutdown.requested()) return false;
+    }
+    return true;
+  }
+  eprosima::fastdds::dds::DataWriter& native() { return *writer_; }
+
+ private:
+  fzm::dds::Participant& participant_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
 
 }  // namespace
 
@@ -63,8 +102,6 @@ int main(int argc, char** argv) {
   try {
     fzm::app::apply_logging(common, "fzm-logger-pub");
     fzm::dds::Participant participant(fzm::app::participant_options(common, "fzm-logger-pub"));
-    fzm::dds::EndpointOptions keep_all;
-    keep_all.depth = 0;
     const auto wait = std::chrono::milliseconds(static_cast<std::int64_t>(wait_s * 1000));
     const auto period = rate > 0 ? std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate))
                                  : std::chrono::nanoseconds(0);
@@ -77,7 +114,7 @@ int main(int argc, char** argv) {
       for (std::uint64_t seq = 1; seq <= count; ++seq) {
         if (period.count() > 0)
           std::this_thread::sleep_until(start + period * static_cast<std::int64_t>(seq - 1));
-        if (!write_blocking(writer, make(seq), shutdown)) return 1;
+        if (!writer.write(make(seq), shutdown)) return 1;
       }
       const auto s = static_cast<std::int32_t>(wait_s);
       if (writer.native().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(s, 0)) !=
@@ -90,7 +127,7 @@ int main(int argc, char** argv) {
       return 0;
     };
     if (topic == "ping") {
-      fzm::dds::Writer<fzm::msg::PingSample> writer(participant, fzm::dds::topics::kPing, keep_all);
+      FastWriter<fzm::msg::PingSample> writer(participant, fzm::dds::topics::kPing);
       fzm::msg::PingSample sample;
       sample.payload().resize(payload);
       return run(writer, [&](std::uint64_t seq) -> const fzm::msg::PingSample& {
@@ -101,7 +138,7 @@ int main(int argc, char** argv) {
         return sample;
       });
     }
-    fzm::dds::Writer<fzm::msg::RangeScan> writer(participant, fzm::dds::topics::kRangeScan, keep_all);
+    FastWriter<fzm::msg::RangeScan> writer(participant, fzm::dds::topics::kRangeScan);
     fzm::msg::RangeScan scan;
     scan.robot_id(id);
     scan.ranges_m().resize(payload);

@@ -1,0 +1,165 @@
+// fzm-bench-logger: recording throughput of fzm-logger against its peer, the
+// raw insert rate of the same SQLite schema, measured in the same run.
+//
+// For each payload size: spawns fzm-logger and P fzm-logger-pub processes
+// (keep-all reliable writers on fzm/bench/ping), waits until every sample is
+// acknowledged, stops the logger, checks the database holds every sample and
+// no loss, and takes the logger's sustained rate from the first and last
+// log time in the database. The peer inserts the same number of rows of the
+// same size straight into a fresh database of the same schema, with the
+// same batch size, on one thread. Prints a table with the ratio.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fzm/logger/store.hpp"
+#include "fzm/process/child.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace fzm::logger;
+
+// A PingSample with `payload` octets serializes to 4 + 8 + 8 + 4 + payload bytes.
+constexpr std::size_t kPingOverhead = 24;
+
+double raw_insert_rate(const fs::path& path, std::uint64_t rows, std::size_t size, std::size_t batch) {
+  fs::remove(path);
+  Database db(path.string(), Database::Mode::kCreate);
+  create_schema(db);
+  TopicInfo t;
+  t.name = "fzm/bench/ping";
+  t.type_name = "fzm::msg::PingSample";
+  t.idl_file = "system";
+  t.qos = "reliable, volatile, keep-all";
+  write_catalogue(db, {t}, {{t.type_name, "system", "module fzm { module msg { }; };"}},
+                  {{"format", "fzm-logger"}});
+  db.exec("INSERT INTO writers(id, guid, topic_id) VALUES(1, x'00000000000000000000000000000001', 1)");
+  Statement insert(
+      db,
+      "INSERT INTO samples(topic_id, log_time_ns, source_time_ns, writer_id, sequence_number, data) "
+      "VALUES(?,?,?,?,?,?)");
+  std::vector<std::uint8_t> data(size, 0x5a);
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint64_t i = 0; i < rows;) {
+    db.exec("BEGIN");
+    for (std::size_t k = 0; k < batch && i < rows; ++k, ++i) {
+      const auto now = now_ns();
+      insert.bind(1, 1)
+          .bind(2, now)
+          .bind(3, now)
+          .bind(4, 1)
+          .bind(5, static_cast<std::int64_t>(i + 1))
+          .bind_blob(6, data.data(), data.size())
+          .run();
+    }
+    db.exec("COMMIT");
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return static_cast<double>(rows) / secs;
+}
+
+struct LoggerRun {
+  double rate = 0;
+  double seconds = 0;
+  std::uint64_t stored = 0;
+  std::uint64_t lost = 0;
+  bool ok = false;
+};
+
+LoggerRun logger_rate(const std::string& bin, int domain, const fs::path& path, std::uint64_t total,
+                      int publishers, std::size_t payload, int batch) {
+  using fzm::process::Child;
+  fs::remove(path);
+  const std::map<std::string, std::string> env{{"FZM_DOMAIN", std::to_string(domain)}};
+  auto logger = Child::spawn({{bin + "/fzm-logger", "-o", path.string(), "--include", "fzm/bench/ping",
+                               "--batch-samples", std::to_string(batch), "--log-level", "warn"},
+                              env,
+                              "",
+                              fzm::process::Output::kDiscard,
+                              ""});
+  std::vector<Child> pubs;
+  const auto per = total / static_cast<std::uint64_t>(publishers);
+  for (int p = 0; p < publishers; ++p) {
+    pubs.push_back(Child::spawn({{bin + "/fzm-logger-pub", "--count", std::to_string(per), "--payload",
+                                  std::to_string(payload), "--wait", "120", "--log-level", "warn"},
+                                 env,
+                                 "",
+                                 fzm::process::Output::kDiscard,
+                                 ""}));
+  }
+  LoggerRun run;
+  run.ok = true;
+  for (auto& p : pubs) {
+    const auto s = p.wait_for(std::chrono::minutes(10));
+    if (!s || !s->success()) run.ok = false;
+  }
+  if (!logger.terminate(std::chrono::seconds(30)).success()) run.ok = false;
+  LogFile log(path.string());
+  const auto* t = log.find_topic("fzm/bench/ping");
+  if (t == nullptr || !t->first_ns || !t->last_ns) return run;
+  run.stored = t->samples;
+  run.lost = t->lost;
+  run.seconds = static_cast<double>(*t->last_ns - *t->first_ns) * 1e-9;
+  run.rate = run.seconds > 0 ? static_cast<double>(run.stored - 1) / run.seconds : 0;
+  run.ok = run.ok && run.stored == per * static_cast<std::uint64_t>(publishers) && run.lost == 0;
+  return run;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Logger throughput vs the raw SQLite insert rate of the same schema", "fzm-bench-logger"};
+  std::uint64_t samples = 1'000'000;
+  int publishers = 4;
+  std::vector<std::size_t> sizes{64, 1024};
+  int batch = 10000;
+  int domain = 200 + static_cast<int>(::getpid() % 30);
+  std::string bin = fs::path(argv[0]).parent_path().string();
+  std::string dir = fs::temp_directory_path().string();
+  app.add_option("--samples", samples, "samples per size (all publishers together)")->capture_default_str();
+  app.add_option("--publishers", publishers, "publisher processes")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--sizes", sizes, "serialized sample sizes in bytes (>= 24)")->capture_default_str();
+  app.add_option("--batch", batch, "samples per transaction (logger and peer)")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
+  app.add_option("--bin", bin, "directory holding fzm-logger and fzm-logger-pub")->capture_default_str();
+  app.add_option("--dir", dir, "where to put the databases")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  std::printf(
+      "| sample size | samples | publishers | logger (samples/s) | over (s) | raw SQLite (rows/s) | logger / "
+      "raw "
+      "| stored | lost |\n|---|---|---|---|---|---|---|---|---|\n");
+  bool all_ok = true;
+  for (const auto size : sizes) {
+    if (size < kPingOverhead) {
+      std::fprintf(stderr, "size %zu < %zu\n", size, kPingOverhead);
+      return 2;
+    }
+    const auto logger = logger_rate(bin, domain, fs::path(dir) / "fzm-bench-logger.db", samples, publishers,
+                                    size - kPingOverhead, batch);
+    const auto raw =
+        raw_insert_rate(fs::path(dir) / "fzm-bench-raw.db", samples, size, static_cast<std::size_t>(batch));
+    std::printf("| %zu B | %llu | %d | %.0f | %.2f | %.0f | %.2f | %llu | %llu |%s\n", size,
+                static_cast<unsigned long long>(samples), publishers, logger.rate, logger.seconds, raw,
+                logger.rate / raw, static_cast<unsigned long long>(logger.stored),
+                static_cast<unsigned long long>(logger.lost), logger.ok ? "" : " INCOMPLETE");
+    std::fflush(stdout);
+    all_ok = all_ok && logger.ok;
+    fs::remove(fs::path(dir) / "fzm-bench-logger.db");
+    fs::remove(fs::path(dir) / "fzm-bench-raw.db");
+  }
+  return all_ok ? 0 : 1;
+}
