@@ -4,7 +4,6 @@
 
 #include "contracts_command.hpp"
 #include "fzm/cli/context.hpp"
-#include "fzm/fuzzy/cli.hpp"
 #include "fzm/launcher/launch_cli.hpp"
 #include "fzm/logger/cli.hpp"
 #include "fzm/planner/cli.hpp"
@@ -17,7 +16,6 @@ int main(int argc, char** argv) {
   fzm::launcher::add_launch_commands(app, context);
   fzm::logger::add_logger_commands(app, context);
   fzm::cli::add_planner_commands(app, context);
-  fzm::fuzzy::add_fuzzy_commands(app, context);
 
   try {
     app.parse(argc, argv);
