@@ -12,3 +12,8 @@ if(TARGET PkgConfig::FUZZYLITE)
     LABELS unit
     TIMEOUT 120)
 endif()
+
+fzm_gtest(fuzzy_cli_test
+  SOURCES cli_test.cpp
+  LIBS fzm_fuzzy_cli
+  LABELS unit)
