@@ -8,6 +8,7 @@ target_link_libraries(fzm_cli_api INTERFACE CLI11::CLI11)
 
 fzm_executable(fzm SOURCES main.cpp LIBS
   fzm_cli_api
+  fzm_fuzzy_cli
   fzm_dds_cli
   fzm_launch_cli
   fzm_logger_cli

@@ -4,6 +4,7 @@
 
 #include "contracts_command.hpp"
 #include "fzm/cli/context.hpp"
+#include "fzm/fuzzy/cli.hpp"
 #include "fzm/launcher/launch_cli.hpp"
 #include "fzm/logger/cli.hpp"
 #include "fzm/planner/cli.hpp"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   fzm::launcher::add_launch_commands(app, context);
   fzm::logger::add_logger_commands(app, context);
   fzm::cli::add_planner_commands(app, context);
+  fzm::fuzzy::add_fuzzy_commands(app, context);
 
   try {
     app.parse(argc, argv);
