@@ -2,3 +2,7 @@
 # controller over DDS, lockstep, determinism), system (`fzm run`).
 fzm_gtest(test_sim_core SOURCES test_sim_core.cpp LIBS fzm_sim_core LABELS unit)
 fzm_gtest(test_sim_scenarios SOURCES test_scenarios.cpp LIBS fzm_sim_core LABELS unit TIMEOUT 120)
+fzm_executable(fzm-test-controller NOINSTALL SOURCES test_controller.cpp LIBS fzm_app)
+fzm_gtest(test_sim_node SOURCES test_sim_node.cpp LIBS fzm_sim_core fzm_test_harness fzm_dds
+  LABELS integration TIMEOUT 180)
+add_dependencies(test_sim_node fzm-sim fzm-test-controller)

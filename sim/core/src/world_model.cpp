@@ -277,7 +277,11 @@ Distance signed_distance(const fcl::CollisionObjectd* a, const fcl::CollisionObj
   try {
     if (fcl::collide(a, b, creq, cres) > 0 && cres.numContacts() > 0) {
       const auto& c = cres.getContact(0);
-      return {-std::abs(c.penetration_depth), v2(c.pos), v2(c.pos)};
+      // The contact's depth can be wild for deep overlaps; no overlap is
+      // deeper than half the smaller body's footprint.
+      const double bound = 0.5 * std::min({ba.max_.x() - ba.min_.x(), ba.max_.y() - ba.min_.y(),
+                                           bb.max_.x() - bb.min_.x(), bb.max_.y() - bb.min_.y()});
+      return {-std::min(std::abs(c.penetration_depth), bound), v2(c.pos), v2(c.pos)};
     }
   } catch (const std::exception&) {
     // depth unknown: touching

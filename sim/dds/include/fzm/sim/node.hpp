@@ -1,0 +1,75 @@
+#pragma once
+// fzm-sim's DDS node: owns the clock and steps a Simulation, publishing
+// the clock, robots' states and scans, arms' states and link proximity,
+// the world and collision events; subscribing drive and joint commands,
+// world commands and mission status; publishing the scenario's goals as
+// scenario director. Protocol and topic table: docs/sim.md.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fzm/app/service.hpp"
+#include "fzm/sim/simulation.hpp"
+#include "fzm/sim/summary.hpp"
+
+namespace fzm::sim {
+
+struct NodeOptions {
+  std::string scenario_file;
+  std::string mode;  // "", "lockstep" or "realtime": overrides the scenario
+  std::string summary_file;
+  std::optional<std::uint64_t> step_limit;
+  std::optional<double> step_timeout_s;
+  std::optional<double> realtime_factor;
+  // Before step 0, wait (up to the startup timeout) until the state topics
+  // have this many readers: a logger or a test that must see the whole run.
+  int min_subscribers = 0;
+  double resend_interval_s = 0.25;  // lockstep: republish a step's data while waiting this long
+};
+
+class SimNode : public app::Service {
+ public:
+  SimNode();
+  ~SimNode() override;
+
+  void add_options(CLI::App& app) override;
+  void configure(app::ServiceContext& context) override;
+  int run(app::ServiceContext& context) override;
+  void cleanup() override;
+
+  const NodeOptions& options() const { return options_; }
+  // Loads the scenario with the options' overrides applied; throws app::ConfigError.
+  static Scenario load(const NodeOptions& options);
+
+ private:
+  struct Endpoints;
+  struct Inbox;  // commands from listener threads, guarded by its mutex
+
+  void publish_goals();
+  void publish_step(bool with_clock, bool running);
+  void publish_world();
+  void publish_collisions(const std::vector<CollisionEventData>& events);
+  // Lockstep: waits for every awaited controller's command for the current
+  // step. Returns false on timeout.
+  bool wait_for_commands(app::ServiceContext& context, std::vector<std::string>& missing);
+  void apply_commands(bool lockstep);
+  void drain_world_requests();
+  bool wait_for_controllers(app::ServiceContext& context);
+  void write_summary(const Summary& summary) const;
+
+  NodeOptions options_;
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<Inbox> inbox_;
+  std::unique_ptr<Endpoints> endpoints_;
+  std::uint64_t timeouts_ = 0;
+};
+
+}  // namespace fzm::sim

@@ -1,0 +1,338 @@
+// fzm-sim over DDS, as separate processes: the simulator and the scripted
+// controller in lockstep, the test watching the topics on the same domain.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "fzm/dds/participant.hpp"
+#include "fzm/dds/topics.hpp"
+#include "fzm/sim/summary.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace fzm::sim {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+namespace topics = dds::topics;
+
+const fs::path kData = fs::path(FZM_SOURCE_DIR) / "tests" / "sim" / "data";
+const fs::path kScenarios = fs::path(FZM_SOURCE_DIR) / "scenarios";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_file(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("fzm-sim-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+struct Run {
+  process::ExitStatus status;
+  Summary summary;
+};
+
+// Runs fzm-sim on `scenario` with the scripted controller (`controller_args`),
+// waits for the sim to end by itself, and reads its summary.
+Run run_sim(testing::ProcessGroup& procs, const fs::path& scenario,
+            const std::vector<std::string>& controller_args, const std::vector<std::string>& sim_args = {},
+            std::chrono::milliseconds timeout = 60s) {
+  static std::atomic<int> counter{0};
+  const auto summary = temp_file("summary-" + std::to_string(counter++) + ".json");
+  std::vector<std::string> args{"--scenario",     scenario.string(), "--summary",
+                                summary.string(), "--log-level",     "warn"};
+  args.insert(args.end(), sim_args.begin(), sim_args.end());
+  const auto tag = std::to_string(counter.load());
+  if (!controller_args.empty()) {
+    auto cargs = controller_args;
+    cargs.insert(cargs.end(), {"--log-level", "warn"});
+    procs.start("controller" + tag, testing::command_for("fzm-test-controller", cargs));
+  }
+  auto& sim = procs.start("sim" + tag, testing::command_for("fzm-sim", args));
+  Run run;
+  const auto status = sim.wait_for(timeout);
+  EXPECT_TRUE(status.has_value()) << "fzm-sim did not end within the timeout";
+  if (!status) return run;
+  run.status = *status;
+  if (fs::exists(summary)) run.summary = summary_from_json(read(summary));
+  return run;
+}
+
+TEST(SimNode, LockstepRunReachesTheGoal) {
+  testing::DomainLease domain;
+  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
+  std::mutex mutex;
+  std::vector<std::uint64_t> state_steps, scan_steps, cmd_steps;
+  std::vector<std::uint64_t> clock_steps;
+  bool last_clock_running = true;
+  // The test must see every sample, not only the newest.
+  dds::EndpointOptions keep_all;
+  keep_all.depth = 0;
+  dds::Reader<msg::MobileState> states(
+      participant, topics::kMobileState,
+      [&](const msg::MobileState& s, const dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        state_steps.push_back(s.step());
+      },
+      keep_all);
+  dds::Reader<msg::RangeScan> scans(participant, topics::kRangeScan,
+                                    [&](const msg::RangeScan& s, const dds::SampleMeta&) {
+                                      std::lock_guard lock(mutex);
+                                      scan_steps.push_back(s.step());
+                                      EXPECT_EQ(s.ranges_m().size(), 8u);
+                                    });
+  dds::Reader<msg::Clock> clock(participant, topics::kClock,
+                                [&](const msg::Clock& c, const dds::SampleMeta&) {
+                                  std::lock_guard lock(mutex);
+                                  clock_steps.push_back(c.step());
+                                  last_clock_running = c.running();
+                                });
+  dds::Reader<msg::DriveCommand> cmds(
+      participant, topics::kDriveCommand,
+      [&](const msg::DriveCommand& c, const dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        cmd_steps.push_back(c.step());
+      },
+      keep_all);
+  testing::ProcessGroup procs(domain.id());
+  // Two readers of the states: the controller and this test.
+  const auto run = run_sim(procs, kData / "hall_goal.yaml", {"--mode", "goal"}, {"--min-subscribers", "2"});
+  EXPECT_EQ(run.status.code, 0) << run.status.describe();
+  EXPECT_EQ(run.summary.end, EndReason::kGoalsMet);
+  EXPECT_TRUE(run.summary.goals_met);
+  EXPECT_EQ(run.summary.collisions, 0u);
+  EXPECT_EQ(run.summary.lockstep_timeouts, 0u);
+  ASSERT_EQ(run.summary.robots.size(), 1u);
+  EXPECT_NEAR(run.summary.robots[0].path_length_m, 1.9, 0.15);
+  EXPECT_GT(run.summary.steps, 50u);
+  EXPECT_LT(run.summary.steps, 400u);
+  std::this_thread::sleep_for(300ms);
+  std::lock_guard lock(mutex);
+  // States arrive in step order up to the final step. (The stream's QoS is
+  // KEEP_LAST 1: a reader that joined late or lagged may miss samples, so
+  // completeness is shown by the controller's side: no lockstep timeouts.)
+  ASSERT_FALSE(state_steps.empty());
+  EXPECT_EQ(state_steps.front(), 0u);
+  EXPECT_TRUE(std::is_sorted(state_steps.begin(), state_steps.end()));
+  EXPECT_EQ(state_steps.back(), run.summary.steps);
+  EXPECT_TRUE(std::is_sorted(scan_steps.begin(), scan_steps.end()));
+  EXPECT_FALSE(last_clock_running);
+  ASSERT_FALSE(clock_steps.empty());
+  EXPECT_EQ(clock_steps.back(), run.summary.steps);
+  // Commands answer the steps in order, and the last answered step is the
+  // one before the end.
+  ASSERT_FALSE(cmd_steps.empty());
+  EXPECT_TRUE(std::is_sorted(cmd_steps.begin(), cmd_steps.end()));
+  EXPECT_GE(cmd_steps.back(), run.summary.steps - 1);
+}
+
+TEST(SimNode, StepLimitAndCollisionEvents) {
+  testing::DomainLease domain;
+  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
+  std::mutex mutex;
+  std::vector<msg::CollisionEvent> events;
+  dds::Reader<msg::CollisionEvent> collisions(participant, topics::kCollision,
+                                              [&](const msg::CollisionEvent& e, const dds::SampleMeta&) {
+                                                std::lock_guard lock(mutex);
+                                                events.push_back(e);
+                                              });
+  testing::ProcessGroup procs(domain.id());
+  // 0.05 m/s more each step up to 0.5 m/s: the 1.15 m gap closes in < 100 steps.
+  const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.05"});
+  EXPECT_EQ(run.status.code, 3) << run.status.describe();
+  EXPECT_EQ(run.summary.end, EndReason::kStepLimit);
+  EXPECT_EQ(run.summary.steps, 100u);
+  EXPECT_EQ(run.summary.collisions, 1u);
+  ASSERT_TRUE(testing::wait_until(
+      [&] {
+        std::lock_guard lock(mutex);
+        return !events.empty();
+      },
+      5s));
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(events[0].body_a(), "robot/r1");
+  EXPECT_EQ(events[0].body_b(), "wall/east");
+  EXPECT_NEAR(events[0].position().x_m(), 1.45, 0.05);
+  EXPECT_EQ(events[0].total_count(), 1u);
+}
+
+TEST(SimNode, RefusedCommandsAreCounted) {
+  testing::DomainLease domain;
+  testing::ProcessGroup procs(domain.id());
+  const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.01", "--bad-at", "5"},
+                           {"--step-limit", "20"});
+  EXPECT_EQ(run.status.code, 3) << run.status.describe();
+  EXPECT_EQ(run.summary.refused_commands, 1u);
+  ASSERT_EQ(run.summary.robots.size(), 1u);
+  EXPECT_EQ(run.summary.robots[0].refused_commands, 1u);
+}
+
+TEST(SimNode, SilentControllerTimesOut) {
+  testing::DomainLease domain;
+  testing::ProcessGroup procs(domain.id());
+  const auto start = std::chrono::steady_clock::now();
+  const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.01", "--silent-from", "10"},
+                           {"--step-timeout", "0.2"});
+  EXPECT_EQ(run.status.code, 6) << run.status.describe();
+  EXPECT_EQ(run.summary.end, EndReason::kControllersSilent);
+  EXPECT_EQ(run.summary.steps, 10u + 25u - 1u);  // 25 timeouts in a row: the last one ends the run
+  EXPECT_EQ(run.summary.lockstep_timeouts, 25u);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 30s);
+}
+
+TEST(SimNode, NoControllerEndsAfterTheStartupTimeout) {
+  testing::DomainLease domain;
+  testing::ProcessGroup procs(domain.id());
+  // The scenario waits for a controller that never comes: 1 s startup timeout.
+  const auto scenario = temp_file("no_controller.yaml");
+  std::string text = read(kData / "hall_wall.yaml");
+  const std::string clock = "clock: {dt_s: 0.05, step_timeout_s: 5}";
+  text.replace(text.find(clock), clock.size(),
+               "clock: {dt_s: 0.05, step_timeout_s: 5, startup_timeout_s: 1}");
+  {
+    std::ofstream out(scenario);
+    out << text;
+  }
+  const auto run = run_sim(procs, scenario, {});
+  EXPECT_EQ(run.status.code, 6) << run.status.describe();
+  EXPECT_EQ(run.summary.steps, 0u);
+}
+
+TEST(SimNode, BadScenarioIsAConfigurationError) {
+  testing::DomainLease domain;
+  testing::ProcessGroup procs(domain.id());
+  const auto scenario = temp_file("bad.yaml");
+  {
+    std::ofstream out(scenario);
+    out << "world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, wheels: 3}\n";
+  }
+  auto& sim = procs.start("sim", testing::command_for("fzm-sim", {"--scenario", scenario.string()}), {},
+                          process::Output::kPipe);
+  const auto status = sim.wait_for(20s);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->code, 2);
+}
+
+TEST(SimNode, ArmStateAndProximity) {
+  testing::DomainLease domain;
+  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
+  std::mutex mutex;
+  std::optional<msg::LinkProximity> first;
+  std::optional<msg::ArmTarget> target;
+  dds::Reader<msg::LinkProximity> prox(participant, topics::kLinkProximity,
+                                       [&](const msg::LinkProximity& p, const dds::SampleMeta&) {
+                                         std::lock_guard lock(mutex);
+                                         if (p.step() == 0 && !first) first = p;
+                                       });
+  dds::Reader<msg::ArmState> arm_states(
+      participant, topics::kArmState,
+      [](const msg::ArmState&, const dds::SampleMeta&) {});  // so the sim waits for this test
+  dds::Reader<msg::ArmTarget> targets(participant, topics::kArmTarget,
+                                      [&](const msg::ArmTarget& t, const dds::SampleMeta&) {
+                                        std::lock_guard lock(mutex);
+                                        target = t;
+                                      });
+  testing::ProcessGroup procs(domain.id());
+  const auto run = run_sim(procs, kData / "arm_fixed.yaml", {"--tau", "0.5,0,0"}, {"--min-subscribers", "2"});
+  EXPECT_EQ(run.status.code, 3) << run.status.describe();
+  ASSERT_EQ(run.summary.arms.size(), 1u);
+  // tau 0.5 of 60 deg/s, no lag, 50 steps of 0.02 s: 30 degrees.
+  EXPECT_NEAR(run.summary.arms[0].final_joints_rad[0], 30.0 * std::numbers::pi / 180.0, 1e-6);
+  ASSERT_TRUE(testing::wait_until(
+      [&] {
+        std::lock_guard lock(mutex);
+        return first && target;
+      },
+      5s));
+  std::lock_guard lock(mutex);
+  ASSERT_EQ(first->links().size(), 3u);
+  // Link 2 from (0.425, 0) to (0.8, 0): the box's lower face at y = 0.1,
+  // the link's surface at 0.03: 0.07 on the left.
+  EXPECT_TRUE(first->links()[1].left_detected());
+  EXPECT_NEAR(first->links()[1].left_m(), -0.07, 1e-6);
+  EXPECT_FALSE(first->links()[1].right_detected());
+  EXPECT_DOUBLE_EQ(first->links()[1].right_m(), 0.25);
+  EXPECT_NEAR(target->joint_target_rad()[0], std::numbers::pi / 2, 1e-12);
+}
+
+TEST(SimNode, WorldCommandsChangeTheWorldAndSigtermInterrupts) {
+  testing::DomainLease domain;
+  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
+  dds::Writer<msg::WorldCommand> commands(participant, topics::kWorldCommand);
+  std::mutex mutex;
+  bool door_closed = false, crate = false;
+  dds::Reader<msg::WorldObstacles> world(participant, topics::kWorld,
+                                         [&](const msg::WorldObstacles& w, const dds::SampleMeta&) {
+                                           std::lock_guard lock(mutex);
+                                           for (const auto& g : w.gateways())
+                                             door_closed |= g.id() == "D" && !g.open();
+                                           for (const auto& o : w.obstacles())
+                                             crate |= o.id() == "obstacle/crate";
+                                         });
+  testing::ProcessGroup procs(domain.id());
+  // The robot stands still (fixed zero command) for as long as the test needs.
+  procs.start("controller", testing::command_for("fzm-test-controller", {"--log-level", "warn"}));
+  const auto summary = temp_file("world-summary.json");
+  auto& sim = procs.start(
+      "sim",
+      testing::command_for("fzm-sim", {"--scenario", (kData / "hall_goal.yaml").string(), "--step-limit",
+                                       "1000000", "--summary", summary.string(), "--log-level", "warn"}));
+  ASSERT_TRUE(commands.wait_for_matched(1, 20s));
+  msg::WorldCommand close;
+  close.command_id(1);
+  close.kind(msg::WORLD_CLOSE_GATEWAY);
+  close.target_id("D");
+  commands.write(close);
+  msg::WorldCommand add;
+  add.command_id(2);
+  add.kind(msg::WORLD_ADD_OBSTACLE);
+  add.body().id("crate");
+  add.body().shape(msg::SHAPE_BOX);
+  add.body().size_x_m(0.4);
+  add.body().size_y_m(0.4);
+  add.body().height_m(0.5);
+  add.body().pose().x_m(3.0);
+  add.body().pose().y_m(1.0);
+  commands.write(add);
+  EXPECT_TRUE(testing::wait_until(
+      [&] {
+        std::lock_guard lock(mutex);
+        return door_closed && crate;
+      },
+      20s));
+  sim.signal_group(SIGTERM);
+  const auto status = sim.wait_for(20s);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->code, 5) << status->describe();
+  EXPECT_EQ(summary_from_json(read(summary)).end, EndReason::kInterrupted);
+}
+
+// Two lockstep runs of the same scenario give the same state stream.
+TEST(SimNode, LockstepRunsAreDeterministic) {
+  std::vector<std::string> hashes;
+  for (int i = 0; i < 2; ++i) {
+    testing::DomainLease domain;
+    testing::ProcessGroup procs(domain.id());
+    const auto run = run_sim(procs, kScenarios / "robuter" / "local_d.yaml", {"--mode", "goal"},
+                             {"--step-limit", "300"}, 120s);
+    EXPECT_EQ(run.status.code, 3) << run.status.describe();
+    EXPECT_EQ(run.summary.lockstep_timeouts, 0u);
+    hashes.push_back(run.summary.state_hash);
+  }
+  EXPECT_EQ(hashes[0].size(), 16u);
+  EXPECT_EQ(hashes[0], hashes[1]);
+}
+
+}  // namespace
+}  // namespace fzm::sim
