@@ -8,6 +8,12 @@ controllers:
 # Distal links' distances fed to proximal units (chapter §3.1). false: a
 # proximal unit is told "far" for every distal link.
 propagation: true
+# A distal link's distance is passed on only while that link is "about to
+# collide" (chapter 3.2): |d_k| <= this [m]; farther, "far". 0: always.
+# 0.06 m = two link radii: wider ranges make the shipped distal rules
+# (don't-care on delta_theta) hold links 1-2 in local minima in Fig. 8 (b)
+# and (c) (docs/arm.md, "Propagation range").
+propagation_range_m: 0.06
 # Arrival tolerance [rad] when an ArmTarget's tolerance_rad is 0.
 arrival_tolerance_rad: 0.035
 # ARM_STUCK after this much simulated time [s] without the distance to the

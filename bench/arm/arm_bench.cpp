@@ -56,7 +56,8 @@ std::vector<Scene> scenes() {
 // the engine's own input ranges, both passes summed and clamped.
 class FuzzyliteArm {
  public:
-  explicit FuzzyliteArm(const fzm::arm::ArmParams& p) : propagation_(p.propagation), gain_(p.output_gain) {
+  explicit FuzzyliteArm(const fzm::arm::ArmParams& p)
+      : propagation_(p.propagation), range_(p.propagation_range_m), gain_(p.output_gain) {
     for (std::size_t j = 0; j < p.controllers.size(); ++j) {
       Unit u;
       u.engine.reset(
@@ -82,7 +83,8 @@ class FuzzyliteArm {
           const LinkSense& l = s.senses[j + i];
           const double far = left ? in->getMinimum() : in->getMaximum();
           double v = far;
-          if (i == 0 || propagation_) {
+          const bool in_range = i == 0 || range_ <= 0.0 || (left ? -l.left_m : l.right_m) <= range_;
+          if ((i == 0 || propagation_) && in_range) {
             if (left && l.left_detected) v = std::min(l.left_m, 0.0);
             if (!left && l.right_detected) v = std::max(l.right_m, 0.0);
           }
@@ -104,6 +106,7 @@ class FuzzyliteArm {
     fl::OutputVariable* tau = nullptr;
   };
   bool propagation_;
+  double range_;
   double gain_;
   std::vector<Unit> units_;
 };
@@ -113,7 +116,9 @@ std::map<std::string, std::vector<std::array<double, kLinks>>> g_results;
 
 void bench_fzm(benchmark::State& state) {
   fzm::arm::ArmController arm(fzm::arm::load_units(params().controllers),
-                              {.propagation = params().propagation, .output_gain = params().output_gain});
+                              {.propagation = params().propagation,
+                               .propagation_range_m = params().propagation_range_m,
+                               .output_gain = params().output_gain});
   const auto all = scenes();
   std::array<double, kLinks> tau{};
   auto& results = g_results["fzm"];

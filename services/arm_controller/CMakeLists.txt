@@ -2,6 +2,7 @@
 #   fzm_arm_core    no DDS: parameters, link units, superposition, propagation, arrival/stuck
 #   fzm_arm_figure  Fig. 8-like drawings of a recorded run (Cairo), no DDS
 #   fzm_arm_node    the DDS node: keyed arm topics in, joint commands and status out
+#   fzm_arm_recorder  an arm run recorded from the topics (checks, figures)
 fzm_library(fzm_arm_core INSTALL
   SOURCES src/core/params.cpp src/core/controller.cpp src/core/session.cpp
   PUBLIC_LIBS fzm_fuzzy
@@ -10,16 +11,18 @@ target_compile_definitions(fzm_arm_core PRIVATE
   FZM_ARM_INSTALLED_CONFIG="${CMAKE_INSTALL_FULL_DATADIR}/fuzzymotion/config/arm.yaml"
   FZM_ARM_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.yaml")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/figure/figure.cpp)
 fzm_library(fzm_arm_figure INSTALL
   SOURCES src/figure/figure.cpp
   PRIVATE_LIBS PkgConfig::CAIRO)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
 fzm_library(fzm_arm_node INSTALL
   SOURCES src/dds/node.cpp src/dds/service.cpp
   PUBLIC_LIBS fzm_arm_core fzm_app)
 
+# RunRecorder: an arm run recorded from the topics, for checks and figures
+# (`fzm run --figure`, the scenario tests).
+fzm_library(fzm_arm_recorder INSTALL
+  SOURCES src/dds/recorder.cpp
+  PUBLIC_LIBS fzm_arm_figure fzm_dds)
+
 fzm_executable(fzm-arm SOURCES main.cpp LIBS fzm_arm_node)
-endif()

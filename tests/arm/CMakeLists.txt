@@ -5,3 +5,9 @@ fzm_gtest(arm_core_test SOURCES core_test.cpp LIBS fzm_arm_core LABELS unit)
 # fzm-arm over DDS as a black box (FZM_ARM_BIN may name a replacement).
 fzm_gtest(arm_node_test SOURCES node_test.cpp LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)
 add_dependencies(arm_node_test fzm-arm)
+
+# The controller closed around the simulator's core, in one process (no DDS).
+if(TARGET fzm_sim_core)
+  fzm_executable(fzm-arm-loop NOINSTALL SOURCES closed_loop_tool.cpp LIBS fzm_arm_core fzm_sim_core)
+  fzm_gtest(arm_closed_loop_test SOURCES closed_loop_test.cpp LIBS fzm_arm_core fzm_sim_core LABELS unit)
+endif()

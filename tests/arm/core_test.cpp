@@ -112,6 +112,20 @@ TEST(ArmCore, DistalDistancesInformProximalUnits) {
   EXPECT_EQ(on.encoded_distance(0, 1, Side::kLeft, senses[1]), -0.05);
 }
 
+// With a propagation range, a distal distance is passed on only within it.
+TEST(ArmCore, PropagationRangeLimitsWhatDistalLinksPassOn) {
+  const std::array<double, 2> dtheta{-2.0, 0.0};
+  std::array<double, 2> tau{};
+  ArmController c = two_links({.propagation = true, .propagation_range_m = 0.04});
+  c.step(dtheta, std::array<LinkSense, 2>{nothing(), left_at(-0.05)}, tau);
+  EXPECT_DOUBLE_EQ(tau[0], 0.6);  // 0.05 > 0.04: link 1 is told "far"
+  c.step(dtheta, std::array<LinkSense, 2>{nothing(), left_at(-0.03)}, tau);
+  EXPECT_DOUBLE_EQ(tau[0], -0.7);  // within range: RB + L
+  // The link's own distance is never limited.
+  EXPECT_EQ(c.encoded_distance(1, 1, Side::kLeft, left_at(-0.05)), -0.05);
+  EXPECT_THROW(two_links({.propagation = true, .propagation_range_m = -1.0}), std::invalid_argument);
+}
+
 TEST(ArmCore, NoObstacleIsFedAsTheFarEndOfTheUniverse) {
   ArmController c = one_link();
   EXPECT_EQ(c.encoded_distance(0, 0, Side::kLeft, nothing()), -0.5);
@@ -257,11 +271,13 @@ class ArmParamsFile : public ::testing::Test {
 
 TEST_F(ArmParamsFile, ReadsEveryFieldAndResolvesPathsAgainstTheFile) {
   const ArmParams p = load_params(
-      write("controllers: [units/l1.yaml]\npropagation: false\narrival_tolerance_rad: 0.02\nstuck_time_s: 3\n"
+      write("controllers: [units/l1.yaml]\npropagation: false\npropagation_range_m: 0.05\n"
+            "arrival_tolerance_rad: 0.02\nstuck_time_s: 3\n"
             "stuck_progress_rad: 0.005\ninput_deadline_s: 0.5\ncommand_validity_s: 0.1\noutput_gain: 0.8\n"));
   ASSERT_EQ(p.controllers.size(), 1u);
   EXPECT_EQ(p.controllers[0], (dir_ / "units" / "l1.yaml").lexically_normal());
   EXPECT_FALSE(p.propagation);
+  EXPECT_DOUBLE_EQ(p.propagation_range_m, 0.05);
   EXPECT_DOUBLE_EQ(p.arrival_tolerance_rad, 0.02);
   EXPECT_DOUBLE_EQ(p.stuck_time_s, 3.0);
   EXPECT_DOUBLE_EQ(p.stuck_progress_rad, 0.005);
@@ -303,6 +319,7 @@ namespace {
 
 ArmController shipped(bool propagation) {
   ArmParams p = load_params(std::filesystem::path(FZM_SOURCE_DIR) / "config" / "arm.yaml");
+  // Unlimited range: these cases check the units themselves.
   return ArmController(load_units(p.controllers), {.propagation = propagation, .output_gain = p.output_gain});
 }
 

@@ -77,6 +77,9 @@ ArmController::ArmController(std::vector<LinkUnit> units, ControllerOptions opti
                                   " of " + std::to_string(units_.size()));
     }
   }
+  if (!std::isfinite(options_.propagation_range_m) || options_.propagation_range_m < 0.0) {
+    throw std::invalid_argument("propagation_range_m must be >= 0");
+  }
   if (!std::isfinite(options_.output_gain) || options_.output_gain <= 0.0) {
     throw std::invalid_argument("output_gain must be a positive number");
   }
@@ -88,9 +91,12 @@ double ArmController::encoded_distance(std::size_t j, std::size_t k, Side side,
   const LinkUnit& unit = units_[j];
   const std::size_t i = k - j;
   if (k > j && !options_.propagation) return unit.far_value(i, side);
+  const double range = k > j ? options_.propagation_range_m : 0.0;
   if (side == Side::kLeft) {
+    if (range > 0.0 && sense.left_m < -range) return unit.far_value(i, side);
     return sense.left_detected ? std::min(sense.left_m, 0.0) : unit.far_value(i, side);
   }
+  if (range > 0.0 && sense.right_m > range) return unit.far_value(i, side);
   return sense.right_detected ? std::max(sense.right_m, 0.0) : unit.far_value(i, side);
 }
 

@@ -40,6 +40,9 @@ void validate(const ArmParams& p) {
   };
   if (p.controllers.empty()) throw ParamError(p.source + ": controllers: at least one link unit is needed");
   if (p.controllers.size() > 8) throw ParamError(p.source + ": controllers: at most 8 links (the IDL bound)");
+  if (!std::isfinite(p.propagation_range_m) || p.propagation_range_m < 0.0) {
+    throw ParamError(p.source + ": propagation_range_m: must be >= 0 (0: no limit)");
+  }
   positive(p.arrival_tolerance_rad, "arrival_tolerance_rad");
   positive(p.stuck_time_s, "stuck_time_s");
   positive(p.stuck_progress_rad, "stuck_progress_rad");
@@ -74,6 +77,8 @@ ArmParams parse_params(const std::string& text, const std::filesystem::path& fil
       }
     } else if (key == "propagation") {
       p.propagation = boolean(file, v, key);
+    } else if (key == "propagation_range_m") {
+      p.propagation_range_m = number(file, v, key);
     } else if (key == "arrival_tolerance_rad") {
       p.arrival_tolerance_rad = number(file, v, key);
     } else if (key == "stuck_time_s") {

@@ -116,7 +116,8 @@ ArmFactory::ArmFactory(ArmParams params) : params_(std::move(params)) {
   try {
     units_ = load_units(params_.controllers);
     // Validates the set as a whole (indices, gain) once, here.
-    ArmController check(units_, ControllerOptions{params_.propagation, params_.output_gain});
+    ArmController check(
+        units_, ControllerOptions{params_.propagation, params_.propagation_range_m, params_.output_gain});
   } catch (const std::exception& e) {
     // Load errors already name the controller file and line.
     throw ParamError(params_.source + ": controllers: " + e.what());
@@ -125,7 +126,8 @@ ArmFactory::ArmFactory(ArmParams params) : params_(std::move(params)) {
 
 ArmSession ArmFactory::make_session() const {
   return ArmSession(params_,
-                    ArmController(units_, ControllerOptions{params_.propagation, params_.output_gain}));
+                    ArmController(units_, ControllerOptions{params_.propagation, params_.propagation_range_m,
+                                                            params_.output_gain}));
 }
 
 }  // namespace fzm::arm

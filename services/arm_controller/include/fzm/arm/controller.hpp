@@ -70,6 +70,7 @@ class LinkUnit {
 
 struct ControllerOptions {
   bool propagation = true;
+  double propagation_range_m = 0.0;  ///< see ArmParams
   double output_gain = 1.0;
 };
 

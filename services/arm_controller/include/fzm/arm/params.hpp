@@ -19,6 +19,10 @@ struct ArmParams {
   /// Distal links' distances fed to proximal units (chapter §3.1). Off: a
   /// proximal unit is told "far" for every distal link, as if they saw nothing.
   bool propagation = true;
+  /// A distal link's distance is passed on only while that link is "about to
+  /// collide" (chapter §3.2): |d_k| <= propagation_range_m; farther, the
+  /// proximal unit is told "far". 0: always passed on.
+  double propagation_range_m = 0.0;
   /// Used when an ArmTarget carries tolerance_rad <= 0.
   double arrival_tolerance_rad = 0.035;
   /// Simulated time without progress after which the arm is ARM_STUCK.

@@ -1,0 +1,49 @@
+// fzm-arm-loop: runs a scenario with the arm controller in one process (no
+// DDS) and prints the result, or a per-step trace with --trace. A tuning aid.
+#include <cstdio>
+#include <cstring>
+
+#include "closed_loop.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
+    std::printf("usage: fzm-arm-loop SCENARIO [--config FILE] [--no-propagation] [--trace]\n");
+    return argc < 2 ? 2 : 0;
+  }
+  std::string config = fzm::arm::default_params_file().string();
+  bool propagation = true, trace = false;
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--config") == 0 && i + 1 < argc)
+      config = argv[++i];
+    else if (std::strcmp(argv[i], "--no-propagation") == 0)
+      propagation = false;
+    else if (std::strcmp(argv[i], "--trace") == 0)
+      trace = true;
+  }
+  try {
+    fzm::arm::ArmParams p = fzm::arm::load_params(config);
+    if (!propagation) p.propagation = false;
+    const auto tracer = [&](std::uint64_t k, const std::vector<double>& q,
+                            const std::vector<fzm::arm::LinkSense>& s, const fzm::arm::StepOutput& out,
+                            std::span<const fzm::arm::UnitTrace> tr) {
+      if (!trace) return;
+      std::printf("%5llu q=(%6.1f %6.1f %6.1f)", static_cast<unsigned long long>(k), q[0] * 57.3, q[1] * 57.3,
+                  q[2] * 57.3);
+      for (std::size_t j = 0; j < s.size(); ++j) {
+        std::printf(" d%zu=(%5.2f %5.2f)", j + 1, s[j].left_detected ? s[j].left_m : -9.99,
+                    s[j].right_detected ? s[j].right_m : 9.99);
+      }
+      for (std::size_t j = 0; j < tr.size(); ++j)
+        std::printf(" t%zu=%5.2f+%5.2f", j + 1, tr[j].left, tr[j].right);
+      std::printf(" %s %.3f\n", fzm::arm::to_string(out.state), out.distance_rad);
+    };
+    const auto r = fzm::arm::testing::run_closed_loop(argv[1], p, tracer);
+    std::printf("goals_met=%d steps=%llu collisions=%u min_clearance=%.4f final_distance=%.4f state=%s\n",
+                r.goals_met, static_cast<unsigned long long>(r.steps), r.collisions, r.min_clearance_m,
+                r.final_distance_rad, fzm::arm::to_string(r.final_state));
+    return r.goals_met && r.collisions == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fzm-arm-loop: %s\n", e.what());
+    return 2;
+  }
+}
