@@ -5,11 +5,11 @@ fzm_gtest(fzm_logger_unit_test
   LABELS unit)
 
 fzm_gtest(fzm_logger_integration_test
-  SOURCES record_test.cpp
+  SOURCES record_test.cpp replay_test.cpp
   LIBS fzm_logger_core fzm_test_harness
   LABELS integration
   TIMEOUT 180)
-add_dependencies(fzm_logger_integration_test fzm-logger fzm-logger-pub)
+add_dependencies(fzm_logger_integration_test fzm-logger fzm-logger-pub fzm)
 
 # MCAP read-back by the official TypeScript libraries under Node: the
 # packages are installed into the build tree by a fixture (npm ci from the

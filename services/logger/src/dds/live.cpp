@@ -117,7 +117,9 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
 std::vector<DiscoveredTopic> discover_topics(dds::Participant& participant, app::ShutdownSignal& shutdown,
                                              std::chrono::milliseconds window) {
   DiscoveryListener listener(participant.native().guid().guidPrefix);
-  participant.native().set_listener(&listener);
+  // Mask none: discovery callbacks come regardless, and a participant
+  // listener taking data_on_readers would starve the readers' own listeners.
+  participant.native().set_listener(&listener, fdds::StatusMask::none());
   std::vector<std::unique_ptr<std::atomic<std::uint64_t>>> counts;
   std::vector<std::unique_ptr<RawReader>> readers;
   for (const auto& t : catalogue_topics()) {
