@@ -46,3 +46,18 @@ if ((${#missing[@]})); then
 else
   echo "setup: all ${#PACKAGES[@]} Debian packages present"
 fi
+
+# ---------------------------------------------------------------- npm (logger)
+# The MCAP read-back test (tests/logger) runs the official TypeScript readers,
+# @mcap/core and @foxglove/omgidl-serialization, under Node. Install them from
+# the committed lock file into tests/logger/mcap/node_modules; this also fills
+# npm's cache, so the test's own `npm ci` in the build tree works offline.
+# Skipped when already installed.
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+mcap_check="$repo_root/tests/logger/mcap"
+if [[ -f "$mcap_check/package-lock.json" && ! -d "$mcap_check/node_modules/@mcap/core" ]]; then
+  echo "setup: npm ci in tests/logger/mcap (MCAP read-back test)"
+  (cd "$mcap_check" && npm ci --no-audit --no-fund)
+else
+  echo "setup: MCAP read-back test's npm packages present"
+fi
