@@ -11,3 +11,10 @@ if(TARGET fzm_sim_core)
   fzm_executable(fzm-arm-loop NOINSTALL SOURCES closed_loop_tool.cpp LIBS fzm_arm_core fzm_sim_core)
   fzm_gtest(arm_closed_loop_test SOURCES closed_loop_test.cpp LIBS fzm_arm_core fzm_sim_core LABELS unit)
 endif()
+
+# Chapter 5.1 over DDS in lockstep: fzm-sim + fzm-arm + the recording test.
+if(TARGET fzm-sim)
+  fzm_gtest(arm_scenario_test SOURCES scenario_test.cpp
+    LIBS fzm_test_harness fzm_arm_recorder fzm_sim_core yaml-cpp LABELS system TIMEOUT 300)
+  add_dependencies(arm_scenario_test fzm-arm fzm-sim)
+endif()

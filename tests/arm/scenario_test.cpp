@@ -1,0 +1,126 @@
+// Chapter §5.1 in lockstep over DDS: fzm-sim + fzm-arm + this test (which
+// records the topics). Each run must meet its goal within the scenario's
+// tolerance (2 degrees), with no collision event and no link ever closer
+// than kClearance_m to an obstacle (LinkProximity, every step received).
+// FZM_SIM_BIN / FZM_ARM_BIN may name replacement components. Figures of
+// each run are written to <build>/figures/arm/.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "fzm/arm/figure.hpp"
+#include "fzm/arm/recorder.hpp"
+#include "fzm/sim/loader.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using fzm::testing::command_for;
+
+constexpr double kClearance_m = 0.03;  // one link radius
+
+struct Outcome {
+  YAML::Node summary;
+  fzm::arm::ArmRun arm;
+  double wall_s = 0.0;
+  std::string figure;
+};
+
+fs::path scenario_path(const std::string& name) {
+  return fs::path(FZM_SOURCE_DIR) / "scenarios" / "arm" / (name + ".yaml");
+}
+
+Outcome run(const std::string& name, const std::vector<std::string>& arm_args, const std::string& tag) {
+  Outcome out;
+  const fs::path scenario = scenario_path(name);
+  const fs::path dir = fs::path(FZM_BINARY_DIR) / "figures" / "arm";
+  fs::create_directories(dir);
+  const fs::path summary = dir / (name + tag + ".json");
+  fs::remove(summary);
+
+  fzm::testing::DomainLease domain;
+  fzm::testing::ProcessGroup procs(domain.id());
+  fzm::dds::Participant participant({.domain_id = domain.id(), .name = "arm-scenario-test"});
+  fzm::arm::RunRecorder recorder(participant);
+  procs.start("arm", command_for("fzm-arm", arm_args));
+  // The simulator waits for fzm-arm and this recorder before step 0.
+  auto& sim = procs.start("sim", command_for("fzm-sim", {"--scenario", scenario.string(), "--summary",
+                                                         summary.string(), "--min-subscribers", "2"}));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto status = sim.wait_for(180s);
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(status.has_value()) << "fzm-sim did not end";
+  if (!status || !fs::exists(summary)) return out;
+  out.summary = YAML::LoadFile(summary.string());
+  // The last samples may still be in flight.
+  const auto steps = out.summary["steps"].as<std::uint64_t>();
+  fzm::testing::wait_until([&] { return recorder.arm("adept").frames.size() >= steps; }, 5s);
+  out.arm = recorder.arm("adept");
+
+  const fzm::sim::Scenario sc = fzm::sim::load_scenario_file(scenario.string());
+  const fzm::sim::ArmSpec& spec = sc.world.arms.at(0);
+  fzm::arm::figure::ArmGeometry geometry{
+      {spec.base.x, spec.base.y}, spec.base.theta, spec.links_m, spec.link_radius_m};
+  fzm::arm::figure::Scene scene = recorder.scene("adept", geometry, "Adept One, " + name + tag);
+  char caption[200];
+  std::snprintf(caption, sizeof caption, "%s after %llu steps, %u collision(s), min clearance %.3f m",
+                out.summary["end_reason"].as<std::string>().c_str(), static_cast<unsigned long long>(steps),
+                out.summary["collisions"].as<unsigned>(), out.arm.min_clearance_m);
+  scene.caption = caption;
+  out.figure = (dir / (name + tag + ".png")).string();
+  fzm::arm::figure::write_png(scene, out.figure);
+  std::printf(
+      "%s%s: %s, %llu steps in %.2f s wall (%.0f steps/s incl. start-up), min clearance %.4f m, figure %s\n",
+      name.c_str(), tag.c_str(), out.summary["end_reason"].as<std::string>().c_str(),
+      static_cast<unsigned long long>(steps), out.wall_s, static_cast<double>(steps) / out.wall_s,
+      out.arm.min_clearance_m, out.figure.c_str());
+  return out;
+}
+
+class ArmScenario : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ArmScenario, ReachesTheTargetCollisionFreeWithClearance) {
+  const Outcome o = run(GetParam(), {}, "");
+  ASSERT_TRUE(o.summary) << "no summary";
+  EXPECT_EQ(o.summary["end_reason"].as<std::string>(), "goals_met");
+  EXPECT_TRUE(o.summary["goals"][0]["met"].as<bool>());
+  EXPECT_LE(o.summary["goals"][0]["distance"].as<double>(), 2.0 * 3.14159265358979 / 180.0);
+  EXPECT_EQ(o.summary["collisions"].as<unsigned>(), 0u);
+  EXPECT_EQ(o.summary["lockstep_timeouts"].as<unsigned>(), 0u);
+  EXPECT_EQ(o.arm.collisions, 0u);
+  const auto steps = o.summary["steps"].as<std::uint64_t>();
+  // Every step's proximity was seen, so the clearance is the run's.
+  EXPECT_GE(o.arm.proximity_samples, steps);
+  EXPECT_GE(o.arm.min_clearance_m, kClearance_m)
+      << "link " << o.arm.min_clearance_link << " at step " << o.arm.min_clearance_step;
+  ASSERT_TRUE(o.arm.last_status);
+  EXPECT_EQ(o.arm.last_status->state(), fzm::msg::ARM_ARRIVED);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fig8, ArmScenario,
+                         ::testing::Values("adept_a", "adept_b", "adept_c", "adept_moving"));
+
+// Distal-to-proximal propagation matters: in (a) and (b) only the outer
+// links see the posts in time; told nothing about them, links 1 and 2 drive
+// the arm into them. With propagation (the default), no contact.
+class ArmPropagation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ArmPropagation, DisablingItLeadsToACollision) {
+  const Outcome off = run(GetParam(), {"--no-propagation"}, "_no_propagation");
+  ASSERT_TRUE(off.summary) << "no summary";
+  EXPECT_GT(off.summary["collisions"].as<unsigned>(), 0u);
+  EXPECT_GT(off.arm.collisions, 0u);
+  const Outcome on = run(GetParam(), {}, "");
+  ASSERT_TRUE(on.summary) << "no summary";
+  EXPECT_EQ(on.summary["collisions"].as<unsigned>(), 0u);
+  EXPECT_EQ(on.summary["end_reason"].as<std::string>(), "goals_met");
+}
+
+INSTANTIATE_TEST_SUITE_P(Fig8, ArmPropagation, ::testing::Values("adept_a", "adept_b"));
+
+}  // namespace
