@@ -34,7 +34,7 @@ using TimePoint = Clock::time_point;
 enum ExitCode : int {
   kExitOk = 0,              // stopped on request, or everything ended successfully
   kExitRequiredFailed = 1,  // a required process failed (restarts exhausted): all stopped
-  kExitBadDeployment = 2,   // bad deployment file or usage: nothing started
+  kExitBadDeployment = 2,   // bad deployment file or domain: nothing started
   kExitOptionalFailed = 3,  // ended otherwise normally, but an optional process failed for good
   kExitInternal = 4,        // the launcher itself failed (DDS, poll, fork)
 };
