@@ -4,7 +4,9 @@ fzm_library(fzm_planner_core INSTALL
   SOURCES
     src/core/csr_graph.cpp
     src/core/dijkstra.cpp
+    src/core/execution.cpp
     src/core/map.cpp
+    src/core/mission.cpp
     src/core/planner.cpp
     src/core/polygon.cpp
     src/core/potential_field.cpp

@@ -1,0 +1,360 @@
+#include "fzm/planner/execution.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace fzm::planner {
+
+namespace {
+
+std::string format_point(Vec2 p) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(2);
+  s << "(" << p.x << ", " << p.y << ")";
+  return s.str();
+}
+
+// get-close-to a door or cross it (a last get-close-to names a place instead).
+bool is_door_step(const TopologicalMap& map, const PlanStep& step) {
+  return (step.action == Action::kCross || step.action == Action::kGetCloseTo) &&
+         map.find_gateway(step.object).has_value();
+}
+
+}  // namespace
+
+std::string_view to_string(StepState state) {
+  switch (state) {
+    case StepState::kActive:
+      return "active";
+    case StepState::kDone:
+      return "done";
+    case StepState::kBlocked:
+      return "blocked";
+    case StepState::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+void ExecutionParams::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("ExecutionParams.") + name + " must be positive");
+  };
+  positive(via_tolerance_m, "via_tolerance_m");
+  positive(final_tolerance_m, "final_tolerance_m");
+  positive(max_speed_mps, "max_speed_mps");
+  positive(door_speed_mps, "door_speed_mps");
+  positive(blocked_radius_m, "blocked_radius_m");
+  if (max_retries < 0) throw std::invalid_argument("ExecutionParams.max_retries must not be negative");
+}
+
+Executor::Executor(std::shared_ptr<const TopologicalMap> map, ExecutionParams params)
+    : map_(std::move(map)), params_(std::move(params)) {
+  if (!map_) throw std::invalid_argument("Executor: no map");
+  params_.validate();
+  // plan_subgoals checks its own parameters: fail here, at construction, not mid-mission.
+  (void)plan_subgoals(LocalMap{}, {0.0, 0.0}, {0.0, 0.0}, params_.field);
+}
+
+std::optional<Pose2> Executor::sector_frame(std::size_t sector) const {
+  const auto it = frames_.find(sector);
+  if (it == frames_.end()) return std::nullopt;
+  return it->second;
+}
+
+const LocalMap& Executor::local(std::size_t sector) {
+  auto it = local_maps_.find(sector);
+  if (it == local_maps_.end()) it = local_maps_.emplace(sector, local_map(*map_, sector)).first;
+  return it->second;
+}
+
+std::string Executor::step_name() const {
+  const PlanStep& s = plan_.steps[step_];
+  return std::string(to_string(s.action)) + " " + s.object;
+}
+
+ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
+  ExecutionOutput out;
+  const bool new_request = !have_plan_ || plan.request_id != plan_.request_id;
+  if (!new_request && plan.revision <= plan_.revision) return out;  // old news
+  for (const PlanStep& s : plan.steps) {
+    if (s.sector >= map_->sectors().size()) throw std::invalid_argument("ExecPlan: step sector out of range");
+  }
+  plan_ = plan;
+  have_plan_ = true;
+  step_ = 0;
+  retries_ = 0;
+  subgoals_.clear();
+  if (new_request) {
+    frames_.clear();
+    sector_.reset();
+  }
+  if (plan_.steps.empty()) {
+    // Cancelled or failed upstairs: stop the robot.
+    if (goal_ && goal_->active) cancel(out);
+    phase_ = Phase::kIdle;
+    return out;
+  }
+  if (!pose_) {
+    phase_ = Phase::kWaitingForPose;
+    return out;
+  }
+  start(out);
+  return out;
+}
+
+void Executor::start(ExecutionOutput& out) {
+  const std::size_t s0 = plan_.steps.front().sector;
+  std::string error;
+  if (frames_.count(s0) == 0 && !(sector_ && chain_to(s0, error))) {
+    // The robot's initial localisation: the start sector's map frame.
+    frames_[s0] = map_->sectors()[s0].frame;
+  }
+  sector_ = s0;
+  phase_ = Phase::kExecuting;
+  enter_step(out);
+}
+
+bool Executor::chain_to(std::size_t sector, std::string& error) {
+  if (frames_.count(sector) != 0) return true;
+  if (!sector_ || frames_.count(*sector_) == 0) {
+    error = "the robot's sector is not known";
+    return false;
+  }
+  const std::size_t from = *sector_;
+  const PlanStep& step = plan_.steps[step_];
+  // The gateway joining the two sectors: the step's own for a cross, else
+  // the one nearest the robot (two openings may join the same sectors).
+  std::optional<std::size_t> best;
+  if (step.action == Action::kCross) best = map_->find_gateway(step.object);
+  if (!best) {
+    const Vec2 here = pose_ ? apply(inverse(frames_.at(from)), pose_->position()) : Vec2{};
+    double best_d = std::numeric_limits<double>::infinity();
+    for (const std::size_t g : map_->sectors()[from].gateways) {
+      const Gateway& gw = map_->gateways()[g];
+      const auto side = gw.side_in(from);
+      if (!side || !gw.side_in(sector)) continue;
+      const double d = distance(here, gw.sides[static_cast<std::size_t>(*side)].pose.position());
+      if (d < best_d) {
+        best_d = d;
+        best = g;
+      }
+    }
+  }
+  if (!best) {
+    error = "no gateway joins " + map_->sectors()[from].id + " and " + map_->sectors()[sector].id;
+    return false;
+  }
+  const auto side = map_->gateways()[*best].side_in(from);
+  if (!side || !map_->gateways()[*best].side_in(sector)) {
+    error = map_->gateways()[*best].id + " does not join " + map_->sectors()[from].id + " and " +
+            map_->sectors()[sector].id;
+    return false;
+  }
+  // across() maps poses of `from` into `sector`: applied to from's origin it is T_sector<-from.
+  const Pose2 to_from = map_->across(*best, *side, Pose2{});
+  frames_[sector] = compose(frames_.at(from), inverse(to_from));
+  return true;
+}
+
+void Executor::enter_step(ExecutionOutput& out) {
+  const PlanStep& step = plan_.steps[step_];
+  std::string error;
+  if (!chain_to(step.sector, error)) {
+    fail(out, "cannot place " + map_->sectors()[step.sector].id + " in the odometry frame: " + error);
+    return;
+  }
+  // Past an opening the robot is in the step's sector; a cross moves it there when done.
+  if (step.action != Action::kCross) sector_ = step.sector;
+  if (check_closed(out)) return;
+  retries_ = 0;
+  std::string note;
+  subgoals_ = plan_step_subgoals(note);
+  send_current(out);
+  report(out, StepState::kActive, note.empty() ? step_name() : step_name() + ": " + note);
+}
+
+std::vector<Vec2> Executor::plan_step_subgoals(std::string& note) {
+  const PlanStep& step = plan_.steps[step_];
+  const Pose2& frame = frames_.at(step.sector);
+  const Vec2 target = step.target.position();
+  const Vec2 target_odom = apply(frame, target);
+  // Crossing is one straight move through the doorway, from the sector before.
+  if (step.action == Action::kCross || !pose_) return {target_odom};
+  const Vec2 start = apply(inverse(frame), pose_->position());
+  const SubgoalPlan sub = plan_subgoals(local(step.sector), start, target, params_.field);
+  if (!sub.reached) {
+    // The local map is a priori knowledge; the reactive level may still find a way.
+    note = "potential field: " + sub.reason + "; heading straight for the target";
+    return {target_odom};
+  }
+  std::vector<Vec2> out;
+  out.reserve(sub.subgoals.size());
+  for (const Vec2& p : sub.subgoals) out.push_back(apply(frame, p));
+  if (sub.escapes > 0) note = std::to_string(sub.escapes) + " local minimum escape(s)";
+  return out;
+}
+
+void Executor::send_current(ExecutionOutput& out) {
+  const PlanStep& step = plan_.steps[step_];
+  LocalGoalCommand g;
+  g.goal_id = next_goal_id_++;
+  g.position = subgoals_.front();
+  const bool final = last_step() && subgoals_.size() == 1;
+  g.tolerance_m = final ? params_.final_tolerance_m : params_.via_tolerance_m;
+  g.stop_at_goal = final;
+  g.max_speed_mps = is_door_step(*map_, step) ? params_.door_speed_mps : params_.max_speed_mps;
+  g.active = true;
+  goal_ = g;
+  out.goals.push_back(g);
+}
+
+void Executor::cancel(ExecutionOutput& out) {
+  LocalGoalCommand g;
+  g.goal_id = next_goal_id_++;
+  g.position = pose_ ? pose_->position() : Vec2{};
+  g.active = false;
+  goal_ = g;
+  out.goals.push_back(g);
+}
+
+void Executor::report(ExecutionOutput& out, StepState state, std::string reason, std::string gateway) {
+  StepReport r;
+  r.request_id = plan_.request_id;
+  r.revision = plan_.revision;
+  r.step_index = static_cast<std::uint32_t>(step_);
+  r.state = state;
+  r.blocked_gateway = std::move(gateway);
+  r.reason = std::move(reason);
+  if (sector_ && frames_.count(*sector_) != 0) {
+    r.sector = map_->sectors()[*sector_].id;
+    if (pose_) r.pose = compose(inverse(frames_.at(*sector_)), *pose_);
+  }
+  out.reports.push_back(std::move(r));
+}
+
+void Executor::block(ExecutionOutput& out, const std::string& gateway, std::string reason) {
+  cancel(out);
+  subgoals_.clear();
+  report(out, StepState::kBlocked, std::move(reason), gateway);
+  phase_ = Phase::kWaitingForPlan;
+}
+
+void Executor::fail(ExecutionOutput& out, std::string reason) {
+  cancel(out);
+  subgoals_.clear();
+  report(out, StepState::kFailed, std::move(reason));
+  phase_ = Phase::kFailed;
+}
+
+bool Executor::check_closed(ExecutionOutput& out) {
+  for (std::size_t i = step_; i < plan_.steps.size(); ++i) {
+    const PlanStep& s = plan_.steps[i];
+    if (!is_door_step(*map_, s) || closed_.count(s.object) == 0) continue;
+    block(out, s.object, s.object + " is closed");
+    return true;
+  }
+  return false;
+}
+
+std::optional<std::size_t> Executor::next_door() const {
+  for (std::size_t i = step_; i < plan_.steps.size(); ++i) {
+    if (is_door_step(*map_, plan_.steps[i])) return map_->find_gateway(plan_.steps[i].object);
+  }
+  return std::nullopt;
+}
+
+ExecutionOutput Executor::on_pose(const Pose2& odom) {
+  ExecutionOutput out;
+  pose_ = odom;
+  if (phase_ == Phase::kWaitingForPose) {
+    start(out);
+  } else if (phase_ == Phase::kExecuting && goal_ && !subgoals_.empty() &&
+             distance(odom.position(), subgoals_.front()) <= goal_->tolerance_m) {
+    advance(out);
+  }
+  return out;
+}
+
+ExecutionOutput Executor::on_nav_status(std::uint32_t goal_id, NavFeedback state) {
+  ExecutionOutput out;
+  if (phase_ != Phase::kExecuting || !goal_ || goal_id != goal_->goal_id || subgoals_.empty()) return out;
+  if (state == NavFeedback::kArrived) {
+    advance(out);
+  } else if (state == NavFeedback::kStuck) {
+    handle_stuck(out);
+  }
+  return out;
+}
+
+ExecutionOutput Executor::on_gateway_state(std::string_view gateway, bool open) {
+  ExecutionOutput out;
+  if (open) {
+    if (auto it = closed_.find(gateway); it != closed_.end()) closed_.erase(it);
+    return out;
+  }
+  closed_.emplace(gateway);
+  if (phase_ == Phase::kExecuting) check_closed(out);
+  return out;
+}
+
+void Executor::advance(ExecutionOutput& out) {
+  subgoals_.erase(subgoals_.begin());
+  if (!subgoals_.empty()) {
+    send_current(out);
+    return;
+  }
+  const PlanStep& step = plan_.steps[step_];
+  if (step.action == Action::kCross) sector_ = step.sector;
+  report(out, StepState::kDone, step_name());
+  if (last_step()) {
+    phase_ = Phase::kFinished;
+    return;
+  }
+  ++step_;
+  enter_step(out);
+}
+
+void Executor::handle_stuck(ExecutionOutput& out) {
+  const Vec2 here = pose_ ? pose_->position() : goal_->position;
+  if (const auto door = next_door()) {
+    const Gateway& gw = map_->gateways()[*door];
+    for (const GatewaySide& side : gw.sides) {
+      const auto frame = frames_.find(side.sector);
+      if (frame == frames_.end()) continue;
+      const double d = distance(here, apply(frame->second, side.pose.position()));
+      if (d <= params_.blocked_radius_m) {
+        std::ostringstream why;
+        why.setf(std::ios::fixed);
+        why.precision(1);
+        why << "the navigator is stuck " << d << " m from " << gw.id << " (" << step_name() << ")";
+        block(out, gw.id, why.str());
+        return;
+      }
+      break;  // both sides are the same place
+    }
+  }
+  if (++retries_ > params_.max_retries) {
+    fail(out, "the navigator is stuck at " + format_point(here) + " on step " + std::to_string(step_) + " (" +
+                  step_name() + ") after " + std::to_string(params_.max_retries) + " retries");
+    return;
+  }
+  std::string note;
+  if (subgoals_.size() > 1) {
+    // A via point the reactive level cannot reach (an obstacle the map does not know): skip it.
+    subgoals_.erase(subgoals_.begin());
+    note = "stuck: via point skipped";
+  } else {
+    subgoals_ = plan_step_subgoals(note);
+    note = "stuck: sub-goals planned again from here" + (note.empty() ? "" : "; " + note);
+  }
+  send_current(out);
+  report(out, StepState::kActive, step_name() + ": " + note);
+}
+
+}  // namespace fzm::planner

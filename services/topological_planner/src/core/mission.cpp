@@ -1,0 +1,194 @@
+#include "fzm/planner/mission.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "fzm/planner/polygon.hpp"
+
+namespace fzm::planner {
+
+std::string_view to_string(MissionState state) {
+  switch (state) {
+    case MissionState::kIdle:
+      return "idle";
+    case MissionState::kPlanning:
+      return "planning";
+    case MissionState::kExecuting:
+      return "executing";
+    case MissionState::kArrived:
+      return "arrived";
+    case MissionState::kFailed:
+      return "failed";
+    case MissionState::kCancelled:
+      return "cancelled";
+  }
+  return "?";
+}
+
+Result<Location> localise(const TopologicalMap& map, const Pose2& odom, double slack_m) {
+  std::optional<std::size_t> nearest;
+  double nearest_d = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < map.sectors().size(); ++s) {
+    const Sector& sector = map.sectors()[s];
+    const Vec2 p = apply(inverse(sector.frame), odom.position());
+    if (contains(sector.outline, p)) return Location{sector.id, s, compose(inverse(sector.frame), odom)};
+    const double d = distance_to_boundary(sector.outline, p);
+    if (d < nearest_d) {
+      nearest_d = d;
+      nearest = s;
+    }
+  }
+  if (nearest && nearest_d <= slack_m) {
+    const Sector& sector = map.sectors()[*nearest];
+    return Location{sector.id, *nearest, compose(inverse(sector.frame), odom)};
+  }
+  std::ostringstream msg;
+  msg << "the robot's pose (" << odom.x << ", " << odom.y << ") lies in no sector of map '" << map.name()
+      << "'";
+  return PlanError{PlanError::Code::kUnknownLocation, msg.str()};
+}
+
+Mission::Mission(std::string robot_id, const TopologicalPlanner& planner, std::uint32_t max_replans)
+    : robot_id_(std::move(robot_id)), planner_(planner), max_replans_(max_replans) {
+  status_.robot_id = robot_id_;
+}
+
+MissionOutput Mission::on_request(const MissionRequest& request, const std::optional<Pose2>& odom) {
+  if (request.robot_id != robot_id_) return {};
+  if (request.cancel) {
+    const bool active = status_.state == MissionState::kPlanning || status_.state == MissionState::kExecuting;
+    if (!active) return {};
+    waiting_for_pose_ = false;
+    return finish(MissionState::kCancelled, "cancelled by request " + std::to_string(request.request_id),
+                  true);
+  }
+  if (request_ && request_->request_id == request.request_id) return {};  // the same request again
+  request_ = request;
+  goal_.reset();
+  blocked_.clear();
+  revision_ = 0;
+  waiting_for_pose_ = false;
+  status_ = MissionStatusReport{};
+  status_.robot_id = robot_id_;
+  status_.request_id = request.request_id;
+  status_.state = MissionState::kPlanning;
+  const TopologicalMap& map = planner_.map();
+  auto goal = request.has_pose ? pose_location(map, request.goal_place, request.pose)
+                               : resolve_location(map, request.goal_place);
+  if (!goal) return finish(MissionState::kFailed, goal.error().message, true);
+  goal_ = goal.value();
+  if (!odom) {
+    waiting_for_pose_ = true;
+    status_.reason = "waiting for the robot's pose";
+    return {std::nullopt, status_};
+  }
+  return start_at(*odom);
+}
+
+MissionOutput Mission::on_pose(const Pose2& odom) {
+  if (!waiting_for_pose_) return {};
+  waiting_for_pose_ = false;
+  return start_at(odom);
+}
+
+MissionOutput Mission::start_at(const Pose2& odom) {
+  const auto here = localise(planner_.map(), odom);
+  if (!here) return finish(MissionState::kFailed, here.error().message, true);
+  Location from = here.value();
+  from.id = robot_id_;
+  return plan_from(from, "");
+}
+
+MissionOutput Mission::plan_from(const Location& from, std::string why) {
+  auto plan = planner_.plan(from, *goal_, blocked_);
+  if (!plan) return finish(MissionState::kFailed, plan.error().message, true);
+  ++revision_;
+  plan_ = PlanRelease{request_->request_id, revision_, std::move(plan.value())};
+  status_.state = MissionState::kExecuting;
+  status_.current_step = 0;
+  status_.step_count = static_cast<std::uint32_t>(plan_->plan.steps.size());
+  status_.progress = 0.0;
+  status_.current_sector = planner_.map().sectors()[from.sector].id;
+  std::ostringstream reason;
+  reason.setf(std::ios::fixed);
+  reason.precision(1);
+  if (!why.empty()) reason << why << "; ";
+  reason << "plan revision " << revision_ << ": " << status_.step_count << " steps, "
+         << plan_->plan.total_cost_m << " m";
+  status_.reason = reason.str();
+  return {plan_, status_};
+}
+
+MissionOutput Mission::finish(MissionState state, std::string reason, bool stop_executor) {
+  MissionOutput out;
+  status_.state = state;
+  status_.reason = std::move(reason);
+  if (state == MissionState::kArrived) {
+    status_.progress = 1.0;
+    status_.current_step = status_.step_count;
+  }
+  if (stop_executor && request_) {
+    // An empty plan stops the geometric level (the robot may be on its way).
+    ++revision_;
+    plan_ = PlanRelease{request_->request_id, revision_, Plan{}};
+    out.plan = plan_;
+  }
+  out.status = status_;
+  return out;
+}
+
+double Mission::done_cost(std::uint32_t steps_done) const {
+  const auto& steps = plan_->plan.steps;
+  if (steps.empty()) return 0.0;
+  const std::size_t n = std::min<std::size_t>(steps_done, steps.size());
+  if (!(plan_->plan.total_cost_m > 0.0)) return static_cast<double>(n) / static_cast<double>(steps.size());
+  double done = 0.0;
+  for (std::size_t i = 0; i < n; ++i) done += steps[i].cost_m;
+  return std::clamp(done / plan_->plan.total_cost_m, 0.0, 1.0);
+}
+
+MissionOutput Mission::on_step(const StepUpdate& u) {
+  if (!plan_ || status_.state != MissionState::kExecuting || u.request_id != plan_->request_id ||
+      u.revision != plan_->revision || u.step_index >= plan_->plan.steps.size())
+    return {};  // stale, or for a mission that is over
+  if (!u.sector.empty()) status_.current_sector = u.sector;
+  switch (u.state) {
+    case StepState::kActive:
+      status_.current_step = u.step_index;
+      status_.progress = done_cost(u.step_index);
+      status_.reason = u.reason;
+      return {std::nullopt, status_};
+    case StepState::kDone:
+      if (u.step_index + 1 == plan_->plan.steps.size())
+        return finish(MissionState::kArrived, "arrived at " + plan_->plan.steps.back().object, false);
+      status_.current_step = u.step_index + 1;
+      status_.progress = done_cost(u.step_index + 1);
+      status_.reason = "done: " + u.reason;
+      return {std::nullopt, status_};
+    case StepState::kFailed:
+      return finish(MissionState::kFailed, "step " + std::to_string(u.step_index) + " failed: " + u.reason,
+                    false);
+    case StepState::kBlocked:
+      break;
+  }
+  if (!u.blocked_gateway.empty() &&
+      std::find(blocked_.begin(), blocked_.end(), u.blocked_gateway) == blocked_.end())
+    blocked_.push_back(u.blocked_gateway);
+  if (status_.replans >= max_replans_)
+    return finish(MissionState::kFailed,
+                  "gave up after " + std::to_string(max_replans_) + " replans (last: " + u.reason + ")",
+                  true);
+  const auto sector = planner_.map().find_sector(u.sector);
+  if (!sector)
+    return finish(MissionState::kFailed, "step blocked in an unknown sector '" + u.sector + "': " + u.reason,
+                  true);
+  ++status_.replans;
+  // The geometric level's pose may sit a little outside the outline (on an
+  // opening's line); the route search does not need it inside.
+  const Location from{robot_id_, *sector, u.pose};
+  return plan_from(from, "replan " + std::to_string(status_.replans) + ": " + u.reason);
+}
+
+}  // namespace fzm::planner

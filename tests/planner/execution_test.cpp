@@ -1,0 +1,481 @@
+// The geometric level's execution (Executor) and the topological level's
+// mission logic (Mission), without DDS: plans from the shipped office map,
+// a point robot that moves towards whatever goal it was given, and the two
+// levels joined by hand exactly as the topics join them.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "fzm/planner/execution.hpp"
+#include "fzm/planner/mission.hpp"
+#include "fzm/planner/planner.hpp"
+#include "fzm/planner/polygon.hpp"
+
+namespace fzm::planner {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kOfficeMap = std::string(FZM_SOURCE_DIR) + "/scenarios/office/map.yaml";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> names(const std::vector<PlanStep>& steps) {
+  std::vector<std::string> out;
+  for (const PlanStep& s : steps) out.push_back(std::string(to_string(s.action)) + " " + s.object);
+  return out;
+}
+
+// True when the world point lies inside some sector, placed by the map's
+// (true, for the shipped map) frames.
+bool in_building(const TopologicalMap& map, Vec2 world) {
+  for (const Sector& s : map.sectors()) {
+    if (contains(s.outline, apply(inverse(s.frame), world))) return true;
+  }
+  return false;
+}
+
+void expect_near(Vec2 a, Vec2 b, double tol = 1e-9) {
+  EXPECT_NEAR(a.x, b.x, tol);
+  EXPECT_NEAR(a.y, b.y, tol);
+}
+
+// Both levels and a point robot that moves up to `stride` towards its goal per tick.
+class Levels {
+ public:
+  Levels(std::shared_ptr<const TopologicalMap> map, Pose2 start, ExecutionParams params = {})
+      : map_(std::move(map)),
+        planner_(map_),
+        mission_("r1", planner_),
+        executor_(map_, params),
+        pose_(start) {}
+
+  void request(const std::string& place, std::uint32_t id = 1) {
+    MissionRequest r;
+    r.robot_id = "r1";
+    r.request_id = id;
+    r.goal_place = place;
+    deliver(mission_.on_request(r, pose_));
+  }
+
+  // Runs until the mission ends or `ticks` pass; `each` may inject events.
+  void run(int ticks, const std::function<void(Levels&)>& each = {}) {
+    for (int t = 0; t < ticks && !over(); ++t) {
+      if (each) each(*this);
+      const auto& g = executor_.active_goal();
+      if (g && g->active) {
+        const Vec2 d = g->position - pose_.position();
+        const double n = norm(d);
+        if (n > 1e-12) {
+          const double k = std::min(1.0, stride / n);
+          pose_ = {pose_.x + k * d.x, pose_.y + k * d.y, std::atan2(d.y, d.x)};
+          path.push_back(pose_.position());
+        }
+      }
+      deliver_exec(executor_.on_pose(pose_));
+    }
+  }
+
+  bool over() const {
+    const auto s = mission_.status().state;
+    return s == MissionState::kArrived || s == MissionState::kFailed || s == MissionState::kCancelled;
+  }
+
+  void deliver(const MissionOutput& out) {
+    if (out.status) statuses.push_back(*out.status);
+    if (out.plan) {
+      plans.push_back(*out.plan);
+      deliver_exec(executor_.on_plan({out.plan->request_id, out.plan->revision, out.plan->plan.steps}));
+    }
+  }
+  void deliver_exec(const ExecutionOutput& out) {
+    for (const auto& g : out.goals) goals.push_back(g);
+    for (const auto& r : out.reports) {
+      reports.push_back(r);
+      deliver(mission_.on_step(
+          {r.request_id, r.revision, r.step_index, r.state, r.blocked_gateway, r.reason, r.sector, r.pose}));
+    }
+  }
+
+  std::shared_ptr<const TopologicalMap> map_;
+  TopologicalPlanner planner_;
+  Mission mission_;
+  Executor executor_;
+  Pose2 pose_;
+  double stride = 0.2;
+  std::vector<PlanRelease> plans;
+  std::vector<MissionStatusReport> statuses;
+  std::vector<LocalGoalCommand> goals;
+  std::vector<StepReport> reports;
+  std::vector<Vec2> path;
+};
+
+class Execution : public ::testing::Test {
+ protected:
+  Execution() : map_(std::make_shared<const TopologicalMap>(load_map(kOfficeMap))), planner_(map_) {}
+
+  ExecPlan plan(std::string_view from, std::string_view to, std::uint32_t request = 1,
+                std::uint32_t rev = 1) {
+    auto r = planner_.plan(from, to);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return {request, rev, r.ok() ? r.value().steps : std::vector<PlanStep>{}};
+  }
+
+  std::shared_ptr<const TopologicalMap> map_;
+  TopologicalPlanner planner_;
+};
+
+// The step targets the geometric level sends, in the world frame, at the
+// places docs/office.md gives them (C1 is turned by 90 degrees).
+TEST_F(Execution, Experiment1GoalsLandInTheWorldFrame) {
+  Levels l(map_, {7.0, 1.0, std::numbers::pi / 2});
+  l.request("R2/desk");
+  l.run(2000);
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_EQ(
+      names(l.plans.front().plan.steps),
+      (std::vector<std::string>{"follow-corridor C1", "traverse-junction J1", "follow-corridor C2",
+                                "get-close-to D4", "cross D4", "traverse-room R2", "get-close-to desk"}));
+  // Every goal sent lies inside the building.
+  for (const auto& g : l.goals)
+    EXPECT_TRUE(in_building(*map_, g.position)) << g.position.x << "," << g.position.y;
+  const auto& final_goal = l.goals.back();
+  expect_near(final_goal.position, {12.0, 12.9});
+  EXPECT_TRUE(final_goal.stop_at_goal);
+  EXPECT_DOUBLE_EQ(final_goal.tolerance_m, ExecutionParams{}.final_tolerance_m);
+  // C1's frame in the world is its map frame (the start sector); J1's is chained through O1.
+  const auto c1 = l.executor_.sector_frame(*map_->find_sector("C1"));
+  const auto j1 = l.executor_.sector_frame(*map_->find_sector("J1"));
+  const auto r2 = l.executor_.sector_frame(*map_->find_sector("R2"));
+  ASSERT_TRUE(c1 && j1 && r2);
+  expect_near(c1->position(), {8.0, 0.0});
+  EXPECT_NEAR(c1->theta, std::numbers::pi / 2, 1e-12);
+  expect_near(j1->position(), {4.0, 6.0});
+  EXPECT_NEAR(j1->theta, 0.0, 1e-12);
+  expect_near(r2->position(), {8.0, 9.0});
+}
+
+TEST_F(Execution, StepTargetsInTheWorldFrame) {
+  Executor ex(map_);
+  const ExecPlan p = plan("start_r1", "R4/bookcase");
+  ex.on_pose({2.5, 13.0, 0.0});
+  ex.on_plan(p);
+  std::map<std::string, Vec2> target_of;  // step name -> the last goal of the step
+  Pose2 pose{2.5, 13.0, 0.0};
+  for (int i = 0; i < 500 && ex.phase() == Executor::Phase::kExecuting; ++i) {
+    const std::size_t step = ex.step_index();
+    const auto goal = ex.active_goal()->position;
+    const bool last_of_step = ex.subgoals().size() == 1;
+    pose = {goal.x, goal.y, 0.0};
+    if (last_of_step)
+      target_of[std::string(to_string(p.steps[step].action)) + " " + p.steps[step].object] = goal;
+    ex.on_pose(pose);
+  }
+  ASSERT_EQ(ex.phase(), Executor::Phase::kFinished);
+  // docs/office.md: D1 at (6, 10), D7 at (20, 8), bookcase place (24.6, 13).
+  expect_near(target_of.at("get-close-to D1"), {6.0, 10.5});
+  expect_near(target_of.at("cross D1"), {6.0, 9.4});
+  expect_near(target_of.at("traverse-junction J1"), {8.0, 8.0});
+  expect_near(target_of.at("follow-corridor C2"), {19.0, 8.0});
+  expect_near(target_of.at("get-close-to D7"), {19.5, 8.0});
+  expect_near(target_of.at("cross D7"), {20.6, 8.0});
+  expect_near(target_of.at("traverse-room R4"), {23.6, 13.0});
+  expect_near(target_of.at("get-close-to bookcase"), {24.6, 13.0});
+}
+
+// Only the start sector's `frame` is read: with every other frame in the
+// map wrong, the chain through the gateways still puts every goal in place.
+TEST_F(Execution, FramesAreChainedThroughGatewaysNotReadFromTheMap) {
+  std::string text = read_text(kOfficeMap);
+  // Every sector's frame but R1's (the start) moved and turned.
+  int changed = 0;
+  for (const char* id : {"R2", "R3", "R4", "C1", "C2", "J1"}) {
+    const std::regex frame(std::string("(- id: ") + id +
+                           R"(\b[^\n]*\n\s+kind: \w+\s*\n\s+frame: )\{[^}]*\})");
+    const std::string before = text;
+    text = std::regex_replace(text, frame, "$1{x: 100, y: -40, theta_deg: 33}");
+    changed += before != text;
+  }
+  ASSERT_EQ(changed, 6);
+  auto wrong = std::make_shared<const TopologicalMap>(parse_map(text, "wrong-frames.yaml"));
+  Executor truth(map_);
+  Executor chained(wrong);
+  const ExecPlan p = plan("start_r1", "R4/bookcase");
+  TopologicalPlanner wrong_planner(wrong);
+  const auto q = wrong_planner.plan("start_r1", "R4/bookcase");
+  ASSERT_TRUE(q.ok());
+  const ExecPlan pw{1, 1, q.value().steps};
+  Pose2 pose{2.5, 13.0, 0.0};
+  truth.on_pose(pose);
+  chained.on_pose(pose);
+  truth.on_plan(p);
+  chained.on_plan(pw);
+  int goals = 0;
+  while (truth.phase() == Executor::Phase::kExecuting && goals < 500) {
+    ASSERT_EQ(chained.phase(), Executor::Phase::kExecuting);
+    ASSERT_EQ(truth.step_index(), chained.step_index());
+    expect_near(truth.active_goal()->position, chained.active_goal()->position, 1e-9);
+    const Vec2 g = truth.active_goal()->position;
+    pose = {g.x, g.y, 0.0};
+    truth.on_pose(pose);
+    chained.on_pose(pose);
+    ++goals;
+  }
+  EXPECT_EQ(truth.phase(), Executor::Phase::kFinished);
+  EXPECT_EQ(chained.phase(), Executor::Phase::kFinished);
+  EXPECT_GT(goals, 15);
+}
+
+TEST_F(Execution, Experiments2And3ArriveWithTheChaptersPlans) {
+  {
+    Levels l(map_, {2.5, 13.0, 0.0});
+    l.request("C1/c1_goal");
+    l.run(2000);
+    ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+    EXPECT_EQ(
+        names(l.plans.front().plan.steps),
+        (std::vector<std::string>{"traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+                                  "follow-corridor C1", "get-close-to c1_goal"}));
+    expect_near(l.pose_.position(), {7.0, 2.5}, ExecutionParams{}.final_tolerance_m);
+  }
+  {
+    Levels l(map_, {2.5, 13.0, 0.0});
+    l.request("R4/bookcase");
+    l.run(2000);
+    ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+    EXPECT_EQ(l.mission_.status().replans, 0u);
+    EXPECT_DOUBLE_EQ(l.mission_.status().progress, 1.0);
+    // Progress rises monotonically while executing.
+    double last = 0.0;
+    for (const auto& s : l.statuses) {
+      EXPECT_GE(s.progress, last);
+      last = s.progress;
+    }
+    for (const Vec2& p : l.path) EXPECT_TRUE(in_building(*map_, p)) << p.x << "," << p.y;
+  }
+}
+
+// D7 closes (seen on the world topic) while the robot is on its way: the
+// step is blocked where the robot is, the topological level replans from
+// there without D7, and the robot arrives through D5, R3 and D6.
+TEST_F(Execution, ClosedDoorOnTheRouteIsReplannedAround) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  bool closed = false;
+  l.run(3000, [&](Levels& lv) {
+    if (!closed && lv.executor_.current_sector() == map_->find_sector("C2")) {
+      closed = true;
+      lv.deliver_exec(lv.executor_.on_gateway_state("D7", false));
+    }
+  });
+  ASSERT_TRUE(closed);
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_EQ(l.mission_.status().replans, 1u);
+  ASSERT_EQ(l.plans.size(), 2u);
+  const auto& second = l.plans.back();
+  EXPECT_EQ(second.revision, 2u);
+  EXPECT_THAT(second.plan.blocked_gateways, ::testing::Contains("D7"));
+  EXPECT_EQ(
+      names(second.plan.steps),
+      (std::vector<std::string>{"follow-corridor C2", "get-close-to D5", "cross D5", "traverse-room R3",
+                                "get-close-to D6", "cross D6", "traverse-room R4", "get-close-to bookcase"}));
+  // The blocked report says where the robot was, in C2's frame.
+  const auto blocked = std::find_if(l.reports.begin(), l.reports.end(),
+                                    [](const StepReport& r) { return r.state == StepState::kBlocked; });
+  ASSERT_NE(blocked, l.reports.end());
+  EXPECT_EQ(blocked->blocked_gateway, "D7");
+  EXPECT_EQ(blocked->sector, "C2");
+  EXPECT_THAT(blocked->reason, HasSubstr("D7 is closed"));
+  // A cancel went out before the new plan's first goal.
+  bool cancelled = false;
+  for (const auto& g : l.goals) cancelled = cancelled || !g.active;
+  EXPECT_TRUE(cancelled);
+  EXPECT_NEAR(l.pose_.x, 24.6, 0.25);
+  EXPECT_NEAR(l.pose_.y, 13.0, 0.25);
+}
+
+// Without a door sensor: the navigator stuck in front of D7 blocks it.
+TEST_F(Execution, NavigatorStuckBeforeADoorBlocksIt) {
+  Executor ex(map_);
+  ex.on_pose({2.5, 13.0, 0.0});
+  ex.on_plan(plan("start_r1", "R4/bookcase"));
+  const auto cross_d7 = 6u;
+  for (int i = 0; i < 500 && ex.step_index() < cross_d7; ++i)
+    ex.on_pose({ex.active_goal()->position.x, ex.active_goal()->position.y, 0.0});
+  ASSERT_EQ(ex.step_index(), cross_d7);
+  const auto out = ex.on_nav_status(ex.active_goal()->goal_id, NavFeedback::kStuck);
+  ASSERT_EQ(out.reports.size(), 1u);
+  EXPECT_EQ(out.reports[0].state, StepState::kBlocked);
+  EXPECT_EQ(out.reports[0].blocked_gateway, "D7");
+  EXPECT_THAT(out.reports[0].reason, HasSubstr("stuck"));
+  EXPECT_EQ(out.reports[0].sector, "C2");
+  ASSERT_EQ(out.goals.size(), 1u);
+  EXPECT_FALSE(out.goals[0].active);
+  EXPECT_EQ(ex.phase(), Executor::Phase::kWaitingForPlan);
+}
+
+// Stuck far from any door: skip via points / plan again, then give up.
+TEST_F(Execution, StuckAwayFromDoorsRetriesThenFails) {
+  ExecutionParams params;
+  params.max_retries = 2;
+  Executor ex(map_, params);
+  ex.on_pose({2.5, 13.0, 0.0});
+  ex.on_plan(plan("start_r1", "R4/bookcase"));
+  const std::size_t traverse_r4 = 7;
+  for (int i = 0; i < 500 && ex.step_index() < traverse_r4; ++i)
+    ex.on_pose({ex.active_goal()->position.x, ex.active_goal()->position.y, 0.0});
+  ASSERT_EQ(ex.step_index(), traverse_r4);
+  // Half way into R4, far from D7.
+  ex.on_pose({22.5, 10.0, 0.0});
+  for (int retry = 1; retry <= 2; ++retry) {
+    const auto id = ex.active_goal()->goal_id;
+    const auto out = ex.on_nav_status(id, NavFeedback::kStuck);
+    ASSERT_EQ(out.goals.size(), 1u);
+    EXPECT_TRUE(out.goals[0].active);
+    EXPECT_GT(out.goals[0].goal_id, id);
+    ASSERT_EQ(out.reports.size(), 1u);
+    EXPECT_EQ(out.reports[0].state, StepState::kActive);
+    EXPECT_THAT(out.reports[0].reason, HasSubstr("stuck"));
+    // A status for the old goal changes nothing.
+    EXPECT_TRUE(ex.on_nav_status(id, NavFeedback::kStuck).empty());
+  }
+  const auto out = ex.on_nav_status(ex.active_goal()->goal_id, NavFeedback::kStuck);
+  ASSERT_EQ(out.reports.size(), 1u);
+  EXPECT_EQ(out.reports[0].state, StepState::kFailed);
+  EXPECT_THAT(out.reports[0].reason, HasSubstr("traverse-room R4"));
+  EXPECT_THAT(out.reports[0].reason, HasSubstr("after 2 retries"));
+  EXPECT_EQ(ex.phase(), Executor::Phase::kFailed);
+}
+
+TEST_F(Execution, NavigatorArrivalAdvancesOnlyForTheActiveGoal) {
+  Executor ex(map_);
+  ex.on_pose({2.5, 13.0, 0.0});
+  ex.on_plan(plan("start_r1", "R4/bookcase"));
+  const auto first = *ex.active_goal();
+  EXPECT_TRUE(ex.on_nav_status(first.goal_id + 7, NavFeedback::kArrived).empty());
+  EXPECT_TRUE(ex.on_nav_status(first.goal_id, NavFeedback::kMoving).empty());
+  const auto out = ex.on_nav_status(first.goal_id, NavFeedback::kArrived);
+  ASSERT_EQ(out.goals.size(), 1u);
+  EXPECT_EQ(out.goals[0].goal_id, first.goal_id + 1);
+  EXPECT_FALSE(out.goals[0].stop_at_goal);
+}
+
+TEST_F(Execution, PlanBeforePoseWaitsAndOldRevisionsAreIgnored) {
+  Executor ex(map_);
+  const auto out = ex.on_plan(plan("start_r1", "R4/bookcase", 5, 2));
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(ex.phase(), Executor::Phase::kWaitingForPose);
+  const auto started = ex.on_pose({2.5, 13.0, 0.0});
+  ASSERT_EQ(started.goals.size(), 1u);
+  ASSERT_EQ(started.reports.size(), 1u);
+  EXPECT_EQ(started.reports[0].state, StepState::kActive);
+  EXPECT_EQ(started.reports[0].sector, "R1");
+  EXPECT_NEAR(started.reports[0].pose.x, 2.5, 1e-12);  // R1's frame is at the world's origin + (0, 10)
+  EXPECT_NEAR(started.reports[0].pose.y, 3.0, 1e-12);
+  EXPECT_EQ(ex.phase(), Executor::Phase::kExecuting);
+  EXPECT_TRUE(ex.on_plan(plan("start_r1", "R2/desk", 5, 1)).empty());  // an older revision
+  EXPECT_TRUE(ex.on_plan(plan("start_r1", "R2/desk", 5, 2)).empty());  // the same one again
+  // An empty plan stops the robot.
+  const auto stop = ex.on_plan({5, 3, {}});
+  ASSERT_EQ(stop.goals.size(), 1u);
+  EXPECT_FALSE(stop.goals[0].active);
+  EXPECT_EQ(ex.phase(), Executor::Phase::kIdle);
+}
+
+TEST_F(Execution, BadParametersAreRefused) {
+  ExecutionParams p;
+  p.via_tolerance_m = 0.0;
+  EXPECT_THROW(Executor(map_, p), std::invalid_argument);
+  ExecutionParams q;
+  q.field.step_m = -1.0;
+  EXPECT_THROW(Executor(map_, q), std::invalid_argument);
+}
+
+// ---- the topological level's mission logic ----
+
+TEST_F(Execution, LocaliseUsesTheStartSectorsFrame) {
+  const auto c1 = localise(*map_, {7.0, 1.0, std::numbers::pi / 2});
+  ASSERT_TRUE(c1.ok());
+  EXPECT_EQ(map_->sectors()[c1.value().sector].id, "C1");
+  EXPECT_NEAR(c1.value().pose.x, 1.0, 1e-12);
+  EXPECT_NEAR(c1.value().pose.y, 1.0, 1e-12);
+  EXPECT_NEAR(c1.value().pose.theta, 0.0, 1e-12);
+  const auto outside = localise(*map_, {-5.0, -5.0, 0.0});
+  ASSERT_FALSE(outside.ok());
+  EXPECT_THAT(outside.error().message, HasSubstr("lies in no sector"));
+}
+
+TEST_F(Execution, MissionRefusesUnknownPlacesAndStopsTheExecutor) {
+  Mission m("r1", planner_);
+  const auto out = m.on_request({"r1", 3, "R9/sofa", false, {}, false}, Pose2{2.5, 13.0, 0.0});
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kFailed);
+  EXPECT_EQ(out.status->request_id, 3u);
+  EXPECT_THAT(out.status->reason, HasSubstr("sofa"));
+  ASSERT_TRUE(out.plan);
+  EXPECT_TRUE(out.plan->plan.steps.empty());
+}
+
+TEST_F(Execution, MissionWaitsForAPoseThenPlans) {
+  Mission m("r1", planner_);
+  const auto waiting = m.on_request({"r1", 1, "R2/desk", false, {}, false}, std::nullopt);
+  ASSERT_TRUE(waiting.status);
+  EXPECT_EQ(waiting.status->state, MissionState::kPlanning);
+  EXPECT_FALSE(waiting.plan);
+  const auto planned = m.on_pose({7.0, 1.0, 0.0});
+  ASSERT_TRUE(planned.plan);
+  EXPECT_EQ(planned.plan->revision, 1u);
+  EXPECT_EQ(planned.status->state, MissionState::kExecuting);
+  EXPECT_EQ(planned.status->step_count, 7u);
+  EXPECT_EQ(planned.status->current_sector, "C1");
+  // The same request again (a durable resend) changes nothing.
+  EXPECT_FALSE(m.on_request({"r1", 1, "R2/desk", false, {}, false}, Pose2{7.0, 1.0, 0.0}).status);
+  // Another robot's request is not this mission's.
+  EXPECT_FALSE(m.on_request({"r2", 9, "R4", false, {}, false}, Pose2{7.0, 1.0, 0.0}).status);
+}
+
+TEST_F(Execution, MissionCancelStopsTheExecutor) {
+  Mission m("r1", planner_);
+  m.on_request({"r1", 1, "R4/bookcase", false, {}, false}, Pose2{2.5, 13.0, 0.0});
+  const auto out = m.on_request({"r1", 2, "", false, {}, true}, std::nullopt);
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kCancelled);
+  ASSERT_TRUE(out.plan);
+  EXPECT_TRUE(out.plan->plan.steps.empty());
+  EXPECT_EQ(out.plan->revision, 2u);
+  // Stale step reports of the old revision are ignored.
+  EXPECT_FALSE(m.on_step({1, 1, 0, StepState::kDone, "", "", "R1", {}}).status);
+}
+
+TEST_F(Execution, MissionFailsWhenEveryRouteIsBlocked) {
+  Mission m("r1", planner_);
+  auto out = m.on_request({"r1", 1, "R4/bookcase", false, {}, false}, Pose2{2.5, 13.0, 0.0});
+  // Blocked at D1, R1's only door: no route remains.
+  out = m.on_step({1, 1, 1, StepState::kBlocked, "D1", "D1 is closed", "R1", {6.0, 0.5, 0.0}});
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kFailed);
+  EXPECT_THAT(out.status->reason, HasSubstr("no route"));
+  EXPECT_THAT(out.status->reason, HasSubstr("D1"));
+  ASSERT_TRUE(out.plan);
+  EXPECT_TRUE(out.plan->plan.steps.empty());
+}
+
+TEST_F(Execution, MissionStepFailureFailsTheMission) {
+  Mission m("r1", planner_);
+  m.on_request({"r1", 1, "R2/desk", false, {}, false}, Pose2{7.0, 1.0, 0.0});
+  const auto out = m.on_step({1, 1, 2, StepState::kFailed, "", "the navigator is stuck", "C2", {}});
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kFailed);
+  EXPECT_THAT(out.status->reason, HasSubstr("step 2 failed: the navigator is stuck"));
+}
+
+}  // namespace
+}  // namespace fzm::planner
