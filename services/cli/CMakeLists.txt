@@ -13,4 +13,5 @@ fzm_executable(fzm SOURCES main.cpp LIBS
   fzm_launch_cli
   fzm_logger_cli
   fzm_planner_cli
+  fzm_sim_cli
 )

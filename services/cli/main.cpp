@@ -8,6 +8,7 @@
 #include "fzm/launcher/launch_cli.hpp"
 #include "fzm/logger/cli.hpp"
 #include "fzm/planner/cli.hpp"
+#include "fzm/sim/run.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"fuzzymotion: hierarchical fuzzy motion planning over DDS", "fzm"};
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   fzm::logger::add_logger_commands(app, context);
   fzm::cli::add_planner_commands(app, context);
   fzm::fuzzy::add_fuzzy_commands(app, context);
+  fzm::sim::add_sim_commands(app, context);
 
   try {
     app.parse(argc, argv);

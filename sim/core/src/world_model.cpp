@@ -75,9 +75,30 @@ struct WorldModel::Entry {
   bool in_tree = false;
 };
 
+// Two broad phases: bodies that never move (walls, furniture, doors) and
+// bodies that move every step (moving obstacles, robots), so moving one
+// rebalances only the small tree, once per step (FCL rebalances on every
+// update call; moves are batched and flushed before the next query).
 struct WorldModel::Fcl {
-  fcl::DynamicAABBTreeCollisionManagerd manager;
+  fcl::DynamicAABBTreeCollisionManagerd fixed;
+  fcl::DynamicAABBTreeCollisionManagerd moving;
+  std::vector<fcl::CollisionObjectd*> pending;
   fcl::DistanceRequestd request{true, false};
+  static bool is_moving(BodyKind k) { return k == BodyKind::kMovingObstacle || k == BodyKind::kRobot; }
+  fcl::DynamicAABBTreeCollisionManagerd& of(BodyKind k) { return is_moving(k) ? moving : fixed; }
+  void flush() {
+    if (pending.empty()) return;
+    std::sort(pending.begin(), pending.end());
+    pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
+    moving.update(pending);
+    pending.clear();
+  }
+  template <class F>
+  void collide(fcl::CollisionObjectd* query, void* data, F callback) {
+    flush();
+    fixed.collide(query, data, callback);
+    moving.collide(query, data, callback);
+  }
 };
 
 WorldModel::WorldModel(double resolution_m, double octree_top_m)
@@ -96,7 +117,8 @@ void WorldModel::add(Body body) {
   e->object->computeAABB();
   e->object->setUserData(e.get());
   e->outline = e->body.shape.outline(e->body.pose);
-  fcl_->manager.registerObject(e->object.get());
+  fcl_->flush();
+  fcl_->of(e->body.kind).registerObject(e->object.get());
   e->in_tree = true;
   if (e->body.static_geometry) octree_stale_ = true;
   order_.push_back(e.get());
@@ -108,7 +130,8 @@ bool WorldModel::remove(const std::string& name) {
   auto it = entries_.find(name);
   if (it == entries_.end()) return false;
   Entry* e = it->second.get();
-  fcl_->manager.unregisterObject(e->object.get());
+  fcl_->flush();
+  fcl_->of(e->body.kind).unregisterObject(e->object.get());
   if (e->body.static_geometry) octree_stale_ = true;
   order_.erase(std::find(order_.begin(), order_.end(), e));
   entries_.erase(it);
@@ -129,7 +152,11 @@ bool WorldModel::move(const std::string& name, const Pose2& pose, Vec2 velocity)
   }
   e->object->setTransform(transform_of(pose, 0.5 * e->body.shape.height_m));
   e->object->computeAABB();
-  fcl_->manager.update(e->object.get());
+  if (Fcl::is_moving(e->body.kind)) {
+    fcl_->pending.push_back(e->object.get());
+  } else {
+    fcl_->fixed.update(e->object.get());
+  }
   if (!e->outline.empty()) e->outline = e->body.shape.outline(pose);
   return true;
 }
@@ -377,7 +404,7 @@ std::vector<Contact> WorldModel::contacts(const std::string& name) const {
   auto it = entries_.find(name);
   if (it == entries_.end()) return out;
   ContactQuery q{it->second->object.get(), &fcl_->request, &out};
-  fcl_->manager.collide(it->second->object.get(), &q, contact_callback);
+  fcl_->collide(it->second->object.get(), &q, contact_callback);
   std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) { return x.body < y.body; });
   return out;
 }
@@ -401,7 +428,7 @@ LinkScan WorldModel::link_scan(Vec2 a, Vec2 b, double radius_m, double z_m, doub
                               segment_transform(a, b, z_m, false));
   broad.computeAABB();
   LinkQuery q{&link, &broad, &left, &right, &fcl_->request, a, u, length, horizon_m, &s};
-  fcl_->manager.collide(&broad, &q, link_callback);
+  fcl_->collide(&broad, &q, link_callback);
   if (!s.left_detected) s.left_m = -horizon_m;
   if (!s.right_detected) s.right_m = horizon_m;
   std::sort(s.contacts.begin(), s.contacts.end(),

@@ -1,0 +1,44 @@
+#pragma once
+// `fzm run SCENARIO`: launches fzm-sim and the processes the scenario names
+// on a fresh DDS domain, waits for the run to end by itself and prints its
+// summary. The work is run_scenario(); add_sim_commands() wires it into `fzm`.
+
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fzm/cli/context.hpp"
+
+namespace fzm::sim {
+
+struct RunOptions {
+  std::string scenario;
+  bool json = false;
+  std::string record;                    // fzm-logger database to write, if any
+  std::vector<std::string> controllers;  // command lines replacing the scenario's processes
+  std::optional<std::uint64_t> step_limit;
+  bool realtime = false;
+  std::optional<int> domain;  // default: a free one
+  double timeout_s = 0.0;     // wall-clock limit for the whole run; 0: none
+  std::string log_dir;        // processes' output; default: a fresh directory under /tmp
+  bool verbose = false;       // processes write to this terminal instead
+};
+
+// The command that runs a scenario's logical process `name` ("navigator",
+// "arm", "planner", "test-controller", "logger"): $FZM_<NAME>_BIN split on
+// spaces if set (FZM_NAVIGATOR_BIN, FZM_TEST_CONTROLLER_BIN, ...), else
+// fzm-<name> beside the running executable, else fzm-<name> on the PATH.
+std::vector<std::string> resolve_process(const std::string& name, const std::string& self_dir);
+std::string binary_override_variable(const std::string& name);
+
+// Returns the exit status: fzm-sim's (docs/sim.md), 2 for a bad scenario
+// or usage, 1 when something could not be started or the timeout passed.
+int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+void add_sim_commands(CLI::App& root, cli::Context& context);
+
+}  // namespace fzm::sim
