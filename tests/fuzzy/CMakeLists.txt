@@ -17,3 +17,9 @@ fzm_gtest(fuzzy_cli_test
   SOURCES cli_test.cpp
   LIBS fzm_fuzzy_cli
   LABELS unit)
+
+# Own binary: it replaces the global operator new to count allocations.
+fzm_gtest(fuzzy_alloc_test
+  SOURCES alloc_test.cpp
+  LIBS fzm_fuzzy
+  LABELS unit)
