@@ -47,6 +47,10 @@ default_dt_s: 0.05           # until fzm/sim/clock says
 input_deadline_s: 0.5        # wall clock: a step's state + scan must both arrive within this
 command_valid_for_s: 0.5
 
+# Turn commitment (docs/navigator.md): while an obstacle this close is in the
+# frontal sector, keep the first turn direction the steering controller chose.
+commit: {enabled: true, distance_m: 1.2, sector_deg: 90, min_turn_deg: 3}
+
 stuck:
   window_s: 8.0              # simulated time without progress -> stuck
   min_progress_m: 0.25

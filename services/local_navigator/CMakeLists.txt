@@ -17,3 +17,16 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/node.cpp)
     FZM_NAVIGATOR_DEFAULT_PARAMS="${PROJECT_SOURCE_DIR}/config/navigator.yaml")
   fzm_executable(fzm-navigator SOURCES main.cpp LIBS fzm_navigator_node)
 endif()
+
+# The navigator driving the simulator core in-process (no DDS): for the
+# navigation-quality benchmark and figures.
+if(TARGET fzm_sim_core)
+  add_library(fzm_navigator_simloop simloop/src/simloop.cpp)
+  fzm_target_defaults(fzm_navigator_simloop)
+  target_include_directories(fzm_navigator_simloop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/simloop/include)
+  target_link_libraries(fzm_navigator_simloop PUBLIC fzm_navigator_core fzm_sim_core)
+  fzm_executable(fzm-nav-run NOINSTALL SOURCES simloop/run_main.cpp
+    LIBS fzm_navigator_simloop CLI11::CLI11 PkgConfig::CAIRO)
+  target_compile_definitions(fzm-nav-run PRIVATE
+    FZM_NAVIGATOR_DEFAULT_PARAMS="${PROJECT_SOURCE_DIR}/config/navigator.yaml")
+endif()

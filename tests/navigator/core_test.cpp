@@ -499,3 +499,32 @@ TEST(NavRegistry, UnknownBehaviourNamed) {
 
 }  // namespace
 }  // namespace fzm::navigator
+
+namespace fzm::navigator {
+namespace {
+
+// Turn commitment: steering = k_theta * theta (deg) with k = -1, i.e. the
+// controller flips with the sign of theta. With an obstacle 0.8 m dead
+// ahead the first decision (theta = -10 deg -> +10 deg, CCW) holds when
+// theta becomes +10 deg (controller: -10 deg): +10 deg. Once the way ahead
+// is clear the controller rules again.
+TEST(NavCommit, KeepsTheFirstTurnWhileBlocked) {
+  NavigatorParams p = test_params();
+  Navigator nav(p, seek_controllers());
+  nav.set_goal(goal_at(10, 0));
+  std::vector<float> blocked(16, kInfF);
+  blocked[0] = 0.8f;
+  const double th = deg2rad(10);
+  // Heading +-10 deg relative to the goal line along +x: theta = alpha.
+  EXPECT_NEAR(nav.step(at(0, 0, -th, 0, ring(blocked))).delta_heading_rad, th, 1e-12);
+  EXPECT_NEAR(nav.step(at(0, 0, th, 0, ring(blocked))).delta_heading_rad, th, 1e-12);
+  EXPECT_NEAR(nav.step(at(0, 0, th, 0, ring(kClear))).delta_heading_rad, -th, 1e-12);
+  p.commit.enabled = false;
+  Navigator plain(p, seek_controllers());
+  plain.set_goal(goal_at(10, 0));
+  plain.step(at(0, 0, -th, 0, ring(blocked)));
+  EXPECT_NEAR(plain.step(at(0, 0, th, 0, ring(blocked))).delta_heading_rad, -th, 1e-12);
+}
+
+}  // namespace
+}  // namespace fzm::navigator

@@ -44,7 +44,8 @@ BehaviorRegistry default_registry() {
 // ---------------------------------------------------------------- FuzzySeek
 
 FuzzySeek::FuzzySeek(const BehaviorContext& c)
-    : steering_(c.controllers.steering),
+    : commit_(c.params.commit),
+      steering_(c.controllers.steering),
       velocity_(c.controllers.velocity),
       mode_(c.params.speed_mode),
       constant_speed_(c.params.constant_speed_mps),
@@ -56,6 +57,10 @@ FuzzySeek::FuzzySeek(const BehaviorContext& c)
       creep_speed_(c.params.creep_speed_mps),
       creep_clearance_(c.params.creep_clearance_m) {}
 
+void FuzzySeek::activate(const Perception& /*p*/) noexcept {
+  committed_ = 0;
+}
+
 Motion FuzzySeek::compute(const Perception& p) noexcept {
   Motion m;
   // "If no obstacle is detected inside the scan area, the fuzzy unit is
@@ -63,6 +68,19 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
   const double d = p.nearest.detected ? p.nearest.distance_m : far_distance_steering_;
   const double gamma = p.nearest.detected ? p.nearest.angle_rad : far_angle_;
   m.delta_heading_rad = steering_.delta_heading(d, p.theta_rad, gamma);
+  if (commit_.enabled) {
+    const bool blocking = p.nearest.detected && p.nearest.distance_m <= commit_.distance_m &&
+                          std::abs(p.nearest.angle_rad) <= commit_.sector_rad / 2;
+    if (!blocking) {
+      committed_ = 0;
+    } else if (std::isfinite(m.delta_heading_rad)) {
+      if (committed_ == 0 && std::abs(m.delta_heading_rad) >= commit_.min_turn_rad) {
+        committed_ = m.delta_heading_rad > 0 ? 1 : -1;
+      }
+      // The controller's magnitude, the committed direction.
+      if (committed_ * m.delta_heading_rad < 0) m.delta_heading_rad = -m.delta_heading_rad;
+    }
+  }
   if (mode_ == SpeedMode::kConstant) {
     m.delta_speed_mps = std::min(constant_speed_, p.max_speed_mps) - p.speed_mps;
     return m;

@@ -151,7 +151,7 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
           {"steering", "velocity", "behaviors", "speed_mode", "constant_speed_mps", "scan_radius_m",
            "no_obstacle", "arrival_tolerance_m", "default_max_speed_mps", "creep_speed_mps",
            "creep_clearance_m", "max_delta_heading_deg", "max_delta_speed_mps", "default_dt_s",
-           "input_deadline_s", "command_valid_for_s", "stuck", "escape"});
+           "input_deadline_s", "command_valid_for_s", "commit", "stuck", "escape"});
 
   if (const YAML::Node s = root["steering"]) {
     r.allow(s, "steering", {"file", "inputs", "output", "angle_unit"});
@@ -221,6 +221,13 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   r.get(root, "", "default_dt_s", p.default_dt_s);
   r.get(root, "", "input_deadline_s", p.input_deadline_s);
   r.get(root, "", "command_valid_for_s", p.command_valid_for_s);
+  if (const YAML::Node c = root["commit"]) {
+    r.allow(c, "commit", {"enabled", "distance_m", "sector_deg", "min_turn_deg"});
+    r.get(c, "commit", "enabled", p.commit.enabled);
+    r.get(c, "commit", "distance_m", p.commit.distance_m);
+    r.get_deg(c, "commit", "sector_deg", p.commit.sector_rad);
+    r.get_deg(c, "commit", "min_turn_deg", p.commit.min_turn_rad);
+  }
   if (const YAML::Node s = root["stuck"]) {
     r.allow(s, "stuck", {"window_s", "min_progress_m"});
     r.get(s, "stuck", "window_s", p.stuck.window_s);
@@ -288,6 +295,11 @@ void validate(const NavigatorParams& p) {
   if (!(p.velocity.obstacle_sector_deg > 0.0 && p.velocity.obstacle_sector_deg <= 360.0)) {
     throw ParamError(f, 0, "velocity.obstacle_sector_deg", "must be in (0, 360]");
   }
+  positive(p.commit.distance_m, "commit.distance_m");
+  positive(p.commit.sector_rad, "commit.sector_deg");
+  if (p.commit.sector_rad > 2 * std::numbers::pi)
+    throw ParamError(f, 0, "commit.sector_deg", "must be <= 360");
+  non_negative(p.commit.min_turn_rad, "commit.min_turn_deg");
   positive(p.stuck.window_s, "stuck.window_s");
   positive(p.stuck.min_progress_m, "stuck.min_progress_m");
   if (p.escape.side != 1 && p.escape.side != -1)

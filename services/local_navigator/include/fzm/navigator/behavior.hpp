@@ -94,9 +94,14 @@ class FuzzySeek final : public Behavior {
  public:
   explicit FuzzySeek(const BehaviorContext& context);
   std::string_view type() const noexcept override { return "fuzzy"; }
+  void activate(const Perception& p) noexcept override;
   Motion compute(const Perception& p) noexcept override;
+  /// The committed turn direction (+1 CCW, -1 CW, 0 none).
+  int committed() const noexcept { return committed_; }
 
  private:
+  CommitParams commit_;
+  int committed_ = 0;
   SteeringController steering_;
   VelocityController velocity_;
   SpeedMode mode_;

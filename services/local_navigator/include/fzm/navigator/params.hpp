@@ -66,6 +66,19 @@ enum class SpeedMode {
   kConstant,  ///< steering only, constant cruise speed (Fig. 9 (a))
 };
 
+/// Turn commitment (docs/navigator.md, "choices"): while an obstacle blocks
+/// the way ahead, keep turning the way the steering controller first chose.
+/// A rule base that passes an obstacle on the goal's side changes its mind
+/// across the goal-angle sets' boundary (close_right -> left, forward ->
+/// right); in discrete steps at the robot's turn-rate limit that boundary
+/// makes the robot dither in front of the obstacle.
+struct CommitParams {
+  bool enabled = true;
+  double distance_m = 1.2;                 ///< an obstacle this close ...
+  double sector_rad = 1.5707963267948966;  ///< ... within this frontal sector (full width) blocks
+  double min_turn_rad = 0.05;              ///< a decision is a turn at least this large
+};
+
 struct StuckParams {
   double window_s = 8.0;         ///< no progress for this long (simulated time) -> stuck
   double min_progress_m = 0.25;  ///< progress = best distance to goal improving by this much
@@ -105,6 +118,7 @@ struct NavigatorParams {
   double default_dt_s = 0.05;          ///< step length until the clock tells
   double input_deadline_s = 0.5;       ///< wall clock: a step's inputs must complete within this
   double command_valid_for_s = 0.5;    ///< DriveCommand.valid_for_s
+  CommitParams commit;
   StuckParams stuck;
   EscapeParams escape;
 };

@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// The navigator driving the simulator core in one process, in lockstep,
+/// without DDS: the same step order as fzm-sim's node (begin_step, scan,
+/// command, advance), with the scan narrowed to float as on the wire. For
+/// the navigation-quality benchmark and figures; the behaviour tests go
+/// through the real processes over DDS.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fzm/navigator/navigator.hpp"
+#include "fzm/sim/simulation.hpp"
+
+namespace fzm::navigator::simloop {
+
+struct RunOptions {
+  std::uint64_t step_limit = 0;  ///< 0: the scenario's
+  bool record_path = true;
+};
+
+struct Sample {
+  double t_s, x_m, y_m, heading_rad, speed_mps;
+  NavState state;
+  double delta_heading_rad, delta_speed_mps, nearest_m, gamma_rad, theta_rad;
+};
+
+struct RobotTrace {
+  std::string id;
+  std::vector<Sample> path;  ///< one per step, when recorded
+  double path_length_m = 0.0;
+  std::uint32_t collisions = 0;
+  std::uint32_t refused_commands = 0;
+  double min_clearance_m = 0.0;  ///< smallest ground-truth clearance seen (surface to surface)
+  bool goal_met = false;
+  double time_to_goal_s = 0.0;  ///< when the goal was met
+  std::uint64_t stuck_steps = 0;
+  std::uint64_t escaping_steps = 0;
+};
+
+struct RunResult {
+  sim::EndReason end = sim::EndReason::kError;
+  bool goals_met = false;
+  std::uint64_t steps = 0;
+  double sim_time_s = 0.0;
+  std::uint32_t collisions = 0;
+  std::vector<RobotTrace> robots;
+};
+
+/// Runs `scenario` with one navigator per robot that has a goal in it.
+RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, const ControllerSet& controllers,
+              const RunOptions& options = {});
+
+/// Ground-truth clearance of a disc (centre p, radius r) to every body of the
+/// model except `self`: distance between surfaces, <= 0 when touching.
+double clearance(const sim::WorldModel& model, sim::Vec2 p, double radius_m, const std::string& self);
+
+/// Distance from p to a body's footprint (0 inside).
+double distance_to(const sim::Body& body, sim::Vec2 p);
+
+}  // namespace fzm::navigator::simloop

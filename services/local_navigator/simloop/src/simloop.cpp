@@ -1,0 +1,132 @@
+#include "fzm/navigator/simloop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <variant>
+
+namespace fzm::navigator::simloop {
+
+namespace {
+
+double segment_distance(sim::Vec2 p, sim::Vec2 a, sim::Vec2 b) {
+  const sim::Vec2 ab = b - a;
+  const double len2 = sim::dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(sim::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return sim::norm(p - (a + ab * t));
+}
+
+}  // namespace
+
+double distance_to(const sim::Body& body, sim::Vec2 p) {
+  if (body.shape.kind == sim::ShapeKind::kCylinder) {
+    return std::max(0.0, sim::norm(p - body.pose.position()) - body.shape.radius_m);
+  }
+  const std::vector<sim::Vec2> outline = body.shape.outline(body.pose);
+  if (outline.empty()) return std::numeric_limits<double>::infinity();
+  if (sim::point_in_polygon(p, outline)) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    best = std::min(best, segment_distance(p, outline[i], outline[(i + 1) % outline.size()]));
+  }
+  return best;
+}
+
+double clearance(const sim::WorldModel& model, sim::Vec2 p, double radius_m, const std::string& self) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const sim::Body* b : model.bodies()) {
+    if (b->name == self) continue;
+    best = std::min(best, distance_to(*b, p) - radius_m);
+  }
+  return best;
+}
+
+RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, const ControllerSet& controllers,
+              const RunOptions& options) {
+  sim::Simulation simulation(scenario);
+  struct Driven {
+    std::size_t index;
+    Navigator nav;
+    RobotTrace trace;
+    std::string body;
+  };
+  std::vector<Driven> driven;
+  for (const auto& g : scenario.goals) {
+    const auto* rg = std::get_if<sim::RobotGoal>(&g);
+    if (!rg) continue;
+    const int i = simulation.robot_index(rg->robot_id);
+    if (i < 0) continue;
+    Driven d{static_cast<std::size_t>(i), Navigator(params, controllers), {}, "robot/" + rg->robot_id};
+    d.trace.id = rg->robot_id;
+    d.trace.min_clearance_m = std::numeric_limits<double>::infinity();
+    Goal goal;
+    goal.id = 1;
+    goal.x_m = rg->position.x;
+    goal.y_m = rg->position.y;
+    goal.tolerance_m = rg->tolerance_m;
+    goal.max_speed_mps = rg->max_speed_mps;
+    goal.stop_at_goal = rg->stop_at_goal;
+    d.nav.set_goal(goal);
+    driven.push_back(std::move(d));
+  }
+  const std::uint64_t limit = options.step_limit ? options.step_limit : scenario.end.step_limit;
+  const double dt = static_cast<double>(simulation.dt_ns()) * 1e-9;
+  sim::RangeScanData scan;
+  std::vector<float> ranges;
+  RunResult result;
+  std::optional<sim::EndReason> end;
+  while (!end) {
+    simulation.begin_step();
+    for (auto& d : driven) {
+      const sim::MobileRobot& robot = simulation.robots()[d.index];
+      simulation.scan(d.index, scan);
+      ranges.assign(scan.ranges_m.begin(), scan.ranges_m.end());
+      StepInput in;
+      in.step = simulation.step();
+      in.time_s = simulation.time_s();
+      in.dt_s = dt;
+      in.x_m = robot.pose().x;
+      in.y_m = robot.pose().y;
+      in.heading_rad = robot.pose().theta;
+      in.speed_mps = robot.speed();
+      in.scan = {scan.angle_min_rad, scan.angle_increment_rad, scan.range_min_m, scan.range_max_m, ranges};
+      const StepOutput out = d.nav.step(in);
+      d.trace.min_clearance_m =
+          std::min(d.trace.min_clearance_m,
+                   clearance(simulation.model(), robot.pose().position(), robot.spec().radius_m, d.body));
+      if (options.record_path) {
+        d.trace.path.push_back({in.time_s, in.x_m, in.y_m, in.heading_rad, in.speed_mps, out.state,
+                                out.delta_heading_rad, out.delta_speed_mps, out.nearest_obstacle_m,
+                                out.obstacle_angle_rad, out.theta_rad});
+      }
+      d.trace.stuck_steps += out.state == NavState::kStuck ? 1 : 0;
+      d.trace.escaping_steps += out.state == NavState::kEscaping ? 1 : 0;
+      simulation.command_robot(
+          d.index, {in.step, out.delta_heading_rad, out.delta_speed_mps, params.command_valid_for_s});
+    }
+    simulation.advance();
+    end = simulation.end_reason();
+    if (!end && simulation.step() >= limit) end = sim::EndReason::kStepLimit;
+  }
+  result.end = *end;
+  result.goals_met = simulation.all_goals_met();
+  result.steps = simulation.step();
+  result.sim_time_s = simulation.time_s();
+  result.collisions = simulation.collision_count();
+  for (auto& d : driven) {
+    const sim::MobileRobot& robot = simulation.robots()[d.index];
+    d.trace.path_length_m = robot.path_length();
+    d.trace.collisions = robot.collisions();
+    d.trace.refused_commands = robot.refused();
+    for (const auto& g : simulation.goals()) {
+      if (g.subject == "robot/" + d.trace.id && g.met) {
+        d.trace.goal_met = true;
+        d.trace.time_to_goal_s = static_cast<double>(g.met_step) * dt;
+      }
+    }
+    result.robots.push_back(std::move(d.trace));
+  }
+  return result;
+}
+
+}  // namespace fzm::navigator::simloop
