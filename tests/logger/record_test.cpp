@@ -6,9 +6,11 @@
 
 #include <filesystem>
 #include <map>
+#include <mutex>
 
 #include <gtest/gtest.h>
 
+#include "fzm/dds/participant.hpp"
 #include "fzm/logger/cdr.hpp"
 #include "fzm/logger/contracts.hpp"
 #include "fzm/logger/store.hpp"
@@ -88,6 +90,30 @@ TEST(LoggerRecord, EverySampleFromSeveralProcessesIsStoredOnceInOrder) {
     const auto status = p->wait_for(90s);
     ASSERT_TRUE(status.has_value()) << "publisher did not finish";
     ASSERT_TRUE(status->success()) << status->describe();
+  }
+  // The logger's status topic reports the committed counts per topic.
+  {
+    fzm::dds::Participant participant({.domain_id = domain.id(), .name = "status-check"});
+    std::mutex mutex;
+    fzm::msg::LoggerStatus last;
+    fzm::dds::Reader<fzm::msg::LoggerStatus> status_reader(
+        participant, fzm::dds::topics::kLoggerStatus,
+        [&](const fzm::msg::LoggerStatus& s, const fzm::dds::SampleMeta&) {
+          std::lock_guard lock(mutex);
+          last = s;
+        });
+    const auto ping_count = [&]() -> std::uint64_t {
+      std::lock_guard lock(mutex);
+      for (const auto& t : last.topics()) {
+        if (t.topic() == "fzm/bench/ping") return t.samples();
+      }
+      return 0;
+    };
+    EXPECT_TRUE(fzm::testing::wait_until([&] { return ping_count() == 2U * kPing; }, 20s))
+        << "status reports " << ping_count() << " ping samples";
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(last.lost(), 0U);
+    EXPECT_EQ(last.file(), db);
   }
   const auto status = logger.terminate(10s);
   ASSERT_TRUE(status.success()) << status.describe();

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -106,6 +107,30 @@ TEST_F(StoreTest, StoresEverySampleWithItsMetadataCountsAndCatalogue) {
     return true;
   });
   EXPECT_EQ(only_b, 50U);
+}
+
+// A batch that never fills is still committed once it is old enough, while
+// the writer is open (what bounds the loss after a SIGKILL).
+TEST_F(StoreTest, CommitsAPartialBatchOnceItIsOldEnough) {
+  StoreOptions options;
+  options.path = (dir_ / "partial.db").string();
+  options.batch_max_samples = 1000;
+  options.batch_max_age = std::chrono::milliseconds(20);
+  StoreWriter writer(options, topics(), types());
+  for (std::uint64_t i = 1; i <= 5; ++i) writer.push(sample(0, i, 1));
+  std::vector<Sample> more;
+  for (std::uint64_t i = 6; i <= 8; ++i) more.push_back(sample(1, i, 1));
+  writer.push(std::move(more));
+  std::uint64_t committed = 0;
+  for (int i = 0; i < 500 && committed < 8; ++i) {  // generous: up to 5 s on a loaded machine
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    committed = writer.stats().committed;
+  }
+  EXPECT_EQ(committed, 8U);
+  LogFile log(options.path);  // another connection sees them before close
+  EXPECT_EQ(log.topics()[0].samples, 5U);
+  EXPECT_EQ(log.topics()[1].samples, 3U);
+  writer.close();
 }
 
 TEST_F(StoreTest, SplitsBySizeIntoNumberedPartsWithoutLosingAny) {

@@ -278,9 +278,26 @@ void StoreWriter::push(Sample&& sample) {
   std::unique_lock lock(mutex_);
   space_cv_.wait(lock, [&] { return queue_.size() < options_.queue_limit || closing_; });
   if (closing_) return;
-  if (queue_.empty()) oldest_ = std::chrono::steady_clock::now();
+  const bool was_empty = queue_.empty();
+  if (was_empty) oldest_ = std::chrono::steady_clock::now();
   queue_.push_back(std::move(sample));
-  if (queue_.size() >= options_.batch_max_samples) data_cv_.notify_one();
+  // Wake the writer when the queue starts (it then waits for the batch age)
+  // and when a batch is full.
+  if (was_empty || queue_.size() >= options_.batch_max_samples) data_cv_.notify_one();
+}
+
+void StoreWriter::push(std::vector<Sample>&& samples) {
+  std::size_t next = 0;
+  while (next < samples.size()) {
+    std::unique_lock lock(mutex_);
+    space_cv_.wait(lock, [&] { return queue_.size() < options_.queue_limit || closing_; });
+    if (closing_) return;
+    const bool was_empty = queue_.empty();
+    if (was_empty) oldest_ = std::chrono::steady_clock::now();
+    const auto room = std::min(options_.queue_limit - queue_.size(), samples.size() - next);
+    for (std::size_t k = 0; k < room; ++k) queue_.push_back(std::move(samples[next++]));
+    if (was_empty || queue_.size() >= options_.batch_max_samples) data_cv_.notify_one();
+  }
 }
 
 void StoreWriter::note_lost(std::uint32_t topic, std::uint64_t total_lost) {

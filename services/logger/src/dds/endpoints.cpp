@@ -1,5 +1,7 @@
 #include "fzm/logger/endpoints.hpp"
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
+
 #include <algorithm>
 #include <set>
 
@@ -104,11 +106,20 @@ TopicHandle raw_topic(dds::Participant& participant, const TopicInfo& info) {
 
 RawReader::RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos,
                      Callback callback, dds::EndpointOptions options)
-    : RawReader(participant, raw_topic(participant, info), qos, std::move(callback), std::move(options)) {}
+    : RawReader(participant, raw_topic(participant, info), qos, std::move(callback), {}, std::move(options)) {
+}
+
+RawReader::RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos,
+                     BatchCallback batch_callback, dds::EndpointOptions options)
+    : RawReader(participant, raw_topic(participant, info), qos, {}, std::move(batch_callback),
+                std::move(options)) {}
 
 RawReader::RawReader(dds::Participant& participant, TopicHandle handle, const dds::QosSpec& qos,
-                     Callback callback, dds::EndpointOptions options)
-    : ReaderBase(participant, *handle.topic, qos, options), handle_(handle), callback_(std::move(callback)) {
+                     Callback callback, BatchCallback batch_callback, dds::EndpointOptions options)
+    : ReaderBase(participant, *handle.topic, qos, options),
+      handle_(handle),
+      callback_(std::move(callback)),
+      batch_callback_(std::move(batch_callback)) {
   start(qos, options);
 }
 
@@ -118,9 +129,23 @@ RawReader::~RawReader() {
 
 void RawReader::on_data(fdds::DataReader& reader) {
   fdds::SampleInfo info;
+  if (handle_.raw && batch_callback_) {
+    // Loan everything available at once: one middleware take per burst.
+    fdds::LoanableSequence<RawSample> data;
+    fdds::SampleInfoSeq infos;
+    while (reader.take(data, infos) == ReturnCode_t::RETCODE_OK) {
+      for (fdds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+        if (infos[i].valid_data) batch_.emplace_back(data[i].bytes, meta_of(infos[i]));
+      }
+      reader.return_loan(data, infos);
+      if (!batch_.empty()) batch_callback_(batch_);
+      batch_.clear();
+    }
+    return;
+  }
   if (handle_.raw) {
     RawSample sample;
-    while (reader.take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader.take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {  // callback_ set
       if (info.valid_data) callback_(std::move(sample.bytes), meta_of(info));
       sample.bytes = {};
     }
@@ -132,8 +157,14 @@ void RawReader::on_data(fdds::DataReader& reader) {
     if (!info.valid_data) continue;
     eprosima::fastrtps::rtps::SerializedPayload_t payload(handle_.type->getSerializedSizeProvider(sample)() +
                                                           8);
-    if (handle_.type->serialize(sample, &payload)) {
-      callback_(std::vector<std::uint8_t>(payload.data, payload.data + payload.length), meta_of(info));
+    if (!handle_.type->serialize(sample, &payload)) continue;
+    std::vector<std::uint8_t> bytes(payload.data, payload.data + payload.length);
+    if (batch_callback_) {
+      batch_.emplace_back(std::move(bytes), meta_of(info));
+      batch_callback_(batch_);
+      batch_.clear();
+    } else {
+      callback_(std::move(bytes), meta_of(info));
     }
   }
   handle_.type->deleteData(sample);

@@ -19,20 +19,25 @@ Recorder::Recorder(dds::Participant& participant, const RecorderOptions& options
   for (std::uint32_t i = 0; i < selected.size(); ++i) {
     dds::EndpointOptions endpoint;
     endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) { store_->note_lost(i, total); };
-    auto on_sample = [this, i](std::vector<std::uint8_t>&& bytes, const dds::SampleMeta& meta) {
-      Sample s;
-      s.topic = i;
+    auto on_batch = [this, i](std::vector<std::pair<std::vector<std::uint8_t>, dds::SampleMeta>>& batch) {
       // Delivery time, not the RTPS reception stamp: a retransmitted sample
       // can be received after later ones, but is delivered in order.
-      s.log_time_ns = now_ns();
-      s.source_time_ns = meta.source_timestamp_ns;
-      s.writer_guid = meta.writer_guid;
-      s.sequence_number = meta.sequence_number;
-      s.data = std::move(bytes);
-      store_->push(std::move(s));
+      const auto now = now_ns();
+      std::vector<Sample> samples(batch.size());
+      for (std::size_t k = 0; k < batch.size(); ++k) {
+        auto& s = samples[k];
+        s.topic = i;
+        s.log_time_ns = now;
+        s.source_time_ns = batch[k].second.source_timestamp_ns;
+        s.writer_guid = batch[k].second.writer_guid;
+        s.sequence_number = batch[k].second.sequence_number;
+        s.data = std::move(batch[k].first);
+      }
+      store_->push(std::move(samples));
     };
     readers_.push_back(std::make_unique<RawReader>(participant, selected[i], recording_qos(selected[i]),
-                                                   std::move(on_sample), std::move(endpoint)));
+                                                   RawReader::BatchCallback(std::move(on_batch)),
+                                                   std::move(endpoint)));
   }
   spdlog::info("recording {} topics into {}", selected.size(), options.store.path);
 }

@@ -55,6 +55,30 @@ RecorderOptions recorder_options(const RecordSettings& s) {
 int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, const RecordSettings& settings,
                  std::ostream& summary) {
   const auto options = recorder_options(settings);
+  // Before the recorder: this process then owns the generated type for the
+  // status topic, and the recorder reads its own status through it.
+  dds::Writer<msg::LoggerStatus> status_writer(participant, dds::topics::kLoggerStatus);
+  msg::LoggerStatus status;
+  status.name(participant.name());
+  status.file(options.store.path);
+  status.label(options.store.label);
+  auto publish_status = [&](const Recorder& r) {
+    const auto stats = r.stats();
+    status.stamp_ns(now_ns());
+    status.committed(stats.committed);
+    status.batches(stats.batches);
+    if (!stats.files.empty()) status.file(stats.files.back());
+    std::uint64_t lost = 0;
+    status.topics().resize(r.topics().size());
+    for (std::size_t i = 0; i < r.topics().size() && i < stats.topics.size(); ++i) {
+      status.topics()[i].topic(r.topics()[i].name);
+      status.topics()[i].samples(stats.topics[i].samples);
+      status.topics()[i].lost(stats.topics[i].lost);
+      lost += stats.topics[i].lost;
+    }
+    status.lost(lost);
+    status_writer.write(status);
+  };
   std::unique_ptr<Recorder> recorder;
   try {
     recorder = std::make_unique<Recorder>(participant, options);
@@ -68,6 +92,8 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
                                     std::chrono::duration<double>(settings.duration_s));
   int code = 0;
   auto last_report = start;
+  auto last_status = start;
+  publish_status(*recorder);
   while (!shutdown.requested()) {
     auto wait = std::chrono::milliseconds(200);
     if (settings.duration_s > 0) {
@@ -82,6 +108,10 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
       code = 1;
       break;
     }
+    if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(1)) {
+      last_status = std::chrono::steady_clock::now();
+      publish_status(*recorder);
+    }
     if (std::chrono::steady_clock::now() - last_report >= std::chrono::seconds(5)) {
       last_report = std::chrono::steady_clock::now();
       const auto stats = recorder->stats();
@@ -95,6 +125,7 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
     spdlog::error("recording failed: {}", e.what());
     code = 1;
   }
+  publish_status(*recorder);  // the final counts, for late joiners too
   const auto stats = recorder->stats();
   summary << summary_table(recorder->topics(), stats);
   for (const auto& f : stats.files) summary << "file: " << f << "\n";

@@ -46,6 +46,7 @@ FZM_DDS_TYPE(MissionStatus);
 FZM_DDS_TYPE(TopologicalMap);
 FZM_DDS_TYPE(Heartbeat);
 FZM_DDS_TYPE(PingSample);
+FZM_DDS_TYPE(LoggerStatus);
 #undef FZM_DDS_TYPE
 
 // What the docs say about a topic; `type_name` and `keyed` are checked
@@ -126,6 +127,9 @@ inline constexpr Topic<PingSample> kPing{{"fzm/bench/ping", "fzm::msg::PingSampl
 inline constexpr Topic<PingSample> kPong{{"fzm/bench/pong", "fzm::msg::PingSample", "system", false,
     qos::kBench, "as fast as answered", "fzm-bench-latency (pong side)", "fzm-bench-latency (ping side)"}};
 
+inline constexpr Topic<LoggerStatus> kLoggerStatus{{"fzm/logger/status", "fzm::msg::LoggerStatus", "system", true,
+    qos::kLatched, "1 Hz per recording logger", "fzm-logger, fzm record", "fzm status, tests, fzm-logger"}};
+
 // Calls f(topic) for every topic of the catalogue, with its static type, so
 // tools that handle all topics (logger, `fzm topics`, docs) cannot drift.
 template <class F>
@@ -152,6 +156,7 @@ void for_each_topic(F&& f) {
   f(kHeartbeat);
   f(kPing);
   f(kPong);
+  f(kLoggerStatus);
 }
 
 }  // namespace topics

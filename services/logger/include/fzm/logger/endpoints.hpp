@@ -44,8 +44,13 @@ TopicHandle raw_topic(dds::Participant& participant, const TopicInfo& info);
 class RawReader : public dds::ReaderBase {
  public:
   using Callback = std::function<void(std::vector<std::uint8_t>&& bytes, const dds::SampleMeta& meta)>;
+  // Everything taken in one go (one listener call), for the recorder.
+  using BatchCallback =
+      std::function<void(std::vector<std::pair<std::vector<std::uint8_t>, dds::SampleMeta>>& batch)>;
   RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos, Callback callback,
             dds::EndpointOptions options = {});
+  RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos,
+            BatchCallback batch_callback, dds::EndpointOptions options = {});
   ~RawReader() override;
 
  protected:
@@ -53,9 +58,11 @@ class RawReader : public dds::ReaderBase {
 
  private:
   RawReader(dds::Participant& participant, TopicHandle handle, const dds::QosSpec& qos, Callback callback,
-            dds::EndpointOptions options);
+            BatchCallback batch_callback, dds::EndpointOptions options);
   TopicHandle handle_;
   Callback callback_;
+  BatchCallback batch_callback_;
+  std::vector<std::pair<std::vector<std::uint8_t>, dds::SampleMeta>> batch_;  // listener thread only
 };
 
 // The QoS the logger's readers ask for: reliable, keep-all, the topic's

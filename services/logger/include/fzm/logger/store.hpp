@@ -159,6 +159,8 @@ class StoreWriter {
 
   // Thread-safe; blocks while the queue is full. Ignored after close().
   void push(Sample&& sample);
+  // Several at once, in order, under one lock (blocks while full).
+  void push(std::vector<Sample>&& samples);
   // Thread-safe: the DDS sample-lost total of a topic (stored with the next batch).
   void note_lost(std::uint32_t topic, std::uint64_t total_lost);
   // Commits what is queued, marks the file closed and stops the thread.
