@@ -97,7 +97,12 @@ class TestController : public fzm::app::Service {
         if (auto it = goals_by_robot_.find(s.robot_id().to_string()); it != goals_by_robot_.end())
           goal = it->second;
       }
-      if (!goal) return;  // no goal yet: nothing to answer (the sim resends the step)
+      if (!goal) {  // no LocalGoal (e.g. a mission scenario without a planner): stand still
+        c.delta_heading_rad(0.0);
+        c.delta_speed_mps(-s.speed_mps());
+        drive_->write(c);
+        return;
+      }
       const double dx = goal->position().x_m() - s.pose().x_m(), dy = goal->position().y_m() - s.pose().y_m();
       const double dist = std::hypot(dx, dy);
       c.delta_heading_rad(std::clamp(wrap(std::atan2(dy, dx) - s.pose().theta_rad()), -0.3, 0.3));
@@ -124,7 +129,11 @@ class TestController : public fzm::app::Service {
         if (auto it = targets_by_arm_.find(s.arm_id().to_string()); it != targets_by_arm_.end())
           target = it->second;
       }
-      if (!target) return;
+      if (!target) {  // no target: hold still
+        c.motor_command(tau);
+        joint_->write(c);
+        return;
+      }
       for (std::size_t j = 0; j < tau.size() && j < target->joint_target_rad().size(); ++j) {
         tau[j] = std::clamp(2.0 * (target->joint_target_rad()[j] - s.joint_position_rad()[j]), -1.0, 1.0);
       }

@@ -71,9 +71,8 @@ std::vector<std::string> scenario_files() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, EveryScenario, ::testing::ValuesIn(scenario_files()), [](const auto& info) {
-  auto n =
-      fs::path(info.param).parent_path().filename().string() + "_" + fs::path(info.param).stem().string();
+INSTANTIATE_TEST_SUITE_P(Shipped, EveryScenario, ::testing::ValuesIn(scenario_files()), [](const auto& p) {
+  auto n = fs::path(p.param).parent_path().filename().string() + "_" + fs::path(p.param).stem().string();
   for (auto& c : n) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   }
