@@ -12,7 +12,13 @@ fzm_library(fzm_planner_core INSTALL
     src/core/potential_field.cpp
   PRIVATE_LIBS yaml-cpp)
 
-# `fzm plan`, linked into the fzm CLI.
+# `fzm plan` and `fzm goal`, linked into the fzm CLI.
 fzm_library(fzm_planner_cli
-  SOURCES src/cli/plan_command.cpp src/cli/cli.cpp
-  PUBLIC_LIBS fzm_planner_core fzm_cli_api)
+  SOURCES src/cli/plan_command.cpp src/cli/goal_command.cpp src/cli/cli.cpp
+  PUBLIC_LIBS fzm_planner_core fzm_cli_api fzm_dds)
+
+# fzm-planner: the DDS edge (both levels, topics only between them) and its thin main.
+fzm_library(fzm_planner_node INSTALL
+  SOURCES src/dds/convert.cpp src/dds/node.cpp src/dds/service.cpp
+  PUBLIC_LIBS fzm_planner_core fzm_app)
+fzm_executable(fzm-planner SOURCES main.cpp LIBS fzm_planner_node)

@@ -1,0 +1,33 @@
+#pragma once
+// Messages <-> the planner core's plain structs. The only place that knows both.
+
+#include <optional>
+#include <string>
+
+#include "fzm/msg/mission.h"
+#include "fzm/msg/mobile.h"
+#include "fzm/planner/execution.hpp"
+#include "fzm/planner/map.hpp"
+#include "fzm/planner/mission.hpp"
+
+namespace fzm::planner::dds_edge {
+
+Pose2 from_msg(const msg::Pose2D& p);
+msg::Pose2D to_msg(const Pose2& p);
+
+msg::Plan to_msg(const std::string& robot, const PlanRelease& plan, const TopologicalMap& map);
+/// nullopt (with `error` set) when a step names a sector the map lacks.
+std::optional<ExecPlan> from_msg(const msg::Plan& plan, const TopologicalMap& map, std::string& error);
+
+msg::StepStatus to_msg(const std::string& robot, const StepReport& report);
+StepUpdate from_msg(const msg::StepStatus& status);
+
+msg::MissionStatus to_msg(const MissionStatusReport& status);
+MissionRequest from_msg(const msg::NavigationRequest& request);
+
+msg::LocalGoal to_msg(const std::string& robot, const LocalGoalCommand& goal);
+NavFeedback from_msg(msg::NavState state);
+
+msg::TopologicalMap to_msg(const TopologicalMap& map);
+
+}  // namespace fzm::planner::dds_edge

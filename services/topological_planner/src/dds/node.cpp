@@ -1,0 +1,205 @@
+#include "node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "convert.hpp"
+
+namespace fzm::planner {
+
+namespace topics = dds::topics;
+using namespace dds_edge;
+
+PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const TopologicalMap> map,
+                         NodeOptions options)
+    : map_(std::move(map)), options_(std::move(options)), planner_(map_) {
+  // Fail at start-up on bad execution parameters, not on the first plan.
+  if (options_.geometric) Executor probe(map_, options_.execution);
+  auto reader = [this, &participant](auto& slot, const auto& topic) {
+    using T = typename std::decay_t<decltype(topic)>::Type;
+    slot = std::make_unique<dds::Reader<T>>(
+        participant, topic, [this](const T& sample, const dds::SampleMeta&) { push(sample); });
+  };
+  if (options_.topological) {
+    plan_writer_ = std::make_unique<dds::Writer<msg::Plan>>(participant, topics::kPlan);
+    status_writer_ = std::make_unique<dds::Writer<msg::MissionStatus>>(participant, topics::kMissionStatus);
+    map_writer_ = std::make_unique<dds::Writer<msg::TopologicalMap>>(participant, topics::kTopologicalMap);
+    map_writer_->write(to_msg(*map_));
+  }
+  if (options_.geometric) {
+    goal_writer_ = std::make_unique<dds::Writer<msg::LocalGoal>>(participant, topics::kLocalGoal);
+    step_writer_ = std::make_unique<dds::Writer<msg::StepStatus>>(participant, topics::kStepStatus);
+  }
+  if (options_.topological) {
+    reader(request_reader_, topics::kNavRequest);
+    reader(step_reader_, topics::kStepStatus);
+  }
+  if (options_.geometric) {
+    reader(plan_reader_, topics::kPlan);
+    reader(nav_reader_, topics::kNavStatus);
+    if (options_.door_states) reader(world_reader_, topics::kWorld);
+  }
+  reader(state_reader_, topics::kMobileState);
+}
+
+PlannerNode::~PlannerNode() {
+  // Readers first: no callback may run once the queue goes.
+  world_reader_.reset();
+  nav_reader_.reset();
+  state_reader_.reset();
+  plan_reader_.reset();
+  step_reader_.reset();
+  request_reader_.reset();
+}
+
+template <class T>
+void PlannerNode::push(const T& sample) noexcept {
+  // Nothing may escape a DDS callback (a bad_alloc here is all that could).
+  try {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.emplace_back(sample);
+    }
+    cv_.notify_one();
+  } catch (...) {
+    ++counters_.errors;
+  }
+}
+
+void PlannerNode::process(std::chrono::milliseconds wait) {
+  std::deque<Event> batch;
+  {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, wait, [this] { return !queue_.empty(); });
+    batch.swap(queue_);
+  }
+  for (const Event& e : batch) {
+    ++counters_.events;
+    try {
+      handle(e);
+    } catch (const std::exception& ex) {
+      ++counters_.errors;
+      spdlog::error("planner: {}", ex.what());
+    }
+  }
+}
+
+void PlannerNode::handle(const Event& event) {
+  std::visit(
+      [this](const auto& m) {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, msg::NavigationRequest>) on_request(m);
+        if constexpr (std::is_same_v<T, msg::StepStatus>) on_step_status(m);
+        if constexpr (std::is_same_v<T, msg::Plan>) on_plan(m);
+        if constexpr (std::is_same_v<T, msg::MobileState>) on_state(m);
+        if constexpr (std::is_same_v<T, msg::NavigationStatus>) on_nav_status(m);
+        if constexpr (std::is_same_v<T, msg::WorldObstacles>) on_world(m);
+      },
+      event);
+}
+
+Mission& PlannerNode::mission(const std::string& robot) {
+  auto& slot = missions_[robot];
+  if (!slot) slot = std::make_unique<Mission>(robot, planner_, options_.max_replans);
+  return *slot;
+}
+
+Executor& PlannerNode::executor(const std::string& robot) {
+  auto& slot = executors_[robot];
+  if (!slot) {
+    slot = std::make_unique<Executor>(map_, options_.execution);
+    for (const auto& [id, open] : gateway_open_) {
+      if (!open) slot->on_gateway_state(id, false);
+    }
+  }
+  return *slot;
+}
+
+void PlannerNode::on_request(const msg::NavigationRequest& r) {
+  const std::string robot = r.robot_id().to_string();
+  const auto pose = poses_.find(robot);
+  spdlog::info("planner: {}: request {}: {}{}", robot, r.request_id(), r.cancel() ? "cancel " : "go to ",
+               r.goal_place());
+  publish(robot, mission(robot).on_request(
+                     from_msg(r), pose == poses_.end() ? std::nullopt : std::optional<Pose2>(pose->second)));
+}
+
+void PlannerNode::on_step_status(const msg::StepStatus& s) {
+  const std::string robot = s.robot_id().to_string();
+  auto it = missions_.find(robot);
+  if (it != missions_.end()) publish(robot, it->second->on_step(from_msg(s)));
+}
+
+void PlannerNode::on_plan(const msg::Plan& p) {
+  const std::string robot = p.robot_id().to_string();
+  std::string error;
+  const auto plan = from_msg(p, *map_, error);
+  if (!plan) {
+    ++counters_.errors;
+    spdlog::error("planner: {}: plan {} revision {} refused: {}", robot, p.request_id(), p.revision(), error);
+    return;
+  }
+  publish(robot, executor(robot).on_plan(*plan));
+}
+
+void PlannerNode::on_state(const msg::MobileState& s) {
+  const std::string robot = s.robot_id().to_string();
+  const Pose2 pose = from_msg(s.pose());
+  poses_[robot] = pose;
+  if (options_.topological) {
+    if (auto it = missions_.find(robot); it != missions_.end()) publish(robot, it->second->on_pose(pose));
+  }
+  if (options_.geometric) {
+    if (auto it = executors_.find(robot); it != executors_.end()) publish(robot, it->second->on_pose(pose));
+  }
+}
+
+void PlannerNode::on_nav_status(const msg::NavigationStatus& s) {
+  const std::string robot = s.robot_id().to_string();
+  if (auto it = executors_.find(robot); it != executors_.end())
+    publish(robot, it->second->on_nav_status(s.goal_id(), from_msg(s.state())));
+}
+
+void PlannerNode::on_world(const msg::WorldObstacles& w) {
+  for (const msg::GatewayState& g : w.gateways()) {
+    auto [it, fresh] = gateway_open_.try_emplace(g.id(), g.open());
+    if (!fresh && it->second == g.open()) continue;
+    it->second = g.open();
+    if (fresh && g.open()) continue;
+    spdlog::info("planner: gateway {} is {}", g.id(), g.open() ? "open" : "closed");
+    for (auto& [robot, ex] : executors_) publish(robot, ex->on_gateway_state(g.id(), g.open()));
+  }
+}
+
+void PlannerNode::publish(const std::string& robot, const MissionOutput& out) {
+  if (out.plan) {
+    ++counters_.plans;
+    std::string steps;
+    for (const PlanStep& s : out.plan->plan.steps)
+      steps += (steps.empty() ? "" : ", ") + std::string(to_string(s.action)) + " " + s.object;
+    spdlog::info("planner: {}: plan {} revision {}: {}", robot, out.plan->request_id, out.plan->revision,
+                 steps.empty() ? "(stop)" : steps);
+    plan_writer_->write(to_msg(robot, *out.plan, *map_));
+  }
+  if (out.status) {
+    spdlog::info("planner: {}: mission {} {}: step {}/{}, {:.0f} %, {}", robot, out.status->request_id,
+                 to_string(out.status->state), out.status->current_step, out.status->step_count,
+                 100.0 * out.status->progress, out.status->reason);
+    status_writer_->write(to_msg(*out.status));
+  }
+}
+
+void PlannerNode::publish(const std::string& robot, const ExecutionOutput& out) {
+  for (const LocalGoalCommand& g : out.goals) {
+    ++counters_.goals;
+    spdlog::debug("planner: {}: local goal {} ({:.2f}, {:.2f}){}", robot, g.goal_id, g.position.x,
+                  g.position.y, g.active ? "" : " cancel");
+    goal_writer_->write(to_msg(robot, g));
+  }
+  for (const StepReport& r : out.reports) {
+    if (r.state != StepState::kActive || r.reason.find("stuck") != std::string::npos)
+      spdlog::info("planner: {}: step {} {}: {}", robot, r.step_index, to_string(r.state), r.reason);
+    step_writer_->write(to_msg(robot, r));
+  }
+}
+
+}  // namespace fzm::planner

@@ -1,0 +1,110 @@
+#pragma once
+// The DDS edge of fzm-planner. Two levels of the chapter's Fig. 6 live here
+// side by side, and talk to each other only through topics, exactly as they
+// talk to the rest of the system, so either can be replaced by another
+// process (--level):
+//
+//   topological level   in: fzm/mission/request, fzm/mission/step_status, fzm/mobile/state
+//                       out: fzm/mission/plan, fzm/mission/status, fzm/map/topological
+//   geometric level     in: fzm/mission/plan, fzm/mobile/state, fzm/nav/status, fzm/sim/world
+//                       out: fzm/nav/local_goal, fzm/mission/step_status
+//
+// Threads: reader callbacks only push the sample onto one event queue
+// (guarded by `mutex_`); process() runs on the service's thread, pops the
+// events in arrival order and does all the work and all the writing. One
+// thread owns every mission and executor, so none of them needs a lock, and
+// a sample a level writes to the other (delivered within the process,
+// possibly on the writing thread) just joins the queue behind the current
+// event instead of re-entering it.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "fzm/dds/participant.hpp"
+#include "fzm/planner/execution.hpp"
+#include "fzm/planner/mission.hpp"
+
+namespace fzm::planner {
+
+struct NodeOptions {
+  bool topological = true;  ///< run the topological level
+  bool geometric = true;    ///< run the geometric level
+  bool door_states = true;  ///< the geometric level reads door states from fzm/sim/world
+  ExecutionParams execution;
+  std::uint32_t max_replans = 10;
+};
+
+struct NodeCounters {
+  std::atomic<std::uint64_t> events{0};
+  std::atomic<std::uint64_t> plans{0};
+  std::atomic<std::uint64_t> goals{0};
+  std::atomic<std::uint64_t> errors{0};
+};
+
+class PlannerNode {
+ public:
+  PlannerNode(dds::Participant& participant, std::shared_ptr<const TopologicalMap> map, NodeOptions options);
+  ~PlannerNode();
+  PlannerNode(const PlannerNode&) = delete;
+  PlannerNode& operator=(const PlannerNode&) = delete;
+
+  /// Handles every queued event; waits up to `wait` for the first one.
+  void process(std::chrono::milliseconds wait);
+  const NodeCounters& counters() const { return counters_; }
+
+ private:
+  using Event = std::variant<msg::NavigationRequest, msg::StepStatus, msg::Plan, msg::MobileState,
+                             msg::NavigationStatus, msg::WorldObstacles>;
+  template <class T>
+  void push(const T& sample) noexcept;
+  void handle(const Event& event);
+  void on_request(const msg::NavigationRequest& r);
+  void on_step_status(const msg::StepStatus& s);
+  void on_plan(const msg::Plan& p);
+  void on_state(const msg::MobileState& s);
+  void on_nav_status(const msg::NavigationStatus& s);
+  void on_world(const msg::WorldObstacles& w);
+  void publish(const std::string& robot, const MissionOutput& out);
+  void publish(const std::string& robot, const ExecutionOutput& out);
+  Mission& mission(const std::string& robot);
+  Executor& executor(const std::string& robot);
+
+  std::shared_ptr<const TopologicalMap> map_;
+  NodeOptions options_;
+  TopologicalPlanner planner_;
+  NodeCounters counters_;
+
+  // The service thread only.
+  std::map<std::string, std::unique_ptr<Mission>> missions_;
+  std::map<std::string, std::unique_ptr<Executor>> executors_;
+  std::map<std::string, Pose2> poses_;        // newest odometry pose per robot
+  std::map<std::string, bool> gateway_open_;  // as last seen on fzm/sim/world
+
+  std::mutex mutex_;  // guards queue_
+  std::condition_variable cv_;
+  std::deque<Event> queue_;
+
+  // Writers before readers: readers go first in the destructor.
+  std::unique_ptr<dds::Writer<msg::Plan>> plan_writer_;
+  std::unique_ptr<dds::Writer<msg::MissionStatus>> status_writer_;
+  std::unique_ptr<dds::Writer<msg::TopologicalMap>> map_writer_;
+  std::unique_ptr<dds::Writer<msg::LocalGoal>> goal_writer_;
+  std::unique_ptr<dds::Writer<msg::StepStatus>> step_writer_;
+  std::unique_ptr<dds::Reader<msg::NavigationRequest>> request_reader_;
+  std::unique_ptr<dds::Reader<msg::StepStatus>> step_reader_;
+  std::unique_ptr<dds::Reader<msg::Plan>> plan_reader_;
+  std::unique_ptr<dds::Reader<msg::MobileState>> state_reader_;
+  std::unique_ptr<dds::Reader<msg::NavigationStatus>> nav_reader_;
+  std::unique_ptr<dds::Reader<msg::WorldObstacles>> world_reader_;
+};
+
+}  // namespace fzm::planner

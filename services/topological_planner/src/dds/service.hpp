@@ -1,0 +1,27 @@
+#pragma once
+// fzm-planner as an fzm_app service: options, configuration, the run loop.
+
+#include <memory>
+#include <string>
+
+#include "fzm/app/service.hpp"
+#include "node.hpp"
+
+namespace fzm::planner {
+
+class PlannerService : public app::Service {
+ public:
+  void add_options(CLI::App& app) override;
+  void configure(app::ServiceContext& context) override;
+  int run(app::ServiceContext& context) override;
+  void cleanup() override { node_.reset(); }
+
+ private:
+  std::string map_file_;
+  std::string level_ = "both";
+  std::string door_states_ = "world";
+  NodeOptions options_;
+  std::unique_ptr<PlannerNode> node_;
+};
+
+}  // namespace fzm::planner
