@@ -167,6 +167,21 @@ TEST_F(NavigatorDds, SilentInputsCommandAStop) {
   EXPECT_EQ(cmds[1].delta_heading_rad(), 0.0);
 }
 
+// A step sent again (the simulator resends while it waits) is answered
+// again with the same command.
+TEST_F(NavigatorDds, RepeatedStepAnsweredAgain) {
+  start();
+  sim.goal("r1", 5, 0.0, 5.0);
+  std::uint64_t k = 0;
+  ASSERT_TRUE(step_until_goal_seen("r1", 5, {}, k).has_value());
+  ASSERT_TRUE(sim.command("r1", k, 10s).has_value());
+  sim.step("r1", k, {});
+  ASSERT_TRUE(fzm::testing::wait_until([&] { return sim.commands_at("r1", k) >= 2; }, 10s));
+  const auto cmds = sim.all_commands("r1", k);
+  EXPECT_EQ(cmds[0].delta_heading_rad(), cmds[1].delta_heading_rad());
+  EXPECT_EQ(cmds[0].delta_speed_mps(), cmds[1].delta_speed_mps());
+}
+
 // Only the robots named with --robot are served.
 TEST_F(NavigatorDds, ServesOnlyNamedRobots) {
   start({"--robot", "r1"});

@@ -37,6 +37,8 @@ struct NavigatorNode::Robot {
   std::optional<msg::MobileState> state;  // newest
   std::optional<msg::RangeScan> scan;     // newest
   std::optional<std::uint64_t> answered;  // newest step answered
+  msg::DriveCommand last_command;         // the answer to `answered`
+  msg::NavigationStatus last_status;
   std::optional<std::int64_t> previous_stamp_ns;
   std::optional<std::uint64_t> previous_step;
   bool pending = false;  // one of a step's two inputs is here, the other not yet
@@ -172,7 +174,15 @@ void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
     return;
   }
   const std::uint64_t step = r.scan->step();
-  if (r.answered && step <= *r.answered) return;  // a repeat, or a step already given up on
+  if (r.answered && step == *r.answered) {
+    // The simulator sends a step again while it waits (a lost or late
+    // answer): answer it again, identically.
+    if (!command_->write(r.last_command)) ++counters_.write_failures;
+    if (!status_->write(r.last_status)) ++counters_.write_failures;
+    ++counters_.repeats;
+    return;
+  }
+  if (r.answered && step < *r.answered) return;  // older than the newest answer
   r.pending = false;
 
   const msg::MobileState& st = *r.state;
@@ -203,8 +213,8 @@ void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
   ++counters_.steps;
 }
 
-void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns,
-                                   const StepOutput& out) {
+void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out,
+                                   bool remember) {
   r.answered = step;
   msg::DriveCommand cmd;
   cmd.robot_id(r.id);
@@ -214,6 +224,7 @@ void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t st
   cmd.delta_speed_mps(out.delta_speed_mps);
   cmd.valid_for_s(params_.command_valid_for_s);
   if (!command_->write(cmd)) ++counters_.write_failures;
+  if (remember) r.last_command = cmd;
 
   msg::NavigationStatus status;
   status.robot_id(r.id);
@@ -224,6 +235,7 @@ void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t st
   status.distance_to_goal_m(out.distance_to_goal_m);
   status.nearest_obstacle_m(out.nearest_obstacle_m);
   if (!status_->write(status)) ++counters_.write_failures;
+  if (remember) r.last_status = status;
 }
 
 void NavigatorNode::poll(Clock::time_point now) {
@@ -244,7 +256,7 @@ void NavigatorNode::poll(Clock::time_point now) {
                    params_.input_deadline_s);
     } else if (r.answered && !r.silent_stop_sent && now - r.last_input >= deadline) {
       r.silent_stop_sent = true;
-      publish_locked(r, *r.answered, r.scan ? r.scan->stamp_ns() : 0, r.nav.stop(speed));
+      publish_locked(r, *r.answered, r.scan ? r.scan->stamp_ns() : 0, r.nav.stop(speed), false);
       ++counters_.silence_stops;
       spdlog::warn("navigator: {}: inputs silent for {:.2f} s: stop", id, params_.input_deadline_s);
     }

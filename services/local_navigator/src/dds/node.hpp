@@ -33,6 +33,7 @@ struct NodeOptions {
 
 struct NodeCounters {
   std::atomic<std::uint64_t> steps{0};          ///< commands answering a complete step
+  std::atomic<std::uint64_t> repeats{0};        ///< a step sent again, answered again
   std::atomic<std::uint64_t> late_stops{0};     ///< a step's inputs incomplete past the deadline
   std::atomic<std::uint64_t> silence_stops{0};  ///< a robot's inputs silent past the deadline
   std::atomic<std::uint64_t> write_failures{0};
@@ -70,7 +71,9 @@ class NavigatorNode {
   void on_goal(const msg::LocalGoal& g);
   void on_clock(const msg::Clock& c);
   void try_step_locked(Robot& r, Clock::time_point now);
-  void publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out);
+  // `remember`: the answer a repeat of this step gets (not for silence stops).
+  void publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out,
+                      bool remember = true);
   template <class F>
   void guarded(F&& f) noexcept;
 
