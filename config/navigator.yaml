@@ -31,6 +31,13 @@ constant_speed_mps: 0.3
 # Radius of the scan cylinder, as clearance from the sensor ring. Beyond
 # 2.0 m the controllers' distance sets are all "very_far".
 scan_radius_m: 2.0
+# d_j fed to both controllers = measured clearance + this offset. The
+# chapter does not say from where d is measured; its sets are tuned "by
+# trial and error". 0.2 m was chosen on the four Robuter scenarios: with 0
+# the sets make a 1.3 m doorway look "very close" on both sides (scenario (b)
+# never gets through); with the full footprint radius (0.35) clearances drop
+# to 0.18 m. docs/navigator.md has the table.
+distance_offset_m: 0.2
 # Fed when nothing is inside the cylinder: distance "auto" = the top of the
 # controllers' distance universe (3.0 m, "very_far"); angle far_left, the
 # slice of Table 2.

@@ -8,3 +8,10 @@ if(TARGET fzm-navigator)
     LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)
   add_dependencies(navigator_dds_test fzm-navigator)
 endif()
+
+# §5.2 scenarios and the U trap: fzm-sim + fzm-navigator in lockstep.
+if(TARGET fzm-navigator AND TARGET fzm-sim AND TARGET fzm_navigator_simloop)
+  fzm_gtest(navigator_scenario_test SOURCES scenario_test.cpp
+    LIBS fzm_test_harness fzm_dds fzm_navigator_simloop LABELS system TIMEOUT 420)
+  add_dependencies(navigator_scenario_test fzm-navigator fzm-sim)
+endif()

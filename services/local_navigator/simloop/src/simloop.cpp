@@ -41,6 +41,29 @@ double clearance(const sim::WorldModel& model, sim::Vec2 p, double radius_m, con
   return best;
 }
 
+ClearanceOracle::ClearanceOracle(sim::Scenario scenario)
+    : scenario_(std::move(scenario)), built_(std::make_unique<sim::Simulation>(scenario_)) {}
+
+ClearanceOracle::~ClearanceOracle() = default;
+
+double ClearanceOracle::operator()(const std::string& id, sim::Vec2 p, double t_s) const {
+  const sim::RobotSpec* spec = scenario_.world.find_robot(id);
+  if (!spec) return std::numeric_limits<double>::quiet_NaN();
+  double best = std::numeric_limits<double>::infinity();
+  for (const sim::Body* b : built_->model().bodies()) {
+    if (b->kind == sim::BodyKind::kRobot || b->kind == sim::BodyKind::kMovingObstacle) continue;
+    best = std::min(best, distance_to(*b, p) - spec->radius_m);
+  }
+  for (const auto& m : scenario_.world.moving_obstacles) {
+    sim::Body b;
+    b.shape = m.shape;
+    const sim::Vec2 at = m.position_at(t_s);
+    b.pose = {at.x, at.y, m.theta};
+    best = std::min(best, distance_to(b, p) - spec->radius_m);
+  }
+  return best;
+}
+
 RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, const ControllerSet& controllers,
               const RunOptions& options) {
   sim::Simulation simulation(scenario);
@@ -83,13 +106,15 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
       ranges.assign(scan.ranges_m.begin(), scan.ranges_m.end());
       StepInput in;
       in.step = simulation.step();
-      in.time_s = simulation.time_s();
+      in.time_s = static_cast<double>(simulation.time_ns()) * 1e-9;  // as the node does from stamp_ns
       in.dt_s = dt;
       in.x_m = robot.pose().x;
       in.y_m = robot.pose().y;
       in.heading_rad = robot.pose().theta;
       in.speed_mps = robot.speed();
-      in.scan = {scan.angle_min_rad, scan.angle_increment_rad, scan.range_min_m, scan.range_max_m, ranges};
+      // As fzm::msg::RangeScan carries them: float on the wire.
+      in.scan = {static_cast<float>(scan.angle_min_rad), static_cast<float>(scan.angle_increment_rad),
+                 static_cast<float>(scan.range_min_m), static_cast<float>(scan.range_max_m), ranges};
       const StepOutput out = d.nav.step(in);
       d.trace.min_clearance_m =
           std::min(d.trace.min_clearance_m,

@@ -55,7 +55,8 @@ FuzzySeek::FuzzySeek(const BehaviorContext& c)
           c.params.no_obstacle_distance_m.value_or(c.controllers.velocity.distance_far_m())),
       far_angle_(c.params.no_obstacle_angle_rad),
       creep_speed_(c.params.creep_speed_mps),
-      creep_clearance_(c.params.creep_clearance_m) {}
+      creep_clearance_(c.params.creep_clearance_m),
+      offset_(c.params.distance_offset_m) {}
 
 void FuzzySeek::activate(const Perception& /*p*/) noexcept {
   committed_ = 0;
@@ -65,7 +66,7 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
   Motion m;
   // "If no obstacle is detected inside the scan area, the fuzzy unit is
   // informed of an obstacle in the far distance" (§4.1).
-  const double d = p.nearest.detected ? p.nearest.distance_m : far_distance_steering_;
+  const double d = p.nearest.detected ? p.nearest.distance_m + offset_ : far_distance_steering_;
   const double gamma = p.nearest.detected ? p.nearest.angle_rad : far_angle_;
   m.delta_heading_rad = steering_.delta_heading(d, p.theta_rad, gamma);
   if (commit_.enabled) {
@@ -85,7 +86,8 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
     m.delta_speed_mps = std::min(constant_speed_, p.max_speed_mps) - p.speed_mps;
     return m;
   }
-  const double dv_obstacle = p.nearest_front.detected ? p.nearest_front.distance_m : far_distance_velocity_;
+  const double dv_obstacle =
+      p.nearest_front.detected ? p.nearest_front.distance_m + offset_ : far_distance_velocity_;
   m.delta_speed_mps = velocity_.delta_speed(dv_obstacle, p.goal_distance_m, p.dt_s);
   // The velocity rules slow the robot to a halt near the goal and near
   // obstacles; at a halt only turning remains, and turning changes neither

@@ -148,10 +148,26 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   p.source = name;
   if (!root.IsMap()) throw ParamError(name, 0, "", "expected a mapping at the top level");
   r.allow(root, "",
-          {"steering", "velocity", "behaviors", "speed_mode", "constant_speed_mps", "scan_radius_m",
-           "no_obstacle", "arrival_tolerance_m", "default_max_speed_mps", "creep_speed_mps",
-           "creep_clearance_m", "max_delta_heading_deg", "max_delta_speed_mps", "default_dt_s",
-           "input_deadline_s", "command_valid_for_s", "commit", "stuck", "escape"});
+          {"steering",
+           "velocity",
+           "behaviors",
+           "speed_mode",
+           "constant_speed_mps",
+           "scan_radius_m",
+           "distance_offset_m",
+           "no_obstacle",
+           "arrival_tolerance_m",
+           "default_max_speed_mps",
+           "creep_speed_mps",
+           "creep_clearance_m",
+           "max_delta_heading_deg",
+           "max_delta_speed_mps",
+           "default_dt_s",
+           "input_deadline_s",
+           "command_valid_for_s",
+           "commit",
+           "stuck",
+           "escape"});
 
   if (const YAML::Node s = root["steering"]) {
     r.allow(s, "steering", {"file", "inputs", "output", "angle_unit"});
@@ -204,6 +220,7 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   }
   r.get(root, "", "constant_speed_mps", p.constant_speed_mps);
   r.get(root, "", "scan_radius_m", p.scan_radius_m);
+  r.get(root, "", "distance_offset_m", p.distance_offset_m);
   if (const YAML::Node n = root["no_obstacle"]) {
     r.allow(n, "no_obstacle", {"distance_m", "angle_deg"});
     if (const YAML::Node d = n["distance_m"]) {
@@ -275,6 +292,7 @@ void validate(const NavigatorParams& p) {
     if (!(v >= 0.0) || !std::isfinite(v)) throw ParamError(f, 0, field, "must be >= 0");
   };
   positive(p.scan_radius_m, "scan_radius_m");
+  if (!std::isfinite(p.distance_offset_m)) throw ParamError(f, 0, "distance_offset_m", "must be finite");
   positive(p.constant_speed_mps, "constant_speed_mps");
   positive(p.arrival_tolerance_m, "arrival_tolerance_m");
   positive(p.default_max_speed_mps, "default_max_speed_mps");

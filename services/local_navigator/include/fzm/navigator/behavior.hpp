@@ -107,7 +107,7 @@ class FuzzySeek final : public Behavior {
   SpeedMode mode_;
   double constant_speed_;
   double far_distance_steering_, far_distance_velocity_, far_angle_;
-  double creep_speed_, creep_clearance_;
+  double creep_speed_, creep_clearance_, offset_;
 };
 
 /// Wall following (Brooks): keep the nearest obstacle abeam on one side at a

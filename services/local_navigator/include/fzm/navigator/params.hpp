@@ -103,7 +103,11 @@ struct NavigatorParams {
   std::string seek_behavior = "fuzzy";
   SpeedMode speed_mode = SpeedMode::kFuzzy;
   double constant_speed_mps = 0.3;  ///< kConstant: cruise speed (capped by the goal's max speed)
-  double scan_radius_m = 1.5;       ///< radius of the scan cylinder (clearance from the sensor ring)
+  /// Added to the measured clearance before it is fed to the controllers as
+  /// d_j: 0 feeds the clearance from the platform's surface; the footprint
+  /// radius would feed the distance from the robot's centre.
+  double distance_offset_m = 0.0;
+  double scan_radius_m = 1.5;  ///< radius of the scan cylinder (clearance from the sensor ring)
   /// d_j fed when nothing is inside the scan cylinder; unset: the upper end
   /// of the controllers' distance universe ("far").
   std::optional<double> no_obstacle_distance_m;

@@ -7,6 +7,7 @@
 /// through the real processes over DDS.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -58,5 +59,23 @@ double clearance(const sim::WorldModel& model, sim::Vec2 p, double radius_m, con
 
 /// Distance from p to a body's footprint (0 inside).
 double distance_to(const sim::Body& body, sim::Vec2 p);
+
+/// Ground-truth clearance for an observer outside the simulation (a test
+/// watching fzm/mobile/state): the scenario's static bodies as built, its
+/// moving obstacles on their scripts at simulated time t. Scripted or
+/// requested world changes are not followed (none in the scenarios it is
+/// used on).
+class ClearanceOracle {
+ public:
+  explicit ClearanceOracle(sim::Scenario scenario);
+  ~ClearanceOracle();
+  /// Surface-to-surface clearance of robot `id` centred at p at time t_s;
+  /// NaN for an unknown robot.
+  double operator()(const std::string& id, sim::Vec2 p, double t_s) const;
+
+ private:
+  sim::Scenario scenario_;
+  std::unique_ptr<sim::Simulation> built_;
+};
 
 }  // namespace fzm::navigator::simloop

@@ -1,0 +1,175 @@
+// The experiments of §5.2 as multi-process runs in lockstep: fzm-sim runs
+// each Robuter III scenario, fzm-navigator drives, and this test watches
+// fzm/mobile/state and fzm/nav/status. Each of the four scenarios in both
+// modes of Fig. 9 — steering only at constant speed (a) and steering +
+// velocity (b) — must reach its goal with no collision and at least
+// kMinClearance_m between the robot and anything (ground truth from the
+// scenario's geometry). The U trap: the plain navigator is caught and says
+// so (stuck); with escape on it gets out and arrives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "fzm/dds/participant.hpp"
+#include "fzm/navigator/simloop.hpp"
+#include "fzm/sim/loader.hpp"
+#include "fzm/sim/summary.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace fzm::navigator {
+namespace {
+
+using namespace std::chrono_literals;
+namespace msg = fzm::msg;
+namespace topics = fzm::dds::topics;
+using fzm::testing::command_for;
+
+constexpr double kMinClearance_m = 0.25;
+
+struct Case {
+  std::string name;  // gtest name
+  std::string scenario;
+  std::string speed_mode;
+  std::string escape;
+  bool expect_arrival;
+  std::uint64_t step_limit;  // 0: the scenario's
+};
+
+struct Observed {
+  std::mutex m;
+  double min_clearance = std::numeric_limits<double>::infinity();
+  std::size_t states = 0;
+  std::set<int> nav_states;
+};
+
+struct RunOutcome {
+  sim::Summary summary;
+  double min_clearance;
+  std::size_t states;
+  std::set<int> nav_states;
+  int sim_exit;
+};
+
+RunOutcome run_case(const Case& c) {
+  const std::string path = std::string(FZM_SOURCE_DIR) + "/scenarios/robuter/" + c.scenario;
+  const simloop::ClearanceOracle oracle(sim::load_scenario_file(path));
+  fzm::testing::DomainLease domain;
+  const std::string summary_file =
+      (std::filesystem::temp_directory_path() / ("fzm-nav-" + c.name + "-" + domain.str() + ".json"))
+          .string();
+  std::filesystem::remove(summary_file);
+  Observed seen;
+  dds::Participant participant({.domain_id = domain.id(), .name = "navigator-scenario-test"});
+  dds::Reader<msg::MobileState> states(participant, topics::kMobileState,
+                                       [&](const msg::MobileState& s, const dds::SampleMeta&) {
+                                         const double cl = oracle(s.robot_id().to_string(),
+                                                                  {s.pose().x_m(), s.pose().y_m()},
+                                                                  static_cast<double>(s.stamp_ns()) * 1e-9);
+                                         std::lock_guard lock(seen.m);
+                                         seen.min_clearance = std::min(seen.min_clearance, cl);
+                                         ++seen.states;
+                                       },
+                                       {.depth = 1000});
+  dds::Reader<msg::NavigationStatus> status(participant, topics::kNavStatus,
+                                            [&](const msg::NavigationStatus& s, const dds::SampleMeta&) {
+                                              std::lock_guard lock(seen.m);
+                                              seen.nav_states.insert(static_cast<int>(s.state()));
+                                            },
+                                            {.depth = 1000});
+  fzm::testing::ProcessGroup procs(domain.id());
+  procs.start("navigator", command_for("fzm-navigator", {"--speed-mode", c.speed_mode, "--escape", c.escape,
+                                                         "--exit-on-clock-end", "--log-level", "warn"}));
+  std::vector<std::string> sim_args{"--scenario",        path, "--summary",   summary_file,
+                                    "--min-subscribers", "2",  "--log-level", "warn"};
+  if (c.step_limit) {
+    sim_args.push_back("--step-limit");
+    sim_args.push_back(std::to_string(c.step_limit));
+  }
+  auto& simulator = procs.start("sim", command_for("fzm-sim", sim_args));
+  const auto ended = simulator.wait_for(400s);
+  RunOutcome out{};
+  out.sim_exit = ended ? ended->shell_code() : -1;
+  std::ifstream in(summary_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!text.str().empty()) out.summary = sim::summary_from_json(text.str());
+  std::lock_guard lock(seen.m);
+  out.min_clearance = seen.min_clearance;
+  out.states = seen.states;
+  out.nav_states = seen.nav_states;
+  std::filesystem::remove(summary_file);
+  return out;
+}
+
+class NavScenario : public ::testing::TestWithParam<Case> {};
+
+TEST_P(NavScenario, Runs) {
+  const Case& c = GetParam();
+  const RunOutcome r = run_case(c);
+  ASSERT_FALSE(r.summary.scenario.empty()) << "no summary from fzm-sim (exit " << r.sim_exit << ")";
+  EXPECT_EQ(r.summary.collisions, 0u);
+  EXPECT_EQ(r.summary.lockstep_timeouts, 0u);
+  EXPECT_EQ(r.summary.refused_commands, 0u);
+  EXPECT_GT(r.states, 0u);
+  EXPECT_GE(r.min_clearance, kMinClearance_m);
+  if (c.expect_arrival) {
+    EXPECT_TRUE(r.summary.goals_met);
+    EXPECT_EQ(r.summary.end, sim::EndReason::kGoalsMet) << sim::to_string(r.summary.end);
+  } else {
+    EXPECT_FALSE(r.summary.goals_met);
+    EXPECT_EQ(r.summary.end, sim::EndReason::kStepLimit) << sim::to_string(r.summary.end);
+  }
+  if (c.escape == "on" && !c.expect_arrival) ADD_FAILURE() << "escape cases are expected to arrive";
+  std::printf("[ scenario ] %s: end %s, %llu steps, %.2f s simulated, min clearance %.3f m\n", c.name.c_str(),
+              sim::to_string(r.summary.end), static_cast<unsigned long long>(r.summary.steps),
+              r.summary.sim_time_s, r.min_clearance);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Section52, NavScenario,
+    ::testing::Values(Case{"a_steering_only", "local_a.yaml", "steering_only", "off", true, 0},
+                      Case{"a_steering_velocity", "local_a.yaml", "steering_velocity", "off", true, 0},
+                      Case{"b_steering_only", "local_b.yaml", "steering_only", "off", true, 0},
+                      Case{"b_steering_velocity", "local_b.yaml", "steering_velocity", "off", true, 0},
+                      Case{"c_steering_only", "local_c.yaml", "steering_only", "off", true, 0},
+                      Case{"c_steering_velocity", "local_c.yaml", "steering_velocity", "off", true, 0},
+                      Case{"d_steering_only", "local_d.yaml", "steering_only", "off", true, 0},
+                      Case{"d_steering_velocity", "local_d.yaml", "steering_velocity", "off", true, 0}),
+    [](const auto& param_info) { return param_info.param.name; });
+
+// The trap: without escape the navigator stays caught for 2 simulated
+// minutes and reports stuck; with escape it reports escaping and arrives.
+class NavTrap : public ::testing::TestWithParam<Case> {};
+
+TEST_P(NavTrap, Runs) {
+  const Case& c = GetParam();
+  const RunOutcome r = run_case(c);
+  ASSERT_FALSE(r.summary.scenario.empty()) << "no summary from fzm-sim (exit " << r.sim_exit << ")";
+  EXPECT_EQ(r.summary.collisions, 0u);
+  EXPECT_EQ(r.summary.lockstep_timeouts, 0u);
+  EXPECT_GE(r.min_clearance, kMinClearance_m);
+  EXPECT_EQ(r.summary.goals_met, c.expect_arrival);
+  if (c.escape == "off") {
+    EXPECT_EQ(r.nav_states.count(msg::NAV_STUCK), 1u);
+    EXPECT_EQ(r.nav_states.count(msg::NAV_ESCAPING), 0u);
+  } else {
+    EXPECT_EQ(r.nav_states.count(msg::NAV_ESCAPING), 1u);
+  }
+  std::printf("[ trap ] %s: end %s, %llu steps, min clearance %.3f m\n", c.name.c_str(),
+              sim::to_string(r.summary.end), static_cast<unsigned long long>(r.summary.steps),
+              r.min_clearance);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    UTrap, NavTrap,
+    ::testing::Values(Case{"plain_is_caught", "trap_u.yaml", "steering_velocity", "off", false, 2400},
+                      Case{"escape_gets_out", "trap_u.yaml", "steering_velocity", "on", true, 0}),
+    [](const auto& param_info) { return param_info.param.name; });
+
+}  // namespace
+}  // namespace fzm::navigator
