@@ -65,7 +65,13 @@ Outcome run(const std::string& name, const std::vector<std::string>& arm_args, c
   out.summary = YAML::LoadFile(summary.string());
   // The last samples may still be in flight.
   const auto steps = out.summary["steps"].as<std::uint64_t>();
-  fzm::testing::wait_until([&] { return recorder.arm("adept").frames.size() >= steps; }, 5s);
+  fzm::testing::wait_until(
+      [&] {
+        const fzm::arm::ArmRun r = recorder.arm("adept");
+        return r.frames.size() >= steps && r.proximity_samples >= steps && r.last_status &&
+               r.last_status->step() + 1 >= steps;
+      },
+      5s);
   out.arm = recorder.arm("adept");
 
   const fzm::sim::Scenario sc = fzm::sim::load_scenario_file(scenario.string());
@@ -101,11 +107,12 @@ TEST_P(ArmScenario, ReachesTheTargetCollisionFreeWithClearance) {
   EXPECT_EQ(o.arm.collisions, 0u);
   const auto steps = o.summary["steps"].as<std::uint64_t>();
   // Every step's proximity was seen, so the clearance is the run's.
-  EXPECT_GE(o.arm.proximity_samples, steps);
+  EXPECT_GE(o.arm.proximity_samples, steps) << "frames " << o.arm.frames.size();
   EXPECT_GE(o.arm.min_clearance_m, kClearance_m)
       << "link " << o.arm.min_clearance_link << " at step " << o.arm.min_clearance_step;
   ASSERT_TRUE(o.arm.last_status);
-  EXPECT_EQ(o.arm.last_status->state(), fzm::msg::ARM_ARRIVED);
+  EXPECT_EQ(o.arm.last_status->state(), fzm::msg::ARM_ARRIVED)
+      << "last status of step " << o.arm.last_status->step();
 }
 
 INSTANTIATE_TEST_SUITE_P(Fig8, ArmScenario,
