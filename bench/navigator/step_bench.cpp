@@ -1,0 +1,214 @@
+// One navigator step (scan reduction, goal angle, steering + velocity
+// controllers, limits, stuck watch) for a 16- and a 64-beam ring, with the
+// shipped parameters and controllers. Peer in the same run: the same step
+// with fuzzylite 6 engines imported from fzm::fuzzy::to_fll of the same
+// controller files (scan reduction shared). Targets: <= 1 us (16 beams),
+// <= 3 us (64 beams).
+#include <benchmark/benchmark.h>
+#include <fl/Headers.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <random>
+
+#include "fzm/fuzzy/io.hpp"
+#include "fzm/navigator/conventions.hpp"
+#include "fzm/navigator/navigator.hpp"
+
+namespace {
+
+using namespace fzm::navigator;
+constexpr std::size_t kScenes = 256;  // power of two
+
+struct Scene {
+  StepInput in;
+  std::vector<float> ranges;
+};
+
+const NavigatorParams& params() {
+  static const NavigatorParams p = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator.yaml");
+  return p;
+}
+
+// Seeded: poses in a 12 x 10 m hall, goal at (10.5, 5), each beam returning
+// with probability 0.3 at 0.05..3 m.
+std::vector<Scene> scenes(int beams) {
+  std::mt19937_64 rng(20261214 + static_cast<unsigned>(beams));
+  std::uniform_real_distribution<double> x(0.5, 11.5), y(0.5, 9.5), a(-std::numbers::pi, std::numbers::pi),
+      v(0.0, 0.6), r(0.05, 3.0), coin(0.0, 1.0);
+  std::vector<Scene> out(kScenes);
+  for (std::size_t i = 0; i < kScenes; ++i) {
+    Scene& s = out[i];
+    s.ranges.resize(static_cast<std::size_t>(beams));
+    for (float& b : s.ranges)
+      b = coin(rng) < 0.3 ? static_cast<float>(r(rng)) : std::numeric_limits<float>::infinity();
+    s.in.step = i;
+    s.in.time_s = 0.05 * static_cast<double>(i);
+    s.in.dt_s = 0.05;
+    s.in.x_m = x(rng);
+    s.in.y_m = y(rng);
+    s.in.heading_rad = a(rng);
+    s.in.speed_mps = v(rng);
+    const float inc = static_cast<float>(2 * std::numbers::pi / beams);
+    s.in.scan = {static_cast<float>(-std::numbers::pi), inc, 0.02f, 5.0f, s.ranges};
+  }
+  return out;
+}
+
+Goal goal() {
+  Goal g;
+  g.id = 1;
+  g.x_m = 10.5;
+  g.y_m = 5.0;
+  g.tolerance_m = 0.3;
+  g.max_speed_mps = 0.6;
+  return g;
+}
+
+// The peer: the navigator's reduction, then fuzzylite for both controllers.
+class FuzzylitePeer {
+ public:
+  FuzzylitePeer() : reducer_(params().scan_radius_m, deg2rad(params().velocity.obstacle_sector_deg)) {
+    const NavigatorParams& p = params();
+    steering_.reset(
+        fl::FllImporter().fromString(fzm::fuzzy::to_fll(fzm::fuzzy::load_model(p.steering.file))));
+    velocity_.reset(
+        fl::FllImporter().fromString(fzm::fuzzy::to_fll(fzm::fuzzy::load_model(p.velocity.file))));
+    s_d_ = steering_->getInputVariable(p.steering.distance_input);
+    s_theta_ = steering_->getInputVariable(p.steering.goal_angle_input);
+    s_gamma_ = steering_->getInputVariable(p.steering.obstacle_angle_input);
+    s_out_ = steering_->getOutputVariable(p.steering.output);
+    v_d_ = velocity_->getInputVariable(p.velocity.distance_input);
+    v_g_ = velocity_->getInputVariable(p.velocity.goal_distance_input);
+    v_out_ = velocity_->getOutputVariable(p.velocity.output);
+    far_ = s_d_->getMaximum();
+  }
+  // (delta_theta, delta_v) before the navigator's limits.
+  std::pair<double, double> step(const StepInput& in, const Goal& g) {
+    const auto near = reducer_.reduce(in.scan);
+    const double dx = g.x_m - in.x_m, dy = g.y_m - in.y_m;
+    const double off = params().distance_offset_m;
+    s_d_->setValue(near.all.detected ? near.all.distance_m + off : far_);
+    s_theta_->setValue(goal_angle(in.heading_rad, std::atan2(dy, dx)));
+    s_gamma_->setValue(near.all.detected ? near.all.angle_rad : params().no_obstacle_angle_rad);
+    steering_->process();
+    v_d_->setValue(near.front.detected ? near.front.distance_m + off : far_);
+    v_g_->setValue(std::hypot(dx, dy));
+    velocity_->process();
+    return {s_out_->getValue(), v_out_->getValue() * in.dt_s};
+  }
+
+ private:
+  ScanReducer reducer_;
+  std::unique_ptr<fl::Engine> steering_, velocity_;
+  fl::InputVariable *s_d_, *s_theta_, *s_gamma_, *v_d_, *v_g_;
+  fl::OutputVariable *s_out_, *v_out_;
+  double far_;
+};
+
+volatile double g_sink = 0.0;
+
+void bench_fzm(benchmark::State& state) {
+  const int beams = static_cast<int>(state.range(0));
+  const auto all = scenes(beams);
+  const NavigatorParams& p = params();
+  Navigator nav(p, load_controllers(p));
+  nav.set_goal(goal());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const StepOutput out = nav.step(all[k].in);
+    g_sink = out.delta_heading_rad + out.delta_speed_mps;
+    k = (k + 1) & (kScenes - 1);
+  }
+}
+
+void bench_fuzzylite(benchmark::State& state) {
+  const int beams = static_cast<int>(state.range(0));
+  const auto all = scenes(beams);
+  FuzzylitePeer peer;
+  const Goal g = goal();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto out = peer.step(all[k].in, g);
+    g_sink = out.first + out.second;
+    k = (k + 1) & (kScenes - 1);
+  }
+}
+
+// The two computations agree: fzm's controllers on the same reduced inputs.
+double max_difference(int beams) {
+  const auto all = scenes(beams);
+  const NavigatorParams& p = params();
+  ControllerSet c = load_controllers(p);
+  ScanReducer reducer(p.scan_radius_m, deg2rad(p.velocity.obstacle_sector_deg));
+  FuzzylitePeer peer;
+  const Goal g = goal();
+  double worst = 0.0;
+  for (const Scene& s : all) {
+    const auto near = reducer.reduce(s.in.scan);
+    const double dx = g.x_m - s.in.x_m, dy = g.y_m - s.in.y_m;
+    const double off = p.distance_offset_m;
+    const double dh = c.steering.delta_heading(
+        near.all.detected ? near.all.distance_m + off : 3.0, goal_angle(s.in.heading_rad, std::atan2(dy, dx)),
+        near.all.detected ? near.all.angle_rad : p.no_obstacle_angle_rad);
+    const double dv = c.velocity.delta_speed(near.front.detected ? near.front.distance_m + off : 3.0,
+                                             std::hypot(dx, dy), 0.05);
+    const auto [fh, fv] = peer.step(s.in, g);
+    worst = std::max({worst, std::abs(dh - fh), std::abs(dv - fv)});
+  }
+  return worst;
+}
+
+class Collect : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Iteration) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> ns;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int beams : {16, 64}) {
+    benchmark::RegisterBenchmark(("navigator_step/" + std::to_string(beams) + "_beams/fzm").c_str(),
+                                 bench_fzm)
+        ->Arg(beams)
+        ->Unit(benchmark::kNanosecond);
+    benchmark::RegisterBenchmark(("navigator_step/" + std::to_string(beams) + "_beams/fuzzylite").c_str(),
+                                 bench_fuzzylite)
+        ->Arg(beams)
+        ->Unit(benchmark::kNanosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  Collect reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+
+  std::printf("\n| navigator step (%zu scenes) | fzm ns/step | target | fuzzylite 6 ns/step | ratio |\n",
+              kScenes);
+  std::printf("|---|---:|---:|---:|---:|\n");
+  int missed = 0;
+  double worst = 0.0;
+  for (int beams : {16, 64}) {
+    const std::string base = "navigator_step/" + std::to_string(beams) + "_beams/";
+    const auto f = reporter.ns.find(base + "fzm/" + std::to_string(beams));
+    const auto l = reporter.ns.find(base + "fuzzylite/" + std::to_string(beams));
+    if (f == reporter.ns.end() || l == reporter.ns.end()) continue;  // filtered
+    const double target = beams == 16 ? 1000.0 : 3000.0;
+    missed += f->second > target ? 1 : 0;
+    std::printf("| %d beams | %.0f | <= %.0f (%s) | %.0f | %.1fx |\n", beams, f->second, target,
+                f->second <= target ? "met" : "NOT met", l->second, l->second / f->second);
+    worst = std::max(worst, max_difference(beams));
+  }
+  std::printf("\nmax |fzm - fuzzylite| over the scenes (delta_theta rad, delta_v m/s): %.3g\n", worst);
+  return worst < 1e-9 && missed == 0 ? 0 : 3;
+}
