@@ -298,8 +298,7 @@ TEST_F(Execution, ClosedDoorOnTheRouteIsReplannedAround) {
   bool cancelled = false;
   for (const auto& g : l.goals) cancelled = cancelled || !g.active;
   EXPECT_TRUE(cancelled);
-  EXPECT_NEAR(l.pose_.x, 24.6, 0.25);
-  EXPECT_NEAR(l.pose_.y, 13.0, 0.25);
+  expect_near(l.pose_.position(), {24.6, 13.0}, ExecutionParams{}.final_tolerance_m);
 }
 
 // Without a door sensor: the navigator stuck in front of D7 blocks it.

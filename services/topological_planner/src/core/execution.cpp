@@ -50,6 +50,7 @@ void ExecutionParams::validate() const {
   positive(max_speed_mps, "max_speed_mps");
   positive(door_speed_mps, "door_speed_mps");
   positive(blocked_radius_m, "blocked_radius_m");
+  positive(opening_approach_m, "opening_approach_m");
   if (max_retries < 0) throw std::invalid_argument("ExecutionParams.max_retries must not be negative");
 }
 
@@ -121,13 +122,20 @@ void Executor::start(ExecutionOutput& out) {
 }
 
 bool Executor::chain_to(std::size_t sector, std::string& error) {
-  if (frames_.count(sector) != 0) return true;
-  if (!sector_ || frames_.count(*sector_) == 0) {
+  if (!sector_) {
     error = "the robot's sector is not known";
     return false;
   }
-  const std::size_t from = *sector_;
-  const PlanStep& step = plan_.steps[step_];
+  return chain(*sector_, sector, step_, error);
+}
+
+bool Executor::chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error) {
+  if (frames_.count(sector) != 0) return true;
+  if (frames_.count(from) == 0) {
+    error = "sector " + map_->sectors()[from].id + " is not placed yet";
+    return false;
+  }
+  const PlanStep& step = plan_.steps[hint_step];
   // The gateway joining the two sectors: the step's own for a cross, else
   // the one nearest the robot (two openings may join the same sectors).
   std::optional<std::size_t> best;
@@ -172,6 +180,14 @@ void Executor::enter_step(ExecutionOutput& out) {
   // Past an opening the robot is in the step's sector; a cross moves it there when done.
   if (step.action != Action::kCross) sector_ = step.sector;
   if (check_closed(out)) return;
+  if (already_past()) {
+    // Nearer the next step's end than this one's (after a replan from a
+    // doorway, or a goal short of the sector's approach point): nothing to do here.
+    report(out, StepState::kDone, step_name() + ": already past it");
+    ++step_;
+    enter_step(out);
+    return;
+  }
   retries_ = 0;
   std::string note;
   subgoals_ = plan_step_subgoals(note);
@@ -187,15 +203,40 @@ std::vector<Vec2> Executor::plan_step_subgoals(std::string& note) {
   // Crossing is one straight move through the doorway, from the sector before.
   if (step.action == Action::kCross || !pose_) return {target_odom};
   const Vec2 start = apply(inverse(frame), pose_->position());
-  const SubgoalPlan sub = plan_subgoals(local(step.sector), start, target, params_.field);
+  // A sector step that ends at an opening lines the robot up with it first:
+  // a via point in front of the opening, on its normal, so the reactive level
+  // passes it straight rather than cutting the corner beside it.
+  std::optional<Vec2> line_up;
+  for (const std::size_t g : map_->sectors()[step.sector].gateways) {
+    const Gateway& gw = map_->gateways()[g];
+    if (gw.kind != GatewayKind::kOpening) continue;
+    const GatewaySide& side = gw.sides[static_cast<std::size_t>(*gw.side_in(step.sector))];
+    if (distance(side.pose.position(), target) > 1e-6) continue;
+    const Vec2 p = side.pose.position() + params_.opening_approach_m * heading(side.pose.theta);
+    if (distance(start, target) > distance(p, target) + params_.via_tolerance_m) line_up = p;
+  }
+  const SubgoalPlan sub = plan_subgoals(local(step.sector), start, line_up ? *line_up : target, params_.field);
   if (!sub.reached) {
     // The local map is a priori knowledge; the reactive level may still find a way.
     note = "potential field: " + sub.reason + "; heading straight for the target";
     return {target_odom};
   }
+  // Via points closer together than the via tolerance (the descent's wiggles
+  // near a repelling target, an escape's first cells) would only make the
+  // reactive level stop and turn: keep those at least that far apart, and the target.
   std::vector<Vec2> out;
   out.reserve(sub.subgoals.size());
-  for (const Vec2& p : sub.subgoals) out.push_back(apply(frame, p));
+  Vec2 last = start;
+  const Vec2 end = line_up ? *line_up : target;
+  for (std::size_t i = 0; i + 1 < sub.subgoals.size(); ++i) {
+    if (distance(sub.subgoals[i], last) < params_.via_tolerance_m ||
+        distance(sub.subgoals[i], end) < params_.via_tolerance_m)
+      continue;
+    last = sub.subgoals[i];
+    out.push_back(apply(frame, last));
+  }
+  if (line_up) out.push_back(apply(frame, *line_up));
+  out.push_back(target_odom);
   if (sub.escapes > 0) note = std::to_string(sub.escapes) + " local minimum escape(s)";
   return out;
 }
@@ -238,8 +279,8 @@ void Executor::report(ExecutionOutput& out, StepState state, std::string reason,
   out.reports.push_back(std::move(r));
 }
 
-void Executor::block(ExecutionOutput& out, const std::string& gateway, std::string reason) {
-  cancel(out);
+void Executor::block(ExecutionOutput& out, const std::string& gateway, std::string reason, bool stop) {
+  if (stop) cancel(out);
   subgoals_.clear();
   report(out, StepState::kBlocked, std::move(reason), gateway);
   phase_ = Phase::kWaitingForPlan;
@@ -256,10 +297,31 @@ bool Executor::check_closed(ExecutionOutput& out) {
   for (std::size_t i = step_; i < plan_.steps.size(); ++i) {
     const PlanStep& s = plan_.steps[i];
     if (!is_door_step(*map_, s) || closed_.count(s.object) == 0) continue;
-    block(out, s.object, s.object + " is closed");
+    // Stop only in front of the closed door; a later one leaves the robot
+    // going while the replan (a matter of milliseconds) comes back.
+    const auto next = next_door();
+    block(out, s.object, s.object + " is closed", !next || map_->gateways()[*next].id == s.object);
     return true;
   }
   return false;
+}
+
+std::optional<Vec2> Executor::target_of(std::size_t index) {
+  const PlanStep& step = plan_.steps[index];
+  const std::size_t from = plan_.steps[index - 1].sector;
+  std::string error;
+  if (!chain(from, step.sector, index, error)) return std::nullopt;
+  return apply(frames_.at(step.sector), step.target.position());
+}
+
+bool Executor::already_past() {
+  const PlanStep& step = plan_.steps[step_];
+  if (!pose_ || last_step() || step.action == Action::kCross) return false;
+  const auto next = target_of(step_ + 1);
+  if (!next) return false;
+  const Vec2 here = pose_->position();
+  const Vec2 mine = apply(frames_.at(step.sector), step.target.position());
+  return distance(here, *next) <= distance(here, mine);
 }
 
 std::optional<std::size_t> Executor::next_door() const {

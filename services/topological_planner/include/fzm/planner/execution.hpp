@@ -34,11 +34,12 @@ namespace fzm::planner {
 
 struct ExecutionParams {
   double via_tolerance_m = 0.5;     ///< a via point (sub-goal, step end) counts as passed this close
-  double final_tolerance_m = 0.25;  ///< the mission's goal counts as reached this close
+  double final_tolerance_m = 0.4;  ///< the mission's goal counts as reached this close
   double max_speed_mps = 0.5;       ///< LocalGoal.max_speed_mps inside sectors
   double door_speed_mps = 0.3;      ///< ... on get-close-to and cross steps
   double blocked_radius_m = 3.0;    ///< the navigator stuck this close to the next door: that door is blocked
-  int max_retries = 3;              ///< stuck elsewhere: skip a via point or re-plan, this often per step
+  int max_retries = 6;              ///< stuck elsewhere: skip a via point or re-plan, this often per step
+  double opening_approach_m = 0.8;  ///< a step ending at an opening lines up this far in front of it
   PotentialFieldParams field;       ///< sub-goal planning inside a sector
 
   /// Throws std::invalid_argument naming the field.
@@ -134,11 +135,14 @@ class Executor {
   void send_current(ExecutionOutput& out);
   void cancel(ExecutionOutput& out);
   void report(ExecutionOutput& out, StepState state, std::string reason, std::string gateway = {});
-  void block(ExecutionOutput& out, const std::string& gateway, std::string reason);
+  void block(ExecutionOutput& out, const std::string& gateway, std::string reason, bool stop = true);
   void fail(ExecutionOutput& out, std::string reason);
   void handle_stuck(ExecutionOutput& out);
   bool check_closed(ExecutionOutput& out);
   bool chain_to(std::size_t sector, std::string& error);
+  bool chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error);
+  std::optional<Vec2> target_of(std::size_t index);
+  bool already_past();
   std::vector<Vec2> plan_step_subgoals(std::string& note);
   std::optional<std::size_t> next_door() const;
   const LocalMap& local(std::size_t sector);
