@@ -132,3 +132,28 @@ TEST(Participant, WriterAndReaderInOneProcessExchangeASample) {
 }
 
 }  // namespace
+
+namespace {
+
+// A reader used by polling (no callback) matches like any other and keeps
+// what arrives for take().
+TEST(Participant, PollingReaderMatchesAndTakes) {
+  fzm::dds::Participant participant({.domain_id = 228, .name = "unit"});
+  fzm::dds::Reader<fzm::msg::NavigationStatus> reader(participant, fzm::dds::topics::kNavStatus);
+  fzm::dds::Writer<fzm::msg::NavigationStatus> writer(participant, fzm::dds::topics::kNavStatus);
+  ASSERT_TRUE(writer.wait_for_matched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(reader.wait_for_matched(1, std::chrono::seconds(10)));
+  fzm::msg::NavigationStatus s;
+  s.robot_id("r1");
+  s.goal_id(7);
+  ASSERT_TRUE(writer.write(s));
+  std::vector<fzm::msg::NavigationStatus> got;
+  for (int i = 0; i < 500 && got.empty(); ++i) {
+    got = reader.take();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].goal_id(), 7u);
+}
+
+}  // namespace
