@@ -24,7 +24,7 @@
 #   distal_distance_3: the same quantity for link 3, with link 3's own
 #     sets (as in arm_link3.yaml), horizon 0.4 m. The chapter: proximal units
 #     use the distance sets of more distal links to slow down or reverse.
-#   delta_theta: theta1 - theta1_target [rad], wrapped to [-pi, pi].
+#   delta_theta: theta1 - theta1_target [rad], not wrapped: joint limits are below pi, and the short way round could cross one (docs/arm.md).
 # Output:
 #   tau: motor command, dimensionless fraction of the joint's rated speed,
 #     in [-1, 1] (> 0 = move left, CCW); the arm service scales it.

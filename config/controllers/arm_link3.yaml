@@ -16,7 +16,7 @@
 #   distance: signed distance [m] from link 3 to the nearest obstacle on one
 #     side, in [-0.4, 0.4] (the scan horizon); nothing in range: pass -0.4
 #     (far_left) in the left pass, +0.4 (far_right) in the right pass.
-#   delta_theta: theta3 - theta3_target [rad], wrapped to [-pi, pi].
+#   delta_theta: theta3 - theta3_target [rad], not wrapped: joint limits are below pi, and the short way round could cross one (docs/arm.md).
 # Output:
 #   tau: motor command, dimensionless fraction of the joint's rated speed,
 #     in [-1, 1] (> 0 = move left, CCW); the arm service scales it.
