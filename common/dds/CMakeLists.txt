@@ -1,5 +1,5 @@
 fzm_library(fzm_dds INSTALL
-  SOURCES src/participant.cpp src/catalogue.cpp src/qos.cpp src/domain.cpp
+  SOURCES src/participant.cpp src/catalogue.cpp src/qos.cpp src/domain.cpp src/domain_lease.cpp
   PUBLIC_LIBS fzm_msgs fastrtps fastcdr spdlog::spdlog)
 
 # `fzm contracts`: the catalogue on the command line.

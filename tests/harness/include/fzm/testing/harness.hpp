@@ -19,28 +19,16 @@
 #include <string>
 #include <vector>
 
+#include "fzm/dds/domain_lease.hpp"
 #include "fzm/process/child.hpp"
 
 namespace fzm::testing {
 
 using namespace std::chrono_literals;
 
-// A DDS domain id no other process of this harness uses: an exclusive
-// flock() on /tmp/fzm-test-domains/<id>.lock, held for the lease's life
-// (the descriptor is close-on-exec, so children do not hold it).
-class DomainLease {
- public:
-  DomainLease();
-  ~DomainLease();
-  DomainLease(const DomainLease&) = delete;
-  DomainLease& operator=(const DomainLease&) = delete;
-  int id() const { return id_; }
-  std::string str() const { return std::to_string(id_); }
-
- private:
-  int id_ = -1;
-  int fd_ = -1;
-};
+// A DDS domain id no other test or `fzm run` uses, held until destroyed
+// (fzm::dds::DomainLease: an flock on /tmp/fzm-test-domains/<id>.lock).
+using DomainLease = dds::DomainLease;
 
 // The environment variable that overrides a binary: "fzm-sim" -> FZM_SIM_BIN,
 // "fzm" -> FZM_BIN, "fzm-test-peer" -> FZM_TEST_PEER_BIN.
