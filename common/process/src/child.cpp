@@ -72,6 +72,11 @@ Child Child::spawn(const Spec& spec) {
   if (spec.output == Output::kPipe && (::pipe(out) != 0 || ::pipe(err) != 0)) {
     throw std::system_error(errno, std::generic_category(), "pipe");
   }
+  int stdin_fd = -1;
+  if (!spec.inherit_stdin) {
+    stdin_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    if (stdin_fd < 0) throw std::system_error(errno, std::generic_category(), "open /dev/null");
+  }
   int file_fd = -1;
   if (spec.output == Output::kFile || spec.output == Output::kDiscard) {
     const char* path = spec.output == Output::kFile ? spec.output_file.c_str() : "/dev/null";
@@ -101,6 +106,7 @@ Child Child::spawn(const Spec& spec) {
       ::dup2(file_fd, STDOUT_FILENO);
       ::dup2(file_fd, STDERR_FILENO);
     }
+    if (stdin_fd >= 0) ::dup2(stdin_fd, STDIN_FILENO);
     ::close(report[0]);
     if (!spec.working_dir.empty() && ::chdir(spec.working_dir.c_str()) != 0) child_fail(report[1], errno);
     ::execvpe(argv[0], argv.data(), envp.data());
@@ -110,6 +116,7 @@ Child Child::spawn(const Spec& spec) {
   ::setpgid(pid, pid);  // also from the parent, so the group exists before we signal it
   ::close(report[1]);
   if (file_fd >= 0) ::close(file_fd);
+  if (stdin_fd >= 0) ::close(stdin_fd);
   Child child;
   child.pid_ = pid;
   if (spec.output == Output::kPipe) {

@@ -33,6 +33,9 @@ struct Spec {
   std::string working_dir;                    // empty: the parent's
   Output output = Output::kInherit;
   std::string output_file;                    // for Output::kFile
+  // Children lead their own process group, so one reading the terminal would
+  // be stopped by SIGTTIN: by default their stdin is /dev/null.
+  bool inherit_stdin = false;
 };
 
 // How a child ended, in the shell's convention: exit code, or 128 + signal.
