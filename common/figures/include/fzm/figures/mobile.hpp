@@ -1,0 +1,146 @@
+#pragma once
+/// @file
+/// Figures of mobile-robot runs like the chapter's Fig. 9, in world
+/// coordinates: walls and static obstacles, gateways (open: green gap,
+/// closed: red leaf), moving obstacles as traces, each robot's path coloured
+/// by speed with start and goal markers and its footprint at intervals.
+/// Plain data in, a PNG out (Cairo); no DDS. Build the scene by hand, from a
+/// recording, or from fzm::msg samples (fzm/figures/from_msg.hpp).
+///
+///   fzm::figures::MobileScene scene;
+///   scene.bodies.push_back({fzm::figures::BodyKind::kWall, fzm::figures::box({6, 0}, 12, 0.1)});
+///   scene.robots.push_back({.id = "r1", .radius_m = 0.35, .samples = path, .goal = {{10.5, 5}}});
+///   fzm::figures::write_png(scene, "run.png");                  // throws FigureError
+///   auto view = fzm::figures::viewport(scene, {});               // where a world point lands
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fzm::figures {
+
+struct Point {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// A footprint in world coordinates: a circle (radius_m > 0) or a polygon
+/// (vertices in order).
+struct Shape {
+  Point centre;
+  double radius_m = 0.0;
+  std::vector<Point> polygon;
+};
+/// A box `size_x` × `size_y` centred on `centre`, turned by `theta_rad`.
+Shape box(Point centre, double size_x, double size_y, double theta_rad = 0.0);
+Shape circle(Point centre, double radius_m);
+
+enum class BodyKind { kWall, kDoorLeaf, kObstacle };
+struct Body {
+  BodyKind kind = BodyKind::kObstacle;
+  Shape shape;
+  std::string id;
+};
+
+struct Gateway {
+  std::string id;
+  Point centre;
+  double direction_rad = 0.0;  ///< direction of the wall it sits in
+  double width_m = 1.0;
+  bool door = true;                             ///< false: an opening (always open)
+  bool open = true;                             ///< at the end of the run
+  std::optional<std::uint64_t> closed_at_step;  ///< first step it was seen closed after being open
+};
+
+/// A moving obstacle: its footprint at the steps it was seen, in step order.
+struct MovingTrace {
+  std::string id;
+  std::vector<std::uint64_t> steps;
+  std::vector<Shape> footprints;  ///< one per step
+};
+
+struct PathSample {
+  std::uint64_t step = 0;
+  Point position;
+  double theta_rad = 0.0;  ///< direction of travel
+  double speed_mps = 0.0;
+};
+
+struct RobotPath {
+  std::string id;
+  double radius_m = 0.35;
+  std::vector<PathSample> samples;  ///< in step order
+  std::optional<Point> goal;
+  double goal_tolerance_m = 0.0;
+};
+
+struct MobileScene {
+  std::string title;
+  std::string caption;  ///< one line under the title (result, clearance, ...)
+  std::vector<Body> bodies;
+  std::vector<Gateway> gateways;
+  std::vector<MovingTrace> moving;
+  std::vector<RobotPath> robots;
+  std::vector<Point> collisions;  ///< where contacts began (red crosses)
+};
+
+/// A world rectangle.
+struct Bounds {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  bool valid = false;
+  void add(Point p, double margin = 0.0);
+  void add_shape(const Shape& s);
+};
+
+struct MobileOptions {
+  int width_px = 1000;
+  int height_px = 800;
+  std::size_t footprints = 8;    ///< robot footprints drawn per path, evenly spaced in steps
+  std::optional<Bounds> region;  ///< world rectangle shown; default: everything in the scene
+  double max_speed_mps = 0.0;    ///< top of the speed colour scale; 0: the fastest sample
+};
+
+/// World → pixel mapping: uniform scale, y up, the region centred below a
+/// title band.
+struct Viewport {
+  double scale = 1.0;  ///< pixels per metre
+  double ox = 0.0, oy = 0.0;
+  int height_px = 0;
+  Point to_pixel(Point world) const;
+  /// Fits `region` into a width × height image with `margin_px` all round
+  /// and `header_px` at the top.
+  static Viewport fit(const Bounds& region, int width_px, int height_px, double margin_px = 24.0,
+                      double header_px = 56.0);
+};
+
+/// The region a scene shows (options.region, else every body, trace, path
+/// and goal) and its viewport.
+Bounds scene_bounds(const MobileScene& scene);
+Viewport viewport(const MobileScene& scene, const MobileOptions& options = {});
+
+struct Rgb {
+  double r = 0.0, g = 0.0, b = 0.0;
+};
+/// The speed colour scale: blue (stopped) through green and yellow to red
+/// (`max_speed_mps` and above).
+Rgb speed_colour(double speed_mps, double max_speed_mps);
+
+/// The indices of the samples drawn with a footprint: `count` evenly spaced
+/// in step, first and last included.
+std::vector<std::size_t> footprint_indices(const std::vector<PathSample>& samples, std::size_t count);
+
+class FigureError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Draws the scene; throws FigureError when it cannot (nothing to draw, an
+/// image smaller than 100 × 100, a region of zero size, a file that cannot
+/// be written).
+void write_png(const MobileScene& scene, const std::filesystem::path& file,
+               const MobileOptions& options = {});
+
+}  // namespace fzm::figures

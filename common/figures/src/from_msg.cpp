@@ -1,0 +1,110 @@
+#include "fzm/figures/from_msg.hpp"
+
+#include <cmath>
+
+namespace fzm::figures {
+
+Shape footprint(const msg::Obstacle& o) {
+  const Point centre{o.pose().x_m(), o.pose().y_m()};
+  const double th = o.pose().theta_rad();
+  switch (o.shape()) {
+    case msg::SHAPE_CYLINDER:
+      return circle(centre, o.radius_m());
+    case msg::SHAPE_BOX:
+      return box(centre, o.size_x_m(), o.size_y_m(), th);
+    case msg::SHAPE_POLYGON:
+      break;
+  }
+  const double c = std::cos(th), s = std::sin(th);
+  Shape out;
+  out.centre = centre;
+  for (const auto& p : o.polygon())
+    out.polygon.push_back({centre.x + c * p.x_m() - s * p.y_m(), centre.y + s * p.x_m() + c * p.y_m()});
+  return out;
+}
+
+BodyKind body_kind(const std::string& id) {
+  if (id.rfind("wall/", 0) == 0) return BodyKind::kWall;
+  if (id.rfind("gateway/", 0) == 0) return BodyKind::kDoorLeaf;
+  return BodyKind::kObstacle;
+}
+
+void MobileRunBuilder::set_robot(const std::string& robot_id, double radius_m) {
+  robots_[robot_id].radius_m = radius_m;
+}
+
+void MobileRunBuilder::set_goal(const std::string& robot_id, Point goal, double tolerance_m) {
+  Robot& r = robots_[robot_id];
+  r.goal = goal;
+  r.tolerance_m = tolerance_m;
+}
+
+void MobileRunBuilder::add(const msg::WorldObstacles& world) {
+  for (const auto& o : world.obstacles()) {
+    if (o.moving()) moving_[o.id()][world.step()] = footprint(o);
+  }
+  if (have_world_ && world.step() < world_step_) return;  // an older sample arriving late
+  have_world_ = true;
+  world_step_ = world.step();
+  bodies_.clear();
+  for (const auto& o : world.obstacles()) {
+    if (!o.moving()) bodies_.push_back({body_kind(o.id()), footprint(o), o.id()});
+  }
+  for (const auto& g : world.gateways()) {
+    Gateway& out = gateways_[g.id()];
+    const bool was_open = out.id.empty() ? true : out.open;
+    out.id = g.id();
+    out.centre = {g.pose().x_m(), g.pose().y_m()};
+    out.direction_rad = g.pose().theta_rad();
+    out.width_m = g.width_m();
+    out.door = g.kind() == msg::GATEWAY_DOOR;
+    out.open = g.open();
+    if (was_open && !g.open() && !out.closed_at_step && world.step() > 0) out.closed_at_step = world.step();
+  }
+}
+
+void MobileRunBuilder::add(const msg::MobileState& state) {
+  Robot& r = robots_[state.robot_id().to_string()];
+  r.samples[state.step()] = {
+      state.step(), {state.pose().x_m(), state.pose().y_m()}, state.pose().theta_rad(), state.speed_mps()};
+}
+
+void MobileRunBuilder::add(const msg::CollisionEvent& event) {
+  collisions_.push_back({event.position().x_m(), event.position().y_m()});
+}
+
+std::size_t MobileRunBuilder::states() const {
+  std::size_t n = 0;
+  for (const auto& [id, r] : robots_) n += r.samples.size();
+  return n;
+}
+
+MobileScene MobileRunBuilder::scene(const std::string& title, const std::string& caption) const {
+  MobileScene s;
+  s.title = title;
+  s.caption = caption;
+  s.bodies = bodies_;
+  for (const auto& [id, g] : gateways_) s.gateways.push_back(g);
+  for (const auto& [id, steps] : moving_) {
+    MovingTrace t;
+    t.id = id;
+    for (const auto& [step, shape] : steps) {
+      t.steps.push_back(step);
+      t.footprints.push_back(shape);
+    }
+    s.moving.push_back(std::move(t));
+  }
+  for (const auto& [id, r] : robots_) {
+    RobotPath p;
+    p.id = id;
+    p.radius_m = r.radius_m;
+    p.goal = r.goal;
+    p.goal_tolerance_m = r.tolerance_m;
+    for (const auto& [step, sample] : r.samples) p.samples.push_back(sample);
+    s.robots.push_back(std::move(p));
+  }
+  s.collisions = collisions_;
+  return s;
+}
+
+}  // namespace fzm::figures

@@ -1,0 +1,340 @@
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "fzm/figures/mobile.hpp"
+
+namespace fzm::figures {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void shape_path(cairo_t* cr, const Viewport& v, const Shape& s) {
+  if (s.radius_m > 0.0) {
+    const Point c = v.to_pixel(s.centre);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, c.x, c.y, s.radius_m * v.scale, 0, 2 * kPi);
+  } else if (!s.polygon.empty()) {
+    const Point p0 = v.to_pixel(s.polygon[0]);
+    cairo_move_to(cr, p0.x, p0.y);
+    for (std::size_t i = 1; i < s.polygon.size(); ++i) {
+      const Point p = v.to_pixel(s.polygon[i]);
+      cairo_line_to(cr, p.x, p.y);
+    }
+    cairo_close_path(cr);
+  }
+}
+
+void set(cairo_t* cr, Rgb c, double alpha = 1.0) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+}
+
+void cross(cairo_t* cr, Point p, double half) {
+  cairo_move_to(cr, p.x - half, p.y - half);
+  cairo_line_to(cr, p.x + half, p.y + half);
+  cairo_move_to(cr, p.x - half, p.y + half);
+  cairo_line_to(cr, p.x + half, p.y - half);
+}
+
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false) {
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_move_to(cr, x, y);
+  cairo_show_text(cr, s.c_str());
+}
+
+std::string fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+Shape box(Point centre, double size_x, double size_y, double theta_rad) {
+  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
+  const double hx = size_x / 2, hy = size_y / 2;
+  Shape out;
+  out.centre = centre;
+  for (const auto& [x, y] : {std::pair{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}})
+    out.polygon.push_back({centre.x + c * x - s * y, centre.y + s * x + c * y});
+  return out;
+}
+
+Shape circle(Point centre, double radius_m) {
+  return {centre, radius_m, {}};
+}
+
+void Bounds::add(Point p, double margin) {
+  if (!valid) {
+    x0 = p.x - margin, y0 = p.y - margin, x1 = p.x + margin, y1 = p.y + margin;
+    valid = true;
+    return;
+  }
+  x0 = std::min(x0, p.x - margin);
+  y0 = std::min(y0, p.y - margin);
+  x1 = std::max(x1, p.x + margin);
+  y1 = std::max(y1, p.y + margin);
+}
+
+void Bounds::add_shape(const Shape& s) {
+  if (s.radius_m > 0.0) add(s.centre, s.radius_m);
+  for (const Point& p : s.polygon) add(p);
+}
+
+Point Viewport::to_pixel(Point world) const {
+  return {ox + world.x * scale, static_cast<double>(height_px) - (oy + world.y * scale)};
+}
+
+Viewport Viewport::fit(const Bounds& r, int width_px, int height_px, double margin_px, double header_px) {
+  if (!r.valid || !(r.x1 > r.x0) || !(r.y1 > r.y0)) throw FigureError("figure: the region has no area");
+  const double w = width_px - 2 * margin_px, h = height_px - 2 * margin_px - header_px;
+  if (w <= 0 || h <= 0) throw FigureError("figure: the image is too small for its margins");
+  const double scale = std::min(w / (r.x1 - r.x0), h / (r.y1 - r.y0));
+  Viewport v;
+  v.scale = scale;
+  v.ox = margin_px + (w - scale * (r.x1 - r.x0)) / 2 - r.x0 * scale;
+  v.oy = margin_px + (h - scale * (r.y1 - r.y0)) / 2 - r.y0 * scale;
+  v.height_px = height_px;
+  return v;
+}
+
+Bounds scene_bounds(const MobileScene& scene) {
+  Bounds b;
+  for (const Body& body : scene.bodies) b.add_shape(body.shape);
+  for (const Gateway& g : scene.gateways) b.add(g.centre, g.width_m / 2);
+  for (const MovingTrace& t : scene.moving) {
+    for (const Shape& s : t.footprints) b.add_shape(s);
+  }
+  for (const RobotPath& r : scene.robots) {
+    for (const PathSample& s : r.samples) b.add(s.position, r.radius_m);
+    if (r.goal) b.add(*r.goal, std::max(r.goal_tolerance_m, 0.2));
+  }
+  return b;
+}
+
+Viewport viewport(const MobileScene& scene, const MobileOptions& options) {
+  const Bounds region = options.region ? *options.region : scene_bounds(scene);
+  if (!region.valid) throw FigureError("figure: the scene is empty");
+  return Viewport::fit(region, options.width_px, options.height_px);
+}
+
+Rgb speed_colour(double speed_mps, double max_speed_mps) {
+  // Piecewise linear through blue, cyan, green, yellow, red (a jet-like scale
+  // whose colours stay apart from the grey obstacles and the white floor).
+  static constexpr Rgb kStops[] = {
+      {0.10, 0.20, 0.85}, {0.00, 0.70, 0.85}, {0.10, 0.70, 0.15}, {0.95, 0.75, 0.00}, {0.85, 0.05, 0.05}};
+  constexpr int kLast = 4;
+  double t = max_speed_mps > 0.0 ? std::abs(speed_mps) / max_speed_mps : 0.0;
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * kLast;
+  const int i = std::min(static_cast<int>(t), kLast - 1);
+  const double f = t - i;
+  const Rgb a = kStops[i], b = kStops[i + 1];
+  return {a.r + (b.r - a.r) * f, a.g + (b.g - a.g) * f, a.b + (b.b - a.b) * f};
+}
+
+std::vector<std::size_t> footprint_indices(const std::vector<PathSample>& samples, std::size_t count) {
+  std::vector<std::size_t> out;
+  if (samples.empty() || count == 0) return out;
+  const double first = static_cast<double>(samples.front().step);
+  const double last = static_cast<double>(samples.back().step);
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double want =
+        count == 1 ? last : first + (last - first) * static_cast<double>(k) / static_cast<double>(count - 1);
+    while (i + 1 < samples.size() && static_cast<double>(samples[i].step) < want) ++i;
+    if (out.empty() || out.back() != i) out.push_back(i);
+  }
+  return out;
+}
+
+void write_png(const MobileScene& scene, const std::filesystem::path& file, const MobileOptions& options) {
+  if (options.width_px < 100 || options.height_px < 100)
+    throw FigureError("figure: at least 100 x 100 pixels");
+  const Viewport v = viewport(scene, options);
+  const int w = options.width_px, h = options.height_px;
+
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h), cairo_surface_destroy);
+  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> ctx(cairo_create(surface.get()), cairo_destroy);
+  cairo_t* cr = ctx.get();
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+
+  double vmax = options.max_speed_mps;
+  if (vmax <= 0.0) {
+    for (const RobotPath& r : scene.robots) {
+      for (const PathSample& s : r.samples) vmax = std::max(vmax, std::abs(s.speed_mps));
+    }
+  }
+
+  // Static bodies: walls dark, obstacles grey, closed door leaves red.
+  for (const Body& b : scene.bodies) {
+    shape_path(cr, v, b.shape);
+    switch (b.kind) {
+      case BodyKind::kWall:
+        set(cr, {0.25, 0.25, 0.25});
+        cairo_fill_preserve(cr);
+        cairo_set_line_width(cr, 1.0);
+        cairo_stroke(cr);
+        break;
+      case BodyKind::kDoorLeaf:
+        set(cr, {0.80, 0.15, 0.15});
+        cairo_fill_preserve(cr);
+        cairo_set_line_width(cr, 2.0);
+        cairo_stroke(cr);
+        break;
+      case BodyKind::kObstacle:
+        set(cr, {0.62, 0.62, 0.62});
+        cairo_fill_preserve(cr);
+        set(cr, {0.3, 0.3, 0.3});
+        cairo_set_line_width(cr, 1.2);
+        cairo_stroke(cr);
+        break;
+    }
+  }
+  // Gateways: a bar across the gap, green when open, red when closed.
+  for (const Gateway& g : scene.gateways) {
+    const double c = std::cos(g.direction_rad), s = std::sin(g.direction_rad);
+    const Point a = v.to_pixel({g.centre.x - c * g.width_m / 2, g.centre.y - s * g.width_m / 2});
+    const Point b = v.to_pixel({g.centre.x + c * g.width_m / 2, g.centre.y + s * g.width_m / 2});
+    const double dash[] = {5.0, 4.0};
+    cairo_set_dash(cr, dash, g.open ? 2 : 0, 0);
+    set(cr, g.open ? Rgb{0.2, 0.65, 0.3} : Rgb{0.8, 0.15, 0.15});
+    cairo_set_line_width(cr, g.open ? 1.5 : 3.0);
+    cairo_move_to(cr, a.x, a.y);
+    cairo_line_to(cr, b.x, b.y);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    std::string label = g.id;
+    if (g.closed_at_step) label += " closed @" + std::to_string(*g.closed_at_step);
+    const Point m = v.to_pixel(g.centre);
+    set(cr, {0.2, 0.2, 0.2});
+    text(cr, m.x + 4, m.y - 4, label, 10);
+  }
+  // Moving obstacles: the trace of the centre, footprints faint at intervals.
+  for (const MovingTrace& t : scene.moving) {
+    if (t.footprints.empty()) continue;
+    const std::size_t n = t.footprints.size();
+    const std::size_t every = std::max<std::size_t>(1, n / std::max<std::size_t>(1, options.footprints));
+    for (std::size_t i = 0; i < n; i += every) {
+      shape_path(cr, v, t.footprints[i]);
+      set(cr, {0.95, 0.55, 0.1}, 0.25);
+      cairo_fill(cr);
+    }
+    shape_path(cr, v, t.footprints.back());
+    set(cr, {0.9, 0.5, 0.05}, 0.6);
+    cairo_fill(cr);
+    set(cr, {0.75, 0.35, 0.0});
+    cairo_set_line_width(cr, 1.5);
+    const double dash[] = {3.0, 3.0};
+    cairo_set_dash(cr, dash, 2, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point p = v.to_pixel(t.footprints[i].centre);
+      if (i == 0) {
+        cairo_move_to(cr, p.x, p.y);
+      } else {
+        cairo_line_to(cr, p.x, p.y);
+      }
+    }
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+  }
+  // Robots: footprints at intervals, the path coloured by speed, start and goal.
+  for (const RobotPath& r : scene.robots) {
+    if (r.goal) {
+      const Point g = v.to_pixel(*r.goal);
+      if (r.goal_tolerance_m > 0.0) {
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, g.x, g.y, r.goal_tolerance_m * v.scale, 0, 2 * kPi);
+        set(cr, {0.85, 0.1, 0.1}, 0.12);
+        cairo_fill(cr);
+      }
+      set(cr, {0.85, 0.1, 0.1});
+      cairo_set_line_width(cr, 2.5);
+      cross(cr, g, 7);
+      cairo_stroke(cr);
+    }
+    if (r.samples.empty()) continue;
+    for (const std::size_t i : footprint_indices(r.samples, options.footprints)) {
+      const PathSample& s = r.samples[i];
+      const Point c = v.to_pixel(s.position);
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, c.x, c.y, r.radius_m * v.scale, 0, 2 * kPi);
+      set(cr, {0.3, 0.3, 0.5}, 0.08);
+      cairo_fill_preserve(cr);
+      set(cr, {0.3, 0.3, 0.5}, 0.6);
+      cairo_set_line_width(cr, 1.0);
+      cairo_stroke(cr);
+      // Heading tick.
+      const Point tip = v.to_pixel({s.position.x + r.radius_m * std::cos(s.theta_rad),
+                                    s.position.y + r.radius_m * std::sin(s.theta_rad)});
+      cairo_move_to(cr, c.x, c.y);
+      cairo_line_to(cr, tip.x, tip.y);
+      cairo_stroke(cr);
+    }
+    cairo_set_line_width(cr, 3.0);
+    for (std::size_t i = 1; i < r.samples.size(); ++i) {
+      const Point a = v.to_pixel(r.samples[i - 1].position), b = v.to_pixel(r.samples[i].position);
+      set(cr, speed_colour(r.samples[i].speed_mps, vmax));
+      cairo_move_to(cr, a.x, a.y);
+      cairo_line_to(cr, b.x, b.y);
+      cairo_stroke(cr);
+    }
+    const Point start = v.to_pixel(r.samples.front().position);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, start.x, start.y, 6, 0, 2 * kPi);
+    set(cr, {0.05, 0.55, 0.15});
+    cairo_fill_preserve(cr);
+    set(cr, {0, 0, 0});
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+    set(cr, {0.1, 0.1, 0.1});
+    text(cr, start.x + 8, start.y + 14, r.id, 11, true);
+  }
+  // Contacts.
+  set(cr, {0.9, 0.0, 0.0});
+  cairo_set_line_width(cr, 2.5);
+  for (const Point& p : scene.collisions) cross(cr, v.to_pixel(p), 6);
+  cairo_stroke(cr);
+
+  // Title, caption, speed scale, metre bar.
+  set(cr, {0, 0, 0});
+  text(cr, 24, 24, scene.title, 16, true);
+  std::string legend = "path coloured by speed, footprint at " + std::to_string(options.footprints) +
+                       " instants, start green, goal red cross, moving obstacles orange";
+  if (!scene.caption.empty()) legend = scene.caption + "  |  " + legend;
+  text(cr, 24, 44, legend, 11);
+  const double bar_w = 160, bar_x = w - 24 - bar_w, bar_y = 14;
+  for (int i = 0; i < 40; ++i) {
+    set(cr, speed_colour(vmax * i / 39.0, vmax));
+    cairo_rectangle(cr, bar_x + bar_w * i / 40.0, bar_y, bar_w / 40.0 + 0.5, 10);
+    cairo_fill(cr);
+  }
+  set(cr, {0, 0, 0});
+  text(cr, bar_x - 4, bar_y + 24, "0", 10);
+  text(cr, bar_x + bar_w - 40, bar_y + 24, fixed(vmax, 2) + " m/s", 10);
+  const double metre = v.scale;
+  cairo_set_line_width(cr, 2.0);
+  cairo_move_to(cr, 24, h - 10);
+  cairo_line_to(cr, 24 + metre, h - 10);
+  cairo_stroke(cr);
+  text(cr, 28 + metre, h - 6, "1 m", 10);
+
+  cairo_surface_flush(surface.get());
+  if (file.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(file.parent_path(), ec);
+  }
+  const cairo_status_t st = cairo_surface_write_to_png(surface.get(), file.c_str());
+  if (st != CAIRO_STATUS_SUCCESS) {
+    throw FigureError("figure: cannot write " + file.string() + ": " + cairo_status_to_string(st));
+  }
+}
+
+}  // namespace fzm::figures
