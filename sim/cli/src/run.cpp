@@ -1,8 +1,5 @@
 #include "fzm/sim/run.hpp"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -11,12 +8,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <random>
 #include <sstream>
 #include <thread>
 
+#include "fzm/dds/domain_lease.hpp"
 #include "fzm/process/child.hpp"
 #include "fzm/sim/loader.hpp"
+#include "fzm/sim/run_figure.hpp"
 #include "fzm/sim/summary.hpp"
 
 namespace fzm::sim {
@@ -31,44 +29,6 @@ std::vector<std::string> split(const std::string& text) {
   for (std::string w; in >> w;) out.push_back(w);
   return out;
 }
-
-// A DDS domain no other fzm test or run uses: the harness's lock scheme
-// (an exclusive flock on /tmp/fzm-test-domains/<id>.lock), so `fzm run`
-// and the tests never share a domain.
-class DomainLease {
- public:
-  DomainLease() {
-    const std::string dir = "/tmp/fzm-test-domains";
-    ::mkdir(dir.c_str(), 0777);
-    std::random_device seed;
-    constexpr int kFirst = 1, kLast = 232;
-    const int span = kLast - kFirst + 1;
-    const int start = static_cast<int>(seed() % static_cast<unsigned>(span));
-    for (int i = 0; i < span; ++i) {
-      const int id = kFirst + (start + i) % span;
-      const std::string path = dir + "/" + std::to_string(id) + ".lock";
-      const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-      if (fd < 0) continue;
-      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
-        id_ = id;
-        fd_ = fd;
-        return;
-      }
-      ::close(fd);
-    }
-    throw std::runtime_error("no free DDS domain id");
-  }
-  ~DomainLease() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  DomainLease(const DomainLease&) = delete;
-  DomainLease& operator=(const DomainLease&) = delete;
-  int id() const { return id_; }
-
- private:
-  int id_ = -1;
-  int fd_ = -1;
-};
 
 std::string self_dir() {
   std::error_code ec;
@@ -112,18 +72,31 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   }
   const fs::path scenario_path = fs::absolute(options.scenario);
   const std::string here = self_dir();
-  std::unique_ptr<DomainLease> lease;
+  // The same lease as the tests' harness, so runs and tests never share a domain.
+  std::unique_ptr<dds::DomainLease> lease;
   int domain = 0;
   try {
     if (options.domain) {
       domain = *options.domain;
     } else {
-      lease = std::make_unique<DomainLease>();
+      lease = std::make_unique<dds::DomainLease>();
       domain = lease->id();
     }
   } catch (const std::exception& e) {
     err << "fzm run: " << e.what() << "\n";
     return 1;
+  }
+  FigureOptions figure;
+  if (!options.figure.empty()) {
+    try {
+      figure.file = fs::absolute(options.figure);
+      if (!options.figure_size.empty())
+        std::tie(figure.width_px, figure.height_px) = parse_figure_size(options.figure_size);
+      if (!options.figure_region.empty()) figure.region = parse_figure_region(options.figure_region);
+    } catch (const std::invalid_argument& e) {
+      err << "fzm run: " << e.what() << "\n";
+      return 2;
+    }
   }
   fs::path logs =
       options.log_dir.empty()
@@ -151,8 +124,15 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     }
   };
 
+  // The figure's readers join before fzm-sim starts and are counted in its
+  // --min-subscribers, so the first step's samples are seen.
+  std::unique_ptr<FigureRecorder> recorder;
   int subscribers = 0;
   try {
+    if (!options.figure.empty()) {
+      recorder = std::make_unique<FigureRecorder>(scenario, domain);
+      ++subscribers;
+    }
     if (!options.record.empty()) {
       auto argv = resolve_process("logger", here);
       argv.insert(argv.end(), {"-o", fs::absolute(options.record).string()});
@@ -170,7 +150,8 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
         start(p.name, argv);
       }
     }
-    if (subscribers > 0) ++subscribers;  // the logger and at least one controller see step 0
+    // The logger, the figure and at least one controller see step 0.
+    if (subscribers > 0 && !(options.controllers.empty() && scenario.processes.empty())) ++subscribers;
     std::vector<std::string> sim{"--scenario", scenario_path.string(), "--summary", summary_file.string()};
     if (options.step_limit) sim.insert(sim.end(), {"--step-limit", std::to_string(*options.step_limit)});
     if (options.realtime) sim.insert(sim.end(), {"--mode", "realtime"});
@@ -212,8 +193,9 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
         << " without a summary (log: " << (logs / "sim.log").string() << ")\n";
     return status->shell_code() == 0 ? 1 : status->shell_code();
   }
+  Summary summary;
   try {
-    const auto summary = summary_from_json(read_file(summary_file));
+    summary = summary_from_json(read_file(summary_file));
     if (options.json) {
       out << to_json(summary) << "\n";
     } else {
@@ -224,6 +206,17 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   } catch (const std::exception& e) {
     err << "fzm run: " << e.what() << "\n";
     return 1;
+  }
+  if (recorder) {
+    try {
+      recorder->settle(std::chrono::milliseconds(3000));
+      for (const auto& f : recorder->write(figure, &summary)) {
+        if (!options.json) out << "figure       " << f.string() << "\n";
+      }
+    } catch (const std::exception& e) {
+      err << "fzm run: " << e.what() << "\n";
+      return 1;
+    }
   }
   return status->shell_code();
 }
@@ -246,6 +239,12 @@ void add_sim_commands(CLI::App& root, cli::Context& context) {
       ->check(CLI::Range(0, 232));
   cmd->add_option("--timeout", options->timeout_s, "give up after this many wall-clock seconds (0: never)");
   cmd->add_option("--logs", options->log_dir, "directory for the processes' output (default: under /tmp)");
+  cmd->add_option("--figure", options->figure,
+                  "draw the run into this PNG: Fig. 9-like for robots, Fig. 8-like per arm (docs/sim.md)");
+  cmd->add_option("--figure-size", options->figure_size,
+                  "the figure's size in pixels, WxH (default 1000x800)");
+  cmd->add_option("--figure-region", options->figure_region,
+                  "mobile figures: the world rectangle shown, X0,Y0,X1,Y1 in metres (default: everything)");
   cmd->add_flag("-v,--verbose", options->verbose, "let the processes write to this terminal");
   cmd->callback([options, &context] { context.exit_code = run_scenario(*options, std::cout, std::cerr); });
 }

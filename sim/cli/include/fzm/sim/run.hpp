@@ -26,6 +26,9 @@ struct RunOptions {
   double timeout_s = 0.0;     // wall-clock limit for the whole run; 0: none
   std::string log_dir;        // processes' output; default: a fresh directory under /tmp
   bool verbose = false;       // processes write to this terminal instead
+  std::string figure;         // PNG to draw the run into, if any (run_figure.hpp)
+  std::string figure_size;    // "WxH"; empty: 1000x800
+  std::string figure_region;  // "X0,Y0,X1,Y1" (mobile figures); empty: everything
 };
 
 // The command that runs a scenario's logical process `name` ("navigator",
