@@ -9,3 +9,9 @@ add_dependencies(test_sim_node fzm-sim fzm-test-controller)
 fzm_gtest(test_fzm_run SOURCES test_fzm_run.cpp LIBS fzm_sim_cli fzm_sim_core fzm_process
   LABELS system TIMEOUT 240)
 add_dependencies(test_fzm_run fzm fzm-sim fzm-test-controller)
+fzm_gtest(test_fzm_run_figure SOURCES test_fzm_run_figure.cpp
+  LIBS fzm_sim_cli fzm_sim_core PkgConfig::CAIRO SQLite::SQLite3 LABELS system TIMEOUT 300)
+add_dependencies(test_fzm_run_figure fzm-sim fzm-test-controller)
+if(TARGET fzm-logger)
+  add_dependencies(test_fzm_run_figure fzm-logger)
+endif()
