@@ -306,10 +306,7 @@ void write_png(const MobileScene& scene, const std::filesystem::path& file, cons
   // Title, caption, speed scale, metre bar.
   set(cr, {0, 0, 0});
   text(cr, 24, 24, scene.title, 16, true);
-  std::string legend = "path coloured by speed, footprint at " + std::to_string(options.footprints) +
-                       " instants, start green, goal red cross, moving obstacles orange";
-  if (!scene.caption.empty()) legend = scene.caption + "  |  " + legend;
-  text(cr, 24, 44, legend, 11);
+  text(cr, 24, 44, scene.caption, 11);
   const double bar_w = 160, bar_x = w - 24 - bar_w, bar_y = 14;
   for (int i = 0; i < 40; ++i) {
     set(cr, speed_colour(vmax * i / 39.0, vmax));
@@ -325,6 +322,10 @@ void write_png(const MobileScene& scene, const std::filesystem::path& file, cons
   cairo_line_to(cr, 24 + metre, h - 10);
   cairo_stroke(cr);
   text(cr, 28 + metre, h - 6, "1 m", 10);
+  text(cr, 70 + metre, h - 6,
+       "path coloured by speed; footprint at " + std::to_string(options.footprints) +
+           " instants; start green, goal red cross; moving obstacles orange",
+       10);
 
   cairo_surface_flush(surface.get());
   if (file.has_parent_path()) {
