@@ -15,3 +15,9 @@ if(TARGET fzm-planner)
   fzm_gtest(planner_dds_test SOURCES dds_test.cpp LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 120)
   add_dependencies(planner_dds_test fzm-planner fzm)
 endif()
+if(TARGET fzm-planner AND TARGET fzm-sim AND TARGET fzm-navigator)
+  # The §5.3 experiments, the D7 replan and two robots, end to end in lockstep.
+  fzm_gtest(planner_system_test SOURCES system_test.cpp
+    LIBS fzm_test_harness fzm_dds fzm_sim_core LABELS system TIMEOUT 300)
+  add_dependencies(planner_system_test fzm-planner fzm-sim fzm-navigator)
+endif()

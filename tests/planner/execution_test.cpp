@@ -310,6 +310,16 @@ TEST_F(Execution, NavigatorStuckBeforeADoorBlocksIt) {
   for (int i = 0; i < 500 && ex.step_index() < cross_d7; ++i)
     ex.on_pose({ex.active_goal()->position.x, ex.active_goal()->position.y, 0.0});
   ASSERT_EQ(ex.step_index(), cross_d7);
+  // The first time: back to get-close-to D7, to line up again.
+  const auto again = ex.on_nav_status(ex.active_goal()->goal_id, NavFeedback::kStuck);
+  ASSERT_EQ(again.reports.size(), 1u);
+  EXPECT_EQ(again.reports[0].state, StepState::kActive);
+  EXPECT_THAT(again.reports[0].reason, HasSubstr("approaching it again"));
+  EXPECT_EQ(ex.step_index(), cross_d7 - 1);
+  ASSERT_EQ(again.goals.size(), 1u);
+  expect_near(again.goals[0].position, {19.5, 8.0});
+  EXPECT_DOUBLE_EQ(again.goals[0].tolerance_m, ExecutionParams{}.door_tolerance_m);
+  // The second time: blocked.
   const auto out = ex.on_nav_status(ex.active_goal()->goal_id, NavFeedback::kStuck);
   ASSERT_EQ(out.reports.size(), 1u);
   EXPECT_EQ(out.reports[0].state, StepState::kBlocked);

@@ -51,6 +51,8 @@ void ExecutionParams::validate() const {
   positive(door_speed_mps, "door_speed_mps");
   positive(blocked_radius_m, "blocked_radius_m");
   positive(opening_approach_m, "opening_approach_m");
+  positive(door_tolerance_m, "door_tolerance_m");
+  if (door_retries < 0) throw std::invalid_argument("ExecutionParams.door_retries must not be negative");
   if (max_retries < 0) throw std::invalid_argument("ExecutionParams.max_retries must not be negative");
 }
 
@@ -90,6 +92,7 @@ ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
   have_plan_ = true;
   step_ = 0;
   retries_ = 0;
+  door_tries_ = 0;
   subgoals_.clear();
   if (new_request) {
     frames_.clear();
@@ -215,7 +218,8 @@ std::vector<Vec2> Executor::plan_step_subgoals(std::string& note) {
     const Vec2 p = side.pose.position() + params_.opening_approach_m * heading(side.pose.theta);
     if (distance(start, target) > distance(p, target) + params_.via_tolerance_m) line_up = p;
   }
-  const SubgoalPlan sub = plan_subgoals(local(step.sector), start, line_up ? *line_up : target, params_.field);
+  const SubgoalPlan sub =
+      plan_subgoals(local(step.sector), start, line_up ? *line_up : target, params_.field);
   if (!sub.reached) {
     // The local map is a priori knowledge; the reactive level may still find a way.
     note = "potential field: " + sub.reason + "; heading straight for the target";
@@ -247,7 +251,12 @@ void Executor::send_current(ExecutionOutput& out) {
   g.goal_id = next_goal_id_++;
   g.position = subgoals_.front();
   const bool final = last_step() && subgoals_.size() == 1;
-  g.tolerance_m = final ? params_.final_tolerance_m : params_.via_tolerance_m;
+  // In front of a door the robot must be lined up with it, not just near.
+  const bool at_door =
+      step.action == Action::kGetCloseTo && subgoals_.size() == 1 && is_door_step(*map_, step);
+  g.tolerance_m = final     ? params_.final_tolerance_m
+                  : at_door ? params_.door_tolerance_m
+                            : params_.via_tolerance_m;
   g.stop_at_goal = final;
   g.max_speed_mps = is_door_step(*map_, step) ? params_.door_speed_mps : params_.max_speed_mps;
   g.active = true;
@@ -336,8 +345,7 @@ ExecutionOutput Executor::on_pose(const Pose2& odom) {
   pose_ = odom;
   if (phase_ == Phase::kWaitingForPose) {
     start(out);
-  } else if (phase_ == Phase::kExecuting && goal_ && !subgoals_.empty() &&
-             distance(odom.position(), subgoals_.front()) <= goal_->tolerance_m) {
+  } else if (phase_ == Phase::kExecuting && goal_ && !subgoals_.empty() && reached(odom.position())) {
     advance(out);
   }
   return out;
@@ -365,6 +373,24 @@ ExecutionOutput Executor::on_gateway_state(std::string_view gateway, bool open) 
   return out;
 }
 
+bool Executor::reached(Vec2 p) const {
+  const double d = distance(p, subgoals_.front());
+  if (d <= goal_->tolerance_m) return true;
+  // In front of a door: near the target and on the door's axis (the robot
+  // may have come closer to the door than the target) is lined up too.
+  const PlanStep& step = plan_.steps[step_];
+  if (step.action != Action::kGetCloseTo || subgoals_.size() != 1 || d > params_.via_tolerance_m)
+    return false;
+  const auto g = map_->find_gateway(step.object);
+  if (!g) return false;
+  const auto side = map_->gateways()[*g].side_in(step.sector);
+  const auto frame = frames_.find(step.sector);
+  if (!side || frame == frames_.end()) return false;
+  const Pose2& door = map_->gateways()[*g].sides[static_cast<std::size_t>(*side)].pose;
+  const Vec2 local = apply(inverse(compose(frame->second, door)), p);  // x along the normal, y along the door
+  return std::abs(local.y) <= params_.door_tolerance_m && local.x >= -0.1;
+}
+
 void Executor::advance(ExecutionOutput& out) {
   subgoals_.erase(subgoals_.begin());
   if (!subgoals_.empty()) {
@@ -372,7 +398,10 @@ void Executor::advance(ExecutionOutput& out) {
     return;
   }
   const PlanStep& step = plan_.steps[step_];
-  if (step.action == Action::kCross) sector_ = step.sector;
+  if (step.action == Action::kCross) {
+    sector_ = step.sector;
+    door_tries_ = 0;
+  }
   report(out, StepState::kDone, step_name());
   if (last_step()) {
     phase_ = Phase::kFinished;
@@ -390,6 +419,23 @@ void Executor::handle_stuck(ExecutionOutput& out) {
       const auto frame = frames_.find(side.sector);
       if (frame == frames_.end()) continue;
       const double d = distance(here, apply(frame->second, side.pose.position()));
+      if (d <= params_.blocked_radius_m && door_tries_ < params_.door_retries) {
+        // Maybe only a bad approach: line up in front of the door again, then try once more.
+        ++door_tries_;
+        std::size_t back = step_;
+        while (back > 0 && plan_.steps[back].object == gw.id &&
+               plan_.steps[back].action != Action::kGetCloseTo)
+          --back;
+        if (plan_.steps[back].action == Action::kGetCloseTo && plan_.steps[back].object == gw.id)
+          step_ = back;
+        std::string note;
+        subgoals_ = plan_step_subgoals(note);
+        send_current(out);
+        report(out, StepState::kActive,
+               step_name() + ": stuck " + std::to_string(d).substr(0, 3) + " m from " + gw.id +
+                   ", approaching it again");
+        return;
+      }
       if (d <= params_.blocked_radius_m) {
         std::ostringstream why;
         why.setf(std::ios::fixed);

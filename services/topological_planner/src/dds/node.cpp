@@ -197,8 +197,8 @@ void PlannerNode::publish(const std::string& robot, const ExecutionOutput& out) 
   }
   for (const StepReport& r : out.reports) {
     if (r.state != StepState::kActive || r.reason.find("stuck") != std::string::npos)
-      spdlog::info("planner: {}: step {} {}: {} (in {} at {:.2f}, {:.2f})", robot, r.step_index, to_string(r.state),
-                   r.reason, r.sector, r.pose.x, r.pose.y);
+      spdlog::info("planner: {}: step {} {}: {} (in {} at {:.2f}, {:.2f})", robot, r.step_index,
+                   to_string(r.state), r.reason, r.sector, r.pose.x, r.pose.y);
     step_writer_->write(to_msg(robot, r));
   }
 }

@@ -33,12 +33,14 @@
 namespace fzm::planner {
 
 struct ExecutionParams {
-  double via_tolerance_m = 0.5;     ///< a via point (sub-goal, step end) counts as passed this close
+  double via_tolerance_m = 0.5;    ///< a via point (sub-goal, step end) counts as passed this close
   double final_tolerance_m = 0.4;  ///< the mission's goal counts as reached this close
-  double max_speed_mps = 0.5;       ///< LocalGoal.max_speed_mps inside sectors
-  double door_speed_mps = 0.3;      ///< ... on get-close-to and cross steps
-  double blocked_radius_m = 3.0;    ///< the navigator stuck this close to the next door: that door is blocked
-  int max_retries = 6;              ///< stuck elsewhere: skip a via point or re-plan, this often per step
+  double max_speed_mps = 0.5;      ///< LocalGoal.max_speed_mps inside sectors
+  double door_speed_mps = 0.3;     ///< ... on get-close-to and cross steps
+  double blocked_radius_m = 3.0;   ///< the navigator stuck this close to the next door: that door is blocked
+  int max_retries = 6;             ///< stuck elsewhere: skip a via point or re-plan, this often per step
+  double door_tolerance_m = 0.2;   ///< get-close-to a door: this close (lined up before crossing)
+  int door_retries = 1;  ///< stuck before a door: approach it again this often before it counts as blocked
   double opening_approach_m = 0.8;  ///< a step ending at an opening lines up this far in front of it
   PotentialFieldParams field;       ///< sub-goal planning inside a sector
 
@@ -143,6 +145,7 @@ class Executor {
   bool chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error);
   std::optional<Vec2> target_of(std::size_t index);
   bool already_past();
+  bool reached(Vec2 odom) const;
   std::vector<Vec2> plan_step_subgoals(std::string& note);
   std::optional<std::size_t> next_door() const;
   const LocalMap& local(std::size_t sector);
@@ -158,6 +161,7 @@ class Executor {
   Phase phase_ = Phase::kIdle;
   std::size_t step_ = 0;
   int retries_ = 0;
+  int door_tries_ = 0;
   std::optional<Pose2> pose_;            // odometry frame
   std::optional<std::size_t> sector_;    // the sector the robot is in
   std::map<std::size_t, Pose2> frames_;  // T_odom<-sector

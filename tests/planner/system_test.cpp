@@ -1,0 +1,240 @@
+// The chapter's §5.3 experiments end to end: fzm-sim (lockstep) +
+// fzm-navigator + fzm-planner as real processes over DDS, the test
+// watching the topics. Each run ends by itself (the scenario's goal or its
+// step limit); ground truth comes from the simulator's summary (distance to
+// the world's place, collisions) and from the states it published.
+// FZM_SIM_BIN / FZM_NAVIGATOR_BIN / FZM_PLANNER_BIN swap any component.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "fzm/dds/participant.hpp"
+#include "fzm/sim/summary.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace fzm::planner {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using fzm::testing::command_for;
+
+const std::string kOffice = std::string(FZM_SOURCE_DIR) + "/scenarios/office/";
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> names(const msg::Plan& p) {
+  static const char* const kVerb[] = {"follow-corridor", "traverse-junction", "traverse-room", "get-close-to",
+                                      "cross"};
+  std::vector<std::string> out;
+  for (const auto& s : p.steps())
+    out.push_back(std::string(kVerb[static_cast<int>(s.action())]) + " " + s.object_id());
+  return out;
+}
+
+// What the test sees on the topics during a run.
+struct Watcher {
+  explicit Watcher(int domain)
+      : participant({.domain_id = domain, .name = "system-test"}),
+        plans(participant, dds::topics::kPlan,
+              [this](const msg::Plan& p, const dds::SampleMeta&) {
+                std::lock_guard lock(mutex);
+                plan[p.robot_id().to_string()].push_back(p);
+              }),
+        statuses(participant, dds::topics::kMissionStatus,
+                 [this](const msg::MissionStatus& s, const dds::SampleMeta&) {
+                   std::lock_guard lock(mutex);
+                   status[s.robot_id().to_string()] = s;
+                 }),
+        states(participant, dds::topics::kMobileState,
+               [this](const msg::MobileState& s, const dds::SampleMeta&) {
+                 std::lock_guard lock(mutex);
+                 path[s.robot_id().to_string()].push_back({s.pose().x_m(), s.pose().y_m()});
+               }),
+        world(participant, dds::topics::kWorld, [this](const msg::WorldObstacles& w, const dds::SampleMeta&) {
+          std::lock_guard lock(mutex);
+          for (const auto& o : w.obstacles()) obstacles[o.id()] = o;
+        }) {}
+
+  dds::Participant participant;
+  std::mutex mutex;  // guards the records
+  std::map<std::string, std::vector<msg::Plan>> plan;
+  std::map<std::string, msg::MissionStatus> status;
+  std::map<std::string, std::vector<std::pair<double, double>>> path;
+  std::map<std::string, msg::Obstacle> obstacles;
+  dds::Reader<msg::Plan> plans;
+  dds::Reader<msg::MissionStatus> statuses;
+  dds::Reader<msg::MobileState> states;
+  dds::Reader<msg::WorldObstacles> world;
+};
+
+struct RunResult {
+  sim::Summary summary;
+  int exit_code = -1;
+};
+
+class Experiments : public ::testing::Test {
+ protected:
+  Experiments() : dir_(fs::temp_directory_path() / ("fzm-planner-system-" + domain_.str())) {
+    fs::create_directories(dir_);
+  }
+  ~Experiments() override { fs::remove_all(dir_); }
+
+  // Runs `scenario` to its end; planner arguments beyond --map may be added.
+  RunResult run(const fs::path& scenario, std::vector<std::string> planner_args = {}) {
+    std::vector<std::string> args{"--map", kOffice + "map.yaml"};
+    args.insert(args.end(), planner_args.begin(), planner_args.end());
+    procs_.start("planner", command_for("fzm-planner", args));
+    procs_.start("navigator", command_for("fzm-navigator", {"--exit-on-clock-end"}));
+    const fs::path summary = dir_ / "summary.json";
+    // Step 0 waits for the navigator, the planner and this test to read the states.
+    auto& sim = procs_.start("sim", command_for("fzm-sim", {"--scenario", scenario.string(), "--summary",
+                                                            summary.string(), "--min-subscribers", "3"}));
+    RunResult r;
+    const auto status = sim.wait_for(240s);
+    EXPECT_TRUE(status.has_value()) << "fzm-sim did not end within 240 s";
+    if (!status) return r;
+    r.exit_code = status->shell_code();
+    EXPECT_TRUE(fs::exists(summary)) << "no summary from fzm-sim (exit " << r.exit_code << ")";
+    if (fs::exists(summary)) r.summary = sim::summary_from_json(read_text(summary));
+    return r;
+  }
+
+  // Every robot's mission met, at the world's place, without a collision.
+  void expect_arrived(const RunResult& r) {
+    EXPECT_EQ(r.exit_code, 0) << sim::to_text(r.summary);
+    EXPECT_TRUE(r.summary.goals_met);
+    EXPECT_EQ(r.summary.collisions, 0u);
+    for (const auto& g : r.summary.goals) {
+      EXPECT_TRUE(g.met) << g.subject;
+      EXPECT_GE(g.distance, 0.0) << g.subject;
+      EXPECT_LE(g.distance, 0.5) << g.subject << ": the planner said arrived, the world disagrees";
+    }
+    std::lock_guard lock(watch_.mutex);
+    for (const auto& [robot, s] : watch_.status)
+      EXPECT_EQ(s.state(), msg::MISSION_ARRIVED) << robot << ": " << s.reason();
+  }
+
+  std::vector<std::string> first_plan(const std::string& robot) {
+    std::lock_guard lock(watch_.mutex);
+    const auto& v = watch_.plan[robot];
+    return v.empty() ? std::vector<std::string>{} : names(v.front());
+  }
+
+  fzm::testing::DomainLease domain_;
+  fzm::testing::ProcessGroup procs_{domain_.id()};
+  Watcher watch_{domain_.id()};
+  fs::path dir_;
+};
+
+TEST_F(Experiments, Experiment1CorridorToDesk) {
+  const RunResult r = run(kOffice + "exp1.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"), (std::vector<std::string>{"follow-corridor C1", "traverse-junction J1",
+                                                        "follow-corridor C2", "get-close-to D4", "cross D4",
+                                                        "traverse-room R2", "get-close-to desk"}));
+}
+
+TEST_F(Experiments, Experiment2RoomToCorridor) {
+  const RunResult r = run(kOffice + "exp2.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"),
+            (std::vector<std::string>{"traverse-room R1", "get-close-to D1", "cross D1",
+                                      "traverse-junction J1", "follow-corridor C1", "get-close-to c1_goal"}));
+}
+
+const std::vector<std::string> kExp3 = {
+    "traverse-room R1", "get-close-to D1", "cross D1",         "traverse-junction J1", "follow-corridor C2",
+    "get-close-to D7",  "cross D7",        "traverse-room R4", "get-close-to bookcase"};
+
+TEST_F(Experiments, Experiment3RoomToBookcase) {
+  const RunResult r = run(kOffice + "exp3.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"), kExp3);
+  std::cout << "experiment 3: " << r.summary.steps << " steps, " << r.summary.sim_time_s << " s simulated, "
+            << r.summary.wall_time_s << " s wall\n";
+}
+
+// The unexpected box in R4 (not in the topological map) is avoided.
+TEST_F(Experiments, Experiment4UnexpectedObstacleAvoided) {
+  const RunResult r = run(kOffice + "exp4.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"), kExp3);
+  std::lock_guard lock(watch_.mutex);
+  ASSERT_EQ(watch_.obstacles.count("obstacle/unexpected_box"), 1u)
+      << "the scenario's box is not in the world";
+  const auto& box = watch_.obstacles.at("obstacle/unexpected_box");
+  const double bx = box.pose().x_m(), by = box.pose().y_m();
+  const double hx = box.size_x_m() / 2, hy = box.size_y_m() / 2;
+  double nearest = INFINITY;
+  for (const auto& [x, y] : watch_.path["r1"]) {
+    const double dx = std::max(std::abs(x - bx) - hx, 0.0);
+    const double dy = std::max(std::abs(y - by) - hy, 0.0);
+    nearest = std::min(nearest, std::hypot(dx, dy));
+  }
+  // It was on the way (the robot came near it) and never touched (robot radius 0.35 m).
+  EXPECT_LT(nearest, 1.5);
+  EXPECT_GT(nearest, 0.35);
+}
+
+// D7 closes while the robot is on its way: blocked, replanned, arrived through D5, R3 and D6.
+TEST_F(Experiments, ClosedDoorOnTheWayIsReplannedAround) {
+  const RunResult r = run(kOffice + "d7_closed.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"), kExp3);
+  std::lock_guard lock(watch_.mutex);
+  EXPECT_GE(watch_.status["r1"].replans(), 1u);
+  ASSERT_GE(watch_.plan["r1"].size(), 2u);
+  const auto last = names(watch_.plan["r1"].back());
+  EXPECT_THAT(last, ::testing::IsSupersetOf({"cross D5", "cross D6", "get-close-to bookcase"}));
+  EXPECT_THAT(last, ::testing::Not(::testing::Contains("cross D7")));
+  for (const auto& [x, y] : watch_.path["r1"])
+    EXPECT_FALSE(std::abs(x - 20.0) < 0.3 && std::abs(y - 8.0) < 0.7);
+}
+
+// Two robots sent to different goals at once, on routes that share J1 and C2.
+TEST_F(Experiments, TwoRobotsToDifferentGoals) {
+  // The office world with a second robot, and a scenario for both.
+  std::string world = read_text(kOffice + "world.yaml");
+  const auto robots = world.rfind("\nrobots:");
+  ASSERT_NE(robots, std::string::npos);
+  ASSERT_EQ(world.find("\n", robots + 1) != std::string::npos, true);
+  const auto r1 = world.find("  - id: r1", robots);
+  ASSERT_NE(r1, std::string::npos);
+  std::string r2 = world.substr(r1);
+  r2.replace(r2.find("id: r1"), 6, "id: r2");
+  world += (world.back() == '\n' ? "" : "\n") + r2;
+  std::ofstream(dir_ / "world.yaml") << world;
+  std::ofstream(dir_ / "two.yaml") << "name: office_two_robots\n"
+                                      "world: world.yaml\n"
+                                      "clock: {dt_s: 0.05, mode: lockstep}\n"
+                                      "end: {step_limit: 16000}\n"
+                                      "lockstep: {robots: [r1, r2]}\n"
+                                      "starts:\n"
+                                      "  - {robot: r1, pose: {x: 2.5, y: 13, theta_deg: 0}}\n"
+                                      "  - {robot: r2, pose: {x: 7, y: 1.0, theta_deg: 90}}\n"
+                                      "goals:\n"
+                                      "  - {robot: r1, place: R4/bookcase, tolerance_m: 0.5}\n"
+                                      "  - {robot: r2, place: R2/desk, tolerance_m: 0.5}\n";
+  const RunResult r = run(dir_ / "two.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(r.summary.goals.size(), 2u);
+  EXPECT_EQ(first_plan("r1"), kExp3);
+  EXPECT_EQ(first_plan("r2"), (std::vector<std::string>{"follow-corridor C1", "traverse-junction J1",
+                                                        "follow-corridor C2", "get-close-to D4", "cross D4",
+                                                        "traverse-room R2", "get-close-to desk"}));
+}
+
+}  // namespace
+}  // namespace fzm::planner
