@@ -62,8 +62,7 @@ TEST_F(PlannerDds, Experiment3PlanStepsAndArrival) {
   EXPECT_EQ(last->replans(), 0u);
   EXPECT_EQ(last->current_sector(), "R4");
   const auto pose = fake.pose("r1");
-  EXPECT_NEAR(pose.x, 24.6, 0.25);
-  EXPECT_NEAR(pose.y, 13.0, 0.25);
+  EXPECT_LE(std::hypot(pose.x - 24.6, pose.y - 13.0), 0.4);  // fzm-planner's --goal-tolerance
 
   std::lock_guard lock(fake.mutex);
   ASSERT_EQ(fake.plans["r1"].size(), 1u);
@@ -144,8 +143,7 @@ TEST_F(PlannerDds, TwoRobotsToDifferentGoalsAtOnce) {
   ASSERT_TRUE(fake.run([&] { return fake.ended("r1") && fake.ended("r2"); }, [] {}, 60s));
   EXPECT_EQ(fake.last_status("r1")->state(), msg::MISSION_ARRIVED) << fake.last_status("r1")->reason();
   EXPECT_EQ(fake.last_status("r2")->state(), msg::MISSION_ARRIVED) << fake.last_status("r2")->reason();
-  EXPECT_NEAR(fake.pose("r2").x, 12.0, 0.25);
-  EXPECT_NEAR(fake.pose("r2").y, 12.9, 0.25);
+  EXPECT_LE(std::hypot(fake.pose("r2").x - 12.0, fake.pose("r2").y - 12.9), 0.4);
   std::lock_guard lock(fake.mutex);
   EXPECT_EQ(
       names(fake.plans["r2"].front()),
@@ -164,8 +162,7 @@ TEST_F(PlannerDds, LevelsRunAsSeparateProcesses) {
   ASSERT_TRUE(fake.run([&] { return fake.ended("r1"); }, [] {}, 60s));
   const auto last = fake.last_status("r1");
   ASSERT_EQ(last->state(), msg::MISSION_ARRIVED) << last->reason();
-  EXPECT_NEAR(fake.pose("r1").x, 7.0, 0.25);
-  EXPECT_NEAR(fake.pose("r1").y, 2.5, 0.25);
+  EXPECT_LE(std::hypot(fake.pose("r1").x - 7.0, fake.pose("r1").y - 2.5), 0.4);
 }
 
 TEST_F(PlannerDds, UnknownPlaceFailsWithTheReason) {

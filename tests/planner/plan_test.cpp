@@ -91,7 +91,10 @@ TEST_F(OfficePlans, StepTargetsAreInTheStepsSectorFrame) {
   ASSERT_EQ(s.size(), 7u);
   for (const PlanStep& step : s) {
     SCOPED_TRACE(step.object);
-    EXPECT_TRUE(contains(map_->sectors()[step.sector].outline, step.target.position()));
+    // Inside, or on the outline (an opening's centre; contains() may go either way there).
+    const auto& outline = map_->sectors()[step.sector].outline;
+    EXPECT_TRUE(contains(outline, step.target.position()) ||
+                distance_to_boundary(outline, step.target.position()) < 1e-9);
   }
   // follow-corridor C1 ends on opening O1 (C1 frame (6, 1)), heading out of C1 (north = C1's +x).
   EXPECT_EQ(map_->sectors()[s[0].sector].id, "C1");
