@@ -17,7 +17,7 @@ velocity:
   output_scale: 1.0
   # d for the velocity controller is the nearest obstacle in this frontal
   # sector (full width); 360 = the whole scan cylinder, as the chapter.
-  obstacle_sector_deg: 180
+  obstacle_sector_deg: 120
 
 behaviors:
   seek: fuzzy                # the chapter's navigator
@@ -55,8 +55,9 @@ input_deadline_s: 0.5        # wall clock: a step's state + scan must both arriv
 command_valid_for_s: 0.5
 
 # Turn commitment (docs/navigator.md): while an obstacle this close is in the
-# frontal sector, keep the first turn direction the steering controller chose.
-commit: {enabled: true, distance_m: 1.2, sector_deg: 90, min_turn_deg: 3}
+# frontal sector (or anywhere, while halted), keep the first turn direction
+# the steering controller chose.
+commit: {enabled: true, distance_m: 1.2, sector_deg: 90, min_turn_deg: 3, halted_speed_mps: 0.02}
 
 stuck:
   window_s: 8.0              # simulated time without progress -> stuck

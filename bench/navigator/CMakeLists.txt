@@ -5,3 +5,11 @@ if(TARGET PkgConfig::FUZZYLITE)
     LIBS fzm_navigator_core PkgConfig::FUZZYLITE benchmark::benchmark)
   target_compile_definitions(fzm-bench-navigator-step PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# fzm-bench-navigator-quality: success rate, collisions, time and path ratio
+# over seeded cluttered rooms, in-process on the simulator core.
+if(TARGET fzm_navigator_simloop)
+  fzm_executable(fzm-bench-navigator-quality NOINSTALL SOURCES quality_bench.cpp
+    LIBS fzm_navigator_simloop CLI11::CLI11)
+  target_compile_definitions(fzm-bench-navigator-quality PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -21,12 +21,12 @@ endif()
 # The navigator driving the simulator core in-process (no DDS): for the
 # navigation-quality benchmark and figures.
 if(TARGET fzm_sim_core)
-  add_library(fzm_navigator_simloop simloop/src/simloop.cpp)
+  add_library(fzm_navigator_simloop simloop/src/simloop.cpp simloop/src/clutter.cpp simloop/src/figure.cpp)
   fzm_target_defaults(fzm_navigator_simloop)
   target_include_directories(fzm_navigator_simloop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/simloop/include)
-  target_link_libraries(fzm_navigator_simloop PUBLIC fzm_navigator_core fzm_sim_core)
+  target_link_libraries(fzm_navigator_simloop PUBLIC fzm_navigator_core fzm_sim_core PRIVATE PkgConfig::CAIRO)
   fzm_executable(fzm-nav-run NOINSTALL SOURCES simloop/run_main.cpp
-    LIBS fzm_navigator_simloop CLI11::CLI11 PkgConfig::CAIRO)
+    LIBS fzm_navigator_simloop CLI11::CLI11)
   target_compile_definitions(fzm-nav-run PRIVATE
     FZM_NAVIGATOR_DEFAULT_PARAMS="${PROJECT_SOURCE_DIR}/config/navigator.yaml")
 endif()

@@ -70,8 +70,13 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
   const double gamma = p.nearest.detected ? p.nearest.angle_rad : far_angle_;
   m.delta_heading_rad = steering_.delta_heading(d, p.theta_rad, gamma);
   if (commit_.enabled) {
-    const bool blocking = p.nearest.detected && p.nearest.distance_m <= commit_.distance_m &&
-                          std::abs(p.nearest.angle_rad) <= commit_.sector_rad / 2;
+    // Blocked: an obstacle close in the frontal sector; or halted with one
+    // close anywhere, turning in place, when the nearest of two obstacles
+    // on either side alternates from step to step as the ring turns.
+    const bool close = p.nearest.detected && p.nearest.distance_m <= commit_.distance_m;
+    const bool ahead = std::abs(p.nearest.angle_rad) <= commit_.sector_rad / 2;
+    const bool halted = std::abs(p.speed_mps) < commit_.halted_speed_mps;
+    const bool blocking = close && (ahead || halted);
     if (!blocking) {
       committed_ = 0;
     } else if (std::isfinite(m.delta_heading_rad)) {

@@ -239,11 +239,12 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   r.get(root, "", "input_deadline_s", p.input_deadline_s);
   r.get(root, "", "command_valid_for_s", p.command_valid_for_s);
   if (const YAML::Node c = root["commit"]) {
-    r.allow(c, "commit", {"enabled", "distance_m", "sector_deg", "min_turn_deg"});
+    r.allow(c, "commit", {"enabled", "distance_m", "sector_deg", "min_turn_deg", "halted_speed_mps"});
     r.get(c, "commit", "enabled", p.commit.enabled);
     r.get(c, "commit", "distance_m", p.commit.distance_m);
     r.get_deg(c, "commit", "sector_deg", p.commit.sector_rad);
     r.get_deg(c, "commit", "min_turn_deg", p.commit.min_turn_rad);
+    r.get(c, "commit", "halted_speed_mps", p.commit.halted_speed_mps);
   }
   if (const YAML::Node s = root["stuck"]) {
     r.allow(s, "stuck", {"window_s", "min_progress_m"});
@@ -318,6 +319,7 @@ void validate(const NavigatorParams& p) {
   if (p.commit.sector_rad > 2 * std::numbers::pi)
     throw ParamError(f, 0, "commit.sector_deg", "must be <= 360");
   non_negative(p.commit.min_turn_rad, "commit.min_turn_deg");
+  non_negative(p.commit.halted_speed_mps, "commit.halted_speed_mps");
   positive(p.stuck.window_s, "stuck.window_s");
   positive(p.stuck.min_progress_m, "stuck.min_progress_m");
   if (p.escape.side != 1 && p.escape.side != -1)

@@ -77,6 +77,7 @@ struct CommitParams {
   double distance_m = 1.2;                 ///< an obstacle this close ...
   double sector_rad = 1.5707963267948966;  ///< ... within this frontal sector (full width) blocks
   double min_turn_rad = 0.05;              ///< a decision is a turn at least this large
+  double halted_speed_mps = 0.02;          ///< below this speed any close obstacle blocks
 };
 
 struct StuckParams {

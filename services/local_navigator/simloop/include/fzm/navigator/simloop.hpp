@@ -60,6 +60,12 @@ double clearance(const sim::WorldModel& model, sim::Vec2 p, double radius_m, con
 /// Distance from p to a body's footprint (0 inside).
 double distance_to(const sim::Body& body, sim::Vec2 p);
 
+/// Draws the run as a PNG (Fig. 9 style): static obstacles grey, moving
+/// ones orange with their scripted paths dashed, the goal's tolerance circle
+/// green, the robot's footprint every 2 s and its path (red while escaping).
+/// Throws std::runtime_error when the file cannot be written.
+void draw_figure(const std::string& file, const sim::Scenario& scenario, const RunResult& result);
+
 /// Ground-truth clearance for an observer outside the simulation (a test
 /// watching fzm/mobile/state): the scenario's static bodies as built, its
 /// moving obstacles on their scripts at simulated time t. Scripted or

@@ -1,0 +1,143 @@
+// Navigation quality, not speed: seeded cluttered rooms (random boxes and
+// cylinders, random start and goal, several densities, with and without
+// moving cylinders), each run in lockstep with the navigator driving the
+// simulator core in this process (fzm_navigator_simloop: the same step order
+// and wire types as fzm-sim, without DDS). Reports success rate, collisions,
+// time to goal and path length over the reference shortest path (grid search
+// with line-of-sight shortening). Target: >= 95 % success and zero
+// collisions at the default density (0.10) over 200 seeds.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "fzm/navigator/clutter.hpp"
+#include "fzm/navigator/simloop.hpp"
+
+namespace {
+
+using namespace fzm::navigator;
+
+struct Row {
+  std::string label;
+  double density;
+  int moving;
+  bool escape;
+  int seeds;
+};
+
+struct Stats {
+  int runs = 0, success = 0, collided_runs = 0;
+  unsigned collisions = 0;
+  double time_sum = 0.0, ratio_sum = 0.0, clearance_min = 1e9;
+  std::vector<std::uint64_t> failed;
+};
+
+Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& controllers,
+              std::uint64_t first) {
+  NavigatorParams params = base;
+  params.escape.enabled = row.escape;
+  clutter::RoomSpec spec;
+  spec.density = row.density;
+  spec.moving = row.moving;
+  Stats s;
+  for (int i = 0; i < row.seeds; ++i) {
+    const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
+    const clutter::Room room = clutter::make_room(spec, seed);
+    const simloop::RunResult r = simloop::run(room.scenario, params, controllers, {0, false});
+    const auto& t = r.robots.at(0);
+    ++s.runs;
+    s.collisions += r.collisions;
+    s.collided_runs += r.collisions > 0 ? 1 : 0;
+    s.clearance_min = std::min(s.clearance_min, t.min_clearance_m);
+    if (r.goals_met && r.collisions == 0) {
+      ++s.success;
+      s.time_sum += t.time_to_goal_s;
+      s.ratio_sum += t.path_length_m / room.shortest_m;
+    } else {
+      s.failed.push_back(seed);
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Navigation quality of fzm-navigator over seeded cluttered rooms (in-process lockstep)"};
+  std::string params_file = std::string(FZM_SOURCE_DIR) + "/config/navigator.yaml";
+  int seeds = 200;
+  int other_seeds = 50;
+  std::uint64_t first = 1;
+  app.add_option("--params", params_file, "navigator parameter file")->capture_default_str();
+  app.add_option("--seeds", seeds, "seeds for the default-density rows")->capture_default_str();
+  app.add_option("--other-seeds", other_seeds, "seeds for the other rows")->capture_default_str();
+  app.add_option("--first-seed", first, "first seed")->capture_default_str();
+  std::uint64_t figure_seed = 0;
+  std::string figure_file;
+  double figure_density = 0.10;
+  int figure_moving = 0;
+  auto* fig = app.add_option("--figure", figure_file,
+                             "draw one room's run (with --seed, --density, --moving) and exit");
+  app.add_option("--seed", figure_seed, "the room to draw")->needs(fig);
+  app.add_option("--density", figure_density, "its density")->needs(fig);
+  app.add_option("--moving", figure_moving, "its moving obstacles")->needs(fig);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  const NavigatorParams params = load_params(params_file);
+  const ControllerSet controllers = load_controllers(params);
+  if (!figure_file.empty()) {
+    clutter::RoomSpec spec;
+    spec.density = figure_density;
+    spec.moving = figure_moving;
+    const clutter::Room room = clutter::make_room(spec, figure_seed);
+    const simloop::RunResult r = simloop::run(room.scenario, params, controllers);
+    simloop::draw_figure(figure_file, room.scenario, r);
+    const auto& path = r.robots.at(0).path;
+    for (std::size_t i = path.size() > 5 ? path.size() - 5 : 0; i < path.size(); ++i) {
+      const auto& q = path[i];
+      std::printf("t %.2f (%.3f, %.3f) heading %.4f v %.3f %s dh %.4f dv %.4f d %.3f gamma %.3f theta %.3f\n",
+                  q.t_s, q.x_m, q.y_m, q.heading_rad, q.speed_mps, std::string(to_string(q.state)).c_str(),
+                  q.delta_heading_rad, q.delta_speed_mps, q.nearest_m, q.gamma_rad, q.theta_rad);
+    }
+    std::printf("seed %llu: %s, %u collision(s), shortest %.2f m, path %.2f m, %s\n",
+                static_cast<unsigned long long>(figure_seed), r.goals_met ? "arrived" : "not arrived",
+                r.collisions, room.shortest_m, r.robots.at(0).path_length_m, fzm::sim::to_string(r.end));
+    return 0;
+  }
+  const std::vector<Row> rows{
+      {"low (0.05), static", 0.05, 0, false, other_seeds},
+      {"**default (0.10), static**", 0.10, 0, false, seeds},
+      {"default (0.10), 2 moving", 0.10, 2, false, seeds},
+      {"default (0.10), static, escape on", 0.10, 0, true, other_seeds},
+      {"high (0.15), static", 0.15, 0, false, other_seeds},
+      {"high (0.15), 2 moving", 0.15, 2, false, other_seeds},
+  };
+  std::printf(
+      "| density, obstacles | seeds | success | collisions (runs) | mean time to goal | "
+      "path / shortest | min clearance |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  bool target = true;
+  std::vector<std::pair<std::string, std::vector<std::uint64_t>>> failures;
+  for (const Row& row : rows) {
+    const Stats s = run_row(row, params, controllers, first);
+    const double rate = 100.0 * s.success / std::max(1, s.runs);
+    std::printf("| %s | %d | %.1f %% | %u (%d) | %.1f s | %.2f | %.3f m |\n", row.label.c_str(), s.runs, rate,
+                s.collisions, s.collided_runs, s.success ? s.time_sum / s.success : 0.0,
+                s.success ? s.ratio_sum / s.success : 0.0, s.clearance_min);
+    std::fflush(stdout);
+    if (row.density == 0.10 && row.moving == 0 && !row.escape) target = rate >= 95.0 && s.collisions == 0;
+    failures.emplace_back(row.label, s.failed);
+  }
+  std::printf("\ntarget (default density, static: >= 95 %% success, 0 collisions): %s\n",
+              target ? "met" : "NOT met");
+  for (const auto& [label, seeds_failed] : failures) {
+    if (seeds_failed.empty()) continue;
+    std::printf("failed seeds, %s:", label.c_str());
+    for (auto s : seeds_failed) std::printf(" %llu", static_cast<unsigned long long>(s));
+    std::printf("\n");
+  }
+  return target ? 0 : 3;
+}
