@@ -22,3 +22,7 @@ fzm_library(fzm_planner_node INSTALL
   SOURCES src/dds/convert.cpp src/dds/node.cpp src/dds/service.cpp
   PUBLIC_LIBS fzm_planner_core fzm_app)
 fzm_executable(fzm-planner SOURCES main.cpp LIBS fzm_planner_node)
+
+# fzm-mission-watch: prints a run's plan and progress, draws its Fig. 10-like figure (Cairo).
+fzm_executable(fzm-mission-watch SOURCES src/figure/watch.cpp src/figure/figure.cpp
+  LIBS fzm_planner_cli fzm_app PkgConfig::CAIRO)
