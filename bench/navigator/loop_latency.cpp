@@ -1,0 +1,157 @@
+// The control loop over DDS: this process plays fzm-sim's side (it writes a
+// robot's MobileState and RangeScan for step k, as fzm-sim does, on the same
+// topics with the same QoS) and times until fzm-navigator's DriveCommand for
+// step k arrives. Beside it, in the same run (before and after), the
+// foundation's raw ping-pong round trip (fzm_latency, pong side in its own
+// process). Targets: loop median <= 1.5x and p99 <= 2x the raw round trip.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <numbers>
+
+#include "fzm/dds/participant.hpp"
+#include "fzm/testing/harness.hpp"
+#include "latency.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace msg = fzm::msg;
+namespace topics = fzm::dds::topics;
+
+class LoopSide {
+ public:
+  explicit LoopSide(fzm::dds::Participant& p)
+      : goal_(p, topics::kLocalGoal),
+        state_(p, topics::kMobileState),
+        scan_(p, topics::kRangeScan),
+        cmd_(p, topics::kDriveCommand, [this](const msg::DriveCommand& c, const fzm::dds::SampleMeta&) {
+          std::lock_guard lock(m_);
+          last_ = c.step();
+          cv_.notify_all();
+        }) {}
+
+  bool ready(std::chrono::milliseconds t) {
+    return state_.wait_for_matched(1, t) && scan_.wait_for_matched(1, t) && goal_.wait_for_matched(1, t) &&
+           cmd_.wait_for_matched(1, t);
+  }
+
+  void send_goal() {
+    msg::LocalGoal g;
+    g.robot_id("r1");
+    g.goal_id(1);
+    g.position().x_m(100.0);
+    g.position().y_m(3.0);
+    g.tolerance_m(0.3);
+    g.max_speed_mps(0.5);
+    g.stop_at_goal(true);
+    g.active(true);
+    goal_.write(g);
+  }
+
+  // One step: state + scan out, command back. Round trip in us, or a
+  // negative value on timeout.
+  double round_trip(std::uint64_t k) {
+    msg::MobileState s;
+    s.robot_id("r1");
+    s.step(k);
+    s.stamp_ns(static_cast<std::int64_t>(k) * 50'000'000);
+    s.pose().x_m(1.0);
+    s.pose().y_m(1.0);
+    s.speed_mps(0.2);
+    msg::RangeScan r;
+    r.robot_id("r1");
+    r.step(k);
+    r.stamp_ns(s.stamp_ns());
+    r.angle_min_rad(static_cast<float>(-std::numbers::pi));
+    r.angle_increment_rad(static_cast<float>(std::numbers::pi / 8));
+    r.range_min_m(0.02f);
+    r.range_max_m(5.0f);
+    std::vector<float> ranges(16, std::numeric_limits<float>::infinity());
+    ranges[(k * 7) % 16] = 1.0f;  // an obstacle somewhere: the controllers do real work
+    r.ranges_m(std::move(ranges));
+    const auto t0 = std::chrono::steady_clock::now();
+    state_.write(s);
+    scan_.write(r);
+    std::unique_lock lock(m_);
+    if (!cv_.wait_for(lock, 1s, [&] { return last_ == k; })) return -1.0;
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+ private:
+  fzm::dds::Writer<msg::LocalGoal> goal_;
+  fzm::dds::Writer<msg::MobileState> state_;
+  fzm::dds::Writer<msg::RangeScan> scan_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::uint64_t last_ = std::numeric_limits<std::uint64_t>::max();
+  fzm::dds::Reader<msg::DriveCommand> cmd_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Control-loop latency (state + scan -> fzm-navigator -> command) beside the raw DDS round trip"};
+  std::size_t count = 4000, warmup = 300;
+  app.add_option("--count", count, "measured round trips of each kind")->capture_default_str();
+  app.add_option("--warmup", warmup, "round trips of each kind before measuring")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    fzm::testing::DomainLease domain;
+    fzm::testing::ProcessGroup procs(domain.id());
+    fzm::dds::Participant participant({.domain_id = domain.id(), .name = "fzm-bench-navigator-loop"});
+    procs.start("navigator", fzm::testing::command_for("fzm-navigator", {"--log-level", "warn"}));
+    procs.start("pong",
+                fzm::testing::command_for("fzm-bench-latency", {"--role", "pong", "--log-level", "warn"}));
+    LoopSide loop(participant);
+    if (!loop.ready(30s)) throw std::runtime_error("fzm-navigator did not match");
+    loop.send_goal();
+    std::uint64_t k = 0;
+    for (std::size_t i = 0; i < warmup; ++i) loop.round_trip(k++);
+    fzm::bench::run_ping(participant, 64, warmup, 1);  // matches and warms the pong side
+    // Raw, loop, raw: the two raw runs bracket the loop run, so a change of
+    // load on this shared machine shows as a difference between them.
+    const auto raw_before = fzm::bench::run_ping(participant, 64, 0, count);
+    std::vector<double> loop_us;
+    std::size_t loop_lost = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double us = loop.round_trip(k++);
+      if (us < 0) {
+        ++loop_lost;
+      } else {
+        loop_us.push_back(us);
+      }
+    }
+    const auto raw_after = fzm::bench::run_ping(participant, 64, 0, count);
+    const auto looped = fzm::bench::summarize(loop_us, loop_lost);
+    std::printf("| round trip (%zu samples) | median us | p90 us | p99 us | max us | lost |\n", count);
+    std::printf("|---|---:|---:|---:|---:|---:|\n");
+    for (const auto* raw : {&raw_before, &raw_after}) {
+      std::printf("| raw DDS ping-pong, 64 B (fzm_latency), %s | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+                  raw == &raw_before ? "before" : "after", raw->median_us, raw->p90_us, raw->p99_us,
+                  raw->max_us, raw->timeouts);
+    }
+    std::printf(
+        "| control loop: state + scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+        looped.median_us, looped.p90_us, looped.p99_us, looped.max_us, looped.timeouts);
+    const double raw_median = (raw_before.median_us + raw_after.median_us) / 2;
+    const double raw_p99 = (raw_before.p99_us + raw_after.p99_us) / 2;
+    const double rm = looped.median_us / raw_median, rp = looped.p99_us / raw_p99;
+    std::printf(
+        "\nratio loop / mean of the raw runs: median %.2fx (target <= 1.5x: %s), p99 %.2fx (target <= 2x: "
+        "%s)\n",
+        rm, rm <= 1.5 ? "met" : "NOT met", rp, rp <= 2.0 ? "met" : "NOT met");
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fzm-bench-navigator-loop: %s\n", e.what());
+    return 1;
+  }
+}
