@@ -21,7 +21,7 @@ struct Box {
 
 struct Scene {
   std::string title;
-  std::vector<std::vector<Vec2>> sectors;      ///< outlines, world frame
+  std::vector<std::vector<Vec2>> sectors;  ///< outlines, world frame
   std::vector<std::pair<std::string, Vec2>> labels;
   std::vector<Box> bodies;
   std::map<std::string, std::vector<std::vector<Vec2>>> routes;  ///< robot -> one polyline per plan revision

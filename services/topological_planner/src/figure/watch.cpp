@@ -67,10 +67,17 @@ class Watch : public app::Service {
         p, dds::topics::kMissionStatus, [this](const msg::MissionStatus& s, const dds::SampleMeta&) {
           std::lock_guard lock(mutex_);
           auto& f = follower(s.robot_id().to_string());
-          const MissionStatusReport r{s.robot_id().to_string(), s.request_id(), state_of(s.state()),
-                                      s.current_step(),         s.step_count(), s.progress(),
-                                      s.replans(),              s.current_sector(), s.reason()};
-          for (const auto& l : f.on_status(r)) std::cout << s.robot_id().to_string() << ": " << l << std::endl;
+          const MissionStatusReport r{s.robot_id().to_string(),
+                                      s.request_id(),
+                                      state_of(s.state()),
+                                      s.current_step(),
+                                      s.step_count(),
+                                      s.progress(),
+                                      s.replans(),
+                                      s.current_sector(),
+                                      s.reason()};
+          for (const auto& l : f.on_status(r))
+            std::cout << s.robot_id().to_string() << ": " << l << std::endl;
         });
     clock_ = std::make_unique<dds::Reader<msg::Clock>>(
         p, dds::topics::kClock, [this, &context](const msg::Clock& c, const dds::SampleMeta&) {
@@ -101,7 +108,8 @@ class Watch : public app::Service {
 
   void print_plan(const msg::Plan& m) {
     PlanSummary s{m.request_id(), m.revision(), {}, m.total_cost_m(), {}};
-    for (const auto& step : m.steps()) s.steps.push_back(std::string(verb(step.action())) + " " + step.object_id());
+    for (const auto& step : m.steps())
+      s.steps.push_back(std::string(verb(step.action())) + " " + step.object_id());
     s.blocked.assign(m.blocked_gateways().begin(), m.blocked_gateways().end());
     for (const auto& l : follower(m.robot_id().to_string()).on_plan(m.robot_id().to_string(), s))
       std::cout << m.robot_id().to_string() << ": " << l << std::endl;
@@ -195,6 +203,6 @@ class Watch : public app::Service {
 
 int main(int argc, char** argv) {
   fzm::planner::Watch watch;
-  return fzm::app::run_service(argc, argv,
-                               {"fzm-mission-watch", "Follow a mission on the topics and draw its figure"}, watch);
+  return fzm::app::run_service(
+      argc, argv, {"fzm-mission-watch", "Follow a mission on the topics and draw its figure"}, watch);
 }
