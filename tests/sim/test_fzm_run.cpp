@@ -79,6 +79,26 @@ INSTANTIATE_TEST_SUITE_P(Shipped, EveryScenario, ::testing::ValuesIn(scenario_fi
   return n;
 });
 
+// Real-time mode paces steps by the wall clock: the run cannot be faster
+// than simulated time (a lower bound only, so a loaded machine still passes).
+TEST(FzmRun, RealtimeModeIsPacedByTheWallClock) {
+  RunOptions o;
+  o.scenario = (kScenarios / "robuter/local_a.yaml").string();
+  o.json = true;
+  o.realtime = true;
+  o.controllers = {controller()};
+  o.step_limit = 40;
+  o.timeout_s = 120;
+  std::ostringstream out, err;
+  const int code = run_scenario(o, out, err);
+  EXPECT_TRUE(code == 0 || code == 3) << code << ": " << err.str();
+  const auto summary = summary_from_json(out.str());
+  EXPECT_EQ(summary.mode, "realtime");
+  EXPECT_EQ(summary.steps, 40u);
+  EXPECT_GT(summary.sim_time_s, 0.0);
+  EXPECT_GE(summary.wall_time_s, 0.9 * summary.sim_time_s);
+}
+
 TEST(FzmRun, TheFzmBinaryPrintsJson) {
   const auto out_file = fs::temp_directory_path() / ("fzm-run-" + std::to_string(::getpid()) + ".out");
   process::Spec spec;
