@@ -3,8 +3,9 @@
 #
 # Every sector has its own frame; everything inside a sector (outline,
 # obstacles, gateway poses, places) is given in that frame. `frame` is the
-# frame's pose in the simulator's global frame, for plots only: the planner
-# never uses it. C1's frame is turned +90 deg (x runs north along the
+# frame's pose in the simulator's global frame: the planner uses only the
+# start sector's, as the robot's initial localisation, and places every other
+# sector by chaining gateway poses (docs/planner.md, "Frames"). C1's frame is turned +90 deg (x runs north along the
 # corridor, y points west), so global (gx, gy) is C1 (gy, 8 - gx).
 # A gateway side's heading points into its sector; the two sides of one
 # gateway are the same physical place, which is how frames are chained.
