@@ -73,6 +73,20 @@ void MobileRunBuilder::add(const msg::CollisionEvent& event) {
   collisions_.push_back({event.position().x_m(), event.position().y_m()});
 }
 
+void MobileRunBuilder::add(const msg::TopologicalMap& map) {
+  if (map_ && map.revision() < map_->revision()) return;
+  map_ = map;
+}
+
+void MobileRunBuilder::add(const msg::Plan& plan) {
+  plans_[plan.robot_id().to_string()][plan.revision()] = plan;
+}
+
+Point MobileRunBuilder::to_world(const msg::Pose2D& frame, Point local) {
+  const double c = std::cos(frame.theta_rad()), s = std::sin(frame.theta_rad());
+  return {frame.x_m() + c * local.x - s * local.y, frame.y_m() + s * local.x + c * local.y};
+}
+
 std::size_t MobileRunBuilder::states() const {
   std::size_t n = 0;
   for (const auto& [id, r] : robots_) n += r.samples.size();
@@ -104,6 +118,31 @@ MobileScene MobileRunBuilder::scene(const std::string& title, const std::string&
     s.robots.push_back(std::move(p));
   }
   s.collisions = collisions_;
+  std::map<std::string, msg::Pose2D> frames;
+  if (map_) {
+    for (const auto& sector : map_->sectors()) {
+      frames[sector.id()] = sector.frame();
+      Sector out;
+      out.id = sector.id();
+      for (const auto& p : sector.outline())
+        out.outline.push_back(to_world(sector.frame(), {p.x_m(), p.y_m()}));
+      s.sectors.push_back(std::move(out));
+    }
+  }
+  for (const auto& [robot, revisions] : plans_) {
+    for (const auto& [revision, plan] : revisions) {
+      Route route;
+      route.robot_id = robot;
+      route.revision = revision;
+      route.current = revision == revisions.rbegin()->first;
+      for (const auto& step : plan.steps()) {
+        const auto f = frames.find(step.sector());
+        if (f == frames.end()) continue;
+        route.targets.push_back(to_world(f->second, {step.target().x_m(), step.target().y_m()}));
+      }
+      s.routes.push_back(std::move(route));
+    }
+  }
   return s;
 }
 

@@ -1,6 +1,9 @@
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <memory>
 
@@ -104,6 +107,12 @@ Viewport Viewport::fit(const Bounds& r, int width_px, int height_px, double marg
 
 Bounds scene_bounds(const MobileScene& scene) {
   Bounds b;
+  for (const Sector& sector : scene.sectors) {
+    for (const Point& p : sector.outline) b.add(p);
+  }
+  for (const Route& route : scene.routes) {
+    for (const Point& p : route.targets) b.add(p);
+  }
   for (const Body& body : scene.bodies) b.add_shape(body.shape);
   for (const Gateway& g : scene.gateways) b.add(g.centre, g.width_m / 2);
   for (const MovingTrace& t : scene.moving) {
@@ -151,16 +160,11 @@ std::vector<std::size_t> footprint_indices(const std::vector<PathSample>& sample
   return out;
 }
 
-void write_png(const MobileScene& scene, const std::filesystem::path& file, const MobileOptions& options) {
-  if (options.width_px < 100 || options.height_px < 100)
-    throw FigureError("figure: at least 100 x 100 pixels");
-  const Viewport v = viewport(scene, options);
-  const int w = options.width_px, h = options.height_px;
+namespace {
 
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h), cairo_surface_destroy);
-  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> ctx(cairo_create(surface.get()), cairo_destroy);
-  cairo_t* cr = ctx.get();
+// The whole figure onto `cr` (any surface of options.width_px × height_px).
+void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, const Viewport& v) {
+  const int w = options.width_px, h = options.height_px;
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -173,6 +177,29 @@ void write_png(const MobileScene& scene, const std::filesystem::path& file, cons
     }
   }
 
+  // Sectors of the topological map: pale fills with their ids, under the bodies.
+  for (const Sector& sector : scene.sectors) {
+    if (sector.outline.size() < 3) continue;
+    Shape outline;
+    outline.polygon = sector.outline;
+    shape_path(cr, v, outline);
+    set(cr, {0.90, 0.93, 1.0});
+    cairo_fill_preserve(cr);
+    set(cr, {0.62, 0.68, 0.88});
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+  }
+  for (const Sector& sector : scene.sectors) {
+    if (sector.outline.empty()) continue;
+    Point c;
+    for (const Point& p : sector.outline) {
+      c.x += p.x / static_cast<double>(sector.outline.size());
+      c.y += p.y / static_cast<double>(sector.outline.size());
+    }
+    const Point at = v.to_pixel(c);
+    set(cr, {0.45, 0.5, 0.72});
+    text(cr, at.x - 8, at.y + 4, sector.id, 12, true);
+  }
   // Static bodies: walls dark, obstacles grey, closed door leaves red.
   for (const Body& b : scene.bodies) {
     shape_path(cr, v, b.shape);
@@ -244,6 +271,32 @@ void write_png(const MobileScene& scene, const std::filesystem::path& file, cons
     }
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
+  }
+  // Plans: each revision's step targets joined by a dashed purple line
+  // (superseded revisions faded), a dot at every target.
+  for (const Route& route : scene.routes) {
+    if (route.targets.empty()) continue;
+    const double alpha = route.current ? 0.9 : 0.35;
+    set(cr, {0.45, 0.15, 0.7}, alpha);
+    const double dash[] = {7.0, 4.0};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_line_width(cr, 1.8);
+    for (std::size_t i = 0; i < route.targets.size(); ++i) {
+      const Point p = v.to_pixel(route.targets[i]);
+      if (i == 0) {
+        cairo_move_to(cr, p.x, p.y);
+      } else {
+        cairo_line_to(cr, p.x, p.y);
+      }
+    }
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    for (const Point& t : route.targets) {
+      const Point p = v.to_pixel(t);
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, p.x, p.y, 3.0, 0, 2 * kPi);
+      cairo_fill(cr);
+    }
   }
   // Robots: footprints at intervals, the path coloured by speed, start and goal.
   for (const RobotPath& r : scene.robots) {
@@ -324,18 +377,76 @@ void write_png(const MobileScene& scene, const std::filesystem::path& file, cons
   text(cr, 28 + metre, h - 6, "1 m", 10);
   text(cr, 70 + metre, h - 6,
        "path coloured by speed; footprint at " + std::to_string(options.footprints) +
-           " instants; start green, goal red cross; moving obstacles orange",
+           " instants; start green, goal red cross; moving obstacles orange" +
+           (scene.routes.empty() ? "" : "; plan dashed purple"),
        10);
+}
 
-  cairo_surface_flush(surface.get());
+void check_size(const MobileOptions& options) {
+  if (options.width_px < 100 || options.height_px < 100)
+    throw FigureError("figure: at least 100 x 100 pixels");
+}
+
+void make_parent(const std::filesystem::path& file) {
   if (file.has_parent_path()) {
     std::error_code ec;
     std::filesystem::create_directories(file.parent_path(), ec);
   }
-  const cairo_status_t st = cairo_surface_write_to_png(surface.get(), file.c_str());
+}
+
+void check_status(cairo_status_t st, const std::filesystem::path& file) {
   if (st != CAIRO_STATUS_SUCCESS) {
     throw FigureError("figure: cannot write " + file.string() + ": " + cairo_status_to_string(st));
   }
+}
+
+}  // namespace
+
+void write_png(const MobileScene& scene, const std::filesystem::path& file, const MobileOptions& options) {
+  check_size(options);
+  const Viewport v = viewport(scene, options);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, options.width_px, options.height_px),
+      cairo_surface_destroy);
+  {
+    std::unique_ptr<cairo_t, decltype(&cairo_destroy)> ctx(cairo_create(surface.get()), cairo_destroy);
+    draw(ctx.get(), scene, options, v);
+  }
+  cairo_surface_flush(surface.get());
+  make_parent(file);
+  check_status(cairo_surface_write_to_png(surface.get(), file.c_str()), file);
+}
+
+FileFormat format_of(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".png") return FileFormat::kPng;
+  if (ext == ".svg") return FileFormat::kSvg;
+  if (ext == ".pdf") return FileFormat::kPdf;
+  throw FigureError("figure: " + file.string() + ": the name must end in .png, .svg or .pdf");
+}
+
+void write_figure(const MobileScene& scene, const std::filesystem::path& file, const MobileOptions& options) {
+  const FileFormat format = format_of(file);
+  if (format == FileFormat::kPng) {
+    write_png(scene, file, options);
+    return;
+  }
+  check_size(options);
+  const Viewport v = viewport(scene, options);
+  make_parent(file);
+  const double w = options.width_px, h = options.height_px;
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      format == FileFormat::kSvg ? cairo_svg_surface_create(file.c_str(), w, h)
+                                 : cairo_pdf_surface_create(file.c_str(), w, h),
+      cairo_surface_destroy);
+  check_status(cairo_surface_status(surface.get()), file);
+  {
+    std::unique_ptr<cairo_t, decltype(&cairo_destroy)> ctx(cairo_create(surface.get()), cairo_destroy);
+    draw(ctx.get(), scene, options, v);
+  }
+  cairo_surface_finish(surface.get());
+  check_status(cairo_surface_status(surface.get()), file);
 }
 
 }  // namespace fzm::figures

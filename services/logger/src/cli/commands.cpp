@@ -7,9 +7,11 @@
 #include "fzm/app/service.hpp"
 #include "fzm/logger/cli.hpp"
 #include "fzm/logger/live.hpp"
+#include "fzm/logger/plot.hpp"
 #include "fzm/logger/readback.hpp"
 #include "fzm/logger/replay.hpp"
 #include "fzm/logger/service.hpp"
+#include "fzm/sim/loader.hpp"
 
 namespace fzm::logger {
 
@@ -46,6 +48,12 @@ int guarded(F&& work) {
     return 2;
   } catch (const StoreError& e) {
     std::cerr << "fzm: " << e.what() << "\n";
+    return 2;
+  } catch (const PlotError& e) {
+    std::cerr << "fzm plot: " << e.what() << "\n";
+    return 2;
+  } catch (const sim::LoadError& e) {
+    std::cerr << "fzm plot: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "fzm: " << e.what() << "\n";
@@ -184,6 +192,43 @@ void add_logger_commands(CLI::App& root, cli::Context& context) {
             write_topics(discover_topics(p, s, ms), std::cout);
             return 0;
           });
+    });
+  }
+  // ---- fzm plot FILE -o OUT
+  {
+    auto* cmd = root.add_subcommand("plot", "Draw a recorded run: world, paths by speed, arm poses, plan");
+    auto options = std::make_shared<PlotOptions>();
+    auto file = std::make_shared<std::string>();
+    auto output = std::make_shared<std::string>();
+    auto scenario = std::make_shared<std::string>();
+    cmd->add_option("FILE", *file, "recording (.db)")->required();
+    cmd->add_option("-o,--output", *output, "figure to write: .png, .svg or .pdf (arm figures: .png)")
+        ->required();
+    cmd->add_option("--robot", options->robot, "draw only this robot or arm");
+    cmd->add_option("--from", options->from_s, "start of the window, simulated seconds");
+    cmd->add_option("--to", options->to_s, "end of the window, simulated seconds");
+    cmd->add_option("--width", options->width_px, "width in pixels")->capture_default_str();
+    cmd->add_option("--height", options->height_px, "height in pixels (0: 4/5 of the width)")
+        ->capture_default_str();
+    cmd->add_option("--title", options->title,
+                    "title (default: the scenario's name, else the recording's label, else its file name)");
+    cmd->add_option("--scenario", *scenario,
+                    "the run's scenario: robot radii and arm geometry, which are not on the topics");
+    cmd->callback([&context, options, file, output, scenario] {
+      context.exit_code = guarded([&] {
+        PlotOptions o = *options;
+        o.output = *output;
+        if (!scenario->empty()) {
+          const sim::Scenario sc = sim::load_scenario_file(*scenario);
+          if (o.title.empty()) o.title = sc.name;
+          for (const auto& r : sc.world.robots) o.robot_radius_m[r.id] = r.radius_m;
+          for (const auto& a : sc.world.arms)
+            o.arm_geometry[a.id] = {{a.base.x, a.base.y}, a.base.theta, a.links_m, a.link_radius_m};
+        }
+        LogFile f(*file);
+        for (const auto& written : plot(f, o, std::cerr)) std::cout << "figure: " << written.string() << "\n";
+        return 0;
+      });
     });
   }
   // ---- fzm replay FILE

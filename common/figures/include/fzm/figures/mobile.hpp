@@ -3,8 +3,9 @@
 /// Figures of mobile-robot runs like the chapter's Fig. 9, in world
 /// coordinates: walls and static obstacles, gateways (open: green gap,
 /// closed: red leaf), moving obstacles as traces, each robot's path coloured
-/// by speed with start and goal markers and its footprint at intervals.
-/// Plain data in, a PNG out (Cairo); no DDS. Build the scene by hand, from a
+/// by speed with start and goal markers and its footprint at intervals; and,
+/// when the run had a plan (Fig. 10), the topological map's sectors and the
+/// planned routes. Plain data in, a PNG (or SVG, PDF) out (Cairo); no DDS. Build the scene by hand, from a
 /// recording, or from fzm::msg samples (fzm/figures/from_msg.hpp).
 ///
 ///   fzm::figures::MobileScene scene;
@@ -77,9 +78,25 @@ struct RobotPath {
   double goal_tolerance_m = 0.0;
 };
 
+/// A sector of the topological map (room, corridor, junction), world frame.
+struct Sector {
+  std::string id;
+  std::vector<Point> outline;  ///< in order
+};
+
+/// One plan revision of a robot: its steps' targets, in order, world frame.
+struct Route {
+  std::string robot_id;
+  std::uint32_t revision = 0;
+  std::vector<Point> targets;
+  bool current = true;  ///< false: superseded by a later revision (drawn faded)
+};
+
 struct MobileScene {
   std::string title;
-  std::string caption;  ///< one line under the title (result, clearance, ...)
+  std::string caption;          ///< one line under the title (result, clearance, ...)
+  std::vector<Sector> sectors;  ///< drawn under everything else
+  std::vector<Route> routes;
   std::vector<Body> bodies;
   std::vector<Gateway> gateways;
   std::vector<MovingTrace> moving;
@@ -116,8 +133,8 @@ struct Viewport {
                       double header_px = 56.0);
 };
 
-/// The region a scene shows (options.region, else every body, trace, path
-/// and goal) and its viewport.
+/// The region a scene shows (options.region, else every sector, body, trace,
+/// path, route and goal) and its viewport.
 Bounds scene_bounds(const MobileScene& scene);
 Viewport viewport(const MobileScene& scene, const MobileOptions& options = {});
 
@@ -142,5 +159,14 @@ class FigureError : public std::runtime_error {
 /// be written).
 void write_png(const MobileScene& scene, const std::filesystem::path& file,
                const MobileOptions& options = {});
+
+enum class FileFormat { kPng, kSvg, kPdf };
+/// By extension (case-insensitive): .png, .svg, .pdf; throws FigureError
+/// naming the file for anything else.
+FileFormat format_of(const std::filesystem::path& file);
+/// As write_png, in the format `file`'s extension names (SVG and PDF are
+/// vector: the same drawing, `width_px` × `height_px` points).
+void write_figure(const MobileScene& scene, const std::filesystem::path& file,
+                  const MobileOptions& options = {});
 
 }  // namespace fzm::figures
