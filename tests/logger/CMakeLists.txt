@@ -35,3 +35,10 @@ if(FZM_NODE AND FZM_NPM)
 else()
   message(WARNING "node/npm not found: the MCAP read-back test is not built")
 endif()
+
+# `fzm plot`: record-to-figure extraction and drawing from a store-written
+# recording (unit, no DDS).
+fzm_gtest(fzm_logger_plot_test
+  SOURCES plot_test.cpp
+  LIBS fzm_logger_plot PkgConfig::CAIRO
+  LABELS unit)
