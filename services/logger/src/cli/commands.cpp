@@ -247,6 +247,12 @@ void add_logger_commands(CLI::App& root, cli::Context& context) {
     cmd->add_option("--start-delay", options->start_delay_s, "seconds for discovery before the first sample")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    cmd->add_option("--wait-for-readers", options->wait_for_readers,
+                    "first wait until every replayed topic has this many matched readers")
+        ->capture_default_str();
+    cmd->add_option("--match-timeout", options->match_timeout_s, "seconds to wait for those readers")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     cmd->callback([&context, common, options, file] {
       context.exit_code =
           with_participant(*common, "fzm-replay", [&](dds::Participant& p, app::ShutdownSignal& s) {

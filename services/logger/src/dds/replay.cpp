@@ -33,6 +33,23 @@ ReplayStats replay(dds::Participant& participant, app::ShutdownSignal& shutdown,
     writers.emplace(t.id, std::make_unique<RawWriter>(participant, t.info, qos));
   }
   if (writers.empty()) throw std::invalid_argument(log.path() + ": no recorded topic selected for replay");
+  if (options.wait_for_readers > 0) {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                               std::chrono::duration<double>(options.match_timeout_s));
+    for (const auto& [id, w] : writers) {
+      while (w->matched() < options.wait_for_readers && std::chrono::steady_clock::now() < deadline) {
+        if (shutdown.wait_for(std::chrono::milliseconds(20))) return stats;
+      }
+      if (w->matched() < options.wait_for_readers) {
+        const StoredTopic* t = nullptr;
+        for (const auto& topic : log.topics()) t = topic.id == id ? &topic : t;
+        throw std::runtime_error(fmt::format("{}: {} of {} readers matched within {} s (--wait-for-readers)",
+                                             t ? t->info.name : std::string("a topic"), w->matched(),
+                                             options.wait_for_readers, options.match_timeout_s));
+      }
+    }
+  }
   shutdown.wait_for(std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(options.start_delay_s)));
 

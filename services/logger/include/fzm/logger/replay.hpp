@@ -17,7 +17,12 @@ struct ReplayOptions {
   std::vector<std::string> include;
   std::vector<std::string> exclude;
   double start_delay_s = 1.0;  // for discovery, before the first sample
-  double ack_timeout_s = 5.0;  // at the end, for reliable readers to catch up
+  // Before the first sample (and before start_delay_s), wait until every
+  // replayed topic has at least this many matched readers: the service the
+  // replay drives is listening, so no volatile step is sent into the void.
+  std::size_t wait_for_readers = 0;
+  double match_timeout_s = 20.0;  // ... for at most this long, else an error
+  double ack_timeout_s = 5.0;     // at the end, for reliable readers to catch up
 };
 
 struct ReplayStats {
@@ -26,7 +31,8 @@ struct ReplayStats {
   std::vector<std::string> skipped_topics;  // types this build does not know
 };
 
-// Throws std::invalid_argument when the filter selects no recorded topic.
+// Throws std::invalid_argument when the filter selects no recorded topic,
+// std::runtime_error when the readers asked for did not match in time.
 ReplayStats replay(dds::Participant& participant, app::ShutdownSignal& shutdown, LogFile& log,
                    const ReplayOptions& options);
 

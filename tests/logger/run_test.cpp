@@ -1,0 +1,214 @@
+// The logger with real services: a lockstep simulator run (fzm-sim +
+// fzm-navigator, started by `fzm run --record`) drawn by `fzm plot`, and the
+// same kind of recording replayed into a fresh fzm-navigator, which answers
+// every replayed step as it did in the recorded run.
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <gtest/gtest.h>
+
+#include "../figures/png.hpp"
+#include "fzm/dds/participant.hpp"
+#include "fzm/dds/topics.hpp"
+#include "fzm/logger/plot.hpp"
+#include "fzm/logger/store.hpp"
+#include "fzm/msg/mobile.h"
+#include "fzm/sim/summary.hpp"
+#include "fzm/testing/harness.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace fzm::logger;
+namespace fs = std::filesystem;
+namespace msg = fzm::msg;
+using fzm::figures::testing::Png;
+using fzm::testing::command_for;
+
+const fs::path kScenario = fs::path(FZM_SOURCE_DIR) / "scenarios" / "robuter" / "local_a.yaml";
+
+fs::path scratch(const std::string& name) {
+  auto dir = fs::temp_directory_path() / ("fzm-logger-run-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// `fzm run local_a.yaml --record DB` on `domain` for `steps` steps; returns
+// the summary (fzm-sim's ground truth).
+fzm::sim::Summary record_run(int domain, const fs::path& db, std::uint64_t steps) {
+  fzm::testing::ProcessGroup procs(domain);
+  auto& run = procs.start("run",
+                          command_for("fzm", {"run", kScenario.string(), "--record", db.string(),
+                                              "--step-limit", std::to_string(steps), "--json", "--domain",
+                                              std::to_string(domain), "--timeout", "120"}),
+                          {}, fzm::process::Output::kPipe);
+  std::vector<std::string> lines;
+  fzm::testing::wait_for_line(run, "never printed", 150s, &lines);
+  const auto status = run.wait_for(30s);
+  EXPECT_TRUE(status.has_value());
+  EXPECT_EQ(status ? status->code : -1, 3) << (status ? status->describe() : "still running");  // step limit
+  for (const auto& l : lines) {
+    if (!l.empty() && l.front() == '{') return fzm::sim::summary_from_json(l);
+  }
+  ADD_FAILURE() << "fzm run printed no summary";
+  return {};
+}
+
+template <class T>
+bool decode(const StoredSample& s, T& out) {
+  eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(const_cast<std::uint8_t*>(s.data)), s.size);
+  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  try {
+    cdr.read_encapsulation();
+    out.deserialize(cdr);
+    return true;
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  }
+}
+
+// The first sample per step of a recorded topic (robot r1).
+template <class T>
+std::map<std::uint64_t, T> by_step(const fs::path& db, const std::string& topic) {
+  LogFile log(db.string());
+  std::map<std::uint64_t, T> out;
+  const auto* t = log.find_topic(topic);
+  if (t == nullptr) return out;
+  log.for_each_sample({t->id}, [&](const StoredSample& s) {
+    T v;
+    if (decode(s, v) && v.robot_id().to_string() == "r1") out.emplace(v.step(), v);
+    return true;
+  });
+  return out;
+}
+
+TEST(LoggerPlot, DrawsARecordedNavigatorRunWhereTheSimulatorSaysTheRobotWent) {
+  fzm::testing::DomainLease domain;
+  const auto dir = scratch("plot");
+  const auto db = dir / "run.db";
+  const auto summary = record_run(domain.id(), db, 200);
+  ASSERT_EQ(summary.robots.size(), 1U);
+  const auto png_file = dir / "run.png";
+  {
+    fzm::testing::ProcessGroup procs(domain.id());
+    auto& plot =
+        procs.start("plot", command_for("fzm", {"plot", db.string(), "-o", png_file.string(), "--width",
+                                                "800", "--scenario", kScenario.string()}));
+    const auto status = plot.wait_for(60s);
+    ASSERT_TRUE(status.has_value());
+    ASSERT_TRUE(status->success()) << status->describe();
+  }
+  const Png png(png_file);
+  ASSERT_EQ(png.width(), 800);
+  ASSERT_EQ(png.height(), 640);
+
+  // Where things land: the same extraction and viewport the command used.
+  LogFile log(db.string());
+  PlotOptions o;
+  o.robot_radius_m["r1"] = 0.35;
+  const RecordedRun run = extract(log, o);
+  ASSERT_EQ(run.mobile.robots.size(), 1U);
+  const auto& path = run.mobile.robots[0].samples;
+  ASSERT_GE(path.size(), 200U);
+  // The path drawn is the path the simulator drove: it ends at its final
+  // pose (the summary prints 9 decimals).
+  EXPECT_NEAR(path.back().position.x, summary.robots[0].final_pose.x, 1e-6);
+  EXPECT_NEAR(path.back().position.y, summary.robots[0].final_pose.y, 1e-6);
+  EXPECT_NEAR(path.front().position.x, 1.5, 1e-9);  // the scenario's start
+  fzm::figures::MobileOptions mo;
+  mo.width_px = 800;
+  mo.height_px = 640;
+  const auto view = fzm::figures::viewport(run.mobile, mo);
+  std::map<std::string, fzm::figures::Point> centre;
+  for (const auto& b : run.mobile.bodies) centre[b.id] = b.shape.centre;
+  ASSERT_TRUE(centre.count("wall/south") && centre.count("obstacle/box"));
+  const auto wall = view.to_pixel(centre["wall/south"]);
+  EXPECT_TRUE(png.at(wall.x, wall.y).grey()) << "south wall at " << wall.x << "," << wall.y;
+  const auto box = view.to_pixel(centre["obstacle/box"]);
+  EXPECT_TRUE(png.at(box.x, box.y).grey()) << "box at " << box.x << "," << box.y;
+  const auto start = view.to_pixel(path.front().position);
+  const auto s = png.at(start.x, start.y);
+  EXPECT_TRUE(s.g > s.r + 60 && s.g > s.b + 60) << "start marker green: " << s.r << "," << s.g << "," << s.b;
+  const auto end = view.to_pixel(path.back().position);
+  EXPECT_TRUE(png.at(end.x, end.y).coloured()) << "path end";
+  const auto floor = view.to_pixel({3, 8.5});  // far from the path, the box and the walls
+  EXPECT_TRUE(png.at(floor.x, floor.y).white());
+  fs::remove_all(dir);
+}
+
+TEST(LoggerReplay, DrivesAFreshNavigatorThatAnswersEveryReplayedStepAsRecorded) {
+  fzm::testing::DomainLease domain;
+  const auto dir = scratch("drive");
+  const auto db = dir / "run.db";
+  record_run(domain.id(), db, 60);
+  const auto states = by_step<msg::MobileState>(db, "fzm/mobile/state");
+  const auto recorded = by_step<msg::DriveCommand>(db, "fzm/mobile/drive_cmd");
+  ASSERT_EQ(states.size(), 61U);  // steps 0..60
+  ASSERT_GE(recorded.size(), 60U);
+
+  fzm::dds::Participant participant({.domain_id = domain.id()});
+  std::mutex mutex;  // guards the two maps (middleware threads write them)
+  std::map<std::uint64_t, msg::DriveCommand> answered;
+  std::map<std::uint64_t, std::string> status_robot;
+  const fzm::dds::EndpointOptions keep_all{.depth = 0};
+  fzm::dds::Reader<msg::DriveCommand> commands(
+      participant, fzm::dds::topics::kDriveCommand,
+      [&](const msg::DriveCommand& c, const fzm::dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        answered.emplace(c.step(), c);
+      },
+      keep_all);
+  fzm::dds::Reader<msg::NavigationStatus> status(
+      participant, fzm::dds::topics::kNavStatus,
+      [&](const msg::NavigationStatus& st, const fzm::dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        status_robot.emplace(st.step(), st.robot_id().to_string());
+      },
+      keep_all);
+
+  fzm::testing::ProcessGroup procs(domain.id());
+  procs.start("navigator", command_for("fzm-navigator", {"--log-level", "warn"}));
+  ASSERT_TRUE(commands.wait_for_matched(1, 30s)) << "fzm-navigator's drive command writer";
+  // The simulator's topics only: clock, state, scan, local goal; the
+  // navigator's own commands stay out. 20 times slower than recorded (a
+  // lockstep run is as fast as the navigator answers), after every topic
+  // has the navigator as a reader.
+  auto& replay = procs.start(
+      "replay", command_for("fzm", {"replay", db.string(), "--include", "fzm/sim/clock", "--include",
+                                    "fzm/mobile/state", "--include", "fzm/mobile/scan", "--include",
+                                    "fzm/nav/local_goal", "--rate", "0.05", "--wait-for-readers", "1",
+                                    "--start-delay", "0.5", "--log-level", "warn"}));
+  const auto replayed = replay.wait_for(120s);
+  ASSERT_TRUE(replayed.has_value());
+  ASSERT_TRUE(replayed->success()) << replayed->describe();
+  const bool all = fzm::testing::wait_until(
+      [&] {
+        std::lock_guard lock(mutex);
+        for (const auto& [step, st] : states)
+          if (answered.count(step) == 0 || status_robot.count(step) == 0) return false;
+        return true;
+      },
+      10s);
+  std::lock_guard lock(mutex);
+  EXPECT_TRUE(all) << answered.size() << " of " << states.size() << " replayed steps answered";
+  for (const auto& [step, c] : answered) {
+    EXPECT_TRUE(states.count(step)) << "a command for step " << step << ", which was not replayed";
+    EXPECT_EQ(c.robot_id().to_string(), "r1");
+    const auto r = recorded.find(step);
+    if (r == recorded.end()) continue;  // the recorded run's last step went unanswered when the sim stopped
+    // Same inputs, same controller: the same answer as in the recorded run.
+    EXPECT_DOUBLE_EQ(c.delta_heading_rad(), r->second.delta_heading_rad()) << "step " << step;
+    EXPECT_DOUBLE_EQ(c.delta_speed_mps(), r->second.delta_speed_mps()) << "step " << step;
+  }
+  for (const auto& [step, robot] : status_robot) EXPECT_EQ(robot, "r1") << "status of step " << step;
+  fs::remove_all(dir);
+}
+
+}  // namespace
