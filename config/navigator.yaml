@@ -28,6 +28,9 @@ behaviors:
 speed_mode: steering_velocity
 constant_speed_mps: 0.3
 
+# Radius of the sensor ring around the robot's centre (= the footprint's,
+# the simulator's default ring); the escape's free-space checks use it.
+footprint_radius_m: 0.35
 # Radius of the scan cylinder, as clearance from the sensor ring. Beyond
 # 2.0 m the controllers' distance sets are all "very_far".
 scan_radius_m: 2.0
@@ -62,13 +65,20 @@ commit: {enabled: true, distance_m: 1.2, sector_deg: 90, min_turn_deg: 3, halted
 stuck:
   window_s: 8.0              # simulated time without progress -> stuck
   min_progress_m: 0.25
+  halted_s: 2.0              # halted (below halted_speed_mps) this long short of the goal -> stuck at once
+  halted_speed_mps: 0.02
 
+# Escape from local minima (docs/navigator.md, choices): boundary following
+# entered when stuck, left by a Bug-like rule. Off = the chapter's plain
+# navigator (`--escape off`).
 escape:
-  enabled: false             # the plain navigator, as the chapter
-  side: left                 # wall on the left first; the other side after a give-up
-  wall_distance_m: 0.4
+  enabled: true
+  side: auto                 # auto: the side the free space towards the goal says; left; right
+  pass_clearance_m: 0.1      # passable = the footprint grown by this is free (gaps >= 0.9 m)
+  wall_distance_m: 0.4       # clearance kept from the boundary where there is room
   speed_mps: 0.25
-  gain_per_m: 1.5
-  follow_radius_m: 1.5
-  leave_margin_m: 0.3
+  look_ahead_m: 0.5          # a direction is followed when it is free this far
+  follow_radius_m: 1.5       # boundary searched within this clearance; the goal's direction must be free this far to leave
+  leave_margin_m: 0.3        # leave when this much closer to the goal than where the escape began
+  loop_radius_m: 0.4         # back within this of the start after 2 m: follow the other side
   max_duration_s: 90.0

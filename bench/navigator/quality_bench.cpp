@@ -7,6 +7,7 @@
 // with line-of-sight shortening). Target: >= 95 % success and zero
 // collisions at the default density (0.10) over 200 seeds.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -19,10 +20,11 @@ namespace {
 using namespace fzm::navigator;
 
 struct Row {
+  std::string key;  ///< for --rows
   std::string label;
   double density;
   int moving;
-  bool escape;
+  int escape;  ///< -1: as the parameter file, 0 off (the chapter's plain navigator), 1 on
   int seeds;
 };
 
@@ -34,9 +36,9 @@ struct Stats {
 };
 
 Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& controllers,
-              std::uint64_t first) {
+              std::uint64_t first, bool verbose) {
   NavigatorParams params = base;
-  params.escape.enabled = row.escape;
+  if (row.escape >= 0) params.escape.enabled = row.escape == 1;
   clutter::RoomSpec spec;
   spec.density = row.density;
   spec.moving = row.moving;
@@ -57,6 +59,13 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
     } else {
       s.failed.push_back(seed);
     }
+    if (verbose) {
+      std::printf("  seed %llu: %s, %u collision(s), %.1f s, stuck %llu, escaping %llu steps\n",
+                  static_cast<unsigned long long>(seed), r.goals_met ? "arrived" : "not arrived",
+                  r.collisions, r.goals_met ? t.time_to_goal_s : r.sim_time_s,
+                  static_cast<unsigned long long>(t.stuck_steps),
+                  static_cast<unsigned long long>(t.escaping_steps));
+    }
   }
   return s;
 }
@@ -73,6 +82,14 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "seeds for the default-density rows")->capture_default_str();
   app.add_option("--other-seeds", other_seeds, "seeds for the other rows")->capture_default_str();
   app.add_option("--first-seed", first, "first seed")->capture_default_str();
+  std::vector<std::string> only;
+  app.add_option("--rows", only,
+                 "run only these rows: low, default, moving, plain, high, high-moving (default: all)");
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "one line per room");
+  std::string escape;
+  app.add_option("--escape", escape, "on or off: overrides the parameter file for every row")
+      ->check(CLI::IsMember({"on", "off"}));
   std::uint64_t figure_seed = 0;
   std::string figure_file;
   double figure_density = 0.10;
@@ -87,7 +104,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const NavigatorParams params = load_params(params_file);
+  NavigatorParams params = load_params(params_file);
+  if (!escape.empty()) params.escape.enabled = escape == "on";
   const ControllerSet controllers = load_controllers(params);
   if (!figure_file.empty()) {
     clutter::RoomSpec spec;
@@ -109,12 +127,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::vector<Row> rows{
-      {"low (0.05), static", 0.05, 0, false, other_seeds},
-      {"**default (0.10), static**", 0.10, 0, false, seeds},
-      {"default (0.10), 2 moving", 0.10, 2, false, seeds},
-      {"default (0.10), static, escape on", 0.10, 0, true, other_seeds},
-      {"high (0.15), static", 0.15, 0, false, other_seeds},
-      {"high (0.15), 2 moving", 0.15, 2, false, other_seeds},
+      {"low", "low (0.05), static", 0.05, 0, -1, other_seeds},
+      {"default", "**default (0.10), static**", 0.10, 0, -1, seeds},
+      {"moving", "default (0.10), 2 moving", 0.10, 2, -1, seeds},
+      {"plain", "default (0.10), static, escape off (the chapter's navigator)", 0.10, 0, 0, other_seeds},
+      {"high", "high (0.15), static", 0.15, 0, -1, other_seeds},
+      {"high-moving", "high (0.15), 2 moving", 0.15, 2, -1, other_seeds},
   };
   std::printf(
       "| density, obstacles | seeds | success | collisions (runs) | mean time to goal | "
@@ -122,13 +140,14 @@ int main(int argc, char** argv) {
   bool target = true;
   std::vector<std::pair<std::string, std::vector<std::uint64_t>>> failures;
   for (const Row& row : rows) {
-    const Stats s = run_row(row, params, controllers, first);
+    if (!only.empty() && std::find(only.begin(), only.end(), row.key) == only.end()) continue;
+    const Stats s = run_row(row, params, controllers, first, verbose);
     const double rate = 100.0 * s.success / std::max(1, s.runs);
     std::printf("| %s | %d | %.1f %% | %u (%d) | %.1f s | %.2f | %.3f m |\n", row.label.c_str(), s.runs, rate,
                 s.collisions, s.collided_runs, s.success ? s.time_sum / s.success : 0.0,
                 s.success ? s.ratio_sum / s.success : 0.0, s.clearance_min);
     std::fflush(stdout);
-    if (row.density == 0.10 && row.moving == 0 && !row.escape) target = rate >= 95.0 && s.collisions == 0;
+    if (row.key == "default") target = rate >= 95.0 && s.collisions == 0;
     failures.emplace_back(row.label, s.failed);
   }
   std::printf("\ntarget (default density, static: >= 95 %% success, 0 collisions): %s\n",

@@ -184,6 +184,27 @@ TEST(NavBindings, VelocityScaled) {
   EXPECT_NEAR(a.delta_speed(1.0, 5.0, 0.05), 0.00425, 1e-12);
 }
 
+// Free run, footprint ring 0.35 m grown to 0.45 m, 16 beams.
+TEST(NavScan, FreeRunOfTheGrownFootprint) {
+  const FreeRunGeometry g{0.35, 0.45, 0.9};
+  std::vector<float> r(16, kInfF);
+  r[0] = 1.0f;  // return at (1.35, 0) from the centre
+  EXPECT_NEAR(free_run(ring(r), g, 0.0, 3.0), 0.9, 1e-6);
+  EXPECT_DOUBLE_EQ(free_run(ring(r), g, kPi / 2, 3.0), 3.0);  // beside: lateral 1.35
+  EXPECT_DOUBLE_EQ(free_run(ring(r), g, kPi, 3.0), 3.0);      // behind: moving away
+  EXPECT_DOUBLE_EQ(free_run(ring(r), g, 0.0, 0.5), 0.5);      // capped
+  r[1] = 1.0f;                                                // and at 22.5 deg: 0.527 m apart, joined
+  // Between them (11.25 deg): the chord lies 1.35 cos 11.25 = 1.3241 m
+  // ahead: 0.8741; the two points alone: 1.3241 - sqrt(0.45^2 - 0.2634^2).
+  EXPECT_NEAR(free_run(ring(r), g, deg2rad(11.25), 3.0), 1.3241 - 0.45, 1e-3);
+  EXPECT_NEAR(free_run(ring(r), {0.35, 0.45, 0.1}, deg2rad(11.25), 3.0),
+              1.3241 - std::sqrt(0.45 * 0.45 - 0.2634 * 0.2634), 1e-3);
+  std::vector<float> touching(16, kInfF);
+  touching[0] = 0.05f;  // 0.40 m from the centre, inside the grown disc
+  EXPECT_DOUBLE_EQ(free_run(ring(touching), g, 0.0, 3.0), 0.0);
+  EXPECT_DOUBLE_EQ(free_run(ring(touching), g, kPi, 3.0), 3.0);
+}
+
 // ------------------------------------------------------------ navigator
 
 StepInput at(double x, double y, double heading, double speed, const ScanView& scan, double t = 0.0) {
@@ -434,34 +455,85 @@ TEST(Navigator, EscapeGivesUpAndReportsStuck) {
   EXPECT_EQ(nav.step(at(5, 0, 0, 0, ring(kClear), 40.0)).state, NavState::kEscaping);
 }
 
-// Wall following with the wall on the left (side +1), clearance 0.4 m,
-// gain 1.5 rad/m: wall abeam at 0.4 m -> no turn; at 0.5 m -> +0.15 rad
-// (towards it); dead ahead at 0.3 m -> -90 deg - 0.15 rad and no speed.
+TEST(NavProgress, HaltedShortOfTheGoalIsStuckAtOnce) {
+  NavigatorParams p = test_params();
+  p.stuck = {5.0, 0.25, 2.0, 0.02};
+  Navigator nav(p, seek_controllers());
+  nav.set_goal(goal_at(10, 0));
+  EXPECT_EQ(nav.step(at(0, 0, 0, 0.0, ring(kClear), 0.0)).state, NavState::kMoving);
+  EXPECT_EQ(nav.step(at(0, 0, 0, 0.01, ring(kClear), 1.9)).state, NavState::kMoving);
+  EXPECT_EQ(nav.step(at(0, 0, 0, 0.0, ring(kClear), 2.0)).state, NavState::kStuck);
+  EXPECT_EQ(nav.step(at(0, 0, 0, 0.1, ring(kClear), 2.1)).state, NavState::kMoving);  // moving again
+  EXPECT_EQ(nav.step(at(0, 0, 0, 0.0, ring(kClear), 4.0)).state, NavState::kMoving);  // halted 1.9 s
+}
+
+// Wall following, footprint 0.35 m, passable = grown by 0.1 m (0.45),
+// comfortable = grown by 0.3 m (0.65), look-ahead 0.5 m, 10 deg sweep.
 TEST(NavWallFollow, HandComputedMotion) {
   NavigatorParams p = escape_params();
+  p.escape.side = +1;  // boundary on the left
   p.escape.speed_mps = 0.25;
+  p.escape.pass_clearance_m = 0.1;
+  p.escape.wall_distance_m = 0.3;
+  p.escape.look_ahead_m = 0.5;
   const ControllerSet c = seek_controllers();
   WallFollow w(BehaviorContext{p, c});
   Perception per;
   per.max_speed_mps = 0.5;
+  // A post abeam left, 0.4 m clear: its return at (0, 0.75) from the centre.
+  // Swept clockwise from 90 deg: passable first at 50 deg (lateral 0.482 >=
+  // 0.45; at 60 deg it touches after 0.40 m), comfortable at 20 deg
+  // (lateral 0.705 >= 0.65; at 30 deg it touches after 0.35 m). 30 deg
+  // apart: the comfortable one, at 0.25 cos 20 deg.
   std::vector<float> r = kClear;
-  r[4] = 0.4f;  // +90 deg
+  r[4] = 0.4f;
   ScanView s = ring(r);
   per.scan = &s;
+  w.activate(per);
+  EXPECT_EQ(w.side(), 1);
   Motion m = w.compute(per);
-  EXPECT_NEAR(m.delta_heading_rad, 0.0, 1e-7);
-  EXPECT_DOUBLE_EQ(m.delta_speed_mps, 0.25);
-  r[4] = 0.5f;
-  s = ring(r);
-  EXPECT_NEAR(w.compute(per).delta_heading_rad, 0.15, 1e-7);
-  r[4] = kInfF;
-  r[0] = 0.3f;
+  EXPECT_NEAR(m.delta_heading_rad, deg2rad(20), 1e-9);
+  EXPECT_NEAR(m.delta_speed_mps, 0.25 * std::cos(deg2rad(20)), 1e-9);
+  // A wall dead ahead, 0.25 m clear, return at (0.6, 0): passable first at
+  // -50 deg (lateral 0.46), comfortable only once it is behind, at -100
+  // deg: turn right in place (speed 0), and keep turning right.
+  r = kClear;
+  r[0] = 0.25f;
   s = ring(r);
   m = w.compute(per);
-  EXPECT_NEAR(m.delta_heading_rad, -kPi / 2 - 0.15, 1e-7);
+  EXPECT_NEAR(m.delta_heading_rad, deg2rad(-100), 1e-9);
   EXPECT_DOUBLE_EQ(m.delta_speed_mps, 0.0);
   w.gave_up();
+  w.activate(per);
   EXPECT_EQ(w.side(), -1);
+}
+
+// Side by free space: goal straight ahead behind an obstacle ahead and
+// ahead-right (returns at 0 and -22.5 deg, 0.5 m clear, joined): the first
+// direction free for 0.5 m nearest the goal's bearing is +30 deg (at +20 it
+// touches after 0.455 m): pass left of it, the obstacle on the right.
+TEST(NavWallFollow, SideTowardsFreeSpace) {
+  NavigatorParams p = escape_params();
+  p.escape.pass_clearance_m = 0.1;
+  p.escape.look_ahead_m = 0.5;
+  const ControllerSet c = seek_controllers();
+  WallFollow w(BehaviorContext{p, c});
+  Perception per;
+  per.theta_rad = 0.0;
+  per.goal_distance_m = 5.0;
+  std::vector<float> r = kClear;
+  r[0] = 0.5f;
+  r[15] = 0.5f;
+  ScanView s = ring(r);
+  per.scan = &s;
+  EXPECT_EQ(w.side_towards_free_space(per), -1);
+  w.activate(per);
+  EXPECT_EQ(w.side(), -1);
+  r = kClear;
+  r[0] = 0.5f;
+  r[1] = 0.5f;
+  s = ring(r);
+  EXPECT_EQ(w.side_towards_free_space(per), 1);
 }
 
 // --------------------------------------------------------------- registry

@@ -53,15 +53,18 @@ max_delta_heading_deg: 45
 max_delta_speed_mps: 0.08
 input_deadline_s: 0.3
 command_valid_for_s: 0.4
-stuck: {window_s: 6, min_progress_m: 0.2}
+footprint_radius_m: 0.3
+stuck: {window_s: 6, min_progress_m: 0.2, halted_s: 1.5, halted_speed_mps: 0.01}
 escape:
   enabled: true
   side: right
+  pass_clearance_m: 0.08
   wall_distance_m: 0.5
   speed_mps: 0.2
-  gain_per_m: 2
+  look_ahead_m: 0.7
   follow_radius_m: 1.2
   leave_margin_m: 0.4
+  loop_radius_m: 0.5
   max_duration_s: 50
 )";
   const NavigatorParams p = parse_params(text, "all.yaml", "/x");
@@ -82,6 +85,13 @@ escape:
   EXPECT_EQ(p.escape.side, -1);
   EXPECT_DOUBLE_EQ(p.escape.follow_radius_m, 1.2);
   EXPECT_DOUBLE_EQ(p.escape.max_duration_s, 50);
+  EXPECT_DOUBLE_EQ(p.footprint_radius_m, 0.3);
+  EXPECT_DOUBLE_EQ(p.stuck.halted_s, 1.5);
+  EXPECT_DOUBLE_EQ(p.stuck.halted_speed_mps, 0.01);
+  EXPECT_DOUBLE_EQ(p.escape.pass_clearance_m, 0.08);
+  EXPECT_DOUBLE_EQ(p.escape.look_ahead_m, 0.7);
+  EXPECT_DOUBLE_EQ(p.escape.loop_radius_m, 0.5);
+  EXPECT_EQ(parse_params(std::string(kMinimal) + "escape: {side: auto}\n", "auto.yaml", "/x").escape.side, 0);
 }
 
 void expect_error(const std::string& text, const std::string& field, int line, const std::string& words) {

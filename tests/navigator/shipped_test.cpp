@@ -22,7 +22,11 @@ NavigatorParams shipped() {
 TEST(NavShipped, ParameterFileAndControllersLoad) {
   const NavigatorParams p = shipped();
   EXPECT_EQ(p.speed_mode, SpeedMode::kFuzzy);
-  EXPECT_FALSE(p.escape.enabled);
+  // Escape on: the product (docs/navigator.md, choices); --escape off is the
+  // chapter's plain navigator.
+  EXPECT_TRUE(p.escape.enabled);
+  EXPECT_EQ(p.escape.side, 0);
+  EXPECT_DOUBLE_EQ(p.footprint_radius_m, 0.35);
   const ControllerSet c = load_controllers(p);
   EXPECT_DOUBLE_EQ(c.steering.distance_far_m(), 3.0);
   EXPECT_DOUBLE_EQ(c.velocity.distance_far_m(), 3.0);

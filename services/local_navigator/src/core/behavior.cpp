@@ -109,33 +109,137 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
 
 // --------------------------------------------------------------- WallFollow
 
-WallFollow::WallFollow(const BehaviorContext& c) : params_(c.params.escape), side_(c.params.escape.side) {}
+namespace {
+
+constexpr double kSweepStep = std::numbers::pi / 18.0;  // 10 deg
+constexpr int kSweepSteps = 30;                         // 300 deg: all but the boundary's own sector
+constexpr double kBrakeMps2 = 0.4;                      // assumed deceleration for the speed cap
+constexpr double kStopMarginM = 0.05;
+constexpr int kComfortSpread = 9;                        // sweep steps: 90 deg
+constexpr double kInPlaceTurn = std::numbers::pi / 3.0;  // beyond 60 deg: mostly turning, slow
+
+}  // namespace
+
+WallFollow::WallFollow(const BehaviorContext& c)
+    : params_(c.params.escape),
+      follow_{c.params.footprint_radius_m, c.params.footprint_radius_m + c.params.escape.pass_clearance_m,
+              0.9},
+      comfort_{c.params.footprint_radius_m, c.params.footprint_radius_m + c.params.escape.wall_distance_m,
+               0.9},
+      leave_{c.params.footprint_radius_m, c.params.footprint_radius_m + 0.5 * c.params.escape.wall_distance_m,
+             0.9},
+      side_(c.params.escape.side != 0 ? c.params.escape.side : 1) {
+  // Neighbouring returns closer than the footprint grown on both sides
+  // cannot be passed between: join them.
+  follow_.join_m = 2.0 * follow_.half_width_m;
+  comfort_.join_m = 2.0 * follow_.half_width_m;
+  leave_.join_m = 2.0 * leave_.half_width_m;
+}
+
+int WallFollow::side_towards_free_space(const Perception& p) const noexcept {
+  if (p.scan == nullptr) return 1;
+  const double goal = goal_bearing_in_robot_frame(p.theta_rad);
+  for (int k = 0; k <= 18; ++k) {
+    for (int sign : {+1, -1}) {
+      if (k == 0 && sign < 0) continue;
+      const double dir = goal + sign * k * kSweepStep;
+      if (free_run(*p.scan, follow_, dir, params_.look_ahead_m) >= params_.look_ahead_m) {
+        // Free to the left of the goal's bearing (or on it): pass with the
+        // obstacle on the right.
+        return sign > 0 ? -1 : 1;
+      }
+    }
+  }
+  return 1;
+}
 
 void WallFollow::activate(const Perception& p) noexcept {
   hit_distance_ = p.goal_distance_m;
+  if (flip_next_) {
+    side_ = -side_;
+    flip_next_ = false;
+  } else if (params_.side == 0) {
+    side_ = side_towards_free_space(p);
+  } else {
+    side_ = params_.side;
+  }
+  turn_sign_ = 0;
+  start_x_ = last_x_ = p.x_m;
+  start_y_ = last_y_ = p.y_m;
+  travelled_ = 0.0;
 }
 
 Motion WallFollow::compute(const Perception& p) noexcept {
   Motion m;
   if (p.scan == nullptr) return m;
+  // Round the boundary and back where the escape began: try the other way.
+  travelled_ += std::hypot(p.x_m - last_x_, p.y_m - last_y_);
+  last_x_ = p.x_m;
+  last_y_ = p.y_m;
+  if (travelled_ > 2.0 && std::hypot(p.x_m - start_x_, p.y_m - start_y_) < params_.loop_radius_m) {
+    side_ = -side_;
+    travelled_ = 0.0;
+    start_x_ = p.x_m;
+    start_y_ = p.y_m;
+  }
   const double s = static_cast<double>(side_);
-  const NearestObstacle wall = nearest_obstacle(*p.scan, params_.follow_radius_m);
-  const double front = min_range_in_sector(*p.scan, 0.0, deg2rad(30.0));
-  if (!wall.detected) {
-    // Lost the wall (past a convex corner): arc back towards its side.
-    m.delta_heading_rad = s * std::numbers::pi / 4.0;
+  // The boundary: the nearest return on the followed side (ahead of the
+  // opposite beam by up to 30 deg) within the follow radius. None: the
+  // boundary was lost past a convex corner: sweep from abeam-and-behind.
+  const std::size_t n = p.scan->ranges_m.size();
+  double wall_angle = s * 2.0 * std::numbers::pi / 3.0;
+  double wall_range = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = usable_range(p.scan->ranges_m[i], p.scan->range_min_m);
+    if (!(r <= params_.follow_radius_m) || !(r < wall_range)) continue;
+    const double a = wrap_angle(p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad);
+    if (s * a < -std::numbers::pi / 6.0) continue;
+    wall_range = r;
+    wall_angle = a;
+  }
+  // Sweep away from the boundary (clockwise when it is on the left) for the
+  // first direction free for the look-ahead: with the footprint grown by
+  // wall_distance_m (comfortable), and by pass_clearance_m (passable). The
+  // comfortable one is taken unless it turns more than 90 deg further away
+  // than the passable one: then a gap the robot fits through lies ahead.
+  auto sweep = [&](const FreeRunGeometry& g) {
+    for (int k = 1; k <= kSweepSteps; ++k) {
+      if (free_run(*p.scan, g, wrap_angle(wall_angle - s * k * kSweepStep), params_.look_ahead_m) >=
+          params_.look_ahead_m) {
+        return k;
+      }
+    }
+    return 0;
+  };
+  const int k_pass = sweep(follow_);
+  const int k_comfort = k_pass ? sweep(comfort_) : 0;
+  const bool found = k_pass != 0;
+  const int k = k_comfort && k_comfort - k_pass <= kComfortSpread ? k_comfort : k_pass;
+  double dir = wrap_angle(wall_angle - s * k * kSweepStep);
+  const double v_max = std::min(params_.speed_mps, p.max_speed_mps);
+  if (!found) {
+    // Boxed in: turn in place away from the boundary.
+    m.delta_heading_rad = turn_sign_ != 0 ? turn_sign_ * std::numbers::pi / 4.0 : -s * std::numbers::pi / 4.0;
+    turn_sign_ = m.delta_heading_rad > 0 ? 1 : -1;
+    m.delta_speed_mps = -p.speed_mps;
+    return m;
+  }
+  // Turning (nearly) in place: keep the turn's direction until aligned. The
+  // boundary's bearing jumps between beams from step to step, and with it
+  // the first free direction; turning in place is safe for a disc.
+  if (std::abs(dir) > kInPlaceTurn) {
+    if (turn_sign_ == 0) turn_sign_ = dir > 0 ? 1 : -1;
+    if (turn_sign_ * dir < 0) dir = turn_sign_ * (2.0 * std::numbers::pi - std::abs(dir));
   } else {
-    // Put the obstacle abeam on the chosen side (gamma = s * 90 deg), and
-    // correct the clearance: too far -> turn towards it, too close -> away.
-    const double abeam_error = wrap_angle(wall.angle_rad - s * std::numbers::pi / 2.0);
-    m.delta_heading_rad = abeam_error + s * params_.gain_per_m * (wall.distance_m - params_.wall_distance_m);
+    turn_sign_ = 0;
   }
-  double v = std::min(params_.speed_mps, p.max_speed_mps);
-  if (front < params_.wall_distance_m) {
-    v = 0.0;  // blocked ahead: turn in place
-  } else if (front < 2.0 * params_.wall_distance_m) {
-    v *= (front - params_.wall_distance_m) / params_.wall_distance_m;
-  }
+  m.delta_heading_rad = dir;
+  // Slow for sharp turns (none beyond 90 deg) and within braking distance
+  // of what is ahead.
+  double v = v_max * std::max(0.0, std::cos(dir));
+  const FreeRunGeometry body{follow_.ring_radius_m, follow_.ring_radius_m + kStopMarginM, follow_.join_m};
+  const double ahead = free_run(*p.scan, body, 0.0, 2.0);
+  v = std::min(v, std::sqrt(2.0 * kBrakeMps2 * std::max(0.0, ahead - kStopMarginM)));
   m.delta_speed_mps = v - p.speed_mps;
   return m;
 }
@@ -144,9 +248,8 @@ bool WallFollow::done(const Perception& p) const noexcept {
   if (!(p.goal_distance_m < hit_distance_ - params_.leave_margin_m)) return false;
   if (p.scan == nullptr) return true;
   // The goal's direction must be free up to the goal (or the follow radius).
-  const double bearing = goal_bearing_in_robot_frame(p.theta_rad);
-  const double free = min_range_in_sector(*p.scan, bearing, deg2rad(25.0));
-  return free > std::min(p.goal_distance_m, params_.follow_radius_m);
+  const double need = std::min(p.goal_distance_m, params_.follow_radius_m);
+  return free_run(*p.scan, leave_, goal_bearing_in_robot_frame(p.theta_rad), need) >= need;
 }
 
 }  // namespace fzm::navigator

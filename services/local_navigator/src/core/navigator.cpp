@@ -171,6 +171,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
 
   if (!goal_started_) {
     progress_.reset(in.time_s, p.goal_distance_m);
+    halted_since_s_ = in.time_s;
     seek_->activate(p);
     goal_started_ = true;
   }
@@ -197,6 +198,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
       escape_->deactivate();
       escaping_ = false;
       progress_.reset(in.time_s, p.goal_distance_m);
+      halted_since_s_ = in.time_s;
       seek_->activate(p);
     } else if (in.time_s - escape_started_s_ >= params_.escape.max_duration_s) {
       escape_->gave_up();
@@ -204,6 +206,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
       escaping_ = false;
       gave_up = true;
       progress_.reset(in.time_s, p.goal_distance_m);
+      halted_since_s_ = in.time_s;
       seek_->activate(p);
     } else {
       state_ = NavState::kEscaping;
@@ -212,7 +215,14 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     }
   }
 
-  const bool stuck = progress_.update(in.time_s, p.goal_distance_m);
+  bool stuck = progress_.update(in.time_s, p.goal_distance_m);
+  // Halted short of the goal (the velocity rules brake to a stop next to
+  // obstacles and nothing starts them again): stuck without waiting for the window.
+  if (std::abs(in.speed_mps) >= params_.stuck.halted_speed_mps) {
+    halted_since_s_ = in.time_s;
+  } else if (params_.stuck.halted_s > 0.0 && in.time_s - halted_since_s_ >= params_.stuck.halted_s) {
+    stuck = true;
+  }
   if (stuck && escape_) {
     seek_->deactivate();
     escape_->activate(p);

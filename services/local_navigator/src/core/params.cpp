@@ -154,6 +154,7 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
            "speed_mode",
            "constant_speed_mps",
            "scan_radius_m",
+           "footprint_radius_m",
            "distance_offset_m",
            "no_obstacle",
            "arrival_tolerance_m",
@@ -220,6 +221,7 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   }
   r.get(root, "", "constant_speed_mps", p.constant_speed_mps);
   r.get(root, "", "scan_radius_m", p.scan_radius_m);
+  r.get(root, "", "footprint_radius_m", p.footprint_radius_m);
   r.get(root, "", "distance_offset_m", p.distance_offset_m);
   if (const YAML::Node n = root["no_obstacle"]) {
     r.allow(n, "no_obstacle", {"distance_m", "angle_deg"});
@@ -247,14 +249,16 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
     r.get(c, "commit", "halted_speed_mps", p.commit.halted_speed_mps);
   }
   if (const YAML::Node s = root["stuck"]) {
-    r.allow(s, "stuck", {"window_s", "min_progress_m"});
+    r.allow(s, "stuck", {"window_s", "min_progress_m", "halted_s", "halted_speed_mps"});
     r.get(s, "stuck", "window_s", p.stuck.window_s);
     r.get(s, "stuck", "min_progress_m", p.stuck.min_progress_m);
+    r.get(s, "stuck", "halted_s", p.stuck.halted_s);
+    r.get(s, "stuck", "halted_speed_mps", p.stuck.halted_speed_mps);
   }
   if (const YAML::Node e = root["escape"]) {
     r.allow(e, "escape",
-            {"enabled", "side", "wall_distance_m", "speed_mps", "gain_per_m", "follow_radius_m",
-             "leave_margin_m", "max_duration_s"});
+            {"enabled", "side", "pass_clearance_m", "wall_distance_m", "speed_mps", "look_ahead_m",
+             "follow_radius_m", "leave_margin_m", "loop_radius_m", "max_duration_s"});
     r.get(e, "escape", "enabled", p.escape.enabled);
     if (const YAML::Node side = e["side"]) {
       const std::string s = r.text(side, "escape.side");
@@ -262,15 +266,19 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
         p.escape.side = +1;
       } else if (s == "right") {
         p.escape.side = -1;
+      } else if (s == "auto") {
+        p.escape.side = 0;
       } else {
-        r.fail(side, "escape.side", "expected left or right");
+        r.fail(side, "escape.side", "expected auto, left or right");
       }
     }
     r.get(e, "escape", "wall_distance_m", p.escape.wall_distance_m);
     r.get(e, "escape", "speed_mps", p.escape.speed_mps);
-    r.get(e, "escape", "gain_per_m", p.escape.gain_per_m);
+    r.get(e, "escape", "look_ahead_m", p.escape.look_ahead_m);
+    r.get(e, "escape", "pass_clearance_m", p.escape.pass_clearance_m);
     r.get(e, "escape", "follow_radius_m", p.escape.follow_radius_m);
     r.get(e, "escape", "leave_margin_m", p.escape.leave_margin_m);
+    r.get(e, "escape", "loop_radius_m", p.escape.loop_radius_m);
     r.get(e, "escape", "max_duration_s", p.escape.max_duration_s);
   }
 
@@ -322,12 +330,20 @@ void validate(const NavigatorParams& p) {
   non_negative(p.commit.halted_speed_mps, "commit.halted_speed_mps");
   positive(p.stuck.window_s, "stuck.window_s");
   positive(p.stuck.min_progress_m, "stuck.min_progress_m");
-  if (p.escape.side != 1 && p.escape.side != -1)
-    throw ParamError(f, 0, "escape.side", "must be left or right");
+  if (p.escape.side < -1 || p.escape.side > 1)
+    throw ParamError(f, 0, "escape.side", "must be auto, left or right");
   positive(p.escape.wall_distance_m, "escape.wall_distance_m");
   positive(p.escape.speed_mps, "escape.speed_mps");
-  non_negative(p.escape.gain_per_m, "escape.gain_per_m");
+  positive(p.escape.look_ahead_m, "escape.look_ahead_m");
+  non_negative(p.escape.pass_clearance_m, "escape.pass_clearance_m");
+  positive(p.escape.loop_radius_m, "escape.loop_radius_m");
+  positive(p.footprint_radius_m, "footprint_radius_m");
+  non_negative(p.stuck.halted_s, "stuck.halted_s");
+  non_negative(p.stuck.halted_speed_mps, "stuck.halted_speed_mps");
   positive(p.escape.follow_radius_m, "escape.follow_radius_m");
+  if (p.escape.wall_distance_m < p.escape.pass_clearance_m) {
+    throw ParamError(f, 0, "escape.wall_distance_m", "must be at least escape.pass_clearance_m");
+  }
   if (p.escape.follow_radius_m <= p.escape.wall_distance_m) {
     throw ParamError(f, 0, "escape.follow_radius_m", "must exceed escape.wall_distance_m");
   }

@@ -110,10 +110,17 @@ class FuzzySeek final : public Behavior {
   double creep_speed_, creep_clearance_, offset_;
 };
 
-/// Wall following (Brooks): keep the nearest obstacle abeam on one side at a
-/// set clearance; leave when the robot is closer to the goal than where it
-/// got stuck (by a margin) and the goal's direction is free (a Bug2-like
-/// rule with the stuck point as the hit point). Id "wall_follow".
+/// Boundary following (Brooks' wall following, with the leave rule of the
+/// Bug family): keep the obstacle on one side and move along it — each step
+/// the direction is the first one, swept from the boundary's bearing away
+/// from it, in which the robot's footprint grown by wall_distance_m is free
+/// for look_ahead_m (free_run() over the whole ring, neighbouring returns
+/// joined). The side is the one the free space towards the goal says
+/// (`side: auto`) or the configured one; after a give-up or a full loop
+/// round the boundary, the other. Leave (done) when closer to the goal than
+/// where the escape began by leave_margin_m and the goal's direction is free
+/// (a Tangent-Bug/DistBug-like rule with the stuck point as the hit point).
+/// Id "wall_follow".
 class WallFollow final : public Behavior {
  public:
   explicit WallFollow(const BehaviorContext& context);
@@ -122,16 +129,26 @@ class WallFollow final : public Behavior {
   Motion compute(const Perception& p) noexcept override;
   bool done(const Perception& p) const noexcept override;
   /// Follows the other side next time.
-  void gave_up() noexcept override { side_ = -side_; }
+  void gave_up() noexcept override { flip_next_ = true; }
 
-  /// +1: wall on the left, -1: on the right.
+  /// +1: boundary on the left, -1: on the right.
   int side() const noexcept { return side_; }
   double hit_distance_m() const noexcept { return hit_distance_; }
 
+  /// The side `auto` picks: the free direction (for the footprint grown by
+  /// wall_distance_m, look_ahead_m far) nearest to the goal's bearing; going
+  /// round to its left keeps the obstacle on the right (-1), and vice versa.
+  /// +1 when no direction is free.
+  int side_towards_free_space(const Perception& p) const noexcept;
+
  private:
   EscapeParams params_;
+  FreeRunGeometry follow_, comfort_, leave_;
   int side_;
+  bool flip_next_ = false;
+  int turn_sign_ = 0;  // turning in place: the committed direction
   double hit_distance_ = 0.0;
+  double start_x_ = 0.0, start_y_ = 0.0, last_x_ = 0.0, last_y_ = 0.0, travelled_ = 0.0;
 };
 
 /// The registry with the shipped behaviours: "fuzzy" and "wall_follow".

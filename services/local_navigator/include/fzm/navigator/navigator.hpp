@@ -111,6 +111,7 @@ class Navigator {
   bool arrived_ = false;       // latched per goal
   bool escaping_ = false;
   double escape_started_s_ = 0.0;
+  double halted_since_s_ = 0.0;  // last time the robot moved (stuck.halted_s)
   NavState state_ = NavState::kIdle;
 };
 

@@ -83,17 +83,31 @@ struct CommitParams {
 struct StuckParams {
   double window_s = 8.0;         ///< no progress for this long (simulated time) -> stuck
   double min_progress_m = 0.25;  ///< progress = best distance to goal improving by this much
+  /// Halted (speed below halted_speed_mps) for this long short of the goal ->
+  /// stuck at once, without waiting for the window; 0: off.
+  double halted_s = 0.0;
+  double halted_speed_mps = 0.02;
 };
 
+/// Escape by boundary following (behavior.hpp, WallFollow).
 struct EscapeParams {
   bool enabled = false;
   std::string behavior = "wall_follow";  ///< registry id (behavior.hpp)
-  int side = +1;  ///< +1 keep the wall on the left, -1 on the right; alternates on each give-up
-  double wall_distance_m = 0.4;  ///< clearance to keep from the followed obstacle
+  /// +1 keep the obstacle on the left, -1 on the right, 0 (auto) the side
+  /// the free space towards the goal says; the other side after a give-up.
+  int side = 0;
+  /// A direction is passable when the footprint grown by this is free
+  /// (free_run); gaps narrower than the footprint's diameter + twice this
+  /// count as boundary.
+  double pass_clearance_m = 0.1;
+  double wall_distance_m = 0.4;  ///< clearance kept from the followed boundary where there is room
   double speed_mps = 0.25;
-  double gain_per_m = 1.5;       ///< heading correction per metre of clearance error (rad/m)
-  double follow_radius_m = 1.5;  ///< beyond this the wall is lost: arc towards the wall's side
+  double look_ahead_m = 0.5;     ///< a direction is followed when it is free for this far
+  double follow_radius_m = 1.5;  ///< the boundary is searched within this clearance; leave look-ahead
   double leave_margin_m = 0.3;   ///< leave when closer to the goal than where it got stuck by this much
+  /// Back within this of where the escape began after 2 m of travel: the
+  /// boundary was followed all round; follow the other side.
+  double loop_radius_m = 0.4;
   double max_duration_s = 90.0;  ///< give up (state stuck) after this long
 };
 
@@ -109,6 +123,10 @@ struct NavigatorParams {
   /// radius would feed the distance from the robot's centre.
   double distance_offset_m = 0.0;
   double scan_radius_m = 1.5;  ///< radius of the scan cylinder (clearance from the sensor ring)
+  /// Radius of the sensor ring around the robot's centre, the footprint's
+  /// radius (readings are clearances from it). Used by the escape's
+  /// free-space checks.
+  double footprint_radius_m = 0.35;
   /// d_j fed when nothing is inside the scan cylinder; unset: the upper end
   /// of the controllers' distance universe ("far").
   std::optional<double> no_obstacle_distance_m;

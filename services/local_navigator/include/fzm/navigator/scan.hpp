@@ -55,4 +55,25 @@ ScanProblem check_scan(const ScanView& scan) noexcept;
 /// behaviours to ask "is that direction free?".
 double min_range_in_sector(const ScanView& scan, double direction_rad, double half_width_rad) noexcept;
 
+/// The robot's footprint and how the ring's readings are joined into
+/// obstacles, for free_run().
+struct FreeRunGeometry {
+  double ring_radius_m =
+      0.35;  ///< the sensor ring around the robot's centre (readings are clearances from it)
+  double half_width_m = 0.45;  ///< a disc of this radius around the centre must not touch a reading
+  /// Two returns of neighbouring beams closer together than this are joined
+  /// by a segment: the robot could not pass between them anyway, and a
+  /// sparse ring (16 beams, 22.5 deg) leaves long unseen stretches of a wall.
+  double join_m = 0.9;
+};
+
+/// How far the robot can travel straight along `direction_rad` (robot
+/// frame) before a disc of geometry.half_width_m around its centre touches a
+/// reading (or a joined segment), capped at max_m; 0 when one is already
+/// inside that disc ahead of the centre. Readings behind the centre (with
+/// respect to the direction) are ignored: moving away from them is free.
+/// Allocation-free, O(beams).
+double free_run(const ScanView& scan, const FreeRunGeometry& geometry, double direction_rad,
+                double max_m) noexcept;
+
 }  // namespace fzm::navigator
