@@ -189,17 +189,6 @@ void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, c
     cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
   }
-  for (const Sector& sector : scene.sectors) {
-    if (sector.outline.empty()) continue;
-    Point c;
-    for (const Point& p : sector.outline) {
-      c.x += p.x / static_cast<double>(sector.outline.size());
-      c.y += p.y / static_cast<double>(sector.outline.size());
-    }
-    const Point at = v.to_pixel(c);
-    set(cr, {0.45, 0.5, 0.72});
-    text(cr, at.x - 8, at.y + 4, sector.id, 12, true);
-  }
   // Static bodies: walls dark, obstacles grey, closed door leaves red.
   for (const Body& b : scene.bodies) {
     shape_path(cr, v, b.shape);
@@ -224,6 +213,18 @@ void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, c
         cairo_stroke(cr);
         break;
     }
+  }
+  // Sector ids over the bodies (a label must not hide under furniture).
+  for (const Sector& sector : scene.sectors) {
+    if (sector.outline.empty()) continue;
+    Point c;
+    for (const Point& p : sector.outline) {
+      c.x += p.x / static_cast<double>(sector.outline.size());
+      c.y += p.y / static_cast<double>(sector.outline.size());
+    }
+    const Point at = v.to_pixel(c);
+    set(cr, {0.45, 0.5, 0.72});
+    text(cr, at.x - 8, at.y + 4, sector.id, 12, true);
   }
   // Gateways: a bar across the gap, green when open, red when closed.
   for (const Gateway& g : scene.gateways) {
