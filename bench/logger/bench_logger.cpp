@@ -8,12 +8,16 @@
 // log time in the database. The peer inserts the same number of rows of the
 // same size straight into a fresh database of the same schema, with the
 // same batch size, on one thread. Prints a table with the ratio.
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,7 +34,18 @@ using namespace fzm::logger;
 // A PingSample with `payload` octets serializes to 4 + 8 + 8 + 4 + payload bytes.
 constexpr std::size_t kPingOverhead = 24;
 
-double raw_insert_rate(const fs::path& path, std::uint64_t rows, std::size_t size, std::size_t batch) {
+struct RawRun {
+  double rate = 0;    // rows/s, wall clock
+  double cpu_us = 0;  // CPU time per row
+};
+
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+RawRun raw_insert_rate(const fs::path& path, std::uint64_t rows, std::size_t size, std::size_t batch) {
   fs::remove(path);
   Database db(path.string(), Database::Mode::kCreate);
   create_schema(db);
@@ -48,6 +63,7 @@ double raw_insert_rate(const fs::path& path, std::uint64_t rows, std::size_t siz
       "VALUES(?,?,?,?,?,?)");
   std::vector<std::uint8_t> data(size, 0x5a);
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_seconds();
   for (std::uint64_t i = 0; i < rows;) {
     db.exec("BEGIN");
     for (std::size_t k = 0; k < batch && i < rows; ++k, ++i) {
@@ -63,19 +79,50 @@ double raw_insert_rate(const fs::path& path, std::uint64_t rows, std::size_t siz
     db.exec("COMMIT");
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return static_cast<double>(rows) / secs;
+  return {static_cast<double>(rows) / secs,
+          (thread_cpu_seconds() - cpu_start) * 1e6 / static_cast<double>(rows)};
+}
+
+// CPU seconds (user + system) a live process has used, from /proc.
+double process_cpu_seconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(in, line);
+  const auto close = line.rfind(')');
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(line.substr(close + 2));
+  std::string field;
+  unsigned long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i == 14) utime = std::stoull(field);
+    if (i == 15) stime = std::stoull(field);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+// CPU seconds used by this process's reaped children so far.
+double children_cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_CHILDREN, &u);
+  auto secs = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  return secs(u.ru_utime) + secs(u.ru_stime);
 }
 
 struct LoggerRun {
   double rate = 0;
   double seconds = 0;
+  double logger_cpu_s = 0;
+  double publishers_cpu_s = 0;
   std::uint64_t stored = 0;
   std::uint64_t lost = 0;
   bool ok = false;
 };
 
 LoggerRun logger_rate(const std::string& bin, int domain, const fs::path& path, std::uint64_t total,
-                      int publishers, std::size_t payload, int batch) {
+                      int publishers, std::size_t payload, int batch,
+                      const std::vector<std::string>& pub_args) {
   using fzm::process::Child;
   fs::remove(path);
   const std::map<std::string, std::string> env{{"FZM_DOMAIN", std::to_string(domain)}};
@@ -88,19 +135,27 @@ LoggerRun logger_rate(const std::string& bin, int domain, const fs::path& path, 
   std::vector<Child> pubs;
   const auto per = total / static_cast<std::uint64_t>(publishers);
   for (int p = 0; p < publishers; ++p) {
-    pubs.push_back(Child::spawn({{bin + "/fzm-logger-pub", "--count", std::to_string(per), "--payload",
-                                  std::to_string(payload), "--wait", "120", "--log-level", "warn"},
-                                 env,
-                                 "",
-                                 fzm::process::Output::kDiscard,
-                                 ""}));
+    std::vector<std::string> argv{bin + "/fzm-logger-pub",
+                                  "--count",
+                                  std::to_string(per),
+                                  "--payload",
+                                  std::to_string(payload),
+                                  "--wait",
+                                  "120",
+                                  "--log-level",
+                                  "warn"};
+    argv.insert(argv.end(), pub_args.begin(), pub_args.end());
+    pubs.push_back(Child::spawn({argv, env, "", fzm::process::Output::kDiscard, ""}));
   }
   LoggerRun run;
   run.ok = true;
+  const double children_before = children_cpu_seconds();
   for (auto& p : pubs) {
     const auto s = p.wait_for(std::chrono::minutes(10));
     if (!s || !s->success()) run.ok = false;
   }
+  run.publishers_cpu_s = children_cpu_seconds() - children_before;
+  run.logger_cpu_s = process_cpu_seconds(logger.pid());
   if (!logger.terminate(std::chrono::seconds(30)).success()) run.ok = false;
   LogFile log(path.string());
   const auto* t = log.find_topic("fzm/bench/ping");
@@ -124,6 +179,8 @@ int main(int argc, char** argv) {
   int domain = 200 + static_cast<int>(::getpid() % 30);
   std::string bin = fs::path(argv[0]).parent_path().string();
   std::string dir = fs::temp_directory_path().string();
+  std::vector<std::string> pub_args;
+  app.add_option("--pub-args", pub_args, "extra arguments for each fzm-logger-pub")->allow_extra_args(false);
   app.add_option("--samples", samples, "samples per size (all publishers together)")->capture_default_str();
   app.add_option("--publishers", publishers, "publisher processes")
       ->capture_default_str()
@@ -141,7 +198,8 @@ int main(int argc, char** argv) {
   std::printf(
       "| sample size | samples | publishers | logger (samples/s) | over (s) | raw SQLite (rows/s) | logger / "
       "raw "
-      "| stored | lost |\n|---|---|---|---|---|---|---|---|---|\n");
+      "| stored | lost | logger CPU µs/sample | raw CPU µs/row | publishers CPU µs/sample |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool all_ok = true;
   for (const auto size : sizes) {
     if (size < kPingOverhead) {
@@ -149,13 +207,15 @@ int main(int argc, char** argv) {
       return 2;
     }
     const auto logger = logger_rate(bin, domain, fs::path(dir) / "fzm-bench-logger.db", samples, publishers,
-                                    size - kPingOverhead, batch);
+                                    size - kPingOverhead, batch, pub_args);
     const auto raw =
         raw_insert_rate(fs::path(dir) / "fzm-bench-raw.db", samples, size, static_cast<std::size_t>(batch));
-    std::printf("| %zu B | %llu | %d | %.0f | %.2f | %.0f | %.2f | %llu | %llu |%s\n", size,
-                static_cast<unsigned long long>(samples), publishers, logger.rate, logger.seconds, raw,
-                logger.rate / raw, static_cast<unsigned long long>(logger.stored),
-                static_cast<unsigned long long>(logger.lost), logger.ok ? "" : " INCOMPLETE");
+    const double n = static_cast<double>(samples);
+    std::printf("| %zu B | %llu | %d | %.0f | %.2f | %.0f | %.2f | %llu | %llu | %.2f | %.2f | %.2f |%s\n",
+                size, static_cast<unsigned long long>(samples), publishers, logger.rate, logger.seconds,
+                raw.rate, logger.rate / raw.rate, static_cast<unsigned long long>(logger.stored),
+                static_cast<unsigned long long>(logger.lost), logger.logger_cpu_s * 1e6 / n, raw.cpu_us,
+                logger.publishers_cpu_s * 1e6 / n, logger.ok ? "" : " INCOMPLETE");
     std::fflush(stdout);
     all_ok = all_ok && logger.ok;
     fs::remove(fs::path(dir) / "fzm-bench-logger.db");

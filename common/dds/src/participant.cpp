@@ -3,10 +3,10 @@
 #include <cstring>
 #include <thread>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <spdlog/spdlog.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "fzm/dds/domain.hpp"
 
@@ -49,7 +49,8 @@ fdds::DomainParticipantQos profile_qos(const ParticipantOptions& options) {
   fdds::DomainParticipantQos qos;
   if (options.profile_name.empty()) {
     factory->get_default_participant_qos(qos);
-  } else if (factory->get_participant_qos_from_profile(options.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
+  } else if (factory->get_participant_qos_from_profile(options.profile_name, qos) !=
+             ReturnCode_t::RETCODE_OK) {
     throw DdsError("profile '" + options.profile_name + "' not found in '" + options.profile_file + "'");
   }
   qos.name(options.name);
@@ -125,10 +126,11 @@ class WriterBase::Listener : public fdds::DataWriterListener {
     count_lost(events_.liveliness_lost, s);
     call_hook(hooks_.on_liveliness_lost, "liveliness-lost");
   }
-  void on_offered_incompatible_qos(fdds::DataWriter* w, const fdds::OfferedIncompatibleQosStatus& s) override {
+  void on_offered_incompatible_qos(fdds::DataWriter* w,
+                                   const fdds::OfferedIncompatibleQosStatus& s) override {
     count_lost(events_.incompatible_qos, s);
-    spdlog::warn("writer on {}: a reader requested incompatible QoS (policy id {})", w->get_topic()->get_name(),
-                 s.last_policy_id);
+    spdlog::warn("writer on {}: a reader requested incompatible QoS (policy id {})",
+                 w->get_topic()->get_name(), s.last_policy_id);
   }
 
  private:
@@ -153,7 +155,9 @@ WriterBase::~WriterBase() {
   participant_.publisher().delete_datawriter(writer_);
 }
 
-bool WriterBase::write_erased(void* sample) { return writer_->write(sample); }
+bool WriterBase::write_erased(void* sample) {
+  return writer_->write(sample);
+}
 
 bool WriterBase::wait_for_matched(std::size_t count, std::chrono::milliseconds timeout) const {
   const auto until = std::chrono::steady_clock::now() + timeout;
@@ -173,13 +177,15 @@ class ReaderBase::Listener : public fdds::DataReaderListener {
     try {
       owner_.on_data(*reader);
     } catch (const std::exception& e) {
-      spdlog::error("reader on {}: sample handler threw: {}", reader->get_topicdescription()->get_name(), e.what());
+      spdlog::error("reader on {}: sample handler threw: {}", reader->get_topicdescription()->get_name(),
+                    e.what());
     }
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
     owner_.events_.matched.store(static_cast<std::size_t>(s.current_count));
   }
-  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& s) override {
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus& s) override {
     count_lost(owner_.events_.deadline_missed, s);
     call_hook(hooks_.on_deadline_missed, "deadline-missed");
   }
@@ -203,7 +209,8 @@ class ReaderBase::Listener : public fdds::DataReaderListener {
   void on_sample_rejected(fdds::DataReader*, const fdds::SampleRejectedStatus& s) override {
     count_lost(owner_.events_.samples_rejected, s);
   }
-  void on_requested_incompatible_qos(fdds::DataReader* r, const fdds::RequestedIncompatibleQosStatus& s) override {
+  void on_requested_incompatible_qos(fdds::DataReader* r,
+                                     const fdds::RequestedIncompatibleQosStatus& s) override {
     count_lost(owner_.events_.incompatible_qos, s);
     spdlog::warn("reader on {}: a writer offers incompatible QoS (policy id {})",
                  r->get_topicdescription()->get_name(), s.last_policy_id);
@@ -214,7 +221,8 @@ class ReaderBase::Listener : public fdds::DataReaderListener {
   EventHooks hooks_;
 };
 
-ReaderBase::ReaderBase(Participant& participant, fdds::Topic& topic, const QosSpec&, const EndpointOptions& options)
+ReaderBase::ReaderBase(Participant& participant, fdds::Topic& topic, const QosSpec&,
+                       const EndpointOptions& options)
     : participant_(participant), topic_(topic), listener_(std::make_unique<Listener>(*this, options.hooks)) {}
 
 void ReaderBase::start(const QosSpec& qos, const EndpointOptions& options) {
@@ -222,7 +230,11 @@ void ReaderBase::start(const QosSpec& qos, const EndpointOptions& options) {
   if (options.deadline) effective.deadline = *options.deadline;
   if (options.depth) effective.depth = *options.depth;
   if (options.transient_local) effective.transient_local = *options.transient_local;
-  reader_ = participant_.subscriber().create_datareader(&topic_, reader_qos(effective), listener_.get(),
+  auto native_qos = reader_qos(effective);
+  if (options.max_samples_per_read) {
+    native_qos.reader_resource_limits().max_samples_per_read = *options.max_samples_per_read;
+  }
+  reader_ = participant_.subscriber().create_datareader(&topic_, native_qos, listener_.get(),
                                                         fdds::StatusMask::all());
   if (reader_ == nullptr) throw DdsError("cannot create reader on " + topic_.get_name());
 }
@@ -234,7 +246,9 @@ void ReaderBase::stop() {
   reader_ = nullptr;
 }
 
-ReaderBase::~ReaderBase() { stop(); }
+ReaderBase::~ReaderBase() {
+  stop();
+}
 
 bool ReaderBase::wait_for_matched(std::size_t count, std::chrono::milliseconds timeout) const {
   const auto until = std::chrono::steady_clock::now() + timeout;

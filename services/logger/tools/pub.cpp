@@ -28,14 +28,16 @@ std::int64_t monotonic_ns() {
 template <class T>
 class FastWriter {
  public:
-  FastWriter(fzm::dds::Participant& participant, const fzm::dds::Topic<T>& topic)
+  FastWriter(fzm::dds::Participant& participant, const fzm::dds::Topic<T>& topic, std::int32_t history,
+             int heartbeat_ms)
       : participant_(participant) {
     auto spec = topic.spec.qos;
     spec.depth = 0;
     auto qos = fzm::dds::writer_qos(spec);
-    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
-    qos.resource_limits().max_samples = 20000;
-    qos.resource_limits().allocated_samples = 20000;
+    qos.reliable_writer_qos().times.heartbeatPeriod =
+        eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(heartbeat_ms) * 1'000'000u);
+    qos.resource_limits().max_samples = history;
+    qos.resource_limits().allocated_samples = history;
     qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
     writer_ = participant.publisher().create_datawriter(&participant.topic(topic), qos);
     if (writer_ == nullptr) throw fzm::dds::DdsError("cannot create writer");
@@ -82,6 +84,14 @@ int main(int argc, char** argv) {
   std::size_t readers = 1;
   double wait_s = 20;
   std::string id = "pub";
+  std::int32_t history = 20000;
+  int heartbeat_ms = 20;
+  app.add_option("--heartbeat-ms", heartbeat_ms, "writer heartbeat period")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--history", history, "writer history depth (samples)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10'000'000));
   app.add_option("--topic", topic, "ping (fzm/bench/ping) or scan (fzm/mobile/scan)")
       ->check(CLI::IsMember({"ping", "scan"}))
       ->capture_default_str();
@@ -127,7 +137,7 @@ int main(int argc, char** argv) {
       return 0;
     };
     if (topic == "ping") {
-      FastWriter<fzm::msg::PingSample> writer(participant, fzm::dds::topics::kPing);
+      FastWriter<fzm::msg::PingSample> writer(participant, fzm::dds::topics::kPing, history, heartbeat_ms);
       fzm::msg::PingSample sample;
       sample.payload().resize(payload);
       return run(writer, [&](std::uint64_t seq) -> const fzm::msg::PingSample& {
@@ -138,7 +148,7 @@ int main(int argc, char** argv) {
         return sample;
       });
     }
-    FastWriter<fzm::msg::RangeScan> writer(participant, fzm::dds::topics::kRangeScan);
+    FastWriter<fzm::msg::RangeScan> writer(participant, fzm::dds::topics::kRangeScan, history, heartbeat_ms);
     fzm::msg::RangeScan scan;
     scan.robot_id(id);
     scan.ranges_m().resize(payload);

@@ -110,16 +110,18 @@ RawReader::RawReader(dds::Participant& participant, const TopicInfo& info, const
 }
 
 RawReader::RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos,
-                     BatchCallback batch_callback, dds::EndpointOptions options)
-    : RawReader(participant, raw_topic(participant, info), qos, {}, std::move(batch_callback),
-                std::move(options)) {}
+                     Drain drain, dds::EndpointOptions options)
+    : RawReader(participant, raw_topic(participant, info), qos, {}, std::move(drain), [&] {
+        options.max_samples_per_read = kDrainTake;
+        return std::move(options);
+      }()) {}
 
 RawReader::RawReader(dds::Participant& participant, TopicHandle handle, const dds::QosSpec& qos,
-                     Callback callback, BatchCallback batch_callback, dds::EndpointOptions options)
+                     Callback callback, Drain drain, dds::EndpointOptions options)
     : ReaderBase(participant, *handle.topic, qos, options),
       handle_(handle),
       callback_(std::move(callback)),
-      batch_callback_(std::move(batch_callback)) {
+      drain_(std::move(drain)) {
   start(qos, options);
 }
 
@@ -128,24 +130,14 @@ RawReader::~RawReader() {
 }
 
 void RawReader::on_data(fdds::DataReader& reader) {
-  fdds::SampleInfo info;
-  if (handle_.raw && batch_callback_) {
-    // Loan everything available at once: one middleware take per burst.
-    fdds::LoanableSequence<RawSample> data;
-    fdds::SampleInfoSeq infos;
-    while (reader.take(data, infos) == ReturnCode_t::RETCODE_OK) {
-      for (fdds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
-        if (infos[i].valid_data) batch_.emplace_back(data[i].bytes, meta_of(infos[i]));
-      }
-      reader.return_loan(data, infos);
-      if (!batch_.empty()) batch_callback_(batch_);
-      batch_.clear();
-    }
+  if (drain_.notify) {
+    drain_.notify();
     return;
   }
+  fdds::SampleInfo info;
   if (handle_.raw) {
     RawSample sample;
-    while (reader.take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {  // callback_ set
+    while (reader.take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) callback_(std::move(sample.bytes), meta_of(info));
       sample.bytes = {};
     }
@@ -155,19 +147,51 @@ void RawReader::on_data(fdds::DataReader& reader) {
   void* sample = handle_.type->createData();
   while (reader.take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(handle_.type->getSerializedSizeProvider(sample)() +
-                                                          8);
-    if (!handle_.type->serialize(sample, &payload)) continue;
-    std::vector<std::uint8_t> bytes(payload.data, payload.data + payload.length);
-    if (batch_callback_) {
-      batch_.emplace_back(std::move(bytes), meta_of(info));
-      batch_callback_(batch_);
-      batch_.clear();
-    } else {
-      callback_(std::move(bytes), meta_of(info));
-    }
+    if (auto bytes = serialize(sample)) callback_(std::move(*bytes), meta_of(info));
   }
   handle_.type->deleteData(sample);
+}
+
+std::optional<std::vector<std::uint8_t>> RawReader::serialize(void* sample) const {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(handle_.type->getSerializedSizeProvider(sample)() +
+                                                        8);
+  if (!handle_.type->serialize(sample, &payload)) return std::nullopt;
+  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
+
+std::size_t RawReader::drain(std::uint32_t topic, std::int64_t log_time_ns, std::vector<Sample>& out) {
+  const auto before = out.size();
+  auto add = [&](std::vector<std::uint8_t>&& bytes, const fdds::SampleInfo& info) {
+    const auto meta = meta_of(info);
+    Sample& s = out.emplace_back();
+    s.topic = topic;
+    s.log_time_ns = log_time_ns;
+    s.source_time_ns = meta.source_timestamp_ns;
+    s.writer_guid = meta.writer_guid;
+    s.sequence_number = meta.sequence_number;
+    s.data = std::move(bytes);
+  };
+  auto& reader = native();
+  if (handle_.raw) {
+    // Loans: the middleware's own deserialized samples, many per take.
+    fdds::LoanableSequence<RawSample> data;
+    fdds::SampleInfoSeq infos;
+    while (reader.take(data, infos, kDrainTake) == ReturnCode_t::RETCODE_OK) {
+      for (fdds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+        if (infos[i].valid_data) add(std::vector<std::uint8_t>(data[i].bytes), infos[i]);
+      }
+      reader.return_loan(data, infos);
+    }
+    return out.size() - before;
+  }
+  fdds::SampleInfo info;
+  void* sample = handle_.type->createData();
+  while (reader.take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    if (auto bytes = serialize(sample)) add(std::move(*bytes), info);
+  }
+  handle_.type->deleteData(sample);
+  return out.size() - before;
 }
 
 RawWriter::RawWriter(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos,

@@ -19,26 +19,11 @@ Recorder::Recorder(dds::Participant& participant, const RecorderOptions& options
   for (std::uint32_t i = 0; i < selected.size(); ++i) {
     dds::EndpointOptions endpoint;
     endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) { store_->note_lost(i, total); };
-    auto on_batch = [this, i](std::vector<std::pair<std::vector<std::uint8_t>, dds::SampleMeta>>& batch) {
-      // Delivery time, not the RTPS reception stamp: a retransmitted sample
-      // can be received after later ones, but is delivered in order.
-      const auto now = now_ns();
-      std::vector<Sample> samples(batch.size());
-      for (std::size_t k = 0; k < batch.size(); ++k) {
-        auto& s = samples[k];
-        s.topic = i;
-        s.log_time_ns = now;
-        s.source_time_ns = batch[k].second.source_timestamp_ns;
-        s.writer_guid = batch[k].second.writer_guid;
-        s.sequence_number = batch[k].second.sequence_number;
-        s.data = std::move(batch[k].first);
-      }
-      store_->push(std::move(samples));
-    };
     readers_.push_back(std::make_unique<RawReader>(participant, selected[i], recording_qos(selected[i]),
-                                                   RawReader::BatchCallback(std::move(on_batch)),
+                                                   RawReader::Drain{[this] { notify(); }},
                                                    std::move(endpoint)));
   }
+  drain_thread_ = std::thread([this] { drain_loop(); });
   spdlog::info("recording {} topics into {}", selected.size(), options.store.path);
 }
 
@@ -50,8 +35,49 @@ Recorder::~Recorder() {
   }
 }
 
+void Recorder::notify() {
+  // Only the first arrival after a drain began takes the lock.
+  if (pending_.exchange(true, std::memory_order_acq_rel)) return;
+  std::lock_guard lock(wake_mutex_);
+  wake_cv_.notify_one();
+}
+
+void Recorder::drain_once(std::vector<Sample>& batch) {
+  pending_.store(false, std::memory_order_release);
+  // Log time = when the recorder took the samples: monotone in the order
+  // they are stored, which a retransmitted sample's reception stamp is not.
+  const auto now = now_ns();
+  for (std::uint32_t i = 0; i < readers_.size(); ++i) readers_[i]->drain(i, now, batch);
+  if (!batch.empty()) store_->push(std::move(batch));
+  batch.clear();
+}
+
+void Recorder::drain_loop() {
+  std::vector<Sample> batch;
+  for (;;) {
+    {
+      std::unique_lock lock(wake_mutex_);
+      // The timeout only bounds a missed wake-up; arrivals notify.
+      wake_cv_.wait_for(lock, std::chrono::milliseconds(50),
+                        [&] { return stopping_ || pending_.load(std::memory_order_acquire); });
+      if (stopping_) return;
+    }
+    drain_once(batch);
+  }
+}
+
 void Recorder::stop() {
-  readers_.clear();  // no callback runs after this
+  if (drain_thread_.joinable()) {
+    {
+      std::lock_guard lock(wake_mutex_);
+      stopping_ = true;
+    }
+    wake_cv_.notify_one();
+    drain_thread_.join();
+    std::vector<Sample> batch;
+    drain_once(batch);  // what arrived up to now
+  }
+  readers_.clear();
   store_->close();
 }
 

@@ -93,6 +93,9 @@ struct EndpointOptions {
   std::optional<std::chrono::milliseconds> deadline;  // override (readers may only loosen)
   std::optional<int> depth;                           // override history depth; 0 = KEEP_ALL
   std::optional<bool> transient_local;                // override durability (readers: only to volatile)
+  // Readers: how many samples one take() may return at most (Fast DDS's
+  // default is 32); a reader drained in bulk wants many.
+  std::optional<std::int32_t> max_samples_per_read;
   EventHooks hooks;
 };
 

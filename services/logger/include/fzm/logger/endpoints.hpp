@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,30 +40,43 @@ struct TopicHandle {
 };
 TopicHandle raw_topic(dds::Participant& participant, const TopicInfo& info);
 
-// A reader handing each sample's serialized bytes to a callback (on a
-// middleware thread).
+// A reader of serialized bytes, in one of two modes:
+// - callback: each sample is handed to `callback` on a middleware thread;
+// - drain (the recorder): the middleware thread only calls `notify`, and the
+//   owner takes everything waiting with drain() from its own thread, in
+//   bulk. Taking per sample on the receive thread costs Fast DDS a history
+//   access (with a gettid syscall) per sample; in bulk that is paid once per
+//   take, and the receive thread is left to receive.
 class RawReader : public dds::ReaderBase {
  public:
   using Callback = std::function<void(std::vector<std::uint8_t>&& bytes, const dds::SampleMeta& meta)>;
-  // Everything taken in one go (one listener call), for the recorder.
-  using BatchCallback =
-      std::function<void(std::vector<std::pair<std::vector<std::uint8_t>, dds::SampleMeta>>& batch)>;
+  struct Drain {
+    std::function<void()> notify;  // must be cheap and not throw
+  };
   RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos, Callback callback,
             dds::EndpointOptions options = {});
-  RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos,
-            BatchCallback batch_callback, dds::EndpointOptions options = {});
+  RawReader(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos, Drain drain,
+            dds::EndpointOptions options = {});
   ~RawReader() override;
+
+  // Drain mode: appends every sample waiting to `out` (topic index `topic`,
+  // log time `log_time_ns`); returns how many.
+  std::size_t drain(std::uint32_t topic, std::int64_t log_time_ns, std::vector<Sample>& out);
+
+  // Samples one take may return in drain mode.
+  static constexpr std::int32_t kDrainTake = 4096;
 
  protected:
   void on_data(eprosima::fastdds::dds::DataReader& reader) override;
 
  private:
   RawReader(dds::Participant& participant, TopicHandle handle, const dds::QosSpec& qos, Callback callback,
-            BatchCallback batch_callback, dds::EndpointOptions options);
+            Drain drain, dds::EndpointOptions options);
+  // A sample of the generated type as serialized CDR (nullopt if it fails).
+  std::optional<std::vector<std::uint8_t>> serialize(void* sample) const;
   TopicHandle handle_;
   Callback callback_;
-  BatchCallback batch_callback_;
-  std::vector<std::pair<std::vector<std::uint8_t>, dds::SampleMeta>> batch_;  // listener thread only
+  Drain drain_;
 };
 
 // The QoS the logger's readers ask for: reliable, keep-all, the topic's

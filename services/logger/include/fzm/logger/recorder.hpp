@@ -1,10 +1,15 @@
 #pragma once
 // Records the selected catalogue topics from a participant into a
-// StoreWriter: one reliable keep-all raw reader per topic; each sample's
-// bytes and metadata are queued as they arrive (no decoding).
+// StoreWriter: one reliable keep-all raw reader per topic, drained in bulk
+// by one recorder thread that queues each sample's bytes and metadata
+// (no decoding). The middleware's receive thread only wakes that thread.
 
+#include <atomic>
+#include <condition_variable>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fzm/logger/endpoints.hpp"
@@ -27,8 +32,8 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  // Deletes the readers, then commits and closes the file. Idempotent;
-  // rethrows a store failure.
+  // Takes what the readers hold, deletes them, then commits and closes the
+  // file. Idempotent; rethrows a store failure.
   void stop();
   StoreWriter::Stats stats() const { return store_->stats(); }
   std::string store_error() const { return store_->error(); }
@@ -37,8 +42,18 @@ class Recorder {
   std::size_t matched() const;
 
  private:
+  void notify();
+  void drain_loop();
+  // Takes every reader's waiting samples into the store; the drain thread's.
+  void drain_once(std::vector<Sample>& batch);
+
   std::unique_ptr<StoreWriter> store_;
   std::vector<std::unique_ptr<RawReader>> readers_;
+  std::atomic<bool> pending_{false};  // data arrived since the last drain began
+  std::mutex wake_mutex_;
+  std::condition_variable wake_cv_;
+  bool stopping_ = false;  // guarded by wake_mutex_
+  std::thread drain_thread_;
 };
 
 // The stop summary: one line per topic with samples and losses, and totals.
