@@ -1,7 +1,10 @@
 // The control loop over DDS: this process plays fzm-sim's side (it writes a
 // robot's MobileState and RangeScan for step k, as fzm-sim does, on the same
 // topics with the same QoS) and times until fzm-navigator's DriveCommand for
-// step k arrives. Beside it, in the same run (before and after), the
+// step k arrives. It reports the loop as the issue defines it (the scan
+// written -> the command received; the state of the step was written just
+// before, as fzm-sim does) and the whole step (from the state's write).
+// Beside it, in the same run (before and after), the
 // foundation's raw ping-pong round trip (fzm_latency, pong side in its own
 // process). Targets: loop median <= 1.5x and p99 <= 2x the raw round trip.
 #include <CLI/CLI.hpp>
@@ -52,9 +55,14 @@ class LoopSide {
     goal_.write(g);
   }
 
-  // One step: state + scan out, command back. Round trip in us, or a
-  // negative value on timeout.
-  double round_trip(std::uint64_t k) {
+  struct Times {
+    double from_state_us = -1;  // the whole step: state written .. command received
+    double from_scan_us = -1;   // the issue's loop: scan written .. command received
+  };
+
+  // One step as fzm-sim does it: the robot's state, then its scan, then
+  // wait for the command. Negative times on timeout.
+  Times round_trip(std::uint64_t k) {
     msg::MobileState s;
     s.robot_id("r1");
     s.step(k);
@@ -75,10 +83,13 @@ class LoopSide {
     r.ranges_m(std::move(ranges));
     const auto t0 = std::chrono::steady_clock::now();
     state_.write(s);
+    const auto t1 = std::chrono::steady_clock::now();
     scan_.write(r);
     std::unique_lock lock(m_);
-    if (!cv_.wait_for(lock, 1s, [&] { return last_ == k; })) return -1.0;
-    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (!cv_.wait_for(lock, 1s, [&] { return last_ == k; })) return {};
+    const auto t2 = std::chrono::steady_clock::now();
+    return {std::chrono::duration<double, std::micro>(t2 - t0).count(),
+            std::chrono::duration<double, std::micro>(t2 - t1).count()};
   }
 
  private:
@@ -120,18 +131,20 @@ int main(int argc, char** argv) {
     // Raw, loop, raw: the two raw runs bracket the loop run, so a change of
     // load on this shared machine shows as a difference between them.
     const auto raw_before = fzm::bench::run_ping(participant, 64, 0, count);
-    std::vector<double> loop_us;
+    std::vector<double> step_us, scan_us;
     std::size_t loop_lost = 0;
     for (std::size_t i = 0; i < count; ++i) {
-      const double us = loop.round_trip(k++);
-      if (us < 0) {
+      const auto t = loop.round_trip(k++);
+      if (t.from_scan_us < 0) {
         ++loop_lost;
       } else {
-        loop_us.push_back(us);
+        step_us.push_back(t.from_state_us);
+        scan_us.push_back(t.from_scan_us);
       }
     }
     const auto raw_after = fzm::bench::run_ping(participant, 64, 0, count);
-    const auto looped = fzm::bench::summarize(loop_us, loop_lost);
+    const auto looped = fzm::bench::summarize(scan_us, loop_lost);
+    const auto stepped = fzm::bench::summarize(step_us, loop_lost);
     std::printf("| round trip (%zu samples) | median us | p90 us | p99 us | max us | lost |\n", count);
     std::printf("|---|---:|---:|---:|---:|---:|\n");
     for (const auto* raw : {&raw_before, &raw_after}) {
@@ -139,16 +152,20 @@ int main(int argc, char** argv) {
                   raw == &raw_before ? "before" : "after", raw->median_us, raw->p90_us, raw->p99_us,
                   raw->max_us, raw->timeouts);
     }
+    std::printf("| control loop: scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+                looped.median_us, looped.p90_us, looped.p99_us, looped.max_us, looped.timeouts);
     std::printf(
-        "| control loop: state + scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
-        looped.median_us, looped.p90_us, looped.p99_us, looped.max_us, looped.timeouts);
+        "| whole step: state + scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+        stepped.median_us, stepped.p90_us, stepped.p99_us, stepped.max_us, stepped.timeouts);
     const double raw_median = (raw_before.median_us + raw_after.median_us) / 2;
     const double raw_p99 = (raw_before.p99_us + raw_after.p99_us) / 2;
     const double rm = looped.median_us / raw_median, rp = looped.p99_us / raw_p99;
     std::printf(
-        "\nratio loop / mean of the raw runs: median %.2fx (target <= 1.5x: %s), p99 %.2fx (target <= 2x: "
-        "%s)\n",
+        "\nratio loop (scan -> command) / mean of the raw runs: median %.2fx (target <= 1.5x: %s), p99 %.2fx "
+        "(target <= 2x: %s)\n",
         rm, rm <= 1.5 ? "met" : "NOT met", rp, rp <= 2.0 ? "met" : "NOT met");
+    std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx, p99 %.2fx\n",
+                stepped.median_us / raw_median, stepped.p99_us / raw_p99);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fzm-bench-navigator-loop: %s\n", e.what());
