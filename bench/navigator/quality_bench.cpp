@@ -30,7 +30,7 @@ struct Row {
 
 struct Stats {
   int runs = 0, success = 0, collided_runs = 0;
-  unsigned collisions = 0;
+  unsigned collisions = 0, collisions_moving = 0, collisions_moving_halted = 0;
   double time_sum = 0.0, ratio_sum = 0.0, clearance_min = 1e9;
   std::vector<std::uint64_t> failed;
 };
@@ -50,6 +50,8 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
     const auto& t = r.robots.at(0);
     ++s.runs;
     s.collisions += r.collisions;
+    s.collisions_moving += t.collisions_moving;
+    s.collisions_moving_halted += t.collisions_moving_halted;
     s.collided_runs += r.collisions > 0 ? 1 : 0;
     s.clearance_min = std::min(s.clearance_min, t.min_clearance_m);
     if (r.goals_met && r.collisions == 0) {
@@ -115,6 +117,13 @@ int main(int argc, char** argv) {
     const simloop::RunResult r = simloop::run(room.scenario, params, controllers);
     simloop::draw_figure(figure_file, room.scenario, r);
     const auto& path = r.robots.at(0).path;
+    // State changes, then the last steps.
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      if (i == 0 || path[i].state != path[i - 1].state) {
+        std::printf("t %.2f (%.2f, %.2f) -> %s\n", path[i].t_s, path[i].x_m, path[i].y_m,
+                    std::string(to_string(path[i].state)).c_str());
+      }
+    }
     for (std::size_t i = path.size() > 5 ? path.size() - 5 : 0; i < path.size(); ++i) {
       const auto& q = path[i];
       std::printf("t %.2f (%.3f, %.3f) heading %.4f v %.3f %s dh %.4f dv %.4f d %.3f gamma %.3f theta %.3f\n",
@@ -137,8 +146,9 @@ int main(int argc, char** argv) {
   std::printf(
       "| density, obstacles | seeds | success | collisions (runs) | mean time to goal | "
       "path / shortest | min clearance |\n|---|---:|---:|---:|---:|---:|---:|\n");
-  bool target = true;
+  bool target = true, measured = false;
   std::vector<std::pair<std::string, std::vector<std::uint64_t>>> failures;
+  std::vector<std::string> attribution;
   for (const Row& row : rows) {
     if (!only.empty() && std::find(only.begin(), only.end(), row.key) == only.end()) continue;
     const Stats s = run_row(row, params, controllers, first, verbose);
@@ -147,11 +157,18 @@ int main(int argc, char** argv) {
                 s.collisions, s.collided_runs, s.success ? s.time_sum / s.success : 0.0,
                 s.success ? s.ratio_sum / s.success : 0.0, s.clearance_min);
     std::fflush(stdout);
+    if (row.key == "default") measured = true;
     if (row.key == "default") target = rate >= 95.0 && s.collisions == 0;
     failures.emplace_back(row.label, s.failed);
+    if (s.collisions_moving > 0) {
+      attribution.push_back(row.label + ": " + std::to_string(s.collisions_moving) + " of " +
+                            std::to_string(s.collisions) + " collision(s) with a moving obstacle, " +
+                            std::to_string(s.collisions_moving_halted) + " of them with the robot halted");
+    }
   }
   std::printf("\ntarget (default density, static: >= 95 %% success, 0 collisions): %s\n",
-              target ? "met" : "NOT met");
+              !measured ? "not measured (row not run)" : target ? "met" : "NOT met");
+  for (const auto& a : attribution) std::printf("%s\n", a.c_str());
   for (const auto& [label, seeds_failed] : failures) {
     if (seeds_failed.empty()) continue;
     std::printf("failed seeds, %s:", label.c_str());

@@ -129,7 +129,30 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
       simulation.command_robot(
           d.index, {in.step, out.delta_heading_rad, out.delta_speed_mps, params.command_valid_for_s});
     }
+    std::vector<std::uint32_t> before;
+    for (const auto& d : driven) before.push_back(simulation.robots()[d.index].collisions());
     simulation.advance();
+    for (std::size_t k = 0; k < driven.size(); ++k) {
+      auto& d = driven[k];
+      const sim::MobileRobot& robot = simulation.robots()[d.index];
+      if (robot.collisions() == before[k]) continue;
+      // Who was it: the nearest body, and was the robot moving?
+      const sim::Body* nearest = nullptr;
+      double best = std::numeric_limits<double>::infinity();
+      for (const sim::Body* b : simulation.model().bodies()) {
+        if (b->name == d.body) continue;
+        const double c = distance_to(*b, robot.pose().position());
+        if (c < best) {
+          best = c;
+          nearest = b;
+        }
+      }
+      if (nearest && nearest->kind == sim::BodyKind::kMovingObstacle) {
+        const std::uint32_t n = robot.collisions() - before[k];
+        d.trace.collisions_moving += n;
+        if (std::abs(robot.speed()) < 0.05) d.trace.collisions_moving_halted += n;
+      }
+    }
     end = simulation.end_reason();
     if (!end && simulation.step() >= limit) end = sim::EndReason::kStepLimit;
   }

@@ -32,6 +32,11 @@ struct RobotTrace {
   std::vector<Sample> path;  ///< one per step, when recorded
   double path_length_m = 0.0;
   std::uint32_t collisions = 0;
+  /// Of those: the body nearest the robot when one was counted was a moving
+  /// obstacle; and the robot was (nearly) halted then (< 0.05 m/s) — a
+  /// moving obstacle ramming a halted robot.
+  std::uint32_t collisions_moving = 0;
+  std::uint32_t collisions_moving_halted = 0;
   std::uint32_t refused_commands = 0;
   double min_clearance_m = 0.0;  ///< smallest ground-truth clearance seen (surface to surface)
   bool goal_met = false;
