@@ -135,34 +135,59 @@ TEST(FzmRunFigure, ArmScenariosWriteOneFigurePerArm) {
 
 // `--record FILE` starts fzm-logger -o FILE before the sim: every step's
 // mobile state is in the database.
-TEST(FzmRunRecord, RecordsEveryStepWithTheLogger) {
-  if (!fs::exists(kBin / "fzm-logger")) GTEST_SKIP() << "fzm-logger is not built in " << kBin;
-  const auto db = temp("run.db");
+// Runs `o` with the logger recording and returns (mobile states stored,
+// steps the simulator ran).
+std::pair<std::int64_t, std::uint64_t> record_run(RunOptions o, const fs::path& db) {
   fs::remove(db);
-  RunOptions o = goal_run(kScenarios / "robuter/local_a.yaml", 40);
   o.record = db.string();
   ::setenv("FZM_LOGGER_BIN", (kBin / "fzm-logger").string().c_str(), 1);
   std::ostringstream out, err;
   const int code = run_scenario(o, out, err);
   ::unsetenv("FZM_LOGGER_BIN");
-  ASSERT_EQ(code, 3) << err.str();
+  EXPECT_EQ(code, 3) << err.str();  // the step limit
+  if (code != 3) return {0, 0};
   const auto summary = summary_from_json(out.str());
   sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << db;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << db;
   std::unique_ptr<sqlite3, decltype(&sqlite3_close)> handle(raw, sqlite3_close);
   sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(raw,
+  EXPECT_EQ(sqlite3_prepare_v2(raw,
                                "SELECT count(*) FROM samples s JOIN topics t ON s.topic_id = t.id "
                                "WHERE t.name = 'fzm/mobile/state'",
                                -1, &st, nullptr),
             SQLITE_OK)
       << sqlite3_errmsg(raw);
-  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
-  const auto states = sqlite3_column_int64(st, 0);
+  std::int64_t states = -1;
+  if (sqlite3_step(st) == SQLITE_ROW) states = sqlite3_column_int64(st, 0);
   sqlite3_finalize(st);
-  // One per step (the sim may repeat a step while it waits, and sends the final state).
-  EXPECT_GE(states, static_cast<sqlite3_int64>(summary.steps));
   fs::remove(db);
+  return {states, summary.steps};
+}
+
+TEST(FzmRunRecord, RecordsEveryStepWithTheLogger) {
+  if (!fs::exists(kBin / "fzm-logger")) GTEST_SKIP() << "fzm-logger is not built in " << kBin;
+  const auto [states, steps] = record_run(goal_run(kScenarios / "robuter/local_a.yaml", 40), temp("run.db"));
+  // One per step (the sim may repeat a step while it waits, and sends the final state).
+  EXPECT_GE(states, static_cast<std::int64_t>(steps));
+  EXPECT_GT(steps, 0u);
+}
+
+// Two processes of the scenario (planner and navigator) read the robot's
+// state: the simulator must still wait for the logger before step 0.
+TEST(FzmRunRecord, RecordsFromStepZeroWhenTwoControllersReadTheState) {
+  for (const char* bin : {"fzm-logger", "fzm-navigator", "fzm-planner"}) {
+    if (!fs::exists(kBin / bin)) GTEST_SKIP() << bin << " is not built in " << kBin;
+  }
+  RunOptions o;
+  o.scenario = (kScenarios / "office/exp1.yaml").string();
+  o.json = true;
+  o.step_limit = 60;
+  o.timeout_s = 120;
+  for (int run = 0; run < 3; ++run) {
+    const auto [states, steps] = record_run(o, temp("office-" + std::to_string(run) + ".db"));
+    EXPECT_GE(states, static_cast<std::int64_t>(steps)) << "run " << run;
+    EXPECT_EQ(steps, 60u) << "run " << run;
+  }
 }
 
 }  // namespace

@@ -150,8 +150,14 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
         start(p.name, argv);
       }
     }
-    // The logger, the figure and at least one controller see step 0.
-    if (subscribers > 0 && !(options.controllers.empty() && scenario.processes.empty())) ++subscribers;
+    // The logger, the figure and every controller see step 0: each process
+    // of a scenario reads its robots' or arms' state (navigator, planner,
+    // arm), so counting them all keeps two controllers from making up the
+    // number while the logger is still matching (exp1 once began at step 70).
+    if (subscribers > 0) {
+      subscribers += static_cast<int>(options.controllers.empty() ? scenario.processes.size()
+                                                                  : options.controllers.size());
+    }
     std::vector<std::string> sim{"--scenario", scenario_path.string(), "--summary", summary_file.string()};
     if (options.step_limit) sim.insert(sim.end(), {"--step-limit", std::to_string(*options.step_limit)});
     if (options.realtime) sim.insert(sim.end(), {"--mode", "realtime"});
