@@ -10,7 +10,8 @@ namespace fzm::bench {
 namespace {
 
 std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -37,47 +38,71 @@ LatencyStats summarize(std::vector<double> rtt_us, std::size_t timeouts) {
 void run_pong(dds::Participant& participant, const std::function<bool()>& stop) {
   dds::Writer<msg::PingSample> pong(participant, dds::topics::kPong);
   // Echo from the listener thread: no extra hand-off on the measured path.
-  dds::Reader<msg::PingSample> ping(participant, dds::topics::kPing,
-                                    [&pong](const msg::PingSample& s, const dds::SampleMeta&) { pong.write(s); });
+  dds::Reader<msg::PingSample> ping(
+      participant, dds::topics::kPing,
+      [&pong](const msg::PingSample& s, const dds::SampleMeta&) { pong.write(s); });
   while (!stop()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
-LatencyStats run_ping(dds::Participant& participant, std::size_t payload_bytes, std::size_t warmup,
-                      std::size_t count, std::chrono::milliseconds timeout) {
+struct Pinger::State {
   std::mutex m;
   std::condition_variable cv;
   std::uint64_t echoed = 0;
   std::int64_t echoed_at = 0;
-  dds::Writer<msg::PingSample> ping(participant, dds::topics::kPing);
-  dds::Reader<msg::PingSample> pong(participant, dds::topics::kPong,
-                                    [&](const msg::PingSample& s, const dds::SampleMeta&) {
-                                      const auto t = now_ns();
-                                      {
-                                        std::lock_guard lock(m);
-                                        echoed = s.seq();
-                                        echoed_at = t;
-                                      }
-                                      cv.notify_one();
-                                    });
-  if (!ping.wait_for_matched(1, std::chrono::seconds(20)) || !pong.wait_for_matched(1, std::chrono::seconds(20))) {
+  std::uint64_t seq = 0;
+  msg::PingSample sample;
+  dds::Writer<msg::PingSample> ping;
+  dds::Reader<msg::PingSample> pong;
+
+  explicit State(dds::Participant& participant)
+      : ping(participant, dds::topics::kPing),
+        pong(participant, dds::topics::kPong, [this](const msg::PingSample& s, const dds::SampleMeta&) {
+          const auto t = now_ns();
+          {
+            std::lock_guard lock(m);
+            echoed = s.seq();
+            echoed_at = t;
+          }
+          cv.notify_one();
+        }) {}
+};
+
+Pinger::Pinger(dds::Participant& participant, std::size_t payload_bytes)
+    : state_(std::make_unique<State>(participant)) {
+  if (!state_->ping.wait_for_matched(1, std::chrono::seconds(20)) ||
+      !state_->pong.wait_for_matched(1, std::chrono::seconds(20))) {
     throw std::runtime_error("latency: the pong side was not discovered within 20 s");
   }
-  msg::PingSample sample;
-  sample.payload(std::vector<std::uint8_t>(payload_bytes, 0xA5));
+  state_->sample.payload(std::vector<std::uint8_t>(payload_bytes, 0xA5));
+}
+
+Pinger::~Pinger() = default;
+
+double Pinger::round_trip_us(std::chrono::milliseconds timeout) {
+  auto& st = *state_;
+  const auto i = ++st.seq;
+  st.sample.seq(i);
+  const auto t0 = now_ns();
+  st.sample.sent_ns(t0);
+  st.ping.write(st.sample);
+  std::unique_lock lock(st.m);
+  if (!st.cv.wait_for(lock, timeout, [&] { return st.echoed == i; })) return -1.0;
+  return static_cast<double>(st.echoed_at - t0) / 1000.0;
+}
+
+LatencyStats run_ping(dds::Participant& participant, std::size_t payload_bytes, std::size_t warmup,
+                      std::size_t count, std::chrono::milliseconds timeout) {
+  Pinger pinger(participant, payload_bytes);
   std::vector<double> rtt;
   rtt.reserve(count);
   std::size_t timeouts = 0;
   for (std::size_t i = 1; i <= warmup + count; ++i) {
-    sample.seq(i);
-    const auto t0 = now_ns();
-    sample.sent_ns(t0);
-    ping.write(sample);
-    std::unique_lock lock(m);
-    if (!cv.wait_for(lock, timeout, [&] { return echoed == i; })) {
+    const double us = pinger.round_trip_us(timeout);
+    if (us < 0) {
       ++timeouts;
-      continue;
+    } else if (i > warmup) {
+      rtt.push_back(us);
     }
-    if (i > warmup) rtt.push_back(static_cast<double>(echoed_at - t0) / 1000.0);
   }
   return summarize(std::move(rtt), timeouts);
 }

@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,24 @@ LatencyStats summarize(std::vector<double> rtt_us, std::size_t timeouts);
 
 // Echoes every ping until `stop` returns true.
 void run_pong(dds::Participant& participant, const std::function<bool()>& stop);
+
+// The ping side, one round trip at a time, so that another measurement can
+// be interleaved with it round trip by round trip (both then see the same
+// machine load). The echo is timed on the middleware thread that receives it.
+class Pinger {
+ public:
+  // Waits up to 20 s for the pong side (throws std::runtime_error).
+  Pinger(dds::Participant& participant, std::size_t payload_bytes);
+  ~Pinger();
+  Pinger(const Pinger&) = delete;
+  Pinger& operator=(const Pinger&) = delete;
+  // Microseconds, or a negative value when no echo came within `timeout`.
+  double round_trip_us(std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // `warmup` round trips, then `count` measured ones, `payload_bytes` each.
 LatencyStats run_ping(dds::Participant& participant, std::size_t payload_bytes, std::size_t warmup,

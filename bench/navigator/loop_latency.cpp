@@ -1,12 +1,11 @@
 // The control loop over DDS: this process plays fzm-sim's side (it writes a
 // robot's MobileState and RangeScan for step k, as fzm-sim does, on the same
 // topics with the same QoS) and times until fzm-navigator's DriveCommand for
-// step k arrives. It reports the loop as the issue defines it (the scan
-// written -> the command received; the state of the step was written just
-// before, as fzm-sim does) and the whole step (from the state's write).
-// Beside it, in the same run (before and after), the
-// foundation's raw ping-pong round trip (fzm_latency, pong side in its own
-// process). Targets: loop median <= 1.5x and p99 <= 2x the raw round trip.
+// step k arrives (stamped on the thread that receives it). It reports the loop as the issue defines it (the
+// scan written -> the command received; the state of the step was written just before, as fzm-sim does) and
+// the whole step (from the state's write). Interleaved with it, round trip by round trip, the foundation's
+// raw ping-pong (fzm_latency's Pinger, pong side in its own process). Targets: loop median <= 1.5x and p99 <=
+// 2x the raw round trip.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
@@ -32,8 +31,13 @@ class LoopSide {
         state_(p, topics::kMobileState),
         scan_(p, topics::kRangeScan),
         cmd_(p, topics::kDriveCommand, [this](const msg::DriveCommand& c, const fzm::dds::SampleMeta&) {
-          std::lock_guard lock(m_);
-          last_ = c.step();
+          // Stamped on the receiving thread, as the raw ping-pong is.
+          const auto t = std::chrono::steady_clock::now();
+          {
+            std::lock_guard lock(m_);
+            last_ = c.step();
+            last_at_ = t;
+          }
           cv_.notify_all();
         }) {}
 
@@ -87,7 +91,7 @@ class LoopSide {
     scan_.write(r);
     std::unique_lock lock(m_);
     if (!cv_.wait_for(lock, 1s, [&] { return last_ == k; })) return {};
-    const auto t2 = std::chrono::steady_clock::now();
+    const auto t2 = last_at_;
     return {std::chrono::duration<double, std::micro>(t2 - t0).count(),
             std::chrono::duration<double, std::micro>(t2 - t1).count()};
   }
@@ -99,6 +103,7 @@ class LoopSide {
   std::mutex m_;
   std::condition_variable cv_;
   std::uint64_t last_ = std::numeric_limits<std::uint64_t>::max();
+  std::chrono::steady_clock::time_point last_at_{};
   fzm::dds::Reader<msg::DriveCommand> cmd_;
 };
 
@@ -127,13 +132,19 @@ int main(int argc, char** argv) {
     loop.send_goal();
     std::uint64_t k = 0;
     for (std::size_t i = 0; i < warmup; ++i) loop.round_trip(k++);
-    fzm::bench::run_ping(participant, 64, warmup, 1);  // matches and warms the pong side
-    // Raw, loop, raw: the two raw runs bracket the loop run, so a change of
-    // load on this shared machine shows as a difference between them.
-    const auto raw_before = fzm::bench::run_ping(participant, 64, 0, count);
-    std::vector<double> step_us, scan_us;
-    std::size_t loop_lost = 0;
+    fzm::bench::Pinger pinger(participant, 64);
+    for (std::size_t i = 0; i < warmup; ++i) pinger.round_trip_us();
+    // Interleaved, one raw round trip then one loop step, so both see the
+    // same load on this shared machine.
+    std::vector<double> raw_us, step_us, scan_us;
+    std::size_t raw_lost = 0, loop_lost = 0;
     for (std::size_t i = 0; i < count; ++i) {
+      const double r = pinger.round_trip_us();
+      if (r < 0) {
+        ++raw_lost;
+      } else {
+        raw_us.push_back(r);
+      }
       const auto t = loop.round_trip(k++);
       if (t.from_scan_us < 0) {
         ++loop_lost;
@@ -142,26 +153,23 @@ int main(int argc, char** argv) {
         scan_us.push_back(t.from_scan_us);
       }
     }
-    const auto raw_after = fzm::bench::run_ping(participant, 64, 0, count);
+    const auto raw = fzm::bench::summarize(raw_us, raw_lost);
     const auto looped = fzm::bench::summarize(scan_us, loop_lost);
     const auto stepped = fzm::bench::summarize(step_us, loop_lost);
     std::printf("| round trip (%zu samples) | median us | p90 us | p99 us | max us | lost |\n", count);
     std::printf("|---|---:|---:|---:|---:|---:|\n");
-    for (const auto* raw : {&raw_before, &raw_after}) {
-      std::printf("| raw DDS ping-pong, 64 B (fzm_latency), %s | %.1f | %.1f | %.1f | %.1f | %zu |\n",
-                  raw == &raw_before ? "before" : "after", raw->median_us, raw->p90_us, raw->p99_us,
-                  raw->max_us, raw->timeouts);
-    }
+    std::printf("| raw DDS ping-pong, 64 B (fzm_latency) | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+                raw.median_us, raw.p90_us, raw.p99_us, raw.max_us, raw.timeouts);
     std::printf("| control loop: scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
                 looped.median_us, looped.p90_us, looped.p99_us, looped.max_us, looped.timeouts);
     std::printf(
         "| whole step: state + scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
         stepped.median_us, stepped.p90_us, stepped.p99_us, stepped.max_us, stepped.timeouts);
-    const double raw_median = (raw_before.median_us + raw_after.median_us) / 2;
-    const double raw_p99 = (raw_before.p99_us + raw_after.p99_us) / 2;
+    const double raw_median = raw.median_us;
+    const double raw_p99 = raw.p99_us;
     const double rm = looped.median_us / raw_median, rp = looped.p99_us / raw_p99;
     std::printf(
-        "\nratio loop (scan -> command) / mean of the raw runs: median %.2fx (target <= 1.5x: %s), p99 %.2fx "
+        "\nratio loop (scan -> command) / raw: median %.2fx (target <= 1.5x: %s), p99 %.2fx "
         "(target <= 2x: %s)\n",
         rm, rm <= 1.5 ? "met" : "NOT met", rp, rp <= 2.0 ? "met" : "NOT met");
     std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx, p99 %.2fx\n",
