@@ -9,13 +9,12 @@
 #include <mutex>
 #include <set>
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
 #include <gtest/gtest.h>
 
 #include "../figures/png.hpp"
 #include "fzm/dds/participant.hpp"
 #include "fzm/dds/topics.hpp"
+#include "fzm/logger/decode.hpp"
 #include "fzm/logger/plot.hpp"
 #include "fzm/logger/store.hpp"
 #include "fzm/msg/mobile.h"
@@ -61,19 +60,6 @@ fzm::sim::Summary record_run(int domain, const fs::path& db, std::uint64_t steps
   return {};
 }
 
-template <class T>
-bool decode(const StoredSample& s, T& out) {
-  eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(const_cast<std::uint8_t*>(s.data)), s.size);
-  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
-  try {
-    cdr.read_encapsulation();
-    out.deserialize(cdr);
-    return true;
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    return false;
-  }
-}
-
 // The first sample per step of a recorded topic (robot r1).
 template <class T>
 std::map<std::uint64_t, T> by_step(const fs::path& db, const std::string& topic) {
@@ -83,7 +69,7 @@ std::map<std::uint64_t, T> by_step(const fs::path& db, const std::string& topic)
   if (t == nullptr) return out;
   log.for_each_sample({t->id}, [&](const StoredSample& s) {
     T v;
-    if (decode(s, v) && v.robot_id().to_string() == "r1") out.emplace(v.step(), v);
+    if (decode_generated(s, v) && v.robot_id().to_string() == "r1") out.emplace(v.step(), v);
     return true;
   });
   return out;

@@ -1,9 +1,5 @@
 #include "fzm/logger/plot.hpp"
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
-#include <fastcdr/exceptions/Exception.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +9,7 @@
 
 #include "fzm/figures/from_msg.hpp"
 #include "fzm/logger/contracts.hpp"
+#include "fzm/logger/decode.hpp"
 #include "fzm/logger/readback.hpp"
 #include "fzm/msg/arm.h"
 #include "fzm/msg/mission.h"
@@ -67,21 +64,6 @@ bool same_struct(const TypeRegistry& a, std::string_view na, const TypeRegistry&
 }
 
 // ---------------------------------------------------------------- decoding
-
-template <class T>
-bool decode(const StoredSample& s, T& out) {
-  if (s.size < 4) return false;
-  // Fast CDR only reads through this pointer.
-  eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(const_cast<std::uint8_t*>(s.data)), s.size);
-  eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
-  try {
-    cdr.read_encapsulation();
-    out.deserialize(cdr);
-    return true;
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    return false;
-  }
-}
 
 struct Wanted {
   const char* topic;
@@ -195,7 +177,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
       bool ok = true;
       if (topic == PlotTopics::kWorld) {
         msg::WorldObstacles w;
-        if ((ok = decode(s, w)) && w.stamp_ns() <= to) {
+        if ((ok = decode_generated(s, w)) && w.stamp_ns() <= to) {
           if (!in_window(w.stamp_ns())) {
             // Before the window: its static geometry counts, its moving obstacles do not.
             auto& obs = w.obstacles();
@@ -211,7 +193,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
         }
       } else if (topic == PlotTopics::kMobileState) {
         msg::MobileState m;
-        if ((ok = decode(s, m))) {
+        if ((ok = decode_generated(s, m))) {
           const std::string id = m.robot_id().to_string();
           robots_all.insert(id);
           if (selected(id) && in_window(m.stamp_ns())) {
@@ -223,19 +205,19 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
         }
       } else if (topic == PlotTopics::kCollision) {
         msg::CollisionEvent e;
-        if ((ok = decode(s, e)) && in_window(e.stamp_ns())) collisions.push_back(e);
+        if ((ok = decode_generated(s, e)) && in_window(e.stamp_ns())) collisions.push_back(e);
       } else if (topic == PlotTopics::kLocalGoal) {
         msg::LocalGoal g;
-        if ((ok = decode(s, g)) && g.active()) goals[g.robot_id().to_string()] = g;
+        if ((ok = decode_generated(s, g)) && g.active()) goals[g.robot_id().to_string()] = g;
       } else if (topic == PlotTopics::kPlan) {
         msg::Plan p;
-        if ((ok = decode(s, p)) && selected(p.robot_id().to_string())) mobile.add(p);
+        if ((ok = decode_generated(s, p)) && selected(p.robot_id().to_string())) mobile.add(p);
       } else if (topic == PlotTopics::kMap) {
         msg::TopologicalMap m;
-        if ((ok = decode(s, m))) mobile.add(m);
+        if ((ok = decode_generated(s, m))) mobile.add(m);
       } else if (topic == PlotTopics::kArmState) {
         msg::ArmState a;
-        if ((ok = decode(s, a))) {
+        if ((ok = decode_generated(s, a))) {
           const std::string id = a.arm_id().to_string();
           arms_all.insert(id);
           if (selected(id) && in_window(a.stamp_ns())) {
@@ -245,7 +227,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
         }
       } else if (topic == PlotTopics::kArmTarget) {
         msg::ArmTarget t;
-        if ((ok = decode(s, t))) {
+        if ((ok = decode_generated(s, t))) {
           const std::string id = t.arm_id().to_string();
           if (selected(id)) arms[id].target_rad = t.joint_target_rad();
         }
