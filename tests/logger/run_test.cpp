@@ -137,7 +137,11 @@ TEST(LoggerReplay, DrivesAFreshNavigatorThatAnswersEveryReplayedStepAsRecorded) 
   const auto states = by_step<msg::MobileState>(db, "fzm/mobile/state");
   const auto recorded = by_step<msg::DriveCommand>(db, "fzm/mobile/drive_cmd");
   ASSERT_EQ(states.size(), 61U);  // steps 0..60
-  ASSERT_GE(recorded.size(), 60U);
+  // fzm-sim waits for the logger's state reader, not for the logger to match
+  // fzm-navigator's command writer, so the first commands can go unrecorded
+  // (seen once: the logger matched the writer a few steps in). Each recorded
+  // one is compared below.
+  ASSERT_GE(recorded.size(), 50U);
 
   fzm::dds::Participant participant({.domain_id = domain.id()});
   std::mutex mutex;  // guards the two maps (middleware threads write them)
@@ -160,7 +164,10 @@ TEST(LoggerReplay, DrivesAFreshNavigatorThatAnswersEveryReplayedStepAsRecorded) 
       keep_all);
 
   fzm::testing::ProcessGroup procs(domain.id());
-  procs.start("navigator", command_for("fzm-navigator", {"--log-level", "warn"}));
+  // The replay is 20 times slower than recorded, so a 25 ms pause of the
+  // recorded run (a busy machine) becomes 0.5 s, the navigator's default
+  // input deadline; a stop it commanded then would change its answers.
+  procs.start("navigator", command_for("fzm-navigator", {"--log-level", "warn", "--input-deadline", "10"}));
   ASSERT_TRUE(commands.wait_for_matched(1, 30s)) << "fzm-navigator's drive command writer";
   // The simulator's topics only: clock, state, scan, local goal; the
   // navigator's own commands stay out. 20 times slower than recorded (a

@@ -110,6 +110,7 @@ class NavigatorService final : public app::Service {
   std::string params_file_;
   std::string speed_mode_;
   std::string escape_;
+  double input_deadline_s_ = 0;  // 0: the file's
   std::vector<std::string> robots_;
   bool exit_on_clock_end_ = false;
   std::unique_ptr<NavigatorNode> node_;

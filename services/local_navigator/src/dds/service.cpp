@@ -18,6 +18,10 @@ void NavigatorService::add_options(CLI::App& app) {
       ->check(CLI::IsMember({"steering_velocity", "steering_only"}));
   app.add_option("--escape", escape_, "override escape.enabled: on or off")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--input-deadline", input_deadline_s_,
+                 "override input_deadline_s: wall-clock seconds without a step's state + scan before "
+                 "commanding a stop (longer for a slowed-down replay)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--robot", robots_, "serve only this robot id (repeatable; default: every robot seen)");
   app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
                "exit when fzm/sim/clock reports running = false (the end of a simulated run)");
@@ -29,6 +33,7 @@ void NavigatorService::configure(app::ServiceContext& context) {
     params = load_params(params_file_);
     if (!speed_mode_.empty()) params.speed_mode = *parse_speed_mode(speed_mode_);
     if (!escape_.empty()) params.escape.enabled = escape_ == "on";
+    if (input_deadline_s_ > 0) params.input_deadline_s = input_deadline_s_;
     const ControllerSet controllers = load_controllers(params);
     // Build one navigator now so unknown behaviour ids fail at start-up.
     Navigator probe(params, controllers);

@@ -159,13 +159,15 @@ std::optional<std::vector<std::uint8_t>> RawReader::serialize(void* sample) cons
   return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
 }
 
-std::size_t RawReader::drain(std::uint32_t topic, std::int64_t log_time_ns, std::vector<Sample>& out) {
+std::size_t RawReader::drain(std::uint32_t topic, std::vector<Sample>& out) {
   const auto before = out.size();
   auto add = [&](std::vector<std::uint8_t>&& bytes, const fdds::SampleInfo& info) {
     const auto meta = meta_of(info);
+    const auto received = meta.reception_timestamp_ns > 0 ? meta.reception_timestamp_ns : now_ns();
+    last_log_time_ns_ = std::max(last_log_time_ns_, received);
     Sample& s = out.emplace_back();
     s.topic = topic;
-    s.log_time_ns = log_time_ns;
+    s.log_time_ns = last_log_time_ns_;
     s.source_time_ns = meta.source_timestamp_ns;
     s.writer_guid = meta.writer_guid;
     s.sequence_number = meta.sequence_number;

@@ -1,5 +1,6 @@
 #include "fzm/logger/recorder.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -44,11 +45,21 @@ void Recorder::notify() {
 
 void Recorder::drain_once(std::vector<Sample>& batch) {
   pending_.store(false, std::memory_order_release);
-  // Log time = when the recorder took the samples: monotone in the order
-  // they are stored, which a retransmitted sample's reception stamp is not.
-  const auto now = now_ns();
-  for (std::uint32_t i = 0; i < readers_.size(); ++i) readers_[i]->drain(i, now, batch);
-  if (!batch.empty()) store_->push(std::move(batch));
+  std::size_t readers_with_data = 0;
+  for (std::uint32_t i = 0; i < readers_.size(); ++i) readers_with_data += readers_[i]->drain(i, batch) > 0;
+  if (batch.empty()) return;
+  // Each reader's run is in log-time order; merge the runs (stable: a
+  // writer's samples keep their order), then keep log time from going back
+  // across drains, so the file's insertion order is its log-time order.
+  auto by_time = [](const Sample& a, const Sample& b) { return a.log_time_ns < b.log_time_ns; };
+  if (readers_with_data > 1 && !std::is_sorted(batch.begin(), batch.end(), by_time)) {
+    std::stable_sort(batch.begin(), batch.end(), by_time);
+  }
+  for (auto& s : batch) {
+    last_log_time_ns_ = std::max(last_log_time_ns_, s.log_time_ns);
+    s.log_time_ns = last_log_time_ns_;
+  }
+  store_->push(std::move(batch));
   batch.clear();
 }
 

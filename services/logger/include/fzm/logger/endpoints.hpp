@@ -59,9 +59,11 @@ class RawReader : public dds::ReaderBase {
             dds::EndpointOptions options = {});
   ~RawReader() override;
 
-  // Drain mode: appends every sample waiting to `out` (topic index `topic`,
-  // log time `log_time_ns`); returns how many.
-  std::size_t drain(std::uint32_t topic, std::int64_t log_time_ns, std::vector<Sample>& out);
+  // Drain mode: appends every sample waiting to `out` (topic index `topic`);
+  // returns how many. Log time = the sample's reception stamp, kept from
+  // going backwards (a retransmitted sample is received after later ones
+  // but delivered in order), so it is monotone per reader.
+  std::size_t drain(std::uint32_t topic, std::vector<Sample>& out);
 
   // Samples one take may return in drain mode.
   static constexpr std::int32_t kDrainTake = 4096;
@@ -77,6 +79,7 @@ class RawReader : public dds::ReaderBase {
   TopicHandle handle_;
   Callback callback_;
   Drain drain_;
+  std::int64_t last_log_time_ns_ = 0;  // drain thread only
 };
 
 // The QoS the logger's readers ask for: reliable, keep-all, the topic's

@@ -52,7 +52,8 @@ class Recorder {
   std::atomic<bool> pending_{false};  // data arrived since the last drain began
   std::mutex wake_mutex_;
   std::condition_variable wake_cv_;
-  bool stopping_ = false;  // guarded by wake_mutex_
+  bool stopping_ = false;              // guarded by wake_mutex_
+  std::int64_t last_log_time_ns_ = 0;  // drain thread only
   std::thread drain_thread_;
 };
 
