@@ -81,4 +81,6 @@ escape:
   follow_radius_m: 1.5       # boundary searched within this clearance; the goal's direction must be free this far to leave
   leave_margin_m: 0.3        # leave when this much closer to the goal than where the escape began
   loop_radius_m: 0.4         # back within this of the start after 2 m: follow the other side
-  max_duration_s: 90.0
+  max_duration_s: 90.0       # give up (stuck; the other side next time) after this long ...
+  stall_s: 10.0              # ... or when not stall_distance_m from where it was stall_s ago
+  stall_distance_m: 0.5

@@ -508,6 +508,47 @@ TEST(NavWallFollow, HandComputedMotion) {
   EXPECT_EQ(w.side(), -1);
 }
 
+// Stall: not 0.5 m from where it was 10 s ago -> failed (the navigator
+// gives up on the escape); getting that far restarts the watch.
+TEST(NavWallFollow, StallFails) {
+  NavigatorParams p = escape_params();
+  p.escape.stall_s = 10.0;
+  p.escape.stall_distance_m = 0.5;
+  const ControllerSet c = seek_controllers();
+  WallFollow w(BehaviorContext{p, c});
+  const ScanView s = ring(kClear);
+  Perception per;
+  per.scan = &s;
+  per.max_speed_mps = 0.5;
+  w.activate(per);
+  per.time_s = 5.0;
+  per.x_m = 0.3;
+  w.compute(per);
+  EXPECT_FALSE(w.failed(per));
+  per.time_s = 10.0;
+  per.x_m = 0.45;
+  w.compute(per);
+  EXPECT_TRUE(w.failed(per));
+  per.x_m = 0.5;  // 0.5 m from the start: watch restarts at 10 s
+  w.compute(per);
+  EXPECT_FALSE(w.failed(per));
+  per.time_s = 19.9;
+  EXPECT_FALSE(w.failed(per));
+  per.time_s = 20.0;
+  EXPECT_TRUE(w.failed(per));
+}
+
+TEST(Navigator, EscapeStalledGivesUp) {
+  NavigatorParams p = escape_params();
+  p.escape.stall_s = 10.0;
+  Navigator nav(p, seek_controllers());
+  nav.set_goal(goal_at(10, 0));
+  nav.step(at(5, 0, 0, 0, ring(kClear), 0.0));
+  ASSERT_EQ(nav.step(at(5, 0, 0, 0, ring(kClear), 5.0)).state, NavState::kEscaping);
+  EXPECT_EQ(nav.step(at(5, 0, 0, 0, ring(kClear), 14.9)).state, NavState::kEscaping);
+  EXPECT_EQ(nav.step(at(5, 0, 0, 0, ring(kClear), 15.0)).state, NavState::kStuck);  // not 30 s
+}
+
 // Side by free space: goal straight ahead behind an obstacle ahead and
 // ahead-right (returns at 0 and -22.5 deg, 0.5 m clear, joined): the first
 // direction free for 0.5 m nearest the goal's bearing is +30 deg (at +20 it

@@ -66,6 +66,8 @@ escape:
   leave_margin_m: 0.4
   loop_radius_m: 0.5
   max_duration_s: 50
+  stall_s: 12
+  stall_distance_m: 0.6
 )";
   const NavigatorParams p = parse_params(text, "all.yaml", "/x");
   EXPECT_EQ(p.steering.goal_angle_input, "th");
@@ -91,6 +93,8 @@ escape:
   EXPECT_DOUBLE_EQ(p.escape.pass_clearance_m, 0.08);
   EXPECT_DOUBLE_EQ(p.escape.look_ahead_m, 0.7);
   EXPECT_DOUBLE_EQ(p.escape.loop_radius_m, 0.5);
+  EXPECT_DOUBLE_EQ(p.escape.stall_s, 12);
+  EXPECT_DOUBLE_EQ(p.escape.stall_distance_m, 0.6);
   EXPECT_EQ(parse_params(std::string(kMinimal) + "escape: {side: auto}\n", "auto.yaml", "/x").escape.side, 0);
 }
 

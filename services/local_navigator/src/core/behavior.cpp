@@ -164,6 +164,9 @@ void WallFollow::activate(const Perception& p) noexcept {
     side_ = params_.side;
   }
   turn_sign_ = 0;
+  stall_x_ = p.x_m;
+  stall_y_ = p.y_m;
+  stall_t_ = p.time_s;
   start_x_ = last_x_ = p.x_m;
   start_y_ = last_y_ = p.y_m;
   travelled_ = 0.0;
@@ -173,6 +176,11 @@ Motion WallFollow::compute(const Perception& p) noexcept {
   Motion m;
   if (p.scan == nullptr) return m;
   // Round the boundary and back where the escape began: try the other way.
+  if (std::hypot(p.x_m - stall_x_, p.y_m - stall_y_) >= params_.stall_distance_m) {
+    stall_x_ = p.x_m;
+    stall_y_ = p.y_m;
+    stall_t_ = p.time_s;
+  }
   travelled_ += std::hypot(p.x_m - last_x_, p.y_m - last_y_);
   last_x_ = p.x_m;
   last_y_ = p.y_m;
@@ -242,6 +250,10 @@ Motion WallFollow::compute(const Perception& p) noexcept {
   v = std::min(v, std::sqrt(2.0 * kBrakeMps2 * std::max(0.0, ahead - kStopMarginM)));
   m.delta_speed_mps = v - p.speed_mps;
   return m;
+}
+
+bool WallFollow::failed(const Perception& p) const noexcept {
+  return params_.stall_s > 0.0 && p.time_s - stall_t_ >= params_.stall_s;
 }
 
 bool WallFollow::done(const Perception& p) const noexcept {

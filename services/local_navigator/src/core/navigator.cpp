@@ -200,7 +200,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
       progress_.reset(in.time_s, p.goal_distance_m);
       halted_since_s_ = in.time_s;
       seek_->activate(p);
-    } else if (in.time_s - escape_started_s_ >= params_.escape.max_duration_s) {
+    } else if (in.time_s - escape_started_s_ >= params_.escape.max_duration_s || escape_->failed(p)) {
       escape_->gave_up();
       escape_->deactivate();
       escaping_ = false;

@@ -258,7 +258,8 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   if (const YAML::Node e = root["escape"]) {
     r.allow(e, "escape",
             {"enabled", "side", "pass_clearance_m", "wall_distance_m", "speed_mps", "look_ahead_m",
-             "follow_radius_m", "leave_margin_m", "loop_radius_m", "max_duration_s"});
+             "follow_radius_m", "leave_margin_m", "loop_radius_m", "max_duration_s", "stall_s",
+             "stall_distance_m"});
     r.get(e, "escape", "enabled", p.escape.enabled);
     if (const YAML::Node side = e["side"]) {
       const std::string s = r.text(side, "escape.side");
@@ -280,6 +281,8 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
     r.get(e, "escape", "leave_margin_m", p.escape.leave_margin_m);
     r.get(e, "escape", "loop_radius_m", p.escape.loop_radius_m);
     r.get(e, "escape", "max_duration_s", p.escape.max_duration_s);
+    r.get(e, "escape", "stall_s", p.escape.stall_s);
+    r.get(e, "escape", "stall_distance_m", p.escape.stall_distance_m);
   }
 
   try {
@@ -349,6 +352,8 @@ void validate(const NavigatorParams& p) {
   }
   non_negative(p.escape.leave_margin_m, "escape.leave_margin_m");
   positive(p.escape.max_duration_s, "escape.max_duration_s");
+  non_negative(p.escape.stall_s, "escape.stall_s");
+  positive(p.escape.stall_distance_m, "escape.stall_distance_m");
   if (p.seek_behavior.empty()) throw ParamError(f, 0, "behaviors.seek", "must name a behaviour");
   if (p.escape.behavior.empty()) throw ParamError(f, 0, "behaviors.escape", "must name a behaviour");
 }

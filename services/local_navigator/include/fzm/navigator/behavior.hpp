@@ -56,7 +56,11 @@ class Behavior {
   virtual Motion compute(const Perception& p) noexcept = 0;
   /// For escape behaviours: true once goal seeking may resume.
   virtual bool done(const Perception& /*p*/) const noexcept { return false; }
-  /// Called when the navigator gives up on this activation (it ran too long);
+  /// For escape behaviours: true when this activation cannot succeed (the
+  /// navigator gives up on it as when it runs too long).
+  virtual bool failed(const Perception& /*p*/) const noexcept { return false; }
+  /// Called when the navigator gives up on this activation (it ran too long
+  /// or failed());
   /// a behaviour may try another way next time.
   virtual void gave_up() noexcept {}
 };
@@ -128,6 +132,8 @@ class WallFollow final : public Behavior {
   void activate(const Perception& p) noexcept override;
   Motion compute(const Perception& p) noexcept override;
   bool done(const Perception& p) const noexcept override;
+  /// No headway: not stall_distance_m from where it was stall_s ago.
+  bool failed(const Perception& p) const noexcept override;
   /// Follows the other side next time.
   void gave_up() noexcept override { flip_next_ = true; }
 
@@ -148,6 +154,7 @@ class WallFollow final : public Behavior {
   bool flip_next_ = false;
   int turn_sign_ = 0;  // turning in place: the committed direction
   double hit_distance_ = 0.0;
+  double stall_x_ = 0.0, stall_y_ = 0.0, stall_t_ = 0.0;
   double start_x_ = 0.0, start_y_ = 0.0, last_x_ = 0.0, last_y_ = 0.0, travelled_ = 0.0;
 };
 

@@ -109,6 +109,10 @@ struct EscapeParams {
   /// boundary was followed all round; follow the other side.
   double loop_radius_m = 0.4;
   double max_duration_s = 90.0;  ///< give up (state stuck) after this long
+  /// ... or when it has not got stall_distance_m away from where it was
+  /// stall_s ago (turning in a pocket); 0: off.
+  double stall_s = 0.0;
+  double stall_distance_m = 0.5;
 };
 
 struct NavigatorParams {
