@@ -3,7 +3,7 @@
 # the DDS heartbeat edge (fzm_launch_cli).
 fzm_library(fzm_launcher
   SOURCES src/deployment.cpp src/supervisor.cpp src/status_table.cpp src/runtime.cpp
-  PUBLIC_LIBS fzm_process
+  PUBLIC_LIBS fzm_process fzm_config
   PRIVATE_LIBS yaml-cpp)
 
 fzm_library(fzm_launch_cli

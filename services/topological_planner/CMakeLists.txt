@@ -10,6 +10,7 @@ fzm_library(fzm_planner_core INSTALL
     src/core/planner.cpp
     src/core/polygon.cpp
     src/core/potential_field.cpp
+  PUBLIC_LIBS fzm_config
   PRIVATE_LIBS yaml-cpp)
 
 # `fzm plan` and `fzm goal`, linked into the fzm CLI.

@@ -4,5 +4,5 @@
 fzm_library(fzm_sim_core INSTALL
   SOURCES src/geometry.cpp src/world.cpp src/loader.cpp src/world_model.cpp src/robots.cpp
           src/simulation.cpp src/summary.cpp
-  PUBLIC_LIBS Eigen3::Eigen
+  PUBLIC_LIBS Eigen3::Eigen fzm_config
   PRIVATE_LIBS fcl octomap yaml-cpp)

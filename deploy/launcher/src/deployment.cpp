@@ -18,14 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using Getenv = std::function<std::optional<std::string>(const std::string&)>;
 
-std::string compose(const std::string& file, int line, const std::string& field, const std::string& message) {
-  std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
-  out += ": ";
-  if (!field.empty()) out += field + ": ";
-  return out + message;
-}
-
 std::optional<std::string> process_getenv(const std::string& name) {
   const char* value = std::getenv(name.c_str());
   if (value == nullptr) return std::nullopt;
@@ -334,12 +326,6 @@ class Parser {
 };
 
 }  // namespace
-
-DeploymentError::DeploymentError(std::string file, int line, std::string field, const std::string& message)
-    : std::runtime_error(compose(file, line, field, message)),
-      file_(std::move(file)),
-      line_(line),
-      field_(std::move(field)) {}
 
 std::chrono::milliseconds RestartPolicy::delay(int n) const {
   double ms = static_cast<double>(backoff.count());

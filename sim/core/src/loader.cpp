@@ -14,15 +14,6 @@ namespace fzm::sim {
 
 namespace {
 
-std::string describe(const std::string& file, int line, const std::string& field,
-                     const std::string& message) {
-  std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
-  out += ": ";
-  if (!field.empty()) out += field + ": ";
-  return out + message;
-}
-
 int line_of(const YAML::Node& node) {
   const auto mark = node.Mark();
   return mark.line >= 0 ? mark.line + 1 : 0;
@@ -659,12 +650,6 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
 }
 
 }  // namespace
-
-LoadError::LoadError(std::string file, int line, std::string field, const std::string& message)
-    : std::runtime_error(describe(file, line, field, message)),
-      file_(std::move(file)),
-      line_(line),
-      field_(std::move(field)) {}
 
 World load_world_text(const std::string& text, const std::string& name) {
   const YAML::Node root = parse_yaml(text, name);

@@ -31,15 +31,6 @@ std::string_view to_string(GatewayKind kind) {
 
 namespace {
 
-std::string format_error(const std::string& file, int line, const std::string& field,
-                         const std::string& msg) {
-  std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
-  out += ": ";
-  if (!field.empty()) out += field + ": ";
-  return out + msg;
-}
-
 // How far a gateway's centre may lie from its sector's outline, and how far
 // inside the outline its inward heading must lead: catch frame mistakes.
 constexpr double kGatewayOnOutlineTolerance = 0.25;
@@ -328,12 +319,6 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
 }
 
 }  // namespace
-
-MapError::MapError(std::string file, int line, std::string field, const std::string& message)
-    : std::runtime_error(format_error(file, line, field, message)),
-      file_(std::move(file)),
-      line_(line),
-      field_(std::move(field)) {}
 
 std::optional<int> Gateway::side_in(std::size_t s) const {
   if (sides[0].sector == s) return 0;

@@ -15,24 +15,17 @@
 #include <string_view>
 #include <vector>
 
+#include "fzm/config/file_error.hpp"
+
 namespace fzm::launcher {
 
 // Largest DDS domain id the project uses (fzm::dds::kMaxDomainId; the launch
 // command checks the two are equal, this library does not link DDS).
 inline constexpr int kMaxDomainId = 232;
 
-class DeploymentError : public std::runtime_error {
+class DeploymentError : public config::FileError {
  public:
-  // `line` is 1-based; 0 when the error is about the file as a whole.
-  DeploymentError(std::string file, int line, std::string field, const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string field_;
+  using FileError::FileError;
 };
 
 enum class RestartKind { kNever, kOnFailure };

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fzm/config/file_error.hpp"
 #include "fzm/planner/geometry.hpp"
 
 namespace fzm::planner {
@@ -70,17 +71,9 @@ struct Place {
 };
 
 /// Bad map file: names the file, the line and the field.
-class MapError : public std::runtime_error {
+class MapError : public config::FileError {
  public:
-  MapError(std::string file, int line, std::string field, const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }  ///< 1-based, 0 when unknown
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string field_;
+  using FileError::FileError;
 };
 
 /// An immutable, validated topological map. All ids (sectors, gateways,

@@ -7,23 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "fzm/config/file_error.hpp"
 #include "fzm/sim/scenario.hpp"
 #include "fzm/sim/world.hpp"
 
 namespace fzm::sim {
 
-class LoadError : public std::runtime_error {
+class LoadError : public config::FileError {
  public:
-  // `line` is 1-based; 0 when the error is about the file as a whole.
-  LoadError(std::string file, int line, std::string field, const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string field_;
+  using FileError::FileError;
 };
 
 World load_world_file(const std::string& path);
