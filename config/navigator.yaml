@@ -80,6 +80,7 @@ escape:
   look_ahead_m: 0.5          # a direction is followed when it is free this far
   follow_radius_m: 1.5       # boundary searched within this clearance; the goal's direction must be free this far to leave
   leave_margin_m: 0.3        # leave when this much closer to the goal than where the escape began
+  hit_memory_m: 0            # > 0: stuck this near where a recent escape began: the other side
   loop_radius_m: 0.4         # back within this of the start after 2 m: follow the other side
   max_duration_s: 90.0       # give up (stuck; the other side next time) after this long ...
   stall_s: 10.0              # ... or when not stall_distance_m from where it was stall_s ago

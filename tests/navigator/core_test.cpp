@@ -508,6 +508,41 @@ TEST(NavWallFollow, HandComputedMotion) {
   EXPECT_EQ(w.side(), -1);
 }
 
+// Stuck again within hit_memory_m of where an escape for the same goal
+// began: the other side than that one; elsewhere, or for another goal, the
+// free-space choice (-1 for this scan, as in SideTowardsFreeSpace).
+TEST(NavWallFollow, OtherSideWhereAnEscapeBegan) {
+  NavigatorParams p = escape_params();
+  p.escape.pass_clearance_m = 0.1;
+  p.escape.look_ahead_m = 0.5;
+  p.escape.hit_memory_m = 1.0;
+  const ControllerSet c = seek_controllers();
+  WallFollow w(BehaviorContext{p, c});
+  std::vector<float> r = kClear;
+  r[0] = 0.5f;
+  r[15] = 0.5f;
+  const ScanView s = ring(r);
+  Perception per;
+  per.scan = &s;
+  per.goal_x_m = 10.0;
+  per.goal_distance_m = 10.0;
+  w.activate(per);
+  EXPECT_EQ(w.side(), -1);
+  per.x_m = 0.9;
+  w.activate(per);
+  EXPECT_EQ(w.side(), 1);  // 0.9 m from the first
+  per.x_m = 1.8;           // 0.9 m from the second (+1): -1
+  w.activate(per);
+  EXPECT_EQ(w.side(), -1);
+  per.x_m = 5.0;
+  w.activate(per);
+  EXPECT_EQ(w.side(), -1);  // nowhere near: free space
+  per.x_m = 5.0;
+  per.goal_x_m = -10.0;  // another goal: free space again
+  w.activate(per);
+  EXPECT_EQ(w.side(), -1);
+}
+
 // Stall: not 0.5 m from where it was 10 s ago -> failed (the navigator
 // gives up on the escape); getting that far restarts the watch.
 TEST(NavWallFollow, StallFails) {

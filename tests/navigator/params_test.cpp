@@ -67,6 +67,7 @@ escape:
   loop_radius_m: 0.5
   max_duration_s: 50
   stall_s: 12
+  hit_memory_m: 0.8
   stall_distance_m: 0.6
 )";
   const NavigatorParams p = parse_params(text, "all.yaml", "/x");
@@ -94,6 +95,7 @@ escape:
   EXPECT_DOUBLE_EQ(p.escape.look_ahead_m, 0.7);
   EXPECT_DOUBLE_EQ(p.escape.loop_radius_m, 0.5);
   EXPECT_DOUBLE_EQ(p.escape.stall_s, 12);
+  EXPECT_DOUBLE_EQ(p.escape.hit_memory_m, 0.8);
   EXPECT_DOUBLE_EQ(p.escape.stall_distance_m, 0.6);
   EXPECT_EQ(parse_params(std::string(kMinimal) + "escape: {side: auto}\n", "auto.yaml", "/x").escape.side, 0);
 }

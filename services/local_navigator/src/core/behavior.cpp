@@ -163,6 +163,20 @@ void WallFollow::activate(const Perception& p) noexcept {
   } else {
     side_ = params_.side;
   }
+  // Stuck again near where an earlier escape (for this goal) began: that
+  // side led back here, take the other.
+  if (params_.hit_memory_m > 0.0) {
+    for (std::size_t k = 0; k < hits_.size(); ++k) {
+      const Hit& h = hits_[(hit_next_ + hits_.size() - 1 - k) % hits_.size()];  // newest first
+      if (h.side != 0 && h.goal_x == p.goal_x_m && h.goal_y == p.goal_y_m &&
+          std::hypot(p.x_m - h.x, p.y_m - h.y) < params_.hit_memory_m) {
+        side_ = -h.side;
+        break;
+      }
+    }
+    hits_[hit_next_] = {p.x_m, p.y_m, p.goal_x_m, p.goal_y_m, side_};
+    hit_next_ = (hit_next_ + 1) % hits_.size();
+  }
   turn_sign_ = 0;
   stall_x_ = p.x_m;
   stall_y_ = p.y_m;

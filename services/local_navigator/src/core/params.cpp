@@ -258,8 +258,8 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
   if (const YAML::Node e = root["escape"]) {
     r.allow(e, "escape",
             {"enabled", "side", "pass_clearance_m", "wall_distance_m", "speed_mps", "look_ahead_m",
-             "follow_radius_m", "leave_margin_m", "loop_radius_m", "max_duration_s", "stall_s",
-             "stall_distance_m"});
+             "follow_radius_m", "leave_margin_m", "loop_radius_m", "hit_memory_m", "max_duration_s",
+             "stall_s", "stall_distance_m"});
     r.get(e, "escape", "enabled", p.escape.enabled);
     if (const YAML::Node side = e["side"]) {
       const std::string s = r.text(side, "escape.side");
@@ -280,6 +280,7 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
     r.get(e, "escape", "follow_radius_m", p.escape.follow_radius_m);
     r.get(e, "escape", "leave_margin_m", p.escape.leave_margin_m);
     r.get(e, "escape", "loop_radius_m", p.escape.loop_radius_m);
+    r.get(e, "escape", "hit_memory_m", p.escape.hit_memory_m);
     r.get(e, "escape", "max_duration_s", p.escape.max_duration_s);
     r.get(e, "escape", "stall_s", p.escape.stall_s);
     r.get(e, "escape", "stall_distance_m", p.escape.stall_distance_m);
@@ -340,6 +341,7 @@ void validate(const NavigatorParams& p) {
   positive(p.escape.look_ahead_m, "escape.look_ahead_m");
   non_negative(p.escape.pass_clearance_m, "escape.pass_clearance_m");
   positive(p.escape.loop_radius_m, "escape.loop_radius_m");
+  non_negative(p.escape.hit_memory_m, "escape.hit_memory_m");
   positive(p.footprint_radius_m, "footprint_radius_m");
   non_negative(p.stuck.halted_s, "stuck.halted_s");
   non_negative(p.stuck.halted_speed_mps, "stuck.halted_speed_mps");

@@ -8,6 +8,8 @@
 /// registered explicitly by id (no static self-registration, no dlopen: the
 /// process is the unit users swap).
 
+#include <array>
+#include <cstddef>
 #include <functional>
 #include <map>
 #include <memory>
@@ -154,6 +156,12 @@ class WallFollow final : public Behavior {
   bool flip_next_ = false;
   int turn_sign_ = 0;  // turning in place: the committed direction
   double hit_distance_ = 0.0;
+  struct Hit {
+    double x = 0.0, y = 0.0, goal_x = 0.0, goal_y = 0.0;
+    int side = 0;  // 0: unused
+  };
+  std::array<Hit, 8> hits_{};  // where the last escapes began, and their sides
+  std::size_t hit_next_ = 0;
   double stall_x_ = 0.0, stall_y_ = 0.0, stall_t_ = 0.0;
   double start_x_ = 0.0, start_y_ = 0.0, last_x_ = 0.0, last_y_ = 0.0, travelled_ = 0.0;
 };

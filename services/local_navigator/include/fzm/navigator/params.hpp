@@ -108,6 +108,9 @@ struct EscapeParams {
   /// Back within this of where the escape began after 2 m of travel: the
   /// boundary was followed all round; follow the other side.
   double loop_radius_m = 0.4;
+  /// Stuck within this of where one of the last 8 escapes for the same goal
+  /// began: follow the other side than that one did; 0: off.
+  double hit_memory_m = 0.0;
   double max_duration_s = 90.0;  ///< give up (state stuck) after this long
   /// ... or when it has not got stall_distance_m away from where it was
   /// stall_s ago (turning in a pocket); 0: off.
