@@ -21,7 +21,8 @@ processes:
     restart: {policy: on-failure, limit: 2, backoff_s: 0.5}
   - name: navigator
     command: fzm-navigator
-    args: [--exit-on-clock-end, --log-level, warn]
+    # Under the planner: stuck is reported upward and replanned, no local escape.
+    args: [--exit-on-clock-end, --escape, "off", --log-level, warn]
     working_dir: ..
     required: false
   - name: logger

@@ -8,7 +8,9 @@ clock: {dt_s: 0.05, mode: lockstep}
 end: {step_limit: 12000}
 processes:
   - {name: planner, args: ["--map", "map.yaml"]}
-  - {name: navigator}
+  # Under the planner the navigator reports `stuck` and the planner replans;
+  # its own escape would fight that (docs/navigator.md, choice 10).
+  - {name: navigator, args: ["--escape", "off"]}
 lockstep: {robots: [r1]}
 starts:
   - {robot: r1, pose: {x: 7, y: 1.0, theta_deg: 90}}

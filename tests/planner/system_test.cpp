@@ -96,7 +96,10 @@ class Experiments : public ::testing::Test {
     std::vector<std::string> args{"--map", kOffice + "map.yaml"};
     args.insert(args.end(), planner_args.begin(), planner_args.end());
     procs_.start("planner", command_for("fzm-planner", args));
-    procs_.start("navigator", command_for("fzm-navigator", {"--exit-on-clock-end"}));
+    // As in the office scenarios: under the planner, stuck is replanned and
+    // the navigator's own escape stays off (with it on, experiment 4 failed
+    // in 2 of 3 runs: the escape and the replanning fought).
+    procs_.start("navigator", command_for("fzm-navigator", {"--exit-on-clock-end", "--escape", "off"}));
     const fs::path summary = dir_ / "summary.json";
     // Step 0 waits for the navigator, the planner and this test to read the states.
     auto& sim = procs_.start("sim", command_for("fzm-sim", {"--scenario", scenario.string(), "--summary",
