@@ -10,6 +10,17 @@ if(FZM_SANITIZE)
                       -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Linked into every executable of the sanitizer build: the sanitizers'
+# default options and leak suppressions, in one place.
+set(FZM_SANITIZER_DEFAULTS ${CMAKE_CURRENT_LIST_DIR}/sanitizers/defaults.cpp)
+
+# fzm_executable_defaults(<target>): what every program and test gets.
+function(fzm_executable_defaults target)
+  fzm_target_defaults(${target})
+  if(FZM_SANITIZE)
+    target_sources(${target} PRIVATE ${FZM_SANITIZER_DEFAULTS})
+  endif()
+endfunction()
 
 # fzm_target_defaults(<target>): C++20, the project's warnings, -Werror on request.
 function(fzm_target_defaults target)
@@ -48,7 +59,7 @@ endfunction()
 function(fzm_executable name)
   cmake_parse_arguments(ARG "NOINSTALL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  fzm_target_defaults(${name})
+  fzm_executable_defaults(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
   if(NOT ARG_NOINSTALL)
     install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -63,7 +74,7 @@ function(fzm_gtest name)
     set(ARG_TIMEOUT 60)
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  fzm_target_defaults(${name})
+  fzm_executable_defaults(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FZM_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -19,11 +19,10 @@ cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFZM_BUILD_TESTS=ON -DFZM_BUILD_B
 if [[ "${FZM_SANITIZE:-0}" == 1 ]]; then
   build=build-asan
   cmake_args+=(-DFZM_SANITIZE=ON -DFZM_BUILD_BENCHMARKS=OFF)
-  # new_delete_type_mismatch: Debian's libfastrtps 2.9.1 itself deletes its
-  # StatisticsReaderImpl through an RTPSReader pointer of another size when a
-  # participant is destroyed (inside the library, not in project code).
-  export ASAN_OPTIONS=new_delete_type_mismatch=0:abort_on_error=1:detect_leaks=1
-  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # The sanitizers' defaults and leak suppressions are linked into every
+  # program and test (cmake/sanitizers/defaults.cpp); abort on the first
+  # report so a child process's finding fails its test too.
+  export ASAN_OPTIONS=abort_on_error=1
 fi
 
 cmake -S . -B "$build" "${cmake_args[@]}"

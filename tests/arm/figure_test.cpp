@@ -9,12 +9,6 @@
 #include "fzm/arm/figure.hpp"
 #include "fzm/arm/recorder.hpp"
 
-// Fontconfig (under Cairo's text) keeps its caches for the process's life on
-// purpose; in a sanitizer build that is not this code's leak.
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libfontconfig.so\n";
-}
-
 namespace fzm::arm::figure {
 namespace {
 

@@ -16,12 +16,6 @@
 #include "fzm/sim/loader.hpp"
 #include "fzm/testing/harness.hpp"
 
-// Fontconfig (under Cairo's text) keeps its caches for the process's life on
-// purpose; in a sanitizer build that is not this code's leak.
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libfontconfig.so\n";
-}
-
 namespace {
 
 using namespace std::chrono_literals;

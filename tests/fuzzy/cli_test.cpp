@@ -8,12 +8,6 @@
 #include "fzm/fuzzy/cli.hpp"
 #include "fzm/fuzzy/io.hpp"
 
-// Cairo's text drawing loads fontconfig, whose caches live until process exit
-// by design; under -DFZM_SANITIZE=ON LeakSanitizer would report them.
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libfontconfig\n";
-}
-
 namespace fzm::fuzzy {
 namespace {
 
