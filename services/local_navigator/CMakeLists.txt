@@ -6,7 +6,7 @@
 fzm_library(fzm_navigator_core INSTALL
   SOURCES src/core/scan.cpp src/core/params.cpp src/core/controllers.cpp src/core/behavior.cpp
           src/core/navigator.cpp
-  PUBLIC_LIBS fzm_fuzzy
+  PUBLIC_LIBS fzm_fuzzy fzm_config
   PRIVATE_LIBS yaml-cpp)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/node.cpp)

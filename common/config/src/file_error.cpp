@@ -17,6 +17,7 @@ FileError::FileError(std::string file, int line, std::string field, const std::s
     : std::runtime_error(describe(file, line, field, message)),
       file_(std::move(file)),
       line_(line),
-      field_(std::move(field)) {}
+      field_(std::move(field)),
+      problem_(message) {}
 
 }  // namespace fzm::config

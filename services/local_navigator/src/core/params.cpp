@@ -17,15 +17,6 @@ namespace fzm::navigator {
 
 namespace {
 
-std::string describe(const std::string& file, int line, const std::string& field,
-                     const std::string& problem) {
-  std::string s = file;
-  if (line > 0) s += ":" + std::to_string(line);
-  s += ": ";
-  if (!field.empty()) s += field + ": ";
-  return s + problem;
-}
-
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
@@ -117,13 +108,6 @@ int line_of(const YAML::Node& root, const char* key) {
 }
 
 }  // namespace
-
-ParamError::ParamError(std::string file, int line, std::string field, const std::string& problem)
-    : std::runtime_error(describe(file, line, field, problem)),
-      file_(std::move(file)),
-      line_(line),
-      field_(std::move(field)),
-      problem_(problem) {}
 
 std::string_view to_string(SpeedMode mode) noexcept {
   return mode == SpeedMode::kFuzzy ? "steering_velocity" : "steering_only";

@@ -17,11 +17,14 @@ class FileError : public std::runtime_error {
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& field() const { return field_; }
+  // What is wrong, without the file, line and field.
+  const std::string& problem() const { return problem_; }
 
  private:
   std::string file_;
   int line_;
   std::string field_;
+  std::string problem_;
 };
 
 // "file:line: field: message" (no ":line" for 0, no "field: " when empty).

@@ -10,23 +10,15 @@
 #include <string>
 #include <string_view>
 
+#include "fzm/config/file_error.hpp"
+
 namespace fzm::navigator {
 
 /// A parameter file that cannot be used. what() is "file:line: field: problem"
 /// (line omitted when unknown).
-class ParamError : public std::runtime_error {
+class ParamError : public config::FileError {
  public:
-  ParamError(std::string file, int line, std::string field, const std::string& problem);
-  const std::string& file() const noexcept { return file_; }
-  int line() const noexcept { return line_; }
-  const std::string& field() const noexcept { return field_; }
-  const std::string& problem() const noexcept { return problem_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string field_;
-  std::string problem_;
+  using FileError::FileError;
 };
 
 enum class AngleUnit { kRadians, kDegrees };
