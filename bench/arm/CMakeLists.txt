@@ -4,6 +4,6 @@
 # both times, their ratio and the largest difference of the commands.
 if(TARGET PkgConfig::FUZZYLITE)
   fzm_executable(fzm-bench-arm NOINSTALL SOURCES arm_bench.cpp
-    LIBS fzm_arm_core PkgConfig::FUZZYLITE benchmark::benchmark)
+    LIBS fzm_arm_core PkgConfig::FUZZYLITE benchmark::benchmark fzm_bench_common)
   target_compile_definitions(fzm-bench-arm PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

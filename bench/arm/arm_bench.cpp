@@ -15,6 +15,7 @@
 
 #include "fzm/arm/controller.hpp"
 #include "fzm/arm/params.hpp"
+#include "fzm/bench/cpu_time_collector.hpp"
 #include "fzm/fuzzy/io.hpp"
 
 namespace {
@@ -153,17 +154,6 @@ void bench_fuzzylite(benchmark::State& state) {
   }
 }
 
-class Collect : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Iteration) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> ns;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,7 +161,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("arm_step/3_links/fuzzylite", bench_fuzzylite)->Unit(benchmark::kNanosecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  Collect reporter;
+  fzm::bench::CpuTimeCollector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
 

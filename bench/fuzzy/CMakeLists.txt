@@ -2,6 +2,6 @@
 # binary, same inputs; prints the per-evaluation times and their ratio.
 if(TARGET PkgConfig::FUZZYLITE)
   fzm_executable(fzm-bench-fuzzy NOINSTALL SOURCES fuzzy_bench.cpp
-    LIBS fzm_fuzzy PkgConfig::FUZZYLITE benchmark::benchmark)
+    LIBS fzm_fuzzy PkgConfig::FUZZYLITE benchmark::benchmark fzm_bench_common)
   target_compile_definitions(fzm-bench-fuzzy PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

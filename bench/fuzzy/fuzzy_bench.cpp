@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "fzm/bench/cpu_time_collector.hpp"
 #include "fzm/fuzzy/io.hpp"
 
 namespace {
@@ -105,17 +106,6 @@ void bench_fuzzylite(benchmark::State& state, const Case& c) {
   }
 }
 
-class Collect : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Iteration) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> ns;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -128,7 +118,7 @@ int main(int argc, char** argv) {
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  Collect reporter;
+  fzm::bench::CpuTimeCollector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
 

@@ -2,7 +2,7 @@
 # the same step with fuzzylite 6 engines from the same files (same run).
 if(TARGET PkgConfig::FUZZYLITE)
   fzm_executable(fzm-bench-navigator-step NOINSTALL SOURCES step_bench.cpp
-    LIBS fzm_navigator_core PkgConfig::FUZZYLITE benchmark::benchmark)
+    LIBS fzm_navigator_core PkgConfig::FUZZYLITE benchmark::benchmark fzm_bench_common)
   target_compile_definitions(fzm-bench-navigator-step PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

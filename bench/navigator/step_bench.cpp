@@ -15,6 +15,7 @@
 #include <numbers>
 #include <random>
 
+#include "fzm/bench/cpu_time_collector.hpp"
 #include "fzm/fuzzy/io.hpp"
 #include "fzm/navigator/conventions.hpp"
 #include "fzm/navigator/navigator.hpp"
@@ -163,17 +164,6 @@ double max_difference(int beams) {
   return worst;
 }
 
-class Collect : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Iteration) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> ns;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -189,7 +179,7 @@ int main(int argc, char** argv) {
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  Collect reporter;
+  fzm::bench::CpuTimeCollector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
 
