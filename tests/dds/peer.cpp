@@ -21,15 +21,24 @@ void say(const char* line) {
 class PeerService : public fzm::app::Service {
  public:
   void add_options(CLI::App& app) override {
-    app.add_option("--mode", mode_, "keyed | latched | silent-after | idle")->required()
+    app.add_option("--mode", mode_, "keyed | latched | silent-after | idle")
+        ->required()
         ->check(CLI::IsMember({"keyed", "latched", "silent-after", "idle"}));
     app.add_option("--count", count_, "samples per robot (keyed)")->capture_default_str();
     app.add_option("--period-ms", period_ms_, "publishing period (silent-after)")->capture_default_str();
-    app.add_option("--duration-ms", duration_ms_, "how long to publish before going silent")->capture_default_str();
+    app.add_option("--duration-ms", duration_ms_, "how long to publish before going silent")
+        ->capture_default_str();
   }
 
   void configure(fzm::app::ServiceContext& ctx) override {
-    if (mode_ == "keyed" || mode_ == "silent-after") {
+    if (mode_ == "keyed") {
+      // The writer sees the test's reader matched before the reader may have
+      // finished matching it; a history of every sample lets the reliable
+      // protocol repair what the reader dropped meanwhile (with the topic's
+      // keep-last 1 only the last per robot survived: a flaky test).
+      state_ = std::make_unique<fzm::dds::Writer<msg::MobileState>>(ctx.participant, topics::kMobileState,
+                                                                    fzm::dds::EndpointOptions{.depth = 100});
+    } else if (mode_ == "silent-after") {
       state_ = std::make_unique<fzm::dds::Writer<msg::MobileState>>(ctx.participant, topics::kMobileState);
     } else if (mode_ == "latched") {
       goal_ = std::make_unique<fzm::dds::Writer<msg::LocalGoal>>(ctx.participant, topics::kLocalGoal);
