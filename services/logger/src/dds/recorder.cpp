@@ -73,7 +73,13 @@ void Recorder::drain_loop() {
                         [&] { return stopping_ || pending_.load(std::memory_order_acquire); });
       if (stopping_) return;
     }
-    drain_once(batch);
+    try {
+      drain_once(batch);
+    } catch (const std::exception& e) {
+      // Nothing may escape the thread; what was taken is lost, and said so.
+      spdlog::error("recorder: lost {} samples taken from the readers: {}", batch.size(), e.what());
+      batch.clear();
+    }
   }
 }
 
