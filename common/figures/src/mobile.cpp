@@ -41,6 +41,26 @@ void cross(cairo_t* cr, Point p, double half) {
   cairo_line_to(cr, p.x + half, p.y - half);
 }
 
+// A dashed line through n world points (point(i) gives the i-th), stroked
+// in the current colour; the dash is reset afterwards.
+template <class PointAt>
+void dashed_polyline(cairo_t* cr, const Viewport& v, std::size_t n, PointAt point, double width, double on,
+                     double off) {
+  const double dash[] = {on, off};
+  cairo_set_dash(cr, dash, 2, 0);
+  cairo_set_line_width(cr, width);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point p = v.to_pixel(point(i));
+    if (i == 0) {
+      cairo_move_to(cr, p.x, p.y);
+    } else {
+      cairo_line_to(cr, p.x, p.y);
+    }
+  }
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+}
+
 void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false) {
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
                          bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
@@ -259,19 +279,8 @@ void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, c
     set(cr, {0.9, 0.5, 0.05}, 0.6);
     cairo_fill(cr);
     set(cr, {0.75, 0.35, 0.0});
-    cairo_set_line_width(cr, 1.5);
-    const double dash[] = {3.0, 3.0};
-    cairo_set_dash(cr, dash, 2, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Point p = v.to_pixel(t.footprints[i].centre);
-      if (i == 0) {
-        cairo_move_to(cr, p.x, p.y);
-      } else {
-        cairo_line_to(cr, p.x, p.y);
-      }
-    }
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
+    dashed_polyline(
+        cr, v, n, [&](std::size_t i) { return t.footprints[i].centre; }, 1.5, 3.0, 3.0);
   }
   // Plans: each revision's step targets joined by a dashed purple line
   // (superseded revisions faded), a dot at every target.
@@ -279,19 +288,8 @@ void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, c
     if (route.targets.empty()) continue;
     const double alpha = route.current ? 0.9 : 0.35;
     set(cr, {0.45, 0.15, 0.7}, alpha);
-    const double dash[] = {7.0, 4.0};
-    cairo_set_dash(cr, dash, 2, 0);
-    cairo_set_line_width(cr, 1.8);
-    for (std::size_t i = 0; i < route.targets.size(); ++i) {
-      const Point p = v.to_pixel(route.targets[i]);
-      if (i == 0) {
-        cairo_move_to(cr, p.x, p.y);
-      } else {
-        cairo_line_to(cr, p.x, p.y);
-      }
-    }
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
+    dashed_polyline(
+        cr, v, route.targets.size(), [&](std::size_t i) { return route.targets[i]; }, 1.8, 7.0, 4.0);
     for (const Point& t : route.targets) {
       const Point p = v.to_pixel(t);
       cairo_new_sub_path(cr);
