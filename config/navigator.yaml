@@ -21,7 +21,7 @@ velocity:
 
 behaviors:
   seek: fuzzy                # the chapter's navigator
-  escape: wall_follow        # used only when escape.enabled
+  escape: plan               # used only when escape.enabled: plan or wall_follow
 
 # steering_velocity: both controllers (Fig. 9 (b)); steering_only: constant
 # speed (Fig. 9 (a)).
@@ -68,20 +68,33 @@ stuck:
   halted_s: 2.0              # halted (below halted_speed_mps) this long short of the goal -> stuck at once
   halted_speed_mps: 0.02
 
-# Escape from local minima (docs/navigator.md, choices): boundary following
-# entered when stuck, left by a Bug-like rule. Off = the chapter's plain
-# navigator (`--escape off`).
+# Escape from local minima (docs/navigator.md, choices), entered when stuck.
+# Off = the chapter's plain navigator (`--escape off`).
 escape:
   enabled: true
+  # Both escapes:
+  speed_mps: 0.25
+  leave_margin_m: 0.3        # leave only when this much closer to the goal than where the escape began
+  max_duration_s: 90.0       # give up (stuck) after this long ...
+  stall_s: 10.0              # ... or when not stall_distance_m from where it was stall_s ago
+  stall_distance_m: 0.5
+  # plan: every scan goes into a rolling occupancy grid (OctoMap's sensor
+  # model); when stuck, A* on it (unknown cells free) to the goal, followed
+  # through a look-ahead point and searched again as the ring sees more.
+  plan:
+    resolution_m: 0.05
+    window_m: 16.0           # the grid's edge, centred on the robot
+    inscribed_margin_m: 0.05 # cells nearer an obstacle than footprint + this cannot hold the robot
+    inflation_m: 0.4         # paths pay extra within this beyond that ...
+    cost_weight: 4.0         # ... up to (1 + this) times the length
+    replan_s: 0.5            # and whenever a newly seen obstacle is on the way
+    carrot_m: 0.3            # steer at the path point this far ahead
+    leave_clearance_m: 0.2   # leave when the map's straight line to the goal keeps inscribed + this
+  # wall_follow: boundary following, left by a Bug-like rule.
   side: auto                 # auto: the side the free space towards the goal says; left; right
   pass_clearance_m: 0.1      # passable = the footprint grown by this is free (gaps >= 0.9 m)
   wall_distance_m: 0.4       # clearance kept from the boundary where there is room
-  speed_mps: 0.25
   look_ahead_m: 0.5          # a direction is followed when it is free this far
   follow_radius_m: 1.5       # boundary searched within this clearance; the goal's direction must be free this far to leave
-  leave_margin_m: 0.3        # leave when this much closer to the goal than where the escape began
   hit_memory_m: 0            # > 0: stuck this near where a recent escape began: the other side
   loop_radius_m: 0.4         # back within this of the start after 2 m: follow the other side
-  max_duration_s: 90.0       # give up (stuck; the other side next time) after this long ...
-  stall_s: 10.0              # ... or when not stall_distance_m from where it was stall_s ago
-  stall_distance_m: 0.5

@@ -24,7 +24,7 @@ struct Row {
   std::string label;
   double density;
   int moving;
-  int escape;  ///< -1: as the parameter file, 0 off (the chapter's plain navigator), 1 on
+  std::string escape;  ///< empty: as the parameter file; else as --escape (off, on, a behaviour id)
   int seeds;
 };
 
@@ -38,7 +38,7 @@ struct Stats {
 Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& controllers,
               std::uint64_t first, bool verbose) {
   NavigatorParams params = base;
-  if (row.escape >= 0) params.escape.enabled = row.escape == 1;
+  if (!row.escape.empty()) apply_escape_option(params, row.escape);
   clutter::RoomSpec spec;
   spec.density = row.density;
   spec.moving = row.moving;
@@ -62,11 +62,11 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
       s.failed.push_back(seed);
     }
     if (verbose) {
-      std::printf("  seed %llu: %s, %u collision(s), %.1f s, stuck %llu, escaping %llu steps\n",
-                  static_cast<unsigned long long>(seed), r.goals_met ? "arrived" : "not arrived",
-                  r.collisions, r.goals_met ? t.time_to_goal_s : r.sim_time_s,
-                  static_cast<unsigned long long>(t.stuck_steps),
-                  static_cast<unsigned long long>(t.escaping_steps));
+      std::printf(
+          "  seed %llu: %s, %u collision(s), %.1f s, min clearance %.3f m, stuck %llu, escaping %llu steps\n",
+          static_cast<unsigned long long>(seed), r.goals_met ? "arrived" : "not arrived", r.collisions,
+          r.goals_met ? t.time_to_goal_s : r.sim_time_s, t.min_clearance_m,
+          static_cast<unsigned long long>(t.stuck_steps), static_cast<unsigned long long>(t.escaping_steps));
     }
   }
   return s;
@@ -85,13 +85,13 @@ int main(int argc, char** argv) {
   app.add_option("--other-seeds", other_seeds, "seeds for the other rows")->capture_default_str();
   app.add_option("--first-seed", first, "first seed")->capture_default_str();
   std::vector<std::string> only;
-  app.add_option("--rows", only,
-                 "run only these rows: low, default, moving, plain, high, high-moving (default: all)");
+  app.add_option(
+      "--rows", only,
+      "run only these rows: low, default, moving, plain, wall-follow, high, high-moving (default: all)");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per room");
   std::string escape;
-  app.add_option("--escape", escape, "on or off: overrides the parameter file for every row")
-      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--escape", escape, std::string(kEscapeOptionHelp) + ", for every row");
   std::uint64_t figure_seed = 0;
   std::string figure_file;
   double figure_density = 0.10;
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   NavigatorParams params = load_params(params_file);
-  if (!escape.empty()) params.escape.enabled = escape == "on";
+  if (!escape.empty()) apply_escape_option(params, escape);
   const ControllerSet controllers = load_controllers(params);
   if (!figure_file.empty()) {
     clutter::RoomSpec spec;
@@ -124,6 +124,17 @@ int main(int argc, char** argv) {
                     std::string(to_string(path[i].state)).c_str());
       }
     }
+    // The closest the ring came to anything (collisions happen there).
+    std::size_t closest = 0;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      if (path[i].nearest_m < path[closest].nearest_m) closest = i;
+    }
+    if (!path.empty()) {
+      const auto& q = path[closest];
+      std::printf("closest: t %.2f (%.3f, %.3f) heading %.4f v %.3f %s nearest %.3f m at gamma %.3f\n", q.t_s,
+                  q.x_m, q.y_m, q.heading_rad, q.speed_mps, std::string(to_string(q.state)).c_str(),
+                  q.nearest_m, q.gamma_rad);
+    }
     for (std::size_t i = path.size() > 5 ? path.size() - 5 : 0; i < path.size(); ++i) {
       const auto& q = path[i];
       std::printf("t %.2f (%.3f, %.3f) heading %.4f v %.3f %s dh %.4f dv %.4f d %.3f gamma %.3f theta %.3f\n",
@@ -136,12 +147,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::vector<Row> rows{
-      {"low", "low (0.05), static", 0.05, 0, -1, other_seeds},
-      {"default", "**default (0.10), static**", 0.10, 0, -1, seeds},
-      {"moving", "default (0.10), 2 moving", 0.10, 2, -1, seeds},
-      {"plain", "default (0.10), static, escape off (the chapter's navigator)", 0.10, 0, 0, other_seeds},
-      {"high", "high (0.15), static", 0.15, 0, -1, other_seeds},
-      {"high-moving", "high (0.15), 2 moving", 0.15, 2, -1, other_seeds},
+      {"low", "low (0.05), static", 0.05, 0, "", other_seeds},
+      {"default", "**default (0.10), static**", 0.10, 0, "", seeds},
+      {"moving", "default (0.10), 2 moving", 0.10, 2, "", seeds},
+      {"plain", "default (0.10), static, escape off (the chapter's navigator)", 0.10, 0, "off", other_seeds},
+      {"wall-follow", "default (0.10), static, escape wall_follow (boundary following)", 0.10, 0,
+       "wall_follow", seeds},
+      {"high", "high (0.15), static", 0.15, 0, "", other_seeds},
+      {"high-moving", "high (0.15), 2 moving", 0.15, 2, "", other_seeds},
   };
   std::printf(
       "| density, obstacles | seeds | success | collisions (runs) | mean time to goal | "
@@ -167,7 +180,9 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("\ntarget (default density, static: >= 95 %% success, 0 collisions): %s\n",
-              !measured ? "not measured (row not run)" : target ? "met" : "NOT met");
+              !measured ? "not measured (row not run)"
+              : target  ? "met"
+                        : "NOT met");
   for (const auto& a : attribution) std::printf("%s\n", a.c_str());
   for (const auto& [label, seeds_failed] : failures) {
     if (seeds_failed.empty()) continue;

@@ -5,7 +5,8 @@
 #   fzm_navigator_node  the DDS edge: keyed topics in, commands and status out
 fzm_library(fzm_navigator_core INSTALL
   SOURCES src/core/scan.cpp src/core/params.cpp src/core/controllers.cpp src/core/behavior.cpp
-          src/core/navigator.cpp
+          src/core/navigator.cpp src/core/occupancy_memory.cpp src/core/grid_planner.cpp
+          src/core/planned_escape.cpp
   PUBLIC_LIBS fzm_fuzzy fzm_config
   PRIVATE_LIBS yaml-cpp)
 

@@ -641,7 +641,7 @@ TEST(NavRegistry, UnknownBehaviourNamed) {
     FAIL();
   } catch (const ParamError& e) {
     EXPECT_EQ(e.field(), "behaviors.escape");
-    EXPECT_NE(std::string(e.what()).find("fuzzy, wall_follow"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fuzzy, plan, wall_follow"), std::string::npos) << e.what();
   }
 }
 

@@ -69,6 +69,15 @@ escape:
   stall_s: 12
   hit_memory_m: 0.8
   stall_distance_m: 0.6
+  plan:
+    resolution_m: 0.1
+    window_m: 12
+    inscribed_margin_m: 0.03
+    inflation_m: 0.5
+    cost_weight: 2
+    replan_s: 1
+    carrot_m: 0.4
+    leave_clearance_m: 0.1
 )";
   const NavigatorParams p = parse_params(text, "all.yaml", "/x");
   EXPECT_EQ(p.steering.goal_angle_input, "th");
@@ -97,6 +106,14 @@ escape:
   EXPECT_DOUBLE_EQ(p.escape.stall_s, 12);
   EXPECT_DOUBLE_EQ(p.escape.hit_memory_m, 0.8);
   EXPECT_DOUBLE_EQ(p.escape.stall_distance_m, 0.6);
+  EXPECT_DOUBLE_EQ(p.escape.plan.resolution_m, 0.1);
+  EXPECT_DOUBLE_EQ(p.escape.plan.window_m, 12);
+  EXPECT_DOUBLE_EQ(p.escape.plan.inscribed_margin_m, 0.03);
+  EXPECT_DOUBLE_EQ(p.escape.plan.inflation_m, 0.5);
+  EXPECT_DOUBLE_EQ(p.escape.plan.cost_weight, 2);
+  EXPECT_DOUBLE_EQ(p.escape.plan.replan_s, 1);
+  EXPECT_DOUBLE_EQ(p.escape.plan.carrot_m, 0.4);
+  EXPECT_DOUBLE_EQ(p.escape.plan.leave_clearance_m, 0.1);
   EXPECT_EQ(parse_params(std::string(kMinimal) + "escape: {side: auto}\n", "auto.yaml", "/x").escape.side, 0);
 }
 
@@ -123,6 +140,10 @@ TEST(NavParams, ErrorsNameFileLineAndField) {
   expect_error(base + "stuck:\n  window_s: 0\n", "stuck.window_s", 6, "must be > 0");
   expect_error(base + "escape: {side: up}\n", "escape.side", 5, "left or right");
   expect_error(base + "steering:\n  file: a\n", "steering", 5, "duplicate key");
+  expect_error(base + "escape:\n  plan: {resolution: 1}\n", "escape.plan.resolution", 6, "unknown key");
+  expect_error(base + "escape:\n  plan: {replan_s: 0}\n", "escape.plan.replan_s", 6, "must be > 0");
+  // 16 m of 1 mm cells: more than the 4096 a window may have.
+  expect_error(base + "escape:\n  plan: {resolution_m: 0.001}\n", "escape.plan.window_m", 6, "4096 cells");
   expect_error("velocity:\n  file: v.yaml\n", "steering.file", 0, "missing");
   expect_error("steering: [1, 2\n", "", 2, "");
 }
@@ -134,6 +155,20 @@ TEST(NavParams, MissingFileNamed) {
   } catch (const ParamError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/navigator.yaml: cannot open"), std::string::npos);
   }
+}
+
+// --escape: on / off switch the file's escape; a behaviour id also turns it on.
+TEST(NavParams, EscapeOption) {
+  NavigatorParams p;
+  apply_escape_option(p, "on");
+  EXPECT_TRUE(p.escape.enabled);
+  EXPECT_EQ(p.escape.behavior, "wall_follow");
+  apply_escape_option(p, "off");
+  EXPECT_FALSE(p.escape.enabled);
+  apply_escape_option(p, "plan");
+  EXPECT_TRUE(p.escape.enabled);
+  EXPECT_EQ(p.escape.behavior, "plan");
+  EXPECT_THROW(apply_escape_option(p, ""), ParamError);
 }
 
 TEST(NavParams, SpeedModeNames) {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <ostream>
 #include <set>
 #include <sstream>
 
@@ -35,10 +36,15 @@ struct Case {
   std::string name;  // gtest name
   std::string scenario;
   std::string speed_mode;
-  std::string escape;
+  std::string escape;  // fzm-navigator --escape: off, on, or a behaviour id
   bool expect_arrival;
   std::uint64_t step_limit;  // 0: the scenario's
 };
+
+// Test lists (and ctest's names) show the case, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.scenario << ", " << c.speed_mode << ", escape " << c.escape;
+}
 
 struct Observed {
   std::mutex m;
@@ -124,7 +130,7 @@ TEST_P(NavScenario, Runs) {
     EXPECT_FALSE(r.summary.goals_met);
     EXPECT_EQ(r.summary.end, sim::EndReason::kStepLimit) << sim::to_string(r.summary.end);
   }
-  if (c.escape == "on" && !c.expect_arrival) ADD_FAILURE() << "escape cases are expected to arrive";
+  if (c.escape != "off" && !c.expect_arrival) ADD_FAILURE() << "escape cases are expected to arrive";
   std::printf("[ scenario ] %s: end %s, %llu steps, %.2f s simulated, min clearance %.3f m\n", c.name.c_str(),
               sim::to_string(r.summary.end), static_cast<unsigned long long>(r.summary.steps),
               r.summary.sim_time_s, r.min_clearance);
@@ -143,7 +149,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& param_info) { return param_info.param.name; });
 
 // The trap: without escape the navigator stays caught for 2 simulated
-// minutes and reports stuck; with escape it reports escaping and arrives.
+// minutes and reports stuck; with either escape (the shipped "plan", and
+// "wall_follow") it reports escaping and arrives.
 class NavTrap : public ::testing::TestWithParam<Case> {};
 
 TEST_P(NavTrap, Runs) {
@@ -168,7 +175,9 @@ TEST_P(NavTrap, Runs) {
 INSTANTIATE_TEST_SUITE_P(
     UTrap, NavTrap,
     ::testing::Values(Case{"plain_is_caught", "trap_u.yaml", "steering_velocity", "off", false, 2400},
-                      Case{"escape_gets_out", "trap_u.yaml", "steering_velocity", "on", true, 0}),
+                      Case{"plan_escape_gets_out", "trap_u.yaml", "steering_velocity", "plan", true, 0},
+                      Case{"wall_follow_gets_out", "trap_u.yaml", "steering_velocity", "wall_follow", true,
+                           0}),
     [](const auto& param_info) { return param_info.param.name; });
 
 }  // namespace

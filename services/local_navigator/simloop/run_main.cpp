@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("--params", params_file, "navigator parameter file")->capture_default_str();
   app.add_option("--speed-mode", speed_mode, "steering_velocity or steering_only")
       ->check(CLI::IsMember({"steering_velocity", "steering_only"}));
-  app.add_option("--escape", escape, "on or off")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--escape", escape, navigator::kEscapeOptionHelp);
   app.add_option("--steps", steps, "step limit (default: the scenario's)");
   app.add_option("--figure", png, "draw the path among the obstacles (PNG)");
   app.add_option("--csv", csv, "write the path (t, x, y, heading, speed, state)");
@@ -32,14 +32,15 @@ int main(int argc, char** argv) {
   try {
     navigator::NavigatorParams params = navigator::load_params(params_file);
     if (!speed_mode.empty()) params.speed_mode = *navigator::parse_speed_mode(speed_mode);
-    if (!escape.empty()) params.escape.enabled = escape == "on";
+    if (!escape.empty()) navigator::apply_escape_option(params, escape);
     const auto controllers = navigator::load_controllers(params);
     const sim::Scenario scenario = sim::load_scenario_file(scenario_file);
     const auto r = navigator::simloop::run(scenario, params, controllers, {steps, true});
     std::printf("%s (%s, escape %s): end %s, goals %s, %llu steps, %.2f s, %u collision(s)\n",
                 scenario.name.c_str(), std::string(navigator::to_string(params.speed_mode)).c_str(),
-                params.escape.enabled ? "on" : "off", sim::to_string(r.end), r.goals_met ? "met" : "not met",
-                static_cast<unsigned long long>(r.steps), r.sim_time_s, r.collisions);
+                params.escape.enabled ? params.escape.behavior.c_str() : "off", sim::to_string(r.end),
+                r.goals_met ? "met" : "not met", static_cast<unsigned long long>(r.steps), r.sim_time_s,
+                r.collisions);
     for (const auto& t : r.robots) {
       std::printf(
           "  %s: goal %s%s, path %.2f m, min clearance %.3f m, stuck %llu steps, escaping %llu steps, %u "

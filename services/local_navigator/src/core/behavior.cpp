@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fzm/navigator/conventions.hpp"
+#include "fzm/navigator/planned_escape.hpp"
 
 namespace fzm::navigator {
 
@@ -38,6 +39,7 @@ BehaviorRegistry default_registry() {
   BehaviorRegistry r;
   r.add_type<FuzzySeek>("fuzzy");
   r.add_type<WallFollow>("wall_follow");
+  r.add_type<PlannedEscape>("plan");
   return r;
 }
 
@@ -107,16 +109,36 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
   return m;
 }
 
+Motion drive_towards(double direction_rad, double v_max, const Perception& p, const FreeRunGeometry& body,
+                     double stop_margin_m, int& turn_sign) noexcept {
+  constexpr double kInPlaceTurn = std::numbers::pi / 3.0;  // beyond 60 deg: mostly turning, slow
+  constexpr double kBrakeMps2 = 0.4;                       // assumed deceleration for the speed cap
+  double dir = direction_rad;
+  if (std::abs(dir) > kInPlaceTurn) {
+    if (turn_sign == 0) turn_sign = dir > 0 ? 1 : -1;
+    if (turn_sign * dir < 0) dir = turn_sign * (2.0 * std::numbers::pi - std::abs(dir));
+  } else {
+    turn_sign = 0;
+  }
+  Motion m;
+  m.delta_heading_rad = dir;
+  double v = v_max * std::max(0.0, std::cos(dir));
+  if (p.scan != nullptr) {
+    const double ahead = free_run(*p.scan, body, 0.0, 2.0);
+    v = std::min(v, std::sqrt(2.0 * kBrakeMps2 * std::max(0.0, ahead - stop_margin_m)));
+  }
+  m.delta_speed_mps = v - p.speed_mps;
+  return m;
+}
+
 // --------------------------------------------------------------- WallFollow
 
 namespace {
 
 constexpr double kSweepStep = std::numbers::pi / 18.0;  // 10 deg
 constexpr int kSweepSteps = 30;                         // 300 deg: all but the boundary's own sector
-constexpr double kBrakeMps2 = 0.4;                      // assumed deceleration for the speed cap
 constexpr double kStopMarginM = 0.05;
-constexpr int kComfortSpread = 9;                        // sweep steps: 90 deg
-constexpr double kInPlaceTurn = std::numbers::pi / 3.0;  // beyond 60 deg: mostly turning, slow
+constexpr int kComfortSpread = 9;  // sweep steps: 90 deg
 
 }  // namespace
 
@@ -246,24 +268,8 @@ Motion WallFollow::compute(const Perception& p) noexcept {
     m.delta_speed_mps = -p.speed_mps;
     return m;
   }
-  // Turning (nearly) in place: keep the turn's direction until aligned. The
-  // boundary's bearing jumps between beams from step to step, and with it
-  // the first free direction; turning in place is safe for a disc.
-  if (std::abs(dir) > kInPlaceTurn) {
-    if (turn_sign_ == 0) turn_sign_ = dir > 0 ? 1 : -1;
-    if (turn_sign_ * dir < 0) dir = turn_sign_ * (2.0 * std::numbers::pi - std::abs(dir));
-  } else {
-    turn_sign_ = 0;
-  }
-  m.delta_heading_rad = dir;
-  // Slow for sharp turns (none beyond 90 deg) and within braking distance
-  // of what is ahead.
-  double v = v_max * std::max(0.0, std::cos(dir));
   const FreeRunGeometry body{follow_.ring_radius_m, follow_.ring_radius_m + kStopMarginM, follow_.join_m};
-  const double ahead = free_run(*p.scan, body, 0.0, 2.0);
-  v = std::min(v, std::sqrt(2.0 * kBrakeMps2 * std::max(0.0, ahead - kStopMarginM)));
-  m.delta_speed_mps = v - p.speed_mps;
-  return m;
+  return drive_towards(dir, v_max, p, body, kStopMarginM, turn_sign_);
 }
 
 bool WallFollow::failed(const Perception& p) const noexcept {

@@ -169,6 +169,8 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
   out.distance_to_goal_m = p.goal_distance_m;
   out.theta_rad = p.theta_rad;
 
+  seek_->observe(p);
+  if (escape_) escape_->observe(p);
   if (!goal_started_) {
     progress_.reset(in.time_s, p.goal_distance_m);
     halted_since_s_ = in.time_s;

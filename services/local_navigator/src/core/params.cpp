@@ -243,7 +243,7 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
     r.allow(e, "escape",
             {"enabled", "side", "pass_clearance_m", "wall_distance_m", "speed_mps", "look_ahead_m",
              "follow_radius_m", "leave_margin_m", "loop_radius_m", "hit_memory_m", "max_duration_s",
-             "stall_s", "stall_distance_m"});
+             "stall_s", "stall_distance_m", "plan"});
     r.get(e, "escape", "enabled", p.escape.enabled);
     if (const YAML::Node side = e["side"]) {
       const std::string s = r.text(side, "escape.side");
@@ -268,6 +268,20 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
     r.get(e, "escape", "max_duration_s", p.escape.max_duration_s);
     r.get(e, "escape", "stall_s", p.escape.stall_s);
     r.get(e, "escape", "stall_distance_m", p.escape.stall_distance_m);
+    if (const YAML::Node m = e["plan"]) {
+      r.allow(m, "escape.plan",
+              {"resolution_m", "window_m", "inscribed_margin_m", "inflation_m", "cost_weight", "replan_s",
+               "carrot_m", "leave_clearance_m"});
+      PlanParams& q = p.escape.plan;
+      r.get(m, "escape.plan", "resolution_m", q.resolution_m);
+      r.get(m, "escape.plan", "window_m", q.window_m);
+      r.get(m, "escape.plan", "inscribed_margin_m", q.inscribed_margin_m);
+      r.get(m, "escape.plan", "inflation_m", q.inflation_m);
+      r.get(m, "escape.plan", "cost_weight", q.cost_weight);
+      r.get(m, "escape.plan", "replan_s", q.replan_s);
+      r.get(m, "escape.plan", "carrot_m", q.carrot_m);
+      r.get(m, "escape.plan", "leave_clearance_m", q.leave_clearance_m);
+    }
   }
 
   try {
@@ -340,8 +354,31 @@ void validate(const NavigatorParams& p) {
   positive(p.escape.max_duration_s, "escape.max_duration_s");
   non_negative(p.escape.stall_s, "escape.stall_s");
   positive(p.escape.stall_distance_m, "escape.stall_distance_m");
+  const PlanParams& q = p.escape.plan;
+  positive(q.resolution_m, "escape.plan.resolution_m");
+  positive(q.window_m, "escape.plan.window_m");
+  const double cells = q.window_m / q.resolution_m;
+  if (cells < 8.0 || cells > 4096.0) {
+    throw ParamError(f, 0, "escape.plan.window_m", "must be 8 to 4096 cells of escape.plan.resolution_m");
+  }
+  non_negative(q.inscribed_margin_m, "escape.plan.inscribed_margin_m");
+  non_negative(q.inflation_m, "escape.plan.inflation_m");
+  non_negative(q.cost_weight, "escape.plan.cost_weight");
+  positive(q.replan_s, "escape.plan.replan_s");
+  positive(q.carrot_m, "escape.plan.carrot_m");
+  non_negative(q.leave_clearance_m, "escape.plan.leave_clearance_m");
   if (p.seek_behavior.empty()) throw ParamError(f, 0, "behaviors.seek", "must name a behaviour");
   if (p.escape.behavior.empty()) throw ParamError(f, 0, "behaviors.escape", "must name a behaviour");
+}
+
+void apply_escape_option(NavigatorParams& params, std::string_view value) {
+  if (value.empty()) throw ParamError("<command line>", 0, "--escape", "expected on, off or a behaviour id");
+  if (value == "on" || value == "off") {
+    params.escape.enabled = value == "on";
+    return;
+  }
+  params.escape.enabled = true;
+  params.escape.behavior = std::string(value);
 }
 
 NavigatorParams load_params(const std::filesystem::path& path) {

@@ -16,8 +16,7 @@ void NavigatorService::add_options(CLI::App& app) {
                  "override the file's speed_mode: steering_velocity (both controllers) or steering_only "
                  "(constant speed)")
       ->check(CLI::IsMember({"steering_velocity", "steering_only"}));
-  app.add_option("--escape", escape_, "override escape.enabled: on or off")
-      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--escape", escape_, kEscapeOptionHelp);
   app.add_option("--input-deadline", input_deadline_s_,
                  "override input_deadline_s: wall-clock seconds without a step's state + scan before "
                  "commanding a stop (longer for a slowed-down replay)")
@@ -32,7 +31,7 @@ void NavigatorService::configure(app::ServiceContext& context) {
   try {
     params = load_params(params_file_);
     if (!speed_mode_.empty()) params.speed_mode = *parse_speed_mode(speed_mode_);
-    if (!escape_.empty()) params.escape.enabled = escape_ == "on";
+    if (!escape_.empty()) apply_escape_option(params, escape_);
     if (input_deadline_s_ > 0) params.input_deadline_s = input_deadline_s_;
     const ControllerSet controllers = load_controllers(params);
     // Build one navigator now so unknown behaviour ids fail at start-up.
@@ -46,7 +45,8 @@ void NavigatorService::configure(app::ServiceContext& context) {
     throw app::ConfigError(e.what());
   }
   spdlog::info("navigator: {} ({}, escape {}), scan radius {:.2f} m", params.source,
-               to_string(params.speed_mode), params.escape.enabled ? "on" : "off", params.scan_radius_m);
+               to_string(params.speed_mode), params.escape.enabled ? params.escape.behavior : "off",
+               params.scan_radius_m);
 }
 
 int NavigatorService::run(app::ServiceContext& context) {

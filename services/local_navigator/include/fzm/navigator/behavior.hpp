@@ -50,6 +50,10 @@ class Behavior {
   virtual ~Behavior() = default;
   /// The registry id of the implementation ("fuzzy", "wall_follow").
   virtual std::string_view type() const noexcept = 0;
+  /// Called every step while a goal is pursued, whichever behaviour is in
+  /// control, before done() and compute(): a behaviour that remembers what
+  /// the robot saw (a map) updates its memory here.
+  virtual void observe(const Perception& /*p*/) noexcept {}
   /// Called when the behaviour takes control.
   virtual void activate(const Perception& /*p*/) noexcept {}
   /// Called when it loses control.
@@ -166,7 +170,18 @@ class WallFollow final : public Behavior {
   double start_x_ = 0.0, start_y_ = 0.0, last_x_ = 0.0, last_y_ = 0.0, travelled_ = 0.0;
 };
 
-/// The registry with the shipped behaviours: "fuzzy" and "wall_follow".
+/// Motion towards `direction_rad` (robot frame) for the escape behaviours.
+/// Turns beyond 60 deg are made (nearly) in place and keep their direction
+/// until aligned, `turn_sign` carrying it from step to step (the bearing of
+/// what the robot steers by jumps between beams as it turns; turning in place
+/// is safe for a disc). Speed v_max * cos(turn), none beyond 90 deg, capped
+/// so that the robot can stop (at 0.4 m/s^2) `stop_margin_m` before what
+/// `body` would touch straight ahead (free_run).
+Motion drive_towards(double direction_rad, double v_max, const Perception& p, const FreeRunGeometry& body,
+                     double stop_margin_m, int& turn_sign) noexcept;
+
+/// The registry with the shipped behaviours: "fuzzy", "wall_follow" and
+/// "plan" (planned_escape.hpp).
 BehaviorRegistry default_registry();
 
 }  // namespace fzm::navigator

@@ -81,7 +81,24 @@ struct StuckParams {
   double halted_speed_mps = 0.02;
 };
 
-/// Escape by boundary following (behavior.hpp, WallFollow).
+/// The "plan" escape (planned_escape.hpp): a short-term map of the ring's
+/// returns, searched for a way to the goal.
+struct PlanParams {
+  double resolution_m = 0.05;        ///< map cell edge
+  double window_m = 16.0;            ///< edge of the square map window that rolls with the robot
+  double inscribed_margin_m = 0.05;  ///< cells nearer an obstacle than footprint + this cannot hold the robot
+  double inflation_m = 0.4;          ///< paths pay extra within this beyond the inscribed radius
+  double cost_weight = 4.0;          ///< the extra cost factor at the inscribed radius
+  double replan_s = 0.5;             ///< the path is searched again this often (and when it is blocked)
+  double carrot_m = 0.3;             ///< the robot steers at the path point this far ahead
+  /// Leave (back to seeking) when closer to the goal than where the escape
+  /// began by leave_margin_m and the map's straight line to the goal keeps
+  /// this much more than the inscribed radius from every known obstacle.
+  double leave_clearance_m = 0.2;
+};
+
+/// Escape by boundary following (behavior.hpp, WallFollow) or by planning
+/// on a short-term map (planned_escape.hpp, PlannedEscape).
 struct EscapeParams {
   bool enabled = false;
   std::string behavior = "wall_follow";  ///< registry id (behavior.hpp)
@@ -108,6 +125,7 @@ struct EscapeParams {
   /// stall_s ago (turning in a pocket); 0: off.
   double stall_s = 0.0;
   double stall_distance_m = 0.5;
+  PlanParams plan;
 };
 
 struct NavigatorParams {
@@ -153,6 +171,16 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
                              const std::filesystem::path& base_dir);
 /// Checks ranges and consistency; throws ParamError naming the field.
 void validate(const NavigatorParams& params);
+
+/// A program's --escape option: "on" or "off" set escape.enabled; any other
+/// value names the escape behaviour (behaviors.escape, e.g. "plan" or
+/// "wall_follow") and turns the escape on — an unknown id fails where the
+/// navigator is built. Throws ParamError (field "--escape") when empty.
+void apply_escape_option(NavigatorParams& params, std::string_view value);
+/// The help text of that option, for every program that has it.
+inline constexpr const char* kEscapeOptionHelp =
+    "on, off, or the escape behaviour to use (plan, wall_follow): overrides escape.enabled and "
+    "behaviors.escape";
 
 std::string_view to_string(SpeedMode mode) noexcept;
 /// "fuzzy"/"steering_velocity" or "constant"/"steering_only"; nullopt otherwise.

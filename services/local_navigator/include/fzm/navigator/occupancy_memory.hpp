@@ -1,0 +1,119 @@
+#pragma once
+/// @file
+/// A short-term map of what the range ring has seen: a square window of
+/// log-odds occupancy cells that rolls with the robot (Nav2's rolling local
+/// costmap), updated each step by the ring's beams (hit: the cell of the
+/// return; miss: the cells the beam crossed), and the distance from every
+/// cell to the nearest occupied one (an exact Euclidean distance transform).
+///
+/// Why not OctoMap: the planner reads every cell of the window per search,
+/// which a dense array does in O(1) and an octree in O(depth); the map is
+/// 2-D; and the navigator's step must not allocate, which a fixed window
+/// guarantees. The sensor model is OctoMap's default (hit 0.7, miss 0.4,
+/// clamped to [0.12, 0.97]), so an obstacle seen twice survives several
+/// grazing misses and a cell a moving obstacle left is cleared again.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "fzm/navigator/scan.hpp"
+
+namespace fzm::navigator {
+
+struct OccupancyParams {
+  double resolution_m = 0.05;     ///< cell edge
+  double window_m = 16.0;         ///< edge of the square window around the robot
+  double hit_log_odds = 0.847;    ///< log(0.7 / 0.3)
+  double miss_log_odds = -0.405;  ///< log(0.4 / 0.6)
+  double min_log_odds = -2.0;     ///< clamping, log(0.12 / 0.88)
+  double max_log_odds = 3.5;      ///< log(0.97 / 0.03)
+  /// Returns of neighbouring beams closer together than this are joined by
+  /// a segment of hits (0: never). With the robot's diameter it is exact: a
+  /// disc cannot pass between two points closer than its diameter, and a
+  /// sparse ring (16 beams, 22.5 deg) otherwise leaves a box's corner unseen
+  /// between two beams.
+  double join_m = 0.0;
+};
+
+/// Integer cell coordinates inside the window.
+struct Cell {
+  int i = 0, j = 0;
+  friend bool operator==(const Cell&, const Cell&) = default;
+};
+
+class OccupancyMemory {
+ public:
+  /// Throws std::invalid_argument for a resolution or window that is not
+  /// positive and finite, or a window of fewer than 8 cells.
+  explicit OccupancyMemory(const OccupancyParams& params);
+
+  /// Forgets everything (cells unknown, window unanchored).
+  void clear() noexcept;
+
+  /// Keeps the window around (x, y): the first call centres it there; later
+  /// calls move it by whole cells (the contents kept, cells that leave are
+  /// forgotten) when (x, y) is more than a quarter of the window from its
+  /// centre.
+  void follow(double x_m, double y_m) noexcept;
+
+  /// One ring scan taken at pose (x, y, heading) by sensors on a ring of
+  /// `ring_radius_m` around the centre (readings are clearances from the
+  /// ring, scan.hpp). A finite reading marks its return's cell a hit and
+  /// the cells before it misses; +inf marks misses out to range_max_m; NaN
+  /// is skipped. Beams are clipped at the window's edge. All misses are
+  /// applied before the hits (and the joins, params.join_m), so that one
+  /// beam of a scan does not clear another's return.
+  void insert(const ScanView& scan, double x_m, double y_m, double heading_rad,
+              double ring_radius_m) noexcept;
+
+  /// Marks one cell (for tests and for bodies known a priori).
+  void mark(Cell c, bool occupied) noexcept;
+
+  /// Recomputes clearance() (O(cells)).
+  void update_clearance() noexcept;
+
+  int size() const noexcept { return n_; }
+  double resolution_m() const noexcept { return res_; }
+  bool anchored() const noexcept { return anchored_; }
+  /// How often the window has moved (cells of an earlier window are stale
+  /// when this changed).
+  std::uint64_t moves() const noexcept { return moves_; }
+  bool inside(Cell c) const noexcept { return c.i >= 0 && c.j >= 0 && c.i < n_ && c.j < n_; }
+  /// The window cell that holds (x, y); may be outside the window.
+  Cell cell_of(double x_m, double y_m) const noexcept;
+  /// Centre of a window cell, world frame.
+  double x_of(int i) const noexcept { return (static_cast<double>(origin_i_ + i) + 0.5) * res_; }
+  double y_of(int j) const noexcept { return (static_cast<double>(origin_j_ + j) + 0.5) * res_; }
+
+  double log_odds(Cell c) const noexcept { return log_odds_[index(c)]; }
+  /// log-odds > 0: more likely occupied than not; unknown cells (0) are free.
+  bool occupied(Cell c) const noexcept { return log_odds_[index(c)] > 0.0F; }
+  /// Distance (m) from the cell's centre to the nearest occupied cell's
+  /// centre as of the last update_clearance(); kFar when there is none.
+  float clearance(Cell c) const noexcept { return clearance_[index(c)]; }
+  static constexpr float kFar = 1.0e9F;
+
+ private:
+  std::size_t index(Cell c) const noexcept {
+    return static_cast<std::size_t>(c.j) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(c.i);
+  }
+  void update(Cell c, float delta) noexcept;
+  /// Bresenham from `from` to `to`, clipped at the window: `on_way` for the
+  /// cells before `to`, `at_end` for `to`.
+  void trace(Cell from, Cell to, float on_way, float at_end) noexcept;
+  void transform_1d(std::size_t count) noexcept;  // squared EDT of f_[0..count) into d_
+
+  OccupancyParams params_;
+  double res_;
+  int n_;
+  bool anchored_ = false;
+  std::uint64_t moves_ = 0;
+  long origin_i_ = 0, origin_j_ = 0;  // world cell index of window cell (0, 0)
+  std::vector<float> log_odds_, scratch_, clearance_;
+  // Distance-transform scratch (Felzenszwalb & Huttenlocher's lower envelope).
+  std::vector<double> f_, d_, z_;
+  std::vector<std::size_t> v_;
+};
+
+}  // namespace fzm::navigator

@@ -1,0 +1,152 @@
+#include "fzm/navigator/planned_escape.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "fzm/navigator/conventions.hpp"
+
+namespace fzm::navigator {
+
+namespace {
+
+OccupancyParams memory_params(const PlanParams& q, double footprint_m) {
+  OccupancyParams m;
+  m.join_m = 2.0 * footprint_m;
+  m.resolution_m = q.resolution_m;
+  m.window_m = q.window_m;
+  return m;
+}
+
+constexpr double kStopMarginM = 0.05;       // the braking cap stops this short of what is ahead
+constexpr double kBodyMarginM = 0.01;       // ... for the footprint grown by this
+constexpr std::size_t kNearestSearch = 40;  // path cells searched ahead for the one nearest the robot
+constexpr double kBlockedAheadM = 1.5;  // a newly blocked cell this far along the path forces a new search
+
+}  // namespace
+
+PlannedEscape::PlannedEscape(const BehaviorContext& c)
+    : params_(c.params.escape),
+      footprint_m_(c.params.footprint_radius_m),
+      memory_(memory_params(c.params.escape.plan, c.params.footprint_radius_m)),
+      planner_(memory_.size()) {
+  costs_.inscribed_m = footprint_m_ + params_.plan.inscribed_margin_m;
+  costs_.inflation_m = params_.plan.inflation_m;
+  costs_.cost_weight = params_.plan.cost_weight;
+  costs_.start_relax_m = 0.5;
+}
+
+void PlannedEscape::observe(const Perception& p) noexcept {
+  if (p.scan == nullptr) return;
+  memory_.follow(p.x_m, p.y_m);
+  memory_.insert(*p.scan, p.x_m, p.y_m, p.heading_rad, footprint_m_);
+}
+
+void PlannedEscape::activate(const Perception& p) noexcept {
+  hit_distance_ = p.goal_distance_m;
+  turn_sign_ = 0;
+  stall_x_ = p.x_m;
+  stall_y_ = p.y_m;
+  stall_t_ = p.time_s;
+  replan(p);
+}
+
+void PlannedEscape::replan(const Perception& p) noexcept {
+  memory_.update_clearance();
+  result_ = planner_.plan(memory_, costs_, p.x_m, p.y_m, p.goal_x_m, p.goal_y_m);
+  ++plans_;
+  planned_at_s_ = p.time_s;
+  planned_moves_ = memory_.moves();
+  along_ = 0;
+}
+
+bool PlannedEscape::path_blocked(std::size_t from) const noexcept {
+  const auto& path = planner_.path();
+  const auto cells = static_cast<std::size_t>(kBlockedAheadM / memory_.resolution_m());
+  for (std::size_t k = from; k < path.size() && k < from + cells; ++k) {
+    if (memory_.occupied(path[k])) return true;
+  }
+  return false;
+}
+
+Motion PlannedEscape::compute(const Perception& p) noexcept {
+  if (std::hypot(p.x_m - stall_x_, p.y_m - stall_y_) >= params_.stall_distance_m) {
+    stall_x_ = p.x_m;
+    stall_y_ = p.y_m;
+    stall_t_ = p.time_s;
+  }
+  if (p.time_s - planned_at_s_ >= params_.plan.replan_s || memory_.moves() != planned_moves_ ||
+      path_blocked(along_)) {
+    replan(p);
+  }
+  const auto& path = planner_.path();
+  Motion m;
+  if (result_ == PlanResult::kNone || path.empty()) {
+    // Nowhere to go on the map: stand and look round (the ring sees more
+    // as it turns; failed() hands back after stall_s).
+    m.delta_heading_rad = std::numbers::pi / 8.0;
+    m.delta_speed_mps = -p.speed_mps;
+    return m;
+  }
+  // The path cell nearest the robot, a little way ahead of the last one.
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t from = along_;
+  for (std::size_t k = from; k < path.size() && k < from + kNearestSearch; ++k) {
+    const double d = std::hypot(memory_.x_of(path[k].i) - p.x_m, memory_.y_of(path[k].j) - p.y_m);
+    if (d < best) {
+      best = d;
+      along_ = k;
+    }
+  }
+  // The look-ahead point: the first cell carrot_m from the robot, else the
+  // path's end (or the goal itself, when the path reaches it).
+  double cx = memory_.x_of(path.back().i), cy = memory_.y_of(path.back().j);
+  if (result_ == PlanResult::kReached) {
+    cx = p.goal_x_m;
+    cy = p.goal_y_m;
+  }
+  for (std::size_t k = along_; k < path.size(); ++k) {
+    const double x = memory_.x_of(path[k].i), y = memory_.y_of(path[k].j);
+    if (std::hypot(x - p.x_m, y - p.y_m) >= params_.plan.carrot_m) {
+      cx = x;
+      cy = y;
+      break;
+    }
+  }
+  const double dir = wrap_angle(std::atan2(cy - p.y_m, cx - p.x_m) - p.heading_rad);
+  const double v_max = std::min(params_.speed_mps, p.max_speed_mps);
+  const FreeRunGeometry body{footprint_m_, footprint_m_ + kBodyMarginM, 2.0 * footprint_m_};
+  return drive_towards(dir, v_max, p, body, kStopMarginM, turn_sign_);
+}
+
+bool PlannedEscape::line_clear(double x, double y, double gx, double gy, double clearance_m) const noexcept {
+  const double length = std::hypot(gx - x, gy - y);
+  const double step = 0.5 * memory_.resolution_m();
+  const auto steps = static_cast<std::size_t>(std::ceil(length / step));
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const double t = steps == 0 ? 1.0 : static_cast<double>(k) / static_cast<double>(steps);
+    const Cell c = memory_.cell_of(x + t * (gx - x), y + t * (gy - y));
+    if (!memory_.inside(c)) return true;  // beyond what the map knows
+    if (memory_.occupied(c) || static_cast<double>(memory_.clearance(c)) < clearance_m) return false;
+  }
+  return true;
+}
+
+bool PlannedEscape::done(const Perception& p) const noexcept {
+  if (!(p.goal_distance_m < hit_distance_ - params_.leave_margin_m)) return false;
+  return line_clear(p.x_m, p.y_m, p.goal_x_m, p.goal_y_m,
+                    costs_.inscribed_m + params_.plan.leave_clearance_m);
+}
+
+bool PlannedEscape::failed(const Perception& p) const noexcept {
+  if (params_.stall_s > 0.0 && p.time_s - stall_t_ >= params_.stall_s) return true;
+  if (result_ == PlanResult::kClosest && !planner_.path().empty()) {
+    const Cell end = planner_.path().back();
+    return std::hypot(memory_.x_of(end.i) - p.x_m, memory_.y_of(end.j) - p.y_m) <
+           2.0 * memory_.resolution_m();
+  }
+  return false;
+}
+
+}  // namespace fzm::navigator
