@@ -84,7 +84,8 @@ escape:
   plan:
     resolution_m: 0.05
     window_m: 16.0           # the grid's edge, centred on the robot
-    inscribed_margin_m: 0.05 # cells nearer an obstacle than footprint + this cannot hold the robot
+    max_range_m: 3.0         # readings beyond this are not mapped
+    inscribed_margin_m: 0.07 # cells nearer an obstacle than footprint + this cannot hold the robot
     inflation_m: 0.4         # paths pay extra within this beyond that ...
     cost_weight: 4.0         # ... up to (1 + this) times the length
     replan_s: 0.5            # and whenever a newly seen obstacle is on the way

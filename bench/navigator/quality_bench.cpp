@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -124,16 +125,28 @@ int main(int argc, char** argv) {
                     std::string(to_string(path[i].state)).c_str());
       }
     }
-    // The closest the ring came to anything (collisions happen there).
+    // The closest the robot came to anything (ground truth), and what its
+    // ring read then.
     std::size_t closest = 0;
     for (std::size_t i = 0; i < path.size(); ++i) {
-      if (path[i].nearest_m < path[closest].nearest_m) closest = i;
+      if (path[i].clearance_m < path[closest].clearance_m) closest = i;
     }
     if (!path.empty()) {
       const auto& q = path[closest];
-      std::printf("closest: t %.2f (%.3f, %.3f) heading %.4f v %.3f %s nearest %.3f m at gamma %.3f\n", q.t_s,
-                  q.x_m, q.y_m, q.heading_rad, q.speed_mps, std::string(to_string(q.state)).c_str(),
-                  q.nearest_m, q.gamma_rad);
+      std::printf(
+          "closest: t %.2f (%.3f, %.3f) heading %.4f v %.3f %s clearance %.3f m, ring's nearest %.3f m "
+          "at gamma %.3f\n",
+          q.t_s, q.x_m, q.y_m, q.heading_rad, q.speed_mps, std::string(to_string(q.state)).c_str(),
+          q.clearance_m, q.nearest_m, q.gamma_rad);
+      if (std::getenv("FZM_BENCH_AROUND") != nullptr) {
+        for (std::size_t i = closest > 20 ? closest - 20 : 0; i < std::min(path.size(), closest + 3); ++i) {
+          const auto& w = path[i];
+          std::printf("  t %.2f (%.3f, %.3f) h %.3f v %.3f %s dh %.3f dv %.3f clear %.3f ring %.3f @ %.3f\n",
+                      w.t_s, w.x_m, w.y_m, w.heading_rad, w.speed_mps,
+                      std::string(to_string(w.state)).c_str(), w.delta_heading_rad, w.delta_speed_mps,
+                      w.clearance_m, w.nearest_m, w.gamma_rad);
+        }
+      }
     }
     for (std::size_t i = path.size() > 5 ? path.size() - 5 : 0; i < path.size(); ++i) {
       const auto& q = path[i];

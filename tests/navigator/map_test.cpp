@@ -73,6 +73,32 @@ TEST(NavOccupancy, NoReturnClearsToTheRangeAndNaNIsSkipped) {
   EXPECT_EQ(m.log_odds(m.cell_of(-1.0, 0.05)), 0.0);
 }
 
+// max_range 1.5 m: a return at 2.0 m is not marked, and the beam is traced
+// as a miss out to 1.5 m only (sensor at x 0.37: cells up to x 1.87).
+TEST(NavOccupancy, ReturnsBeyondTheMaxRangeAreNotMapped) {
+  OccupancyParams p = tenth(6.0);
+  p.max_range_m = 1.5;
+  OccupancyMemory m(p);
+  const std::vector<float> r{2.0f};
+  m.insert(beams(r, 0.0, 1.0), 0.02, 0.05, 0.0, 0.35);
+  EXPECT_NEAR(m.log_odds(m.cell_of(1.85, 0.05)), -0.405, 1e-6);
+  EXPECT_EQ(m.log_odds(m.cell_of(1.95, 0.05)), 0.0);
+  EXPECT_EQ(m.log_odds(m.cell_of(2.37, 0.05)), 0.0);
+}
+
+// The cells a scan turned occupied are listed until the next scan; a cell
+// that was occupied already is not news.
+TEST(NavOccupancy, NewlyOccupiedCellsAreListedPerScan) {
+  OccupancyMemory m(tenth());
+  const std::vector<float> r{1.0f};
+  m.insert(beams(r, 0.0, 1.0), 0.02, 0.05, 0.0, 0.35);
+  ASSERT_EQ(m.newly_occupied().size(), 1u);
+  EXPECT_EQ(m.newly_occupied()[0], m.cell_of(1.37, 0.05));
+  m.insert(beams(r, 0.0, 1.0), 0.02, 0.05, 0.0, 0.35);
+  EXPECT_TRUE(m.newly_occupied().empty());
+  EXPECT_FALSE(m.newly_occupied_overflow());
+}
+
 // Clamping at log(0.97/0.03) = 3.5 after 5 hits (5 * 0.847 = 4.24); then
 // each miss takes 0.405: occupied until the 9th (3.5 - 9 * 0.405 < 0), and
 // the floor is -2. The cell is (1.05, 1.05), on the 45 deg beam.
@@ -157,6 +183,20 @@ TEST(NavOccupancy, ClearanceIsTheDistanceToTheNearestOccupiedCell) {
   EXPECT_FLOAT_EQ(m.clearance({0, 0}), static_cast<float>(0.1 * std::hypot(10, 10)));
 }
 
+// A return is placed where it fell in its cell: robot at (0.02, 0.05), beam
+// 0 reading 1.0 m puts it at (1.37, 0.05), 0.7 cells into cell 13. The cell
+// 3 to its right (centre x 1.65) is 0.28 m from it, not the centres' 0.3 m;
+// the cell 4 above (centre (1.35, 0.45)) is hypot(0.02, 0.4) from it.
+TEST(NavOccupancy, ClearanceIsMeasuredToWhereTheReturnFell) {
+  OccupancyMemory m(tenth());
+  const std::vector<float> r{1.0f};
+  m.insert(beams(r, 0.0, 1.0), 0.02, 0.05, 0.0, 0.35);
+  m.update_clearance();
+  const Cell hit = m.cell_of(1.37, 0.05);
+  EXPECT_NEAR(m.clearance({hit.i + 3, hit.j}), 0.28, 0.001);
+  EXPECT_NEAR(m.clearance({hit.i, hit.j + 4}), std::hypot(0.02, 0.4), 0.001);
+}
+
 // Felzenszwalb's transform is exact: against brute force on random maps.
 TEST(NavOccupancy, ClearanceMatchesBruteForceOnRandomMaps) {
   std::mt19937 rng(7);
@@ -190,13 +230,14 @@ TEST(NavOccupancy, ClearanceMatchesBruteForceOnRandomMaps) {
 // inscribed 0.37, inflation 0.4, weight 4: 1 + 4 x^2 with x = (0.77 - c) / 0.4.
 TEST(NavGridPlanner, CostFactorHandComputed) {
   const PlanCosts k{0.37, 0.4, 4.0, 0.5};
-  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 0.37, false), 5.0);
-  EXPECT_NEAR(GridPlanner::cost_factor(k, 0.57, false), 2.0, 1e-12);
-  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 0.77, false), 1.0);
-  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 3.0, false), 1.0);
-  EXPECT_LT(GridPlanner::cost_factor(k, 0.30, false), 0.0);
-  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 0.30, true), 9.0);  // near the start: crossable, dearest
-  EXPECT_LT(GridPlanner::cost_factor(k, 0.0, true), 0.0);          // never through an occupied cell
+  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 0.37, 0.37), 5.0);
+  EXPECT_NEAR(GridPlanner::cost_factor(k, 0.57, 0.37), 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 0.77, 0.37), 1.0);
+  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 3.0, 0.37), 1.0);
+  EXPECT_LT(GridPlanner::cost_factor(k, 0.30, 0.37), 0.0);
+  EXPECT_DOUBLE_EQ(GridPlanner::cost_factor(k, 0.30, 0.25), 9.0);  // near a tight start: crossable, dearest
+  EXPECT_LT(GridPlanner::cost_factor(k, 0.20, 0.25), 0.0);         // but not tighter than the start
+  EXPECT_LT(GridPlanner::cost_factor(k, 0.0, -1.0), 0.0);          // never through an occupied cell
 }
 
 // Empty map: 10 cells straight costs 1.0 m, 11 cells on the path; 10 cells

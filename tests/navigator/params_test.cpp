@@ -72,6 +72,7 @@ escape:
   plan:
     resolution_m: 0.1
     window_m: 12
+    max_range_m: 4
     inscribed_margin_m: 0.03
     inflation_m: 0.5
     cost_weight: 2
@@ -108,6 +109,7 @@ escape:
   EXPECT_DOUBLE_EQ(p.escape.stall_distance_m, 0.6);
   EXPECT_DOUBLE_EQ(p.escape.plan.resolution_m, 0.1);
   EXPECT_DOUBLE_EQ(p.escape.plan.window_m, 12);
+  EXPECT_DOUBLE_EQ(p.escape.plan.max_range_m, 4);
   EXPECT_DOUBLE_EQ(p.escape.plan.inscribed_margin_m, 0.03);
   EXPECT_DOUBLE_EQ(p.escape.plan.inflation_m, 0.5);
   EXPECT_DOUBLE_EQ(p.escape.plan.cost_weight, 2);

@@ -116,13 +116,13 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
       in.scan = {static_cast<float>(scan.angle_min_rad), static_cast<float>(scan.angle_increment_rad),
                  static_cast<float>(scan.range_min_m), static_cast<float>(scan.range_max_m), ranges};
       const StepOutput out = d.nav.step(in);
-      d.trace.min_clearance_m =
-          std::min(d.trace.min_clearance_m,
-                   clearance(simulation.model(), robot.pose().position(), robot.spec().radius_m, d.body));
+      const double clear =
+          clearance(simulation.model(), robot.pose().position(), robot.spec().radius_m, d.body);
+      d.trace.min_clearance_m = std::min(d.trace.min_clearance_m, clear);
       if (options.record_path) {
         d.trace.path.push_back({in.time_s, in.x_m, in.y_m, in.heading_rad, in.speed_mps, out.state,
                                 out.delta_heading_rad, out.delta_speed_mps, out.nearest_obstacle_m,
-                                out.obstacle_angle_rad, out.theta_rad});
+                                out.obstacle_angle_rad, out.theta_rad, clear});
       }
       d.trace.stuck_steps += out.state == NavState::kStuck ? 1 : 0;
       d.trace.escaping_steps += out.state == NavState::kEscaping ? 1 : 0;

@@ -21,9 +21,9 @@ GridPlanner::GridPlanner(int size_cells) : n_(size_cells) {
   path_.reserve(total);
 }
 
-double GridPlanner::cost_factor(const PlanCosts& costs, double clearance_m, bool relaxed) noexcept {
-  if (clearance_m < costs.inscribed_m)
-    return relaxed && clearance_m > 0.0 ? 1.0 + 2.0 * costs.cost_weight : -1.0;
+double GridPlanner::cost_factor(const PlanCosts& costs, double clearance_m, double floor_m) noexcept {
+  if (clearance_m <= 0.0 || clearance_m < floor_m) return -1.0;
+  if (clearance_m < costs.inscribed_m) return 1.0 + 2.0 * costs.cost_weight;
   if (costs.inflation_m <= 0.0 || clearance_m >= costs.inscribed_m + costs.inflation_m) return 1.0;
   const double x =
       (costs.inscribed_m + costs.inflation_m - clearance_m) / costs.inflation_m;  // 1 at inscribed
@@ -119,9 +119,12 @@ PlanResult GridPlanner::plan(const OccupancyMemory& map, const PlanCosts& costs,
     return res * (std::max(di, dj) + (std::numbers::sqrt2 - 1.0) * std::min(di, dj));
   };
   const double relax2 = costs.start_relax_m * costs.start_relax_m;
+  const double start_floor =
+      std::min(costs.inscribed_m, static_cast<double>(map.clearance(start)) - 0.5 * res);
   const auto factor = [&](Cell c) {
     const double dx = (c.i - start.i) * res, dy = (c.j - start.j) * res;
-    return cost_factor(costs, static_cast<double>(map.clearance(c)), dx * dx + dy * dy <= relax2);
+    const double floor = dx * dx + dy * dy <= relax2 ? start_floor : costs.inscribed_m;
+    return cost_factor(costs, static_cast<double>(map.clearance(c)), floor);
   };
   const std::uint32_t s = id(start), gk = id(goal);
   seen_[s] = search_;

@@ -14,6 +14,7 @@ namespace {
 // real squared distance in a 4096-cell window (2 * 4096^2 = 3.4e7), small
 // enough that adding q^2 to it stays exact in a double.
 constexpr double kUnreached = 1.0e12;
+constexpr std::uint16_t kCentre = 0x8080;  // (128, 128) / 256: the centre
 }  // namespace
 
 OccupancyMemory::OccupancyMemory(const OccupancyParams& params) : params_(params), res_(params.resolution_m) {
@@ -33,6 +34,10 @@ OccupancyMemory::OccupancyMemory(const OccupancyParams& params) : params_(params
   d_.assign(static_cast<std::size_t>(n_), 0.0);
   z_.assign(static_cast<std::size_t>(n_) + 1, 0.0);
   v_.assign(static_cast<std::size_t>(n_), 0);
+  arg_.assign(static_cast<std::size_t>(n_), 0);
+  point_.assign(total, kCentre);
+  point_scratch_.assign(total, kCentre);
+  nearest_row_.assign(total, 0);
 }
 
 void OccupancyMemory::clear() noexcept {
@@ -66,10 +71,13 @@ void OccupancyMemory::follow(double x_m, double y_m) noexcept {
     for (int i = 0; i < n_; ++i) {
       const long si = i + di, sj = j + dj;
       const bool kept = si >= 0 && sj >= 0 && si < n_ && sj < n_;
-      scratch_[index({i, j})] = kept ? log_odds_[index({static_cast<int>(si), static_cast<int>(sj)})] : 0.0F;
+      const std::size_t from = kept ? index({static_cast<int>(si), static_cast<int>(sj)}) : 0;
+      scratch_[index({i, j})] = kept ? log_odds_[from] : 0.0F;
+      point_scratch_[index({i, j})] = kept ? point_[from] : kCentre;
     }
   }
   log_odds_.swap(scratch_);
+  point_.swap(point_scratch_);
   origin_i_ += di;
   origin_j_ += dj;
   ++moves_;
@@ -78,12 +86,29 @@ void OccupancyMemory::follow(double x_m, double y_m) noexcept {
 
 void OccupancyMemory::update(Cell c, float delta) noexcept {
   float& l = log_odds_[index(c)];
+  const bool was = l > 0.0F;
   l = std::clamp(l + delta, static_cast<float>(params_.min_log_odds),
                  static_cast<float>(params_.max_log_odds));
+  if (!was && l > 0.0F) {
+    if (newly_count_ < newly_.size()) {
+      newly_[newly_count_++] = c;
+    } else {
+      newly_overflow_ = true;
+    }
+  }
+}
+
+void OccupancyMemory::record_point(Cell c, double x_m, double y_m) noexcept {
+  const auto sub = [this](double v, long origin, int cell) {
+    const double u = (v / res_ - static_cast<double>(origin + cell)) * 256.0;
+    return static_cast<std::uint16_t>(std::clamp(std::round(u), 0.0, 255.0));
+  };
+  point_[index(c)] = static_cast<std::uint16_t>(sub(x_m, origin_i_, c.i) << 8 | sub(y_m, origin_j_, c.j));
 }
 
 void OccupancyMemory::mark(Cell c, bool occupied) noexcept {
   if (!inside(c)) return;
+  point_[index(c)] = kCentre;
   log_odds_[index(c)] = static_cast<float>(occupied ? params_.max_log_odds : params_.min_log_odds);
 }
 
@@ -113,6 +138,8 @@ void OccupancyMemory::trace(Cell from, Cell to, float on_way, float at_end) noex
 void OccupancyMemory::insert(const ScanView& scan, double x_m, double y_m, double heading_rad,
                              double ring_radius_m) noexcept {
   if (!anchored_) follow(x_m, y_m);
+  newly_count_ = 0;
+  newly_overflow_ = false;
   const auto hit = static_cast<float>(params_.hit_log_odds);
   const auto miss = static_cast<float>(params_.miss_log_odds);
   const std::size_t beams = scan.ranges_m.size();
@@ -125,8 +152,9 @@ void OccupancyMemory::insert(const ScanView& scan, double x_m, double y_m, doubl
     Return r;
     const double raw = static_cast<double>(scan.ranges_m[b]);
     if (std::isnan(raw)) return r;
-    const bool returned = std::isfinite(raw);
-    const double range = returned ? std::max(raw, scan.range_min_m) : scan.range_max_m;
+    const bool returned = std::isfinite(raw) && raw <= params_.max_range_m;
+    const double range =
+        returned ? std::max(raw, scan.range_min_m) : std::min(scan.range_max_m, params_.max_range_m);
     if (!(range >= 0.0) || !std::isfinite(range)) return r;
     const double a = heading_rad + scan.angle_min_rad + static_cast<double>(b) * scan.angle_increment_rad;
     const double ca = std::cos(a), sa = std::sin(a);
@@ -156,7 +184,10 @@ void OccupancyMemory::insert(const ScanView& scan, double x_m, double y_m, doubl
       previous = r;
       continue;
     }
-    if (inside(to)) update(to, hit);
+    if (inside(to)) {
+      update(to, hit);
+      record_point(to, r.x, r.y);
+    }
     if (previous.valid && params_.join_m > 0.0 &&
         std::hypot(r.x - previous.x, r.y - previous.y) < params_.join_m) {
       trace(cell_of(previous.x, previous.y), to, hit, 0.0F);
@@ -192,23 +223,39 @@ void OccupancyMemory::transform_1d(std::size_t count) noexcept {
     while (z_[k + 1] < static_cast<double>(q)) ++k;
     const double dq = static_cast<double>(q) - static_cast<double>(v_[k]);
     d_[q] = dq * dq + f_[v_[k]];
+    arg_[q] = v_[k];
   }
 }
 
 void OccupancyMemory::update_clearance() noexcept {
   const auto n = static_cast<std::size_t>(n_);
-  // Columns (along j), into scratch_.
+  // Columns (along j): squared distance to the nearest occupied cell of the
+  // column into scratch_, and which row it is.
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) f_[j] = log_odds_[j * n + i] > 0.0F ? 0.0 : kUnreached;
     transform_1d(n);
-    for (std::size_t j = 0; j < n; ++j) scratch_[j * n + i] = static_cast<float>(d_[j]);
+    for (std::size_t j = 0; j < n; ++j) {
+      scratch_[j * n + i] = static_cast<float>(d_[j]);
+      nearest_row_[j * n + i] = static_cast<std::uint32_t>(arg_[j]);
+    }
   }
-  // Rows (along i), into clearance_ as metres.
+  // Rows (along i): the nearest occupied cell overall is (column arg_[i],
+  // the row nearest in that column); the clearance is measured to the
+  // return recorded in it.
   for (std::size_t j = 0; j < n; ++j) {
     for (std::size_t i = 0; i < n; ++i) f_[i] = static_cast<double>(scratch_[j * n + i]);
     transform_1d(n);
     for (std::size_t i = 0; i < n; ++i) {
-      clearance_[j * n + i] = d_[i] >= 0.5 * kUnreached ? kFar : static_cast<float>(std::sqrt(d_[i]) * res_);
+      if (d_[i] >= 0.5 * kUnreached) {
+        clearance_[j * n + i] = kFar;
+        continue;
+      }
+      const std::size_t oi = arg_[i], oj = nearest_row_[j * n + oi];
+      const std::uint16_t pt = point_[oj * n + oi];
+      const double px = static_cast<double>(oi) + static_cast<double>(pt >> 8) / 256.0;
+      const double py = static_cast<double>(oj) + static_cast<double>(pt & 0xFF) / 256.0;
+      const double dx = static_cast<double>(i) + 0.5 - px, dy = static_cast<double>(j) + 0.5 - py;
+      clearance_[j * n + i] = static_cast<float>(std::sqrt(dx * dx + dy * dy) * res_);
     }
   }
 }

@@ -270,11 +270,12 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
     r.get(e, "escape", "stall_distance_m", p.escape.stall_distance_m);
     if (const YAML::Node m = e["plan"]) {
       r.allow(m, "escape.plan",
-              {"resolution_m", "window_m", "inscribed_margin_m", "inflation_m", "cost_weight", "replan_s",
-               "carrot_m", "leave_clearance_m"});
+              {"resolution_m", "window_m", "max_range_m", "inscribed_margin_m", "inflation_m", "cost_weight",
+               "replan_s", "carrot_m", "leave_clearance_m"});
       PlanParams& q = p.escape.plan;
       r.get(m, "escape.plan", "resolution_m", q.resolution_m);
       r.get(m, "escape.plan", "window_m", q.window_m);
+      r.get(m, "escape.plan", "max_range_m", q.max_range_m);
       r.get(m, "escape.plan", "inscribed_margin_m", q.inscribed_margin_m);
       r.get(m, "escape.plan", "inflation_m", q.inflation_m);
       r.get(m, "escape.plan", "cost_weight", q.cost_weight);
@@ -361,6 +362,7 @@ void validate(const NavigatorParams& p) {
   if (cells < 8.0 || cells > 4096.0) {
     throw ParamError(f, 0, "escape.plan.window_m", "must be 8 to 4096 cells of escape.plan.resolution_m");
   }
+  positive(q.max_range_m, "escape.plan.max_range_m");
   non_negative(q.inscribed_margin_m, "escape.plan.inscribed_margin_m");
   non_negative(q.inflation_m, "escape.plan.inflation_m");
   non_negative(q.cost_weight, "escape.plan.cost_weight");

@@ -16,12 +16,15 @@ OccupancyParams memory_params(const PlanParams& q, double footprint_m) {
   m.join_m = 2.0 * footprint_m;
   m.resolution_m = q.resolution_m;
   m.window_m = q.window_m;
+  m.max_range_m = q.max_range_m;
   return m;
 }
 
 constexpr double kStopMarginM = 0.05;       // the braking cap stops this short of what is ahead
 constexpr double kBodyMarginM = 0.01;       // ... for the footprint grown by this
 constexpr std::size_t kNearestSearch = 40;  // path cells searched ahead for the one nearest the robot
+constexpr double kBubbleM = 0.04;           // readings ahead are kept this far off ...
+constexpr double kBrakeMps2 = 0.4;          // ... braking at this rate
 constexpr double kBlockedAheadM = 1.5;  // a newly blocked cell this far along the path forces a new search
 
 }  // namespace
@@ -61,11 +64,21 @@ void PlannedEscape::replan(const Perception& p) noexcept {
   along_ = 0;
 }
 
+// A cell the last scan found occupied lies within the inscribed radius of
+// the way ahead (the clearances the path was planned on are older).
 bool PlannedEscape::path_blocked(std::size_t from) const noexcept {
+  if (memory_.newly_occupied_overflow()) return true;
+  const auto fresh = memory_.newly_occupied();
+  if (fresh.empty()) return false;
   const auto& path = planner_.path();
   const auto cells = static_cast<std::size_t>(kBlockedAheadM / memory_.resolution_m());
+  const double r = costs_.inscribed_m / memory_.resolution_m();
+  const double r2 = r * r;
   for (std::size_t k = from; k < path.size() && k < from + cells; ++k) {
-    if (memory_.occupied(path[k])) return true;
+    for (const Cell& c : fresh) {
+      const double di = c.i - path[k].i, dj = c.j - path[k].j;
+      if (di * di + dj * dj < r2) return true;
+    }
   }
   return false;
 }
@@ -117,7 +130,24 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
   const double dir = wrap_angle(std::atan2(cy - p.y_m, cx - p.x_m) - p.heading_rad);
   const double v_max = std::min(params_.speed_mps, p.max_speed_mps);
   const FreeRunGeometry body{footprint_m_, footprint_m_ + kBodyMarginM, 2.0 * footprint_m_};
-  return drive_towards(dir, v_max, p, body, kStopMarginM, turn_sign_);
+  m = drive_towards(dir, v_max, p, body, kStopMarginM, turn_sign_);
+  // A bubble round the body: no reading in the forward half may be
+  // approached faster than the robot could stop short of kBubbleM from it
+  // (a reading at bearing g closes at v cos g). Below the ring's range_min a
+  // reading says nothing more, and a corner between two beams is not seen at
+  // all, so the robot keeps off rather than relying on the last centimetres.
+  const std::size_t n = p.scan->ranges_m.size();
+  double v_cap = std::numeric_limits<double>::infinity();
+  for (std::size_t b = 0; b < n; ++b) {
+    const double r = usable_range(p.scan->ranges_m[b], p.scan->range_min_m);
+    if (!(r < 1.0)) continue;
+    const double c = std::cos(p.scan->angle_min_rad + static_cast<double>(b) * p.scan->angle_increment_rad);
+    if (c <= 0.0) continue;
+    v_cap = std::min(v_cap, std::sqrt(2.0 * kBrakeMps2 * std::max(0.0, r - kBubbleM)) / c);
+  }
+  const double v = std::min(p.speed_mps + m.delta_speed_mps, v_cap);
+  m.delta_speed_mps = v - p.speed_mps;
+  return m;
 }
 
 bool PlannedEscape::line_clear(double x, double y, double gx, double gy, double clearance_m) const noexcept {

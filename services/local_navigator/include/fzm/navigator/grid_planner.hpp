@@ -20,9 +20,10 @@ struct PlanCosts {
   double inscribed_m = 0.37;  ///< clearance below which a cell is not traversable
   double inflation_m = 0.4;   ///< extra cost from inscribed_m out to inscribed_m + this
   double cost_weight = 4.0;   ///< step cost factor 1 + weight at inscribed_m, falling quadratically to 1
-  /// Within this of the start, cells below inscribed_m (but not occupied)
-  /// may be crossed, at the highest cost: the robot may already be closer to
-  /// an obstacle than the inscribed radius and must be able to leave.
+  /// Within this of the start, cells below inscribed_m may be crossed, at
+  /// the highest cost, if they are no tighter than the start (half a cell
+  /// allowed): the robot may already be closer to an obstacle than the
+  /// inscribed radius and must be able to leave — but not to squeeze on.
   double start_relax_m = 0.5;
 };
 
@@ -49,9 +50,10 @@ class GridPlanner {
   /// Cells expanded by the last plan() (for benchmarks and tests).
   std::size_t expanded() const noexcept { return expanded_; }
 
-  /// The step cost factor of a cell of clearance `c`; < 0 when the robot
-  /// cannot stand there (relaxed: within start_relax_m of the start).
-  static double cost_factor(const PlanCosts& costs, double clearance_m, bool relaxed) noexcept;
+  /// The step cost factor of a cell of clearance `clearance_m`; < 0 when the
+  /// robot cannot stand there: below `floor_m` (inscribed_m, or less near the
+  /// start), or on an occupied cell.
+  static double cost_factor(const PlanCosts& costs, double clearance_m, double floor_m) noexcept;
 
  private:
   void push(std::uint32_t cell, float key) noexcept;

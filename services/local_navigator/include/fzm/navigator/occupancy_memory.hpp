@@ -13,8 +13,10 @@
 /// clamped to [0.12, 0.97]), so an obstacle seen twice survives several
 /// grazing misses and a cell a moving obstacle left is cleared again.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "fzm/navigator/scan.hpp"
@@ -34,6 +36,10 @@ struct OccupancyParams {
   /// sparse ring (16 beams, 22.5 deg) otherwise leaves a box's corner unseen
   /// between two beams.
   double join_m = 0.0;
+  /// Returns beyond this are not marked and beams are traced no further
+  /// (OctoMap's maxrange): far returns say little about where the robot can
+  /// go next, and the cost of a scan grows with the traced length.
+  double max_range_m = 3.0;
 };
 
 /// Integer cell coordinates inside the window.
@@ -67,6 +73,13 @@ class OccupancyMemory {
   void insert(const ScanView& scan, double x_m, double y_m, double heading_rad,
               double ring_radius_m) noexcept;
 
+  /// Cells that became occupied during the last insert() (up to
+  /// kNewlyOccupied of them; newly_occupied_overflow() says when more did):
+  /// what a follower of an existing path must check it against.
+  std::span<const Cell> newly_occupied() const noexcept { return {newly_.data(), newly_count_}; }
+  bool newly_occupied_overflow() const noexcept { return newly_overflow_; }
+  static constexpr std::size_t kNewlyOccupied = 64;
+
   /// Marks one cell (for tests and for bodies known a priori).
   void mark(Cell c, bool occupied) noexcept;
 
@@ -89,8 +102,12 @@ class OccupancyMemory {
   double log_odds(Cell c) const noexcept { return log_odds_[index(c)]; }
   /// log-odds > 0: more likely occupied than not; unknown cells (0) are free.
   bool occupied(Cell c) const noexcept { return log_odds_[index(c)] > 0.0F; }
-  /// Distance (m) from the cell's centre to the nearest occupied cell's
-  /// centre as of the last update_clearance(); kFar when there is none.
+  /// Distance (m) from the cell's centre to the return recorded in the
+  /// nearest occupied cell (where in that cell the last return fell, to
+  /// 1/256 of a cell; its centre for cells marked or joined) as of the last
+  /// update_clearance(); kFar when there is none. Cell centres alone would
+  /// be up to half a diagonal (3.5 cm at 5 cm cells) off — as much as the
+  /// margin the robot keeps in a gap it barely fits through.
   float clearance(Cell c) const noexcept { return clearance_[index(c)]; }
   static constexpr float kFar = 1.0e9F;
 
@@ -99,6 +116,7 @@ class OccupancyMemory {
     return static_cast<std::size_t>(c.j) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(c.i);
   }
   void update(Cell c, float delta) noexcept;
+  void record_point(Cell c, double x_m, double y_m) noexcept;
   /// Bresenham from `from` to `to`, clipped at the window: `on_way` for the
   /// cells before `to`, `at_end` for `to`.
   void trace(Cell from, Cell to, float on_way, float at_end) noexcept;
@@ -109,11 +127,17 @@ class OccupancyMemory {
   int n_;
   bool anchored_ = false;
   std::uint64_t moves_ = 0;
+  std::array<Cell, kNewlyOccupied> newly_{};
+  std::size_t newly_count_ = 0;
+  bool newly_overflow_ = false;
   long origin_i_ = 0, origin_j_ = 0;  // world cell index of window cell (0, 0)
   std::vector<float> log_odds_, scratch_, clearance_;
+  // Where in each cell its last return fell: x and y in 1/256 of a cell.
+  std::vector<std::uint16_t> point_, point_scratch_;
+  std::vector<std::uint32_t> nearest_row_;  // distance transform: nearest occupied row per column
   // Distance-transform scratch (Felzenszwalb & Huttenlocher's lower envelope).
   std::vector<double> f_, d_, z_;
-  std::vector<std::size_t> v_;
+  std::vector<std::size_t> v_, arg_;
 };
 
 }  // namespace fzm::navigator

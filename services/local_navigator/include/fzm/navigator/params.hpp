@@ -86,7 +86,8 @@ struct StuckParams {
 struct PlanParams {
   double resolution_m = 0.05;        ///< map cell edge
   double window_m = 16.0;            ///< edge of the square map window that rolls with the robot
-  double inscribed_margin_m = 0.05;  ///< cells nearer an obstacle than footprint + this cannot hold the robot
+  double max_range_m = 3.0;          ///< readings beyond this are not mapped (beams traced this far)
+  double inscribed_margin_m = 0.07;  ///< cells nearer an obstacle than footprint + this cannot hold the robot
   double inflation_m = 0.4;          ///< paths pay extra within this beyond the inscribed radius
   double cost_weight = 4.0;          ///< the extra cost factor at the inscribed radius
   double replan_s = 0.5;             ///< the path is searched again this often (and when it is blocked)

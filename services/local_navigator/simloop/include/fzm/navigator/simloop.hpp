@@ -25,6 +25,7 @@ struct Sample {
   double t_s, x_m, y_m, heading_rad, speed_mps;
   NavState state;
   double delta_heading_rad, delta_speed_mps, nearest_m, gamma_rad, theta_rad;
+  double clearance_m;  ///< ground truth: surface to surface to the nearest body, at this step
 };
 
 struct RobotTrace {
