@@ -5,7 +5,8 @@
 // scan written -> the command received; the state of the step was written just before, as fzm-sim does) and
 // the whole step (from the state's write). Interleaved with it, round trip by round trip, the foundation's
 // raw ping-pong (fzm_latency's Pinger, pong side in its own process). Targets: loop median <= 1.5x and p99 <=
-// 2x the raw round trip.
+// 2x the raw round trip, on the chapter's navigator (escape off); the shipped
+// navigator (escape "plan") is measured second, reported without a target.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
@@ -13,6 +14,8 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "fzm/dds/participant.hpp"
 #include "fzm/testing/harness.hpp"
@@ -120,61 +123,77 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // The chapter's loop (escape off) is the one the targets are on.
+  // The shipped navigator (escape "plan") runs second: this benchmark's
+  // robot never moves, so after 2 s it is "stuck" and the escape drives for
+  // the rest of the run, searching its map every 0.5 s of simulated time
+  // (one step in ten here): what that costs shows in its tail.
+  struct Case {
+    const char* label;
+    std::vector<std::string> args;
+  };
+  const std::vector<Case> cases{{"escape off (the chapter's navigator)", {"--escape", "off"}},
+                                {"shipped parameters (escape plan)", {}}};
   try {
-    fzm::testing::DomainLease domain;
-    fzm::testing::ProcessGroup procs(domain.id());
-    fzm::dds::Participant participant({.domain_id = domain.id(), .name = "fzm-bench-navigator-loop"});
-    procs.start("navigator", fzm::testing::command_for("fzm-navigator", {"--log-level", "warn"}));
-    procs.start("pong",
-                fzm::testing::command_for("fzm-bench-latency", {"--role", "pong", "--log-level", "warn"}));
-    LoopSide loop(participant);
-    if (!loop.ready(30s)) throw std::runtime_error("fzm-navigator did not match");
-    loop.send_goal();
-    std::uint64_t k = 0;
-    for (std::size_t i = 0; i < warmup; ++i) loop.round_trip(k++);
-    fzm::bench::Pinger pinger(participant, 64);
-    for (std::size_t i = 0; i < warmup; ++i) pinger.round_trip_us();
-    // Interleaved, one raw round trip then one loop step, so both see the
-    // same load on this shared machine.
-    std::vector<double> raw_us, step_us, scan_us;
-    std::size_t raw_lost = 0, loop_lost = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-      const double r = pinger.round_trip_us();
-      if (r < 0) {
-        ++raw_lost;
-      } else {
-        raw_us.push_back(r);
+    bool met = true;
+    for (const Case& c : cases) {
+      fzm::testing::DomainLease domain;
+      fzm::testing::ProcessGroup procs(domain.id());
+      fzm::dds::Participant participant({.domain_id = domain.id(), .name = "fzm-bench-navigator-loop"});
+      std::vector<std::string> args{"--log-level", "warn"};
+      args.insert(args.end(), c.args.begin(), c.args.end());
+      procs.start("navigator", fzm::testing::command_for("fzm-navigator", args));
+      procs.start("pong",
+                  fzm::testing::command_for("fzm-bench-latency", {"--role", "pong", "--log-level", "warn"}));
+      LoopSide loop(participant);
+      if (!loop.ready(30s)) throw std::runtime_error("fzm-navigator did not match");
+      loop.send_goal();
+      std::uint64_t k = 0;
+      for (std::size_t i = 0; i < warmup; ++i) loop.round_trip(k++);
+      fzm::bench::Pinger pinger(participant, 64);
+      for (std::size_t i = 0; i < warmup; ++i) pinger.round_trip_us();
+      // Interleaved, one raw round trip then one loop step, so both see the
+      // same load on this shared machine.
+      std::vector<double> raw_us, step_us, scan_us;
+      std::size_t raw_lost = 0, loop_lost = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        const double r = pinger.round_trip_us();
+        if (r < 0) {
+          ++raw_lost;
+        } else {
+          raw_us.push_back(r);
+        }
+        const auto t = loop.round_trip(k++);
+        if (t.from_scan_us < 0) {
+          ++loop_lost;
+        } else {
+          step_us.push_back(t.from_state_us);
+          scan_us.push_back(t.from_scan_us);
+        }
       }
-      const auto t = loop.round_trip(k++);
-      if (t.from_scan_us < 0) {
-        ++loop_lost;
-      } else {
-        step_us.push_back(t.from_state_us);
-        scan_us.push_back(t.from_scan_us);
-      }
+      const auto raw = fzm::bench::summarize(raw_us, raw_lost);
+      const auto looped = fzm::bench::summarize(scan_us, loop_lost);
+      const auto stepped = fzm::bench::summarize(step_us, loop_lost);
+      std::printf("\nfzm-navigator, %s\n\n", c.label);
+      std::printf("| round trip (%zu samples) | median us | p90 us | p99 us | max us | lost |\n", count);
+      std::printf("|---|---:|---:|---:|---:|---:|\n");
+      std::printf("| raw DDS ping-pong, 64 B (fzm_latency) | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+                  raw.median_us, raw.p90_us, raw.p99_us, raw.max_us, raw.timeouts);
+      std::printf("| control loop: scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+                  looped.median_us, looped.p90_us, looped.p99_us, looped.max_us, looped.timeouts);
+      std::printf(
+          "| whole step: state + scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+          stepped.median_us, stepped.p90_us, stepped.p99_us, stepped.max_us, stepped.timeouts);
+      const double rm = looped.median_us / raw.median_us, rp = looped.p99_us / raw.p99_us;
+      const bool target = &c == &cases.front();
+      if (target) met = rm <= 1.5 && rp <= 2.0;
+      std::printf("\nratio loop (scan -> command) / raw: median %.2fx%s, p99 %.2fx%s\n", rm,
+                  target ? (rm <= 1.5 ? " (target <= 1.5x: met)" : " (target <= 1.5x: NOT met)") : "", rp,
+                  target ? (rp <= 2.0 ? " (target <= 2x: met)" : " (target <= 2x: NOT met)") : "");
+      std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx, p99 %.2fx\n",
+                  stepped.median_us / raw.median_us, stepped.p99_us / raw.p99_us);
     }
-    const auto raw = fzm::bench::summarize(raw_us, raw_lost);
-    const auto looped = fzm::bench::summarize(scan_us, loop_lost);
-    const auto stepped = fzm::bench::summarize(step_us, loop_lost);
-    std::printf("| round trip (%zu samples) | median us | p90 us | p99 us | max us | lost |\n", count);
-    std::printf("|---|---:|---:|---:|---:|---:|\n");
-    std::printf("| raw DDS ping-pong, 64 B (fzm_latency) | %.1f | %.1f | %.1f | %.1f | %zu |\n",
-                raw.median_us, raw.p90_us, raw.p99_us, raw.max_us, raw.timeouts);
-    std::printf("| control loop: scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
-                looped.median_us, looped.p90_us, looped.p99_us, looped.max_us, looped.timeouts);
-    std::printf(
-        "| whole step: state + scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
-        stepped.median_us, stepped.p90_us, stepped.p99_us, stepped.max_us, stepped.timeouts);
-    const double raw_median = raw.median_us;
-    const double raw_p99 = raw.p99_us;
-    const double rm = looped.median_us / raw_median, rp = looped.p99_us / raw_p99;
-    std::printf(
-        "\nratio loop (scan -> command) / raw: median %.2fx (target <= 1.5x: %s), p99 %.2fx "
-        "(target <= 2x: %s)\n",
-        rm, rm <= 1.5 ? "met" : "NOT met", rp, rp <= 2.0 ? "met" : "NOT met");
-    std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx, p99 %.2fx\n",
-                stepped.median_us / raw_median, stepped.p99_us / raw_p99);
-    return 0;
+    return met ? 0 : 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fzm-bench-navigator-loop: %s\n", e.what());
     return 1;

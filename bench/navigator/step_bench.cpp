@@ -1,9 +1,13 @@
 // One navigator step (scan reduction, goal angle, steering + velocity
 // controllers, limits, stuck watch) for a 16- and a 64-beam ring, with the
-// shipped parameters and controllers. Peer in the same run: the same step
-// with fuzzylite 6 engines imported from fzm::fuzzy::to_fll of the same
-// controller files (scan reduction shared). Targets: <= 1 us (16 beams),
-// <= 3 us (64 beams).
+// shipped parameters and controllers and the escape off: the chapter's
+// step. Peer in the same run: the same step with fuzzylite 6 engines
+// imported from fzm::fuzzy::to_fll of the same controller files (scan
+// reduction shared). Targets: <= 1 us (16 beams), <= 3 us (64 beams).
+// Beside them, the shipped step with the "plan" escape on, whose map takes
+// in every scan, along a smooth path (the map's window rolls as the robot
+// goes; random poses would move it every step): what the escape's memory
+// adds to a step, without a target.
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
 
@@ -18,7 +22,9 @@
 #include "fzm/bench/cpu_time_collector.hpp"
 #include "fzm/fuzzy/io.hpp"
 #include "fzm/navigator/conventions.hpp"
+#include "fzm/navigator/grid_planner.hpp"
 #include "fzm/navigator/navigator.hpp"
+#include "fzm/navigator/occupancy_memory.hpp"
 
 namespace {
 
@@ -30,8 +36,18 @@ struct Scene {
   std::vector<float> ranges;
 };
 
-const NavigatorParams& params() {
+const NavigatorParams& shipped() {
   static const NavigatorParams p = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator.yaml");
+  return p;
+}
+
+// The chapter's step: the shipped file with the escape off.
+const NavigatorParams& params() {
+  static const NavigatorParams p = [] {
+    NavigatorParams q = shipped();
+    q.escape.enabled = false;
+    return q;
+  }();
   return p;
 }
 
@@ -56,6 +72,28 @@ std::vector<Scene> scenes(int beams) {
     s.in.speed_mps = v(rng);
     const float inc = static_cast<float>(2 * std::numbers::pi / beams);
     s.in.scan = {static_cast<float>(-std::numbers::pi), inc, 0.02f, 5.0f, s.ranges};
+  }
+  return out;
+}
+
+// The same rings along a circle of radius 4 m round the hall's centre, 1024
+// steps to the round (2.5 cm a step: 0.5 m/s at 20 Hz), heading along it.
+constexpr std::size_t kPathScenes = 1024;
+std::vector<Scene> path_scenes(int beams) {
+  std::vector<Scene> out = scenes(beams);
+  out.resize(kPathScenes);
+  const auto random = scenes(beams);
+  for (std::size_t i = 0; i < kPathScenes; ++i) {
+    Scene& s = out[i];
+    s.ranges = random[i % kScenes].ranges;
+    const double a = 2 * std::numbers::pi * static_cast<double>(i) / kPathScenes;
+    s.in = random[i % kScenes].in;
+    s.in.step = i;
+    s.in.time_s = 0.05 * static_cast<double>(i);
+    s.in.x_m = 6.0 + 4.0 * std::cos(a);
+    s.in.y_m = 5.0 + 4.0 * std::sin(a);
+    s.in.heading_rad = a + std::numbers::pi / 2;
+    s.in.scan.ranges_m = s.ranges;
   }
   return out;
 }
@@ -113,6 +151,24 @@ class FuzzylitePeer {
 
 volatile double g_sink = 0.0;
 
+void bench_fzm_with_map(benchmark::State& state) {
+  const int beams = static_cast<int>(state.range(0));
+  const auto all = path_scenes(beams);
+  // The memory alone: never stuck, so the escape never takes over (its
+  // searches are measured by plan_escape_search).
+  NavigatorParams p = shipped();
+  p.stuck.window_s = 1e9;
+  p.stuck.halted_s = 0.0;
+  Navigator nav(p, load_controllers(p));
+  nav.set_goal(goal());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const StepOutput out = nav.step(all[k].in);
+    g_sink = out.delta_heading_rad + out.delta_speed_mps;
+    k = (k + 1) % kPathScenes;
+  }
+}
+
 void bench_fzm(benchmark::State& state) {
   const int beams = static_cast<int>(state.range(0));
   const auto all = scenes(beams);
@@ -125,6 +181,40 @@ void bench_fzm(benchmark::State& state) {
     g_sink = out.delta_heading_rad + out.delta_speed_mps;
     k = (k + 1) & (kScenes - 1);
   }
+}
+
+// What the escape does every replan_s: the distance transform of the whole
+// window and an A* search, on a map that saw a lap of the path's scans, from
+// a point of the path to the goal.
+void bench_search(benchmark::State& state) {
+  const auto all = path_scenes(16);
+  const PlanParams& q = shipped().escape.plan;
+  OccupancyParams o;
+  o.resolution_m = q.resolution_m;
+  o.window_m = q.window_m;
+  o.max_range_m = q.max_range_m;
+  o.join_m = 2.0 * shipped().footprint_radius_m;
+  OccupancyMemory memory(o);
+  for (const Scene& s : all) {
+    memory.follow(s.in.x_m, s.in.y_m);
+    memory.insert(s.in.scan, s.in.x_m, s.in.y_m, s.in.heading_rad, shipped().footprint_radius_m);
+  }
+  GridPlanner planner(memory.size());
+  PlanCosts costs;
+  costs.inscribed_m = shipped().footprint_radius_m + q.inscribed_margin_m;
+  costs.inflation_m = q.inflation_m;
+  costs.cost_weight = q.cost_weight;
+  const Scene& from = all.back();
+  std::size_t expanded = 0;
+  const bool transform_only = state.range(0) == 0;
+  for (auto _ : state) {
+    memory.update_clearance();
+    if (transform_only) continue;
+    g_sink = static_cast<double>(planner.plan(memory, costs, from.in.x_m, from.in.y_m, 10.5, 5.0));
+    expanded = planner.expanded();
+  }
+  state.counters["cells_expanded"] = static_cast<double>(expanded);
+  state.counters["window_cells"] = static_cast<double>(memory.size()) * memory.size();
 }
 
 void bench_fuzzylite(benchmark::State& state) {
@@ -167,6 +257,12 @@ double max_difference(int beams) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  benchmark::RegisterBenchmark("plan_escape_search/16_beams", bench_search)
+      ->Arg(1)
+      ->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("plan_escape_transform/16_beams", bench_search)
+      ->Arg(0)
+      ->Unit(benchmark::kNanosecond);
   for (int beams : {16, 64}) {
     benchmark::RegisterBenchmark(("navigator_step/" + std::to_string(beams) + "_beams/fzm").c_str(),
                                  bench_fzm)
@@ -176,6 +272,10 @@ int main(int argc, char** argv) {
                                  bench_fuzzylite)
         ->Arg(beams)
         ->Unit(benchmark::kNanosecond);
+    benchmark::RegisterBenchmark(("navigator_step/" + std::to_string(beams) + "_beams/fzm_plan_map").c_str(),
+                                 bench_fzm_with_map)
+        ->Arg(beams)
+        ->Unit(benchmark::kNanosecond);
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
@@ -183,8 +283,10 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
 
-  std::printf("\n| navigator step (%zu scenes) | fzm ns/step | target | fuzzylite 6 ns/step | ratio |\n",
-              kScenes);
+  std::printf(
+      "\n| navigator step, escape off: the chapter's (%zu scenes) | fzm ns/step | target | fuzzylite 6 "
+      "ns/step | ratio |\n",
+      kScenes);
   std::printf("|---|---:|---:|---:|---:|\n");
   int missed = 0;
   double worst = 0.0;
@@ -198,6 +300,20 @@ int main(int argc, char** argv) {
     std::printf("| %d beams | %.0f | <= %.0f (%s) | %.0f | %.1fx |\n", beams, f->second, target,
                 f->second <= target ? "met" : "NOT met", l->second, l->second / f->second);
     worst = std::max(worst, max_difference(beams));
+  }
+  std::printf(
+      "\n| with the plan escape's map (shipped), along a path | fzm ns/step | x the chapter's step |\n");
+  std::printf("|---|---:|---:|\n");
+  for (int beams : {16, 64}) {
+    const std::string base = "navigator_step/" + std::to_string(beams) + "_beams/";
+    const auto f = reporter.ns.find(base + "fzm/" + std::to_string(beams));
+    const auto m = reporter.ns.find(base + "fzm_plan_map/" + std::to_string(beams));
+    if (f == reporter.ns.end() || m == reporter.ns.end()) continue;
+    std::printf("| %d beams | %.0f | %.1fx |\n", beams, m->second, m->second / f->second);
+  }
+  if (const auto s = reporter.ns.find("plan_escape_search/16_beams/1"); s != reporter.ns.end()) {
+    std::printf("\nthe escape's search (distance transform + A*, every replan_s while escaping): %.0f us\n",
+                s->second / 1000.0);
   }
   std::printf("\nmax |fzm - fuzzylite| over the scenes (delta_theta rad, delta_v m/s): %.3g\n", worst);
   return worst < 1e-9 && missed == 0 ? 0 : 3;
