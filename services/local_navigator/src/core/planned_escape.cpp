@@ -84,6 +84,7 @@ bool PlannedEscape::path_blocked(std::size_t from) const noexcept {
 }
 
 Motion PlannedEscape::compute(const Perception& p) noexcept {
+  if (p.scan == nullptr) return {};
   if (std::hypot(p.x_m - stall_x_, p.y_m - stall_y_) >= params_.stall_distance_m) {
     stall_x_ = p.x_m;
     stall_y_ = p.y_m;
@@ -165,6 +166,9 @@ bool PlannedEscape::line_clear(double x, double y, double gx, double gy, double 
 
 bool PlannedEscape::done(const Perception& p) const noexcept {
   if (!(p.goal_distance_m < hit_distance_ - params_.leave_margin_m)) return false;
+  // The clearances are those of the last search; a window that has moved
+  // since holds none (the next step searches again).
+  if (memory_.moves() != planned_moves_) return false;
   return line_clear(p.x_m, p.y_m, p.goal_x_m, p.goal_y_m,
                     costs_.inscribed_m + params_.plan.leave_clearance_m);
 }
