@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -9,6 +12,7 @@
 
 #include "fzm/dds/catalogue.hpp"
 #include "fzm/dds/domain.hpp"
+#include "fzm/dds/domain_lease.hpp"
 #include "fzm/dds/participant.hpp"
 
 namespace {
@@ -119,7 +123,9 @@ TEST(Participant, WriterAndReaderInOneProcessExchangeASample) {
   fzm::dds::Reader<fzm::msg::ArmTarget> reader(
       participant, fzm::dds::topics::kArmTarget,
       [&](const fzm::msg::ArmTarget& t, const fzm::dds::SampleMeta& meta) {
-        if (t.arm_id().to_string() == "adept" && t.joint_target_rad().size() == 3 && meta.sequence_number == 1) got = 1;
+        if (t.arm_id().to_string() == "adept" && t.joint_target_rad().size() == 3 &&
+            meta.sequence_number == 1)
+          got = 1;
       });
   fzm::dds::Writer<fzm::msg::ArmTarget> writer(participant, fzm::dds::topics::kArmTarget);
   ASSERT_TRUE(writer.wait_for_matched(1, std::chrono::seconds(10)));
@@ -129,6 +135,66 @@ TEST(Participant, WriterAndReaderInOneProcessExchangeASample) {
   ASSERT_TRUE(writer.write(t));
   for (int i = 0; i < 500 && got.load() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(got.load(), 1);
+}
+
+TEST(MatchedPeers, KnowsWhichParticipantsAreMatched) {
+  fzm::dds::MatchedPeers peers;
+  fzm::dds::Guid a{};
+  a.fill(1);
+  a[15] = 7;
+  fzm::dds::Guid b = a;
+  b[11] = 2;  // another participant
+  const fzm::dds::GuidPrefix pa{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  fzm::dds::GuidPrefix pb = pa;
+  pb[11] = 2;
+  EXPECT_FALSE(peers.any_of_participant(pa));
+  peers.update(b, +1);
+  EXPECT_FALSE(peers.any_of_participant(pa));
+  EXPECT_TRUE(peers.any_of_participant(pb));
+  peers.update(a, +1);
+  EXPECT_TRUE(peers.any_of_participant(pa));
+  peers.update(a, -1);
+  EXPECT_FALSE(peers.any_of_participant(pa));
+  EXPECT_TRUE(peers.any_of_participant(pb));
+}
+
+TEST(Participant, AWriterKnowsTheParticipantOfEachMatchedReader) {
+  fzm::dds::DomainLease domain;
+  fzm::dds::Participant participant({.domain_id = domain.id(), .name = "unit"});
+  fzm::dds::Writer<fzm::msg::ArmTarget> writer(participant, fzm::dds::topics::kArmTarget);
+  std::mutex mutex;
+  std::optional<fzm::dds::GuidPrefix> prefix;  // guarded by mutex
+  auto reader = std::make_unique<fzm::dds::Reader<fzm::msg::ArmTarget>>(
+      participant, fzm::dds::topics::kArmTarget,
+      [&](const fzm::msg::ArmTarget&, const fzm::dds::SampleMeta& meta) {
+        std::lock_guard lock(mutex);
+        prefix.emplace();
+        std::copy_n(meta.writer_guid.begin(), prefix->size(), prefix->begin());
+      });
+  ASSERT_TRUE(writer.wait_for_matched(1, std::chrono::seconds(10)));
+  fzm::msg::ArmTarget t;
+  t.arm_id("adept");
+  ASSERT_TRUE(writer.write(t));
+  auto seen = [&] {
+    std::lock_guard lock(mutex);
+    return prefix.has_value();
+  };
+  for (int i = 0; i < 500 && !seen(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(seen());
+  // The reader is in this participant: the writer's GUID prefix is its prefix.
+  const auto p = [&] {
+    std::lock_guard lock(mutex);
+    return *prefix;
+  }();
+  EXPECT_TRUE(writer.events().readers.any_of_participant(p));
+  fzm::dds::GuidPrefix other = p;
+  other[0] = static_cast<std::uint8_t>(other[0] + 1);
+  EXPECT_FALSE(writer.events().readers.any_of_participant(other));
+  reader.reset();
+  for (int i = 0; i < 500 && writer.matched() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(writer.matched(), 0U);
+  EXPECT_FALSE(writer.events().readers.any_of_participant(p));
 }
 
 }  // namespace

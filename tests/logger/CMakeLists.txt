@@ -46,8 +46,8 @@ fzm_gtest(fzm_logger_plot_test
 # The logger with real services: `fzm run --record` (fzm-sim + fzm-navigator
 # in lockstep) drawn by `fzm plot`, and replayed into a fresh fzm-navigator.
 fzm_gtest(fzm_logger_run_test
-  SOURCES run_test.cpp
+  SOURCES run_test.cpp complete_test.cpp
   LIBS fzm_logger_plot fzm_dds fzm_sim_core fzm_test_harness PkgConfig::CAIRO
   LABELS system
   TIMEOUT 300)
-add_dependencies(fzm_logger_run_test fzm fzm-sim fzm-navigator fzm-logger)
+add_dependencies(fzm_logger_run_test fzm fzm-sim fzm-navigator fzm-arm fzm-logger)

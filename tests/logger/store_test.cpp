@@ -195,4 +195,30 @@ TEST(LoggerSelect, IncludeAndExcludePatterns) {
   EXPECT_TRUE(topic_selected("fzm/mobile/state", {"fzm/*"}, {"*/scan"}));
 }
 
+TEST(LoggerSelect, AwaitedWritersAreParsedAndCheckedAgainstTheRecordedTopics) {
+  const std::vector<std::string> recorded{"fzm/mobile/state", "fzm/mobile/drive_cmd", "fzm/nav/local_goal"};
+  const auto a = parse_awaited_writers(
+      {"fzm/mobile/state=1", "fzm/nav/local_goal=2", "fzm/mobile/drive_cmd", "fzm/nav/local_goal=1"},
+      recorded);
+  ASSERT_EQ(a.size(), 3U);
+  EXPECT_EQ(a[0].topic, "fzm/mobile/state");
+  EXPECT_EQ(a[0].count, 1U);
+  EXPECT_EQ(a[1].topic, "fzm/nav/local_goal");
+  EXPECT_EQ(a[1].count, 2U);  // the larger of the two
+  EXPECT_EQ(a[2].count, 1U);  // no count: one writer
+  EXPECT_EQ(still_awaited(a, recorded, {1, 1, 2}), "");
+  EXPECT_EQ(still_awaited(a, recorded, {1, 0, 1}),
+            "fzm/nav/local_goal (matched 1 of 2), fzm/mobile/drive_cmd (matched 0 of 1)");
+  EXPECT_EQ(still_awaited(a, recorded, {}), still_awaited(a, recorded, {0, 0, 0}));
+  for (const std::string bad : {"fzm/mobile/state=0", "fzm/mobile/state=x",
+                                "fzm/mobile/state=", "fzm/arm/state=1", "fzm/mobile/state=2x"}) {
+    try {
+      parse_awaited_writers({bad}, recorded);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--await-writers '" + bad + "'"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace

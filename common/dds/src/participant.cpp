@@ -116,6 +116,13 @@ class WriterBase::Listener : public fdds::DataWriterListener {
  public:
   Listener(WriterEvents& events, EventHooks hooks) : events_(events), hooks_(std::move(hooks)) {}
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    // The peer set first: a thread that sees the count sees the peer too.
+    eprosima::fastrtps::rtps::GUID_t guid;
+    eprosima::fastrtps::rtps::iHandle2GUID(guid, s.last_subscription_handle);
+    Guid peer{};
+    std::memcpy(peer.data(), guid.guidPrefix.value, 12);
+    std::memcpy(peer.data() + 12, guid.entityId.value, 4);
+    events_.readers.update(peer, s.current_count_change);
     events_.matched.store(static_cast<std::size_t>(s.current_count));
   }
   void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& s) override {

@@ -15,6 +15,7 @@
 #include "fzm/process/child.hpp"
 #include "fzm/sim/loader.hpp"
 #include "fzm/sim/run_figure.hpp"
+#include "fzm/sim/run_record.hpp"
 #include "fzm/sim/summary.hpp"
 
 namespace fzm::sim {
@@ -22,6 +23,9 @@ namespace fzm::sim {
 namespace fs = std::filesystem;
 
 namespace {
+
+// The instance name of the logger `fzm run --record` starts.
+constexpr const char* kRunLogger = "fzm-logger";
 
 std::vector<std::string> split(const std::string& text) {
   std::istringstream in(text);
@@ -134,8 +138,13 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
       ++subscribers;
     }
     if (!options.record.empty()) {
+      // The logger awaits a writer on each topic for each process of the run
+      // that writes it, and fzm-sim awaits the logger: step 0 comes only when
+      // both ends of every match are made (docs/logger.md).
       auto argv = resolve_process("logger", here);
-      argv.insert(argv.end(), {"-o", fs::absolute(options.record).string()});
+      argv.insert(argv.end(), {"-o", fs::absolute(options.record).string(), "--name", kRunLogger});
+      for (const auto& [topic, count] : recorded_writers(scenario, options.controllers))
+        argv.insert(argv.end(), {"--await-writers", topic + "=" + std::to_string(count)});
       start("logger", argv);
       ++subscribers;
     }
@@ -162,6 +171,7 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     if (options.step_limit) sim.insert(sim.end(), {"--step-limit", std::to_string(*options.step_limit)});
     if (options.realtime) sim.insert(sim.end(), {"--mode", "realtime"});
     if (subscribers > 0) sim.insert(sim.end(), {"--min-subscribers", std::to_string(subscribers)});
+    if (!options.record.empty()) sim.insert(sim.end(), {"--await-logger", kRunLogger});
     auto argv = resolve_process("sim", here);
     argv.insert(argv.end(), sim.begin(), sim.end());
     start("sim", argv);

@@ -101,10 +101,17 @@ struct SimNode::Inbox {
   std::uint64_t received = 0;
   std::deque<msg::WorldCommand> world;
   std::deque<std::string> arrived;  // robots whose mission arrived
+  // The awaited logger's latest status (--await-logger).
+  struct Logger {
+    bool seen = false;
+    bool ready = false;
+    dds::GuidPrefix participant{};
+    std::vector<std::string> topics;  // recorded
+  } logger;
 };
 
 struct SimNode::Endpoints {
-  explicit Endpoints(dds::Participant& p, Inbox& inbox)
+  Endpoints(dds::Participant& p, Inbox& inbox, const std::string& await_logger)
       : clock(p, topics::kClock),
         world(p, topics::kWorld),
         collision(p, topics::kCollision),
@@ -144,7 +151,35 @@ struct SimNode::Endpoints {
           if (s.state() != msg::MISSION_ARRIVED || s.request_id() != 1) return;
           std::lock_guard lock(inbox.mutex);
           inbox.arrived.push_back(s.robot_id().to_string());
-        }) {}
+        }) {
+    if (await_logger.empty()) return;
+    logger_status = std::make_unique<dds::Reader<msg::LoggerStatus>>(
+        p, topics::kLoggerStatus,
+        [&inbox, await_logger](const msg::LoggerStatus& s, const dds::SampleMeta& m) {
+          if (s.name() != await_logger) return;
+          std::lock_guard lock(inbox.mutex);
+          inbox.logger.seen = true;
+          inbox.logger.ready = s.ready();
+          std::copy_n(m.writer_guid.begin(), inbox.logger.participant.size(),
+                      inbox.logger.participant.begin());
+          inbox.logger.topics.clear();
+          for (const auto& t : s.topics()) inbox.logger.topics.push_back(t.topic());
+        });
+  }
+
+  // Every writer of this node with its topic's name.
+  std::vector<std::pair<std::string_view, const dds::WriterBase*>> writers() const {
+    return {{topics::kClock.spec.name, &clock},
+            {topics::kWorld.spec.name, &world},
+            {topics::kCollision.spec.name, &collision},
+            {topics::kMobileState.spec.name, &mobile_state},
+            {topics::kRangeScan.spec.name, &scan},
+            {topics::kArmState.spec.name, &arm_state},
+            {topics::kLinkProximity.spec.name, &proximity},
+            {topics::kLocalGoal.spec.name, &local_goal},
+            {topics::kArmTarget.spec.name, &arm_target},
+            {topics::kNavRequest.spec.name, &nav_request}};
+  }
 
   dds::Writer<msg::Clock> clock;
   dds::Writer<msg::WorldObstacles> world;
@@ -160,6 +195,7 @@ struct SimNode::Endpoints {
   dds::Reader<msg::JointCommand> joint;
   dds::Reader<msg::WorldCommand> world_command;
   dds::Reader<msg::MissionStatus> mission;
+  std::unique_ptr<dds::Reader<msg::LoggerStatus>> logger_status;  // --await-logger only
   // Applied receipts per robot / arm (the stepping thread only).
   std::map<std::string, std::uint64_t> applied;
 };
@@ -180,6 +216,9 @@ void SimNode::add_options(CLI::App& app) {
   app.add_option("--min-subscribers", options_.min_subscribers,
                  "before step 0, wait for this many readers of the state topics (a logger, a test)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--await-logger", options_.await_logger,
+                 "before step 0, wait until the fzm-logger of this name reports ready and has matched every "
+                 "writer of fzm-sim it records (fzm run --record)");
   app.add_option("--realtime-factor", options_.realtime_factor, "realtime: simulated seconds per wall second")
       ->check(CLI::PositiveNumber);
 }
@@ -201,7 +240,7 @@ Scenario SimNode::load(const NodeOptions& options) {
 
 void SimNode::configure(app::ServiceContext& context) {
   sim_ = std::make_unique<Simulation>(load(options_));
-  endpoints_ = std::make_unique<Endpoints>(context.participant, *inbox_);
+  endpoints_ = std::make_unique<Endpoints>(context.participant, *inbox_, options_.await_logger);
   spdlog::info("scenario '{}': {} robot(s), {} arm(s), {} bodies, {} OctoMap leaves, {} mode",
                sim_->scenario().name, sim_->robots().size(), sim_->arms().size(), sim_->model().size(),
                sim_->model().octree_leaves(),
@@ -385,6 +424,23 @@ void SimNode::drain_world_requests() {
   for (const auto& id : arrived) sim_->mission_arrived(id);
 }
 
+std::string SimNode::logger_waiting() const {
+  std::lock_guard lock(inbox_->mutex);
+  const auto& l = inbox_->logger;
+  if (!l.seen) return "no status from fzm-logger '" + options_.await_logger + "'";
+  // Both halves of each match: the logger's readers have matched the
+  // writers it awaits (its `ready`), and each writer here has matched the
+  // logger's reader (this side), else step 0 could go to a reader that does
+  // not know it yet and be lost.
+  std::string out = l.ready ? "" : "fzm-logger '" + options_.await_logger + "' not ready";
+  for (const auto& [topic, writer] : endpoints_->writers()) {
+    if (std::find(l.topics.begin(), l.topics.end(), topic) == l.topics.end()) continue;
+    if (!writer->events().readers.any_of_participant(l.participant))
+      out += (out.empty() ? "" : ", ") + std::string(topic) + " writer not matched by the logger";
+  }
+  return out;
+}
+
 bool SimNode::wait_for_controllers(app::ServiceContext& context) {
   const auto& sc = sim_->scenario();
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -398,7 +454,7 @@ bool SimNode::wait_for_controllers(app::ServiceContext& context) {
       return false;
     if (!sc.wait_arms.empty() && (endpoints_->joint.matched() == 0 || endpoints_->arm_state.matched() == 0))
       return false;
-    return true;
+    return options_.await_logger.empty() || logger_waiting().empty();
   };
   while (!ready()) {
     if (Clock::now() >= deadline || context.shutdown.requested()) return false;
@@ -496,13 +552,15 @@ int SimNode::run(app::ServiceContext& context) {
   const bool lockstep = sc.clock.mode == ClockMode::kLockstep;
   const auto wall_start = Clock::now();
   std::optional<EndReason> end;
-  if ((options_.min_subscribers > 0 || (lockstep && !(sc.wait_robots.empty() && sc.wait_arms.empty()))) &&
+  if ((options_.min_subscribers > 0 || !options_.await_logger.empty() ||
+       (lockstep && !(sc.wait_robots.empty() && sc.wait_arms.empty()))) &&
       !wait_for_controllers(context)) {
     spdlog::error(
         "no controller appeared within {} s (readers of states: mobile {}, arm {}; command writers: "
-        "drive {}, joint {})",
+        "drive {}, joint {}{}{})",
         sc.clock.startup_timeout_s, endpoints_->mobile_state.matched(), endpoints_->arm_state.matched(),
-        endpoints_->drive.matched(), endpoints_->joint.matched());
+        endpoints_->drive.matched(), endpoints_->joint.matched(), options_.await_logger.empty() ? "" : "; ",
+        options_.await_logger.empty() ? "" : logger_waiting());
     end = context.shutdown.requested() ? EndReason::kInterrupted : EndReason::kControllersSilent;
   }
   publish_goals();

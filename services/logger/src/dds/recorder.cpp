@@ -104,6 +104,13 @@ std::size_t Recorder::matched() const {
   return n;
 }
 
+std::vector<std::size_t> Recorder::matched_per_topic() const {
+  std::vector<std::size_t> out;
+  out.reserve(readers_.size());
+  for (const auto& r : readers_) out.push_back(r->matched());
+  return out;
+}
+
 std::string summary_table(const std::vector<TopicInfo>& topics, const StoreWriter::Stats& stats) {
   std::ostringstream out;
   std::size_t width = 5;

@@ -1,10 +1,13 @@
 #include "fzm/logger/service.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <iostream>
 
 #include <spdlog/spdlog.h>
+
+#include "fzm/logger/select.hpp"
 
 namespace fzm::logger {
 
@@ -13,6 +16,9 @@ void add_record_options(CLI::App& app, RecordSettings& s) {
   app.add_option("--label", s.label, "label stored with the recording");
   app.add_option("--include", s.include, "record only topics matching these patterns ('*' wildcard)");
   app.add_option("--exclude", s.exclude, "do not record topics matching these patterns");
+  app.add_option("--await-writers", s.await_writers,
+                 "TOPIC=N: report ready (fzm/logger/status) only once the reader of TOPIC has matched N "
+                 "writers (repeatable; docs/logger.md)");
   app.add_option("--split-mb", s.split_mb, "start a new file after this many MB of samples (0: never)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--split-s", s.split_s, "start a new file after this many seconds (0: never)")
@@ -62,11 +68,13 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
   status.name(participant.name());
   status.file(options.store.path);
   status.label(options.store.label);
-  auto publish_status = [&](const Recorder& r) {
+  auto publish_status = [&](const Recorder& r, bool ready) {
     const auto stats = r.stats();
+    const auto matched = r.matched_per_topic();
     status.stamp_ns(now_ns());
     status.committed(stats.committed);
     status.batches(stats.batches);
+    status.ready(ready);
     if (!stats.files.empty()) status.file(stats.files.back());
     std::uint64_t lost = 0;
     status.topics().resize(r.topics().size());
@@ -74,6 +82,7 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
       status.topics()[i].topic(r.topics()[i].name);
       status.topics()[i].samples(stats.topics[i].samples);
       status.topics()[i].lost(stats.topics[i].lost);
+      status.topics()[i].writers(i < matched.size() ? static_cast<std::uint32_t>(matched[i]) : 0U);
       lost += stats.topics[i].lost;
     }
     status.lost(lost);
@@ -87,15 +96,29 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
   } catch (const StoreError& e) {
     throw app::ConfigError(std::string("--output: ") + e.what());
   }
+  std::vector<std::string> recorded;
+  for (const auto& t : recorder->topics()) recorded.push_back(t.name);
+  std::vector<AwaitedWriters> awaited;
+  try {
+    awaited = parse_awaited_writers(settings.await_writers, recorded);
+  } catch (const std::invalid_argument& e) {
+    throw app::ConfigError(e.what());
+  }
   const auto start = std::chrono::steady_clock::now();
   const auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(settings.duration_s));
   int code = 0;
   auto last_report = start;
   auto last_status = start;
-  publish_status(*recorder);
+  // Ready: every awaited reader has matched its writers. Until then the
+  // counts are checked every 10 ms, and the status goes out the moment they
+  // are met, so whoever waits for it (fzm-sim --await-logger) starts at once.
+  std::string waiting = still_awaited(awaited, recorded, recorder->matched_per_topic());
+  bool ready = waiting.empty();
+  if (ready && !awaited.empty()) spdlog::info("ready: every awaited writer matched");
+  publish_status(*recorder, ready);
   while (!shutdown.requested()) {
-    auto wait = std::chrono::milliseconds(200);
+    auto wait = std::chrono::milliseconds(ready ? 200 : 10);
     if (settings.duration_s > 0) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= deadline) break;
@@ -108,15 +131,27 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
       code = 1;
       break;
     }
+    if (!ready) {
+      waiting = still_awaited(awaited, recorded, recorder->matched_per_topic());
+      if (waiting.empty()) {
+        ready = true;
+        spdlog::info("ready: every awaited writer matched after {:.3f} s",
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        last_status = std::chrono::steady_clock::now();
+        publish_status(*recorder, ready);
+        continue;
+      }
+    }
     if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(1)) {
       last_status = std::chrono::steady_clock::now();
-      publish_status(*recorder);
+      publish_status(*recorder, ready);
     }
     if (std::chrono::steady_clock::now() - last_report >= std::chrono::seconds(5)) {
       last_report = std::chrono::steady_clock::now();
       const auto stats = recorder->stats();
       spdlog::info("{} samples committed in {} batches, {} writers matched", stats.committed, stats.batches,
                    recorder->matched());
+      if (!ready) spdlog::warn("not ready yet: waiting for {}", waiting);
     }
   }
   try {
@@ -125,7 +160,7 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
     spdlog::error("recording failed: {}", e.what());
     code = 1;
   }
-  publish_status(*recorder);  // the final counts, for late joiners too
+  publish_status(*recorder, ready);  // the final counts, for late joiners too
   const auto stats = recorder->stats();
   summary << summary_table(recorder->topics(), stats);
   for (const auto& f : stats.files) summary << "file: " << f << "\n";

@@ -40,6 +40,8 @@ class Recorder {
   const std::vector<TopicInfo>& topics() const { return store_->topics(); }
   // Writers matched, summed over the topics.
   std::size_t matched() const;
+  // Writers matched now by each topic's reader, in topics() order.
+  std::vector<std::size_t> matched_per_topic() const;
 
  private:
   void notify();

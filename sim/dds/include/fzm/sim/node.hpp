@@ -32,6 +32,11 @@ struct NodeOptions {
   // Before step 0, wait (up to the startup timeout) until the state topics
   // have this many readers: a logger or a test that must see the whole run.
   int min_subscribers = 0;
+  // Before step 0, also wait until the fzm-logger of this name reports ready
+  // on fzm/logger/status (its readers have matched every writer it was told
+  // to await) and each of this node's writers on a topic it records has
+  // matched that logger's reader. Empty: no logger is awaited.
+  std::string await_logger;
   double resend_interval_s = 0.25;  // lockstep: republish a step's data while waiting this long
 };
 
@@ -63,6 +68,8 @@ class SimNode : public app::Service {
   void apply_commands(bool lockstep);
   void drain_world_requests();
   bool wait_for_controllers(app::ServiceContext& context);
+  // --await-logger: what the logger still lacks before step 0; empty: ready.
+  std::string logger_waiting() const;
   void write_summary(const Summary& summary) const;
 
   NodeOptions options_;
