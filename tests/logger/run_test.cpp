@@ -133,27 +133,15 @@ TEST(LoggerReplay, DrivesAFreshNavigatorThatAnswersEveryReplayedStepAsRecorded) 
   fzm::testing::DomainLease domain;
   const auto dir = scratch("drive");
   const auto db = dir / "run.db";
-  // The recording is this test's fixture, not what it tests. fzm-sim waits
-  // for the logger's state reader, but nothing waits for the logger to match
-  // fzm-navigator's command writer (keep-last 1), and a 60-step lockstep run
-  // lasts a few milliseconds: in 2 of 10 tries the logger matched it only
-  // at the end and recorded 1 command. Such a recording is made again (at
-  // most three times); the replay below is then checked as before.
-  std::map<std::uint64_t, msg::MobileState> states;
-  std::map<std::uint64_t, msg::DriveCommand> recorded;
-  std::map<std::uint64_t, msg::NavigationStatus> recorded_status;
-  for (int attempt = 0; attempt < 3 && recorded.size() < 50; ++attempt) {
-    fs::remove(db);
-    record_run(domain.id(), db, 60);
-    states = by_step<msg::MobileState>(db, "fzm/mobile/state");
-    recorded = by_step<msg::DriveCommand>(db, "fzm/mobile/drive_cmd");
-    recorded_status = by_step<msg::NavigationStatus>(db, "fzm/nav/status");
-  }
-  // Steps 0..60. fzm-sim's state writer is keep-last 1 too: the first state
-  // can be replaced before the logger's reader completes its match (seen
-  // once in a loaded suite run: 60 of 61).
-  ASSERT_GE(states.size(), 59U);
-  ASSERT_GE(recorded.size(), 50U) << "three recordings missed fzm-navigator's commands";
+  // The recording is this test's fixture, made once: `fzm run --record`
+  // starts step 0 only when the logger has matched every writer of the run
+  // (LoggerRunRecord.* in complete_test.cpp checks that it holds every step).
+  record_run(domain.id(), db, 60);
+  const auto states = by_step<msg::MobileState>(db, "fzm/mobile/state");
+  const auto recorded = by_step<msg::DriveCommand>(db, "fzm/mobile/drive_cmd");
+  const auto recorded_status = by_step<msg::NavigationStatus>(db, "fzm/nav/status");
+  ASSERT_EQ(states.size(), 61U) << "steps 0..60";
+  ASSERT_GE(recorded.size(), 60U) << "a command for each of steps 0..59";
 
   fzm::dds::Participant participant({.domain_id = domain.id()});
   std::mutex mutex;  // guards the two maps (middleware threads write them)

@@ -6,8 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "fzm/dds/catalogue.hpp"
 #include "fzm/process/child.hpp"
+#include "fzm/sim/loader.hpp"
 #include "fzm/sim/run.hpp"
+#include "fzm/sim/run_record.hpp"
 #include "fzm/sim/summary.hpp"
 
 namespace fzm::sim {
@@ -40,6 +43,76 @@ TEST(FzmRun, BadScenarioIsExitStatus2) {
   std::ostringstream out, err;
   EXPECT_EQ(run_scenario(o, out, err), 2);
   EXPECT_NE(err.str().find("clock.dt_s"), std::string::npos) << err.str();
+}
+
+// What `fzm run --record` makes the logger await is what the catalogue's
+// publishers column says each process writes.
+TEST(FzmRun, RecordedWritersAreTheCataloguesPublishers) {
+  std::map<std::string, std::string> publishers;
+  for (const auto& t : dds::all_topic_specs()) publishers[std::string(t.name)] = std::string(t.publishers);
+  auto names = [](const std::string& column, const std::string& process) {
+    std::istringstream in(column);
+    for (std::string entry; std::getline(in, entry, ',');) {
+      entry.erase(0, entry.find_first_not_of(' '));
+      if (entry == process || entry.rfind(process + " (", 0) == 0) return true;
+    }
+    return false;
+  };
+  for (const std::string name : {"sim", "navigator", "arm", "planner", "logger"}) {
+    const auto topics = topics_written_by({name, {}});
+    EXPECT_FALSE(topics.empty()) << name;
+    for (const auto& t : topics) {
+      ASSERT_TRUE(publishers.count(t)) << name << " writes " << t << ", which is not in the catalogue";
+      EXPECT_TRUE(names(publishers[t], "fzm-" + name))
+          << t << ": the catalogue's publishers (" << publishers[t] << ") do not name fzm-" << name;
+    }
+  }
+  // And the other way round, for the processes fzm run starts: an entry of
+  // the column is a process, "fzm-planner", or a process with a qualifier,
+  // "fzm-planner (geometric level)" ("fzm-planner experiments" are scripts).
+  for (const auto& [topic, who] : publishers) {
+    for (const std::string name : {"sim", "navigator", "arm", "planner"}) {
+      if (!names(who, "fzm-" + name)) continue;
+      const auto topics = topics_written_by({name, {}});
+      EXPECT_NE(std::find(topics.begin(), topics.end(), topic), topics.end())
+          << "the catalogue says fzm-" << name << " writes " << topic;
+    }
+  }
+  EXPECT_TRUE(topics_written_by({"someone-else", {}}).empty());
+  const auto geometric = topics_written_by({"planner", {"--map", "m.yaml", "--level", "geometric"}});
+  EXPECT_EQ(geometric, (std::vector<std::string>{"fzm/nav/local_goal", "fzm/mission/step_status"}));
+  EXPECT_EQ(topics_written_by({"planner", {"--level=topological"}}),
+            (std::vector<std::string>{"fzm/mission/plan", "fzm/mission/status", "fzm/map/topological"}));
+}
+
+TEST(FzmRun, RecordedWritersCountEveryProcessOfTheRun) {
+  const auto local = load_scenario_file((kScenarios / "robuter/local_a.yaml").string());
+  auto w = recorded_writers(local, {});
+  EXPECT_EQ(w["fzm/mobile/state"], 1);
+  EXPECT_EQ(w["fzm/mobile/drive_cmd"], 1);
+  EXPECT_EQ(w["fzm/nav/status"], 1);
+  EXPECT_EQ(w["fzm/nav/local_goal"], 1);
+  EXPECT_EQ(w["fzm/logger/status"], 1);
+  EXPECT_EQ(w.count("fzm/arm/joint_cmd"), 0U);
+  EXPECT_EQ(w.count("fzm/system/heartbeat"), 0U);  // heard, not counted: heartbeat_processes()
+  EXPECT_EQ(heartbeat_processes(local, {}), 3);    // sim, logger, navigator
+  // A --controller may be any program: only the lockstep commands it must write.
+  w = recorded_writers(local, {controller()});
+  EXPECT_EQ(w["fzm/mobile/drive_cmd"], 1);
+  EXPECT_EQ(w.count("fzm/nav/status"), 0U);
+  EXPECT_EQ(heartbeat_processes(local, {controller()}), 2);
+
+  const auto office = load_scenario_file((kScenarios / "office/exp1.yaml").string());
+  w = recorded_writers(office, {});
+  EXPECT_EQ(w["fzm/nav/local_goal"], 2);  // fzm-sim's scenario goals and the planner's
+  EXPECT_EQ(w["fzm/mission/plan"], 1);
+  EXPECT_EQ(w["fzm/mobile/drive_cmd"], 1);
+  EXPECT_EQ(heartbeat_processes(office, {}), 4);
+
+  const auto arm = load_scenario_file((kScenarios / "arm/adept_a.yaml").string());
+  w = recorded_writers(arm, {controller()});
+  EXPECT_EQ(w["fzm/arm/joint_cmd"], 1);
+  EXPECT_EQ(w.count("fzm/mobile/drive_cmd"), 0U);
 }
 
 class EveryScenario : public ::testing::TestWithParam<std::string> {};

@@ -209,6 +209,69 @@ TEST(SimNode, NoControllerEndsAfterTheStartupTimeout) {
   EXPECT_EQ(run.summary.steps, 0u);
 }
 
+// --await-logger (fzm run --record): step 0 waits until the named logger
+// says ready and every writer of fzm-sim on a topic it records has matched
+// a reader of the logger's participant. This participant plays the logger.
+TEST(SimNode, AwaitedLoggerHoldsStepZeroUntilBothEndsAreMatched) {
+  testing::DomainLease domain;
+  dds::Participant participant({.domain_id = domain.id(), .name = "fake-logger"});
+  std::mutex mutex;
+  std::vector<std::uint64_t> clock_steps;  // guarded by mutex
+  dds::Reader<msg::Clock> clock(participant, topics::kClock,
+                                [&](const msg::Clock& c, const dds::SampleMeta&) {
+                                  std::lock_guard lock(mutex);
+                                  clock_steps.push_back(c.step());
+                                },
+                                {.depth = 0});
+  dds::Reader<msg::MobileState> state(participant, topics::kMobileState);
+  dds::Writer<msg::LoggerStatus> status_writer(participant, topics::kLoggerStatus);
+  auto status = [&](const std::string& name, bool ready, const std::vector<std::string>& recorded) {
+    msg::LoggerStatus s;
+    s.name(name);
+    s.ready(ready);
+    for (const auto& t : recorded) {
+      msg::LoggerTopicCount c;
+      c.topic(t);
+      s.topics().push_back(c);
+    }
+    ASSERT_TRUE(status_writer.write(s));
+  };
+  auto stepped = [&](std::chrono::milliseconds within) {
+    return testing::wait_until(
+        [&] {
+          std::lock_guard lock(mutex);
+          return !clock_steps.empty();
+        },
+        within);
+  };
+  testing::ProcessGroup procs(domain.id());
+  procs.start("controller",
+              testing::command_for("fzm-test-controller", {"--delta-speed", "0.01", "--log-level", "warn"}));
+  const auto summary = temp_file("await-logger.json");
+  auto& sim =
+      procs.start("sim", testing::command_for("fzm-sim", {"--scenario", (kData / "hall_wall.yaml").string(),
+                                                          "--summary", summary.string(), "--step-limit", "20",
+                                                          "--await-logger", "fake", "--log-level", "warn"}));
+  ASSERT_TRUE(clock.wait_for_matched(1, 30s));
+  ASSERT_TRUE(state.wait_for_matched(1, 30s));
+  // Not ready yet (and another logger's readiness is not this one's).
+  status("other", true, {"fzm/sim/clock"});
+  status("fake", false, {"fzm/sim/clock", "fzm/mobile/state"});
+  EXPECT_FALSE(stepped(1500ms)) << "stepped before the logger was ready";
+  // Ready, but it records fzm/arm/state and has no reader of it yet: fzm-sim's
+  // writer of that topic has not matched the logger.
+  status("fake", true, {"fzm/sim/clock", "fzm/mobile/state", "fzm/arm/state"});
+  EXPECT_FALSE(stepped(1500ms)) << "stepped before its arm state writer matched the logger";
+  dds::Reader<msg::ArmState> arm_state(participant, topics::kArmState);
+  EXPECT_TRUE(stepped(30s));
+  const auto end = sim.wait_for(60s);
+  ASSERT_TRUE(end.has_value());
+  EXPECT_EQ(end->code, 3) << end->describe();  // the step limit
+  std::lock_guard lock(mutex);
+  ASSERT_FALSE(clock_steps.empty());
+  EXPECT_EQ(clock_steps.front(), 0U);
+}
+
 TEST(SimNode, BadScenarioIsAConfigurationError) {
   testing::DomainLease domain;
   testing::ProcessGroup procs(domain.id());

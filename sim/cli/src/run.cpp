@@ -145,6 +145,8 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
       argv.insert(argv.end(), {"-o", fs::absolute(options.record).string(), "--name", kRunLogger});
       for (const auto& [topic, count] : recorded_writers(scenario, options.controllers))
         argv.insert(argv.end(), {"--await-writers", topic + "=" + std::to_string(count)});
+      argv.insert(argv.end(),
+                  {"--await-heartbeats", std::to_string(heartbeat_processes(scenario, options.controllers))});
       start("logger", argv);
       ++subscribers;
     }

@@ -67,4 +67,12 @@ std::map<std::string, int> recorded_writers(const Scenario& scenario,
   return out;
 }
 
+int heartbeat_processes(const Scenario& scenario, const std::vector<std::string>& controllers) {
+  int n = 2;  // fzm-sim and fzm-logger
+  if (controllers.empty()) {
+    for (const auto& p : scenario.processes) n += topics_written_by(p).empty() ? 0 : 1;
+  }
+  return n;
+}
+
 }  // namespace fzm::sim

@@ -17,12 +17,26 @@ Recorder::Recorder(dds::Participant& participant, const RecorderOptions& options
   }
   if (selected.empty()) throw std::invalid_argument("--include/--exclude select no topic of the catalogue");
   store_ = std::make_unique<StoreWriter>(options.store, selected, types_for(selected));
+  // The heartbeat reader is created last, so its announcement follows every
+  // other reader's in this participant's discovery stream, which a remote
+  // participant processes in order: a heartbeat heard from a process then
+  // shows that process had already matched its writers to every other
+  // reader here (heartbeats_heard(); docs/logger.md).
+  std::vector<std::uint32_t> order;
   for (std::uint32_t i = 0; i < selected.size(); ++i) {
+    if (selected[i].name == dds::topics::kHeartbeat.spec.name) {
+      heartbeat_topic_ = i;
+    } else {
+      order.push_back(i);
+    }
+  }
+  if (heartbeat_topic_) order.push_back(*heartbeat_topic_);
+  readers_.resize(selected.size());
+  for (const std::uint32_t i : order) {
     dds::EndpointOptions endpoint;
     endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) { store_->note_lost(i, total); };
-    readers_.push_back(std::make_unique<RawReader>(participant, selected[i], recording_qos(selected[i]),
-                                                   RawReader::Drain{[this] { notify(); }},
-                                                   std::move(endpoint)));
+    readers_[i] = std::make_unique<RawReader>(participant, selected[i], recording_qos(selected[i]),
+                                              RawReader::Drain{[this] { notify(); }}, std::move(endpoint));
   }
   drain_thread_ = std::thread([this] { drain_loop(); });
   spdlog::info("recording {} topics into {}", selected.size(), options.store.path);
@@ -51,6 +65,15 @@ void Recorder::drain_once(std::vector<Sample>& batch) {
   // Each reader's run is in log-time order; merge the runs (stable: a
   // writer's samples keep their order), then keep log time from going back
   // across drains, so the file's insertion order is its log-time order.
+  if (heartbeat_topic_) {
+    std::lock_guard lock(heard_mutex_);
+    for (const auto& s : batch) {
+      if (s.topic != *heartbeat_topic_) continue;
+      dds::GuidPrefix p{};
+      std::copy_n(s.writer_guid.begin(), p.size(), p.begin());
+      heartbeats_heard_.insert(p);
+    }
+  }
   auto by_time = [](const Sample& a, const Sample& b) { return a.log_time_ns < b.log_time_ns; };
   if (readers_with_data > 1 && !std::is_sorted(batch.begin(), batch.end(), by_time)) {
     std::stable_sort(batch.begin(), batch.end(), by_time);
@@ -102,6 +125,11 @@ std::size_t Recorder::matched() const {
   std::size_t n = 0;
   for (const auto& r : readers_) n += r->matched();
   return n;
+}
+
+std::size_t Recorder::heartbeats_heard() const {
+  std::lock_guard lock(heard_mutex_);
+  return heartbeats_heard_.size();
 }
 
 std::vector<std::size_t> Recorder::matched_per_topic() const {

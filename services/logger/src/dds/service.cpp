@@ -19,6 +19,10 @@ void add_record_options(CLI::App& app, RecordSettings& s) {
   app.add_option("--await-writers", s.await_writers,
                  "TOPIC=N: report ready (fzm/logger/status) only once the reader of TOPIC has matched N "
                  "writers (repeatable; docs/logger.md)");
+  app.add_option("--await-heartbeats", s.await_heartbeats,
+                 "report ready only once heartbeats from this many processes have arrived, which shows "
+                 "their writers have matched this logger's readers on their side too (docs/logger.md)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--split-mb", s.split_mb, "start a new file after this many MB of samples (0: never)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--split-s", s.split_s, "start a new file after this many seconds (0: never)")
@@ -104,6 +108,17 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
   } catch (const std::invalid_argument& e) {
     throw app::ConfigError(e.what());
   }
+  if (settings.await_heartbeats > 0 &&
+      std::find(recorded.begin(), recorded.end(), dds::topics::kHeartbeat.spec.name) == recorded.end())
+    throw app::ConfigError("--await-heartbeats: fzm/system/heartbeat is not recorded (--include/--exclude)");
+  const auto heartbeats = static_cast<std::size_t>(settings.await_heartbeats);
+  auto still_waiting = [&] {
+    auto out = still_awaited(awaited, recorded, recorder->matched_per_topic());
+    if (const auto heard = recorder->heartbeats_heard(); heard < heartbeats)
+      out += (out.empty() ? "" : ", ") + std::string("heartbeats from ") + std::to_string(heard) + " of " +
+             std::to_string(heartbeats) + " processes";
+    return out;
+  };
   const auto start = std::chrono::steady_clock::now();
   const auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(settings.duration_s));
@@ -113,9 +128,9 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
   // Ready: every awaited reader has matched its writers. Until then the
   // counts are checked every 10 ms, and the status goes out the moment they
   // are met, so whoever waits for it (fzm-sim --await-logger) starts at once.
-  std::string waiting = still_awaited(awaited, recorded, recorder->matched_per_topic());
+  std::string waiting = still_waiting();
   bool ready = waiting.empty();
-  if (ready && !awaited.empty()) spdlog::info("ready: every awaited writer matched");
+  if (ready && (!awaited.empty() || heartbeats > 0)) spdlog::info("ready: every awaited writer matched");
   publish_status(*recorder, ready);
   while (!shutdown.requested()) {
     auto wait = std::chrono::milliseconds(ready ? 200 : 10);
@@ -132,7 +147,7 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
       break;
     }
     if (!ready) {
-      waiting = still_awaited(awaited, recorded, recorder->matched_per_topic());
+      waiting = still_waiting();
       if (waiting.empty()) {
         ready = true;
         spdlog::info("ready: every awaited writer matched after {:.3f} s",

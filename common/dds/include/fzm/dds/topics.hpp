@@ -108,7 +108,8 @@ inline constexpr Topic<ArmStatus> kArmStatus{{"fzm/arm/status", "fzm::msg::ArmSt
     qos::kStream, "once per step per arm", "fzm-arm", "fzm-sim (goal check), fzm-logger"}};
 
 inline constexpr Topic<NavigationRequest> kNavRequest{{"fzm/mission/request", "fzm::msg::NavigationRequest",
-    "mission", true, qos::kRequest, "on demand", "fzm goal, tests", "fzm-planner, fzm-logger"}};
+    "mission", true, qos::kRequest, "on demand", "fzm goal, fzm-sim (scenario missions), tests",
+    "fzm-planner, fzm-logger"}};
 inline constexpr Topic<Plan> kPlan{{"fzm/mission/plan", "fzm::msg::Plan", "mission", true, qos::kLatched,
     "per request and replan", "fzm-planner (topological level)",
     "fzm-planner (geometric level), fzm goal, fzm-logger"}};

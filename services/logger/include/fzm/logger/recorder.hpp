@@ -8,6 +8,8 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,6 +44,11 @@ class Recorder {
   std::size_t matched() const;
   // Writers matched now by each topic's reader, in topics() order.
   std::vector<std::size_t> matched_per_topic() const;
+  // Participants a heartbeat sample has come from (fzm/system/heartbeat,
+  // when recorded). The heartbeat reader is created after every other
+  // reader, so each of them had matched that participant's writers on the
+  // writer's side before it sent the heartbeat heard.
+  std::size_t heartbeats_heard() const;
 
  private:
   void notify();
@@ -54,8 +61,11 @@ class Recorder {
   std::atomic<bool> pending_{false};  // data arrived since the last drain began
   std::mutex wake_mutex_;
   std::condition_variable wake_cv_;
-  bool stopping_ = false;              // guarded by wake_mutex_
-  std::int64_t last_log_time_ns_ = 0;  // drain thread only
+  bool stopping_ = false;                         // guarded by wake_mutex_
+  std::int64_t last_log_time_ns_ = 0;             // drain thread only
+  std::optional<std::uint32_t> heartbeat_topic_;  // index of fzm/system/heartbeat, if recorded
+  mutable std::mutex heard_mutex_;
+  std::set<dds::GuidPrefix> heartbeats_heard_;  // guarded by heard_mutex_
   std::thread drain_thread_;
 };
 

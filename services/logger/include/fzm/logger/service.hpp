@@ -20,6 +20,7 @@ struct RecordSettings {
   std::vector<std::string> include;
   std::vector<std::string> exclude;
   std::vector<std::string> await_writers;  // "TOPIC=N": ready once each reader matched N writers
+  int await_heartbeats = 0;                // ready once heartbeats from this many processes arrived
   double split_mb = 0.0;
   double split_s = 0.0;
   double duration_s = 0.0;  // 0: until SIGINT/SIGTERM

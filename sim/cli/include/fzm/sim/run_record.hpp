@@ -16,8 +16,8 @@ namespace fzm::sim {
 // The topics a process of a scenario writes, by its logical name ("sim",
 // "navigator", "arm", "planner" with its --level, "logger"), as the
 // catalogue's publishers column says; empty for a name it does not know.
-// Heartbeats are left out: a replacement program need not send them, and
-// they are liveness, not the run's data.
+// Heartbeats are left out here: they are awaited as heard samples instead
+// (heartbeat_processes()).
 std::vector<std::string> topics_written_by(const ProcessRef& process);
 
 // Topic -> writers expected in this run: fzm-sim, fzm-logger itself, and the
@@ -26,5 +26,11 @@ std::vector<std::string> topics_written_by(const ProcessRef& process);
 // scenario waits for robots, joint commands when it waits for arms).
 std::map<std::string, int> recorded_writers(const Scenario& scenario,
                                             const std::vector<std::string>& controllers);
+
+// The processes of the run whose heartbeats the logger awaits (fzm-logger
+// --await-heartbeats): fzm-sim, the logger and each scenario process with a
+// name topics_written_by() knows, which all send them; none of the
+// `controllers` command lines, which may be any program.
+int heartbeat_processes(const Scenario& scenario, const std::vector<std::string>& controllers);
 
 }  // namespace fzm::sim
