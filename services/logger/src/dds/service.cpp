@@ -92,16 +92,11 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
     status.lost(lost);
     status_writer.write(status);
   };
-  std::unique_ptr<Recorder> recorder;
-  try {
-    recorder = std::make_unique<Recorder>(participant, options);
-  } catch (const std::invalid_argument& e) {
-    throw app::ConfigError(e.what());
-  } catch (const StoreError& e) {
-    throw app::ConfigError(std::string("--output: ") + e.what());
-  }
+  // The awaited writers are checked before the file is created.
   std::vector<std::string> recorded;
-  for (const auto& t : recorder->topics()) recorded.push_back(t.name);
+  for (const auto& t : catalogue_topics()) {
+    if (topic_selected(t.info.name, options.include, options.exclude)) recorded.push_back(t.info.name);
+  }
   std::vector<AwaitedWriters> awaited;
   try {
     awaited = parse_awaited_writers(settings.await_writers, recorded);
@@ -111,6 +106,17 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
   if (settings.await_heartbeats > 0 &&
       std::find(recorded.begin(), recorded.end(), dds::topics::kHeartbeat.spec.name) == recorded.end())
     throw app::ConfigError("--await-heartbeats: fzm/system/heartbeat is not recorded (--include/--exclude)");
+  std::unique_ptr<Recorder> recorder;
+  try {
+    recorder = std::make_unique<Recorder>(participant, options);
+  } catch (const std::invalid_argument& e) {
+    throw app::ConfigError(e.what());
+  } catch (const StoreError& e) {
+    throw app::ConfigError(std::string("--output: ") + e.what());
+  }
+  // Indexed as the recorder's topics (the same selection, in its order).
+  recorded.clear();
+  for (const auto& t : recorder->topics()) recorded.push_back(t.name);
   const auto heartbeats = static_cast<std::size_t>(settings.await_heartbeats);
   auto still_waiting = [&] {
     auto out = still_awaited(awaited, recorded, recorder->matched_per_topic());
@@ -169,6 +175,7 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
       if (!ready) spdlog::warn("not ready yet: waiting for {}", waiting);
     }
   }
+  if (!ready) spdlog::warn("stopped before it was ready: still waiting for {}", waiting);
   try {
     recorder->stop();
   } catch (const StoreError& e) {

@@ -129,7 +129,8 @@ inline constexpr Topic<PingSample> kPong{{"fzm/bench/pong", "fzm::msg::PingSampl
     qos::kBench, "as fast as answered", "fzm-bench-latency (pong side)", "fzm-bench-latency (ping side)"}};
 
 inline constexpr Topic<LoggerStatus> kLoggerStatus{{"fzm/logger/status", "fzm::msg::LoggerStatus", "system", true,
-    qos::kLatched, "1 Hz per recording logger", "fzm-logger, fzm record", "fzm status, tests, fzm-logger"}};
+    qos::kLatched, "1 Hz per recording logger, and when it becomes ready", "fzm-logger, fzm record",
+    "fzm status, tests, fzm-logger, fzm-sim (--await-logger)"}};
 
 // Calls f(topic) for every topic of the catalogue, with its static type, so
 // tools that handle all topics (logger, `fzm topics`, docs) cannot drift.
