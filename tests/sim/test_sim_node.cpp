@@ -6,6 +6,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -45,9 +46,11 @@ struct Run {
 
 // Runs fzm-sim on `scenario` with the scripted controller (`controller_args`),
 // waits for the sim to end by itself, and reads its summary.
+// `before_sim`, if set, runs once the controller is started and before
+// fzm-sim is.
 Run run_sim(testing::ProcessGroup& procs, const fs::path& scenario,
             const std::vector<std::string>& controller_args, const std::vector<std::string>& sim_args = {},
-            std::chrono::milliseconds timeout = 60s) {
+            std::chrono::milliseconds timeout = 60s, const std::function<void()>& before_sim = {}) {
   static std::atomic<int> counter{0};
   const auto summary = temp_file("summary-" + std::to_string(counter++) + ".json");
   std::vector<std::string> args{"--scenario",     scenario.string(), "--summary",
@@ -59,6 +62,7 @@ Run run_sim(testing::ProcessGroup& procs, const fs::path& scenario,
     cargs.insert(cargs.end(), {"--log-level", "warn"});
     procs.start("controller" + tag, testing::command_for("fzm-test-controller", cargs));
   }
+  if (before_sim) before_sim();
   auto& sim = procs.start("sim" + tag, testing::command_for("fzm-sim", args));
   Run run;
   const auto status = sim.wait_for(timeout);
@@ -105,9 +109,33 @@ TEST(SimNode, LockstepRunReachesTheGoal) {
         cmd_steps.push_back(c.step());
       },
       keep_all);
+  // Created after every other reader of this participant: a heartbeat heard
+  // from the controller shows it had processed their announcements before
+  // it sent it, so its drive command writer had matched `cmds` on its side
+  // (the same argument as fzm-logger's --await-heartbeats, docs/logger.md).
+  std::set<std::string> heard;  // guarded by mutex
+  dds::Reader<msg::Heartbeat> heartbeats(participant, topics::kHeartbeat,
+                                         [&](const msg::Heartbeat& h, const dds::SampleMeta&) {
+                                           std::lock_guard lock(mutex);
+                                           heard.insert(h.name().to_string());
+                                         });
   testing::ProcessGroup procs(domain.id());
-  // Two readers of the states: the controller and this test.
-  const auto run = run_sim(procs, kData / "hall_goal.yaml", {"--mode", "goal"}, {"--min-subscribers", "2"});
+  // Two readers of the states: the controller and this test. fzm-sim
+  // starts once both ends of the controller's command writer's match with
+  // `cmds` are made, or commands of a run lasting milliseconds can go
+  // unseen (6 of 20 tries once, on a loaded machine).
+  auto commands_matched = [&] {
+    EXPECT_TRUE(cmds.wait_for_matched(1, 30s)) << "the controller's drive command writer";
+    EXPECT_TRUE(testing::wait_until(
+        [&] {
+          std::lock_guard lock(mutex);
+          return heard.count("fzm-test-controller") > 0;
+        },
+        30s))
+        << "no heartbeat from the controller";
+  };
+  const auto run = run_sim(procs, kData / "hall_goal.yaml", {"--mode", "goal"}, {"--min-subscribers", "2"},
+                           60s, commands_matched);
   EXPECT_EQ(run.status.code, 0) << run.status.describe();
   EXPECT_EQ(run.summary.end, EndReason::kGoalsMet);
   EXPECT_TRUE(run.summary.goals_met);
