@@ -6,6 +6,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -45,9 +46,11 @@ struct Run {
 
 // Runs fzm-sim on `scenario` with the scripted controller (`controller_args`),
 // waits for the sim to end by itself, and reads its summary.
+// `before_sim`, if set, runs once the controller is started and before
+// fzm-sim is.
 Run run_sim(testing::ProcessGroup& procs, const fs::path& scenario,
             const std::vector<std::string>& controller_args, const std::vector<std::string>& sim_args = {},
-            std::chrono::milliseconds timeout = 60s) {
+            std::chrono::milliseconds timeout = 60s, const std::function<void()>& before_sim = {}) {
   static std::atomic<int> counter{0};
   const auto summary = temp_file("summary-" + std::to_string(counter++) + ".json");
   std::vector<std::string> args{"--scenario",     scenario.string(), "--summary",
@@ -59,6 +62,7 @@ Run run_sim(testing::ProcessGroup& procs, const fs::path& scenario,
     cargs.insert(cargs.end(), {"--log-level", "warn"});
     procs.start("controller" + tag, testing::command_for("fzm-test-controller", cargs));
   }
+  if (before_sim) before_sim();
   auto& sim = procs.start("sim" + tag, testing::command_for("fzm-sim", args));
   Run run;
   const auto status = sim.wait_for(timeout);
@@ -105,9 +109,33 @@ TEST(SimNode, LockstepRunReachesTheGoal) {
         cmd_steps.push_back(c.step());
       },
       keep_all);
+  // Created after every other reader of this participant: a heartbeat heard
+  // from the controller shows it had processed their announcements before
+  // it sent it, so its drive command writer had matched `cmds` on its side
+  // (the same argument as fzm-logger's --await-heartbeats, docs/logger.md).
+  std::set<std::string> heard;  // guarded by mutex
+  dds::Reader<msg::Heartbeat> heartbeats(participant, topics::kHeartbeat,
+                                         [&](const msg::Heartbeat& h, const dds::SampleMeta&) {
+                                           std::lock_guard lock(mutex);
+                                           heard.insert(h.name().to_string());
+                                         });
   testing::ProcessGroup procs(domain.id());
-  // Two readers of the states: the controller and this test.
-  const auto run = run_sim(procs, kData / "hall_goal.yaml", {"--mode", "goal"}, {"--min-subscribers", "2"});
+  // Two readers of the states: the controller and this test. fzm-sim
+  // starts once both ends of the controller's command writer's match with
+  // `cmds` are made, or commands of a run lasting milliseconds can go
+  // unseen (6 of 20 tries once, on a loaded machine).
+  auto commands_matched = [&] {
+    EXPECT_TRUE(cmds.wait_for_matched(1, 30s)) << "the controller's drive command writer";
+    EXPECT_TRUE(testing::wait_until(
+        [&] {
+          std::lock_guard lock(mutex);
+          return heard.count("fzm-test-controller") > 0;
+        },
+        30s))
+        << "no heartbeat from the controller";
+  };
+  const auto run = run_sim(procs, kData / "hall_goal.yaml", {"--mode", "goal"}, {"--min-subscribers", "2"},
+                           60s, commands_matched);
   EXPECT_EQ(run.status.code, 0) << run.status.describe();
   EXPECT_EQ(run.summary.end, EndReason::kGoalsMet);
   EXPECT_TRUE(run.summary.goals_met);
@@ -207,6 +235,69 @@ TEST(SimNode, NoControllerEndsAfterTheStartupTimeout) {
   const auto run = run_sim(procs, scenario, {});
   EXPECT_EQ(run.status.code, 6) << run.status.describe();
   EXPECT_EQ(run.summary.steps, 0u);
+}
+
+// --await-logger (fzm run --record): step 0 waits until the named logger
+// says ready and every writer of fzm-sim on a topic it records has matched
+// a reader of the logger's participant. This participant plays the logger.
+TEST(SimNode, AwaitedLoggerHoldsStepZeroUntilBothEndsAreMatched) {
+  testing::DomainLease domain;
+  dds::Participant participant({.domain_id = domain.id(), .name = "fake-logger"});
+  std::mutex mutex;
+  std::vector<std::uint64_t> clock_steps;  // guarded by mutex
+  dds::Reader<msg::Clock> clock(participant, topics::kClock,
+                                [&](const msg::Clock& c, const dds::SampleMeta&) {
+                                  std::lock_guard lock(mutex);
+                                  clock_steps.push_back(c.step());
+                                },
+                                {.depth = 0});
+  dds::Reader<msg::MobileState> state(participant, topics::kMobileState);
+  dds::Writer<msg::LoggerStatus> status_writer(participant, topics::kLoggerStatus);
+  auto status = [&](const std::string& name, bool ready, const std::vector<std::string>& recorded) {
+    msg::LoggerStatus s;
+    s.name(name);
+    s.ready(ready);
+    for (const auto& t : recorded) {
+      msg::LoggerTopicCount c;
+      c.topic(t);
+      s.topics().push_back(c);
+    }
+    ASSERT_TRUE(status_writer.write(s));
+  };
+  auto stepped = [&](std::chrono::milliseconds within) {
+    return testing::wait_until(
+        [&] {
+          std::lock_guard lock(mutex);
+          return !clock_steps.empty();
+        },
+        within);
+  };
+  testing::ProcessGroup procs(domain.id());
+  procs.start("controller",
+              testing::command_for("fzm-test-controller", {"--delta-speed", "0.01", "--log-level", "warn"}));
+  const auto summary = temp_file("await-logger.json");
+  auto& sim =
+      procs.start("sim", testing::command_for("fzm-sim", {"--scenario", (kData / "hall_wall.yaml").string(),
+                                                          "--summary", summary.string(), "--step-limit", "20",
+                                                          "--await-logger", "fake", "--log-level", "warn"}));
+  ASSERT_TRUE(clock.wait_for_matched(1, 30s));
+  ASSERT_TRUE(state.wait_for_matched(1, 30s));
+  // Not ready yet (and another logger's readiness is not this one's).
+  status("other", true, {"fzm/sim/clock"});
+  status("fake", false, {"fzm/sim/clock", "fzm/mobile/state"});
+  EXPECT_FALSE(stepped(1500ms)) << "stepped before the logger was ready";
+  // Ready, but it records fzm/arm/state and has no reader of it yet: fzm-sim's
+  // writer of that topic has not matched the logger.
+  status("fake", true, {"fzm/sim/clock", "fzm/mobile/state", "fzm/arm/state"});
+  EXPECT_FALSE(stepped(1500ms)) << "stepped before its arm state writer matched the logger";
+  dds::Reader<msg::ArmState> arm_state(participant, topics::kArmState);
+  EXPECT_TRUE(stepped(30s));
+  const auto end = sim.wait_for(60s);
+  ASSERT_TRUE(end.has_value());
+  EXPECT_EQ(end->code, 3) << end->describe();  // the step limit
+  std::lock_guard lock(mutex);
+  ASSERT_FALSE(clock_steps.empty());
+  EXPECT_EQ(clock_steps.front(), 0U);
 }
 
 TEST(SimNode, BadScenarioIsAConfigurationError) {

@@ -108,7 +108,8 @@ inline constexpr Topic<ArmStatus> kArmStatus{{"fzm/arm/status", "fzm::msg::ArmSt
     qos::kStream, "once per step per arm", "fzm-arm", "fzm-sim (goal check), fzm-logger"}};
 
 inline constexpr Topic<NavigationRequest> kNavRequest{{"fzm/mission/request", "fzm::msg::NavigationRequest",
-    "mission", true, qos::kRequest, "on demand", "fzm goal, tests", "fzm-planner, fzm-logger"}};
+    "mission", true, qos::kRequest, "on demand", "fzm goal, fzm-sim (scenario missions), tests",
+    "fzm-planner, fzm-logger"}};
 inline constexpr Topic<Plan> kPlan{{"fzm/mission/plan", "fzm::msg::Plan", "mission", true, qos::kLatched,
     "per request and replan", "fzm-planner (topological level)",
     "fzm-planner (geometric level), fzm goal, fzm-logger"}};
@@ -128,7 +129,8 @@ inline constexpr Topic<PingSample> kPong{{"fzm/bench/pong", "fzm::msg::PingSampl
     qos::kBench, "as fast as answered", "fzm-bench-latency (pong side)", "fzm-bench-latency (ping side)"}};
 
 inline constexpr Topic<LoggerStatus> kLoggerStatus{{"fzm/logger/status", "fzm::msg::LoggerStatus", "system", true,
-    qos::kLatched, "1 Hz per recording logger", "fzm-logger, fzm record", "fzm status, tests, fzm-logger"}};
+    qos::kLatched, "1 Hz per recording logger, and when it becomes ready", "fzm-logger, fzm record",
+    "fzm status, tests, fzm-logger, fzm-sim (--await-logger)"}};
 
 // Calls f(topic) for every topic of the catalogue, with its static type, so
 // tools that handle all topics (logger, `fzm topics`, docs) cannot drift.
