@@ -62,8 +62,8 @@ Outcome run(const std::string& name, const std::vector<std::string>& arm_args, c
   fzm::testing::wait_until(
       [&] {
         const fzm::arm::ArmRun r = recorder.arm("adept");
-        return r.frames.size() >= steps && r.proximity_samples >= steps && r.last_status &&
-               r.last_status->step() + 1 >= steps;
+        return r.frames.size() >= steps && r.proximity_samples >= steps && r.last_answer &&
+               r.last_answer->step() + 1 >= steps;
       },
       5s);
   out.arm = recorder.arm("adept");
@@ -104,9 +104,11 @@ TEST_P(ArmScenario, ReachesTheTargetCollisionFreeWithClearance) {
   EXPECT_GE(o.arm.proximity_samples, steps) << "frames " << o.arm.frames.size();
   EXPECT_GE(o.arm.min_clearance_m, kClearance_m)
       << "link " << o.arm.min_clearance_link << " at step " << o.arm.min_clearance_step;
-  ASSERT_TRUE(o.arm.last_status);
-  EXPECT_EQ(o.arm.last_status->state(), fzm::msg::ARM_ARRIVED)
-      << "last status of step " << o.arm.last_status->step();
+  // The answer to the last step; fzm-arm sends a stop once the simulator has
+  // ended and its inputs are silent, which may arrive before the wait ends.
+  ASSERT_TRUE(o.arm.last_answer);
+  EXPECT_EQ(o.arm.last_answer->state(), fzm::msg::ARM_ARRIVED)
+      << "last answer, of step " << o.arm.last_answer->step();
 }
 
 INSTANTIATE_TEST_SUITE_P(Fig8, ArmScenario,

@@ -81,6 +81,7 @@ RunRecorder::RunRecorder(dds::Participant& participant) {
         std::lock_guard lock(mutex_);
         ArmRun& run = arms_[s.arm_id().to_string()];
         run.last_status = s;
+        if (s.state() != msg::ARM_STOPPED) run.last_answer = s;
         if (run.states_seen.empty() || run.states_seen.back() != s.state())
           run.states_seen.push_back(s.state());
       },

@@ -32,6 +32,11 @@ struct ArmRun {
   std::size_t min_clearance_link = 0;
   std::optional<std::vector<double>> target_rad;
   std::optional<msg::ArmStatus> last_status;
+  /// The last status other than ARM_STOPPED: the arm's answer to the last
+  /// step it was given, not the stop it sends once the simulator has gone
+  /// quiet past its input deadline (which, at the end of a run, a reader
+  /// may or may not have received yet).
+  std::optional<msg::ArmStatus> last_answer;
   std::vector<msg::ArmMotionState> states_seen;  ///< distinct ArmStatus states, in order
   std::uint32_t collisions = 0;                  ///< CollisionEvents naming this arm
   std::vector<figure::Point> collision_points;
