@@ -151,6 +151,18 @@ class FuzzylitePeer {
 
 volatile double g_sink = 0.0;
 
+// The timed loop: one navigator step per iteration, the scenes in turn.
+void step_through(benchmark::State& state, const NavigatorParams& p, const std::vector<Scene>& all) {
+  Navigator nav(p, load_controllers(p));
+  nav.set_goal(goal());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const StepOutput out = nav.step(all[k].in);
+    g_sink = out.delta_heading_rad + out.delta_speed_mps;
+    if (++k == all.size()) k = 0;
+  }
+}
+
 void bench_fzm_with_map(benchmark::State& state) {
   const int beams = static_cast<int>(state.range(0));
   const auto all = path_scenes(beams);
@@ -159,28 +171,13 @@ void bench_fzm_with_map(benchmark::State& state) {
   NavigatorParams p = shipped();
   p.stuck.window_s = 1e9;
   p.stuck.halted_s = 0.0;
-  Navigator nav(p, load_controllers(p));
-  nav.set_goal(goal());
-  std::size_t k = 0;
-  for (auto _ : state) {
-    const StepOutput out = nav.step(all[k].in);
-    g_sink = out.delta_heading_rad + out.delta_speed_mps;
-    k = (k + 1) % kPathScenes;
-  }
+  step_through(state, p, all);
 }
 
 void bench_fzm(benchmark::State& state) {
   const int beams = static_cast<int>(state.range(0));
   const auto all = scenes(beams);
-  const NavigatorParams& p = params();
-  Navigator nav(p, load_controllers(p));
-  nav.set_goal(goal());
-  std::size_t k = 0;
-  for (auto _ : state) {
-    const StepOutput out = nav.step(all[k].in);
-    g_sink = out.delta_heading_rad + out.delta_speed_mps;
-    k = (k + 1) & (kScenes - 1);
-  }
+  step_through(state, params(), all);
 }
 
 // What the escape does every replan_s: the distance transform of the whole

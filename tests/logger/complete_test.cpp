@@ -21,6 +21,7 @@
 #include "fzm/msg/mobile.h"
 #include "fzm/sim/summary.hpp"
 #include "fzm/testing/harness.hpp"
+#include "record_run.hpp"
 
 namespace {
 
@@ -33,31 +34,13 @@ using fzm::testing::command_for;
 const fs::path kScenarios = fs::path(FZM_SOURCE_DIR) / "scenarios";
 
 fs::path scratch(const std::string& name) {
-  auto dir = fs::temp_directory_path() / ("fzm-logger-complete-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return fzm::logger::testing::scratch("complete", name);
 }
 
-// `fzm run SCENARIO --record DB --step-limit STEPS --json`; fzm-sim's summary.
+// On a domain of its own.
 fzm::sim::Summary record_run(const fs::path& scenario, const fs::path& db, std::uint64_t steps) {
   fzm::testing::DomainLease domain;
-  fzm::testing::ProcessGroup procs(domain.id());
-  auto& run = procs.start("run",
-                          command_for("fzm", {"run", scenario.string(), "--record", db.string(),
-                                              "--step-limit", std::to_string(steps), "--json", "--domain",
-                                              std::to_string(domain.id()), "--timeout", "120"}),
-                          {}, fzm::process::Output::kPipe);
-  std::vector<std::string> lines;
-  fzm::testing::wait_for_line(run, "never printed", 150s, &lines);
-  const auto status = run.wait_for(30s);
-  EXPECT_TRUE(status.has_value());
-  EXPECT_EQ(status ? status->code : -1, 3) << (status ? status->describe() : "still running");  // step limit
-  for (const auto& l : lines) {
-    if (!l.empty() && l.front() == '{') return fzm::sim::summary_from_json(l);
-  }
-  ADD_FAILURE() << "fzm run printed no summary";
-  return {};
+  return fzm::logger::testing::record_run(domain.id(), scenario, db, steps);
 }
 
 std::string ranges(const std::set<std::uint64_t>& steps) {

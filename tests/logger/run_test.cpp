@@ -20,6 +20,7 @@
 #include "fzm/msg/mobile.h"
 #include "fzm/sim/summary.hpp"
 #include "fzm/testing/harness.hpp"
+#include "record_run.hpp"
 
 namespace {
 
@@ -33,31 +34,7 @@ using fzm::testing::command_for;
 const fs::path kScenario = fs::path(FZM_SOURCE_DIR) / "scenarios" / "robuter" / "local_a.yaml";
 
 fs::path scratch(const std::string& name) {
-  auto dir = fs::temp_directory_path() / ("fzm-logger-run-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// `fzm run local_a.yaml --record DB` on `domain` for `steps` steps; returns
-// the summary (fzm-sim's ground truth).
-fzm::sim::Summary record_run(int domain, const fs::path& db, std::uint64_t steps) {
-  fzm::testing::ProcessGroup procs(domain);
-  auto& run = procs.start("run",
-                          command_for("fzm", {"run", kScenario.string(), "--record", db.string(),
-                                              "--step-limit", std::to_string(steps), "--json", "--domain",
-                                              std::to_string(domain), "--timeout", "120"}),
-                          {}, fzm::process::Output::kPipe);
-  std::vector<std::string> lines;
-  fzm::testing::wait_for_line(run, "never printed", 150s, &lines);
-  const auto status = run.wait_for(30s);
-  EXPECT_TRUE(status.has_value());
-  EXPECT_EQ(status ? status->code : -1, 3) << (status ? status->describe() : "still running");  // step limit
-  for (const auto& l : lines) {
-    if (!l.empty() && l.front() == '{') return fzm::sim::summary_from_json(l);
-  }
-  ADD_FAILURE() << "fzm run printed no summary";
-  return {};
+  return fzm::logger::testing::scratch("run", name);
 }
 
 // The first sample per step of a recorded topic (robot r1).
@@ -79,7 +56,7 @@ TEST(LoggerPlot, DrawsARecordedNavigatorRunWhereTheSimulatorSaysTheRobotWent) {
   fzm::testing::DomainLease domain;
   const auto dir = scratch("plot");
   const auto db = dir / "run.db";
-  const auto summary = record_run(domain.id(), db, 200);
+  const auto summary = fzm::logger::testing::record_run(domain.id(), kScenario, db, 200);
   ASSERT_EQ(summary.robots.size(), 1U);
   const auto png_file = dir / "run.png";
   {
@@ -136,7 +113,7 @@ TEST(LoggerReplay, DrivesAFreshNavigatorThatAnswersEveryReplayedStepAsRecorded) 
   // The recording is this test's fixture, made once: `fzm run --record`
   // starts step 0 only when the logger has matched every writer of the run
   // (LoggerRunRecord.* in complete_test.cpp checks that it holds every step).
-  record_run(domain.id(), db, 60);
+  fzm::logger::testing::record_run(domain.id(), kScenario, db, 60);
   const auto states = by_step<msg::MobileState>(db, "fzm/mobile/state");
   const auto recorded = by_step<msg::DriveCommand>(db, "fzm/mobile/drive_cmd");
   const auto recorded_status = by_step<msg::NavigationStatus>(db, "fzm/nav/status");
