@@ -229,21 +229,48 @@ void OccupancyMemory::transform_1d(std::size_t count) noexcept {
 
 void OccupancyMemory::update_clearance() noexcept {
   const auto n = static_cast<std::size_t>(n_);
-  // Columns (along j): squared distance to the nearest occupied cell of the
-  // column into scratch_, and which row it is.
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) f_[j] = log_odds_[j * n + i] > 0.0F ? 0.0 : kUnreached;
-    transform_1d(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      scratch_[j * n + i] = static_cast<float>(d_[j]);
-      nearest_row_[j * n + i] = static_cast<std::uint32_t>(arg_[j]);
+  // Columns (along j): the distance in rows to the nearest occupied cell of
+  // each column, and which row it is — the first pass of the transform,
+  // which for a binary map is two sweeps (down, then up) over whole rows at
+  // a time instead of a lower envelope per column. Rows as floats in
+  // scratch_ (exact: at most 4096); kUnreachedRows: none in the column.
+  constexpr float kUnreachedRows = 1.0e6F;
+  for (std::size_t j = 0; j < n; ++j) {
+    const float* above = j > 0 ? &scratch_[(j - 1) * n] : nullptr;
+    const std::uint32_t* above_row = j > 0 ? &nearest_row_[(j - 1) * n] : nullptr;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t c = j * n + i;
+      if (log_odds_[c] > 0.0F) {
+        scratch_[c] = 0.0F;
+        nearest_row_[c] = static_cast<std::uint32_t>(j);
+      } else if (above != nullptr && above[i] < kUnreachedRows) {
+        scratch_[c] = above[i] + 1.0F;
+        nearest_row_[c] = above_row[i];
+      } else {
+        scratch_[c] = kUnreachedRows;
+        nearest_row_[c] = 0;
+      }
+    }
+  }
+  for (std::size_t j = n - 1; j-- > 0;) {
+    const float* below = &scratch_[(j + 1) * n];
+    const std::uint32_t* below_row = &nearest_row_[(j + 1) * n];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t c = j * n + i;
+      if (below[i] + 1.0F < scratch_[c]) {
+        scratch_[c] = below[i] + 1.0F;
+        nearest_row_[c] = below_row[i];
+      }
     }
   }
   // Rows (along i): the nearest occupied cell overall is (column arg_[i],
   // the row nearest in that column); the clearance is measured to the
   // return recorded in it.
   for (std::size_t j = 0; j < n; ++j) {
-    for (std::size_t i = 0; i < n; ++i) f_[i] = static_cast<double>(scratch_[j * n + i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double rows = static_cast<double>(scratch_[j * n + i]);
+      f_[i] = rows >= 1.0e6 ? kUnreached : rows * rows;
+    }
     transform_1d(n);
     for (std::size_t i = 0; i < n; ++i) {
       if (d_[i] >= 0.5 * kUnreached) {
