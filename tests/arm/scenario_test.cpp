@@ -10,9 +10,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
+#include <string>
+#include <string_view>
 
 #include "fzm/arm/figure.hpp"
 #include "fzm/arm/recorder.hpp"
+#include "fzm/dds/participant.hpp"
+#include "fzm/dds/topics.hpp"
+#include "fzm/msg/system.h"
 #include "fzm/sim/loader.hpp"
 #include "fzm/testing/harness.hpp"
 
@@ -23,6 +29,7 @@ namespace fs = std::filesystem;
 using fzm::testing::command_for;
 
 constexpr double kClearance_m = 0.03;  // one link radius
+constexpr const char* kRecorderName = "arm-scenario-test";
 
 struct Outcome {
   YAML::Node summary;
@@ -40,23 +47,68 @@ Outcome run(const std::string& name, const std::vector<std::string>& arm_args, c
   const fs::path scenario = scenario_path(name);
   const fs::path dir = fs::path(FZM_BINARY_DIR) / "figures" / "arm";
   fs::create_directories(dir);
-  const fs::path summary = dir / (name + tag + ".json");
-  fs::remove(summary);
 
   fzm::testing::DomainLease domain;
+  // One summary per run: the same scenario runs in two tests (ArmScenario,
+  // ArmPropagation), which ctest may run at the same time.
+  const fs::path summary = dir / (name + tag + "-" + domain.str() + ".json");
+  fs::remove(summary);
   fzm::testing::ProcessGroup procs(domain.id());
   fzm::dds::Participant participant({.domain_id = domain.id(), .name = "arm-scenario-test"});
   fzm::arm::RunRecorder recorder(participant);
+  // Created after the recorder's readers: a heartbeat heard from fzm-arm
+  // shows it had processed their announcements before it sent it, so its
+  // status writer had matched the recorder's reader on its side (the
+  // argument of fzm-logger's --await-heartbeats, docs/logger.md). Without
+  // this wait a run of a few hundred milliseconds could end before that
+  // match, and the recorder see none of the arm's answers (its last, keep-
+  // last-1 status only: 1 failure in a suite run).
+  std::mutex heard_mutex;
+  bool heard = false;
+  fzm::dds::Reader<fzm::msg::Heartbeat> heartbeats(
+      participant, fzm::dds::topics::kHeartbeat,
+      [&](const fzm::msg::Heartbeat& h, const fzm::dds::SampleMeta&) {
+        std::lock_guard lock(heard_mutex);
+        heard = heard || h.name().to_string().rfind("fzm-arm", 0) == 0;
+      });
   procs.start("arm", command_for("fzm-arm", arm_args));
-  // The simulator waits for fzm-arm and this recorder before step 0.
-  auto& sim = procs.start("sim", command_for("fzm-sim", {"--scenario", scenario.string(), "--summary",
-                                                         summary.string(), "--min-subscribers", "2"}));
+  EXPECT_TRUE(recorder.wait_for_arm_status(30s)) << "fzm-arm's status writer";
+  EXPECT_TRUE(fzm::testing::wait_until(
+      [&] {
+        std::lock_guard lock(heard_mutex);
+        return heard;
+      },
+      30s))
+      << "no heartbeat from fzm-arm";
+  // The simulator waits for fzm-arm and this recorder before step 0 — for
+  // the recorder as for fzm-logger (--await-logger: both ends of each
+  // match, docs/logger.md): once the recorder's readers have matched the
+  // simulator's writers, this test says so on fzm/logger/status, and
+  // fzm-sim starts when its writers have matched them too.
+  auto& sim = procs.start(
+      "sim", command_for("fzm-sim", {"--scenario", scenario.string(), "--summary", summary.string(),
+                                     "--min-subscribers", "2", "--await-logger", kRecorderName}));
+  EXPECT_TRUE(recorder.wait_for_matched(30s)) << "the recorder's readers of fzm-sim's topics";
+  fzm::dds::Writer<fzm::msg::LoggerStatus> ready_writer(participant, fzm::dds::topics::kLoggerStatus);
+  fzm::msg::LoggerStatus ready;
+  ready.name(kRecorderName);
+  ready.ready(true);
+  for (const std::string_view topic :
+       {fzm::dds::topics::kArmState.spec.name, fzm::dds::topics::kLinkProximity.spec.name,
+        fzm::dds::topics::kWorld.spec.name, fzm::dds::topics::kCollision.spec.name}) {
+    fzm::msg::LoggerTopicCount t;
+    t.topic(std::string(topic));
+    t.writers(1);
+    ready.topics().push_back(t);
+  }
+  ready_writer.write(ready);
   const auto t0 = std::chrono::steady_clock::now();
   const auto status = sim.wait_for(180s);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(status.has_value()) << "fzm-sim did not end";
   if (!status || !fs::exists(summary)) return out;
   out.summary = YAML::LoadFile(summary.string());
+  fs::remove(summary);
   // The last samples may still be in flight.
   const auto steps = out.summary["steps"].as<std::uint64_t>();
   fzm::testing::wait_until(

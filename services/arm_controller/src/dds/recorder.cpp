@@ -125,6 +125,10 @@ bool RunRecorder::wait_for_matched(std::chrono::milliseconds timeout) const {
          world_->wait_for_matched(1, timeout) && collision_->wait_for_matched(1, timeout);
 }
 
+bool RunRecorder::wait_for_arm_status(std::chrono::milliseconds timeout) const {
+  return status_->wait_for_matched(1, timeout);
+}
+
 ArmRun RunRecorder::arm(const std::string& arm_id) const {
   std::lock_guard lock(mutex_);
   const auto it = arms_.find(arm_id);

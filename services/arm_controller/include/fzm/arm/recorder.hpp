@@ -55,6 +55,8 @@ class RunRecorder {
   std::vector<figure::Obstacle> obstacles() const;
   /// Readers matched (so the simulator's first samples are not missed).
   bool wait_for_matched(std::chrono::milliseconds timeout) const;
+  /// The status reader matched a writer (fzm-arm's), on this side.
+  bool wait_for_arm_status(std::chrono::milliseconds timeout) const;
   /// The figure scene of one arm; the geometry comes from the scenario.
   figure::Scene scene(const std::string& arm_id, const figure::ArmGeometry& geometry,
                       const std::string& title) const;
