@@ -25,6 +25,7 @@
 #include "fzm/navigator/grid_planner.hpp"
 #include "fzm/navigator/navigator.hpp"
 #include "fzm/navigator/occupancy_memory.hpp"
+#include "fzm/navigator/planned_escape.hpp"
 
 namespace {
 
@@ -185,22 +186,13 @@ void bench_fzm(benchmark::State& state) {
 // a point of the path to the goal.
 void bench_search(benchmark::State& state) {
   const auto all = path_scenes(16);
-  const PlanParams& q = shipped().escape.plan;
-  OccupancyParams o;
-  o.resolution_m = q.resolution_m;
-  o.window_m = q.window_m;
-  o.max_range_m = q.max_range_m;
-  o.join_m = 2.0 * shipped().footprint_radius_m;
-  OccupancyMemory memory(o);
+  OccupancyMemory memory(occupancy_params(shipped()));
   for (const Scene& s : all) {
     memory.follow(s.in.x_m, s.in.y_m);
     memory.insert(s.in.scan, s.in.x_m, s.in.y_m, s.in.heading_rad, shipped().footprint_radius_m);
   }
   GridPlanner planner(memory.size());
-  PlanCosts costs;
-  costs.inscribed_m = shipped().footprint_radius_m + q.inscribed_margin_m;
-  costs.inflation_m = q.inflation_m;
-  costs.cost_weight = q.cost_weight;
+  const PlanCosts costs = plan_costs(shipped());
   const Scene& from = all.back();
   std::size_t expanded = 0;
   const bool transform_only = state.range(0) == 0;

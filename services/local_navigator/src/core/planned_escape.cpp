@@ -11,15 +11,6 @@ namespace fzm::navigator {
 
 namespace {
 
-OccupancyParams memory_params(const PlanParams& q, double footprint_m) {
-  OccupancyParams m;
-  m.join_m = 2.0 * footprint_m;
-  m.resolution_m = q.resolution_m;
-  m.window_m = q.window_m;
-  m.max_range_m = q.max_range_m;
-  return m;
-}
-
 constexpr double kStopMarginM = 0.05;       // the braking cap stops this short of what is ahead
 constexpr double kBodyMarginM = 0.01;       // ... for the footprint grown by this
 constexpr std::size_t kNearestSearch = 40;  // path cells searched ahead for the one nearest the robot
@@ -29,16 +20,31 @@ constexpr double kBlockedAheadM = 1.5;  // a newly blocked cell this far along t
 
 }  // namespace
 
+OccupancyParams occupancy_params(const NavigatorParams& params) {
+  const PlanParams& q = params.escape.plan;
+  OccupancyParams m;
+  m.join_m = 2.0 * params.footprint_radius_m;
+  m.resolution_m = q.resolution_m;
+  m.window_m = q.window_m;
+  m.max_range_m = q.max_range_m;
+  return m;
+}
+
+PlanCosts plan_costs(const NavigatorParams& params) {
+  const PlanParams& q = params.escape.plan;
+  PlanCosts k;
+  k.inscribed_m = params.footprint_radius_m + q.inscribed_margin_m;
+  k.inflation_m = q.inflation_m;
+  k.cost_weight = q.cost_weight;
+  return k;
+}
+
 PlannedEscape::PlannedEscape(const BehaviorContext& c)
     : params_(c.params.escape),
       footprint_m_(c.params.footprint_radius_m),
-      memory_(memory_params(c.params.escape.plan, c.params.footprint_radius_m)),
-      planner_(memory_.size()) {
-  costs_.inscribed_m = footprint_m_ + params_.plan.inscribed_margin_m;
-  costs_.inflation_m = params_.plan.inflation_m;
-  costs_.cost_weight = params_.plan.cost_weight;
-  costs_.start_relax_m = 0.5;
-}
+      costs_(plan_costs(c.params)),
+      memory_(occupancy_params(c.params)),
+      planner_(memory_.size()) {}
 
 void PlannedEscape::observe(const Perception& p) noexcept {
   if (p.scan == nullptr) return;

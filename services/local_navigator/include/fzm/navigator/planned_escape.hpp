@@ -19,6 +19,12 @@
 
 namespace fzm::navigator {
 
+/// The map and the search costs the "plan" escape builds from the
+/// navigator's parameters (escape.plan.*, footprint_radius_m); the
+/// benchmarks use the same.
+OccupancyParams occupancy_params(const NavigatorParams& params);
+PlanCosts plan_costs(const NavigatorParams& params);
+
 class PlannedEscape final : public Behavior {
  public:
   explicit PlannedEscape(const BehaviorContext& context);
