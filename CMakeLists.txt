@@ -68,6 +68,9 @@ add_subdirectory(sim)
 add_subdirectory(services)
 add_subdirectory(deploy)
 add_subdirectory(services/cli)  # last: links every area's fzm_<area>_cli
+if(FZM_BUILD_TESTS OR FZM_BUILD_BENCHMARKS)
+  add_subdirectory(bench/simloop)  # navigator core + sim core in-process: tests and benchmarks
+endif()
 if(FZM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

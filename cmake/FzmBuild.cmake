@@ -31,27 +31,36 @@ function(fzm_target_defaults target)
   endif()
 endfunction()
 
-# fzm_library(<name> [INSTALL] SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
-# A library with headers under <dir>/include, installed and exported when
-# INSTALL is given (so find_package(fuzzymotion) users can link it).
+# fzm_library(<name> [INSTALL] SOURCES ... [INCLUDE_DIRS ...] [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# A library whose public headers are under INCLUDE_DIRS (relative to the
+# current folder; default: include/, when the library has public headers
+# there), installed and exported when INSTALL is given (so
+# find_package(fuzzymotion) users can link it). A named include root that
+# does not exist is an error, not a silent skip.
 function(fzm_library name)
-  cmake_parse_arguments(ARG "INSTALL" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "INSTALL" "" "SOURCES;INCLUDE_DIRS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  if(NOT ARG_INCLUDE_DIRS AND IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    set(ARG_INCLUDE_DIRS include)
+  endif()
   add_library(${name} ${ARG_SOURCES})
   add_library(fuzzymotion::${name} ALIAS ${name})
   fzm_target_defaults(${name})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  foreach(dir IN LISTS ARG_INCLUDE_DIRS)
+    if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+      message(FATAL_ERROR "${name}: include root ${CMAKE_CURRENT_SOURCE_DIR}/${dir} does not exist")
+    endif()
     target_include_directories(${name} PUBLIC
-      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${dir}>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  endif()
+  endforeach()
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
   if(ARG_INSTALL)
     install(TARGETS ${name} EXPORT fuzzymotionTargets
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
-      install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-    endif()
+    foreach(dir IN LISTS ARG_INCLUDE_DIRS)
+      install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    endforeach()
   endif()
 endfunction()
 

@@ -44,11 +44,17 @@ add_custom_command(
   DEPENDS ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/embed_idl.cmake
   COMMENT "embedding IDL sources"
   VERBATIM)
-target_sources(fzm_msgs PRIVATE ${embed_cpp})
-target_include_directories(fzm_msgs PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# fzm_idl_sources has no DDS in it (the text only), so DDS-free code such as
+# the logger's core can link it without Fast DDS.
+add_library(fzm_idl_sources ${embed_cpp})
+add_library(fuzzymotion::fzm_idl_sources ALIAS fzm_idl_sources)
+target_compile_features(fzm_idl_sources PUBLIC cxx_std_20)
+target_include_directories(fzm_idl_sources PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(fzm_msgs PUBLIC fzm_idl_sources)
 
-install(TARGETS fzm_msgs EXPORT fuzzymotionTargets
+install(TARGETS fzm_msgs fzm_idl_sources EXPORT fuzzymotionTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gen/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")

@@ -8,11 +8,9 @@ endif()
 
 # fzm-bench-navigator-quality: success rate, collisions, time and path ratio
 # over seeded cluttered rooms, in-process on the simulator core.
-if(TARGET fzm_navigator_simloop)
-  fzm_executable(fzm-bench-navigator-quality NOINSTALL SOURCES quality_bench.cpp
-    LIBS fzm_navigator_simloop CLI11::CLI11)
-  target_compile_definitions(fzm-bench-navigator-quality PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+fzm_executable(fzm-bench-navigator-quality NOINSTALL SOURCES quality_bench.cpp
+  LIBS fzm_navigator_simloop CLI11::CLI11)
+target_compile_definitions(fzm-bench-navigator-quality PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # fzm-bench-navigator-loop: the control loop over DDS against the real
 # fzm-navigator process, beside the raw round trip of bench/latency.

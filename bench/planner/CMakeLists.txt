@@ -4,5 +4,5 @@ if(NOT TARGET Boost::graph)
   return()
 endif()
 fzm_executable(fzm-bench-planner NOINSTALL SOURCES planner_bench.cpp
-  LIBS fzm_planner_core Boost::graph benchmark::benchmark)
+  LIBS fzm_planner_topological Boost::graph benchmark::benchmark)
 target_include_directories(fzm-bench-planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,6 +5,4 @@ fzm_library(fzm_fuzzy INSTALL
   PRIVATE_LIBS yaml-cpp)
 
 # fzm_fuzzy_cli: `fzm fuzzy eval|show|plot`, linked into services/cli.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
-  add_subdirectory(cli)
-endif()
+add_subdirectory(cli)

@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "contracts_command.hpp"
-#include "fzm/cli/context.hpp"
+#include "fzm/app/cli_context.hpp"
 #include "fzm/fuzzy/cli.hpp"
 #include "fzm/launcher/launch_cli.hpp"
 #include "fzm/logger/cli.hpp"
@@ -13,11 +13,11 @@
 int main(int argc, char** argv) {
   CLI::App app{"fuzzymotion: hierarchical fuzzy motion planning over DDS", "fzm"};
   app.require_subcommand(1);
-  fzm::cli::Context context;
+  fzm::app::CliContext context;
   fzm::dds::add_contracts_commands(app, context);
   fzm::launcher::add_launch_commands(app, context);
   fzm::logger::add_logger_commands(app, context);
-  fzm::cli::add_planner_commands(app, context);
+  fzm::planner::add_planner_commands(app, context);
   fzm::fuzzy::add_fuzzy_commands(app, context);
   fzm::sim::add_sim_commands(app, context);
 

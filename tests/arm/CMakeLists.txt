@@ -9,14 +9,10 @@ fzm_gtest(arm_node_test SOURCES node_test.cpp LIBS fzm_test_harness fzm_dds LABE
 add_dependencies(arm_node_test fzm-arm)
 
 # The controller closed around the simulator's core, in one process (no DDS).
-if(TARGET fzm_sim_core)
-  fzm_executable(fzm-arm-loop NOINSTALL SOURCES closed_loop_tool.cpp LIBS fzm_arm_core fzm_sim_core)
-  fzm_gtest(arm_closed_loop_test SOURCES closed_loop_test.cpp LIBS fzm_arm_core fzm_sim_core LABELS unit)
-endif()
+fzm_executable(fzm-arm-loop NOINSTALL SOURCES closed_loop_tool.cpp LIBS fzm_arm_core fzm_sim_core)
+fzm_gtest(arm_closed_loop_test SOURCES closed_loop_test.cpp LIBS fzm_arm_core fzm_sim_core LABELS unit)
 
 # Chapter 5.1 over DDS in lockstep: fzm-sim + fzm-arm + the recording test.
-if(TARGET fzm-sim)
-  fzm_gtest(arm_scenario_test SOURCES scenario_test.cpp
-    LIBS fzm_test_harness fzm_arm_recorder fzm_sim_core yaml-cpp LABELS system TIMEOUT 300)
-  add_dependencies(arm_scenario_test fzm-arm fzm-sim)
-endif()
+fzm_gtest(arm_scenario_test SOURCES scenario_test.cpp
+  LIBS fzm_test_harness fzm_arm_recorder fzm_sim_core yaml-cpp LABELS system TIMEOUT 300)
+add_dependencies(arm_scenario_test fzm-arm fzm-sim)

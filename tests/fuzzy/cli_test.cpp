@@ -80,7 +80,7 @@ TEST(FuzzyCli, PlotWritesAPng) {
 
 TEST(FuzzyCli, WiredThroughCli11WithoutExiting) {
   CLI::App app{"fzm"};
-  fzm::cli::Context context;
+  fzm::app::CliContext context;
   add_fuzzy_commands(app, context);
   ::testing::internal::CaptureStdout();
   app.parse(
@@ -88,7 +88,7 @@ TEST(FuzzyCli, WiredThroughCli11WithoutExiting) {
   const std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_EQ(context.exit_code, 0);
   EXPECT_NE(out.find("velocity: sugeno, 20 rules"), std::string::npos) << out;
-  fzm::cli::Context bad;
+  fzm::app::CliContext bad;
   CLI::App app2{"fzm"};
   add_fuzzy_commands(app2, bad);
   ::testing::internal::CaptureStderr();

@@ -3,15 +3,11 @@
 fzm_gtest(navigator_core_test SOURCES core_test.cpp params_test.cpp shipped_test.cpp map_test.cpp
   LIBS fzm_navigator_core LABELS unit)
 
-if(TARGET fzm-navigator)
-  fzm_gtest(navigator_dds_test SOURCES dds_test.cpp
-    LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)
-  add_dependencies(navigator_dds_test fzm-navigator)
-endif()
+fzm_gtest(navigator_dds_test SOURCES dds_test.cpp
+  LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)
+add_dependencies(navigator_dds_test fzm-navigator)
 
 # §5.2 scenarios and the U trap: fzm-sim + fzm-navigator in lockstep.
-if(TARGET fzm-navigator AND TARGET fzm-sim AND TARGET fzm_navigator_simloop)
-  fzm_gtest(navigator_scenario_test SOURCES scenario_test.cpp
-    LIBS fzm_test_harness fzm_dds fzm_navigator_simloop LABELS system TIMEOUT 420)
-  add_dependencies(navigator_scenario_test fzm-navigator fzm-sim)
-endif()
+fzm_gtest(navigator_scenario_test SOURCES scenario_test.cpp
+  LIBS fzm_test_harness fzm_dds fzm_navigator_simloop LABELS system TIMEOUT 420)
+add_dependencies(navigator_scenario_test fzm-navigator fzm-sim)

@@ -55,8 +55,8 @@ TEST(PlannerCli, ErrorsGoToStderrWithExitCodes) {
 
 TEST(PlannerCli, SubcommandParsesItsOptions) {
   CLI::App app{"test", "fzm"};
-  cli::Context context;
-  cli::add_planner_commands(app, context);
+  app::CliContext context;
+  planner::add_planner_commands(app, context);
   std::vector<std::string> args{"D7",     "--block",  "R4/bookcase", "--to", "start_r1",
                                 "--from", kOfficeMap, "--map",       "plan"};
   testing::internal::CaptureStdout();
@@ -65,7 +65,7 @@ TEST(PlannerCli, SubcommandParsesItsOptions) {
   EXPECT_EQ(context.exit_code, 0);
   EXPECT_THAT(out, HasSubstr("cross D6\n"));
   CLI::App missing{"test", "fzm"};
-  cli::add_planner_commands(missing, context);
+  planner::add_planner_commands(missing, context);
   std::vector<std::string> no_to{"x", "--from", kOfficeMap, "--map", "plan"};
   EXPECT_THROW(missing.parse(no_to), CLI::RequiredError);
 }

@@ -6,7 +6,7 @@
 
 namespace fzm::dds {
 
-void add_contracts_commands(CLI::App& root, cli::Context& context) {
+void add_contracts_commands(CLI::App& root, app::CliContext& context) {
   auto* cmd = root.add_subcommand("contracts", "List the system's topics: name, IDL type, QoS, rate, publishers, subscribers");
   auto markdown = std::make_shared<bool>(false);
   cmd->add_flag("--markdown", *markdown, "print the table of docs/topics.md");

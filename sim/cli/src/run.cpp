@@ -239,7 +239,7 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   return status->shell_code();
 }
 
-void add_sim_commands(CLI::App& root, cli::Context& context) {
+void add_sim_commands(CLI::App& root, app::CliContext& context) {
   auto options = std::make_shared<RunOptions>();
   auto* cmd =
       root.add_subcommand("run", "Run a scenario: fzm-sim and its services on a fresh domain, in lockstep");

@@ -138,7 +138,7 @@ int show_command(const std::string& file, std::ostream& out, std::ostream& err) 
   return 0;
 }
 
-void add_fuzzy_commands(CLI::App& root, fzm::cli::Context& context) {
+void add_fuzzy_commands(CLI::App& root, fzm::app::CliContext& context) {
   CLI::App* fuzzy =
       root.add_subcommand("fuzzy", "Evaluate, describe and plot fuzzy controller files (YAML or .fll)");
   fuzzy->require_subcommand(1);

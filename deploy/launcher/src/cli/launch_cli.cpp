@@ -132,7 +132,7 @@ int status(const StatusOptions& options, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
-void add_launch_commands(CLI::App& root, fzm::cli::Context& context) {
+void add_launch_commands(CLI::App& root, fzm::app::CliContext& context) {
   auto launch_opts = std::make_shared<LaunchOptions>();
   CLI::App* l = root.add_subcommand("launch", "Start the processes of a deployment file and supervise them");
   l->add_option("file", launch_opts->file, "deployment file (deploy/*.yaml; format in docs/launch.md)")

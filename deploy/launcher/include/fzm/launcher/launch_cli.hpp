@@ -4,11 +4,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "fzm/cli/context.hpp"
+#include "fzm/app/cli_context.hpp"
 
 namespace fzm::launcher {
 
-void add_launch_commands(CLI::App& root, fzm::cli::Context& context);
+void add_launch_commands(CLI::App& root, fzm::app::CliContext& context);
 
 }  // namespace fzm::launcher
 

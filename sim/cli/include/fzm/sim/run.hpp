@@ -11,7 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "fzm/cli/context.hpp"
+#include "fzm/app/cli_context.hpp"
 
 namespace fzm::sim {
 
@@ -42,6 +42,6 @@ std::string binary_override_variable(const std::string& name);
 // or usage, 1 when something could not be started or the timeout passed.
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err);
 
-void add_sim_commands(CLI::App& root, cli::Context& context);
+void add_sim_commands(CLI::App& root, app::CliContext& context);
 
 }  // namespace fzm::sim

@@ -6,7 +6,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "fzm/cli/context.hpp"
+#include "fzm/app/cli_context.hpp"
 
 namespace fzm::fuzzy {
 
@@ -25,6 +25,6 @@ int show_command(const std::string& file, std::ostream& out, std::ostream& err);
 int plot_command(const std::string& file, const std::string& png, int width, std::ostream& err);
 
 /// Adds `fuzzy eval FILE`, `fuzzy show FILE`, `fuzzy plot FILE -o PNG`.
-void add_fuzzy_commands(CLI::App& root, fzm::cli::Context& context);
+void add_fuzzy_commands(CLI::App& root, fzm::app::CliContext& context);
 
 }  // namespace fzm::fuzzy

@@ -1,0 +1,13 @@
+#pragma once
+// The logger's `fzm` subcommands: record, log info|echo|export, echo,
+// topics, replay (see fzm/cli/context.hpp for the contract).
+
+#include <CLI/CLI.hpp>
+
+#include "fzm/app/cli_context.hpp"
+
+namespace fzm::logger {
+
+void add_logger_commands(CLI::App& root, app::CliContext& context);
+
+}  // namespace fzm::logger

@@ -1,0 +1,270 @@
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "fzm/app/service.hpp"
+#include "fzm/logger/cli.hpp"
+#include "fzm/logger/live.hpp"
+#include "fzm/logger/plot.hpp"
+#include "fzm/logger/readback.hpp"
+#include "fzm/logger/replay.hpp"
+#include "fzm/logger/service.hpp"
+#include "fzm/sim/loader.hpp"
+
+namespace fzm::logger {
+
+namespace {
+
+// Runs `work` with a participant made from the common options (after the
+// signal mask is in place), turning errors into exit codes: 2 for bad
+// input, 1 for failures.
+template <class F>
+int with_participant(const app::CommonOptions& common, const std::string& name, F&& work) {
+  app::ShutdownSignal shutdown;
+  try {
+    app::apply_logging(common, name);
+    dds::Participant participant(app::participant_options(common, name));
+    return work(participant, shutdown);
+  } catch (const app::ConfigError& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+template <class F>
+int guarded(F&& work) {
+  try {
+    return work();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fzm: " << e.what() << "\n";
+    return 2;
+  } catch (const StoreError& e) {
+    std::cerr << "fzm: " << e.what() << "\n";
+    return 2;
+  } catch (const PlotError& e) {
+    std::cerr << "fzm plot: " << e.what() << "\n";
+    return 2;
+  } catch (const sim::LoadError& e) {
+    std::cerr << "fzm plot: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fzm: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+// Opens `path` for writing, or stdout for "-"/empty.
+std::ostream& output(const std::string& path, std::unique_ptr<std::ofstream>& file) {
+  if (path.empty() || path == "-") return std::cout;
+  file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
+  if (!*file) throw std::invalid_argument(path + ": cannot create");
+  return *file;
+}
+
+void report(const ExportCounts& c, const std::string& what) {
+  if (c.undecodable > 0)
+    std::cerr << "fzm: " << c.undecodable << " undecodable samples left out of " << what << "\n";
+}
+
+}  // namespace
+
+void add_logger_commands(CLI::App& root, app::CliContext& context) {
+  // ---- fzm record
+  {
+    auto* cmd =
+        root.add_subcommand("record", "Record every fzm topic (or a selection) into an SQLite database");
+    auto common = std::make_shared<app::CommonOptions>();
+    auto settings = std::make_shared<RecordSettings>();
+    app::add_common_options(*cmd, *common);
+    add_record_options(*cmd, *settings);
+    cmd->callback([&context, common, settings] {
+      context.exit_code =
+          with_participant(*common, "fzm-record", [&](dds::Participant& p, app::ShutdownSignal& s) {
+            return record_until(p, s, *settings, std::cout);
+          });
+    });
+  }
+  // ---- fzm log info|echo|export
+  {
+    auto* log = root.add_subcommand("log", "Read a recording: info, echo, export");
+    log->require_subcommand(1);
+    auto file = std::make_shared<std::string>();
+    auto topic = std::make_shared<std::string>();
+    auto limit = std::make_shared<std::uint64_t>(0);
+
+    auto* info = log->add_subcommand("info", "Topics, types, counts, time span and losses of a recording");
+    info->add_option("FILE", *file, "recording (.db)")->required();
+    info->callback([&context, file] {
+      context.exit_code = guarded([&] {
+        LogFile f(*file);
+        write_info(f, std::cout);
+        return 0;
+      });
+    });
+
+    auto* echo = log->add_subcommand("echo", "Print a recorded topic's samples, decoded (YAML-like)");
+    echo->add_option("FILE", *file, "recording (.db)")->required();
+    echo->add_option("TOPIC", *topic, "topic name, e.g. fzm/mobile/state")->required();
+    echo->add_option("-n,--count", *limit, "print at most this many samples (0: all)");
+    echo->callback([&context, file, topic, limit] {
+      context.exit_code = guarded([&] {
+        LogFile f(*file);
+        report(echo_topic(f, *topic, std::cout, *limit), "echo");
+        return 0;
+      });
+    });
+
+    auto* exp =
+        log->add_subcommand("export", "Export a recording: one topic as CSV or JSON, or everything as MCAP");
+    auto csv = std::make_shared<std::string>();
+    auto json = std::make_shared<std::string>();
+    auto mcap = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    auto include = std::make_shared<std::vector<std::string>>();
+    auto exclude = std::make_shared<std::vector<std::string>>();
+    exp->add_option("FILE", *file, "recording (.db)")->required();
+    auto* o_csv = exp->add_option("--csv", *csv, "export TOPIC as CSV");
+    auto* o_json = exp->add_option("--json", *json, "export TOPIC as JSON");
+    auto* o_mcap =
+        exp->add_option("--mcap", *mcap, "write an MCAP file (omgidl schemas, cdr messages) to OUT");
+    o_csv->excludes(o_json)->excludes(o_mcap);
+    o_json->excludes(o_mcap);
+    exp->add_option("-o,--output", *out, "CSV/JSON output file (default: stdout)");
+    exp->add_option("--include", *include, "MCAP: only topics matching these patterns");
+    exp->add_option("--exclude", *exclude, "MCAP: leave out topics matching these patterns");
+    exp->callback([&context, file, csv, json, mcap, out, include, exclude] {
+      context.exit_code = guarded([&] {
+        if (csv->empty() && json->empty() && mcap->empty()) {
+          throw std::invalid_argument("log export: give one of --csv TOPIC, --json TOPIC, --mcap OUT");
+        }
+        LogFile f(*file);
+        std::unique_ptr<std::ofstream> stream;
+        if (!mcap->empty()) {
+          std::ofstream m(*mcap, std::ios::binary | std::ios::trunc);
+          if (!m) throw std::invalid_argument(*mcap + ": cannot create");
+          const auto c = export_mcap(f, *include, *exclude, m);
+          std::cerr << "fzm: wrote " << c.samples << " messages to " << *mcap << "\n";
+          return 0;
+        }
+        auto& os = output(*out, stream);
+        report(!csv->empty() ? export_csv(f, *csv, os) : export_json(f, *json, os), "the export");
+        os.flush();
+        return os ? 0 : 1;
+      });
+    });
+  }
+  // ---- fzm echo TOPIC
+  {
+    auto* cmd = root.add_subcommand("echo", "Print a live topic's samples, decoded (YAML-like)");
+    auto common = std::make_shared<app::CommonOptions>();
+    auto options = std::make_shared<EchoOptions>();
+    app::add_common_options(*cmd, *common);
+    cmd->add_option("TOPIC", options->topic, "topic name, e.g. fzm/mobile/state")->required();
+    cmd->add_option("-n,--count", options->count, "stop after this many samples (0: never)");
+    cmd->add_option("--timeout", options->timeout_s, "stop after this many seconds (0: never)");
+    cmd->callback([&context, common, options] {
+      context.exit_code =
+          with_participant(*common, "fzm-echo", [&](dds::Participant& p, app::ShutdownSignal& s) {
+            const auto n = live_echo(p, s, *options, std::cout);
+            return options->count > 0 && n < options->count ? 1 : 0;
+          });
+    });
+  }
+  // ---- fzm topics
+  {
+    auto* cmd = root.add_subcommand("topics", "List the topics on the domain: type, writers, readers, rate");
+    auto common = std::make_shared<app::CommonOptions>();
+    auto window = std::make_shared<double>(2.0);
+    app::add_common_options(*cmd, *common);
+    cmd->add_option("--window", *window, "seconds to listen (discovery and rate)")->capture_default_str();
+    cmd->callback([&context, common, window] {
+      context.exit_code =
+          with_participant(*common, "fzm-topics", [&](dds::Participant& p, app::ShutdownSignal& s) {
+            const auto ms = std::chrono::milliseconds(static_cast<std::int64_t>(*window * 1000));
+            write_topics(discover_topics(p, s, ms), std::cout);
+            return 0;
+          });
+    });
+  }
+  // ---- fzm plot FILE -o OUT
+  {
+    auto* cmd = root.add_subcommand("plot", "Draw a recorded run: world, paths by speed, arm poses, plan");
+    auto options = std::make_shared<PlotOptions>();
+    auto file = std::make_shared<std::string>();
+    auto output = std::make_shared<std::string>();
+    auto scenario = std::make_shared<std::string>();
+    cmd->add_option("FILE", *file, "recording (.db)")->required();
+    cmd->add_option("-o,--output", *output, "figure to write: .png, .svg or .pdf (arm figures: .png)")
+        ->required();
+    cmd->add_option("--robot", options->robot, "draw only this robot or arm");
+    cmd->add_option("--from", options->from_s, "start of the window, simulated seconds");
+    cmd->add_option("--to", options->to_s, "end of the window, simulated seconds");
+    cmd->add_option("--width", options->width_px, "width in pixels")->capture_default_str();
+    cmd->add_option("--height", options->height_px, "height in pixels (0: 4/5 of the width)")
+        ->capture_default_str();
+    cmd->add_option("--title", options->title,
+                    "title (default: the scenario's name, else the recording's label, else its file name)");
+    cmd->add_option("--scenario", *scenario,
+                    "the run's scenario: robot radii and arm geometry, which are not on the topics");
+    cmd->callback([&context, options, file, output, scenario] {
+      context.exit_code = guarded([&] {
+        PlotOptions o = *options;
+        o.output = *output;
+        if (!scenario->empty()) {
+          const sim::Scenario sc = sim::load_scenario_file(*scenario);
+          if (o.title.empty()) o.title = sc.name;
+          for (const auto& r : sc.world.robots) o.robot_radius_m[r.id] = r.radius_m;
+          for (const auto& a : sc.world.arms)
+            o.arm_geometry[a.id] = {{a.base.x, a.base.y}, a.base.theta, a.links_m, a.link_radius_m};
+        }
+        LogFile f(*file);
+        for (const auto& written : plot(f, o, std::cerr)) std::cout << "figure: " << written.string() << "\n";
+        return 0;
+      });
+    });
+  }
+  // ---- fzm replay FILE
+  {
+    auto* cmd = root.add_subcommand("replay", "Republish a recording with its timing and stored QoS");
+    auto common = std::make_shared<app::CommonOptions>();
+    auto options = std::make_shared<ReplayOptions>();
+    auto file = std::make_shared<std::string>();
+    app::add_common_options(*cmd, *common);
+    cmd->add_option("FILE", *file, "recording (.db)")->required();
+    cmd->add_option("--rate", options->rate, "speed factor (2: twice as fast; 0: as fast as possible)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_option("--include", options->include, "replay only topics matching these patterns");
+    cmd->add_option("--exclude", options->exclude, "leave out topics matching these patterns");
+    cmd->add_option("--start-delay", options->start_delay_s, "seconds for discovery before the first sample")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_option("--wait-for-readers", options->wait_for_readers,
+                    "first wait until every replayed topic has this many matched readers")
+        ->capture_default_str();
+    cmd->add_option("--match-timeout", options->match_timeout_s, "seconds to wait for those readers")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->callback([&context, common, options, file] {
+      context.exit_code =
+          with_participant(*common, "fzm-replay", [&](dds::Participant& p, app::ShutdownSignal& s) {
+            LogFile f(*file);
+            const auto stats = replay(p, s, f, *options);
+            std::cout << "replayed " << stats.published << " samples";
+            if (stats.refused > 0) std::cout << ", " << stats.refused << " refused";
+            std::cout << "\n";
+            return stats.refused > 0 ? 1 : 0;
+          });
+    });
+  }
+}
+
+}  // namespace fzm::logger

@@ -1,0 +1,171 @@
+#pragma once
+// The geometric level's execution (chapter §4.3, Fig. 6): one robot's plan,
+// step by step. Inside the step's sector, on its local metric map, the
+// potential-field planner turns the step's target into sub-goals; they go to
+// the reactive level as LocalGoals in the odometry (world) frame; the robot's
+// pose and the navigator's status say when a sub-goal, a step and the plan
+// are done; a door found closed, or the navigator stuck in front of one,
+// makes the step BLOCKED so the topological level replans around it.
+//
+// Frames (docs/planner.md, "Frames"): the start sector's frame is placed in
+// the odometry frame by its map `frame` (the robot's initial localisation);
+// every further sector's frame is chained from the previous one through the
+// gateway joining them (TopologicalMap::across), so only the start sector's
+// `frame` is ever read.
+//
+// A pure state machine: inputs are method calls, outputs are returned values.
+// No DDS, no clock, no threads.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fzm/planner/geometry.hpp"
+#include "fzm/planner/map.hpp"
+#include "fzm/planner/planner.hpp"
+#include "fzm/planner/potential_field.hpp"
+
+namespace fzm::planner {
+
+struct ExecutionParams {
+  double via_tolerance_m = 0.5;    ///< a via point (sub-goal, step end) counts as passed this close
+  double final_tolerance_m = 0.4;  ///< the mission's goal counts as reached this close
+  double max_speed_mps = 0.5;      ///< LocalGoal.max_speed_mps inside sectors
+  double door_speed_mps = 0.3;     ///< ... on get-close-to and cross steps
+  double blocked_radius_m = 3.0;   ///< the navigator stuck this close to the next door: that door is blocked
+  int max_retries = 6;             ///< stuck elsewhere: skip a via point or re-plan, this often per step
+  double door_tolerance_m = 0.2;   ///< get-close-to a door: this close (lined up before crossing)
+  int door_retries = 1;  ///< stuck before a door: approach it again this often before it counts as blocked
+  double opening_approach_m = 0.8;  ///< a step ending at an opening lines up this far in front of it
+  PotentialFieldParams field;       ///< sub-goal planning inside a sector
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// Mirrors fzm::msg::NavState (same order).
+enum class NavFeedback { kIdle, kMoving, kArrived, kStuck, kEscaping, kStopped };
+
+
+/// A plan as the geometric level receives it (fzm/mission/plan). An empty
+/// step list means "stop": the mission was cancelled or has failed.
+struct ExecPlan {
+  std::uint32_t request_id = 0;
+  std::uint32_t revision = 0;
+  std::vector<PlanStep> steps;
+};
+
+/// fzm/nav/local_goal, odometry frame.
+struct LocalGoalCommand {
+  std::uint32_t goal_id = 0;
+  Vec2 position;
+  double tolerance_m = 0.0;
+  double max_speed_mps = 0.0;
+  bool stop_at_goal = false;
+  bool active = true;  ///< false: cancel, the robot stops
+};
+
+/// fzm/mission/step_status.
+struct StepReport {
+  std::uint32_t request_id = 0;
+  std::uint32_t revision = 0;
+  std::uint32_t step_index = 0;
+  StepState state = StepState::kActive;
+  std::string blocked_gateway;
+  std::string reason;
+  std::string sector;  ///< the sector the robot is in
+  Pose2 pose;          ///< the robot's pose in that sector's frame
+};
+
+/// What to publish after an input, in this order: goals first, then reports
+/// (so a replan answering a report can never be overtaken by a stale goal).
+struct ExecutionOutput {
+  std::vector<LocalGoalCommand> goals;
+  std::vector<StepReport> reports;
+  bool empty() const { return goals.empty() && reports.empty(); }
+};
+
+class Executor {
+ public:
+  enum class Phase {
+    kIdle,            ///< no plan
+    kWaitingForPose,  ///< a plan, but no pose of the robot yet
+    kExecuting,
+    kWaitingForPlan,  ///< a step reported blocked: waiting for the replan
+    kFinished,        ///< the last step is done
+    kFailed,          ///< a step failed
+  };
+
+  /// Throws std::invalid_argument on bad parameters.
+  explicit Executor(std::shared_ptr<const TopologicalMap> map, ExecutionParams params = {});
+
+  /// A plan for this robot. Older (request, revision) pairs than the current
+  /// one are ignored. A new request restarts the frame chain at its first
+  /// step's sector; a new revision of the same request keeps it.
+  ExecutionOutput on_plan(const ExecPlan& plan);
+  /// The robot's pose in the odometry frame (fzm/mobile/state), every step.
+  ExecutionOutput on_pose(const Pose2& odom);
+  /// The navigator's status (fzm/nav/status) for goal `goal_id`.
+  ExecutionOutput on_nav_status(std::uint32_t goal_id, NavFeedback state);
+  /// A gateway's state as observed (fzm/sim/world, a door sensor): a closed
+  /// door on the rest of the route blocks the current step.
+  ExecutionOutput on_gateway_state(std::string_view gateway, bool open);
+
+  Phase phase() const { return phase_; }
+  std::size_t step_index() const { return step_; }
+  /// The sector the robot is in (index into the map's sectors), once known.
+  std::optional<std::size_t> current_sector() const { return sector_; }
+  /// T_odom<-sector, for the sectors chained so far in this request.
+  std::optional<Pose2> sector_frame(std::size_t sector) const;
+  /// The remaining sub-goals of the current step, odometry frame (the first is the active goal).
+  const std::vector<Vec2>& subgoals() const { return subgoals_; }
+  /// The last goal sent.
+  const std::optional<LocalGoalCommand>& active_goal() const { return goal_; }
+
+ private:
+  void start(ExecutionOutput& out);
+  void enter_step(ExecutionOutput& out);
+  void advance(ExecutionOutput& out);
+  void send_current(ExecutionOutput& out);
+  void cancel(ExecutionOutput& out);
+  void report(ExecutionOutput& out, StepState state, std::string reason, std::string gateway = {});
+  void block(ExecutionOutput& out, const std::string& gateway, std::string reason, bool stop = true);
+  void fail(ExecutionOutput& out, std::string reason);
+  void handle_stuck(ExecutionOutput& out);
+  bool check_closed(ExecutionOutput& out);
+  bool chain_to(std::size_t sector, std::string& error);
+  bool chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error);
+  std::optional<Vec2> target_of(std::size_t index);
+  bool already_past();
+  bool reached(Vec2 odom) const;
+  std::vector<Vec2> plan_step_subgoals(std::string& note);
+  std::optional<std::size_t> next_door() const;
+  const LocalMap& local(std::size_t sector);
+  bool last_step() const { return step_ + 1 == plan_.steps.size(); }
+  std::string step_name() const;
+
+  std::shared_ptr<const TopologicalMap> map_;
+  ExecutionParams params_;
+  std::map<std::size_t, LocalMap> local_maps_;
+
+  ExecPlan plan_;
+  bool have_plan_ = false;
+  Phase phase_ = Phase::kIdle;
+  std::size_t step_ = 0;
+  int retries_ = 0;
+  int door_tries_ = 0;
+  std::optional<Pose2> pose_;            // odometry frame
+  std::optional<std::size_t> sector_;    // the sector the robot is in
+  std::map<std::size_t, Pose2> frames_;  // T_odom<-sector
+  std::vector<Vec2> subgoals_;           // odometry frame; front = active
+  std::optional<LocalGoalCommand> goal_;
+  std::uint32_t next_goal_id_ = 1;
+  std::set<std::string, std::less<>> closed_;  // doors observed closed
+};
+
+}  // namespace fzm::planner

@@ -1,0 +1,454 @@
+#include "fzm/planner/execution.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace fzm::planner {
+
+namespace {
+
+std::string format_point(Vec2 p) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(2);
+  s << "(" << p.x << ", " << p.y << ")";
+  return s.str();
+}
+
+// get-close-to a door or cross it (a last get-close-to names a place instead).
+bool is_door_step(const TopologicalMap& map, const PlanStep& step) {
+  return (step.action == Action::kCross || step.action == Action::kGetCloseTo) &&
+         map.find_gateway(step.object).has_value();
+}
+
+}  // namespace
+
+void ExecutionParams::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("ExecutionParams.") + name + " must be positive");
+  };
+  positive(via_tolerance_m, "via_tolerance_m");
+  positive(final_tolerance_m, "final_tolerance_m");
+  positive(max_speed_mps, "max_speed_mps");
+  positive(door_speed_mps, "door_speed_mps");
+  positive(blocked_radius_m, "blocked_radius_m");
+  positive(opening_approach_m, "opening_approach_m");
+  positive(door_tolerance_m, "door_tolerance_m");
+  if (door_retries < 0) throw std::invalid_argument("ExecutionParams.door_retries must not be negative");
+  if (max_retries < 0) throw std::invalid_argument("ExecutionParams.max_retries must not be negative");
+}
+
+Executor::Executor(std::shared_ptr<const TopologicalMap> map, ExecutionParams params)
+    : map_(std::move(map)), params_(std::move(params)) {
+  if (!map_) throw std::invalid_argument("Executor: no map");
+  params_.validate();
+  // plan_subgoals checks its own parameters: fail here, at construction, not mid-mission.
+  (void)plan_subgoals(LocalMap{}, {0.0, 0.0}, {0.0, 0.0}, params_.field);
+}
+
+std::optional<Pose2> Executor::sector_frame(std::size_t sector) const {
+  const auto it = frames_.find(sector);
+  if (it == frames_.end()) return std::nullopt;
+  return it->second;
+}
+
+const LocalMap& Executor::local(std::size_t sector) {
+  auto it = local_maps_.find(sector);
+  if (it == local_maps_.end()) it = local_maps_.emplace(sector, local_map(*map_, sector)).first;
+  return it->second;
+}
+
+std::string Executor::step_name() const {
+  const PlanStep& s = plan_.steps[step_];
+  return std::string(to_string(s.action)) + " " + s.object;
+}
+
+ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
+  ExecutionOutput out;
+  const bool new_request = !have_plan_ || plan.request_id != plan_.request_id;
+  if (!new_request && plan.revision <= plan_.revision) return out;  // old news
+  for (const PlanStep& s : plan.steps) {
+    if (s.sector >= map_->sectors().size()) throw std::invalid_argument("ExecPlan: step sector out of range");
+  }
+  plan_ = plan;
+  have_plan_ = true;
+  step_ = 0;
+  retries_ = 0;
+  door_tries_ = 0;
+  subgoals_.clear();
+  if (new_request) {
+    frames_.clear();
+    sector_.reset();
+  }
+  if (plan_.steps.empty()) {
+    // Cancelled or failed upstairs: stop the robot.
+    if (goal_ && goal_->active) cancel(out);
+    phase_ = Phase::kIdle;
+    return out;
+  }
+  if (!pose_) {
+    phase_ = Phase::kWaitingForPose;
+    return out;
+  }
+  start(out);
+  return out;
+}
+
+void Executor::start(ExecutionOutput& out) {
+  const std::size_t s0 = plan_.steps.front().sector;
+  std::string error;
+  if (frames_.count(s0) == 0 && !(sector_ && chain_to(s0, error))) {
+    // The robot's initial localisation: the start sector's map frame.
+    frames_[s0] = map_->sectors()[s0].frame;
+  }
+  sector_ = s0;
+  phase_ = Phase::kExecuting;
+  enter_step(out);
+}
+
+bool Executor::chain_to(std::size_t sector, std::string& error) {
+  if (!sector_) {
+    error = "the robot's sector is not known";
+    return false;
+  }
+  return chain(*sector_, sector, step_, error);
+}
+
+bool Executor::chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error) {
+  if (frames_.count(sector) != 0) return true;
+  if (frames_.count(from) == 0) {
+    error = "sector " + map_->sectors()[from].id + " is not placed yet";
+    return false;
+  }
+  const PlanStep& step = plan_.steps[hint_step];
+  // The gateway joining the two sectors: the step's own for a cross, else
+  // the one nearest the robot (two openings may join the same sectors).
+  std::optional<std::size_t> best;
+  if (step.action == Action::kCross) best = map_->find_gateway(step.object);
+  if (!best) {
+    const Vec2 here = pose_ ? apply(inverse(frames_.at(from)), pose_->position()) : Vec2{};
+    double best_d = std::numeric_limits<double>::infinity();
+    for (const std::size_t g : map_->sectors()[from].gateways) {
+      const Gateway& gw = map_->gateways()[g];
+      const auto side = gw.side_in(from);
+      if (!side || !gw.side_in(sector)) continue;
+      const double d = distance(here, gw.sides[static_cast<std::size_t>(*side)].pose.position());
+      if (d < best_d) {
+        best_d = d;
+        best = g;
+      }
+    }
+  }
+  if (!best) {
+    error = "no gateway joins " + map_->sectors()[from].id + " and " + map_->sectors()[sector].id;
+    return false;
+  }
+  const auto side = map_->gateways()[*best].side_in(from);
+  if (!side || !map_->gateways()[*best].side_in(sector)) {
+    error = map_->gateways()[*best].id + " does not join " + map_->sectors()[from].id + " and " +
+            map_->sectors()[sector].id;
+    return false;
+  }
+  // across() maps poses of `from` into `sector`: applied to from's origin it is T_sector<-from.
+  const Pose2 to_from = map_->across(*best, *side, Pose2{});
+  frames_[sector] = compose(frames_.at(from), inverse(to_from));
+  return true;
+}
+
+void Executor::enter_step(ExecutionOutput& out) {
+  const PlanStep& step = plan_.steps[step_];
+  std::string error;
+  if (!chain_to(step.sector, error)) {
+    fail(out, "cannot place " + map_->sectors()[step.sector].id + " in the odometry frame: " + error);
+    return;
+  }
+  // Past an opening the robot is in the step's sector; a cross moves it there when done.
+  if (step.action != Action::kCross) sector_ = step.sector;
+  if (check_closed(out)) return;
+  if (already_past()) {
+    // Nearer the next step's end than this one's (after a replan from a
+    // doorway, or a goal short of the sector's approach point): nothing to do here.
+    report(out, StepState::kDone, step_name() + ": already past it");
+    ++step_;
+    enter_step(out);
+    return;
+  }
+  retries_ = 0;
+  std::string note;
+  subgoals_ = plan_step_subgoals(note);
+  send_current(out);
+  report(out, StepState::kActive, note.empty() ? step_name() : step_name() + ": " + note);
+}
+
+std::vector<Vec2> Executor::plan_step_subgoals(std::string& note) {
+  const PlanStep& step = plan_.steps[step_];
+  const Pose2& frame = frames_.at(step.sector);
+  const Vec2 target = step.target.position();
+  const Vec2 target_odom = apply(frame, target);
+  // Crossing is one straight move through the doorway, from the sector before.
+  if (step.action == Action::kCross || !pose_) return {target_odom};
+  const Vec2 start = apply(inverse(frame), pose_->position());
+  // A sector step that ends at an opening lines the robot up with it first:
+  // a via point in front of the opening, on its normal, so the reactive level
+  // passes it straight rather than cutting the corner beside it.
+  std::optional<Vec2> line_up;
+  for (const std::size_t g : map_->sectors()[step.sector].gateways) {
+    const Gateway& gw = map_->gateways()[g];
+    if (gw.kind != GatewayKind::kOpening) continue;
+    const GatewaySide& side = gw.sides[static_cast<std::size_t>(*gw.side_in(step.sector))];
+    if (distance(side.pose.position(), target) > 1e-6) continue;
+    const Vec2 p = side.pose.position() + params_.opening_approach_m * heading(side.pose.theta);
+    if (distance(start, target) > distance(p, target) + params_.via_tolerance_m) line_up = p;
+  }
+  const SubgoalPlan sub =
+      plan_subgoals(local(step.sector), start, line_up ? *line_up : target, params_.field);
+  if (!sub.reached) {
+    // The local map is a priori knowledge; the reactive level may still find a way.
+    note = "potential field: " + sub.reason + "; heading straight for the target";
+    return {target_odom};
+  }
+  // Via points closer together than the via tolerance (the descent's wiggles
+  // near a repelling target, an escape's first cells) would only make the
+  // reactive level stop and turn: keep those at least that far apart, and the target.
+  std::vector<Vec2> out;
+  out.reserve(sub.subgoals.size());
+  Vec2 last = start;
+  const Vec2 end = line_up ? *line_up : target;
+  for (std::size_t i = 0; i + 1 < sub.subgoals.size(); ++i) {
+    if (distance(sub.subgoals[i], last) < params_.via_tolerance_m ||
+        distance(sub.subgoals[i], end) < params_.via_tolerance_m)
+      continue;
+    last = sub.subgoals[i];
+    out.push_back(apply(frame, last));
+  }
+  if (line_up) out.push_back(apply(frame, *line_up));
+  out.push_back(target_odom);
+  if (sub.escapes > 0) note = std::to_string(sub.escapes) + " local minimum escape(s)";
+  return out;
+}
+
+void Executor::send_current(ExecutionOutput& out) {
+  const PlanStep& step = plan_.steps[step_];
+  LocalGoalCommand g;
+  g.goal_id = next_goal_id_++;
+  g.position = subgoals_.front();
+  const bool final = last_step() && subgoals_.size() == 1;
+  // In front of a door the robot must be lined up with it, not just near.
+  const bool at_door =
+      step.action == Action::kGetCloseTo && subgoals_.size() == 1 && is_door_step(*map_, step);
+  g.tolerance_m = final     ? params_.final_tolerance_m
+                  : at_door ? params_.door_tolerance_m
+                            : params_.via_tolerance_m;
+  g.stop_at_goal = final;
+  g.max_speed_mps = is_door_step(*map_, step) ? params_.door_speed_mps : params_.max_speed_mps;
+  g.active = true;
+  goal_ = g;
+  out.goals.push_back(g);
+}
+
+void Executor::cancel(ExecutionOutput& out) {
+  LocalGoalCommand g;
+  g.goal_id = next_goal_id_++;
+  g.position = pose_ ? pose_->position() : Vec2{};
+  g.active = false;
+  goal_ = g;
+  out.goals.push_back(g);
+}
+
+void Executor::report(ExecutionOutput& out, StepState state, std::string reason, std::string gateway) {
+  StepReport r;
+  r.request_id = plan_.request_id;
+  r.revision = plan_.revision;
+  r.step_index = static_cast<std::uint32_t>(step_);
+  r.state = state;
+  r.blocked_gateway = std::move(gateway);
+  r.reason = std::move(reason);
+  if (sector_ && frames_.count(*sector_) != 0) {
+    r.sector = map_->sectors()[*sector_].id;
+    if (pose_) r.pose = compose(inverse(frames_.at(*sector_)), *pose_);
+  }
+  out.reports.push_back(std::move(r));
+}
+
+void Executor::block(ExecutionOutput& out, const std::string& gateway, std::string reason, bool stop) {
+  if (stop) cancel(out);
+  subgoals_.clear();
+  report(out, StepState::kBlocked, std::move(reason), gateway);
+  phase_ = Phase::kWaitingForPlan;
+}
+
+void Executor::fail(ExecutionOutput& out, std::string reason) {
+  cancel(out);
+  subgoals_.clear();
+  report(out, StepState::kFailed, std::move(reason));
+  phase_ = Phase::kFailed;
+}
+
+bool Executor::check_closed(ExecutionOutput& out) {
+  for (std::size_t i = step_; i < plan_.steps.size(); ++i) {
+    const PlanStep& s = plan_.steps[i];
+    if (!is_door_step(*map_, s) || closed_.count(s.object) == 0) continue;
+    // Stop only in front of the closed door; a later one leaves the robot
+    // going while the replan (a matter of milliseconds) comes back.
+    const auto next = next_door();
+    block(out, s.object, s.object + " is closed", !next || map_->gateways()[*next].id == s.object);
+    return true;
+  }
+  return false;
+}
+
+std::optional<Vec2> Executor::target_of(std::size_t index) {
+  const PlanStep& step = plan_.steps[index];
+  const std::size_t from = plan_.steps[index - 1].sector;
+  std::string error;
+  if (!chain(from, step.sector, index, error)) return std::nullopt;
+  return apply(frames_.at(step.sector), step.target.position());
+}
+
+bool Executor::already_past() {
+  const PlanStep& step = plan_.steps[step_];
+  if (!pose_ || last_step() || step.action == Action::kCross) return false;
+  const auto next = target_of(step_ + 1);
+  if (!next) return false;
+  const Vec2 here = pose_->position();
+  const Vec2 mine = apply(frames_.at(step.sector), step.target.position());
+  return distance(here, *next) <= distance(here, mine);
+}
+
+std::optional<std::size_t> Executor::next_door() const {
+  for (std::size_t i = step_; i < plan_.steps.size(); ++i) {
+    if (is_door_step(*map_, plan_.steps[i])) return map_->find_gateway(plan_.steps[i].object);
+  }
+  return std::nullopt;
+}
+
+ExecutionOutput Executor::on_pose(const Pose2& odom) {
+  ExecutionOutput out;
+  pose_ = odom;
+  if (phase_ == Phase::kWaitingForPose) {
+    start(out);
+  } else if (phase_ == Phase::kExecuting && goal_ && !subgoals_.empty() && reached(odom.position())) {
+    advance(out);
+  }
+  return out;
+}
+
+ExecutionOutput Executor::on_nav_status(std::uint32_t goal_id, NavFeedback state) {
+  ExecutionOutput out;
+  if (phase_ != Phase::kExecuting || !goal_ || goal_id != goal_->goal_id || subgoals_.empty()) return out;
+  if (state == NavFeedback::kArrived) {
+    advance(out);
+  } else if (state == NavFeedback::kStuck) {
+    handle_stuck(out);
+  }
+  return out;
+}
+
+ExecutionOutput Executor::on_gateway_state(std::string_view gateway, bool open) {
+  ExecutionOutput out;
+  if (open) {
+    if (auto it = closed_.find(gateway); it != closed_.end()) closed_.erase(it);
+    return out;
+  }
+  closed_.emplace(gateway);
+  if (phase_ == Phase::kExecuting) check_closed(out);
+  return out;
+}
+
+bool Executor::reached(Vec2 p) const {
+  const double d = distance(p, subgoals_.front());
+  if (d <= goal_->tolerance_m) return true;
+  // In front of a door: near the target and on the door's axis (the robot
+  // may have come closer to the door than the target) is lined up too.
+  const PlanStep& step = plan_.steps[step_];
+  if (step.action != Action::kGetCloseTo || subgoals_.size() != 1 || d > params_.via_tolerance_m)
+    return false;
+  const auto g = map_->find_gateway(step.object);
+  if (!g) return false;
+  const auto side = map_->gateways()[*g].side_in(step.sector);
+  const auto frame = frames_.find(step.sector);
+  if (!side || frame == frames_.end()) return false;
+  const Pose2& door = map_->gateways()[*g].sides[static_cast<std::size_t>(*side)].pose;
+  const Vec2 local = apply(inverse(compose(frame->second, door)), p);  // x along the normal, y along the door
+  return std::abs(local.y) <= params_.door_tolerance_m && local.x >= -0.1;
+}
+
+void Executor::advance(ExecutionOutput& out) {
+  subgoals_.erase(subgoals_.begin());
+  if (!subgoals_.empty()) {
+    send_current(out);
+    return;
+  }
+  const PlanStep& step = plan_.steps[step_];
+  if (step.action == Action::kCross) {
+    sector_ = step.sector;
+    door_tries_ = 0;
+  }
+  report(out, StepState::kDone, step_name());
+  if (last_step()) {
+    phase_ = Phase::kFinished;
+    return;
+  }
+  ++step_;
+  enter_step(out);
+}
+
+void Executor::handle_stuck(ExecutionOutput& out) {
+  const Vec2 here = pose_ ? pose_->position() : goal_->position;
+  if (const auto door = next_door()) {
+    const Gateway& gw = map_->gateways()[*door];
+    for (const GatewaySide& side : gw.sides) {
+      const auto frame = frames_.find(side.sector);
+      if (frame == frames_.end()) continue;
+      const double d = distance(here, apply(frame->second, side.pose.position()));
+      if (d <= params_.blocked_radius_m && door_tries_ < params_.door_retries) {
+        // Maybe only a bad approach: line up in front of the door again, then try once more.
+        ++door_tries_;
+        std::size_t back = step_;
+        while (back > 0 && plan_.steps[back].object == gw.id &&
+               plan_.steps[back].action != Action::kGetCloseTo)
+          --back;
+        if (plan_.steps[back].action == Action::kGetCloseTo && plan_.steps[back].object == gw.id)
+          step_ = back;
+        std::string note;
+        subgoals_ = plan_step_subgoals(note);
+        send_current(out);
+        report(out, StepState::kActive,
+               step_name() + ": stuck " + std::to_string(d).substr(0, 3) + " m from " + gw.id +
+                   ", approaching it again");
+        return;
+      }
+      if (d <= params_.blocked_radius_m) {
+        std::ostringstream why;
+        why.setf(std::ios::fixed);
+        why.precision(1);
+        why << "the navigator is stuck " << d << " m from " << gw.id << " (" << step_name() << ")";
+        block(out, gw.id, why.str());
+        return;
+      }
+      break;  // both sides are the same place
+    }
+  }
+  if (++retries_ > params_.max_retries) {
+    fail(out, "the navigator is stuck at " + format_point(here) + " on step " + std::to_string(step_) + " (" +
+                  step_name() + ") after " + std::to_string(params_.max_retries) + " retries");
+    return;
+  }
+  std::string note;
+  if (subgoals_.size() > 1) {
+    // A via point the reactive level cannot reach (an obstacle the map does not know): skip it.
+    subgoals_.erase(subgoals_.begin());
+    note = "stuck: via point skipped";
+  } else {
+    subgoals_ = plan_step_subgoals(note);
+    note = "stuck: sub-goals planned again from here" + (note.empty() ? "" : "; " + note);
+  }
+  send_current(out);
+  report(out, StepState::kActive, step_name() + ": " + note);
+}
+
+}  // namespace fzm::planner

@@ -1,0 +1,148 @@
+#pragma once
+// The topological level (chapter §4.3): Dijkstra over gateway sides, and the
+// route expressed as a plan in the chapter's vocabulary.
+//
+// Graph: one vertex per gateway side (gateway g, side s -> vertex 2g+s), plus
+// the start and goal of the query. Inside a sector every pair of its vertices
+// is joined by an edge costed from that sector's own geometry (in its own
+// frame, so frames need not agree globally); the two sides of an open gateway
+// are joined by a crossing edge. Blocked gateways lose their crossing edge.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "fzm/planner/geometry.hpp"
+#include "fzm/planner/map.hpp"
+
+namespace fzm::planner {
+
+enum class Action { kFollowCorridor, kTraverseJunction, kTraverseRoom, kGetCloseTo, kCross };
+
+/// The chapter's spelling: follow-corridor, traverse-junction, traverse-room, get-close-to, cross.
+std::string_view to_string(Action action);
+
+/// The state of one step of a plan, as the geometric level reports it
+/// (fzm/mission/step_status). Mirrors fzm::msg::StepState (same order).
+enum class StepState { kActive, kDone, kBlocked, kFailed };
+std::string_view to_string(StepState state);
+
+struct PlanStep {
+  Action action = Action::kTraverseRoom;
+  std::string object;      ///< sector, gateway or goal id ("desk", "C1", "C1@2.5,1")
+  std::size_t sector = 0;  ///< the sector the step runs in (index into the map's sectors)
+  Pose2 target;            ///< where the step ends, in that sector's frame
+  double cost_m = 0.0;     ///< the route cost this step accounts for; the steps sum to the total
+};
+
+struct Plan {
+  std::vector<PlanStep> steps;
+  double total_cost_m = 0.0;
+  std::vector<std::string> blocked_gateways;  ///< excluded from this plan (closed in the map or requested)
+};
+
+/// A resolved start or goal.
+struct Location {
+  std::string id;  ///< how plan steps name it
+  std::size_t sector = 0;
+  Pose2 pose;  ///< sector frame
+};
+
+struct PlanError {
+  enum class Code { kUnknownLocation, kUnknownGateway, kNoRoute };
+  Code code;
+  std::string message;
+};
+
+/// A value or the reason there is none (C++20 has no std::expected).
+template <class T>
+class Result {
+ public:
+  Result(T value) : v_(std::move(value)) {}          // NOLINT(google-explicit-constructor)
+  Result(PlanError error) : v_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
+  bool ok() const { return std::holds_alternative<T>(v_); }
+  explicit operator bool() const { return ok(); }
+  const T& value() const { return std::get<T>(v_); }
+  T& value() { return std::get<T>(v_); }
+  const PlanError& error() const { return std::get<PlanError>(v_); }
+
+ private:
+  std::variant<T, PlanError> v_;
+};
+
+/// Resolves a request string:
+///   "PLACE" or "SECTOR/PLACE"          a named place ("desk", "R2/desk");
+///   "SECTOR"                           the sector's default_place, else its outline's centroid;
+///   "SECTOR@x,y" or "SECTOR@x,y,deg"   a pose in the sector's frame (metres, degrees), inside its outline.
+Result<Location> resolve_location(const TopologicalMap& map, std::string_view request);
+
+/// A pose in a sector's frame given directly (the navigation request's has_pose case).
+Result<Location> pose_location(const TopologicalMap& map, std::string_view sector, const Pose2& pose);
+
+/// Edge costs: the seam for other cost models (time, risk, door penalties).
+class EdgeCostModel {
+ public:
+  virtual ~EdgeCostModel() = default;
+  /// Cost of moving from a to b inside sector s (both in s's frame).
+  virtual double in_sector(const Sector& s, Vec2 a, Vec2 b) const = 0;
+  /// Cost of passing gateway g from one side to the other.
+  virtual double crossing(const Gateway& g) const = 0;
+};
+
+/// Straight-line distance inside a sector; a fixed extra cost per door crossed.
+class EuclideanCost final : public EdgeCostModel {
+ public:
+  explicit EuclideanCost(double door_penalty_m = 0.0);
+  double in_sector(const Sector&, Vec2 a, Vec2 b) const override { return distance(a, b); }
+  double crossing(const Gateway& g) const override {
+    return g.kind == GatewayKind::kDoor ? door_penalty_m_ : 0.0;
+  }
+
+ private:
+  double door_penalty_m_;
+};
+
+/// Where the plan's step targets go (metres). Validated by the planner's constructor.
+struct PlanGeometry {
+  double approach_m = 1.0;  ///< a sector step ends this far in front of the exit door / the goal
+  double close_m = 0.5;     ///< get-close-to a door ends this far in front of it
+  double clear_m = 0.6;     ///< cross ends this far past the door, in the next sector
+};
+
+class TopologicalPlanner {
+ public:
+  /// Throws std::invalid_argument on a negative geometry parameter.
+  explicit TopologicalPlanner(std::shared_ptr<const TopologicalMap> map, PlanGeometry geometry = {},
+                              std::shared_ptr<const EdgeCostModel> costs = std::make_shared<EuclideanCost>());
+
+  const TopologicalMap& map() const { return *map_; }
+
+  /// Plans from `from` to `to`, excluding the gateways closed in the map and
+  /// those named in `blocked`. Fails with kNoRoute, saying why (the sectors
+  /// are not connected at all, or only through blocked gateways, named).
+  Result<Plan> plan(const Location& from, const Location& to,
+                    const std::vector<std::string>& blocked = {}) const;
+
+  /// Same, resolving request strings first (resolve_location).
+  Result<Plan> plan(std::string_view from, std::string_view to,
+                    const std::vector<std::string>& blocked = {}) const;
+
+ private:
+  struct Route {
+    std::vector<std::uint32_t> vertices;  // start, gateway sides..., goal
+    std::vector<double> costs;            // per edge
+    double total = 0.0;
+  };
+  std::optional<Route> search(const Location& from, const Location& to,
+                              const std::vector<bool>& closed) const;
+  Plan build_plan(const Route& route, const Location& from, const Location& to) const;
+
+  std::shared_ptr<const TopologicalMap> map_;
+  PlanGeometry geometry_;
+  std::shared_ptr<const EdgeCostModel> costs_;
+};
+
+}  // namespace fzm::planner

@@ -1,0 +1,325 @@
+#include "fzm/planner/planner.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "fzm/planner/csr_graph.hpp"
+#include "fzm/planner/dijkstra.hpp"
+#include "fzm/planner/polygon.hpp"
+
+namespace fzm::planner {
+
+std::string_view to_string(Action action) {
+  switch (action) {
+    case Action::kFollowCorridor:
+      return "follow-corridor";
+    case Action::kTraverseJunction:
+      return "traverse-junction";
+    case Action::kTraverseRoom:
+      return "traverse-room";
+    case Action::kGetCloseTo:
+      return "get-close-to";
+    case Action::kCross:
+      return "cross";
+  }
+  return "?";
+}
+
+std::string_view to_string(StepState state) {
+  switch (state) {
+    case StepState::kActive:
+      return "active";
+    case StepState::kDone:
+      return "done";
+    case StepState::kBlocked:
+      return "blocked";
+    case StepState::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+PlanError error(PlanError::Code code, std::string message) {
+  return PlanError{code, std::move(message)};
+}
+
+std::optional<double> parse_number(std::string_view text) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+Action sector_action(SectorKind kind) {
+  switch (kind) {
+    case SectorKind::kCorridor:
+      return Action::kFollowCorridor;
+    case SectorKind::kJunction:
+      return Action::kTraverseJunction;
+    case SectorKind::kRoom:
+      return Action::kTraverseRoom;
+  }
+  return Action::kTraverseRoom;
+}
+
+// A pose d in front of a gateway side (inside its sector), facing the gateway.
+Pose2 in_front_of(const Pose2& side, double d) {
+  const Vec2 p = side.position() + d * heading(side.theta);
+  return {p.x, p.y, wrap_angle(side.theta + std::numbers::pi)};
+}
+
+// A pose d past a gateway side (inside its sector), facing away from the gateway.
+Pose2 past(const Pose2& side, double d) {
+  const Vec2 p = side.position() + d * heading(side.theta);
+  return {p.x, p.y, side.theta};
+}
+
+}  // namespace
+
+Result<Location> pose_location(const TopologicalMap& map, std::string_view sector, const Pose2& pose) {
+  const auto s = map.find_sector(sector);
+  if (!s)
+    return error(PlanError::Code::kUnknownLocation, "no sector '" + std::string(sector) + "' in the map");
+  if (!contains(map.sectors()[*s].outline, pose.position())) {
+    std::ostringstream msg;
+    msg << "pose (" << pose.x << ", " << pose.y << ") lies outside sector " << sector;
+    return error(PlanError::Code::kUnknownLocation, msg.str());
+  }
+  std::ostringstream id;
+  id << sector << '@' << pose.x << ',' << pose.y;
+  return Location{id.str(), *s, pose};
+}
+
+Result<Location> resolve_location(const TopologicalMap& map, std::string_view request) {
+  const std::string req(request);
+  if (const auto at = request.find('@'); at != std::string_view::npos) {
+    const std::string_view sector = request.substr(0, at);
+    std::vector<double> values;
+    bool valid = true;
+    std::string_view rest = request.substr(at + 1);
+    for (std::size_t part = 0; valid; ++part) {
+      const auto comma = rest.find(',');
+      const auto v = parse_number(rest.substr(0, comma));
+      valid = v.has_value() && part < 3;
+      if (valid) values.push_back(*v);
+      if (comma == std::string_view::npos) break;
+      rest = rest.substr(comma + 1);
+    }
+    if (!valid || values.size() < 2) {
+      return error(PlanError::Code::kUnknownLocation,
+                   "bad pose request '" + req + "': expected SECTOR@x,y or SECTOR@x,y,theta_deg");
+    }
+    const Pose2 pose{values[0], values[1], values.size() == 3 ? wrap_angle(deg_to_rad(values[2])) : 0.0};
+    auto loc = pose_location(map, sector, pose);
+    if (loc) loc.value().id = req;
+    return loc;
+  }
+  if (const auto slash = request.find('/'); slash != std::string_view::npos) {
+    const std::string sector(request.substr(0, slash));
+    const std::string place(request.substr(slash + 1));
+    const auto s = map.find_sector(sector);
+    if (!s)
+      return error(PlanError::Code::kUnknownLocation,
+                   "unknown place '" + req + "': no sector '" + sector + "'");
+    const auto p = map.find_place(place);
+    if (!p)
+      return error(PlanError::Code::kUnknownLocation,
+                   "unknown place '" + req + "': no place '" + place + "'");
+    const Place& pl = map.places()[*p];
+    if (pl.sector != *s) {
+      return error(PlanError::Code::kUnknownLocation, "unknown place '" + req + "': " + place +
+                                                          " is in sector " + map.sectors()[pl.sector].id +
+                                                          ", not " + sector);
+    }
+    return Location{pl.id, pl.sector, pl.pose};
+  }
+  if (const auto p = map.find_place(request)) {
+    const Place& pl = map.places()[*p];
+    return Location{pl.id, pl.sector, pl.pose};
+  }
+  if (const auto s = map.find_sector(request)) {
+    const Sector& sec = map.sectors()[*s];
+    if (sec.default_place) {
+      const Place& pl = map.places()[*sec.default_place];
+      return Location{pl.id, pl.sector, pl.pose};
+    }
+    const Vec2 c = centroid(sec.outline);
+    return Location{sec.id, *s, Pose2{c.x, c.y, 0.0}};
+  }
+  if (map.find_gateway(request)) {
+    return error(PlanError::Code::kUnknownLocation, "'" + req + "' is a gateway, not a place or a sector");
+  }
+  return error(PlanError::Code::kUnknownLocation,
+               "unknown place '" + req + "': no place or sector of that id");
+}
+
+EuclideanCost::EuclideanCost(double door_penalty_m) : door_penalty_m_(door_penalty_m) {
+  if (!(door_penalty_m >= 0.0)) throw std::invalid_argument("EuclideanCost: door_penalty_m must be >= 0");
+}
+
+TopologicalPlanner::TopologicalPlanner(std::shared_ptr<const TopologicalMap> map, PlanGeometry geometry,
+                                       std::shared_ptr<const EdgeCostModel> costs)
+    : map_(std::move(map)), geometry_(geometry), costs_(std::move(costs)) {
+  if (!map_) throw std::invalid_argument("TopologicalPlanner: no map");
+  if (!costs_) throw std::invalid_argument("TopologicalPlanner: no cost model");
+  if (!(geometry_.approach_m >= 0.0) || !(geometry_.close_m >= 0.0) || !(geometry_.clear_m >= 0.0)) {
+    throw std::invalid_argument("TopologicalPlanner: approach_m, close_m and clear_m must be >= 0");
+  }
+}
+
+std::optional<TopologicalPlanner::Route> TopologicalPlanner::search(const Location& from, const Location& to,
+                                                                    const std::vector<bool>& closed) const {
+  const TopologicalMap& m = *map_;
+  const auto gateway_count = static_cast<VertexId>(m.gateways().size());
+  const VertexId start = 2 * gateway_count;
+  const VertexId goal = start + 1;
+  auto side_vertex = [](std::size_t g, int side) {
+    return static_cast<VertexId>(2 * g + static_cast<std::size_t>(side));
+  };
+
+  std::vector<WeightedEdge> edges;
+  for (std::size_t s = 0; s < m.sectors().size(); ++s) {
+    const Sector& sec = m.sectors()[s];
+    for (const std::size_t ga : sec.gateways) {
+      const int sa = *m.gateways()[ga].side_in(s);
+      const Vec2 pa = m.gateways()[ga].sides[static_cast<std::size_t>(sa)].pose.position();
+      for (const std::size_t gb : sec.gateways) {
+        if (gb == ga) continue;
+        const int sb = *m.gateways()[gb].side_in(s);
+        const Vec2 pb = m.gateways()[gb].sides[static_cast<std::size_t>(sb)].pose.position();
+        edges.push_back({side_vertex(ga, sa), side_vertex(gb, sb), costs_->in_sector(sec, pa, pb)});
+      }
+      if (s == from.sector)
+        edges.push_back({start, side_vertex(ga, sa), costs_->in_sector(sec, from.pose.position(), pa)});
+      if (s == to.sector)
+        edges.push_back({side_vertex(ga, sa), goal, costs_->in_sector(sec, pa, to.pose.position())});
+    }
+  }
+  if (from.sector == to.sector) {
+    edges.push_back(
+        {start, goal, costs_->in_sector(m.sectors()[from.sector], from.pose.position(), to.pose.position())});
+  }
+  for (std::size_t g = 0; g < m.gateways().size(); ++g) {
+    if (closed[g]) continue;
+    const double w = costs_->crossing(m.gateways()[g]);
+    edges.push_back({side_vertex(g, 0), side_vertex(g, 1), w});
+    edges.push_back({side_vertex(g, 1), side_vertex(g, 0), w});
+  }
+
+  const CsrGraph graph(goal + 1, edges);
+  Dijkstra dijkstra(graph);
+  if (!dijkstra.run(start, goal)) return std::nullopt;
+  Route route;
+  route.vertices = dijkstra.path_to(goal);
+  for (std::size_t i = 0; i + 1 < route.vertices.size(); ++i) {
+    route.costs.push_back(dijkstra.distance(route.vertices[i + 1]) - dijkstra.distance(route.vertices[i]));
+  }
+  route.total = dijkstra.distance(goal);
+  return route;
+}
+
+Plan TopologicalPlanner::build_plan(const Route& route, const Location& from, const Location& to) const {
+  const TopologicalMap& m = *map_;
+  const auto gateway_vertices = static_cast<VertexId>(2 * m.gateways().size());
+  Plan plan;
+  plan.total_cost_m = route.total;
+  std::size_t sector = from.sector;
+  double acc = 0.0;
+  auto sector_step = [&](const Pose2& target) {
+    const Sector& s = m.sectors()[sector];
+    plan.steps.push_back({sector_action(s.kind), s.id, sector, target, acc});
+    acc = 0.0;
+  };
+  for (std::size_t i = 0; i + 1 < route.vertices.size(); ++i) {
+    const VertexId u = route.vertices[i];
+    const VertexId v = route.vertices[i + 1];
+    const bool crossing = u < gateway_vertices && v < gateway_vertices && u / 2 == v / 2;
+    if (!crossing) {
+      acc += route.costs[i];
+      continue;
+    }
+    const Gateway& g = m.gateways()[u / 2];
+    const GatewaySide& here = g.sides[u % 2];
+    const GatewaySide& there = g.sides[v % 2];
+    assert(here.sector == sector);
+    if (g.kind == GatewayKind::kDoor) {
+      sector_step(in_front_of(here.pose, geometry_.approach_m));
+      plan.steps.push_back(
+          {Action::kGetCloseTo, g.id, sector, in_front_of(here.pose, geometry_.close_m), 0.0});
+      plan.steps.push_back(
+          {Action::kCross, g.id, there.sector, past(there.pose, geometry_.clear_m), route.costs[i]});
+    } else {
+      // An opening is passed without steps of its own: the sector step ends on it.
+      sector_step(in_front_of(here.pose, 0.0));
+      acc = route.costs[i];
+    }
+    sector = there.sector;
+  }
+  assert(sector == to.sector);
+  const Vec2 back = to.pose.position() - geometry_.approach_m * heading(to.pose.theta);
+  const bool back_inside = contains(m.sectors()[sector].outline, back);
+  sector_step(back_inside ? Pose2{back.x, back.y, to.pose.theta} : to.pose);
+  plan.steps.push_back({Action::kGetCloseTo, to.id, sector, to.pose, 0.0});
+  return plan;
+}
+
+Result<Plan> TopologicalPlanner::plan(const Location& from, const Location& to,
+                                      const std::vector<std::string>& blocked) const {
+  const TopologicalMap& m = *map_;
+  std::vector<bool> closed(m.gateways().size(), false);
+  for (std::size_t g = 0; g < m.gateways().size(); ++g) closed[g] = !m.gateways()[g].open;
+  for (const std::string& id : blocked) {
+    const auto g = m.find_gateway(id);
+    if (!g)
+      return error(PlanError::Code::kUnknownGateway, "cannot block '" + id + "': no gateway of that id");
+    closed[*g] = true;
+  }
+  std::vector<std::string> closed_ids;
+  for (std::size_t g = 0; g < closed.size(); ++g) {
+    if (closed[g]) closed_ids.push_back(m.gateways()[g].id);
+  }
+
+  if (const auto route = search(from, to, closed)) {
+    Plan p = build_plan(*route, from, to);
+    p.blocked_gateways = closed_ids;
+    return p;
+  }
+
+  const std::string what = "no route from " + from.id + " (sector " + m.sectors()[from.sector].id + ") to " +
+                           to.id + " (sector " + m.sectors()[to.sector].id + "): ";
+  if (const auto open_route = search(from, to, std::vector<bool>(closed.size(), false))) {
+    std::string on_route;
+    for (std::size_t i = 0; i + 1 < open_route->vertices.size(); ++i) {
+      const VertexId u = open_route->vertices[i];
+      const VertexId v = open_route->vertices[i + 1];
+      if (u < 2 * closed.size() && v < 2 * closed.size() && u / 2 == v / 2 && closed[u / 2]) {
+        on_route += (on_route.empty() ? "" : ", ") + m.gateways()[u / 2].id;
+      }
+    }
+    std::string all;
+    for (const auto& id : closed_ids) all += (all.empty() ? "" : ", ") + id;
+    return error(PlanError::Code::kNoRoute, what + "every route crosses a blocked gateway (blocked: " + all +
+                                                "; the shortest route would cross " + on_route + ")");
+  }
+  return error(PlanError::Code::kNoRoute, what + "no chain of gateways connects sector " +
+                                              m.sectors()[from.sector].id + " to sector " +
+                                              m.sectors()[to.sector].id);
+}
+
+Result<Plan> TopologicalPlanner::plan(std::string_view from, std::string_view to,
+                                      const std::vector<std::string>& blocked) const {
+  auto a = resolve_location(*map_, from);
+  if (!a) return a.error();
+  auto b = resolve_location(*map_, to);
+  if (!b) return b.error();
+  return plan(a.value(), b.value(), blocked);
+}
+
+}  // namespace fzm::planner
