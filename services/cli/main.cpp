@@ -1,5 +1,5 @@
 // fzm: the user's entry point. Each area adds its own subcommands; see
-// include/fzm/cli/context.hpp for the contract.
+// common/app/cli/include/fzm/app/cli_context.hpp for the contract.
 #include <CLI/CLI.hpp>
 
 #include "contracts_command.hpp"

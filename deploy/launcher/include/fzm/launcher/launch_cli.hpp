@@ -1,6 +1,6 @@
 #pragma once
 // `fzm launch FILE.yaml` and `fzm status`: the launcher's subcommands of the
-// fzm command line (see services/cli/include/fzm/cli/context.hpp).
+// fzm command line (see common/app/cli/include/fzm/app/cli_context.hpp).
 
 #include <CLI/CLI.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The logger's `fzm` subcommands: record, log info|echo|export, echo,
-// topics, replay (see fzm/cli/context.hpp for the contract).
+// topics, replay (see fzm/app/cli_context.hpp for the contract).
 
 #include <CLI/CLI.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The planner's subcommands of `fzm` (contract: fzm/cli/context.hpp).
+// The planner's subcommands of `fzm` (contract: fzm/app/cli_context.hpp).
 
 #include <CLI/CLI.hpp>
 
