@@ -25,63 +25,56 @@ done
 [[ -z "$known" ]] || known=$(cd "$(dirname "$known")" && pwd)/$(basename "$known")
 cd "$root"
 
-# Which area a project header belongs to, by its include path.
-common_libs='app|config|dds|figures|fuzzy|geometry|process|contract'
-area_of_header() {
-  case "$1" in
-    fzm/msg/*) echo idl ;;
-    fzm/sim/*) echo sim ;;
-    fzm/launcher/*) echo deploy ;;
-    fzm/arm/*|fzm/navigator/*|fzm/planner/*|fzm/logger/*|fzm/cli/*) echo "service:${1#fzm/}" | sed 's|/.*||' ;;
-    fzm/testing/*|fzm/bench/*) echo tests ;;
-    fzm/*) if [[ "$1" =~ ^fzm/($common_libs)/ ]]; then echo common; else echo unknown; fi ;;
-    *) echo external ;;
-  esac
-}
-
-# DDS-free folders: every core/ folder and the libraries that promise no DDS.
-is_core_file() {
-  [[ "$1" == */core/* ]] && return 0
-  [[ "$1" =~ ^common/(fuzzy|config|geometry|process|contract)/ ]] && [[ "$1" != */cli/* ]] && return 0
-  [[ "$1" =~ ^services/planner/(map|topological|geometric)/ ]] && return 0
-  return 1
-}
-is_dds_header() {
-  [[ "$1" =~ ^(fastdds|fastrtps|fastcdr)/ ]] || [[ "$1" == fzm/msg/* && "$1" != fzm/msg/idl_sources.hpp ]] ||
-    [[ "$1" == *PubSubTypes.h ]] || [[ "$1" =~ ^fzm/(dds|app)/ && "$1" != fzm/app/cli_context.hpp ]]
-}
-
-violations=()
-while IFS= read -r file; do
-  while IFS=: read -r line header; do
-    [[ -z "$header" ]] && continue
-    area=$(area_of_header "$header")
-    rule=""
-    if is_core_file "$file" && is_dds_header "$header"; then
-      rule="core includes DDS"
-    else
-      case "$file" in
-        common/*)
-          [[ "$area" =~ ^(sim|deploy|service:.*|tests)$ ]] && rule="common includes ${area}" ;;
-        sim/*)
-          [[ "$area" =~ ^(deploy|service:.*|tests)$ ]] && rule="sim includes ${area}" ;;
-        services/cli/*) ;;  # the composition root of `fzm`: may link every area
-        services/*)
-          own="service:$(echo "$file" | cut -d/ -f2)"
-          if [[ "$area" == sim || "$area" == deploy || "$area" == tests ]]; then
-            rule="service includes ${area}"
-          elif [[ "$area" == service:* && "$area" != "$own" ]]; then
-            rule="service includes another service (${area#service:})"
-          fi ;;
-        deploy/*)
-          [[ "$area" =~ ^(sim|service:.*|tests)$ ]] && rule="deploy includes ${area}" ;;
-      esac
-    fi
-    [[ -n "$rule" ]] && violations+=("$file:$line: $rule: $header")
-  done < <(grep -nE '^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]' "$file" |
-           sed -E 's/^([0-9]+):[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]([^>"]*)[>"].*/\1:\2/' |
-           grep -E '^[0-9]+:(fzm/|fastdds/|fastrtps/|fastcdr/|.*PubSubTypes\.h)' || true)
-done < <(find common sim services deploy -type f \( -name '*.hpp' -o -name '*.h' -o -name '*.cpp' -o -name '*.cxx' \) | sort)
+# One pass: every #include line of the checked folders, classified by awk
+# (one process, not one per include, so the check takes well under a second).
+mapfile -t violations < <(
+  grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]' common sim services deploy \
+       --include='*.hpp' --include='*.h' --include='*.cpp' --include='*.cxx' 2>/dev/null | sort -t: -k1,1 -k2,2n |
+  awk '
+    function area_of(h,   a) {
+      if (h ~ /^fzm\/msg\//) return "idl"
+      if (h ~ /^fzm\/sim\//) return "sim"
+      if (h ~ /^fzm\/launcher\//) return "deploy"
+      if (h ~ /^fzm\/(arm|navigator|planner|logger|cli)\//) { a = h; sub(/^fzm\//, "", a); sub(/\/.*/, "", a); return "service:" a }
+      if (h ~ /^fzm\/(testing|bench)\//) return "tests"
+      if (h ~ /^fzm\/(app|config|dds|figures|fuzzy|geometry|process|contract)\//) return "common"
+      if (h ~ /^fzm\//) return "unknown"
+      return "external"
+    }
+    # DDS-free folders: every core/ folder and the libraries that promise no DDS.
+    function is_core(f) {
+      if (f ~ /\/core\//) return 1
+      if (f ~ /^common\/(fuzzy|config|geometry|process|contract)\// && f !~ /\/cli\//) return 1
+      if (f ~ /^services\/planner\/(map|topological|geometric)\//) return 1
+      return 0
+    }
+    function is_dds(h) {
+      if (h ~ /^(fastdds|fastrtps|fastcdr)\//) return 1
+      if (h ~ /^fzm\/msg\// && h != "fzm/msg/idl_sources.hpp") return 1
+      if (h ~ /PubSubTypes\.h$/) return 1
+      if (h ~ /^fzm\/(dds|app)\// && h != "fzm/app/cli_context.hpp") return 1
+      return 0
+    }
+    {
+      # file:line:text; the header is what stands between the first < or " and the next > or ".
+      file = $0; sub(/:.*/, "", file)
+      rest = substr($0, length(file) + 2); line = rest; sub(/:.*/, "", line)
+      text = substr(rest, length(line) + 2)
+      h = text; sub(/^[^<"]*[<"]/, "", h); sub(/[>"].*$/, "", h)
+      if (h !~ /^(fzm\/|fastdds\/|fastrtps\/|fastcdr\/)/ && h !~ /PubSubTypes\.h$/) next
+      area = area_of(h); rule = ""
+      if (is_core(file) && is_dds(h)) rule = "core includes DDS"
+      else if (file ~ /^common\//) { if (area ~ /^(sim|deploy|service:.*|tests)$/) rule = "common includes " area }
+      else if (file ~ /^sim\//) { if (area ~ /^(deploy|service:.*|tests)$/) rule = "sim includes " area }
+      else if (file ~ /^services\/cli\//) { }  # the composition root of `fzm`: may link every area
+      else if (file ~ /^services\//) {
+        own = file; sub(/^services\//, "", own); sub(/\/.*/, "", own)
+        if (area == "sim" || area == "deploy" || area == "tests") rule = "service includes " area
+        else if (area ~ /^service:/ && area != "service:" own) { a = area; sub(/^service:/, "", a); rule = "service includes another service (" a ")" }
+      }
+      else if (file ~ /^deploy\//) { if (area ~ /^(sim|service:.*|tests)$/) rule = "deploy includes " area }
+      if (rule != "") print file ":" line ": " rule ": " h
+    }')
 
 declare -A listed=()
 if [[ -n "$known" ]]; then
@@ -92,6 +85,7 @@ if [[ -n "$known" ]]; then
 fi
 
 status=0
+unknown=0
 for v in "${violations[@]+"${violations[@]}"}"; do
   file=${v%%:*}
   header=${v##*: }
@@ -101,6 +95,7 @@ for v in "${violations[@]+"${violations[@]}"}"; do
     echo "known:     $v"
   else
     echo "VIOLATION: $v"
+    unknown=$((unknown + 1))
     status=1
   fi
 done
@@ -110,5 +105,5 @@ for key in "${!listed[@]}"; do
     status=1
   fi
 done
-echo "check_layers: ${#violations[@]} include(s) against the rules, $(( ${#violations[@]} - ${#listed[@]} < 0 ? 0 : ${#violations[@]} - ${#listed[@]} )) not known; exit ${status}"
+echo "check_layers: ${#violations[@]} include(s) against the rules, ${unknown} not known; exit ${status}"
 exit $status
