@@ -1,3 +1,3 @@
 fzm_library(fzm_process INSTALL
-  SOURCES src/child.cpp src/line_splitter.cpp
+  SOURCES src/child.cpp src/line_splitter.cpp src/binaries.cpp
   PUBLIC_LIBS Threads::Threads)

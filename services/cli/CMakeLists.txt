@@ -3,6 +3,8 @@
 # contract: common/app/cli/include/fzm/app/cli_context.hpp). This is the one
 # composition root allowed to link every area (docs/architecture.md).
 # (Added from the top-level CMakeLists after every area, so all exist.)
+# run/ is `fzm run` (fzm_run_cli): scenario -> deployment -> the launcher.
+add_subdirectory(run)
 fzm_executable(fzm SOURCES main.cpp LIBS
   fzm_cli_api
   fzm_fuzzy_cli
@@ -10,5 +12,5 @@ fzm_executable(fzm SOURCES main.cpp LIBS
   fzm_launch_cli
   fzm_logger_cli
   fzm_planner_cli
-  fzm_sim_cli
+  fzm_run_cli
 )

@@ -1,14 +1,14 @@
 // fzm: the user's entry point. Each area adds its own subcommands; see
-// include/fzm/cli/context.hpp for the contract.
+// common/app/cli/include/fzm/app/cli_context.hpp for the contract.
 #include <CLI/CLI.hpp>
 
 #include "contracts_command.hpp"
 #include "fzm/app/cli_context.hpp"
+#include "fzm/cli/run.hpp"
 #include "fzm/fuzzy/cli.hpp"
 #include "fzm/launcher/launch_cli.hpp"
 #include "fzm/logger/cli.hpp"
 #include "fzm/planner/cli.hpp"
-#include "fzm/sim/run.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"fuzzymotion: hierarchical fuzzy motion planning over DDS", "fzm"};
@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   fzm::logger::add_logger_commands(app, context);
   fzm::planner::add_planner_commands(app, context);
   fzm::fuzzy::add_fuzzy_commands(app, context);
-  fzm::sim::add_sim_commands(app, context);
+  fzm::cli::add_run_commands(app, context);
 
   try {
     app.parse(argc, argv);

@@ -6,11 +6,11 @@ fzm_executable(fzm-test-controller NOINSTALL SOURCES test_controller.cpp LIBS fz
 fzm_gtest(test_sim_node SOURCES test_sim_node.cpp LIBS fzm_sim_core fzm_test_harness fzm_dds
   LABELS integration TIMEOUT 180)
 add_dependencies(test_sim_node fzm-sim fzm-test-controller)
-fzm_gtest(test_fzm_run SOURCES test_fzm_run.cpp LIBS fzm_sim_cli fzm_sim_core fzm_process fzm_dds
+fzm_gtest(test_fzm_run SOURCES test_fzm_run.cpp LIBS fzm_run_cli fzm_sim_core fzm_process fzm_dds
   LABELS system TIMEOUT 240)
 add_dependencies(test_fzm_run fzm fzm-sim fzm-test-controller)
 fzm_gtest(test_fzm_run_figure SOURCES test_fzm_run_figure.cpp
-  LIBS fzm_sim_cli fzm_sim_core PkgConfig::CAIRO SQLite::SQLite3 LABELS system TIMEOUT 300)
+  LIBS fzm_run_cli fzm_sim_core PkgConfig::CAIRO SQLite::SQLite3 LABELS system TIMEOUT 300)
 add_dependencies(test_fzm_run_figure fzm-sim fzm-test-controller)
 foreach(bin fzm-logger fzm-navigator fzm-planner)
   if(TARGET ${bin})

@@ -6,15 +6,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "fzm/cli/run.hpp"
+#include "fzm/cli/run_record.hpp"
 #include "fzm/dds/catalogue.hpp"
 #include "fzm/process/child.hpp"
 #include "fzm/sim/loader.hpp"
-#include "fzm/sim/run.hpp"
-#include "fzm/sim/run_record.hpp"
 #include "fzm/sim/summary.hpp"
 
 namespace fzm::sim {
 namespace {
+
+using namespace ::fzm::cli;  // `fzm run` (services/cli/run)
 
 namespace fs = std::filesystem;
 const fs::path kScenarios = fs::path(FZM_SOURCE_DIR) / "scenarios";

@@ -9,14 +9,16 @@
 #include <sstream>
 
 #include "../figures/png.hpp"
+#include "fzm/cli/run.hpp"
+#include "fzm/cli/run_figure.hpp"
 #include "fzm/figures/mobile.hpp"
 #include "fzm/sim/loader.hpp"
-#include "fzm/sim/run.hpp"
-#include "fzm/sim/run_figure.hpp"
 #include "fzm/sim/summary.hpp"
 
 namespace fzm::sim {
 namespace {
+
+using namespace ::fzm::cli;  // `fzm run` (services/cli/run)
 
 namespace fs = std::filesystem;
 using figures::testing::Png;

@@ -12,6 +12,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "fzm/process/binaries.hpp"
+
 namespace fzm::launcher {
 namespace {
 
@@ -24,32 +26,15 @@ std::optional<std::string> process_getenv(const std::string& name) {
   return std::string(value);
 }
 
-bool default_is_executable(const std::string& path) {
-  std::error_code ec;
-  return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
-}
-
 bool default_is_readable(const std::string& path) {
   std::error_code ec;
   return fs::is_regular_file(path, ec) && ::access(path.c_str(), R_OK) == 0;
 }
 
+// Installed, every fzm program sits beside `fzm`: that directory, then $PATH
+// (the lookup `fzm run` and the test harness use too).
 std::optional<std::string> default_find_executable(const std::string& command) {
-  std::vector<fs::path> dirs;
-  std::error_code ec;
-  // Installed, every fzm program sits beside `fzm`.
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back(self.parent_path());
-  if (const char* path = std::getenv("PATH")) {
-    std::stringstream in(path);
-    std::string dir;
-    while (std::getline(in, dir, ':')) dirs.emplace_back(dir.empty() ? "." : dir);
-  }
-  for (const auto& dir : dirs) {
-    const fs::path candidate = dir / command;
-    if (default_is_executable(candidate.string())) return candidate.string();
-  }
-  return std::nullopt;
+  return process::find_executable(command, {process::self_dir()});
 }
 
 // Walks the YAML tree, naming every error with file, line and field path.
@@ -58,7 +43,7 @@ class Parser {
   Parser(std::string file, const ParseOptions& options) : file_(std::move(file)), options_(options) {
     if (!options_.getenv) options_.getenv = process_getenv;
     if (!options_.find_executable) options_.find_executable = default_find_executable;
-    if (!options_.is_executable) options_.is_executable = default_is_executable;
+    if (!options_.is_executable) options_.is_executable = process::is_executable;
     if (!options_.is_readable) options_.is_readable = default_is_readable;
     base_dir_ = fs::absolute(fs::path(file_)).parent_path();
   }

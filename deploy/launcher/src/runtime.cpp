@@ -46,9 +46,19 @@ class LocalProcesses : public ProcessControl {
     s.argv = spec.argv();
     s.env = spec.environment();
     s.working_dir = spec.working_dir;
-    s.output = process::Output::kPipe;
     Slot& slot = slots_.at(index);
     slot.child.reset();
+    slot.out.reset();
+    slot.err.reset();
+    slot.out_open = slot.err_open = false;
+    if (spec.output != ProcessSpec::Output::kPrefixed) {
+      s.output =
+          spec.output == ProcessSpec::Output::kFile ? process::Output::kFile : process::Output::kInherit;
+      s.output_file = spec.log_file;
+      slot.child.emplace(process::Child::spawn(s));
+      return slot.child->pid();
+    }
+    s.output = process::Output::kPipe;
     slot.child.emplace(process::Child::spawn(s));
     const std::string prefix = "[" + spec.name + "] ";
     slot.out = std::make_unique<process::LineSplitter>([this, prefix](std::string_view line) {
@@ -79,8 +89,8 @@ class LocalProcesses : public ProcessControl {
   // left behind) and its pipes closed.
   static process::ExitStatus retire(Slot& slot, const process::ExitStatus& status) {
     read_output(slot);
-    slot.out->flush();
-    slot.err->flush();
+    if (slot.out) slot.out->flush();
+    if (slot.err) slot.err->flush();
     slot.child->terminate();  // the leader is reaped: SIGKILLs what is left of its group
     slot.child.reset();
     slot.out_open = slot.err_open = false;
@@ -167,10 +177,12 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
   ::signal(SIGPIPE, SIG_IGN);
 
   LocalProcesses procs(deployment.processes.size(), out, err);
-  Supervisor supervisor(deployment, procs, [&err](std::string_view line) {
-    err << "[fzm launch] " << line << '\n' << std::flush;
-  });
+  Supervisor::Log log;
+  if (options.log)
+    log = [&err](std::string_view line) { err << "[fzm launch] " << line << '\n' << std::flush; };
+  Supervisor supervisor(deployment, procs, log);
   supervisor.start(Clock::now());
+  bool deadline_passed = false;
 
   std::vector<pollfd> fds;
   std::vector<std::pair<std::size_t, bool>> owners;  // for pipe fds: (slot, is_stdout)
@@ -195,10 +207,12 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
     // Wake at the supervisor's next deadline, and at least once a second so
     // an exit is noticed even if a SIGCHLD were ever missed.
     int timeout_ms = 1000;
-    if (const auto next = supervisor.next_deadline()) {
-      const auto wait = std::chrono::ceil<std::chrono::milliseconds>(*next - Clock::now()).count();
-      timeout_ms = static_cast<int>(std::clamp<long long>(wait, 0, 1000));
-    }
+    auto wake_at = [&](TimePoint t) {
+      const auto wait = std::chrono::ceil<std::chrono::milliseconds>(t - Clock::now()).count();
+      timeout_ms = std::min(timeout_ms, static_cast<int>(std::clamp<long long>(wait, 0, 1000)));
+    };
+    if (const auto next = supervisor.next_deadline()) wake_at(*next);
+    if (options.deadline && !deadline_passed) wake_at(*options.deadline);
     if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) throw os_error("poll");
 
     for (const int sig : signals.drain()) {
@@ -231,7 +245,15 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
         supervisor.on_exit(i, LocalProcesses::retire(slot, *status), Clock::now());
       }
     }
+    if (options.deadline && !deadline_passed && Clock::now() >= *options.deadline) {
+      deadline_passed = true;
+      supervisor.request_stop(Clock::now(), "deadline passed");
+    }
     supervisor.tick(Clock::now());
+  }
+  if (options.report != nullptr) {
+    options.report->processes = supervisor.status();
+    options.report->deadline_passed = deadline_passed;
   }
   return supervisor.exit_code();
 }

@@ -112,7 +112,8 @@ void Supervisor::failed(std::size_t index, const std::string& why, TimePoint now
     log(spec.name + ": " + why + " (restart policy: never)");
   }
   if (stopping_) return;
-  if (spec.required) {
+  const bool not_started = e.status.pid == 0 && !e.status.last_exit;
+  if (spec.required || (deployment_.start_failure_stops && not_started)) {
     outcome_ = kExitRequiredFailed;
     stop_all(now, "required process " + spec.name + " failed");
   } else if (outcome_ == kExitOk) {

@@ -1,45 +1,30 @@
 #include <poll.h>
 
-#include <cctype>
-#include <cstdlib>
-#include <sstream>
-#include <thread>
 #include <csignal>
 #include <stdexcept>
+#include <thread>
 
+#include "fzm/process/binaries.hpp"
 #include "fzm/process/line_splitter.hpp"
 #include "fzm/testing/harness.hpp"
 
 namespace fzm::testing {
 
-std::string override_variable(const std::string& binary) {
-  std::string name = binary;
-  if (name.rfind("fzm-", 0) == 0) name = name.substr(4);
-  std::string var = "FZM_";
-  if (name != "fzm") {
-    for (char c : name) var += c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    var += "_";
-  }
-  return var + "BIN";
+std::string bin_dir() {
+  return FZM_BIN_DIR;
 }
 
-std::string bin_dir() { return FZM_BIN_DIR; }
-
 std::vector<std::string> command_for(const std::string& binary, const std::vector<std::string>& args) {
-  std::vector<std::string> command;
-  if (const char* over = std::getenv(override_variable(binary).c_str()); over != nullptr && *over != '\0') {
-    std::istringstream words(over);
-    for (std::string w; words >> w;) command.push_back(w);
-  } else {
-    command.push_back(bin_dir() + "/" + binary);
-  }
+  std::vector<std::string> command = process::command_for(binary, {bin_dir()});
   command.insert(command.end(), args.begin(), args.end());
   return command;
 }
 
 ProcessGroup::ProcessGroup(int domain_id) : domain_id_(domain_id) {}
 
-ProcessGroup::~ProcessGroup() { stop_all(); }
+ProcessGroup::~ProcessGroup() {
+  stop_all();
+}
 
 process::Child& ProcessGroup::start(const std::string& name, std::vector<std::string> argv,
                                     std::map<std::string, std::string> env, process::Output output) {
@@ -88,7 +73,8 @@ bool wait_for_line(process::Child& child, const std::string& line, std::chrono::
   });
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (!found) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
     pollfd pfd{child.stdout_fd(), POLLIN, 0};
     if (::poll(&pfd, 1, static_cast<int>(left.count())) > 0) {

@@ -117,9 +117,11 @@ inline constexpr Topic<StepStatus> kStepStatus{{"fzm/mission/step_status", "fzm:
     "mission", true, qos::kEvent, "on step change", "fzm-planner (geometric level)",
     "fzm-planner (topological level), fzm-logger"}};
 inline constexpr Topic<MissionStatus> kMissionStatus{{"fzm/mission/status", "fzm::msg::MissionStatus",
-    "mission", true, qos::kLatched, "on change", "fzm-planner", "fzm goal, fzm-sim (goal check), fzm-logger"}};
+    "mission", true, qos::kLatched, "on change", "fzm-planner (topological level)",
+    "fzm goal, fzm-sim (goal check), fzm-logger"}};
 inline constexpr Topic<TopologicalMap> kTopologicalMap{{"fzm/map/topological", "fzm::msg::TopologicalMap",
-    "mission", false, qos::kLatched, "once at start and on change", "fzm-planner", "fzm-logger, figures"}};
+    "mission", false, qos::kLatched, "once at start and on change", "fzm-planner (topological level)",
+    "fzm-logger, figures"}};
 
 inline constexpr Topic<Heartbeat> kHeartbeat{{"fzm/system/heartbeat", "fzm::msg::Heartbeat", "system", true,
     qos::kHeartbeat, "2 Hz per process", "every fzm process", "fzm launch, fzm status, fzm-logger"}};

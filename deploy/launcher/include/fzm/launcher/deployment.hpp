@@ -59,6 +59,13 @@ struct ProcessSpec {
   std::string working_dir;                         // empty: the launcher's
   int line = 0;                                    // where the entry starts in the file
 
+  // Where the process's output goes. Deployment files: "[name] " prefixed
+  // lines on the launcher's stdout/stderr. `fzm run` builds specs with one
+  // log file per process, or (-v) lets them write to its terminal.
+  enum class Output { kPrefixed, kFile, kInherit };
+  Output output = Output::kPrefixed;
+  std::string log_file;  // for Output::kFile: stdout and stderr appended here
+
   // What is executed: executable, then `--profile FILE` for a service with a
   // profile, then args.
   std::vector<std::string> argv() const;
@@ -71,6 +78,10 @@ struct Deployment {
   std::string file;
   std::string name;
   std::vector<ProcessSpec> processes;
+  // A process that cannot be started (exec failed) stops the deployment as a
+  // required failure would, required or not. Not a file key: `fzm run` sets
+  // it, since a run missing one of its processes would only wait and fail.
+  bool start_failure_stops = false;
 };
 
 struct ParseOptions {

@@ -10,6 +10,7 @@
 
 #include <initializer_list>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -64,10 +65,24 @@ class HeartbeatQueue {
   std::vector<Event> events_;
 };
 
+// How a deployment ended, for a caller that reports on it itself (`fzm run`
+// prints which of its processes failed, with their log files).
+struct RunReport {
+  std::vector<ProcessStatus> processes;  // the Supervisor's last view, in deployment order
+  bool deadline_passed = false;          // stopped because RuntimeOptions::deadline came
+};
+
 struct RuntimeOptions {
   std::ostream* out = nullptr;           // children's stdout and the status table; default std::cout
   std::ostream* err = nullptr;           // children's stderr and the launcher's messages; default std::cerr
   HeartbeatQueue* heartbeats = nullptr;  // optional
+  // The launcher's own lines ("[fzm launch] nav: started, pid 12"); false
+  // keeps them off `err` (`fzm run` reports in its own words).
+  bool log = true;
+  // When set, everything is stopped at this time (as on SIGTERM) and the
+  // report says so: `fzm run --timeout`.
+  std::optional<TimePoint> deadline;
+  RunReport* report = nullptr;  // filled before run_deployment returns, if given
 };
 
 // Runs the deployment until it is finished; returns the launcher's exit code

@@ -10,7 +10,9 @@
 //
 // command_for("fzm-navigator") resolves a project binary in the build tree,
 // unless $FZM_NAVIGATOR_BIN names another command (split on spaces): that is
-// how a replacement component runs the same tests.
+// how a replacement component runs the same tests. The rule is
+// fzm::process::command_for (fzm/process/binaries.hpp), the same `fzm run`
+// and the launcher use.
 
 #include <chrono>
 #include <functional>
@@ -30,11 +32,9 @@ using namespace std::chrono_literals;
 // (fzm::dds::DomainLease: an flock on /tmp/fzm-test-domains/<id>.lock).
 using DomainLease = dds::DomainLease;
 
-// The environment variable that overrides a binary: "fzm-sim" -> FZM_SIM_BIN,
-// "fzm" -> FZM_BIN, "fzm-test-peer" -> FZM_TEST_PEER_BIN.
-std::string override_variable(const std::string& binary);
-// The command that runs `binary` with `args`: the override if set, else
-// the build tree's bin/<binary>.
+// The command that runs `binary` with `args`: the override if set
+// (fzm::process::override_variable: "fzm-sim" -> FZM_SIM_BIN), else the
+// build tree's bin/<binary>.
 std::vector<std::string> command_for(const std::string& binary, const std::vector<std::string>& args = {});
 // The build tree's bin directory.
 std::string bin_dir();

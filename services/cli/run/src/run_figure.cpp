@@ -1,4 +1,4 @@
-#include "fzm/sim/run_figure.hpp"
+#include "fzm/cli/run_figure.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -14,9 +14,16 @@
 #include "fzm/figures/from_msg.hpp"
 #include "fzm/sim/simulation.hpp"
 
-namespace fzm::sim {
+namespace fzm::cli {
 
 namespace fs = std::filesystem;
+using sim::ArmSpec;
+using sim::MissionGoal;
+using sim::Place;
+using sim::RobotGoal;
+using sim::Scenario;
+using sim::Summary;
+using sim::World;
 
 std::pair<int, int> parse_figure_size(const std::string& text) {
   int w = 0, h = 0;
@@ -194,4 +201,4 @@ std::vector<fs::path> FigureRecorder::write(const FigureOptions& options, const 
   return files;
 }
 
-}  // namespace fzm::sim
+}  // namespace fzm::cli

@@ -1,10 +1,13 @@
 #pragma once
 // `fzm run SCENARIO`: launches fzm-sim and the processes the scenario names
 // on a fresh DDS domain, waits for the run to end by itself and prints its
-// summary. The work is run_scenario(); add_sim_commands() wires it into `fzm`.
+// summary. The scenario becomes a launcher Deployment
+// (scenario_deployment.hpp) that fzm::launcher::run_deployment runs, as
+// `fzm launch` runs a deployment file. run_scenario() is the work;
+// add_run_commands() wires it into `fzm`.
 
+#include <cstdint>
 #include <iosfwd>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,7 +16,7 @@
 
 #include "fzm/app/cli_context.hpp"
 
-namespace fzm::sim {
+namespace fzm::cli {
 
 struct RunOptions {
   std::string scenario;
@@ -32,9 +35,10 @@ struct RunOptions {
 };
 
 // The command that runs a scenario's logical process `name` ("navigator",
-// "arm", "planner", "test-controller", "logger"): $FZM_<NAME>_BIN split on
+// "arm", "planner", "test-controller", "logger"): program fzm-<name> by the
+// project's one rule (fzm::process::command_for): $FZM_<NAME>_BIN split on
 // spaces if set (FZM_NAVIGATOR_BIN, FZM_TEST_CONTROLLER_BIN, ...), else
-// fzm-<name> beside the running executable, else fzm-<name> on the PATH.
+// fzm-<name> in `self_dir` (beside the running executable), else on the PATH.
 std::vector<std::string> resolve_process(const std::string& name, const std::string& self_dir);
 std::string binary_override_variable(const std::string& name);
 
@@ -42,6 +46,6 @@ std::string binary_override_variable(const std::string& name);
 // or usage, 1 when something could not be started or the timeout passed.
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err);
 
-void add_sim_commands(CLI::App& root, app::CliContext& context);
+void add_run_commands(CLI::App& root, app::CliContext& context);
 
-}  // namespace fzm::sim
+}  // namespace fzm::cli

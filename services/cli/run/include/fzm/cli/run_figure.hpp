@@ -16,7 +16,7 @@
 #include "fzm/sim/scenario.hpp"
 #include "fzm/sim/summary.hpp"
 
-namespace fzm::sim {
+namespace fzm::cli {
 
 struct FigureOptions {
   std::filesystem::path file;
@@ -32,13 +32,14 @@ figures::Bounds parse_figure_region(const std::string& text);
 
 // The figure files a scenario's figure writes for `file` (one for a mobile
 // scenario, one per arm for an arm scenario).
-std::vector<std::filesystem::path> figure_files(const Scenario& scenario, const std::filesystem::path& file);
+std::vector<std::filesystem::path> figure_files(const sim::Scenario& scenario,
+                                                const std::filesystem::path& file);
 
 class FigureRecorder {
  public:
   // Joins `domain` and subscribes the world, mobile states, collisions and
   // (when the world has arms) the arm topics.
-  FigureRecorder(const Scenario& scenario, int domain);
+  FigureRecorder(const sim::Scenario& scenario, int domain);
   ~FigureRecorder();
   FigureRecorder(const FigureRecorder&) = delete;
   FigureRecorder& operator=(const FigureRecorder&) = delete;
@@ -48,11 +49,11 @@ class FigureRecorder {
   void settle(std::chrono::milliseconds timeout);
   // Draws the figure(s); returns the files written. Throws
   // figures::FigureError / arm figure errors (std::runtime_error).
-  std::vector<std::filesystem::path> write(const FigureOptions& options, const Summary* summary) const;
+  std::vector<std::filesystem::path> write(const FigureOptions& options, const sim::Summary* summary) const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace fzm::sim
+}  // namespace fzm::cli
