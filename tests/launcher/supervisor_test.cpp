@@ -238,6 +238,24 @@ TEST_F(SupervisorTest, FailedStartCountsAsAFailure) {
   EXPECT_FALSE(s.stopping());
 }
 
+// `fzm run`'s deployments: any process that cannot be started stops the
+// run, required or not, and nothing after it starts.
+TEST_F(SupervisorTest, StartFailureStopsAllWhenTheDeploymentSaysSo) {
+  Deployment d;
+  d.name = "run";
+  d.processes = {spec("logger", false), spec("nav", false), spec("sim")};
+  d.start_failure_stops = true;
+  control_.failing.insert("nav");
+  Supervisor s(d, control_);
+  s.start(t0_);
+  EXPECT_EQ(control_.starts, (std::vector<std::size_t>{0}));
+  EXPECT_TRUE(s.stopping());
+  EXPECT_EQ(s.exit_code(), kExitRequiredFailed);
+  EXPECT_EQ(s.status()[1].state, ProcState::kFailed);
+  EXPECT_EQ(s.status()[2].state, ProcState::kStopped);
+  EXPECT_EQ(control_.signals, (std::vector<FakeControl::Signal>{{0, SIGTERM}}));
+}
+
 TEST_F(SupervisorTest, ExitWhileStoppingOthersIsAStopNotAFailure) {
   auto p = spec("p");
   p.restart = on_failure(5, 10ms);
