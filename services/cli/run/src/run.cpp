@@ -48,6 +48,55 @@ std::optional<std::string> report_processes(const launcher::RunReport& report, c
   return not_started;
 }
 
+// After the run: how its processes ended, then fzm-sim's summary and the
+// figure. Returns fzm run's exit status.
+int finish(const RunOptions& options, const RunSite& site, const launcher::RunReport& report,
+           FigureRecorder* recorder, const FigureOptions& figure, std::ostream& out, std::ostream& err) {
+  if (report.deadline_passed) {
+    err << "fzm run: the run did not end within " << options.timeout_s << " s; stopping it\n";
+    return 1;
+  }
+  if (const auto failed = report_processes(report, site.logs, err)) {
+    const std::string prefix = "could not start: ";
+    err << "fzm run: cannot start a process: "
+        << (failed->rfind(prefix, 0) == 0 ? failed->substr(prefix.size()) : *failed) << "\n";
+    return 1;
+  }
+  const auto& sim = report.processes.back();
+  const process::ExitStatus status = sim.last_exit.value_or(process::ExitStatus{});
+  if (!fs::exists(site.summary)) {
+    err << "fzm run: fzm-sim " << status.describe()
+        << " without a summary (log: " << (site.logs / "sim.log").string() << ")\n";
+    return status.shell_code() == 0 ? 1 : status.shell_code();
+  }
+  sim::Summary summary;
+  try {
+    summary = sim::summary_from_json(read_file(site.summary));
+    if (options.json) {
+      out << to_json(summary) << "\n";
+    } else {
+      out << to_text(summary);
+      out << "logs         " << site.logs.string() << "\n";
+      if (!options.record.empty()) out << "recording    " << options.record << "\n";
+    }
+  } catch (const std::exception& e) {
+    err << "fzm run: " << e.what() << "\n";
+    return 1;
+  }
+  if (recorder) {
+    try {
+      recorder->settle(std::chrono::milliseconds(3000));
+      for (const auto& f : recorder->write(figure, &summary)) {
+        if (!options.json) out << "figure       " << f.string() << "\n";
+      }
+    } catch (const std::exception& e) {
+      err << "fzm run: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return status.shell_code();
+}
+
 }  // namespace
 
 std::string binary_override_variable(const std::string& name) {
@@ -134,49 +183,7 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     err << "fzm run: " << e.what() << "\n";
     return 1;
   }
-  if (report.deadline_passed) {
-    err << "fzm run: the run did not end within " << options.timeout_s << " s; stopping it\n";
-    return 1;
-  }
-  if (const auto failed = report_processes(report, site.logs, err)) {
-    const std::string prefix = "could not start: ";
-    err << "fzm run: cannot start a process: "
-        << (failed->rfind(prefix, 0) == 0 ? failed->substr(prefix.size()) : *failed) << "\n";
-    return 1;
-  }
-  const auto& sim = report.processes.back();
-  const process::ExitStatus status = sim.last_exit.value_or(process::ExitStatus{});
-  if (!fs::exists(site.summary)) {
-    err << "fzm run: fzm-sim " << status.describe()
-        << " without a summary (log: " << (site.logs / "sim.log").string() << ")\n";
-    return status.shell_code() == 0 ? 1 : status.shell_code();
-  }
-  sim::Summary summary;
-  try {
-    summary = sim::summary_from_json(read_file(site.summary));
-    if (options.json) {
-      out << to_json(summary) << "\n";
-    } else {
-      out << to_text(summary);
-      out << "logs         " << site.logs.string() << "\n";
-      if (!options.record.empty()) out << "recording    " << options.record << "\n";
-    }
-  } catch (const std::exception& e) {
-    err << "fzm run: " << e.what() << "\n";
-    return 1;
-  }
-  if (recorder) {
-    try {
-      recorder->settle(std::chrono::milliseconds(3000));
-      for (const auto& f : recorder->write(figure, &summary)) {
-        if (!options.json) out << "figure       " << f.string() << "\n";
-      }
-    } catch (const std::exception& e) {
-      err << "fzm run: " << e.what() << "\n";
-      return 1;
-    }
-  }
-  return status.shell_code();
+  return finish(options, site, report, recorder.get(), figure, out, err);
 }
 
 void add_run_commands(CLI::App& root, app::CliContext& context) {
