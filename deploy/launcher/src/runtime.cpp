@@ -212,7 +212,7 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
       timeout_ms = std::min(timeout_ms, static_cast<int>(std::clamp<long long>(wait, 0, 1000)));
     };
     if (const auto next = supervisor.next_deadline()) wake_at(*next);
-    if (options.deadline && !deadline_passed) wake_at(*options.deadline);
+    if (options.deadline && !deadline_passed && !supervisor.stopping()) wake_at(*options.deadline);
     if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR) throw os_error("poll");
 
     for (const int sig : signals.drain()) {
@@ -245,7 +245,9 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
         supervisor.on_exit(i, LocalProcesses::retire(slot, *status), Clock::now());
       }
     }
-    if (options.deadline && !deadline_passed && Clock::now() >= *options.deadline) {
+    // Once the deployment is stopping (fzm-sim ended), the deadline no longer
+    // applies: the stop has its own grace periods.
+    if (options.deadline && !deadline_passed && !supervisor.stopping() && Clock::now() >= *options.deadline) {
       deadline_passed = true;
       supervisor.request_stop(Clock::now(), "deadline passed");
     }

@@ -79,8 +79,8 @@ struct RuntimeOptions {
   // The launcher's own lines ("[fzm launch] nav: started, pid 12"); false
   // keeps them off `err` (`fzm run` reports in its own words).
   bool log = true;
-  // When set, everything is stopped at this time (as on SIGTERM) and the
-  // report says so: `fzm run --timeout`.
+  // When set and nothing is being stopped yet, everything is stopped at this
+  // time (as on SIGTERM) and the report says so: `fzm run --timeout`.
   std::optional<TimePoint> deadline;
   RunReport* report = nullptr;  // filled before run_deployment returns, if given
 };
