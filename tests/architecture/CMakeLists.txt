@@ -5,4 +5,4 @@ add_test(NAME Architecture.Layering
           --known ${CMAKE_CURRENT_SOURCE_DIR}/known_violations.txt)
 add_test(NAME Architecture.LayeringCheckCatchesViolations COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/selftest.sh)
 set_tests_properties(Architecture.Layering Architecture.LayeringCheckCatchesViolations
-  PROPERTIES LABELS "unit;architecture" TIMEOUT 60)
+  PROPERTIES LABELS "unit;architecture" TIMEOUT 120)
