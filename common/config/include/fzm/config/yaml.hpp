@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// Reading YAML project files with errors that name the file, the line and
+/// the field ("file:line: field: problem", config::ConfigError). The pieces
+/// every loader needs and used to write for itself: the file's text, the
+/// parse, the scalar conversions with one wording, and a mapping reader that
+/// refuses keys nobody asked for (a typo must not pass silently).
+///
+/// Flat parameter files are better declared with config::ParamTable
+/// (params.hpp), which is built on these; structured files (worlds,
+/// scenarios, deployments, maps) walk their tree with MapReader.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <set>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "fzm/config/error.hpp"
+
+namespace fzm::config {
+
+/// 1-based line of a node; 0 when it has none (a node made by the program).
+int line_of(const YAML::Node& node);
+
+/// "prefix.key", or "key" when the prefix is empty.
+std::string join(const std::string& prefix, const std::string& key);
+/// "field[index]".
+std::string item(const std::string& field, std::size_t index);
+
+/// The whole file as text; ConfigError(path, 0, "", "cannot open the file"
+/// or "read error").
+std::string read_text(const std::filesystem::path& path);
+
+/// The YAML document in `text`, named `file` in errors: a syntax error is
+/// ConfigError at the parser's line, with no field, "<prefix>" + the parser's
+/// message (some loaders say "not valid YAML: ").
+YAML::Node parse(std::string_view text, const std::string& file, const std::string& prefix = "");
+
+/// `path` relative to `base` unless absolute, normalised.
+std::filesystem::path resolve(const std::filesystem::path& base, const std::string& path);
+
+/// One file being read: fails with its name, and converts scalars with the
+/// project's wording. Every conversion refuses what it cannot take whole
+/// ("1.5x" is not a number; NaN and infinities are not accepted numbers).
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const noexcept { return file_; }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& problem) const;
+
+  /// "expected a number, got 'x'" / "expected a finite number, got '.inf'".
+  double number(const YAML::Node& n, const std::string& field) const;
+  /// Whole numbers: "expected an integer, got 'x'".
+  std::int64_t integer(const YAML::Node& n, const std::string& field) const;
+  /// true or false only: "expected true or false".
+  bool boolean(const YAML::Node& n, const std::string& field) const;
+  /// Any scalar, as written: "expected a string".
+  std::string text(const YAML::Node& n, const std::string& field) const;
+  /// A non-empty scalar: "expected a non-empty string".
+  std::string non_empty_text(const YAML::Node& n, const std::string& field) const;
+
+  /// Fails unless `map` is a mapping ("expected a mapping"), has each key
+  /// once ("duplicate key") and only keys of `allowed` ("unknown key").
+  void check_keys(const YAML::Node& map, const std::string& field,
+                  std::initializer_list<std::string_view> allowed) const;
+  /// The same with any container of names.
+  void check_keys(const YAML::Node& map, const std::string& field,
+                  const std::vector<std::string>& allowed) const;
+
+ private:
+  std::string file_;
+};
+
+/// One YAML mapping being read: records the keys asked for, so finish() can
+/// refuse the others ("unknown key", at the key's line).
+class MapReader {
+ public:
+  /// Fails unless `node` is a mapping ("expected a mapping"); `path` is the
+  /// field name of the mapping itself ("" at the top).
+  MapReader(const Reader& reader, const YAML::Node& node, std::string path);
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& problem) const {
+    reader_.fail(at, field, problem);
+  }
+  /// The field name of one of this mapping's keys.
+  std::string field(const std::string& key) const { return join(path_, key); }
+  const std::string& path() const noexcept { return path_; }
+  const Reader& reader() const noexcept { return reader_; }
+  const std::string& file() const noexcept { return reader_.file(); }
+  const YAML::Node& node() const noexcept { return node_; }
+
+  /// Whether `key` is present (and marks it used).
+  bool has(const std::string& key);
+  /// The value of `key`; "missing" (at this mapping's line) when absent.
+  YAML::Node get(const std::string& key);
+  /// The value of `key` or an invalid node when absent (marks it used).
+  YAML::Node find(const std::string& key);
+  /// The node an error about `key` points at: its value, or this mapping.
+  YAML::Node at(const std::string& key) const;
+
+  double number(const std::string& key) { return reader_.number(get(key), field(key)); }
+  double number(const std::string& key, double fallback) {
+    return has(key) ? reader_.number(std::as_const(node_)[key], field(key)) : fallback;
+  }
+  /// > 0 ("must be > 0"); `fallback` when given and absent.
+  double positive(const std::string& key);
+  double positive(const std::string& key, double fallback);
+  /// >= 0 ("must be >= 0").
+  double non_negative(const std::string& key);
+  double non_negative(const std::string& key, double fallback);
+  std::int64_t integer(const std::string& key) { return reader_.integer(get(key), field(key)); }
+  std::int64_t integer(const std::string& key, std::int64_t fallback) {
+    return has(key) ? reader_.integer(std::as_const(node_)[key], field(key)) : fallback;
+  }
+  bool boolean(const std::string& key) { return reader_.boolean(get(key), field(key)); }
+  bool boolean(const std::string& key, bool fallback) {
+    return has(key) ? reader_.boolean(std::as_const(node_)[key], field(key)) : fallback;
+  }
+  std::string text(const std::string& key) { return reader_.text(get(key), field(key)); }
+  std::string text(const std::string& key, std::string fallback) {
+    return has(key) ? reader_.text(std::as_const(node_)[key], field(key)) : std::move(fallback);
+  }
+
+  /// Refuses the keys nobody asked for.
+  void finish() const;
+
+ private:
+  const Reader& reader_;
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+}  // namespace fzm::config
