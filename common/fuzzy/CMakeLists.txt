@@ -3,6 +3,8 @@
 fzm_library(fzm_fuzzy INSTALL
   SOURCES src/term.cpp src/model.cpp src/controller.cpp src/yaml_io.cpp src/fll_io.cpp
   PRIVATE_LIBS yaml-cpp)
+# LoadError is one of the project's config::ConfigError.
+target_link_libraries(fzm_fuzzy PUBLIC fzm_config)
 
 # fzm_fuzzy_cli: `fzm fuzzy eval|show|plot`, linked into services/cli.
 add_subdirectory(cli)

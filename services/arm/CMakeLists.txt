@@ -7,8 +7,7 @@
 fzm_library(fzm_arm_core INSTALL
   SOURCES core/src/params.cpp core/src/controller.cpp core/src/session.cpp
   INCLUDE_DIRS core/include
-  PUBLIC_LIBS fzm_fuzzy
-  PRIVATE_LIBS yaml-cpp)
+  PUBLIC_LIBS fzm_fuzzy fzm_config)
 target_compile_definitions(fzm_arm_core PRIVATE
   FZM_ARM_INSTALLED_CONFIG="${CMAKE_INSTALL_FULL_DATADIR}/fuzzymotion/config/arm.yaml"
   FZM_ARM_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/config/arm.yaml")

@@ -7,13 +7,13 @@
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
-    std::printf("usage: fzm-arm-loop SCENARIO [--config FILE] [--no-propagation] [--trace]\n");
+    std::printf("usage: fzm-arm-loop SCENARIO [--params FILE] [--no-propagation] [--trace]\n");
     return argc < 2 ? 2 : 0;
   }
   std::string config = fzm::arm::default_params_file().string();
   bool propagation = true, trace = false;
   for (int i = 2; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--config") == 0 && i + 1 < argc)
+    if ((std::strcmp(argv[i], "--params") == 0 || std::strcmp(argv[i], "--config") == 0) && i + 1 < argc)
       config = argv[++i];
     else if (std::strcmp(argv[i], "--no-propagation") == 0)
       propagation = false;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 #include "fzm/arm/params.hpp"
 #include "fzm/arm/session.hpp"
@@ -297,17 +299,32 @@ void expect_error(const std::filesystem::path& file, const std::string& fragment
   }
 }
 
+// The unified wording (config::ConfigError, "file:line: field: problem"):
+// before common/config the arm wrote "file:line:column: ..." and its own
+// phrases ("unknown parameter 'x'", "must be a positive number").
 TEST_F(ArmParamsFile, ErrorsNameTheFileLineAndField) {
-  expect_error(write("controllers: [units/l1.yaml]\nstuck_time: 3\n"),
-               ":2:1: unknown parameter 'stuck_time'");
+  expect_error(write("controllers: [units/l1.yaml]\nstuck_time: 3\n"), ":2: stuck_time: unknown key");
   expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: soon\n"),
-               ":2:15: stuck_time_s: expected a number");
-  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: -1\n"), "stuck_time_s: must be a positive");
-  expect_error(write("controllers: [units/missing.yaml]\n"), ":1:15: controllers: no such file");
-  expect_error(write("propagation: yes\n"), "propagation: expected true or false");
+               ":2: stuck_time_s: expected a number, got 'soon'");
+  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: -1\n"), ":2: stuck_time_s: must be > 0");
+  expect_error(write("controllers: [units/missing.yaml]\n"), ":1: controllers[0]: no such file");
+  expect_error(write("propagation: yes\n"), ":1: propagation: expected true or false");
   expect_error(write("propagation: true\n"), "controllers: at least one");
   expect_error(write("controllers: [a\n"), "arm.yaml:");
-  expect_error(dir_ / "absent.yaml", "cannot read");
+  expect_error(dir_ / "absent.yaml", "absent.yaml: cannot open the file");
+}
+
+// docs/arm.md's parameter table is the declaration's (core/src/params.cpp).
+TEST(ArmParamsDocs, DocsTableIsTheDeclaration) {
+  std::ifstream in(FZM_SOURCE_DIR "/docs/arm.md");
+  ASSERT_TRUE(in);
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const auto block = config::generated_block(doc.str(), "arm parameters");
+  ASSERT_TRUE(block.has_value()) << "docs/arm.md: no <!-- generated: arm parameters --> block";
+  EXPECT_EQ(*block, config::markdown_table(param_list()))
+      << "docs/arm.md's parameter table is stale: paste `fzm-arm --list-params --markdown` between the "
+         "markers";
 }
 
 }  // namespace

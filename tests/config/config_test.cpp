@@ -256,3 +256,16 @@ TEST(ReadText, MissingFileNamed) {
 
 }  // namespace
 }  // namespace fzm::config
+
+namespace fzm::config {
+namespace {
+
+TEST(Listing, GeneratedBlockOfADocument) {
+  const std::string doc = "a\n<!-- generated: t -->\n| x |\n<!-- end generated: t -->\nb\n";
+  EXPECT_EQ(generated_block(doc, "t"), "| x |\n");
+  EXPECT_FALSE(generated_block(doc, "u").has_value());
+  EXPECT_FALSE(generated_block("<!-- generated: t -->\n", "t").has_value());
+}
+
+}  // namespace
+}  // namespace fzm::config

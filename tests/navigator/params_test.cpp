@@ -2,6 +2,8 @@
 // name the file, the line and the field.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "fzm/navigator/conventions.hpp"
@@ -137,7 +139,7 @@ TEST(NavParams, ErrorsNameFileLineAndField) {
   expect_error(base + "scan_radus_m: 1\n", "scan_radus_m", 5, "unknown key");
   expect_error(base + "escape:\n  enabled: maybe\n", "escape.enabled", 6, "true or false");
   expect_error(base + "speed_mode: fast\n", "speed_mode", 5, "steering_only");
-  expect_error(base + "scan_radius_m: one\n", "scan_radius_m", 5, "not a finite number");
+  expect_error(base + "scan_radius_m: one\n", "scan_radius_m", 5, "expected a number, got 'one'");
   expect_error(base + "scan_radius_m: -1\n", "scan_radius_m", 5, "must be > 0");
   expect_error(base + "stuck:\n  window_s: 0\n", "stuck.window_s", 6, "must be > 0");
   expect_error(base + "escape: {side: up}\n", "escape.side", 5, "left or right");
@@ -171,6 +173,20 @@ TEST(NavParams, EscapeOption) {
   EXPECT_TRUE(p.escape.enabled);
   EXPECT_EQ(p.escape.behavior, "plan");
   EXPECT_THROW(apply_escape_option(p, ""), ParamError);
+}
+
+// docs/navigator.md's parameter table is the declaration's (src/params.cpp).
+TEST(NavParams, DocsTableIsTheDeclaration) {
+  std::ifstream in(FZM_SOURCE_DIR "/docs/navigator.md");
+  ASSERT_TRUE(in);
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const auto block = config::generated_block(doc.str(), "navigator parameters");
+  ASSERT_TRUE(block.has_value()) << "docs/navigator.md: no <!-- generated: navigator parameters --> block";
+  EXPECT_EQ(*block, config::markdown_table(param_list()))
+      << "docs/navigator.md's parameter table is stale: paste `fzm-navigator --list-params --markdown` "
+         "between "
+         "the markers";
 }
 
 TEST(NavParams, SpeedModeNames) {

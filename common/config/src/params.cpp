@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace fzm::config {
@@ -11,6 +12,12 @@ std::string format_number(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+std::string format_shown(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 bool Bounds::contains(double v, double (*to_member)(double)) const {
@@ -66,6 +73,17 @@ std::string help_listing(const std::vector<ParamInfo>& rows) {
     if (!r.doc.empty()) out << "      " << r.doc << "\n";
   }
   return out.str();
+}
+
+std::optional<std::string> generated_block(const std::string& document, const std::string& name) {
+  const std::string open = "<!-- generated: " + name + " -->\n";
+  const std::string close = "<!-- end generated: " + name + " -->";
+  const auto begin = document.find(open);
+  if (begin == std::string::npos) return std::nullopt;
+  const auto from = begin + open.size();
+  const auto end = document.find(close, from);
+  if (end == std::string::npos) return std::nullopt;
+  return document.substr(from, end - from);
 }
 
 }  // namespace fzm::config

@@ -45,6 +45,7 @@ std::filesystem::path resolve(const std::filesystem::path& base, const std::stri
 }
 
 void Reader::fail(const YAML::Node& at, const std::string& field, const std::string& problem) const {
+  if (raise_ != nullptr) raise_(file_, line_of(at), field, problem);
   throw ConfigError(file_, line_of(at), field, problem);
 }
 

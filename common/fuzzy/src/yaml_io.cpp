@@ -353,14 +353,6 @@ class YamlReader {
 
 }  // namespace
 
-LoadError::LoadError(std::string file, int line, int column, const std::string& problem)
-    : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column) : "") +
-                         ": " + problem),
-      file_(std::move(file)),
-      line_(line),
-      column_(column),
-      problem_(problem) {}
-
 Model parse_yaml(std::string_view text, const std::string& file) {
   YamlReader reader(file);
   YAML::Node root;

@@ -120,7 +120,7 @@ ArmFactory::ArmFactory(ArmParams params) : params_(std::move(params)) {
         units_, ControllerOptions{params_.propagation, params_.propagation_range_m, params_.output_gain});
   } catch (const std::exception& e) {
     // Load errors already name the controller file and line.
-    throw ParamError(params_.source + ": controllers: " + e.what());
+    throw ParamError(params_.source, 0, "controllers", e.what());
   }
 }
 

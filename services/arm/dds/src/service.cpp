@@ -2,11 +2,18 @@
 
 #include <spdlog/spdlog.h>
 
+#include "fzm/app/params_option.hpp"
+
 namespace fzm::arm {
 
 void ArmService::add_options(CLI::App& app) {
-  app.add_option("--config", config_file_,
+  app.add_option("--params", config_file_,
                  "parameter file (default: " + default_params_file().string() + ")");
+  // The name every service uses is --params; fzm-arm said --config before.
+  app.add_option("--config", config_file_, "deprecated alias of --params")
+      ->group("Deprecated")
+      ->each([](const std::string&) { spdlog::warn("fzm-arm: --config is deprecated, use --params"); });
+  app::add_list_params_option(app, param_list);
   app.add_option("--arm", arms_, "serve only this arm id (repeatable; default: every arm)");
   app.add_flag("--no-propagation", no_propagation_,
                "do not feed distal links' distances to proximal units (overrides the file)");

@@ -1,5 +1,6 @@
 #include <spdlog/spdlog.h>
 
+#include "fzm/app/params_option.hpp"
 #include "node.hpp"
 
 #ifndef FZM_NAVIGATOR_DEFAULT_PARAMS
@@ -12,6 +13,7 @@ void NavigatorService::add_options(CLI::App& app) {
   params_file_ = FZM_NAVIGATOR_DEFAULT_PARAMS;
   app.add_option("--params", params_file_, "navigator parameter file (YAML, docs/navigator.md)")
       ->capture_default_str();
+  app::add_list_params_option(app, param_list);
   app.add_option("--speed-mode", speed_mode_,
                  "override the file's speed_mode: steering_velocity (both controllers) or steering_only "
                  "(constant speed)")

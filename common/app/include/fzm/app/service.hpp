@@ -22,14 +22,17 @@
 
 #include "fzm/app/heartbeat.hpp"
 #include "fzm/app/shutdown.hpp"
+#include "fzm/config/error.hpp"
 #include "fzm/dds/participant.hpp"
 
 namespace fzm::app {
 
 // Bad configuration or input at start-up: names the file/field at fault.
-class ConfigError : public std::runtime_error {
+// One of the project's config::ConfigError (a whole message, no parts);
+// run_service turns it into exit status 2.
+class ConfigError : public config::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& message) : config::ConfigError(message) {}
 };
 
 struct ServiceContext {

@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -40,23 +41,10 @@
 #include <vector>
 
 #include "fzm/config/error.hpp"
+#include "fzm/config/listing.hpp"
 #include "fzm/config/yaml.hpp"
 
 namespace fzm::config {
-
-/// One row of a parameter listing: what --list-params prints and the docs show.
-struct ParamInfo {
-  std::string key;       ///< "escape.plan.window_m"
-  std::string unit;      ///< as written in the file ("deg", "m/s"); "" for none
-  std::string range;     ///< "> 0", "(0, 360]", "one of: a, b"; "" for any
-  std::string fallback;  ///< the default as a file would write it; "required" when there is none
-  std::string doc;
-};
-
-/// | parameter | unit | range | default | meaning | — one row per parameter, in declaration order.
-std::string markdown_table(const std::vector<ParamInfo>& rows);
-/// Aligned text, one parameter per line and its meaning below, for --list-params.
-std::string help_listing(const std::vector<ParamInfo>& rows);
 
 /// A closed, open or half-open interval; either end may be absent.
 struct Bounds {
@@ -71,6 +59,8 @@ struct Bounds {
 
 /// The shortest text that reads back as `v` ("0.05", "180", "1e-06").
 std::string format_number(double v);
+/// `v` to 6 significant digits, for listings (0.5 rad shown as 28.6479 deg).
+std::string format_shown(double v);
 
 /// A name a choice parameter accepts; aliases are accepted but not listed.
 template <class E>
@@ -179,7 +169,7 @@ class ParamTable {
     std::function<std::string(const Param&, const T&)> show_;   // the value as a file would write it
   };
 
-  /// A field of a supported type: double, int, std::int64_t, bool,
+  /// A field of a supported type: a number (floating point or integer), bool,
   /// std::string, std::filesystem::path (resolved against the file's
   /// folder), std::optional<double>, std::vector<std::filesystem::path>.
   /// `members` is the chain of members from T to the field.
@@ -189,14 +179,22 @@ class ParamTable {
     Param& p = add(std::move(key));
     auto get = [=](T& t) -> V& { return detail::follow(t, members...); };
     auto cget = [=](const T& t) -> const V& { return detail::follow(t, members...); };
-    if constexpr (std::is_same_v<V, double> || std::is_same_v<V, int> || std::is_same_v<V, std::int64_t>) {
+    if constexpr (std::is_floating_point_v<V> || (std::is_integral_v<V> && !std::is_same_v<V, bool>)) {
       p.read_ = [get](const Param& self, T& t, const YAML::Node& n, const Reader& r,
                       const std::filesystem::path&) {
         double v = 0.0;
-        if constexpr (std::is_same_v<V, double>) {
+        if constexpr (std::is_floating_point_v<V>) {
           v = self.stored(r.number(n, self.key_));
         } else {
-          v = static_cast<double>(r.integer(n, self.key_));
+          const std::int64_t i = r.integer(n, self.key_);
+          if (std::is_unsigned_v<V> && i < 0) r.fail(n, self.key_, "must be >= 0");
+          if constexpr (sizeof(V) < sizeof(std::int64_t)) {
+            if (i > static_cast<std::int64_t>(std::numeric_limits<V>::max()) ||
+                i < static_cast<std::int64_t>(std::numeric_limits<V>::min())) {
+              r.fail(n, self.key_, "integer out of range");
+            }
+          }
+          v = static_cast<double>(i);
         }
         if (const std::string why = self.check_number(v); !why.empty()) r.fail(n, self.key_, why);
         get(t) = static_cast<V>(v);
@@ -205,7 +203,7 @@ class ParamTable {
         return self.check_number(static_cast<double>(cget(t)));
       };
       p.show_ = [cget](const Param& self, const T& t) {
-        return format_number(self.shown(static_cast<double>(cget(t))));
+        return format_shown(self.shown(static_cast<double>(cget(t))));
       };
     } else if constexpr (std::is_same_v<V, std::optional<double>>) {
       p.read_ = [get](const Param& self, T& t, const YAML::Node& n, const Reader& r,
@@ -222,7 +220,7 @@ class ParamTable {
         return cget(t) ? self.check_number(*cget(t)) : std::string();
       };
       p.show_ = [cget](const Param& self, const T& t) {
-        return cget(t) ? format_number(self.shown(*cget(t))) : self.unset_word_;
+        return cget(t) ? format_shown(self.shown(*cget(t))) : self.unset_word_;
       };
     } else if constexpr (std::is_same_v<V, bool>) {
       p.read_ = [get](const Param& self, T& t, const YAML::Node& n, const Reader& r,

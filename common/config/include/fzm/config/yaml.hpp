@@ -50,7 +50,11 @@ std::filesystem::path resolve(const std::filesystem::path& base, const std::stri
 /// ("1.5x" is not a number; NaN and infinities are not accepted numbers).
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  /// How a loader raises its own error type (derived from ConfigError).
+  using Raise = void (*)(const std::string& file, int line, const std::string& field,
+                         const std::string& problem);
+  /// Errors are ConfigError, or what `raise` throws (e.g. &raise_as<MapError>).
+  explicit Reader(std::string file, Raise raise = nullptr) : file_(std::move(file)), raise_(raise) {}
   const std::string& file() const noexcept { return file_; }
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& problem) const;
@@ -76,7 +80,15 @@ class Reader {
 
  private:
   std::string file_;
+  Raise raise_ = nullptr;
 };
+
+/// Reader::Raise for a loader's error type E(file, line, field, problem).
+template <class E>
+[[noreturn]] void raise_as(const std::string& file, int line, const std::string& field,
+                           const std::string& problem) {
+  throw E(file, line, field, problem);
+}
 
 /// One YAML mapping being read: records the keys asked for, so finish() can
 /// refuse the others ("unknown key", at the key's line).

@@ -7,27 +7,21 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
+#include "fzm/config/error.hpp"
 #include "fzm/fuzzy/controller.hpp"
 #include "fzm/fuzzy/model.hpp"
 
 namespace fzm::fuzzy {
 
 /// A controller file that cannot be read. what() is "file:line:column: problem"
-/// (line and column 1-based; omitted when unknown).
-class LoadError : public std::runtime_error {
+/// (line and column 1-based; omitted when unknown): one of the project's
+/// config::ConfigError, with file(), line(), column() and problem().
+class LoadError : public config::ConfigError {
  public:
-  LoadError(std::string file, int line, int column, const std::string& problem);
-  const std::string& file() const noexcept { return file_; }
-  int line() const noexcept { return line_; }
-  int column() const noexcept { return column_; }
-  const std::string& problem() const noexcept { return problem_; }
-
- private:
-  std::string file_;
-  int line_;
-  int column_;
-  std::string problem_;
+  LoadError(std::string file, int line, int column, const std::string& problem)
+      : ConfigError(std::move(file), line, column, "", problem) {}
 };
 
 /// Parses the YAML format; `file` only names the source in errors.

@@ -1,12 +1,15 @@
 #pragma once
 /// @file
 /// fzm-arm's parameters: one struct, defaults in the struct, validated once at
-/// load (config/arm.yaml, documented in docs/arm.md).
+/// load (config/arm.yaml; every field declared once in src/params.cpp, listed
+/// by param_list() and in docs/arm.md).
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "fzm/config/error.hpp"
+#include "fzm/config/listing.hpp"
 
 namespace fzm::arm {
 
@@ -47,14 +50,18 @@ ArmParams load_params(const std::filesystem::path& file);
 ArmParams parse_params(const std::string& text, const std::filesystem::path& file);
 /// Throws ParamError naming the offending field.
 void validate(const ArmParams& params);
+/// Every field of the file: key, unit, range, default, meaning (docs/arm.md's
+/// table and `fzm-arm --list-params`).
+std::vector<config::ParamInfo> param_list();
 
-/// The parameter file used when --config is not given: the installed
+/// The parameter file used when --params is not given: the installed
 /// share/fuzzymotion/config/arm.yaml if present, else the source tree's.
 std::filesystem::path default_params_file();
 
-class ParamError : public std::runtime_error {
+/// A parameter file that cannot be used: "file:line: field: problem".
+class ParamError : public config::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using ConfigError::ConfigError;
 };
 
 }  // namespace fzm::arm

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The navigator's parameters: one struct, defaults here, validated when
-/// loaded from its YAML file (config/navigator.yaml documents every field).
+/// loaded from its YAML file (config/navigator.yaml; every field declared
+/// once in src/params.cpp, listed by param_list()).
 /// The core receives an immutable copy.
 
 #include <filesystem>
@@ -9,16 +10,18 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
-#include "fzm/config/file_error.hpp"
+#include "fzm/config/error.hpp"
+#include "fzm/config/listing.hpp"
 
 namespace fzm::navigator {
 
 /// A parameter file that cannot be used. what() is "file:line: field: problem"
 /// (line omitted when unknown).
-class ParamError : public config::FileError {
+class ParamError : public config::ConfigError {
  public:
-  using FileError::FileError;
+  using ConfigError::ConfigError;
 };
 
 enum class AngleUnit { kRadians, kDegrees };
@@ -172,6 +175,9 @@ NavigatorParams parse_params(std::string_view text, const std::string& name,
                              const std::filesystem::path& base_dir);
 /// Checks ranges and consistency; throws ParamError naming the field.
 void validate(const NavigatorParams& params);
+/// Every field of the file: key, unit, range, default, meaning (the table in
+/// docs/navigator.md and `fzm-navigator --list-params`).
+std::vector<config::ParamInfo> param_list();
 
 /// A program's --escape option: "on" or "off" set escape.enabled; any other
 /// value names the escape behaviour (behaviors.escape, e.g. "plan" or
