@@ -22,7 +22,7 @@ fzm_library(fzm_planner_topological INSTALL
   PUBLIC_LIBS fzm_planner_map)
 
 fzm_library(fzm_planner_geometric INSTALL
-  SOURCES geometric/src/potential_field.cpp geometric/src/execution.cpp
+  SOURCES geometric/src/potential_field.cpp geometric/src/execution.cpp geometric/src/params.cpp
   INCLUDE_DIRS geometric/include
   PUBLIC_LIBS fzm_planner_topological fzm_planner_map)
 

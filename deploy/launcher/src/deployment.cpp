@@ -6,11 +6,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
+
+#include "fzm/config/yaml.hpp"
 
 namespace fzm::launcher {
 namespace {
@@ -55,7 +56,8 @@ std::optional<std::string> default_find_executable(const std::string& command) {
 // Walks the YAML tree, naming every error with file, line and field path.
 class Parser {
  public:
-  Parser(std::string file, const ParseOptions& options) : file_(std::move(file)), options_(options) {
+  Parser(std::string file, const ParseOptions& options)
+      : file_(std::move(file)), reader_(file_, &config::raise_as<DeploymentError>), options_(options) {
     if (!options_.getenv) options_.getenv = process_getenv;
     if (!options_.find_executable) options_.find_executable = default_find_executable;
     if (!options_.is_executable) options_.is_executable = default_is_executable;
@@ -98,9 +100,9 @@ class Parser {
  private:
   YAML::Node load(std::string_view text) const {
     try {
-      return YAML::Load(std::string(text));
-    } catch (const YAML::Exception& e) {
-      throw DeploymentError(file_, e.mark.is_null() ? 0 : e.mark.line + 1, "", "not valid YAML: " + e.msg);
+      return config::parse(text, file_, "not valid YAML: ");
+    } catch (const config::ConfigError& e) {
+      throw DeploymentError(e.file(), e.line(), e.field(), e.problem());
     }
   }
 
@@ -268,14 +270,8 @@ class Parser {
     return name;
   }
 
-  double number_of(const YAML::Node& node, const std::string& field) {
-    if (!node.IsScalar()) fail(node, field, "expected a number");
-    try {
-      return node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(node, field, "expected a number, got '" + node.Scalar() + "'");
-    }
-  }
+  // Finite only: a NaN would pass every range check below.
+  double number_of(const YAML::Node& node, const std::string& field) { return reader_.number(node, field); }
 
   bool bool_of(const YAML::Node& node, const std::string& field) {
     if (!node.IsScalar()) fail(node, field, "expected true or false");
@@ -311,16 +307,14 @@ class Parser {
     }
   }
 
-  static int line_of(const YAML::Node& node) {
-    const YAML::Mark mark = node.Mark();
-    return mark.is_null() ? 0 : mark.line + 1;
-  }
+  static int line_of(const YAML::Node& node) { return config::line_of(node); }
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& message) const {
-    throw DeploymentError(file_, node ? line_of(node) : 0, field, message);
+    reader_.fail(node, field, message);
   }
 
   std::string file_;
+  config::Reader reader_;
   ParseOptions options_;
   fs::path base_dir_;
 };
@@ -396,12 +390,13 @@ Deployment parse_deployment(std::string_view text, const std::string& file, cons
 }
 
 Deployment load_deployment(const std::string& file, const ParseOptions& options) {
-  std::ifstream in(file);
-  if (!in) throw DeploymentError(file, 0, "", "cannot open the deployment file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw DeploymentError(file, 0, "", "cannot read the deployment file");
-  return parse_deployment(buffer.str(), file, options);
+  std::string text;
+  try {
+    text = config::read_text(file);
+  } catch (const config::ConfigError& e) {
+    throw DeploymentError(e.file(), e.line(), e.field(), e.problem());
+  }
+  return parse_deployment(text, file, options);
 }
 
 }  // namespace fzm::launcher

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "fzm/app/params_option.hpp"
+
 namespace fzm::planner {
 
 void PlannerService::add_options(CLI::App& app) {
@@ -16,23 +18,38 @@ void PlannerService::add_options(CLI::App& app) {
                  "door only by the navigator getting stuck before it")
       ->check(CLI::IsMember({"world", "off"}))
       ->capture_default_str();
-  auto& e = options_.execution;
-  app.add_option("--via-tolerance", e.via_tolerance_m, "a via point counts as passed this close (m)")
-      ->capture_default_str();
-  app.add_option("--goal-tolerance", e.final_tolerance_m,
-                 "the mission's goal counts as reached this close (m)")
-      ->capture_default_str();
-  app.add_option("--max-speed", e.max_speed_mps, "local goals' speed limit inside sectors (m/s)")
-      ->capture_default_str();
-  app.add_option("--door-speed", e.door_speed_mps, "local goals' speed limit through doors (m/s)")
-      ->capture_default_str();
-  app.add_option("--blocked-radius", e.blocked_radius_m,
-                 "the navigator stuck this close to the next door blocks that door (m)")
-      ->capture_default_str();
-  app.add_option("--max-retries", e.max_retries, "stuck away from doors: retries per step before it fails")
-      ->capture_default_str();
-  app.add_option("--max-replans", options_.max_replans, "replans per mission before it fails")
-      ->capture_default_str();
+  app.add_option("--params", params_file_,
+                 "parameter file (YAML: config/planner.yaml, docs/planner.md; default: the built-in values "
+                 "it lists); the options below override it");
+  app::add_list_params_option(app, param_list);
+  // Each option below overrides its field of the parameter file when given.
+  auto add = [&](const std::string& name, auto field, const std::string& help) {
+    CLI::Option* o = app.add_option(name, field(cli_), help)->capture_default_str();
+    overrides_.push_back([o, field, this](PlannerParams& p) {
+      if (o->count() > 0) field(p) = field(cli_);
+    });
+  };
+  add(
+      "--via-tolerance", [](PlannerParams & p) -> auto& { return p.execution.via_tolerance_m; },
+      "a via point counts as passed this close (m)");
+  add(
+      "--goal-tolerance", [](PlannerParams & p) -> auto& { return p.execution.final_tolerance_m; },
+      "the mission's goal counts as reached this close (m)");
+  add(
+      "--max-speed", [](PlannerParams & p) -> auto& { return p.execution.max_speed_mps; },
+      "local goals' speed limit inside sectors (m/s)");
+  add(
+      "--door-speed", [](PlannerParams & p) -> auto& { return p.execution.door_speed_mps; },
+      "local goals' speed limit through doors (m/s)");
+  add(
+      "--blocked-radius", [](PlannerParams & p) -> auto& { return p.execution.blocked_radius_m; },
+      "the navigator stuck this close to the next door blocks that door (m)");
+  add(
+      "--max-retries", [](PlannerParams & p) -> auto& { return p.execution.max_retries; },
+      "stuck away from doors: retries per step before it fails");
+  add(
+      "--max-replans", [](PlannerParams & p) -> auto& { return p.max_replans; },
+      "replans per mission before it fails");
 }
 
 void PlannerService::configure(app::ServiceContext& context) {
@@ -42,6 +59,15 @@ void PlannerService::configure(app::ServiceContext& context) {
   } catch (const MapError& e) {
     throw app::ConfigError(e.what());
   }
+  PlannerParams params;
+  try {
+    if (!params_file_.empty()) params = load_params(params_file_);
+  } catch (const ParamError& e) {
+    throw app::ConfigError(e.what());
+  }
+  for (const auto& apply : overrides_) apply(params);
+  options_.execution = params.execution;
+  options_.max_replans = params.max_replans;
   options_.topological = level_ != "geometric";
   options_.geometric = level_ != "topological";
   options_.door_states = door_states_ == "world";
@@ -51,9 +77,11 @@ void PlannerService::configure(app::ServiceContext& context) {
   } catch (const std::invalid_argument& e) {
     throw app::ConfigError(std::string("fzm-planner options: ") + e.what());
   }
-  spdlog::info("planner: map '{}' ({} sectors, {} gateways, {} places) from {}; levels: {}; door states: {}",
-               map->name(), map->sectors().size(), map->gateways().size(), map->places().size(), map_file_,
-               level_, door_states_);
+  spdlog::info(
+      "planner: map '{}' ({} sectors, {} gateways, {} places) from {}; levels: {}; door states: {}; "
+      "parameters: {}",
+      map->name(), map->sectors().size(), map->gateways().size(), map->places().size(), map_file_, level_,
+      door_states_, params.source);
 }
 
 int PlannerService::run(app::ServiceContext& context) {

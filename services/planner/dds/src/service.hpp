@@ -1,10 +1,13 @@
 #pragma once
 // fzm-planner as an fzm_app service: options, configuration, the run loop.
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "fzm/app/service.hpp"
+#include "fzm/planner/params.hpp"
 #include "node.hpp"
 
 namespace fzm::planner {
@@ -20,6 +23,9 @@ class PlannerService : public app::Service {
   std::string map_file_;
   std::string level_ = "both";
   std::string door_states_ = "world";
+  std::string params_file_;  // --params; empty: the built-in defaults
+  PlannerParams cli_;        // what the overriding options parse into
+  std::vector<std::function<void(PlannerParams&)>> overrides_;
   NodeOptions options_;
   std::unique_ptr<PlannerNode> node_;
 };

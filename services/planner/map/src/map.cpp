@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <map>
 #include <sstream>
 
+#include "fzm/config/yaml.hpp"
 #include "fzm/planner/polygon.hpp"
 
 namespace fzm::planner {
@@ -36,17 +36,16 @@ namespace {
 constexpr double kGatewayOnOutlineTolerance = 0.25;
 constexpr double kInwardProbe = 0.1;
 
-int line_of(const YAML::Node& node) {
-  return node.Mark().is_null() ? 0 : node.Mark().line + 1;
-}
+using config::line_of;
 
-// Walks the YAML tree, keeping the field path and the file for messages.
+// Walks the YAML tree, keeping the field path and the file for messages
+// (the scalar conversions are common/config's, raising MapError).
 class Parser {
  public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
+  explicit Parser(std::string source) : reader_(std::move(source), &config::raise_as<MapError>) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& msg) const {
-    throw MapError(source_, line_of(node), field, msg);
+    reader_.fail(node, field, msg);
   }
 
   void expect_map(const YAML::Node& node, const std::string& field,
@@ -69,19 +68,11 @@ class Parser {
   }
 
   double number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(node, field, "expected a number");
-    try {
-      const double v = node.as<double>();
-      if (!std::isfinite(v)) fail(node, field, "expected a finite number");
-      return v;
-    } catch (const YAML::BadConversion&) {
-      fail(node, field, "expected a number, got '" + node.Scalar() + "'");
-    }
+    return reader_.number(node, field);
   }
 
   std::string text(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar() || node.Scalar().empty()) fail(node, field, "expected a non-empty string");
-    return node.Scalar();
+    return reader_.non_empty_text(node, field);
   }
 
   bool boolean(const YAML::Node& node, const std::string& field) const {
@@ -108,11 +99,9 @@ class Parser {
   }
 
   static std::string join(const std::string& field, std::string_view key) {
-    return field.empty() ? std::string(key) : field + "." + std::string(key);
+    return config::join(field, std::string(key));
   }
-  static std::string index(const std::string& field, std::size_t i) {
-    return field + "[" + std::to_string(i) + "]";
-  }
+  static std::string index(const std::string& field, std::size_t i) { return config::item(field, i); }
 
   TopologicalMap parse(const YAML::Node& root);
 
@@ -138,7 +127,7 @@ class Parser {
     return it->second;
   }
 
-  std::string source_;
+  config::Reader reader_;
   std::map<std::string, std::pair<int, std::string>> ids_;
 };
 
@@ -366,20 +355,21 @@ Pose2 TopologicalMap::across(std::size_t gateway, int from_side, const Pose2& po
 TopologicalMap parse_map(std::string_view yaml_text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::ParserException& e) {
-    throw MapError(source, e.mark.is_null() ? 0 : e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+    root = config::parse(yaml_text, source, "YAML syntax error: ");
+  } catch (const config::ConfigError& e) {
+    throw MapError(e.file(), e.line(), e.field(), e.problem());
   }
   return Parser(source).parse(root);
 }
 
 TopologicalMap load_map(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw MapError(file.string(), 0, "", "cannot open the map file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw MapError(file.string(), 0, "", "cannot read the map file");
-  return parse_map(text.str(), file.string());
+  std::string text;
+  try {
+    text = config::read_text(file);
+  } catch (const config::ConfigError& e) {
+    throw MapError(e.file(), e.line(), e.field(), e.problem());
+  }
+  return parse_map(text, file.string());
 }
 
 }  // namespace fzm::planner

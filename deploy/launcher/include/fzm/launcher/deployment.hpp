@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fzm/config/file_error.hpp"
+#include "fzm/config/error.hpp"
 
 namespace fzm::launcher {
 
@@ -23,9 +23,9 @@ namespace fzm::launcher {
 // command checks the two are equal, this library does not link DDS).
 inline constexpr int kMaxDomainId = 232;
 
-class DeploymentError : public config::FileError {
+class DeploymentError : public config::ConfigError {
  public:
-  using FileError::FileError;
+  using ConfigError::ConfigError;
 };
 
 enum class RestartKind { kNever, kOnFailure };

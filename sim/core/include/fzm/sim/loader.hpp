@@ -7,15 +7,15 @@
 #include <stdexcept>
 #include <string>
 
-#include "fzm/config/file_error.hpp"
+#include "fzm/config/error.hpp"
 #include "fzm/sim/scenario.hpp"
 #include "fzm/sim/world.hpp"
 
 namespace fzm::sim {
 
-class LoadError : public config::FileError {
+class LoadError : public config::ConfigError {
  public:
-  using FileError::FileError;
+  using ConfigError::ConfigError;
 };
 
 World load_world_file(const std::string& path);

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fzm/config/file_error.hpp"
+#include "fzm/config/error.hpp"
 #include "fzm/planner/geometry.hpp"
 
 namespace fzm::planner {
@@ -71,9 +71,9 @@ struct Place {
 };
 
 /// Bad map file: names the file, the line and the field.
-class MapError : public config::FileError {
+class MapError : public config::ConfigError {
  public:
-  using FileError::FileError;
+  using ConfigError::ConfigError;
 };
 
 /// An immutable, validated topological map. All ids (sectors, gateways,

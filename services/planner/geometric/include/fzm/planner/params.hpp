@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// fzm-planner's parameter file (config/planner.yaml, `fzm-planner --params`):
+/// the geometric level's execution parameters and the topological level's
+/// replanning limit. Every field declared once (src/params.cpp), listed by
+/// param_list() and in docs/planner.md; defaults are the structs'.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fzm/config/error.hpp"
+#include "fzm/config/listing.hpp"
+#include "fzm/planner/execution.hpp"
+
+namespace fzm::planner {
+
+/// A parameter file that cannot be used: "file:line: field: problem".
+class ParamError : public config::ConfigError {
+ public:
+  using ConfigError::ConfigError;
+};
+
+struct PlannerParams {
+  ExecutionParams execution;
+  std::uint32_t max_replans = 10;  ///< replans per mission before it fails
+  std::string source = "<defaults>";
+};
+
+/// Reads and validates a parameter file. Throws ParamError.
+PlannerParams load_params(const std::filesystem::path& path);
+/// `text` parsed as if it were the file `name`.
+PlannerParams parse_params(std::string_view text, const std::string& name);
+/// Every field: key, unit, range, default, meaning.
+std::vector<config::ParamInfo> param_list();
+
+}  // namespace fzm::planner

@@ -1,0 +1,125 @@
+// fzm-planner's parameter file, declared once (config::ParamTable): the
+// reading, the ranges, --list-params and docs/planner.md's table. The ranges
+// are ExecutionParams::validate()'s and plan_subgoals()'s, so a file that
+// loads also starts.
+#include "fzm/planner/params.hpp"
+
+#include "fzm/config/params.hpp"
+
+namespace fzm::planner {
+namespace {
+
+using Table = config::ParamTable<PlannerParams, ParamError>;
+using P = PlannerParams;
+using E = ExecutionParams;
+using F = PotentialFieldParams;
+
+Table make_table() {
+  Table t;
+  t.param("via_tolerance_m", &P::execution, &E::via_tolerance_m)
+      .unit("m")
+      .positive()
+      .doc("a via point (sub-goal, step end) counts as passed this close");
+  t.param("goal_tolerance_m", &P::execution, &E::final_tolerance_m)
+      .unit("m")
+      .positive()
+      .doc("the mission's goal counts as reached this close");
+  t.param("max_speed_mps", &P::execution, &E::max_speed_mps)
+      .unit("m/s")
+      .positive()
+      .doc("local goals' speed limit inside sectors");
+  t.param("door_speed_mps", &P::execution, &E::door_speed_mps)
+      .unit("m/s")
+      .positive()
+      .doc("... on get-close-to and cross steps");
+  t.param("blocked_radius_m", &P::execution, &E::blocked_radius_m)
+      .unit("m")
+      .positive()
+      .doc("the navigator stuck this close to the next door: that door is blocked");
+  t.param("max_retries", &P::execution, &E::max_retries)
+      .non_negative()
+      .doc("stuck elsewhere: skip a via point or re-plan, this often per step");
+  t.param("door_tolerance_m", &P::execution, &E::door_tolerance_m)
+      .unit("m")
+      .positive()
+      .doc("get-close-to a door: this close (lined up before crossing)");
+  t.param("door_retries", &P::execution, &E::door_retries)
+      .non_negative()
+      .doc("stuck before a door: approach it again this often before it counts as blocked");
+  t.param("opening_approach_m", &P::execution, &E::opening_approach_m)
+      .unit("m")
+      .positive()
+      .doc("a step ending at an opening lines up this far in front of it");
+  t.param("max_replans", &P::max_replans).doc("replans per mission before it fails");
+  t.param("potential_field.attraction", &P::execution, &E::field, &F::attraction)
+      .positive()
+      .doc("gain of the (unit, conic) attraction");
+  t.param("potential_field.repulsion", &P::execution, &E::field, &F::repulsion)
+      .non_negative()
+      .doc("gain of the repulsion k (1/d − 1/d0) / d²");
+  t.param("potential_field.influence_m", &P::execution, &E::field, &F::influence_m)
+      .unit("m")
+      .positive()
+      .doc("d0: obstacles farther than this do not repel");
+  t.param("potential_field.robot_radius_m", &P::execution, &E::field, &F::robot_radius_m)
+      .unit("m")
+      .non_negative()
+      .doc("distances are measured from the robot's rim");
+  t.param("potential_field.step_m", &P::execution, &E::field, &F::step_m)
+      .unit("m")
+      .positive()
+      .doc("descent step");
+  t.param("potential_field.subgoal_spacing_m", &P::execution, &E::field, &F::subgoal_spacing_m)
+      .unit("m")
+      .positive()
+      .doc("path length between sub-goals");
+  t.param("potential_field.goal_tolerance_m", &P::execution, &E::field, &F::goal_tolerance_m)
+      .unit("m")
+      .positive()
+      .doc("the descent has reached its target this close");
+  t.param("potential_field.stall_steps", &P::execution, &E::field, &F::stall_steps)
+      .at_least(1)
+      .doc("a local minimum: no progress over this many steps ...");
+  t.param("potential_field.stall_progress_m", &P::execution, &E::field, &F::stall_progress_m)
+      .unit("m")
+      .positive()
+      .doc("... of at least this much towards the target");
+  t.param("potential_field.grid_m", &P::execution, &E::field, &F::grid_m)
+      .unit("m")
+      .positive()
+      .doc("wavefront grid resolution");
+  t.param("potential_field.max_steps", &P::execution, &E::field, &F::max_steps)
+      .at_least(1)
+      .doc("descent steps before it gives up");
+  return t;
+}
+
+const Table& table() {
+  static const Table kTable = make_table();
+  return kTable;
+}
+
+}  // namespace
+
+std::vector<config::ParamInfo> param_list() {
+  return table().list();
+}
+
+PlannerParams parse_params(std::string_view text, const std::string& name) {
+  PlannerParams p;
+  p.source = name;
+  table().read_text(text, name, std::filesystem::path(name).parent_path(), p);
+  return p;
+}
+
+PlannerParams load_params(const std::filesystem::path& path) {
+  std::string text;
+  try {
+    text = config::read_text(path);
+  } catch (const config::ConfigError& e) {
+    throw ParamError(e.file(), e.line(), e.field(), e.problem());
+  }
+  return parse_params(text, path.string());
+}
+
+}  // namespace fzm::planner

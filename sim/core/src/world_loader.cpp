@@ -1,0 +1,298 @@
+// World files (docs/sim.md): bodies, sectors, gateways, places, robots and
+// arms. Everything is checked before anything is returned.
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "fzm/sim/loader.hpp"
+#include "loader_map.hpp"
+
+namespace fzm::sim {
+
+namespace detail {
+namespace {
+
+Shape read_shape(Map& m) {
+  Shape s;
+  const auto kind = m.req<std::string>("shape");
+  if (kind == "box") {
+    s.kind = ShapeKind::kBox;
+    const auto size = m.req<Vec2>("size");
+    if (!(size.x > 0 && size.y > 0)) m.fail(m.node()["size"], m.field("size"), "sides must be > 0");
+    s.size_x_m = size.x;
+    s.size_y_m = size.y;
+  } else if (kind == "cylinder") {
+    s.kind = ShapeKind::kCylinder;
+    s.radius_m = m.positive("radius_m");
+  } else if (kind == "polygon") {
+    s.kind = ShapeKind::kPolygon;
+    s.polygon = m.req<std::vector<Vec2>>("points");
+    if (s.polygon.size() < 3)
+      m.fail(m.node()["points"], m.field("points"), "a polygon needs at least 3 points");
+    if (!is_convex_ccw(s.polygon)) {
+      m.fail(m.node()["points"], m.field("points"), "the polygon must be convex, vertices counter-clockwise");
+    }
+  } else {
+    m.fail(m.node()["shape"], m.field("shape"), "unknown shape '" + kind + "' (box, cylinder or polygon)");
+  }
+  s.height_m = m.positive("height_m", 1.0);
+  return s;
+}
+
+Obstacle read_obstacle(Map& m) {
+  Obstacle o;
+  o.id = m.req<std::string>("id");
+  o.shape = read_shape(m);
+  o.pose = m.req<Pose2>("pose");
+  return o;
+}
+
+RobotSpec read_robot(Map& m) {
+  RobotSpec r;
+  r.id = m.req<std::string>("id");
+  r.start = m.req<Pose2>("start");
+  r.radius_m = m.positive("radius_m", r.radius_m);
+  r.height_m = m.positive("height_m", r.height_m);
+  r.max_speed_mps = m.positive("max_speed_mps", r.max_speed_mps);
+  r.min_speed_mps = m.opt<double>("min_speed_mps", r.min_speed_mps);
+  if (r.min_speed_mps > 0.0) m.fail(m.node()["min_speed_mps"], m.field("min_speed_mps"), "must be <= 0");
+  r.start_speed_mps = m.opt<double>("start_speed_mps", 0.0);
+  if (r.start_speed_mps < r.min_speed_mps || r.start_speed_mps > r.max_speed_mps) {
+    m.fail(m.node()["start_speed_mps"], m.field("start_speed_mps"), "outside [min_speed_mps, max_speed_mps]");
+  }
+  r.max_accel_mps2 = m.positive("max_accel_mps2", r.max_accel_mps2);
+  r.max_turn_rate_radps = deg2rad(m.positive("max_turn_rate_dps", rad2deg(r.max_turn_rate_radps)));
+  if (m.has("sensors")) {
+    Map s(m.reader(), m.get("sensors"), m.field("sensors"));
+    auto& rs = r.sensors;
+    rs.count = s.opt<int>("count", rs.count);
+    if (rs.count < 1 || rs.count > 4096) s.fail(s.node()["count"], s.field("count"), "must be in [1, 4096]");
+    rs.fov_rad = deg2rad(s.positive("fov_deg", 360.0));
+    if (rs.fov_rad > 2.0 * std::numbers::pi + 1e-9)
+      s.fail(s.node()["fov_deg"], s.field("fov_deg"), "must be <= 360");
+    rs.max_range_m = s.positive("max_range_m", rs.max_range_m);
+    rs.min_range_m = s.non_negative("min_range_m", rs.min_range_m);
+    if (rs.min_range_m >= rs.max_range_m) s.fail(s.node(), s.field("min_range_m"), "must be < max_range_m");
+    rs.height_m = s.positive("height_m", rs.height_m);
+    rs.ring_radius_m = s.opt<double>("ring_radius_m", -1.0);
+    rs.noise_std_m = s.non_negative("noise_std_m", 0.0);
+    rs.noise_seed = s.opt<std::uint64_t>("noise_seed", 1);
+    s.finish();
+  }
+  if (r.sensors.ring_radius_m < 0.0) r.sensors.ring_radius_m = r.radius_m;
+  return r;
+}
+
+ArmSpec read_arm(Map& m) {
+  ArmSpec a;
+  a.id = m.req<std::string>("id");
+  a.base = m.opt<Pose2>("base", Pose2{});
+  a.links_m = m.req<std::vector<double>>("links_m");
+  const std::size_t n = a.links_m.size();
+  if (n < 1 || n > 8) m.fail(m.node()["links_m"], m.field("links_m"), "an arm has 1 to 8 links");
+  for (double l : a.links_m) {
+    if (!(l > 0)) m.fail(m.node()["links_m"], m.field("links_m"), "link lengths must be > 0");
+  }
+  a.link_radius_m = m.positive("link_radius_m", a.link_radius_m);
+  a.link_z_m = m.positive("link_z_m", a.link_z_m);
+  a.motor_time_constant_s = m.non_negative("motor_time_constant_s", a.motor_time_constant_s);
+  a.scan_horizon_m = m.positive("scan_horizon_m", a.scan_horizon_m);
+  auto per_joint = [&](const std::string& key, double fallback) {
+    std::vector<double> v = m.has(key) ? m.req<std::vector<double>>(key) : std::vector<double>(n, fallback);
+    if (v.size() != n)
+      m.fail(m.node()[key], m.field(key), "needs one value per link (" + std::to_string(n) + ")");
+    return v;
+  };
+  for (double d : per_joint("max_joint_speed_dps", 90.0)) {
+    if (!(d > 0)) m.fail(m.node()["max_joint_speed_dps"], m.field("max_joint_speed_dps"), "must be > 0");
+    a.max_joint_speed_radps.push_back(deg2rad(d));
+  }
+  if (m.has("joint_limits_deg")) {
+    const YAML::Node lim = m.get("joint_limits_deg");
+    if (!lim.IsSequence() || lim.size() != n) {
+      m.fail(lim, m.field("joint_limits_deg"), "needs one [min, max] per link (" + std::to_string(n) + ")");
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto f = m.field("joint_limits_deg") + "[" + std::to_string(j) + "]";
+      const Vec2 mm = m.as<Vec2>(lim[j], f);
+      if (!(mm.x < mm.y)) m.fail(lim[j], f, "min must be < max");
+      a.joint_min_rad.push_back(deg2rad(mm.x));
+      a.joint_max_rad.push_back(deg2rad(mm.y));
+    }
+  } else {
+    a.joint_min_rad.assign(n, -std::numbers::pi);
+    a.joint_max_rad.assign(n, std::numbers::pi);
+  }
+  for (double d : per_joint("start_deg", 0.0)) a.start_rad.push_back(deg2rad(d));
+  for (std::size_t j = 0; j < n; ++j) {
+    if (a.start_rad[j] < a.joint_min_rad[j] || a.start_rad[j] > a.joint_max_rad[j]) {
+      m.fail(m.node()["start_deg"], m.field("start_deg"),
+             "joint " + std::to_string(j + 1) + " outside its limits");
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+Obstacle read_world_obstacle(Map& m) {
+  return read_obstacle(m);
+}
+
+World parse_world(const YAML::Node& root, const std::string& file, const std::string& path) {
+  World w;
+  w.source = file;
+  const config::Reader reader(file);
+  Map m(reader, root, path);
+  w.name = m.opt<std::string>("name", std::filesystem::path(file).stem().string());
+  w.resolution_m = m.positive("resolution_m", w.resolution_m);
+  if (w.resolution_m < 0.005 || w.resolution_m > 1.0) {
+    m.fail(m.node()["resolution_m"], m.field("resolution_m"), "must be in [0.005, 1]");
+  }
+  const double wall_thickness = w.wall_thickness_m = m.positive("wall_thickness_m", 0.1);
+  const double wall_height = w.wall_height_m = m.positive("wall_height_m", 1.0);
+
+  std::set<std::string> sector_ids, body_ids, gateway_ids, place_ids, robot_ids, arm_ids;
+  std::map<std::string, int> sector_lines;
+  for_each_item(m, "sectors", [&](Map& s) {
+    Sector sec;
+    sec.id = s.req<std::string>("id");
+    unique_id(s, sector_ids, sec.id, "sector");
+    const auto kind = s.req<std::string>("kind");
+    if (kind == "room")
+      sec.kind = SectorKind::kRoom;
+    else if (kind == "corridor")
+      sec.kind = SectorKind::kCorridor;
+    else if (kind == "junction")
+      sec.kind = SectorKind::kJunction;
+    else
+      s.fail(s.node()["kind"], s.field("kind"), "unknown kind '" + kind + "' (room, corridor or junction)");
+    sec.frame = s.opt<Pose2>("frame", Pose2{});
+    sec.outline = s.req<std::vector<Vec2>>("outline");
+    if (sec.outline.size() < 3) s.fail(s.node()["outline"], s.field("outline"), "needs at least 3 points");
+    w.sectors.push_back(std::move(sec));
+  });
+  for_each_item(m, "walls", [&](Map& s) {
+    Wall wall;
+    wall.id = s.req<std::string>("id");
+    unique_id(s, body_ids, "wall/" + wall.id, "wall");
+    wall.from = s.req<Vec2>("from");
+    wall.to = s.req<Vec2>("to");
+    if (norm(wall.to - wall.from) < 1e-6)
+      s.fail(s.node()["to"], s.field("to"), "a wall needs two distinct ends");
+    wall.thickness_m = s.positive("thickness_m", wall_thickness);
+    if (wall.thickness_m < w.resolution_m) {
+      s.fail(s.node(), s.field("thickness_m"),
+             "thinner than the OctoMap resolution: the sensors would miss it");
+    }
+    wall.height_m = s.positive("height_m", wall_height);
+    w.walls.push_back(wall);
+  });
+  for_each_item(m, "gateways", [&](Map& s) {
+    Gateway g;
+    g.id = s.req<std::string>("id");
+    unique_id(s, gateway_ids, g.id, "gateway");
+    const auto kind = s.req<std::string>("kind");
+    if (kind == "door")
+      g.kind = GatewayKind::kDoor;
+    else if (kind == "opening")
+      g.kind = GatewayKind::kOpening;
+    else
+      s.fail(s.node()["kind"], s.field("kind"), "unknown kind '" + kind + "' (door or opening)");
+    g.sectors = s.opt<std::vector<std::string>>("sectors", {});
+    if (!g.sectors.empty() && g.sectors.size() != 2) {
+      s.fail(s.node()["sectors"], s.field("sectors"), "a gateway joins exactly two sectors");
+    }
+    for (const auto& sec : g.sectors) {
+      if (!sector_ids.count(sec))
+        s.fail(s.node()["sectors"], s.field("sectors"), "unknown sector '" + sec + "'");
+    }
+    g.centre = s.req<Vec2>("centre");
+    g.width_m = s.positive("width_m");
+    const auto wall = s.req<std::string>("wall");
+    if (wall == "horizontal")
+      g.wall_direction = 0.0;
+    else if (wall == "vertical")
+      g.wall_direction = std::numbers::pi / 2;
+    else
+      s.fail(s.node()["wall"], s.field("wall"), "expected horizontal or vertical");
+    g.open = s.opt<bool>("open", true);
+    if (g.kind == GatewayKind::kOpening && !g.open)
+      s.fail(s.node()["open"], s.field("open"), "an opening cannot be closed");
+    w.gateways.push_back(std::move(g));
+  });
+  for_each_item(m, "obstacles", [&](Map& s) {
+    auto o = read_obstacle(s);
+    unique_id(s, body_ids, "obstacle/" + o.id, "obstacle");
+    w.obstacles.push_back(std::move(o));
+  });
+  for_each_item(m, "objects", [&](Map& s) {
+    // A named object: a body (an obstacle like any other) and a place.
+    auto o = read_obstacle(s);
+    unique_id(s, body_ids, "obstacle/" + o.id, "object");
+    Place p;
+    p.id = o.id;
+    p.sector = s.req<std::string>("sector");
+    if (!sector_ids.count(p.sector))
+      s.fail(s.node()["sector"], s.field("sector"), "unknown sector '" + p.sector + "'");
+    p.pose = s.req<Pose2>("place");
+    if (!place_ids.insert(p.id).second)
+      s.fail(s.node()["id"], s.field("id"), "duplicate place id '" + p.id + "'");
+    w.places.push_back(p);
+    w.obstacles.push_back(std::move(o));
+  });
+  for_each_item(m, "places", [&](Map& s) {
+    Place p;
+    p.id = s.req<std::string>("id");
+    if (!place_ids.insert(p.id).second)
+      s.fail(s.node()["id"], s.field("id"), "duplicate place id '" + p.id + "'");
+    p.sector = s.req<std::string>("sector");
+    if (!sector_ids.count(p.sector))
+      s.fail(s.node()["sector"], s.field("sector"), "unknown sector '" + p.sector + "'");
+    p.pose = s.req<Pose2>("pose");
+    w.places.push_back(p);
+  });
+  for_each_item(m, "moving_obstacles", [&](Map& s) {
+    MovingObstacle o;
+    o.id = s.req<std::string>("id");
+    unique_id(s, body_ids, "obstacle/" + o.id, "moving obstacle");
+    o.shape = read_shape(s);
+    o.theta = deg2rad(s.opt<double>("theta_deg", 0.0));
+    o.path = s.req<std::vector<Vec2>>("path");
+    if (o.path.empty()) s.fail(s.node()["path"], s.field("path"), "needs at least one waypoint");
+    o.speed_mps = s.non_negative("speed_mps", 0.0);
+    o.loop = s.opt<bool>("loop", false);
+    o.start_delay_s = s.non_negative("start_delay_s", 0.0);
+    w.moving_obstacles.push_back(std::move(o));
+  });
+  for_each_item(m, "robots", [&](Map& s) {
+    auto r = read_robot(s);
+    unique_id(s, robot_ids, r.id, "robot");
+    w.robots.push_back(std::move(r));
+  });
+  for_each_item(m, "arms", [&](Map& s) {
+    auto a = read_arm(s);
+    unique_id(s, arm_ids, a.id, "arm");
+    w.arms.push_back(std::move(a));
+  });
+  m.finish();
+  return w;
+}
+
+}  // namespace detail
+
+World load_world_text(const std::string& text, const std::string& name) {
+  return detail::as_load_error([&] {
+    const YAML::Node root = config::parse(text, name, "YAML syntax: ");
+    if (!root.IsMap()) throw LoadError(name, 0, "", "expected a mapping at the top level");
+    return detail::parse_world(root, name, "");
+  });
+}
+
+World load_world_file(const std::string& path) {
+  return load_world_text(detail::as_load_error([&] { return config::read_text(path); }), path);
+}
+
+}  // namespace fzm::sim
