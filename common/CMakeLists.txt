@@ -3,7 +3,8 @@
 #   app/      the process skeleton (options, signals, heartbeat, lifecycle)
 #   process/  child processes with process groups (launcher, test harness)
 #   fuzzy/    the fuzzy inference engine (no DDS)
-#   config/   the file:line: field error of every file loader (no DDS)
+#   config/   ConfigError (file:line: field: problem), YAML reading, ParamTable:
+#             parameters declared once (no DDS)
 #   geometry/ shared 2-D geometry (no DDS)
 #   figures/  figures of runs in world coordinates (Cairo, no DDS)
 foreach(sub config fuzzy dds process app figures)
