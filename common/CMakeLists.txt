@@ -6,6 +6,6 @@
 #   config/   the file:line: field error of every file loader (no DDS)
 #   geometry/ shared 2-D geometry (no DDS)
 #   figures/  figures of runs in world coordinates (Cairo, no DDS)
-foreach(sub config fuzzy dds process app figures)
+foreach(sub config geometry fuzzy dds process app figures)
   add_subdirectory(${sub})
 endforeach()
