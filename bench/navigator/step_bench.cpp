@@ -112,7 +112,8 @@ Goal goal() {
 // The peer: the navigator's reduction, then fuzzylite for both controllers.
 class FuzzylitePeer {
  public:
-  FuzzylitePeer() : reducer_(params().scan_radius_m, deg2rad(params().velocity.obstacle_sector_deg)) {
+  FuzzylitePeer()
+      : reducer_(params().scan_radius_m, fzm::geometry::deg2rad(params().velocity.obstacle_sector_deg)) {
     const NavigatorParams& p = params();
     steering_.reset(
         fl::FllImporter().fromString(fzm::fuzzy::to_fll(fzm::fuzzy::load_model(p.steering.file))));
@@ -224,7 +225,7 @@ double max_difference(int beams) {
   const auto all = scenes(beams);
   const NavigatorParams& p = params();
   ControllerSet c = load_controllers(p);
-  ScanReducer reducer(p.scan_radius_m, deg2rad(p.velocity.obstacle_sector_deg));
+  ScanReducer reducer(p.scan_radius_m, fzm::geometry::deg2rad(p.velocity.obstacle_sector_deg));
   FuzzylitePeer peer;
   const Goal g = goal();
   double worst = 0.0;

@@ -10,9 +10,9 @@
 #   figure/       fzm-mission-watch        a run's plan and progress, drawn (Cairo)
 # Arrows: topological -> map; geometric -> topological (it executes a Plan), map.
 fzm_library(fzm_planner_map INSTALL
-  SOURCES map/src/map.cpp map/src/polygon.cpp
+  SOURCES map/src/map.cpp
   INCLUDE_DIRS map/include
-  PUBLIC_LIBS fzm_config
+  PUBLIC_LIBS fzm_geometry fzm_config
   PRIVATE_LIBS yaml-cpp)
 
 fzm_library(fzm_planner_topological INSTALL

@@ -2,7 +2,7 @@
 # OctoMap of static geometry, FCL proximity and collision, the robots, goals
 # and the state hash.
 fzm_library(fzm_sim_core INSTALL
-  SOURCES src/geometry.cpp src/world.cpp src/loader.cpp src/world_model.cpp src/robots.cpp
+  SOURCES src/world.cpp src/loader.cpp src/world_model.cpp src/robots.cpp
           src/simulation.cpp src/summary.cpp
-  PUBLIC_LIBS Eigen3::Eigen fzm_config
+  PUBLIC_LIBS Eigen3::Eigen fzm_geometry fzm_config
   PRIVATE_LIBS fcl octomap yaml-cpp)

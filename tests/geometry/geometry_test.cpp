@@ -25,7 +25,7 @@ TEST(GeometryVec2, BothScalarSpellingsAgree) {
 
 TEST(GeometryVec2, DotCrossNorm) {
   EXPECT_DOUBLE_EQ(dot({1, 2}, {3, 4}), 11.0);
-  EXPECT_DOUBLE_EQ(cross({1, 0}, {0, 1}), 1.0);   // +y is CCW of +x
+  EXPECT_DOUBLE_EQ(cross({1, 0}, {0, 1}), 1.0);  // +y is CCW of +x
   EXPECT_DOUBLE_EQ(cross({0, 1}, {1, 0}), -1.0);
   EXPECT_DOUBLE_EQ(norm({3, 4}), 5.0);
   EXPECT_DOUBLE_EQ(distance({1, 1}, {4, 5}), 5.0);
@@ -43,8 +43,8 @@ TEST(GeometryVec2, RotateAndHeading) {
 // ---------------------------------------------------------------- angles
 
 TEST(GeometryAngle, WrapIntoHalfOpenRange) {
-  EXPECT_DOUBLE_EQ(wrap_angle(kPi), kPi);    // pi is in the range
-  EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);   // -pi is not: it becomes pi
+  EXPECT_DOUBLE_EQ(wrap_angle(kPi), kPi);   // pi is in the range
+  EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);  // -pi is not: it becomes pi
   EXPECT_NEAR(wrap_angle(3 * kPi), kPi, 1e-12);
   EXPECT_NEAR(wrap_angle(-kPi / 2 - 2 * kPi), -kPi / 2, 1e-12);
   EXPECT_DOUBLE_EQ(wrap_angle(0.0), 0.0);

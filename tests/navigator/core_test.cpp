@@ -117,7 +117,7 @@ TEST(NavConventions, GoalAngleIsAlphaMinusBeta) {
   EXPECT_DOUBLE_EQ(goal_bearing_in_robot_frame(goal_angle(0.0, kPi / 4)), kPi / 4);
   // Across the cut: alpha = pi - 0.1, beta = -pi + 0.1 -> 2 pi - 0.2 -> -0.2.
   EXPECT_NEAR(goal_angle(kPi - 0.1, -kPi + 0.1), -0.2, 1e-12);
-  EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);
+  EXPECT_DOUBLE_EQ(geometry::wrap_angle(-kPi), kPi);
 }
 
 // ------------------------------------------------------------ bindings
@@ -127,7 +127,8 @@ TEST(NavConventions, GoalAngleIsAlphaMinusBeta) {
 TEST(NavBindings, SteeringInputsByNameInDegrees) {
   SteeringController s(fuzzy::Controller(testing::steering_linear(2.0, -1.0, 0.5)),
                        testing::steering_binding());
-  EXPECT_NEAR(s.delta_heading(1.0, deg2rad(10), deg2rad(-20)), deg2rad(-18), 1e-12);
+  EXPECT_NEAR(s.delta_heading(1.0, geometry::deg2rad(10), geometry::deg2rad(-20)), geometry::deg2rad(-18),
+              1e-12);
   EXPECT_DOUBLE_EQ(s.distance_far_m(), 4.0);
 }
 
@@ -149,8 +150,8 @@ TEST(NavBindings, WeightedAverageThroughBinding) {
   m.outputs[0].terms = {{"left", fuzzy::Constant{30}, {}}, {"null", fuzzy::Constant{0}, {}}};
   m.rules = {{{{1, 0}}, {{0, 0}}, 1.0}, {{{1, 1}}, {{0, 1}}, 1.0}};
   SteeringController s(fuzzy::Controller(m), testing::steering_binding());
-  EXPECT_NEAR(s.delta_heading(1.0, 0.0, 0.0), deg2rad(15), 1e-12);
-  EXPECT_NEAR(s.delta_heading(0.25, 0.0, 0.0), deg2rad(30), 1e-12);
+  EXPECT_NEAR(s.delta_heading(1.0, 0.0, 0.0), geometry::deg2rad(15), 1e-12);
+  EXPECT_NEAR(s.delta_heading(0.25, 0.0, 0.0), geometry::deg2rad(30), 1e-12);
 }
 
 TEST(NavBindings, MissingInputNamed) {
@@ -196,8 +197,8 @@ TEST(NavScan, FreeRunOfTheGrownFootprint) {
   r[1] = 1.0f;                                                // and at 22.5 deg: 0.527 m apart, joined
   // Between them (11.25 deg): the chord lies 1.35 cos 11.25 = 1.3241 m
   // ahead: 0.8741; the two points alone: 1.3241 - sqrt(0.45^2 - 0.2634^2).
-  EXPECT_NEAR(free_run(ring(r), g, deg2rad(11.25), 3.0), 1.3241 - 0.45, 1e-3);
-  EXPECT_NEAR(free_run(ring(r), {0.35, 0.45, 0.1}, deg2rad(11.25), 3.0),
+  EXPECT_NEAR(free_run(ring(r), g, geometry::deg2rad(11.25), 3.0), 1.3241 - 0.45, 1e-3);
+  EXPECT_NEAR(free_run(ring(r), {0.35, 0.45, 0.1}, geometry::deg2rad(11.25), 3.0),
               1.3241 - std::sqrt(0.45 * 0.45 - 0.2634 * 0.2634), 1e-3);
   std::vector<float> touching(16, kInfF);
   touching[0] = 0.05f;  // 0.40 m from the centre, inside the grown disc
@@ -331,12 +332,12 @@ TEST(Navigator, NoObstacleIsFarLeft) {
       SteeringController(fuzzy::Controller(testing::steering_linear(1, 0, 1)), testing::steering_binding());
   Navigator nav(p, c);
   nav.set_goal(goal_at(10, 0));
-  EXPECT_NEAR(nav.step(at(0, 0, 0, 0, ring(kClear))).delta_heading_rad, deg2rad(94), 1e-12);
+  EXPECT_NEAR(nav.step(at(0, 0, 0, 0, ring(kClear))).delta_heading_rad, geometry::deg2rad(94), 1e-12);
   // An obstacle at 1 m, beam 4 of 16 (+90 deg): 1 + 90 = 91 deg.
   std::vector<float> r = kClear;
   r[4] = 1.0f;
   const auto out = nav.step(at(0, 0, 0, 0, ring(r)));
-  EXPECT_NEAR(out.delta_heading_rad, deg2rad(91), 1e-12);
+  EXPECT_NEAR(out.delta_heading_rad, geometry::deg2rad(91), 1e-12);
   EXPECT_DOUBLE_EQ(out.nearest_obstacle_m, 1.0);
   EXPECT_DOUBLE_EQ(out.obstacle_angle_rad, kPi / 2);
 }
@@ -492,8 +493,8 @@ TEST(NavWallFollow, HandComputedMotion) {
   w.activate(per);
   EXPECT_EQ(w.side(), 1);
   Motion m = w.compute(per);
-  EXPECT_NEAR(m.delta_heading_rad, deg2rad(20), 1e-9);
-  EXPECT_NEAR(m.delta_speed_mps, 0.25 * std::cos(deg2rad(20)), 1e-9);
+  EXPECT_NEAR(m.delta_heading_rad, geometry::deg2rad(20), 1e-9);
+  EXPECT_NEAR(m.delta_speed_mps, 0.25 * std::cos(geometry::deg2rad(20)), 1e-9);
   // A wall dead ahead, 0.25 m clear, return at (0.6, 0): passable first at
   // -50 deg (lateral 0.46), comfortable only once it is behind, at -100
   // deg: turn right in place (speed 0), and keep turning right.
@@ -501,7 +502,7 @@ TEST(NavWallFollow, HandComputedMotion) {
   r[0] = 0.25f;
   s = ring(r);
   m = w.compute(per);
-  EXPECT_NEAR(m.delta_heading_rad, deg2rad(-100), 1e-9);
+  EXPECT_NEAR(m.delta_heading_rad, geometry::deg2rad(-100), 1e-9);
   EXPECT_DOUBLE_EQ(m.delta_speed_mps, 0.0);
   w.gave_up();
   w.activate(per);
@@ -662,7 +663,7 @@ TEST(NavCommit, KeepsTheFirstTurnWhileBlocked) {
   nav.set_goal(goal_at(10, 0));
   std::vector<float> blocked(16, kInfF);
   blocked[0] = 0.8f;
-  const double th = deg2rad(10);
+  const double th = geometry::deg2rad(10);
   // Heading +-10 deg relative to the goal line along +x: theta = alpha.
   EXPECT_NEAR(nav.step(at(0, 0, -th, 0, ring(blocked))).delta_heading_rad, th, 1e-12);
   EXPECT_NEAR(nav.step(at(0, 0, th, 0, ring(blocked))).delta_heading_rad, th, 1e-12);

@@ -91,8 +91,8 @@ escape:
   EXPECT_EQ(p.speed_mode, SpeedMode::kConstant);
   EXPECT_DOUBLE_EQ(p.constant_speed_mps, 0.4);
   EXPECT_DOUBLE_EQ(*p.no_obstacle_distance_m, 3.5);
-  EXPECT_DOUBLE_EQ(p.no_obstacle_angle_rad, deg2rad(-90));
-  EXPECT_DOUBLE_EQ(p.max_delta_heading_rad, deg2rad(45));
+  EXPECT_DOUBLE_EQ(p.no_obstacle_angle_rad, geometry::deg2rad(-90));
+  EXPECT_DOUBLE_EQ(p.max_delta_heading_rad, geometry::deg2rad(45));
   EXPECT_DOUBLE_EQ(p.stuck.window_s, 6);
   EXPECT_TRUE(p.escape.enabled);
   EXPECT_EQ(p.escape.side, -1);

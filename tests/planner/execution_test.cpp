@@ -9,10 +9,10 @@
 #include <regex>
 #include <sstream>
 
+#include "fzm/geometry/polygon.hpp"
 #include "fzm/planner/execution.hpp"
 #include "fzm/planner/mission.hpp"
 #include "fzm/planner/planner.hpp"
-#include "fzm/planner/polygon.hpp"
 
 namespace fzm::planner {
 namespace {
@@ -38,7 +38,7 @@ std::vector<std::string> names(const std::vector<PlanStep>& steps) {
 // (true, for the shipped map) frames.
 bool in_building(const TopologicalMap& map, Vec2 world) {
   for (const Sector& s : map.sectors()) {
-    if (contains(s.outline, apply(inverse(s.frame), world))) return true;
+    if (point_in_polygon(apply(inverse(s.frame), world), s.outline)) return true;
   }
   return false;
 }

@@ -179,7 +179,7 @@ TEST(PlannerMap, ShippedOfficeMapMatchesTheFloorPlan) {
     EXPECT_NEAR(a.y, centres.at(g.id).y, 1e-9);
     EXPECT_NEAR(b.x, a.x, 1e-9);
     EXPECT_NEAR(b.y, a.y, 1e-9);
-    EXPECT_NEAR(std::abs(wrap_angle(a.theta - b.theta)), std::numbers::pi, 1e-9);
+    EXPECT_NEAR(std::abs(geometry::wrap_angle(a.theta - b.theta)), std::numbers::pi, 1e-9);
     EXPECT_EQ(g.width_m, g.kind == GatewayKind::kDoor ? 1.4 : 2.0);
   }
   const Sector& c1 = m.sectors()[*m.find_sector("C1")];

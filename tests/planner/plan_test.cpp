@@ -5,7 +5,7 @@
 
 #include <numbers>
 
-#include "fzm/planner/polygon.hpp"
+#include "fzm/geometry/polygon.hpp"
 
 namespace fzm::planner {
 namespace {
@@ -91,9 +91,9 @@ TEST_F(OfficePlans, StepTargetsAreInTheStepsSectorFrame) {
   ASSERT_EQ(s.size(), 7u);
   for (const PlanStep& step : s) {
     SCOPED_TRACE(step.object);
-    // Inside, or on the outline (an opening's centre; contains() may go either way there).
+    // Inside, or on the outline (an opening's centre; point_in_polygon() may go either way there).
     const auto& outline = map_->sectors()[step.sector].outline;
-    EXPECT_TRUE(contains(outline, step.target.position()) ||
+    EXPECT_TRUE(point_in_polygon(step.target.position(), outline) ||
                 distance_to_boundary(outline, step.target.position()) < 1e-9);
   }
   // follow-corridor C1 ends on opening O1 (C1 frame (6, 1)), heading out of C1 (north = C1's +x).

@@ -76,7 +76,7 @@ bool straight_joint_path_collides(Simulation& sim, const std::vector<double>& a,
 bool joint_grid_path_exists(Simulation& sim, const std::vector<double>& a, const std::vector<double>& b,
                             double margin) {
   const auto& spec = sim.arms()[0].spec();
-  const double step = deg2rad(3.0);
+  const double step = geometry::deg2rad(3.0);
   auto index = [&](double q, std::size_t j) {
     return static_cast<int>(std::lround((q - spec.joint_min_rad[j]) / step));
   };

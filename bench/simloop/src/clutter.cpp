@@ -8,6 +8,7 @@
 #include <queue>
 #include <random>
 
+#include "fzm/geometry/vec2.hpp"
 #include "fzm/navigator/simloop.hpp"
 #include "fzm/sim/simulation.hpp"
 
@@ -117,7 +118,7 @@ std::optional<double> shortest_path(const sim::Scenario& scenario, sim::Vec2 a, 
   // Line-of-sight shortening: from each kept point, jump to the farthest
   // visible one (segments sampled at a quarter cell).
   auto visible = [&](sim::Vec2 p, sim::Vec2 q) {
-    const double len = sim::norm(q - p);
+    const double len = geometry::norm(q - p);
     const int n = std::max(1, static_cast<int>(std::ceil(len / (cell_m / 4))));
     for (int k = 0; k <= n; ++k) {
       if (clearance_to(bodies, p + (q - p) * (static_cast<double>(k) / n)) <= radius_m) return false;
@@ -139,7 +140,7 @@ std::optional<double> shortest_path(const sim::Scenario& scenario, sim::Vec2 a, 
         hi = mid - 1;
       }
     }
-    length += sim::norm(path[best] - path[at]);
+    length += geometry::norm(path[best] - path[at]);
     at = best;
   }
   return length;
@@ -166,7 +167,7 @@ Room make_room(const RoomSpec& spec, std::uint64_t seed) {
     do {
       start = {0.8 + unit(rng) * (w - 1.6), 0.8 + unit(rng) * (h - 1.6)};
       goal = {0.8 + unit(rng) * (w - 1.6), 0.8 + unit(rng) * (h - 1.6)};
-    } while (sim::norm(goal - start) < spec.start_goal_min_m);
+    } while (geometry::norm(goal - start) < spec.start_goal_min_m);
     // Obstacles until the density is reached, none covering start or goal.
     double covered = 0.0;
     int guard = 0;

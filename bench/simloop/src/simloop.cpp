@@ -5,31 +5,18 @@
 #include <limits>
 #include <variant>
 
+#include "fzm/geometry/polygon.hpp"
+
 namespace fzm::navigator::simloop {
-
-namespace {
-
-double segment_distance(sim::Vec2 p, sim::Vec2 a, sim::Vec2 b) {
-  const sim::Vec2 ab = b - a;
-  const double len2 = sim::dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(sim::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return sim::norm(p - (a + ab * t));
-}
-
-}  // namespace
 
 double distance_to(const sim::Body& body, sim::Vec2 p) {
   if (body.shape.kind == sim::ShapeKind::kCylinder) {
-    return std::max(0.0, sim::norm(p - body.pose.position()) - body.shape.radius_m);
+    return std::max(0.0, geometry::norm(p - body.pose.position()) - body.shape.radius_m);
   }
   const std::vector<sim::Vec2> outline = body.shape.outline(body.pose);
   if (outline.empty()) return std::numeric_limits<double>::infinity();
-  if (sim::point_in_polygon(p, outline)) return 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < outline.size(); ++i) {
-    best = std::min(best, segment_distance(p, outline[i], outline[(i + 1) % outline.size()]));
-  }
-  return best;
+  if (geometry::point_in_polygon(p, outline)) return 0.0;
+  return geometry::distance_to_boundary(outline, p);
 }
 
 double clearance(const sim::WorldModel& model, sim::Vec2 p, double radius_m, const std::string& self) {

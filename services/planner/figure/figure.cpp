@@ -81,8 +81,8 @@ bool write_png(const Scene& scene, const std::string& file, std::string& error) 
       cairo_arc(cr, v.x(b.pose.x), v.y(b.pose.y), b.radius * scale, 0, 2 * M_PI);
     } else {
       const Vec2 c = b.pose.position();
-      const Vec2 ax = 0.5 * b.size_x * heading(b.pose.theta);
-      const Vec2 ay = 0.5 * b.size_y * heading(b.pose.theta + M_PI / 2);
+      const Vec2 ax = 0.5 * b.size_x * geometry::heading(b.pose.theta);
+      const Vec2 ay = 0.5 * b.size_y * geometry::heading(b.pose.theta + M_PI / 2);
       polyline(cr, v, {c + ax + ay, c - ax + ay, c - ax - ay, c + ax - ay});
       cairo_close_path(cr);
     }

@@ -7,9 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "fzm/planner/geometry.hpp"
+#include "fzm/geometry/pose2.hpp"
 
 namespace fzm::planner::figure {
+
+using geometry::Pose2;
+using geometry::Vec2;
 
 struct Box {
   Pose2 pose;  ///< world frame

@@ -154,7 +154,7 @@ std::vector<Vec2> Map::as<std::vector<Vec2>>(const YAML::Node& n, const std::str
 template <>
 Pose2 Map::as<Pose2>(const YAML::Node& n, const std::string& f) const {
   Map m(file_, n, f);
-  Pose2 p{m.req<double>("x"), m.req<double>("y"), deg2rad(m.opt<double>("theta_deg", 0.0))};
+  Pose2 p{m.req<double>("x"), m.req<double>("y"), geometry::deg2rad(m.opt<double>("theta_deg", 0.0))};
   m.finish();
   return p;
 }
@@ -227,13 +227,14 @@ RobotSpec read_robot(Map& m) {
     m.fail(m.node()["start_speed_mps"], m.field("start_speed_mps"), "outside [min_speed_mps, max_speed_mps]");
   }
   r.max_accel_mps2 = m.positive("max_accel_mps2", r.max_accel_mps2);
-  r.max_turn_rate_radps = deg2rad(m.positive("max_turn_rate_dps", rad2deg(r.max_turn_rate_radps)));
+  r.max_turn_rate_radps =
+      geometry::deg2rad(m.positive("max_turn_rate_dps", geometry::rad2deg(r.max_turn_rate_radps)));
   if (m.has("sensors")) {
     Map s(m.file(), m.get("sensors"), m.field("sensors"));
     auto& rs = r.sensors;
     rs.count = s.opt<int>("count", rs.count);
     if (rs.count < 1 || rs.count > 4096) s.fail(s.node()["count"], s.field("count"), "must be in [1, 4096]");
-    rs.fov_rad = deg2rad(s.positive("fov_deg", 360.0));
+    rs.fov_rad = geometry::deg2rad(s.positive("fov_deg", 360.0));
     if (rs.fov_rad > 2.0 * std::numbers::pi + 1e-9)
       s.fail(s.node()["fov_deg"], s.field("fov_deg"), "must be <= 360");
     rs.max_range_m = s.positive("max_range_m", rs.max_range_m);
@@ -271,7 +272,7 @@ ArmSpec read_arm(Map& m) {
   };
   for (double d : per_joint("max_joint_speed_dps", 90.0)) {
     if (!(d > 0)) m.fail(m.node()["max_joint_speed_dps"], m.field("max_joint_speed_dps"), "must be > 0");
-    a.max_joint_speed_radps.push_back(deg2rad(d));
+    a.max_joint_speed_radps.push_back(geometry::deg2rad(d));
   }
   if (m.has("joint_limits_deg")) {
     const YAML::Node lim = m.get("joint_limits_deg");
@@ -282,14 +283,14 @@ ArmSpec read_arm(Map& m) {
       const auto f = m.field("joint_limits_deg") + "[" + std::to_string(j) + "]";
       const Vec2 mm = m.as<Vec2>(lim[j], f);
       if (!(mm.x < mm.y)) m.fail(lim[j], f, "min must be < max");
-      a.joint_min_rad.push_back(deg2rad(mm.x));
-      a.joint_max_rad.push_back(deg2rad(mm.y));
+      a.joint_min_rad.push_back(geometry::deg2rad(mm.x));
+      a.joint_max_rad.push_back(geometry::deg2rad(mm.y));
     }
   } else {
     a.joint_min_rad.assign(n, -std::numbers::pi);
     a.joint_max_rad.assign(n, std::numbers::pi);
   }
-  for (double d : per_joint("start_deg", 0.0)) a.start_rad.push_back(deg2rad(d));
+  for (double d : per_joint("start_deg", 0.0)) a.start_rad.push_back(geometry::deg2rad(d));
   for (std::size_t j = 0; j < n; ++j) {
     if (a.start_rad[j] < a.joint_min_rad[j] || a.start_rad[j] > a.joint_max_rad[j]) {
       m.fail(m.node()["start_deg"], m.field("start_deg"),
@@ -416,7 +417,7 @@ World parse_world(const YAML::Node& root, const std::string& file, const std::st
     o.id = s.req<std::string>("id");
     unique_id(s, body_ids, "obstacle/" + o.id, "moving obstacle");
     o.shape = read_shape(s);
-    o.theta = deg2rad(s.opt<double>("theta_deg", 0.0));
+    o.theta = geometry::deg2rad(s.opt<double>("theta_deg", 0.0));
     o.path = s.req<std::vector<Vec2>>("path");
     if (o.path.empty()) s.fail(s.node()["path"], s.field("path"), "needs at least one waypoint");
     o.speed_mps = s.non_negative("speed_mps", 0.0);
@@ -560,7 +561,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
       if (deg.size() != it->links_m.size())
         st.fail(st.node()["joints_deg"], st.field("joints_deg"), "needs one angle per joint");
       for (std::size_t j = 0; j < deg.size(); ++j) {
-        it->start_rad[j] = deg2rad(deg[j]);
+        it->start_rad[j] = geometry::deg2rad(deg[j]);
         if (it->start_rad[j] < it->joint_min_rad[j] || it->start_rad[j] > it->joint_max_rad[j]) {
           st.fail(st.node()["joints_deg"], st.field("joints_deg"),
                   "joint " + std::to_string(j + 1) + " outside its limits");
@@ -620,14 +621,15 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
                "needs one angle per joint (" + std::to_string(arm->links_m.size()) + ")");
       }
       for (std::size_t j = 0; j < deg.size(); ++j) {
-        const double r = deg2rad(deg[j]);
+        const double r = geometry::deg2rad(deg[j]);
         if (r < arm->joint_min_rad[j] || r > arm->joint_max_rad[j]) {
           g.fail(g.node()["joints_deg"], g.field("joints_deg"),
                  "joint " + std::to_string(j + 1) + " outside its limits");
         }
         goal.joints_rad.push_back(r);
       }
-      goal.tolerance_rad = deg2rad(g.positive("tolerance_deg", rad2deg(goal.tolerance_rad)));
+      goal.tolerance_rad =
+          geometry::deg2rad(g.positive("tolerance_deg", geometry::rad2deg(goal.tolerance_rad)));
       sc.goals.emplace_back(goal);
     } else {
       g.fail(g.node(), g.path(), "a goal names a robot (with position or place) or an arm");

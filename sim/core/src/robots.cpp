@@ -34,7 +34,7 @@ std::optional<std::string> check_joint(const ArmSpec& spec, const JointInput& cm
 
 MobileRobot::MobileRobot(const RobotSpec& spec)
     : spec_(spec), pose_(spec.start), speed_(spec.start_speed_mps) {
-  pose_.theta = wrap_angle(pose_.theta);
+  pose_.theta = geometry::wrap_angle(pose_.theta);
 }
 
 bool MobileRobot::command(const DriveInput& cmd, double now_s) {
@@ -51,7 +51,8 @@ void MobileRobot::integrate(double now_s, double dt_s) {
   const double max_turn = spec_.max_turn_rate_radps * dt_s;
   const double max_dv = spec_.max_accel_mps2 * dt_s;
   if (pending_) {
-    pose_.theta = wrap_angle(pose_.theta + std::clamp(pending_->delta_heading_rad, -max_turn, max_turn));
+    pose_.theta =
+        geometry::wrap_angle(pose_.theta + std::clamp(pending_->delta_heading_rad, -max_turn, max_turn));
     speed_ = std::clamp(speed_ + std::clamp(pending_->delta_speed_mps, -max_dv, max_dv), spec_.min_speed_mps,
                         spec_.max_speed_mps);
     pending_.reset();

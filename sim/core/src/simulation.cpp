@@ -379,7 +379,7 @@ void Simulation::update_goals() {
       const auto& a = arms_[static_cast<std::size_t>(arm_index(ag->arm_id))];
       double worst = 0.0;
       for (std::size_t j = 0; j < ag->joints_rad.size(); ++j) {
-        worst = std::max(worst, std::abs(wrap_angle(a.position()[j] - ag->joints_rad[j])));
+        worst = std::max(worst, std::abs(geometry::wrap_angle(a.position()[j] - ag->joints_rad[j])));
       }
       p.distance = worst;
       reached = worst <= ag->tolerance_rad;

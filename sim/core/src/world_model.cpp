@@ -13,6 +13,8 @@
 #include <fcl/narrowphase/distance.h>
 #include <octomap/OcTree.h>
 
+#include "fzm/geometry/eigen.hpp"
+
 namespace fzm::sim {
 
 namespace {
@@ -43,13 +45,6 @@ std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Shape& s) {
   throw std::logic_error("unknown shape");
 }
 
-fcl::Transform3d transform_of(const Pose2& p, double z) {
-  fcl::Transform3d t = fcl::Transform3d::Identity();
-  t.linear() = Eigen::AngleAxisd(p.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  t.translation() = Eigen::Vector3d(p.x, p.y, z);
-  return t;
-}
-
 // A segment from a to b at height z, as the transform of an FCL shape whose
 // axis is its local x (boxes) or z (capsules).
 fcl::Transform3d segment_transform(Vec2 a, Vec2 b, double z, bool axis_is_z) {
@@ -60,10 +55,6 @@ fcl::Transform3d segment_transform(Vec2 a, Vec2 b, double z, bool axis_is_z) {
   t.linear() = r;
   t.translation() = Eigen::Vector3d(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), z);
   return t;
-}
-
-Vec2 v2(const fcl::Vector3d& v) {
-  return {v.x(), v.y()};
 }
 
 }  // namespace
@@ -113,7 +104,7 @@ void WorldModel::add(Body body) {
   auto e = std::make_unique<Entry>();
   e->body = std::move(body);
   e->object = std::make_unique<fcl::CollisionObjectd>(
-      make_geometry(e->body.shape), transform_of(e->body.pose, 0.5 * e->body.shape.height_m));
+      make_geometry(e->body.shape), geometry::to_isometry3(e->body.pose, 0.5 * e->body.shape.height_m));
   e->object->computeAABB();
   e->object->setUserData(e.get());
   e->outline = e->body.shape.outline(e->body.pose);
@@ -150,7 +141,7 @@ bool WorldModel::move(const std::string& name, const Pose2& pose, Vec2 velocity)
     octree_stale_ = true;
     rebuild_dynamic_list();
   }
-  e->object->setTransform(transform_of(pose, 0.5 * e->body.shape.height_m));
+  e->object->setTransform(geometry::to_isometry3(pose, 0.5 * e->body.shape.height_m));
   e->object->computeAABB();
   if (Fcl::is_moving(e->body.kind)) {
     fcl_->pending.push_back(e->object.get());
@@ -292,7 +283,8 @@ Distance signed_distance(const fcl::CollisionObjectd* a, const fcl::CollisionObj
   fcl::DistanceResultd result;
   fcl::distance(a, b, request, result);
   if (result.min_distance >= 0.0) {
-    return {result.min_distance, v2(result.nearest_points[0]), v2(result.nearest_points[1])};
+    return {result.min_distance, geometry::from_eigen(result.nearest_points[0]),
+            geometry::from_eigen(result.nearest_points[1])};
   }
   // Where they meet, failing better: the centre of their AABBs' overlap.
   const auto& ba = a->getAABB();
@@ -308,7 +300,8 @@ Distance signed_distance(const fcl::CollisionObjectd* a, const fcl::CollisionObj
       // deeper than half the smaller body's footprint.
       const double bound = 0.5 * std::min({ba.max_.x() - ba.min_.x(), ba.max_.y() - ba.min_.y(),
                                            bb.max_.x() - bb.min_.x(), bb.max_.y() - bb.min_.y()});
-      return {-std::min(std::abs(c.penetration_depth), bound), v2(c.pos), v2(c.pos)};
+      return {-std::min(std::abs(c.penetration_depth), bound), geometry::from_eigen(c.pos),
+              geometry::from_eigen(c.pos)};
     }
   } catch (const std::exception&) {
     // depth unknown: touching
@@ -362,9 +355,9 @@ bool link_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* d
   if (d > q->horizon) return false;
   const auto* body = static_cast<const Body*>(other->getUserData());
   LinkScan& s = *q->out;
-  const Vec2 p = v2(result.nearest_points[1]);
+  const Vec2 p = geometry::from_eigen(result.nearest_points[1]);
   if (d < kContactTolerance_m)
-    s.contacts.push_back({body->name, d, (v2(result.nearest_points[0]) + p) * 0.5});
+    s.contacts.push_back({body->name, d, (geometry::from_eigen(result.nearest_points[0]) + p) * 0.5});
   const double clearance = std::max(d, 0.0);
   auto take = [&](bool left) {
     if (left) {

@@ -236,7 +236,8 @@ Motion WallFollow::compute(const Perception& p) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const double r = usable_range(p.scan->ranges_m[i], p.scan->range_min_m);
     if (!(r <= params_.follow_radius_m) || !(r < wall_range)) continue;
-    const double a = wrap_angle(p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad);
+    const double a =
+        geometry::wrap_angle(p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad);
     if (s * a < -std::numbers::pi / 6.0) continue;
     wall_range = r;
     wall_angle = a;
@@ -248,7 +249,7 @@ Motion WallFollow::compute(const Perception& p) noexcept {
   // than the passable one: then a gap the robot fits through lies ahead.
   auto sweep = [&](const FreeRunGeometry& g) {
     for (int k = 1; k <= kSweepSteps; ++k) {
-      if (free_run(*p.scan, g, wrap_angle(wall_angle - s * k * kSweepStep), params_.look_ahead_m) >=
+      if (free_run(*p.scan, g, geometry::wrap_angle(wall_angle - s * k * kSweepStep), params_.look_ahead_m) >=
           params_.look_ahead_m) {
         return k;
       }
@@ -259,7 +260,7 @@ Motion WallFollow::compute(const Perception& p) noexcept {
   const int k_comfort = k_pass ? sweep(comfort_) : 0;
   const bool found = k_pass != 0;
   const int k = k_comfort && k_comfort - k_pass <= kComfortSpread ? k_comfort : k_pass;
-  double dir = wrap_angle(wall_angle - s * k * kSweepStep);
+  double dir = geometry::wrap_angle(wall_angle - s * k * kSweepStep);
   const double v_max = std::min(params_.speed_mps, p.max_speed_mps);
   if (!found) {
     // Boxed in: turn in place away from the boundary.

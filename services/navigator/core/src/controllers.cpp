@@ -58,8 +58,8 @@ SteeringController::SteeringController(fuzzy::Controller controller, const Steer
   }
   i_out_ = output_index(m, b.output, file, "steering.output");
   const bool deg = b.angle_unit == AngleUnit::kDegrees;
-  angle_to_file_ = deg ? rad2deg(1.0) : 1.0;
-  file_to_rad_ = deg ? deg2rad(1.0) : 1.0;
+  angle_to_file_ = deg ? geometry::rad2deg(1.0) : 1.0;
+  file_to_rad_ = deg ? geometry::deg2rad(1.0) : 1.0;
   distance_far_m_ = m.inputs[i_distance_].max;
 }
 

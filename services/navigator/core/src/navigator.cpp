@@ -33,7 +33,7 @@ void ScanReducer::prepare(const ScanView& scan) {
   angle_.resize(n);
   front_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    angle_[i] = wrap_angle(scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad);
+    angle_[i] = geometry::wrap_angle(scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad);
     front_[i] = std::abs(angle_[i]) <= half_front_ + 1e-12 ? 1 : 0;
   }
   cached_n_ = n;
@@ -71,7 +71,7 @@ ScanReducer::Result ScanReducer::reduce(const ScanView& scan) {
 Navigator::Navigator(const NavigatorParams& params, const ControllerSet& controllers,
                      const BehaviorRegistry& registry)
     : params_(params),
-      reducer_(params.scan_radius_m, deg2rad(params.velocity.obstacle_sector_deg)),
+      reducer_(params.scan_radius_m, geometry::deg2rad(params.velocity.obstacle_sector_deg)),
       progress_(params.stuck) {
   const BehaviorContext context{params_, controllers};
   seek_ = registry.create(params_.seek_behavior, context, "behaviors.seek");

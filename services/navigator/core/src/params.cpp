@@ -84,7 +84,7 @@ class Reader {
     if (const YAML::Node n = map[key]) out = boolean(n, join(prefix, key));
   }
   void get_deg(const YAML::Node& map, const std::string& prefix, const char* key, double& out_rad) const {
-    if (const YAML::Node n = map[key]) out_rad = deg2rad(number(n, join(prefix, key)));
+    if (const YAML::Node n = map[key]) out_rad = geometry::deg2rad(number(n, join(prefix, key)));
   }
 
   const std::string& file() const { return file_; }

@@ -134,7 +134,7 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
       break;
     }
   }
-  const double dir = wrap_angle(std::atan2(cy - p.y_m, cx - p.x_m) - p.heading_rad);
+  const double dir = geometry::wrap_angle(std::atan2(cy - p.y_m, cx - p.x_m) - p.heading_rad);
   const double v_max = std::min(params_.speed_mps, p.max_speed_mps);
   const FreeRunGeometry body{footprint_m_, footprint_m_ + kBodyMarginM, 2.0 * footprint_m_};
   m = drive_towards(dir, v_max, p, body, kStopMarginM, turn_sign_);

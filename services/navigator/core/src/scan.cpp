@@ -25,7 +25,8 @@ NearestObstacle nearest_obstacle(const ScanView& scan, double radius_m) noexcept
   best.detected = true;
   best.distance_m = best_r;
   best.beam = best_i;
-  best.angle_rad = wrap_angle(scan.angle_min_rad + static_cast<double>(best_i) * scan.angle_increment_rad);
+  best.angle_rad =
+      geometry::wrap_angle(scan.angle_min_rad + static_cast<double>(best_i) * scan.angle_increment_rad);
   return best;
 }
 
@@ -44,7 +45,7 @@ double min_range_in_sector(const ScanView& scan, double direction_rad, double ha
   const std::size_t n = scan.ranges_m.size();
   for (std::size_t i = 0; i < n; ++i) {
     const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    if (std::abs(wrap_angle(a - direction_rad)) > half_width_rad) continue;
+    if (std::abs(geometry::wrap_angle(a - direction_rad)) > half_width_rad) continue;
     const double r = usable_range(scan.ranges_m[i], scan.range_min_m);
     if (r < best) best = r;
   }

@@ -29,7 +29,7 @@ std::optional<Pose2> parse_pose(const std::string& text) {
     if (used != part.size() || !std::isfinite(v.back())) return std::nullopt;
   }
   if (v.size() != 2 && v.size() != 3) return std::nullopt;
-  return Pose2{v[0], v[1], v.size() == 3 ? deg_to_rad(v[2]) : 0.0};
+  return Pose2{v[0], v[1], v.size() == 3 ? geometry::deg2rad(v[2]) : 0.0};
 }
 
 }  // namespace

@@ -28,8 +28,8 @@ int run_plan_command(const PlanCommandOptions& options, std::ostream& out, std::
     out << to_string(step.action) << ' ' << step.object;
     if (options.details) {
       out << std::fixed << std::setprecision(2) << "\tin " << map->sectors()[step.sector].id << " to ("
-          << step.target.x << ", " << step.target.y << ", " << std::lround(rad_to_deg(step.target.theta))
-          << " deg) cost " << step.cost_m << " m";
+          << step.target.x << ", " << step.target.y << ", "
+          << std::lround(geometry::rad2deg(step.target.theta)) << " deg) cost " << step.cost_m << " m";
       out.unsetf(std::ios::floatfield);
     }
     out << '\n';

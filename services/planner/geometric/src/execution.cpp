@@ -201,7 +201,7 @@ std::vector<Vec2> Executor::plan_step_subgoals(std::string& note) {
     if (gw.kind != GatewayKind::kOpening) continue;
     const GatewaySide& side = gw.sides[static_cast<std::size_t>(*gw.side_in(step.sector))];
     if (distance(side.pose.position(), target) > 1e-6) continue;
-    const Vec2 p = side.pose.position() + params_.opening_approach_m * heading(side.pose.theta);
+    const Vec2 p = side.pose.position() + params_.opening_approach_m * geometry::heading(side.pose.theta);
     if (distance(start, target) > distance(p, target) + params_.via_tolerance_m) line_up = p;
   }
   const SubgoalPlan sub =

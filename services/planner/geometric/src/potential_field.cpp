@@ -7,7 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "fzm/planner/polygon.hpp"
+#include "fzm/geometry/polygon.hpp"
 
 namespace fzm::planner {
 
@@ -72,7 +72,8 @@ class Wavefront {
     for (int j = 0; j < ny_; ++j) {
       for (int i = 0; i < nx_; ++i) {
         const Vec2 c = centre(i, j);
-        free_[index(i, j)] = contains(map.outline, c) && clearance(map, c).distance_m > params.robot_radius_m;
+        free_[index(i, j)] =
+            point_in_polygon(c, map.outline) && clearance(map, c).distance_m > params.robot_radius_m;
       }
     }
     wave_.assign(free_.size(), -1);

@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-#include "fzm/planner/polygon.hpp"
+#include "fzm/geometry/polygon.hpp"
 
 namespace fzm::planner {
 
@@ -103,7 +103,7 @@ class Parser {
     p.x = number(require(node, field, "x"), join(field, "x"));
     p.y = number(require(node, field, "y"), join(field, "y"));
     if (node["theta_deg"])
-      p.theta = wrap_angle(deg_to_rad(number(node["theta_deg"], join(field, "theta_deg"))));
+      p.theta = geometry::wrap_angle(geometry::deg2rad(number(node["theta_deg"], join(field, "theta_deg"))));
     return p;
   }
 
@@ -270,7 +270,8 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
               << " (it must be on it, within " << kGatewayOnOutlineTolerance << " m)";
           fail(sn, sf, msg.str());
         }
-        if (!contains(s.outline, side.pose.position() + kInwardProbe * heading(side.pose.theta))) {
+        if (!point_in_polygon(side.pose.position() + kInwardProbe * geometry::heading(side.pose.theta),
+                              s.outline)) {
           fail(sn, join(sf, "theta_deg"), "the heading must point into sector " + s.id);
         }
       }
@@ -297,7 +298,7 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
       claim_id(n["id"], join(f, "id"), pl.id, "place");
       pl.sector = sector_ref(require(n, f, "sector"), join(f, "sector"), sector_index);
       pl.pose = pose_fields(n, f);
-      if (!contains(sectors[pl.sector].outline, pl.pose.position())) {
+      if (!point_in_polygon(pl.pose.position(), sectors[pl.sector].outline)) {
         fail(n, f, "the place lies outside the outline of sector " + sectors[pl.sector].id);
       }
       place_index.emplace(pl.id, places.size());

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <utility>
 
-#include "fzm/planner/polygon.hpp"
+#include "fzm/geometry/polygon.hpp"
 
 namespace fzm::planner {
 
@@ -33,7 +33,8 @@ Result<Location> localise(const TopologicalMap& map, const Pose2& odom, double s
   for (std::size_t s = 0; s < map.sectors().size(); ++s) {
     const Sector& sector = map.sectors()[s];
     const Vec2 p = apply(inverse(sector.frame), odom.position());
-    if (contains(sector.outline, p)) return Location{sector.id, s, compose(inverse(sector.frame), odom)};
+    if (point_in_polygon(p, sector.outline))
+      return Location{sector.id, s, compose(inverse(sector.frame), odom)};
     const double d = distance_to_boundary(sector.outline, p);
     if (d < nearest_d) {
       nearest_d = d;

@@ -7,9 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fzm/geometry/polygon.hpp"
 #include "fzm/planner/csr_graph.hpp"
 #include "fzm/planner/dijkstra.hpp"
-#include "fzm/planner/polygon.hpp"
 
 namespace fzm::planner {
 
@@ -71,13 +71,13 @@ Action sector_action(SectorKind kind) {
 
 // A pose d in front of a gateway side (inside its sector), facing the gateway.
 Pose2 in_front_of(const Pose2& side, double d) {
-  const Vec2 p = side.position() + d * heading(side.theta);
-  return {p.x, p.y, wrap_angle(side.theta + std::numbers::pi)};
+  const Vec2 p = side.position() + d * geometry::heading(side.theta);
+  return {p.x, p.y, geometry::wrap_angle(side.theta + std::numbers::pi)};
 }
 
 // A pose d past a gateway side (inside its sector), facing away from the gateway.
 Pose2 past(const Pose2& side, double d) {
-  const Vec2 p = side.position() + d * heading(side.theta);
+  const Vec2 p = side.position() + d * geometry::heading(side.theta);
   return {p.x, p.y, side.theta};
 }
 
@@ -87,7 +87,7 @@ Result<Location> pose_location(const TopologicalMap& map, std::string_view secto
   const auto s = map.find_sector(sector);
   if (!s)
     return error(PlanError::Code::kUnknownLocation, "no sector '" + std::string(sector) + "' in the map");
-  if (!contains(map.sectors()[*s].outline, pose.position())) {
+  if (!point_in_polygon(pose.position(), map.sectors()[*s].outline)) {
     std::ostringstream msg;
     msg << "pose (" << pose.x << ", " << pose.y << ") lies outside sector " << sector;
     return error(PlanError::Code::kUnknownLocation, msg.str());
@@ -116,7 +116,8 @@ Result<Location> resolve_location(const TopologicalMap& map, std::string_view re
       return error(PlanError::Code::kUnknownLocation,
                    "bad pose request '" + req + "': expected SECTOR@x,y or SECTOR@x,y,theta_deg");
     }
-    const Pose2 pose{values[0], values[1], values.size() == 3 ? wrap_angle(deg_to_rad(values[2])) : 0.0};
+    const Pose2 pose{values[0], values[1],
+                     values.size() == 3 ? geometry::wrap_angle(geometry::deg2rad(values[2])) : 0.0};
     auto loc = pose_location(map, sector, pose);
     if (loc) loc.value().id = req;
     return loc;
@@ -263,8 +264,8 @@ Plan TopologicalPlanner::build_plan(const Route& route, const Location& from, co
     sector = there.sector;
   }
   assert(sector == to.sector);
-  const Vec2 back = to.pose.position() - geometry_.approach_m * heading(to.pose.theta);
-  const bool back_inside = contains(m.sectors()[sector].outline, back);
+  const Vec2 back = to.pose.position() - geometry_.approach_m * geometry::heading(to.pose.theta);
+  const bool back_inside = point_in_polygon(back, m.sectors()[sector].outline);
   sector_step(back_inside ? Pose2{back.x, back.y, to.pose.theta} : to.pose);
   plan.steps.push_back({Action::kGetCloseTo, to.id, sector, to.pose, 0.0});
   return plan;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "fzm/sim/geometry.hpp"
+#include "fzm/geometry/geometry.hpp"
 #include "fzm/sim/world.hpp"
 
 namespace fzm::sim {

@@ -9,9 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "fzm/sim/geometry.hpp"
+#include "fzm/geometry/geometry.hpp"
 
 namespace fzm::sim {
+
+// The plane types are the shared ones (common/geometry); named here so the
+// simulator's code and its users keep writing sim::Vec2 / sim::Pose2.
+using geometry::Pose2;
+using geometry::Vec2;
 
 enum class ShapeKind { kBox, kCylinder, kPolygon };
 const char* to_string(ShapeKind kind);

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "fzm/sim/geometry.hpp"
+#include "fzm/geometry/geometry.hpp"
 #include "fzm/sim/world.hpp"
 
 namespace octomap {

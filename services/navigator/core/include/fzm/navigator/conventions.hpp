@@ -23,34 +23,22 @@
 /// The shipped controllers (config/controllers/) take theta and gamma with
 /// these signs, so the only conversion is theta = alpha - beta here; units
 /// (degrees or radians) are converted by the controller bindings.
+///
+/// wrap_angle() and deg2rad()/rad2deg() are the shared ones of
+/// fzm/geometry/angle.hpp; only the chapter's quantities live here.
 
-#include <cmath>
-#include <numbers>
+#include "fzm/geometry/angle.hpp"
 
 namespace fzm::navigator {
 
-/// Wraps an angle to (-pi, pi].
-inline double wrap_angle(double a) noexcept {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  if (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
-  return a;
-}
-
 /// The chapter's theta_j = alpha_j - beta_j, wrapped to (-pi, pi].
 inline double goal_angle(double alpha_heading, double beta_goal_bearing) noexcept {
-  return wrap_angle(alpha_heading - beta_goal_bearing);
+  return geometry::wrap_angle(alpha_heading - beta_goal_bearing);
 }
 
 /// The goal's bearing in the robot frame (CCW positive): -theta.
 inline double goal_bearing_in_robot_frame(double theta) noexcept {
   return -theta;
-}
-
-inline constexpr double deg2rad(double d) noexcept {
-  return d * std::numbers::pi / 180.0;
-}
-inline constexpr double rad2deg(double r) noexcept {
-  return r * 180.0 / std::numbers::pi;
 }
 
 }  // namespace fzm::navigator

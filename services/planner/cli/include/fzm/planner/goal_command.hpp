@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "fzm/planner/geometry.hpp"
+#include "fzm/geometry/pose2.hpp"
 #include "fzm/planner/mission.hpp"
 
 namespace fzm::planner {

@@ -25,7 +25,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fzm/planner/geometry.hpp"
+#include "fzm/geometry/pose2.hpp"
 #include "fzm/planner/map.hpp"
 #include "fzm/planner/planner.hpp"
 #include "fzm/planner/potential_field.hpp"
@@ -50,7 +50,6 @@ struct ExecutionParams {
 
 /// Mirrors fzm::msg::NavState (same order).
 enum class NavFeedback { kIdle, kMoving, kArrived, kStuck, kEscaping, kStopped };
-
 
 /// A plan as the geometric level receives it (fzm/mission/plan). An empty
 /// step list means "stop": the mission was cancelled or has failed.

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "fzm/planner/geometry.hpp"
+#include "fzm/geometry/pose2.hpp"
 #include "fzm/planner/map.hpp"
 
 namespace fzm::planner {

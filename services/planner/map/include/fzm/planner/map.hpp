@@ -13,9 +13,14 @@
 #include <vector>
 
 #include "fzm/config/file_error.hpp"
-#include "fzm/planner/geometry.hpp"
+#include "fzm/geometry/pose2.hpp"
 
 namespace fzm::planner {
+
+// The plane types are the shared ones (common/geometry), named here for the
+// planner's libraries: sector frames are geometry::Pose2 transforms.
+using geometry::Pose2;
+using geometry::Vec2;
 
 enum class SectorKind { kRoom, kCorridor, kJunction };
 enum class GatewayKind { kDoor, kOpening };

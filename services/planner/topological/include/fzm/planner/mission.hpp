@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fzm/planner/geometry.hpp"
+#include "fzm/geometry/pose2.hpp"
 #include "fzm/planner/map.hpp"
 #include "fzm/planner/planner.hpp"
 

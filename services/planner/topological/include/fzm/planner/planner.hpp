@@ -15,7 +15,7 @@
 #include <variant>
 #include <vector>
 
-#include "fzm/planner/geometry.hpp"
+#include "fzm/geometry/pose2.hpp"
 #include "fzm/planner/map.hpp"
 
 namespace fzm::planner {
