@@ -1,11 +1,12 @@
 # common/: libraries every service shares. Each folder is one library:
-#   dds/      participant factory, topic catalogue, typed readers/writers
+#   contract/ the topic catalogue as plain data: names, types, QoS specs (no DDS)
+#   dds/      participant factory, the catalogue bound to the generated types, typed readers/writers
 #   app/      the process skeleton (options, signals, heartbeat, lifecycle)
 #   process/  child processes with process groups (launcher, test harness)
 #   fuzzy/    the fuzzy inference engine (no DDS)
 #   config/   the file:line: field error of every file loader (no DDS)
 #   geometry/ shared 2-D geometry (no DDS)
 #   figures/  figures of runs in world coordinates (Cairo, no DDS)
-foreach(sub config geometry fuzzy dds process app figures)
+foreach(sub config geometry contract fuzzy dds process app figures)
   add_subdirectory(${sub})
 endforeach()

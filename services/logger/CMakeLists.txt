@@ -26,7 +26,7 @@ fzm_executable(fzm-logger-pub NOINSTALL SOURCES tools/pub.cpp LIBS fzm_app)
 fzm_library(fzm_logger_plot
   SOURCES plot/src/plot.cpp
   INCLUDE_DIRS plot/include
-  PUBLIC_LIBS fzm_logger_core fzm_msgs fzm_figures_msg fzm_arm_figure)
+  PUBLIC_LIBS fzm_logger_core fzm_contract fzm_msgs fzm_figures_msg fzm_arm_figure)
 
 # The `fzm` subcommands (wired into services/cli/main.cpp).
 fzm_library(fzm_logger_cli

@@ -1,7 +1,5 @@
 #include "fzm/dds/qos.hpp"
 
-#include <sstream>
-
 namespace fzm::dds {
 namespace {
 
@@ -16,7 +14,8 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
 template <class Q>
 void apply_common(Q& q, const QosSpec& spec) {
   q.reliability().kind = spec.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = spec.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.durability().kind =
+      spec.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   if (spec.depth == 0) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   } else {
@@ -32,20 +31,6 @@ void apply_common(Q& q, const QosSpec& spec) {
 }
 
 }  // namespace
-
-std::string QosSpec::describe() const {
-  std::ostringstream out;
-  out << (reliable ? "reliable" : "best-effort") << ", " << (transient_local ? "transient-local" : "volatile")
-      << ", ";
-  if (depth == 0) {
-    out << "keep-all";
-  } else {
-    out << "keep-last " << depth;
-  }
-  if (deadline.count() > 0) out << ", deadline " << deadline.count() << " ms";
-  if (liveliness_lease.count() > 0) out << ", liveliness lease " << liveliness_lease.count() << " ms";
-  return out.str();
-}
 
 fdds::DataWriterQos writer_qos(const QosSpec& spec) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;

@@ -1,18 +1,13 @@
 #pragma once
-// The topic catalogue as data: for docs (docs/topics.md is this, verbatim)
-// and tools that list the contract.
+// The topic catalogue as data lives in the contract (fzm/contract/catalogue.hpp,
+// no DDS); named here too for DDS code and installed users that include this.
 
-#include <string>
-#include <vector>
-
+#include "fzm/contract/catalogue.hpp"
 #include "fzm/dds/topics.hpp"
 
 namespace fzm::dds {
 
-// Every topic's spec, in catalogue order.
-std::vector<TopicSpec> all_topic_specs();
-
-// The Markdown table of docs/topics.md.
-std::string topics_markdown();
+using contract::all_topic_specs;
+using contract::topics_markdown;
 
 }  // namespace fzm::dds

@@ -1,11 +1,12 @@
 #pragma once
-// The topic catalogue: every topic of the system, its IDL type, QoS, rate and
-// the processes on each side, in one place. No service spells a topic name
-// by hand; docs/topics.md is generated from this table (`fzm topics --markdown`)
-// and a test keeps the two equal.
+// The topic catalogue bound to DDS: each entry of fzm/contract/topics.hpp
+// (names, types, QoS, rates, who publishes — plain data) paired with its
+// generated type support, so readers and writers are typed by the topic.
 
+#include <cstddef>
 #include <string_view>
 
+#include "fzm/contract/topics.hpp"
 #include "fzm/dds/qos.hpp"
 #include "fzm/msg/armPubSubTypes.h"
 #include "fzm/msg/missionPubSubTypes.h"
@@ -19,10 +20,10 @@ namespace fzm::dds {
 template <class T>
 struct PubSubTypeOf;
 
-#define FZM_DDS_TYPE(NAME)                        \
-  template <>                                     \
-  struct PubSubTypeOf<::fzm::msg::NAME> {         \
-    using type = ::fzm::msg::NAME##PubSubType;    \
+#define FZM_DDS_TYPE(NAME)                     \
+  template <>                                  \
+  struct PubSubTypeOf<::fzm::msg::NAME> {      \
+    using type = ::fzm::msg::NAME##PubSubType; \
   }
 
 FZM_DDS_TYPE(Clock);
@@ -49,18 +50,7 @@ FZM_DDS_TYPE(PingSample);
 FZM_DDS_TYPE(LoggerStatus);
 #undef FZM_DDS_TYPE
 
-// What the docs say about a topic; `type_name` and `keyed` are checked
-// against the generated type support by a unit test.
-struct TopicSpec {
-  std::string_view name;
-  std::string_view type_name;
-  std::string_view idl_file;
-  bool keyed;
-  QosSpec qos;
-  std::string_view rate;
-  std::string_view publishers;
-  std::string_view subscribers;
-};
+using contract::TopicSpec;
 
 template <class T>
 struct Topic {
@@ -72,70 +62,34 @@ struct Topic {
 namespace topics {
 using namespace ::fzm::msg;
 
-inline constexpr Topic<Clock> kClock{{"fzm/sim/clock", "fzm::msg::Clock", "sim", false,
-    qos::kLatched, "once per step", "fzm-sim", "fzm-arm, fzm-navigator, fzm-planner, fzm-logger"}};
-inline constexpr Topic<WorldObstacles> kWorld{{"fzm/sim/world", "fzm::msg::WorldObstacles", "sim",
-    false, qos::kLatched, "on change, and every 10 steps while obstacles move", "fzm-sim",
-    "fzm-planner, fzm-logger, figures"}};
-inline constexpr Topic<WorldCommand> kWorldCommand{{"fzm/sim/world_command", "fzm::msg::WorldCommand",
-    "sim", false, qos::kRequest, "on demand", "tests, fzm-planner experiments, scenario scripts",
-    "fzm-sim"}};
-inline constexpr Topic<CollisionEvent> kCollision{{"fzm/sim/collision", "fzm::msg::CollisionEvent",
-    "sim", false, qos::kEvent, "on each new contact", "fzm-sim", "tests, fzm-logger"}};
-
-inline constexpr Topic<MobileState> kMobileState{{"fzm/mobile/state", "fzm::msg::MobileState", "mobile",
-    true, qos::kStream, "once per step per robot", "fzm-sim", "fzm-navigator, fzm-planner, fzm-logger"}};
-inline constexpr Topic<RangeScan> kRangeScan{{"fzm/mobile/scan", "fzm::msg::RangeScan", "mobile", true,
-    qos::kStream, "once per step per robot", "fzm-sim", "fzm-navigator, fzm-logger"}};
-inline constexpr Topic<DriveCommand> kDriveCommand{{"fzm/mobile/drive_cmd", "fzm::msg::DriveCommand",
-    "mobile", true, qos::kCommand, "once per step per robot", "fzm-navigator", "fzm-sim, fzm-logger"}};
-inline constexpr Topic<LocalGoal> kLocalGoal{{"fzm/nav/local_goal", "fzm::msg::LocalGoal", "mobile", true,
-    qos::kLatched, "on change", "fzm-planner (geometric level), fzm-sim (scenario goals)",
-    "fzm-navigator, fzm-logger"}};
-inline constexpr Topic<NavigationStatus> kNavStatus{{"fzm/nav/status", "fzm::msg::NavigationStatus",
-    "mobile", true, qos::kStream, "once per step per robot", "fzm-navigator",
-    "fzm-planner, fzm-sim (goal check), fzm-logger"}};
-
-inline constexpr Topic<ArmState> kArmState{{"fzm/arm/state", "fzm::msg::ArmState", "arm", true,
-    qos::kStream, "once per step per arm", "fzm-sim", "fzm-arm, fzm-logger"}};
-inline constexpr Topic<LinkProximity> kLinkProximity{{"fzm/arm/proximity", "fzm::msg::LinkProximity",
-    "arm", true, qos::kStream, "once per step per arm", "fzm-sim", "fzm-arm, fzm-logger"}};
-inline constexpr Topic<ArmTarget> kArmTarget{{"fzm/arm/target", "fzm::msg::ArmTarget", "arm", true,
-    qos::kLatched, "on change", "fzm-sim (scenario targets), users", "fzm-arm, fzm-logger"}};
-inline constexpr Topic<JointCommand> kJointCommand{{"fzm/arm/joint_cmd", "fzm::msg::JointCommand", "arm",
-    true, qos::kCommand, "once per step per arm", "fzm-arm", "fzm-sim, fzm-logger"}};
-inline constexpr Topic<ArmStatus> kArmStatus{{"fzm/arm/status", "fzm::msg::ArmStatus", "arm", true,
-    qos::kStream, "once per step per arm", "fzm-arm", "fzm-sim (goal check), fzm-logger"}};
-
-inline constexpr Topic<NavigationRequest> kNavRequest{{"fzm/mission/request", "fzm::msg::NavigationRequest",
-    "mission", true, qos::kRequest, "on demand", "fzm goal, fzm-sim (scenario missions), tests",
-    "fzm-planner, fzm-logger"}};
-inline constexpr Topic<Plan> kPlan{{"fzm/mission/plan", "fzm::msg::Plan", "mission", true, qos::kLatched,
-    "per request and replan", "fzm-planner (topological level)",
-    "fzm-planner (geometric level), fzm goal, fzm-logger"}};
-inline constexpr Topic<StepStatus> kStepStatus{{"fzm/mission/step_status", "fzm::msg::StepStatus",
-    "mission", true, qos::kEvent, "on step change", "fzm-planner (geometric level)",
-    "fzm-planner (topological level), fzm-logger"}};
-inline constexpr Topic<MissionStatus> kMissionStatus{{"fzm/mission/status", "fzm::msg::MissionStatus",
-    "mission", true, qos::kLatched, "on change", "fzm-planner", "fzm goal, fzm-sim (goal check), fzm-logger"}};
-inline constexpr Topic<TopologicalMap> kTopologicalMap{{"fzm/map/topological", "fzm::msg::TopologicalMap",
-    "mission", false, qos::kLatched, "once at start and on change", "fzm-planner", "fzm-logger, figures"}};
-
-inline constexpr Topic<Heartbeat> kHeartbeat{{"fzm/system/heartbeat", "fzm::msg::Heartbeat", "system", true,
-    qos::kHeartbeat, "2 Hz per process", "every fzm process", "fzm launch, fzm status, fzm-logger"}};
-inline constexpr Topic<PingSample> kPing{{"fzm/bench/ping", "fzm::msg::PingSample", "system", false,
-    qos::kBench, "as fast as answered", "fzm-bench-latency (ping side)", "fzm-bench-latency (pong side)"}};
-inline constexpr Topic<PingSample> kPong{{"fzm/bench/pong", "fzm::msg::PingSample", "system", false,
-    qos::kBench, "as fast as answered", "fzm-bench-latency (pong side)", "fzm-bench-latency (ping side)"}};
-
-inline constexpr Topic<LoggerStatus> kLoggerStatus{{"fzm/logger/status", "fzm::msg::LoggerStatus", "system", true,
-    qos::kLatched, "1 Hz per recording logger, and when it becomes ready", "fzm-logger, fzm record",
-    "fzm status, tests, fzm-logger, fzm-sim (--await-logger)"}};
+inline constexpr Topic<Clock> kClock{contract::topics::kClock};
+inline constexpr Topic<WorldObstacles> kWorld{contract::topics::kWorld};
+inline constexpr Topic<WorldCommand> kWorldCommand{contract::topics::kWorldCommand};
+inline constexpr Topic<CollisionEvent> kCollision{contract::topics::kCollision};
+inline constexpr Topic<MobileState> kMobileState{contract::topics::kMobileState};
+inline constexpr Topic<RangeScan> kRangeScan{contract::topics::kRangeScan};
+inline constexpr Topic<DriveCommand> kDriveCommand{contract::topics::kDriveCommand};
+inline constexpr Topic<LocalGoal> kLocalGoal{contract::topics::kLocalGoal};
+inline constexpr Topic<NavigationStatus> kNavStatus{contract::topics::kNavStatus};
+inline constexpr Topic<ArmState> kArmState{contract::topics::kArmState};
+inline constexpr Topic<LinkProximity> kLinkProximity{contract::topics::kLinkProximity};
+inline constexpr Topic<ArmTarget> kArmTarget{contract::topics::kArmTarget};
+inline constexpr Topic<JointCommand> kJointCommand{contract::topics::kJointCommand};
+inline constexpr Topic<ArmStatus> kArmStatus{contract::topics::kArmStatus};
+inline constexpr Topic<NavigationRequest> kNavRequest{contract::topics::kNavRequest};
+inline constexpr Topic<Plan> kPlan{contract::topics::kPlan};
+inline constexpr Topic<StepStatus> kStepStatus{contract::topics::kStepStatus};
+inline constexpr Topic<MissionStatus> kMissionStatus{contract::topics::kMissionStatus};
+inline constexpr Topic<TopologicalMap> kTopologicalMap{contract::topics::kTopologicalMap};
+inline constexpr Topic<Heartbeat> kHeartbeat{contract::topics::kHeartbeat};
+inline constexpr Topic<PingSample> kPing{contract::topics::kPing};
+inline constexpr Topic<PingSample> kPong{contract::topics::kPong};
+inline constexpr Topic<LoggerStatus> kLoggerStatus{contract::topics::kLoggerStatus};
 
 // Calls f(topic) for every topic of the catalogue, with its static type, so
 // tools that handle all topics (logger, `fzm topics`, docs) cannot drift.
 template <class F>
-void for_each_topic(F&& f) {
+constexpr void for_each_topic(F&& f) {
   f(kClock);
   f(kWorld);
   f(kWorldCommand);
@@ -160,6 +114,21 @@ void for_each_topic(F&& f) {
   f(kPong);
   f(kLoggerStatus);
 }
+
+namespace detail {
+// for_each_topic() visits the contract's topics, all of them, in its order.
+consteval bool runs_in_contract_order() {
+  std::size_t i = 0;
+  bool same = true;
+  for_each_topic([&](const auto& topic) {
+    same = same && i < contract::topics::kAll.size() && contract::topics::kAll[i]->name == topic.spec.name;
+    ++i;
+  });
+  return same && i == contract::topics::kAll.size();
+}
+static_assert(runs_in_contract_order(),
+              "fzm::dds::topics::for_each_topic must list contract::topics::kAll in order");
+}  // namespace detail
 
 }  // namespace topics
 }  // namespace fzm::dds

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "fzm/arm/figure.hpp"
+#include "fzm/contract/topics.hpp"
 #include "fzm/figures/mobile.hpp"
 #include "fzm/logger/store.hpp"
 
@@ -47,16 +48,17 @@ struct PlotOptions {
   std::map<std::string, arm::figure::ArmGeometry> arm_geometry;  // needed to draw an arm
 };
 
-// The topics a figure is made from, as this build's types name them.
+// The topics a figure is made from, as this build's types name them (the
+// catalogue's names: string literals, so data() ends in a NUL).
 struct PlotTopics {
-  static constexpr const char* kWorld = "fzm/sim/world";
-  static constexpr const char* kMobileState = "fzm/mobile/state";
-  static constexpr const char* kCollision = "fzm/sim/collision";
-  static constexpr const char* kLocalGoal = "fzm/nav/local_goal";
-  static constexpr const char* kPlan = "fzm/mission/plan";
-  static constexpr const char* kMap = "fzm/map/topological";
-  static constexpr const char* kArmState = "fzm/arm/state";
-  static constexpr const char* kArmTarget = "fzm/arm/target";
+  static constexpr const char* kWorld = contract::topics::kWorld.name.data();
+  static constexpr const char* kMobileState = contract::topics::kMobileState.name.data();
+  static constexpr const char* kCollision = contract::topics::kCollision.name.data();
+  static constexpr const char* kLocalGoal = contract::topics::kLocalGoal.name.data();
+  static constexpr const char* kPlan = contract::topics::kPlan.name.data();
+  static constexpr const char* kMap = contract::topics::kTopologicalMap.name.data();
+  static constexpr const char* kArmState = contract::topics::kArmState.name.data();
+  static constexpr const char* kArmTarget = contract::topics::kArmTarget.name.data();
 };
 
 // What a recording holds for its figures, after the robot and time filters.

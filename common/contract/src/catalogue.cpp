@@ -1,12 +1,12 @@
-#include "fzm/dds/catalogue.hpp"
+#include "fzm/contract/catalogue.hpp"
 
 #include <sstream>
 
-namespace fzm::dds {
+namespace fzm::contract {
 
 std::vector<TopicSpec> all_topic_specs() {
   std::vector<TopicSpec> specs;
-  topics::for_each_topic([&](const auto& topic) { specs.push_back(topic.spec); });
+  for (const TopicSpec* spec : topics::kAll) specs.push_back(*spec);
   return specs;
 }
 
@@ -29,4 +29,4 @@ std::string topics_markdown() {
   return out.str();
 }
 
-}  // namespace fzm::dds
+}  // namespace fzm::contract
