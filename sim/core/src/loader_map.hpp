@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "fzm/config/yaml.hpp"
-#include "fzm/sim/geometry.hpp"
+#include "fzm/geometry/geometry.hpp"
 #include "fzm/sim/loader.hpp"
 
 namespace fzm::sim::detail {
@@ -101,7 +101,7 @@ inline std::vector<Vec2> Map::as<std::vector<Vec2>>(const YAML::Node& n, const s
 template <>
 inline Pose2 Map::as<Pose2>(const YAML::Node& n, const std::string& f) const {
   Map m(reader(), n, f);
-  Pose2 p{m.req<double>("x"), m.req<double>("y"), deg2rad(m.opt<double>("theta_deg", 0.0))};
+  Pose2 p{m.req<double>("x"), m.req<double>("y"), geometry::deg2rad(m.opt<double>("theta_deg", 0.0))};
   m.finish();
   return p;
 }

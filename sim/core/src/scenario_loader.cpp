@@ -116,7 +116,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
       if (deg.size() != it->links_m.size())
         st.fail(st.node()["joints_deg"], st.field("joints_deg"), "needs one angle per joint");
       for (std::size_t j = 0; j < deg.size(); ++j) {
-        it->start_rad[j] = deg2rad(deg[j]);
+        it->start_rad[j] = geometry::deg2rad(deg[j]);
         if (it->start_rad[j] < it->joint_min_rad[j] || it->start_rad[j] > it->joint_max_rad[j]) {
           st.fail(st.node()["joints_deg"], st.field("joints_deg"),
                   "joint " + std::to_string(j + 1) + " outside its limits");
@@ -176,14 +176,14 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
                "needs one angle per joint (" + std::to_string(arm->links_m.size()) + ")");
       }
       for (std::size_t j = 0; j < deg.size(); ++j) {
-        const double r = deg2rad(deg[j]);
+        const double r = geometry::deg2rad(deg[j]);
         if (r < arm->joint_min_rad[j] || r > arm->joint_max_rad[j]) {
           g.fail(g.node()["joints_deg"], g.field("joints_deg"),
                  "joint " + std::to_string(j + 1) + " outside its limits");
         }
         goal.joints_rad.push_back(r);
       }
-      goal.tolerance_rad = deg2rad(g.positive("tolerance_deg", rad2deg(goal.tolerance_rad)));
+      goal.tolerance_rad = geometry::deg2rad(g.positive("tolerance_deg", geometry::rad2deg(goal.tolerance_rad)));
       sc.goals.emplace_back(goal);
     } else {
       g.fail(g.node(), g.path(), "a goal names a robot (with position or place) or an arm");

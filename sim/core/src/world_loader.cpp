@@ -63,13 +63,13 @@ RobotSpec read_robot(Map& m) {
     m.fail(m.node()["start_speed_mps"], m.field("start_speed_mps"), "outside [min_speed_mps, max_speed_mps]");
   }
   r.max_accel_mps2 = m.positive("max_accel_mps2", r.max_accel_mps2);
-  r.max_turn_rate_radps = deg2rad(m.positive("max_turn_rate_dps", rad2deg(r.max_turn_rate_radps)));
+  r.max_turn_rate_radps = geometry::deg2rad(m.positive("max_turn_rate_dps", geometry::rad2deg(r.max_turn_rate_radps)));
   if (m.has("sensors")) {
     Map s(m.reader(), m.get("sensors"), m.field("sensors"));
     auto& rs = r.sensors;
     rs.count = s.opt<int>("count", rs.count);
     if (rs.count < 1 || rs.count > 4096) s.fail(s.node()["count"], s.field("count"), "must be in [1, 4096]");
-    rs.fov_rad = deg2rad(s.positive("fov_deg", 360.0));
+    rs.fov_rad = geometry::deg2rad(s.positive("fov_deg", 360.0));
     if (rs.fov_rad > 2.0 * std::numbers::pi + 1e-9)
       s.fail(s.node()["fov_deg"], s.field("fov_deg"), "must be <= 360");
     rs.max_range_m = s.positive("max_range_m", rs.max_range_m);
@@ -107,7 +107,7 @@ ArmSpec read_arm(Map& m) {
   };
   for (double d : per_joint("max_joint_speed_dps", 90.0)) {
     if (!(d > 0)) m.fail(m.node()["max_joint_speed_dps"], m.field("max_joint_speed_dps"), "must be > 0");
-    a.max_joint_speed_radps.push_back(deg2rad(d));
+    a.max_joint_speed_radps.push_back(geometry::deg2rad(d));
   }
   if (m.has("joint_limits_deg")) {
     const YAML::Node lim = m.get("joint_limits_deg");
@@ -118,14 +118,14 @@ ArmSpec read_arm(Map& m) {
       const auto f = m.field("joint_limits_deg") + "[" + std::to_string(j) + "]";
       const Vec2 mm = m.as<Vec2>(lim[j], f);
       if (!(mm.x < mm.y)) m.fail(lim[j], f, "min must be < max");
-      a.joint_min_rad.push_back(deg2rad(mm.x));
-      a.joint_max_rad.push_back(deg2rad(mm.y));
+      a.joint_min_rad.push_back(geometry::deg2rad(mm.x));
+      a.joint_max_rad.push_back(geometry::deg2rad(mm.y));
     }
   } else {
     a.joint_min_rad.assign(n, -std::numbers::pi);
     a.joint_max_rad.assign(n, std::numbers::pi);
   }
-  for (double d : per_joint("start_deg", 0.0)) a.start_rad.push_back(deg2rad(d));
+  for (double d : per_joint("start_deg", 0.0)) a.start_rad.push_back(geometry::deg2rad(d));
   for (std::size_t j = 0; j < n; ++j) {
     if (a.start_rad[j] < a.joint_min_rad[j] || a.start_rad[j] > a.joint_max_rad[j]) {
       m.fail(m.node()["start_deg"], m.field("start_deg"),
@@ -259,7 +259,7 @@ World parse_world(const YAML::Node& root, const std::string& file, const std::st
     o.id = s.req<std::string>("id");
     unique_id(s, body_ids, "obstacle/" + o.id, "moving obstacle");
     o.shape = read_shape(s);
-    o.theta = deg2rad(s.opt<double>("theta_deg", 0.0));
+    o.theta = geometry::deg2rad(s.opt<double>("theta_deg", 0.0));
     o.path = s.req<std::vector<Vec2>>("path");
     if (o.path.empty()) s.fail(s.node()["path"], s.field("path"), "needs at least one waypoint");
     o.speed_mps = s.non_negative("speed_mps", 0.0);

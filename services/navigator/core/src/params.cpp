@@ -103,7 +103,7 @@ Table make_table() {
       .doc("d fed when nothing is in the cylinder; auto: the top of the controllers' distance universe");
   t.param("no_obstacle.angle_deg", &P::no_obstacle_angle_rad)
       .unit("deg")
-      .stored_as(deg2rad, rad2deg)
+      .stored_as(geometry::deg2rad, geometry::rad2deg)
       .doc("γ fed then (far_left, as Table 2)");
   // --- limits and timing
   t.param("arrival_tolerance_m", &P::arrival_tolerance_m)
@@ -124,7 +124,7 @@ Table make_table() {
       .doc("front clearance needed to creep");
   t.param("max_delta_heading_deg", &P::max_delta_heading_rad)
       .unit("deg")
-      .stored_as(deg2rad, rad2deg)
+      .stored_as(geometry::deg2rad, geometry::rad2deg)
       .above(0)
       .at_most(180)
       .doc("per step, before the robot's own limits");
@@ -151,13 +151,13 @@ Table make_table() {
       .doc("an obstacle this close ...");
   t.param("commit.sector_deg", &P::commit, &CommitParams::sector_rad)
       .unit("deg")
-      .stored_as(deg2rad, rad2deg)
+      .stored_as(geometry::deg2rad, geometry::rad2deg)
       .above(0)
       .at_most(360)
       .doc("... within this frontal sector (full width) blocks");
   t.param("commit.min_turn_deg", &P::commit, &CommitParams::min_turn_rad)
       .unit("deg")
-      .stored_as(deg2rad, rad2deg)
+      .stored_as(geometry::deg2rad, geometry::rad2deg)
       .non_negative()
       .doc("a decision is a turn at least this large");
   t.param("commit.halted_speed_mps", &P::commit, &CommitParams::halted_speed_mps)
