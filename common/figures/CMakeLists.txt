@@ -1,9 +1,12 @@
-# Figures of runs in world coordinates (Cairo, no DDS).
-#   fzm_figures      plain scene types and the drawing (Fig. 9-like mobile runs)
-#   fzm_figures_msg  a scene built from fzm::msg samples (WorldObstacles,
-#                    MobileState, CollisionEvent): `fzm run --figure`, `fzm plot`
+# Figures of runs in world coordinates, on one Cairo canvas (src/canvas.hpp), no DDS.
+#   fzm_figures      plain scene types and their drawing: mobile runs (Fig. 9-like),
+#                    plans (the mobile scene with map sectors and routes, Fig. 10-like),
+#                    arm runs (Fig. 8-like)
+#   fzm_figures_msg  scenes built from the contract's messages (WorldObstacles,
+#                    MobileState, CollisionEvent, Plan, TopologicalMap,
+#                    RobotDescription): `fzm plot`, `fzm run --figure`, fzm-mission-watch
 fzm_library(fzm_figures INSTALL
-  SOURCES src/mobile.cpp
+  SOURCES src/canvas.cpp src/mobile.cpp src/arm.cpp
   PRIVATE_LIBS PkgConfig::CAIRO)
 
 fzm_library(fzm_figures_msg INSTALL

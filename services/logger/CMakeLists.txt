@@ -26,11 +26,10 @@ fzm_executable(fzm-logger-pub NOINSTALL SOURCES tools/pub.cpp LIBS fzm_app)
 fzm_library(fzm_logger_plot
   SOURCES plot/src/plot.cpp
   INCLUDE_DIRS plot/include
-  PUBLIC_LIBS fzm_logger_core fzm_msgs fzm_figures_msg fzm_arm_figure)
+  PUBLIC_LIBS fzm_logger_core fzm_msgs fzm_figures_msg)
 
 # The `fzm` subcommands (wired into services/cli/main.cpp).
 fzm_library(fzm_logger_cli
   SOURCES cli/src/commands.cpp
   INCLUDE_DIRS cli/include
-  PUBLIC_LIBS fzm_logger_dds fzm_logger_plot fzm_cli_api
-  PRIVATE_LIBS fzm_sim_core)
+  PUBLIC_LIBS fzm_logger_dds fzm_logger_plot fzm_cli_api)

@@ -7,7 +7,7 @@
 #                                          step execution, blocked gateways (no DDS)
 #   dds/          fzm_planner_node         the DDS edge of both levels (--level)
 #   cli/          fzm_planner_cli          `fzm plan` and `fzm goal`
-#   figure/       fzm-mission-watch        a run's plan and progress, drawn (Cairo)
+#   watch/        fzm-mission-watch        a run's plan and progress, drawn by common/figures
 # Arrows: topological -> map; geometric -> topological (it executes a Plan), map.
 fzm_library(fzm_planner_map INSTALL
   SOURCES map/src/map.cpp map/src/polygon.cpp
@@ -39,6 +39,6 @@ fzm_library(fzm_planner_node INSTALL
 target_include_directories(fzm_planner_node PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/dds/src>)
 fzm_executable(fzm-planner SOURCES main.cpp LIBS fzm_planner_node)
 
-# fzm-mission-watch: prints a run's plan and progress, draws its Fig. 10-like figure (Cairo).
-fzm_executable(fzm-mission-watch SOURCES figure/watch.cpp figure/figure.cpp
-  LIBS fzm_planner_cli fzm_app PkgConfig::CAIRO)
+# fzm-mission-watch: prints a run's plan and progress, draws its Fig. 10-like figure (common/figures).
+fzm_executable(fzm-mission-watch SOURCES watch/watch.cpp
+  LIBS fzm_planner_cli fzm_app fzm_figures_msg)

@@ -2,7 +2,7 @@
 # DDS/system tests are added as their inputs exist.
 fzm_gtest(arm_core_test SOURCES core_test.cpp LIBS fzm_arm_core LABELS unit)
 
-fzm_gtest(arm_figure_test SOURCES figure_test.cpp LIBS fzm_arm_recorder LABELS unit)
+fzm_gtest(arm_figure_test SOURCES figure_test.cpp LIBS fzm_figures_msg LABELS unit)
 
 # fzm-arm over DDS as a black box (FZM_ARM_BIN may name a replacement).
 fzm_gtest(arm_node_test SOURCES node_test.cpp LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fzm/arm/figure.hpp"
-#include "fzm/arm/recorder.hpp"
+#include "fzm/figures/arm.hpp"
+#include "fzm/figures/from_msg.hpp"
 
-namespace fzm::arm::figure {
+namespace fzm::figures {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -28,7 +28,7 @@ TEST(ArmFigure, ForwardKinematicsOfRelativeJoints) {
 }
 
 TEST(ArmFigure, PosesEvenlySpacedInStepWithBothEnds) {
-  std::vector<Frame> t;
+  std::vector<ArmFrame> t;
   for (std::uint64_t k = 0; k <= 100; ++k) t.push_back({k, {0.0}});
   EXPECT_EQ(pose_indices(t, 5), (std::vector<std::size_t>{0, 25, 50, 75, 100}));
   EXPECT_EQ(pose_indices(t, 1), (std::vector<std::size_t>{100}));
@@ -37,7 +37,7 @@ TEST(ArmFigure, PosesEvenlySpacedInStepWithBothEnds) {
 }
 
 TEST(ArmFigure, WritesAPng) {
-  Scene s;
+  ArmScene s;
   s.title = "test";
   s.arm = {{0, 0}, 0, {0.4, 0.3, 0.1}, 0.03};
   for (int k = 0; k < 50; ++k) {
@@ -62,7 +62,7 @@ TEST(ArmFigure, WritesAPng) {
   EXPECT_EQ((sig[16] << 24) | (sig[17] << 16) | (sig[18] << 8) | sig[19], 300);
   EXPECT_EQ((sig[20] << 24) | (sig[21] << 16) | (sig[22] << 8) | sig[23], 200);
 
-  EXPECT_THROW(write_png(Scene{}, file), FigureError);
+  EXPECT_THROW(write_png(ArmScene{}, file), FigureError);
   EXPECT_THROW(write_png(s, "/proc/no/such/dir/x.png"), FigureError);
 }
 
@@ -75,7 +75,7 @@ TEST(ArmFigure, WorldObstacleFootprints) {
   box.pose().theta_rad(kPi / 2);
   box.size_x_m(0.4);
   box.size_y_m(0.2);
-  const Obstacle f = footprint(box, 7);
+  const ArmObstacle f = arm_obstacle(box, 7);
   ASSERT_EQ(f.polygon.size(), 4u);
   // (-0.2, -0.1) turned 90 deg: (0.1, -0.2), plus the pose.
   EXPECT_NEAR(f.polygon[0].x, 1.1, 1e-12);
@@ -85,9 +85,9 @@ TEST(ArmFigure, WorldObstacleFootprints) {
   post.shape(msg::SHAPE_CYLINDER);
   post.radius_m(0.05);
   post.pose().x_m(0.3);
-  EXPECT_DOUBLE_EQ(footprint(post, 0).radius_m, 0.05);
-  EXPECT_DOUBLE_EQ(footprint(post, 0).centre.x, 0.3);
+  EXPECT_DOUBLE_EQ(arm_obstacle(post, 0).radius_m, 0.05);
+  EXPECT_DOUBLE_EQ(arm_obstacle(post, 0).centre.x, 0.3);
 }
 
 }  // namespace
-}  // namespace fzm::arm::figure
+}  // namespace fzm::figures

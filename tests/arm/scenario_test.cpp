@@ -14,7 +14,7 @@
 #include <string>
 #include <string_view>
 
-#include "fzm/arm/figure.hpp"
+#include "fzm/figures/arm.hpp"
 #include "fzm/arm/recorder.hpp"
 #include "fzm/dds/participant.hpp"
 #include "fzm/dds/topics.hpp"
@@ -122,16 +122,16 @@ Outcome run(const std::string& name, const std::vector<std::string>& arm_args, c
 
   const fzm::sim::Scenario sc = fzm::sim::load_scenario_file(scenario.string());
   const fzm::sim::ArmSpec& spec = sc.world.arms.at(0);
-  fzm::arm::figure::ArmGeometry geometry{
+  fzm::figures::ArmGeometry geometry{
       {spec.base.x, spec.base.y}, spec.base.theta, spec.links_m, spec.link_radius_m};
-  fzm::arm::figure::Scene scene = recorder.scene("adept", geometry, "Adept One, " + name + tag);
+  fzm::figures::ArmScene scene = recorder.scene("adept", geometry, "Adept One, " + name + tag);
   char caption[200];
   std::snprintf(caption, sizeof caption, "%s after %llu steps, %u collision(s), min clearance %.3f m",
                 out.summary["end_reason"].as<std::string>().c_str(), static_cast<unsigned long long>(steps),
                 out.summary["collisions"].as<unsigned>(), out.arm.min_clearance_m);
   scene.caption = caption;
   out.figure = (dir / (name + tag + ".png")).string();
-  fzm::arm::figure::write_png(scene, out.figure);
+  fzm::figures::write_png(scene, out.figure);
   std::printf(
       "%s%s: %s, %llu steps in %.2f s wall (%.0f steps/s incl. start-up), min clearance %.4f m, figure %s\n",
       name.c_str(), tag.c_str(), out.summary["end_reason"].as<std::string>().c_str(),

@@ -18,6 +18,7 @@
 #include "fzm/logger/plot.hpp"
 #include "fzm/logger/store.hpp"
 #include "fzm/msg/arm.h"
+#include "fzm/msg/description.h"
 #include "fzm/msg/mission.h"
 #include "fzm/msg/mobile.h"
 #include "fzm/msg/sim.h"
@@ -110,7 +111,9 @@ class Recording {
   }
 
   // The standard scene.
-  void hall(bool with_arm = false) {
+  // `described`: with fzm/sim/robot_description samples for r1 (0.25 m) and
+  // the arm (base (5, 3), links 0.4, 0.3, 0.2), as fzm-sim sends them.
+  void hall(bool with_arm = false, bool described = false) {
     const auto world = topic("fzm/sim/world", "fzm::msg::WorldObstacles", "sim");
     const auto state = topic("fzm/mobile/state", "fzm::msg::MobileState", "mobile");
     const auto goal = topic("fzm/nav/local_goal", "fzm::msg::LocalGoal", "mobile");
@@ -120,6 +123,23 @@ class Recording {
     const auto clock = topic("fzm/sim/clock", "fzm::msg::Clock", "sim");
     std::uint32_t arm = 0;
     if (with_arm) arm = topic("fzm/arm/state", "fzm::msg::ArmState", "arm");
+    if (described) {
+      const auto description =
+          topic("fzm/sim/robot_description", "fzm::msg::RobotDescription", "description");
+      msg::RobotDescription d;
+      d.kind(msg::ROBOT_MOBILE);
+      d.id("r1");
+      d.mobile().footprint_radius_m(0.25);
+      add(description, d);
+      msg::RobotDescription a;
+      a.kind(msg::ROBOT_ARM);
+      a.id("adept");
+      a.arm().base().x_m(5);
+      a.arm().base().y_m(3);
+      a.arm().link_length_m({0.4, 0.3, 0.2});
+      a.arm().link_radius_m(0.03);
+      add(description, a);
+    }
 
     msg::TopologicalMap m;
     m.name("hall");
@@ -411,7 +431,7 @@ TEST(LoggerPlot, AnArmNeedsItsGeometryAndGoesBesideTheMobileFigure) {
     plot(log, o, warn);
     FAIL() << "an arm without geometry was drawn";
   } catch (const PlotError& e) {
-    EXPECT_NE(std::string(e.what()).find("--scenario"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fzm/sim/robot_description"), std::string::npos) << e.what();
   }
   o.arm_geometry["adept"] = {{5, 3}, 0.0, {0.4, 0.3, 0.2}, 0.03};
   EXPECT_EQ(plot(log, o, warn), std::vector<fs::path>{o.output});  // the arm alone: to -o
@@ -422,6 +442,46 @@ TEST(LoggerPlot, AnArmNeedsItsGeometryAndGoesBesideTheMobileFigure) {
   EXPECT_TRUE(fs::exists(rec.dir() / "run_adept.png"));
   o.output = rec.dir() / "run.svg";
   EXPECT_THROW(plot(log, o, warn), PlotError);  // the arm figure is PNG only
+}
+
+// What the scenario file used to supply is on the contract now: the
+// recording's robot descriptions give the radii and the arm's geometry.
+TEST(LoggerPlot, RadiiAndArmGeometryComeFromTheRecordedRobotDescription) {
+  Recording rec("described");
+  rec.hall(true, true);
+  LogFile log(rec.path());
+  PlotOptions o;
+  RecordedRun run = extract(log, o);
+  ASSERT_NE(robot(run, "r1"), nullptr);
+  EXPECT_DOUBLE_EQ(robot(run, "r1")->radius_m, 0.25);
+  EXPECT_DOUBLE_EQ(robot(run, "r2")->radius_m, 0.35);  // not described: the default
+  ASSERT_EQ(run.arms.count("adept"), 1U);
+  EXPECT_EQ(run.arms.at("adept").arm.links_m, (std::vector<double>{0.4, 0.3, 0.2}));
+  EXPECT_DOUBLE_EQ(run.arms.at("adept").arm.base.x, 5.0);
+  EXPECT_DOUBLE_EQ(run.arms.at("adept").arm.link_radius_m, 0.03);
+  o.robot_radius_m["r1"] = 0.3;  // an explicit radius wins
+  run = extract(log, o);
+  EXPECT_DOUBLE_EQ(robot(run, "r1")->radius_m, 0.3);
+
+  o.output = rec.dir() / "run.png";
+  std::ostringstream warn;
+  EXPECT_EQ(plot(log, o, warn), (std::vector<fs::path>{o.output, rec.dir() / "run_adept.png"}));
+  EXPECT_TRUE(warn.str().empty()) << warn.str();
+}
+
+// One naming rule for `fzm plot -o F` and `fzm run --figure F`.
+TEST(LoggerPlot, FigureFilesAreNamedByOneRule) {
+  const fs::path f = "/tmp/f.png";
+  RecordedRun run;
+  run.arms["a"].arm.links_m = {0.5};
+  EXPECT_EQ(figure_files(run, f), std::vector<fs::path>{f});  // one arm alone: F
+  run.arms["b"].arm.links_m = {0.5};
+  EXPECT_EQ(figure_files(run, f), (std::vector<fs::path>{"/tmp/f_a.png", "/tmp/f_b.png"}));
+  run.arms["c"];  // no geometry: not drawn
+  EXPECT_EQ(figure_files(run, f), (std::vector<fs::path>{"/tmp/f_a.png", "/tmp/f_b.png"}));
+  run.arms.erase("b");
+  run.mobile.robots.push_back({});
+  EXPECT_EQ(figure_files(run, f), (std::vector<fs::path>{f, "/tmp/f_a.png"}));  // beside a mobile figure
 }
 
 }  // namespace

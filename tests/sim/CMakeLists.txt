@@ -11,7 +11,7 @@ fzm_gtest(test_fzm_run SOURCES test_fzm_run.cpp LIBS fzm_sim_cli fzm_sim_core fz
 add_dependencies(test_fzm_run fzm fzm-sim fzm-test-controller)
 fzm_gtest(test_fzm_run_figure SOURCES test_fzm_run_figure.cpp
   LIBS fzm_sim_cli fzm_sim_core PkgConfig::CAIRO SQLite::SQLite3 LABELS system TIMEOUT 300)
-add_dependencies(test_fzm_run_figure fzm-sim fzm-test-controller)
+add_dependencies(test_fzm_run_figure fzm fzm-sim fzm-test-controller)
 foreach(bin fzm-logger fzm-navigator fzm-planner)
   if(TARGET ${bin})
     add_dependencies(test_fzm_run_figure ${bin})

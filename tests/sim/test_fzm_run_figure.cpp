@@ -1,6 +1,8 @@
 // `fzm run --figure` and `fzm run --record`: real runs (fzm-sim and the
-// scripted controller over DDS in lockstep) whose figure is read back pixel
-// by pixel, and whose recording is read back from the logger's database.
+// scripted controller over DDS in lockstep) whose figure (recorded by
+// fzm-logger, drawn by `fzm plot`) is read back pixel by pixel, and whose
+// recording is read back from the logger's database. Which files a figure
+// goes to is `fzm plot`'s rule (tests/logger/plot_test.cpp).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <unistd.h>
@@ -123,14 +125,6 @@ TEST(FzmRunFigure, BadFigureOptionsAreExitStatus2) {
   o.figure_region = "0,0,-1,5";
   EXPECT_EQ(run_scenario(o, out, err), 2);
   EXPECT_NE(err.str().find("--figure-region"), std::string::npos) << err.str();
-}
-
-TEST(FzmRunFigure, ArmScenariosWriteOneFigurePerArm) {
-  Scenario s = load_scenario_file((kScenarios / "arm/adept_a.yaml").string());
-  ASSERT_EQ(figure_files(s, "/tmp/f.png"), (std::vector<fs::path>{"/tmp/f.png"}));
-  s.world.arms.push_back(s.world.arms.front());
-  s.world.arms.back().id = "second";
-  EXPECT_EQ(figure_files(s, "/tmp/f.png"), (std::vector<fs::path>{"/tmp/f.png", "/tmp/f_second.png"}));
 }
 
 // `--record FILE` starts fzm-logger -o FILE before the sim: every step's

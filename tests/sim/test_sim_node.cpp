@@ -175,6 +175,12 @@ TEST(SimNode, StepLimitAndCollisionEvents) {
                                                 std::lock_guard lock(mutex);
                                                 events.push_back(e);
                                               });
+  std::optional<msg::RobotDescription> description;
+  dds::Reader<msg::RobotDescription> descriptions(
+      participant, topics::kRobotDescription, [&](const msg::RobotDescription& d, const dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        description = d;
+      });
   testing::ProcessGroup procs(domain.id());
   // 0.05 m/s more each step up to 0.5 m/s: the 1.15 m gap closes in < 100 steps.
   const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.05"});
@@ -193,6 +199,17 @@ TEST(SimNode, StepLimitAndCollisionEvents) {
   EXPECT_EQ(events[0].body_b(), "wall/east");
   EXPECT_NEAR(events[0].position().x_m(), 1.45, 0.05);
   EXPECT_EQ(events[0].total_count(), 1u);
+  // The robot's description, as the world file gives it (ring radius: the footprint's).
+  ASSERT_TRUE(description.has_value());
+  EXPECT_EQ(description->kind(), msg::ROBOT_MOBILE);
+  EXPECT_EQ(description->id(), "r1");
+  EXPECT_DOUBLE_EQ(description->mobile().footprint_radius_m(), 0.3);
+  EXPECT_DOUBLE_EQ(description->mobile().max_speed_mps(), 0.5);
+  EXPECT_DOUBLE_EQ(description->mobile().max_accel_mps2(), 1.0);
+  EXPECT_EQ(description->mobile().sensors().beam_count(), 4u);
+  EXPECT_DOUBLE_EQ(description->mobile().sensors().max_range_m(), 4.0);
+  EXPECT_DOUBLE_EQ(description->mobile().sensors().ring_radius_m(), 0.3);
+  EXPECT_TRUE(description->arm().link_length_m().empty());
 }
 
 TEST(SimNode, RefusedCommandsAreCounted) {
@@ -334,6 +351,12 @@ TEST(SimNode, ArmStateAndProximity) {
                                         std::lock_guard lock(mutex);
                                         target = t;
                                       });
+  std::optional<msg::RobotDescription> description;
+  dds::Reader<msg::RobotDescription> descriptions(
+      participant, topics::kRobotDescription, [&](const msg::RobotDescription& d, const dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        description = d;
+      });
   testing::ProcessGroup procs(domain.id());
   const auto run = run_sim(procs, kData / "arm_fixed.yaml", {"--tau", "0.5,0,0"}, {"--min-subscribers", "2"});
   EXPECT_EQ(run.status.code, 3) << run.status.describe();
@@ -343,7 +366,7 @@ TEST(SimNode, ArmStateAndProximity) {
   ASSERT_TRUE(testing::wait_until(
       [&] {
         std::lock_guard lock(mutex);
-        return first && target;
+        return first && target && description;
       },
       5s));
   std::lock_guard lock(mutex);
@@ -355,6 +378,14 @@ TEST(SimNode, ArmStateAndProximity) {
   EXPECT_FALSE(first->links()[1].right_detected());
   EXPECT_DOUBLE_EQ(first->links()[1].right_m(), 0.25);
   EXPECT_NEAR(target->joint_target_rad()[0], std::numbers::pi / 2, 1e-12);
+  // The arm's description: its links, width and speeds as the world file gives them.
+  EXPECT_EQ(description->kind(), msg::ROBOT_ARM);
+  EXPECT_EQ(description->id(), "adept");
+  EXPECT_EQ(description->arm().link_length_m(), (std::vector<double>{0.425, 0.375, 0.1}));
+  EXPECT_DOUBLE_EQ(description->arm().link_radius_m(), 0.03);
+  EXPECT_DOUBLE_EQ(description->arm().scan_horizon_m(), 0.25);
+  ASSERT_EQ(description->arm().max_joint_speed_radps().size(), 3u);
+  EXPECT_NEAR(description->arm().max_joint_speed_radps()[1], std::numbers::pi / 2, 1e-12);
 }
 
 TEST(SimNode, WorldCommandsChangeTheWorldAndSigtermInterrupts) {

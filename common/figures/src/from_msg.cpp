@@ -29,6 +29,21 @@ BodyKind body_kind(const std::string& id) {
   return BodyKind::kObstacle;
 }
 
+ArmObstacle arm_obstacle(const msg::Obstacle& o, std::uint64_t step) {
+  const Shape shape = footprint(o);
+  return {o.id(), step, o.moving(), shape.centre, shape.radius_m, shape.polygon};
+}
+
+ArmGeometry arm_geometry(const msg::ArmDescription& arm) {
+  return {
+      {arm.base().x_m(), arm.base().y_m()}, arm.base().theta_rad(), arm.link_length_m(), arm.link_radius_m()};
+}
+
+void MobileRunBuilder::add(const msg::RobotDescription& description) {
+  if (description.kind() != msg::ROBOT_MOBILE) return;
+  described_radius_m_[description.id().to_string()] = description.mobile().footprint_radius_m();
+}
+
 void MobileRunBuilder::set_robot(const std::string& robot_id, double radius_m) {
   robots_[robot_id].radius_m = radius_m;
 }
@@ -111,7 +126,8 @@ MobileScene MobileRunBuilder::scene(const std::string& title, const std::string&
   for (const auto& [id, r] : robots_) {
     RobotPath p;
     p.id = id;
-    p.radius_m = r.radius_m;
+    const auto described = described_radius_m_.find(id);
+    p.radius_m = r.radius_m ? *r.radius_m : described != described_radius_m_.end() ? described->second : 0.35;
     p.goal = r.goal;
     p.goal_tolerance_m = r.tolerance_m;
     for (const auto& [step, sample] : r.samples) p.samples.push_back(sample);

@@ -1,129 +1,12 @@
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <memory>
 
+#include "canvas.hpp"
 #include "fzm/figures/mobile.hpp"
 
 namespace fzm::figures {
-namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-void shape_path(cairo_t* cr, const Viewport& v, const Shape& s) {
-  if (s.radius_m > 0.0) {
-    const Point c = v.to_pixel(s.centre);
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, c.x, c.y, s.radius_m * v.scale, 0, 2 * kPi);
-  } else if (!s.polygon.empty()) {
-    const Point p0 = v.to_pixel(s.polygon[0]);
-    cairo_move_to(cr, p0.x, p0.y);
-    for (std::size_t i = 1; i < s.polygon.size(); ++i) {
-      const Point p = v.to_pixel(s.polygon[i]);
-      cairo_line_to(cr, p.x, p.y);
-    }
-    cairo_close_path(cr);
-  }
-}
-
-void set(cairo_t* cr, Rgb c, double alpha = 1.0) {
-  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
-}
-
-void cross(cairo_t* cr, Point p, double half) {
-  cairo_move_to(cr, p.x - half, p.y - half);
-  cairo_line_to(cr, p.x + half, p.y + half);
-  cairo_move_to(cr, p.x - half, p.y + half);
-  cairo_line_to(cr, p.x + half, p.y - half);
-}
-
-// A dashed line through n world points (point(i) gives the i-th), stroked
-// in the current colour; the dash is reset afterwards.
-template <class PointAt>
-void dashed_polyline(cairo_t* cr, const Viewport& v, std::size_t n, PointAt point, double width, double on,
-                     double off) {
-  const double dash[] = {on, off};
-  cairo_set_dash(cr, dash, 2, 0);
-  cairo_set_line_width(cr, width);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point p = v.to_pixel(point(i));
-    if (i == 0) {
-      cairo_move_to(cr, p.x, p.y);
-    } else {
-      cairo_line_to(cr, p.x, p.y);
-    }
-  }
-  cairo_stroke(cr);
-  cairo_set_dash(cr, nullptr, 0, 0);
-}
-
-void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_move_to(cr, x, y);
-  cairo_show_text(cr, s.c_str());
-}
-
-std::string fixed(double v, int digits) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-}  // namespace
-
-Shape box(Point centre, double size_x, double size_y, double theta_rad) {
-  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
-  const double hx = size_x / 2, hy = size_y / 2;
-  Shape out;
-  out.centre = centre;
-  for (const auto& [x, y] : {std::pair{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}})
-    out.polygon.push_back({centre.x + c * x - s * y, centre.y + s * x + c * y});
-  return out;
-}
-
-Shape circle(Point centre, double radius_m) {
-  return {centre, radius_m, {}};
-}
-
-void Bounds::add(Point p, double margin) {
-  if (!valid) {
-    x0 = p.x - margin, y0 = p.y - margin, x1 = p.x + margin, y1 = p.y + margin;
-    valid = true;
-    return;
-  }
-  x0 = std::min(x0, p.x - margin);
-  y0 = std::min(y0, p.y - margin);
-  x1 = std::max(x1, p.x + margin);
-  y1 = std::max(y1, p.y + margin);
-}
-
-void Bounds::add_shape(const Shape& s) {
-  if (s.radius_m > 0.0) add(s.centre, s.radius_m);
-  for (const Point& p : s.polygon) add(p);
-}
-
-Point Viewport::to_pixel(Point world) const {
-  return {ox + world.x * scale, static_cast<double>(height_px) - (oy + world.y * scale)};
-}
-
-Viewport Viewport::fit(const Bounds& r, int width_px, int height_px, double margin_px, double header_px) {
-  if (!r.valid || !(r.x1 > r.x0) || !(r.y1 > r.y0)) throw FigureError("figure: the region has no area");
-  const double w = width_px - 2 * margin_px, h = height_px - 2 * margin_px - header_px;
-  if (w <= 0 || h <= 0) throw FigureError("figure: the image is too small for its margins");
-  const double scale = std::min(w / (r.x1 - r.x0), h / (r.y1 - r.y0));
-  Viewport v;
-  v.scale = scale;
-  v.ox = margin_px + (w - scale * (r.x1 - r.x0)) / 2 - r.x0 * scale;
-  v.oy = margin_px + (h - scale * (r.y1 - r.y0)) / 2 - r.y0 * scale;
-  v.height_px = height_px;
-  return v;
-}
+using namespace detail;
 
 Bounds scene_bounds(const MobileScene& scene) {
   Bounds b;
@@ -166,18 +49,8 @@ Rgb speed_colour(double speed_mps, double max_speed_mps) {
 }
 
 std::vector<std::size_t> footprint_indices(const std::vector<PathSample>& samples, std::size_t count) {
-  std::vector<std::size_t> out;
-  if (samples.empty() || count == 0) return out;
-  const double first = static_cast<double>(samples.front().step);
-  const double last = static_cast<double>(samples.back().step);
-  std::size_t i = 0;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double want =
-        count == 1 ? last : first + (last - first) * static_cast<double>(k) / static_cast<double>(count - 1);
-    while (i + 1 < samples.size() && static_cast<double>(samples[i].step) < want) ++i;
-    if (out.empty() || out.back() != i) out.push_back(i);
-  }
-  return out;
+  return evenly_spaced(
+      samples.size(), [&](std::size_t i) { return samples[i].step; }, count);
 }
 
 namespace {
@@ -381,71 +254,23 @@ void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, c
        10);
 }
 
-void check_size(const MobileOptions& options) {
-  if (options.width_px < 100 || options.height_px < 100)
-    throw FigureError("figure: at least 100 x 100 pixels");
-}
-
-void make_parent(const std::filesystem::path& file) {
-  if (file.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(file.parent_path(), ec);
-  }
-}
-
-void check_status(cairo_status_t st, const std::filesystem::path& file) {
-  if (st != CAIRO_STATUS_SUCCESS) {
-    throw FigureError("figure: cannot write " + file.string() + ": " + cairo_status_to_string(st));
-  }
-}
-
 }  // namespace
 
 void write_png(const MobileScene& scene, const std::filesystem::path& file, const MobileOptions& options) {
-  check_size(options);
+  check_size(options.width_px, options.height_px);
   const Viewport v = viewport(scene, options);
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, options.width_px, options.height_px),
-      cairo_surface_destroy);
-  {
-    std::unique_ptr<cairo_t, decltype(&cairo_destroy)> ctx(cairo_create(surface.get()), cairo_destroy);
-    draw(ctx.get(), scene, options, v);
-  }
-  cairo_surface_flush(surface.get());
-  make_parent(file);
-  check_status(cairo_surface_write_to_png(surface.get(), file.c_str()), file);
-}
-
-FileFormat format_of(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".png") return FileFormat::kPng;
-  if (ext == ".svg") return FileFormat::kSvg;
-  if (ext == ".pdf") return FileFormat::kPdf;
-  throw FigureError("figure: " + file.string() + ": the name must end in .png, .svg or .pdf");
+  Canvas canvas(file, FileFormat::kPng, options.width_px, options.height_px);
+  draw(canvas.cr(), scene, options, v);
+  canvas.write();
 }
 
 void write_figure(const MobileScene& scene, const std::filesystem::path& file, const MobileOptions& options) {
   const FileFormat format = format_of(file);
-  if (format == FileFormat::kPng) {
-    write_png(scene, file, options);
-    return;
-  }
-  check_size(options);
+  check_size(options.width_px, options.height_px);
   const Viewport v = viewport(scene, options);
-  make_parent(file);
-  const double w = options.width_px, h = options.height_px;
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      format == FileFormat::kSvg ? cairo_svg_surface_create(file.c_str(), w, h)
-                                 : cairo_pdf_surface_create(file.c_str(), w, h),
-      cairo_surface_destroy);
-  check_status(cairo_surface_status(surface.get()), file);
-  {
-    std::unique_ptr<cairo_t, decltype(&cairo_destroy)> ctx(cairo_create(surface.get()), cairo_destroy);
-    draw(ctx.get(), scene, options, v);
-  }
-  cairo_surface_finish(surface.get());
-  check_status(cairo_surface_status(surface.get()), file);
+  Canvas canvas(file, format, options.width_px, options.height_px);
+  draw(canvas.cr(), scene, options, v);
+  canvas.write();
 }
 
 }  // namespace fzm::figures

@@ -96,7 +96,9 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
       figure.file = fs::absolute(options.figure);
       if (!options.figure_size.empty())
         std::tie(figure.width_px, figure.height_px) = parse_figure_size(options.figure_size);
-      if (!options.figure_region.empty()) figure.region = parse_figure_region(options.figure_region);
+      if (!options.figure_region.empty())
+        parse_figure_region(options.figure_region);  // checked here, drawn by fzm plot
+      figure.region = options.figure_region;
     } catch (const std::invalid_argument& e) {
       err << "fzm run: " << e.what() << "\n";
       return 2;
@@ -109,6 +111,12 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   fs::create_directories(logs);
   const fs::path summary_file = logs / "summary.json";
   fs::remove(summary_file);
+  // --figure records the run (to a temporary database unless --record names
+  // one) and draws it as `fzm plot` does (run_figure.hpp).
+  const fs::path recording = !options.record.empty()   ? fs::absolute(options.record)
+                             : !options.figure.empty() ? logs / "figure.db"
+                                                       : fs::path();
+  if (options.record.empty() && !recording.empty()) fs::remove(recording);
 
   // Everything the run starts, in start order; stopped in reverse.
   std::vector<std::pair<std::string, process::Child>> children;
@@ -128,21 +136,14 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     }
   };
 
-  // The figure's readers join before fzm-sim starts and are counted in its
-  // --min-subscribers, so the first step's samples are seen.
-  std::unique_ptr<FigureRecorder> recorder;
   int subscribers = 0;
   try {
-    if (!options.figure.empty()) {
-      recorder = std::make_unique<FigureRecorder>(scenario, domain);
-      ++subscribers;
-    }
-    if (!options.record.empty()) {
+    if (!recording.empty()) {
       // The logger awaits a writer on each topic for each process of the run
       // that writes it, and fzm-sim awaits the logger: step 0 comes only when
       // both ends of every match are made (docs/logger.md).
       auto argv = resolve_process("logger", here);
-      argv.insert(argv.end(), {"-o", fs::absolute(options.record).string(), "--name", kRunLogger});
+      argv.insert(argv.end(), {"-o", recording.string(), "--name", kRunLogger, "--label", scenario.name});
       for (const auto& [topic, count] : recorded_writers(scenario, options.controllers))
         argv.insert(argv.end(), {"--await-writers", topic + "=" + std::to_string(count)});
       argv.insert(argv.end(),
@@ -173,7 +174,7 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     if (options.step_limit) sim.insert(sim.end(), {"--step-limit", std::to_string(*options.step_limit)});
     if (options.realtime) sim.insert(sim.end(), {"--mode", "realtime"});
     if (subscribers > 0) sim.insert(sim.end(), {"--min-subscribers", std::to_string(subscribers)});
-    if (!options.record.empty()) sim.insert(sim.end(), {"--await-logger", kRunLogger});
+    if (!recording.empty()) sim.insert(sim.end(), {"--await-logger", kRunLogger});
     auto argv = resolve_process("sim", here);
     argv.insert(argv.end(), sim.begin(), sim.end());
     start("sim", argv);
@@ -225,10 +226,13 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     err << "fzm run: " << e.what() << "\n";
     return 1;
   }
-  if (recorder) {
+  if (!options.figure.empty()) {
     try {
-      recorder->settle(std::chrono::milliseconds(3000));
-      for (const auto& f : recorder->write(figure, &summary)) {
+      const fs::path fzm = fs::path(here) / "fzm";
+      const auto files = draw_recording(::access(fzm.c_str(), X_OK) == 0 ? fzm.string() : "fzm", recording,
+                                        figure, scenario.name, figure_caption(summary), logs / "plot.log");
+      if (options.record.empty()) fs::remove(recording);
+      for (const auto& f : files) {
         if (!options.json) out << "figure       " << f.string() << "\n";
       }
     } catch (const std::exception& e) {

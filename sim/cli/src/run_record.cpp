@@ -27,9 +27,9 @@ std::vector<std::string> topics_written_by(const ProcessRef& process) {
   if (n == "sim") {
     // SimNode's writers, all created whatever the scenario holds.
     return names({topics::kClock.spec.name, topics::kWorld.spec.name, topics::kCollision.spec.name,
-                  topics::kMobileState.spec.name, topics::kRangeScan.spec.name, topics::kArmState.spec.name,
-                  topics::kLinkProximity.spec.name, topics::kLocalGoal.spec.name,
-                  topics::kArmTarget.spec.name, topics::kNavRequest.spec.name});
+                  topics::kRobotDescription.spec.name, topics::kMobileState.spec.name,
+                  topics::kRangeScan.spec.name, topics::kArmState.spec.name, topics::kLinkProximity.spec.name,
+                  topics::kLocalGoal.spec.name, topics::kArmTarget.spec.name, topics::kNavRequest.spec.name});
   }
   if (n == "navigator") return names({topics::kDriveCommand.spec.name, topics::kNavStatus.spec.name});
   if (n == "arm") return names({topics::kJointCommand.spec.name, topics::kArmStatus.spec.name});

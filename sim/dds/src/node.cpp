@@ -9,6 +9,7 @@
 
 #include "fzm/dds/participant.hpp"
 #include "fzm/dds/topics.hpp"
+#include "fzm/sim/description.hpp"
 #include "fzm/sim/loader.hpp"
 
 namespace fzm::sim {
@@ -115,6 +116,7 @@ struct SimNode::Endpoints {
       : clock(p, topics::kClock),
         world(p, topics::kWorld),
         collision(p, topics::kCollision),
+        description(p, topics::kRobotDescription),
         mobile_state(p, topics::kMobileState),
         scan(p, topics::kRangeScan),
         arm_state(p, topics::kArmState),
@@ -172,6 +174,7 @@ struct SimNode::Endpoints {
     return {{topics::kClock.spec.name, &clock},
             {topics::kWorld.spec.name, &world},
             {topics::kCollision.spec.name, &collision},
+            {topics::kRobotDescription.spec.name, &description},
             {topics::kMobileState.spec.name, &mobile_state},
             {topics::kRangeScan.spec.name, &scan},
             {topics::kArmState.spec.name, &arm_state},
@@ -184,6 +187,7 @@ struct SimNode::Endpoints {
   dds::Writer<msg::Clock> clock;
   dds::Writer<msg::WorldObstacles> world;
   dds::Writer<msg::CollisionEvent> collision;
+  dds::Writer<msg::RobotDescription> description;  // description.cpp
   dds::Writer<msg::MobileState> mobile_state;
   dds::Writer<msg::RangeScan> scan;
   dds::Writer<msg::ArmState> arm_state;
@@ -552,6 +556,7 @@ int SimNode::run(app::ServiceContext& context) {
   const bool lockstep = sc.clock.mode == ClockMode::kLockstep;
   const auto wall_start = Clock::now();
   std::optional<EndReason> end;
+  publish_descriptions(endpoints_->description, sc.world);  // latched: before anyone has to wait for it
   if ((options_.min_subscribers > 0 || !options_.await_logger.empty() ||
        (lockstep && !(sc.wait_robots.empty() && sc.wait_arms.empty()))) &&
       !wait_for_controllers(context)) {

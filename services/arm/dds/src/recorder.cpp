@@ -15,32 +15,6 @@ std::string arm_of(const std::string& body) {
 
 }  // namespace
 
-figure::Obstacle footprint(const msg::Obstacle& o, std::uint64_t step) {
-  figure::Obstacle f;
-  f.id = o.id();
-  f.step = step;
-  f.moving = o.moving();
-  const double c = std::cos(o.pose().theta_rad()), s = std::sin(o.pose().theta_rad());
-  const auto world = [&](double x, double y) {
-    return figure::Point{o.pose().x_m() + c * x - s * y, o.pose().y_m() + s * x + c * y};
-  };
-  f.centre = {o.pose().x_m(), o.pose().y_m()};
-  switch (o.shape()) {
-    case msg::SHAPE_CYLINDER:
-      f.radius_m = o.radius_m();
-      break;
-    case msg::SHAPE_BOX: {
-      const double hx = o.size_x_m() / 2, hy = o.size_y_m() / 2;
-      f.polygon = {world(-hx, -hy), world(hx, -hy), world(hx, hy), world(-hx, hy)};
-      break;
-    }
-    case msg::SHAPE_POLYGON:
-      for (const auto& p : o.polygon()) f.polygon.push_back(world(p.x_m(), p.y_m()));
-      break;
-  }
-  return f;
-}
-
 RunRecorder::RunRecorder(dds::Participant& participant) {
   const dds::EndpointOptions all{.depth = 0};
   state_ = std::make_unique<dds::Reader<msg::ArmState>>(
@@ -94,7 +68,7 @@ RunRecorder::RunRecorder(dds::Participant& participant) {
             if (static_seen_[o.id()]) continue;
             static_seen_[o.id()] = true;
           }
-          obstacles_.push_back(footprint(o, o.moving() ? w.step() : 0));
+          obstacles_.push_back(figures::arm_obstacle(o, o.moving() ? w.step() : 0));
         }
       });
   collision_ = std::make_unique<dds::Reader<msg::CollisionEvent>>(
@@ -135,24 +109,24 @@ ArmRun RunRecorder::arm(const std::string& arm_id) const {
   return it == arms_.end() ? ArmRun{} : it->second;
 }
 
-std::vector<figure::Obstacle> RunRecorder::obstacles() const {
+std::vector<figures::ArmObstacle> RunRecorder::obstacles() const {
   std::lock_guard lock(mutex_);
   return obstacles_;
 }
 
-figure::Scene RunRecorder::scene(const std::string& arm_id, const figure::ArmGeometry& geometry,
-                                 const std::string& title) const {
+figures::ArmScene RunRecorder::scene(const std::string& arm_id, const figures::ArmGeometry& geometry,
+                                     const std::string& title) const {
   const ArmRun run = arm(arm_id);
-  figure::Scene scene;
+  figures::ArmScene scene;
   scene.title = title;
   scene.arm = geometry;
   scene.trajectory = run.frames;
   std::stable_sort(scene.trajectory.begin(), scene.trajectory.end(),
-                   [](const figure::Frame& a, const figure::Frame& b) { return a.step < b.step; });
+                   [](const figures::ArmFrame& a, const figures::ArmFrame& b) { return a.step < b.step; });
   // A step the simulator sent again appears twice: keep one.
   scene.trajectory.erase(
       std::unique(scene.trajectory.begin(), scene.trajectory.end(),
-                  [](const figure::Frame& a, const figure::Frame& b) { return a.step == b.step; }),
+                  [](const figures::ArmFrame& a, const figures::ArmFrame& b) { return a.step == b.step; }),
       scene.trajectory.end());
   scene.obstacles = obstacles();
   scene.target_rad = run.target_rad;

@@ -11,7 +11,6 @@
 #include "fzm/logger/readback.hpp"
 #include "fzm/logger/replay.hpp"
 #include "fzm/logger/service.hpp"
-#include "fzm/sim/loader.hpp"
 
 namespace fzm::logger {
 
@@ -50,9 +49,6 @@ int guarded(F&& work) {
     std::cerr << "fzm: " << e.what() << "\n";
     return 2;
   } catch (const PlotError& e) {
-    std::cerr << "fzm plot: " << e.what() << "\n";
-    return 2;
-  } catch (const sim::LoadError& e) {
     std::cerr << "fzm plot: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
@@ -201,6 +197,7 @@ void add_logger_commands(CLI::App& root, app::CliContext& context) {
     auto file = std::make_shared<std::string>();
     auto output = std::make_shared<std::string>();
     auto scenario = std::make_shared<std::string>();
+    auto region = std::make_shared<std::string>();
     cmd->add_option("FILE", *file, "recording (.db)")->required();
     cmd->add_option("-o,--output", *output, "figure to write: .png, .svg or .pdf (arm figures: .png)")
         ->required();
@@ -210,21 +207,27 @@ void add_logger_commands(CLI::App& root, app::CliContext& context) {
     cmd->add_option("--width", options->width_px, "width in pixels")->capture_default_str();
     cmd->add_option("--height", options->height_px, "height in pixels (0: 4/5 of the width)")
         ->capture_default_str();
-    cmd->add_option("--title", options->title,
-                    "title (default: the scenario's name, else the recording's label, else its file name)");
+    cmd->add_option("--title", options->title, "title (default: the recording's label, else its file name)");
+    cmd->add_option("--region", *region,
+                    "mobile figures: the world rectangle shown, X0,Y0,X1,Y1 in metres (default: everything)");
+    cmd->add_option("--caption", options->caption,
+                    "the line under the title (default: the steps, time span, paths and contacts drawn)");
+    // Deprecated: robot radii and arm geometry are on the contract now
+    // (fzm/sim/robot_description, recorded with the run); reading a scenario
+    // here would tie the logger to the simulator's loader.
     cmd->add_option("--scenario", *scenario,
-                    "the run's scenario: robot radii and arm geometry, which are not on the topics");
-    cmd->callback([&context, options, file, output, scenario] {
+                    "deprecated and ignored: radii and arm geometry come from the "
+                    "recording's fzm/sim/robot_description");
+    cmd->callback([&context, options, file, output, scenario, region] {
       context.exit_code = guarded([&] {
         PlotOptions o = *options;
         o.output = *output;
         if (!scenario->empty()) {
-          const sim::Scenario sc = sim::load_scenario_file(*scenario);
-          if (o.title.empty()) o.title = sc.name;
-          for (const auto& r : sc.world.robots) o.robot_radius_m[r.id] = r.radius_m;
-          for (const auto& a : sc.world.arms)
-            o.arm_geometry[a.id] = {{a.base.x, a.base.y}, a.base.theta, a.links_m, a.link_radius_m};
+          std::cerr << "fzm plot: --scenario is deprecated and ignored: robot radii and arm geometry "
+                       "come from the recording's "
+                    << PlotTopics::kDescription << " (give --title for the scenario's name)\n";
         }
+        if (!region->empty()) o.region = figures::parse_region(*region, "--region");
         LogFile f(*file);
         for (const auto& written : plot(f, o, std::cerr)) std::cout << "figure: " << written.string() << "\n";
         return 0;

@@ -12,6 +12,7 @@
 #include "fzm/logger/decode.hpp"
 #include "fzm/logger/readback.hpp"
 #include "fzm/msg/arm.h"
+#include "fzm/msg/description.h"
 #include "fzm/msg/mission.h"
 #include "fzm/msg/mobile.h"
 #include "fzm/msg/sim.h"
@@ -78,6 +79,7 @@ constexpr Wanted kWanted[] = {
     {PlotTopics::kMap, "fzm::msg::TopologicalMap"},
     {PlotTopics::kArmState, "fzm::msg::ArmState"},
     {PlotTopics::kArmTarget, "fzm::msg::ArmTarget"},
+    {PlotTopics::kDescription, "fzm::msg::RobotDescription"},
 };
 
 // "arm/adept/link2" -> "adept"; "robot/r1" -> "r1" (with `prefix` "robot/"); else empty.
@@ -85,18 +87,6 @@ std::string owner(const std::string& body, const std::string& prefix) {
   if (body.rfind(prefix, 0) != 0) return {};
   const auto end = body.find('/', prefix.size());
   return body.substr(prefix.size(), end == std::string::npos ? std::string::npos : end - prefix.size());
-}
-
-arm::figure::Obstacle arm_obstacle(const msg::Obstacle& o, std::uint64_t step) {
-  const figures::Shape shape = figures::footprint(o);
-  arm::figure::Obstacle out;
-  out.id = o.id();
-  out.step = step;
-  out.moving = o.moving();
-  out.centre = {shape.centre.x, shape.centre.y};
-  out.radius_m = shape.radius_m;
-  for (const auto& p : shape.polygon) out.polygon.push_back({p.x, p.y});
-  return out;
 }
 
 std::string seconds(double s) {
@@ -151,8 +141,9 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
   std::set<std::string> robots_all, arms_all;  // every id in the file, for --robot's error
   std::set<std::string> robots_drawn;
   std::map<std::string, msg::LocalGoal> goals;
-  std::map<std::string, arm::figure::Scene> arms;
-  std::vector<arm::figure::Obstacle> arm_obstacles;
+  std::map<std::string, figures::ArmScene> arms;
+  std::vector<figures::ArmObstacle> arm_obstacles;
+  std::map<std::string, figures::ArmGeometry> described_arms;
   std::set<std::string> static_seen;
   std::vector<msg::CollisionEvent> collisions;
   bool any_state = false;
@@ -188,7 +179,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
           mobile.add(w);
           for (const auto& o : w.obstacles()) {
             if (!o.moving() && !static_seen.insert(o.id()).second) continue;
-            arm_obstacles.push_back(arm_obstacle(o, o.moving() ? w.step() : 0));
+            arm_obstacles.push_back(figures::arm_obstacle(o, o.moving() ? w.step() : 0));
           }
         }
       } else if (topic == PlotTopics::kMobileState) {
@@ -225,6 +216,12 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
             note_state(a.step(), a.stamp_ns());
           }
         }
+      } else if (topic == PlotTopics::kDescription) {
+        msg::RobotDescription d;
+        if ((ok = decode_generated(s, d))) {
+          mobile.add(d);
+          if (d.kind() == msg::ROBOT_ARM) described_arms[d.id().to_string()] = figures::arm_geometry(d.arm());
+        }
       } else if (topic == PlotTopics::kArmTarget) {
         msg::ArmTarget t;
         if ((ok = decode_generated(s, t))) {
@@ -248,7 +245,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
                     "; arms: " + list(arms_all) + ")");
   }
 
-  // Robots: radius (from a scenario) and goal, only for those drawn.
+  // Robots: radius (the description's unless overridden) and goal, only for those drawn.
   for (const auto& id : robots_drawn) {
     const auto r = options.robot_radius_m.find(id);
     if (r != options.robot_radius_m.end()) mobile.set_robot(id, r->second);
@@ -278,7 +275,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
     }
     if (!run.mobile.collisions.empty())
       caption += ", " + std::to_string(run.mobile.collisions.size()) + " contacts";
-    run.mobile.caption = caption;
+    run.mobile.caption = options.caption.empty() ? caption : options.caption;
   }
   for (auto& [id, scene] : arms) {
     if (scene.trajectory.empty()) continue;
@@ -288,8 +285,11 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
              tr.end());
     scene.title = title + " - " + id;
     scene.obstacles = arm_obstacles;
-    const auto g = options.arm_geometry.find(id);
-    if (g != options.arm_geometry.end()) scene.arm = g->second;
+    if (const auto g = options.arm_geometry.find(id); g != options.arm_geometry.end()) {
+      scene.arm = g->second;
+    } else if (const auto d = described_arms.find(id); d != described_arms.end()) {
+      scene.arm = d->second;
+    }
     std::size_t contacts = 0;
     for (const auto& e : collisions) {
       if (owner(e.body_a(), "arm/") == id || owner(e.body_b(), "arm/") == id) {
@@ -297,8 +297,10 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
         ++contacts;
       }
     }
-    scene.caption = span + ", " + std::to_string(tr.size()) + " arm states" +
-                    (contacts > 0 ? ", " + std::to_string(contacts) + " contacts" : "");
+    scene.caption = !options.caption.empty()
+                        ? options.caption
+                        : span + ", " + std::to_string(tr.size()) + " arm states" +
+                              (contacts > 0 ? ", " + std::to_string(contacts) + " contacts" : "");
     run.arms.emplace(id, std::move(scene));
   }
   return run;
@@ -347,8 +349,8 @@ std::vector<fs::path> plot(LogFile& log, const PlotOptions& options, std::ostrea
   const auto files = figure_files(run, options.output);
   if (files.empty()) {
     if (!no_geometry.empty())
-      throw PlotError("arm " + no_geometry.front() +
-                      ": its geometry is not in the recording; give the run's scenario with --scenario FILE");
+      throw PlotError("arm " + no_geometry.front() + ": its geometry is not in the recording (no " +
+                      PlotTopics::kDescription + " sample for it)");
     throw PlotError(log.path() + ": nothing to draw: no " + PlotTopics::kMobileState + " or " +
                     PlotTopics::kArmState + " sample" + window_text(options) +
                     (options.robot.empty() ? "" : " for " + options.robot));
@@ -356,8 +358,8 @@ std::vector<fs::path> plot(LogFile& log, const PlotOptions& options, std::ostrea
   if (format != figures::FileFormat::kPng && files.size() > (mobile ? 1U : 0U))
     throw PlotError(files.back().string() + ": arm figures are PNG only");
   for (const auto& id : no_geometry)
-    warn << "fzm plot: arm " << id
-         << " left out: its geometry is not in the recording (give --scenario FILE)\n";
+    warn << "fzm plot: arm " << id << " left out: its geometry is not in the recording (no "
+         << PlotTopics::kDescription << " sample for it)\n";
 
   std::size_t i = 0;
   if (mobile) {
@@ -365,15 +367,16 @@ std::vector<fs::path> plot(LogFile& log, const PlotOptions& options, std::ostrea
     o.width_px = options.width_px;
     o.height_px = height;
     o.footprints = options.footprints;
+    o.region = options.region;
     figures::write_figure(run.mobile, files[i++], o);
   }
   for (const auto& [id, scene] : run.arms) {
     if (scene.arm.links_m.empty()) continue;
-    arm::figure::Options o;
+    figures::ArmOptions o;
     o.width_px = options.width_px;
     o.height_px = height;
     o.poses = options.arm_poses;
-    arm::figure::write_png(scene, files[i++], o);
+    figures::write_png(scene, files[i++], o);
   }
   return files;
 }

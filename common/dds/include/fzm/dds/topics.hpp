@@ -8,6 +8,7 @@
 
 #include "fzm/dds/qos.hpp"
 #include "fzm/msg/armPubSubTypes.h"
+#include "fzm/msg/descriptionPubSubTypes.h"
 #include "fzm/msg/missionPubSubTypes.h"
 #include "fzm/msg/mobilePubSubTypes.h"
 #include "fzm/msg/simPubSubTypes.h"
@@ -29,6 +30,7 @@ FZM_DDS_TYPE(Clock);
 FZM_DDS_TYPE(WorldObstacles);
 FZM_DDS_TYPE(WorldCommand);
 FZM_DDS_TYPE(CollisionEvent);
+FZM_DDS_TYPE(RobotDescription);
 FZM_DDS_TYPE(MobileState);
 FZM_DDS_TYPE(RangeScan);
 FZM_DDS_TYPE(DriveCommand);
@@ -82,6 +84,9 @@ inline constexpr Topic<WorldCommand> kWorldCommand{{"fzm/sim/world_command", "fz
     "fzm-sim"}};
 inline constexpr Topic<CollisionEvent> kCollision{{"fzm/sim/collision", "fzm::msg::CollisionEvent",
     "sim", false, qos::kEvent, "on each new contact", "fzm-sim", "tests, fzm-logger"}};
+inline constexpr Topic<RobotDescription> kRobotDescription{{"fzm/sim/robot_description",
+    "fzm::msg::RobotDescription", "description", true, qos::kLatched, "once at start-up per robot and arm",
+    "fzm-sim", "fzm-logger, figures (fzm plot, fzm run --figure)"}};
 
 inline constexpr Topic<MobileState> kMobileState{{"fzm/mobile/state", "fzm::msg::MobileState", "mobile",
     true, qos::kStream, "once per step per robot", "fzm-sim", "fzm-navigator, fzm-planner, fzm-logger"}};
@@ -140,6 +145,7 @@ void for_each_topic(F&& f) {
   f(kWorld);
   f(kWorldCommand);
   f(kCollision);
+  f(kRobotDescription);
   f(kMobileState);
   f(kRangeScan);
   f(kDriveCommand);

@@ -1,12 +1,13 @@
 #pragma once
 /// @file
-/// A mobile-run figure scene built from the topics' samples, in whatever
+/// Figure scenes built from the contract's messages. A mobile-run (and plan)
+/// scene built from the topics' samples, in whatever
 /// order they arrive (live from DDS, as `fzm run --figure` does, or read back
 /// from a recording, as `fzm plot` does). Not thread-safe: the caller
 /// serialises add() calls.
 ///
 ///   fzm::figures::MobileRunBuilder run;
-///   run.set_robot("r1", 0.35);                 // radius: not on the wire
+///   run.add(description);                      // fzm/sim/robot_description: the radius
 ///   run.set_goal("r1", {10.5, 5}, 0.3);
 ///   run.add(world_sample); run.add(state_sample); run.add(collision_event);
 ///   fzm::figures::write_png(run.scene("robuter_a"), "run.png");
@@ -15,7 +16,9 @@
 #include <optional>
 #include <string>
 
+#include "fzm/figures/arm.hpp"
 #include "fzm/figures/mobile.hpp"
+#include "fzm/msg/description.h"
 #include "fzm/msg/mission.h"
 #include "fzm/msg/mobile.h"
 #include "fzm/msg/sim.h"
@@ -26,10 +29,18 @@ namespace fzm::figures {
 Shape footprint(const msg::Obstacle& o);
 /// "wall/..." → wall, "gateway/..." → a closed door's leaf, else an obstacle.
 BodyKind body_kind(const std::string& id);
+/// The same footprint for an arm figure, holding from `step` (0 for a static obstacle).
+ArmObstacle arm_obstacle(const msg::Obstacle& o, std::uint64_t step);
+/// An arm's figure geometry from its robot description.
+ArmGeometry arm_geometry(const msg::ArmDescription& arm);
 
 class MobileRunBuilder {
  public:
+  /// A robot's footprint radius; wins over its description's.
   void set_robot(const std::string& robot_id, double radius_m);
+  /// A mobile robot's description gives its footprint radius (default
+  /// 0.35 m without one); an arm's is ignored here.
+  void add(const msg::RobotDescription& description);
   void set_goal(const std::string& robot_id, Point goal, double tolerance_m);
   /// Static bodies and gateways: the newest sample wins (the world at the
   /// end of the run); moving obstacles: one footprint per sample's step.
@@ -52,12 +63,13 @@ class MobileRunBuilder {
 
  private:
   struct Robot {
-    double radius_m = 0.35;
+    std::optional<double> radius_m;  // set_robot()
     std::optional<Point> goal;
     double tolerance_m = 0.0;
     std::map<std::uint64_t, PathSample> samples;  // by step
   };
   std::map<std::string, Robot> robots_;
+  std::map<std::string, double> described_radius_m_;  // from robot descriptions
   std::uint64_t world_step_ = 0;
   bool have_world_ = false;
   std::vector<Body> bodies_;

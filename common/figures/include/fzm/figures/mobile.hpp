@@ -17,27 +17,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "fzm/figures/figure.hpp"
+
 namespace fzm::figures {
-
-struct Point {
-  double x = 0.0;
-  double y = 0.0;
-};
-
-/// A footprint in world coordinates: a circle (radius_m > 0) or a polygon
-/// (vertices in order).
-struct Shape {
-  Point centre;
-  double radius_m = 0.0;
-  std::vector<Point> polygon;
-};
-/// A box `size_x` × `size_y` centred on `centre`, turned by `theta_rad`.
-Shape box(Point centre, double size_x, double size_y, double theta_rad = 0.0);
-Shape circle(Point centre, double radius_m);
 
 enum class BodyKind { kWall, kDoorLeaf, kObstacle };
 struct Body {
@@ -104,14 +89,6 @@ struct MobileScene {
   std::vector<Point> collisions;  ///< where contacts began (red crosses)
 };
 
-/// A world rectangle.
-struct Bounds {
-  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
-  bool valid = false;
-  void add(Point p, double margin = 0.0);
-  void add_shape(const Shape& s);
-};
-
 struct MobileOptions {
   int width_px = 1000;
   int height_px = 800;
@@ -120,27 +97,11 @@ struct MobileOptions {
   double max_speed_mps = 0.0;    ///< top of the speed colour scale; 0: the fastest sample
 };
 
-/// World → pixel mapping: uniform scale, y up, the region centred below a
-/// title band.
-struct Viewport {
-  double scale = 1.0;  ///< pixels per metre
-  double ox = 0.0, oy = 0.0;
-  int height_px = 0;
-  Point to_pixel(Point world) const;
-  /// Fits `region` into a width × height image with `margin_px` all round
-  /// and `header_px` at the top.
-  static Viewport fit(const Bounds& region, int width_px, int height_px, double margin_px = 24.0,
-                      double header_px = 56.0);
-};
-
 /// The region a scene shows (options.region, else every sector, body, trace,
 /// path, route and goal) and its viewport.
 Bounds scene_bounds(const MobileScene& scene);
 Viewport viewport(const MobileScene& scene, const MobileOptions& options = {});
 
-struct Rgb {
-  double r = 0.0, g = 0.0, b = 0.0;
-};
 /// The speed colour scale: blue (stopped) through green and yellow to red
 /// (`max_speed_mps` and above).
 Rgb speed_colour(double speed_mps, double max_speed_mps);
@@ -149,21 +110,12 @@ Rgb speed_colour(double speed_mps, double max_speed_mps);
 /// in step, first and last included.
 std::vector<std::size_t> footprint_indices(const std::vector<PathSample>& samples, std::size_t count);
 
-class FigureError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// Draws the scene; throws FigureError when it cannot (nothing to draw, an
 /// image smaller than 100 × 100, a region of zero size, a file that cannot
 /// be written).
 void write_png(const MobileScene& scene, const std::filesystem::path& file,
                const MobileOptions& options = {});
 
-enum class FileFormat { kPng, kSvg, kPdf };
-/// By extension (case-insensitive): .png, .svg, .pdf; throws FigureError
-/// naming the file for anything else.
-FileFormat format_of(const std::filesystem::path& file);
 /// As write_png, in the format `file`'s extension names (SVG and PDF are
 /// vector: the same drawing, `width_px` × `height_px` points).
 void write_figure(const MobileScene& scene, const std::filesystem::path& file,

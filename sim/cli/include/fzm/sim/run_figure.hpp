@@ -1,19 +1,24 @@
 #pragma once
-// `fzm run … --figure FILE`: what the run records over DDS for its figure
-// and how the figure is drawn. Mobile scenarios (the world has robots) give
-// a Fig. 9-like figure (fzm_figures); arm-only scenarios a Fig. 8-like one
-// per arm (fzm_arm_recorder's figure code), the first arm to FILE and any
-// further arm to FILE's stem + "_<arm>.png". Create the recorder before
-// fzm-sim starts and count it in fzm-sim's --min-subscribers.
+// `fzm run … --figure FILE`: the run is recorded (to the --record database,
+// else to a temporary one in the run's log folder) and drawn by `fzm plot`,
+// so both commands share one extraction, one drawing (common/figures) and
+// one file-naming rule (docs/logger.md, "Figure files"): a mobile figure to
+// FILE; one arm alone to FILE; otherwise each arm to FILE's stem + "_<arm>"
+// + extension. Robot radii and arm geometry come from the recorded
+// fzm/sim/robot_description.
+//
+// `fzm plot` is run as a child process (the `fzm` beside this program): the
+// logger's plot code is a service's and sim/ may not include it. Once this
+// file lives in services/cli (the composition root) it can call
+// fzm::logger::plot() directly.
 
 #include <filesystem>
-#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "fzm/figures/mobile.hpp"
-#include "fzm/sim/scenario.hpp"
+#include "fzm/figures/figure.hpp"
 #include "fzm/sim/summary.hpp"
 
 namespace fzm::sim {
@@ -22,7 +27,7 @@ struct FigureOptions {
   std::filesystem::path file;
   int width_px = 1000;
   int height_px = 800;
-  std::optional<figures::Bounds> region;  // mobile figures: the world rectangle shown
+  std::string region;  // mobile figures: "X0,Y0,X1,Y1" (checked), empty: everything
 };
 
 // Parses "WxH" (e.g. "1000x800"); throws std::invalid_argument naming the option.
@@ -30,29 +35,21 @@ std::pair<int, int> parse_figure_size(const std::string& text);
 // Parses "X0,Y0,X1,Y1" (metres, world frame); throws std::invalid_argument.
 figures::Bounds parse_figure_region(const std::string& text);
 
-// The figure files a scenario's figure writes for `file` (one for a mobile
-// scenario, one per arm for an arm scenario).
-std::vector<std::filesystem::path> figure_files(const Scenario& scenario, const std::filesystem::path& file);
+// The line under the figure's title: how the run ended, its steps,
+// collisions and each robot's path length.
+std::string figure_caption(const Summary& summary);
 
-class FigureRecorder {
- public:
-  // Joins `domain` and subscribes the world, mobile states, collisions and
-  // (when the world has arms) the arm topics.
-  FigureRecorder(const Scenario& scenario, int domain);
-  ~FigureRecorder();
-  FigureRecorder(const FigureRecorder&) = delete;
-  FigureRecorder& operator=(const FigureRecorder&) = delete;
+// The `fzm plot` command line (after the program) that draws `recording`.
+std::vector<std::string> plot_arguments(const std::filesystem::path& recording, const FigureOptions& options,
+                                        const std::string& title, const std::string& caption);
 
-  // Waits (up to `timeout`) until no further state sample arrives for a
-  // moment: the sim's last samples may still be in flight when it exits.
-  void settle(std::chrono::milliseconds timeout);
-  // Draws the figure(s); returns the files written. Throws
-  // figures::FigureError / arm figure errors (std::runtime_error).
-  std::vector<std::filesystem::path> write(const FigureOptions& options, const Summary* summary) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
+// Runs `fzm plot` (`fzm_program`: its path) with `log` as its output and
+// returns the files it wrote; throws std::runtime_error with its last
+// output line when it fails.
+std::vector<std::filesystem::path> draw_recording(const std::string& fzm_program,
+                                                  const std::filesystem::path& recording,
+                                                  const FigureOptions& options, const std::string& title,
+                                                  const std::string& caption,
+                                                  const std::filesystem::path& log);
 
 }  // namespace fzm::sim

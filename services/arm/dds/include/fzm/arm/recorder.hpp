@@ -6,7 +6,7 @@
 ///
 ///   fzm::arm::RunRecorder recorder(participant);
 ///   ... run the scenario ...
-///   fzm::arm::figure::write_png(recorder.scene("adept", geometry, "adept_a"), "adept_a.png");
+///   fzm::figures::write_png(recorder.scene("adept", geometry, "adept_a"), "adept_a.png");
 
 #include <cstdint>
 #include <limits>
@@ -17,13 +17,14 @@
 #include <string>
 #include <vector>
 
-#include "fzm/arm/figure.hpp"
 #include "fzm/dds/participant.hpp"
+#include "fzm/figures/arm.hpp"
+#include "fzm/figures/from_msg.hpp"
 
 namespace fzm::arm {
 
 struct ArmRun {
-  std::vector<figure::Frame> frames;  ///< every ArmState received, in arrival order
+  std::vector<figures::ArmFrame> frames;  ///< every ArmState received, in arrival order
   std::uint64_t proximity_samples = 0;
   /// Smallest distance between any link and any obstacle reported in
   /// LinkProximity (within the scan horizon), the step and link (1-based).
@@ -39,7 +40,7 @@ struct ArmRun {
   std::optional<msg::ArmStatus> last_answer;
   std::vector<msg::ArmMotionState> states_seen;  ///< distinct ArmStatus states, in order
   std::uint32_t collisions = 0;                  ///< CollisionEvents naming this arm
-  std::vector<figure::Point> collision_points;
+  std::vector<figures::Point> collision_points;
 };
 
 class RunRecorder {
@@ -52,19 +53,20 @@ class RunRecorder {
   /// A copy of what is known about one arm so far.
   ArmRun arm(const std::string& arm_id) const;
   /// Obstacle footprints: static ones once, moving ones per world sample.
-  std::vector<figure::Obstacle> obstacles() const;
+  std::vector<figures::ArmObstacle> obstacles() const;
   /// Readers matched (so the simulator's first samples are not missed).
   bool wait_for_matched(std::chrono::milliseconds timeout) const;
   /// The status reader matched a writer (fzm-arm's), on this side.
   bool wait_for_arm_status(std::chrono::milliseconds timeout) const;
-  /// The figure scene of one arm; the geometry comes from the scenario.
-  figure::Scene scene(const std::string& arm_id, const figure::ArmGeometry& geometry,
-                      const std::string& title) const;
+  /// The figure scene of one arm; the geometry from the arm's robot description (figures::arm_geometry) or
+  /// the scenario.
+  figures::ArmScene scene(const std::string& arm_id, const figures::ArmGeometry& geometry,
+                          const std::string& title) const;
 
  private:
   mutable std::mutex mutex_;  // guards everything below
   std::map<std::string, ArmRun> arms_;
-  std::vector<figure::Obstacle> obstacles_;
+  std::vector<figures::ArmObstacle> obstacles_;
   std::map<std::string, bool> static_seen_;
   std::unique_ptr<dds::Reader<msg::ArmState>> state_;
   std::unique_ptr<dds::Reader<msg::LinkProximity>> proximity_;
@@ -73,8 +75,5 @@ class RunRecorder {
   std::unique_ptr<dds::Reader<msg::WorldObstacles>> world_;
   std::unique_ptr<dds::Reader<msg::CollisionEvent>> collision_;
 };
-
-/// A world obstacle's footprint (cylinder: circle; box and polygon: world polygon).
-figure::Obstacle footprint(const msg::Obstacle& o, std::uint64_t step);
 
 }  // namespace fzm::arm

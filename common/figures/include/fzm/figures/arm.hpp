@@ -1,26 +1,23 @@
 #pragma once
 /// @file
 /// Figures like the chapter's Fig. 8: the obstacles and the arm drawn at
-/// intervals along its motion, as a PNG (Cairo). Plain data in, no DDS: the
-/// caller records a run (fzm::arm::RunRecorder does it over DDS) and adds the
-/// arm's geometry from the scenario.
+/// intervals along its motion, as a PNG. Plain data in, no DDS: the caller
+/// records a run (`fzm plot` from a recording, fzm::arm::RunRecorder over
+/// DDS) and takes the arm's geometry from its robot description
+/// (fzm/sim/robot_description; from_msg.hpp: arm_geometry()).
 ///
-///   fzm::arm::figure::Scene scene = recorder.scene("adept", geometry);
-///   fzm::arm::figure::write_png(scene, "adept_a.png");
+///   fzm::figures::ArmScene scene = recorder.scene("adept", geometry, "adept_a");
+///   fzm::figures::write_png(scene, "adept_a.png");              // throws FigureError
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace fzm::arm::figure {
+#include "fzm/figures/figure.hpp"
 
-struct Point {
-  double x = 0.0;
-  double y = 0.0;
-};
+namespace fzm::figures {
 
 /// A planar SCARA: base pose (world), link lengths base outwards, joint j's
 /// angle relative to link j-1 (CCW), links drawn as capsules.
@@ -33,7 +30,7 @@ struct ArmGeometry {
 
 /// An obstacle's footprint at one step: a circle (radius > 0) or a polygon
 /// (world coordinates, in order).
-struct Obstacle {
+struct ArmObstacle {
   std::string id;
   std::uint64_t step = 0;  ///< the step this footprint holds from
   bool moving = false;
@@ -42,30 +39,25 @@ struct Obstacle {
   std::vector<Point> polygon;
 };
 
-struct Frame {
+struct ArmFrame {
   std::uint64_t step = 0;
   std::vector<double> joints_rad;
 };
 
-struct Scene {
+struct ArmScene {
   std::string title;
   ArmGeometry arm;
-  std::vector<Frame> trajectory;    ///< in step order
-  std::vector<Obstacle> obstacles;  ///< static ones once; moving ones as snapshots in step order
+  std::vector<ArmFrame> trajectory;    ///< in step order
+  std::vector<ArmObstacle> obstacles;  ///< static ones once; moving ones as snapshots in step order
   std::optional<std::vector<double>> target_rad;
   std::vector<Point> collisions;  ///< where contacts began (drawn as red crosses)
   std::string caption;            ///< one line under the title (result, clearance, ...)
 };
 
-struct Options {
+struct ArmOptions {
   int width_px = 900;
   int height_px = 900;
   std::size_t poses = 14;  ///< arm poses drawn, evenly spaced in steps (start and end included)
-};
-
-class FigureError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 /// The joint positions (base, then each link's end) for `joints_rad`.
@@ -73,10 +65,10 @@ std::vector<Point> forward_kinematics(const ArmGeometry& arm, const std::vector<
 
 /// The indices of the trajectory frames drawn: `poses` evenly spaced in step,
 /// first and last included.
-std::vector<std::size_t> pose_indices(const std::vector<Frame>& trajectory, std::size_t poses);
+std::vector<std::size_t> pose_indices(const std::vector<ArmFrame>& trajectory, std::size_t poses);
 
 /// Draws the scene; throws FigureError when it cannot (empty trajectory,
 /// joints that do not fit the geometry, a file that cannot be written).
-void write_png(const Scene& scene, const std::filesystem::path& file, const Options& options = {});
+void write_png(const ArmScene& scene, const std::filesystem::path& file, const ArmOptions& options = {});
 
-}  // namespace fzm::arm::figure
+}  // namespace fzm::figures

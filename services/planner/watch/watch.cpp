@@ -2,7 +2,8 @@
 // Prints the plan and the mission's progress step by step (as `fzm goal`
 // does, for a request someone else sent: a scenario, a user), and when the
 // simulated run ends (fzm/sim/clock running = false) or on SIGTERM writes a
-// PNG like Fig. 10 and the path driven as CSV.
+// PNG like Fig. 10 (common/figures' mobile scene with the map's sectors and
+// the plan's routes) and the path driven as CSV.
 #include <spdlog/spdlog.h>
 
 #include <fstream>
@@ -11,8 +12,8 @@
 #include <mutex>
 #include <optional>
 
-#include "figure.hpp"
 #include "fzm/app/service.hpp"
+#include "fzm/figures/from_msg.hpp"
 #include "fzm/planner/goal_command.hpp"
 
 namespace fzm::planner {
@@ -35,6 +36,8 @@ class Watch : public app::Service {
     app.add_option("--out", png_, "figure to write (PNG)")->required();
     app.add_option("--csv", csv_, "also write the path driven as CSV (robot,step,x,y)");
     app.add_option("--title", title_, "the figure's title");
+    app.add_option("--width", width_px_, "the figure's width in pixels")->capture_default_str();
+    app.add_option("--height", height_px_, "the figure's height in pixels")->capture_default_str();
     app.add_option("--request-id", request_id_, "the mission request to follow")->capture_default_str();
   }
 
@@ -43,26 +46,34 @@ class Watch : public app::Service {
     map_ = std::make_unique<dds::Reader<msg::TopologicalMap>>(
         p, dds::topics::kTopologicalMap, [this](const msg::TopologicalMap& m, const dds::SampleMeta&) {
           std::lock_guard lock(mutex_);
-          topo_ = m;
+          figure_.add(m);
+        });
+    description_ = std::make_unique<dds::Reader<msg::RobotDescription>>(
+        p, dds::topics::kRobotDescription, [this](const msg::RobotDescription& d, const dds::SampleMeta&) {
+          std::lock_guard lock(mutex_);
+          figure_.add(d);
         });
     world_ = std::make_unique<dds::Reader<msg::WorldObstacles>>(
         p, dds::topics::kWorld, [this](const msg::WorldObstacles& w, const dds::SampleMeta&) {
           std::lock_guard lock(mutex_);
-          world_sample_ = w;
+          figure_.add(w);
         });
     state_ = std::make_unique<dds::Reader<msg::MobileState>>(
         p, dds::topics::kMobileState, [this](const msg::MobileState& s, const dds::SampleMeta&) {
           std::lock_guard lock(mutex_);
           auto& path = paths_[s.robot_id().to_string()];
-          if (path.empty() || path.back().first < s.step())
+          if (path.empty() || path.back().first < s.step()) {
             path.push_back({s.step(), {s.pose().x_m(), s.pose().y_m()}});
+            figure_.add(s);
+          }
         });
-    plan_ = std::make_unique<dds::Reader<msg::Plan>>(p, dds::topics::kPlan,
-                                                     [this](const msg::Plan& m, const dds::SampleMeta&) {
-                                                       std::lock_guard lock(mutex_);
-                                                       plans_[m.robot_id().to_string()].push_back(m);
-                                                       print_plan(m);
-                                                     });
+    plan_ = std::make_unique<dds::Reader<msg::Plan>>(
+        p, dds::topics::kPlan, [this](const msg::Plan& m, const dds::SampleMeta&) {
+          std::lock_guard lock(mutex_);
+          // Only the followed request's plans are drawn.
+          if (m.request_id() == request_id_ && !m.steps().empty()) figure_.add(m);
+          print_plan(m);
+        });
     status_ = std::make_unique<dds::Reader<msg::MissionStatus>>(
         p, dds::topics::kMissionStatus, [this](const msg::MissionStatus& s, const dds::SampleMeta&) {
           std::lock_guard lock(mutex_);
@@ -96,6 +107,7 @@ class Watch : public app::Service {
     plan_.reset();
     state_.reset();
     world_.reset();
+    description_.reset();
     map_.reset();
   }
 
@@ -117,54 +129,13 @@ class Watch : public app::Service {
 
   bool write() {
     std::lock_guard lock(mutex_);
-    figure::Scene scene;
-    scene.title = title_;
-    std::map<std::string, Pose2> frames;
-    if (topo_) {
-      for (const auto& s : topo_->sectors()) {
-        const Pose2 f{s.frame().x_m(), s.frame().y_m(), s.frame().theta_rad()};
-        frames[s.id()] = f;
-        std::vector<Vec2> outline;
-        Vec2 c{};
-        for (const auto& p : s.outline()) {
-          outline.push_back(apply(f, {p.x_m(), p.y_m()}));
-          c = c + (1.0 / static_cast<double>(s.outline().size())) * outline.back();
-        }
-        scene.sectors.push_back(outline);
-        scene.labels.push_back({s.id(), c});
-      }
-    }
-    if (world_sample_) {
-      for (const auto& o : world_sample_->obstacles()) {
-        figure::Box b;
-        b.pose = {o.pose().x_m(), o.pose().y_m(), o.pose().theta_rad()};
-        b.size_x = o.size_x_m();
-        b.size_y = o.size_y_m();
-        b.radius = o.radius_m();
-        b.circle = o.shape() == msg::SHAPE_CYLINDER;
-        b.wall = o.id().rfind("wall/", 0) == 0;
-        b.door = o.id().rfind("gateway/", 0) == 0;
-        scene.bodies.push_back(b);
-      }
-    }
-    for (const auto& [robot, path] : paths_) {
-      auto& out = scene.paths[robot];
-      for (const auto& [k, p] : path) out.push_back(p);
-      auto& routes = scene.routes[robot];
-      for (const auto& plan : plans_[robot]) {
-        if (plan.request_id() != request_id_ || plan.steps().empty()) continue;
-        // Step targets placed by the sectors' informative frames: for the picture only.
-        std::vector<Vec2> route;
-        for (const auto& s : plan.steps()) {
-          const auto f = frames.find(s.sector());
-          if (f != frames.end()) route.push_back(apply(f->second, {s.target().x_m(), s.target().y_m()}));
-        }
-        routes.push_back(route);
-      }
-    }
-    std::string error;
-    if (!figure::write_png(scene, png_, error)) {
-      spdlog::error("{}", error);
+    try {
+      figures::MobileOptions o;
+      o.width_px = width_px_;
+      o.height_px = height_px_;
+      figures::write_png(figure_.scene(title_), png_, o);
+    } catch (const figures::FigureError& e) {
+      spdlog::error("{}", e.what());
       return false;
     }
     std::cout << "figure: " << png_ << std::endl;
@@ -185,12 +156,12 @@ class Watch : public app::Service {
   std::string png_, csv_, title_ = "fuzzymotion: mission";
   std::uint32_t request_id_ = 1;
   std::mutex mutex_;  // guards everything the callbacks touch below
-  std::optional<msg::TopologicalMap> topo_;
-  std::optional<msg::WorldObstacles> world_sample_;
-  std::map<std::string, std::vector<std::pair<std::uint64_t, Vec2>>> paths_;
-  std::map<std::string, std::vector<msg::Plan>> plans_;
+  int width_px_ = 1000, height_px_ = 800;
+  figures::MobileRunBuilder figure_;  // the world, map, plans, paths and robot radii seen
+  std::map<std::string, std::vector<std::pair<std::uint64_t, figures::Point>>> paths_;  // for the CSV
   std::map<std::string, MissionFollower> followers_;
   std::unique_ptr<dds::Reader<msg::TopologicalMap>> map_;
+  std::unique_ptr<dds::Reader<msg::RobotDescription>> description_;
   std::unique_ptr<dds::Reader<msg::WorldObstacles>> world_;
   std::unique_ptr<dds::Reader<msg::MobileState>> state_;
   std::unique_ptr<dds::Reader<msg::Plan>> plan_;
