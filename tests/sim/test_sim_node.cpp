@@ -109,6 +109,12 @@ TEST(SimNode, LockstepRunReachesTheGoal) {
         cmd_steps.push_back(c.step());
       },
       keep_all);
+  std::optional<msg::RobotDescription> description;
+  dds::Reader<msg::RobotDescription> descriptions(
+      participant, topics::kRobotDescription, [&](const msg::RobotDescription& d, const dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        description = d;
+      });
   // Created after every other reader of this participant: a heartbeat heard
   // from the controller shows it had processed their announcements before
   // it sent it, so its drive command writer had matched `cmds` on its side
@@ -163,6 +169,17 @@ TEST(SimNode, LockstepRunReachesTheGoal) {
   ASSERT_FALSE(cmd_steps.empty());
   EXPECT_TRUE(std::is_sorted(cmd_steps.begin(), cmd_steps.end()));
   EXPECT_GE(cmd_steps.back(), run.summary.steps - 1);
+  // The robot's description, as the world file gives it (ring radius: the footprint's).
+  ASSERT_TRUE(description.has_value());
+  EXPECT_EQ(description->kind(), msg::ROBOT_MOBILE);
+  EXPECT_EQ(description->id(), "r1");
+  EXPECT_DOUBLE_EQ(description->mobile().footprint_radius_m(), 0.3);
+  EXPECT_DOUBLE_EQ(description->mobile().max_speed_mps(), 0.5);
+  EXPECT_DOUBLE_EQ(description->mobile().max_accel_mps2(), 1.0);
+  EXPECT_EQ(description->mobile().sensors().beam_count(), 8u);
+  EXPECT_DOUBLE_EQ(description->mobile().sensors().max_range_m(), 6.0);
+  EXPECT_DOUBLE_EQ(description->mobile().sensors().ring_radius_m(), 0.3);
+  EXPECT_TRUE(description->arm().link_length_m().empty());
 }
 
 TEST(SimNode, StepLimitAndCollisionEvents) {
@@ -175,15 +192,15 @@ TEST(SimNode, StepLimitAndCollisionEvents) {
                                                 std::lock_guard lock(mutex);
                                                 events.push_back(e);
                                               });
-  std::optional<msg::RobotDescription> description;
-  dds::Reader<msg::RobotDescription> descriptions(
-      participant, topics::kRobotDescription, [&](const msg::RobotDescription& d, const dds::SampleMeta&) {
-        std::lock_guard lock(mutex);
-        description = d;
-      });
+  // fzm-sim waits for this reader too (--min-subscribers 2), so the test has
+  // matched the simulator before its run of about a second begins: the
+  // collision events are kept for late joiners only while fzm-sim lives.
+  dds::Reader<msg::MobileState> states(participant, topics::kMobileState,
+                                       [](const msg::MobileState&, const dds::SampleMeta&) {});
   testing::ProcessGroup procs(domain.id());
   // 0.05 m/s more each step up to 0.5 m/s: the 1.15 m gap closes in < 100 steps.
-  const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.05"});
+  const auto run =
+      run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.05"}, {"--min-subscribers", "2"});
   EXPECT_EQ(run.status.code, 3) << run.status.describe();
   EXPECT_EQ(run.summary.end, EndReason::kStepLimit);
   EXPECT_EQ(run.summary.steps, 100u);
@@ -199,17 +216,6 @@ TEST(SimNode, StepLimitAndCollisionEvents) {
   EXPECT_EQ(events[0].body_b(), "wall/east");
   EXPECT_NEAR(events[0].position().x_m(), 1.45, 0.05);
   EXPECT_EQ(events[0].total_count(), 1u);
-  // The robot's description, as the world file gives it (ring radius: the footprint's).
-  ASSERT_TRUE(description.has_value());
-  EXPECT_EQ(description->kind(), msg::ROBOT_MOBILE);
-  EXPECT_EQ(description->id(), "r1");
-  EXPECT_DOUBLE_EQ(description->mobile().footprint_radius_m(), 0.3);
-  EXPECT_DOUBLE_EQ(description->mobile().max_speed_mps(), 0.5);
-  EXPECT_DOUBLE_EQ(description->mobile().max_accel_mps2(), 1.0);
-  EXPECT_EQ(description->mobile().sensors().beam_count(), 4u);
-  EXPECT_DOUBLE_EQ(description->mobile().sensors().max_range_m(), 4.0);
-  EXPECT_DOUBLE_EQ(description->mobile().sensors().ring_radius_m(), 0.3);
-  EXPECT_TRUE(description->arm().link_length_m().empty());
 }
 
 TEST(SimNode, RefusedCommandsAreCounted) {
@@ -336,6 +342,13 @@ TEST(SimNode, ArmStateAndProximity) {
   testing::DomainLease domain;
   dds::Participant participant({.domain_id = domain.id(), .name = "test"});
   std::mutex mutex;
+  // Before the state reader fzm-sim waits for, so it has matched by then.
+  std::optional<msg::RobotDescription> description;
+  dds::Reader<msg::RobotDescription> descriptions(
+      participant, topics::kRobotDescription, [&](const msg::RobotDescription& d, const dds::SampleMeta&) {
+        std::lock_guard lock(mutex);
+        description = d;
+      });
   std::optional<msg::LinkProximity> first;
   std::optional<msg::ArmTarget> target;
   dds::Reader<msg::LinkProximity> prox(participant, topics::kLinkProximity,
@@ -351,12 +364,6 @@ TEST(SimNode, ArmStateAndProximity) {
                                         std::lock_guard lock(mutex);
                                         target = t;
                                       });
-  std::optional<msg::RobotDescription> description;
-  dds::Reader<msg::RobotDescription> descriptions(
-      participant, topics::kRobotDescription, [&](const msg::RobotDescription& d, const dds::SampleMeta&) {
-        std::lock_guard lock(mutex);
-        description = d;
-      });
   testing::ProcessGroup procs(domain.id());
   const auto run = run_sim(procs, kData / "arm_fixed.yaml", {"--tau", "0.5,0,0"}, {"--min-subscribers", "2"});
   EXPECT_EQ(run.status.code, 3) << run.status.describe();
@@ -368,7 +375,9 @@ TEST(SimNode, ArmStateAndProximity) {
         std::lock_guard lock(mutex);
         return first && target && description;
       },
-      5s));
+      5s))
+      << "step 0's proximity " << first.has_value() << ", target " << target.has_value() << ", description "
+      << description.has_value();
   std::lock_guard lock(mutex);
   ASSERT_EQ(first->links().size(), 3u);
   // Link 2 from (0.425, 0) to (0.8, 0): the box's lower face at y = 0.1,

@@ -79,6 +79,7 @@ constexpr Wanted kWanted[] = {
     {PlotTopics::kMap, "fzm::msg::TopologicalMap"},
     {PlotTopics::kArmState, "fzm::msg::ArmState"},
     {PlotTopics::kArmTarget, "fzm::msg::ArmTarget"},
+    {PlotTopics::kArmProximity, "fzm::msg::LinkProximity"},
     {PlotTopics::kDescription, "fzm::msg::RobotDescription"},
 };
 
@@ -144,6 +145,11 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
   std::map<std::string, figures::ArmScene> arms;
   std::vector<figures::ArmObstacle> arm_obstacles;
   std::map<std::string, figures::ArmGeometry> described_arms;
+  struct Clearance {
+    double m = std::numeric_limits<double>::infinity();
+    std::size_t link = 0;  // 1-based
+  };
+  std::map<std::string, Clearance> clearance;  // by arm: the smallest link-obstacle distance reported
   std::set<std::string> static_seen;
   std::vector<msg::CollisionEvent> collisions;
   bool any_state = false;
@@ -222,6 +228,19 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
           mobile.add(d);
           if (d.kind() == msg::ROBOT_ARM) described_arms[d.id().to_string()] = figures::arm_geometry(d.arm());
         }
+      } else if (topic == PlotTopics::kArmProximity) {
+        msg::LinkProximity p;
+        if ((ok = decode_generated(s, p)) && selected(p.arm_id().to_string()) && in_window(p.stamp_ns())) {
+          Clearance& c = clearance[p.arm_id().to_string()];
+          for (std::size_t j = 0; j < p.links().size(); ++j) {
+            const auto& d = p.links()[j];
+            // Left distances are negative (docs/arm.md), as fzm::arm::RunRecorder reads them.
+            for (const auto& [detected, m] :
+                 {std::pair{d.left_detected(), -d.left_m()}, {d.right_detected(), d.right_m()}}) {
+              if (detected && m < c.m) c = {m, j + 1};
+            }
+          }
+        }
       } else if (topic == PlotTopics::kArmTarget) {
         msg::ArmTarget t;
         if ((ok = decode_generated(s, t))) {
@@ -277,13 +296,20 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
       caption += ", " + std::to_string(run.mobile.collisions.size()) + " contacts";
     run.mobile.caption = options.caption.empty() ? caption : options.caption;
   }
+  // An arm alone is titled as the run (it goes to -o, figure_files()); beside others, with its id.
+  std::size_t drawable_arms = 0;
+  for (const auto& [id, scene] : arms) {
+    const bool has_geometry = options.arm_geometry.count(id) > 0 || described_arms.count(id) > 0;
+    drawable_arms += !scene.trajectory.empty() && has_geometry ? 1 : 0;
+  }
+  const bool arm_alone = robots_drawn.empty() && drawable_arms == 1;
   for (auto& [id, scene] : arms) {
     if (scene.trajectory.empty()) continue;
     auto& tr = scene.trajectory;
     std::stable_sort(tr.begin(), tr.end(), [](const auto& a, const auto& b) { return a.step < b.step; });
     tr.erase(std::unique(tr.begin(), tr.end(), [](const auto& a, const auto& b) { return a.step == b.step; }),
              tr.end());
-    scene.title = title + " - " + id;
+    scene.title = arm_alone ? title : title + " - " + id;
     scene.obstacles = arm_obstacles;
     if (const auto g = options.arm_geometry.find(id); g != options.arm_geometry.end()) {
       scene.arm = g->second;
@@ -301,6 +327,11 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
                         ? options.caption
                         : span + ", " + std::to_string(tr.size()) + " arm states" +
                               (contacts > 0 ? ", " + std::to_string(contacts) + " contacts" : "");
+    if (const auto c = clearance.find(id); c != clearance.end() && std::isfinite(c->second.m)) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ", min clearance %.3f m (link %zu)", c->second.m, c->second.link);
+      scene.caption += buf;
+    }
     run.arms.emplace(id, std::move(scene));
   }
   return run;

@@ -62,6 +62,7 @@ struct PlotTopics {
   static constexpr const char* kMap = "fzm/map/topological";
   static constexpr const char* kArmState = "fzm/arm/state";
   static constexpr const char* kArmTarget = "fzm/arm/target";
+  static constexpr const char* kArmProximity = "fzm/arm/proximity";
   static constexpr const char* kDescription = "fzm/sim/robot_description";
 };
 
