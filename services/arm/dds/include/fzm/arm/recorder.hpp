@@ -58,8 +58,8 @@ class RunRecorder {
   bool wait_for_matched(std::chrono::milliseconds timeout) const;
   /// The status reader matched a writer (fzm-arm's), on this side.
   bool wait_for_arm_status(std::chrono::milliseconds timeout) const;
-  /// The figure scene of one arm; the geometry from the arm's robot description (figures::arm_geometry) or
-  /// the scenario.
+  /// The figure scene of one arm drawn with `geometry` (figures::arm_geometry()
+  /// of its robot description, or the scenario's).
   figures::ArmScene scene(const std::string& arm_id, const figures::ArmGeometry& geometry,
                           const std::string& title) const;
 
