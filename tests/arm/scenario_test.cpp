@@ -14,10 +14,10 @@
 #include <string>
 #include <string_view>
 
-#include "fzm/figures/arm.hpp"
 #include "fzm/arm/recorder.hpp"
 #include "fzm/dds/participant.hpp"
 #include "fzm/dds/topics.hpp"
+#include "fzm/figures/arm.hpp"
 #include "fzm/msg/system.h"
 #include "fzm/sim/loader.hpp"
 #include "fzm/testing/harness.hpp"

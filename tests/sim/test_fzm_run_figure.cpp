@@ -127,6 +127,22 @@ TEST(FzmRunFigure, BadFigureOptionsAreExitStatus2) {
   EXPECT_NE(err.str().find("--figure-region"), std::string::npos) << err.str();
 }
 
+// The figure is `fzm plot`'s: the run hands it the recording, the file, the
+// size, the region, the scenario's name and the run's result.
+TEST(FzmRunFigure, DrawsTheRecordingWithFzmPlot) {
+  FigureOptions f;
+  f.file = "/tmp/f.png";
+  f.width_px = 800;
+  f.height_px = 640;
+  f.region = "0,0,12,10";
+  EXPECT_EQ(plot_arguments("/tmp/run.db", f, "robuter_a", "goals_met, 3 steps"),
+            (std::vector<std::string>{"plot", "/tmp/run.db", "-o", "/tmp/f.png", "--width", "800", "--height",
+                                      "640", "--region", "0,0,12,10", "--title", "robuter_a", "--caption",
+                                      "goals_met, 3 steps"}));
+  f.region.clear();
+  EXPECT_EQ(plot_arguments("/tmp/run.db", f, "", "").size(), 8U);
+}
+
 // `--record FILE` starts fzm-logger -o FILE before the sim: every step's
 // mobile state is in the database.
 // Runs `o` with the logger recording and returns (mobile states stored,
