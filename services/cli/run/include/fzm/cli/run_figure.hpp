@@ -7,10 +7,10 @@
 // + extension. Robot radii and arm geometry come from the recorded
 // fzm/sim/robot_description.
 //
-// `fzm plot` is run as a child process (the `fzm` beside this program): the
-// logger's plot code is a service's and sim/ may not include it. Once this
-// file lives in services/cli (the composition root) it can call
-// fzm::logger::plot() directly.
+// `fzm plot` is run as a child process (the `fzm` beside this program), as
+// it was written when this file was in sim/, which may not include a
+// service. Here, in the composition root, it could call fzm::logger::plot()
+// directly.
 
 #include <filesystem>
 #include <optional>
@@ -21,7 +21,7 @@
 #include "fzm/figures/figure.hpp"
 #include "fzm/sim/summary.hpp"
 
-namespace fzm::sim {
+namespace fzm::cli {
 
 struct FigureOptions {
   std::filesystem::path file;
@@ -37,7 +37,7 @@ figures::Bounds parse_figure_region(const std::string& text);
 
 // The line under the figure's title: how the run ended, its steps,
 // collisions and each robot's path length.
-std::string figure_caption(const Summary& summary);
+std::string figure_caption(const sim::Summary& summary);
 
 // The `fzm plot` command line (after the program) that draws `recording`.
 std::vector<std::string> plot_arguments(const std::filesystem::path& recording, const FigureOptions& options,
@@ -52,4 +52,4 @@ std::vector<std::filesystem::path> draw_recording(const std::string& fzm_program
                                                   const std::string& caption,
                                                   const std::filesystem::path& log);
 
-}  // namespace fzm::sim
+}  // namespace fzm::cli

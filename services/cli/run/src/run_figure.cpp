@@ -1,4 +1,4 @@
-#include "fzm/sim/run_figure.hpp"
+#include "fzm/cli/run_figure.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -8,7 +8,7 @@
 
 #include "fzm/process/child.hpp"
 
-namespace fzm::sim {
+namespace fzm::cli {
 
 namespace fs = std::filesystem;
 
@@ -20,7 +20,7 @@ figures::Bounds parse_figure_region(const std::string& text) {
   return figures::parse_region(text, "--figure-region");
 }
 
-std::string figure_caption(const Summary& summary) {
+std::string figure_caption(const sim::Summary& summary) {
   std::ostringstream c;
   c << to_string(summary.end) << ", " << summary.steps << " steps, " << summary.collisions << " collisions";
   for (const auto& r : summary.robots) {
@@ -68,4 +68,4 @@ std::vector<fs::path> draw_recording(const std::string& fzm_program, const fs::p
   return files;
 }
 
-}  // namespace fzm::sim
+}  // namespace fzm::cli
