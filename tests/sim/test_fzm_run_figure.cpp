@@ -1,6 +1,8 @@
 // `fzm run --figure` and `fzm run --record`: real runs (fzm-sim and the
-// scripted controller over DDS in lockstep) whose figure is read back pixel
-// by pixel, and whose recording is read back from the logger's database.
+// scripted controller over DDS in lockstep) whose figure (recorded by
+// fzm-logger, drawn by `fzm plot`) is read back pixel by pixel, and whose
+// recording is read back from the logger's database. Which files a figure
+// goes to is `fzm plot`'s rule (tests/logger/plot_test.cpp).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <unistd.h>
@@ -127,12 +129,20 @@ TEST(FzmRunFigure, BadFigureOptionsAreExitStatus2) {
   EXPECT_NE(err.str().find("--figure-region"), std::string::npos) << err.str();
 }
 
-TEST(FzmRunFigure, ArmScenariosWriteOneFigurePerArm) {
-  Scenario s = load_scenario_file((kScenarios / "arm/adept_a.yaml").string());
-  ASSERT_EQ(figure_files(s, "/tmp/f.png"), (std::vector<fs::path>{"/tmp/f.png"}));
-  s.world.arms.push_back(s.world.arms.front());
-  s.world.arms.back().id = "second";
-  EXPECT_EQ(figure_files(s, "/tmp/f.png"), (std::vector<fs::path>{"/tmp/f.png", "/tmp/f_second.png"}));
+// The figure is `fzm plot`'s: the run hands it the recording, the file, the
+// size, the region, the scenario's name and the run's result.
+TEST(FzmRunFigure, DrawsTheRecordingWithFzmPlot) {
+  FigureOptions f;
+  f.file = "/tmp/f.png";
+  f.width_px = 800;
+  f.height_px = 640;
+  f.region = "0,0,12,10";
+  EXPECT_EQ(plot_arguments("/tmp/run.db", f, "robuter_a", "goals_met, 3 steps"),
+            (std::vector<std::string>{"plot", "/tmp/run.db", "-o", "/tmp/f.png", "--width", "800", "--height",
+                                      "640", "--region", "0,0,12,10", "--title", "robuter_a", "--caption",
+                                      "goals_met, 3 steps"}));
+  f.region.clear();
+  EXPECT_EQ(plot_arguments("/tmp/run.db", f, "", "").size(), 8U);
 }
 
 // `--record FILE` starts fzm-logger -o FILE before the sim: every step's

@@ -51,7 +51,7 @@ std::optional<std::string> report_processes(const launcher::RunReport& report, c
 // After the run: how its processes ended, then fzm-sim's summary and the
 // figure. Returns fzm run's exit status.
 int finish(const RunOptions& options, const RunSite& site, const launcher::RunReport& report,
-           FigureRecorder* recorder, const FigureOptions& figure, std::ostream& out, std::ostream& err) {
+           const FigureOptions& figure, std::ostream& out, std::ostream& err) {
   if (report.deadline_passed) {
     err << "fzm run: the run did not end within " << options.timeout_s << " s; stopping it\n";
     return 1;
@@ -83,10 +83,14 @@ int finish(const RunOptions& options, const RunSite& site, const launcher::RunRe
     err << "fzm run: " << e.what() << "\n";
     return 1;
   }
-  if (recorder) {
+  if (!options.figure.empty()) {
     try {
-      recorder->settle(std::chrono::milliseconds(3000));
-      for (const auto& f : recorder->write(figure, &summary)) {
+      const fs::path fzm = fs::path(site.self_dir) / "fzm";
+      const auto files =
+          draw_recording(::access(fzm.c_str(), X_OK) == 0 ? fzm.string() : "fzm", site.recording, figure,
+                         site.scenario_name, figure_caption(summary), site.logs / "plot.log");
+      if (options.record.empty()) fs::remove(site.recording);
+      for (const auto& f : files) {
         if (!options.json) out << "figure       " << f.string() << "\n";
       }
     } catch (const std::exception& e) {
@@ -121,6 +125,7 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   }
   RunSite site;
   site.scenario = fs::absolute(options.scenario);
+  site.scenario_name = scenario.name;
   site.self_dir = process::self_dir();
   // The same lease as the tests' harness, so runs and tests never share a domain.
   std::unique_ptr<dds::DomainLease> lease;
@@ -141,7 +146,9 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
       figure.file = fs::absolute(options.figure);
       if (!options.figure_size.empty())
         std::tie(figure.width_px, figure.height_px) = parse_figure_size(options.figure_size);
-      if (!options.figure_region.empty()) figure.region = parse_figure_region(options.figure_region);
+      if (!options.figure_region.empty())
+        parse_figure_region(options.figure_region);  // checked here, drawn by fzm plot
+      figure.region = options.figure_region;
     } catch (const std::invalid_argument& e) {
       err << "fzm run: " << e.what() << "\n";
       return 2;
@@ -154,18 +161,12 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
   site.summary = site.logs / "summary.json";
   fs::remove(site.summary);
 
-  // The figure's readers join before fzm-sim starts and are counted in its
-  // --min-subscribers, so the first step's samples are seen.
-  std::unique_ptr<FigureRecorder> recorder;
-  if (!options.figure.empty()) {
-    try {
-      recorder = std::make_unique<FigureRecorder>(scenario, site.domain);
-    } catch (const std::exception& e) {
-      err << "fzm run: cannot start a process: " << e.what() << "\n";
-      return 1;
-    }
-    site.extra_readers = 1;
-  }
+  // --figure records the run (to a temporary database unless --record names
+  // one) and draws it as `fzm plot` does (run_figure.hpp).
+  site.recording = !options.record.empty()   ? fs::absolute(options.record)
+                   : !options.figure.empty() ? site.logs / "figure.db"
+                                             : fs::path();
+  if (options.record.empty() && !site.recording.empty()) fs::remove(site.recording);
 
   launcher::RunReport report;
   launcher::RuntimeOptions runtime;
@@ -183,7 +184,7 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     err << "fzm run: " << e.what() << "\n";
     return 1;
   }
-  return finish(options, site, report, recorder.get(), figure, out, err);
+  return finish(options, site, report, figure, out, err);
 }
 
 void add_run_commands(CLI::App& root, app::CliContext& context) {

@@ -42,12 +42,12 @@ launcher::Deployment scenario_deployment(const sim::Scenario& scenario, const Ru
   };
 
   int subscribers = site.extra_readers;
-  if (!options.record.empty()) {
+  if (!site.recording.empty()) {
     // The logger awaits a writer on each topic for each process of the run
     // that writes it, and fzm-sim awaits the logger: step 0 comes only when
     // both ends of every match are made (docs/logger.md).
     auto argv = resolve_process("logger", site.self_dir);
-    argv.insert(argv.end(), {"-o", std::filesystem::absolute(options.record).string(), "--name", kRunLogger});
+    argv.insert(argv.end(), {"-o", site.recording.string(), "--name", kRunLogger, "--label", scenario.name});
     for (const auto& [topic, count] : recorded_writers(scenario, options.controllers))
       argv.insert(argv.end(), {"--await-writers", topic + "=" + std::to_string(count)});
     argv.insert(argv.end(),
@@ -78,7 +78,7 @@ launcher::Deployment scenario_deployment(const sim::Scenario& scenario, const Ru
   if (options.step_limit) argv.insert(argv.end(), {"--step-limit", std::to_string(*options.step_limit)});
   if (options.realtime) argv.insert(argv.end(), {"--mode", "realtime"});
   if (subscribers > 0) argv.insert(argv.end(), {"--min-subscribers", std::to_string(subscribers)});
-  if (!options.record.empty()) argv.insert(argv.end(), {"--await-logger", kRunLogger});
+  if (!site.recording.empty()) argv.insert(argv.end(), {"--await-logger", kRunLogger});
   auto& sim = add("sim", argv);
   sim.required = true;                               // its end ends the run
   sim.stop_grace = std::chrono::milliseconds(5000);  // time to write its summary when stopped

@@ -12,6 +12,7 @@
 #include "fzm/logger/decode.hpp"
 #include "fzm/logger/readback.hpp"
 #include "fzm/msg/arm.h"
+#include "fzm/msg/description.h"
 #include "fzm/msg/mission.h"
 #include "fzm/msg/mobile.h"
 #include "fzm/msg/sim.h"
@@ -78,6 +79,8 @@ constexpr Wanted kWanted[] = {
     {PlotTopics::kMap, "fzm::msg::TopologicalMap"},
     {PlotTopics::kArmState, "fzm::msg::ArmState"},
     {PlotTopics::kArmTarget, "fzm::msg::ArmTarget"},
+    {PlotTopics::kArmProximity, "fzm::msg::LinkProximity"},
+    {PlotTopics::kDescription, "fzm::msg::RobotDescription"},
 };
 
 // "arm/adept/link2" -> "adept"; "robot/r1" -> "r1" (with `prefix` "robot/"); else empty.
@@ -85,18 +88,6 @@ std::string owner(const std::string& body, const std::string& prefix) {
   if (body.rfind(prefix, 0) != 0) return {};
   const auto end = body.find('/', prefix.size());
   return body.substr(prefix.size(), end == std::string::npos ? std::string::npos : end - prefix.size());
-}
-
-arm::figure::Obstacle arm_obstacle(const msg::Obstacle& o, std::uint64_t step) {
-  const figures::Shape shape = figures::footprint(o);
-  arm::figure::Obstacle out;
-  out.id = o.id();
-  out.step = step;
-  out.moving = o.moving();
-  out.centre = {shape.centre.x, shape.centre.y};
-  out.radius_m = shape.radius_m;
-  for (const auto& p : shape.polygon) out.polygon.push_back({p.x, p.y});
-  return out;
 }
 
 std::string seconds(double s) {
@@ -151,8 +142,14 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
   std::set<std::string> robots_all, arms_all;  // every id in the file, for --robot's error
   std::set<std::string> robots_drawn;
   std::map<std::string, msg::LocalGoal> goals;
-  std::map<std::string, arm::figure::Scene> arms;
-  std::vector<arm::figure::Obstacle> arm_obstacles;
+  std::map<std::string, figures::ArmScene> arms;
+  std::vector<figures::ArmObstacle> arm_obstacles;
+  std::map<std::string, figures::ArmGeometry> described_arms;
+  struct Clearance {
+    double m = std::numeric_limits<double>::infinity();
+    std::size_t link = 0;  // 1-based
+  };
+  std::map<std::string, Clearance> clearance;  // by arm: the smallest link-obstacle distance reported
   std::set<std::string> static_seen;
   std::vector<msg::CollisionEvent> collisions;
   bool any_state = false;
@@ -188,7 +185,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
           mobile.add(w);
           for (const auto& o : w.obstacles()) {
             if (!o.moving() && !static_seen.insert(o.id()).second) continue;
-            arm_obstacles.push_back(arm_obstacle(o, o.moving() ? w.step() : 0));
+            arm_obstacles.push_back(figures::arm_obstacle(o, o.moving() ? w.step() : 0));
           }
         }
       } else if (topic == PlotTopics::kMobileState) {
@@ -225,6 +222,25 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
             note_state(a.step(), a.stamp_ns());
           }
         }
+      } else if (topic == PlotTopics::kDescription) {
+        msg::RobotDescription d;
+        if ((ok = decode_generated(s, d))) {
+          mobile.add(d);
+          if (d.kind() == msg::ROBOT_ARM) described_arms[d.id().to_string()] = figures::arm_geometry(d.arm());
+        }
+      } else if (topic == PlotTopics::kArmProximity) {
+        msg::LinkProximity p;
+        if ((ok = decode_generated(s, p)) && selected(p.arm_id().to_string()) && in_window(p.stamp_ns())) {
+          Clearance& c = clearance[p.arm_id().to_string()];
+          for (std::size_t j = 0; j < p.links().size(); ++j) {
+            const auto& d = p.links()[j];
+            // Left distances are negative (docs/arm.md), as fzm::arm::RunRecorder reads them.
+            for (const auto& [detected, m] :
+                 {std::pair{d.left_detected(), -d.left_m()}, {d.right_detected(), d.right_m()}}) {
+              if (detected && m < c.m) c = {m, j + 1};
+            }
+          }
+        }
       } else if (topic == PlotTopics::kArmTarget) {
         msg::ArmTarget t;
         if ((ok = decode_generated(s, t))) {
@@ -248,7 +264,7 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
                     "; arms: " + list(arms_all) + ")");
   }
 
-  // Robots: radius (from a scenario) and goal, only for those drawn.
+  // Robots: radius (the description's unless overridden) and goal, only for those drawn.
   for (const auto& id : robots_drawn) {
     const auto r = options.robot_radius_m.find(id);
     if (r != options.robot_radius_m.end()) mobile.set_robot(id, r->second);
@@ -278,18 +294,28 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
     }
     if (!run.mobile.collisions.empty())
       caption += ", " + std::to_string(run.mobile.collisions.size()) + " contacts";
-    run.mobile.caption = caption;
+    run.mobile.caption = options.caption.empty() ? caption : options.caption;
   }
+  // An arm alone is titled as the run (it goes to -o, figure_files()); beside others, with its id.
+  std::size_t drawable_arms = 0;
+  for (const auto& [id, scene] : arms) {
+    const bool has_geometry = options.arm_geometry.count(id) > 0 || described_arms.count(id) > 0;
+    drawable_arms += !scene.trajectory.empty() && has_geometry ? 1 : 0;
+  }
+  const bool arm_alone = robots_drawn.empty() && drawable_arms == 1;
   for (auto& [id, scene] : arms) {
     if (scene.trajectory.empty()) continue;
     auto& tr = scene.trajectory;
     std::stable_sort(tr.begin(), tr.end(), [](const auto& a, const auto& b) { return a.step < b.step; });
     tr.erase(std::unique(tr.begin(), tr.end(), [](const auto& a, const auto& b) { return a.step == b.step; }),
              tr.end());
-    scene.title = title + " - " + id;
+    scene.title = arm_alone ? title : title + " - " + id;
     scene.obstacles = arm_obstacles;
-    const auto g = options.arm_geometry.find(id);
-    if (g != options.arm_geometry.end()) scene.arm = g->second;
+    if (const auto g = options.arm_geometry.find(id); g != options.arm_geometry.end()) {
+      scene.arm = g->second;
+    } else if (const auto d = described_arms.find(id); d != described_arms.end()) {
+      scene.arm = d->second;
+    }
     std::size_t contacts = 0;
     for (const auto& e : collisions) {
       if (owner(e.body_a(), "arm/") == id || owner(e.body_b(), "arm/") == id) {
@@ -297,8 +323,15 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
         ++contacts;
       }
     }
-    scene.caption = span + ", " + std::to_string(tr.size()) + " arm states" +
-                    (contacts > 0 ? ", " + std::to_string(contacts) + " contacts" : "");
+    scene.caption = !options.caption.empty()
+                        ? options.caption
+                        : span + ", " + std::to_string(tr.size()) + " arm states" +
+                              (contacts > 0 ? ", " + std::to_string(contacts) + " contacts" : "");
+    if (const auto c = clearance.find(id); c != clearance.end() && std::isfinite(c->second.m)) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ", min clearance %.3f m (link %zu)", c->second.m, c->second.link);
+      scene.caption += buf;
+    }
     run.arms.emplace(id, std::move(scene));
   }
   return run;
@@ -347,8 +380,8 @@ std::vector<fs::path> plot(LogFile& log, const PlotOptions& options, std::ostrea
   const auto files = figure_files(run, options.output);
   if (files.empty()) {
     if (!no_geometry.empty())
-      throw PlotError("arm " + no_geometry.front() +
-                      ": its geometry is not in the recording; give the run's scenario with --scenario FILE");
+      throw PlotError("arm " + no_geometry.front() + ": its geometry is not in the recording (no " +
+                      PlotTopics::kDescription + " sample for it)");
     throw PlotError(log.path() + ": nothing to draw: no " + PlotTopics::kMobileState + " or " +
                     PlotTopics::kArmState + " sample" + window_text(options) +
                     (options.robot.empty() ? "" : " for " + options.robot));
@@ -356,8 +389,8 @@ std::vector<fs::path> plot(LogFile& log, const PlotOptions& options, std::ostrea
   if (format != figures::FileFormat::kPng && files.size() > (mobile ? 1U : 0U))
     throw PlotError(files.back().string() + ": arm figures are PNG only");
   for (const auto& id : no_geometry)
-    warn << "fzm plot: arm " << id
-         << " left out: its geometry is not in the recording (give --scenario FILE)\n";
+    warn << "fzm plot: arm " << id << " left out: its geometry is not in the recording (no "
+         << PlotTopics::kDescription << " sample for it)\n";
 
   std::size_t i = 0;
   if (mobile) {
@@ -365,15 +398,16 @@ std::vector<fs::path> plot(LogFile& log, const PlotOptions& options, std::ostrea
     o.width_px = options.width_px;
     o.height_px = height;
     o.footprints = options.footprints;
+    o.region = options.region;
     figures::write_figure(run.mobile, files[i++], o);
   }
   for (const auto& [id, scene] : run.arms) {
     if (scene.arm.links_m.empty()) continue;
-    arm::figure::Options o;
+    figures::ArmOptions o;
     o.width_px = options.width_px;
     o.height_px = height;
     o.poses = options.arm_poses;
-    arm::figure::write_png(scene, files[i++], o);
+    figures::write_png(scene, files[i++], o);
   }
   return files;
 }

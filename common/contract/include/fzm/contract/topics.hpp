@@ -44,6 +44,9 @@ inline constexpr TopicSpec kWorldCommand{"fzm/sim/world_command", "fzm::msg::Wor
     "fzm-sim"};
 inline constexpr TopicSpec kCollision{"fzm/sim/collision", "fzm::msg::CollisionEvent",
     "sim", false, qos::kEvent, "on each new contact", "fzm-sim", "tests, fzm-logger"};
+inline constexpr TopicSpec kRobotDescription{"fzm/sim/robot_description", "fzm::msg::RobotDescription",
+    "description", true, qos::kLatched, "once at start-up per robot and arm", "fzm-sim",
+    "fzm-logger, figures (fzm plot, fzm run --figure)"};
 
 inline constexpr TopicSpec kMobileState{"fzm/mobile/state", "fzm::msg::MobileState", "mobile",
     true, qos::kStream, "once per step per robot", "fzm-sim", "fzm-navigator, fzm-planner, fzm-logger"};
@@ -99,11 +102,12 @@ inline constexpr TopicSpec kLoggerStatus{"fzm/logger/status", "fzm::msg::LoggerS
 
 // Every topic, in catalogue order (the order of docs/topics.md). The DDS
 // binding's for_each_topic() is checked at compile time to run in this order.
-inline constexpr std::array<const TopicSpec*, 23> kAll{
-    &kClock,          &kWorld,     &kWorldCommand, &kCollision, &kMobileState,   &kRangeScan,
-    &kDriveCommand,   &kLocalGoal, &kNavStatus,    &kArmState,  &kLinkProximity, &kArmTarget,
-    &kJointCommand,   &kArmStatus, &kNavRequest,   &kPlan,      &kStepStatus,    &kMissionStatus,
-    &kTopologicalMap, &kHeartbeat, &kPing,         &kPong,      &kLoggerStatus};
+inline constexpr std::array<const TopicSpec*, 24> kAll{
+    &kClock,       &kWorld,         &kWorldCommand, &kCollision,     &kRobotDescription,
+    &kMobileState, &kRangeScan,     &kDriveCommand, &kLocalGoal,     &kNavStatus,
+    &kArmState,    &kLinkProximity, &kArmTarget,    &kJointCommand,  &kArmStatus,
+    &kNavRequest,  &kPlan,          &kStepStatus,   &kMissionStatus, &kTopologicalMap,
+    &kHeartbeat,   &kPing,          &kPong,         &kLoggerStatus};
 
 }  // namespace topics
 }  // namespace fzm::contract

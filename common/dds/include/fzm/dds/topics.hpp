@@ -9,6 +9,7 @@
 #include "fzm/contract/topics.hpp"
 #include "fzm/dds/qos.hpp"
 #include "fzm/msg/armPubSubTypes.h"
+#include "fzm/msg/descriptionPubSubTypes.h"
 #include "fzm/msg/missionPubSubTypes.h"
 #include "fzm/msg/mobilePubSubTypes.h"
 #include "fzm/msg/simPubSubTypes.h"
@@ -30,6 +31,7 @@ FZM_DDS_TYPE(Clock);
 FZM_DDS_TYPE(WorldObstacles);
 FZM_DDS_TYPE(WorldCommand);
 FZM_DDS_TYPE(CollisionEvent);
+FZM_DDS_TYPE(RobotDescription);
 FZM_DDS_TYPE(MobileState);
 FZM_DDS_TYPE(RangeScan);
 FZM_DDS_TYPE(DriveCommand);
@@ -66,6 +68,7 @@ inline constexpr Topic<Clock> kClock{contract::topics::kClock};
 inline constexpr Topic<WorldObstacles> kWorld{contract::topics::kWorld};
 inline constexpr Topic<WorldCommand> kWorldCommand{contract::topics::kWorldCommand};
 inline constexpr Topic<CollisionEvent> kCollision{contract::topics::kCollision};
+inline constexpr Topic<RobotDescription> kRobotDescription{contract::topics::kRobotDescription};
 inline constexpr Topic<MobileState> kMobileState{contract::topics::kMobileState};
 inline constexpr Topic<RangeScan> kRangeScan{contract::topics::kRangeScan};
 inline constexpr Topic<DriveCommand> kDriveCommand{contract::topics::kDriveCommand};
@@ -94,6 +97,7 @@ constexpr void for_each_topic(F&& f) {
   f(kWorld);
   f(kWorldCommand);
   f(kCollision);
+  f(kRobotDescription);
   f(kMobileState);
   f(kRangeScan);
   f(kDriveCommand);

@@ -22,11 +22,15 @@ namespace fzm::cli {
 // deployment is built.
 struct RunSite {
   std::filesystem::path scenario;  // absolute
+  std::string scenario_name;       // the figure's title
   std::filesystem::path logs;      // <logs>/<name>.log per process
   std::filesystem::path summary;   // fzm-sim --summary
   int domain = 0;
   std::string self_dir;   // where the project's programs are looked up first
   int extra_readers = 0;  // readers of the run's own (the figure's) fzm-sim waits for
+  // The database fzm-logger records to (absolute): --record's, else with
+  // --figure a temporary one in `logs` (run_figure.hpp); empty: no logger.
+  std::filesystem::path recording;
 };
 
 // The instance name of the logger `fzm run --record` starts.
