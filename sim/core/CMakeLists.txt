@@ -1,8 +1,8 @@
 # fzm_sim_core: the simulator without DDS — world and scenario files, the
-# OctoMap of static geometry, FCL proximity and collision, the robots, goals
-# and the state hash.
+# OctoMap of static geometry, FCL proximity and collision, the robots, goals,
+# the state hash and the lockstep barrier.
 fzm_library(fzm_sim_core INSTALL
   SOURCES src/geometry.cpp src/world.cpp src/loader.cpp src/world_model.cpp src/robots.cpp
-          src/simulation.cpp src/summary.cpp
+          src/simulation.cpp src/summary.cpp src/lockstep.cpp
   PUBLIC_LIBS Eigen3::Eigen fzm_config
-  PRIVATE_LIBS fcl octomap yaml-cpp)
+  PRIVATE_LIBS fcl octomap yaml-cpp spdlog::spdlog)

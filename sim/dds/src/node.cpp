@@ -10,6 +10,7 @@
 #include "fzm/dds/participant.hpp"
 #include "fzm/dds/topics.hpp"
 #include "fzm/sim/loader.hpp"
+#include "fzm/sim/lockstep.hpp"
 
 namespace fzm::sim {
 
@@ -99,6 +100,9 @@ struct SimNode::Inbox {
   std::map<std::string, Pending, std::less<>> robots;
   std::map<std::string, Pending, std::less<>> arms;
   std::uint64_t received = 0;
+  // Which awaited controller has answered which step (configure() makes it
+  // before the readers that feed it).
+  std::unique_ptr<Lockstep> lockstep;
   std::deque<msg::WorldCommand> world;
   std::deque<std::string> arrived;  // robots whose mission arrived
   // The awaited logger's latest status (--await-logger).
@@ -129,6 +133,7 @@ struct SimNode::Endpoints {
                   auto& slot = inbox.robots[c.robot_id().to_string()];
                   slot.drive = c;
                   slot.seq = ++inbox.received;
+                  inbox.lockstep->answer(Lockstep::robot(c.robot_id().to_string()), c.step());
                 }
                 inbox.cv.notify_all();
               }),
@@ -139,6 +144,7 @@ struct SimNode::Endpoints {
                   auto& slot = inbox.arms[c.arm_id().to_string()];
                   slot.joint = c;
                   slot.seq = ++inbox.received;
+                  inbox.lockstep->answer(Lockstep::arm(c.arm_id().to_string()), c.step());
                 }
                 inbox.cv.notify_all();
               }),
@@ -240,6 +246,10 @@ Scenario SimNode::load(const NodeOptions& options) {
 
 void SimNode::configure(app::ServiceContext& context) {
   sim_ = std::make_unique<Simulation>(load(options_));
+  const auto& sc = sim_->scenario();
+  inbox_->lockstep = std::make_unique<Lockstep>(
+      Lockstep::Config{sc.wait_robots, sc.wait_arms, sc.clock.step_timeout_s, options_.resend_interval_s,
+                       sc.clock.max_consecutive_timeouts});
   endpoints_ = std::make_unique<Endpoints>(context.participant, *inbox_, options_.await_logger);
   spdlog::info("scenario '{}': {} robot(s), {} arm(s), {} bodies, {} OctoMap leaves, {} mode",
                sim_->scenario().name, sim_->robots().size(), sim_->arms().size(), sim_->model().size(),
@@ -463,55 +473,36 @@ bool SimNode::wait_for_controllers(app::ServiceContext& context) {
   return true;
 }
 
-bool SimNode::wait_for_commands(app::ServiceContext& context, std::vector<std::string>& missing) {
-  const auto& sc = sim_->scenario();
-  const std::uint64_t k = sim_->step();
-  const auto timeout =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.clock.step_timeout_s));
-  const auto resend =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.resend_interval_s));
-  const auto deadline = Clock::now() + timeout;
-  auto next_resend = Clock::now() + resend;
-  auto all_in = [&] {
-    missing.clear();
-    for (const auto& id : sc.wait_robots) {
-      auto it = inbox_->robots.find(id);
-      if (it == inbox_->robots.end() || it->second.drive.step() != k) missing.push_back("robot/" + id);
-    }
-    for (const auto& id : sc.wait_arms) {
-      auto it = inbox_->arms.find(id);
-      if (it == inbox_->arms.end() || it->second.joint.step() != k) missing.push_back("arm/" + id);
-    }
-    return missing.empty();
-  };
+bool SimNode::wait_for_commands(app::ServiceContext& context) {
   std::unique_lock lock(inbox_->mutex);
-  while (!all_in()) {
+  Lockstep& barrier = *inbox_->lockstep;
+  barrier.begin(sim_->step(), Clock::now());
+  for (;;) {
     const auto now = Clock::now();
-    if (now >= deadline) return false;
+    const auto next = barrier.poll(now);
+    if (next == Lockstep::Next::kAdvance) return true;
+    if (next == Lockstep::Next::kTimeout) return !barrier.give_up();
     if (context.shutdown.requested()) return true;  // the caller ends the run
-    if (now >= next_resend) {
-      // A controller that joined late or lost a sample gets this step again.
+    if (next == Lockstep::Next::kResend) {
       lock.unlock();
       publish_step(false, true);
       lock.lock();
-      next_resend = now + resend;
       continue;
     }
-    inbox_->cv.wait_until(lock, std::min({deadline, next_resend, now + std::chrono::milliseconds(50)}));
+    inbox_->cv.wait_until(lock, std::min(barrier.wake_at(), now + std::chrono::milliseconds(50)));
   }
-  return true;
 }
 
 void SimNode::apply_commands(bool lockstep) {
   const std::uint64_t k = sim_->step();
-  const auto& sc = sim_->scenario();
   std::lock_guard lock(inbox_->mutex);
+  const Lockstep& barrier = *inbox_->lockstep;
   for (auto& [id, slot] : inbox_->robots) {
     const int index = sim_->robot_index(id);
     auto& applied = endpoints_->applied["robot/" + id];
     if (index < 0 || slot.seq == applied) continue;
-    const bool awaited = std::find(sc.wait_robots.begin(), sc.wait_robots.end(), id) != sc.wait_robots.end();
-    if (lockstep && awaited && slot.drive.step() != k) continue;  // stale: an answer to an earlier step
+    // Stale: an awaited controller's answer to an earlier step.
+    if (lockstep && !barrier.applies(Lockstep::robot(id), slot.drive.step())) continue;
     applied = slot.seq;
     const auto& c = slot.drive;
     if (!sim_->command_robot(static_cast<std::size_t>(index),
@@ -526,8 +517,7 @@ void SimNode::apply_commands(bool lockstep) {
     const int index = sim_->arm_index(id);
     auto& applied = endpoints_->applied["arm/" + id];
     if (index < 0 || slot.seq == applied) continue;
-    const bool awaited = std::find(sc.wait_arms.begin(), sc.wait_arms.end(), id) != sc.wait_arms.end();
-    if (lockstep && awaited && slot.joint.step() != k) continue;
+    if (lockstep && !barrier.applies(Lockstep::arm(id), slot.joint.step())) continue;
     applied = slot.seq;
     const auto& c = slot.joint;
     const JointInput in{c.step(), std::vector<double>(c.motor_command().begin(), c.motor_command().end()),
@@ -568,7 +558,6 @@ int SimNode::run(app::ServiceContext& context) {
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(static_cast<double>(sim_->dt_ns()) * 1e-9 / sc.clock.realtime_factor));
   auto next_tick = Clock::now();
-  int consecutive = 0;
   std::uint64_t last_world_revision = std::numeric_limits<std::uint64_t>::max();
   while (!end) {
     drain_world_requests();
@@ -582,20 +571,9 @@ int SimNode::run(app::ServiceContext& context) {
     }
     publish_step(true, true);
     if (lockstep) {
-      std::vector<std::string> missing;
-      if (!wait_for_commands(context, missing)) {
-        ++timeouts_;
-        ++consecutive;
-        std::string who;
-        for (const auto& m : missing) who += (who.empty() ? "" : ", ") + m;
-        spdlog::warn("step {}: lockstep timeout after {} s waiting for {} ({} in a row)", sim_->step(),
-                     sc.clock.step_timeout_s, who, consecutive);
-        if (consecutive >= sc.clock.max_consecutive_timeouts) {
-          end = EndReason::kControllersSilent;
-          break;
-        }
-      } else {
-        consecutive = 0;
+      if (!wait_for_commands(context)) {
+        end = EndReason::kControllersSilent;
+        break;
       }
     } else {
       next_tick += period;
@@ -617,7 +595,10 @@ int SimNode::run(app::ServiceContext& context) {
   publish_step(true, false);
   auto summary = summarize(*sim_, *end);
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  summary.lockstep_timeouts = timeouts_;
+  {
+    std::lock_guard lock(inbox_->mutex);
+    summary.lockstep_timeouts = inbox_->lockstep->timeouts();
+  }
   write_summary(summary);
   spdlog::info("run ended: {} after {} steps ({:.2f} s simulated, {:.2f} s wall), {} collision(s), hash {}",
                to_string(*end), summary.steps, summary.sim_time_s, summary.wall_time_s, summary.collisions,

@@ -63,8 +63,10 @@ class SimNode : public app::Service {
   void publish_world();
   void publish_collisions(const std::vector<CollisionEventData>& events);
   // Lockstep: waits for every awaited controller's command for the current
-  // step. Returns false on timeout.
-  bool wait_for_commands(app::ServiceContext& context, std::vector<std::string>& missing);
+  // step, republishing it while waiting (the barrier in fzm/sim/lockstep.hpp
+  // decides; it counts and logs a timeout). Returns false when the run gives
+  // up: too many timeouts in a row.
+  bool wait_for_commands(app::ServiceContext& context);
   void apply_commands(bool lockstep);
   void drain_world_requests();
   bool wait_for_controllers(app::ServiceContext& context);
@@ -76,7 +78,6 @@ class SimNode : public app::Service {
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<Inbox> inbox_;
   std::unique_ptr<Endpoints> endpoints_;
-  std::uint64_t timeouts_ = 0;
 };
 
 }  // namespace fzm::sim

@@ -1,0 +1,97 @@
+#include "fzm/sim/lockstep.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include <spdlog/spdlog.h>
+
+namespace fzm::sim {
+
+namespace {
+
+Lockstep::TimePoint::duration seconds(double s) {
+  return std::chrono::duration_cast<Lockstep::TimePoint::duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+Lockstep::Lockstep(Config config) : config_(std::move(config)) {
+  for (const auto& id : config_.robots) participants_.push_back(robot(id));
+  for (const auto& id : config_.arms) participants_.push_back(arm(id));
+}
+
+bool Lockstep::awaited(std::string_view participant) const {
+  return std::find(participants_.begin(), participants_.end(), participant) != participants_.end();
+}
+
+Lockstep::Answer Lockstep::answer(std::string_view participant, std::uint64_t step) {
+  if (!awaited(participant)) return Answer::kNotAwaited;
+  auto it = answered_.find(participant);
+  if (it == answered_.end()) {
+    answered_.emplace(std::string(participant), step);
+  } else {
+    it->second = step;
+  }
+  if (step == step_) return Answer::kCurrent;
+  return step < step_ ? Answer::kEarlier : Answer::kLater;
+}
+
+void Lockstep::begin(std::uint64_t step, TimePoint now) {
+  step_ = step;
+  deadline_ = now + seconds(config_.step_timeout_s);
+  next_resend_ = now + seconds(config_.resend_interval_s);
+  ended_ = false;
+  verdict_ = Next::kWait;
+}
+
+bool Lockstep::complete() const {
+  return std::all_of(participants_.begin(), participants_.end(), [&](const std::string& p) {
+    auto it = answered_.find(p);
+    return it != answered_.end() && it->second == step_;
+  });
+}
+
+std::vector<std::string> Lockstep::missing() const {
+  std::vector<std::string> out;
+  for (const auto& p : participants_) {
+    auto it = answered_.find(p);
+    if (it == answered_.end() || it->second != step_) out.push_back(p);
+  }
+  return out;
+}
+
+Lockstep::Next Lockstep::poll(TimePoint now) {
+  if (ended_) return verdict_;
+  if (complete()) {
+    ended_ = true;
+    verdict_ = Next::kAdvance;
+    consecutive_ = 0;
+    return verdict_;
+  }
+  if (now >= deadline_) {
+    ended_ = true;
+    verdict_ = Next::kTimeout;
+    ++timeouts_;
+    ++consecutive_;
+    std::string who;
+    for (const auto& m : missing()) who += (who.empty() ? "" : ", ") + m;
+    spdlog::warn("step {}: lockstep timeout after {} s waiting for {} ({} in a row)", step_,
+                 config_.step_timeout_s, who, consecutive_);
+    return verdict_;
+  }
+  if (now >= next_resend_) {
+    next_resend_ = now + seconds(config_.resend_interval_s);
+    return Next::kResend;
+  }
+  return Next::kWait;
+}
+
+Lockstep::TimePoint Lockstep::wake_at() const {
+  return std::min(deadline_, next_resend_);
+}
+
+bool Lockstep::applies(std::string_view participant, std::uint64_t step) const {
+  return step == step_ || !awaited(participant);
+}
+
+}  // namespace fzm::sim
