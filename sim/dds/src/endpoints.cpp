@@ -1,0 +1,78 @@
+#include "endpoints.hpp"
+
+#include <algorithm>
+
+namespace fzm::sim {
+
+namespace topics = dds::topics;
+
+SimNode::Endpoints::Endpoints(dds::Participant& p, Inbox& inbox, const std::string& await_logger)
+    : clock(p, topics::kClock),
+      world(p, topics::kWorld),
+      collision(p, topics::kCollision),
+      mobile_state(p, topics::kMobileState),
+      scan(p, topics::kRangeScan),
+      arm_state(p, topics::kArmState),
+      proximity(p, topics::kLinkProximity),
+      local_goal(p, topics::kLocalGoal),
+      arm_target(p, topics::kArmTarget),
+      nav_request(p, topics::kNavRequest),
+      drive(p, topics::kDriveCommand,
+            [&inbox](const msg::DriveCommand& c, const dds::SampleMeta&) {
+              {
+                std::lock_guard lock(inbox.mutex);
+                auto& slot = inbox.robots[c.robot_id().to_string()];
+                slot.drive = c;
+                slot.seq = ++inbox.received;
+                inbox.lockstep->answer(Lockstep::robot(c.robot_id().to_string()), c.step());
+              }
+              inbox.cv.notify_all();
+            }),
+      joint(p, topics::kJointCommand,
+            [&inbox](const msg::JointCommand& c, const dds::SampleMeta&) {
+              {
+                std::lock_guard lock(inbox.mutex);
+                auto& slot = inbox.arms[c.arm_id().to_string()];
+                slot.joint = c;
+                slot.seq = ++inbox.received;
+                inbox.lockstep->answer(Lockstep::arm(c.arm_id().to_string()), c.step());
+              }
+              inbox.cv.notify_all();
+            }),
+      world_command(p, topics::kWorldCommand,
+                    [&inbox](const msg::WorldCommand& c, const dds::SampleMeta&) {
+                      std::lock_guard lock(inbox.mutex);
+                      inbox.world.push_back(c);
+                    }),
+      mission(p, topics::kMissionStatus, [&inbox](const msg::MissionStatus& s, const dds::SampleMeta&) {
+        if (s.state() != msg::MISSION_ARRIVED || s.request_id() != 1) return;
+        std::lock_guard lock(inbox.mutex);
+        inbox.arrived.push_back(s.robot_id().to_string());
+      }) {
+  if (await_logger.empty()) return;
+  logger_status = std::make_unique<dds::Reader<msg::LoggerStatus>>(
+      p, topics::kLoggerStatus, [&inbox, await_logger](const msg::LoggerStatus& s, const dds::SampleMeta& m) {
+        if (s.name() != await_logger) return;
+        std::lock_guard lock(inbox.mutex);
+        inbox.logger.seen = true;
+        inbox.logger.ready = s.ready();
+        std::copy_n(m.writer_guid.begin(), inbox.logger.participant.size(), inbox.logger.participant.begin());
+        inbox.logger.topics.clear();
+        for (const auto& t : s.topics()) inbox.logger.topics.push_back(t.topic());
+      });
+}
+
+std::vector<std::pair<std::string_view, const dds::WriterBase*>> SimNode::Endpoints::writers() const {
+  return {{topics::kClock.spec.name, &clock},
+          {topics::kWorld.spec.name, &world},
+          {topics::kCollision.spec.name, &collision},
+          {topics::kMobileState.spec.name, &mobile_state},
+          {topics::kRangeScan.spec.name, &scan},
+          {topics::kArmState.spec.name, &arm_state},
+          {topics::kLinkProximity.spec.name, &proximity},
+          {topics::kLocalGoal.spec.name, &local_goal},
+          {topics::kArmTarget.spec.name, &arm_target},
+          {topics::kNavRequest.spec.name, &nav_request}};
+}
+
+}  // namespace fzm::sim
