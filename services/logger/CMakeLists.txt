@@ -7,7 +7,8 @@
 #   cli/   fzm_logger_cli   the `fzm record|log|echo|topics|replay|plot` subcommands
 fzm_library(fzm_logger_core INSTALL
   SOURCES core/src/idl.cpp core/src/cdr.cpp core/src/contracts.cpp core/src/format.cpp core/src/mcap.cpp
-          core/src/readback.cpp core/src/store.cpp core/src/select.cpp
+          core/src/readback.cpp core/src/sqlite.cpp core/src/schema.cpp core/src/store_writer.cpp
+          core/src/log_file.cpp core/src/select.cpp
   INCLUDE_DIRS core/include
   PUBLIC_LIBS SQLite::SQLite3 Threads::Threads
   PRIVATE_LIBS fzm_idl_sources)
