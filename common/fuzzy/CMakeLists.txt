@@ -1,7 +1,7 @@
 # fzm_fuzzy: the fuzzy inference engine of the chapter (terms, Mamdani and
 # Sugeno inference, YAML and FLL controller files). No DDS, no fuzzylite.
 fzm_library(fzm_fuzzy INSTALL
-  SOURCES src/term.cpp src/model.cpp src/controller.cpp src/yaml_io.cpp src/fll_io.cpp
+  SOURCES src/term.cpp src/model.cpp src/controller.cpp src/compile.cpp src/evaluate.cpp src/yaml_io.cpp src/fll_io.cpp
   PRIVATE_LIBS yaml-cpp)
 
 # fzm_fuzzy_cli: `fzm fuzzy eval|show|plot`, linked into services/cli.
