@@ -157,7 +157,7 @@ msg::CollisionEvent to_msg(const CollisionEventData& e) {
 }
 
 std::optional<WorldChange> from_msg(const msg::WorldCommand& c, std::string& error) {
-  const std::string id = c.target_id();
+  const std::string& id = c.target_id();
   switch (c.kind()) {
     case msg::WORLD_OPEN_GATEWAY:
       return OpenGateway{id};
