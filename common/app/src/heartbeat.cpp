@@ -6,12 +6,14 @@
 
 namespace fzm::app {
 
-const char* version() { return FZM_VERSION; }
+const char* version() {
+  return FZM_VERSION;
+}
 
 HeartbeatPublisher::HeartbeatPublisher(dds::Participant& participant, std::string name,
                                        std::chrono::milliseconds period)
     : writer_(participant, dds::topics::kHeartbeat), period_(period) {
-  sample_.name(std::move(name));
+  sample_.name(name);  // a string<64>: copied into a fixed_string, moving would not help
   sample_.pid(static_cast<std::int32_t>(::getpid()));
   sample_.version(version());
   sample_.state(msg::SERVICE_STARTING);
