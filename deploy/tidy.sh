@@ -26,12 +26,12 @@ done
 shift $((OPTIND - 1))
 filter=${1:-.}
 
-# Sources clang 14 cannot compile against GCC 12's libstdc++, so clang-tidy
-# reports a compiler error there, not a finding: the logger's fzm::logger::Value
+# Sources clang 14 cannot compile against GCC 12's libstdc++ (clang-tidy
+# would report a compiler error there, not a finding): fzm::logger::Value
 # holds std::vector<std::pair<std::string, Value>> while Value is still
-# incomplete (GCC accepts it, clang does not). Remove a line when its file
-# compiles with clang; add none for a finding.
-skip='^services/logger/core/src/(cdr|format|readback)\.cpp$'
+# incomplete (GCC accepts it, clang does not). Drop a file from the pattern
+# once it compiles with clang; never add one to hide a finding.
+skip='^(services/logger/(core/src/(cdr|format|readback)|dds/src/live)|tests/logger/(cdr_test|format_test|mcap_fixture))\.cpp$'
 
 db=$build/compile_commands.json
 [[ -f $db ]] || { echo "tidy.sh: no $db (configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)" >&2; exit 2; }

@@ -14,7 +14,6 @@ namespace {
 using namespace std::chrono_literals;
 using fzm::process::Child;
 using fzm::process::Output;
-using fzm::process::Spec;
 
 std::string read_all(Child& child) {
   std::string out;
