@@ -31,7 +31,7 @@ filter=${1:-.}
 # holds std::vector<std::pair<std::string, Value>> while Value is still
 # incomplete (GCC accepts it, clang does not). Drop a file from the pattern
 # once it compiles with clang; never add one to hide a finding.
-skip='^(services/logger/(core/src/(cdr|format|readback)|dds/src/live)|tests/logger/(cdr_test|format_test|mcap_fixture))\.cpp$'
+skip='^(services/logger/(core/src/(cdr|format|readback)|dds/src/live)|tests/logger/(cdr_test|format_test|record_test|mcap_fixture))\.cpp$'
 
 db=$build/compile_commands.json
 [[ -f $db ]] || { echo "tidy.sh: no $db (configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)" >&2; exit 2; }

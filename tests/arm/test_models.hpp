@@ -77,7 +77,7 @@ inline fuzzy::Model proximal_unit() {
   m.name = "test-proximal";
   m.inputs.push_back(distance_input("distal_distance_2"));
   std::vector<fuzzy::Rule> rules;
-  for (auto r : m.rules) {
+  for (const auto& r : m.rules) {
     for (const std::size_t d2 : {std::size_t{kFarLeft}, std::size_t{kFarRight}}) {
       auto q = r;
       q.antecedents.push_back({2, d2});
