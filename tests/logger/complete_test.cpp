@@ -29,7 +29,6 @@ using namespace std::chrono_literals;
 using namespace fzm::logger;
 namespace fs = std::filesystem;
 namespace msg = fzm::msg;
-using fzm::testing::command_for;
 
 const fs::path kScenarios = fs::path(FZM_SOURCE_DIR) / "scenarios";
 
