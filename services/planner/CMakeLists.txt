@@ -10,9 +10,9 @@
 #   figure/       fzm-mission-watch        a run's plan and progress, drawn (Cairo)
 # Arrows: topological -> map; geometric -> topological (it executes a Plan), map.
 fzm_library(fzm_planner_map INSTALL
-  SOURCES map/src/map.cpp map/src/polygon.cpp
+  SOURCES map/src/map.cpp
   INCLUDE_DIRS map/include
-  PUBLIC_LIBS fzm_config
+  PUBLIC_LIBS fzm_geometry fzm_config
   PRIVATE_LIBS yaml-cpp)
 
 fzm_library(fzm_planner_topological INSTALL
@@ -22,7 +22,7 @@ fzm_library(fzm_planner_topological INSTALL
   PUBLIC_LIBS fzm_planner_map)
 
 fzm_library(fzm_planner_geometric INSTALL
-  SOURCES geometric/src/potential_field.cpp geometric/src/execution.cpp
+  SOURCES geometric/src/potential_field.cpp geometric/src/execution.cpp geometric/src/params.cpp
   INCLUDE_DIRS geometric/include
   PUBLIC_LIBS fzm_planner_topological fzm_planner_map)
 

@@ -12,10 +12,15 @@
 #include <string_view>
 #include <vector>
 
-#include "fzm/config/file_error.hpp"
-#include "fzm/planner/geometry.hpp"
+#include "fzm/config/error.hpp"
+#include "fzm/geometry/pose2.hpp"
 
 namespace fzm::planner {
+
+// The plane types are the shared ones (common/geometry), named here for the
+// planner's libraries: sector frames are geometry::Pose2 transforms.
+using geometry::Pose2;
+using geometry::Vec2;
 
 enum class SectorKind { kRoom, kCorridor, kJunction };
 enum class GatewayKind { kDoor, kOpening };
@@ -71,9 +76,9 @@ struct Place {
 };
 
 /// Bad map file: names the file, the line and the field.
-class MapError : public config::FileError {
+class MapError : public config::ConfigError {
  public:
-  using FileError::FileError;
+  using ConfigError::ConfigError;
 };
 
 /// An immutable, validated topological map. All ids (sectors, gateways,
