@@ -2,14 +2,6 @@
 
 namespace fzm::sim::convert {
 
-msg::Pose2D to_msg(const Pose2& p) {
-  msg::Pose2D m;
-  m.x_m(p.x);
-  m.y_m(p.y);
-  m.theta_rad(p.theta);
-  return m;
-}
-
 msg::ShapeKind to_msg(ShapeKind k) {
   switch (k) {
     case ShapeKind::kBox:
@@ -121,12 +113,7 @@ msg::Obstacle to_msg(const Body& b) {
   o.size_y_m(b.shape.size_y_m);
   o.radius_m(b.shape.radius_m);
   o.height_m(b.shape.height_m);
-  for (const auto& p : b.shape.polygon) {
-    msg::Point2D q;
-    q.x_m(p.x);
-    q.y_m(p.y);
-    o.polygon().push_back(q);
-  }
+  for (const auto& p : b.shape.polygon) o.polygon().push_back(to_msg(p));
   o.moving(b.kind == BodyKind::kMovingObstacle);
   o.vx_mps(b.velocity.x);
   o.vy_mps(b.velocity.y);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "fzm/dds/geometry_msg.hpp"
 #include "fzm/msg/arm.h"
 #include "fzm/msg/common.h"
 #include "fzm/msg/mission.h"
@@ -18,7 +19,7 @@ namespace fzm::sim::convert {
 
 // ---------------------------------------------------------- sim -> message
 
-msg::Pose2D to_msg(const Pose2& p);
+using ::fzm::dds::to_msg;  // Pose2D, Point2D: fzm/dds/geometry_msg.hpp
 msg::ShapeKind to_msg(ShapeKind k);
 
 // The scenario's goals, published once as scenario director (id 1).

@@ -82,26 +82,7 @@ msg::MissionState to_msg(MissionState s) {
   return msg::MISSION_FAILED;
 }
 
-msg::Point2D point(Vec2 v) {
-  msg::Point2D p;
-  p.x_m(v.x);
-  p.y_m(v.y);
-  return p;
-}
-
 }  // namespace
-
-Pose2 from_msg(const msg::Pose2D& p) {
-  return {p.x_m(), p.y_m(), p.theta_rad()};
-}
-
-msg::Pose2D to_msg(const Pose2& p) {
-  msg::Pose2D m;
-  m.x_m(p.x);
-  m.y_m(p.y);
-  m.theta_rad(p.theta);
-  return m;
-}
 
 msg::Plan to_msg(const std::string& robot, const PlanRelease& plan, const TopologicalMap& map) {
   msg::Plan m;
@@ -183,7 +164,7 @@ msg::LocalGoal to_msg(const std::string& robot, const LocalGoalCommand& g) {
   msg::LocalGoal m;
   m.robot_id(robot);
   m.goal_id(g.goal_id);
-  m.position(point(g.position));
+  m.position(to_msg(g.position));
   m.tolerance_m(g.tolerance_m);
   m.max_speed_mps(g.max_speed_mps);
   m.stop_at_goal(g.stop_at_goal);
@@ -220,7 +201,7 @@ msg::TopologicalMap to_msg(const TopologicalMap& map) {
             : s.kind == SectorKind::kCorridor ? msg::SECTOR_CORRIDOR
                                               : msg::SECTOR_JUNCTION);
     ms.frame(to_msg(s.frame));
-    for (const Vec2& p : s.outline) ms.outline().push_back(point(p));
+    for (const Vec2& p : s.outline) ms.outline().push_back(to_msg(p));
     m.sectors().push_back(std::move(ms));
   }
   for (const Gateway& g : map.gateways()) {

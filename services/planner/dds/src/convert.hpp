@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "fzm/dds/geometry_msg.hpp"
 #include "fzm/msg/mission.h"
 #include "fzm/msg/mobile.h"
 #include "fzm/planner/execution.hpp"
@@ -12,8 +13,8 @@
 
 namespace fzm::planner::dds_edge {
 
-Pose2 from_msg(const msg::Pose2D& p);
-msg::Pose2D to_msg(const Pose2& p);
+using ::fzm::dds::from_msg;  // Pose2D, Point2D: fzm/dds/geometry_msg.hpp
+using ::fzm::dds::to_msg;
 
 msg::Plan to_msg(const std::string& robot, const PlanRelease& plan, const TopologicalMap& map);
 /// nullopt (with `error` set) when a step names a sector the map lacks.
