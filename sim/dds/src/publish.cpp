@@ -1,7 +1,6 @@
 // SimNode's publishing: the scenario's goals, each step's samples, the world
 // and collision events, through the conversions in convert.hpp.
 #include <spdlog/spdlog.h>
-#include <fastdds/dds/publisher/DataWriter.hpp>
 
 #include "convert.hpp"
 #include "endpoints.hpp"
@@ -17,19 +16,6 @@ void SimNode::publish_goals() {
     } else {
       endpoints_->nav_request.write(convert::to_msg(std::get<MissionGoal>(g)));
     }
-  }
-  // In lockstep, a controller's answer to step 0 must not depend on whether
-  // its latched goal happened to arrive before step 0's state (they come from
-  // different writers, so DDS does not order them): step 0 starts once every
-  // matched reader has acknowledged the goals, within a bound.
-  if (sim_->scenario().clock.mode != ClockMode::kLockstep || sim_->scenario().goals.empty()) return;
-  const eprosima::fastrtps::Duration_t bound(2, 0);
-  for (dds::WriterBase* w : {static_cast<dds::WriterBase*>(&endpoints_->local_goal),
-                             static_cast<dds::WriterBase*>(&endpoints_->arm_target),
-                             static_cast<dds::WriterBase*>(&endpoints_->nav_request)}) {
-    if (w->matched() > 0 &&
-        w->native().wait_for_acknowledgments(bound) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-      spdlog::warn("step 0: a goal was not acknowledged by every reader within 2 s; starting anyway");
   }
 }
 
