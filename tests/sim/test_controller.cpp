@@ -6,6 +6,7 @@
 //            avoidance: a stand-in, not a navigator).
 // Fault injection for tests: --silent-from STEP stops answering, --bad-at
 // STEP sends one NaN command.
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -78,6 +79,20 @@ class TestController : public fzm::app::Service {
 
  private:
   bool silent(std::uint64_t step) const { return silent_from_ && step >= *silent_from_; }
+
+  // The scenario's latched LocalGoal and step 0's state come from different
+  // writers, so DDS may deliver the state first. Answering it without the
+  // goal would make the run depend on that race (SimNode.
+  // LockstepRunsAreDeterministic compares two runs' hashes), so for the
+  // first second after a robot's first state, a state without a goal goes
+  // unanswered: fzm-sim re-sends the step every 0.25 s until it is. After
+  // that the robot stands still, as a scenario without goals wants.
+  bool awaiting_goal(const std::string& robot) {
+    std::lock_guard lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    const auto [it, first] = first_state_.emplace(robot, now);
+    return first || now - it->second < std::chrono::seconds(1);
+  }
   bool bad(std::uint64_t step) const { return bad_at_ && step == *bad_at_; }
 
   // Stateless: a repeated step gets the same answer.
@@ -97,6 +112,7 @@ class TestController : public fzm::app::Service {
         if (auto it = goals_by_robot_.find(s.robot_id().to_string()); it != goals_by_robot_.end())
           goal = it->second;
       }
+      if (!goal && awaiting_goal(s.robot_id().to_string())) return;  // fzm-sim re-sends the step
       if (!goal) {  // no LocalGoal (e.g. a mission scenario without a planner): stand still
         c.delta_heading_rad(0.0);
         c.delta_speed_mps(-s.speed_mps());
@@ -152,6 +168,7 @@ class TestController : public fzm::app::Service {
   std::optional<std::uint64_t> bad_at_;
   std::mutex mutex_;  // guards the two maps (written and read on listener threads)
   std::map<std::string, msg::LocalGoal> goals_by_robot_;
+  std::map<std::string, std::chrono::steady_clock::time_point> first_state_;
   std::map<std::string, msg::ArmTarget> targets_by_arm_;
   std::unique_ptr<fzm::dds::Writer<msg::DriveCommand>> drive_;
   std::unique_ptr<fzm::dds::Writer<msg::JointCommand>> joint_;
