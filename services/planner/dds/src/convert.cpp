@@ -136,7 +136,7 @@ msg::StepStatus to_msg(const std::string& robot, const StepReport& r) {
   return m;
 }
 
-StepUpdate from_msg(const msg::StepStatus& m) {
+StepReport from_msg(const msg::StepStatus& m) {
   return {m.request_id(),      m.revision(), m.step_index(), from_msg(m.state()),
           m.blocked_gateway(), m.reason(),   m.sector(),     from_msg(m.pose())};
 }

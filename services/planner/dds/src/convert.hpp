@@ -21,7 +21,7 @@ msg::Plan to_msg(const std::string& robot, const PlanRelease& plan, const Topolo
 std::optional<ExecPlan> from_msg(const msg::Plan& plan, const TopologicalMap& map, std::string& error);
 
 msg::StepStatus to_msg(const std::string& robot, const StepReport& report);
-StepUpdate from_msg(const msg::StepStatus& status);
+StepReport from_msg(const msg::StepStatus& status);
 
 msg::MissionStatus to_msg(const MissionStatusReport& status);
 MissionRequest from_msg(const msg::NavigationRequest& request);

@@ -150,7 +150,7 @@ double Mission::done_cost(std::uint32_t steps_done) const {
   return std::clamp(done / plan_->plan.total_cost_m, 0.0, 1.0);
 }
 
-MissionOutput Mission::on_step(const StepUpdate& u) {
+MissionOutput Mission::on_step(const StepReport& u) {
   if (!plan_ || status_.state != MissionState::kExecuting || u.request_id != plan_->request_id ||
       u.revision != plan_->revision || u.step_index >= plan_->plan.steps.size())
     return {};  // stale, or for a mission that is over

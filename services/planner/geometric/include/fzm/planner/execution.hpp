@@ -69,18 +69,6 @@ struct LocalGoalCommand {
   bool active = true;  ///< false: cancel, the robot stops
 };
 
-/// fzm/mission/step_status.
-struct StepReport {
-  std::uint32_t request_id = 0;
-  std::uint32_t revision = 0;
-  std::uint32_t step_index = 0;
-  StepState state = StepState::kActive;
-  std::string blocked_gateway;
-  std::string reason;
-  std::string sector;  ///< the sector the robot is in
-  Pose2 pose;          ///< the robot's pose in that sector's frame
-};
-
 /// What to publish after an input, in this order: goals first, then reports
 /// (so a replan answering a report can never be overtaken by a stale goal).
 struct ExecutionOutput {

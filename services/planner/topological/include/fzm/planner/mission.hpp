@@ -54,18 +54,6 @@ struct PlanRelease {
   Plan plan;
 };
 
-/// fzm/mission/step_status as the topological level receives it.
-struct StepUpdate {
-  std::uint32_t request_id = 0;
-  std::uint32_t revision = 0;
-  std::uint32_t step_index = 0;
-  StepState state = StepState::kActive;
-  std::string blocked_gateway;
-  std::string reason;
-  std::string sector;
-  Pose2 pose;
-};
-
 /// What to publish after an input: the plan first, then the status.
 struct MissionOutput {
   std::optional<PlanRelease> plan;
@@ -86,7 +74,7 @@ class Mission {
   /// one the mission waits in kPlanning for on_pose.
   MissionOutput on_request(const MissionRequest& request, const std::optional<Pose2>& odom);
   MissionOutput on_pose(const Pose2& odom);
-  MissionOutput on_step(const StepUpdate& update);
+  MissionOutput on_step(const StepReport& update);
 
   const MissionStatusReport& status() const { return status_; }
   const std::optional<PlanRelease>& plan() const { return plan_; }

@@ -8,6 +8,7 @@
 // frame, so frames need not agree globally); the two sides of an open gateway
 // are joined by a crossing edge. Blocked gateways lose their crossing edge.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,19 @@ std::string_view to_string(Action action);
 /// (fzm/mission/step_status). Mirrors fzm::msg::StepState (same order).
 enum class StepState { kActive, kDone, kBlocked, kFailed };
 std::string_view to_string(StepState state);
+
+/// fzm/mission/step_status: what the geometric level reports of a step and
+/// the topological level reads (one type for both ends of the topic).
+struct StepReport {
+  std::uint32_t request_id = 0;
+  std::uint32_t revision = 0;
+  std::uint32_t step_index = 0;
+  StepState state = StepState::kActive;
+  std::string blocked_gateway;
+  std::string reason;
+  std::string sector;  ///< the sector the robot is in
+  Pose2 pose;          ///< the robot's pose in that sector's frame
+};
 
 struct PlanStep {
   Action action = Action::kTraverseRoom;
