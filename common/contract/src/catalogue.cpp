@@ -13,7 +13,7 @@ std::vector<TopicSpec> all_topic_specs() {
 std::string topics_markdown() {
   std::ostringstream out;
   out << "# Topics\n\n"
-      << "Generated from `common/dds/include/fzm/dds/topics.hpp` by `fzm contracts --markdown`;\n"
+      << "Generated from `common/contract/include/fzm/contract/topics.hpp` by `fzm contracts --markdown`;\n"
       << "a unit test keeps this file equal to the catalogue. Types are in `idl/`;\n"
       << "keyed types carry a `@key` id so one topic serves many robots or arms.\n\n"
       << "| topic | type (idl file) | keyed | QoS | rate | publishers | subscribers |\n"
