@@ -74,12 +74,7 @@ ArmParams parse_params(const std::string& text, const std::filesystem::path& fil
 }
 
 ArmParams load_params(const std::filesystem::path& file) {
-  std::string text;
-  try {
-    text = config::read_text(file);
-  } catch (const config::ConfigError& e) {
-    throw ParamError(e.file(), e.line(), e.field(), e.problem());
-  }
+  const std::string text = config::read_text_as<ParamError>(file);
   return parse_params(text, file);
 }
 

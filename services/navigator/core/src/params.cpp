@@ -332,12 +332,7 @@ void apply_escape_option(NavigatorParams& params, std::string_view value) {
 }
 
 NavigatorParams load_params(const std::filesystem::path& path) {
-  std::string text;
-  try {
-    text = config::read_text(path);
-  } catch (const config::ConfigError& e) {
-    throw ParamError(e.file(), e.line(), e.field(), e.problem());
-  }
+  const std::string text = config::read_text_as<ParamError>(path);
   return parse_params(text, path.string(), path.parent_path());
 }
 

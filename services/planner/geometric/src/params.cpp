@@ -113,12 +113,7 @@ PlannerParams parse_params(std::string_view text, const std::string& name) {
 }
 
 PlannerParams load_params(const std::filesystem::path& path) {
-  std::string text;
-  try {
-    text = config::read_text(path);
-  } catch (const config::ConfigError& e) {
-    throw ParamError(e.file(), e.line(), e.field(), e.problem());
-  }
+  const std::string text = config::read_text_as<ParamError>(path);
   return parse_params(text, path.string());
 }
 

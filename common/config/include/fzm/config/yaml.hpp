@@ -37,6 +37,17 @@ std::string item(const std::string& field, std::size_t index);
 /// or "read error").
 std::string read_text(const std::filesystem::path& path);
 
+/// read_text, its error rethrown as a loader's own type (file, line, field
+/// and problem kept), for loaders whose callers catch that type.
+template <class Error>
+std::string read_text_as(const std::filesystem::path& path) {
+  try {
+    return read_text(path);
+  } catch (const ConfigError& e) {
+    throw Error(e.file(), e.line(), e.field(), e.problem());
+  }
+}
+
 /// The YAML document in `text`, named `file` in errors: a syntax error is
 /// ConfigError at the parser's line, with no field, "<prefix>" + the parser's
 /// message (some loaders say "not valid YAML: ").
