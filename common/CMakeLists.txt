@@ -8,6 +8,7 @@
 #             parameters declared once (no DDS)
 #   geometry/ shared 2-D geometry (no DDS)
 #   figures/  figures of runs in world coordinates (Cairo, no DDS)
-foreach(sub config geometry contract fuzzy dds process app figures)
+#   lockstep/ the participant side of the lockstep protocol: stamps, manifests, held inputs (no DDS)
+foreach(sub config geometry contract lockstep fuzzy dds process app figures)
   add_subdirectory(${sub})
 endforeach()

@@ -1,6 +1,6 @@
 fzm_library(fzm_dds INSTALL
   SOURCES src/participant.cpp src/qos.cpp src/domain.cpp src/domain_lease.cpp
-  PUBLIC_LIBS fzm_contract fzm_geometry fzm_msgs fastrtps fastcdr spdlog::spdlog)
+  PUBLIC_LIBS fzm_contract fzm_geometry fzm_lockstep fzm_msgs fastrtps fastcdr spdlog::spdlog)
 
 # `fzm contracts`: the catalogue on the command line.
 add_library(fzm_dds_cli cli/contracts_command.cpp)

@@ -11,7 +11,7 @@ processes:
   # Under the planner the navigator reports `stuck` and the planner replans;
   # its own escape would fight that (docs/navigator.md, choice 10).
   - {name: navigator, args: ["--escape", "off"]}
-lockstep: {robots: [r1]}
+lockstep: {robots: [r1], participants: [planner, navigator]}
 starts:
   - {robot: r1, pose: {x: 2.5, y: 13, theta_deg: 0}}
 goals:

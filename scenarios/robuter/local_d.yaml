@@ -30,6 +30,6 @@ clock: {dt_s: 0.05, mode: lockstep}
 end: {step_limit: 6000}
 processes:
   - {name: navigator}
-lockstep: {robots: [r1]}
+lockstep: {robots: [r1], participants: [navigator]}
 goals:
   - {robot: r1, position: [10.5, 5], tolerance_m: 0.3, max_speed_mps: 0.6}

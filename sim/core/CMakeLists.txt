@@ -4,5 +4,5 @@
 fzm_library(fzm_sim_core INSTALL
   SOURCES src/world.cpp src/world_loader.cpp src/scenario_loader.cpp src/world_model.cpp src/robots.cpp
           src/simulation.cpp src/summary.cpp src/lockstep.cpp
-  PUBLIC_LIBS Eigen3::Eigen fzm_geometry fzm_config
+  PUBLIC_LIBS Eigen3::Eigen fzm_geometry fzm_config fzm_lockstep
   PRIVATE_LIBS fcl octomap yaml-cpp spdlog::spdlog)

@@ -37,14 +37,14 @@ mapfile -t violations < <(
       if (h ~ /^fzm\/launcher\//) return "deploy"
       if (h ~ /^fzm\/(arm|navigator|planner|logger|cli)\//) { a = h; sub(/^fzm\//, "", a); sub(/\/.*/, "", a); return "service:" a }
       if (h ~ /^fzm\/(testing|bench)\//) return "tests"
-      if (h ~ /^fzm\/(app|config|dds|figures|fuzzy|geometry|process|contract)\//) return "common"
+      if (h ~ /^fzm\/(app|config|dds|figures|fuzzy|geometry|process|contract|lockstep)\//) return "common"
       if (h ~ /^fzm\//) return "unknown"
       return "external"
     }
     # DDS-free folders: every core/ folder and the libraries that promise no DDS.
     function is_core(f) {
       if (f ~ /\/core\//) return 1
-      if (f ~ /^common\/(fuzzy|config|geometry|process|contract)\// && f !~ /\/cli\//) return 1
+      if (f ~ /^common\/(fuzzy|config|geometry|process|contract|lockstep)\// && f !~ /\/cli\//) return 1
       if (f ~ /^services\/planner\/(map|topological|geometric)\//) return 1
       return 0
     }

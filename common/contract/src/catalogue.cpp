@@ -10,6 +10,12 @@ std::vector<TopicSpec> all_topic_specs() {
   return specs;
 }
 
+int topic_rank(std::string_view name) {
+  for (std::size_t i = 0; i < topics::kAll.size(); ++i)
+    if (topics::kAll[i]->name == name) return static_cast<int>(i);
+  return static_cast<int>(topics::kAll.size());
+}
+
 std::string topics_markdown() {
   std::ostringstream out;
   out << "# Topics\n\n"

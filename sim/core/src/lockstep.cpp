@@ -18,6 +18,8 @@ Lockstep::TimePoint::duration seconds(double s) {
 Lockstep::Lockstep(Config config) : config_(std::move(config)) {
   for (const auto& id : config_.robots) participants_.push_back(robot(id));
   for (const auto& id : config_.arms) participants_.push_back(arm(id));
+  for (const auto& name : config_.participants) participants_.push_back(name);
+  outputs_ = lockstep::Manifest(config_.participants, {});
 }
 
 bool Lockstep::awaited(std::string_view participant) const {
@@ -36,19 +38,35 @@ Lockstep::Answer Lockstep::answer(std::string_view participant, std::uint64_t st
   return step < step_ ? Answer::kEarlier : Answer::kLater;
 }
 
+Lockstep::Answer Lockstep::acknowledge(std::string_view participant, std::uint64_t step,
+                                       const std::vector<lockstep::Mark>& outputs) {
+  const Answer a = answer(participant, step);
+  if (a != Answer::kNotAwaited) {
+    // A participant lists only what it wrote itself; anything else is ignored.
+    std::vector<lockstep::Mark> own;
+    for (const auto& m : outputs)
+      if (m.writer == participant) own.push_back(m);
+    outputs_.merge(own);
+  }
+  return a;
+}
+
 void Lockstep::begin(std::uint64_t step, TimePoint now) {
   step_ = step;
-  deadline_ = now + seconds(config_.step_timeout_s);
+  timeout_s_ =
+      step == 0 && config_.first_step_timeout_s > 0 ? config_.first_step_timeout_s : config_.step_timeout_s;
+  deadline_ = now + seconds(timeout_s_);
   next_resend_ = now + seconds(config_.resend_interval_s);
   ended_ = false;
   verdict_ = Next::kWait;
 }
 
 bool Lockstep::complete() const {
-  return std::all_of(participants_.begin(), participants_.end(), [&](const std::string& p) {
-    auto it = answered_.find(p);
-    return it != answered_.end() && it->second == step_;
-  });
+  return inputs_complete_ &&
+         std::all_of(participants_.begin(), participants_.end(), [&](const std::string& p) {
+           auto it = answered_.find(p);
+           return it != answered_.end() && it->second == step_;
+         });
 }
 
 std::vector<std::string> Lockstep::missing() const {
@@ -57,6 +75,7 @@ std::vector<std::string> Lockstep::missing() const {
     auto it = answered_.find(p);
     if (it == answered_.end() || it->second != step_) out.push_back(p);
   }
+  if (!inputs_complete_) out.push_back("the samples they listed");
   return out;
 }
 
@@ -75,8 +94,8 @@ Lockstep::Next Lockstep::poll(TimePoint now) {
     ++consecutive_;
     std::string who;
     for (const auto& m : missing()) who += (who.empty() ? "" : ", ") + m;
-    spdlog::warn("step {}: lockstep timeout after {} s waiting for {} ({} in a row)", step_,
-                 config_.step_timeout_s, who, consecutive_);
+    spdlog::warn("step {}: lockstep timeout after {} s waiting for {} ({} in a row)", step_, timeout_s_, who,
+                 consecutive_);
     return verdict_;
   }
   if (now >= next_resend_) {

@@ -144,6 +144,17 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
     for (const auto& id : sc.wait_arms) {
       if (!sc.world.find_arm(id)) l.fail(l.node()["arms"], l.field("arms"), "unknown arm '" + id + "'");
     }
+    sc.wait_participants = l.opt<std::vector<std::string>>("participants", {});
+    for (const auto& name : sc.wait_participants) {
+      // "robot/..." and "arm/..." name the commands the barrier waits for.
+      if (name.empty() || name == "sim" || name.rfind("robot/", 0) == 0 || name.rfind("arm/", 0) == 0 ||
+          name.size() > 64)
+        l.fail(
+            l.node()["participants"], l.field("participants"),
+            "bad participant name '" + name + "' (1-64 characters, not \"sim\", not robot/... or arm/...)");
+      if (std::count(sc.wait_participants.begin(), sc.wait_participants.end(), name) > 1)
+        l.fail(l.node()["participants"], l.field("participants"), "participant '" + name + "' named twice");
+    }
     l.finish();
   }
   for_each_item(m, "goals", [&](Map& g) {
@@ -183,7 +194,8 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
         }
         goal.joints_rad.push_back(r);
       }
-      goal.tolerance_rad = geometry::deg2rad(g.positive("tolerance_deg", geometry::rad2deg(goal.tolerance_rad)));
+      goal.tolerance_rad =
+          geometry::deg2rad(g.positive("tolerance_deg", geometry::rad2deg(goal.tolerance_rad)));
       sc.goals.emplace_back(goal);
     } else {
       g.fail(g.node(), g.path(), "a goal names a robot (with position or place) or an arm");

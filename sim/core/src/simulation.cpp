@@ -278,11 +278,26 @@ const std::vector<LinkScan>& Simulation::proximity(std::size_t arm) {
 }
 
 bool Simulation::command_robot(std::size_t robot, const DriveInput& cmd) {
+  // The command itself joins the hash, not only its effect: a command that
+  // a limit clips to the same motion still shows.
+  fnv_value(hash_, robot);
+  fnv_value(hash_, cmd.step);
+  fnv_value(hash_, cmd.delta_heading_rad);
+  fnv_value(hash_, cmd.delta_speed_mps);
+  fnv_value(hash_, cmd.valid_for_s);
   return robots_.at(robot).command(cmd, time_s());
 }
 
 bool Simulation::command_arm(std::size_t arm, const JointInput& cmd) {
+  fnv_value(hash_, arm);
+  fnv_value(hash_, cmd.step);
+  for (double tau : cmd.motor_command) fnv_value(hash_, tau);
+  fnv_value(hash_, cmd.valid_for_s);
   return arms_.at(arm).command(cmd, time_s());
+}
+
+void Simulation::fold_into_hash(std::uint64_t digest) {
+  fnv_value(hash_, digest);
 }
 
 void Simulation::place_robot(std::size_t robot, const Pose2& pose) {

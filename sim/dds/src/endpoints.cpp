@@ -2,9 +2,31 @@
 
 #include <algorithm>
 
+#include "fzm/dds/lockstep_msg.hpp"
+
 namespace fzm::sim {
 
 namespace topics = dds::topics;
+
+namespace {
+
+// A sample of the hierarchy joins the held inputs; fzm-sim's own samples
+// (its goals, read back) are in its ledger already.
+template <class T>
+void observe(SimNode::Inbox& inbox, const dds::Topic<T>& topic, const T& sample, const std::string& key,
+             std::string arrived = "") {
+  const lockstep::Origin origin = dds::from_msg(sample.origin());
+  if (origin.writer == lockstep::kSimulator) return;
+  {
+    std::lock_guard lock(inbox.mutex);
+    const bool hashed = inbox.lockstep->awaited(origin.writer);
+    inbox.hierarchy.push(SimNode::Inbox::Observed{hashed ? dds::digest(sample) : 0, std::move(arrived)},
+                         topic.spec.name, key, origin);
+  }
+  inbox.cv.notify_all();
+}
+
+}  // namespace
 
 SimNode::Endpoints::Endpoints(dds::Participant& p, Inbox& inbox, const std::string& await_logger)
     : clock(p, topics::kClock),
@@ -45,10 +67,35 @@ SimNode::Endpoints::Endpoints(dds::Participant& p, Inbox& inbox, const std::stri
                       std::lock_guard lock(inbox.mutex);
                       inbox.world.push_back(c);
                     }),
-      mission(p, topics::kMissionStatus, [&inbox](const msg::MissionStatus& s, const dds::SampleMeta&) {
-        if (s.state() != msg::MISSION_ARRIVED || s.request_id() != 1) return;
-        std::lock_guard lock(inbox.mutex);
-        inbox.arrived.push_back(s.robot_id().to_string());
+      mission(p, topics::kMissionStatus,
+              [&inbox](const msg::MissionStatus& s, const dds::SampleMeta&) {
+                const bool arrived = s.state() == msg::MISSION_ARRIVED && s.request_id() == 1;
+                observe(inbox, topics::kMissionStatus, s, s.robot_id().to_string(),
+                        arrived ? s.robot_id().to_string() : "");
+              }),
+      step_ack(p, topics::kStepAck,
+               [&inbox](const msg::StepAck& a, const dds::SampleMeta&) {
+                 {
+                   std::lock_guard lock(inbox.mutex);
+                   inbox.lockstep->acknowledge(a.participant().to_string(), a.step(),
+                                               dds::from_msg(a.outputs()));
+                 }
+                 inbox.cv.notify_all();
+               }),
+      goal_seen(p, topics::kLocalGoal,
+                [&inbox](const msg::LocalGoal& g, const dds::SampleMeta&) {
+                  observe(inbox, topics::kLocalGoal, g, g.robot_id().to_string());
+                }),
+      nav_status(p, topics::kNavStatus,
+                 [&inbox](const msg::NavigationStatus& n, const dds::SampleMeta&) {
+                   observe(inbox, topics::kNavStatus, n, n.robot_id().to_string());
+                 }),
+      plan(p, topics::kPlan,
+           [&inbox](const msg::Plan& m, const dds::SampleMeta&) {
+             observe(inbox, topics::kPlan, m, m.robot_id().to_string());
+           }),
+      step_status(p, topics::kStepStatus, [&inbox](const msg::StepStatus& m, const dds::SampleMeta&) {
+        observe(inbox, topics::kStepStatus, m, m.robot_id().to_string());
       }) {
   if (await_logger.empty()) return;
   logger_status = std::make_unique<dds::Reader<msg::LoggerStatus>>(

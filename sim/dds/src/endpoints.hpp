@@ -14,8 +14,10 @@
 #include <utility>
 #include <vector>
 
+#include "fzm/contract/catalogue.hpp"
 #include "fzm/dds/participant.hpp"
 #include "fzm/dds/topics.hpp"
+#include "fzm/lockstep/lockstep.hpp"
 #include "fzm/sim/lockstep.hpp"
 #include "fzm/sim/node.hpp"
 
@@ -38,7 +40,14 @@ struct SimNode::Inbox {
   // before the readers that feed it).
   std::unique_ptr<Lockstep> lockstep;
   std::deque<msg::WorldCommand> world;
-  std::deque<std::string> arrived;  // robots whose mission arrived
+  // What the hierarchy wrote (goals, plans, step, mission and navigation
+  // statuses), held until the step whose manifest covers it: each folds a
+  // digest into the state hash, a mission status may report an arrival.
+  struct Observed {
+    std::uint64_t digest = 0;  // 0: from a writer outside the lockstep, not hashed (its timing is not a fact)
+    std::string arrived;       // robot whose mission (request 1) arrived, or ""
+  };
+  lockstep::HeldInputs<Observed> hierarchy{contract::topic_rank};
   // The awaited logger's latest status (--await-logger).
   struct Logger {
     bool seen = false;
@@ -71,6 +80,11 @@ struct SimNode::Endpoints {
   dds::Reader<msg::JointCommand> joint;
   dds::Reader<msg::WorldCommand> world_command;
   dds::Reader<msg::MissionStatus> mission;
+  dds::Reader<msg::StepAck> step_ack;
+  dds::Reader<msg::LocalGoal> goal_seen;  // the scenario's and the planner's goals
+  dds::Reader<msg::NavigationStatus> nav_status;
+  dds::Reader<msg::Plan> plan;
+  dds::Reader<msg::StepStatus> step_status;
   std::unique_ptr<dds::Reader<msg::LoggerStatus>> logger_status;  // --await-logger only
   // Applied receipts per robot / arm (the stepping thread only).
   std::map<std::string, std::uint64_t> applied;

@@ -62,8 +62,10 @@ void SimNode::configure(app::ServiceContext& context) {
   sim_ = std::make_unique<Simulation>(load(options_));
   const auto& sc = sim_->scenario();
   inbox_->lockstep = std::make_unique<Lockstep>(
-      Lockstep::Config{sc.wait_robots, sc.wait_arms, sc.clock.step_timeout_s, options_.resend_interval_s,
-                       sc.clock.max_consecutive_timeouts});
+      Lockstep::Config{sc.wait_robots, sc.wait_arms, sc.wait_participants, sc.clock.step_timeout_s,
+                       options_.resend_interval_s, sc.clock.max_consecutive_timeouts,
+                       // Participants may still be starting at step 0 (a planner loads its map).
+                       sc.wait_participants.empty() ? 0.0 : sc.clock.startup_timeout_s});
   endpoints_ = std::make_unique<Endpoints>(context.participant, *inbox_, options_.await_logger);
   spdlog::info("scenario '{}': {} robot(s), {} arm(s), {} bodies, {} OctoMap leaves, {} mode",
                sim_->scenario().name, sim_->robots().size(), sim_->arms().size(), sim_->model().size(),
@@ -81,8 +83,8 @@ void SimNode::drain_world_requests() {
   {
     std::lock_guard lock(inbox_->mutex);
     world.swap(inbox_->world);
-    arrived.swap(inbox_->arrived);
   }
+  arrived.swap(arrived_);
   for (const auto& c : world) {
     std::string error;
     if (auto change = convert::from_msg(c, error)) {
@@ -124,6 +126,7 @@ bool SimNode::wait_for_controllers(app::ServiceContext& context) {
       return false;
     if (!sc.wait_arms.empty() && (endpoints_->joint.matched() == 0 || endpoints_->arm_state.matched() == 0))
       return false;
+    if (!sc.wait_participants.empty() && endpoints_->step_ack.matched() == 0) return false;
     return options_.await_logger.empty() || logger_waiting().empty();
   };
   while (!ready()) {
@@ -139,6 +142,9 @@ bool SimNode::wait_for_commands(app::ServiceContext& context) {
   barrier.begin(sim_->step(), Clock::now());
   for (;;) {
     const auto now = Clock::now();
+    // The samples the participants say they wrote that fzm-sim reads (the
+    // ones it hashes) must be here before the step ends.
+    barrier.set_inputs_complete(inbox_->hierarchy.missing(barrier.outputs(), {}).empty());
     const auto next = barrier.poll(now);
     if (next == Lockstep::Next::kAdvance) return true;
     if (next == Lockstep::Next::kTimeout) return !barrier.give_up();
@@ -181,6 +187,34 @@ void SimNode::apply_commands(bool lockstep) {
       spdlog::warn("step {}: joint command for {} refused: {}", k, id,
                    check_joint(sim_->arms()[static_cast<std::size_t>(index)].spec(), in).value_or("?"));
     }
+  }
+}
+
+lockstep::Manifest SimNode::step_manifest() const {
+  lockstep::Manifest m;
+  {
+    std::lock_guard lock(inbox_->mutex);
+    m = inbox_->lockstep->outputs();
+  }
+  m.merge(ledger_.marks());
+  return m;
+}
+
+void SimNode::absorb_hierarchy(bool lockstep) {
+  std::vector<Inbox::Observed> seen;
+  {
+    std::lock_guard lock(inbox_->mutex);
+    if (lockstep) {
+      lockstep::Manifest m = inbox_->lockstep->outputs();
+      m.merge(ledger_.marks());
+      seen = inbox_->hierarchy.release(m);
+    } else {
+      seen = inbox_->hierarchy.release_all();
+    }
+  }
+  for (const auto& o : seen) {
+    if (o.digest != 0) sim_->fold_into_hash(o.digest);
+    if (!o.arrived.empty()) arrived_.push_back(o.arrived);
   }
 }
 
@@ -243,6 +277,7 @@ int SimNode::run(app::ServiceContext& context) {
       end = EndReason::kInterrupted;
       break;
     }
+    absorb_hierarchy(lockstep);
     apply_commands(lockstep);
     publish_collisions(sim_->advance());
     end = sim_->end_reason();

@@ -4,17 +4,29 @@
 
 #include "convert.hpp"
 #include "endpoints.hpp"
+#include "fzm/dds/lockstep_msg.hpp"
 
 namespace fzm::sim {
 
+namespace topics = dds::topics;
+
 void SimNode::publish_goals() {
+  // Stamped as written answering step 0: step 0's manifest names them, so
+  // a controller's first answer waits for its goal instead of racing it.
   for (const auto& g : sim_->scenario().goals) {
     if (const auto* rg = std::get_if<RobotGoal>(&g)) {
-      endpoints_->local_goal.write(convert::to_msg(*rg));
+      auto m = convert::to_msg(*rg);
+      m.origin(dds::to_msg(ledger_.stamp(topics::kLocalGoal.spec.name, rg->robot_id, 0)));
+      endpoints_->local_goal.write(m);
     } else if (const auto* ag = std::get_if<ArmGoal>(&g)) {
-      endpoints_->arm_target.write(convert::to_msg(*ag));
+      auto m = convert::to_msg(*ag);
+      m.origin(dds::to_msg(ledger_.stamp(topics::kArmTarget.spec.name, ag->arm_id, 0)));
+      endpoints_->arm_target.write(m);
     } else {
-      endpoints_->nav_request.write(convert::to_msg(std::get<MissionGoal>(g)));
+      const auto& mg = std::get<MissionGoal>(g);
+      auto m = convert::to_msg(mg);
+      m.origin(dds::to_msg(ledger_.stamp(topics::kNavRequest.spec.name, mg.robot_id, 0)));
+      endpoints_->nav_request.write(m);
     }
   }
 }
@@ -22,6 +34,12 @@ void SimNode::publish_goals() {
 void SimNode::publish_step(bool with_clock, bool running) {
   const std::uint64_t k = sim_->step();
   const std::int64_t t = sim_->time_ns();
+  if (stamped_step_ != k) {
+    // Once per step: a resend repeats these origins, and readers drop it.
+    for (const auto& r : sim_->robots())
+      state_origin_[r.spec().id] = ledger_.stamp(topics::kMobileState.spec.name, r.spec().id, k);
+    stamped_step_ = k;
+  }
   if (with_clock) {
     msg::Clock c;
     c.step(k);
@@ -30,12 +48,19 @@ void SimNode::publish_step(bool with_clock, bool running) {
     c.mode(sim_->scenario().clock.mode == ClockMode::kLockstep ? msg::CLOCK_MODE_LOCKSTEP
                                                                : msg::CLOCK_MODE_REALTIME);
     c.running(running);
+    if (sim_->scenario().clock.mode == ClockMode::kLockstep) {
+      const lockstep::Manifest m = step_manifest();
+      for (const auto& p : m.participants()) c.participants().push_back(p);
+      c.manifest(dds::to_msg(m.marks()));
+    }
     endpoints_->clock.write(c);
   }
   RangeScanData scan;
   for (std::size_t i = 0; i < sim_->robots().size(); ++i) {
     const auto& r = sim_->robots()[i];
-    endpoints_->mobile_state.write(convert::mobile_state(r, k, t));
+    auto state = convert::mobile_state(r, k, t);
+    state.origin(dds::to_msg(state_origin_[r.spec().id]));
+    endpoints_->mobile_state.write(state);
     sim_->scan(i, scan);
     endpoints_->scan.write(convert::range_scan(r.spec().id, scan, k, t));
   }
@@ -50,6 +75,7 @@ void SimNode::publish_world() {
   msg::WorldObstacles w;
   w.step(sim_->step());
   w.stamp_ns(sim_->time_ns());
+  w.origin(dds::to_msg(ledger_.stamp(topics::kWorld.spec.name, "", sim_->step())));
   for (const Body* b : sim_->model().bodies()) {
     if (b->kind == BodyKind::kRobot) continue;
     w.obstacles().push_back(convert::to_msg(*b));

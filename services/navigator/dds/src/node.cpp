@@ -5,7 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "fzm/dds/lockstep_msg.hpp"
+
 namespace fzm::navigator {
+
+namespace topics = dds::topics;
 
 namespace {
 
@@ -64,10 +68,14 @@ void NavigatorNode::guarded(F&& f) noexcept {
 NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParams& params,
                              const ControllerSet& controllers, NodeOptions options,
                              app::ShutdownSignal* shutdown)
-    : params_(params), controllers_(controllers), options_(std::move(options)), shutdown_(shutdown) {
-  namespace topics = dds::topics;
+    : params_(params),
+      controllers_(controllers),
+      options_(std::move(options)),
+      shutdown_(shutdown),
+      ledger_(options_.lockstep_name) {
   command_ = std::make_unique<dds::Writer<msg::DriveCommand>>(participant, topics::kDriveCommand);
   status_ = std::make_unique<dds::Writer<msg::NavigationStatus>>(participant, topics::kNavStatus);
+  ack_ = std::make_unique<dds::Writer<msg::StepAck>>(participant, topics::kStepAck);
   goal_reader_ = std::make_unique<dds::Reader<msg::LocalGoal>>(
       participant, topics::kLocalGoal,
       [this](const msg::LocalGoal& g, const dds::SampleMeta&) { guarded([&] { on_goal(g); }); });
@@ -88,6 +96,7 @@ NavigatorNode::~NavigatorNode() {
   state_reader_.reset();
   clock_reader_.reset();
   goal_reader_.reset();
+  ack_.reset();
   status_.reset();
   command_.reset();
 }
@@ -112,8 +121,22 @@ NavigatorNode::Robot* NavigatorNode::robot_locked(std::string_view id) {
   return it->second.get();
 }
 
+bool NavigatorNode::serves(std::string_view id) const {
+  return options_.robots.empty() || options_.robots.count(std::string(id)) != 0;
+}
+
 void NavigatorNode::on_goal(const msg::LocalGoal& g) {
   std::lock_guard lock(mutex_);
+  if (!serves(g.robot_id().c_str())) return;
+  // Held until the step whose manifest covers it: which step a goal starts
+  // from must not depend on when DDS delivered it.
+  goals_.push(g, topics::kLocalGoal.spec.name, g.robot_id().to_string(), dds::from_msg(g.origin()));
+  const auto now = Clock::now();
+  for (auto& [id, r] : robots_)
+    if (r->pending) try_step_locked(*r, now);
+}
+
+void NavigatorNode::apply_goal_locked(const msg::LocalGoal& g) {
   Robot* r = robot_locked(g.robot_id().c_str());
   if (!r) return;
   if (!g.active()) {
@@ -139,6 +162,14 @@ void NavigatorNode::on_goal(const msg::LocalGoal& g) {
 
 void NavigatorNode::on_clock(const msg::Clock& c) {
   if (c.dt_s() > 0.0 && std::isfinite(c.dt_s())) dt_s_.store(c.dt_s());
+  {
+    std::lock_guard lock(mutex_);
+    clock_step_ = c.step();
+    manifest_ = dds::manifest_of(c);
+    const auto now = Clock::now();
+    for (auto& [id, r] : robots_)
+      if (r->pending) try_step_locked(*r, now);
+  }
   if (!c.running() && options_.exit_on_clock_end && shutdown_) {
     spdlog::info("navigator: the clock stopped at step {}: exiting", c.step());
     shutdown_->request();
@@ -180,10 +211,26 @@ void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
     if (!command_->write(r.last_command)) ++counters_.write_failures;
     if (!status_->write(r.last_status)) ++counters_.write_failures;
     ++counters_.repeats;
+    acknowledge_locked(step);
     return;
   }
   if (r.answered && step < *r.answered) return;  // older than the newest answer
+  if (r.state->origin().writer().size() != 0) {
+    // A simulator that speaks the lockstep protocol: step k is answered
+    // with step k's clock in, and every goal its manifest names.
+    const bool clock_in = clock_step_ && *clock_step_ >= step;
+    const auto reads = [this](std::string_view topic, std::string_view key) {
+      return topic == topics::kLocalGoal.spec.name && serves(key);
+    };
+    if (!clock_in || (*clock_step_ == step && !goals_.missing(manifest_, reads).empty())) {
+      if (!r.pending) r.pending_since = now;
+      r.pending = true;
+      return;
+    }
+  }
   r.pending = false;
+  for (const msg::LocalGoal& g : manifest_.active() ? goals_.release(manifest_) : goals_.release_all())
+    apply_goal_locked(g);
 
   const msg::MobileState& st = *r.state;
   const msg::RangeScan& sc = *r.scan;
@@ -211,6 +258,18 @@ void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
   const StepOutput out = r.nav.step(in);
   publish_locked(r, step, sc.stamp_ns(), out);
   ++counters_.steps;
+  acknowledge_locked(step);
+}
+
+void NavigatorNode::acknowledge_locked(std::uint64_t step) {
+  if (!manifest_.active() || clock_step_ != step) return;
+  for (const lockstep::Mark& m : manifest_.marks()) {
+    if (m.writer != lockstep::kSimulator || m.topic != topics::kMobileState.spec.name || !serves(m.key))
+      continue;
+    const auto it = robots_.find(m.key);
+    if (it == robots_.end() || it->second->answered != step) return;
+  }
+  if (!ack_->write(dds::step_ack(ledger_, step))) ++counters_.write_failures;
 }
 
 void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out,
@@ -234,12 +293,17 @@ void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t st
   status.state(to_msg(out.state));
   status.distance_to_goal_m(out.distance_to_goal_m);
   status.nearest_obstacle_m(out.nearest_obstacle_m);
+  status.origin(dds::to_msg(ledger_.stamp(topics::kNavStatus.spec.name, r.id, step)));
   if (!status_->write(status)) ++counters_.write_failures;
   if (remember) r.last_status = status;
 }
 
 void NavigatorNode::poll(Clock::time_point now) {
   std::lock_guard lock(mutex_);
+  // In lockstep simulated time stands still while the simulator waits, and
+  // the simulator itself counts a silent controller: a wall-clock stop would
+  // only make the run depend on how loaded the machine is.
+  if (manifest_.active()) return;
   const auto deadline =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params_.input_deadline_s));
   for (auto& [id, rp] : robots_) {

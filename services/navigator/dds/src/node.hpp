@@ -21,14 +21,17 @@
 #include <string>
 
 #include "fzm/app/service.hpp"
+#include "fzm/contract/catalogue.hpp"
 #include "fzm/dds/participant.hpp"
+#include "fzm/lockstep/lockstep.hpp"
 #include "fzm/navigator/navigator.hpp"
 
 namespace fzm::navigator {
 
 struct NodeOptions {
-  std::set<std::string> robots;    ///< serve only these ids; empty = every robot seen
-  bool exit_on_clock_end = false;  ///< ask for shutdown when fzm/sim/clock says running = false
+  std::set<std::string> robots;             ///< serve only these ids; empty = every robot seen
+  std::string lockstep_name = "navigator";  ///< its name in the lockstep (StepAck, origins)
+  bool exit_on_clock_end = false;           ///< ask for shutdown when fzm/sim/clock says running = false
 };
 
 struct NodeCounters {
@@ -55,7 +58,8 @@ class NavigatorNode {
 
   /// Deadline checks (wall clock): answers a step whose inputs are still
   /// incomplete past input_deadline_s with a stop, and commands a stop once
-  /// when a robot's inputs go silent for that long.
+  /// when a robot's inputs go silent for that long. Not under a lockstep
+  /// clock (one with a manifest): there the simulator waits and counts.
   void poll(Clock::time_point now);
 
   const NodeCounters& counters() const { return counters_; }
@@ -71,6 +75,11 @@ class NavigatorNode {
   void on_goal(const msg::LocalGoal& g);
   void on_clock(const msg::Clock& c);
   void try_step_locked(Robot& r, Clock::time_point now);
+  bool serves(std::string_view id) const;
+  void apply_goal_locked(const msg::LocalGoal& g);
+  // Acknowledges `step` once every robot it serves that the step's manifest
+  // names has answered it (lockstep participants only).
+  void acknowledge_locked(std::uint64_t step);
   // `remember`: the answer a repeat of this step gets (not for silence stops).
   void publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out,
                       bool remember = true);
@@ -84,13 +93,20 @@ class NavigatorNode {
   NodeCounters counters_;
   std::atomic<double> dt_s_{0.0};  // from fzm/sim/clock; 0 until known
 
-  mutable std::mutex mutex_;  // guards robots_
+  mutable std::mutex mutex_;  // guards robots_ and the lockstep state below
   std::map<std::string, std::unique_ptr<Robot>, std::less<>> robots_;
+  // The lockstep protocol (docs/sim.md): goals held until the step whose
+  // manifest covers them, the newest clock's manifest, and what it wrote.
+  lockstep::HeldInputs<msg::LocalGoal> goals_{contract::topic_rank};
+  std::optional<std::uint64_t> clock_step_;
+  lockstep::Manifest manifest_;
+  lockstep::OutputLedger ledger_;
 
   // Writers before readers: readers are destroyed first, so no callback
   // runs against a destroyed writer.
   std::unique_ptr<dds::Writer<msg::DriveCommand>> command_;
   std::unique_ptr<dds::Writer<msg::NavigationStatus>> status_;
+  std::unique_ptr<dds::Writer<msg::StepAck>> ack_;
   std::unique_ptr<dds::Reader<msg::MobileState>> state_reader_;
   std::unique_ptr<dds::Reader<msg::RangeScan>> scan_reader_;
   std::unique_ptr<dds::Reader<msg::LocalGoal>> goal_reader_;
@@ -113,6 +129,7 @@ class NavigatorService final : public app::Service {
   double input_deadline_s_ = 0;  // 0: the file's
   std::vector<std::string> robots_;
   bool exit_on_clock_end_ = false;
+  std::string lockstep_name_ = "navigator";
   std::unique_ptr<NavigatorNode> node_;
 };
 

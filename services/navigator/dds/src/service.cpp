@@ -24,6 +24,10 @@ void NavigatorService::add_options(CLI::App& app) {
                  "commanding a stop (longer for a slowed-down replay)")
       ->check(CLI::PositiveNumber);
   app.add_option("--robot", robots_, "serve only this robot id (repeatable; default: every robot seen)");
+  app.add_option("--lockstep-name", lockstep_name_,
+                 "its name in the lockstep: what a scenario's `lockstep: {participants}` lists and its "
+                 "fzm/sim/step_ack carries")
+      ->capture_default_str();
   app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
                "exit when fzm/sim/clock reports running = false (the end of a simulated run)");
 }
@@ -41,6 +45,7 @@ void NavigatorService::configure(app::ServiceContext& context) {
     NodeOptions options;
     options.robots.insert(robots_.begin(), robots_.end());
     options.exit_on_clock_end = exit_on_clock_end_;
+    options.lockstep_name = lockstep_name_;
     node_ = std::make_unique<NavigatorNode>(context.participant, params, controllers, std::move(options),
                                             &context.shutdown);
   } catch (const ParamError& e) {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "convert.hpp"
+#include "fzm/dds/lockstep_msg.hpp"
 
 namespace fzm::planner {
 
@@ -11,7 +12,7 @@ using namespace dds_edge;
 
 PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const TopologicalMap> map,
                          NodeOptions options)
-    : map_(std::move(map)), options_(std::move(options)), planner_(map_) {
+    : map_(std::move(map)), options_(std::move(options)), planner_(map_), ledger_(options_.lockstep_name) {
   // Fail at start-up on bad execution parameters, not on the first plan.
   if (options_.geometric) Executor probe(map_, options_.execution);
   auto reader = [this, &participant](auto& slot, const auto& topic) {
@@ -29,6 +30,7 @@ PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const To
     goal_writer_ = std::make_unique<dds::Writer<msg::LocalGoal>>(participant, topics::kLocalGoal);
     step_writer_ = std::make_unique<dds::Writer<msg::StepStatus>>(participant, topics::kStepStatus);
   }
+  ack_writer_ = std::make_unique<dds::Writer<msg::StepAck>>(participant, topics::kStepAck);
   if (options_.topological) {
     reader(request_reader_, topics::kNavRequest);
     reader(step_reader_, topics::kStepStatus);
@@ -39,10 +41,12 @@ PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const To
     if (options_.door_states) reader(world_reader_, topics::kWorld);
   }
   reader(state_reader_, topics::kMobileState);
+  reader(clock_reader_, topics::kClock);
 }
 
 PlannerNode::~PlannerNode() {
   // Readers first: no callback may run once the queue goes.
+  clock_reader_.reset();
   world_reader_.reset();
   nav_reader_.reset();
   state_reader_.reset();
@@ -72,7 +76,76 @@ void PlannerNode::process(std::chrono::milliseconds wait) {
     cv_.wait_for(lock, wait, [this] { return !queue_.empty(); });
     batch.swap(queue_);
   }
-  for (const Event& e : batch) {
+  for (const Event& e : batch) hold(e);
+  advance();
+}
+
+void PlannerNode::hold(const Event& event) {
+  if (const auto* c = std::get_if<msg::Clock>(&event)) {
+    clock_step_ = c->step();
+    manifest_ = dds::manifest_of(*c);
+    return;
+  }
+  std::visit(
+      [this, &event](const auto& m) {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (!std::is_same_v<T, msg::Clock>) {
+          std::string key;
+          std::string_view topic;
+          if constexpr (std::is_same_v<T, msg::NavigationRequest>) topic = topics::kNavRequest.spec.name;
+          if constexpr (std::is_same_v<T, msg::StepStatus>) topic = topics::kStepStatus.spec.name;
+          if constexpr (std::is_same_v<T, msg::Plan>) topic = topics::kPlan.spec.name;
+          if constexpr (std::is_same_v<T, msg::MobileState>) topic = topics::kMobileState.spec.name;
+          if constexpr (std::is_same_v<T, msg::NavigationStatus>) topic = topics::kNavStatus.spec.name;
+          if constexpr (std::is_same_v<T, msg::WorldObstacles>) {
+            topic = topics::kWorld.spec.name;
+          } else {
+            key = m.robot_id().to_string();
+          }
+          const lockstep::Origin origin = dds::from_msg(m.origin());
+          // The simulator sending the acknowledged step again: its ack was
+          // lost or is late, so acknowledge again.
+          if constexpr (std::is_same_v<T, msg::MobileState>) {
+            if (acked_ && m.step() == *acked_ && origin.writer == lockstep::kSimulator) resent_ = true;
+          }
+          held_.push(event, topic, key, origin);
+        }
+      },
+      event);
+}
+
+void PlannerNode::advance() {
+  if (!clock_step_) {
+    // A stamped sample before the first clock (the scenario's request) waits
+    // for the step it belongs to; an unstamped one (a user's) is handled now.
+    handle_all(held_.release(lockstep::Manifest::before_first_clock()));
+    return;
+  }
+  if (!manifest_.active()) {
+    step_ = clock_step_.value_or(0);
+    handle_all(held_.release_all());
+    return;
+  }
+  if (resent_ && acked_ == clock_step_) ack_writer_->write(dds::step_ack(ledger_, *acked_));
+  resent_ = false;
+  if (!clock_step_ || acked_ == clock_step_) return;
+  const auto reads = [this](std::string_view topic, std::string_view) {
+    if (topic == topics::kMobileState.spec.name) return true;
+    if (options_.topological &&
+        (topic == topics::kNavRequest.spec.name || topic == topics::kStepStatus.spec.name))
+      return true;
+    return options_.geometric && (topic == topics::kPlan.spec.name || topic == topics::kNavStatus.spec.name ||
+                                  (options_.door_states && topic == topics::kWorld.spec.name));
+  };
+  if (!held_.missing(manifest_, reads).empty()) return;  // the rest of step k's inputs is on its way
+  step_ = *clock_step_;
+  handle_all(held_.release(manifest_));
+  acked_ = step_;
+  ack_writer_->write(dds::step_ack(ledger_, step_));
+}
+
+void PlannerNode::handle_all(std::vector<Event> events) {
+  for (const Event& e : events) {
     ++counters_.events;
     try {
       handle(e);
@@ -93,6 +166,8 @@ void PlannerNode::handle(const Event& event) {
         if constexpr (std::is_same_v<T, msg::MobileState>) on_state(m);
         if constexpr (std::is_same_v<T, msg::NavigationStatus>) on_nav_status(m);
         if constexpr (std::is_same_v<T, msg::WorldObstacles>) on_world(m);
+        if constexpr (std::is_same_v<T, msg::Clock>) {
+        }  // hold() keeps the clock
       },
       event);
 }
@@ -178,13 +253,17 @@ void PlannerNode::publish(const std::string& robot, const MissionOutput& out) {
       steps += (steps.empty() ? "" : ", ") + std::string(to_string(s.action)) + " " + s.object;
     spdlog::info("planner: {}: plan {} revision {}: {}", robot, out.plan->request_id, out.plan->revision,
                  steps.empty() ? "(stop)" : steps);
-    plan_writer_->write(to_msg(robot, *out.plan, *map_));
+    auto m = to_msg(robot, *out.plan, *map_);
+    m.origin(dds::to_msg(ledger_.stamp(topics::kPlan.spec.name, robot, step_)));
+    plan_writer_->write(m);
   }
   if (out.status) {
     spdlog::info("planner: {}: mission {} {}: step {}/{}, {:.0f} %, {}", robot, out.status->request_id,
                  to_string(out.status->state), out.status->current_step, out.status->step_count,
                  100.0 * out.status->progress, out.status->reason);
-    status_writer_->write(to_msg(*out.status));
+    auto m = to_msg(*out.status);
+    m.origin(dds::to_msg(ledger_.stamp(topics::kMissionStatus.spec.name, robot, step_)));
+    status_writer_->write(m);
   }
 }
 
@@ -193,13 +272,17 @@ void PlannerNode::publish(const std::string& robot, const ExecutionOutput& out) 
     ++counters_.goals;
     spdlog::debug("planner: {}: local goal {} ({:.2f}, {:.2f}){}", robot, g.goal_id, g.position.x,
                   g.position.y, g.active ? "" : " cancel");
-    goal_writer_->write(to_msg(robot, g));
+    auto m = to_msg(robot, g);
+    m.origin(dds::to_msg(ledger_.stamp(topics::kLocalGoal.spec.name, robot, step_)));
+    goal_writer_->write(m);
   }
   for (const StepReport& r : out.reports) {
     if (r.state != StepState::kActive || r.reason.find("stuck") != std::string::npos)
       spdlog::info("planner: {}: step {} {}: {} (in {} at {:.2f}, {:.2f})", robot, r.step_index,
                    to_string(r.state), r.reason, r.sector, r.pose.x, r.pose.y);
-    step_writer_->write(to_msg(robot, r));
+    auto m = to_msg(robot, r);
+    m.origin(dds::to_msg(ledger_.stamp(topics::kStepStatus.spec.name, robot, step_)));
+    step_writer_->write(m);
   }
 }
 

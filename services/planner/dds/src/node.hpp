@@ -9,6 +9,15 @@
 //   geometric level     in: fzm/mission/plan, fzm/mobile/state, fzm/nav/status, fzm/sim/world
 //                       out: fzm/nav/local_goal, fzm/mission/step_status
 //
+// Lockstep (docs/sim.md, "Lockstep protocol"): every sample is held until the
+// step whose fzm/sim/clock manifest covers it; then the step's samples are
+// handled in the protocol's canonical order and the node acknowledges the
+// step on fzm/sim/step_ack. So what either level answers for step k depends
+// on what was written before step k began, never on delivery order — a
+// plan written at step k reaches the geometric level at step k + 1, in this
+// process as in another one. Without a manifest (real time, an older
+// driver) samples are handled as they come.
+//
 // Threads: reader callbacks only push the sample onto one event queue
 // (guarded by `mutex_`); process() runs on the service's thread, pops the
 // events in arrival order and does all the work and all the writing. One
@@ -28,17 +37,21 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
+#include "fzm/contract/catalogue.hpp"
 #include "fzm/dds/participant.hpp"
+#include "fzm/lockstep/lockstep.hpp"
 #include "fzm/planner/execution.hpp"
 #include "fzm/planner/mission.hpp"
 
 namespace fzm::planner {
 
 struct NodeOptions {
-  bool topological = true;  ///< run the topological level
-  bool geometric = true;    ///< run the geometric level
-  bool door_states = true;  ///< the geometric level reads door states from fzm/sim/world
+  std::string lockstep_name = "planner";  ///< its name in the lockstep (StepAck, origins)
+  bool topological = true;                ///< run the topological level
+  bool geometric = true;                  ///< run the geometric level
+  bool door_states = true;                ///< the geometric level reads door states from fzm/sim/world
   ExecutionParams execution;
   std::uint32_t max_replans = 10;
 };
@@ -63,7 +76,12 @@ class PlannerNode {
 
  private:
   using Event = std::variant<msg::NavigationRequest, msg::StepStatus, msg::Plan, msg::MobileState,
-                             msg::NavigationStatus, msg::WorldObstacles>;
+                             msg::NavigationStatus, msg::WorldObstacles, msg::Clock>;
+  void hold(const Event& event);
+  // Lockstep: handles the current step once its manifest's samples are in,
+  // and acknowledges it; without a manifest, handles everything held.
+  void advance();
+  void handle_all(std::vector<Event> events);
   template <class T>
   void push(const T& sample) noexcept;
   void handle(const Event& event);
@@ -88,6 +106,13 @@ class PlannerNode {
   std::map<std::string, std::unique_ptr<Executor>> executors_;
   std::map<std::string, Pose2> poses_;        // newest odometry pose per robot
   std::map<std::string, bool> gateway_open_;  // as last seen on fzm/sim/world
+  lockstep::HeldInputs<Event> held_{contract::topic_rank};
+  lockstep::Manifest manifest_;              // of the newest clock
+  std::optional<std::uint64_t> clock_step_;  // the newest clock's step
+  std::optional<std::uint64_t> acked_;       // the newest step acknowledged
+  std::uint64_t step_ = 0;                   // the step being answered: its outputs' origin
+  bool resent_ = false;                      // a state of the acknowledged step came again
+  lockstep::OutputLedger ledger_;
 
   std::mutex mutex_;  // guards queue_
   std::condition_variable cv_;
@@ -99,6 +124,8 @@ class PlannerNode {
   std::unique_ptr<dds::Writer<msg::TopologicalMap>> map_writer_;
   std::unique_ptr<dds::Writer<msg::LocalGoal>> goal_writer_;
   std::unique_ptr<dds::Writer<msg::StepStatus>> step_writer_;
+  std::unique_ptr<dds::Writer<msg::StepAck>> ack_writer_;
+  std::unique_ptr<dds::Reader<msg::Clock>> clock_reader_;
   std::unique_ptr<dds::Reader<msg::NavigationRequest>> request_reader_;
   std::unique_ptr<dds::Reader<msg::StepStatus>> step_reader_;
   std::unique_ptr<dds::Reader<msg::Plan>> plan_reader_;

@@ -13,6 +13,10 @@ void PlannerService::add_options(CLI::App& app) {
                  "(execution: local goals, step status)")
       ->check(CLI::IsMember({"both", "topological", "geometric"}))
       ->capture_default_str();
+  app.add_option("--lockstep-name", options_.lockstep_name,
+                 "its name in the lockstep: what a scenario's `lockstep: {participants}` lists and its "
+                 "fzm/sim/step_ack carries")
+      ->capture_default_str();
   app.add_option("--door-states", door_states_,
                  "world: the geometric level takes door states from fzm/sim/world; off: it finds a closed "
                  "door only by the navigator getting stuck before it")

@@ -4,6 +4,7 @@
 /// and tools that list the contract. No DDS.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fzm/contract/topics.hpp"
@@ -12,6 +13,11 @@ namespace fzm::contract {
 
 // Every topic's spec, in catalogue order.
 std::vector<TopicSpec> all_topic_specs();
+
+// The topic's place in the catalogue (0 first); kAll.size() for a name that
+// is not a topic of the contract. The lockstep protocol orders a step's
+// inputs by it (docs/sim.md).
+int topic_rank(std::string_view name);
 
 // The Markdown table of docs/topics.md.
 std::string topics_markdown();

@@ -24,6 +24,10 @@ struct QosSpec {
 namespace qos {
 // Sensor streams and state, once per step: the newest sample is what counts.
 inline constexpr QosSpec kStream{true, false, 1, std::chrono::milliseconds{2000}, {}};
+// Per-step status that another lockstep participant reads: a stream, but
+// latched, so a reader that matched the writer late still gets the newest
+// sample the lockstep manifest names (docs/sim.md, "Lockstep protocol").
+inline constexpr QosSpec kStatus{true, true, 1, std::chrono::milliseconds{2000}, {}};
 // Commands answering a step: reliable, newest wins, a silent sender is noticed.
 inline constexpr QosSpec kCommand{true, false, 1, std::chrono::milliseconds{2000}, {}};
 // Goals, targets, plans, maps, world: late joiners get the current value.

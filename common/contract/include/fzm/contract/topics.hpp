@@ -36,6 +36,9 @@ namespace topics {
 // clang-format off
 inline constexpr TopicSpec kClock{"fzm/sim/clock", "fzm::msg::Clock", "sim", false,
     qos::kLatched, "once per step", "fzm-sim", "fzm-arm, fzm-navigator, fzm-planner, fzm-logger"};
+inline constexpr TopicSpec kStepAck{"fzm/sim/step_ack", "fzm::msg::StepAck", "sim", true,
+    qos::kCommand, "once per step per lockstep participant", "fzm-planner, fzm-navigator (lockstep participants)",
+    "fzm-sim, fzm-logger"};
 inline constexpr TopicSpec kWorld{"fzm/sim/world", "fzm::msg::WorldObstacles", "sim",
     false, qos::kLatched, "on change, and every 10 steps while obstacles move", "fzm-sim",
     "fzm-planner, fzm-logger, figures"};
@@ -58,7 +61,7 @@ inline constexpr TopicSpec kLocalGoal{"fzm/nav/local_goal", "fzm::msg::LocalGoal
     qos::kLatched, "on change", "fzm-planner (geometric level), fzm-sim (scenario goals)",
     "fzm-navigator, fzm-logger"};
 inline constexpr TopicSpec kNavStatus{"fzm/nav/status", "fzm::msg::NavigationStatus",
-    "mobile", true, qos::kStream, "once per step per robot", "fzm-navigator",
+    "mobile", true, qos::kStatus, "once per step per robot", "fzm-navigator",
     "fzm-planner, fzm-sim (goal check), fzm-logger"};
 
 inline constexpr TopicSpec kArmState{"fzm/arm/state", "fzm::msg::ArmState", "arm", true,
@@ -102,12 +105,12 @@ inline constexpr TopicSpec kLoggerStatus{"fzm/logger/status", "fzm::msg::LoggerS
 
 // Every topic, in catalogue order (the order of docs/topics.md). The DDS
 // binding's for_each_topic() is checked at compile time to run in this order.
-inline constexpr std::array<const TopicSpec*, 24> kAll{
-    &kClock,       &kWorld,         &kWorldCommand, &kCollision,     &kRobotDescription,
-    &kMobileState, &kRangeScan,     &kDriveCommand, &kLocalGoal,     &kNavStatus,
-    &kArmState,    &kLinkProximity, &kArmTarget,    &kJointCommand,  &kArmStatus,
-    &kNavRequest,  &kPlan,          &kStepStatus,   &kMissionStatus, &kTopologicalMap,
-    &kHeartbeat,   &kPing,          &kPong,         &kLoggerStatus};
+inline constexpr std::array<const TopicSpec*, 25> kAll{
+    &kClock,         &kStepAck,       &kWorld,          &kWorldCommand, &kCollision,  &kRobotDescription,
+    &kMobileState,   &kRangeScan,     &kDriveCommand,   &kLocalGoal,    &kNavStatus,  &kArmState,
+    &kLinkProximity, &kArmTarget,     &kJointCommand,   &kArmStatus,    &kNavRequest, &kPlan,
+    &kStepStatus,    &kMissionStatus, &kTopologicalMap, &kHeartbeat,    &kPing,       &kPong,
+    &kLoggerStatus};
 
 }  // namespace topics
 }  // namespace fzm::contract

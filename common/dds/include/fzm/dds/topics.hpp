@@ -28,6 +28,7 @@ struct PubSubTypeOf;
   }
 
 FZM_DDS_TYPE(Clock);
+FZM_DDS_TYPE(StepAck);
 FZM_DDS_TYPE(WorldObstacles);
 FZM_DDS_TYPE(WorldCommand);
 FZM_DDS_TYPE(CollisionEvent);
@@ -65,6 +66,7 @@ namespace topics {
 using namespace ::fzm::msg;
 
 inline constexpr Topic<Clock> kClock{contract::topics::kClock};
+inline constexpr Topic<StepAck> kStepAck{contract::topics::kStepAck};
 inline constexpr Topic<WorldObstacles> kWorld{contract::topics::kWorld};
 inline constexpr Topic<WorldCommand> kWorldCommand{contract::topics::kWorldCommand};
 inline constexpr Topic<CollisionEvent> kCollision{contract::topics::kCollision};
@@ -94,6 +96,7 @@ inline constexpr Topic<LoggerStatus> kLoggerStatus{contract::topics::kLoggerStat
 template <class F>
 constexpr void for_each_topic(F&& f) {
   f(kClock);
+  f(kStepAck);
   f(kWorld);
   f(kWorldCommand);
   f(kCollision);

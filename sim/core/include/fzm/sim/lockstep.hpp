@@ -1,7 +1,10 @@
 #pragma once
 // The lockstep barrier: step k of the simulation advances only when every
 // controller the scenario names (`lockstep: {robots, arms}`) has answered
-// step k, or when it has waited the step timeout. It is the heart of the
+// step k with its command, every participant it names (`lockstep:
+// {participants}`) has acknowledged step k (fzm/sim/step_ack), and every
+// sample those acknowledgements list that the simulator itself reads has
+// arrived — or when it has waited the step timeout. It is the heart of the
 // simulator's determinism, so it lives here without DDS and without a real
 // clock: the caller passes the time in and does the waiting, the publishing
 // and the locking (fzm-sim's node holds it under its inbox mutex, fed by the
@@ -14,6 +17,8 @@
 #include <string_view>
 #include <vector>
 
+#include "fzm/lockstep/lockstep.hpp"
+
 namespace fzm::sim {
 
 class Lockstep {
@@ -21,15 +26,20 @@ class Lockstep {
   using TimePoint = std::chrono::steady_clock::time_point;
 
   struct Config {
-    std::vector<std::string> robots;    // a DriveCommand per robot per step
-    std::vector<std::string> arms;      // a JointCommand per arm per step
-    double step_timeout_s = 2.0;        // then the step advances without them
-    double resend_interval_s = 0.25;    // republish the step's data while waiting this long
-    int max_consecutive_timeouts = 25;  // then the run gives up
+    std::vector<std::string> robots;        // a DriveCommand per robot per step
+    std::vector<std::string> arms;          // a JointCommand per arm per step
+    std::vector<std::string> participants;  // a StepAck per participant per step
+    double step_timeout_s = 2.0;            // then the step advances without them
+    double resend_interval_s = 0.25;        // republish the step's data while waiting this long
+    int max_consecutive_timeouts = 25;      // then the run gives up
+    // Step 0 waits this long instead (0: step_timeout_s): participants may
+    // still be starting, and a step that times out is no longer a fact.
+    double first_step_timeout_s = 0.0;
   };
 
-  // A participant is named "robot/<id>" or "arm/<id>" (robots first, in the
-  // scenario's order: the order of missing() and of the timeout's log line).
+  // A participant is named "robot/<id>" or "arm/<id>" for a command, or by
+  // its own name for an acknowledgement (robots, arms, then participants, in
+  // the scenario's order: the order of missing() and of the timeout's log line).
   static std::string robot(std::string_view id) { return "robot/" + std::string(id); }
   static std::string arm(std::string_view id) { return "arm/" + std::string(id); }
 
@@ -59,6 +69,16 @@ class Lockstep {
   // command of each controller): an answer to an earlier step that arrives
   // after the current one undoes it.
   Answer answer(std::string_view participant, std::uint64_t step);
+  // Records a participant's StepAck: an answer, and the outputs it lists
+  // (cumulative; merged into outputs() when the participant is awaited).
+  Answer acknowledge(std::string_view participant, std::uint64_t step,
+                     const std::vector<lockstep::Mark>& outputs);
+  // Everything the awaited participants have said they wrote, with the
+  // scenario's participants: the next step's manifest, less fzm-sim's own marks.
+  const lockstep::Manifest& outputs() const { return outputs_; }
+  // Whether the samples outputs() lists that the simulator reads have all
+  // arrived (the caller knows what it has received); complete() needs it.
+  void set_inputs_complete(bool complete) { inputs_complete_ = complete; }
 
   // Starts waiting for `step` at `now`: the timeout and the first resend are
   // counted from here. Answers already recorded for `step` count.
@@ -91,7 +111,10 @@ class Lockstep {
   Config config_;
   std::vector<std::string> participants_;                       // robots, then arms
   std::map<std::string, std::uint64_t, std::less<>> answered_;  // latest answered step
+  lockstep::Manifest outputs_;
+  bool inputs_complete_ = true;
   std::uint64_t step_ = 0;
+  double timeout_s_ = 0.0;  // of the current step
   TimePoint deadline_{};
   TimePoint next_resend_{};
   bool ended_ = false;  // the current step's verdict is in

@@ -93,6 +93,7 @@ struct Scenario {
   std::vector<ProcessRef> processes;
   std::vector<std::string> wait_robots;  // lockstep: a DriveCommand per robot per step
   std::vector<std::string> wait_arms;    // lockstep: a JointCommand per arm per step
+  std::vector<std::string> wait_participants;  // lockstep: a StepAck per participant per step
   std::vector<Goal> goals;
   std::vector<ScriptedChange> events;  // sorted by step
 };

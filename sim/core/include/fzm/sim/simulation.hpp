@@ -122,8 +122,12 @@ class Simulation {
   std::optional<EndReason> end_reason() const;
 
   // FNV-1a over every state of the run so far (step 0 to now): robots'
-  // poses and speeds, arms' joints, moving obstacles, counters.
+  // poses and speeds, arms' joints, moving obstacles, counters, the commands
+  // applied, and whatever the caller folds in (fzm-sim: a digest of every
+  // goal, plan, step and mission status and navigation status of the
+  // hierarchy, in the lockstep's canonical order).
   std::uint64_t state_hash() const { return hash_; }
+  void fold_into_hash(std::uint64_t digest);
   static std::string hex(std::uint64_t h);
 
  private:

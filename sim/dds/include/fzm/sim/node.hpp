@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "fzm/app/service.hpp"
+#include "fzm/lockstep/lockstep.hpp"
 #include "fzm/sim/simulation.hpp"
 #include "fzm/sim/summary.hpp"
 
@@ -54,10 +55,11 @@ class SimNode : public app::Service {
   // Loads the scenario with the options' overrides applied; throws app::ConfigError.
   static Scenario load(const NodeOptions& options);
 
- private:
+  // Opaque outside the node's sources: endpoints.hpp.
   struct Endpoints;
   struct Inbox;  // commands from listener threads, guarded by its mutex
 
+ private:
   void publish_goals();
   void publish_step(bool with_clock, bool running);
   void publish_world();
@@ -68,6 +70,12 @@ class SimNode : public app::Service {
   // up: too many timeouts in a row.
   bool wait_for_commands(app::ServiceContext& context);
   void apply_commands(bool lockstep);
+  // The hierarchy's samples the step's manifest covers (lockstep; real time:
+  // all of them): into the state hash, arrivals to the goal check.
+  void absorb_hierarchy(bool lockstep);
+  // Everything written before the current step began: the participants'
+  // acknowledged outputs and fzm-sim's own (docs/sim.md, "Lockstep protocol").
+  lockstep::Manifest step_manifest() const;
   void drain_world_requests();
   bool wait_for_controllers(app::ServiceContext& context);
   // --await-logger: what the logger still lacks before step 0; empty: ready.
@@ -78,6 +86,12 @@ class SimNode : public app::Service {
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<Inbox> inbox_;
   std::unique_ptr<Endpoints> endpoints_;
+  // fzm-sim's own samples (goals, world, states), stamped once per step: a
+  // resend repeats the same origins. The stepping thread only.
+  lockstep::OutputLedger ledger_{std::string(lockstep::kSimulator)};
+  std::map<std::string, lockstep::Origin> state_origin_;  // per robot, of stamped_step_
+  std::optional<std::uint64_t> stamped_step_;
+  std::deque<std::string> arrived_;  // robots whose mission arrived, for the next step
 };
 
 }  // namespace fzm::sim
