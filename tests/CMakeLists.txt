@@ -1,6 +1,7 @@
 # tests/: one folder per area. Labels: unit (no DDS), integration (DDS
 # between processes), system (whole scenarios through fzm-sim), architecture
-# (the layering rules of docs/architecture.md).
-foreach(sub harness install architecture config geometry contract dds process launcher fuzzy figures sim arm navigator planner logger)
+# (the layering rules of docs/architecture.md), determinism (issue 14: every
+# lockstep run of a scenario bit-identical, under load; tests/determinism).
+foreach(sub harness install architecture config geometry contract dds process launcher fuzzy figures sim arm navigator planner logger determinism)
   add_subdirectory(${sub})
 endforeach()

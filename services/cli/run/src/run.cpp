@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -10,6 +11,8 @@
 #include <memory>
 #include <sstream>
 
+#include "fzm/cli/expected.hpp"
+#include "fzm/cli/repeat.hpp"
 #include "fzm/cli/run_figure.hpp"
 #include "fzm/cli/scenario_deployment.hpp"
 #include "fzm/dds/domain_lease.hpp"
@@ -31,6 +34,11 @@ std::string read_file(const fs::path& p) {
   return ss.str();
 }
 
+// Where a run's logs go unless --logs says: one folder per fzm run process and scenario.
+fs::path default_log_dir(const sim::Scenario& scenario) {
+  return fs::temp_directory_path() / ("fzm-run-" + std::to_string(::getpid()) + "-" + scenario.name);
+}
+
 // Reports the processes that ended badly on their own (a stop from the run
 // itself, SIGTERM, is not worth a line). Returns the failed start, if any.
 std::optional<std::string> report_processes(const launcher::RunReport& report, const fs::path& logs,
@@ -49,9 +57,11 @@ std::optional<std::string> report_processes(const launcher::RunReport& report, c
 }
 
 // After the run: how its processes ended, then fzm-sim's summary and the
-// figure. Returns fzm run's exit status.
+// figure. Returns fzm run's exit status. A repetition (`captured` set)
+// takes the summary instead of printing it.
 int finish(const RunOptions& options, const RunSite& site, const launcher::RunReport& report,
-           const FigureOptions& figure, std::ostream& out, std::ostream& err) {
+           const FigureOptions& figure, std::ostream& out, std::ostream& err,
+           std::optional<sim::Summary>* captured) {
   if (report.deadline_passed) {
     err << "fzm run: the run did not end within " << options.timeout_s << " s; stopping it\n";
     return 1;
@@ -72,7 +82,9 @@ int finish(const RunOptions& options, const RunSite& site, const launcher::RunRe
   sim::Summary summary;
   try {
     summary = sim::summary_from_json(read_file(site.summary));
-    if (options.json) {
+    if (captured) {
+      *captured = summary;
+    } else if (options.json) {
       out << to_json(summary) << "\n";
     } else {
       out << to_text(summary);
@@ -111,18 +123,13 @@ std::vector<std::string> resolve_process(const std::string& name, const std::str
   return process::command_for("fzm-" + name, {dir});
 }
 
-int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err) {
-  // Before any thread exists (the figure's participant): the launcher reads
-  // SIGCHLD and stop signals from a signalfd, which needs them blocked in
-  // every thread. Ctrl-C then stops the run the way `fzm launch` stops.
-  launcher::SignalFd signals(launcher::launcher_signals());
-  sim::Scenario scenario;
-  try {
-    scenario = sim::load_scenario_file(options.scenario);
-  } catch (const sim::LoadError& e) {
-    err << "fzm run: " << e.what() << "\n";
-    return 2;
-  }
+namespace {
+
+// One run of a loaded scenario: everything after loading it. `log_dir`
+// replaces options.log_dir; `captured`: see finish().
+int run_loaded(const RunOptions& options, const sim::Scenario& scenario, launcher::SignalFd& signals,
+               const std::string& log_dir, std::ostream& out, std::ostream& err,
+               std::optional<sim::Summary>* captured) {
   RunSite site;
   site.scenario = fs::absolute(options.scenario);
   site.scenario_name = scenario.name;
@@ -154,9 +161,7 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
       return 2;
     }
   }
-  site.logs = options.log_dir.empty() ? fs::temp_directory_path() /
-                                            ("fzm-run-" + std::to_string(::getpid()) + "-" + scenario.name)
-                                      : fs::path(options.log_dir);
+  site.logs = log_dir.empty() ? default_log_dir(scenario) : fs::path(log_dir);
   fs::create_directories(site.logs);
   site.summary = site.logs / "summary.json";
   fs::remove(site.summary);
@@ -184,7 +189,130 @@ int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err
     err << "fzm run: " << e.what() << "\n";
     return 1;
   }
-  return finish(options, site, report, figure, out, err);
+  return finish(options, site, report, figure, out, err, captured);
+}
+
+// --repeat N / --check-expected / --write-expected (repeat.hpp,
+// expected.hpp): N runs of the scenario, each as a single run would be (its
+// own processes, its own freshly leased domain unless --domain names one,
+// logs in <logs>/run-<i>), a line each, the distinct hashes, the verdict.
+int run_repeated(const RunOptions& options, const sim::Scenario& scenario, launcher::SignalFd& signals,
+                 std::ostream& out, std::ostream& err) {
+  const int requested = std::max(options.repeat, 1);
+  if (!options.record.empty() || !options.figure.empty()) {
+    err << "fzm run: --record and --figure make one file of one run; they do not go with --repeat, "
+           "--check-expected or --write-expected\n";
+    return 2;
+  }
+  if (options.check_expected && options.write_expected) {
+    err << "fzm run: --check-expected and --write-expected exclude each other\n";
+    return 2;
+  }
+  const fs::path file = expected_file_for(fs::path(options.scenario));
+  const std::string display = scenario_display_path(fs::path(options.scenario));
+  const std::string refresh = refresh_command(display, requested);
+  std::optional<Expected> expected;
+  if (options.check_expected) {
+    // Before any run: a missing file would make every run wasted.
+    try {
+      expected = read_expected_file(file);
+    } catch (const ExpectedError& e) {
+      err << "fzm run: " << unreadable_message(e.what(), refresh);
+      return kExitExpectedUnreadable;
+    }
+  }
+  const fs::path logs = options.log_dir.empty() ? default_log_dir(scenario) : fs::path(options.log_dir);
+  std::vector<RunLine> runs;
+  for (int i = 1; i <= requested; ++i) {
+    RunLine line;
+    line.index = i;
+    line.logs = (logs / ("run-" + std::to_string(i))).string();
+    std::optional<sim::Summary> summary;
+    const auto t0 = std::chrono::steady_clock::now();
+    line.status = run_loaded(options, scenario, signals, line.logs, out, err, &summary);
+    line.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (summary) {
+      line.summary = true;
+      line.end_reason = to_string(summary->end);
+      line.steps = summary->steps;
+      line.state_hash = summary->state_hash;
+      line.sim_wall_time_s = summary->wall_time_s;
+    }
+    runs.push_back(line);
+    if (!options.json) out << format_run_line(line, requested) << std::endl;  // one at a time, as they end
+    if (!summary || summary->end == sim::EndReason::kInterrupted) break;
+  }
+  // --write-expected needs the runs to agree; what they agree on is recorded,
+  // whatever their end (a scenario may be meant to reach its step limit).
+  const Verdict v = verdict(runs, requested, options.write_expected ? std::nullopt : expected);
+  const bool agreed = !runs.empty() && static_cast<int>(runs.size()) == requested &&
+                      std::all_of(runs.begin(), runs.end(), [](const RunLine& r) { return r.summary; }) &&
+                      tally(runs).size() == 1;
+  int status = v.status;
+  if (options.write_expected) {
+    if (!agreed) {
+      err << "fzm run: not writing " << file.string() << ": " << v.message << "\n";
+      status = v.status == 0 ? 1 : v.status;
+    } else {
+      Expected e;
+      e.scenario = scenario.name;
+      e.end_reason = runs.front().end_reason;
+      e.steps = runs.front().steps;
+      e.state_hash = runs.front().state_hash;
+      e.runs = requested;
+      e.refresh = refresh;
+      try {
+        write_expected_file(file, e);
+        status = 0;
+      } catch (const std::exception& x) {
+        err << "fzm run: " << x.what() << "\n";
+        status = 1;
+      }
+    }
+  }
+  if (options.json) {
+    out << repeat_json(
+               scenario.name, requested, runs, Verdict{status, v.message},
+               options.check_expected || options.write_expected ? std::optional(file.string()) : std::nullopt)
+        << "\n";
+  } else {
+    out << format_tally(tally(runs), static_cast<int>(runs.size()));
+    if (options.write_expected && status == 0) out << "expected     wrote " << file.string() << "\n";
+    if (expected && v.status == 0) out << "expected     " << file.string() << ": every run matches\n";
+    out << "logs         " << logs.string() << "/run-<i>\n";
+  }
+  if (expected && v.status == kExitExpectedMismatch) {
+    for (const auto& r : runs) {
+      const auto d = compare(*expected, r.end_reason, r.steps, r.state_hash);
+      if (d.empty()) continue;
+      err << "fzm run: " << mismatch_message(file.string(), r.index, requested, d, refresh);
+      break;  // the runs agree (one hash), so the first says it for all
+    }
+  } else if (status != 0 && !v.message.empty() && !options.write_expected) {
+    err << "fzm run: " << v.message << "\n";
+  }
+  return status;
+}
+
+}  // namespace
+
+int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  // Before any thread exists (the figure's participant): the launcher reads
+  // SIGCHLD and stop signals from a signalfd, which needs them blocked in
+  // every thread. Ctrl-C then stops the run the way `fzm launch` stops.
+  // A repetition keeps the one signalfd for all its runs, so a Ctrl-C
+  // between two runs is not lost (it stops the next one at once).
+  launcher::SignalFd signals(launcher::launcher_signals());
+  sim::Scenario scenario;
+  try {
+    scenario = sim::load_scenario_file(options.scenario);
+  } catch (const sim::LoadError& e) {
+    err << "fzm run: " << e.what() << "\n";
+    return 2;
+  }
+  if (options.repeat > 0 || options.check_expected || options.write_expected)
+    return run_repeated(options, scenario, signals, out, err);
+  return run_loaded(options, scenario, signals, options.log_dir, out, err, nullptr);
 }
 
 void add_run_commands(CLI::App& root, app::CliContext& context) {
@@ -212,6 +340,16 @@ void add_run_commands(CLI::App& root, app::CliContext& context) {
   cmd->add_option("--figure-region", options->figure_region,
                   "mobile figures: the world rectangle shown, X0,Y0,X1,Y1 in metres (default: everything)");
   cmd->add_flag("-v,--verbose", options->verbose, "let the processes write to this terminal");
+  cmd->add_option("--repeat", options->repeat,
+                  "run the scenario N times in a row; print a line per run and the distinct state hashes "
+                  "(exit 9 when they differ; docs/cli.md)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--check-expected", options->check_expected,
+                "compare every run with the scenario's <stem>.expected.json (exit 10 on a difference, 11 "
+                "when the file is missing or malformed)");
+  cmd->add_flag("--write-expected", options->write_expected,
+                "write the scenario's <stem>.expected.json from the runs (with --repeat N: only when all N "
+                "hashes are equal)");
   cmd->callback([options, &context] { context.exit_code = run_scenario(*options, std::cout, std::cerr); });
 }
 

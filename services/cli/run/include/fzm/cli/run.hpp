@@ -32,6 +32,11 @@ struct RunOptions {
   std::string figure;         // PNG to draw the run into, if any (run_figure.hpp)
   std::string figure_size;    // "WxH"; empty: 1000x800
   std::string figure_region;  // "X0,Y0,X1,Y1" (mobile figures); empty: everything
+  // --repeat N: N runs in a row, one line each and the distinct hashes
+  // (repeat.hpp); 0: one run, its summary printed as always.
+  int repeat = 0;
+  bool check_expected = false;  // compare every run with <stem>.expected.json (expected.hpp)
+  bool write_expected = false;  // write <stem>.expected.json from the runs (all hashes equal)
 };
 
 // The command that runs a scenario's logical process `name` ("navigator",
@@ -44,6 +49,8 @@ std::string binary_override_variable(const std::string& name);
 
 // Returns the exit status: fzm-sim's (docs/sim.md), 2 for a bad scenario
 // or usage, 1 when something could not be started or the timeout passed.
+// With `repeat`, `check_expected` or `write_expected`: the repetition's
+// status instead (repeat.hpp, verdict(); docs/cli.md).
 int run_scenario(const RunOptions& options, std::ostream& out, std::ostream& err);
 
 void add_run_commands(CLI::App& root, app::CliContext& context);
