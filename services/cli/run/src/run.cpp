@@ -281,6 +281,7 @@ int run_repeated(const RunOptions& options, const sim::Scenario& scenario, launc
     if (expected && v.status == 0) out << "expected     " << file.string() << ": every run matches\n";
     out << "logs         " << logs.string() << "/run-<i>\n";
   }
+  out.flush();  // the tally before the reasons, in a terminal and in a log alike
   if (expected && v.status == kExitExpectedMismatch) {
     for (const auto& r : runs) {
       const auto d = compare(*expected, r.end_reason, r.steps, r.state_hash);
