@@ -19,9 +19,11 @@ add_dependencies(determinism_fzm_run_repeat_test fzm fzm-sim fzm-test-controller
 fzm_executable(fzm-under-load NOINSTALL SOURCES under_load.cpp)
 add_dependencies(fzm-under-load fzm fzm-sim fzm-navigator fzm-planner fzm-arm)
 
-# <name> <scenario, relative to scenarios/> <ctest timeout, s>. Timeouts are
-# about 5x what five loaded runs took on the 2-core development machine
-# (docs/cli.md, "Determinism tests").
+# <name> <scenario, relative to scenarios/> <ctest timeout, s>. Five loaded
+# runs took 4-12 s on the 2-core development machine (docs/cli.md,
+# "Determinism tests"); the timeouts leave room for a slower barrier and a
+# busier machine. Each test's processes log to build/tests/determinism/logs/
+# <name>/run-<i>/ (kept after a failure, overwritten by the next run).
 set(FZM_DETERMINISM_SCENARIOS
   office_exp1      office/exp1.yaml        240
   office_exp2      office/exp2.yaml        240
@@ -46,7 +48,8 @@ foreach(i RANGE 0 ${last} 3)
   add_test(NAME determinism.${name}
     COMMAND fzm-under-load --busy 2 --max-seconds ${under_load_s} --
             $<TARGET_FILE:fzm> run ${PROJECT_SOURCE_DIR}/scenarios/${scenario}
-            --repeat 5 --check-expected --timeout ${per_run_s})
+            --repeat 5 --check-expected --timeout ${per_run_s}
+            --logs ${CMAKE_CURRENT_BINARY_DIR}/logs/${name})
   # PROCESSORS 2: the test occupies both cores on purpose; `ctest -j2` runs
   # nothing beside it (beside it, it would still pass, only slower).
   set_tests_properties(determinism.${name} PROPERTIES

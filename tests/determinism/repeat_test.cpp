@@ -90,11 +90,24 @@ TEST(Repeat, EqualRunsThatFailGiveTheSingleRunsStatus) {
 }
 
 TEST(Repeat, ACutShortRepetitionFails) {
-  const auto v = verdict({run(1, kA, 10), run(2, kA, 4, 5, "interrupted")}, 5, std::nullopt);
-  EXPECT_NE(v.status, 0);  // the two hashes differ already here
+  // Two runs of five, the second interrupted: its hash is that of its 4 steps.
+  const auto v = verdict({run(1, kA, 10), run(2, kB, 4, 5, "interrupted")}, 5, std::nullopt);
+  EXPECT_EQ(v.status, kExitHashesDiffer);
   const auto w = verdict({run(1, kA, 4, 5, "interrupted")}, 5, std::nullopt);
   EXPECT_EQ(w.status, 5);
   EXPECT_THAT(w.message, HasSubstr("stopped after run 1 of 5"));
+}
+
+TEST(Repeat, OnlyRunsThatAgreeAreRecorded) {
+  EXPECT_TRUE(runs_agree({run(1, kA, 10), run(2, kA, 10)}, 2));
+  EXPECT_TRUE(runs_agree({run(1, kA, 16000, 3, "step_limit")}, 1));  // what they agree on, whatever it is
+  EXPECT_FALSE(runs_agree({run(1, kA, 10), run(2, kB, 10)}, 2));
+  EXPECT_FALSE(runs_agree({run(1, kA, 10)}, 2));  // cut short
+  RunLine failed;
+  failed.index = 2;
+  failed.status = 1;
+  EXPECT_FALSE(runs_agree({run(1, kA, 10), failed}, 2));
+  EXPECT_FALSE(runs_agree({}, 1));
 }
 
 TEST(Repeat, TheExpectedResultDecides) {

@@ -81,6 +81,12 @@ Verdict verdict(const std::vector<RunLine>& runs, int requested, const std::opti
   return {0, ""};
 }
 
+bool runs_agree(const std::vector<RunLine>& runs, int requested) {
+  return !runs.empty() && static_cast<int>(runs.size()) == requested &&
+         std::all_of(runs.begin(), runs.end(), [](const RunLine& r) { return r.summary; }) &&
+         tally(runs).size() == 1;
+}
+
 std::string format_run_line(const RunLine& r, int requested) {
   char buf[256];
   if (!r.summary) {

@@ -245,9 +245,7 @@ int run_repeated(const RunOptions& options, const sim::Scenario& scenario, launc
   // --write-expected needs the runs to agree; what they agree on is recorded,
   // whatever their end (a scenario may be meant to reach its step limit).
   const Verdict v = verdict(runs, requested, options.write_expected ? std::nullopt : expected);
-  const bool agreed = !runs.empty() && static_cast<int>(runs.size()) == requested &&
-                      std::all_of(runs.begin(), runs.end(), [](const RunLine& r) { return r.summary; }) &&
-                      tally(runs).size() == 1;
+  const bool agreed = runs_agree(runs, requested);
   int status = v.status;
   if (options.write_expected) {
     if (!agreed) {
@@ -279,6 +277,14 @@ int run_repeated(const RunOptions& options, const sim::Scenario& scenario, launc
     out << format_tally(tally(runs), static_cast<int>(runs.size()));
     if (options.write_expected && status == 0) out << "expected     wrote " << file.string() << "\n";
     if (expected && v.status == 0) out << "expected     " << file.string() << ": every run matches\n";
+    if (expected && v.status == kExitHashesDiffer) {
+      // Which of the disagreeing runs the file agrees with, if any.
+      const auto matching = std::count_if(runs.begin(), runs.end(), [&](const RunLine& r) {
+        return compare(*expected, r.end_reason, r.steps, r.state_hash).empty();
+      });
+      out << "expected     " << file.string() << ": " << matching << " of " << runs.size()
+          << " runs match it (" << expected->state_hash << ", " << expected->steps << " steps)\n";
+    }
     out << "logs         " << logs.string() << "/run-<i>\n";
   }
   out.flush();  // the tally before the reasons, in a terminal and in a log alike

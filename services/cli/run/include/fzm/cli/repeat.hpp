@@ -64,6 +64,10 @@ struct Verdict {
 // `requested` is N: fewer runs than that means the repetition was cut short.
 Verdict verdict(const std::vector<RunLine>& runs, int requested, const std::optional<Expected>& expected);
 
+// Whether --write-expected may record the runs: all `requested` ran, each
+// gave a summary, and they gave one hash (whatever their end).
+bool runs_agree(const std::vector<RunLine>& runs, int requested);
+
 // "run  2/5  goals_met     1236 steps  hash 0123456789abcdef  1.02 s"
 std::string format_run_line(const RunLine& run, int requested);
 // "1 distinct hash: 0123456789abcdef (5 of 5 runs, 1236 steps)" or one line
