@@ -90,9 +90,16 @@ TEST(Repeat, EqualRunsThatFailGiveTheSingleRunsStatus) {
 }
 
 TEST(Repeat, ACutShortRepetitionFails) {
-  // Two runs of five, the second interrupted: its hash is that of its 4 steps.
+  // Two runs of five, the second interrupted: its hash, that of its 4
+  // steps, is not counted; the repetition is not done.
   const auto v = verdict({run(1, kA, 10), run(2, kB, 4, 5, "interrupted")}, 5, std::nullopt);
-  EXPECT_EQ(v.status, kExitHashesDiffer);
+  EXPECT_EQ(v.status, 5);
+  EXPECT_THAT(v.message, HasSubstr("stopped after run 2 of 5 (interrupted)"));
+  EXPECT_EQ(tally({run(1, kA, 10), run(2, kB, 4, 5, "interrupted")}).size(), 1u);
+  // Runs that disagreed before the interruption still say so.
+  EXPECT_EQ(
+      verdict({run(1, kA, 10), run(2, kB, 10), run(3, kB, 4, 5, "interrupted")}, 5, std::nullopt).status,
+      kExitHashesDiffer);
   const auto w = verdict({run(1, kA, 4, 5, "interrupted")}, 5, std::nullopt);
   EXPECT_EQ(w.status, 5);
   EXPECT_THAT(w.message, HasSubstr("stopped after run 1 of 5"));

@@ -31,7 +31,7 @@ std::string num(double v) {
 std::vector<HashCount> tally(const std::vector<RunLine>& runs) {
   std::vector<HashCount> out;
   for (const auto& r : runs) {
-    if (!r.summary) continue;
+    if (!r.summary || r.end_reason == "interrupted") continue;
     auto it = std::find_if(out.begin(), out.end(),
                            [&](const HashCount& h) { return h.state_hash == r.state_hash; });
     if (it == out.end()) it = out.insert(out.end(), HashCount{r.state_hash, 0, {}});

@@ -45,7 +45,9 @@ struct HashCount {
   std::vector<std::uint64_t> steps;  // the distinct step counts seen with it, ascending
 };
 
-// The distinct hashes of the runs that have a summary.
+// The distinct hashes of the runs that have a summary and were not
+// interrupted (an interrupted run's hash says how far it got, not how the
+// scenario goes).
 std::vector<HashCount> tally(const std::vector<RunLine>& runs);
 
 // What the repetition concluded, and fzm run's exit status.
