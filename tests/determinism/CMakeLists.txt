@@ -55,3 +55,8 @@ foreach(i RANGE 0 ${last} 3)
   set_tests_properties(determinism.${name} PROPERTIES
     LABELS determinism TIMEOUT ${timeout} PROCESSORS 2)
 endforeach()
+
+# The helper's own guarantees: the command's status, --max-seconds, and no
+# busy loop left when it is killed with SIGKILL.
+fzm_gtest(determinism_under_load_test SOURCES under_load_test.cpp LIBS fzm_process LABELS determinism TIMEOUT 60)
+add_dependencies(determinism_under_load_test fzm-under-load)
