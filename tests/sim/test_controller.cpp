@@ -40,12 +40,16 @@ class TestController : public fzm::app::Service {
     app.add_option("--valid-for", valid_for_, "seconds each command is valid")->capture_default_str();
     app.add_option("--silent-from", silent_from_, "stop answering from this step on");
     app.add_option("--bad-at", bad_at_, "send a NaN command at this step");
+    app.add_option("--lockstep-name", lockstep_name_,
+                   "also acknowledge each answered step on fzm/sim/step_ack under this name (a lockstep "
+                   "participant with no outputs but its commands)");
   }
 
   void configure(fzm::app::ServiceContext& context) override {
     auto& p = context.participant;
     drive_ = std::make_unique<fzm::dds::Writer<msg::DriveCommand>>(p, topics::kDriveCommand);
     joint_ = std::make_unique<fzm::dds::Writer<msg::JointCommand>>(p, topics::kJointCommand);
+    ack_ = std::make_unique<fzm::dds::Writer<msg::StepAck>>(p, topics::kStepAck);
     goals_ = std::make_unique<fzm::dds::Reader<msg::LocalGoal>>(
         p, topics::kLocalGoal, [this](const msg::LocalGoal& g, const fzm::dds::SampleMeta&) {
           std::lock_guard lock(mutex_);
@@ -73,6 +77,7 @@ class TestController : public fzm::app::Service {
     states_.reset();
     targets_.reset();
     goals_.reset();
+    ack_.reset();
     joint_.reset();
     drive_.reset();
   }
@@ -117,6 +122,7 @@ class TestController : public fzm::app::Service {
         c.delta_heading_rad(0.0);
         c.delta_speed_mps(-s.speed_mps());
         drive_->write(c);
+        acknowledge(s.step());
         return;
       }
       const double dx = goal->position().x_m() - s.pose().x_m(), dy = goal->position().y_m() - s.pose().y_m();
@@ -127,6 +133,15 @@ class TestController : public fzm::app::Service {
     }
     if (bad(s.step())) c.delta_heading_rad(std::numeric_limits<double>::quiet_NaN());
     drive_->write(c);
+    acknowledge(s.step());
+  }
+
+  void acknowledge(std::uint64_t step) {
+    if (lockstep_name_.empty()) return;
+    msg::StepAck a;
+    a.participant(lockstep_name_);
+    a.step(step);
+    ack_->write(a);
   }
 
   void answer(const msg::ArmState& s) {
@@ -148,6 +163,7 @@ class TestController : public fzm::app::Service {
       if (!target) {  // no target: hold still
         c.motor_command(tau);
         joint_->write(c);
+        acknowledge(s.step());
         return;
       }
       for (std::size_t j = 0; j < tau.size() && j < target->joint_target_rad().size(); ++j) {
@@ -157,6 +173,7 @@ class TestController : public fzm::app::Service {
     if (bad(s.step()) && !tau.empty()) tau[0] = std::numeric_limits<double>::infinity();
     c.motor_command(tau);
     joint_->write(c);
+    acknowledge(s.step());
   }
 
   std::string mode_ = "fixed";
@@ -172,6 +189,8 @@ class TestController : public fzm::app::Service {
   std::map<std::string, msg::ArmTarget> targets_by_arm_;
   std::unique_ptr<fzm::dds::Writer<msg::DriveCommand>> drive_;
   std::unique_ptr<fzm::dds::Writer<msg::JointCommand>> joint_;
+  std::unique_ptr<fzm::dds::Writer<msg::StepAck>> ack_;
+  std::string lockstep_name_;
   std::unique_ptr<fzm::dds::Reader<msg::LocalGoal>> goals_;
   std::unique_ptr<fzm::dds::Reader<msg::ArmTarget>> targets_;
   std::unique_ptr<fzm::dds::Reader<msg::MobileState>> states_;

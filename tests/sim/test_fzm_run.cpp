@@ -82,9 +82,11 @@ TEST(FzmRun, RecordedWritersAreTheCataloguesPublishers) {
   }
   EXPECT_TRUE(topics_written_by({"someone-else", {}}).empty());
   const auto geometric = topics_written_by({"planner", {"--map", "m.yaml", "--level", "geometric"}});
-  EXPECT_EQ(geometric, (std::vector<std::string>{"fzm/nav/local_goal", "fzm/mission/step_status"}));
+  EXPECT_EQ(geometric,
+            (std::vector<std::string>{"fzm/sim/step_ack", "fzm/nav/local_goal", "fzm/mission/step_status"}));
   EXPECT_EQ(topics_written_by({"planner", {"--level=topological"}}),
-            (std::vector<std::string>{"fzm/mission/plan", "fzm/mission/status", "fzm/map/topological"}));
+            (std::vector<std::string>{"fzm/sim/step_ack", "fzm/mission/plan", "fzm/mission/status",
+                                      "fzm/map/topological"}));
 }
 
 TEST(FzmRun, RecordedWritersCountEveryProcessOfTheRun) {

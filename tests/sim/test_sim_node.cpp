@@ -455,8 +455,9 @@ TEST(SimNode, LockstepRunsAreDeterministic) {
   for (int i = 0; i < 2; ++i) {
     testing::DomainLease domain;
     testing::ProcessGroup procs(domain.id());
-    const auto run = run_sim(procs, kScenarios / "robuter" / "local_d.yaml", {"--mode", "goal"},
-                             {"--step-limit", "300"}, 120s);
+    const auto run =
+        run_sim(procs, kScenarios / "robuter" / "local_d.yaml",
+                {"--mode", "goal", "--lockstep-name", "navigator"}, {"--step-limit", "300"}, 120s);
     EXPECT_EQ(run.status.code, 3) << run.status.describe();
     EXPECT_EQ(run.summary.lockstep_timeouts, 0u);
     hashes.push_back(run.summary.state_hash);

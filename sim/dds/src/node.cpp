@@ -39,6 +39,10 @@ void SimNode::add_options(CLI::App& app) {
   app.add_option("--await-logger", options_.await_logger,
                  "before step 0, wait until the fzm-logger of this name reports ready and has matched every "
                  "writer of fzm-sim it records (fzm run --record)");
+  app.add_option("--participants", options_.participants,
+                 "override the scenario's lockstep participants (comma-separated; \"none\": none), e.g. "
+                 "when other processes replace the scenario's")
+      ->delimiter(',');
   app.add_option("--realtime-factor", options_.realtime_factor, "realtime: simulated seconds per wall second")
       ->check(CLI::PositiveNumber);
 }
@@ -55,6 +59,11 @@ Scenario SimNode::load(const NodeOptions& options) {
   if (options.step_limit) sc.end.step_limit = *options.step_limit;
   if (options.step_timeout_s) sc.clock.step_timeout_s = *options.step_timeout_s;
   if (options.realtime_factor) sc.clock.realtime_factor = *options.realtime_factor;
+  if (!options.participants.empty()) {
+    sc.wait_participants.clear();
+    for (const auto& p : options.participants)
+      if (p != "none" && !p.empty()) sc.wait_participants.push_back(p);
+  }
   return sc;
 }
 

@@ -333,6 +333,9 @@ void add_run_commands(CLI::App& root, app::CliContext& context) {
   cmd->add_option("--record", options->record, "record every topic with fzm-logger into this database");
   cmd->add_option("--controller", options->controllers,
                   "a command line to start instead of the scenario's processes (repeatable)");
+  cmd->add_option("--participant", options->participants,
+                  "with --controller: a lockstep participant among those commands (repeatable; the "
+                  "scenario's participants name the processes they replace)");
   cmd->add_option("--step-limit", options->step_limit, "override the scenario's step limit")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--realtime", options->realtime, "pace steps by the wall clock instead of lockstep");

@@ -77,6 +77,11 @@ launcher::Deployment scenario_deployment(const sim::Scenario& scenario, const Ru
   argv.insert(argv.end(), {"--scenario", site.scenario.string(), "--summary", site.summary.string()});
   if (options.step_limit) argv.insert(argv.end(), {"--step-limit", std::to_string(*options.step_limit)});
   if (options.realtime) argv.insert(argv.end(), {"--mode", "realtime"});
+  if (!options.controllers.empty() && !scenario.wait_participants.empty()) {
+    std::string list;
+    for (const auto& p : options.participants) list += (list.empty() ? "" : ",") + p;
+    argv.insert(argv.end(), {"--participants", list.empty() ? "none" : list});
+  }
   if (subscribers > 0) argv.insert(argv.end(), {"--min-subscribers", std::to_string(subscribers)});
   if (!site.recording.empty()) argv.insert(argv.end(), {"--await-logger", kRunLogger});
   auto& sim = add("sim", argv);

@@ -293,7 +293,7 @@ void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t st
   status.state(to_msg(out.state));
   status.distance_to_goal_m(out.distance_to_goal_m);
   status.nearest_obstacle_m(out.nearest_obstacle_m);
-  status.origin(dds::to_msg(ledger_.stamp(topics::kNavStatus.spec.name, r.id, step)));
+  if (manifest_.active()) status.origin(dds::to_msg(ledger_.stamp(topics::kNavStatus.spec.name, r.id, step)));
   if (!status_->write(status)) ++counters_.write_failures;
   if (remember) r.last_status = status;
 }

@@ -144,6 +144,13 @@ void PlannerNode::advance() {
   ack_writer_->write(dds::step_ack(ledger_, step_));
 }
 
+template <class M>
+void PlannerNode::stamp(M& sample, std::string_view topic, const std::string& robot) {
+  // Only answers to a lockstep step are stamped: without a manifest nobody
+  // gates on them, and a stamped sample would wait for one.
+  if (manifest_.active() && clock_step_) sample.origin(dds::to_msg(ledger_.stamp(topic, robot, step_)));
+}
+
 void PlannerNode::handle_all(std::vector<Event> events) {
   for (const Event& e : events) {
     ++counters_.events;
@@ -254,7 +261,7 @@ void PlannerNode::publish(const std::string& robot, const MissionOutput& out) {
     spdlog::info("planner: {}: plan {} revision {}: {}", robot, out.plan->request_id, out.plan->revision,
                  steps.empty() ? "(stop)" : steps);
     auto m = to_msg(robot, *out.plan, *map_);
-    m.origin(dds::to_msg(ledger_.stamp(topics::kPlan.spec.name, robot, step_)));
+    stamp(m, topics::kPlan.spec.name, robot);
     plan_writer_->write(m);
   }
   if (out.status) {
@@ -262,7 +269,7 @@ void PlannerNode::publish(const std::string& robot, const MissionOutput& out) {
                  to_string(out.status->state), out.status->current_step, out.status->step_count,
                  100.0 * out.status->progress, out.status->reason);
     auto m = to_msg(*out.status);
-    m.origin(dds::to_msg(ledger_.stamp(topics::kMissionStatus.spec.name, robot, step_)));
+    stamp(m, topics::kMissionStatus.spec.name, robot);
     status_writer_->write(m);
   }
 }
@@ -273,7 +280,7 @@ void PlannerNode::publish(const std::string& robot, const ExecutionOutput& out) 
     spdlog::debug("planner: {}: local goal {} ({:.2f}, {:.2f}){}", robot, g.goal_id, g.position.x,
                   g.position.y, g.active ? "" : " cancel");
     auto m = to_msg(robot, g);
-    m.origin(dds::to_msg(ledger_.stamp(topics::kLocalGoal.spec.name, robot, step_)));
+    stamp(m, topics::kLocalGoal.spec.name, robot);
     goal_writer_->write(m);
   }
   for (const StepReport& r : out.reports) {
@@ -281,7 +288,7 @@ void PlannerNode::publish(const std::string& robot, const ExecutionOutput& out) 
       spdlog::info("planner: {}: step {} {}: {} (in {} at {:.2f}, {:.2f})", robot, r.step_index,
                    to_string(r.state), r.reason, r.sector, r.pose.x, r.pose.y);
     auto m = to_msg(robot, r);
-    m.origin(dds::to_msg(ledger_.stamp(topics::kStepStatus.spec.name, robot, step_)));
+    stamp(m, topics::kStepStatus.spec.name, robot);
     step_writer_->write(m);
   }
 }

@@ -82,6 +82,8 @@ class PlannerNode {
   // and acknowledges it; without a manifest, handles everything held.
   void advance();
   void handle_all(std::vector<Event> events);
+  template <class M>
+  void stamp(M& sample, std::string_view topic, const std::string& robot);
   template <class T>
   void push(const T& sample) noexcept;
   void handle(const Event& event);

@@ -30,6 +30,8 @@ struct NodeOptions {
   std::optional<std::uint64_t> step_limit;
   std::optional<double> step_timeout_s;
   std::optional<double> realtime_factor;
+  // Replaces the scenario's `lockstep: {participants}`; {"none"}: none.
+  std::vector<std::string> participants;
   // Before step 0, wait (up to the startup timeout) until the state topics
   // have this many readers: a logger or a test that must see the whole run.
   int min_subscribers = 0;

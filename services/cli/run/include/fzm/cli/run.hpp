@@ -23,6 +23,9 @@ struct RunOptions {
   bool json = false;
   std::string record;                    // fzm-logger database to write, if any
   std::vector<std::string> controllers;  // command lines replacing the scenario's processes
+  // With `controllers`: the lockstep participants among them (the
+  // scenario's list names the processes they replace, so it does not apply).
+  std::vector<std::string> participants;
   std::optional<std::uint64_t> step_limit;
   bool realtime = false;
   std::optional<int> domain;  // default: a free one
