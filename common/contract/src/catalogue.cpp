@@ -31,7 +31,8 @@ std::string topics_markdown() {
   }
   out << "\nAll participants come from `fzm::dds::Participant`: shared memory plus UDPv4 on\n"
       << "127.0.0.1, builtin transports off, data sharing off. The fzm-logger records every\n"
-      << "topic with reliable keep-all readers.\n";
+      << "topic with reliable keep-all readers. The lockstep protocol (fzm/sim/clock's\n"
+      << "manifest, fzm/sim/step_ack, the `origin` stamps) is in docs/sim.md, \"Lockstep protocol\".\n";
   return out.str();
 }
 
