@@ -54,6 +54,7 @@ WorldChange read_change(Map& m, const World& w) {
 
 Scenario parse_scenario(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
   Scenario sc;
+  bool step_timeout_given = false;
   sc.source = file;
   const config::Reader reader(file);
   Map m(reader, root, "");
@@ -80,6 +81,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
       sc.clock.mode = ClockMode::kRealtime;
     else
       c.fail(c.node()["mode"], c.field("mode"), "expected lockstep or realtime");
+    step_timeout_given = c.has("step_timeout_s");
     sc.clock.step_timeout_s = c.positive("step_timeout_s", sc.clock.step_timeout_s);
     sc.clock.max_consecutive_timeouts =
         c.opt<int>("max_consecutive_timeouts", sc.clock.max_consecutive_timeouts);
@@ -145,6 +147,12 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
       if (!sc.world.find_arm(id)) l.fail(l.node()["arms"], l.field("arms"), "unknown arm '" + id + "'");
     }
     sc.wait_participants = l.opt<std::vector<std::string>>("participants", {});
+    // A participant may be waiting for a peer's sample while the two are
+    // still discovering each other (seconds on a loaded machine, measured:
+    // a 2 s timeout hit at step 2 of exp2 under two busy loops and two
+    // compilers), and a step that times out is no longer a fact.
+    if (!sc.wait_participants.empty() && !step_timeout_given)
+      sc.clock.step_timeout_s = kParticipantStepTimeout_s;
     for (const auto& name : sc.wait_participants) {
       // "robot/..." and "arm/..." name the commands the barrier waits for.
       if (name.empty() || name == "sim" || name.rfind("robot/", 0) == 0 || name.rfind("arm/", 0) == 0 ||

@@ -181,6 +181,7 @@ void NavigatorNode::on_state(const msg::MobileState& s) {
   Robot* r = robot_locked(s.robot_id().c_str());
   if (!r) return;
   r->state = s;
+  if (s.origin().writer().size() != 0) protocol_ = true;
   try_step_locked(*r, Clock::now());
 }
 
@@ -303,7 +304,7 @@ void NavigatorNode::poll(Clock::time_point now) {
   // In lockstep simulated time stands still while the simulator waits, and
   // the simulator itself counts a silent controller: a wall-clock stop would
   // only make the run depend on how loaded the machine is.
-  if (manifest_.active()) return;
+  if (manifest_.active() || protocol_) return;
   const auto deadline =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params_.input_deadline_s));
   for (auto& [id, rp] : robots_) {

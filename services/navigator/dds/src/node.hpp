@@ -101,6 +101,7 @@ class NavigatorNode {
   std::optional<std::uint64_t> clock_step_;
   lockstep::Manifest manifest_;
   lockstep::OutputLedger ledger_;
+  bool protocol_ = false;  // a state stamped by a lockstep simulator has come (before its first clock too)
 
   // Writers before readers: readers are destroyed first, so no callback
   // runs against a destroyed writer.

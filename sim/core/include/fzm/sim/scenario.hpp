@@ -15,10 +15,13 @@ namespace fzm::sim {
 
 enum class ClockMode { kLockstep, kRealtime };
 
+// The lockstep step timeout when the scenario names participants and sets none.
+inline constexpr double kParticipantStepTimeout_s = 10.0;
+
 struct ClockSpec {
   double dt_s = 0.05;
   ClockMode mode = ClockMode::kLockstep;
-  double step_timeout_s = 2.0;        // lockstep: wait this long for a step's commands
+  double step_timeout_s = 2.0;        // lockstep: wait this long for a step's commands (see below)
   int max_consecutive_timeouts = 25;  // lockstep: then give up (exit status 6)
   double startup_timeout_s = 20.0;    // lockstep: wait this long for controllers to appear
   double realtime_factor = 1.0;       // realtime: sim seconds per wall second
@@ -91,8 +94,8 @@ struct Scenario {
   ClockSpec clock;
   EndSpec end;
   std::vector<ProcessRef> processes;
-  std::vector<std::string> wait_robots;  // lockstep: a DriveCommand per robot per step
-  std::vector<std::string> wait_arms;    // lockstep: a JointCommand per arm per step
+  std::vector<std::string> wait_robots;        // lockstep: a DriveCommand per robot per step
+  std::vector<std::string> wait_arms;          // lockstep: a JointCommand per arm per step
   std::vector<std::string> wait_participants;  // lockstep: a StepAck per participant per step
   std::vector<Goal> goals;
   std::vector<ScriptedChange> events;  // sorted by step
