@@ -102,4 +102,21 @@ TEST(HeldInputs, ARepeatedSampleIsKeptOnce) {
   EXPECT_EQ(in.release_all(), (std::vector<std::string>{"a", "u", "u again"}));
 }
 
+TEST(HeldInputs, OfAKeepLastOneTopicOnlyTheNewestOfEachWriterAndKeyIsHandedOver) {
+  // Two goals for r1 written answering one step: a reader may or may not
+  // have seen the first (KEEP_LAST 1), so neither answer may depend on it.
+  HeldInputs<std::string> in(rank, [](std::string_view topic) { return topic == "goal"; });
+  in.push("goal a", "goal", "r1", {"planner", 4, 1});
+  in.push("goal b", "goal", "r1", {"planner", 4, 2});
+  in.push("goal r2", "goal", "r2", {"planner", 4, 1});
+  in.push("world 1", "world", "", {"sim", 5, 1});
+  in.push("world 2", "world", "", {"sim", 5, 2});  // a deep topic: both count
+  in.push("user a", "goal", "r1", {"", 0, 0});
+  in.push("user b", "goal", "r1", {"", 0, 0});  // unstamped: each one counts
+  const Manifest m({"planner"},
+                   {{"planner", "goal", "r1", 2}, {"planner", "goal", "r2", 1}, {"sim", "world", "", 2}});
+  EXPECT_EQ(in.release(m),
+            (std::vector<std::string>{"goal b", "goal r2", "world 1", "world 2", "user a", "user b"}));
+}
+
 }  // namespace

@@ -16,6 +16,12 @@ int topic_rank(std::string_view name) {
   return static_cast<int>(topics::kAll.size());
 }
 
+bool keeps_newest_only(std::string_view name) {
+  for (const TopicSpec* t : topics::kAll)
+    if (t->name == name) return t->qos.depth == 1;
+  return false;
+}
+
 std::string topics_markdown() {
   std::ostringstream out;
   out << "# Topics\n\n"

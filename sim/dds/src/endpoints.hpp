@@ -47,7 +47,7 @@ struct SimNode::Inbox {
     std::uint64_t digest = 0;  // 0: from a writer outside the lockstep, not hashed (its timing is not a fact)
     std::string arrived;       // robot whose mission (request 1) arrived, or ""
   };
-  lockstep::HeldInputs<Observed> hierarchy{contract::topic_rank};
+  lockstep::HeldInputs<Observed> hierarchy{contract::topic_rank, contract::keeps_newest_only};
   // The awaited logger's latest status (--await-logger).
   struct Logger {
     bool seen = false;

@@ -38,6 +38,8 @@ void SimNode::publish_step(bool with_clock, bool running) {
     // Once per step: a resend repeats these origins, and readers drop it.
     for (const auto& r : sim_->robots())
       state_origin_[r.spec().id] = ledger_.stamp(topics::kMobileState.spec.name, r.spec().id, k);
+    for (const auto& a : sim_->arms())
+      arm_origin_[a.spec().id] = ledger_.stamp(topics::kArmState.spec.name, a.spec().id, k);
     stamped_step_ = k;
   }
   if (with_clock) {
@@ -66,7 +68,9 @@ void SimNode::publish_step(bool with_clock, bool running) {
   }
   for (std::size_t i = 0; i < sim_->arms().size(); ++i) {
     const auto& a = sim_->arms()[i];
-    endpoints_->arm_state.write(convert::arm_state(a, k, t));
+    auto state = convert::arm_state(a, k, t);
+    state.origin(dds::to_msg(arm_origin_[a.spec().id]));
+    endpoints_->arm_state.write(state);
     endpoints_->proximity.write(convert::link_proximity(a, sim_->proximity(i), k, t));
   }
 }

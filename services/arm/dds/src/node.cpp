@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "fzm/dds/lockstep_msg.hpp"
+
 namespace fzm::arm {
 
 LinkSense to_sense(const msg::LinkDistance& d) {
@@ -47,6 +49,7 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
           std::lock_guard lock(mutex_);
           Inbox& in = inbox_[id];
           in.state = s;
+          if (s.origin().writer().size() != 0) protocol_ = true;
           ++in.seq;
           in.last_input = Clock::now();
           dirty_ = true;
@@ -76,6 +79,17 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
           Inbox& in = inbox_[id];
           in.target = t;
           in.target_changed = true;
+          in.target_seq = std::max(in.target_seq, t.origin().seq());
+          dirty_ = true;
+          cv_.notify_one();
+        });
+      });
+  clock_reader_ = std::make_unique<dds::Reader<msg::Clock>>(
+      participant, dds::topics::kClock, [this](const msg::Clock& c, const dds::SampleMeta&) {
+        guarded([&] {
+          std::lock_guard lock(mutex_);
+          clock_step_ = c.step();
+          manifest_ = dds::manifest_of(c);
           dirty_ = true;
           cv_.notify_one();
         });
@@ -84,6 +98,7 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
 
 ArmNode::~ArmNode() {
   // No callback runs once the readers are gone; then the worker may stop.
+  clock_reader_.reset();
   target_reader_.reset();
   proximity_reader_.reset();
   state_reader_.reset();
@@ -113,6 +128,9 @@ void ArmNode::worker() {
   const auto poll = std::clamp(std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ / 4),
                                std::chrono::milliseconds(5), std::chrono::milliseconds(100));
   std::map<std::string, Inbox> snapshot;
+  std::optional<std::uint64_t> clock_step;
+  lockstep::Manifest manifest;
+  bool protocol = false;
   for (;;) {
     {
       std::unique_lock lock(mutex_);
@@ -125,6 +143,9 @@ void ArmNode::worker() {
         snapshot[id] = in;
         in.target_changed = false;
       }
+      clock_step = clock_step_;
+      manifest = manifest_;
+      protocol = protocol_;
     }
     const auto now = Clock::now();
     for (const auto& [id, in] : snapshot) {
@@ -134,8 +155,8 @@ void ArmNode::worker() {
           it = arms_.emplace(id, Arm(factory_.make_session())).first;
           spdlog::info("arm '{}': serving ({} links)", id, it->second.session.links());
         }
-        serve(id, it->second, in);
-        check_deadline(id, it->second, now);
+        serve(id, it->second, in, clock_step, manifest);
+        if (!protocol) check_deadline(id, it->second, now);
       } catch (const std::exception& e) {
         counters_.errors.fetch_add(1);
         spdlog::error("arm '{}': {}", id, e.what());
@@ -144,7 +165,8 @@ void ArmNode::worker() {
   }
 }
 
-void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in) {
+void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in,
+                    std::optional<std::uint64_t> clock_step, const lockstep::Manifest& manifest) {
   if (in.target_changed && in.target) {
     if (const auto error = arm.session.set_target(to_target(*in.target))) {
       spdlog::error("arm '{}': {}", arm_id, *error);
@@ -152,6 +174,15 @@ void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in) {
       spdlog::info("arm '{}': target {} (tolerance {:.4f} rad)", arm_id, in.target->target_id(),
                    in.target->tolerance_rad());
     }
+  }
+  if (in.state && in.state->origin().writer().size() != 0 &&
+      !(arm.answered && *arm.answered >= in.state->step())) {
+    // A lockstep simulator: step k is answered with step k's clock in and
+    // the target its manifest names (it was written before step 0's state,
+    // by another writer, so DDS may deliver it after).
+    if (!clock_step || *clock_step < in.state->step()) return;
+    const auto want = manifest.seq(lockstep::kSimulator, dds::topics::kArmTarget.spec.name, arm_id);
+    if (*clock_step == in.state->step() && want && in.target_seq < *want) return;
   }
   arm.last_input = std::max(arm.last_input, in.last_input);
   if (!in.state || !in.proximity) return;

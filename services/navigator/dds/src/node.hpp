@@ -97,7 +97,7 @@ class NavigatorNode {
   std::map<std::string, std::unique_ptr<Robot>, std::less<>> robots_;
   // The lockstep protocol (docs/sim.md): goals held until the step whose
   // manifest covers them, the newest clock's manifest, and what it wrote.
-  lockstep::HeldInputs<msg::LocalGoal> goals_{contract::topic_rank};
+  lockstep::HeldInputs<msg::LocalGoal> goals_{contract::topic_rank, contract::keeps_newest_only};
   std::optional<std::uint64_t> clock_step_;
   lockstep::Manifest manifest_;
   lockstep::OutputLedger ledger_;

@@ -108,7 +108,7 @@ class PlannerNode {
   std::map<std::string, std::unique_ptr<Executor>> executors_;
   std::map<std::string, Pose2> poses_;        // newest odometry pose per robot
   std::map<std::string, bool> gateway_open_;  // as last seen on fzm/sim/world
-  lockstep::HeldInputs<Event> held_{contract::topic_rank};
+  lockstep::HeldInputs<Event> held_{contract::topic_rank, contract::keeps_newest_only};
   lockstep::Manifest manifest_;              // of the newest clock
   std::optional<std::uint64_t> clock_step_;  // the newest clock's step
   std::optional<std::uint64_t> acked_;       // the newest step acknowledged

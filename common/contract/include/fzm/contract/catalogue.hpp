@@ -19,6 +19,11 @@ std::vector<TopicSpec> all_topic_specs();
 // inputs by it (docs/sim.md).
 int topic_rank(std::string_view name);
 
+// The topic's history keeps one sample per key (KEEP_LAST 1): a reader may
+// never see a sample a newer one of the same key replaced. False for a name
+// that is not a topic of the contract.
+bool keeps_newest_only(std::string_view name);
+
 // The Markdown table of docs/topics.md.
 std::string topics_markdown();
 

@@ -106,8 +106,15 @@ template <class Event>
 class HeldInputs {
  public:
   /// `topic_rank` orders topics within one producing step (the catalogue's
-  /// order); unknown topics go last.
-  explicit HeldInputs(std::function<int(std::string_view topic)> topic_rank) : rank_(std::move(topic_rank)) {}
+  /// order); unknown topics go last. `newest_only` names the topics whose
+  /// history keeps one sample per key (KEEP_LAST 1): DDS may replace an
+  /// older sample of a writer's key by a newer one before a reader sees it,
+  /// so of each (writer, topic, key) a release hands over only the newest —
+  /// which every reader is sure to get — and the answer cannot depend on
+  /// whether the older one happened to arrive.
+  explicit HeldInputs(std::function<int(std::string_view topic)> topic_rank,
+                      std::function<bool(std::string_view topic)> newest_only = {})
+      : rank_(std::move(topic_rank)), newest_only_(std::move(newest_only)) {}
 
   /// Keeps a sample. One writer's samples arrive in the order written
   /// (reliable DDS), so a seq not above the newest received is a repeat — a
@@ -150,9 +157,22 @@ class HeldInputs {
     std::stable_sort(now.begin(), now.end(), [this, &manifest](const Held& a, const Held& b) {
       return order(a, manifest) < order(b, manifest);
     });
+    // Stamped samples of a keep-last-1 topic: the newest of each (writer, key) only.
+    std::map<std::tuple<std::string_view, std::string_view, std::string_view>, std::uint64_t> newest;
+    if (newest_only_) {
+      for (const Held& h : now)
+        if (h.origin.seq != 0 && newest_only_(h.topic)) {
+          auto& seq = newest[{h.origin.writer, h.topic, h.key}];
+          seq = std::max(seq, h.origin.seq);
+        }
+    }
     std::vector<Event> out;
     out.reserve(now.size());
-    for (Held& h : now) out.push_back(std::move(h.event));
+    for (Held& h : now) {
+      const auto it = newest.find({h.origin.writer, h.topic, h.key});
+      if (it != newest.end() && h.origin.seq != 0 && h.origin.seq < it->second) continue;
+      out.push_back(std::move(h.event));
+    }
     return out;
   }
 
@@ -185,6 +205,7 @@ class HeldInputs {
   }
 
   std::function<int(std::string_view)> rank_;
+  std::function<bool(std::string_view)> newest_only_;
   std::vector<Held> held_;
   std::uint64_t arrival_ = 0;
   std::map<std::tuple<std::string, std::string, std::string>, std::uint64_t, std::less<>> received_;

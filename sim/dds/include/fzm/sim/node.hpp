@@ -92,6 +92,7 @@ class SimNode : public app::Service {
   // resend repeats the same origins. The stepping thread only.
   lockstep::OutputLedger ledger_{std::string(lockstep::kSimulator)};
   std::map<std::string, lockstep::Origin> state_origin_;  // per robot, of stamped_step_
+  std::map<std::string, lockstep::Origin> arm_origin_;    // per arm, of stamped_step_
   std::optional<std::uint64_t> stamped_step_;
   std::deque<std::string> arrived_;  // robots whose mission arrived, for the next step
 };

@@ -28,6 +28,7 @@
 
 #include "fzm/arm/session.hpp"
 #include "fzm/dds/participant.hpp"
+#include "fzm/lockstep/lockstep.hpp"
 
 namespace fzm::arm {
 
@@ -61,7 +62,8 @@ class ArmNode {
     std::optional<msg::LinkProximity> proximity;
     std::optional<msg::ArmTarget> target;
     bool target_changed = false;
-    std::uint64_t seq = 0;  // bumped by every state or proximity sample
+    std::uint64_t target_seq = 0;  // the newest target's origin seq
+    std::uint64_t seq = 0;         // bumped by every state or proximity sample
     Clock::time_point last_input{};
   };
   // Worker thread only.
@@ -83,7 +85,9 @@ class ArmNode {
   template <class F>
   void guarded(F&& f) noexcept;
   void worker();
-  void serve(const std::string& arm_id, Arm& arm, const Inbox& in);
+  // `clock_step` and `manifest`: the worker's copy of the newest clock's.
+  void serve(const std::string& arm_id, Arm& arm, const Inbox& in, std::optional<std::uint64_t> clock_step,
+             const lockstep::Manifest& manifest);
   void check_deadline(const std::string& arm_id, Arm& arm, Clock::time_point now);
   void publish(const std::string& arm_id, const StepOutput& out, std::int64_t stamp_ns, std::size_t joints);
 
@@ -95,8 +99,13 @@ class ArmNode {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, Inbox> inbox_;  // guarded by mutex_
-  bool stop_ = false;                   // guarded by mutex_
-  bool dirty_ = false;                  // guarded by mutex_: something arrived
+  // The newest fzm/sim/clock (guarded by mutex_; the worker copies them):
+  // under a lockstep clock step k waits for the target its manifest names.
+  std::optional<std::uint64_t> clock_step_;
+  lockstep::Manifest manifest_;
+  bool protocol_ = false;  // a stamped state has come: no wall-clock stops (the simulator waits and counts)
+  bool stop_ = false;      // guarded by mutex_
+  bool dirty_ = false;     // guarded by mutex_: something arrived
 
   std::map<std::string, Arm> arms_;  // worker only
   dds::Writer<msg::JointCommand> command_writer_;
@@ -104,6 +113,7 @@ class ArmNode {
   std::unique_ptr<dds::Reader<msg::ArmState>> state_reader_;
   std::unique_ptr<dds::Reader<msg::LinkProximity>> proximity_reader_;
   std::unique_ptr<dds::Reader<msg::ArmTarget>> target_reader_;
+  std::unique_ptr<dds::Reader<msg::Clock>> clock_reader_;
   std::thread thread_;
 };
 
