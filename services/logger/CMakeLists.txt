@@ -8,14 +8,14 @@
 fzm_library(fzm_logger_core INSTALL
   SOURCES core/src/idl.cpp core/src/cdr.cpp core/src/contracts.cpp core/src/format.cpp core/src/mcap.cpp
           core/src/readback.cpp core/src/sqlite.cpp core/src/schema.cpp core/src/store_writer.cpp
-          core/src/log_file.cpp core/src/select.cpp
+          core/src/log_file.cpp core/src/select.cpp core/src/lockstep_replay.cpp
   INCLUDE_DIRS core/include
-  PUBLIC_LIBS SQLite::SQLite3 Threads::Threads
+  PUBLIC_LIBS SQLite::SQLite3 Threads::Threads fzm_contract
   PRIVATE_LIBS fzm_idl_sources)
 
 fzm_library(fzm_logger_dds INSTALL
   SOURCES dds/src/raw_type.cpp dds/src/endpoints.cpp dds/src/recorder.cpp dds/src/service.cpp
-          dds/src/live.cpp dds/src/replay.cpp
+          dds/src/live.cpp dds/src/replay.cpp dds/src/lockstep_replay.cpp
   INCLUDE_DIRS dds/include
   PUBLIC_LIBS fzm_logger_core fzm_dds fzm_app)
 

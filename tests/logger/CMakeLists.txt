@@ -51,3 +51,12 @@ fzm_gtest(fzm_logger_run_test
   LABELS system
   TIMEOUT 300)
 add_dependencies(fzm_logger_run_test fzm fzm-sim fzm-navigator fzm-arm fzm-logger)
+
+# `fzm replay --lockstep`: recorded lockstep runs (office mission, Robuter)
+# replayed step by step into fresh fzm-planner / fzm-navigator processes.
+fzm_gtest(fzm_logger_lockstep_replay_test
+  SOURCES lockstep_replay_test.cpp
+  LIBS fzm_logger_core fzm_sim_core fzm_test_harness
+  LABELS system
+  TIMEOUT 240)
+add_dependencies(fzm_logger_lockstep_replay_test fzm fzm-sim fzm-navigator fzm-planner fzm-logger)

@@ -234,29 +234,73 @@ void add_logger_commands(CLI::App& root, app::CliContext& context) {
       });
     });
   }
-  // ---- fzm replay FILE
+  // ---- fzm replay FILE [--lockstep]
   {
-    auto* cmd = root.add_subcommand("replay", "Republish a recording with its timing and stored QoS");
+    auto* cmd = root.add_subcommand(
+        "replay",
+        "Republish a recording with its timing and stored QoS; or, with --lockstep, play fzm-sim's side of a "
+        "recorded lockstep run step by step into fresh controllers and compare their answers with the "
+        "recorded ones (exit 1 on any mismatch)");
     auto common = std::make_shared<app::CommonOptions>();
     auto options = std::make_shared<ReplayOptions>();
+    auto lockstep = std::make_shared<LockstepReplayOptions>();
+    auto lockstep_on = std::make_shared<bool>(false);
     auto file = std::make_shared<std::string>();
     app::add_common_options(*cmd, *common);
     cmd->add_option("FILE", *file, "recording (.db)")->required();
-    cmd->add_option("--rate", options->rate, "speed factor (2: twice as fast; 0: as fast as possible)")
+    auto* rate =
+        cmd->add_option("--rate", options->rate, "speed factor (2: twice as fast; 0: as fast as possible)")
+            ->check(CLI::NonNegativeNumber)
+            ->capture_default_str();
+    auto* include =
+        cmd->add_option("--include", options->include, "replay only topics matching these patterns");
+    auto* exclude =
+        cmd->add_option("--exclude", options->exclude, "leave out topics matching these patterns");
+    auto* delay = cmd->add_option("--start-delay", options->start_delay_s,
+                                  "seconds for discovery before the first sample")
+                      ->check(CLI::NonNegativeNumber)
+                      ->capture_default_str();
+    auto* readers = cmd->add_option("--wait-for-readers", options->wait_for_readers,
+                                    "first wait until every replayed topic has this many matched readers")
+                        ->capture_default_str();
+    cmd->add_option("--match-timeout", options->match_timeout_s,
+                    "seconds to wait for those readers (--lockstep: for the participants' writers)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    cmd->add_option("--include", options->include, "replay only topics matching these patterns");
-    cmd->add_option("--exclude", options->exclude, "leave out topics matching these patterns");
-    cmd->add_option("--start-delay", options->start_delay_s, "seconds for discovery before the first sample")
-        ->check(CLI::NonNegativeNumber)
+    auto* on =
+        cmd->add_flag("--lockstep", *lockstep_on,
+                      "lockstep replay (docs/logger.md): for each step k, write what fzm-sim wrote (Clock{k} "
+                      "with its manifest, states, scans, goals, world), wait like fzm-sim's barrier for the "
+                      "participants' acks and commands of step k, compare every answer with the recorded "
+                      "one; the participants' own samples are not replayed");
+    on->excludes(rate)->excludes(include)->excludes(exclude)->excludes(delay)->excludes(readers);
+    cmd->add_option("--step-timeout", lockstep->step_timeout_s,
+                    "--lockstep: seconds to wait for one step's answers, then stop (exit 1)")
+        ->check(CLI::PositiveNumber)
         ->capture_default_str();
-    cmd->add_option("--wait-for-readers", options->wait_for_readers,
-                    "first wait until every replayed topic has this many matched readers")
+    cmd->add_option("--resend-interval", lockstep->resend_interval_s,
+                    "--lockstep: re-send the step's states this often while waiting (as fzm-sim)")
+        ->check(CLI::PositiveNumber)
         ->capture_default_str();
-    cmd->add_option("--match-timeout", options->match_timeout_s, "seconds to wait for those readers")
-        ->check(CLI::NonNegativeNumber)
+    cmd->add_option("--max-steps", lockstep->max_steps, "--lockstep: replay at most this many steps (0: all)")
         ->capture_default_str();
-    cmd->callback([&context, common, options, file] {
+    cmd->add_flag("--stop-on-mismatch", lockstep->stop_on_mismatch,
+                  "--lockstep: stop after the step of the first mismatch");
+    cmd->callback([&context, common, options, lockstep, lockstep_on, file] {
+      if (*lockstep_on) {
+        lockstep->match_timeout_s = options->match_timeout_s;
+        context.exit_code =
+            with_participant(*common, "fzm-replay", [&](dds::Participant& p, app::ShutdownSignal& s) {
+              LogFile f(*file);
+              const LockstepRecording recording(f);
+              ReplayCheck check(recording);
+              const auto result = replay_lockstep(p, s, recording, check, *lockstep);
+              write_lockstep_report(std::cout, recording, check, result);
+              const bool all = lockstep->max_steps > 0 || result.steps == result.recorded_steps;
+              return check.mismatch_count() == 0 && !result.timed_out && !result.interrupted && all ? 0 : 1;
+            });
+        return;
+      }
       context.exit_code =
           with_participant(*common, "fzm-replay", [&](dds::Participant& p, app::ShutdownSignal& s) {
             LogFile f(*file);
