@@ -206,5 +206,72 @@ TEST_F(NavigatorDds, ExitsWhenTheClockEnds) {
   EXPECT_TRUE(status->success()) << status->describe();
 }
 
+// Against a simulator that speaks the lockstep protocol (FakeSim's
+// kLockstep mode, as fzm-sim: stamped goals and states, a manifest in every
+// clock, step k's data re-sent until answered). The tests above use the
+// legacy mode: a driver without the protocol must keep working.
+struct NavigatorDdsLockstep : ::testing::Test {
+  fzm::testing::DomainLease domain;
+  fzm::testing::ProcessGroup procs{domain.id()};
+  FakeSim sim{domain.id(), FakeSim::Protocol::kLockstep};
+
+  void start() {
+    procs.start("navigator", command_for("fzm-navigator", {"--lockstep-name", "navigator"}));
+    ASSERT_TRUE(sim.wait_matched(30s)) << "the navigator did not match the contract's topics";
+  }
+};
+
+// Step 0's manifest names the goal, so the navigator waits for it and uses
+// it from step 0 (the legacy tests must step until it shows up). Every step
+// of every robot is answered with a command and a status stamped by the
+// navigator, and acknowledged with an ack that lists each status.
+TEST_F(NavigatorDdsLockstep, AnswersEveryStepFromTheSamplesItsManifestNames) {
+  start();
+  sim.goal("r1", 1, 0.0, 5.0);  // stamped step 0, as fzm-sim stamps the scenario's goals
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    ASSERT_TRUE(sim.lockstep_step(k, {{"r1", {}, {}}, {"r2", {3.0, 3.0, 0.0, 0.0}, {}}}, 10s))
+        << "step " << k;
+    const auto st = sim.status("r1", k, 1s);
+    const auto other = sim.status("r2", k, 1s);
+    ASSERT_TRUE(st && other) << "step " << k;
+    EXPECT_EQ(st->goal_id(), 1u) << "step " << k;
+    EXPECT_EQ(st->state(), msg::NAV_MOVING) << "step " << k;
+    EXPECT_EQ(other->state(), msg::NAV_IDLE) << "step " << k;
+    EXPECT_EQ(st->origin().writer(), "navigator");
+    EXPECT_EQ(st->origin().step(), k);
+    EXPECT_EQ(st->origin().seq(), k + 1) << "one status of r1 per step";
+    const auto cmds = sim.all_commands("r1", k);
+    ASSERT_FALSE(cmds.empty());
+    EXPECT_GT(cmds.front().delta_heading_rad(), 0.0) << "the goal is on the left";
+    for (const auto& c : cmds)
+      EXPECT_EQ(c.delta_heading_rad(), cmds.front().delta_heading_rad()) << "a repeat differs";
+    const auto acks = sim.acks("navigator", k);
+    ASSERT_FALSE(acks.empty()) << "step " << k;
+    bool listed = false;
+    for (const auto& m : acks.front().outputs())
+      listed = listed || (m.topic() == "fzm/nav/status" && m.key() == "r1" && m.seq() == st->origin().seq());
+    EXPECT_TRUE(listed) << "the ack of step " << k << " does not list r1's status";
+  }
+}
+
+// A scan that does not arrive (a sample lost to a writer that matched
+// before the reader knew it) is harmless: the re-send 0.25 s later brings
+// it, and the navigator answers the step as usual, without the wall-clock
+// stop a driver without the protocol gets (IncompleteStepAnsweredWithStop).
+TEST_F(NavigatorDdsLockstep, ALostSampleIsMadeUpByTheResend) {
+  start();
+  sim.goal("r1", 2, 10.0, 0.0);
+  const FakeSim::Pose moving{0, 0, 0, 0.3};
+  ASSERT_TRUE(sim.lockstep_step(0, {{"r1", moving, {}}}, 10s));
+  int resends = 0;
+  ASSERT_TRUE(sim.lockstep_step(1, {{"r1", moving, {}}}, 10s, /*drop_first_scan=*/true, &resends));
+  EXPECT_GE(resends, 1);
+  const auto st = sim.status("r1", 1, 1s);
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->state(), msg::NAV_MOVING);
+  EXPECT_EQ(st->goal_id(), 2u);
+  ASSERT_TRUE(sim.lockstep_step(2, {{"r1", moving, {}}}, 10s));
+}
+
 }  // namespace
 }  // namespace fzm::navigator

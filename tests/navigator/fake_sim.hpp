@@ -3,6 +3,18 @@
 // publishes the clock, goals, states and scans; collects the navigator's
 // commands and statuses per (robot, step). Runs in the test process over the
 // project's factory, on the test's own domain.
+//
+// Two modes:
+// - Protocol::kLegacy (the default): clocks without a manifest and unstamped
+//   samples, each sent once, as a driver without the lockstep protocol does
+//   (docs/sim.md: such a clock gates nothing); the tests written with it
+//   check that such a driver still works.
+// - Protocol::kLockstep: as fzm-sim (docs/sim.md, "Lockstep protocol"):
+//   goals and states stamped with origins (writer "sim"), every Clock{k}
+//   naming the participants and the manifest (the participants' acked
+//   outputs and its own stamps), and lockstep_step() re-sending step k's
+//   states and scans every 0.25 s until every robot's command and every
+//   participant's ack for step k have come.
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -15,7 +27,9 @@
 #include <utility>
 #include <vector>
 
+#include "fzm/dds/lockstep_msg.hpp"
 #include "fzm/dds/participant.hpp"
+#include "fzm/lockstep/lockstep.hpp"
 
 namespace fzm::navigator::testing {
 
@@ -24,8 +38,13 @@ namespace topics = fzm::dds::topics;
 
 class FakeSim {
  public:
-  explicit FakeSim(int domain)
-      : participant_({.domain_id = domain, .name = "navigator-test-sim"}),
+  enum class Protocol { kLegacy, kLockstep };
+
+  explicit FakeSim(int domain, Protocol protocol = Protocol::kLegacy,
+                   std::vector<std::string> participants = {"navigator"})
+      : protocol_(protocol),
+        participants_(std::move(participants)),
+        participant_({.domain_id = domain, .name = "navigator-test-sim"}),
         clock_(participant_, topics::kClock),
         goal_(participant_, topics::kLocalGoal),
         state_(participant_, topics::kMobileState),
@@ -43,13 +62,23 @@ class FakeSim {
                   statuses_[{s.robot_id().to_string(), s.step()}].push_back(s);
                   cv_.notify_all();
                 },
-                {.depth = 1000}) {}
+                {.depth = 1000}),
+        ack_(participant_, topics::kStepAck,
+             [this](const msg::StepAck& a, const dds::SampleMeta&) {
+               std::lock_guard lock(m_);
+               acks_[{a.participant().to_string(), a.step()}].push_back(a);
+               outputs_.merge(dds::from_msg(a.outputs()));
+               cv_.notify_all();
+             },
+             {.depth = 1000}) {}
+
+  bool lockstep() const { return protocol_ == Protocol::kLockstep; }
 
   // The navigator reads state, scan and goal and writes commands and status.
   bool wait_matched(std::chrono::milliseconds timeout) {
     return state_.wait_for_matched(1, timeout) && scan_.wait_for_matched(1, timeout) &&
            goal_.wait_for_matched(1, timeout) && cmd_.wait_for_matched(1, timeout) &&
-           status_.wait_for_matched(1, timeout);
+           status_.wait_for_matched(1, timeout) && (!lockstep() || ack_.wait_for_matched(1, timeout));
   }
 
   void clock(std::uint64_t step, bool running = true) {
@@ -59,6 +88,19 @@ class FakeSim {
     c.dt_s(0.05);
     c.mode(msg::CLOCK_MODE_LOCKSTEP);
     c.running(running);
+    if (lockstep()) {
+      // The manifest of step k: the participants' outputs up to their
+      // answers to step k-1, and this simulator's own stamps up to step k's
+      // data (stamp the states first: state_origin()).
+      lockstep::Manifest m;
+      {
+        std::lock_guard lock(m_);
+        m = outputs_;
+      }
+      m.merge(ledger_.marks());
+      for (const auto& p : participants_) c.participants().push_back(p);
+      c.manifest(dds::to_msg(m.marks()));
+    }
     clock_.write(c);
   }
 
@@ -72,6 +114,9 @@ class FakeSim {
     g.max_speed_mps(0.5);
     g.stop_at_goal(true);
     g.active(active);
+    // Stamped as written before the next step began (fzm-sim stamps the
+    // scenario's goals step 0): the next clock's manifest names it.
+    if (lockstep()) g.origin(dds::to_msg(ledger_.stamp(topics::kLocalGoal.spec.name, robot, step_)));
     goal_.write(g);
   }
 
@@ -88,8 +133,27 @@ class FakeSim {
     s.pose().y_m(p.y);
     s.pose().theta_rad(p.theta);
     s.speed_mps(p.speed);
+    if (lockstep()) s.origin(dds::to_msg(state_origin(robot, step)));
     state_.write(s);
   }
+
+  // Lockstep: the origin of `robot`'s state for step k, stamped once per
+  // step (a re-send keeps its seq, and readers drop it as a repeat).
+  lockstep::Origin state_origin(const std::string& robot, std::uint64_t k) {
+    const auto it = state_origins_.find(robot);
+    if (it != state_origins_.end() && it->second.step == k) return it->second;
+    return state_origins_[robot] = ledger_.stamp(topics::kMobileState.spec.name, robot, k);
+  }
+
+  struct RobotInput;
+  // Lockstep: plays step k as fzm-sim does: stamps every robot's state,
+  // writes Clock{k} with its manifest, the states and scans (a scan left
+  // out with `drop_first_scan` stands for a sample lost to a one-sided
+  // match), then re-sends states and scans every 0.25 s until every robot's
+  // command and every participant's ack for step k are in, at most
+  // `timeout`. True when the step was answered; `resends` counts re-sends.
+  bool lockstep_step(std::uint64_t k, const std::vector<RobotInput>& robots,
+                     std::chrono::milliseconds timeout, bool drop_first_scan = false, int* resends = nullptr);
 
   // A 16-beam ring from 0, CCW; `ranges` empty = nothing in range.
   void scan(const std::string& robot, std::uint64_t step, std::vector<float> ranges = {}) {
@@ -157,9 +221,22 @@ class FakeSim {
     return it == commands_.end() ? 0 : it->second.size();
   }
 
+  // Lockstep: the acks of `participant` for step k.
+  std::vector<msg::StepAck> acks(const std::string& participant, std::uint64_t k) {
+    std::lock_guard lock(m_);
+    const auto it = acks_.find({participant, k});
+    return it == acks_.end() ? std::vector<msg::StepAck>{} : it->second;
+  }
+
   dds::Participant& participant() { return participant_; }
 
  private:
+  Protocol protocol_;
+  std::vector<std::string> participants_;
+  lockstep::OutputLedger ledger_{std::string(lockstep::kSimulator)};
+  lockstep::Manifest outputs_;  // guarded by m_
+  std::uint64_t step_ = 0;      // the step being played (goals are stamped with it)
+  std::map<std::string, lockstep::Origin> state_origins_;
   dds::Participant participant_;
   dds::Writer<msg::Clock> clock_;
   dds::Writer<msg::LocalGoal> goal_;
@@ -171,6 +248,51 @@ class FakeSim {
   std::map<std::pair<std::string, std::uint64_t>, std::vector<msg::NavigationStatus>> statuses_;
   dds::Reader<msg::DriveCommand> cmd_;
   dds::Reader<msg::NavigationStatus> status_;
+  std::map<std::pair<std::string, std::uint64_t>, std::vector<msg::StepAck>> acks_;
+  dds::Reader<msg::StepAck> ack_;
 };
+
+struct FakeSim::RobotInput {
+  std::string id;
+  Pose pose;
+  std::vector<float> ranges;  // empty: nothing in range
+};
+
+inline bool FakeSim::lockstep_step(std::uint64_t k, const std::vector<RobotInput>& robots,
+                                   std::chrono::milliseconds timeout, bool drop_first_scan, int* resends) {
+  step_ = k;
+  for (const auto& r : robots) state_origin(r.id, k);
+  clock(k);
+  const auto send = [&](bool with_scans) {
+    for (const auto& r : robots) {
+      state(r.id, k, r.pose);
+      if (with_scans) scan(r.id, k, r.ranges);
+    }
+  };
+  send(!drop_first_scan);
+  const auto answered = [&] {
+    for (const auto& r : robots)
+      if (commands_.count({r.id, k}) == 0) return false;
+    for (const auto& p : participants_)
+      if (acks_.count({p, k}) == 0) return false;
+    return true;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock lock(m_);
+  while (!answered()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    if (!cv_.wait_for(
+            lock,
+            std::min<std::chrono::steady_clock::duration>(deadline - now, std::chrono::milliseconds(250)),
+            answered)) {
+      lock.unlock();
+      send(true);
+      if (resends) ++*resends;
+      lock.lock();
+    }
+  }
+  return true;
+}
 
 }  // namespace fzm::navigator::testing
