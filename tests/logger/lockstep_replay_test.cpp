@@ -125,11 +125,13 @@ bool same_digests(const std::string& line) {
   return std::regex_search(line, m, d) && m[1] == m[2];
 }
 
-TEST(LockstepReplay, AnOfficeMissionReplayedIntoAFreshPlannerAndNavigatorAnswersEveryStepAsRecorded) {
+// An office mission: fzm-planner (both levels) and fzm-navigator, as the
+// scenario starts them, must answer every step as recorded.
+void office_mission_replays_exactly(const std::string& name) {
   fzm::testing::DomainLease domain;
-  const auto dir = fzm::logger::testing::scratch("lockstep", "office");
-  const auto db = dir / "exp3.db";
-  const auto scenario = kScenarios / "office" / "exp3.yaml";
+  const auto dir = fzm::logger::testing::scratch("lockstep", name);
+  const auto db = dir / (name + ".db");
+  const auto scenario = kScenarios / "office" / (name + ".yaml");
   const auto summary = record_complete(domain.id(), scenario, db);
   ASSERT_TRUE(summary.goals_met);
   ASSERT_EQ(summary.lockstep_timeouts, 0U);
@@ -147,6 +149,16 @@ TEST(LockstepReplay, AnOfficeMissionReplayedIntoAFreshPlannerAndNavigatorAnswers
   EXPECT_TRUE(same_digests(r.digests)) << r.text();
   std::printf("%s", r.text().c_str());
   if (r.status == 0) fs::remove_all(dir);
+}
+
+TEST(LockstepReplay, AnOfficeMissionReplayedIntoAFreshPlannerAndNavigatorAnswersEveryStepAsRecorded) {
+  office_mission_replays_exactly("exp3");
+}
+
+// D7 closes at 40 s (step 800): the world sample of that step is replayed at
+// that step, and the fresh planner replans exactly as the recorded one.
+TEST(LockstepReplay, AReplanAfterADoorClosesIsReplayedExactly) {
+  office_mission_replays_exactly("d7_closed");
 }
 
 TEST(LockstepReplay, ARobuterRunReplayedIntoAFreshNavigatorAnswersEveryStepAsRecorded) {
