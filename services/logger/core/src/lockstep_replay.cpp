@@ -283,16 +283,16 @@ LockstepRecording::LockstepRecording(LogFile& log) : decoders_(log.types()) {
     if (!step.clock.data.empty()) last_clock = k;
   std::uint64_t expected = 0;
   for (auto& [k, step] : steps) {
-    if (step.clock.data.empty()) {
-      // Samples of a step whose clock is not recorded: after the final
-      // clock (a collision of the last advance) they are dropped; before
-      // it the recording is cut.
-      if (k > last_clock) continue;
-      throw LockstepReplayError(file + ": no clock for step " + std::to_string(k) + why);
+    // Samples of a step whose clock is not recorded: after the final clock
+    // (a collision of the last advance) they are dropped; before it the
+    // recording has a hole.
+    if (step.clock.data.empty() && k > last_clock) continue;
+    if (k != expected || step.clock.data.empty()) {
+      const std::uint64_t to = step.clock.data.empty() ? k : k - 1;
+      throw LockstepReplayError(file + ": no clock for step" +
+                                (to > expected ? "s " + std::to_string(expected) + "-" : " ") +
+                                std::to_string(to) + why);
     }
-    if (k != expected)
-      throw LockstepReplayError(file + ": the recording has no clock for step " + std::to_string(expected) +
-                                " (its clocks jump to " + std::to_string(k) + ")" + why);
     ++expected;
     step.robots.assign(robots[k].begin(), robots[k].end());
     step.arms.assign(arms[k].begin(), arms[k].end());
