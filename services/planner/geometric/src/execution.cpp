@@ -1,10 +1,13 @@
 #include "fzm/planner/execution.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "fzm/geometry/polygon.hpp"
 
 namespace fzm::planner {
 
@@ -301,6 +304,60 @@ bool Executor::check_closed(ExecutionOutput& out) {
   return false;
 }
 
+bool Executor::check_strayed(ExecutionOutput& out) {
+  if (!pose_ || !sector_) return false;
+  // Where the plan may have the robot now: the sector it was last known in,
+  // the step's sector (a cross's is the one after the door), the previous
+  // and the next step's (a step ending at an opening is done within the via
+  // tolerance of the opening's line, on either side of it).
+  std::vector<std::size_t> route{*sector_, plan_.steps[step_].sector};
+  if (step_ > 0) route.push_back(plan_.steps[step_ - 1].sector);
+  if (!last_step()) route.push_back(plan_.steps[step_ + 1].sector);
+  const auto on_route = [&](std::size_t s) {
+    return std::find(route.begin(), route.end(), s) != route.end();
+  };
+  // Off the route: a robot radius inside a neighbouring sector, so that its
+  // whole footprint has left the route's sectors (on a gateway's line it is
+  // only passing; a doorway's depth is the wall's).
+  const double depth = params_.field.robot_radius_m;
+  std::optional<std::size_t> off, through;
+  Pose2 off_frame;
+  double best = std::numeric_limits<double>::infinity();
+  for (const std::size_t from : route) {
+    const auto known = frames_.find(from);
+    if (known == frames_.end()) continue;
+    for (const std::size_t g : map_->sectors()[from].gateways) {
+      const Gateway& gw = map_->gateways()[g];
+      const auto side = gw.side_in(from);
+      const std::size_t other = gw.sides[1 - static_cast<std::size_t>(*side)].sector;
+      if (on_route(other)) continue;
+      // T_odom<-other, chained through this gateway (kept if the robot is there).
+      const Pose2 frame = compose(known->second, inverse(map_->across(g, *side, Pose2{})));
+      const Vec2 local = apply(inverse(frame), pose_->position());
+      const auto& outline = map_->sectors()[other].outline;
+      if (!point_in_polygon(local, outline) || distance_to_boundary(outline, local) < depth) continue;
+      // Two gateways may join the same sectors: the one nearest the robot is the way it went.
+      const double d = distance(
+          pose_->position(), apply(known->second, gw.sides[static_cast<std::size_t>(*side)].pose.position()));
+      if (d < best) {
+        best = d;
+        off = other;
+        through = g;
+        off_frame = frame;
+      }
+    }
+  }
+  if (!off) return false;
+  frames_.try_emplace(*off, off_frame);
+  sector_ = *off;
+  // No gateway is blocked (the robot came through one): the topological
+  // level plans again from where the robot is.
+  block(out, "",
+        "off the route: the robot is in " + map_->sectors()[*off].id + " (through " +
+            map_->gateways()[*through].id + ") on " + step_name());
+  return true;
+}
+
 std::optional<Vec2> Executor::target_of(std::size_t index) {
   const PlanStep& step = plan_.steps[index];
   const std::size_t from = plan_.steps[index - 1].sector;
@@ -331,6 +388,8 @@ ExecutionOutput Executor::on_pose(const Pose2& odom) {
   pose_ = odom;
   if (phase_ == Phase::kWaitingForPose) {
     start(out);
+  } else if (phase_ == Phase::kExecuting && check_strayed(out)) {
+    // Reported; the replan comes back from the sector the robot is in.
   } else if (phase_ == Phase::kExecuting && goal_ && !subgoals_.empty() && reached(odom.position())) {
     advance(out);
   }

@@ -5,7 +5,10 @@
 // the reactive level as LocalGoals in the odometry (world) frame; the robot's
 // pose and the navigator's status say when a sub-goal, a step and the plan
 // are done; a door found closed, or the navigator stuck in front of one,
-// makes the step BLOCKED so the topological level replans around it.
+// makes the step BLOCKED so the topological level replans around it. A robot
+// found wholly inside a sector its plan does not take it through (carried
+// through a side door by a turn, or through a door closing on it) makes the
+// step BLOCKED without a gateway: the topological level replans from there.
 //
 // Frames (docs/planner.md, "Frames"): the start sector's frame is placed in
 // the odometry frame by its map `frame` (the robot's initial localisation);
@@ -125,6 +128,7 @@ class Executor {
   void fail(ExecutionOutput& out, std::string reason);
   void handle_stuck(ExecutionOutput& out);
   bool check_closed(ExecutionOutput& out);
+  bool check_strayed(ExecutionOutput& out);
   bool chain_to(std::size_t sector, std::string& error);
   bool chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error);
   std::optional<Vec2> target_of(std::size_t index);
