@@ -43,6 +43,15 @@ bool in_building(const TopologicalMap& map, Vec2 world) {
   return false;
 }
 
+// The step reports that sent the robot off its route (no gateway blocked).
+std::vector<StepReport> off_route(const std::vector<StepReport>& reports) {
+  std::vector<StepReport> out;
+  for (const StepReport& r : reports) {
+    if (r.state == StepState::kBlocked && r.blocked_gateway.empty()) out.push_back(r);
+  }
+  return out;
+}
+
 void expect_near(Vec2 a, Vec2 b, double tol = 1e-9) {
   EXPECT_NEAR(a.x, b.x, tol);
   EXPECT_NEAR(a.y, b.y, tol);
@@ -71,7 +80,7 @@ class Levels {
     for (int t = 0; t < ticks && !over(); ++t) {
       if (each) each(*this);
       const auto& g = executor_.active_goal();
-      if (g && g->active) {
+      if (g && g->active && moving) {
         const Vec2 d = g->position - pose_.position();
         const double n = norm(d);
         if (n > 1e-12) {
@@ -111,6 +120,7 @@ class Levels {
   Executor executor_;
   Pose2 pose_;
   double stride = 0.2;
+  bool moving = true;  ///< false: the robot goes nowhere by itself (a test sets pose_)
   std::vector<PlanRelease> plans;
   std::vector<MissionStatusReport> statuses;
   std::vector<LocalGoalCommand> goals;
@@ -144,6 +154,10 @@ TEST_F(Execution, Experiment1GoalsLandInTheWorldFrame) {
       names(l.plans.front().plan.steps),
       (std::vector<std::string>{"follow-corridor C1", "traverse-junction J1", "follow-corridor C2",
                                 "get-close-to D4", "cross D4", "traverse-room R2", "get-close-to desk"}));
+  // Through two openings (a step ending at one is done on either side of its
+  // line): never taken for leaving the route.
+  EXPECT_TRUE(off_route(l.reports).empty()) << off_route(l.reports).front().reason;
+  EXPECT_EQ(l.mission_.status().replans, 0u);
   // Every goal sent lies inside the building.
   for (const auto& g : l.goals)
     EXPECT_TRUE(in_building(*map_, g.position)) << g.position.x << "," << g.position.y;
@@ -260,6 +274,7 @@ TEST_F(Execution, Experiments2And3ArriveWithTheChaptersPlans) {
       last = s.progress;
     }
     for (const Vec2& p : l.path) EXPECT_TRUE(in_building(*map_, p)) << p.x << "," << p.y;
+    EXPECT_TRUE(off_route(l.reports).empty()) << off_route(l.reports).front().reason;
   }
 }
 
@@ -298,6 +313,100 @@ TEST_F(Execution, ClosedDoorOnTheRouteIsReplannedAround) {
   bool cancelled = false;
   for (const auto& g : l.goals) cancelled = cancelled || !g.active;
   EXPECT_TRUE(cancelled);
+  expect_near(l.pose_.position(), {24.6, 13.0}, ExecutionParams{}.final_tolerance_m);
+}
+
+// Issue 14 item 6: the d7_closed runs that did not arrive. Sweeping the
+// closing time of scenarios/office/d7_closed.yaml (30-50 s, every 0.05 s)
+// found two windows; the paths below are the failing runs' own, from
+// `fzm run --record` (fzm/mobile/state). In both the geometric level kept
+// planning sub-goals in C2's local map from a pose outside C2 ("the target
+// cannot be reached inside the sector from here; heading straight for the
+// target"), drove into a wall, ran out of retries and failed the mission.
+//
+// 38.20-38.55 s (scenarios/office/d7_closed_at_d5.yaml): D7 closes as the
+// robot passes D5's mouth at 0.5 m/s. The replan's first goal, 1 m in front
+// of D5, is 0.7 m behind it; the reactive level's U-turn carries it north
+// through D2 (across the corridor from D5) into R2. It must be replanned
+// from R2.
+TEST_F(Execution, RobotCarriedThroughASideDoorIsReplannedFromThatRoom) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  const auto c2 = map_->find_sector("C2");
+  // Steps 772-838 of the failing run (closing at 38.30 s, step 766), every 6th.
+  const std::vector<Vec2> u_turn{{16.84, 8.13}, {16.91, 8.26}, {16.93, 8.40}, {16.92, 8.55},
+                                 {16.90, 8.70}, {16.85, 8.84}, {16.78, 8.97}, {16.69, 9.08},
+                                 {16.61, 9.20}, {16.59, 9.35}, {16.65, 9.49}, {16.76, 9.59}};
+  bool closed = false;
+  std::size_t carried = 0;
+  l.run(3000, [&](Levels& lv) {
+    if (!closed && lv.executor_.current_sector() == c2 && lv.pose_.x >= 16.7) {
+      closed = true;
+      lv.deliver_exec(lv.executor_.on_gateway_state("D7", false));
+      lv.moving = false;
+    }
+    if (closed && carried < u_turn.size()) {
+      lv.pose_ = {u_turn[carried].x, u_turn[carried].y, 0.0};
+      lv.moving = ++carried == u_turn.size();
+    }
+  });
+  ASSERT_TRUE(closed);
+  ASSERT_EQ(l.plans.size(), 3u);
+  // The second plan goes back to D5 from C2: the goal behind the robot.
+  EXPECT_EQ(names(l.plans[1].plan.steps).front(), "follow-corridor C2");
+  const auto off = off_route(l.reports);
+  ASSERT_EQ(off.size(), 1u);
+  EXPECT_EQ(off[0].revision, 2u);
+  EXPECT_EQ(off[0].sector, "R2");
+  EXPECT_THAT(off[0].reason, HasSubstr("off the route: the robot is in R2 (through D2)"));
+  // Its pose is in R2's frame (origin at the world's (8, 9)), a robot radius past D2's line.
+  EXPECT_GE(off[0].pose.y, ExecutionParams{}.field.robot_radius_m);
+  EXPECT_NEAR(off[0].pose.x, 8.6, 0.1);
+  // The third plan starts in R2 and leaves it by a door; D7 stays the only blocked gateway.
+  const auto& third = l.plans[2].plan;
+  ASSERT_FALSE(third.steps.empty());
+  EXPECT_EQ(map_->sectors()[third.steps.front().sector].id, "R2");
+  EXPECT_THAT(names(third.steps), ::testing::Contains("cross D2"));
+  EXPECT_THAT(names(third.steps), ::testing::Contains("cross D5"));
+  EXPECT_EQ(l.mission_.blocked(), (std::vector<std::string>{"D7"}));
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_EQ(l.mission_.status().replans, 2u);
+  expect_near(l.pose_.position(), {24.6, 13.0}, ExecutionParams{}.final_tolerance_m);
+}
+
+// 47.20-47.25 s: D7 closes on the robot in the doorway (crossing it, 0.06 m
+// before the door's line); the leaf pushes it through into R4. The closed
+// door is behind it now: replanned from R4, straight to the bookcase.
+TEST_F(Execution, RobotPushedThroughAClosingDoorIsReplannedFromBeyondIt) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  // Steps 945-990 of the failing run (closing at 47.20 s, step 944), every 15th.
+  const std::vector<Vec2> pushed{{19.97, 8.01}, {20.26, 8.04}, {20.63, 8.04}, {20.99, 7.96}};
+  bool closed = false;
+  std::size_t carried = 0;
+  l.run(3000, [&](Levels& lv) {
+    const auto step = lv.executor_.step_index();
+    if (!closed && lv.plans.size() == 1 && step < lv.plans[0].plan.steps.size() &&
+        names(lv.plans[0].plan.steps)[step] == "cross D7" && lv.pose_.x >= 19.9) {
+      closed = true;
+      lv.deliver_exec(lv.executor_.on_gateway_state("D7", false));
+      lv.moving = false;
+    }
+    if (closed && carried < pushed.size()) {
+      lv.pose_ = {pushed[carried].x, pushed[carried].y, 0.0};
+      lv.moving = ++carried == pushed.size();
+    }
+  });
+  ASSERT_TRUE(closed);
+  ASSERT_EQ(l.plans.size(), 3u);
+  const auto off = off_route(l.reports);
+  ASSERT_EQ(off.size(), 1u);
+  EXPECT_EQ(off[0].sector, "R4");
+  EXPECT_THAT(off[0].reason, HasSubstr("off the route: the robot is in R4 (through D7)"));
+  EXPECT_EQ(names(l.plans[2].plan.steps),
+            (std::vector<std::string>{"traverse-room R4", "get-close-to bookcase"}));
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_EQ(l.mission_.status().replans, 2u);
   expect_near(l.pose_.position(), {24.6, 13.0}, ExecutionParams{}.final_tolerance_m);
 }
 
