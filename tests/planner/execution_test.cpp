@@ -259,6 +259,9 @@ TEST_F(Execution, Experiments2And3ArriveWithTheChaptersPlans) {
         (std::vector<std::string>{"traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
                                   "follow-corridor C1", "get-close-to c1_goal"}));
     expect_near(l.pose_.position(), {7.0, 2.5}, ExecutionParams{}.final_tolerance_m);
+    // follow-corridor C1 is already past on entering it: the robot is still
+    // in J1 (leaving it through O1) on the last step, and not off the route.
+    EXPECT_TRUE(off_route(l.reports).empty()) << off_route(l.reports).front().reason;
   }
   {
     Levels l(map_, {2.5, 13.0, 0.0});
@@ -408,6 +411,46 @@ TEST_F(Execution, RobotPushedThroughAClosingDoorIsReplannedFromBeyondIt) {
   ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
   EXPECT_EQ(l.mission_.status().replans, 2u);
   expect_near(l.pose_.position(), {24.6, 13.0}, ExecutionParams{}.final_tolerance_m);
+}
+
+// A step ending at an opening is done within the via tolerance of the
+// opening's line, on either side of it; experiment 2 in lockstep leaves J1
+// through O1 that way, then skips follow-corridor C1 as already past. The
+// robot, still in J1, is not off the route until it has been wholly inside C1.
+TEST_F(Execution, LeavingThroughAnOpeningIsNotOffTheRoute) {
+  Executor ex(map_);
+  ex.on_pose({2.5, 13.0, 0.0});
+  ex.on_plan(plan("start_r1", "C1/c1_goal"));
+  const auto junction = 3u;
+  for (int i = 0; i < 500 && ex.step_index() < junction; ++i)
+    ex.on_pose({ex.active_goal()->position.x, ex.active_goal()->position.y, 0.0});
+  ASSERT_EQ(ex.step_index(), junction);
+  for (int i = 0; i < 50 && ex.subgoals().size() > 1; ++i)
+    ex.on_pose({ex.active_goal()->position.x, ex.active_goal()->position.y, 0.0});
+  ASSERT_EQ(ex.subgoals().size(), 1u);
+  expect_near(ex.subgoals().front(), {7.0, 6.0});  // O1's centre
+  std::vector<StepReport> reports;
+  const auto feed = [&](Vec2 p) {
+    const auto out = ex.on_pose({p.x, p.y, -std::numbers::pi / 2});
+    reports.insert(reports.end(), out.reports.begin(), out.reports.end());
+  };
+  // The path of the lockstep run: done 0.45 m short of O1's line, inside J1.
+  for (const Vec2 p : {Vec2{6.84, 6.45}, Vec2{6.84, 6.42}, Vec2{6.86, 6.3}, Vec2{6.9, 6.1}, Vec2{6.95, 5.8}})
+    feed(p);
+  EXPECT_GT(ex.step_index(), junction);
+  EXPECT_EQ(ex.phase(), Executor::Phase::kExecuting);
+  EXPECT_TRUE(off_route(reports).empty()) << off_route(reports).front().reason;
+  // Wholly inside C1, then back into J1 (0.6 m past O1's line): off the route.
+  feed({7.0, 5.0});
+  EXPECT_TRUE(off_route(reports).empty());
+  feed({7.0, 6.6});
+  const auto off = off_route(reports);
+  ASSERT_EQ(off.size(), 1u);
+  EXPECT_EQ(off[0].sector, "J1");
+  EXPECT_THAT(off[0].reason, HasSubstr("the robot is in J1 (through O1)"));
+  EXPECT_EQ(ex.phase(), Executor::Phase::kWaitingForPlan);
+  ASSERT_TRUE(ex.active_goal());
+  EXPECT_FALSE(ex.active_goal()->active);  // stopped until the replan comes
 }
 
 // Without a door sensor: the navigator stuck in front of D7 blocks it.

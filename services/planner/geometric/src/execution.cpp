@@ -86,6 +86,7 @@ ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
   if (new_request) {
     frames_.clear();
     sector_.reset();
+    leaving_.reset();
   }
   if (plan_.steps.empty()) {
     // Cancelled or failed upstairs: stop the robot.
@@ -108,7 +109,7 @@ void Executor::start(ExecutionOutput& out) {
     // The robot's initial localisation: the start sector's map frame.
     frames_[s0] = map_->sectors()[s0].frame;
   }
-  sector_ = s0;
+  enter_sector(s0);
   phase_ = Phase::kExecuting;
   enter_step(out);
 }
@@ -170,7 +171,7 @@ void Executor::enter_step(ExecutionOutput& out) {
     return;
   }
   // Past an opening the robot is in the step's sector; a cross moves it there when done.
-  if (step.action != Action::kCross) sector_ = step.sector;
+  if (step.action != Action::kCross) enter_sector(step.sector);
   if (check_closed(out)) return;
   if (already_past()) {
     // Nearer the next step's end than this one's (after a replan from a
@@ -306,20 +307,29 @@ bool Executor::check_closed(ExecutionOutput& out) {
 
 bool Executor::check_strayed(ExecutionOutput& out) {
   if (!pose_ || !sector_) return false;
-  // Where the plan may have the robot now: the sector it was last known in,
-  // the step's sector (a cross's is the one after the door), the previous
-  // and the next step's (a step ending at an opening is done within the via
-  // tolerance of the opening's line, on either side of it).
-  std::vector<std::size_t> route{*sector_, plan_.steps[step_].sector};
-  if (step_ > 0) route.push_back(plan_.steps[step_ - 1].sector);
-  if (!last_step()) route.push_back(plan_.steps[step_ + 1].sector);
-  const auto on_route = [&](std::size_t s) {
-    return std::find(route.begin(), route.end(), s) != route.end();
-  };
   // Off the route: a robot radius inside a neighbouring sector, so that its
   // whole footprint has left the route's sectors (on a gateway's line it is
   // only passing; a doorway's depth is the wall's).
   const double depth = params_.field.robot_radius_m;
+  const auto deep_inside = [&](std::size_t sector, const Pose2& frame) {
+    const Vec2 local = apply(inverse(frame), pose_->position());
+    const auto& outline = map_->sectors()[sector].outline;
+    return point_in_polygon(local, outline) && distance_to_boundary(outline, local) >= depth;
+  };
+  // Wholly inside the sector it entered: the one it left is off the route again.
+  if (leaving_ && frames_.count(*sector_) != 0 && deep_inside(*sector_, frames_.at(*sector_)))
+    leaving_.reset();
+  // Where the plan may have the robot now: the sector it is known in, the
+  // one it is leaving (a step ending at an opening is done within the via
+  // tolerance of the opening's line, on either side of it, and the next step
+  // may be skipped as already past), the step's sector (a cross's is the one
+  // after the door) and the next step's.
+  std::vector<std::size_t> route{*sector_, plan_.steps[step_].sector};
+  if (leaving_) route.push_back(*leaving_);
+  if (!last_step()) route.push_back(plan_.steps[step_ + 1].sector);
+  const auto on_route = [&](std::size_t s) {
+    return std::find(route.begin(), route.end(), s) != route.end();
+  };
   std::optional<std::size_t> off, through;
   Pose2 off_frame;
   double best = std::numeric_limits<double>::infinity();
@@ -333,9 +343,7 @@ bool Executor::check_strayed(ExecutionOutput& out) {
       if (on_route(other)) continue;
       // T_odom<-other, chained through this gateway (kept if the robot is there).
       const Pose2 frame = compose(known->second, inverse(map_->across(g, *side, Pose2{})));
-      const Vec2 local = apply(inverse(frame), pose_->position());
-      const auto& outline = map_->sectors()[other].outline;
-      if (!point_in_polygon(local, outline) || distance_to_boundary(outline, local) < depth) continue;
+      if (!deep_inside(other, frame)) continue;
       // Two gateways may join the same sectors: the one nearest the robot is the way it went.
       const double d = distance(
           pose_->position(), apply(known->second, gw.sides[static_cast<std::size_t>(*side)].pose.position()));
@@ -349,13 +357,18 @@ bool Executor::check_strayed(ExecutionOutput& out) {
   }
   if (!off) return false;
   frames_.try_emplace(*off, off_frame);
-  sector_ = *off;
+  enter_sector(*off);
   // No gateway is blocked (the robot came through one): the topological
   // level plans again from where the robot is.
   block(out, "",
         "off the route: the robot is in " + map_->sectors()[*off].id + " (through " +
             map_->gateways()[*through].id + ") on " + step_name());
   return true;
+}
+
+void Executor::enter_sector(std::size_t sector) {
+  if (sector_ && *sector_ != sector) leaving_ = *sector_;
+  sector_ = sector;
 }
 
 std::optional<Vec2> Executor::target_of(std::size_t index) {
@@ -444,7 +457,7 @@ void Executor::advance(ExecutionOutput& out) {
   }
   const PlanStep& step = plan_.steps[step_];
   if (step.action == Action::kCross) {
-    sector_ = step.sector;
+    enter_sector(step.sector);
     door_tries_ = 0;
   }
   report(out, StepState::kDone, step_name());

@@ -129,6 +129,7 @@ class Executor {
   void handle_stuck(ExecutionOutput& out);
   bool check_closed(ExecutionOutput& out);
   bool check_strayed(ExecutionOutput& out);
+  void enter_sector(std::size_t sector);
   bool chain_to(std::size_t sector, std::string& error);
   bool chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error);
   std::optional<Vec2> target_of(std::size_t index);
@@ -152,6 +153,7 @@ class Executor {
   int door_tries_ = 0;
   std::optional<Pose2> pose_;            // odometry frame
   std::optional<std::size_t> sector_;    // the sector the robot is in
+  std::optional<std::size_t> leaving_;   // the one it came from, until it is wholly inside sector_
   std::map<std::size_t, Pose2> frames_;  // T_odom<-sector
   std::vector<Vec2> subgoals_;           // odometry frame; front = active
   std::optional<LocalGoalCommand> goal_;
