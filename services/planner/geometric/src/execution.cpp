@@ -1,10 +1,13 @@
 #include "fzm/planner/execution.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "fzm/geometry/polygon.hpp"
 
 namespace fzm::planner {
 
@@ -83,6 +86,7 @@ ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
   if (new_request) {
     frames_.clear();
     sector_.reset();
+    leaving_.reset();
   }
   if (plan_.steps.empty()) {
     // Cancelled or failed upstairs: stop the robot.
@@ -105,7 +109,7 @@ void Executor::start(ExecutionOutput& out) {
     // The robot's initial localisation: the start sector's map frame.
     frames_[s0] = map_->sectors()[s0].frame;
   }
-  sector_ = s0;
+  enter_sector(s0);
   phase_ = Phase::kExecuting;
   enter_step(out);
 }
@@ -167,7 +171,7 @@ void Executor::enter_step(ExecutionOutput& out) {
     return;
   }
   // Past an opening the robot is in the step's sector; a cross moves it there when done.
-  if (step.action != Action::kCross) sector_ = step.sector;
+  if (step.action != Action::kCross) enter_sector(step.sector);
   if (check_closed(out)) return;
   if (already_past()) {
     // Nearer the next step's end than this one's (after a replan from a
@@ -301,6 +305,72 @@ bool Executor::check_closed(ExecutionOutput& out) {
   return false;
 }
 
+bool Executor::check_strayed(ExecutionOutput& out) {
+  if (!pose_ || !sector_) return false;
+  // Off the route: a robot radius inside a neighbouring sector, so that its
+  // whole footprint has left the route's sectors (on a gateway's line it is
+  // only passing; a doorway's depth is the wall's).
+  const double depth = params_.field.robot_radius_m;
+  const auto deep_inside = [&](std::size_t sector, const Pose2& frame) {
+    const Vec2 local = apply(inverse(frame), pose_->position());
+    const auto& outline = map_->sectors()[sector].outline;
+    return point_in_polygon(local, outline) && distance_to_boundary(outline, local) >= depth;
+  };
+  // Wholly inside the sector it entered: the one it left is off the route again.
+  if (leaving_ && frames_.count(*sector_) != 0 && deep_inside(*sector_, frames_.at(*sector_)))
+    leaving_.reset();
+  // Where the plan may have the robot now: the sector it is known in, the
+  // one it is leaving (a step ending at an opening is done within the via
+  // tolerance of the opening's line, on either side of it, and the next step
+  // may be skipped as already past), the step's sector (a cross's is the one
+  // after the door) and the next step's.
+  std::vector<std::size_t> route{*sector_, plan_.steps[step_].sector};
+  if (leaving_) route.push_back(*leaving_);
+  if (!last_step()) route.push_back(plan_.steps[step_ + 1].sector);
+  const auto on_route = [&](std::size_t s) {
+    return std::find(route.begin(), route.end(), s) != route.end();
+  };
+  std::optional<std::size_t> off, through;
+  Pose2 off_frame;
+  double best = std::numeric_limits<double>::infinity();
+  for (const std::size_t from : route) {
+    const auto known = frames_.find(from);
+    if (known == frames_.end()) continue;
+    for (const std::size_t g : map_->sectors()[from].gateways) {
+      const Gateway& gw = map_->gateways()[g];
+      const auto side = gw.side_in(from);
+      const std::size_t other = gw.sides[1 - static_cast<std::size_t>(*side)].sector;
+      if (on_route(other)) continue;
+      // T_odom<-other, chained through this gateway (kept if the robot is there).
+      const Pose2 frame = compose(known->second, inverse(map_->across(g, *side, Pose2{})));
+      if (!deep_inside(other, frame)) continue;
+      // Two gateways may join the same sectors: the one nearest the robot is the way it went.
+      const double d = distance(
+          pose_->position(), apply(known->second, gw.sides[static_cast<std::size_t>(*side)].pose.position()));
+      if (d < best) {
+        best = d;
+        off = other;
+        through = g;
+        off_frame = frame;
+      }
+    }
+  }
+  if (!off) return false;
+  frames_.try_emplace(*off, off_frame);
+  enter_sector(*off);
+  // No gateway is blocked (the robot came through one): the topological
+  // level plans again from where the robot is.
+  block(out, "",
+        "off the route: the robot is in " + map_->sectors()[*off].id + " (through " +
+            map_->gateways()[*through].id + ") on " + step_name());
+  return true;
+}
+
+void Executor::enter_sector(std::size_t sector) {
+  if (sector_ && *sector_ != sector) leaving_ = *sector_;
+  sector_ = sector;
+}
+
 std::optional<Vec2> Executor::target_of(std::size_t index) {
   const PlanStep& step = plan_.steps[index];
   const std::size_t from = plan_.steps[index - 1].sector;
@@ -331,6 +401,8 @@ ExecutionOutput Executor::on_pose(const Pose2& odom) {
   pose_ = odom;
   if (phase_ == Phase::kWaitingForPose) {
     start(out);
+  } else if (phase_ == Phase::kExecuting && check_strayed(out)) {
+    // Reported; the replan comes back from the sector the robot is in.
   } else if (phase_ == Phase::kExecuting && goal_ && !subgoals_.empty() && reached(odom.position())) {
     advance(out);
   }
@@ -385,7 +457,7 @@ void Executor::advance(ExecutionOutput& out) {
   }
   const PlanStep& step = plan_.steps[step_];
   if (step.action == Action::kCross) {
-    sector_ = step.sector;
+    enter_sector(step.sector);
     door_tries_ = 0;
   }
   report(out, StepState::kDone, step_name());
