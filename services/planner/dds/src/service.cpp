@@ -13,10 +13,11 @@ void PlannerService::add_options(CLI::App& app) {
                  "(execution: local goals, step status)")
       ->check(CLI::IsMember({"both", "topological", "geometric"}))
       ->capture_default_str();
-  app.add_option("--lockstep-name", options_.lockstep_name,
-                 "its name in the lockstep: what a scenario's `lockstep: {participants}` lists and its "
-                 "fzm/sim/step_ack carries")
-      ->capture_default_str();
+  lockstep_name_ =
+      app.add_option("--lockstep-name", options_.lockstep_name,
+                     "its name in the lockstep: what a scenario's `lockstep: {participants}` lists "
+                     "and its fzm/sim/step_ack carries (default: planner, or planner/<level> with "
+                     "--level topological|geometric, so the two processes of a split differ)");
   app.add_option("--door-states", door_states_,
                  "world: the geometric level takes door states from fzm/sim/world; off: it finds a closed "
                  "door only by the navigator getting stuck before it")
@@ -72,6 +73,7 @@ void PlannerService::configure(app::ServiceContext& context) {
   for (const auto& apply : overrides_) apply(params);
   options_.execution = params.execution;
   options_.max_replans = params.max_replans;
+  if (lockstep_name_->count() == 0 && level_ != "both") options_.lockstep_name = "planner/" + level_;
   options_.topological = level_ != "geometric";
   options_.geometric = level_ != "topological";
   options_.door_states = door_states_ == "world";
