@@ -221,5 +221,25 @@ TEST_F(PlannerDds, FzmGoalFollowsTheMissionToArrival) {
   EXPECT_THAT(output, HasSubstr("arrived"));
 }
 
+// Asked to, the planner ends with the run: a clock saying running = false
+// stops it with status 0; without the flag it keeps serving.
+TEST_F(PlannerDds, ExitsWhenTheClockEndsIfAsked) {
+  start({"--exit-on-clock-end"});
+  start({}, "stays");
+  fake.add_robot("r1", 2.5, 13.0, 0.0);
+  ready();
+  dds::Writer<msg::Clock> clock(fake.participant(), dds::topics::kClock);
+  ASSERT_TRUE(clock.wait_for_matched(2, 30s));
+  msg::Clock c;
+  c.step(3);
+  c.dt_s(0.05);
+  c.running(false);
+  clock.write(c);
+  const auto status = procs.get("planner").wait_for(10s);
+  ASSERT_TRUE(status) << "fzm-planner --exit-on-clock-end did not exit when the clock ended";
+  EXPECT_EQ(status->shell_code(), 0) << status->describe();
+  EXPECT_TRUE(procs.get("stays").running());
+}
+
 }  // namespace
 }  // namespace fzm::planner

@@ -84,6 +84,7 @@ void PlannerNode::hold(const Event& event) {
   if (const auto* c = std::get_if<msg::Clock>(&event)) {
     clock_step_ = c->step();
     manifest_ = dds::manifest_of(*c);
+    if (!c->running()) clock_ended_ = true;
     return;
   }
   std::visit(

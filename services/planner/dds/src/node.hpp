@@ -73,6 +73,8 @@ class PlannerNode {
   /// Handles every queued event; waits up to `wait` for the first one.
   void process(std::chrono::milliseconds wait);
   const NodeCounters& counters() const { return counters_; }
+  /// fzm/sim/clock has said running = false (the end of a simulated run).
+  bool clock_ended() const { return clock_ended_; }
 
  private:
   using Event = std::variant<msg::NavigationRequest, msg::StepStatus, msg::Plan, msg::MobileState,
@@ -114,6 +116,7 @@ class PlannerNode {
   std::optional<std::uint64_t> acked_;       // the newest step acknowledged
   std::uint64_t step_ = 0;                   // the step being answered: its outputs' origin
   bool resent_ = false;                      // a state of the acknowledged step came again
+  bool clock_ended_ = false;
   lockstep::OutputLedger ledger_;
 
   std::mutex mutex_;  // guards queue_

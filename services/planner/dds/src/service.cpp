@@ -18,6 +18,8 @@ void PlannerService::add_options(CLI::App& app) {
                      "its name in the lockstep: what a scenario's `lockstep: {participants}` lists "
                      "and its fzm/sim/step_ack carries (default: planner, or planner/<level> with "
                      "--level topological|geometric, so the two processes of a split differ)");
+  app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
+               "exit when fzm/sim/clock reports running = false (the end of a simulated run)");
   app.add_option("--door-states", door_states_,
                  "world: the geometric level takes door states from fzm/sim/world; off: it finds a closed "
                  "door only by the navigator getting stuck before it")
@@ -91,7 +93,13 @@ void PlannerService::configure(app::ServiceContext& context) {
 }
 
 int PlannerService::run(app::ServiceContext& context) {
-  while (!context.shutdown.requested()) node_->process(std::chrono::milliseconds(100));
+  while (!context.shutdown.requested()) {
+    node_->process(std::chrono::milliseconds(100));
+    if (exit_on_clock_end_ && node_->clock_ended()) {
+      spdlog::info("planner: the clock stopped: exiting");
+      break;
+    }
+  }
   if (const auto errors = node_->counters().errors.load(); errors > 0)
     spdlog::warn("planner: {} input(s) could not be handled (see above)", errors);
   return 0;

@@ -22,6 +22,7 @@ class PlannerService : public app::Service {
  private:
   std::string map_file_;
   std::string level_ = "both";
+  bool exit_on_clock_end_ = false;
   CLI::Option* lockstep_name_ = nullptr;
   std::string door_states_ = "world";
   std::string params_file_;  // --params; empty: the built-in defaults
