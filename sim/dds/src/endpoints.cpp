@@ -17,11 +17,12 @@ void observe(SimNode::Inbox& inbox, const dds::Topic<T>& topic, const T& sample,
              std::string arrived = "") {
   const lockstep::Origin origin = dds::from_msg(sample.origin());
   if (origin.writer == lockstep::kSimulator) return;
+  // The digest (a serialization) outside the lock the stepping thread waits
+  // on; whom the barrier awaits is fixed at configure().
+  const std::uint64_t digest = inbox.lockstep->awaited(origin.writer) ? dds::digest(sample) : 0;
   {
     std::lock_guard lock(inbox.mutex);
-    const bool hashed = inbox.lockstep->awaited(origin.writer);
-    inbox.hierarchy.push(SimNode::Inbox::Observed{hashed ? dds::digest(sample) : 0, std::move(arrived)},
-                         topic.spec.name, key, origin);
+    inbox.hierarchy.push(SimNode::Inbox::Observed{digest, std::move(arrived)}, topic.spec.name, key, origin);
   }
   inbox.cv.notify_all();
 }

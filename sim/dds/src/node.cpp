@@ -211,15 +211,12 @@ lockstep::Manifest SimNode::step_manifest() const {
 
 void SimNode::absorb_hierarchy(bool lockstep) {
   std::vector<Inbox::Observed> seen;
+  // The barrier has closed: no awaited participant writes before the next
+  // clock, so the manifest cannot move between these two locks.
+  const lockstep::Manifest m = lockstep ? step_manifest() : lockstep::Manifest();
   {
     std::lock_guard lock(inbox_->mutex);
-    if (lockstep) {
-      lockstep::Manifest m = inbox_->lockstep->outputs();
-      m.merge(ledger_.marks());
-      seen = inbox_->hierarchy.release(m);
-    } else {
-      seen = inbox_->hierarchy.release_all();
-    }
+    seen = lockstep ? inbox_->hierarchy.release(m) : inbox_->hierarchy.release_all();
   }
   for (const auto& o : seen) {
     if (o.digest != 0) sim_->fold_into_hash(o.digest);
