@@ -159,15 +159,13 @@ void bench_fuzzylite(benchmark::State& state) {
 int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("arm_step/3_links/fzm", bench_fzm)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("arm_step/3_links/fuzzylite", bench_fuzzylite)->Unit(benchmark::kNanosecond);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  fzm::bench::CpuTimeCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  const auto measured = fzm::bench::run_benchmarks(argc, argv);
+  if (!measured) return 1;
+  const std::map<std::string, double>& ns = *measured;
 
-  const auto f = reporter.ns.find("arm_step/3_links/fzm");
-  const auto l = reporter.ns.find("arm_step/3_links/fuzzylite");
-  if (f == reporter.ns.end() || l == reporter.ns.end()) return 0;  // filtered
+  const auto f = ns.find("arm_step/3_links/fzm");
+  const auto l = ns.find("arm_step/3_links/fuzzylite");
+  if (f == ns.end() || l == ns.end()) return 0;  // filtered
   double max_diff = 0.0;
   const auto& a = g_results["fzm"];
   const auto& b = g_results["fuzzylite"];

@@ -116,21 +116,19 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark((c.name + "/fuzzylite").c_str(), bench_fuzzylite, c)
           ->Unit(benchmark::kNanosecond);
   }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  fzm::bench::CpuTimeCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  const auto measured = fzm::bench::run_benchmarks(argc, argv);
+  if (!measured) return 1;
+  const std::map<std::string, double>& ns = *measured;
 
   std::printf(
       "\n| controller | fzm CPU ns/eval | fuzzylite CPU ns/eval | speed-up | checksum fzm / fuzzylite (1024 "
       "inputs) |\n");
   std::printf("|---|---:|---:|---:|---|\n");
   for (const Case& c : all) {
-    const auto f = reporter.ns.find(c.name + "/fzm");
-    if (f == reporter.ns.end()) continue;
-    const auto l = reporter.ns.find(c.name + "/fuzzylite");
-    if (l == reporter.ns.end()) {
+    const auto f = ns.find(c.name + "/fzm");
+    if (f == ns.end()) continue;
+    const auto l = ns.find(c.name + "/fuzzylite");
+    if (l == ns.end()) {
       std::printf("| %s | %.1f | | | %.12g |\n", c.name.c_str(), f->second, g_checksum[c.name + "/fzm"]);
       continue;
     }

@@ -22,11 +22,7 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "measured round trips per size")->capture_default_str();
   app.add_option("--warmup", warmup, "round trips before measuring")->capture_default_str();
   app.add_option("--sizes", sizes, "payload sizes in bytes")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   fzm::app::ShutdownSignal shutdown;
   try {
     fzm::app::apply_logging(common, "fzm-bench-latency");

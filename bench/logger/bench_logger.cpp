@@ -190,11 +190,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
   app.add_option("--bin", bin, "directory holding fzm-logger and fzm-logger-pub")->capture_default_str();
   app.add_option("--dir", dir, "where to put the databases")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   std::printf(
       "| sample size | samples | publishers | logger (samples/s) | over (s) | raw SQLite (rows/s) | logger / "
       "raw "

@@ -118,11 +118,7 @@ int main(int argc, char** argv) {
   std::size_t count = 4000, warmup = 300;
   app.add_option("--count", count, "measured round trips of each kind")->capture_default_str();
   app.add_option("--warmup", warmup, "round trips of each kind before measuring")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   // The chapter's loop (escape off) is the one the targets are on.
   // The shipped navigator (escape "plan") runs second: this benchmark's
   // robot never moves, so after 2 s it is "stuck" and the escape drives for

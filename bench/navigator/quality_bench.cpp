@@ -102,11 +102,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", figure_seed, "the room to draw")->needs(fig);
   app.add_option("--density", figure_density, "its density")->needs(fig);
   app.add_option("--moving", figure_moving, "its moving obstacles")->needs(fig);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   NavigatorParams params = load_params(params_file);
   if (!escape.empty()) apply_escape_option(params, escape);
   const ControllerSet controllers = load_controllers(params);

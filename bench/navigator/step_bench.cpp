@@ -267,11 +267,9 @@ int main(int argc, char** argv) {
         ->Arg(beams)
         ->Unit(benchmark::kNanosecond);
   }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  fzm::bench::CpuTimeCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  const auto measured = fzm::bench::run_benchmarks(argc, argv);
+  if (!measured) return 1;
+  const std::map<std::string, double>& ns = *measured;
 
   std::printf(
       "\n| navigator step, escape off: the chapter's (%zu scenes) | fzm ns/step | target | fuzzylite 6 "
@@ -282,9 +280,9 @@ int main(int argc, char** argv) {
   double worst = 0.0;
   for (int beams : {16, 64}) {
     const std::string base = "navigator_step/" + std::to_string(beams) + "_beams/";
-    const auto f = reporter.ns.find(base + "fzm/" + std::to_string(beams));
-    const auto l = reporter.ns.find(base + "fuzzylite/" + std::to_string(beams));
-    if (f == reporter.ns.end() || l == reporter.ns.end()) continue;  // filtered
+    const auto f = ns.find(base + "fzm/" + std::to_string(beams));
+    const auto l = ns.find(base + "fuzzylite/" + std::to_string(beams));
+    if (f == ns.end() || l == ns.end()) continue;  // filtered
     const double target = beams == 16 ? 1000.0 : 3000.0;
     missed += f->second > target ? 1 : 0;
     std::printf("| %d beams | %.0f | <= %.0f (%s) | %.0f | %.1fx |\n", beams, f->second, target,
@@ -296,12 +294,12 @@ int main(int argc, char** argv) {
   std::printf("|---|---:|---:|\n");
   for (int beams : {16, 64}) {
     const std::string base = "navigator_step/" + std::to_string(beams) + "_beams/";
-    const auto f = reporter.ns.find(base + "fzm/" + std::to_string(beams));
-    const auto m = reporter.ns.find(base + "fzm_plan_map/" + std::to_string(beams));
-    if (f == reporter.ns.end() || m == reporter.ns.end()) continue;
+    const auto f = ns.find(base + "fzm/" + std::to_string(beams));
+    const auto m = ns.find(base + "fzm_plan_map/" + std::to_string(beams));
+    if (f == ns.end() || m == ns.end()) continue;
     std::printf("| %d beams | %.0f | %.1fx |\n", beams, m->second, m->second / f->second);
   }
-  if (const auto s = reporter.ns.find("plan_escape_search/16_beams/1"); s != reporter.ns.end()) {
+  if (const auto s = ns.find("plan_escape_search/16_beams/1"); s != ns.end()) {
     std::printf("\nthe escape's search (distance transform + A*, every replan_s while escaping): %.0f us\n",
                 s->second / 1000.0);
   }

@@ -24,11 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--steps", steps, "step limit (default: the scenario's)");
   app.add_option("--figure", png, "draw the path among the obstacles (PNG)");
   app.add_option("--csv", csv, "write the path (t, x, y, heading, speed, state)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   try {
     navigator::NavigatorParams params = navigator::load_params(params_file);
     if (!speed_mode.empty()) params.speed_mode = *navigator::parse_speed_mode(speed_mode);

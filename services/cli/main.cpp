@@ -21,10 +21,6 @@ int main(int argc, char** argv) {
   fzm::fuzzy::add_fuzzy_commands(app, context);
   fzm::cli::add_run_commands(app, context);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   return context.exit_code;
 }

@@ -10,7 +10,7 @@ fzm_library(fzm_logger_core INSTALL
           core/src/readback.cpp core/src/sqlite.cpp core/src/schema.cpp core/src/store_writer.cpp
           core/src/log_file.cpp core/src/select.cpp core/src/lockstep_replay.cpp
   INCLUDE_DIRS core/include
-  PUBLIC_LIBS SQLite::SQLite3 Threads::Threads fzm_contract
+  PUBLIC_LIBS SQLite::SQLite3 Threads::Threads fzm_contract fzm_config
   PRIVATE_LIBS fzm_idl_sources)
 
 fzm_library(fzm_logger_dds INSTALL

@@ -42,11 +42,7 @@ int run_service(int argc, const char* const* argv, const ServiceInfo& info, Serv
   CommonOptions common;
   add_common_options(app, common);
   service.add_options(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   const std::string name = common.instance_name.empty() ? info.name : common.instance_name;
 
   // Before any thread exists, so every thread inherits the blocked mask.

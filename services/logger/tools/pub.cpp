@@ -103,11 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("--wait", wait_s, "seconds to wait for readers and for acknowledgements")
       ->capture_default_str();
   app.add_option("--id", id, "robot id (scan)")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   fzm::app::ShutdownSignal shutdown;
   try {
     fzm::app::apply_logging(common, "fzm-logger-pub");

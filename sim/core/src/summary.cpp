@@ -1,5 +1,7 @@
 #include "fzm/sim/summary.hpp"
 
+#include "fzm/config/json.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -33,30 +35,6 @@ Summary summarize(const Simulation& sim, EndReason end) {
 
 namespace {
 
-std::string quote(const std::string& v) {
-  std::string out = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 const char* reason_names[] = {"goals_met",  "error",       "bad_config",         "step_limit",
                               "time_limit", "interrupted", "controllers_silent", "collision"};
 
@@ -71,36 +49,40 @@ EndReason reason_from(const std::string& s) {
 
 std::string to_json(const Summary& s) {
   std::ostringstream o;
-  o << "{\"scenario\":" << quote(s.scenario) << ",\"mode\":" << quote(s.mode)
-    << ",\"end_reason\":" << quote(to_string(s.end)) << ",\"exit_status\":" << static_cast<int>(s.end)
-    << ",\"goals_met\":" << (s.goals_met ? "true" : "false") << ",\"goals\":[";
+  o << "{\"scenario\":" << config::json_string(s.scenario) << ",\"mode\":" << config::json_string(s.mode)
+    << ",\"end_reason\":" << config::json_string(to_string(s.end))
+    << ",\"exit_status\":" << static_cast<int>(s.end) << ",\"goals_met\":" << (s.goals_met ? "true" : "false")
+    << ",\"goals\":[";
   for (std::size_t i = 0; i < s.goals.size(); ++i) {
     const auto& g = s.goals[i];
-    o << (i ? "," : "") << "{\"subject\":" << quote(g.subject) << ",\"kind\":" << quote(g.kind)
-      << ",\"met\":" << (g.met ? "true" : "false") << ",\"met_step\":" << g.met_step
-      << ",\"distance\":" << num(g.distance) << "}";
+    o << (i ? "," : "") << "{\"subject\":" << config::json_string(g.subject)
+      << ",\"kind\":" << config::json_string(g.kind) << ",\"met\":" << (g.met ? "true" : "false")
+      << ",\"met_step\":" << g.met_step << ",\"distance\":" << config::json_number(g.distance) << "}";
   }
   o << "],\"collisions\":" << s.collisions << ",\"steps\":" << s.steps
-    << ",\"sim_time_s\":" << num(s.sim_time_s) << ",\"wall_time_s\":" << num(s.wall_time_s)
+    << ",\"sim_time_s\":" << config::json_number(s.sim_time_s)
+    << ",\"wall_time_s\":" << config::json_number(s.wall_time_s)
     << ",\"lockstep_timeouts\":" << s.lockstep_timeouts << ",\"refused_commands\":" << s.refused_commands
     << ",\"robots\":[";
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
-    o << (i ? "," : "") << "{\"id\":" << quote(r.id) << ",\"path_length_m\":" << num(r.path_length_m)
-      << ",\"collisions\":" << r.collisions << ",\"refused_commands\":" << r.refused_commands
-      << ",\"final_pose\":{\"x\":" << num(r.final_pose.x) << ",\"y\":" << num(r.final_pose.y)
-      << ",\"theta_rad\":" << num(r.final_pose.theta) << "}}";
+    o << (i ? "," : "") << "{\"id\":" << config::json_string(r.id)
+      << ",\"path_length_m\":" << config::json_number(r.path_length_m) << ",\"collisions\":" << r.collisions
+      << ",\"refused_commands\":" << r.refused_commands
+      << ",\"final_pose\":{\"x\":" << config::json_number(r.final_pose.x)
+      << ",\"y\":" << config::json_number(r.final_pose.y)
+      << ",\"theta_rad\":" << config::json_number(r.final_pose.theta) << "}}";
   }
   o << "],\"arms\":[";
   for (std::size_t i = 0; i < s.arms.size(); ++i) {
     const auto& a = s.arms[i];
-    o << (i ? "," : "") << "{\"id\":" << quote(a.id) << ",\"collisions\":" << a.collisions
+    o << (i ? "," : "") << "{\"id\":" << config::json_string(a.id) << ",\"collisions\":" << a.collisions
       << ",\"refused_commands\":" << a.refused_commands << ",\"final_joints_rad\":[";
     for (std::size_t j = 0; j < a.final_joints_rad.size(); ++j)
-      o << (j ? "," : "") << num(a.final_joints_rad[j]);
+      o << (j ? "," : "") << config::json_number(a.final_joints_rad[j]);
     o << "]}";
   }
-  o << "],\"state_hash\":" << quote(s.state_hash) << "}";
+  o << "],\"state_hash\":" << config::json_string(s.state_hash) << "}";
   return o.str();
 }
 

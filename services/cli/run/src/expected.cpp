@@ -1,5 +1,7 @@
 #include "fzm/cli/expected.hpp"
 
+#include "fzm/config/json.hpp"
+
 #include <unistd.h>
 
 #include <fstream>
@@ -13,17 +15,6 @@ namespace fzm::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-// JSON string literal; the values here are names, reasons, hex and commands.
-std::string quote(const std::string& v) {
-  std::string out = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;  // none expected; never written raw
-    out += c;
-  }
-  return out + "\"";
-}
 
 bool is_hex16(const std::string& s) {
   if (s.size() != 16) return false;
@@ -59,13 +50,13 @@ std::string refresh_command(const std::string& scenario_display, int runs) {
 std::string expected_to_json(const Expected& e) {
   std::ostringstream o;
   o << "{\n"
-    << "  \"format\": " << quote(kExpectedFormat) << ",\n"
-    << "  \"scenario\": " << quote(e.scenario) << ",\n"
-    << "  \"end_reason\": " << quote(e.end_reason) << ",\n"
+    << "  \"format\": " << config::json_string(kExpectedFormat) << ",\n"
+    << "  \"scenario\": " << config::json_string(e.scenario) << ",\n"
+    << "  \"end_reason\": " << config::json_string(e.end_reason) << ",\n"
     << "  \"steps\": " << e.steps << ",\n"
-    << "  \"state_hash\": " << quote(e.state_hash) << ",\n"
+    << "  \"state_hash\": " << config::json_string(e.state_hash) << ",\n"
     << "  \"runs\": " << e.runs << ",\n"
-    << "  \"refresh\": " << quote(e.refresh) << "\n"
+    << "  \"refresh\": " << config::json_string(e.refresh) << "\n"
     << "}\n";
   return o.str();
 }

@@ -1,32 +1,13 @@
 #include "fzm/cli/repeat.hpp"
 
+#include "fzm/config/json.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 namespace fzm::cli {
-
-namespace {
-
-std::string quote(const std::string& v) {
-  std::string out = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-}  // namespace
 
 std::vector<HashCount> tally(const std::vector<RunLine>& runs) {
   std::vector<HashCount> out;
@@ -130,25 +111,27 @@ std::string format_tally(const std::vector<HashCount>& hashes, int runs) {
 std::string repeat_json(const std::string& scenario, int requested, const std::vector<RunLine>& runs,
                         const Verdict& v, const std::optional<std::string>& expected_file) {
   std::ostringstream o;
-  o << "{\"scenario\":" << quote(scenario) << ",\"repeat\":" << requested << ",\"runs\":[";
+  o << "{\"scenario\":" << config::json_string(scenario) << ",\"repeat\":" << requested << ",\"runs\":[";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
     o << (i ? "," : "") << "{\"run\":" << r.index << ",\"exit_status\":" << r.status
-      << ",\"summary\":" << (r.summary ? "true" : "false") << ",\"end_reason\":" << quote(r.end_reason)
-      << ",\"steps\":" << r.steps << ",\"state_hash\":" << quote(r.state_hash)
-      << ",\"wall_time_s\":" << num(r.wall_time_s) << ",\"sim_wall_time_s\":" << num(r.sim_wall_time_s)
-      << ",\"logs\":" << quote(r.logs) << "}";
+      << ",\"summary\":" << (r.summary ? "true" : "false")
+      << ",\"end_reason\":" << config::json_string(r.end_reason) << ",\"steps\":" << r.steps
+      << ",\"state_hash\":" << config::json_string(r.state_hash)
+      << ",\"wall_time_s\":" << config::json_number(r.wall_time_s, 6)
+      << ",\"sim_wall_time_s\":" << config::json_number(r.sim_wall_time_s, 6)
+      << ",\"logs\":" << config::json_string(r.logs) << "}";
   }
   o << "],\"distinct_hashes\":[";
   const auto hashes = tally(runs);
   for (std::size_t i = 0; i < hashes.size(); ++i) {
-    o << (i ? "," : "") << "{\"state_hash\":" << quote(hashes[i].state_hash) << ",\"runs\":" << hashes[i].runs
-      << ",\"steps\":[";
+    o << (i ? "," : "") << "{\"state_hash\":" << config::json_string(hashes[i].state_hash)
+      << ",\"runs\":" << hashes[i].runs << ",\"steps\":[";
     for (std::size_t j = 0; j < hashes[i].steps.size(); ++j) o << (j ? "," : "") << hashes[i].steps[j];
     o << "]}";
   }
-  o << "],\"expected_file\":" << (expected_file ? quote(*expected_file) : "null")
-    << ",\"exit_status\":" << v.status << ",\"message\":" << quote(v.message) << "}";
+  o << "],\"expected_file\":" << (expected_file ? config::json_string(*expected_file) : "null")
+    << ",\"exit_status\":" << v.status << ",\"message\":" << config::json_string(v.message) << "}";
   return o.str();
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "fzm/config/json.hpp"
 #include "fzm/logger/cdr.hpp"
 
 namespace fzm::logger {
@@ -21,7 +22,8 @@ void write_yaml(std::ostream& out, const Value& v, int indent = 0);
 // Compact JSON. Non-finite floats are written as the strings "inf", "-inf",
 // "nan" (JSON has no literal for them); enums as their enumerator's name.
 void write_json(std::ostream& out, const Value& v);
-std::string json_string(const std::string& s);
+/// A JSON string literal (common/config's, shared by every JSON writer).
+using config::json_string;
 
 // CSV: columns follow the IDL declaration order, nested members dotted
 // ("pose.x_m"), sequence elements indexed ("ranges_m[3]"); a sequence gets
