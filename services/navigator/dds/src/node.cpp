@@ -88,10 +88,15 @@ NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParam
   scan_reader_ = std::make_unique<dds::Reader<msg::RangeScan>>(
       participant, topics::kRangeScan,
       [this](const msg::RangeScan& s, const dds::SampleMeta&) { guarded([&] { on_scan(s); }); });
+  description_reader_ = std::make_unique<dds::Reader<msg::RobotDescription>>(
+      participant, topics::kRobotDescription, [this](const msg::RobotDescription& d, const dds::SampleMeta&) {
+        guarded([&] { on_description(d); });
+      });
 }
 
 NavigatorNode::~NavigatorNode() {
   // Readers first: no callback may run once the table and writers go.
+  description_reader_.reset();
   scan_reader_.reset();
   state_reader_.reset();
   clock_reader_.reset();
@@ -114,11 +119,46 @@ NavigatorNode::Robot* NavigatorNode::robot_locked(std::string_view id) {
   if (!options_.robots.empty() && options_.robots.count(std::string(id)) == 0) return nullptr;
   auto it = robots_.find(id);
   if (it == robots_.end()) {
-    it = robots_.emplace(std::string(id), std::make_unique<Robot>(std::string(id), params_, controllers_))
-             .first;
-    spdlog::info("navigator: serving robot '{}'", id);
+    const auto platform = platforms_.find(id);
+    if (platform == platforms_.end()) {
+      spdlog::info(
+          "navigator: serving robot '{}' (no robot description yet: footprint_radius_m {:.3f} m "
+          "from the parameters)",
+          id, params_.footprint_radius_m);
+      it = robots_.emplace(std::string(id), std::make_unique<Robot>(std::string(id), params_, controllers_))
+               .first;
+    } else {
+      spdlog::info("navigator: serving robot '{}' (sensor ring {:.3f} m from its description)", id,
+                   platform->second.sensor_ring_radius_m);
+      const NavigatorParams described =
+          for_platform(params_, platform->second, std::string(topics::kRobotDescription.spec.name));
+      it = robots_.emplace(std::string(id), std::make_unique<Robot>(std::string(id), described, controllers_))
+               .first;
+    }
   }
   return it->second.get();
+}
+
+void NavigatorNode::on_description(const msg::RobotDescription& d) {
+  if (d.kind() != msg::ROBOT_MOBILE) return;
+  std::lock_guard lock(mutex_);
+  const std::string id = d.id().to_string();
+  if (!serves(id)) return;
+  const PlatformDescription platform{d.mobile().sensors().ring_radius_m()};
+  // Checked here, so a bad description is refused once, not at every state.
+  (void)for_platform(params_, platform, std::string(topics::kRobotDescription.spec.name));
+  platforms_[id] = platform;
+  if (differs(params_, platform)) {
+    spdlog::info("navigator: {}: its description's sensor ring is {:.3f} m (the parameters say {:.3f} m)", id,
+                 platform.sensor_ring_radius_m, params_.footprint_radius_m);
+  }
+  if (robots_.count(id) != 0) {
+    // A served robot keeps what it started with: its maps and behaviours
+    // were built for that radius, and which step a change took effect at
+    // would depend on delivery. fzm-sim publishes descriptions before step 0.
+    spdlog::warn("navigator: {}: its description came after its first state; it is used from the next start",
+                 id);
+  }
 }
 
 bool NavigatorNode::serves(std::string_view id) const {

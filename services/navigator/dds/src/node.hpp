@@ -25,6 +25,7 @@
 #include "fzm/dds/participant.hpp"
 #include "fzm/lockstep/lockstep.hpp"
 #include "fzm/navigator/navigator.hpp"
+#include "fzm/navigator/platform.hpp"
 
 namespace fzm::navigator {
 
@@ -74,6 +75,7 @@ class NavigatorNode {
   void on_scan(const msg::RangeScan& s);
   void on_goal(const msg::LocalGoal& g);
   void on_clock(const msg::Clock& c);
+  void on_description(const msg::RobotDescription& d);
   void try_step_locked(Robot& r, Clock::time_point now);
   bool serves(std::string_view id) const;
   void apply_goal_locked(const msg::LocalGoal& g);
@@ -95,6 +97,9 @@ class NavigatorNode {
 
   mutable std::mutex mutex_;  // guards robots_ and the lockstep state below
   std::map<std::string, std::unique_ptr<Robot>, std::less<>> robots_;
+  // Robot descriptions seen (fzm/sim/robot_description, latched): a robot
+  // served after its description came is driven with it (platform.hpp).
+  std::map<std::string, PlatformDescription, std::less<>> platforms_;
   // The lockstep protocol (docs/sim.md): goals held until the step whose
   // manifest covers them, the newest clock's manifest, and what it wrote.
   lockstep::HeldInputs<msg::LocalGoal> goals_{contract::topic_rank, contract::keeps_newest_only};
@@ -112,6 +117,7 @@ class NavigatorNode {
   std::unique_ptr<dds::Reader<msg::RangeScan>> scan_reader_;
   std::unique_ptr<dds::Reader<msg::LocalGoal>> goal_reader_;
   std::unique_ptr<dds::Reader<msg::Clock>> clock_reader_;
+  std::unique_ptr<dds::Reader<msg::RobotDescription>> description_reader_;
 };
 
 /// fzm-navigator as an fzm::app::Service: options, parameter file, node,
