@@ -216,6 +216,25 @@ TEST(ArmSessionTest, DefaultToleranceFromParameters) {
   EXPECT_EQ(s.step({.joints_rad = q, .links = senses}).state, MotionState::kArrived);  // 0.03 <= 0.035
 }
 
+TEST(ArmSessionTest, TheDescribedJointLimitsRefuseATargetTheArmCannotReach) {
+  ArmSession s(params(), one_link());
+  ASSERT_FALSE(s.set_target({.id = 1, .joints_rad = {2.5}}));  // not described yet: any finite joint
+  ASSERT_FALSE(s.set_joint_limits({-2.0}, {2.0}));
+  const auto refused = s.set_target({.id = 2, .joints_rad = {2.5}});
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_NE(refused->find("outside the arm's limits"), std::string::npos) << *refused;
+  EXPECT_FALSE(s.set_target({.id = 3, .joints_rad = {2.0}}));  // the bound itself is reachable
+  EXPECT_FALSE(s.set_target({.id = 4, .joints_rad = {-2.0}}));
+}
+
+TEST(ArmSessionTest, ADescriptionThatDoesNotFitTheControllersIsRefused) {
+  ArmSession s(params(), one_link());
+  EXPECT_TRUE(s.set_joint_limits({-1.0, -1.0}, {1.0, 1.0}).has_value());  // two joints, one controller
+  EXPECT_TRUE(s.set_joint_limits({1.0}, {-1.0}).has_value());             // min > max
+  EXPECT_TRUE(s.set_joint_limits({std::nan("")}, {1.0}).has_value());
+  EXPECT_FALSE(s.set_target({.id = 1, .joints_rad = {3.0}}));  // so no limits were kept
+}
+
 TEST(ArmSessionTest, BadInputsStopTheArmAndSayWhy) {
   ArmSession s(params(), one_link());
   EXPECT_TRUE(s.set_target({.id = 1, .joints_rad = {0.0, 1.0}}).has_value());

@@ -57,9 +57,33 @@ std::optional<std::string> ArmSession::set_target(Target target) {
   for (const double q : target.joints_rad) {
     if (!std::isfinite(q)) return "target " + std::to_string(target.id) + " has a non-finite joint";
   }
+  for (std::size_t j = 0; j < joint_min_rad_.size(); ++j) {
+    const double q = target.joints_rad[j];
+    if (q < joint_min_rad_[j] || q > joint_max_rad_[j]) {
+      return "target " + std::to_string(target.id) + ": joint " + std::to_string(j + 1) + " at " +
+             std::to_string(q) + " rad is outside the arm's limits [" + std::to_string(joint_min_rad_[j]) +
+             ", " + std::to_string(joint_max_rad_[j]) + "] rad";
+    }
+  }
   const bool same = target_ && target_->id == target.id && target_->joints_rad == target.joints_rad;
   if (!same) monitor_.reset();
   target_ = std::move(target);
+  return std::nullopt;
+}
+
+std::optional<std::string> ArmSession::set_joint_limits(std::vector<double> min_rad,
+                                                        std::vector<double> max_rad) {
+  if (min_rad.size() != links() || max_rad.size() != links()) {
+    return "the arm is described with " + std::to_string(min_rad.size()) + " joints (" +
+           std::to_string(max_rad.size()) + " upper limits); this fzm-arm has " + std::to_string(links()) +
+           " link controllers";
+  }
+  for (std::size_t j = 0; j < links(); ++j) {
+    if (!std::isfinite(min_rad[j]) || !std::isfinite(max_rad[j]) || min_rad[j] > max_rad[j])
+      return "joint " + std::to_string(j + 1) + "'s described limits are not a finite interval";
+  }
+  joint_min_rad_ = std::move(min_rad);
+  joint_max_rad_ = std::move(max_rad);
   return std::nullopt;
 }
 

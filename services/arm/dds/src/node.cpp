@@ -84,6 +84,20 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
           cv_.notify_one();
         });
       });
+  description_reader_ = std::make_unique<dds::Reader<msg::RobotDescription>>(
+      participant, dds::topics::kRobotDescription,
+      [this](const msg::RobotDescription& d, const dds::SampleMeta&) {
+        guarded([&] {
+          const std::string id = d.id().to_string();
+          if (d.kind() != msg::ROBOT_ARM || !wanted(id)) return;
+          std::lock_guard lock(mutex_);
+          Inbox& in = inbox_[id];
+          in.description = d.arm();
+          in.description_changed = true;
+          dirty_ = true;
+          cv_.notify_one();
+        });
+      });
   clock_reader_ = std::make_unique<dds::Reader<msg::Clock>>(
       participant, dds::topics::kClock, [this](const msg::Clock& c, const dds::SampleMeta&) {
         guarded([&] {
@@ -99,6 +113,7 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
 ArmNode::~ArmNode() {
   // No callback runs once the readers are gone; then the worker may stop.
   clock_reader_.reset();
+  description_reader_.reset();
   target_reader_.reset();
   proximity_reader_.reset();
   state_reader_.reset();
@@ -142,6 +157,7 @@ void ArmNode::worker() {
       for (auto& [id, in] : inbox_) {
         snapshot[id] = in;
         in.target_changed = false;
+        in.description_changed = false;
       }
       clock_step = clock_step_;
       manifest = manifest_;
@@ -167,6 +183,16 @@ void ArmNode::worker() {
 
 void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in,
                     std::optional<std::uint64_t> clock_step, const lockstep::Manifest& manifest) {
+  if (in.description_changed && in.description) {
+    // Before the target: a target that came with the description is checked
+    // against its limits.
+    if (const auto error =
+            arm.session.set_joint_limits(in.description->joint_min_rad(), in.description->joint_max_rad())) {
+      spdlog::error("arm '{}': its description does not fit: {}", arm_id, *error);
+    } else {
+      spdlog::info("arm '{}': joint limits from its description", arm_id);
+    }
+  }
   if (in.target_changed && in.target) {
     if (const auto error = arm.session.set_target(to_target(*in.target))) {
       spdlog::error("arm '{}': {}", arm_id, *error);

@@ -49,7 +49,7 @@ inline constexpr TopicSpec kCollision{"fzm/sim/collision", "fzm::msg::CollisionE
     "sim", false, qos::kEvent, "on each new contact", "fzm-sim", "tests, fzm-logger"};
 inline constexpr TopicSpec kRobotDescription{"fzm/sim/robot_description", "fzm::msg::RobotDescription",
     "description", true, qos::kLatched, "once at start-up per robot and arm", "fzm-sim",
-    "fzm-logger, figures (fzm plot, fzm run --figure)"};
+    "fzm-navigator (sensor ring), fzm-arm (joint limits), fzm-logger, figures (fzm plot, fzm run --figure)"};
 
 inline constexpr TopicSpec kMobileState{"fzm/mobile/state", "fzm::msg::MobileState", "mobile",
     true, qos::kStream, "once per step per robot", "fzm-sim", "fzm-navigator, fzm-planner, fzm-logger"};

@@ -69,6 +69,13 @@ class ArmSession {
   /// Sets a new target (a changed id, or changed joints, resets the monitor).
   /// Returns an error message when its size does not fit the arm.
   std::optional<std::string> set_target(Target target);
+  /// The joint limits of the arm this session drives, from its description
+  /// (fzm/sim/robot_description): from then on a target outside them is
+  /// refused, since the arm could never arrive there. Returns an error
+  /// message (and keeps no limits) when the description has another number
+  /// of joints than this session has link controllers, or a bound is not
+  /// finite or min > max.
+  std::optional<std::string> set_joint_limits(std::vector<double> min_rad, std::vector<double> max_rad);
 
   /// One control step. The output's state is kStopped with zero motion and
   /// `error` set when the input does not fit the arm.
@@ -84,6 +91,7 @@ class ArmSession {
   ArmController controller_;
   MotionMonitor monitor_;
   std::optional<Target> target_;
+  std::vector<double> joint_min_rad_, joint_max_rad_;  // empty: not described
   std::vector<double> delta_;
   std::vector<UnitTrace> trace_;
   double last_distance_ = 0.0;

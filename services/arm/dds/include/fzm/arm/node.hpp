@@ -62,8 +62,10 @@ class ArmNode {
     std::optional<msg::LinkProximity> proximity;
     std::optional<msg::ArmTarget> target;
     bool target_changed = false;
-    std::uint64_t target_seq = 0;  // the newest target's origin seq
-    std::uint64_t seq = 0;         // bumped by every state or proximity sample
+    std::uint64_t target_seq = 0;                    // the newest target's origin seq
+    std::optional<msg::ArmDescription> description;  // fzm/sim/robot_description
+    bool description_changed = false;
+    std::uint64_t seq = 0;  // bumped by every state or proximity sample
     Clock::time_point last_input{};
   };
   // Worker thread only.
@@ -113,6 +115,7 @@ class ArmNode {
   std::unique_ptr<dds::Reader<msg::ArmState>> state_reader_;
   std::unique_ptr<dds::Reader<msg::LinkProximity>> proximity_reader_;
   std::unique_ptr<dds::Reader<msg::ArmTarget>> target_reader_;
+  std::unique_ptr<dds::Reader<msg::RobotDescription>> description_reader_;
   std::unique_ptr<dds::Reader<msg::Clock>> clock_reader_;
   std::thread thread_;
 };
