@@ -10,6 +10,7 @@
 // same batch size, on one thread. Prints a table with the ratio.
 #include <sys/resource.h>
 #include <unistd.h>
+#include <csignal>
 
 #include <chrono>
 #include <cstdio>
@@ -17,12 +18,15 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "fzm/logger/progress.hpp"
 #include "fzm/logger/store.hpp"
 #include "fzm/process/child.hpp"
 
@@ -168,6 +172,103 @@ LoggerRun logger_rate(const std::string& bin, int domain, const fs::path& path, 
   return run;
 }
 
+// What a SIGKILL of the logger at saturation costs, split by where each
+// sample was: written by the publishers; taken from DDS by the logger (its
+// --progress-file); committed (the database). The publishers are frozen
+// (SIGSTOP) before the kill, so "written" is what they had written when the
+// logger died; afterwards they are resumed and stopped, and say how far they
+// got. written - taken: never reached the logger (in a writer's history, in
+// transit, or in the logger's DDS reader caches); taken - committed: the
+// logger's own loss, the one docs/logger.md bounds.
+struct KillRun {
+  std::uint64_t written = 0, taken = 0, committed = 0, stored = 0;
+  double seconds = 0;
+  bool ok = false;
+};
+
+KillRun kill_run(const std::string& bin, int domain, const fs::path& dir, int publishers, std::size_t payload,
+                 int batch, double after_s, const std::vector<std::string>& pub_args) {
+  using fzm::process::Child;
+  const fs::path db = dir / "fzm-bench-logger-kill.db";
+  const fs::path progress = dir / "fzm-bench-logger-kill.progress";
+  fs::remove(db);
+  fs::remove(progress);
+  const std::map<std::string, std::string> env{{"FZM_DOMAIN", std::to_string(domain)}};
+  auto logger =
+      Child::spawn({{bin + "/fzm-logger", "-o", db.string(), "--include", "fzm/bench/ping", "--batch-samples",
+                     std::to_string(batch), "--progress-file", progress.string(), "--log-level", "warn"},
+                    env,
+                    "",
+                    fzm::process::Output::kDiscard,
+                    ""});
+  std::vector<Child> pubs;
+  std::vector<fs::path> outs;
+  for (int p = 0; p < publishers; ++p) {
+    outs.push_back(dir / ("fzm-bench-logger-pub" + std::to_string(p) + ".out"));
+    fs::remove(outs.back());
+    std::vector<std::string> argv{bin + "/fzm-logger-pub",
+                                  "--count",
+                                  "1000000000",
+                                  "--payload",
+                                  std::to_string(payload),
+                                  "--wait",
+                                  "30",
+                                  "--log-level",
+                                  "warn"};
+    argv.insert(argv.end(), pub_args.begin(), pub_args.end());
+    pubs.push_back(Child::spawn({argv, env, "", fzm::process::Output::kFile, outs.back().string()}));
+  }
+  KillRun run;
+  // Saturation first: wait until the logger commits, then let it run.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < give_up) {
+    const auto p = fzm::logger::read_progress(progress.string());
+    if (p && p->committed > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(after_s));
+  for (auto& p : pubs) p.signal_group(SIGSTOP);
+  logger.signal_group(SIGKILL);
+  const auto killed = logger.wait_for(std::chrono::seconds(10));
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (auto& p : pubs) {
+    p.signal_group(SIGCONT);
+    p.signal_group(SIGTERM);
+  }
+  run.ok = killed.has_value();
+  for (auto& p : pubs) {
+    const auto s = p.wait_for(std::chrono::seconds(30));
+    if (!s || !s->success()) run.ok = false;
+  }
+  for (const auto& out : outs) {
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::smatch m;
+    if (std::regex_search(text, m, std::regex(R"(written (\d+) samples)")))
+      run.written += std::stoull(m[1].str());
+    else
+      run.ok = false;
+    fs::remove(out);
+  }
+  if (const auto p = fzm::logger::read_progress(progress.string())) {
+    run.taken = p->taken;
+    run.committed = p->committed;
+  } else {
+    run.ok = false;
+  }
+  LogFile log(db.string());
+  if (const auto* t = log.find_topic("fzm/bench/ping")) run.stored = t->samples;
+  // The progress file's committed count is set just after each COMMIT: a
+  // kill between the two leaves it one batch behind the database.
+  run.ok = run.ok && run.committed <= run.stored && run.stored <= run.taken && run.taken <= run.written;
+  fs::remove(db);
+  fs::remove(fs::path(db.string() + "-wal"));
+  fs::remove(fs::path(db.string() + "-shm"));
+  fs::remove(progress);
+  return run;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,7 +291,38 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
   app.add_option("--bin", bin, "directory holding fzm-logger and fzm-logger-pub")->capture_default_str();
   app.add_option("--dir", dir, "where to put the databases")->capture_default_str();
+  double kill_after = 0;
+  int kill_runs = 3;
+  app.add_option("--kill-after", kill_after,
+                 "instead of the throughput table: SIGKILL the logger this many seconds into a saturating "
+                 "recording and split what it cost (written / taken / committed), --kill-runs times")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--kill-runs", kill_runs, "runs of --kill-after per size")->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
+  if (kill_after > 0) {
+    std::printf(
+        "| sample size | publishers | run | written | taken by the logger | committed (database) | never "
+        "reached the logger | taken, not committed (the logger's loss) | bound: queue + batch |\n"
+        "|---|---|---|---|---|---|---|---|---|\n");
+    bool all_ok = true;
+    for (const auto size : sizes) {
+      for (int r = 1; r <= kill_runs; ++r) {
+        const auto k =
+            kill_run(bin, domain, dir, publishers, size - kPingOverhead, batch, kill_after, pub_args);
+        const std::uint64_t bound = 2 * static_cast<std::uint64_t>(batch);
+        const std::uint64_t lost = k.taken - k.stored;
+        std::printf("| %zu B | %d | %d | %llu | %llu | %llu | %llu | %llu | %llu |%s\n", size, publishers, r,
+                    static_cast<unsigned long long>(k.written), static_cast<unsigned long long>(k.taken),
+                    static_cast<unsigned long long>(k.stored),
+                    static_cast<unsigned long long>(k.written - k.taken),
+                    static_cast<unsigned long long>(lost), static_cast<unsigned long long>(bound),
+                    !k.ok ? " INCOMPLETE" : (lost > bound ? " OVER THE BOUND" : ""));
+        std::fflush(stdout);
+        all_ok = all_ok && k.ok && lost <= bound;
+      }
+    }
+    return all_ok ? 0 : 1;
+  }
   std::printf(
       "| sample size | samples | publishers | logger (samples/s) | over (s) | raw SQLite (rows/s) | logger / "
       "raw "

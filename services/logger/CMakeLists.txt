@@ -8,7 +8,7 @@
 fzm_library(fzm_logger_core INSTALL
   SOURCES core/src/idl.cpp core/src/cdr.cpp core/src/contracts.cpp core/src/format.cpp core/src/mcap.cpp
           core/src/readback.cpp core/src/sqlite.cpp core/src/schema.cpp core/src/store_writer.cpp
-          core/src/log_file.cpp core/src/select.cpp core/src/lockstep_replay.cpp
+          core/src/log_file.cpp core/src/select.cpp core/src/lockstep_replay.cpp core/src/progress.cpp
   INCLUDE_DIRS core/include
   PUBLIC_LIBS SQLite::SQLite3 Threads::Threads fzm_contract fzm_config
   PRIVATE_LIBS fzm_idl_sources)

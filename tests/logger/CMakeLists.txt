@@ -1,6 +1,6 @@
 # Logger tests: unit (core, no DDS), integration (real processes over DDS).
 fzm_gtest(fzm_logger_unit_test
-  SOURCES cdr_test.cpp store_test.cpp format_test.cpp lockstep_replay_unit_test.cpp
+  SOURCES cdr_test.cpp store_test.cpp format_test.cpp lockstep_replay_unit_test.cpp progress_test.cpp
   LIBS fzm_logger_core fzm_dds
   LABELS unit)
 

@@ -14,6 +14,7 @@
 #include "fzm/dds/participant.hpp"
 #include "fzm/logger/cdr.hpp"
 #include "fzm/logger/contracts.hpp"
+#include "fzm/logger/progress.hpp"
 #include "fzm/logger/store.hpp"
 #include "fzm/testing/harness.hpp"
 
@@ -145,10 +146,12 @@ TEST(LoggerRecord, SigkillLeavesEveryCommittedBatchWhole) {
   fzm::testing::DomainLease domain;
   const auto dir = scratch("kill");
   const auto db = (dir / "killed.db").string();
+  const auto progress = (dir / "killed.progress").string();
   fzm::testing::ProcessGroup procs(domain.id());
   auto& logger =
       procs.start("logger", command_for("fzm-logger", {"-o", db, "--include", "fzm/bench/ping", "--batch-ms",
-                                                       "20", "--log-level", "warn"}));
+                                                       "20", "--batch-samples", "10000", "--progress-file",
+                                                       progress, "--log-level", "warn"}));
   procs.start("ping", command_for("fzm-logger-pub", {"--count", "1000000", "--rate", "20000", "--wait", "30",
                                                      "--log-level", "warn"}));
   // Wait until a good number of batches are committed, as seen by another
@@ -191,6 +194,17 @@ TEST(LoggerRecord, SigkillLeavesEveryCommittedBatchWhole) {
   EXPECT_EQ(w.sequence.size(), ping->samples);
   EXPECT_TRUE(consecutive_from_one(w.sequence)) << "a gap: a committed batch is not whole";
   EXPECT_TRUE(consecutive_from_one(w.payload_seq));
+  // The progress file splits what the kill cost: of the samples the logger
+  // had taken from DDS, at most queue + one batch (2 x --batch-samples) were
+  // not committed; the file's committed count trails the database's by at
+  // most the batch committed just before the kill.
+  const auto p = read_progress(progress);
+  ASSERT_TRUE(p.has_value()) << "no progress file after the kill";
+  EXPECT_EQ(p->pid, logger.pid());
+  EXPECT_LE(p->committed, ping->samples);
+  EXPECT_GE(p->committed + 10000, ping->samples);
+  EXPECT_LE(ping->samples, p->taken);
+  EXPECT_LE(p->taken - ping->samples, 20000U) << "the logger lost more than its bound";
   procs.stop_all();
   fs::remove_all(dir);
 }

@@ -5,6 +5,7 @@
 // drops one, then waits until the readers have acknowledged everything.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -117,11 +118,26 @@ int main(int argc, char** argv) {
         spdlog::error("{} reader(s) did not match within {} s", readers, wait_s);
         return 1;
       }
-      for (std::uint64_t seq = 1; seq <= count; ++seq) {
+      std::uint64_t written = 0;
+      for (std::uint64_t seq = 1; seq <= count && !shutdown.requested(); ++seq) {
         if (period.count() > 0)
           std::this_thread::sleep_until(start + period * static_cast<std::int64_t>(seq - 1));
-        if (!writer.write(make(seq), shutdown)) return 1;
+        if (!writer.write(make(seq), shutdown)) break;
+        written = seq;
       }
+      if (written < count) {
+        // Stopped by SIGINT/SIGTERM: say how far it got (fzm-bench-logger
+        // --kill-after splits a logger crash's cost with it), and exit 0.
+        std::printf("written %llu samples (stopped)\n", static_cast<unsigned long long>(written));
+        std::fflush(stdout);
+        // No orderly end after a stop: with samples unacknowledged by a
+        // reader that died (a killed logger), Fast DDS 2.9 can block for
+        // good deleting the keep-all writer (seen in
+        // RTPSWriter::release_change, from ~StatefulWriter). A load
+        // generator owes no one a clean goodbye.
+        std::_Exit(shutdown.requested() ? 0 : 1);
+      }
+      std::printf("written %llu samples\n", static_cast<unsigned long long>(written));
       const auto s = static_cast<std::int32_t>(wait_s);
       if (writer.native().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(s, 0)) !=
           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {

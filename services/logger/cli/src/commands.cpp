@@ -8,6 +8,7 @@
 #include "fzm/logger/cli.hpp"
 #include "fzm/logger/live.hpp"
 #include "fzm/logger/plot.hpp"
+#include "fzm/logger/progress.hpp"
 #include "fzm/logger/readback.hpp"
 #include "fzm/logger/replay.hpp"
 #include "fzm/logger/service.hpp"
@@ -102,6 +103,19 @@ void add_logger_commands(CLI::App& root, app::CliContext& context) {
       context.exit_code = guarded([&] {
         LogFile f(*file);
         write_info(f, std::cout);
+        return 0;
+      });
+    });
+
+    auto* progress = log->add_subcommand(
+        "progress", "Print a logger's progress file (--progress-file): samples taken from DDS and committed");
+    progress->add_option("FILE", *file, "progress file")->required();
+    progress->callback([&context, file] {
+      context.exit_code = guarded([&] {
+        const auto p = read_progress(*file);
+        if (!p) throw StoreError(*file + ": not a progress file (or it does not exist)");
+        std::cout << "taken      " << p->taken << "\ncommitted  " << p->committed << "\nnot committed "
+                  << p->taken - p->committed << "\npid        " << p->pid << "\n";
         return 0;
       });
     });

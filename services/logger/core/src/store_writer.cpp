@@ -59,6 +59,7 @@ StoreWriter::StoreWriter(StoreOptions options, std::vector<TopicInfo> topics, st
   if (options_.queue_limit == 0) options_.queue_limit = 1;
   lost_.assign(topics_.size(), 0);
   stats_.topics.assign(topics_.size(), {});
+  if (!options_.progress_file.empty()) progress_ = std::make_unique<ProgressFile>(options_.progress_file);
   open_part();  // on the caller's thread: a bad path is reported to the caller
   queue_.reserve(options_.queue_limit);
   thread_ = std::thread([this] { run(); });
@@ -101,6 +102,7 @@ void StoreWriter::finish_part() {
 }
 
 void StoreWriter::push(Sample&& sample) {
+  if (progress_) progress_->add_taken(1);  // taken from DDS: from here a crash is the logger's loss
   std::unique_lock lock(mutex_);
   space_cv_.wait(lock, [&] { return queue_.size() < options_.queue_limit || closing_; });
   if (closing_) return;
@@ -113,6 +115,7 @@ void StoreWriter::push(Sample&& sample) {
 }
 
 void StoreWriter::push(std::vector<Sample>&& samples) {
+  if (progress_) progress_->add_taken(samples.size());
   std::size_t next = 0;
   while (next < samples.size()) {
     std::unique_lock lock(mutex_);
@@ -231,6 +234,7 @@ void StoreWriter::commit(std::vector<Sample>& batch) {
     }
     stats_.committed += batch.size();
     if (!batch.empty()) ++stats_.batches;
+    if (progress_) progress_->set_committed(stats_.committed);
   }
   const bool by_size = options_.split_bytes > 0 && f.bytes >= options_.split_bytes;
   const bool by_time =

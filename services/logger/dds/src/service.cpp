@@ -35,6 +35,9 @@ void add_record_options(CLI::App& app, RecordSettings& s) {
   app.add_option("--batch-ms", s.batch_ms, "commit a sample at most this many ms after it arrived")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
+  app.add_option("--progress-file", s.progress_file,
+                 "keep the samples taken from DDS and committed in this small memory-mapped file, readable "
+                 "while recording and after a crash (fzm log progress FILE; docs/logger.md)");
 }
 
 RecorderOptions recorder_options(const RecordSettings& s) {
@@ -52,6 +55,7 @@ RecorderOptions recorder_options(const RecordSettings& s) {
   o.store.batch_max_samples = static_cast<std::size_t>(s.batch_samples);
   o.store.queue_limit = static_cast<std::size_t>(s.batch_samples);
   o.store.batch_max_age = std::chrono::milliseconds(s.batch_ms);
+  o.store.progress_file = s.progress_file;
   if (!std::isfinite(s.split_mb) || s.split_mb < 0) throw app::ConfigError("--split-mb must be >= 0");
   o.store.split_bytes = static_cast<std::uint64_t>(s.split_mb * 1e6);
   o.store.split_after = std::chrono::seconds(static_cast<std::int64_t>(std::llround(s.split_s)));

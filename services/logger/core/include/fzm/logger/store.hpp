@@ -25,6 +25,8 @@
 #include <thread>
 #include <vector>
 
+#include "fzm/logger/progress.hpp"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
@@ -133,6 +135,9 @@ struct StoreOptions {
   std::size_t queue_limit = 10000;      // samples waiting beyond which push() blocks
   std::uint64_t split_bytes = 0;        // 0: never split by size
   std::chrono::seconds split_after{0};  // 0: never split by duration
+  // Non-empty: keep the samples taken and committed in this file as they
+  // change (progress.hpp), readable after a crash.
+  std::string progress_file;
 };
 
 // The file name of part `index` of a split recording: "run.db" -> "run_000.db".
@@ -193,6 +198,8 @@ class StoreWriter {
   bool closed_ = false;
   std::string error_;
   Stats stats_;
+
+  std::unique_ptr<ProgressFile> progress_;  // when options_.progress_file is set
 
   // Writer-thread only.
   std::unique_ptr<File> file_;
