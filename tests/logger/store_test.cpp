@@ -187,6 +187,27 @@ TEST_F(StoreTest, RefusesToOverwriteAndNamesTheFile) {
   EXPECT_THROW(LogFile((dir_ / "missing.db").string()), StoreError);
 }
 
+TEST_F(StoreTest, ARestartedLoggerKeepsTheFileBeforeItAndRecordsIntoTheNextFreeName) {
+  const auto path = (dir_ / "run.db").string();
+  std::ofstream(path) << "a killed logger's file";
+  std::ofstream(dir_ / "run.1.db") << "and an earlier restart's";
+  EXPECT_EQ(next_free_path(path), (dir_ / "run.2.db").string());
+  StoreOptions options;
+  options.path = path;
+  options.next_if_exists = true;
+  {
+    StoreWriter writer(options, topics(), types());
+    writer.push(sample(0, 1, 1));
+    writer.close();
+    ASSERT_EQ(writer.stats().files, std::vector<std::string>{(dir_ / "run.2.db").string()});
+  }
+  LogFile log((dir_ / "run.2.db").string());
+  EXPECT_EQ(log.meta().at("follows"), path);
+  EXPECT_EQ(log.find_topic("t/a")->samples, 1U);
+  std::ifstream kept(path);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(kept), {}), "a killed logger's file");
+}
+
 TEST(LoggerSelect, IncludeAndExcludePatterns) {
   EXPECT_TRUE(topic_selected("fzm/mobile/scan", {}, {}));
   EXPECT_TRUE(topic_selected("fzm/mobile/scan", {"fzm/mobile/*"}, {}));

@@ -24,6 +24,15 @@ std::string part_path(const std::string& base, int index) {
   return (p.parent_path() / name).string();
 }
 
+std::string next_free_path(const std::string& path) {
+  const std::filesystem::path p(path);
+  for (int n = 1;; ++n) {
+    const auto candidate =
+        (p.parent_path() / (p.stem().string() + "." + std::to_string(n) + p.extension().string()));
+    if (!std::filesystem::exists(candidate)) return candidate.string();
+  }
+}
+
 struct StoreWriter::File {
   Database db;
   Statement insert_sample;
@@ -75,9 +84,15 @@ StoreWriter::~StoreWriter() {
 
 void StoreWriter::open_part() {
   const bool splitting = options_.split_bytes > 0 || options_.split_after.count() > 0;
-  const auto path = splitting ? part_path(options_.path, part_) : options_.path;
-  if (std::filesystem::exists(path))
-    throw StoreError(path + ": already exists (refusing to overwrite a recording)");
+  auto path = splitting ? part_path(options_.path, part_) : options_.path;
+  std::string follows;
+  if (std::filesystem::exists(path)) {
+    if (!options_.next_if_exists)
+      throw StoreError(path +
+                       ": already exists (refusing to overwrite a recording; --if-exists next keeps it)");
+    follows = path;
+    path = next_free_path(path);
+  }
   file_ = std::make_unique<File>(path, topics_.size());
   std::map<std::string, std::string> meta{
       {"format", "fzm-logger"},
@@ -88,6 +103,7 @@ void StoreWriter::open_part() {
       {"batch_max_samples", std::to_string(options_.batch_max_samples)},
       {"batch_max_age_ms", std::to_string(options_.batch_max_age.count())},
   };
+  if (!follows.empty()) meta.emplace("follows", follows);
   write_catalogue(file_->db, topics_, types_, meta);
   std::lock_guard lock(mutex_);
   stats_.files.push_back(path);

@@ -39,7 +39,10 @@ Recorder::Recorder(dds::Participant& participant, const RecorderOptions& options
                                               RawReader::Drain{[this] { notify(); }}, std::move(endpoint));
   }
   drain_thread_ = std::thread([this] { drain_loop(); });
-  spdlog::info("recording {} topics into {}", selected.size(), options.store.path);
+  const std::string file = store_->stats().files.back();
+  if (options.store.next_if_exists && file != options.store.path && file != part_path(options.store.path, 0))
+    spdlog::warn("{} exists (a recording kept from before): recording into {}", options.store.path, file);
+  spdlog::info("recording {} topics into {}", selected.size(), file);
 }
 
 Recorder::~Recorder() {

@@ -35,6 +35,11 @@ void add_record_options(CLI::App& app, RecordSettings& s) {
   app.add_option("--batch-ms", s.batch_ms, "commit a sample at most this many ms after it arrived")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
+  app.add_option("--if-exists", s.if_exists,
+                 "when the output exists (a restarted logger's): fail, or next: keep it and record into the "
+                 "first free run.1.db, run.2.db, ... (docs/logger.md)")
+      ->check(CLI::IsMember({"fail", "next"}))
+      ->capture_default_str();
   app.add_option("--progress-file", s.progress_file,
                  "keep the samples taken from DDS and committed in this small memory-mapped file, readable "
                  "while recording and after a crash (fzm log progress FILE; docs/logger.md)");
@@ -56,6 +61,7 @@ RecorderOptions recorder_options(const RecordSettings& s) {
   o.store.queue_limit = static_cast<std::size_t>(s.batch_samples);
   o.store.batch_max_age = std::chrono::milliseconds(s.batch_ms);
   o.store.progress_file = s.progress_file;
+  o.store.next_if_exists = s.if_exists == "next";
   if (!std::isfinite(s.split_mb) || s.split_mb < 0) throw app::ConfigError("--split-mb must be >= 0");
   o.store.split_bytes = static_cast<std::uint64_t>(s.split_mb * 1e6);
   o.store.split_after = std::chrono::seconds(static_cast<std::int64_t>(std::llround(s.split_s)));

@@ -138,7 +138,14 @@ struct StoreOptions {
   // Non-empty: keep the samples taken and committed in this file as they
   // change (progress.hpp), readable after a crash.
   std::string progress_file;
+  // When the file exists (a restarted logger's): false refuses to start;
+  // true keeps it and records into the first free "run.1.db", "run.2.db"…,
+  // whose meta row "follows" names the file kept.
+  bool next_if_exists = false;
 };
+
+// The first of "run.1.db", "run.2.db", … (for `path` "run.db") that does not exist.
+std::string next_free_path(const std::string& path);
 
 // The file name of part `index` of a split recording: "run.db" -> "run_000.db".
 std::string part_path(const std::string& base, int index);

@@ -26,7 +26,8 @@ struct RecordSettings {
   double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
   int batch_samples = 10000;
   int batch_ms = 20;
-  std::string progress_file;  // empty: none (docs/logger.md "What a crash can lose")
+  std::string if_exists = "fail";  // or "next": keep an existing file, record into run.1.db…
+  std::string progress_file;       // empty: none (docs/logger.md "What a crash can lose")
 };
 
 void add_record_options(CLI::App& app, RecordSettings& settings);
