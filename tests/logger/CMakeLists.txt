@@ -11,6 +11,14 @@ fzm_gtest(fzm_logger_integration_test
   TIMEOUT 180)
 add_dependencies(fzm_logger_integration_test fzm-logger fzm-logger-pub fzm)
 
+# Faults (issue 15): the logger SIGKILLed mid-mission under `fzm launch`, in real time.
+fzm_gtest(fzm_logger_fault_test
+  SOURCES fault_test.cpp
+  LIBS fzm_logger_core fzm_test_harness
+  LABELS faults
+  TIMEOUT 300)
+add_dependencies(fzm_logger_fault_test fzm fzm-logger fzm-sim fzm-planner fzm-navigator)
+
 # MCAP read-back by the official TypeScript libraries under Node: the
 # packages are installed into the build tree by a fixture (npm ci from the
 # committed lock file), then the exported file is checked message by message.
