@@ -372,6 +372,7 @@ RobotSpec test_robot() {
   r.max_speed_mps = 1.0;
   r.max_accel_mps2 = 1.0;
   r.max_turn_rate_radps = 1.0;
+  r.command_timeout_s = 10.0;  // the validity tests below; the safe stop has its own
   return r;
 }
 
@@ -433,6 +434,134 @@ TEST(MobileRobot, HoldsUntilTheCommandExpiresThenStops) {
   EXPECT_NEAR(r.speed(), 0.0, 1e-12);
 }
 
+ArmSpec test_arm(double time_constant);
+
+// The chapter's robots at 0.5 m/s when their controller dies (issue 15):
+// the driver's own command timeout (0.1 s) caps the command's validity
+// (0.5 s), then it brakes at the emergency deceleration (2.5 m/s^2).
+struct StopRun {
+  double distance_m = 0.0;     // driven after the last command
+  double time_to_rest_s = -1;  // from the last command to speed 0
+  std::vector<SafetyTransition> events;
+};
+StopRun stop_after_last_command(MobileRobot& r, double dt, double t0) {
+  StopRun run;
+  const double x0 = r.pose().x;
+  for (int k = 1; k <= 100 && run.time_to_rest_s < 0; ++k) {
+    r.integrate(t0 + k * dt, dt);
+    for (auto& e : r.watch().take()) run.events.push_back(e);
+    if (r.speed() == 0.0) run.time_to_rest_s = (k + 1) * dt;
+  }
+  run.distance_m = r.pose().x - x0;
+  return run;
+}
+
+RobotSpec chapter_robot() {
+  RobotSpec r = test_robot();
+  r.max_speed_mps = 0.5;
+  r.max_accel_mps2 = 0.5;
+  r.command_timeout_s = 0.1;
+  r.emergency_decel_mps2 = 2.5;
+  return r;
+}
+
+MobileRobot robot_at_half_speed(const RobotSpec& spec, double dt, double* t) {
+  MobileRobot r(spec);
+  for (int k = 0; k < 40; ++k, *t += dt) {
+    r.command({0, 0.0, 0.5, 0.5}, *t);
+    r.integrate(*t, dt);
+  }
+  return r;
+}
+
+TEST(SafeStop, CommandTimeoutCapsTheValidityAndBrakesAtTheEmergencyDeceleration) {
+  const double dt = 0.05;
+  double t = 0.0;
+  MobileRobot r = robot_at_half_speed(chapter_robot(), dt, &t);
+  ASSERT_DOUBLE_EQ(r.speed(), 0.5);
+  // The last command: valid for 0.5 s, but the driver times it out after 0.1 s.
+  ASSERT_TRUE(r.command({0, 0.0, 0.0, 0.5}, t));
+  r.integrate(t, dt);
+  const StopRun run = stop_after_last_command(r, dt, t);
+  // Blind: 0.1 s at 0.5 m/s (0.05 m, the last command's own step included),
+  // then braking at 2.5 m/s^2 in 0.05 s steps (0.0375 m); at rest 0.3 s
+  // after the last command.
+  EXPECT_LE(run.distance_m, 0.15);
+  EXPECT_NEAR(run.distance_m, 0.025 + 0.0375, 1e-9);
+  EXPECT_NEAR(run.time_to_rest_s, 0.3, 1e-9);
+  ASSERT_EQ(run.events.size(), 2u);
+  EXPECT_EQ(run.events[0].kind, SafetyKind::kCommandTimeout);
+  EXPECT_DOUBLE_EQ(run.events[0].speed, 0.5);
+  EXPECT_NEAR(run.events[0].since_command_s, 0.1, 1e-9);
+  EXPECT_EQ(run.events[1].kind, SafetyKind::kAtRest);
+  EXPECT_NEAR(run.events[1].distance_m, run.distance_m + 0.025, 1e-9);  // with the last command's own step
+  // A command resumes (and says so).
+  ASSERT_TRUE(r.command({0, 0.0, 0.1, 0.5}, t + 1.0));
+  r.integrate(t + 1.0, dt);
+  const auto resumed = r.watch().take();
+  ASSERT_EQ(resumed.size(), 1u);
+  EXPECT_EQ(resumed[0].kind, SafetyKind::kResumed);
+  EXPECT_NEAR(r.speed(), 0.025, 1e-12);
+}
+
+TEST(SafeStop, OldBehaviourWithoutTheTimeoutDrivesHalfAMetreBlind) {
+  // What issue 15 measured on d6b2bc5: valid_for_s 0.5 s held, then the
+  // nominal 0.5 m/s^2: 0.50 m and 1.5 s. The barrier's controllers keep it.
+  const double dt = 0.05;
+  double t = 0.0;
+  MobileRobot r = robot_at_half_speed(chapter_robot(), dt, &t);
+  r.watch().set_timeout_enabled(false);
+  ASSERT_TRUE(r.command({0, 0.0, 0.0, 0.5}, t));
+  r.integrate(t, dt);
+  const StopRun run = stop_after_last_command(r, dt, t);
+  EXPECT_GT(run.distance_m, 0.45);
+  EXPECT_TRUE(run.events.empty());
+}
+
+TEST(SafeStop, TheLockstepBarrierTimesACommandOut) {
+  const double dt = 0.05;
+  double t = 0.0;
+  MobileRobot r = robot_at_half_speed(chapter_robot(), dt, &t);
+  r.watch().set_timeout_enabled(false);  // awaited by the barrier: no sim-time timeout
+  r.integrate(t, dt);                    // one step without a command: holds
+  EXPECT_DOUBLE_EQ(r.speed(), 0.5);
+  r.watch().expire("lockstep step timeout");
+  r.integrate(t + dt, dt);
+  EXPECT_DOUBLE_EQ(r.speed(), 0.5 - 2.5 * dt);
+  const auto events = r.watch().take();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].reason, "lockstep step timeout");
+}
+
+TEST(SafeStop, ArmJointsReachExactlyZero) {
+  // The chapter's Adept arm at full speed on every joint (60, 90, 120 deg/s).
+  ArmSpec spec = test_arm(0.05);
+  spec.max_joint_speed_radps = {60 * std::numbers::pi / 180, 90 * std::numbers::pi / 180,
+                                120 * std::numbers::pi / 180};
+  spec.joint_max_rad = {2.0, 2.0, 2.0};
+  spec.command_timeout_s = 0.1;
+  Arm arm(spec);
+  const double dt = 0.05;
+  double t = 0.0;
+  for (int k = 0; k < 20; ++k, t += dt) {
+    ASSERT_TRUE(arm.command({0, {1.0, -1.0, 1.0}, 0.5}, t));
+    arm.integrate(t, dt);
+  }
+  double rest = -1;
+  for (int k = 0; k < 40 && rest < 0; ++k, t += dt) {
+    arm.integrate(t, dt);
+    if (arm.velocity() == std::vector<double>{0.0, 0.0, 0.0}) rest = (k + 1) * dt;
+  }
+  // 0.1 s of hold, then the lag and the 1440 deg/s^2 brake: two steps.
+  EXPECT_GT(rest, 0.0);
+  EXPECT_LE(rest, 0.3);
+  const auto events = arm.watch().take();
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[1].kind, SafetyKind::kAtRest);
+  for (int k = 0; k < 10; ++k, t += dt) arm.integrate(t, dt);
+  EXPECT_EQ(arm.velocity(), (std::vector<double>{0.0, 0.0, 0.0}));  // exactly, and it stays
+}
+
 // ------------------------------------------------------------ arm
 
 ArmSpec test_arm(double time_constant) {
@@ -444,6 +573,7 @@ ArmSpec test_arm(double time_constant) {
   a.max_joint_speed_radps = {1.0, 1.0, 1.0};
   a.start_rad = {0.0, 0.0, 0.0};
   a.motor_time_constant_s = time_constant;
+  a.command_timeout_s = 10.0;  // the validity tests below; the safe stop has its own
   return a;
 }
 
@@ -565,6 +695,28 @@ TEST(Loader, ErrorsNameFileLineAndField) {
   expect_error("world: {}\nend: {step_limit: many}\n", 2, "end.step_limit");
 }
 
+TEST(Loader, SafeStopLimits) {
+  const Scenario sc = scenario_from(R"(world:
+  robots:
+    - {id: r1, start: {x: 0, y: 0}, max_accel_mps2: 0.5, command_timeout_s: 0.2, emergency_decel_mps2: 3}
+    - {id: r2, start: {x: 5, y: 0}, max_accel_mps2: 4}
+  arms:
+    - {id: a, links_m: [1, 1], command_timeout_s: 0.15, emergency_decel_dps2: 720}
+)");
+  EXPECT_DOUBLE_EQ(sc.world.robots[0].command_timeout_s, 0.2);
+  EXPECT_DOUBLE_EQ(sc.world.robots[0].emergency_decel_mps2, 3.0);
+  EXPECT_DOUBLE_EQ(sc.world.robots[1].command_timeout_s, 0.1);     // the default
+  EXPECT_DOUBLE_EQ(sc.world.robots[1].emergency_decel_mps2, 4.0);  // never weaker than nominal
+  EXPECT_DOUBLE_EQ(sc.world.arms[0].command_timeout_s, 0.15);
+  EXPECT_NEAR(sc.world.arms[0].emergency_decel_radps2, 4 * std::numbers::pi, 1e-12);
+  expect_error("world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, emergency_decel_mps2: 0.1}\n", 3,
+               "world.robots[0].emergency_decel_mps2");
+  expect_error("world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, command_timeout_s: 0}\n", 3,
+               "world.robots[0].command_timeout_s");
+  expect_error("world:\n  arms:\n    - {id: a, links_m: [1], command_timeout_s: .nan}\n", 3,
+               "world.arms[0].command_timeout_s");
+}
+
 TEST(Loader, YamlSyntaxAndMissingFiles) {
   EXPECT_THROW(scenario_from("world: {\n"), LoadError);
   try {
@@ -614,7 +766,9 @@ events:
 const char* kGoalScenario = R"(
 world:
   robots:
-    - {id: r1, start: {x: 0, y: 0}, max_speed_mps: 1.0, max_accel_mps2: 10}
+    # One command, valid 50 s, drives it all the way: the driver's
+    # command timeout (default 0.1 s) must not stop it here.
+    - {id: r1, start: {x: 0, y: 0}, max_speed_mps: 1.0, max_accel_mps2: 10, command_timeout_s: 60}
 end: {step_limit: 100}
 clock: {dt_s: 0.1}
 goals:

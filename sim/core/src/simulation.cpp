@@ -130,6 +130,15 @@ Simulation::Simulation(Scenario scenario)
     model_->add(b);
   }
   for (const auto& a : w.arms) arms_.emplace_back(a);
+  if (scenario_.clock.mode == ClockMode::kLockstep) {
+    // The barrier waits for these (and times them out: expire_*_command).
+    for (const auto& id : scenario_.wait_robots)
+      if (const int i = robot_index(id); i >= 0)
+        robots_[static_cast<std::size_t>(i)].watch().set_timeout_enabled(false);
+    for (const auto& id : scenario_.wait_arms)
+      if (const int i = arm_index(id); i >= 0)
+        arms_[static_cast<std::size_t>(i)].watch().set_timeout_enabled(false);
+  }
   link_scans_.resize(arms_.size());
   link_scans_key_.resize(arms_.size());
   model_->build_octree();
@@ -318,11 +327,31 @@ void Simulation::place_moving_obstacles() {
   }
 }
 
+void Simulation::expire_robot_command(std::size_t robot, std::string reason) {
+  robots_.at(robot).watch().expire(std::move(reason));
+}
+
+void Simulation::expire_arm_command(std::size_t arm, std::string reason) {
+  arms_.at(arm).watch().expire(std::move(reason));
+}
+
+void Simulation::set_command_timeout(double timeout_s) {
+  for (auto& r : robots_) r.watch().set_timeout_s(timeout_s);
+  for (auto& a : arms_) a.watch().set_timeout_s(timeout_s);
+}
+
 std::vector<CollisionEventData> Simulation::advance() {
   const double now = time_s();
   for (auto& r : robots_) r.integrate(now, dt_s_);
   for (auto& a : arms_) a.integrate(now, dt_s_);
   ++step_;
+  safety_events_.clear();
+  auto collect = [&](const char* kind, const std::string& id, CommandWatch& watch) {
+    if (!watch.has_transitions()) return;
+    for (auto& t : watch.take()) safety_events_.push_back({step_, time_ns(), kind + id, std::move(t)});
+  };
+  for (auto& r : robots_) collect("robot/", r.spec().id, r.watch());
+  for (auto& a : arms_) collect("arm/", a.spec().id, a.watch());
   place_moving_obstacles();
   for (std::size_t i = 0; i < robots_.size(); ++i) model_->move(robot_bodies_[i], robots_[i].pose());
   auto events = detect_collisions();

@@ -1,5 +1,6 @@
 // World files (docs/sim.md): bodies, sectors, gateways, places, robots and
 // arms. Everything is checked before anything is returned.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -7,6 +8,7 @@
 #include <set>
 
 #include "fzm/sim/loader.hpp"
+#include "fzm/sim/robots.hpp"
 #include "loader_map.hpp"
 
 namespace fzm::sim {
@@ -63,7 +65,16 @@ RobotSpec read_robot(Map& m) {
     m.fail(m.node()["start_speed_mps"], m.field("start_speed_mps"), "outside [min_speed_mps, max_speed_mps]");
   }
   r.max_accel_mps2 = m.positive("max_accel_mps2", r.max_accel_mps2);
-  r.max_turn_rate_radps = geometry::deg2rad(m.positive("max_turn_rate_dps", geometry::rad2deg(r.max_turn_rate_radps)));
+  r.max_turn_rate_radps =
+      geometry::deg2rad(m.positive("max_turn_rate_dps", geometry::rad2deg(r.max_turn_rate_radps)));
+  r.command_timeout_s = m.positive("command_timeout_s", r.command_timeout_s);
+  if (r.command_timeout_s > kMaxCommandValidity_s)
+    m.fail(m.node()["command_timeout_s"], m.field("command_timeout_s"), "must be <= 60 s");
+  // Unset: the default, or the nominal deceleration when that is stronger.
+  r.emergency_decel_mps2 =
+      m.positive("emergency_decel_mps2", std::max(r.emergency_decel_mps2, r.max_accel_mps2));
+  if (r.emergency_decel_mps2 < r.max_accel_mps2)
+    m.fail(m.node()["emergency_decel_mps2"], m.field("emergency_decel_mps2"), "must be >= max_accel_mps2");
   if (m.has("sensors")) {
     Map s(m.reader(), m.get("sensors"), m.field("sensors"));
     auto& rs = r.sensors;
@@ -98,6 +109,11 @@ ArmSpec read_arm(Map& m) {
   a.link_radius_m = m.positive("link_radius_m", a.link_radius_m);
   a.link_z_m = m.positive("link_z_m", a.link_z_m);
   a.motor_time_constant_s = m.non_negative("motor_time_constant_s", a.motor_time_constant_s);
+  a.command_timeout_s = m.positive("command_timeout_s", a.command_timeout_s);
+  if (a.command_timeout_s > kMaxCommandValidity_s)
+    m.fail(m.node()["command_timeout_s"], m.field("command_timeout_s"), "must be <= 60 s");
+  a.emergency_decel_radps2 =
+      geometry::deg2rad(m.positive("emergency_decel_dps2", geometry::rad2deg(a.emergency_decel_radps2)));
   a.scan_horizon_m = m.positive("scan_horizon_m", a.scan_horizon_m);
   auto per_joint = [&](const std::string& key, double fallback) {
     std::vector<double> v = m.has(key) ? m.req<std::vector<double>>(key) : std::vector<double>(n, fallback);

@@ -42,6 +42,14 @@ struct CollisionEventData {
   std::uint32_t total_count = 0;
 };
 
+// A safe-stop transition of one robot or arm (docs/sim.md, "Safe stop").
+struct SafetyEventData {
+  std::uint64_t step = 0;  // the first step whose state shows it
+  std::int64_t stamp_ns = 0;
+  std::string subject;  // "robot/r1", "arm/adept"
+  SafetyTransition transition;
+};
+
 struct GoalProgress {
   std::string subject;  // "robot/r1", "arm/adept"
   std::string kind;     // "position", "joints", "mission"
@@ -110,6 +118,16 @@ class Simulation {
 
   // Integrates one step; returns the collision events that began.
   std::vector<CollisionEventData> advance();
+  // The safe-stop transitions of the last advance().
+  const std::vector<SafetyEventData>& safety_events() const { return safety_events_; }
+  // Lockstep: the barrier advanced the current step without this robot's
+  // (arm's) command; its driver times the command out at this step. (A
+  // controller the barrier awaits has no sim-time timeout: simulated time
+  // stands still while the barrier waits.)
+  void expire_robot_command(std::size_t robot, std::string reason);
+  void expire_arm_command(std::size_t arm, std::string reason);
+  // Replaces every robot's and arm's command timeout (fzm-sim --command-timeout).
+  void set_command_timeout(double timeout_s);
 
   // A mission goal reported arrived (by the planner's mission status).
   void mission_arrived(const std::string& robot_id);
@@ -154,6 +172,7 @@ class Simulation {
   std::set<std::pair<std::string, std::string>> touching_;
   std::uint32_t collision_count_ = 0;
   std::vector<CollisionEventData> initial_events_;
+  std::vector<SafetyEventData> safety_events_;
   bool collided_ = false;
   std::vector<GoalProgress> goal_progress_;
   std::set<std::string> missions_arrived_;

@@ -113,6 +113,14 @@ struct RobotSpec {
   double min_speed_mps = 0.0;  // < 0 allows backing up
   double max_accel_mps2 = 0.8;
   double max_turn_rate_radps = 1.5;
+  // The robot driver's own safe stop (docs/sim.md, "Safe stop"): a robot
+  // whose last command is older than command_timeout_s (simulated time)
+  // brakes at emergency_decel_mps2, a limit of its own, at least the
+  // nominal max_accel_mps2; its heading holds (the platform turns only
+  // when commanded). In lockstep a controller the barrier awaits is timed
+  // out by the barrier instead (a step that timed out without its command).
+  double command_timeout_s = 0.1;
+  double emergency_decel_mps2 = 2.5;
   RangeSensorSpec sensors;
 };
 
@@ -126,6 +134,12 @@ struct ArmSpec {
   std::vector<double> joint_max_rad;
   std::vector<double> max_joint_speed_radps;
   double motor_time_constant_s = 0.05;  // first-order lag of the motor model
+  // Safe stop as for a robot: past command_timeout_s without a command the
+  // motor commands drop to 0 and each joint also brakes at
+  // emergency_decel_radps2; a joint speed below kJointRestThreshold_radps
+  // then snaps to exactly 0.
+  double command_timeout_s = 0.1;
+  double emergency_decel_radps2 = 25.1327412287183459;  // 1440 deg/s^2
   double scan_horizon_m = 0.3;
   std::vector<double> start_rad;
 };
