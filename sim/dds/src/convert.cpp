@@ -143,6 +143,31 @@ msg::CollisionEvent to_msg(const CollisionEventData& e) {
   return m;
 }
 
+msg::SafetyEvent to_msg(const SafetyEventData& e, std::int64_t wall_ns) {
+  msg::SafetyEvent m;
+  m.source("fzm-sim");
+  m.subject(e.subject);
+  switch (e.transition.kind) {
+    case SafetyKind::kCommandTimeout:
+      m.kind(msg::SAFETY_COMMAND_TIMEOUT);
+      break;
+    case SafetyKind::kAtRest:
+      m.kind(msg::SAFETY_AT_REST);
+      break;
+    case SafetyKind::kResumed:
+      m.kind(msg::SAFETY_COMMAND_RESUMED);
+      break;
+  }
+  m.step(e.step);
+  m.stamp_ns(e.stamp_ns);
+  m.wall_ns(wall_ns);
+  m.speed(e.transition.speed);
+  m.distance_m(e.transition.distance_m);
+  m.since_s(e.transition.since_command_s);
+  m.reason(e.transition.reason.substr(0, 256));
+  return m;
+}
+
 std::optional<WorldChange> from_msg(const msg::WorldCommand& c, std::string& error) {
   const std::string& id = c.target_id();
   switch (c.kind()) {

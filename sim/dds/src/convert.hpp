@@ -13,6 +13,7 @@
 #include "fzm/msg/mission.h"
 #include "fzm/msg/mobile.h"
 #include "fzm/msg/sim.h"
+#include "fzm/msg/system.h"
 #include "fzm/sim/simulation.hpp"
 
 namespace fzm::sim::convert {
@@ -39,6 +40,8 @@ msg::LinkProximity link_proximity(const Arm& a, const std::vector<LinkScan>& lin
 msg::Obstacle to_msg(const Body& b);
 msg::GatewayState to_msg(const Gateway& g);
 msg::CollisionEvent to_msg(const CollisionEventData& e);
+// A driver's safe-stop transition, source "fzm-sim", wall time `wall_ns`.
+msg::SafetyEvent to_msg(const SafetyEventData& e, std::int64_t wall_ns);
 
 // ---------------------------------------------------------- message -> sim
 

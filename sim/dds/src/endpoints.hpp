@@ -68,6 +68,7 @@ struct SimNode::Endpoints {
   dds::Writer<msg::Clock> clock;
   dds::Writer<msg::WorldObstacles> world;
   dds::Writer<msg::CollisionEvent> collision;
+  dds::Writer<msg::SafetyEvent> safety;
   dds::Writer<msg::RobotDescription> description;  // description.cpp
   dds::Writer<msg::MobileState> mobile_state;
   dds::Writer<msg::RangeScan> scan;

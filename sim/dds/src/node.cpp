@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -45,6 +46,11 @@ void SimNode::add_options(CLI::App& app) {
       ->delimiter(',');
   app.add_option("--realtime-factor", options_.realtime_factor, "realtime: simulated seconds per wall second")
       ->check(CLI::PositiveNumber);
+  app.add_option("--command-timeout", options_.command_timeout_s,
+                 "override every robot's and arm's command_timeout_s: simulated seconds without a command "
+                 "before the driver's safe stop (docs/sim.md, \"Safe stop\"; lockstep: for controllers the "
+                 "barrier does not await)")
+      ->check(CLI::Range(1e-3, kMaxCommandValidity_s));
 }
 
 Scenario SimNode::load(const NodeOptions& options) {
@@ -59,6 +65,10 @@ Scenario SimNode::load(const NodeOptions& options) {
   if (options.step_limit) sc.end.step_limit = *options.step_limit;
   if (options.step_timeout_s) sc.clock.step_timeout_s = *options.step_timeout_s;
   if (options.realtime_factor) sc.clock.realtime_factor = *options.realtime_factor;
+  if (options.command_timeout_s) {
+    for (auto& r : sc.world.robots) r.command_timeout_s = *options.command_timeout_s;
+    for (auto& a : sc.world.arms) a.command_timeout_s = *options.command_timeout_s;
+  }
   if (!options.participants.empty()) {
     sc.wait_participants.clear();
     for (const auto& p : options.participants)
@@ -156,7 +166,10 @@ bool SimNode::wait_for_commands(app::ServiceContext& context) {
     barrier.set_inputs_complete(inbox_->hierarchy.missing(barrier.outputs(), {}).empty());
     const auto next = barrier.poll(now);
     if (next == Lockstep::Next::kAdvance) return true;
-    if (next == Lockstep::Next::kTimeout) return !barrier.give_up();
+    if (next == Lockstep::Next::kTimeout) {
+      missing_ = barrier.missing();
+      return !barrier.give_up();
+    }
     if (context.shutdown.requested()) return true;  // the caller ends the run
     if (next == Lockstep::Next::kResend) {
       lock.unlock();
@@ -165,6 +178,22 @@ bool SimNode::wait_for_commands(app::ServiceContext& context) {
       continue;
     }
     inbox_->cv.wait_until(lock, std::min(barrier.wake_at(), now + std::chrono::milliseconds(50)));
+  }
+}
+
+void SimNode::expire_missing_commands() {
+  for (const auto& who : std::exchange(missing_, {})) {
+    const auto slash = who.find('/');
+    if (slash == std::string::npos) continue;  // a participant's acknowledgement, not a command
+    const std::string kind = who.substr(0, slash), id = who.substr(slash + 1);
+    if (kind == "robot") {
+      if (const int i = sim_->robot_index(id); i >= 0)
+        sim_->expire_robot_command(static_cast<std::size_t>(i),
+                                   "lockstep step timed out without its command");
+    } else if (kind == "arm") {
+      if (const int i = sim_->arm_index(id); i >= 0)
+        sim_->expire_arm_command(static_cast<std::size_t>(i), "lockstep step timed out without its command");
+    }
   }
 }
 
@@ -285,7 +314,9 @@ int SimNode::run(app::ServiceContext& context) {
     }
     absorb_hierarchy(lockstep);
     apply_commands(lockstep);
+    expire_missing_commands();
     publish_collisions(sim_->advance());
+    publish_safety_events(sim_->safety_events());
     end = sim_->end_reason();
   }
   // The final state, and a clock sample saying the run is over.

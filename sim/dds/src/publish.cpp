@@ -2,6 +2,8 @@
 // and collision events, through the conversions in convert.hpp.
 #include <spdlog/spdlog.h>
 
+#include <chrono>
+
 #include "convert.hpp"
 #include "endpoints.hpp"
 #include "fzm/dds/lockstep_msg.hpp"
@@ -93,6 +95,19 @@ void SimNode::publish_collisions(const std::vector<CollisionEventData>& events) 
     endpoints_->collision.write(convert::to_msg(e));
     spdlog::warn("collision at step {}: {} - {} (penetration {:.3f} m, {} so far)", e.step, e.body_a,
                  e.body_b, e.penetration_m, e.total_count);
+  }
+}
+
+void SimNode::publish_safety_events(const std::vector<SafetyEventData>& events) {
+  if (events.empty()) return;
+  const auto wall_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+  for (const auto& e : events) {
+    endpoints_->safety.write(convert::to_msg(e, wall_ns));
+    const auto& t = e.transition;
+    spdlog::warn("step {}: {}: {} ({}): speed {:.3f}, {:.3f} m since its last command, {:.3f} s after it",
+                 e.step, e.subject, to_string(t.kind), t.reason, t.speed, t.distance_m, t.since_command_s);
   }
 }
 

@@ -3,6 +3,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "fzm/dds/lockstep_msg.hpp"
 
@@ -32,21 +35,38 @@ msg::ArmMotionState to_msg(MotionState state) {
   return msg::ARM_STOPPED;
 }
 
-ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeOptions options)
+namespace {
+template <class D>
+std::chrono::steady_clock::duration seconds(D s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+dds::GuidPrefix prefix_of(const dds::SampleMeta& meta) {
+  dds::GuidPrefix p{};
+  std::copy_n(meta.writer_guid.begin(), p.size(), p.begin());
+  return p;
+}
+}  // namespace
+
+ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeOptions options,
+                 app::ShutdownSignal* shutdown)
     : factory_(factory),
       options_(std::move(options)),
+      shutdown_(shutdown),
       deadline_(std::chrono::duration_cast<std::chrono::nanoseconds>(
           std::chrono::duration<double>(factory.params().input_deadline_s))),
+      sim_watch_(seconds(options_.peer_timeout_s), seconds(options_.peer_exit_after_s)),
       command_writer_(participant, dds::topics::kJointCommand),
-      status_writer_(participant, dds::topics::kArmStatus) {
+      status_writer_(participant, dds::topics::kArmStatus),
+      safety_writer_(participant, dds::topics::kSafetyEvent) {
   thread_ = std::thread([this] { worker(); });
   // Readers last: their callbacks may run as soon as they exist.
   state_reader_ = std::make_unique<dds::Reader<msg::ArmState>>(
-      participant, dds::topics::kArmState, [this](const msg::ArmState& s, const dds::SampleMeta&) {
+      participant, dds::topics::kArmState, [this](const msg::ArmState& s, const dds::SampleMeta& m) {
         guarded([&] {
           const std::string id = s.arm_id().to_string();
           if (!wanted(id)) return;
           std::lock_guard lock(mutex_);
+          heard_sim_locked(m);
           Inbox& in = inbox_[id];
           in.state = s;
           if (s.origin().writer().size() != 0) protocol_ = true;
@@ -57,11 +77,13 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
         });
       });
   proximity_reader_ = std::make_unique<dds::Reader<msg::LinkProximity>>(
-      participant, dds::topics::kLinkProximity, [this](const msg::LinkProximity& p, const dds::SampleMeta&) {
+      participant, dds::topics::kLinkProximity,
+      [this](const msg::LinkProximity& p, const dds::SampleMeta& m) {
         guarded([&] {
           const std::string id = p.arm_id().to_string();
           if (!wanted(id)) return;
           std::lock_guard lock(mutex_);
+          heard_sim_locked(m);
           Inbox& in = inbox_[id];
           in.proximity = p;
           ++in.seq;
@@ -85,19 +107,103 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
         });
       });
   clock_reader_ = std::make_unique<dds::Reader<msg::Clock>>(
-      participant, dds::topics::kClock, [this](const msg::Clock& c, const dds::SampleMeta&) {
+      participant, dds::topics::kClock, [this](const msg::Clock& c, const dds::SampleMeta& m) {
         guarded([&] {
+          {
+            std::lock_guard lock(mutex_);
+            heard_sim_locked(m);
+            clock_step_ = c.step();
+            manifest_ = dds::manifest_of(c);
+            dirty_ = true;
+            cv_.notify_one();
+          }
+          if (!c.running() && options_.exit_on_clock_end && shutdown_) {
+            spdlog::info("the clock stopped at step {}: exiting", c.step());
+            shutdown_->request();
+          }
+        });
+      });
+  heartbeat_reader_ = std::make_unique<dds::Reader<msg::Heartbeat>>(
+      participant, dds::topics::kHeartbeat, [this](const msg::Heartbeat&, const dds::SampleMeta& m) {
+        guarded([&] {
+          // The simulator's heartbeat (its own 2 Hz thread): alive even
+          // while a lockstep step waits for someone else.
           std::lock_guard lock(mutex_);
-          clock_step_ = c.step();
-          manifest_ = dds::manifest_of(c);
-          dirty_ = true;
-          cv_.notify_one();
+          if (sim_participant_ && prefix_of(m) == *sim_participant_) heard_sim_locked(m);
         });
       });
 }
 
+void ArmNode::heard_sim_locked(const dds::SampleMeta& meta) {
+  sim_participant_ = prefix_of(meta);
+  if (sim_watch_.heard(Clock::now()) == app::PeerWatch::Change::kBack) {
+    sim_back_ = true;
+    dirty_ = true;
+    cv_.notify_one();
+  }
+}
+
+void ArmNode::publish_safety(const std::string& arm_id, const Arm& arm, msg::SafetyEventKind kind,
+                             const std::string& reason, double since_s) {
+  msg::SafetyEvent e;
+  e.source("fzm-arm");
+  e.subject("arm/" + arm_id);
+  e.kind(kind);
+  if (arm.last_state) {
+    e.step(arm.last_state->step());
+    e.stamp_ns(arm.last_state->stamp_ns());
+    double speed = 0.0;
+    for (double w : arm.last_state->joint_velocity_radps()) speed = std::max(speed, std::abs(w));
+    e.speed(speed);
+  }
+  e.wall_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                std::chrono::system_clock::now().time_since_epoch())
+                .count());
+  e.since_s(since_s);
+  e.reason(reason.substr(0, 256));
+  safety_writer_.write(e);
+}
+
+void ArmNode::on_peer_change(app::PeerWatch::Change change, double silent_s, bool protocol) {
+  using Change = app::PeerWatch::Change;
+  if (change == Change::kBack) {
+    spdlog::info("fzm-sim is back: resuming");
+    for (const auto& [id, arm] : arms_)
+      publish_safety(id, arm, msg::SAFETY_PEER_RESUMED, "fzm-sim heard again", 0.0);
+  } else if (change == Change::kLost) {
+    counters_.peer_lost.fetch_add(1);
+    char reason[160];
+    std::snprintf(reason, sizeof reason,
+                  "fzm-sim silent for %.2f s (no clock, state, proximity or heartbeat)", silent_s);
+    spdlog::warn("{}: every arm STOPPED", reason);
+    for (auto& [id, arm] : arms_) {
+      const std::uint64_t step = arm.answered.value_or(0);
+      const StepOutput stop = arm.session.stopped(step);
+      if (!protocol) {
+        publish(id, stop, 0, arm.joints ? arm.joints : arm.session.links());
+      } else {
+        // Lockstep: the status only, no command that could answer a step.
+        msg::ArmStatus st;
+        st.arm_id(id);
+        st.step(step);
+        st.stamp_ns(arm.last_stamp_ns);
+        st.target_id(stop.target_id);
+        st.state(msg::ARM_STOPPED);
+        st.distance_to_target_rad(stop.distance_rad);
+        status_writer_.write(st);
+      }
+      publish_safety(id, arm, msg::SAFETY_PEER_SILENT, reason, silent_s);
+    }
+  } else if (change == Change::kGiveUp && options_.exit_on_clock_end && shutdown_) {
+    spdlog::error("fzm-sim silent for {:.2f} s: exiting (status {})", silent_s, app::kExitPeerLost);
+    exit_code_.store(app::kExitPeerLost);
+    shutdown_->request();
+  }
+}
+
 ArmNode::~ArmNode() {
   // No callback runs once the readers are gone; then the worker may stop.
+  heartbeat_reader_.reset();
   clock_reader_.reset();
   target_reader_.reset();
   proximity_reader_.reset();
@@ -131,12 +237,18 @@ void ArmNode::worker() {
   std::optional<std::uint64_t> clock_step;
   lockstep::Manifest manifest;
   bool protocol = false;
+  std::vector<std::pair<app::PeerWatch::Change, double>> peer;
   for (;;) {
+    peer.clear();
     {
       std::unique_lock lock(mutex_);
       cv_.wait_for(lock, poll, [&] { return stop_ || dirty_; });
       if (stop_) return;
       dirty_ = false;
+      const auto at = Clock::now();
+      if (std::exchange(sim_back_, false)) peer.emplace_back(app::PeerWatch::Change::kBack, 0.0);
+      if (const auto c = sim_watch_.poll(at); c != app::PeerWatch::Change::kNone)
+        peer.emplace_back(c, sim_watch_.silent_s(at));
       // Copy what is new; targets are consumed so each is applied once.
       snapshot.clear();
       for (auto& [id, in] : inbox_) {
@@ -148,6 +260,7 @@ void ArmNode::worker() {
       protocol = protocol_;
     }
     const auto now = Clock::now();
+    for (const auto& [change, silent_s] : peer) on_peer_change(change, silent_s, protocol);
     for (const auto& [id, in] : snapshot) {
       try {
         auto it = arms_.find(id);
@@ -189,6 +302,7 @@ void ArmNode::serve(const std::string& arm_id, Arm& arm, const Inbox& in,
   const msg::ArmState& s = *in.state;
   const msg::LinkProximity& p = *in.proximity;
   if (s.step() != p.step()) return;  // the other half of this step is on its way
+  arm.last_state = s;
   const bool fresh = in.seq != arm.seen_seq;
   arm.seen_seq = in.seq;
   if (arm.answered && *arm.answered >= s.step()) {

@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "fzm/dds/lockstep_msg.hpp"
@@ -72,30 +74,40 @@ NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParam
       controllers_(controllers),
       options_(std::move(options)),
       shutdown_(shutdown),
-      ledger_(options_.lockstep_name) {
+      ledger_(options_.lockstep_name),
+      sim_watch_(
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.peer_timeout_s)),
+          std::chrono::duration_cast<Clock::duration>(
+              std::chrono::duration<double>(options_.peer_exit_after_s))) {
   command_ = std::make_unique<dds::Writer<msg::DriveCommand>>(participant, topics::kDriveCommand);
   status_ = std::make_unique<dds::Writer<msg::NavigationStatus>>(participant, topics::kNavStatus);
   ack_ = std::make_unique<dds::Writer<msg::StepAck>>(participant, topics::kStepAck);
+  safety_ = std::make_unique<dds::Writer<msg::SafetyEvent>>(participant, topics::kSafetyEvent);
   goal_reader_ = std::make_unique<dds::Reader<msg::LocalGoal>>(
       participant, topics::kLocalGoal,
       [this](const msg::LocalGoal& g, const dds::SampleMeta&) { guarded([&] { on_goal(g); }); });
   clock_reader_ = std::make_unique<dds::Reader<msg::Clock>>(
       participant, topics::kClock,
-      [this](const msg::Clock& c, const dds::SampleMeta&) { guarded([&] { on_clock(c); }); });
+      [this](const msg::Clock& c, const dds::SampleMeta& m) { guarded([&] { on_clock(c, m); }); });
   state_reader_ = std::make_unique<dds::Reader<msg::MobileState>>(
       participant, topics::kMobileState,
-      [this](const msg::MobileState& s, const dds::SampleMeta&) { guarded([&] { on_state(s); }); });
+      [this](const msg::MobileState& s, const dds::SampleMeta& m) { guarded([&] { on_state(s, m); }); });
   scan_reader_ = std::make_unique<dds::Reader<msg::RangeScan>>(
       participant, topics::kRangeScan,
-      [this](const msg::RangeScan& s, const dds::SampleMeta&) { guarded([&] { on_scan(s); }); });
+      [this](const msg::RangeScan& s, const dds::SampleMeta& m) { guarded([&] { on_scan(s, m); }); });
+  heartbeat_reader_ = std::make_unique<dds::Reader<msg::Heartbeat>>(
+      participant, topics::kHeartbeat,
+      [this](const msg::Heartbeat&, const dds::SampleMeta& m) { guarded([&] { on_heartbeat(m); }); });
 }
 
 NavigatorNode::~NavigatorNode() {
   // Readers first: no callback may run once the table and writers go.
+  heartbeat_reader_.reset();
   scan_reader_.reset();
   state_reader_.reset();
   clock_reader_.reset();
   goal_reader_.reset();
+  safety_.reset();
   ack_.reset();
   status_.reset();
   command_.reset();
@@ -160,13 +172,14 @@ void NavigatorNode::apply_goal_locked(const msg::LocalGoal& g) {
                goal.y_m, goal.tolerance_m);
 }
 
-void NavigatorNode::on_clock(const msg::Clock& c) {
+void NavigatorNode::on_clock(const msg::Clock& c, const dds::SampleMeta& meta) {
   if (c.dt_s() > 0.0 && std::isfinite(c.dt_s())) dt_s_.store(c.dt_s());
   {
     std::lock_guard lock(mutex_);
     clock_step_ = c.step();
     manifest_ = dds::manifest_of(c);
     const auto now = Clock::now();
+    heard_sim_locked(meta, now);
     for (auto& [id, r] : robots_)
       if (r->pending) try_step_locked(*r, now);
   }
@@ -176,8 +189,9 @@ void NavigatorNode::on_clock(const msg::Clock& c) {
   }
 }
 
-void NavigatorNode::on_state(const msg::MobileState& s) {
+void NavigatorNode::on_state(const msg::MobileState& s, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
+  heard_sim_locked(meta, Clock::now());
   Robot* r = robot_locked(s.robot_id().c_str());
   if (!r) return;
   r->state = s;
@@ -185,8 +199,9 @@ void NavigatorNode::on_state(const msg::MobileState& s) {
   try_step_locked(*r, Clock::now());
 }
 
-void NavigatorNode::on_scan(const msg::RangeScan& s) {
+void NavigatorNode::on_scan(const msg::RangeScan& s, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
+  heard_sim_locked(meta, Clock::now());
   Robot* r = robot_locked(s.robot_id().c_str());
   if (!r) return;
   r->scan = s;
@@ -299,8 +314,86 @@ void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t st
   if (remember) r.last_status = status;
 }
 
+namespace {
+dds::GuidPrefix prefix_of(const dds::SampleMeta& meta) {
+  dds::GuidPrefix p{};
+  std::copy_n(meta.writer_guid.begin(), p.size(), p.begin());
+  return p;
+}
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+void NavigatorNode::heard_sim_locked(const dds::SampleMeta& meta, Clock::time_point now) {
+  sim_participant_ = prefix_of(meta);
+  if (sim_watch_.heard(now) != app::PeerWatch::Change::kBack) return;
+  spdlog::info("navigator: fzm-sim is back: resuming");
+  for (const auto& [id, r] : robots_)
+    publish_safety_locked(*r, msg::SAFETY_PEER_RESUMED, "fzm-sim heard again", 0.0);
+}
+
+void NavigatorNode::on_heartbeat(const dds::SampleMeta& meta) {
+  // The simulator's heartbeat (its own 2 Hz thread): alive, even while a
+  // lockstep step waits on someone else or takes long to compute.
+  std::lock_guard lock(mutex_);
+  if (sim_participant_ && prefix_of(meta) == *sim_participant_) heard_sim_locked(meta, Clock::now());
+}
+
+void NavigatorNode::publish_safety_locked(const Robot& r, msg::SafetyEventKind kind,
+                                          const std::string& reason, double since_s) {
+  msg::SafetyEvent e;
+  e.source("fzm-navigator");
+  e.subject("robot/" + r.id);
+  e.kind(kind);
+  e.step(r.state ? r.state->step() : 0);
+  e.stamp_ns(r.state ? r.state->stamp_ns() : 0);
+  e.wall_ns(wall_ns());
+  e.speed(r.state ? r.state->speed_mps() : 0.0);
+  e.since_s(since_s);
+  e.reason(reason.substr(0, 256));
+  if (!safety_->write(e)) ++counters_.write_failures;
+}
+
+void NavigatorNode::poll_peer_locked(Clock::time_point now) {
+  const auto change = sim_watch_.poll(now);
+  if (change == app::PeerWatch::Change::kLost) {
+    ++counters_.peer_lost;
+    const double silent = sim_watch_.silent_s(now);
+    char reason[160];
+    std::snprintf(reason, sizeof reason, "fzm-sim silent for %.2f s (no clock, state, scan or heartbeat)",
+                  silent);
+    spdlog::warn("navigator: {}: every robot STOPPED", reason);
+    for (auto& [id, rp] : robots_) {
+      Robot& r = *rp;
+      if (!r.answered) continue;
+      if (!protocol_ && !manifest_.active()) {
+        // Real time: a stop command too (a driver that is still there obeys it).
+        publish_locked(r, *r.answered, r.scan ? r.scan->stamp_ns() : 0,
+                       r.nav.stop(r.state ? r.state->speed_mps() : 0.0), false);
+      } else {
+        // Lockstep: the status only, unstamped (no origin): no command that
+        // could answer a step, nothing a live simulator's hash would see.
+        msg::NavigationStatus st = r.last_status;
+        st.origin(msg::LockstepOrigin{});
+        st.state(msg::NAV_STOPPED);
+        if (!status_->write(st)) ++counters_.write_failures;
+      }
+      publish_safety_locked(r, msg::SAFETY_PEER_SILENT, reason, silent);
+    }
+  } else if (change == app::PeerWatch::Change::kGiveUp && options_.exit_on_clock_end && shutdown_) {
+    spdlog::error("navigator: fzm-sim silent for {:.2f} s: exiting (status {})", sim_watch_.silent_s(now),
+                  app::kExitPeerLost);
+    exit_code_.store(app::kExitPeerLost);
+    shutdown_->request();
+  }
+}
+
 void NavigatorNode::poll(Clock::time_point now) {
   std::lock_guard lock(mutex_);
+  poll_peer_locked(now);
   // In lockstep simulated time stands still while the simulator waits, and
   // the simulator itself counts a silent controller: a wall-clock stop would
   // only make the run depend on how loaded the machine is.

@@ -20,6 +20,7 @@
 #include <set>
 #include <string>
 
+#include "fzm/app/peer_watch.hpp"
 #include "fzm/app/service.hpp"
 #include "fzm/contract/catalogue.hpp"
 #include "fzm/dds/participant.hpp"
@@ -32,6 +33,12 @@ struct NodeOptions {
   std::set<std::string> robots;             ///< serve only these ids; empty = every robot seen
   std::string lockstep_name = "navigator";  ///< its name in the lockstep (StepAck, origins)
   bool exit_on_clock_end = false;           ///< ask for shutdown when fzm/sim/clock says running = false
+  /// Peer loss (docs/navigator.md, "Peer loss"): wall-clock seconds without
+  /// anything from fzm-sim (clock, state, scan, its heartbeat) before every
+  /// robot is reported NAV_STOPPED with the reason on fzm/system/safety_event,
+  /// and, with exit_on_clock_end, before the process exits (status 3).
+  double peer_timeout_s = 1.5;
+  double peer_exit_after_s = 5.0;
 };
 
 struct NodeCounters {
@@ -39,6 +46,7 @@ struct NodeCounters {
   std::atomic<std::uint64_t> repeats{0};        ///< a step sent again, answered again
   std::atomic<std::uint64_t> late_stops{0};     ///< a step's inputs incomplete past the deadline
   std::atomic<std::uint64_t> silence_stops{0};  ///< a robot's inputs silent past the deadline
+  std::atomic<std::uint64_t> peer_lost{0};      ///< times fzm-sim was reported lost
   std::atomic<std::uint64_t> write_failures{0};
   std::atomic<std::uint64_t> callback_errors{0};
 };
@@ -63,6 +71,8 @@ class NavigatorNode {
   void poll(Clock::time_point now);
 
   const NodeCounters& counters() const { return counters_; }
+  /// 0, or app::kExitPeerLost once it gave up on a silent simulator.
+  int exit_code() const { return exit_code_.load(); }
   std::size_t robot_count() const;
   /// Matched writers on the state/scan topics (tests, diagnostics).
   std::size_t matched_inputs() const;
@@ -70,10 +80,10 @@ class NavigatorNode {
  private:
   struct Robot;
   Robot* robot_locked(std::string_view id);
-  void on_state(const msg::MobileState& s);
-  void on_scan(const msg::RangeScan& s);
+  void on_state(const msg::MobileState& s, const dds::SampleMeta& meta);
+  void on_scan(const msg::RangeScan& s, const dds::SampleMeta& meta);
   void on_goal(const msg::LocalGoal& g);
-  void on_clock(const msg::Clock& c);
+  void on_clock(const msg::Clock& c, const dds::SampleMeta& meta);
   void try_step_locked(Robot& r, Clock::time_point now);
   bool serves(std::string_view id) const;
   void apply_goal_locked(const msg::LocalGoal& g);
@@ -85,6 +95,12 @@ class NavigatorNode {
                       bool remember = true);
   template <class F>
   void guarded(F&& f) noexcept;
+  // Something from fzm-sim (the writer's participant is the simulator's).
+  void heard_sim_locked(const dds::SampleMeta& meta, Clock::time_point now);
+  void on_heartbeat(const dds::SampleMeta& meta);
+  void poll_peer_locked(Clock::time_point now);
+  void publish_safety_locked(const Robot& r, msg::SafetyEventKind kind, const std::string& reason,
+                             double since_s);
 
   const NavigatorParams params_;
   const ControllerSet controllers_;
@@ -102,12 +118,17 @@ class NavigatorNode {
   lockstep::Manifest manifest_;
   lockstep::OutputLedger ledger_;
   bool protocol_ = false;  // a state stamped by a lockstep simulator has come (before its first clock too)
+  app::PeerWatch sim_watch_;
+  std::optional<dds::GuidPrefix> sim_participant_;  // of the newest clock, state or scan
+  std::atomic<int> exit_code_{0};
 
   // Writers before readers: readers are destroyed first, so no callback
   // runs against a destroyed writer.
   std::unique_ptr<dds::Writer<msg::DriveCommand>> command_;
   std::unique_ptr<dds::Writer<msg::NavigationStatus>> status_;
   std::unique_ptr<dds::Writer<msg::StepAck>> ack_;
+  std::unique_ptr<dds::Writer<msg::SafetyEvent>> safety_;
+  std::unique_ptr<dds::Reader<msg::Heartbeat>> heartbeat_reader_;
   std::unique_ptr<dds::Reader<msg::MobileState>> state_reader_;
   std::unique_ptr<dds::Reader<msg::RangeScan>> scan_reader_;
   std::unique_ptr<dds::Reader<msg::LocalGoal>> goal_reader_;
@@ -130,6 +151,8 @@ class NavigatorService final : public app::Service {
   double input_deadline_s_ = 0;  // 0: the file's
   std::vector<std::string> robots_;
   bool exit_on_clock_end_ = false;
+  double peer_timeout_s_ = 1.5;
+  double peer_exit_after_s_ = 5.0;
   std::string lockstep_name_ = "navigator";
   std::unique_ptr<NavigatorNode> node_;
 };

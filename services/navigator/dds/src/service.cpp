@@ -1,5 +1,7 @@
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "fzm/app/params_option.hpp"
 #include "node.hpp"
 
@@ -29,7 +31,17 @@ void NavigatorService::add_options(CLI::App& app) {
                  "fzm/sim/step_ack carries")
       ->capture_default_str();
   app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
-               "exit when fzm/sim/clock reports running = false (the end of a simulated run)");
+               "exit when fzm/sim/clock reports running = false (the end of a simulated run), or with "
+               "status 3 when fzm-sim stays silent for --peer-exit-after");
+  app.add_option("--peer-timeout", peer_timeout_s_,
+                 "wall-clock seconds without anything from fzm-sim (clock, state, scan, heartbeat) before "
+                 "every robot is reported NAV_STOPPED, with the reason on fzm/system/safety_event")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--peer-exit-after", peer_exit_after_s_,
+                 "with --exit-on-clock-end: exit (status 3) after this many seconds of fzm-sim's silence")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 }
 
 void NavigatorService::configure(app::ServiceContext& context) {
@@ -46,6 +58,8 @@ void NavigatorService::configure(app::ServiceContext& context) {
     options.robots.insert(robots_.begin(), robots_.end());
     options.exit_on_clock_end = exit_on_clock_end_;
     options.lockstep_name = lockstep_name_;
+    options.peer_timeout_s = peer_timeout_s_;
+    options.peer_exit_after_s = std::max(peer_exit_after_s_, peer_timeout_s_);
     node_ = std::make_unique<NavigatorNode>(context.participant, params, controllers, std::move(options),
                                             &context.shutdown);
   } catch (const ParamError& e) {
@@ -61,10 +75,12 @@ int NavigatorService::run(app::ServiceContext& context) {
   // The deadline checks need a resolution well below input_deadline_s.
   while (!context.shutdown.wait_for(20ms)) node_->poll(NavigatorNode::Clock::now());
   const auto& c = node_->counters();
-  spdlog::info("navigator: {} steps, {} late stops, {} silence stops, {} write failures, {} callback errors",
-               c.steps.load(), c.late_stops.load(), c.silence_stops.load(), c.write_failures.load(),
-               c.callback_errors.load());
-  return 0;
+  spdlog::info(
+      "navigator: {} steps, {} late stops, {} silence stops, fzm-sim lost {} time(s), {} write failures, {} "
+      "callback errors",
+      c.steps.load(), c.late_stops.load(), c.silence_stops.load(), c.peer_lost.load(),
+      c.write_failures.load(), c.callback_errors.load());
+  return node_->exit_code();
 }
 
 void NavigatorService::cleanup() {

@@ -101,16 +101,19 @@ inline constexpr TopicSpec kPong{"fzm/bench/pong", "fzm::msg::PingSample", "syst
 inline constexpr TopicSpec kLoggerStatus{"fzm/logger/status", "fzm::msg::LoggerStatus", "system", true,
     qos::kLatched, "1 Hz per recording logger, and when it becomes ready", "fzm-logger, fzm record",
     "fzm status, tests, fzm-logger, fzm-sim (--await-logger)"};
+inline constexpr TopicSpec kSafetyEvent{"fzm/system/safety_event", "fzm::msg::SafetyEvent", "system", true,
+    qos::kEvent, "on each safe-stop transition", "fzm-sim (command timeouts), fzm-navigator, fzm-arm (simulator silent)",
+    "tests, fzm-logger"};
 // clang-format on
 
 // Every topic, in catalogue order (the order of docs/topics.md). The DDS
 // binding's for_each_topic() is checked at compile time to run in this order.
-inline constexpr std::array<const TopicSpec*, 25> kAll{
+inline constexpr std::array<const TopicSpec*, 26> kAll{
     &kClock,         &kStepAck,       &kWorld,          &kWorldCommand, &kCollision,  &kRobotDescription,
     &kMobileState,   &kRangeScan,     &kDriveCommand,   &kLocalGoal,    &kNavStatus,  &kArmState,
     &kLinkProximity, &kArmTarget,     &kJointCommand,   &kArmStatus,    &kNavRequest, &kPlan,
     &kStepStatus,    &kMissionStatus, &kTopologicalMap, &kHeartbeat,    &kPing,       &kPong,
-    &kLoggerStatus};
+    &kLoggerStatus,  &kSafetyEvent};
 
 }  // namespace topics
 }  // namespace fzm::contract

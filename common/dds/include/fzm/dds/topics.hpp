@@ -51,6 +51,7 @@ FZM_DDS_TYPE(TopologicalMap);
 FZM_DDS_TYPE(Heartbeat);
 FZM_DDS_TYPE(PingSample);
 FZM_DDS_TYPE(LoggerStatus);
+FZM_DDS_TYPE(SafetyEvent);
 #undef FZM_DDS_TYPE
 
 using contract::TopicSpec;
@@ -90,6 +91,7 @@ inline constexpr Topic<Heartbeat> kHeartbeat{contract::topics::kHeartbeat};
 inline constexpr Topic<PingSample> kPing{contract::topics::kPing};
 inline constexpr Topic<PingSample> kPong{contract::topics::kPong};
 inline constexpr Topic<LoggerStatus> kLoggerStatus{contract::topics::kLoggerStatus};
+inline constexpr Topic<SafetyEvent> kSafetyEvent{contract::topics::kSafetyEvent};
 
 // Calls f(topic) for every topic of the catalogue, with its static type, so
 // tools that handle all topics (logger, `fzm topics`, docs) cannot drift.
@@ -120,6 +122,7 @@ constexpr void for_each_topic(F&& f) {
   f(kPing);
   f(kPong);
   f(kLoggerStatus);
+  f(kSafetyEvent);
 }
 
 namespace detail {

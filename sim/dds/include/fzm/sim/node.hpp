@@ -41,6 +41,8 @@ struct NodeOptions {
   // matched that logger's reader. Empty: no logger is awaited.
   std::string await_logger;
   double resend_interval_s = 0.25;  // lockstep: republish a step's data while waiting this long
+  // Replaces every robot's and arm's command_timeout_s (docs/sim.md, "Safe stop").
+  std::optional<double> command_timeout_s;
 };
 
 class SimNode : public app::Service {
@@ -66,6 +68,10 @@ class SimNode : public app::Service {
   void publish_step(bool with_clock, bool running);
   void publish_world();
   void publish_collisions(const std::vector<CollisionEventData>& events);
+  void publish_safety_events(const std::vector<SafetyEventData>& events);
+  // Lockstep: a step the barrier ended without some controllers' commands
+  // times those commands out (the protocol's own rule, docs/sim.md "Safe stop").
+  void expire_missing_commands();
   // Lockstep: waits for every awaited controller's command for the current
   // step, republishing it while waiting (the barrier in fzm/sim/lockstep.hpp
   // decides; it counts and logs a timeout). Returns false when the run gives
@@ -94,7 +100,8 @@ class SimNode : public app::Service {
   std::map<std::string, lockstep::Origin> state_origin_;  // per robot, of stamped_step_
   std::map<std::string, lockstep::Origin> arm_origin_;    // per arm, of stamped_step_
   std::optional<std::uint64_t> stamped_step_;
-  std::deque<std::string> arrived_;  // robots whose mission arrived, for the next step
+  std::deque<std::string> arrived_;   // robots whose mission arrived, for the next step
+  std::vector<std::string> missing_;  // lockstep: who the barrier's last timeout went without
 };
 
 }  // namespace fzm::sim

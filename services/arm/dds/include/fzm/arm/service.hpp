@@ -23,6 +23,9 @@ class ArmService : public app::Service {
   std::string config_file_;
   std::vector<std::string> arms_;
   bool no_propagation_ = false;
+  bool exit_on_clock_end_ = false;
+  double peer_timeout_s_ = 1.5;
+  double peer_exit_after_s_ = 5.0;
   std::unique_ptr<ArmFactory> factory_;
   std::unique_ptr<ArmNode> node_;
 };
