@@ -11,4 +11,4 @@ fzm_gtest(stop_peer_watch_test SOURCES stop_peer_watch_test.cpp LIBS fzm_app LAB
 # with less slack.
 fzm_gtest(stop_fault_test SOURCES stop_test.cpp LIBS fzm_test_harness fzm_dds fzm_process
   LABELS faults TIMEOUT 180)
-add_dependencies(stop_fault_test fzm fzm-sim fzm-navigator fzm-arm)
+add_dependencies(stop_fault_test fzm fzm-sim fzm-navigator fzm-arm fzm-test-controller)

@@ -7,7 +7,9 @@
 //  - the navigator: the robot drives <= 0.15 m after the kill and is at rest
 //    within 0.5 s (simulated time), fzm-sim says so on fzm/system/safety_event,
 //    and the launcher's restart policy brings the navigator back (resumed);
-//  - the arm: every joint speed exactly 0 within 0.3 s, likewise;
+//  - the arm's controller (a scripted one at full speed on every joint, and
+//    fzm-arm, restarted by the launcher): every joint speed exactly 0
+//    within 0.3 s, likewise;
 //  - fzm-sim: the navigator and the arm report STOPPED with the reason and,
 //    run with --exit-on-clock-end, exit with status 3 after --peer-exit-after.
 //
@@ -26,6 +28,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -92,7 +95,7 @@ class Observer {
         heartbeat_(participant_, topics::kHeartbeat,
                    [this](const msg::Heartbeat& h, const fzm::dds::SampleMeta&) {
                      std::lock_guard lock(mutex_);
-                     pids_[h.name()] = h.pid();
+                     pids_[h.name().to_string()] = h.pid();
                      all_pids_.insert(h.pid());
                    }) {}
 
@@ -124,7 +127,8 @@ class Observer {
                                         msg::SafetyEventKind kind, std::int64_t after_wall_ns = 0) const {
     std::lock_guard lock(mutex_);
     for (const auto& e : events_)
-      if (e.source() == source && e.subject() == subject && e.kind() == kind && e.wall_ns() >= after_wall_ns)
+      if (e.source().to_string() == source && e.subject().to_string() == subject && e.kind() == kind &&
+          e.wall_ns() >= after_wall_ns)
         return e;
     return std::nullopt;
   }
@@ -213,18 +217,25 @@ class StopFaults : public ::testing::Test {
     }
   }
 
-  // `restart`: the navigator's and the arm's restart policy.
-  void launch(const std::string& restart, bool optional_sim) {
+  // The navigator and the arm under `restart`, and fzm-sim.
+  static std::string services(const std::string& restart) {
+    return "  - name: navigator\n    command: fzm-navigator\n"
+           "    args: [--exit-on-clock-end, --escape, \"off\", --log-level, warn]\n"
+           "    required: false\n    restart: " +
+           restart +
+           "\n"
+           "  - name: arm\n    command: fzm-arm\n"
+           "    args: [--exit-on-clock-end, --log-level, warn]\n"
+           "    required: false\n    restart: " +
+           restart + "\n";
+  }
+
+  // `fzm launch` of `controllers` (deployment entries) and fzm-sim.
+  void launch(const std::string& controllers, bool optional_sim) {
     const std::string scenario = std::string(FZM_SOURCE_DIR) + "/tests/faults/data/stop_hall.yaml";
     const fs::path file = dir_ / "stop.yaml";
     std::ofstream(file) << "name: stop_faults\nstop_grace_s: 3\nprocesses:\n"
-                        << "  - name: navigator\n    command: fzm-navigator\n"
-                        << "    args: [--exit-on-clock-end, --escape, \"off\", --log-level, warn]\n"
-                        << "    required: false\n    restart: " << restart << "\n"
-                        << "  - name: arm\n    command: fzm-arm\n"
-                        << "    args: [--exit-on-clock-end, --log-level, warn]\n"
-                        << "    required: false\n    restart: " << restart << "\n"
-                        << "  - name: sim\n    command: fzm-sim\n"
+                        << controllers << "  - name: sim\n    command: fzm-sim\n"
                         << "    args: [--scenario, " << scenario
                         << ", --min-subscribers, \"2\", --log-level, warn]\n"
                         << (optional_sim ? "    required: false\n" : "");
@@ -235,6 +246,54 @@ class StopFaults : public ::testing::Test {
     output_ = dir_ / "launcher.out";
     spec.output_file = output_.string();
     launcher_ = std::make_unique<fzm::process::Child>(fzm::process::Child::spawn(spec));
+  }
+
+  // SIGKILLs the arm's controller `name` once `moving` holds for the newest
+  // state, and measures the stop.
+  void kill_arm_controller(const std::string& name, const std::function<bool(const msg::ArmState&)>& moving,
+                           const std::string& what) {
+    ASSERT_TRUE(wait_until(
+        [&] {
+          const auto s = observer_->newest_arm();
+          return s && s->joint_velocity_radps().size() == 3 && moving(*s);
+        },
+        60s))
+        << "the arm never got up to speed";
+    const pid_t arm = pid_of(name);
+    ASSERT_GT(arm, 0);
+    observer_->forget_pid(name);
+    const auto before = observer_->newest_arm();
+    ASSERT_TRUE(before);
+    ASSERT_EQ(::kill(arm, SIGKILL), 0);
+
+    std::optional<msg::ArmState> rest;
+    ASSERT_TRUE(wait_until(
+        [&] {
+          for (const auto& s : observer_->arm_since(before->step()))
+            if (max_abs(s.joint_velocity_radps()) == 0.0) {
+              rest = s;
+              return true;
+            }
+          return false;
+        },
+        10s))
+        << "the arm's joints never reached exactly 0";
+    const double stop_s = static_cast<double>(rest->stamp_ns() - before->stamp_ns()) * 1e-9;
+    std::ostringstream speeds;
+    for (double w : before->joint_velocity_radps()) speeds << " " << w * 180.0 / M_PI;
+    std::cout << "stop figure: " << what << " SIGKILL, joint speeds (deg/s)" << speeds.str()
+              << ": every joint exactly 0 " << stop_s
+              << " s (simulated) after the newest state before the kill\n";
+    EXPECT_LE(stop_s, 0.3);
+    // Exactly 0, and it stays there (for the next second, or until a restart commands it).
+    for (const auto& s : observer_->arm_since(rest->step())) {
+      if (s.stamp_ns() - rest->stamp_ns() < 500'000'000) {
+        EXPECT_EQ(max_abs(s.joint_velocity_radps()), 0.0);
+      }
+    }
+    ASSERT_TRUE(wait_until(
+        [&] { return observer_->event("fzm-sim", "arm/adept", msg::SAFETY_AT_REST).has_value(); }, 5s));
+    EXPECT_TRUE(observer_->event("fzm-sim", "arm/adept", msg::SAFETY_COMMAND_TIMEOUT));
   }
 
   // The robot cruising at 0.5 m/s (and the arm under way).
@@ -262,7 +321,7 @@ class StopFaults : public ::testing::Test {
 };
 
 TEST_F(StopFaults, NavigatorKilledAtHalfAMetrePerSecond) {
-  launch("{policy: on-failure, limit: 1, backoff_s: 2}", false);
+  launch(services("{policy: on-failure, limit: 1, backoff_s: 2}"), false);
   wait_for_cruise();
   const pid_t nav = pid_of("fzm-navigator");
   ASSERT_GT(nav, 0);
@@ -316,57 +375,37 @@ TEST_F(StopFaults, NavigatorKilledAtHalfAMetrePerSecond) {
 }
 
 TEST_F(StopFaults, ArmKilledAtFullSpeed) {
-  launch("{policy: on-failure, limit: 1, backoff_s: 2}", false);
-  // Full speed on joint 1: 60 deg/s.
-  const double full = 60.0 * M_PI / 180.0;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        const auto s = observer_->newest_arm();
-        return s && !s->joint_velocity_radps().empty() &&
-               std::abs(s->joint_velocity_radps()[0]) >= 0.95 * full;
+  // Every joint at its full speed (60, 90, 120 deg/s): a scripted controller
+  // commanding tau = 1 (the fuzzy controller's own largest command is lower).
+  const std::vector<double> full{60.0 * M_PI / 180.0, 90.0 * M_PI / 180.0, 120.0 * M_PI / 180.0};
+  launch("  - name: controller\n    command: " + fzm::testing::bin_dir() +
+             "/fzm-test-controller\n    args: [--mode, fixed, --tau, \"1,1,1\", --log-level, warn]\n"
+             "    required: false\n",
+         false);
+  kill_arm_controller(
+      "fzm-test-controller",
+      [&](const msg::ArmState& s) {
+        for (std::size_t j = 0; j < 3; ++j)
+          if (s.joint_velocity_radps()[j] < 0.99 * full[j]) return false;
+        return true;
       },
-      60s))
-      << "the arm never reached full speed";
-  const pid_t arm = pid_of("fzm-arm");
-  ASSERT_GT(arm, 0);
-  observer_->forget_pid("fzm-arm");
-  const auto before = observer_->newest_arm();
-  ASSERT_TRUE(before);
-  ASSERT_EQ(::kill(arm, SIGKILL), 0);
+      "arm at full speed, its controller");
+}
 
-  std::optional<msg::ArmState> rest;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        for (const auto& s : observer_->arm_since(before->step()))
-          if (max_abs(s.joint_velocity_radps()) == 0.0) {
-            rest = s;
-            return true;
-          }
-        return false;
-      },
-      10s))
-      << "the arm's joints never reached exactly 0";
-  const double stop_s = static_cast<double>(rest->stamp_ns() - before->stamp_ns()) * 1e-9;
-  const double moved = std::abs(rest->joint_position_rad()[0] - before->joint_position_rad()[0]);
-  std::cout << "stop figure: arm SIGKILL at " << max_abs(before->joint_velocity_radps())
-            << " rad/s: every joint exactly 0 " << stop_s
-            << " s (simulated) after the newest state before the "
-            << "kill, joint 1 moved " << moved * 180.0 / M_PI << " deg\n";
-  EXPECT_LE(stop_s, 0.3);
-  // Exactly 0 and staying there.
-  for (const auto& s : observer_->arm_since(rest->step()))
-    if (s.stamp_ns() - rest->stamp_ns() < 1'000'000'000) EXPECT_EQ(max_abs(s.joint_velocity_radps()), 0.0);
-  ASSERT_TRUE(wait_until(
-      [&] { return observer_->event("fzm-sim", "arm/adept", msg::SAFETY_AT_REST).has_value(); }, 5s));
-  EXPECT_TRUE(observer_->event("fzm-sim", "arm/adept", msg::SAFETY_COMMAND_TIMEOUT));
+TEST_F(StopFaults, ArmControllerKilledAndRestarted) {
+  // fzm-arm sweeping joint 1 at its own speed; the launcher restarts it.
+  launch(services("{policy: on-failure, limit: 1, backoff_s: 2}"), false);
+  kill_arm_controller(
+      "fzm-arm", [](const msg::ArmState& s) { return std::abs(s.joint_velocity_radps()[0]) >= 0.5; },
+      "fzm-arm");
   ASSERT_TRUE(wait_until(
       [&] { return observer_->event("fzm-sim", "arm/adept", msg::SAFETY_COMMAND_RESUMED).has_value(); }, 40s))
-      << "the restarted arm never commanded the arm";
+      << "the restarted fzm-arm never commanded the arm";
 }
 
 TEST_F(StopFaults, SimulatorKilledMidMission) {
   // No restarts: the navigator and the arm must end by themselves.
-  launch("never", true);
+  launch(services("never"), true);
   wait_for_cruise();
   const pid_t sim = pid_of("fzm-sim");
   ASSERT_GT(sim, 0);

@@ -231,6 +231,17 @@ TEST(SimNode, RefusedCommandsAreCounted) {
 
 TEST(SimNode, SilentControllerTimesOut) {
   testing::DomainLease domain;
+  // The barrier's timeouts also time the robot's command out (docs/sim.md,
+  // "Safe stop": in lockstep the protocol's own rule): emergency braking,
+  // reported on fzm/system/safety_event.
+  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
+  std::mutex mutex;
+  std::vector<msg::SafetyEvent> events;
+  dds::Reader<msg::SafetyEvent> safety(participant, topics::kSafetyEvent,
+                                       [&](const msg::SafetyEvent& e, const dds::SampleMeta&) {
+                                         std::lock_guard lock(mutex);
+                                         events.push_back(e);
+                                       });
   testing::ProcessGroup procs(domain.id());
   const auto start = std::chrono::steady_clock::now();
   const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.01", "--silent-from", "10"},
@@ -240,6 +251,22 @@ TEST(SimNode, SilentControllerTimesOut) {
   EXPECT_EQ(run.summary.steps, 10u + 25u - 1u);  // 25 timeouts in a row: the last one ends the run
   EXPECT_EQ(run.summary.lockstep_timeouts, 25u);
   EXPECT_LT(std::chrono::steady_clock::now() - start, 30s);
+  ASSERT_TRUE(testing::wait_until(
+      [&] {
+        std::lock_guard lock(mutex);
+        return events.size() >= 2;
+      },
+      5s));
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(events[0].source().to_string(), "fzm-sim");
+  EXPECT_EQ(events[0].subject().to_string(), "robot/r1");
+  EXPECT_EQ(events[0].kind(), msg::SAFETY_COMMAND_TIMEOUT);
+  EXPECT_EQ(events[0].reason().to_string(), "lockstep step timed out without its command");
+  EXPECT_EQ(events[0].step(), 11u);  // step 10 timed out; step 11's state shows it
+  EXPECT_NEAR(events[0].speed(), 0.1, 1e-9);
+  // 0.1 m/s, 2.5 m/s^2, dt 0.05: at rest within that one step.
+  EXPECT_EQ(events[1].kind(), msg::SAFETY_AT_REST);
+  EXPECT_EQ(events[1].step(), 11u);
 }
 
 TEST(SimNode, NoControllerEndsAfterTheStartupTimeout) {
