@@ -442,4 +442,38 @@ TEST_F(StopFaults, SimulatorKilledMidMission) {
   launcher_.reset();
 }
 
+TEST_F(StopFaults, SimulatorFrozenThenBack) {
+  // SIGSTOP for 3 s (past the 1.5 s peer timeout, before the 5 s exit), then
+  // SIGCONT: STOPPED with the reason, then resumed; nobody exits.
+  launch(services("never"), false);
+  wait_for_cruise();
+  const pid_t sim = pid_of("fzm-sim");
+  ASSERT_GT(sim, 0);
+  ASSERT_EQ(::kill(sim, SIGSTOP), 0);
+  const bool lost = wait_until(
+      [&] {
+        return observer_->event("fzm-navigator", "robot/r1", msg::SAFETY_PEER_SILENT).has_value() &&
+               observer_->event("fzm-arm", "arm/adept", msg::SAFETY_PEER_SILENT).has_value();
+      },
+      3s);
+  ASSERT_EQ(::kill(sim, SIGCONT), 0);
+  ASSERT_TRUE(lost) << "no peer-silent event while fzm-sim was stopped";
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return observer_->event("fzm-navigator", "robot/r1", msg::SAFETY_PEER_RESUMED).has_value() &&
+               observer_->event("fzm-arm", "arm/adept", msg::SAFETY_PEER_RESUMED).has_value();
+      },
+      15s))
+      << "no peer-resumed event once fzm-sim was back";
+  // Driving again (the robot braked while nobody commanded it).
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const auto s = observer_->newest_robot();
+        return s && s->speed_mps() >= 0.45;
+      },
+      20s));
+  EXPECT_TRUE(launcher_->running());
+  EXPECT_EQ(slurp(output_).find("exited with code 3"), std::string::npos) << slurp(output_);
+}
+
 }  // namespace

@@ -128,8 +128,11 @@ ArmNode::ArmNode(dds::Participant& participant, const ArmFactory& factory, NodeO
         guarded([&] {
           // The simulator's heartbeat (its own 2 Hz thread): alive even
           // while a lockstep step waits for someone else.
+          // Only under a lockstep clock (see fzm-navigator): in real time a
+          // simulator that does not step is lost, even if its process beats.
           std::lock_guard lock(mutex_);
-          if (sim_participant_ && prefix_of(m) == *sim_participant_) heard_sim_locked(m);
+          if (manifest_.active() && sim_participant_ && prefix_of(m) == *sim_participant_)
+            heard_sim_locked(m);
         });
       });
 }
@@ -164,7 +167,7 @@ void ArmNode::publish_safety(const std::string& arm_id, const Arm& arm, msg::Saf
   safety_writer_.write(e);
 }
 
-void ArmNode::on_peer_change(app::PeerWatch::Change change, double silent_s, bool protocol) {
+void ArmNode::on_peer_change(app::PeerWatch::Change change, double silent_s, bool lockstep) {
   using Change = app::PeerWatch::Change;
   if (change == Change::kBack) {
     spdlog::info("fzm-sim is back: resuming");
@@ -179,7 +182,7 @@ void ArmNode::on_peer_change(app::PeerWatch::Change change, double silent_s, boo
     for (auto& [id, arm] : arms_) {
       const std::uint64_t step = arm.answered.value_or(0);
       const StepOutput stop = arm.session.stopped(step);
-      if (!protocol) {
+      if (!lockstep) {
         publish(id, stop, 0, arm.joints ? arm.joints : arm.session.links());
       } else {
         // Lockstep: the status only, no command that could answer a step.
@@ -260,7 +263,7 @@ void ArmNode::worker() {
       protocol = protocol_;
     }
     const auto now = Clock::now();
-    for (const auto& [change, silent_s] : peer) on_peer_change(change, silent_s, protocol);
+    for (const auto& [change, silent_s] : peer) on_peer_change(change, silent_s, manifest.active());
     for (const auto& [id, in] : snapshot) {
       try {
         auto it = arms_.find(id);

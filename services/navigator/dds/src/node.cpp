@@ -338,8 +338,12 @@ void NavigatorNode::heard_sim_locked(const dds::SampleMeta& meta, Clock::time_po
 void NavigatorNode::on_heartbeat(const dds::SampleMeta& meta) {
   // The simulator's heartbeat (its own 2 Hz thread): alive, even while a
   // lockstep step waits on someone else or takes long to compute.
+  // Only under a lockstep clock, where a live simulator may legitimately be
+  // silent; in real time a simulator that does not step is lost, even if
+  // its process still beats.
   std::lock_guard lock(mutex_);
-  if (sim_participant_ && prefix_of(meta) == *sim_participant_) heard_sim_locked(meta, Clock::now());
+  if (manifest_.active() && sim_participant_ && prefix_of(meta) == *sim_participant_)
+    heard_sim_locked(meta, Clock::now());
 }
 
 void NavigatorNode::publish_safety_locked(const Robot& r, msg::SafetyEventKind kind,
@@ -369,7 +373,7 @@ void NavigatorNode::poll_peer_locked(Clock::time_point now) {
     for (auto& [id, rp] : robots_) {
       Robot& r = *rp;
       if (!r.answered) continue;
-      if (!protocol_ && !manifest_.active()) {
+      if (!manifest_.active()) {
         // Real time: a stop command too (a driver that is still there obeys it).
         publish_locked(r, *r.answered, r.scan ? r.scan->stamp_ns() : 0,
                        r.nav.stop(r.state ? r.state->speed_mps() : 0.0), false);

@@ -12,8 +12,9 @@
 /// liveliness lease (the catalogue's stream QoS) and a lease there would be
 /// asserted by the simulator's participant, not by its stepping; the timer
 /// is fed by everything the simulator sends — its clock, states and scans,
-/// and its heartbeats (their own 2 Hz thread: a simulator that is alive
-/// but slow, e.g. a lockstep step waiting for a planner, is never lost).
+/// and under a lockstep clock its heartbeats (their own 2 Hz thread: a
+/// lockstep simulator that is alive but slow, e.g. a step waiting for a
+/// planner, is never lost).
 
 #include <algorithm>
 #include <chrono>

@@ -109,7 +109,7 @@ class ArmNode {
   // Under mutex_: something from fzm-sim (the writer's participant is the simulator's).
   void heard_sim_locked(const dds::SampleMeta& meta);
   // Worker: the peer watch's verdict, acted on for every arm.
-  void on_peer_change(app::PeerWatch::Change change, double silent_s, bool protocol);
+  void on_peer_change(app::PeerWatch::Change change, double silent_s, bool lockstep);
   void publish_safety(const std::string& arm_id, const Arm& arm, msg::SafetyEventKind kind,
                       const std::string& reason, double since_s);
 
