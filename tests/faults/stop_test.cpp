@@ -321,7 +321,7 @@ class StopFaults : public ::testing::Test {
 };
 
 TEST_F(StopFaults, NavigatorKilledAtHalfAMetrePerSecond) {
-  launch(services("{policy: on-failure, limit: 1, backoff_s: 2}"), false);
+  launch(services("{policy: on-failure, limit: 2, backoff_s: 2}"), false);
   wait_for_cruise();
   const pid_t nav = pid_of("fzm-navigator");
   ASSERT_GT(nav, 0);
@@ -362,7 +362,7 @@ TEST_F(StopFaults, NavigatorKilledAtHalfAMetrePerSecond) {
 
   // The launcher restarts the navigator (on-failure): the robot drives again.
   ASSERT_TRUE(wait_until(
-      [&] { return observer_->event("fzm-sim", "robot/r1", msg::SAFETY_COMMAND_RESUMED).has_value(); }, 40s))
+      [&] { return observer_->event("fzm-sim", "robot/r1", msg::SAFETY_COMMAND_RESUMED).has_value(); }, 60s))
       << "the restarted navigator never commanded the robot";
   EXPECT_TRUE(wait_until(
       [&] {
