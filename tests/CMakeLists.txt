@@ -2,6 +2,6 @@
 # between processes), system (whole scenarios through fzm-sim), architecture
 # (the layering rules of docs/architecture.md), determinism (issue 14: every
 # lockstep run of a scenario bit-identical, under load; tests/determinism).
-foreach(sub harness install architecture config geometry contract lockstep dds process launcher fuzzy figures sim arm navigator planner logger determinism)
+foreach(sub harness install architecture config geometry contract lockstep dds process launcher fuzzy figures sim arm navigator planner logger determinism faults)
   add_subdirectory(${sub})
 endforeach()

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <poll.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include "fake_robots.hpp"
@@ -237,6 +238,117 @@ TEST_F(PlannerDds, ExitsWhenTheClockEndsIfAsked) {
   clock.write(c);
   const auto status = procs.get("planner").wait_for(10s);
   ASSERT_TRUE(status) << "fzm-planner --exit-on-clock-end did not exit when the clock ended";
+  EXPECT_EQ(status->shell_code(), 0) << status->describe();
+  EXPECT_TRUE(procs.get("stays").running());
+}
+
+// ---- Issue 15: restarts and silence ----------------------------------------
+
+// The d6b2bc5 failure without the launcher: the topological level killed with
+// the robot in C2 and started again. The new instance plans under a greater
+// epoch; the surviving geometric level takes that plan, and the older
+// instance's step reports (still held by the geometric level's writer) are
+// not taken for the new mission's: it arrives at the bookcase, not in C2.
+TEST_F(PlannerDds, RestartedTopologicalLevelNeverArrivesFalsely) {
+  start({"--level", "topological"}, "topological");
+  start({"--level", "geometric"}, "geometric");
+  fake.add_robot("r1", 2.5, 13.0, 0.0);
+  ready();
+  fake.tick();
+  fake.request("r1", 1, "R4/bookcase");
+  ASSERT_TRUE(fake.run([&] { return fake.pose("r1").x > 11.0; }, [] {}, 60s));
+  const auto first = fake.last_status("r1");
+  ASSERT_TRUE(first);
+  ASSERT_EQ(::kill(procs.get("topological").pid(), SIGKILL), 0);
+  ASSERT_TRUE(procs.get("topological").wait_for(10s));
+  start({"--level", "topological"}, "topological-2");
+  // Slowly (0.5 m/s) while the new instance discovers the others.
+  auto new_plan = [&] {
+    std::lock_guard lock(fake.mutex);
+    for (const auto& p : fake.plans["r1"])
+      if (p.epoch() > first->epoch()) return true;
+    return false;
+  };
+  ASSERT_TRUE(fake.run(new_plan, [] {}, 30s, 20ms)) << "no plan from the restarted topological level";
+  ASSERT_TRUE(fake.run([&] { return fake.ended("r1"); }, [] {}, 60s));
+  const auto last = fake.last_status("r1");
+  ASSERT_EQ(last->state(), msg::MISSION_ARRIVED) << last->reason();
+  EXPECT_GT(last->epoch(), first->epoch());
+  EXPECT_LE(std::hypot(fake.pose("r1").x - 24.6, fake.pose("r1").y - 13.0), 0.5)
+      << "arrived " << std::hypot(fake.pose("r1").x - 24.6, fake.pose("r1").y - 13.0) << " m from the bookcase";
+}
+
+// The geometric level killed with the robot in C2 and started again: it
+// resumes the latched plan at the step the robot is in (follow-corridor C2,
+// step 4), not at traverse-room R1.
+TEST_F(PlannerDds, RestartedGeometricLevelResumesWhereTheRobotIs) {
+  start({"--level", "topological"}, "topological");
+  start({"--level", "geometric"}, "geometric");
+  fake.add_robot("r1", 2.5, 13.0, 0.0);
+  ready();
+  fake.tick();
+  fake.request("r1", 1, "R4/bookcase");
+  ASSERT_TRUE(fake.run([&] { return fake.pose("r1").x > 11.0; }, [] {}, 60s));
+  ASSERT_EQ(::kill(procs.get("geometric").pid(), SIGKILL), 0);
+  ASSERT_TRUE(procs.get("geometric").wait_for(10s));
+  std::size_t before = 0;
+  {
+    std::lock_guard lock(fake.mutex);
+    before = fake.steps["r1"].size();
+  }
+  start({"--level", "geometric"}, "geometric-2");
+  ASSERT_TRUE(fake.run([&] { return fake.ended("r1"); }, [] {}, 60s));
+  const auto last = fake.last_status("r1");
+  ASSERT_EQ(last->state(), msg::MISSION_ARRIVED) << last->reason();
+  EXPECT_LE(std::hypot(fake.pose("r1").x - 24.6, fake.pose("r1").y - 13.0), 0.5);
+  std::lock_guard lock(fake.mutex);
+  const auto& steps = fake.steps["r1"];
+  ASSERT_GT(steps.size(), before);
+  for (std::size_t i = before; i < steps.size(); ++i)
+    EXPECT_GE(steps[i].step_index(), 4u) << "after the restart: " << steps[i].reason();
+  EXPECT_EQ(fake.plans["r1"].size(), 1u);  // no replan was needed
+}
+
+// The simulator silent (no state, no clock) for longer than sim_silence_s:
+// the mission is paused with the reason, and resumes when it is back.
+TEST_F(PlannerDds, SilentSimulatorPausesTheMissionUntilItReturns) {
+  start();
+  fake.add_robot("r1", 2.5, 13.0, 0.0);
+  ready();
+  fake.tick();
+  fake.request("r1", 1, "R4/bookcase");
+  ASSERT_TRUE(fake.run([&] { return std::hypot(fake.pose("r1").x - 2.5, fake.pose("r1").y - 13.0) > 1.0; },
+                       [] {}, 30s));
+  // Silence: nothing written for up to 10 s.
+  ASSERT_TRUE(fzm::testing::wait_until(
+      [&] {
+        const auto s = fake.last_status("r1");
+        return s && s->state() == msg::MISSION_PAUSED;
+      },
+      10s))
+      << "the mission was not paused";
+  EXPECT_THAT(fake.last_status("r1")->reason(), HasSubstr("simulator"));
+  ASSERT_TRUE(fake.run([&] { return fake.ended("r1"); }, [] {}, 60s));
+  EXPECT_EQ(fake.last_status("r1")->state(), msg::MISSION_ARRIVED) << fake.last_status("r1")->reason();
+  std::lock_guard lock(fake.mutex);
+  bool resumed = false;
+  for (const auto& s : fake.statuses["r1"])
+    resumed = resumed || (s.state() == msg::MISSION_EXECUTING && s.reason().find("resumed") != std::string::npos);
+  EXPECT_TRUE(resumed);
+}
+
+// --exit-on-clock-end: the simulator, once heard, silent for sim_silence_s (2 s): exit 0.
+TEST_F(PlannerDds, ExitsAfterTheSimulatorsSilenceIfAsked) {
+  start({"--exit-on-clock-end"});
+  start({}, "stays");
+  fake.add_robot("r1", 2.5, 13.0, 0.0);
+  ready();
+  for (int i = 0; i < 25; ++i) {  // 0.5 s of a live simulator, then silence
+    fake.tick();
+    std::this_thread::sleep_for(20ms);
+  }
+  const auto status = procs.get("planner").wait_for(15s);
+  ASSERT_TRUE(status) << "fzm-planner --exit-on-clock-end did not exit after the simulator's silence";
   EXPECT_EQ(status->shell_code(), 0) << status->describe();
   EXPECT_TRUE(procs.get("stays").running());
 }

@@ -89,6 +89,8 @@ class Levels {
           path.push_back(pose_.position());
         }
       }
+      // fzm/mobile/state reaches both levels (the topological one checks arrivals with it).
+      deliver(mission_.on_pose(pose_));
       deliver_exec(executor_.on_pose(pose_));
     }
   }
@@ -102,15 +104,15 @@ class Levels {
     if (out.status) statuses.push_back(*out.status);
     if (out.plan) {
       plans.push_back(*out.plan);
-      deliver_exec(executor_.on_plan({out.plan->request_id, out.plan->revision, out.plan->plan.steps}));
+      deliver_exec(executor_.on_plan(
+          {out.plan->request_id, out.plan->revision, out.plan->plan.steps, out.plan->epoch}));
     }
   }
   void deliver_exec(const ExecutionOutput& out) {
     for (const auto& g : out.goals) goals.push_back(g);
     for (const auto& r : out.reports) {
       reports.push_back(r);
-      deliver(mission_.on_step(
-          {r.request_id, r.revision, r.step_index, r.state, r.blocked_gateway, r.reason, r.sector, r.pose}));
+      deliver(mission_.on_step(r));
     }
   }
 
@@ -636,6 +638,176 @@ TEST_F(Execution, MissionStepFailureFailsTheMission) {
   ASSERT_TRUE(out.status);
   EXPECT_EQ(out.status->state, MissionState::kFailed);
   EXPECT_THAT(out.status->reason, HasSubstr("step 2 failed: the navigator is stuck"));
+}
+
+// ---- Issue 15: restarts, the arrival check, pauses -------------------------
+
+MissionRequest bookcase_request() {
+  return {"r1", 1, "R4/bookcase", false, {}, false};
+}
+
+const Pose2 kInC2{17.0, 8.0, 0.0};           // the robot in C2, 9.1 m from the bookcase
+const Pose2 kAtBookcase{24.55, 13.05, 0.0};  // within 0.5 m of (24.6, 13)
+
+TEST(MissionEpoch, LockstepEpochIsTheFirstStepPlusOneElseTheWallClock) {
+  EXPECT_EQ(instance_epoch(0, 123456789), 1u);      // started with the run: the same in every run
+  EXPECT_EQ(instance_epoch(600, 123456789), 601u);  // restarted at step 600
+  EXPECT_EQ(instance_epoch(std::nullopt, 123456789), 123456789u);  // real time
+  EXPECT_EQ(instance_epoch(std::nullopt, 0), 1u);                  // never 0 (a plan of no instance)
+}
+
+// The d6b2bc5 failure: the topological level restarted with the robot in C2
+// re-planned request 1 as revision 1, and took the older instance's step
+// reports (still held by the geometric level's transient-local writer) for
+// its own: "arrived at bookcase" 7.85 m from it.
+TEST_F(Execution, RestartedMissionIgnoresTheOlderInstancesStepReports) {
+  MissionOptions o;
+  o.epoch = 601;
+  Mission m("r1", planner_, o);
+  const auto out = m.on_request(bookcase_request(), kInC2);
+  ASSERT_TRUE(out.plan);
+  EXPECT_EQ(out.plan->epoch, 601u);
+  EXPECT_EQ(out.plan->revision, 1u);
+  ASSERT_EQ(out.plan->plan.steps.size(), 5u);  // from C2: follow C2, D7 (2), R4, bookcase
+  EXPECT_EQ(out.status->epoch, 601u);
+  // The older instance's reports on its own (request 1, revision 1), epoch 1.
+  for (std::uint32_t i = 0; i < 5; ++i) {
+    StepReport old{1, 1, i, StepState::kDone, "", "old", "C2", {9.0, 1.0, 0.0}};
+    old.epoch = 1;
+    EXPECT_FALSE(m.on_step(old).status) << "step " << i;
+  }
+  EXPECT_EQ(m.status().state, MissionState::kExecuting);
+  EXPECT_EQ(m.status().current_step, 0u);
+  // Its own epoch's reports count.
+  StepReport mine{1, 1, 0, StepState::kDone, "", "follow-corridor C2", "C2", {9.0, 1.0, 0.0}};
+  mine.epoch = 601;
+  ASSERT_TRUE(m.on_step(mine).status);
+  EXPECT_EQ(m.status().current_step, 1u);
+}
+
+// Even a report of its own plan does not end a mission `arrived` unless the
+// robot's own pose is at the goal: it plans again from where the robot is.
+TEST_F(Execution, ArrivalNeedsTheRobotsOwnPoseAtTheGoal) {
+  MissionOptions o;
+  o.epoch = 7;
+  Mission m("r1", planner_, o);
+  m.on_request(bookcase_request(), kInC2);
+  StepReport last{1, 1, 4, StepState::kDone, "", "get-close-to bookcase", "R4", {4.6, 13.0, 0.0}};
+  last.epoch = 7;
+  auto out = m.on_step(last);
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kExecuting);
+  EXPECT_THAT(out.status->reason, HasSubstr("m from bookcase"));
+  EXPECT_EQ(out.status->replans, 1u);
+  ASSERT_TRUE(out.plan);
+  EXPECT_EQ(out.plan->revision, 2u);
+  EXPECT_EQ(names(out.plan->plan.steps).front(), "follow-corridor C2");  // from the robot's pose
+  // At the goal: arrived.
+  EXPECT_FALSE(m.on_pose(kAtBookcase).status);
+  last.revision = 2;
+  out = m.on_step(last);
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kArrived) << out.status->reason;
+  EXPECT_EQ(out.status->reason, "arrived at bookcase");
+}
+
+TEST_F(Execution, FalseArrivalsEndInFailureAfterTheReplanLimit) {
+  MissionOptions o;
+  o.max_replans = 2;
+  Mission m("r1", planner_, o);
+  m.on_request(bookcase_request(), kInC2);
+  MissionOutput out;
+  for (std::uint32_t rev = 1; rev <= 3; ++rev)
+    out = m.on_step({1, rev, 4, StepState::kDone, "", "done", "R4", {4.6, 13.0, 0.0}});
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kFailed);
+  EXPECT_THAT(out.status->reason, HasSubstr("gave up after 2 replans"));
+}
+
+TEST_F(Execution, PausedMissionMovesOnUnderneathAndResumes) {
+  Mission m("r1", planner_);
+  m.on_request(bookcase_request(), Pose2{2.5, 13.0, 0.0});
+  auto out = m.pause("no clock or state from the simulator for 2.0 s");
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kPaused);
+  EXPECT_THAT(out.status->reason, HasSubstr("simulator"));
+  EXPECT_FALSE(m.pause("again").status);
+  // A report written before the silence still moves the mission on; it stays paused.
+  out = m.on_step({1, 1, 0, StepState::kDone, "", "traverse-room R1", "R1", {}});
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kPaused);
+  EXPECT_EQ(out.status->current_step, 1u);
+  out = m.resume("resumed: the simulator is back");
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kExecuting);
+  EXPECT_THAT(out.status->reason, HasSubstr("resumed"));
+  EXPECT_FALSE(m.resume("again").status);
+  // A mission that is over is not paused.
+  m.on_request({"r1", 2, "", false, {}, true}, std::nullopt);
+  EXPECT_FALSE(m.pause("silent").status);
+  EXPECT_EQ(m.status().state, MissionState::kCancelled);
+}
+
+// Plans are named by (epoch, request, revision): a restarted topological
+// level's revision 1 replaces the older instance's revision 3 (d6b2bc5
+// dropped it as old news), and the older instance's plans are ignored after.
+TEST_F(Execution, NewEpochsPlanReplacesTheOldInstancesWhateverItsRevision) {
+  Executor ex(map_);
+  ex.on_pose({2.5, 13.0, 0.0});
+  ExecPlan old = plan("start_r1", "R4/bookcase", 1, 3);
+  old.epoch = 1;
+  ex.on_plan(old);
+  ASSERT_EQ(ex.phase(), Executor::Phase::kExecuting);
+  ExecPlan fresh = plan("start_r1", "R2/desk", 1, 1);
+  fresh.epoch = 601;
+  const auto out = ex.on_plan(fresh);
+  ASSERT_FALSE(out.reports.empty());
+  EXPECT_EQ(out.reports.front().epoch, 601u);
+  EXPECT_EQ(out.reports.front().revision, 1u);
+  old.revision = 4;
+  EXPECT_TRUE(ex.on_plan(old).empty());
+  EXPECT_EQ(ex.active_goal()->goal_id, out.goals.back().goal_id);
+}
+
+// The d6b2bc5 failure the other way round: a geometric level restarted with
+// the robot in C2 began the latched plan at step 0 (traverse R1, cross D1,
+// ...) and one mission failed "stuck on step 2 (cross D1)". It resumes at
+// the step the robot is in, and goal ids start where it is told.
+TEST_F(Execution, RestartedGeometricLevelResumesAtTheStepTheRobotIsIn) {
+  Executor ex(map_, {}, 5001);
+  Pose2 pose{12.0, 8.0, 0.0};  // in C2
+  ex.on_pose(pose);
+  const auto started = ex.on_plan(plan("start_r1", "R4/bookcase"));
+  EXPECT_EQ(ex.resumed_at(), 4u);  // follow-corridor C2
+  ASSERT_FALSE(started.reports.empty());
+  EXPECT_EQ(started.reports.front().step_index, 4u);
+  ASSERT_FALSE(started.goals.empty());
+  EXPECT_EQ(started.goals.front().goal_id, 5001u);
+  // A point robot driven by its goals arrives, never back through R1.
+  std::vector<StepReport> reports(started.reports);
+  for (int t = 0; t < 3000 && ex.phase() == Executor::Phase::kExecuting; ++t) {
+    const Vec2 d = ex.active_goal()->position - pose.position();
+    const double k = std::min(1.0, 0.2 / std::max(norm(d), 1e-12));
+    pose = {pose.x + k * d.x, pose.y + k * d.y, std::atan2(d.y, d.x)};
+    EXPECT_GE(pose.x, 8.0);  // never back into J1 or R1
+    const auto out = ex.on_pose(pose);
+    reports.insert(reports.end(), out.reports.begin(), out.reports.end());
+  }
+  ASSERT_EQ(ex.phase(), Executor::Phase::kFinished);
+  for (const auto& r : reports) {
+    EXPECT_GE(r.step_index, 4u);
+    EXPECT_NE(r.state, StepState::kFailed) << r.reason;
+  }
+  EXPECT_LE(distance(pose.position(), Vec2{24.6, 13.0}), 0.4);
+}
+
+// A plan started from the robot's own sector (every new request) starts at step 0.
+TEST_F(Execution, FreshPlanFromTheRobotsSectorStartsAtStepZero) {
+  Executor ex(map_);
+  ex.on_pose({2.5, 13.0, 0.0});
+  ex.on_plan(plan("start_r1", "R4/bookcase"));
+  EXPECT_EQ(ex.resumed_at(), 0u);
+  EXPECT_EQ(ex.step_index(), 0u);
 }
 
 }  // namespace

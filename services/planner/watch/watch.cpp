@@ -86,7 +86,8 @@ class Watch : public app::Service {
                                       s.progress(),
                                       s.replans(),
                                       s.current_sector(),
-                                      s.reason()};
+                                      s.reason(),
+                                      s.epoch()};
           for (const auto& l : f.on_status(r))
             std::cout << s.robot_id().to_string() << ": " << l << std::endl;
         });
@@ -119,7 +120,7 @@ class Watch : public app::Service {
   }
 
   void print_plan(const msg::Plan& m) {
-    PlanSummary s{m.request_id(), m.revision(), {}, m.total_cost_m(), {}};
+    PlanSummary s{m.request_id(), m.revision(), {}, m.total_cost_m(), {}, m.epoch()};
     for (const auto& step : m.steps())
       s.steps.push_back(std::string(verb(step.action())) + " " + step.object_id());
     s.blocked.assign(m.blocked_gateways().begin(), m.blocked_gateways().end());

@@ -53,6 +53,8 @@ MissionState state_of(msg::MissionState s) {
       return MissionState::kFailed;
     case msg::MISSION_CANCELLED:
       return MissionState::kCancelled;
+    case msg::MISSION_PAUSED:
+      return MissionState::kPaused;
   }
   return MissionState::kFailed;
 }
@@ -63,7 +65,10 @@ MissionFollower::MissionFollower(std::string robot, std::uint32_t request_id)
     : robot_(std::move(robot)), request_id_(request_id) {}
 
 std::vector<std::string> MissionFollower::on_plan(const std::string& robot, const PlanSummary& plan) {
-  if (robot != robot_ || plan.request_id != request_id_ || plan.revision <= revision_ || exit_) return {};
+  if (robot != robot_ || plan.request_id != request_id_ || exit_) return {};
+  // (epoch, revision): a restarted topological level counts its revisions from 1 again.
+  if (plan.epoch < epoch_ || (plan.epoch == epoch_ && plan.revision <= revision_)) return {};
+  epoch_ = plan.epoch;
   revision_ = plan.revision;
   steps_ = plan.steps;
   if (plan.steps.empty()) return {};  // a stop: the status says why
@@ -83,7 +88,7 @@ std::vector<std::string> MissionFollower::on_plan(const std::string& robot, cons
 }
 
 std::vector<std::string> MissionFollower::on_status(const MissionStatusReport& s) {
-  if (s.robot_id != robot_ || s.request_id != request_id_ || exit_) return {};
+  if (s.robot_id != robot_ || s.request_id != request_id_ || exit_ || s.epoch < epoch_) return {};
   const bool changed = !last_ || last_->state != s.state || last_->current_step != s.current_step ||
                        last_->replans != s.replans;
   last_ = s;
@@ -197,7 +202,7 @@ int run_goal_command(const GoalCommandOptions& options, std::ostream& out, std::
         std::vector<std::string> lines;
         if (const auto* p = std::get_if<msg::Plan>(&item)) {
           if (!follower) continue;
-          PlanSummary s{p->request_id(), p->revision(), {}, p->total_cost_m(), {}};
+          PlanSummary s{p->request_id(), p->revision(), {}, p->total_cost_m(), {}, p->epoch()};
           for (const auto& step : p->steps())
             s.steps.push_back(std::string(action_name(step.action())) + " " + step.object_id());
           s.blocked.assign(p->blocked_gateways().begin(), p->blocked_gateways().end());
@@ -219,7 +224,8 @@ int run_goal_command(const GoalCommandOptions& options, std::ostream& out, std::
                                 m.progress(),
                                 m.replans(),
                                 m.current_sector(),
-                                m.reason()};
+                                m.reason(),
+                                m.epoch()};
           lines = follower->on_status(s);
         }
         for (const auto& l : lines) out << l << "\n";

@@ -78,6 +78,8 @@ msg::MissionState to_msg(MissionState s) {
       return msg::MISSION_FAILED;
     case MissionState::kCancelled:
       return msg::MISSION_CANCELLED;
+    case MissionState::kPaused:
+      return msg::MISSION_PAUSED;
   }
   return msg::MISSION_FAILED;
 }
@@ -87,6 +89,7 @@ msg::MissionState to_msg(MissionState s) {
 msg::Plan to_msg(const std::string& robot, const PlanRelease& plan, const TopologicalMap& map) {
   msg::Plan m;
   m.robot_id(robot);
+  m.epoch(plan.epoch);
   m.request_id(plan.request_id);
   m.revision(plan.revision);
   for (const PlanStep& s : plan.plan.steps) {
@@ -105,6 +108,7 @@ msg::Plan to_msg(const std::string& robot, const PlanRelease& plan, const Topolo
 
 std::optional<ExecPlan> from_msg(const msg::Plan& plan, const TopologicalMap& map, std::string& error) {
   ExecPlan out;
+  out.epoch = plan.epoch();
   out.request_id = plan.request_id();
   out.revision = plan.revision();
   for (std::size_t i = 0; i < plan.steps().size(); ++i) {
@@ -125,6 +129,7 @@ std::optional<ExecPlan> from_msg(const msg::Plan& plan, const TopologicalMap& ma
 msg::StepStatus to_msg(const std::string& robot, const StepReport& r) {
   msg::StepStatus m;
   m.robot_id(robot);
+  m.epoch(r.epoch);
   m.request_id(r.request_id);
   m.revision(r.revision);
   m.step_index(r.step_index);
@@ -137,13 +142,15 @@ msg::StepStatus to_msg(const std::string& robot, const StepReport& r) {
 }
 
 StepReport from_msg(const msg::StepStatus& m) {
-  return {m.request_id(),      m.revision(), m.step_index(), from_msg(m.state()),
-          m.blocked_gateway(), m.reason(),   m.sector(),     from_msg(m.pose())};
+  return {m.request_id(),      m.revision(),        m.step_index(),
+          from_msg(m.state()), m.blocked_gateway(), m.reason(),
+          m.sector(),          from_msg(m.pose()),  m.epoch()};
 }
 
 msg::MissionStatus to_msg(const MissionStatusReport& s) {
   msg::MissionStatus m;
   m.robot_id(s.robot_id);
+  m.epoch(s.epoch);
   m.request_id(s.request_id);
   m.state(to_msg(s.state));
   m.current_step(s.current_step);

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+
 #include "convert.hpp"
 #include "fzm/dds/lockstep_msg.hpp"
 
@@ -76,14 +78,60 @@ void PlannerNode::process(std::chrono::milliseconds wait) {
     cv_.wait_for(lock, wait, [this] { return !queue_.empty(); });
     batch.swap(queue_);
   }
-  for (const Event& e : batch) hold(e);
+  bool heard = false;
+  for (const Event& e : batch) {
+    heard = heard || std::holds_alternative<msg::Clock>(e) || std::holds_alternative<msg::MobileState>(e);
+    hold(e);
+  }
+  // A simulator back from a silence resumes the missions before its samples are handled.
+  check_silence(heard);
   advance();
+}
+
+void PlannerNode::check_silence(bool heard_now) {
+  const auto now = std::chrono::steady_clock::now();
+  if (heard_now) {
+    sim_heard_ = now;
+    if (sim_silent_) {
+      sim_silent_ = false;
+      spdlog::warn("planner: the simulator is back: missions resumed");
+      for (auto& [robot, m] : missions_) publish(robot, m->resume("resumed: the simulator is back"));
+    }
+    return;
+  }
+  // Wall clock on purpose: a dead simulator stops simulated time too. Under a
+  // lockstep clock a live one re-sends its state every 0.25 s while it waits.
+  const auto silence = std::chrono::duration<double>(options_.sim_silence_s);
+  if (!sim_heard_ || sim_silent_ || now - *sim_heard_ < silence) return;
+  sim_silent_ = true;
+  char why[128];
+  std::snprintf(why, sizeof why, "no clock or state from the simulator for %.1f s", options_.sim_silence_s);
+  spdlog::warn("planner: {}: missions paused", why);
+  for (auto& [robot, m] : missions_) publish(robot, m->pause(why));
+}
+
+std::uint64_t PlannerNode::instance_epoch() {
+  if (!epoch_) {
+    // docs/planner.md, "Epochs": the lockstep step keeps lockstep runs
+    // reproducible; in real time the wall clock makes every start unique.
+    // The first clock this instance saw: step 0 in a run it started with,
+    // the latched newest clock's step for one restarted later.
+    lockstep_epoch_ = first_clock_ && first_clock_->lockstep;
+    const auto wall = std::chrono::duration_cast<std::chrono::microseconds>(
+        std::chrono::system_clock::now().time_since_epoch());
+    epoch_ = fzm::planner::instance_epoch(
+        lockstep_epoch_ ? std::optional<std::uint64_t>(first_clock_->step) : std::nullopt,
+        static_cast<std::uint64_t>(wall.count()));
+    spdlog::info("planner: epoch {} ({})", *epoch_, lockstep_epoch_ ? "lockstep step + 1" : "wall clock, us");
+  }
+  return *epoch_;
 }
 
 void PlannerNode::hold(const Event& event) {
   if (const auto* c = std::get_if<msg::Clock>(&event)) {
     clock_step_ = c->step();
     manifest_ = dds::manifest_of(*c);
+    if (!first_clock_) first_clock_ = FirstClock{c->step(), manifest_.active()};
     if (!c->running()) clock_ended_ = true;
     return;
   }
@@ -182,14 +230,26 @@ void PlannerNode::handle(const Event& event) {
 
 Mission& PlannerNode::mission(const std::string& robot) {
   auto& slot = missions_[robot];
-  if (!slot) slot = std::make_unique<Mission>(robot, planner_, options_.max_replans);
+  if (!slot) {
+    MissionOptions o;
+    o.max_replans = options_.max_replans;
+    o.epoch = instance_epoch();
+    o.arrival_tolerance_m = options_.arrival_tolerance_m;
+    slot = std::make_unique<Mission>(robot, planner_, o);
+  }
   return *slot;
 }
 
 Executor& PlannerNode::executor(const std::string& robot) {
   auto& slot = executors_[robot];
   if (!slot) {
-    slot = std::make_unique<Executor>(map_, options_.execution);
+    // Goal ids of a restarted geometric level start past its old instance's
+    // (the navigator's status names the goal id it follows): 1 in a run
+    // started with it, else from the epoch (step x 1000, or the wall clock's ms).
+    const std::uint64_t e = instance_epoch();
+    const std::uint64_t base = lockstep_epoch_ ? (e - 1) * 1000 : e / 1000;
+    const auto first = static_cast<std::uint32_t>(base % 0x7fffffffULL) + 1;
+    slot = std::make_unique<Executor>(map_, options_.execution, first);
     for (const auto& [id, open] : gateway_open_) {
       if (!open) slot->on_gateway_state(id, false);
     }

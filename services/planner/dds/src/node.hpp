@@ -25,6 +25,13 @@
 // a sample a level writes to the other (delivered within the process,
 // possibly on the writing thread) just joins the queue behind the current
 // event instead of re-entering it.
+//
+// Restarts (docs/planner.md, "Restarts"): the process has one epoch, fixed
+// when it first needs it (instance_epoch: the lockstep step, else the wall
+// clock); the topological level stamps it on plans and statuses, the
+// geometric level's goal ids start from it. Silence: once heard, a simulator
+// that sends no clock and no state for `sim_silence_s` of wall clock pauses
+// every active mission until it is heard again.
 
 #include <atomic>
 #include <chrono>
@@ -54,6 +61,8 @@ struct NodeOptions {
   bool door_states = true;                ///< the geometric level reads door states from fzm/sim/world
   ExecutionParams execution;
   std::uint32_t max_replans = 10;
+  double arrival_tolerance_m = 0.5;  ///< the topological level's arrival check
+  double sim_silence_s = 2.0;        ///< no clock or state this long: missions paused
 };
 
 struct NodeCounters {
@@ -75,6 +84,10 @@ class PlannerNode {
   const NodeCounters& counters() const { return counters_; }
   /// fzm/sim/clock has said running = false (the end of a simulated run).
   bool clock_ended() const { return clock_ended_; }
+  /// The simulator, heard at least once, has been silent for sim_silence_s.
+  bool sim_silent() const { return sim_silent_; }
+  /// This instance's epoch, once fixed (at its first mission or plan).
+  std::optional<std::uint64_t> epoch() const { return epoch_; }
 
  private:
   using Event = std::variant<msg::NavigationRequest, msg::StepStatus, msg::Plan, msg::MobileState,
@@ -99,6 +112,8 @@ class PlannerNode {
   void publish(const std::string& robot, const ExecutionOutput& out);
   Mission& mission(const std::string& robot);
   Executor& executor(const std::string& robot);
+  std::uint64_t instance_epoch();
+  void check_silence(bool heard_now);
 
   std::shared_ptr<const TopologicalMap> map_;
   NodeOptions options_;
@@ -118,6 +133,15 @@ class PlannerNode {
   bool resent_ = false;                      // a state of the acknowledged step came again
   bool clock_ended_ = false;
   lockstep::OutputLedger ledger_;
+  struct FirstClock {
+    std::uint64_t step = 0;
+    bool lockstep = false;  // it carried a manifest
+  };
+  std::optional<FirstClock> first_clock_;  // the first clock this instance saw
+  std::optional<std::uint64_t> epoch_;
+  bool lockstep_epoch_ = false;                                     // epoch_ came from the lockstep step
+  std::optional<std::chrono::steady_clock::time_point> sim_heard_;  // last clock or state
+  bool sim_silent_ = false;
 
   std::mutex mutex_;  // guards queue_
   std::condition_variable cv_;

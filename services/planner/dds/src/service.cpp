@@ -19,7 +19,8 @@ void PlannerService::add_options(CLI::App& app) {
                      "and its fzm/sim/step_ack carries (default: planner, or planner/<level> with "
                      "--level topological|geometric, so the two processes of a split differ)");
   app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
-               "exit when fzm/sim/clock reports running = false (the end of a simulated run)");
+               "exit when fzm/sim/clock reports running = false (the end of a simulated run), or when "
+               "the simulator, once heard, has sent no clock or state for sim_silence_s (2 s)");
   app.add_option("--door-states", door_states_,
                  "world: the geometric level takes door states from fzm/sim/world; off: it finds a closed "
                  "door only by the navigator getting stuck before it")
@@ -75,6 +76,8 @@ void PlannerService::configure(app::ServiceContext& context) {
   for (const auto& apply : overrides_) apply(params);
   options_.execution = params.execution;
   options_.max_replans = params.max_replans;
+  options_.arrival_tolerance_m = params.arrival_tolerance_m;
+  options_.sim_silence_s = params.sim_silence_s;
   if (lockstep_name_->count() == 0 && level_ != "both") options_.lockstep_name = "planner/" + level_;
   options_.topological = level_ != "geometric";
   options_.geometric = level_ != "topological";
@@ -97,6 +100,10 @@ int PlannerService::run(app::ServiceContext& context) {
     node_->process(std::chrono::milliseconds(100));
     if (exit_on_clock_end_ && node_->clock_ended()) {
       spdlog::info("planner: the clock stopped: exiting");
+      break;
+    }
+    if (exit_on_clock_end_ && node_->sim_silent()) {
+      spdlog::warn("planner: the simulator has been silent for {:.1f} s: exiting", options_.sim_silence_s);
       break;
     }
   }

@@ -45,8 +45,9 @@ void ExecutionParams::validate() const {
   if (max_retries < 0) throw std::invalid_argument("ExecutionParams.max_retries must not be negative");
 }
 
-Executor::Executor(std::shared_ptr<const TopologicalMap> map, ExecutionParams params)
-    : map_(std::move(map)), params_(std::move(params)) {
+Executor::Executor(std::shared_ptr<const TopologicalMap> map, ExecutionParams params,
+                   std::uint32_t first_goal_id)
+    : map_(std::move(map)), params_(std::move(params)), next_goal_id_(first_goal_id) {
   if (!map_) throw std::invalid_argument("Executor: no map");
   params_.validate();
   // plan_subgoals checks its own parameters: fail here, at construction, not mid-mission.
@@ -72,8 +73,12 @@ std::string Executor::step_name() const {
 
 ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
   ExecutionOutput out;
+  // A plan is named by (epoch, request, revision): a restarted topological
+  // level has a greater epoch and counts its revisions from 1 again.
+  if (have_plan_ && plan.epoch < plan_.epoch) return out;  // an older instance's
+  const bool new_epoch = have_plan_ && plan.epoch > plan_.epoch;
   const bool new_request = !have_plan_ || plan.request_id != plan_.request_id;
-  if (!new_request && plan.revision <= plan_.revision) return out;  // old news
+  if (!new_request && !new_epoch && plan.revision <= plan_.revision) return out;  // old news
   for (const PlanStep& s : plan.steps) {
     if (s.sector >= map_->sectors().size()) throw std::invalid_argument("ExecPlan: step sector out of range");
   }
@@ -88,6 +93,10 @@ ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
     sector_.reset();
     leaving_.reset();
   }
+  // Without a chain (a new request, or this level restarted mid-plan) the
+  // robot may be anywhere along the plan: start where it is, not at step 0.
+  resume_ = frames_.empty();
+  resumed_at_ = 0;
   if (plan_.steps.empty()) {
     // Cancelled or failed upstairs: stop the robot.
     if (goal_ && goal_->active) cancel(out);
@@ -109,9 +118,39 @@ void Executor::start(ExecutionOutput& out) {
     // The robot's initial localisation: the start sector's map frame.
     frames_[s0] = map_->sectors()[s0].frame;
   }
-  enter_sector(s0);
+  if (resume_) {
+    resume_ = false;
+    step_ = localise_in_plan();
+    resumed_at_ = step_;
+  }
+  enter_sector(plan_.steps[step_].sector);
   phase_ = Phase::kExecuting;
   enter_step(out);
+}
+
+std::size_t Executor::localise_in_plan() {
+  // The plan's sectors chained from the first one, in the plan's order: the
+  // first step (not a cross: that one starts before its door) whose sector
+  // holds the robot is where it resumes; the steps of that sector it is
+  // already past are skipped by enter_step as usual. A robot in none of
+  // them (or not placed yet) starts at step 0, as before.
+  // Frames chained here are kept only when the robot is found further on,
+  // so a plan started at step 0 chains its frames as it always did.
+  if (!pose_) return 0;
+  const auto saved = frames_;
+  for (std::size_t i = 0; i < plan_.steps.size(); ++i) {
+    const PlanStep& step = plan_.steps[i];
+    std::string error;
+    if (i > 0 && !chain(plan_.steps[i - 1].sector, step.sector, i, error)) break;
+    if (step.action == Action::kCross) continue;
+    const Vec2 local = apply(inverse(frames_.at(step.sector)), pose_->position());
+    if (point_in_polygon(local, map_->sectors()[step.sector].outline)) {
+      if (i == 0) frames_ = saved;
+      return i;
+    }
+  }
+  frames_ = saved;
+  return 0;
 }
 
 bool Executor::chain_to(std::size_t sector, std::string& error) {
@@ -265,6 +304,7 @@ void Executor::cancel(ExecutionOutput& out) {
 
 void Executor::report(ExecutionOutput& out, StepState state, std::string reason, std::string gateway) {
   StepReport r;
+  r.epoch = plan_.epoch;
   r.request_id = plan_.request_id;
   r.revision = plan_.revision;
   r.step_index = static_cast<std::uint32_t>(step_);

@@ -51,6 +51,14 @@ Table make_table() {
       .positive()
       .doc("a step ending at an opening lines up this far in front of it");
   t.param("max_replans", &P::max_replans).doc("replans per mission before it fails");
+  t.param("arrival_tolerance_m", &P::arrival_tolerance_m)
+      .unit("m")
+      .positive()
+      .doc("arrived only with the robot's own pose this close to the goal (topological level)");
+  t.param("sim_silence_s", &P::sim_silence_s)
+      .unit("s")
+      .positive()
+      .doc("no clock or state this long (wall clock): missions paused; --exit-on-clock-end exits");
   t.param("potential_field.attraction", &P::execution, &E::field, &F::attraction)
       .positive()
       .doc("gain of the (unit, conic) attraction");

@@ -23,6 +23,8 @@ std::string_view to_string(MissionState state) {
       return "failed";
     case MissionState::kCancelled:
       return "cancelled";
+    case MissionState::kPaused:
+      return "paused";
   }
   return "?";
 }
@@ -51,13 +53,72 @@ Result<Location> localise(const TopologicalMap& map, const Pose2& odom, double s
   return PlanError{PlanError::Code::kUnknownLocation, msg.str()};
 }
 
+std::uint64_t instance_epoch(std::optional<std::uint64_t> lockstep_step, std::uint64_t wall_us) {
+  if (lockstep_step) return *lockstep_step + 1;
+  return std::max<std::uint64_t>(wall_us, 1);
+}
+
 Mission::Mission(std::string robot_id, const TopologicalPlanner& planner, std::uint32_t max_replans)
-    : robot_id_(std::move(robot_id)), planner_(planner), max_replans_(max_replans) {
+    : Mission(std::move(robot_id), planner, MissionOptions{max_replans}) {}
+
+Mission::Mission(std::string robot_id, const TopologicalPlanner& planner, MissionOptions options)
+    : robot_id_(std::move(robot_id)), planner_(planner), options_(options) {
   status_.robot_id = robot_id_;
+  status_.epoch = options_.epoch;
+}
+
+namespace {
+bool active(MissionState s) {
+  return s == MissionState::kPlanning || s == MissionState::kExecuting;
+}
+}  // namespace
+
+template <class F>
+MissionOutput Mission::underneath(F&& handle) {
+  if (!paused_) return handle();
+  // The mission moves on under the pause (a report written before the
+  // silence may still come); what is published stays kPaused while it lasts.
+  paused_ = false;
+  status_.state = resume_state_;
+  status_.reason = resume_reason_;
+  MissionOutput out = handle();
+  if (active(status_.state)) {
+    resume_state_ = status_.state;
+    resume_reason_ = status_.reason;
+    status_.state = MissionState::kPaused;
+    status_.reason = pause_reason_;
+    paused_ = true;
+    if (out.status) out.status = status_;
+  }
+  return out;
+}
+
+MissionOutput Mission::pause(const std::string& reason) {
+  if (paused_ || !active(status_.state)) return {};
+  resume_state_ = status_.state;
+  resume_reason_ = status_.reason;
+  pause_reason_ = reason;
+  status_.state = MissionState::kPaused;
+  status_.reason = reason;
+  paused_ = true;
+  return {std::nullopt, status_};
+}
+
+MissionOutput Mission::resume(const std::string& reason) {
+  if (!paused_) return {};
+  paused_ = false;
+  status_.state = resume_state_;
+  status_.reason = resume_reason_.empty() ? reason : reason + "; " + resume_reason_;
+  return {std::nullopt, status_};
 }
 
 MissionOutput Mission::on_request(const MissionRequest& request, const std::optional<Pose2>& odom) {
   if (request.robot_id != robot_id_) return {};
+  if (odom) odom_ = *odom;
+  return underneath([&] { return handle_request(request, odom); });
+}
+
+MissionOutput Mission::handle_request(const MissionRequest& request, const std::optional<Pose2>& odom) {
   if (request.cancel) {
     const bool active = status_.state == MissionState::kPlanning || status_.state == MissionState::kExecuting;
     if (!active) return {};
@@ -71,8 +132,10 @@ MissionOutput Mission::on_request(const MissionRequest& request, const std::opti
   blocked_.clear();
   revision_ = 0;
   waiting_for_pose_ = false;
+  arrival_pending_ = false;
   status_ = MissionStatusReport{};
   status_.robot_id = robot_id_;
+  status_.epoch = options_.epoch;
   status_.request_id = request.request_id;
   status_.state = MissionState::kPlanning;
   const TopologicalMap& map = planner_.map();
@@ -89,9 +152,13 @@ MissionOutput Mission::on_request(const MissionRequest& request, const std::opti
 }
 
 MissionOutput Mission::on_pose(const Pose2& odom) {
-  if (!waiting_for_pose_) return {};
-  waiting_for_pose_ = false;
-  return start_at(odom);
+  odom_ = odom;
+  return underneath([&]() -> MissionOutput {
+    if (arrival_pending_) return arrive_or_replan();
+    if (!waiting_for_pose_) return {};
+    waiting_for_pose_ = false;
+    return start_at(odom);
+  });
 }
 
 MissionOutput Mission::start_at(const Pose2& odom) {
@@ -106,7 +173,8 @@ MissionOutput Mission::plan_from(const Location& from, std::string why) {
   auto plan = planner_.plan(from, *goal_, blocked_);
   if (!plan) return finish(MissionState::kFailed, plan.error().message, true);
   ++revision_;
-  plan_ = PlanRelease{request_->request_id, revision_, std::move(plan.value())};
+  arrival_pending_ = false;
+  plan_ = PlanRelease{request_->request_id, revision_, std::move(plan.value()), options_.epoch};
   status_.state = MissionState::kExecuting;
   status_.current_step = 0;
   status_.step_count = static_cast<std::uint32_t>(plan_->plan.steps.size());
@@ -124,6 +192,7 @@ MissionOutput Mission::plan_from(const Location& from, std::string why) {
 
 MissionOutput Mission::finish(MissionState state, std::string reason, bool stop_executor) {
   MissionOutput out;
+  arrival_pending_ = false;
   status_.state = state;
   status_.reason = std::move(reason);
   if (state == MissionState::kArrived) {
@@ -133,7 +202,7 @@ MissionOutput Mission::finish(MissionState state, std::string reason, bool stop_
   if (stop_executor && request_) {
     // An empty plan stops the geometric level (the robot may be on its way).
     ++revision_;
-    plan_ = PlanRelease{request_->request_id, revision_, Plan{}};
+    plan_ = PlanRelease{request_->request_id, revision_, Plan{}, options_.epoch};
     out.plan = plan_;
   }
   out.status = status_;
@@ -150,9 +219,54 @@ double Mission::done_cost(std::uint32_t steps_done) const {
   return std::clamp(done / plan_->plan.total_cost_m, 0.0, 1.0);
 }
 
+MissionOutput Mission::arrive_or_replan() {
+  // The geometric level says the last step is done; the robot's own pose
+  // must agree (a report about another plan, or a level that lost its way,
+  // must not end the mission `arrived` elsewhere).
+  if (!odom_) {
+    arrival_pending_ = true;
+    status_.reason = "the last step is done: waiting for the robot's pose to confirm the arrival";
+    return {std::nullopt, status_};
+  }
+  arrival_pending_ = false;
+  const TopologicalMap& map = planner_.map();
+  const Pose2 goal = compose(map.sectors()[goal_->sector].frame, goal_->pose);
+  const double miss = distance(odom_->position(), goal.position());
+  const std::string& place = plan_->plan.steps.back().object;
+  if (miss <= options_.arrival_tolerance_m)
+    return finish(MissionState::kArrived, "arrived at " + place, false);
+  std::ostringstream why;
+  why.setf(std::ios::fixed);
+  why.precision(2);
+  why << "the last step was reported done but the robot is " << miss << " m from " << place << " (tolerance "
+      << options_.arrival_tolerance_m << " m)";
+  return replan_from_pose(why.str());
+}
+
+MissionOutput Mission::replan_from_pose(const std::string& why) {
+  if (status_.replans >= options_.max_replans)
+    return finish(MissionState::kFailed,
+                  "gave up after " + std::to_string(options_.max_replans) + " replans (last: " + why + ")",
+                  true);
+  const auto here = localise(planner_.map(), *odom_);
+  if (!here) return finish(MissionState::kFailed, why + "; " + here.error().message, true);
+  Location from = here.value();
+  from.id = robot_id_;
+  ++status_.replans;
+  return plan_from(from, "replan " + std::to_string(status_.replans) + ": " + why);
+}
+
 MissionOutput Mission::on_step(const StepReport& u) {
-  if (!plan_ || status_.state != MissionState::kExecuting || u.request_id != plan_->request_id ||
-      u.revision != plan_->revision || u.step_index >= plan_->plan.steps.size())
+  return underneath([&] { return handle_step(u); });
+}
+
+MissionOutput Mission::handle_step(const StepReport& u) {
+  // Only reports about this instance's current plan count: (epoch, request,
+  // revision). An older instance's reports (transient-local, still held by
+  // the geometric level's writer) name another epoch.
+  if (!plan_ || status_.state != MissionState::kExecuting || u.epoch != plan_->epoch ||
+      u.request_id != plan_->request_id || u.revision != plan_->revision ||
+      u.step_index >= plan_->plan.steps.size() || arrival_pending_)
     return {};  // stale, or for a mission that is over
   if (!u.sector.empty()) status_.current_sector = u.sector;
   switch (u.state) {
@@ -162,8 +276,7 @@ MissionOutput Mission::on_step(const StepReport& u) {
       status_.reason = u.reason;
       return {std::nullopt, status_};
     case StepState::kDone:
-      if (u.step_index + 1 == plan_->plan.steps.size())
-        return finish(MissionState::kArrived, "arrived at " + plan_->plan.steps.back().object, false);
+      if (u.step_index + 1 == plan_->plan.steps.size()) return arrive_or_replan();
       status_.current_step = u.step_index + 1;
       status_.progress = done_cost(u.step_index + 1);
       status_.reason = "done: " + u.reason;
@@ -177,10 +290,10 @@ MissionOutput Mission::on_step(const StepReport& u) {
   if (!u.blocked_gateway.empty() &&
       std::find(blocked_.begin(), blocked_.end(), u.blocked_gateway) == blocked_.end())
     blocked_.push_back(u.blocked_gateway);
-  if (status_.replans >= max_replans_)
-    return finish(MissionState::kFailed,
-                  "gave up after " + std::to_string(max_replans_) + " replans (last: " + u.reason + ")",
-                  true);
+  if (status_.replans >= options_.max_replans)
+    return finish(
+        MissionState::kFailed,
+        "gave up after " + std::to_string(options_.max_replans) + " replans (last: " + u.reason + ")", true);
   const auto sector = planner_.map().find_sector(u.sector);
   if (!sector)
     return finish(MissionState::kFailed, "step blocked in an unknown sector '" + u.sector + "': " + u.reason,

@@ -31,6 +31,7 @@ struct PlanSummary {
   std::vector<std::string> steps;  ///< "cross D4"
   double total_cost_m = 0.0;
   std::vector<std::string> blocked;
+  std::uint64_t epoch = 0;  ///< the topological instance (a restarted one counts revisions from 1 again)
 };
 
 class MissionFollower {
@@ -47,6 +48,7 @@ class MissionFollower {
  private:
   std::string robot_;
   std::uint32_t request_id_;
+  std::uint64_t epoch_ = 0;
   std::uint32_t revision_ = 0;
   std::vector<std::string> steps_;
   std::optional<MissionStatusReport> last_;

@@ -60,6 +60,7 @@ struct ExecPlan {
   std::uint32_t request_id = 0;
   std::uint32_t revision = 0;
   std::vector<PlanStep> steps;
+  std::uint64_t epoch = 0;  ///< the topological instance that made it (docs/planner.md, "Epochs")
 };
 
 /// fzm/nav/local_goal, odometry frame.
@@ -91,12 +92,18 @@ class Executor {
     kFailed,          ///< a step failed
   };
 
-  /// Throws std::invalid_argument on bad parameters.
-  explicit Executor(std::shared_ptr<const TopologicalMap> map, ExecutionParams params = {});
+  /// Throws std::invalid_argument on bad parameters. Goal ids start at
+  /// `first_goal_id` (a restarted geometric level starts past its old ones).
+  explicit Executor(std::shared_ptr<const TopologicalMap> map, ExecutionParams params = {},
+                    std::uint32_t first_goal_id = 1);
 
-  /// A plan for this robot. Older (request, revision) pairs than the current
-  /// one are ignored. A new request restarts the frame chain at its first
-  /// step's sector; a new revision of the same request keeps it.
+  /// A plan for this robot. A plan of an older epoch than the current one
+  /// is ignored, of a newer one (a restarted topological level) taken; in
+  /// one epoch older (request, revision) pairs are ignored. A new request
+  /// restarts the frame chain at its first step's sector; a new revision of
+  /// the same request (in any epoch) keeps it. With no chain yet (a new
+  /// request, or this level restarted mid-plan) the plan starts at the
+  /// first step whose sector holds the robot: `resumed_at()`.
   ExecutionOutput on_plan(const ExecPlan& plan);
   /// The robot's pose in the odometry frame (fzm/mobile/state), every step.
   ExecutionOutput on_pose(const Pose2& odom);
@@ -108,6 +115,8 @@ class Executor {
 
   Phase phase() const { return phase_; }
   std::size_t step_index() const { return step_; }
+  /// The step the current plan was started at (0 unless resumed further on).
+  std::size_t resumed_at() const { return resumed_at_; }
   /// The sector the robot is in (index into the map's sectors), once known.
   std::optional<std::size_t> current_sector() const { return sector_; }
   /// T_odom<-sector, for the sectors chained so far in this request.
@@ -119,6 +128,7 @@ class Executor {
 
  private:
   void start(ExecutionOutput& out);
+  std::size_t localise_in_plan();
   void enter_step(ExecutionOutput& out);
   void advance(ExecutionOutput& out);
   void send_current(ExecutionOutput& out);
@@ -147,8 +157,10 @@ class Executor {
 
   ExecPlan plan_;
   bool have_plan_ = false;
+  bool resume_ = false;  // no frame chain when the plan came: start where the robot is
   Phase phase_ = Phase::kIdle;
   std::size_t step_ = 0;
+  std::size_t resumed_at_ = 0;
   int retries_ = 0;
   int door_tries_ = 0;
   std::optional<Pose2> pose_;            // odometry frame

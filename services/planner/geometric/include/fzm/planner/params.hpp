@@ -25,6 +25,11 @@ class ParamError : public config::ConfigError {
 struct PlannerParams {
   ExecutionParams execution;
   std::uint32_t max_replans = 10;  ///< replans per mission before it fails
+  /// The topological level's arrival check: the robot's pose this close to the goal.
+  double arrival_tolerance_m = 0.5;
+  /// No clock or state from the simulator this long (wall clock): missions
+  /// are paused, and with --exit-on-clock-end the process exits.
+  double sim_silence_s = 2.0;
   std::string source = "<defaults>";
 };
 

@@ -42,6 +42,9 @@ struct StepReport {
   std::string reason;
   std::string sector;  ///< the sector the robot is in
   Pose2 pose;          ///< the robot's pose in that sector's frame
+  /// The plan's epoch (its topological instance, docs/planner.md "Epochs"):
+  /// with request_id and revision it names the plan the report is about.
+  std::uint64_t epoch = 0;
 };
 
 struct PlanStep {
