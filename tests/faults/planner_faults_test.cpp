@@ -88,7 +88,9 @@ std::map<pid_t, ProcInfo> children_of(pid_t parent) {
   return out;
 }
 
-bool alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
+bool alive(pid_t pid) {
+  return ::kill(pid, 0) == 0 || errno != ESRCH;
+}
 
 // Which planner this child is: "topological", "geometric", "both", or "" for another program.
 std::string planner_level(const ProcInfo& p) {
@@ -116,10 +118,11 @@ struct Watcher {
                    if (s.state() == msg::MISSION_ARRIVED && have_pose)
                      arrivals.push_back(std::hypot(x - kGoalX, y - kGoalY));
                  }),
-        steps(participant, dds::topics::kStepStatus, [this](const msg::StepStatus& s, const dds::SampleMeta&) {
-          std::lock_guard lock(mutex);
-          if (killed) after_kill.push_back(s);
-        }) {}
+        steps(participant, dds::topics::kStepStatus,
+              [this](const msg::StepStatus& s, const dds::SampleMeta&) {
+                std::lock_guard lock(mutex);
+                if (killed) after_kill.push_back(s);
+              }) {}
 
   bool in_c2_heading_east() {
     std::lock_guard lock(mutex);
@@ -248,7 +251,8 @@ class PlannerFaults : public ::testing::Test {
     const msg::MissionStatus& last = watch_.status.back();
     EXPECT_EQ(last.state(), msg::MISSION_ARRIVED) << last.reason();
     ASSERT_FALSE(watch_.arrivals.empty()) << "no MISSION_ARRIVED seen";
-    for (double d : watch_.arrivals) EXPECT_LE(d, kTolerance) << "a false arrival, " << d << " m from the goal";
+    for (double d : watch_.arrivals)
+      EXPECT_LE(d, kTolerance) << "a false arrival, " << d << " m from the goal";
     if (victim != "geometric") {
       // The restarted topological level's own epoch, greater than the first one's.
       EXPECT_GT(last.epoch(), watch_.status.front().epoch()) << "the arrival came from the killed instance";
@@ -271,13 +275,19 @@ class PlannerFaults : public ::testing::Test {
 };
 
 // The levels as two processes (exp3_split_levels): the topological one killed.
-TEST_F(PlannerFaults, SplitTopologicalLevelKilledMidMission) { run({"topological", "geometric"}, "topological"); }
+TEST_F(PlannerFaults, SplitTopologicalLevelKilledMidMission) {
+  run({"topological", "geometric"}, "topological");
+}
 
 // The levels as two processes: the geometric one killed.
-TEST_F(PlannerFaults, SplitGeometricLevelKilledMidMission) { run({"topological", "geometric"}, "geometric"); }
+TEST_F(PlannerFaults, SplitGeometricLevelKilledMidMission) {
+  run({"topological", "geometric"}, "geometric");
+}
 
 // One fzm-planner with both levels, killed.
-TEST_F(PlannerFaults, JoinedPlannerKilledMidMission) { run({"both"}, "both"); }
+TEST_F(PlannerFaults, JoinedPlannerKilledMidMission) {
+  run({"both"}, "both");
+}
 
 }  // namespace
 }  // namespace fzm::faults

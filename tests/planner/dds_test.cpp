@@ -269,13 +269,16 @@ TEST_F(PlannerDds, RestartedTopologicalLevelNeverArrivesFalsely) {
       if (p.epoch() > first->epoch()) return true;
     return false;
   };
-  ASSERT_TRUE(fake.run(new_plan, [] {}, 30s, 20ms)) << "no plan from the restarted topological level";
+  ASSERT_TRUE(fake.run(
+      new_plan, [] {}, 30s, 20ms))
+      << "no plan from the restarted topological level";
   ASSERT_TRUE(fake.run([&] { return fake.ended("r1"); }, [] {}, 60s));
   const auto last = fake.last_status("r1");
   ASSERT_EQ(last->state(), msg::MISSION_ARRIVED) << last->reason();
   EXPECT_GT(last->epoch(), first->epoch());
   EXPECT_LE(std::hypot(fake.pose("r1").x - 24.6, fake.pose("r1").y - 13.0), 0.5)
-      << "arrived " << std::hypot(fake.pose("r1").x - 24.6, fake.pose("r1").y - 13.0) << " m from the bookcase";
+      << "arrived " << std::hypot(fake.pose("r1").x - 24.6, fake.pose("r1").y - 13.0)
+      << " m from the bookcase";
 }
 
 // The geometric level killed with the robot in C2 and started again: it
@@ -333,7 +336,8 @@ TEST_F(PlannerDds, SilentSimulatorPausesTheMissionUntilItReturns) {
   std::lock_guard lock(fake.mutex);
   bool resumed = false;
   for (const auto& s : fake.statuses["r1"])
-    resumed = resumed || (s.state() == msg::MISSION_EXECUTING && s.reason().find("resumed") != std::string::npos);
+    resumed =
+        resumed || (s.state() == msg::MISSION_EXECUTING && s.reason().find("resumed") != std::string::npos);
   EXPECT_TRUE(resumed);
 }
 
