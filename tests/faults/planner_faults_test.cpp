@@ -121,7 +121,10 @@ struct Watcher {
         steps(participant, dds::topics::kStepStatus,
               [this](const msg::StepStatus& s, const dds::SampleMeta&) {
                 std::lock_guard lock(mutex);
-                if (killed) after_kill.push_back(s);
+                if (killed)
+                  after_kill.push_back(s);
+                else
+                  before_kill = s;
               }) {}
 
   bool in_c2_heading_east() {
@@ -136,6 +139,7 @@ struct Watcher {
   bool killed = false;
   std::vector<msg::MissionStatus> status;
   std::vector<double> arrivals;  // the robot's distance to the goal at each MISSION_ARRIVED seen
+  std::optional<msg::StepStatus> before_kill;  // the newest step report before the kill
   std::vector<msg::StepStatus> after_kill;
   dds::Reader<msg::MobileState> states;
   dds::Reader<msg::MissionStatus> statuses;
@@ -257,9 +261,17 @@ class PlannerFaults : public ::testing::Test {
       // The restarted topological level's own epoch, greater than the first one's.
       EXPECT_GT(last.epoch(), watch_.status.front().epoch()) << "the arrival came from the killed instance";
     } else {
-      // Resumed where the robot was (C2 onwards: step 4 of experiment 3's plan), not at R1.
-      for (const auto& s : watch_.after_kill)
+      // Resumed where the robot was (C2 onwards: step 4 of experiment 3's
+      // plan), not at R1: the reports on the plan in force at the kill (a
+      // replan after it, if any, counts its steps from 0 again).
+      ASSERT_TRUE(watch_.before_kill.has_value());
+      const auto& at_kill = *watch_.before_kill;
+      for (const auto& s : watch_.after_kill) {
+        if (s.epoch() != at_kill.epoch() || s.request_id() != at_kill.request_id() ||
+            s.revision() != at_kill.revision())
+          continue;
         EXPECT_GE(s.step_index(), 4u) << "after the restart: step " << s.step_index() << " " << s.reason();
+      }
     }
     // Nothing left running: every process the launcher ever had, and its group.
     for (pid_t pid : seen) {

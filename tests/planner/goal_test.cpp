@@ -66,6 +66,26 @@ TEST(MissionFollower, PlanningShowsTheReason) {
   EXPECT_THAT(f.on_status(s), ElementsAre("[planning] waiting for the robot's pose"));
 }
 
+// A restarted topological level (a greater epoch) counts its revisions from
+// 1 again: its plan is shown; the older instance's statuses are not.
+TEST(MissionFollower, FollowsARestartedPlannersEpoch) {
+  MissionFollower f("r1", 7);
+  f.on_plan("r1", {7, 3, {"a", "b"}, 3.0, {}, 1});
+  const auto again = f.on_plan("r1", {7, 1, {"c2", "bookcase"}, 9.4, {}, 601});
+  ASSERT_FALSE(again.empty());
+  EXPECT_EQ(again.front(), "plan revision 1: 2 steps, 9.4 m");
+  EXPECT_THAT(f.on_plan("r1", {7, 4, {"a"}, 1.0, {}, 1}), IsEmpty());  // the older instance's
+  auto old = status(MissionState::kArrived, 2);
+  old.epoch = 1;
+  EXPECT_THAT(f.on_status(old), IsEmpty());
+  EXPECT_FALSE(f.exit_code());
+  auto paused = status(MissionState::kPaused, 0);
+  paused.epoch = 601;
+  paused.reason = "no clock or state from the simulator for 2.0 s";
+  EXPECT_THAT(f.on_status(paused), ElementsAre("[paused] no clock or state from the simulator for 2.0 s"));
+  EXPECT_FALSE(f.exit_code());
+}
+
 TEST(GoalCommand, NoPlannerOnTheDomainTimesOut) {
   std::ostringstream out, err;
   GoalCommandOptions o;
