@@ -16,7 +16,8 @@ opening_approach_m: 0.8    # a step ending at an opening lines up this far in fr
 # The topological level.
 max_replans: 10            # replans per mission before it fails
 arrival_tolerance_m: 0.5   # arrived only with the robot's own pose this close to the goal
-sim_silence_s: 2.0         # no clock or state this long (wall clock): missions paused
+sim_silence_s: 1.5         # no clock or state from fzm-sim this long (wall clock): missions paused
+sim_exit_after_s: 5.0      # ... this long: --exit-on-clock-end exits with status 3
 
 # Sub-goals inside a sector: descent on an attractive/repulsive potential.
 potential_field:

@@ -341,7 +341,8 @@ TEST_F(PlannerDds, SilentSimulatorPausesTheMissionUntilItReturns) {
   EXPECT_TRUE(resumed);
 }
 
-// --exit-on-clock-end: the simulator, once heard, silent for sim_silence_s (2 s): exit 0.
+// --exit-on-clock-end: the simulator, once heard, silent for sim_exit_after_s (5 s):
+// exit status 3, as fzm-navigator and fzm-arm (the run did not end, its simulator vanished).
 TEST_F(PlannerDds, ExitsAfterTheSimulatorsSilenceIfAsked) {
   start({"--exit-on-clock-end"});
   start({}, "stays");
@@ -353,7 +354,7 @@ TEST_F(PlannerDds, ExitsAfterTheSimulatorsSilenceIfAsked) {
   }
   const auto status = procs.get("planner").wait_for(15s);
   ASSERT_TRUE(status) << "fzm-planner --exit-on-clock-end did not exit after the simulator's silence";
-  EXPECT_EQ(status->shell_code(), 0) << status->describe();
+  EXPECT_EQ(status->shell_code(), 3) << status->describe();
   EXPECT_TRUE(procs.get("stays").running());
 }
 

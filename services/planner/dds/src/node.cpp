@@ -92,22 +92,28 @@ void PlannerNode::check_silence(bool heard_now) {
   const auto now = std::chrono::steady_clock::now();
   if (heard_now) {
     sim_heard_ = now;
+    sim_gone_ = false;
     if (sim_silent_) {
       sim_silent_ = false;
       spdlog::warn("planner: the simulator is back: missions resumed");
-      for (auto& [robot, m] : missions_) publish(robot, m->resume("resumed: the simulator is back"));
+      for (auto& [robot, m] : missions_) publish(robot, m->resume("resumed: the simulator is back"), false);
     }
     return;
   }
   // Wall clock on purpose: a dead simulator stops simulated time too. Under a
   // lockstep clock a live one re-sends its state every 0.25 s while it waits.
-  const auto silence = std::chrono::duration<double>(options_.sim_silence_s);
-  if (!sim_heard_ || sim_silent_ || now - *sim_heard_ < silence) return;
+  if (!sim_heard_) return;
+  const std::chrono::duration<double> silent = now - *sim_heard_;
+  if (!sim_gone_ && silent.count() >= std::max(options_.sim_exit_after_s, options_.sim_silence_s))
+    sim_gone_ = true;
+  if (sim_silent_ || silent.count() < options_.sim_silence_s) return;
   sim_silent_ = true;
   char why[128];
   std::snprintf(why, sizeof why, "no clock or state from the simulator for %.1f s", options_.sim_silence_s);
   spdlog::warn("planner: {}: missions paused", why);
-  for (auto& [robot, m] : missions_) publish(robot, m->pause(why));
+  // Unstamped (as fzm-navigator's NAV_STOPPED on peer loss): not an answer
+  // to any step, so a simulator that was only slow hashes nothing of it.
+  for (auto& [robot, m] : missions_) publish(robot, m->pause(why), false);
 }
 
 std::uint64_t PlannerNode::instance_epoch() {
@@ -313,7 +319,7 @@ void PlannerNode::on_world(const msg::WorldObstacles& w) {
   }
 }
 
-void PlannerNode::publish(const std::string& robot, const MissionOutput& out) {
+void PlannerNode::publish(const std::string& robot, const MissionOutput& out, bool stamped) {
   if (out.plan) {
     ++counters_.plans;
     std::string steps;
@@ -322,7 +328,7 @@ void PlannerNode::publish(const std::string& robot, const MissionOutput& out) {
     spdlog::info("planner: {}: plan {} revision {}: {}", robot, out.plan->request_id, out.plan->revision,
                  steps.empty() ? "(stop)" : steps);
     auto m = to_msg(robot, *out.plan, *map_);
-    stamp(m, topics::kPlan.spec.name, robot);
+    if (stamped) stamp(m, topics::kPlan.spec.name, robot);
     plan_writer_->write(m);
   }
   if (out.status) {
@@ -330,7 +336,7 @@ void PlannerNode::publish(const std::string& robot, const MissionOutput& out) {
                  to_string(out.status->state), out.status->current_step, out.status->step_count,
                  100.0 * out.status->progress, out.status->reason);
     auto m = to_msg(*out.status);
-    stamp(m, topics::kMissionStatus.spec.name, robot);
+    if (stamped) stamp(m, topics::kMissionStatus.spec.name, robot);
     status_writer_->write(m);
   }
 }

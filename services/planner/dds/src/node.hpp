@@ -62,7 +62,8 @@ struct NodeOptions {
   ExecutionParams execution;
   std::uint32_t max_replans = 10;
   double arrival_tolerance_m = 0.5;  ///< the topological level's arrival check
-  double sim_silence_s = 2.0;        ///< no clock or state this long: missions paused
+  double sim_silence_s = 1.5;        ///< no clock or state this long: missions paused
+  double sim_exit_after_s = 5.0;     ///< ... this long: sim_gone() (exit with --exit-on-clock-end)
 };
 
 struct NodeCounters {
@@ -86,6 +87,8 @@ class PlannerNode {
   bool clock_ended() const { return clock_ended_; }
   /// The simulator, heard at least once, has been silent for sim_silence_s.
   bool sim_silent() const { return sim_silent_; }
+  /// ... for sim_exit_after_s.
+  bool sim_gone() const { return sim_gone_; }
   /// This instance's epoch, once fixed (at its first mission or plan).
   std::optional<std::uint64_t> epoch() const { return epoch_; }
 
@@ -108,7 +111,7 @@ class PlannerNode {
   void on_state(const msg::MobileState& s);
   void on_nav_status(const msg::NavigationStatus& s);
   void on_world(const msg::WorldObstacles& w);
-  void publish(const std::string& robot, const MissionOutput& out);
+  void publish(const std::string& robot, const MissionOutput& out, bool stamped = true);
   void publish(const std::string& robot, const ExecutionOutput& out);
   Mission& mission(const std::string& robot);
   Executor& executor(const std::string& robot);
@@ -142,6 +145,7 @@ class PlannerNode {
   bool lockstep_epoch_ = false;                                     // epoch_ came from the lockstep step
   std::optional<std::chrono::steady_clock::time_point> sim_heard_;  // last clock or state
   bool sim_silent_ = false;
+  bool sim_gone_ = false;
 
   std::mutex mutex_;  // guards queue_
   std::condition_variable cv_;

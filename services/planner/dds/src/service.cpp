@@ -20,7 +20,8 @@ void PlannerService::add_options(CLI::App& app) {
                      "--level topological|geometric, so the two processes of a split differ)");
   app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
                "exit when fzm/sim/clock reports running = false (the end of a simulated run), or when "
-               "the simulator, once heard, has sent no clock or state for sim_silence_s (2 s)");
+               "with status 3 when the simulator, once heard, has sent no clock or state for "
+               "sim_exit_after_s (5 s)");
   app.add_option("--door-states", door_states_,
                  "world: the geometric level takes door states from fzm/sim/world; off: it finds a closed "
                  "door only by the navigator getting stuck before it")
@@ -78,6 +79,7 @@ void PlannerService::configure(app::ServiceContext& context) {
   options_.max_replans = params.max_replans;
   options_.arrival_tolerance_m = params.arrival_tolerance_m;
   options_.sim_silence_s = params.sim_silence_s;
+  options_.sim_exit_after_s = params.sim_exit_after_s;
   if (lockstep_name_->count() == 0 && level_ != "both") options_.lockstep_name = "planner/" + level_;
   options_.topological = level_ != "geometric";
   options_.geometric = level_ != "topological";
@@ -96,20 +98,24 @@ void PlannerService::configure(app::ServiceContext& context) {
 }
 
 int PlannerService::run(app::ServiceContext& context) {
+  int exit_status = 0;
   while (!context.shutdown.requested()) {
     node_->process(std::chrono::milliseconds(100));
     if (exit_on_clock_end_ && node_->clock_ended()) {
       spdlog::info("planner: the clock stopped: exiting");
       break;
     }
-    if (exit_on_clock_end_ && node_->sim_silent()) {
-      spdlog::warn("planner: the simulator has been silent for {:.1f} s: exiting", options_.sim_silence_s);
+    if (exit_on_clock_end_ && node_->sim_gone()) {
+      // Status 3, as fzm-navigator and fzm-arm: the run did not end, its simulator vanished.
+      spdlog::warn("planner: the simulator has been silent for {:.1f} s: exiting (status 3)",
+                   std::max(options_.sim_exit_after_s, options_.sim_silence_s));
+      exit_status = 3;
       break;
     }
   }
   if (const auto errors = node_->counters().errors.load(); errors > 0)
     spdlog::warn("planner: {} input(s) could not be handled (see above)", errors);
-  return 0;
+  return exit_status;
 }
 
 }  // namespace fzm::planner

@@ -58,7 +58,11 @@ Table make_table() {
   t.param("sim_silence_s", &P::sim_silence_s)
       .unit("s")
       .positive()
-      .doc("no clock or state this long (wall clock): missions paused; --exit-on-clock-end exits");
+      .doc("no clock or state from fzm-sim this long (wall clock): missions paused");
+  t.param("sim_exit_after_s", &P::sim_exit_after_s)
+      .unit("s")
+      .positive()
+      .doc("... this long (at least sim_silence_s): --exit-on-clock-end exits with status 3");
   t.param("potential_field.attraction", &P::execution, &E::field, &F::attraction)
       .positive()
       .doc("gain of the (unit, conic) attraction");

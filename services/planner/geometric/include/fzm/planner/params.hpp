@@ -28,8 +28,11 @@ struct PlannerParams {
   /// The topological level's arrival check: the robot's pose this close to the goal.
   double arrival_tolerance_m = 0.5;
   /// No clock or state from the simulator this long (wall clock): missions
-  /// are paused, and with --exit-on-clock-end the process exits.
-  double sim_silence_s = 2.0;
+  /// are paused (as fzm-navigator's --peer-timeout reports its robots stopped).
+  double sim_silence_s = 1.5;
+  /// ... and this long (at least sim_silence_s): with --exit-on-clock-end the
+  /// process exits with status 3 (as fzm-navigator's --peer-exit-after).
+  double sim_exit_after_s = 5.0;
   std::string source = "<defaults>";
 };
 
