@@ -25,6 +25,13 @@
 // a sample a level writes to the other (delivered within the process,
 // possibly on the writing thread) just joins the queue behind the current
 // event instead of re-entering it.
+//
+// Restarts (docs/planner.md, "Restarts"): the process has one epoch, fixed
+// when it first needs it (instance_epoch: the lockstep step, else the wall
+// clock); the topological level stamps it on plans and statuses, the
+// geometric level's goal ids start from it. Silence: once heard, a simulator
+// that sends no clock and no state for `sim_silence_s` of wall clock pauses
+// every active mission until it is heard again.
 
 #include <atomic>
 #include <chrono>
@@ -54,6 +61,9 @@ struct NodeOptions {
   bool door_states = true;                ///< the geometric level reads door states from fzm/sim/world
   ExecutionParams execution;
   std::uint32_t max_replans = 10;
+  double arrival_tolerance_m = 0.5;  ///< the topological level's arrival check
+  double sim_silence_s = 1.5;        ///< no clock or state this long: missions paused
+  double sim_exit_after_s = 5.0;     ///< ... this long: sim_gone() (exit with --exit-on-clock-end)
 };
 
 struct NodeCounters {
@@ -75,6 +85,12 @@ class PlannerNode {
   const NodeCounters& counters() const { return counters_; }
   /// fzm/sim/clock has said running = false (the end of a simulated run).
   bool clock_ended() const { return clock_ended_; }
+  /// The simulator, heard at least once, has been silent for sim_silence_s.
+  bool sim_silent() const { return sim_silent_; }
+  /// ... for sim_exit_after_s.
+  bool sim_gone() const { return sim_gone_; }
+  /// This instance's epoch, once fixed (at its first mission or plan).
+  std::optional<std::uint64_t> epoch() const { return epoch_; }
 
  private:
   using Event = std::variant<msg::NavigationRequest, msg::StepStatus, msg::Plan, msg::MobileState,
@@ -95,10 +111,12 @@ class PlannerNode {
   void on_state(const msg::MobileState& s);
   void on_nav_status(const msg::NavigationStatus& s);
   void on_world(const msg::WorldObstacles& w);
-  void publish(const std::string& robot, const MissionOutput& out);
+  void publish(const std::string& robot, const MissionOutput& out, bool stamped = true);
   void publish(const std::string& robot, const ExecutionOutput& out);
   Mission& mission(const std::string& robot);
   Executor& executor(const std::string& robot);
+  std::uint64_t instance_epoch();
+  void check_silence(bool heard_now);
 
   std::shared_ptr<const TopologicalMap> map_;
   NodeOptions options_;
@@ -118,6 +136,16 @@ class PlannerNode {
   bool resent_ = false;                      // a state of the acknowledged step came again
   bool clock_ended_ = false;
   lockstep::OutputLedger ledger_;
+  struct FirstClock {
+    std::uint64_t step = 0;
+    bool lockstep = false;  // it carried a manifest
+  };
+  std::optional<FirstClock> first_clock_;  // the first clock this instance saw
+  std::optional<std::uint64_t> epoch_;
+  bool lockstep_epoch_ = false;                                     // epoch_ came from the lockstep step
+  std::optional<std::chrono::steady_clock::time_point> sim_heard_;  // last clock or state
+  bool sim_silent_ = false;
+  bool sim_gone_ = false;
 
   std::mutex mutex_;  // guards queue_
   std::condition_variable cv_;
