@@ -35,6 +35,35 @@ world:
 )" + extra;
 }
 
+// A planner's MISSION_ARRIVED meets a mission goal only when the ground truth
+// agrees: the robot within the goal's tolerance of the place (issue 15: a
+// restarted topological level once made a run pass 7.85 m from its goal).
+TEST(MissionGoals, AnArrivalFarFromThePlaceIsRefusedOneNearItIsMet) {
+  const std::string yaml = one_beam_world(R"(
+  places:
+    - {id: desk, sector: R2, pose: {x: 3, y: 0, theta_deg: 0}}
+goals:
+  - {robot: r1, place: R2/desk, tolerance_m: 0.5}
+)");
+  {
+    Simulation far(scenario_from(yaml));  // the robot at the origin, 3 m away
+    far.mission_arrived("r1");
+    EXPECT_FALSE(far.all_goals_met());
+    EXPECT_TRUE(far.goals()[0].arrival_refused);
+    EXPECT_NEAR(far.goals()[0].distance, 3.0, 1e-9);
+  }
+  Simulation near(scenario_from(one_beam_world(R"(
+  places:
+    - {id: desk, sector: R2, pose: {x: 0.3, y: 0, theta_deg: 0}}
+goals:
+  - {robot: r1, place: R2/desk, tolerance_m: 0.5}
+)")));
+  EXPECT_FALSE(near.all_goals_met());  // no word from the planner yet
+  near.mission_arrived("r1");
+  EXPECT_TRUE(near.all_goals_met());
+  EXPECT_FALSE(near.goals()[0].arrival_refused);
+}
+
 TEST(RangeSensor, BeamTowardsAWallAtAKnownDistance) {
   // Wall centred on x = 2.0, 0.1 thick: its face is at x = 1.95.
   Simulation sim(scenario_from(one_beam_world(R"(

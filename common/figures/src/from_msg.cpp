@@ -94,7 +94,7 @@ void MobileRunBuilder::add(const msg::TopologicalMap& map) {
 }
 
 void MobileRunBuilder::add(const msg::Plan& plan) {
-  plans_[plan.robot_id().to_string()][plan.revision()] = plan;
+  plans_[plan.robot_id().to_string()][{plan.epoch(), plan.revision()}] = plan;
 }
 
 Point MobileRunBuilder::to_world(const msg::Pose2D& frame, Point local) {
@@ -146,11 +146,11 @@ MobileScene MobileRunBuilder::scene(const std::string& title, const std::string&
     }
   }
   for (const auto& [robot, revisions] : plans_) {
-    for (const auto& [revision, plan] : revisions) {
+    for (const auto& [key, plan] : revisions) {
       Route route;
       route.robot_id = robot;
-      route.revision = revision;
-      route.current = revision == revisions.rbegin()->first;
+      route.revision = key.second;
+      route.current = key == revisions.rbegin()->first;
       for (const auto& step : plan.steps()) {
         const auto f = frames.find(step.sector());
         if (f == frames.end()) continue;

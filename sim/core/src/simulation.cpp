@@ -1,5 +1,7 @@
 #include "fzm/sim/simulation.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -434,7 +436,16 @@ void Simulation::update_goals() {
       const Place* place =
           scenario_.world.find_place(slash == std::string::npos ? mg.place : mg.place.substr(slash + 1));
       p.distance = place ? norm(r.pose().position() - place->pose.position()) : -1.0;
-      reached = missions_arrived_.count(mg.robot_id) > 0;
+      // The planner's word and the ground truth must agree (a place the
+      // world does not know is the planner's alone to judge).
+      const bool claimed = missions_arrived_.count(mg.robot_id) > 0;
+      const bool there = place == nullptr || p.distance <= mg.tolerance_m;
+      reached = claimed && there;
+      if (claimed && !there && !p.met && !p.arrival_refused) {
+        p.arrival_refused = true;
+        spdlog::warn("step {}: {} reports its mission arrived {:.2f} m from {} (tolerance {:.2f} m): not met",
+                     step_, p.subject, p.distance, mg.place, mg.tolerance_m);
+      }
     }
     if (reached && !p.met) {
       p.met = true;

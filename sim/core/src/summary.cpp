@@ -57,7 +57,8 @@ std::string to_json(const Summary& s) {
     const auto& g = s.goals[i];
     o << (i ? "," : "") << "{\"subject\":" << config::json_string(g.subject)
       << ",\"kind\":" << config::json_string(g.kind) << ",\"met\":" << (g.met ? "true" : "false")
-      << ",\"met_step\":" << g.met_step << ",\"distance\":" << config::json_number(g.distance) << "}";
+      << ",\"met_step\":" << g.met_step << ",\"distance\":" << config::json_number(g.distance)
+      << (g.arrival_refused ? ",\"arrival_refused\":true" : "") << "}";
   }
   o << "],\"collisions\":" << s.collisions << ",\"steps\":" << s.steps
     << ",\"sim_time_s\":" << config::json_number(s.sim_time_s)
@@ -96,7 +97,8 @@ Summary summary_from_json(const std::string& json) {
     s.goals_met = n["goals_met"].as<bool>();
     for (const auto& g : n["goals"]) {
       s.goals.push_back({g["subject"].as<std::string>(), g["kind"].as<std::string>(), g["met"].as<bool>(),
-                         g["met_step"].as<std::uint64_t>(), g["distance"].as<double>()});
+                         g["met_step"].as<std::uint64_t>(), g["distance"].as<double>(),
+                         g["arrival_refused"] && g["arrival_refused"].as<bool>()});
     }
     s.collisions = n["collisions"].as<std::uint32_t>();
     s.steps = n["steps"].as<std::uint64_t>();

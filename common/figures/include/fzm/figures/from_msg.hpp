@@ -15,6 +15,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "fzm/figures/arm.hpp"
 #include "fzm/figures/mobile.hpp"
@@ -77,7 +78,9 @@ class MobileRunBuilder {
   std::map<std::string, std::map<std::uint64_t, Shape>> moving_;  // id -> step -> footprint
   std::vector<Point> collisions_;
   std::optional<msg::TopologicalMap> map_;
-  std::map<std::string, std::map<std::uint32_t, msg::Plan>> plans_;  // robot -> revision -> plan
+  // robot -> (epoch, revision) -> plan: a restarted planner's revision 1
+  // comes after, and does not replace, its predecessor's (docs/planner.md).
+  std::map<std::string, std::map<std::pair<std::uint64_t, std::uint32_t>, msg::Plan>> plans_;
 };
 
 }  // namespace fzm::figures

@@ -56,6 +56,10 @@ struct GoalProgress {
   bool met = false;
   std::uint64_t met_step = 0;
   double distance = 0.0;  // m (robot), rad (arm: max joint error), m to the place (mission; -1 unknown)
+  // A mission's MISSION_ARRIVED came with the robot farther than the goal's
+  // tolerance from the place: not met (a restarted planner must never make
+  // a run pass by saying so; issue 15).
+  bool arrival_refused = false;
 };
 
 struct RangeScanData {
