@@ -6,7 +6,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -34,6 +36,35 @@ class Map : public config::MapReader {
 
   template <class T>
   T as(const YAML::Node& n, const std::string& f) const;
+
+  // `v`, the value of `key`, unless it exceeds `limit` (one of the limits of
+  // world.hpp): "must be <= 10000 m (the limits of docs/sim.md)".
+  double up_to(const std::string& key, double v, double limit, const std::string& unit) const {
+    if (!(v <= limit)) fail(at(key), field(key), "must be <= " + limit_text(limit, unit));
+    return v;
+  }
+  // > 0 and <= limit; `fallback` when absent.
+  double positive_up_to(const std::string& key, double fallback, double limit, const std::string& unit) {
+    return up_to(key, positive(key, fallback), limit, unit);
+  }
+  double positive_up_to(const std::string& key, double limit, const std::string& unit) {
+    return up_to(key, positive(key), limit, unit);
+  }
+  double non_negative_up_to(const std::string& key, double fallback, double limit, const std::string& unit) {
+    return up_to(key, non_negative(key, fallback), limit, unit);
+  }
+  // A length: > 0 and <= kMaxLength_m.
+  double length(const std::string& key) { return positive_up_to(key, kMaxLength_m, "m"); }
+  double length(const std::string& key, double fallback) {
+    return positive_up_to(key, fallback, kMaxLength_m, "m");
+  }
+
+  static std::string limit_text(double limit, const std::string& unit) {
+    std::string n = std::to_string(limit);
+    n.erase(n.find_last_not_of('0') + 1);
+    if (!n.empty() && n.back() == '.') n.pop_back();
+    return n + (unit.empty() ? "" : " " + unit) + " (the limits of docs/sim.md)";
+  }
 };
 
 template <>
@@ -85,10 +116,16 @@ inline std::vector<std::string> Map::as<std::vector<std::string>>(const YAML::No
   }
   return out;
 }
+// A coordinate (or a box's side): |v| <= kMaxCoordinate_m.
+inline double coordinate(const Map& m, const YAML::Node& n, const std::string& f) {
+  const double v = m.as<double>(n, f);
+  if (!(std::abs(v) <= kMaxCoordinate_m)) m.fail(n, f, "outside +-" + Map::limit_text(kMaxCoordinate_m, "m"));
+  return v;
+}
 template <>
 inline Vec2 Map::as<Vec2>(const YAML::Node& n, const std::string& f) const {
   if (!n.IsSequence() || n.size() != 2) fail(n, f, "expected a point [x, y] in metres");
-  return {as<double>(n[0], f + "[0]"), as<double>(n[1], f + "[1]")};
+  return {coordinate(*this, n[0], f + "[0]"), coordinate(*this, n[1], f + "[1]")};
 }
 template <>
 inline std::vector<Vec2> Map::as<std::vector<Vec2>>(const YAML::Node& n, const std::string& f) const {
@@ -101,7 +138,12 @@ inline std::vector<Vec2> Map::as<std::vector<Vec2>>(const YAML::Node& n, const s
 template <>
 inline Pose2 Map::as<Pose2>(const YAML::Node& n, const std::string& f) const {
   Map m(reader(), n, f);
-  Pose2 p{m.req<double>("x"), m.req<double>("y"), geometry::deg2rad(m.opt<double>("theta_deg", 0.0))};
+  const double x = coordinate(m, m.get("x"), m.field("x"));
+  const double y = coordinate(m, m.get("y"), m.field("y"));
+  const double theta_deg = m.opt<double>("theta_deg", 0.0);
+  if (!(std::abs(theta_deg) <= kMaxAngle_deg))
+    m.fail(m.at("theta_deg"), m.field("theta_deg"), "outside +-" + Map::limit_text(kMaxAngle_deg, "deg"));
+  Pose2 p{x, y, geometry::deg2rad(theta_deg)};
   m.finish();
   return p;
 }
@@ -132,6 +174,14 @@ Obstacle read_world_obstacle(Map& m);
 // The world in `root` (the file `file`; `path` is its field name: "" for a
 // world file, "world" inside a scenario).
 World parse_world(const YAML::Node& root, const std::string& file, const std::string& path);
+
+// A wall as the box body the simulation makes of it.
+Shape wall_shape(const Wall& wall);
+Pose2 wall_pose(const Wall& wall);
+
+// Why a robot or a goal cannot be at `p`: outside the walls' extent, inside
+// a wall (gateways' gaps cut out) or a static obstacle; nullopt when it can.
+std::optional<std::string> place_problem(const World& world, Vec2 p);
 
 // Turns the common library's errors into the loader's own type.
 template <class F>

@@ -74,6 +74,8 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
     Map c(reader, m.get("clock"), "clock");
     sc.clock.dt_s = c.positive("dt_s", sc.clock.dt_s);
     if (sc.clock.dt_s > 1.0) c.fail(c.node()["dt_s"], c.field("dt_s"), "must be <= 1 s");
+    if (sc.clock.dt_s < kMinStep_s)
+      c.fail(c.node()["dt_s"], c.field("dt_s"), "must be >= " + Map::limit_text(kMinStep_s, "s"));
     const auto mode = c.opt<std::string>("mode", "lockstep");
     if (mode == "lockstep")
       sc.clock.mode = ClockMode::kLockstep;
@@ -82,21 +84,23 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
     else
       c.fail(c.node()["mode"], c.field("mode"), "expected lockstep or realtime");
     step_timeout_given = c.has("step_timeout_s");
-    sc.clock.step_timeout_s = c.positive("step_timeout_s", sc.clock.step_timeout_s);
+    sc.clock.step_timeout_s =
+        c.positive_up_to("step_timeout_s", sc.clock.step_timeout_s, kMaxDuration_s, "s");
     sc.clock.max_consecutive_timeouts =
         c.opt<int>("max_consecutive_timeouts", sc.clock.max_consecutive_timeouts);
     if (sc.clock.max_consecutive_timeouts < 1) {
       c.fail(c.node()["max_consecutive_timeouts"], c.field("max_consecutive_timeouts"), "must be >= 1");
     }
-    sc.clock.startup_timeout_s = c.positive("startup_timeout_s", sc.clock.startup_timeout_s);
-    sc.clock.realtime_factor = c.positive("realtime_factor", sc.clock.realtime_factor);
+    sc.clock.startup_timeout_s =
+        c.positive_up_to("startup_timeout_s", sc.clock.startup_timeout_s, kMaxDuration_s, "s");
+    sc.clock.realtime_factor = c.positive_up_to("realtime_factor", sc.clock.realtime_factor, 1000.0, "");
     c.finish();
   }
   if (m.has("end")) {
     Map e(reader, m.get("end"), "end");
     sc.end.step_limit = e.opt<std::uint64_t>("step_limit", sc.end.step_limit);
     if (sc.end.step_limit < 1) e.fail(e.node()["step_limit"], e.field("step_limit"), "must be >= 1");
-    sc.end.time_limit_s = e.non_negative("time_limit_s", 0.0);
+    sc.end.time_limit_s = e.non_negative_up_to("time_limit_s", 0.0, kMaxDuration_s, "s");
     sc.end.end_on_collision = e.opt<bool>("end_on_collision", false);
     e.finish();
   }
@@ -109,6 +113,8 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
       if (it == sc.world.robots.end())
         st.fail(st.node()["robot"], st.field("robot"), "unknown robot '" + id + "'");
       it->start = st.req<Pose2>("pose");
+      if (auto why = place_problem(sc.world, it->start.position()))
+        st.fail(st.node()["pose"], st.field("pose"), "the robot would start " + *why);
     } else if (st.has("arm")) {
       const auto id = st.req<std::string>("arm");
       auto it = std::find_if(sc.world.arms.begin(), sc.world.arms.end(),
@@ -172,7 +178,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
       if (!sc.world.find_robot(goal.robot_id))
         g.fail(g.node()["robot"], g.field("robot"), "unknown robot '" + goal.robot_id + "'");
       goal.place = g.req<std::string>("place");
-      goal.tolerance_m = g.positive("tolerance_m", goal.tolerance_m);
+      goal.tolerance_m = g.length("tolerance_m", goal.tolerance_m);
       sc.goals.emplace_back(goal);
     } else if (g.has("robot")) {
       RobotGoal goal;
@@ -180,8 +186,10 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
       if (!sc.world.find_robot(goal.robot_id))
         g.fail(g.node()["robot"], g.field("robot"), "unknown robot '" + goal.robot_id + "'");
       goal.position = g.req<Vec2>("position");
-      goal.tolerance_m = g.positive("tolerance_m", goal.tolerance_m);
-      goal.max_speed_mps = g.positive("max_speed_mps", goal.max_speed_mps);
+      if (auto why = place_problem(sc.world, goal.position))
+        g.fail(g.node()["position"], g.field("position"), "the goal is " + *why);
+      goal.tolerance_m = g.length("tolerance_m", goal.tolerance_m);
+      goal.max_speed_mps = g.positive_up_to("max_speed_mps", goal.max_speed_mps, kMaxSpeed_mps, "m/s");
       goal.stop_at_goal = g.opt<bool>("stop_at_goal", true);
       sc.goals.emplace_back(goal);
     } else if (g.has("arm")) {
@@ -202,8 +210,8 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
         }
         goal.joints_rad.push_back(r);
       }
-      goal.tolerance_rad =
-          geometry::deg2rad(g.positive("tolerance_deg", geometry::rad2deg(goal.tolerance_rad)));
+      goal.tolerance_rad = geometry::deg2rad(
+          g.positive_up_to("tolerance_deg", geometry::rad2deg(goal.tolerance_rad), 360.0, "deg"));
       sc.goals.emplace_back(goal);
     } else {
       g.fail(g.node(), g.path(), "a goal names a robot (with position or place) or an arm");
@@ -213,9 +221,9 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file, const s
     ScriptedChange ev;
     const bool by_step = e.has("at_step"), by_time = e.has("at_s");
     if (by_step == by_time) e.fail(e.node(), e.path(), "an event has exactly one of at_step, at_s");
-    ev.at_step = by_step
-                     ? e.req<std::uint64_t>("at_step")
-                     : static_cast<std::uint64_t>(std::llround(e.non_negative("at_s", 0.0) / sc.clock.dt_s));
+    ev.at_step = by_step ? e.req<std::uint64_t>("at_step")
+                         : static_cast<std::uint64_t>(std::llround(
+                               e.non_negative_up_to("at_s", 0.0, kMaxDuration_s, "s") / sc.clock.dt_s));
     ev.change = read_change(e, sc.world);
     sc.events.push_back(std::move(ev));
   });

@@ -63,12 +63,6 @@ Body door_body(const Gateway& g, const World& w) {
   return b;
 }
 
-double octree_top(const World& w) {
-  double top = 0.0;
-  for (const auto& r : w.robots) top = std::max(top, r.sensors.height_m + w.resolution_m);
-  return top;
-}
-
 // splitmix64: a counter-based generator, so a beam's noise depends only on
 // (seed, step, beam), not on how often the scan was computed.
 std::uint64_t mix(std::uint64_t z) {

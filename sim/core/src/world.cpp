@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fzm::sim {
 
@@ -41,6 +42,37 @@ std::vector<Vec2> Shape::outline(const Pose2& pose) const {
     for (const auto& p : polygon) out.push_back(pose.apply(p));
   }
   return out;
+}
+
+double octree_top(const World& w) {
+  double top = 0.0;
+  for (const auto& r : w.robots) top = std::max(top, r.sensors.height_m + w.resolution_m);
+  return top;
+}
+
+std::uint64_t octree_cost(const Shape& shape, const Pose2& pose, double resolution_m, double top_m) {
+  constexpr auto kSaturated = std::numeric_limits<std::uint64_t>::max();
+  double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+  if (shape.kind == ShapeKind::kCylinder) {
+    lo_x = pose.x - shape.radius_m, hi_x = pose.x + shape.radius_m;
+    lo_y = pose.y - shape.radius_m, hi_y = pose.y + shape.radius_m;
+  } else {
+    const auto outline = shape.outline(pose);
+    if (outline.empty()) return 0;
+    lo_x = hi_x = outline.front().x;
+    lo_y = hi_y = outline.front().y;
+    for (const auto& p : outline) {
+      lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x);
+      lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+    }
+  }
+  const double columns_x = std::floor(hi_x / resolution_m) - std::floor(lo_x / resolution_m) + 1.0;
+  const double columns_y = std::floor(hi_y / resolution_m) - std::floor(lo_y / resolution_m) + 1.0;
+  const double layers = top_m > 0.0 ? std::ceil(std::min(shape.height_m, top_m) / resolution_m) : 0.0;
+  const double cost = columns_x * columns_y * (1.0 + layers);
+  // Written so that NaN saturates too.
+  if (!(cost < 1.8e19)) return kSaturated;
+  return cost > 0.0 ? static_cast<std::uint64_t>(cost) : 0;
 }
 
 double MovingObstacle::cycle_length_m() const {

@@ -175,22 +175,65 @@ std::size_t WorldModel::octree_leaves() const {
   return octree_ ? octree_->getNumLeafNodes() : 0;
 }
 
-void WorldModel::build_octree() {
-  if (!octree_stale_) return;
-  octree_stale_ = false;
+std::uint64_t WorldModel::octree_cost() const {
+  std::uint64_t total = 0;
+  for (const Entry* e : order_) {
+    if (!e->body.static_geometry) continue;
+    const std::uint64_t c = sim::octree_cost(e->body.shape, e->body.pose, resolution_m_, octree_top_m_);
+    total = c > std::numeric_limits<std::uint64_t>::max() - total ? std::numeric_limits<std::uint64_t>::max()
+                                                                  : total + c;
+  }
+  return total;
+}
+
+bool WorldModel::build_octree(std::stop_token stop) {
+  if (!octree_stale_) return true;
   octree_.reset();
-  if (octree_top_m_ <= 0.0) return;
+  if (octree_top_m_ <= 0.0) {
+    octree_stale_ = false;
+    return true;
+  }
+  // Bounded before it starts: the cost is known from the bodies' sizes, and
+  // a world that passed no loader (a test, a tool) must not run for hours.
+  if (const std::uint64_t cost = octree_cost(); cost > kMaxOctreeCost) {
+    throw OctreeTooLarge("the OctoMap of the static bodies would cost " + std::to_string(cost) +
+                         " voxel visits at resolution " + std::to_string(resolution_m_) + " m (at most " +
+                         std::to_string(kMaxOctreeCost) + ")");
+  }
   auto tree = std::make_unique<octomap::OcTree>(resolution_m_);
   const double res = resolution_m_;
   for (const Entry* e : order_) {
     const Body& b = e->body;
     if (!b.static_geometry) continue;
-    const double r = b.shape.bounding_radius();
     const double top = std::min(b.shape.height_m, octree_top_m_);
-    // Voxel centres whose (x, y) lie inside the footprint, on every layer.
-    const auto first = [&](double v) { return (std::floor(v / res) + 0.5) * res; };
-    for (double x = first(b.pose.x - r); x <= b.pose.x + r; x += res) {
-      for (double y = first(b.pose.y - r); y <= b.pose.y + r; y += res) {
+    // Voxel centres (i + 0.5) res over the footprint's bounding box, by
+    // integer index: a loop that cannot stall (x += res did not advance
+    // at 1e308) and visits what octree_cost() counted.
+    double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+    if (b.shape.kind == ShapeKind::kCylinder) {
+      lo_x = b.pose.x - b.shape.radius_m, hi_x = b.pose.x + b.shape.radius_m;
+      lo_y = b.pose.y - b.shape.radius_m, hi_y = b.pose.y + b.shape.radius_m;
+    } else {
+      if (e->outline.empty()) continue;
+      lo_x = hi_x = e->outline.front().x;
+      lo_y = hi_y = e->outline.front().y;
+      for (const auto& p : e->outline) {
+        lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x);
+        lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+      }
+    }
+    const auto i0 = static_cast<std::int64_t>(std::floor(lo_x / res));
+    const auto i1 = static_cast<std::int64_t>(std::floor(hi_x / res));
+    const auto j0 = static_cast<std::int64_t>(std::floor(lo_y / res));
+    const auto j1 = static_cast<std::int64_t>(std::floor(hi_y / res));
+    for (std::int64_t i = i0; i <= i1; ++i) {
+      if (stop.stop_requested()) {
+        octree_stale_ = true;  // still to be built
+        return false;
+      }
+      const double x = (static_cast<double>(i) + 0.5) * res;
+      for (std::int64_t j = j0; j <= j1; ++j) {
+        const double y = (static_cast<double>(j) + 0.5) * res;
         bool inside = false;
         if (b.shape.kind == ShapeKind::kCylinder) {
           inside = std::hypot(x - b.pose.x, y - b.pose.y) <= b.shape.radius_m;
@@ -206,6 +249,8 @@ void WorldModel::build_octree() {
   }
   tree->updateInnerOccupancy();
   octree_ = std::move(tree);
+  octree_stale_ = false;
+  return true;
 }
 
 double WorldModel::cast(Vec2 origin, double z_m, double angle, double max_range_m,

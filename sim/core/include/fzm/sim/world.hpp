@@ -18,6 +18,23 @@ namespace fzm::sim {
 using geometry::Pose2;
 using geometry::Vec2;
 
+// The physical limits every world and scenario file is checked against
+// (docs/sim.md, "Limits"): a typo such as 6e6 for 6 is refused at its line
+// instead of making the OctoMap build run for hours.
+inline constexpr double kMaxCoordinate_m = 10000.0;  // |x| and |y| of every point and pose: 10 km
+inline constexpr double kMaxLength_m = 10000.0;      // every size, width, height and range
+inline constexpr double kMaxRobotRadius_m = 10.0;    // a robot's footprint
+inline constexpr double kMaxSpeed_mps = 100.0;       // robots' and moving obstacles' speeds
+inline constexpr double kMaxAccel_mps2 = 1000.0;
+inline constexpr double kMaxTurnRate_dps = 36000.0;  // also the arms' joint speeds
+inline constexpr double kMaxAngle_deg = 3600.0;      // |theta_deg| of a pose, joint angles
+inline constexpr double kMaxDuration_s = 1e7;        // time limits, event times, delays (~115 days)
+inline constexpr double kMinStep_s = 1e-4;           // the clock's dt_s: [0.1 ms, 1 s]
+// The OctoMap of the static bodies may cost at most this many voxel visits
+// (see octree_cost below); the loader refuses a world over it and
+// WorldModel::build_octree throws rather than start.
+inline constexpr std::uint64_t kMaxOctreeCost = 20'000'000;
+
 enum class ShapeKind { kBox, kCylinder, kPolygon };
 const char* to_string(ShapeKind kind);
 
@@ -159,6 +176,16 @@ std::vector<Wall> cut_gateways(const std::vector<Wall>& walls, const std::vector
 // Why a shape is not acceptable (non-finite or non-positive sizes, a polygon
 // that is not convex and counter-clockwise), or nullopt.
 std::optional<std::string> check_shape(const Shape& shape);
+
+// The height up to which the OctoMap holds the static bodies: the highest
+// range sensor plus one voxel (0: no robot, no OctoMap).
+double octree_top(const World& world);
+
+// An upper bound of what one static body costs the OctoMap build at
+// `resolution_m` up to `top_m`: the voxel columns of its footprint's
+// bounding box, each tested once, times (1 + the layers filled). Saturates
+// instead of overflowing; non-finite input gives the maximum.
+std::uint64_t octree_cost(const Shape& shape, const Pose2& pose, double resolution_m, double top_m);
 
 // A closed door's leaf: a box filling the gap, as thick as the wall it sits in.
 Obstacle door_leaf(const Gateway& gateway, double thickness_m, double height_m);

@@ -12,6 +12,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,12 @@ namespace fzm::sim {
 
 // Two bodies closer than this count as touching (m).
 inline constexpr double kContactTolerance_m = 1e-4;
+
+// build_octree() refused: the static bodies would cost more than kMaxOctreeCost.
+class OctreeTooLarge : public std::length_error {
+ public:
+  using std::length_error::length_error;
+};
 
 enum class BodyKind { kWall, kDoor, kObstacle, kMovingObstacle, kRobot };
 
@@ -77,8 +85,14 @@ class WorldModel {
   std::vector<const Body*> bodies() const;
   std::size_t size() const { return order_.size(); }
 
-  // (Re)builds the OctoMap from the static bodies, if stale.
-  void build_octree();
+  // (Re)builds the OctoMap from the static bodies, if stale. Bounded: throws
+  // OctreeTooLarge, before any work, when octree_cost() exceeds
+  // kMaxOctreeCost. Cancellable: returns false (the OctoMap still stale, to
+  // be built by a later call) as soon as `stop` is requested; true otherwise.
+  bool build_octree(std::stop_token stop = {});
+  // What building the OctoMap of the current static bodies would cost
+  // (sim::octree_cost summed, saturating).
+  std::uint64_t octree_cost() const;
   const octomap::OcTree* octree() const { return octree_.get(); }
   std::size_t octree_leaves() const;
 
