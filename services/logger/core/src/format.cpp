@@ -166,6 +166,8 @@ std::string csv_cell(const std::string& s) {
   return out + "\"";
 }
 
+CsvLayout::Node::Node() = default;
+
 void CsvLayout::merge(Node& node, const Value& v) {
   if (v.kind == Value::Kind::kStruct) {
     if (node.fields.empty()) {

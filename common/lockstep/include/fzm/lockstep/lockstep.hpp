@@ -94,7 +94,20 @@ class Manifest {
 
  private:
   std::vector<std::string> participants_;
-  std::map<std::tuple<std::string, std::string, std::string>, std::uint64_t, std::less<>> newest_;
+  // (writer, topic, key) in that order, looked up by string_views without a
+  // copy. Spelt out, not std::less<>: clang 14 cannot compare a tuple of
+  // strings with a tuple of string_views through libstdc++ 12's operator<=>.
+  struct MarkLess {
+    using is_transparent = void;
+    template <class A, class B>
+    bool operator()(const A& a, const B& b) const {
+      return std::tuple<std::string_view, std::string_view, std::string_view>(std::get<0>(a), std::get<1>(a),
+                                                                              std::get<2>(a)) <
+             std::tuple<std::string_view, std::string_view, std::string_view>(std::get<0>(b), std::get<1>(b),
+                                                                              std::get<2>(b));
+    }
+  };
+  std::map<std::tuple<std::string, std::string, std::string>, std::uint64_t, MarkLess> newest_;
   bool gate_all_ = false;
 };
 

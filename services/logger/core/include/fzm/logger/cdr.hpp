@@ -21,6 +21,10 @@
 namespace fzm::logger {
 
 struct Value {
+  // Declared here, defaulted below: clang 14 with libstdc++ 12 cannot decide
+  // whether a std::pair<std::string, Value> is default-constructible while
+  // Value is still incomplete (the fuzz build, tests/fuzz).
+  Value();
   enum class Kind { kBool, kInt, kUInt, kFloat, kString, kEnum, kStruct, kSequence };
   Kind kind = Kind::kInt;
   Primitive primitive = Primitive::kInt32;  // for kBool/kInt/kUInt/kFloat: the IDL type
@@ -38,6 +42,8 @@ struct Value {
   // Exact equality (floats bitwise-equal or both NaN).
   bool operator==(const Value& other) const;
 };
+
+inline Value::Value() = default;
 
 struct DecodeResult {
   std::optional<Value> value;

@@ -35,6 +35,10 @@ class CsvLayout {
 
  private:
   struct Node {
+    // Declared here, defaulted below: clang 14 with libstdc++ 12 cannot
+    // decide whether a std::pair<std::string, Node> is default-constructible
+    // while Node is still incomplete (the fuzz build, tests/fuzz).
+    Node();
     std::vector<std::pair<std::string, Node>> fields;  // struct
     std::vector<Node> items;                           // sequence, longest seen
     bool sequence = false;
