@@ -148,7 +148,8 @@ TEST(ArmCore, UnitShapeIsChecked) {
   EXPECT_THROW(LinkUnit(fuzzy::Controller(distal_unit()), 0, 2, "x"), std::invalid_argument);
   fuzzy::Model unsigned_d = distal_unit();
   unsigned_d.inputs[1].min = 0.0;
-  EXPECT_THROW(LinkUnit(fuzzy::Controller(unsigned_d), 0, 1, "x"), std::invalid_argument);
+  // Refused before it reaches LinkUnit now: its left sets lie outside [0, 0.5].
+  EXPECT_THROW(LinkUnit(fuzzy::Controller(unsigned_d), 0, 1, "x"), fuzzy::ModelError);
   std::vector<LinkUnit> swapped;
   swapped.emplace_back(fuzzy::Controller(distal_unit()), 0, 1, "a");
   swapped.emplace_back(fuzzy::Controller(distal_unit()), 0, 1, "b");
@@ -306,7 +307,7 @@ TEST_F(ArmParamsFile, ErrorsNameTheFileLineAndField) {
   expect_error(write("controllers: [units/l1.yaml]\nstuck_time: 3\n"), ":2: stuck_time: unknown key");
   expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: soon\n"),
                ":2: stuck_time_s: expected a number, got 'soon'");
-  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: -1\n"), ":2: stuck_time_s: must be > 0");
+  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: -1\n"), ":2: stuck_time_s: must be in (0, 86400]");
   expect_error(write("controllers: [units/missing.yaml]\n"), ":1: controllers[0]: no such file");
   expect_error(write("propagation: yes\n"), ":1: propagation: expected true or false");
   expect_error(write("propagation: true\n"), "controllers: at least one");

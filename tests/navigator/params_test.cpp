@@ -140,12 +140,12 @@ TEST(NavParams, ErrorsNameFileLineAndField) {
   expect_error(base + "escape:\n  enabled: maybe\n", "escape.enabled", 6, "true or false");
   expect_error(base + "speed_mode: fast\n", "speed_mode", 5, "steering_only");
   expect_error(base + "scan_radius_m: one\n", "scan_radius_m", 5, "expected a number, got 'one'");
-  expect_error(base + "scan_radius_m: -1\n", "scan_radius_m", 5, "must be > 0");
-  expect_error(base + "stuck:\n  window_s: 0\n", "stuck.window_s", 6, "must be > 0");
+  expect_error(base + "scan_radius_m: -1\n", "scan_radius_m", 5, "must be in (0, 10000]");
+  expect_error(base + "stuck:\n  window_s: 0\n", "stuck.window_s", 6, "must be in (0, 86400]");
   expect_error(base + "escape: {side: up}\n", "escape.side", 5, "left or right");
   expect_error(base + "steering:\n  file: a\n", "steering", 5, "duplicate key");
   expect_error(base + "escape:\n  plan: {resolution: 1}\n", "escape.plan.resolution", 6, "unknown key");
-  expect_error(base + "escape:\n  plan: {replan_s: 0}\n", "escape.plan.replan_s", 6, "must be > 0");
+  expect_error(base + "escape:\n  plan: {replan_s: 0}\n", "escape.plan.replan_s", 6, "must be in (0, 86400]");
   // 16 m of 1 mm cells: more than the 4096 a window may have.
   expect_error(base + "escape:\n  plan: {resolution_m: 0.001}\n", "escape.plan.window_m", 6, "4096 cells");
   expect_error("velocity:\n  file: v.yaml\n", "steering.file", 0, "missing");

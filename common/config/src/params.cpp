@@ -20,6 +20,15 @@ std::string format_shown(double v) {
   return buf;
 }
 
+std::optional<double> unit_limit(std::string_view unit) {
+  if (unit == "m") return 10000.0;
+  if (unit == "m/s") return 100.0;
+  if (unit == "s") return 86400.0;
+  if (unit == "deg") return 360.0;
+  if (unit == "rad") return 6.3;  // a turn, rounded up
+  return std::nullopt;
+}
+
 bool Bounds::contains(double v, double (*to_member)(double)) const {
   if (lo && (lo_open ? !(v > to_member(*lo)) : !(v >= to_member(*lo)))) return false;
   if (hi && (hi_open ? !(v < to_member(*hi)) : !(v <= to_member(*hi)))) return false;

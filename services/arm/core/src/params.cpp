@@ -42,6 +42,7 @@ Table make_table() {
       .doc("`JointCommand.valid_for_s`: how long the simulator may hold a command");
   t.param("output_gain", &ArmParams::output_gain)
       .positive()
+      .at_most(100)
       .doc("scale of the superposed command before the clamp to [-1, 1]");
   t.check("controllers",
           [](const ArmParams& p) { return p.controllers.empty() ? "at least one link unit is needed" : ""; });
@@ -51,31 +52,24 @@ Table make_table() {
   return t;
 }
 
-const Table& table() {
-  static const Table kTable = make_table();
-  return kTable;
-}
+using File = config::ParamFile<ArmParams, ParamError, make_table>;
 
 }  // namespace
 
 std::vector<config::ParamInfo> param_list() {
-  return table().list();
+  return File::list();
 }
 
 void validate(const ArmParams& p) {
-  table().validate(p, p.source);
+  File::validate(p, p.source);
 }
 
 ArmParams parse_params(const std::string& text, const std::filesystem::path& file) {
-  ArmParams p;
-  p.source = file.string();
-  table().read_text(text, file.string(), file.parent_path(), p);
-  return p;
+  return File::parse(text, file.string(), file.parent_path());
 }
 
 ArmParams load_params(const std::filesystem::path& file) {
-  const std::string text = config::read_text_as<ParamError>(file);
-  return parse_params(text, file);
+  return File::load(file);
 }
 
 std::filesystem::path default_params_file() {

@@ -88,6 +88,7 @@ Table make_table() {
   t.param("footprint_radius_m", &P::footprint_radius_m)
       .unit("m")
       .positive()
+      .at_most(10)
       .doc("radius of the sensor ring = the footprint (the escape's free-space checks)");
   t.param("scan_radius_m", &P::scan_radius_m)
       .unit("m")
@@ -288,15 +289,12 @@ Table make_table() {
   return t;
 }
 
-const Table& table() {
-  static const Table kTable = make_table();
-  return kTable;
-}
+using File = config::ParamFile<NavigatorParams, ParamError, make_table>;
 
 }  // namespace
 
 std::vector<config::ParamInfo> param_list() {
-  return table().list();
+  return File::list();
 }
 
 std::string_view to_string(SpeedMode mode) noexcept {
@@ -311,14 +309,11 @@ std::optional<SpeedMode> parse_speed_mode(std::string_view text) noexcept {
 
 NavigatorParams parse_params(std::string_view text, const std::string& name,
                              const std::filesystem::path& base_dir) {
-  NavigatorParams p;
-  p.source = name;
-  table().read_text(text, name, base_dir, p);
-  return p;
+  return File::parse(text, name, base_dir);
 }
 
 void validate(const NavigatorParams& p) {
-  table().validate(p, p.source.empty() ? std::string("<params>") : p.source);
+  File::validate(p, p.source.empty() ? std::string("<params>") : p.source);
 }
 
 void apply_escape_option(NavigatorParams& params, std::string_view value) {
@@ -332,8 +327,7 @@ void apply_escape_option(NavigatorParams& params, std::string_view value) {
 }
 
 NavigatorParams load_params(const std::filesystem::path& path) {
-  const std::string text = config::read_text_as<ParamError>(path);
-  return parse_params(text, path.string(), path.parent_path());
+  return File::load(path);
 }
 
 }  // namespace fzm::navigator

@@ -94,27 +94,20 @@ Table make_table() {
   return t;
 }
 
-const Table& table() {
-  static const Table kTable = make_table();
-  return kTable;
-}
+using File = config::ParamFile<PlannerParams, ParamError, make_table>;
 
 }  // namespace
 
 std::vector<config::ParamInfo> param_list() {
-  return table().list();
+  return File::list();
 }
 
 PlannerParams parse_params(std::string_view text, const std::string& name) {
-  PlannerParams p;
-  p.source = name;
-  table().read_text(text, name, std::filesystem::path(name).parent_path(), p);
-  return p;
+  return File::parse(text, name, std::filesystem::path(name).parent_path());
 }
 
 PlannerParams load_params(const std::filesystem::path& path) {
-  const std::string text = config::read_text_as<ParamError>(path);
-  return parse_params(text, path.string());
+  return File::load(path);
 }
 
 }  // namespace fzm::planner

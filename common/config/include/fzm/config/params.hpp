@@ -57,6 +57,13 @@ struct Bounds {
   std::string text() const;
 };
 
+/// The physical limit of a parameter in `unit` (file units): a parameter
+/// declared with one of these units and no end of its own in a direction
+/// is kept within +-limit, so a typo such as 6e6 for 6 is refused where it
+/// stands ("m": 10 km, "m/s": 100, "s": one day, "deg": a turn, "rad": 6.3); nullopt
+/// for other units. The listings and the docs' tables show the ends.
+std::optional<double> unit_limit(std::string_view unit);
+
 /// The shortest text that reads back as `v` ("0.05", "180", "1e-06").
 std::string format_number(double v);
 /// `v` to 6 significant digits, for listings (0.5 rad shown as 28.6479 deg).
@@ -94,8 +101,15 @@ class ParamTable {
   /// How one field is read, checked and shown (the builder of param()).
   class Param {
    public:
+    /// The unit as written in the file; a unit with a physical limit
+    /// (unit_limit) bounds the ends no range call sets, before or after.
     Param& unit(std::string u) {
       unit_ = std::move(u);
+      if (const auto limit = unit_limit(unit_)) {
+        limit_ = *limit;
+        if (!bounds_.lo) bounds_.lo = -*limit;
+        if (!bounds_.hi) bounds_.hi = *limit;
+      }
       return *this;
     }
     Param& doc(std::string d) {
@@ -138,11 +152,14 @@ class ParamTable {
     Param& lower(double lo, bool open) {
       bounds_.lo = lo;
       bounds_.lo_open = open;
+      // A lower end at or above the unit's upper limit is meant alone.
+      if (limit_ && bounds_.hi == *limit_ && lo >= *limit_) bounds_.hi.reset();
       return *this;
     }
     Param& upper(double hi, bool open) {
       bounds_.hi = hi;
       bounds_.hi_open = open;
+      if (limit_ && bounds_.lo == -*limit_ && hi <= -*limit_) bounds_.lo.reset();
       return *this;
     }
     std::string range_reason() const {
@@ -159,6 +176,7 @@ class ParamTable {
 
     std::string key_, unit_, doc_, unset_word_, choices_;
     Bounds bounds_;
+    std::optional<double> limit_;  // unit_limit(unit_)
     bool required_ = false;
     bool must_exist_ = false;
     double (*to_member_)(double) = nullptr;
@@ -441,6 +459,37 @@ class ParamTable {
 
   std::vector<std::unique_ptr<Param>> params_;
   std::vector<Rule> checks_;
+};
+
+/// What every service's parameter file offers, over one ParamTable built
+/// once by `Make` (the table's declaration is the only code a params.cpp
+/// writes): the listing, parsing, loading and validation. T has a `source`
+/// (the file it came from).
+///
+///   using File = config::ParamFile<NavigatorParams, ParamError, make_table>;
+///   NavigatorParams load_params(const fs::path& p) { return File::load(p); }
+template <class T, class Error, ParamTable<T, Error> (*Make)()>
+struct ParamFile {
+  static const ParamTable<T, Error>& table() {
+    static const ParamTable<T, Error> kTable = Make();
+    return kTable;
+  }
+  static std::vector<ParamInfo> list() { return table().list(); }
+  /// `text` as the file `file` over T's defaults; T::source = `file`;
+  /// relative paths from `base_dir`. Throws Error.
+  static T parse(std::string_view text, const std::string& file, const std::filesystem::path& base_dir) {
+    T p;
+    p.source = file;
+    table().read_text(text, file, base_dir, p);
+    return p;
+  }
+  /// The file at `path`, relative paths from its folder. Throws Error.
+  static T load(const std::filesystem::path& path) {
+    const std::string text = read_text_as<Error>(path);
+    return parse(text, path.string(), path.parent_path());
+  }
+  /// A struct built in code, checked as a file would be; errors name `file`.
+  static void validate(const T& p, const std::string& file) { table().validate(p, file); }
 };
 
 }  // namespace fzm::config
