@@ -75,7 +75,9 @@ Model single_triangle(double default_value) {
   m.inputs = {InputVariable{"a", "", "", 0.0, 10.0, false, {{"mid", Triangle{0, 1, 2}, {}}}}};
   OutputVariable z{"z", "", "", 0.0, 2.0};
   z.default_value = default_value;
-  z.terms = {{"three", Constant{3}, {}}};
+  // 3, outside the output range: a Sugeno constant may not be (validate),
+  // a linear term may give it, which is what lock_range is for.
+  z.terms = {{"three", Linear{{0.0}, 3.0}, {}}};
   m.outputs = {z};
   m.rules = {{{{0, 0}}, {{0, 0}}, 1.0}};
   return m;

@@ -175,6 +175,9 @@ class FllReader {
     line_ = 0;
     std::vector<std::string> defuzz(0), aggregation(0);
     std::vector<int> defuzz_line, aggregation_line;
+    // Each term's line, to report one outside its variable's range there
+    // (the range may come after the terms).
+    std::vector<std::vector<int>> input_term_lines, output_term_lines;
     while (std::getline(in, raw)) {
       ++line_;
       if (const auto hash = raw.find('#'); hash != std::string::npos) raw.erase(hash);
@@ -191,12 +194,14 @@ class FllReader {
         section = Section::Input;
         if (!m.outputs.empty() || blocks) fail("input variables must come before outputs and rules");
         m.inputs.push_back(InputVariable{value, "", "", 0, 1, false, {}});
+        input_term_lines.emplace_back();
       } else if (key == "OutputVariable") {
         section = Section::Output;
         if (blocks) fail("output variables must come before the rule block");
         OutputVariable out;
         out.name = value;
         m.outputs.push_back(std::move(out));
+        output_term_lines.emplace_back();
         defuzz.emplace_back();
         aggregation.emplace_back();
         defuzz_line.push_back(0);
@@ -229,6 +234,7 @@ class FllReader {
           if (find_term(terms, t.name) != npos) fail("duplicate term '" + t.name + "'");
           if (is_in && !is_membership(t.shape)) fail("inputs take membership functions only");
           terms.push_back(std::move(t));
+          (is_in ? input_term_lines : output_term_lines).back().push_back(line_);
         } else if (!is_in && key == "default") {
           m.outputs.back().default_value = number(value);
         } else if (!is_in && (key == "lock-previous" || key == "lock-valid")) {
@@ -316,6 +322,18 @@ class FllReader {
         fail("defuzzifier '" + w[0] + "' is not supported (Centroid, WeightedAverage)");
       }
     }
+    auto fit = [&](const std::vector<Term>& terms, const std::vector<int>& lines, double min, double max) {
+      for (std::size_t k = 0; k < terms.size(); ++k) {
+        if (std::string problem = term_range_problem(terms[k], min, max); !problem.empty()) {
+          line_ = lines[k];
+          fail("term '" + terms[k].name + "': " + problem);
+        }
+      }
+    };
+    for (std::size_t i = 0; i < m.inputs.size(); ++i)
+      fit(m.inputs[i].terms, input_term_lines[i], m.inputs[i].min, m.inputs[i].max);
+    for (std::size_t o = 0; o < m.outputs.size(); ++o)
+      fit(m.outputs[o].terms, output_term_lines[o], m.outputs[o].min, m.outputs[o].max);
     line_ = 0;
     try {
       validate(m);

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <set>
+#include <sstream>
+#include <type_traits>
 
 #include "mf.hpp"
 
@@ -35,6 +37,13 @@ void check_terms(const std::string& what, const std::vector<Term>& terms) {
   }
 }
 
+void check_terms_fit(const std::string& what, const std::vector<Term>& terms, double min, double max) {
+  for (const Term& term : terms) {
+    if (std::string problem = term_range_problem(term, min, max); !problem.empty())
+      fail(what + ", term '" + term.name + "': " + problem);
+  }
+}
+
 void check_range(const std::string& what, double min, double max) {
   if (!std::isfinite(min) || !std::isfinite(max) || !(min < max))
     fail(what + ": range must be finite with min < max");
@@ -58,7 +67,53 @@ std::vector<double> vertices(const Shape& shape) {
   }
 }
 
+// The points that place a membership function on its axis (not its widths).
+std::vector<double> positions(const Shape& shape) {
+  return std::visit(
+      [](const auto& t) -> std::vector<double> {
+        using S = std::decay_t<decltype(t)>;
+        if constexpr (std::is_same_v<S, Trapezoid>) return {t.ml, t.mcl, t.mcr, t.mr};
+        if constexpr (std::is_same_v<S, Triangle>) return {t.a, t.b, t.c};
+        if constexpr (std::is_same_v<S, LeftShoulder>) return {t.mcr, t.mr};
+        if constexpr (std::is_same_v<S, RightShoulder>) return {t.ml, t.mcl};
+        if constexpr (std::is_same_v<S, Rectangle>) return {t.start, t.end};
+        if constexpr (std::is_same_v<S, Gaussian>) return {t.mean};
+        if constexpr (std::is_same_v<S, Bell>) return {t.center};
+        if constexpr (std::is_same_v<S, Sigmoid>) return {t.inflection};
+        return {};
+      },
+      shape);
+}
+
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 }  // namespace
+
+std::string term_range_problem(const Term& term, double min, double max) {
+  const std::string range = "[" + number_text(min) + ", " + number_text(max) + "]";
+  if (const auto* c = std::get_if<Constant>(&term.shape)) {
+    if (!(c->value >= min && c->value <= max))
+      return "constant " + number_text(c->value) + " outside the output range " + range;
+    return "";
+  }
+  if (term.value && !(*term.value >= min && *term.value <= max))
+    return "value " + number_text(*term.value) + " outside the range " + range;
+  if (!is_membership(term.shape)) return "";
+  const double w = max - min;
+  for (const double p : positions(term.shape)) {
+    if (!(p >= min - w && p <= max + w))
+      return std::string(shape_name(term.shape)) + " parameter " + number_text(p) +
+             " too far outside the range " + range + " (at most one range width past either end)";
+  }
+  const Interval sup = support(term.shape);
+  if (!(sup.lo <= max && sup.hi >= min))
+    return std::string(shape_name(term.shape)) + " is 0 everywhere inside the range " + range;
+  return "";
+}
 
 double representative_value(const OutputVariable& output, std::size_t term) {
   const Term& t = output.terms.at(term);
@@ -105,6 +160,7 @@ void validate(const Model& model) {
     if (!names.insert(in.name).second) fail(what + ": duplicate variable name");
     check_range(what, in.min, in.max);
     check_terms(what, in.terms);
+    check_terms_fit(what, in.terms, in.min, in.max);
     for (const Term& t : in.terms) {
       if (!is_membership(t.shape))
         fail(what + ", term '" + t.name + "': inputs take membership functions only");
@@ -116,6 +172,7 @@ void validate(const Model& model) {
     if (!names.insert(out.name).second) fail(what + ": duplicate variable name");
     check_range(what, out.min, out.max);
     check_terms(what, out.terms);
+    check_terms_fit(what, out.terms, out.min, out.max);
     for (std::size_t i = 0; i < out.terms.size(); ++i) {
       const Term& t = out.terms[i];
       const bool mf = is_membership(t.shape);

@@ -139,6 +139,12 @@ class YamlReader {
     return t;
   }
 
+  // A term that does not fit its variable's range, reported at its line.
+  void fit(const YAML::Node& n, const Term& t, double min, double max) const {
+    if (std::string problem = term_range_problem(t, min, max); !problem.empty())
+      fail(n, "term '" + t.name + "': " + problem);
+  }
+
   std::vector<Term> terms(const YAML::Node& var, std::size_t inputs) const {
     const YAML::Node n = require(var, "terms");
     if (!n.IsSequence() || n.size() == 0) fail(n, "terms is a non-empty list");
@@ -295,6 +301,7 @@ class YamlReader {
       v.terms = terms(n, 0);
       for (std::size_t k = 0; k < v.terms.size(); ++k) {
         if (!is_membership(v.terms[k].shape)) fail(n["terms"][k], "inputs take membership functions only");
+        fit(n["terms"][k], v.terms[k], v.min, v.max);
       }
       m.inputs.push_back(std::move(v));
     }
@@ -336,6 +343,7 @@ class YamlReader {
           fail(n["terms"][k], "a mamdani output takes membership functions");
         if (m.kind == EngineKind::Sugeno && mf)
           fail(n["terms"][k], "a sugeno output takes constant or linear terms");
+        fit(n["terms"][k], v.terms[k], v.min, v.max);
       }
       m.outputs.push_back(std::move(v));
     }

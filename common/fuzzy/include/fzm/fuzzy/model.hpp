@@ -87,8 +87,15 @@ class ModelError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Throws ModelError naming the first problem found.
+/// Throws ModelError naming the first problem found. Besides the structure,
+/// every term must fit its variable's universe [min, max] (width w): a
+/// Sugeno constant and a set's representative value inside it, a membership
+/// function's break points and centre within [min - w, max + w] (shoulders
+/// may reach past the ends) and some of its support inside [min, max].
 void validate(const Model& model);
+
+/// Why `term` does not fit a variable over [min, max] (see validate), or "".
+std::string term_range_problem(const Term& term, double min, double max);
 
 /// Representative value of membership-set output term `term` for Eq. (5):
 /// Term::value if given, else the centroid of the set over [min, max]
