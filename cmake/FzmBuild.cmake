@@ -10,6 +10,16 @@ if(FZM_SANITIZE)
                       -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(FZM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FZM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  # Every library the fuzz targets link is instrumented for coverage and
+  # checked by ASan and UBSan; the targets themselves add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # Linked into every executable of the sanitizer build: the sanitizers'
 # default options and leak suppressions, in one place.
 set(FZM_SANITIZER_DEFAULTS ${CMAKE_CURRENT_LIST_DIR}/sanitizers/defaults.cpp)

@@ -8,6 +8,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake pkg-config git clang-format
+  # the fuzz targets (tests/fuzz): clang's libFuzzer, ASan and UBSan runtimes
+  clang-14 libclang-rt-14-dev
   # the no-leak test captures on the non-loopback interfaces
   tcpdump iproute2
   # DDS: Fast DDS 2.9, its IDL generator and the `fastdds` tool

@@ -5,6 +5,8 @@
 #   deploy/test.sh                 # Release-with-debug-info build in build/
 #   FZM_SANITIZE=1 deploy/test.sh  # ASan+UBSan build in build-asan/
 #   FZM_TEST_JOBS=4 deploy/test.sh # ctest parallelism (default: nproc)
+#   FZM_FUZZ=0 deploy/test.sh      # without the fuzz targets (build-fuzz/, clang)
+#   FZM_FUZZ_SECONDS=60 deploy/test.sh  # each fuzz target's run (default 10 s)
 #
 # Exits non-zero on any failure. Also removes stale Fast DDS shared-memory
 # segments a crashed earlier run may have left in /dev/shm.
@@ -29,5 +31,17 @@ cmake -S . -B "$build" "${cmake_args[@]}"
 cmake --build "$build" -j "$jobs"
 
 fastdds shm clean >/dev/null 2>&1 || true
-cd "$build"
-ctest --output-on-failure -j "${FZM_TEST_JOBS:-$jobs}" --timeout 600
+(cd "$build" && ctest --output-on-failure -j "${FZM_TEST_JOBS:-$jobs}" --timeout 600)
+
+# The fuzz targets (tests/fuzz, issue 15): clang's libFuzzer with ASan and
+# UBSan, in a build of their own that builds only them and the DDS-free
+# libraries they load with; each runs for FZM_FUZZ_SECONDS from a corpus of
+# the shipped files (ctest label fuzz). A finding leaves crash-*/timeout-*
+# in build-fuzz/tests/fuzz/.
+if [[ "${FZM_FUZZ:-1}" == 1 ]]; then
+  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
+    -DCMAKE_CXX_COMPILER=clang++-14 -DFZM_FUZZ=ON -DFZM_BUILD_TESTS=OFF -DFZM_BUILD_BENCHMARKS=OFF \
+    -DFZM_FUZZ_SECONDS="${FZM_FUZZ_SECONDS:-10}"
+  cmake --build build-fuzz -j "$jobs" --target fzm_fuzzers
+  (cd build-fuzz && ctest -L fuzz --output-on-failure -j "${FZM_TEST_JOBS:-$jobs}")
+fi
