@@ -307,12 +307,46 @@ TEST_F(ArmParamsFile, ErrorsNameTheFileLineAndField) {
   expect_error(write("controllers: [units/l1.yaml]\nstuck_time: 3\n"), ":2: stuck_time: unknown key");
   expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: soon\n"),
                ":2: stuck_time_s: expected a number, got 'soon'");
-  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: -1\n"), ":2: stuck_time_s: must be in (0, 86400]");
+  expect_error(write("controllers: [units/l1.yaml]\nstuck_time_s: -1\n"),
+               ":2: stuck_time_s: must be in (0, 86400]");
   expect_error(write("controllers: [units/missing.yaml]\n"), ":1: controllers[0]: no such file");
   expect_error(write("propagation: yes\n"), ":1: propagation: expected true or false");
   expect_error(write("propagation: true\n"), "controllers: at least one");
   expect_error(write("controllers: [a\n"), "arm.yaml:");
   expect_error(dir_ / "absent.yaml", "absent.yaml: cannot open the file");
+}
+
+// Issue 15: 68 of the arm's mutants gave value errors without a line,
+// though docs/arm.md promises file, line and field; non-finite and absurd
+// values are refused where they stand.
+TEST_F(ArmParamsFile, ValueErrorsCarryTheirLine) {
+  const std::string head = "controllers: [units/l1.yaml]\n";
+  expect_error(write(head + "stuck_time_s: .nan\n"), ":2: stuck_time_s: expected a finite number");
+  expect_error(write(head + "input_deadline_s: .inf\n"), ":2: input_deadline_s: expected a finite number");
+  expect_error(write(head + "command_validity_s: 1e300\n"), ":2: command_validity_s: must be in (0, 86400]");
+  expect_error(write(head + "propagation_range_m: 6e6\n"), ":2: propagation_range_m: must be in [0, 10000]");
+  expect_error(write(head + "arrival_tolerance_rad: 9.2e18\n"),
+               ":2: arrival_tolerance_rad: must be in (0, 6.3]");
+  expect_error(write(head + "output_gain: 1e9\n"), ":2: output_gain: must be in (0, 100]");
+  for (const char* bad : {"stuck_time_s: -.nan\n", "output_gain: .NaN\n", "stuck_progress_rad: 0\n"}) {
+    try {
+      load_params(write(head + bad));
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const ParamError& e) {
+      EXPECT_EQ(e.line(), 2) << e.what();
+      EXPECT_FALSE(e.field().empty()) << e.what();
+    }
+  }
+}
+
+// Found by tests/fuzz/fuzz_arm_params: a controller file name with a
+// component longer than the file system takes (ENAMETOOLONG) made
+// std::filesystem::exists throw out of the loader, a crash instead of a
+// ParamError at the line.
+TEST_F(ArmParamsFile, AFileNameTooLongIsAnErrorAtItsLine) {
+  const std::string name(300, 'a');
+  expect_error(write("controllers:\n  - units/l1.yaml\n  - units/" + name + ".yaml\n"),
+               ":3: controllers[1]: cannot look for");
 }
 
 // docs/arm.md's parameter table is the declaration's (core/src/params.cpp).

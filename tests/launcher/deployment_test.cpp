@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "fzm/launcher/deployment.hpp"
 
@@ -307,6 +309,39 @@ TEST(ShippedDeployments, EveryDeployYamlParses) {
     }) << entry.path();
   }
   EXPECT_GE(files, 1);
+}
+
+// Issue 15: `stop_grace_s: .nan` passed the "(0, 86400]" check (the plan
+// printed -9223372036854775808 ms and the process was SIGKILLed at once);
+// backoff_s, backoff_max_s, heartbeat_timeout_s and backoff_factor the same.
+// Every non-finite number is refused at its line, naming the field.
+TEST(DeploymentParse, NonFiniteNumbersAreRefusedAtTheirLine) {
+  struct Case {
+    std::string text;
+    int line;
+    std::string field;
+  };
+  const std::string head = "processes:\n  - name: nav\n    command: fzm-navigator\n";
+  const std::vector<Case> cases = {
+      {"stop_grace_s: .nan\n" + head, 1, "stop_grace_s"},
+      {head + "    stop_grace_s: .nan\n", 4, "processes[0] (nav).stop_grace_s"},
+      {head + "    stop_grace_s: .inf\n", 4, "processes[0] (nav).stop_grace_s"},
+      {head + "    heartbeat_timeout_s: .NaN\n", 4, "processes[0] (nav).heartbeat_timeout_s"},
+      {head + "    restart: {policy: on-failure, backoff_s: .nan}\n", 4,
+       "processes[0] (nav).restart.backoff_s"},
+      {head + "    restart: {policy: on-failure, backoff_max_s: .nan}\n", 4,
+       "processes[0] (nav).restart.backoff_max_s"},
+      {head + "    restart: {policy: on-failure, backoff_factor: .nan}\n", 4,
+       "processes[0] (nav).restart.backoff_factor"},
+      {head + "    restart: {policy: on-failure, limit: .nan}\n", 4, "processes[0] (nav).restart.limit"},
+      {"domain: .nan\n" + head, 1, "domain"},
+  };
+  for (const auto& c : cases) {
+    const DeploymentError e = refused(c.text);
+    EXPECT_EQ(e.line(), c.line) << c.text;
+    EXPECT_EQ(e.field(), c.field) << c.text;
+    EXPECT_NE(e.problem().find("finite"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

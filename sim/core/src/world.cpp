@@ -50,24 +50,40 @@ double octree_top(const World& w) {
   return top;
 }
 
+Bounds2 footprint_bounds(const Shape& shape, const Pose2& pose) {
+  Bounds2 b;
+  if (shape.kind == ShapeKind::kCylinder) {
+    b.lo_x = pose.x - shape.radius_m, b.hi_x = pose.x + shape.radius_m;
+    b.lo_y = pose.y - shape.radius_m, b.hi_y = pose.y + shape.radius_m;
+    return b;
+  }
+  const auto outline = shape.outline(pose);
+  if (outline.empty()) return {pose.x, pose.x, pose.y, pose.y};
+  b.lo_x = b.hi_x = outline.front().x;
+  b.lo_y = b.hi_y = outline.front().y;
+  for (const auto& p : outline) {
+    b.lo_x = std::min(b.lo_x, p.x), b.hi_x = std::max(b.hi_x, p.x);
+    b.lo_y = std::min(b.lo_y, p.y), b.hi_y = std::max(b.hi_y, p.y);
+  }
+  return b;
+}
+
+double octree_reach_m(double resolution_m) {
+  return 32767.0 * resolution_m;
+}
+
+bool within_octree_reach(const Shape& shape, const Pose2& pose, double resolution_m) {
+  const Bounds2 b = footprint_bounds(shape, pose);
+  const double reach = octree_reach_m(resolution_m);
+  // Written so that NaN is outside.
+  return b.lo_x > -reach && b.hi_x < reach && b.lo_y > -reach && b.hi_y < reach;
+}
+
 std::uint64_t octree_cost(const Shape& shape, const Pose2& pose, double resolution_m, double top_m) {
   constexpr auto kSaturated = std::numeric_limits<std::uint64_t>::max();
-  double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
-  if (shape.kind == ShapeKind::kCylinder) {
-    lo_x = pose.x - shape.radius_m, hi_x = pose.x + shape.radius_m;
-    lo_y = pose.y - shape.radius_m, hi_y = pose.y + shape.radius_m;
-  } else {
-    const auto outline = shape.outline(pose);
-    if (outline.empty()) return 0;
-    lo_x = hi_x = outline.front().x;
-    lo_y = hi_y = outline.front().y;
-    for (const auto& p : outline) {
-      lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x);
-      lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
-    }
-  }
-  const double columns_x = std::floor(hi_x / resolution_m) - std::floor(lo_x / resolution_m) + 1.0;
-  const double columns_y = std::floor(hi_y / resolution_m) - std::floor(lo_y / resolution_m) + 1.0;
+  const Bounds2 b = footprint_bounds(shape, pose);
+  const double columns_x = std::floor(b.hi_x / resolution_m) - std::floor(b.lo_x / resolution_m) + 1.0;
+  const double columns_y = std::floor(b.hi_y / resolution_m) - std::floor(b.lo_y / resolution_m) + 1.0;
   const double layers = top_m > 0.0 ? std::ceil(std::min(shape.height_m, top_m) / resolution_m) : 0.0;
   const double cost = columns_x * columns_y * (1.0 + layers);
   // Written so that NaN saturates too.

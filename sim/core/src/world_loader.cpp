@@ -303,6 +303,12 @@ World parse_world(const YAML::Node& root, const std::string& file, const std::st
   const double top = octree_top(w);
   std::uint64_t cost = 0;
   auto add_cost = [&](const Shape& shape, const Pose2& pose, const std::pair<YAML::Node, std::string>& at) {
+    if (!within_octree_reach(shape, pose, w.resolution_m)) {
+      m.fail(at.first, at.second,
+             "reaches beyond the OctoMap: |x|, |y| < " +
+                 config::format_number(octree_reach_m(w.resolution_m)) + " m at resolution_m " +
+                 config::format_number(w.resolution_m) + " (the limits of docs/sim.md)");
+    }
     const std::uint64_t c = octree_cost(shape, pose, w.resolution_m, top);
     cost = c > kMaxOctreeCost - std::min(cost, kMaxOctreeCost) ? kMaxOctreeCost + 1 : cost + c;
     if (cost > kMaxOctreeCost) {

@@ -200,6 +200,12 @@ bool WorldModel::build_octree(std::stop_token stop) {
                          " voxel visits at resolution " + std::to_string(resolution_m_) + " m (at most " +
                          std::to_string(kMaxOctreeCost) + ")");
   }
+  for (const Entry* e : order_) {
+    if (e->body.static_geometry && !within_octree_reach(e->body.shape, e->body.pose, resolution_m_)) {
+      throw OctreeTooLarge("body '" + e->body.name + "' reaches beyond the OctoMap (|x|, |y| < " +
+                           std::to_string(octree_reach_m(resolution_m_)) + " m at this resolution)");
+    }
+  }
   auto tree = std::make_unique<octomap::OcTree>(resolution_m_);
   const double res = resolution_m_;
   for (const Entry* e : order_) {
@@ -209,19 +215,8 @@ bool WorldModel::build_octree(std::stop_token stop) {
     // Voxel centres (i + 0.5) res over the footprint's bounding box, by
     // integer index: a loop that cannot stall (x += res did not advance
     // at 1e308) and visits what octree_cost() counted.
-    double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
-    if (b.shape.kind == ShapeKind::kCylinder) {
-      lo_x = b.pose.x - b.shape.radius_m, hi_x = b.pose.x + b.shape.radius_m;
-      lo_y = b.pose.y - b.shape.radius_m, hi_y = b.pose.y + b.shape.radius_m;
-    } else {
-      if (e->outline.empty()) continue;
-      lo_x = hi_x = e->outline.front().x;
-      lo_y = hi_y = e->outline.front().y;
-      for (const auto& p : e->outline) {
-        lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x);
-        lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
-      }
-    }
+    const Bounds2 box = footprint_bounds(b.shape, b.pose);
+    const double lo_x = box.lo_x, hi_x = box.hi_x, lo_y = box.lo_y, hi_y = box.hi_y;
     const auto i0 = static_cast<std::int64_t>(std::floor(lo_x / res));
     const auto i1 = static_cast<std::int64_t>(std::floor(hi_x / res));
     const auto j0 = static_cast<std::int64_t>(std::floor(lo_y / res));

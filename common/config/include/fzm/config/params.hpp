@@ -36,6 +36,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -92,6 +93,19 @@ template <class V>
 inline constexpr bool kAlwaysFalse = false;
 inline double identity(double v) {
   return v;
+}
+}  // namespace detail
+
+namespace detail {
+// "" when `path` exists; else why not, without throwing (a name too long
+// for the file system made std::filesystem::exists throw out of the
+// loader: found by tests/fuzz/fuzz_arm_params).
+inline std::string missing_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) return "";
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    return "cannot look for " + path.string() + ": " + ec.message();
+  return "no such file " + path.string();
 }
 }  // namespace detail
 
@@ -253,8 +267,8 @@ class ParamTable {
       p.read_ = [get](const Param& self, T& t, const YAML::Node& n, const Reader& r,
                       const std::filesystem::path& base) {
         const std::filesystem::path path = resolve(base, r.text(n, self.key_));
-        if (self.must_exist_ && !std::filesystem::exists(path))
-          r.fail(n, self.key_, "no such file " + path.string());
+        if (self.must_exist_)
+          if (const std::string why = detail::missing_file(path); !why.empty()) r.fail(n, self.key_, why);
         get(t) = path;
       };
       p.show_ = [cget](const Param&, const T& t) { return cget(t).string(); };
@@ -266,8 +280,8 @@ class ParamTable {
         for (std::size_t i = 0; i < n.size(); ++i) {
           const std::string field = item(self.key_, i);
           const std::filesystem::path path = resolve(base, r.non_empty_text(n[i], field));
-          if (self.must_exist_ && !std::filesystem::exists(path))
-            r.fail(n[i], field, "no such file " + path.string());
+          if (self.must_exist_)
+            if (const std::string why = detail::missing_file(path); !why.empty()) r.fail(n[i], field, why);
           out.push_back(path);
         }
         get(t) = std::move(out);

@@ -181,6 +181,19 @@ std::optional<std::string> check_shape(const Shape& shape);
 // range sensor plus one voxel (0: no robot, no OctoMap).
 double octree_top(const World& world);
 
+// The axis-aligned box around a shape's footprint at `pose`.
+struct Bounds2 {
+  double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+};
+Bounds2 footprint_bounds(const Shape& shape, const Pose2& pose);
+
+// How far from the origin the OctoMap reaches at `resolution_m`: its keys
+// are 16 bits a side, so |x|, |y| < 32767 voxels (1638 m at 5 cm). A static
+// body beyond it would wrap round into the wrong voxels.
+double octree_reach_m(double resolution_m);
+// Whether the footprint lies inside that reach (false for non-finite).
+bool within_octree_reach(const Shape& shape, const Pose2& pose, double resolution_m);
+
 // An upper bound of what one static body costs the OctoMap build at
 // `resolution_m` up to `top_m`: the voxel columns of its footprint's
 // bounding box, each tested once, times (1 + the layers filled). Saturates
