@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fzm/config/error.hpp"
 #include "fzm/config/params.hpp"
@@ -145,8 +146,8 @@ TEST(ParamTable, RangesInTheFilesUnits) {
   EXPECT_DOUBLE_EQ(read("file: c\nspeed_mps: 5\n").speed_mps, 5);
   expect_error("file: c\nsector_deg: 361\n", "sector_deg", 2, "must be in (0, 360]");
   EXPECT_DOUBLE_EQ(read("file: c\nsector_deg: 360\n").sector_rad, deg2rad(360));
-  expect_error("file: c\nfar_m: -1\n", "far_m", 2, "must be > 0");
-  expect_error("file: c\ninner:\n  window_s: -0.1\n", "inner.window_s", 3, "must be >= 0");
+  expect_error("file: c\nfar_m: -1\n", "far_m", 2, "must be in (0, 10000]");
+  expect_error("file: c\ninner:\n  window_s: -0.1\n", "inner.window_s", 3, "must be in [0, 86400]");
   expect_error("file: c\ninner:\n  count: 9\n", "inner.count", 3, "must be in [1, 8]");
 }
 
@@ -154,6 +155,62 @@ TEST(ParamTable, NanAndInfinitiesRefused) {
   expect_error("file: c\nspeed_mps: .nan\n", "speed_mps", 2, "expected a finite number, got '.nan'");
   expect_error("file: c\nspeed_mps: .inf\n", "speed_mps", 2, "expected a finite number");
   expect_error("file: c\nspeed_mps: -.inf\n", "speed_mps", 2, "expected a finite number");
+}
+
+// Issue 15: a parameter's unit brings its physical limit (unit_limit) to
+// the ends its range leaves open, in every table: a footprint of 9.2e18 m
+// or a duration of 1e300 s is refused at its line, and so is NaN from code.
+TEST(ParamTable, UnitsBringTheirPhysicalLimits) {
+  expect_error("file: c\nfar_m: 9.2e18\n", "far_m", 2, "must be in (0, 10000]");
+  expect_error("file: c\ninner:\n  window_s: 1e300\n", "inner.window_s", 3, "must be in [0, 86400]");
+  EXPECT_DOUBLE_EQ(*read("file: c\nfar_m: 10000\n").far_m, 10000);
+  EXPECT_EQ(unit_limit("m"), 10000.0);
+  EXPECT_EQ(unit_limit("m/s"), 100.0);
+  EXPECT_EQ(unit_limit("s"), 86400.0);
+  EXPECT_EQ(unit_limit("deg"), 360.0);
+  EXPECT_FALSE(unit_limit("").has_value());
+  // An explicit end wins, in either order of the calls.
+  struct Q {
+    double a_m = 1, b_m = 1, c_s = 1;
+  };
+  ParamTable<Q> t;
+  t.param("a_m", &Q::a_m).unit("m").at_most(5);
+  t.param("b_m", &Q::b_m).at_least(20000).unit("m");  // a lower end past the limit is meant alone
+  t.param("c_s", &Q::c_s).unit("s");
+  const auto rows = t.list();
+  EXPECT_EQ(rows[0].range, "[-10000, 5]");
+  EXPECT_EQ(rows[1].range, ">= 20000");
+  EXPECT_EQ(rows[2].range, "[-86400, 86400]");
+  Q q;
+  q.c_s = std::nan("");
+  EXPECT_THROW(t.validate(q, "<code>"), ConfigError);
+  q = Q{};
+  q.a_m = -2e4;
+  EXPECT_THROW(t.validate(q, "<code>"), ConfigError);
+}
+
+// Found by tests/fuzz/fuzz_arm_params: a name longer than the file system
+// takes made the must_exist check throw std::filesystem::filesystem_error.
+TEST(ParamTable, AFileNameTooLongIsAnErrorAtItsLine) {
+  struct F {
+    std::filesystem::path file;
+    std::vector<std::filesystem::path> files;
+    std::string source;
+  };
+  ParamTable<F> t;
+  t.param("file", &F::file).must_exist();
+  t.param("files", &F::files).must_exist();
+  const std::string longname(300, 'x');
+  F f;
+  for (const std::string& text : {"file: " + longname + "\n", "files:\n  - " + longname + "\n"}) {
+    try {
+      t.read_text(text, "f.yaml", "/tmp", f);
+      ADD_FAILURE() << text;
+    } catch (const ConfigError& e) {
+      EXPECT_GT(e.line(), 0) << e.what();
+      EXPECT_NE(e.problem().find("cannot look for"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ParamTable, WrongTypesRefused) {
@@ -211,7 +268,7 @@ TEST(ParamTable, ListingAndMarkdown) {
   EXPECT_EQ(rows[0].range, "(0, 5]");
   EXPECT_EQ(rows[0].fallback, "0.5");
   EXPECT_EQ(rows[1].fallback, "90");  // shown in the file's unit
-  EXPECT_EQ(rows[2].range, "> 0, or auto");
+  EXPECT_EQ(rows[2].range, "(0, 10000], or auto");
   EXPECT_EQ(rows[2].fallback, "auto");
   EXPECT_EQ(rows[5].fallback, "required");
   EXPECT_EQ(rows[6].range, "one of: fast, slow");

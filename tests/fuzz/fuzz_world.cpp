@@ -39,14 +39,16 @@ void exercise(fzm::sim::Scenario sc) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  // A scenario names its world; a world file does not (one parse, not two).
+  const bool scenario = text.rfind("world:", 0) == 0 || text.find("\nworld:") != std::string::npos;
   try {
-    exercise(fzm::sim::load_scenario_text(text, "fuzz.yaml", FZM_SOURCE_DIR "/scenarios/office"));
-  } catch (const fzm::config::ConfigError&) {
-  }
-  try {
-    fzm::sim::Scenario sc;
-    sc.world = fzm::sim::load_world_text(text, "fuzz.yaml");
-    exercise(std::move(sc));
+    if (scenario) {
+      exercise(fzm::sim::load_scenario_text(text, "fuzz.yaml", FZM_SOURCE_DIR "/scenarios/office"));
+    } else {
+      fzm::sim::Scenario sc;
+      sc.world = fzm::sim::load_world_text(text, "fuzz.yaml");
+      exercise(std::move(sc));
+    }
   } catch (const fzm::config::ConfigError&) {
   }
   return 0;

@@ -151,5 +151,15 @@ TEST(Fll, UnsupportedFeaturesAreRefusedWithTheirLine) {
             "x.fll:4:1: range must be finite with min < max");
 }
 
+// Issue 15: a Sugeno constant outside its output range, at its line.
+TEST(Fll, TermsOutsideTheirRangeAreRefusedAtTheirLine) {
+  EXPECT_EQ(error_of(edit(kTiny, "term: one Constant 1", "term: one Constant 7")),
+            "x.fll:14:1: term 'one': constant 7 outside the output range [0, 1]");
+  EXPECT_EQ(
+      error_of(edit(kTiny, "term: hi Ramp 0 1", "term: hi Ramp 3 4")),
+      "x.fll:6:1: term 'hi': right_shoulder parameter 3 too far outside the range [0, 1] (at most one range "
+      "width past either end)");
+}
+
 }  // namespace
 }  // namespace fzm::fuzzy

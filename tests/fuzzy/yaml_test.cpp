@@ -226,6 +226,24 @@ TEST(YamlFormat, ErrorsNameFileLineAndProblem) {
             "ctl.yaml:2:7: type is mamdani or sugeno");
 }
 
+// Issue 15: a Sugeno constant outside its output range was accepted
+// without a word; every term must fit its variable's universe, reported at
+// the term's line.
+TEST(YamlFormat, TermsOutsideTheirRangeAreRefusedAtTheirLine) {
+  EXPECT_EQ(error_of(replace(kSmall, "{name: one, constant: 1}", "{name: one, constant: 1.5}")),
+            "ctl.yaml:16:9: term 'one': constant 1.5 outside the output range [0, 1]");
+  EXPECT_EQ(error_of(replace(kSmall, "{name: one, constant: 1}", "{name: one, constant: -9.2e18}")),
+            "ctl.yaml:16:9: term 'one': constant -9.2e+18 outside the output range [0, 1]");
+  EXPECT_EQ(
+      error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [5, 6]")),
+      "ctl.yaml:8:9: term 'hi': right_shoulder parameter 5 too far outside the range [0, 1] (at most one "
+      "range width past either end)");
+  EXPECT_EQ(error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [1.5, 1.8]")),
+            "ctl.yaml:8:9: term 'hi': right_shoulder is 0 everywhere inside the range [0, 1]");
+  // Shoulders may reach past the ends (a common way to write them).
+  EXPECT_EQ(error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [0.5, 1.8]")), "no error");
+}
+
 TEST(YamlFormat, TableRowsNeedOneCellPerColumnTerm) {
   const std::string two_inputs =
       replace(replace(kSmall, "outputs:", R"(  - name: b

@@ -141,6 +141,10 @@ TEST(NavParams, ErrorsNameFileLineAndField) {
   expect_error(base + "speed_mode: fast\n", "speed_mode", 5, "steering_only");
   expect_error(base + "scan_radius_m: one\n", "scan_radius_m", 5, "expected a number, got 'one'");
   expect_error(base + "scan_radius_m: -1\n", "scan_radius_m", 5, "must be in (0, 10000]");
+  // Issue 15: a footprint of 9.2e18 m was accepted without a word.
+  expect_error(base + "footprint_radius_m: 9.2e18\n", "footprint_radius_m", 5, "must be in (0, 10]");
+  expect_error(base + "stuck:\n  window_s: .nan\n", "stuck.window_s", 6, "expected a finite number");
+  expect_error(base + "default_dt_s: 1e300\n", "default_dt_s", 5, "must be in (0, 86400]");
   expect_error(base + "stuck:\n  window_s: 0\n", "stuck.window_s", 6, "must be in (0, 86400]");
   expect_error(base + "escape: {side: up}\n", "escape.side", 5, "left or right");
   expect_error(base + "steering:\n  file: a\n", "steering", 5, "duplicate key");

@@ -121,8 +121,9 @@ class ParamTable {
       unit_ = std::move(u);
       if (const auto limit = unit_limit(unit_)) {
         limit_ = *limit;
-        if (!bounds_.lo) bounds_.lo = -*limit;
-        if (!bounds_.hi) bounds_.hi = *limit;
+        // (Not an end that would contradict one given already.)
+        if (!bounds_.lo && !(bounds_.hi && *bounds_.hi <= -*limit)) bounds_.lo = -*limit;
+        if (!bounds_.hi && !(bounds_.lo && *bounds_.lo >= *limit)) bounds_.hi = *limit;
       }
       return *this;
     }
