@@ -5,7 +5,7 @@
 # -timeout fails the test; the input is written to build-fuzz/tests/fuzz/ as
 # crash-*/timeout-*: make it a unit test of the loader's area.
 #
-# A long campaign by hand (docs/architecture.md, "Fuzzing"):
+# A long campaign by hand (tests/fuzz/README.md):
 #   build-fuzz/bin/fuzz_world -runs=1000000 build-fuzz/tests/fuzz/corpus/fuzz_world
 set(FZM_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz target runs as a test")
 
