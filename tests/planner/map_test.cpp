@@ -61,6 +61,20 @@ TEST(PlannerMap, ValidMinimalMapParses) {
   EXPECT_EQ(m.sectors()[0].gateways, std::vector<std::size_t>{0});
 }
 
+// Issue 15: coordinates and sizes within 10 km (a typo such as 6e6 for 6),
+// at their line.
+TEST(PlannerMap, HugeCoordinatesAreRefusedAtTheirLine) {
+  MapError e = expect_error(
+      replace(kTwoRooms, "[[0, 0], [4, 0], [4, 3], [0, 3]]", "[[0, 0], [6e6, 0], [4, 3], [0, 3]]"));
+  EXPECT_EQ(e.line(), 5) << e.what();
+  EXPECT_EQ(e.field(), "sectors[0].outline[1][0]") << e.what();
+  e = expect_error(
+      replace(kTwoRooms, "{id: p, sector: B, x: 2, y: 1}", "{id: p, sector: B, x: 2, y: 1.3e301}"));
+  EXPECT_EQ(e.field(), "places[0].y") << e.what();
+  e = expect_error(replace(kTwoRooms, "width: 1.0", "width: 1e308"));
+  EXPECT_EQ(e.field(), "gateways[0].width") << e.what();
+}
+
 TEST(PlannerMap, ClockwiseOutlineIsStoredCounterClockwise) {
   const auto m =
       parse_map(replace(kTwoRooms, "[[0, 0], [4, 0], [4, 3], [0, 3]]", "[[0, 3], [4, 3], [4, 0], [0, 0]]"),

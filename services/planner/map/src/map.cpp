@@ -35,6 +35,8 @@ namespace {
 // inside the outline its inward heading must lead: catch frame mistakes.
 constexpr double kGatewayOnOutlineTolerance = 0.25;
 constexpr double kInwardProbe = 0.1;
+// Every coordinate and size within 10 km, as the simulator's worlds (docs/sim.md).
+constexpr double kMaxCoordinate_m = 10000.0;
 
 using config::line_of;
 
@@ -83,18 +85,30 @@ class Parser {
     }
   }
 
+  // A coordinate or a size: |v| <= 10 km, the simulator's limit (docs/sim.md,
+  // Limits), so a typo such as 6e6 for 6 is refused where it stands.
+  double coordinate(const YAML::Node& node, const std::string& field) const {
+    const double v = number(node, field);
+    if (!(std::abs(v) <= kMaxCoordinate_m))
+      fail(node, field, "outside +-10000 m (the limits of docs/sim.md)");
+    return v;
+  }
+
   Vec2 point(const YAML::Node& node, const std::string& field) const {
     if (!node.IsSequence() || node.size() != 2) fail(node, field, "expected a point [x, y]");
-    return {number(node[0], field + "[0]"), number(node[1], field + "[1]")};
+    return {coordinate(node[0], field + "[0]"), coordinate(node[1], field + "[1]")};
   }
 
   // Reads x, y and the optional theta_deg of a mapping (other keys are the caller's).
   Pose2 pose_fields(const YAML::Node& node, const std::string& field) const {
     Pose2 p;
-    p.x = number(require(node, field, "x"), join(field, "x"));
-    p.y = number(require(node, field, "y"), join(field, "y"));
-    if (node["theta_deg"])
-      p.theta = geometry::wrap_angle(geometry::deg2rad(number(node["theta_deg"], join(field, "theta_deg"))));
+    p.x = coordinate(require(node, field, "x"), join(field, "x"));
+    p.y = coordinate(require(node, field, "y"), join(field, "y"));
+    if (node["theta_deg"]) {
+      const double deg = number(node["theta_deg"], join(field, "theta_deg"));
+      if (!(std::abs(deg) <= 3600.0)) fail(node["theta_deg"], join(field, "theta_deg"), "outside +-3600 deg");
+      p.theta = geometry::wrap_angle(geometry::deg2rad(deg));
+    }
     return p;
   }
 
@@ -145,7 +159,7 @@ Obstacle parse_obstacle(const Parser& p, const YAML::Node& node, const std::stri
     if (node["radius"]) p.fail(node["radius"], Parser::join(field, "radius"), "a box has no radius");
   } else if (shape == "circle") {
     o.shape = Obstacle::Shape::kCircle;
-    o.radius = p.number(p.require(node, field, "radius"), Parser::join(field, "radius"));
+    o.radius = p.coordinate(p.require(node, field, "radius"), Parser::join(field, "radius"));
     if (o.radius <= 0.0) p.fail(node["radius"], Parser::join(field, "radius"), "must be positive");
     if (node["size"]) p.fail(node["size"], Parser::join(field, "size"), "a circle has no size");
   } else {
@@ -236,7 +250,7 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
       } else {
         fail(n["kind"], join(f, "kind"), "expected door or opening, got '" + kind + "'");
       }
-      g.width_m = number(require(n, f, "width"), join(f, "width"));
+      g.width_m = coordinate(require(n, f, "width"), join(f, "width"));
       if (g.width_m <= 0.0) fail(n["width"], join(f, "width"), "must be positive");
       if (n["open"]) g.open = boolean(n["open"], join(f, "open"));
       if (g.kind == GatewayKind::kOpening && !g.open) {
