@@ -75,6 +75,15 @@ TEST(PlannerMap, HugeCoordinatesAreRefusedAtTheirLine) {
   EXPECT_EQ(e.field(), "gateways[0].width") << e.what();
 }
 
+// Found by tests/fuzz/fuzz_planner_map: a key that is not a name made the
+// key check throw YAML::TypedBadConversion, not a MapError.
+TEST(PlannerMap, AKeyThatIsNotANameIsAnErrorAtItsLine) {
+  const MapError e = expect_error(
+      replace(kTwoRooms, "  - {id: p, sector: B, x: 2, y: 1}", "  - {id: p, sector: B, x: 2, y: 1, [z]: 3}"));
+  EXPECT_EQ(e.line(), 17) << e.what();
+  EXPECT_THAT(e.what(), HasSubstr("expected a name as key"));
+}
+
 TEST(PlannerMap, ClockwiseOutlineIsStoredCounterClockwise) {
   const auto m =
       parse_map(replace(kTwoRooms, "[[0, 0], [4, 0], [4, 3], [0, 3]]", "[[0, 3], [4, 3], [4, 0], [0, 0]]"),

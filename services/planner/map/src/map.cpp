@@ -54,7 +54,10 @@ class Parser {
                   std::initializer_list<std::string_view> allowed) const {
     if (!node.IsMap()) fail(node, field, "expected a mapping");
     for (const auto& kv : node) {
-      const auto key = kv.first.as<std::string>();
+      // A key that is not a name ({[a]: 1}) made as<std::string>() throw
+      // YAML::TypedBadConversion out of the loader (found by fuzz_planner_map).
+      if (!kv.first.IsScalar()) fail(kv.first, field, "expected a name as key");
+      const std::string key = kv.first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
         for (const auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
