@@ -150,17 +150,26 @@ double representative_value(const OutputVariable& output, std::size_t term) {
   return moment / area;
 }
 
+namespace {
+// What inputs and outputs share: a unique identifier, a finite range, terms
+// that are valid and fit it.
+void check_variable(const std::string& what, const std::string& name, double min, double max,
+                    const std::vector<Term>& terms, std::set<std::string>& names) {
+  if (!is_identifier(name)) fail(what + ": name is not an identifier");
+  if (!names.insert(name).second) fail(what + ": duplicate variable name");
+  check_range(what, min, max);
+  check_terms(what, terms);
+  check_terms_fit(what, terms, min, max);
+}
+}  // namespace
+
 void validate(const Model& model) {
   if (model.inputs.empty()) fail("the controller has no inputs");
   if (model.outputs.empty()) fail("the controller has no outputs");
   std::set<std::string> names;
   for (const InputVariable& in : model.inputs) {
     const std::string what = "input '" + in.name + "'";
-    if (!is_identifier(in.name)) fail(what + ": name is not an identifier");
-    if (!names.insert(in.name).second) fail(what + ": duplicate variable name");
-    check_range(what, in.min, in.max);
-    check_terms(what, in.terms);
-    check_terms_fit(what, in.terms, in.min, in.max);
+    check_variable(what, in.name, in.min, in.max, in.terms, names);
     for (const Term& t : in.terms) {
       if (!is_membership(t.shape))
         fail(what + ", term '" + t.name + "': inputs take membership functions only");
@@ -168,11 +177,7 @@ void validate(const Model& model) {
   }
   for (const OutputVariable& out : model.outputs) {
     const std::string what = "output '" + out.name + "'";
-    if (!is_identifier(out.name)) fail(what + ": name is not an identifier");
-    if (!names.insert(out.name).second) fail(what + ": duplicate variable name");
-    check_range(what, out.min, out.max);
-    check_terms(what, out.terms);
-    check_terms_fit(what, out.terms, out.min, out.max);
+    check_variable(what, out.name, out.min, out.max, out.terms, names);
     for (std::size_t i = 0; i < out.terms.size(); ++i) {
       const Term& t = out.terms[i];
       const bool mf = is_membership(t.shape);
