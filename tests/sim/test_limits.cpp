@@ -13,6 +13,7 @@
 #include <string>
 
 #include "fzm/sim/loader.hpp"
+#include "fzm/sim/simulation.hpp"
 #include "fzm/sim/world_model.hpp"
 
 namespace fzm::sim {
@@ -178,6 +179,24 @@ TEST(ScenarioLimits, ClockAndEventTimesAreBounded) {
   EXPECT_EQ(e.field(), "events[0].at_s") << e.what();
   e = scenario_error(scenario("end: {time_limit_s: 1e300}\n"));
   EXPECT_EQ(e.field(), "end.time_limit_s") << e.what();
+}
+
+// What arrives while running (a world command over DDS) is held to the
+// same limits as a file.
+TEST(WorldChanges, AddedAndMovedObstaclesAreBounded) {
+  Simulation sim(load_scenario_text(scenario(""), "s.yaml", "."));
+  Obstacle far;
+  far.id = "far";
+  far.shape.kind = ShapeKind::kBox;
+  far.shape.size_x_m = far.shape.size_y_m = 1.0;
+  far.pose = {1e308, 0.0, 0.0};
+  EXPECT_EQ(sim.apply(AddObstacle{far}), "pose outside +-10 km");
+  Obstacle wide = far;
+  wide.pose = {5.0, 6.0, 0.0};
+  wide.shape.size_x_m = 1.2e6;
+  EXPECT_EQ(sim.apply(AddObstacle{wide}), "obstacle larger than 10 km");
+  EXPECT_EQ(sim.apply(MoveObstacle{"box", {6e6, 4.0, 0.0}}), "pose outside +-10 km");
+  EXPECT_EQ(sim.apply(MoveObstacle{"box", {5.0, 6.0, 0.0}}), std::nullopt);
 }
 
 Body static_box(const std::string& name, double x, double y, double size) {

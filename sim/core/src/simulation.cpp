@@ -188,6 +188,10 @@ std::optional<std::string> Simulation::apply(const WorldChange& change) {
     if (auto bad = check_shape(add->obstacle.shape)) return "obstacle '" + add->obstacle.id + "': " + *bad;
     const auto& p = add->obstacle.pose;
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) return "pose not finite";
+    // The limits of a world file (docs/sim.md) hold for what arrives while running too.
+    if (!(std::abs(p.x) <= kMaxCoordinate_m && std::abs(p.y) <= kMaxCoordinate_m))
+      return "pose outside +-10 km";
+    if (!(add->obstacle.shape.bounding_radius() <= kMaxLength_m)) return "obstacle larger than 10 km";
     if (model_->find("obstacle/" + add->obstacle.id))
       return "obstacle '" + add->obstacle.id + "' exists already";
     model_->add(obstacle_body(add->obstacle, false));
@@ -199,6 +203,8 @@ std::optional<std::string> Simulation::apply(const WorldChange& change) {
     if (!std::isfinite(mv->pose.x) || !std::isfinite(mv->pose.y) || !std::isfinite(mv->pose.theta)) {
       return "pose not finite";
     }
+    if (!(std::abs(mv->pose.x) <= kMaxCoordinate_m && std::abs(mv->pose.y) <= kMaxCoordinate_m))
+      return "pose outside +-10 km";
     model_->move(b->name, mv->pose);
   } else if (const auto* rm = std::get_if<RemoveObstacle>(&change)) {
     if (!model_->remove("obstacle/" + rm->id)) return "unknown obstacle '" + rm->id + "'";
