@@ -40,6 +40,8 @@ world:
 // restarted topological level once made a run pass 7.85 m from its goal).
 TEST(MissionGoals, AnArrivalFarFromThePlaceIsRefusedOneNearItIsMet) {
   const std::string yaml = one_beam_world(R"(
+  sectors:
+    - {id: R2, kind: room, frame: {x: -5, y: -5}, outline: [[0, 0], [10, 0], [10, 10], [0, 10]]}
   places:
     - {id: desk, sector: R2, pose: {x: 3, y: 0, theta_deg: 0}}
 goals:
@@ -53,6 +55,8 @@ goals:
     EXPECT_NEAR(far.goals()[0].distance, 3.0, 1e-9);
   }
   Simulation near(scenario_from(one_beam_world(R"(
+  sectors:
+    - {id: R2, kind: room, frame: {x: -5, y: -5}, outline: [[0, 0], [10, 0], [10, 10], [0, 10]]}
   places:
     - {id: desk, sector: R2, pose: {x: 0.3, y: 0, theta_deg: 0}}
 goals:
