@@ -85,10 +85,17 @@ function(fzm_executable name)
   endif()
 endfunction()
 
-# fzm_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s])
-# One ctest entry per TEST, labelled unit / integration / system.
+# fzm_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUN_SERIAL])
+# One ctest entry per TEST, labelled unit / integration / system / faults.
+# RUN_SERIAL: ctest runs each of its tests alone (the real-time fault tests:
+# their assertions have margins, but a whole parallel suite beside them on
+# two cores eats those).
 function(fzm_gtest name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  set(serial FALSE)
+  if(ARG_RUN_SERIAL)
+    set(serial TRUE)
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
   endif()
@@ -99,5 +106,5 @@ function(fzm_gtest name)
     FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FZM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 30
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial})
 endfunction()

@@ -12,9 +12,9 @@ fzm_gtest(stop_peer_watch_test SOURCES stop_peer_watch_test.cpp LIBS fzm_app LAB
 # Three services and a launcher in real time; beside another test they would
 # still pass (the assertions are physics with margins), only with less slack.
 fzm_gtest(stop_fault_test SOURCES stop_test.cpp LIBS fzm_test_harness fzm_dds fzm_process
-  LABELS faults TIMEOUT 180)
+  LABELS faults TIMEOUT 180 RUN_SERIAL)
 add_dependencies(stop_fault_test fzm fzm-sim fzm-navigator fzm-arm fzm-test-controller)
 
 fzm_gtest(planner_faults_test SOURCES planner_faults_test.cpp
-  LIBS fzm_test_harness fzm_dds fzm_sim_core LABELS faults TIMEOUT 400)
+  LIBS fzm_test_harness fzm_dds fzm_sim_core LABELS faults TIMEOUT 400 RUN_SERIAL)
 add_dependencies(planner_faults_test fzm fzm-planner fzm-sim fzm-navigator)

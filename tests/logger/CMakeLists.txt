@@ -16,7 +16,8 @@ fzm_gtest(fzm_logger_fault_test
   SOURCES fault_test.cpp
   LIBS fzm_logger_core fzm_test_harness
   LABELS faults
-  TIMEOUT 300)
+  TIMEOUT 300
+  RUN_SERIAL)
 add_dependencies(fzm_logger_fault_test fzm fzm-logger fzm-sim fzm-planner fzm-navigator)
 
 # MCAP read-back by the official TypeScript libraries under Node: the
