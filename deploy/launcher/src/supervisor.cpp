@@ -229,7 +229,7 @@ std::optional<TimePoint> Supervisor::next_deadline() const {
 }
 
 bool Supervisor::finished() const {
-  return std::all_of(entries_.begin(), entries_.end(), [this](const Entry& e) {
+  return std::all_of(entries_.begin(), entries_.end(), [](const Entry& e) {
     switch (e.status.state) {
       case ProcState::kRunning:
       case ProcState::kStopping:

@@ -1,4 +1,5 @@
 #include "fzm/arm/service.hpp"
+#include "fzm/app/peer_options.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -19,18 +20,8 @@ void ArmService::add_options(CLI::App& app) {
   app.add_option("--arm", arms_, "serve only this arm id (repeatable; default: every arm)");
   app.add_flag("--no-propagation", no_propagation_,
                "do not feed distal links' distances to proximal units (overrides the file)");
-  app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
-               "exit when fzm/sim/clock reports running = false (the end of a simulated run), or with "
-               "status 3 when fzm-sim stays silent for --peer-exit-after");
-  app.add_option("--peer-timeout", peer_timeout_s_,
-                 "wall-clock seconds without anything from fzm-sim (clock, state, proximity, heartbeat) "
-                 "before every arm is reported ARM_STOPPED, with the reason on fzm/system/safety_event")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--peer-exit-after", peer_exit_after_s_,
-                 "with --exit-on-clock-end: exit (status 3) after this many seconds of fzm-sim's silence")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  app::add_peer_options(app, peer_, "clock, state, proximity, heartbeat",
+                        "every arm is reported ARM_STOPPED");
 }
 
 void ArmService::configure(app::ServiceContext& context) {
@@ -48,9 +39,9 @@ void ArmService::configure(app::ServiceContext& context) {
                p.propagation ? "on" : "off", p.input_deadline_s);
   NodeOptions options;
   options.arms = std::set<std::string>(arms_.begin(), arms_.end());
-  options.exit_on_clock_end = exit_on_clock_end_;
-  options.peer_timeout_s = peer_timeout_s_;
-  options.peer_exit_after_s = std::max(peer_exit_after_s_, peer_timeout_s_);
+  options.exit_on_clock_end = peer_.exit_on_clock_end;
+  options.peer_timeout_s = peer_.timeout_s;
+  options.peer_exit_after_s = peer_.exit_after_or_timeout_s();
   node_ = std::make_unique<ArmNode>(context.participant, *factory_, std::move(options), &context.shutdown);
 }
 

@@ -20,6 +20,7 @@
 #include <set>
 #include <string>
 
+#include "fzm/app/peer_options.hpp"
 #include "fzm/app/peer_watch.hpp"
 #include "fzm/app/service.hpp"
 #include "fzm/contract/catalogue.hpp"
@@ -156,9 +157,7 @@ class NavigatorService final : public app::Service {
   std::string escape_;
   double input_deadline_s_ = 0;  // 0: the file's
   std::vector<std::string> robots_;
-  bool exit_on_clock_end_ = false;
-  double peer_timeout_s_ = 1.5;
-  double peer_exit_after_s_ = 5.0;
+  app::PeerOptions peer_;
   std::string lockstep_name_ = "navigator";
   std::unique_ptr<NavigatorNode> node_;
 };

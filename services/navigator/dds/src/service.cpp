@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "fzm/app/params_option.hpp"
+#include "fzm/app/peer_options.hpp"
 #include "node.hpp"
 
 #ifndef FZM_NAVIGATOR_DEFAULT_PARAMS
@@ -30,18 +31,7 @@ void NavigatorService::add_options(CLI::App& app) {
                  "its name in the lockstep: what a scenario's `lockstep: {participants}` lists and its "
                  "fzm/sim/step_ack carries")
       ->capture_default_str();
-  app.add_flag("--exit-on-clock-end", exit_on_clock_end_,
-               "exit when fzm/sim/clock reports running = false (the end of a simulated run), or with "
-               "status 3 when fzm-sim stays silent for --peer-exit-after");
-  app.add_option("--peer-timeout", peer_timeout_s_,
-                 "wall-clock seconds without anything from fzm-sim (clock, state, scan, heartbeat) before "
-                 "every robot is reported NAV_STOPPED, with the reason on fzm/system/safety_event")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--peer-exit-after", peer_exit_after_s_,
-                 "with --exit-on-clock-end: exit (status 3) after this many seconds of fzm-sim's silence")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  app::add_peer_options(app, peer_, "clock, state, scan, heartbeat", "every robot is reported NAV_STOPPED");
 }
 
 void NavigatorService::configure(app::ServiceContext& context) {
@@ -56,10 +46,10 @@ void NavigatorService::configure(app::ServiceContext& context) {
     Navigator probe(params, controllers);
     NodeOptions options;
     options.robots.insert(robots_.begin(), robots_.end());
-    options.exit_on_clock_end = exit_on_clock_end_;
+    options.exit_on_clock_end = peer_.exit_on_clock_end;
     options.lockstep_name = lockstep_name_;
-    options.peer_timeout_s = peer_timeout_s_;
-    options.peer_exit_after_s = std::max(peer_exit_after_s_, peer_timeout_s_);
+    options.peer_timeout_s = peer_.timeout_s;
+    options.peer_exit_after_s = peer_.exit_after_or_timeout_s();
     node_ = std::make_unique<NavigatorNode>(context.participant, params, controllers, std::move(options),
                                             &context.shutdown);
   } catch (const ParamError& e) {

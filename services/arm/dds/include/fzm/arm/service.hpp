@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fzm/app/peer_options.hpp"
 #include "fzm/app/service.hpp"
 #include "fzm/arm/node.hpp"
 
@@ -23,9 +24,7 @@ class ArmService : public app::Service {
   std::string config_file_;
   std::vector<std::string> arms_;
   bool no_propagation_ = false;
-  bool exit_on_clock_end_ = false;
-  double peer_timeout_s_ = 1.5;
-  double peer_exit_after_s_ = 5.0;
+  app::PeerOptions peer_;
   std::unique_ptr<ArmFactory> factory_;
   std::unique_ptr<ArmNode> node_;
 };
