@@ -5,6 +5,7 @@
 #include <csignal>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include "fzm/dds/participant.hpp"
 #include "fzm/testing/harness.hpp"
@@ -76,8 +77,9 @@ TEST_F(Fixture, DeadlineMissedFiresWhenPublisherGoesSilent) {
   fzm::dds::Reader<msg::MobileState> reader(
       participant, topics::kMobileState,
       [&](const msg::MobileState&, const fzm::dds::SampleMeta&) { received.fetch_add(1); });
-  auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "silent-after", "--duration-ms", "600"}),
-                           {}, fzm::process::Output::kPipe);
+  auto& peer =
+      procs.start("peer", command_for("fzm-test-peer", {"--mode", "silent-after", "--duration-ms", "600"}),
+                  {}, fzm::process::Output::kPipe);
   ASSERT_TRUE(fzm::testing::wait_for_line(peer, "silent", 20s));
   ASSERT_GT(received.load(), 0);
   const auto missed_before = reader.events().deadline_missed.load();
@@ -90,7 +92,8 @@ TEST_F(Fixture, DeadlineMissedFiresWhenPublisherGoesSilent) {
 TEST_F(Fixture, KilledProcessLivelinessLossIsSeen) {
   fzm::dds::Reader<msg::Heartbeat> reader(participant, topics::kHeartbeat,
                                           [](const msg::Heartbeat&, const fzm::dds::SampleMeta&) {});
-  auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "idle"}), {}, fzm::process::Output::kPipe);
+  auto& peer =
+      procs.start("peer", command_for("fzm-test-peer", {"--mode", "idle"}), {}, fzm::process::Output::kPipe);
   ASSERT_TRUE(fzm::testing::wait_for_line(peer, "alive", 20s));
   ASSERT_TRUE(wait_until([&] { return reader.events().alive_writers.load() == 1; }, 20s));
   EXPECT_EQ(reader.events().liveliness_lost.load(), 0u);
@@ -100,8 +103,40 @@ TEST_F(Fixture, KilledProcessLivelinessLossIsSeen) {
   EXPECT_EQ(reader.events().alive_writers.load(), 0);
 }
 
+// A process killed (SIGKILL) and started again must hear its peers again. On
+// Fast DDS 2.9 it did not when the new participant reused the dead one's
+// shared-memory port (fzm/dds/shm_ports.hpp): the peers kept writing into the
+// removed segment. The listener is kept busy in its receive thread (a flood,
+// 2 ms per sample), where a kill finds it not waiting and the peers' health
+// check cannot notice it died. Three kills, three restarts.
+TEST_F(Fixture, ProcessRestartedAfterSigkillHearsItsPeers) {
+  fzm::dds::Writer<msg::MobileState> writer(participant, topics::kMobileState);
+  std::atomic<bool> stop{false};
+  std::thread flood([&] {
+    for (std::uint64_t step = 0; !stop.load(); ++step) {
+      msg::MobileState s;
+      s.robot_id("r1");
+      s.step(step);
+      writer.write(s);
+      std::this_thread::sleep_for(500us);
+    }
+  });
+  for (int round = 0; round < 3; ++round) {
+    auto& listener = procs.start("listener-" + std::to_string(round),
+                                 command_for("fzm-test-peer", {"--mode", "listen", "--work-ms", "2"}), {},
+                                 fzm::process::Output::kPipe);
+    EXPECT_TRUE(fzm::testing::wait_for_line(listener, "heard", 15s))
+        << "start " << round + 1 << " of the listener heard nothing in 15 s";
+    ::kill(listener.pid(), SIGKILL);
+    EXPECT_TRUE(listener.wait_for(5s).has_value());
+  }
+  stop = true;
+  flood.join();
+}
+
 TEST_F(Fixture, ServiceStopsCleanlyOnSigterm) {
-  auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "idle"}), {}, fzm::process::Output::kPipe);
+  auto& peer =
+      procs.start("peer", command_for("fzm-test-peer", {"--mode", "idle"}), {}, fzm::process::Output::kPipe);
   ASSERT_TRUE(fzm::testing::wait_for_line(peer, "alive", 20s));
   peer.signal_group(SIGTERM);
   const auto status = peer.wait_for(10s);

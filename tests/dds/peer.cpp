@@ -1,6 +1,7 @@
 // fzm-test-peer: the other side of the DDS integration tests. Each mode does
 // one thing a test checks from its own process; it is a real fzm service
 // (the same skeleton, factory and heartbeat as every other process).
+#include <atomic>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -21,13 +22,14 @@ void say(const char* line) {
 class PeerService : public fzm::app::Service {
  public:
   void add_options(CLI::App& app) override {
-    app.add_option("--mode", mode_, "keyed | latched | silent-after | idle")
+    app.add_option("--mode", mode_, "keyed | latched | silent-after | idle | listen")
         ->required()
-        ->check(CLI::IsMember({"keyed", "latched", "silent-after", "idle"}));
+        ->check(CLI::IsMember({"keyed", "latched", "silent-after", "idle", "listen"}));
     app.add_option("--count", count_, "samples per robot (keyed)")->capture_default_str();
     app.add_option("--period-ms", period_ms_, "publishing period (silent-after)")->capture_default_str();
     app.add_option("--duration-ms", duration_ms_, "how long to publish before going silent")
         ->capture_default_str();
+    app.add_option("--work-ms", work_ms_, "time spent on each sample heard (listen)")->capture_default_str();
   }
 
   void configure(fzm::app::ServiceContext& ctx) override {
@@ -40,6 +42,15 @@ class PeerService : public fzm::app::Service {
                                                                     fzm::dds::EndpointOptions{.depth = 100});
     } else if (mode_ == "silent-after") {
       state_ = std::make_unique<fzm::dds::Writer<msg::MobileState>>(ctx.participant, topics::kMobileState);
+    } else if (mode_ == "listen") {
+      // Busy in the transport's receive thread, as a loaded service is: the
+      // state a SIGKILL most often catches it in.
+      listen_ = std::make_unique<fzm::dds::Reader<msg::MobileState>>(
+          ctx.participant, topics::kMobileState,
+          [this](const msg::MobileState&, const fzm::dds::SampleMeta&) {
+            if (!heard_.exchange(true)) say("heard");
+            std::this_thread::sleep_for(std::chrono::milliseconds(work_ms_));
+          });
     } else if (mode_ == "latched") {
       goal_ = std::make_unique<fzm::dds::Writer<msg::LocalGoal>>(ctx.participant, topics::kLocalGoal);
     }
@@ -78,7 +89,7 @@ class PeerService : public fzm::app::Service {
         std::this_thread::sleep_for(std::chrono::milliseconds(period_ms_));
       }
       say("silent");
-    } else {
+    } else if (mode_ != "listen") {
       say("alive");
     }
     ctx.shutdown.wait_for(120s);  // bounded even if nobody stops us
@@ -88,6 +99,7 @@ class PeerService : public fzm::app::Service {
   void cleanup() override {
     state_.reset();
     goal_.reset();
+    listen_.reset();
   }
 
  private:
@@ -95,8 +107,11 @@ class PeerService : public fzm::app::Service {
   int count_ = 10;
   int period_ms_ = 20;
   int duration_ms_ = 500;
+  int work_ms_ = 0;
+  std::atomic<bool> heard_{false};
   std::unique_ptr<fzm::dds::Writer<msg::MobileState>> state_;
   std::unique_ptr<fzm::dds::Writer<msg::LocalGoal>> goal_;
+  std::unique_ptr<fzm::dds::Reader<msg::MobileState>> listen_;
 };
 
 }  // namespace

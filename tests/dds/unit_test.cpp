@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -14,10 +17,61 @@
 #include "fzm/dds/domain.hpp"
 #include "fzm/dds/domain_lease.hpp"
 #include "fzm/dds/participant.hpp"
+#include "fzm/dds/shm_ports.hpp"
 
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
+
+// Hand-computed from RTPS 2.2 §9.6.1.1 with Fast DDS's defaults:
+// 7400 + 250 d + 10 + 2 p (metatraffic) and 7400 + 250 d + 11 + 2 p (user).
+TEST(ShmPorts, WellKnownUnicastPorts) {
+  const fzm::dds::PortParameters defaults;
+  EXPECT_EQ(fzm::dds::metatraffic_unicast_port(defaults, 0, 0), 7410u);
+  EXPECT_EQ(fzm::dds::user_unicast_port(defaults, 0, 0), 7411u);
+  EXPECT_EQ(fzm::dds::metatraffic_unicast_port(defaults, 103, 2), 33164u);
+  EXPECT_EQ(fzm::dds::user_unicast_port(defaults, 103, 2), 33165u);
+  // 11 + 2 * 119 = 249: the last id inside the domain's 250 ports.
+  EXPECT_EQ(fzm::dds::max_participant_id(defaults), 119u);
+}
+
+struct ShmDir : ::testing::Test {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("fzm-shm-ports-" + std::to_string(::getpid()) + "-" +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  ShmDir() { std::filesystem::create_directories(dir); }
+  ~ShmDir() override { std::filesystem::remove_all(dir); }
+  void touch(const std::string& name) { std::ofstream(dir / name) << ""; }
+};
+
+TEST_F(ShmDir, TakesTheLowestIdWithoutAListenerLock) {
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(7, {}, dir), 0u);
+  // Domain 7: ids 0 and 1 have ports 9160/9161 and 9162/9163.
+  touch("fastrtps_port9160_el");  // id 0's metatraffic listener (live or dead)
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(7, {}, dir), 1u);
+  touch("fastrtps_port9163_el");  // id 1's user-data listener only
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(7, {}, dir), 2u);
+  // Another domain's ports and another transport's segments do not count.
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(8, {}, dir), 0u);
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(7, {}, dir, "fast_datasharing"), 0u);
+}
+
+TEST_F(ShmDir, ASegmentWithoutLockIsReusable) {
+  // A listener that closed cleanly removed its lock; its peers may still hold
+  // the segment, which a new listener reopens as it is.
+  touch("fastrtps_port9160");
+  touch("fastrtps_port9161");
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(7, {}, dir), 0u);
+}
+
+TEST_F(ShmDir, NoneWhenEveryIdIsTakenOrNoDirectory) {
+  const fzm::dds::PortParameters small{.domain_id_gain = 20};  // ids 0..4: 11 + 2 * 4 = 19
+  ASSERT_EQ(fzm::dds::max_participant_id(small), 4u);
+  for (std::uint32_t id = 0; id <= 4; ++id)
+    touch("fastrtps_port" + std::to_string(fzm::dds::metatraffic_unicast_port(small, 0, id)) + "_el");
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(0, small, dir), std::nullopt);
+  EXPECT_EQ(fzm::dds::unused_shm_participant_id(0, {}, dir / "absent"), std::nullopt);
+}
 
 TEST(Domain, ParsesValidIdsAndRejectsOthers) {
   EXPECT_EQ(fzm::dds::parse_domain_id("0", "x"), 0);

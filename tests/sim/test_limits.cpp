@@ -246,6 +246,17 @@ TEST(OctreeBuild, IsCancellable) {
   EXPECT_GT(model.octree_leaves(), 0u);
 }
 
+// fzm-sim passes its shutdown request down (SimNode::configure): a SIGTERM
+// while a large world's OctoMap is being built ends the start-up.
+TEST(OctreeBuild, ASimulationStoppedWhileBuildingThrows) {
+  std::stop_source stop;
+  stop.request_stop();
+  EXPECT_THROW(Simulation(load_scenario_text(scenario(""), "s.yaml", "."), stop.get_token()),
+               SimulationStopped);
+  Simulation built(load_scenario_text(scenario(""), "s.yaml", "."), std::stop_source().get_token());
+  EXPECT_NE(built.model().octree(), nullptr);
+}
+
 TEST(OctreeBuild, CostIsTheBoundingBoxColumnsTimesLayers) {
   Shape box;
   box.kind = ShapeKind::kBox;

@@ -11,7 +11,8 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--profile", options.profile_file,
                  "Fast DDS XML profile file to use instead of the built-in loopback transport")
       ->check(CLI::ExistingFile);
-  app.add_option("--profile-name", options.profile_name, "participant profile in --profile (default: its default)");
+  app.add_option("--profile-name", options.profile_name,
+                 "participant profile in --profile (default: its default)");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
   app.add_option("--name", options.instance_name, "instance name reported in heartbeats");
@@ -65,6 +66,9 @@ int run_service(int argc, const char* const* argv, const ServiceInfo& info, Serv
       spdlog::info("ready on domain {}", participant.domain_id());
       heartbeat.set_state(msg::SERVICE_RUNNING);
       code = service.run(context);
+      heartbeat.set_state(msg::SERVICE_STOPPING);
+    } catch (const Interrupted& e) {
+      spdlog::info("{}", e.what());
       heartbeat.set_state(msg::SERVICE_STOPPING);
     } catch (const ConfigError& e) {
       spdlog::error("configuration: {}", e.what());

@@ -43,6 +43,7 @@ void ShutdownSignal::request() {
     std::lock_guard lock(mutex_);
     requested_.store(true);
   }
+  source_.request_stop();
   cv_.notify_all();
 }
 

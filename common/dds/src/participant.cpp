@@ -9,6 +9,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "fzm/dds/domain.hpp"
+#include "fzm/dds/shm_ports.hpp"
 
 namespace fzm::dds {
 namespace {
@@ -75,7 +76,17 @@ void call_hook(const std::function<void()>& hook, const char* what) {
 
 Participant::Participant(const ParticipantOptions& options)
     : domain_id_(resolve_domain_id(options.domain_id)), name_(options.name) {
-  const auto qos = options.profile_file.empty() ? loopback_qos(options.name) : profile_qos(options);
+  auto qos = options.profile_file.empty() ? loopback_qos(options.name) : profile_qos(options);
+  if (qos.wire_protocol().participant_id < 0) {
+    // Never on a port a killed process left behind (shm_ports.hpp).
+    const auto& port = qos.wire_protocol().port;
+    const PortParameters ports{port.portBase, port.domainIDGain, port.participantIDGain, port.offsetd1,
+                               port.offsetd3};
+    if (const auto id = unused_shm_participant_id(static_cast<std::uint32_t>(domain_id_), ports)) {
+      qos.wire_protocol().participant_id = static_cast<std::int32_t>(*id);
+      spdlog::debug("dds: participant '{}' on domain {} takes participant id {}", name_, domain_id_, *id);
+    }
+  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
   if (participant_ == nullptr) {

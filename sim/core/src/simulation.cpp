@@ -91,7 +91,7 @@ void fnv_value(std::uint64_t& h, T v) {
 
 }  // namespace
 
-Simulation::Simulation(Scenario scenario)
+Simulation::Simulation(Scenario scenario, std::stop_token stop)
     : scenario_(std::move(scenario)),
       dt_ns_(std::llround(scenario_.clock.dt_s * 1e9)),
       dt_s_(static_cast<double>(dt_ns_) * 1e-9),
@@ -137,7 +137,7 @@ Simulation::Simulation(Scenario scenario)
   }
   link_scans_.resize(arms_.size());
   link_scans_key_.resize(arms_.size());
-  model_->build_octree();
+  if (!model_->build_octree(stop)) throw SimulationStopped("stopped while building the OctoMap");
   for (const auto& g : scenario_.goals) {
     GoalProgress p;
     if (const auto* rg = std::get_if<RobotGoal>(&g)) {

@@ -78,7 +78,11 @@ Scenario SimNode::load(const NodeOptions& options) {
 }
 
 void SimNode::configure(app::ServiceContext& context) {
-  sim_ = std::make_unique<Simulation>(load(options_));
+  try {
+    sim_ = std::make_unique<Simulation>(load(options_), context.shutdown.stop_token());
+  } catch (const SimulationStopped& e) {
+    throw app::Interrupted(e.what());
+  }
   const auto& sc = sim_->scenario();
   inbox_->lockstep = std::make_unique<Lockstep>(
       Lockstep::Config{sc.wait_robots, sc.wait_arms, sc.wait_participants, sc.clock.step_timeout_s,

@@ -12,7 +12,8 @@
 // exists, creates the participant through the project's factory, publishes
 // heartbeats (STARTING -> READY -> RUNNING -> STOPPING), calls configure()
 // then run(), and turns exceptions into exit codes:
-//   0 done, 1 runtime failure, 2 bad usage or configuration.
+//   0 done (also when a shutdown request cut configure() short: Interrupted),
+//   1 runtime failure, 2 bad usage or configuration.
 
 #include <optional>
 #include <stdexcept>
@@ -33,6 +34,13 @@ namespace fzm::app {
 class ConfigError : public config::ConfigError {
  public:
   explicit ConfigError(const std::string& message) : config::ConfigError(message) {}
+};
+
+// configure() gave up because shutdown was requested meanwhile (a signal
+// during a long start-up): not a failure; run_service skips run() and exits 0.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct ServiceContext {

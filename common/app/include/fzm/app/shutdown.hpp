@@ -8,6 +8,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <stop_token>
 #include <thread>
 
 namespace fzm::app {
@@ -23,6 +24,9 @@ class ShutdownSignal {
   // The signal that asked for shutdown (0 when request() was called).
   int signal_number() const { return signal_.load(); }
   void request();
+  // Requested together with the signal: for long work (fzm-sim's OctoMap)
+  // that checks a std::stop_token rather than this object.
+  std::stop_token stop_token() const { return source_.get_token(); }
   // True when shutdown was requested before the timeout.
   bool wait_for(std::chrono::nanoseconds timeout);
   void wait();
@@ -32,6 +36,7 @@ class ShutdownSignal {
   std::atomic<int> signal_{0};
   std::mutex mutex_;
   std::condition_variable cv_;
+  std::stop_source source_;
   std::thread waiter_;
 };
 

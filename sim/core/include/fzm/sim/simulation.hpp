@@ -9,6 +9,8 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
+#include <stop_token>
 #include <string>
 #include <utility>
 #include <vector>
@@ -70,9 +72,17 @@ struct RangeScanData {
   std::vector<double> ranges_m;  // +inf: no return
 };
 
+// The constructor gave up building the OctoMap: `stop` was requested.
+class SimulationStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Simulation {
  public:
-  explicit Simulation(Scenario scenario);
+  // Builds the world model; `stop` cuts the OctoMap's build short (a large
+  // world takes seconds) and throws SimulationStopped.
+  explicit Simulation(Scenario scenario, std::stop_token stop = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
