@@ -9,6 +9,7 @@
 #   geometry/ shared 2-D geometry (no DDS)
 #   figures/  figures of runs in world coordinates (Cairo, no DDS)
 #   lockstep/ the participant side of the lockstep protocol: stamps, manifests, held inputs (no DDS)
-foreach(sub config geometry contract lockstep fuzzy dds process app figures)
+#   conform/  the conformance kit: a role's contract as clauses, `fzm conform` (DDS)
+foreach(sub config geometry contract lockstep fuzzy dds process app figures conform)
   add_subdirectory(${sub})
 endforeach()

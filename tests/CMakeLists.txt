@@ -3,6 +3,6 @@
 # (the layering rules of docs/architecture.md), determinism (issue 14: every
 # lockstep run of a scenario bit-identical, under load; tests/determinism),
 # faults (issue 15: processes SIGKILLed mid-run in real time; tests/faults).
-foreach(sub harness install architecture config geometry contract lockstep dds process launcher fuzzy figures sim arm navigator planner logger determinism faults)
+foreach(sub harness install architecture config geometry contract lockstep dds process launcher fuzzy figures sim arm navigator planner logger determinism faults conform)
   add_subdirectory(${sub})
 endforeach()

@@ -7,6 +7,7 @@
 add_subdirectory(run)
 fzm_executable(fzm SOURCES main.cpp LIBS
   fzm_cli_api
+  fzm_conform_cli
   fzm_fuzzy_cli
   fzm_dds_cli
   fzm_launch_cli

@@ -2,6 +2,7 @@
 // common/app/cli/include/fzm/app/cli_context.hpp for the contract.
 #include <CLI/CLI.hpp>
 
+#include "conform_command.hpp"
 #include "contracts_command.hpp"
 #include "fzm/app/cli_context.hpp"
 #include "fzm/cli/run.hpp"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fzm::app::CliContext context;
   fzm::dds::add_contracts_commands(app, context);
+  fzm::conform::add_conform_commands(app, context);
   fzm::launcher::add_launch_commands(app, context);
   fzm::logger::add_logger_commands(app, context);
   fzm::planner::add_planner_commands(app, context);

@@ -4,7 +4,7 @@ fzm_gtest(navigator_core_test SOURCES core_test.cpp params_test.cpp shipped_test
   LIBS fzm_navigator_core LABELS unit)
 
 fzm_gtest(navigator_dds_test SOURCES dds_test.cpp
-  LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)
+  LIBS fzm_test_harness fzm_conform LABELS integration TIMEOUT 90)
 add_dependencies(navigator_dds_test fzm-navigator)
 
 # §5.2 scenarios and the U trap: fzm-sim + fzm-navigator in lockstep.

@@ -1,8 +1,9 @@
 #pragma once
-// The simulator's side of the navigator's contract, played by the test:
+// The simulator's side of the navigator's contract, played by the
+// conformance kit (fzm conform navigator, tests/navigator/dds_test.cpp):
 // publishes the clock, goals, states and scans; collects the navigator's
-// commands and statuses per (robot, step). Runs in the test process over the
-// project's factory, on the test's own domain.
+// commands, statuses, step acks and heartbeats. Runs in the calling process
+// over the project's factory, on the caller's own domain.
 //
 // Two modes:
 // - Protocol::kLegacy (the default): clocks without a manifest and unstamped
@@ -23,7 +24,10 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <set>
+#include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -31,7 +35,7 @@
 #include "fzm/dds/participant.hpp"
 #include "fzm/lockstep/lockstep.hpp"
 
-namespace fzm::navigator::testing {
+namespace fzm::conform {
 
 namespace msg = fzm::msg;
 namespace topics = fzm::dds::topics;
@@ -70,7 +74,11 @@ class FakeSim {
                outputs_.merge(dds::from_msg(a.outputs()));
                cv_.notify_all();
              },
-             {.depth = 1000}) {}
+             {.depth = 1000}),
+        heartbeat_(participant_, topics::kHeartbeat, [this](const msg::Heartbeat& h, const dds::SampleMeta&) {
+          std::lock_guard lock(m_);
+          heartbeats_.insert(h.name().to_string());
+        }) {}
 
   bool lockstep() const { return protocol_ == Protocol::kLockstep; }
 
@@ -230,6 +238,31 @@ class FakeSim {
 
   dds::Participant& participant() { return participant_; }
 
+  // The names in the heartbeats heard so far.
+  std::set<std::string> heartbeat_names() {
+    std::lock_guard lock(m_);
+    return heartbeats_;
+  }
+
+  // Which of the contract's endpoints are matched, and which saw an
+  // incompatible QoS offer or request: "fzm/mobile/state: matched" lines.
+  std::string endpoint_report() const {
+    std::ostringstream out;
+    const auto line = [&out](std::string_view topic, std::size_t matched, std::uint64_t incompatible) {
+      out << topic << ": " << (matched > 0 ? "matched" : "NOT matched");
+      if (incompatible > 0) out << ", incompatible QoS seen " << incompatible << " time(s)";
+      out << "\n";
+    };
+    line(topics::kMobileState.spec.name, state_.events().matched, state_.events().incompatible_qos);
+    line(topics::kRangeScan.spec.name, scan_.events().matched, scan_.events().incompatible_qos);
+    line(topics::kLocalGoal.spec.name, goal_.events().matched, goal_.events().incompatible_qos);
+    line(topics::kClock.spec.name, clock_.events().matched, clock_.events().incompatible_qos);
+    line(topics::kDriveCommand.spec.name, cmd_.events().matched, cmd_.events().incompatible_qos);
+    line(topics::kNavStatus.spec.name, status_.events().matched, status_.events().incompatible_qos);
+    if (lockstep()) line(topics::kStepAck.spec.name, ack_.events().matched, ack_.events().incompatible_qos);
+    return out.str();
+  }
+
  private:
   Protocol protocol_;
   std::vector<std::string> participants_;
@@ -250,6 +283,8 @@ class FakeSim {
   dds::Reader<msg::NavigationStatus> status_;
   std::map<std::pair<std::string, std::uint64_t>, std::vector<msg::StepAck>> acks_;
   dds::Reader<msg::StepAck> ack_;
+  std::set<std::string> heartbeats_;  // guarded by m_
+  dds::Reader<msg::Heartbeat> heartbeat_;
 };
 
 struct FakeSim::RobotInput {
@@ -295,4 +330,4 @@ inline bool FakeSim::lockstep_step(std::uint64_t k, const std::vector<RobotInput
   return true;
 }
 
-}  // namespace fzm::navigator::testing
+}  // namespace fzm::conform

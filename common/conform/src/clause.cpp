@@ -1,0 +1,123 @@
+#include "fzm/conform/clause.hpp"
+
+#include <ostream>
+#include <system_error>
+
+#include "fzm/dds/domain_lease.hpp"
+
+namespace fzm::conform {
+
+bool Check::expect(bool ok, const std::string& what) {
+  if (!ok) failures_.push_back(what);
+  return ok;
+}
+
+void Check::require(bool ok, const std::string& what) {
+  if (!ok) {
+    failures_.push_back(what);
+    throw Abort{};
+  }
+}
+
+void Check::note(const std::string& evidence) {
+  notes_.push_back(evidence);
+}
+
+process::Child& ClauseRun::start(const std::vector<std::string>& extra_args) {
+  process::Spec spec;
+  spec.argv = target_.command;
+  spec.argv.insert(spec.argv.end(), extra_args.begin(), extra_args.end());
+  spec.env = target_.env;
+  spec.env["FZM_DOMAIN"] = std::to_string(domain_);
+  spec.working_dir = target_.working_dir;
+  spec.output = target_.output;
+  if (!target_.log_dir.empty()) {
+    spec.output = process::Output::kFile;
+    spec.output_file = target_.log_dir + "/" + clause_id_ + ".log";
+    check_.note("the target's output: " + spec.output_file);
+  }
+  child_ = std::make_unique<process::Child>(process::Child::spawn(spec));
+  return *child_;
+}
+
+process::Child& ClauseRun::child() {
+  if (!child_) throw std::logic_error("conform: the clause started no target");
+  return *child_;
+}
+
+std::string ClauseRun::describe_child() {
+  if (!child_) return "not started";
+  const auto status = child_->poll();
+  return status ? "the target ended: " + status->describe() : "the target is running";
+}
+
+bool Report::passed() const {
+  for (const auto& v : verdicts)
+    if (!v.passed) return false;
+  return !verdicts.empty();
+}
+
+Report run_clauses(const std::string& role, const std::vector<Clause>& clauses, const Target& target,
+                   const std::vector<std::string>& only,
+                   const std::function<void(const Verdict&)>& progress) {
+  Report report{role, {}};
+  for (const auto& clause : clauses) {
+    if (!only.empty()) {
+      bool wanted = false;
+      for (const auto& prefix : only) wanted = wanted || clause.id.rfind(prefix, 0) == 0;
+      if (!wanted) continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    Check check;
+    {
+      dds::DomainLease domain;
+      ClauseRun run(target, clause.id, domain.id(), check);
+      try {
+        clause.run(run);
+      } catch (const Check::Abort&) {
+        // require() recorded why.
+      } catch (const std::system_error& e) {
+        check.expect(false, std::string("cannot start the target: ") + e.what());
+      } catch (const std::exception& e) {
+        check.expect(false, std::string("the clause failed: ") + e.what());
+      }
+      // The run (and the target with it: SIGTERM, then SIGKILL) ends here,
+      // before the next clause's target starts.
+    }
+    Verdict v{clause.id,
+              clause.contract,
+              check.passed(),
+              check.failures(),
+              check.notes(),
+              std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0)};
+    if (progress) progress(v);
+    report.verdicts.push_back(std::move(v));
+  }
+  return report;
+}
+
+void print_table(std::ostream& out, const Report& report, bool markdown) {
+  std::size_t passed = 0;
+  if (markdown) {
+    out << "| clause | verdict | contract | evidence |\n|---|---|---|---|\n";
+  }
+  for (const auto& v : report.verdicts) {
+    passed += v.passed ? 1 : 0;
+    std::string evidence;
+    for (const auto& f : v.failures) evidence += (evidence.empty() ? "" : "; ") + f;
+    for (const auto& n : v.evidence) evidence += (evidence.empty() ? "" : "; ") + n;
+    if (markdown) {
+      out << "| `" << v.id << "` | " << (v.passed ? "pass" : "**FAIL**") << " | " << v.contract << " | "
+          << evidence << " |\n";
+    } else {
+      out << (v.passed ? "pass  " : "FAIL  ") << v.id << " (" << v.took.count() << " ms)\n"
+          << "      contract: " << v.contract << "\n";
+      for (const auto& f : v.failures) out << "      failed:   " << f << "\n";
+      for (const auto& n : v.evidence) out << "      seen:     " << n << "\n";
+    }
+  }
+  out << (markdown ? "\n" : "") << report.role << ": " << passed << " of " << report.verdicts.size()
+      << " clauses pass\n";
+}
+
+}  // namespace fzm::conform
