@@ -75,6 +75,9 @@ endif()
 if(FZM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+# Examples against other libraries (examples/CMakeLists.txt): each only when
+# its library is installed, e.g. the Cyclone DDS navigator.
+add_subdirectory(examples)
 if(FZM_FUZZ)
   enable_testing()
   add_subdirectory(tests/fuzz)
