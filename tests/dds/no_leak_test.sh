@@ -3,9 +3,14 @@
 # and exchange samples through the project's factory (the latency harness,
 # and a service with heartbeats), capture RTPS and IGMP on every interface
 # that is up except loopback. The capture must stay empty.
-# Usage: no_leak_test.sh BIN_DIR
+# Usage: no_leak_test.sh BIN_DIR [COMMAND ARGS...]
+# With a COMMAND, that runs (with FZM_DOMAIN set to the leased domain) in
+# place of the two programs, under the same capture, and must succeed too
+# (examples/cyclone_navigator: a run with another DDS implementation).
 set -euo pipefail
 bin=$1
+shift
+command=("$@")
 if [[ $(id -u) -ne 0 ]]; then
   echo "no_leak_test: needs root for tcpdump; skipped"
   exit 77
@@ -44,12 +49,17 @@ for id in $(shuf -i 1-232); do
   exec {lock}>&-
 done
 [[ -n $domain ]] || { echo "no free domain"; exit 1; }
-FZM_DOMAIN=$domain timeout 60 "$bin/fzm-bench-latency" --count 300 --warmup 30 --sizes 64 1024 >/dev/null
-FZM_DOMAIN=$domain timeout 20 "$bin/fzm-test-peer" --mode idle >/dev/null 2>&1 &
-peer=$!
-sleep 3
-kill -TERM "$peer"
-wait "$peer" || true
+command_status=0
+if ((${#command[@]})); then
+  FZM_DOMAIN=$domain timeout 120 "${command[@]}" || command_status=$?
+else
+  FZM_DOMAIN=$domain timeout 60 "$bin/fzm-bench-latency" --count 300 --warmup 30 --sizes 64 1024 >/dev/null
+  FZM_DOMAIN=$domain timeout 20 "$bin/fzm-test-peer" --mode idle >/dev/null 2>&1 &
+  peer=$!
+  sleep 3
+  kill -TERM "$peer"
+  wait "$peer" || true
+fi
 sleep 0.5
 
 for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
@@ -64,4 +74,8 @@ for i in "${ifaces[@]}"; do
     leaked=1
   fi
 done
+if ((command_status != 0)); then
+  echo "no_leak_test: the command failed (status $command_status): ${command[*]}"
+  exit 1
+fi
 exit $leaked
