@@ -14,6 +14,9 @@ PACKAGES=(
   tcpdump iproute2
   # DDS: Fast DDS 2.9, its IDL generator and the `fastdds` tool
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # a second DDS implementation (examples/cyclone_navigator): Cyclone DDS 0.10
+  # (library and CMake package) and its IDL compiler idlc
+  cyclonedds-dev cyclonedds-tools
   # geometry and world model
   libeigen3-dev libfcl-dev liboctomap-dev
   # configuration, logging, command line, storage, figures

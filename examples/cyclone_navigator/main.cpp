@@ -56,14 +56,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // --------------------------------------------------------------- options
 
 struct Options {
-  std::optional<int> domain;             // --domain, else $FZM_DOMAIN, else 0
-  std::set<std::string> robots;          // --robot (repeatable); empty: every robot seen
-  bool exit_on_clock_end = false;        // --exit-on-clock-end
+  std::optional<int> domain;                // --domain, else $FZM_DOMAIN, else 0
+  std::set<std::string> robots;             // --robot (repeatable); empty: every robot seen
+  bool exit_on_clock_end = false;           // --exit-on-clock-end
   std::string lockstep_name = "navigator";  // what the scenario's `lockstep: {participants}` lists
   std::string name = "cyclone-navigator";   // heartbeat name
   std::string cyclone_config = FZM_CYCLONE_CONFIG;
-  double input_deadline_s = 0.5;  // wall clock, only without the lockstep protocol
-  double peer_timeout_s = 1.5;    // fzm-sim silent this long: every robot NAV_STOPPED
+  double input_deadline_s = 0.5;   // wall clock, only without the lockstep protocol
+  double peer_timeout_s = 1.5;     // fzm-sim silent this long: every robot NAV_STOPPED
   double peer_exit_after_s = 5.0;  // ... and with --exit-on-clock-end, exit status 3
   double scan_radius_m = 1.5;      // the scan cylinder, as clearance from the sensor ring
   double valid_for_s = 0.5;        // DriveCommand.valid_for_s
@@ -197,11 +197,11 @@ struct QosSpec {
   dds_duration_t deadline;  // 0: none
   dds_duration_t lease;     // 0: infinite
 };
-constexpr QosSpec kStream{false, 1, DDS_SECS(2), 0};     // state, scan
-constexpr QosSpec kStatus{true, 1, DDS_SECS(2), 0};      // fzm/nav/status: latched stream
-constexpr QosSpec kCommand{false, 1, DDS_SECS(2), 0};    // drive_cmd, step_ack
-constexpr QosSpec kLatched{true, 1, 0, 0};               // goal, clock, robot description
-constexpr QosSpec kEvent{true, 256, 0, 0};               // safety events
+constexpr QosSpec kStream{false, 1, DDS_SECS(2), 0};   // state, scan
+constexpr QosSpec kStatus{true, 1, DDS_SECS(2), 0};    // fzm/nav/status: latched stream
+constexpr QosSpec kCommand{false, 1, DDS_SECS(2), 0};  // drive_cmd, step_ack
+constexpr QosSpec kLatched{true, 1, 0, 0};             // goal, clock, robot description
+constexpr QosSpec kEvent{true, 256, 0, 0};             // safety events
 constexpr QosSpec kHeartbeat{false, 1, DDS_MSECS(1500), DDS_SECS(1)};
 
 dds_qos_t* make_qos(const QosSpec& s) {
@@ -218,10 +218,8 @@ dds_qos_t* make_qos(const QosSpec& s) {
 // Replace this part with your controller. It sees one robot's step and
 // returns the change of heading and of speed for that step.
 
-struct Platform {  // fzm/sim/robot_description (or defaults until it comes)
+struct Platform {  // fzm/sim/robot_description (or the default until it comes)
   double max_speed_mps = 0.5;
-  double max_accel_mps2 = 0.5;
-  double max_turn_rate_radps = std::numbers::pi / 2;
 };
 
 struct Goal {
@@ -248,8 +246,13 @@ Decision drive(const fzm_msg_MobileState& st, const Scan& sc, const std::optiona
                const Platform& p, double dt, double scan_radius) {
   Decision d;
   const double v = std::isfinite(st.speed_mps) ? st.speed_mps : 0.0;
-  const double max_dv = p.max_accel_mps2 * dt;
-  const double max_dh = p.max_turn_rate_radps * dt;
+  // Not clamped to the robot's acceleration and turn rate: fzm-sim saturates
+  // both itself (docs/sim.md, "The model"). Clamping here with limits from
+  // fzm/sim/robot_description would make the answer depend on whether that
+  // latched sample had arrived yet -- not reproducible in lockstep, whose
+  // manifest does not cover descriptions. Only |delta heading| > pi, NaN, or
+  // |delta speed| > the speed range would be refused.
+  const double max_dh = std::min(std::numbers::pi, 4.0 * dt);
   // The scan: beam i at angle_min + i * increment from the direction of
   // travel (CCW +); a range is the clearance from the ring, +inf: no return.
   double front = kInf, front_angle = 0;  // nearest in the frontal half (|gamma| <= 100 deg)
@@ -263,8 +266,8 @@ Decision drive(const fzm_msg_MobileState& st, const Scan& sc, const std::optiona
       front_angle = g;
     }
   }
-  if (!goal) {  // no goal: NAV_IDLE, brake
-    d.delta_speed = -std::min(std::max(v, 0.0), max_dv);
+  if (!goal) {  // no goal: NAV_IDLE, brake (the robot's own deceleration limit applies)
+    d.delta_speed = -std::max(v, 0.0);
     return d;
   }
   const double dx = goal->x - st.pose.x_m, dy = goal->y - st.pose.y_m;
@@ -290,14 +293,15 @@ Decision drive(const fzm_msg_MobileState& st, const Scan& sc, const std::optiona
   d.delta_heading = std::clamp(rate * dt, -max_dh, max_dh);
   // Speed: the goal's limit, slower near the goal, on a large heading error
   // and near an obstacle ahead.
-  const double limit = goal->max_speed > 0 ? std::min(goal->max_speed, p.max_speed_mps) : p.max_speed_mps;
+  // The goal's limit; the description's only for a goal without one.
+  const double limit = goal->max_speed > 0 ? goal->max_speed : p.max_speed_mps;
   double target = std::min(limit, 0.6 * d.distance_to_goal);
   target *= 1.0 - 0.6 * std::abs(error) / std::numbers::pi;
   if (std::isfinite(front)) {
     const double ahead = std::cos(front_angle);  // obstacles to the side slow less
     target *= std::clamp(1.0 - ahead * closeness * 1.3, 0.1, 1.0);
   }
-  d.delta_speed = std::clamp(target - v, -max_dv, max_dv);
+  d.delta_speed = target - v;
   return d;
 }
 
@@ -382,7 +386,8 @@ class Navigator {
 
   const Options& o_;
   dds_entity_t participant_ = 0;
-  dds_entity_t goal_rd_ = 0, clock_rd_ = 0, state_rd_ = 0, scan_rd_ = 0, heartbeat_rd_ = 0, description_rd_ = 0;
+  dds_entity_t goal_rd_ = 0, clock_rd_ = 0, state_rd_ = 0, scan_rd_ = 0, heartbeat_rd_ = 0,
+               description_rd_ = 0;
   dds_entity_t command_wr_ = 0, status_wr_ = 0, ack_wr_ = 0, safety_wr_ = 0, heartbeat_wr_ = 0;
 
   std::map<std::string, Robot> robots_;
@@ -492,9 +497,9 @@ Robot* Navigator::robot(const std::string& id) {
 void Navigator::on_description(const fzm_msg_RobotDescription& d) {
   if (d.kind != fzm_msg_ROBOT_MOBILE || !serves(d.id)) return;
   Platform p;
+  // Also there: footprint and ring radius, acceleration, turn rate, the
+  // sensors (docs/sim.md, "Robot description").
   if (d.mobile.max_speed_mps > 0) p.max_speed_mps = d.mobile.max_speed_mps;
-  if (d.mobile.max_accel_mps2 > 0) p.max_accel_mps2 = d.mobile.max_accel_mps2;
-  if (d.mobile.max_turn_rate_radps > 0) p.max_turn_rate_radps = d.mobile.max_turn_rate_radps;
   platforms_[d.id] = p;
 }
 
@@ -504,7 +509,8 @@ void Navigator::on_description(const fzm_msg_RobotDescription& d) {
 // is fzm-sim ("sim") or a named participant; unstamped samples never wait.
 bool Navigator::gated(const std::string& writer) const {
   if (writer.empty() || !lockstep()) return false;
-  return writer == "sim" || std::find(participants_.begin(), participants_.end(), writer) != participants_.end();
+  return writer == "sim" ||
+         std::find(participants_.begin(), participants_.end(), writer) != participants_.end();
 }
 
 std::optional<std::uint64_t> Navigator::manifest_seq(const std::string& writer, const std::string& topic,
@@ -558,7 +564,8 @@ void Navigator::release_goals() {
                    : std::make_tuple(true, std::uint64_t{0}, std::string(), std::string(), std::uint64_t{0},
                                      h.arrival);
   };
-  std::stable_sort(now.begin(), now.end(), [&](const HeldGoal& a, const HeldGoal& b) { return order(a) < order(b); });
+  std::stable_sort(now.begin(), now.end(),
+                   [&](const HeldGoal& a, const HeldGoal& b) { return order(a) < order(b); });
   // The goal topic keeps one sample per writer and key: of a writer's stamped
   // goals for one robot only the newest counts (an older one may never have
   // reached another reader).
@@ -569,7 +576,8 @@ void Navigator::release_goals() {
       s = std::max(s, h.goal.origin.seq);
     }
   for (const HeldGoal& h : now) {
-    if (h.goal.origin.seq != 0 && h.goal.origin.seq < newest[{h.goal.origin.writer, h.goal.robot_id}]) continue;
+    if (h.goal.origin.seq != 0 && h.goal.origin.seq < newest[{h.goal.origin.writer, h.goal.robot_id}])
+      continue;
     apply_goal(h.goal);
   }
 }
@@ -579,7 +587,8 @@ void Navigator::apply_goal(const fzm_msg_LocalGoal& g) {
   if (!r) return;
   if (!g.active) {
     r->goal.reset();
-    if (o_.verbose) std::fprintf(stderr, "cyclone-navigator: %s: goal %u cancelled\n", r->id.c_str(), g.goal_id);
+    if (o_.verbose)
+      std::fprintf(stderr, "cyclone-navigator: %s: goal %u cancelled\n", r->id.c_str(), g.goal_id);
     return;
   }
   if (!std::isfinite(g.position.x_m) || !std::isfinite(g.position.y_m)) return;
@@ -613,7 +622,8 @@ void Navigator::heard_sim(dds_entity_t rd, const dds_sample_info_t& info) {
 void Navigator::on_heartbeat(const dds_sample_info_t& info) {
   // fzm-sim's heartbeats (same participant as its states) keep it alive while
   // a lockstep step waits on someone else; in real time only data counts.
-  if (lockstep() && sim_participant_ != 0 && participant_of(heartbeat_rd_, info.publication_handle) == sim_participant_)
+  if (lockstep() && sim_participant_ != 0 &&
+      participant_of(heartbeat_rd_, info.publication_handle) == sim_participant_)
     heard_sim(heartbeat_rd_, info);
 }
 
@@ -622,7 +632,8 @@ void Navigator::on_clock(const fzm_msg_Clock& c, const dds_sample_info_t& info) 
   if (c.dt_s > 0 && std::isfinite(c.dt_s)) dt_s_ = c.dt_s;
   clock_step_ = c.step;
   participants_.clear();
-  for (std::uint32_t i = 0; i < c.participants._length; ++i) participants_.emplace_back(c.participants._buffer[i]);
+  for (std::uint32_t i = 0; i < c.participants._length; ++i)
+    participants_.emplace_back(c.participants._buffer[i]);
   manifest_.clear();
   for (std::uint32_t i = 0; i < c.manifest._length; ++i) {
     const fzm_msg_OutputMark& m = c.manifest._buffer[i];
@@ -699,8 +710,9 @@ void Navigator::try_step(Robot& r) {
   r.pending = false;
   release_goals();
   const auto platform = platforms_.find(r.id);
-  const Decision d = drive(*r.state, *r.scan, r.goal, r.arrived,
-                           platform == platforms_.end() ? Platform{} : platform->second, dt_s_, o_.scan_radius_m);
+  const Decision d =
+      drive(*r.state, *r.scan, r.goal, r.arrived,
+            platform == platforms_.end() ? Platform{} : platform->second, dt_s_, o_.scan_radius_m);
   publish(r, step, r.scan->stamp_ns, d, true);
   acknowledge(step);
 }
@@ -708,7 +720,8 @@ void Navigator::try_step(Robot& r) {
 // --- outputs
 
 // One DriveCommand, then one NavigationStatus, for `step`.
-void Navigator::publish(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const Decision& d, bool remember) {
+void Navigator::publish(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const Decision& d,
+                        bool remember) {
   if (remember) r.answered = step;
   fzm_msg_DriveCommand cmd{};
   copy_str(cmd.robot_id, r.id);
@@ -779,7 +792,8 @@ void Navigator::acknowledge(std::uint64_t step) {
   dds_write(ack_wr_, &ack);
 }
 
-void Navigator::safety(const Robot& r, fzm_msg_SafetyEventKind kind, const std::string& reason, double since_s) {
+void Navigator::safety(const Robot& r, fzm_msg_SafetyEventKind kind, const std::string& reason,
+                       double since_s) {
   fzm_msg_SafetyEvent e{};
   copy_str(e.source, "fzm-navigator");  // the contract's source for navigator reports
   copy_str(e.subject, "robot/" + r.id);
@@ -817,7 +831,8 @@ void Navigator::poll(SteadyClock::time_point now) {
     if (!peer_lost_ && silent >= o_.peer_timeout_s) {
       peer_lost_ = true;
       char reason[160];
-      std::snprintf(reason, sizeof reason, "fzm-sim silent for %.2f s (no clock, state, scan or heartbeat)", silent);
+      std::snprintf(reason, sizeof reason, "fzm-sim silent for %.2f s (no clock, state, scan or heartbeat)",
+                    silent);
       std::fprintf(stderr, "cyclone-navigator: %s: every robot STOPPED\n", reason);
       for (auto& [id, r] : robots_) {
         if (!r.answered) continue;
@@ -887,10 +902,12 @@ int Navigator::run() {
   heartbeat_rd_ = reader(&fzm_msg_Heartbeat_desc, "fzm/system/heartbeat", kHeartbeat);
   description_rd_ = reader(&fzm_msg_RobotDescription_desc, "fzm/sim/robot_description", kLatched);
   heartbeat_wr_ = writer(&fzm_msg_Heartbeat_desc, "fzm/system/heartbeat", kHeartbeat);
-  for (const dds_entity_t e : {goal_rd_, clock_rd_, state_rd_, scan_rd_, heartbeat_rd_, description_rd_, heartbeat_wr_})
+  for (const dds_entity_t e :
+       {goal_rd_, clock_rd_, state_rd_, scan_rd_, heartbeat_rd_, description_rd_, heartbeat_wr_})
     if (e < 0) return 1;
   heartbeat(fzm_msg_SERVICE_STARTING);
-  std::fprintf(stderr, "cyclone-navigator: on domain %d (%s), waiting for fzm/mobile/state and fzm/mobile/scan\n",
+  std::fprintf(stderr,
+               "cyclone-navigator: on domain %d (%s), waiting for fzm/mobile/state and fzm/mobile/scan\n",
                *o_.domain, std::getenv("CYCLONEDDS_URI"));
 
   const dds_entity_t waitset = dds_create_waitset(participant_);
@@ -927,14 +944,18 @@ int Navigator::run() {
     dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(20));
     // Descriptions and goals before clocks, clocks before states and scans:
     // what a step needs is usually in before the step itself.
-    take<fzm_msg_RobotDescription>(description_rd_,
-                                   [&](const fzm_msg_RobotDescription& d, const dds_sample_info_t&) { on_description(d); });
-    take<fzm_msg_LocalGoal>(goal_rd_, [&](const fzm_msg_LocalGoal& g, const dds_sample_info_t&) { on_goal(g); });
-    take<fzm_msg_Clock>(clock_rd_, [&](const fzm_msg_Clock& c, const dds_sample_info_t& i) { on_clock(c, i); });
-    take<fzm_msg_MobileState>(state_rd_,
-                              [&](const fzm_msg_MobileState& s, const dds_sample_info_t& i) { on_state(s, i); });
-    take<fzm_msg_RangeScan>(scan_rd_, [&](const fzm_msg_RangeScan& s, const dds_sample_info_t& i) { on_scan(s, i); });
-    take<fzm_msg_Heartbeat>(heartbeat_rd_, [&](const fzm_msg_Heartbeat&, const dds_sample_info_t& i) { on_heartbeat(i); });
+    take<fzm_msg_RobotDescription>(description_rd_, [&](const fzm_msg_RobotDescription& d,
+                                                        const dds_sample_info_t&) { on_description(d); });
+    take<fzm_msg_LocalGoal>(goal_rd_,
+                            [&](const fzm_msg_LocalGoal& g, const dds_sample_info_t&) { on_goal(g); });
+    take<fzm_msg_Clock>(clock_rd_,
+                        [&](const fzm_msg_Clock& c, const dds_sample_info_t& i) { on_clock(c, i); });
+    take<fzm_msg_MobileState>(
+        state_rd_, [&](const fzm_msg_MobileState& s, const dds_sample_info_t& i) { on_state(s, i); });
+    take<fzm_msg_RangeScan>(scan_rd_,
+                            [&](const fzm_msg_RangeScan& s, const dds_sample_info_t& i) { on_scan(s, i); });
+    take<fzm_msg_Heartbeat>(heartbeat_rd_,
+                            [&](const fzm_msg_Heartbeat&, const dds_sample_info_t& i) { on_heartbeat(i); });
     poll(SteadyClock::now());
   }
   heartbeat(fzm_msg_SERVICE_STOPPING);
@@ -947,7 +968,7 @@ int main(int argc, char** argv) {
   Options options;
   const int parsed = parse(argc, argv, options);
   if (parsed != 0) return parsed < 0 ? 0 : parsed;
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);

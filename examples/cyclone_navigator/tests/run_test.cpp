@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "fzm/process/child.hpp"
 #include "fzm/sim/summary.hpp"
@@ -15,9 +16,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(CycloneNavigator, RunsARobuterScenarioToItsGoal) {
+struct RunResult {
+  int code = -1;
+  std::string json;  // the last line that is a JSON object
+  std::string all;   // everything it printed
+};
+
+// `fzm run scenarios/robuter/local_a.yaml --json ARGS...` with the example
+// in place of fzm-navigator.
+RunResult fzm_run(const std::vector<std::string>& args) {
   const fs::path bin = fs::path(FZM_BINARY_DIR) / "bin";
-  const auto out_file = fs::temp_directory_path() / ("fzm-cyclone-run-" + std::to_string(::getpid()) + ".out");
+  const auto out_file =
+      fs::temp_directory_path() / ("fzm-cyclone-run-" + std::to_string(::getpid()) + ".out");
   fzm::process::Spec spec;
   spec.argv = {(bin / "fzm").string(),
                "run",
@@ -25,22 +35,29 @@ TEST(CycloneNavigator, RunsARobuterScenarioToItsGoal) {
                "--json",
                "--timeout",
                "40"};
+  spec.argv.insert(spec.argv.end(), args.begin(), args.end());
   // An absolute path without spaces: the variable is split on spaces.
   spec.env["FZM_NAVIGATOR_BIN"] = (bin / "cyclone-navigator").string();
   spec.output = fzm::process::Output::kFile;
   spec.output_file = out_file.string();
   auto child = fzm::process::Child::spawn(spec);
   const auto status = child.wait_for(std::chrono::seconds(50));
-  ASSERT_TRUE(status) << "fzm run did not end";
+  RunResult run;
+  if (status) run.code = status->signaled ? 128 + status->code : status->code;
   std::ifstream in(out_file);
-  std::string line, json, all;
-  while (std::getline(in, line)) {
-    all += line + "\n";
-    if (!line.empty() && line.front() == '{') json = line;
+  for (std::string line; std::getline(in, line);) {
+    run.all += line + "\n";
+    if (!line.empty() && line.front() == '{') run.json = line;
   }
   fs::remove(out_file);
-  EXPECT_EQ(status->code, 0) << status->describe() << "\n" << all;
-  ASSERT_FALSE(json.empty()) << all;
+  return run;
+}
+
+TEST(CycloneNavigator, RunsARobuterScenarioToItsGoal) {
+  const RunResult run = fzm_run({});
+  EXPECT_EQ(run.code, 0) << run.all;
+  const std::string& json = run.json;
+  ASSERT_FALSE(json.empty()) << run.all;
   const auto summary = fzm::sim::summary_from_json(json);
   EXPECT_EQ(summary.end, fzm::sim::EndReason::kGoalsMet) << json;
   EXPECT_TRUE(summary.goals_met) << json;
@@ -50,6 +67,26 @@ TEST(CycloneNavigator, RunsARobuterScenarioToItsGoal) {
   std::printf("cyclone-navigator local_a: %llu steps, %.2f s simulated, %.2f s wall, path %.2f m\n",
               static_cast<unsigned long long>(summary.steps), summary.sim_time_s, summary.wall_time_s,
               summary.robots.empty() ? 0.0 : summary.robots.front().path_length_m);
+}
+
+}  // namespace
+
+namespace {
+
+// Its answers depend only on what the lockstep manifest covers, so three
+// runs give one state hash (docs/sim.md, "Determinism").
+TEST(CycloneNavigator, RunsAreReproducible) {
+  const RunResult run = fzm_run({"--repeat", "3"});
+  EXPECT_EQ(run.code, 0) << run.all;
+  const auto at = run.json.find("\"distinct_hashes\":[");
+  ASSERT_NE(at, std::string::npos) << run.all;
+  const std::string hashes = run.json.substr(at, run.json.find(']', at) - at);
+  std::size_t n = 0;
+  for (auto p = hashes.find("\"state_hash\""); p != std::string::npos;
+       p = hashes.find("\"state_hash\"", p + 1))
+    ++n;
+  EXPECT_EQ(n, 1u) << hashes;
+  EXPECT_NE(hashes.find("\"runs\":3"), std::string::npos) << hashes;
 }
 
 }  // namespace
