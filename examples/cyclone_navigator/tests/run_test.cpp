@@ -1,6 +1,8 @@
-// `fzm run` of a Robuter scenario with the Cyclone DDS navigator in place of
-// fzm-navigator (FZM_NAVIGATOR_BIN): the goal met, no collision. fzm run
-// leases its own DDS domain.
+// The Cyclone DDS navigator (examples/cyclone_navigator) against the
+// project's own processes: `fzm run` of a Robuter scenario with it in place
+// of fzm-navigator (FZM_NAVIGATOR_BIN): the goal met, no collision, one
+// state hash; and its peer-loss report and exit when fzm-sim dies. Each
+// leases its own DDS domain (fzm run does; the harness here).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,8 +11,15 @@
 #include <string>
 #include <vector>
 
+#include <atomic>
+#include <csignal>
+#include <mutex>
+
+#include "fzm/dds/participant.hpp"
+#include "fzm/dds/topics.hpp"
 #include "fzm/process/child.hpp"
 #include "fzm/sim/summary.hpp"
+#include "fzm/testing/harness.hpp"
 
 namespace {
 
@@ -87,6 +96,58 @@ TEST(CycloneNavigator, RunsAreReproducible) {
     ++n;
   EXPECT_EQ(n, 1u) << hashes;
   EXPECT_NE(hashes.find("\"runs\":3"), std::string::npos) << hashes;
+}
+
+}  // namespace
+
+namespace {
+
+// Peer loss (docs/navigator.md): fzm-sim SIGKILLed while the robot drives in
+// real time: SAFETY_PEER_SILENT from "fzm-navigator" for robot/r1 with the
+// reason, on the Fast DDS side, then exit status 3 under --exit-on-clock-end.
+TEST(CycloneNavigator, ReportsASilentSimulatorAndExits) {
+  using namespace std::chrono_literals;
+  namespace msg = fzm::msg;
+  const fs::path bin = fs::path(FZM_BINARY_DIR) / "bin";
+  fzm::testing::DomainLease domain;
+  fzm::testing::ProcessGroup procs(domain.id());
+  fzm::dds::Participant participant({.domain_id = domain.id(), .name = "cyclone-peer-test"});
+  std::mutex m;
+  std::vector<msg::SafetyEvent> events;
+  fzm::dds::Reader<msg::SafetyEvent> safety(participant, fzm::dds::topics::kSafetyEvent,
+                                            [&](const msg::SafetyEvent& e, const fzm::dds::SampleMeta&) {
+                                              std::lock_guard lock(m);
+                                              events.push_back(e);
+                                            });
+  std::atomic<int> commands{0};
+  fzm::dds::Reader<msg::DriveCommand> drive(
+      participant, fzm::dds::topics::kDriveCommand,
+      [&](const msg::DriveCommand&, const fzm::dds::SampleMeta&) { ++commands; });
+  auto& nav = procs.start("navigator", {(bin / "cyclone-navigator").string(), "--exit-on-clock-end"});
+  auto& sim = procs.start("sim", {(bin / "fzm-sim").string(), "--scenario",
+                                  (fs::path(FZM_SOURCE_DIR) / "scenarios/robuter/local_a.yaml").string(),
+                                  "--mode", "realtime", "--log-level", "warn"});
+  ASSERT_TRUE(fzm::testing::wait_until([&] { return commands.load() >= 10; }, 30s))
+      << "the navigator never drove";
+  sim.signal_group(SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  const auto silent = [&]() -> std::optional<msg::SafetyEvent> {
+    std::lock_guard lock(m);
+    for (const auto& e : events)
+      if (e.kind() == msg::SAFETY_PEER_SILENT && e.source() == "fzm-navigator" && e.subject() == "robot/r1")
+        return e;
+    return std::nullopt;
+  };
+  ASSERT_TRUE(fzm::testing::wait_until([&] { return silent().has_value(); }, 10s)) << "no SAFETY_PEER_SILENT";
+  const double reported = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  EXPECT_GE(silent()->since_s(), 1.5);
+  EXPECT_NE(std::string(silent()->reason()).find("fzm-sim silent"), std::string::npos) << silent()->reason();
+  const auto status = nav.wait_for(15s);
+  ASSERT_TRUE(status.has_value()) << "the navigator did not exit";
+  EXPECT_EQ(status->shell_code(), 3) << status->describe();
+  const double ended = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  std::printf("cyclone-navigator peer loss: reported %.2f s, exited %.2f s after fzm-sim's SIGKILL\n",
+              reported, ended);
 }
 
 }  // namespace
