@@ -291,9 +291,9 @@ Decision drive(const fzm_msg_MobileState& st, const Scan& sc, const std::optiona
     rate += away * 4.0 * closeness;
   }
   d.delta_heading = std::clamp(rate * dt, -max_dh, max_dh);
-  // Speed: the goal's limit, slower near the goal, on a large heading error
-  // and near an obstacle ahead.
-  // The goal's limit; the description's only for a goal without one.
+  // Speed: the goal's limit (the description's only for a goal without
+  // one), slower near the goal, on a large heading error and near an
+  // obstacle ahead.
   const double limit = goal->max_speed > 0 ? goal->max_speed : p.max_speed_mps;
   double target = std::min(limit, 0.6 * d.distance_to_goal);
   target *= 1.0 - 0.6 * std::abs(error) / std::numbers::pi;
