@@ -12,19 +12,19 @@ namespace {
 using namespace std::chrono_literals;
 using fzm::testing::command_for;
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out;
 };
 
 // Runs `fzm conform ARGS...` to its end; its stdout and exit status.
-Run fzm_conform(const std::vector<std::string>& args) {
+CliRun fzm_conform(const std::vector<std::string>& args) {
   std::vector<std::string> argv{"conform"};
   argv.insert(argv.end(), args.begin(), args.end());
   fzm::testing::DomainLease domain;  // the kit leases its own; this one keeps FZM_DOMAIN off 0
   fzm::testing::ProcessGroup procs(domain.id());
   auto& child = procs.start("fzm conform", command_for("fzm", argv), {}, fzm::process::Output::kPipe);
-  Run run;
+  CliRun run;
   char buf[4096];
   for (ssize_t n; (n = ::read(child.stdout_fd(), buf, sizeof buf)) > 0;)
     run.out.append(buf, static_cast<std::size_t>(n));
@@ -42,7 +42,7 @@ std::vector<std::string> navigator(std::vector<std::string> extra = {}) {
 TEST(FzmConform, TheProjectsNavigatorPasses) {
   std::vector<std::string> args{"navigator", "--only", "exit.", "--only", "heartbeat", "--"};
   for (auto& a : navigator()) args.push_back(a);
-  const Run run = fzm_conform(args);
+  const CliRun run = fzm_conform(args);
   EXPECT_EQ(run.code, 0) << run.out;
   EXPECT_NE(run.out.find("pass  exit.clock-end"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("pass  exit.sigterm"), std::string::npos) << run.out;
@@ -54,7 +54,7 @@ TEST(FzmConform, TheProjectsNavigatorPasses) {
 TEST(FzmConform, ABrokenNavigatorFailsNamingTheClause) {
   std::vector<std::string> args{"navigator", "--only", "silence.half-step-stop", "--"};
   for (auto& a : navigator({"--input-deadline", "100"})) args.push_back(a);
-  const Run run = fzm_conform(args);
+  const CliRun run = fzm_conform(args);
   EXPECT_EQ(run.code, 1) << run.out;
   EXPECT_NE(run.out.find("FAIL  silence.half-step-stop"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("a state without its scan was not answered within 10 s"), std::string::npos)
@@ -67,7 +67,7 @@ TEST(FzmConform, UsageErrorsExit2) {
   EXPECT_EQ(fzm_conform({"navigator", "--only", "nothing", "--", "true"}).code, 2);  // no clause
   EXPECT_EQ(fzm_conform({"arm", "--", "true"}).code, 2);                             // not in the kit yet
   EXPECT_NE(fzm_conform({"pilot", "--", "true"}).code, 0);                           // not a role
-  const Run list = fzm_conform({"navigator", "--list"});
+  const CliRun list = fzm_conform({"navigator", "--list"});
   EXPECT_EQ(list.code, 0);
   EXPECT_NE(list.out.find("lockstep.resend"), std::string::npos) << list.out;
 }
