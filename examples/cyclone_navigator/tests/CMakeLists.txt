@@ -7,17 +7,19 @@ fzm_gtest(cyclone_navigator_run_test SOURCES run_test.cpp
   LIBS fzm_process fzm_sim_core fzm_test_harness fzm_dds LABELS integration TIMEOUT 60)
 add_dependencies(cyclone_navigator_run_test cyclone-navigator fzm fzm-sim)
 
-# (b) The project's navigator contract tests (tests/navigator/dds_test.cpp)
-# against it, through FZM_NAVIGATOR_BIN as for any replacement: every
-# NavigatorDds.* and NavigatorDdsLockstep.* test (all pass; README.md).
-if(TARGET navigator_dds_test)
-  add_test(NAME cyclone_navigator.contract
-    COMMAND navigator_dds_test --gtest_filter=NavigatorDds.*:NavigatorDdsLockstep.*)
-  set_tests_properties(cyclone_navigator.contract PROPERTIES
-    LABELS integration TIMEOUT 90
-    ENVIRONMENT "FZM_NAVIGATOR_BIN=$<TARGET_FILE:cyclone-navigator>")
-  add_dependencies(navigator_dds_test cyclone-navigator)
-endif()
+# (b) The conformance kit against it, as a user runs it (docs/conformance.md):
+# every clause of the navigator's contract must pass...
+add_test(NAME cyclone_navigator.conform
+  COMMAND fzm conform navigator -- $<TARGET_FILE:cyclone-navigator>)
+set_tests_properties(cyclone_navigator.conform PROPERTIES LABELS integration TIMEOUT 120)
+# ...and a deliberately broken variant (a 100 s input deadline where the
+# contract says 0.5 s) must fail, naming the clause it breaks.
+add_test(NAME cyclone_navigator.conform_broken_variant_fails
+  COMMAND fzm conform navigator --only silence.half-step-stop -- $<TARGET_FILE:cyclone-navigator> --input-deadline 100)
+set_tests_properties(cyclone_navigator.conform_broken_variant_fails PROPERTIES
+  LABELS integration TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "FAIL  silence.half-step-stop"
+  FAIL_REGULAR_EXPRESSION "pass  silence.half-step-stop")
 
 # (c) Nothing leaves loopback: the fzm run of (a) under the capture of every
 # other interface (tests/dds/no_leak_test.sh; root only, else skipped).
