@@ -71,7 +71,10 @@ void add_conform_commands(CLI::App& root, app::CliContext& context) {
       ->required()
       ->check(CLI::IsMember({"navigator", "arm", "planner", "simulator", "logger"}));
   cmd->add_option("command", options->command, "the program and its arguments, after --");
-  cmd->add_option("--only", options->only, "run only the clauses whose id starts with this (repeatable)");
+  // One value an occurrence: a vector option would otherwise end at `--`
+  // and leave the program's own options to this parser.
+  cmd->add_option("--only", options->only, "run only the clauses whose id starts with this (repeatable)")
+      ->allow_extra_args(false);
   cmd->add_option(
       "--log-dir", options->log_dir,
       "where each clause's run of the program writes its output (default: a new directory in /tmp)");
