@@ -1,6 +1,9 @@
 // `fzm conform ROLE -- COMMAND...` (docs/conformance.md) as a user runs it.
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <string>
 #include <vector>
