@@ -1,9 +1,9 @@
 // `fzm conform ROLE -- COMMAND...` (docs/conformance.md) as a user runs it.
 #include <gtest/gtest.h>
-#include <poll.h>
-#include <unistd.h>
 
-#include <cerrno>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <string>
 #include <vector>
@@ -20,19 +20,26 @@ struct CliRun {
   std::string out;
 };
 
-// Runs `fzm conform ARGS...` to its end; its stdout and exit status.
+// Runs `fzm conform ARGS...` to its end; its output (stdout and stderr, in
+// a file: the table is on stdout, the progress on stderr) and exit status.
 CliRun fzm_conform(const std::vector<std::string>& args) {
   std::vector<std::string> argv{"conform"};
   argv.insert(argv.end(), args.begin(), args.end());
   fzm::testing::DomainLease domain;  // the kit leases its own; this one keeps FZM_DOMAIN off 0
-  fzm::testing::ProcessGroup procs(domain.id());
-  auto& child = procs.start("fzm conform", command_for("fzm", argv), {}, fzm::process::Output::kPipe);
+  const auto file =
+      std::filesystem::temp_directory_path() / ("fzm-conform-cli-test-" + domain.str() + ".out");
+  std::filesystem::remove(file);
+  fzm::process::Spec spec;
+  spec.argv = command_for("fzm", argv);
+  spec.env["FZM_DOMAIN"] = domain.str();
+  spec.output = fzm::process::Output::kFile;
+  spec.output_file = file.string();
+  auto child = fzm::process::Child::spawn(spec);
   CliRun run;
-  char buf[4096];
-  for (ssize_t n; (n = ::read(child.stdout_fd(), buf, sizeof buf)) > 0;)
-    run.out.append(buf, static_cast<std::size_t>(n));
-  const auto status = child.wait_for(60s);
-  if (status) run.code = status->shell_code();
+  if (const auto status = child.wait_for(90s)) run.code = status->shell_code();
+  std::ifstream in(file);
+  run.out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::filesystem::remove(file);
   return run;
 }
 
