@@ -182,8 +182,10 @@ void incomplete_step_answered_with_stop(ClauseRun& run) {
   ++k;
   sim.state("r1", k, {0.1, 0, 0, 0.3});  // the scan never comes
   const auto cmd = sim.command("r1", k, kAnswer);
+  c.require(cmd.has_value(),
+            "a state without its scan was not answered within 10 s (input_deadline_s is 0.5 s)");
   const auto st = sim.status("r1", k, kAnswer);
-  c.require(cmd && st, "a state without its scan was not answered within 10 s (input_deadline_s is 0.5 s)");
+  c.require(st.has_value(), "the stop for a state without its scan came without a status");
   c.expect(st->state() == msg::NAV_STOPPED, "the answer to a half step is not NAV_STOPPED");
   c.expect(std::abs(cmd->delta_speed_mps() + 0.3) < 1e-9,
            fmt::format("the stop's delta_speed_mps = {}, must be -speed (-0.3)", cmd->delta_speed_mps()));
