@@ -302,6 +302,72 @@ TEST(MapReader, RefusesKeysNobodyAskedFor) {
   }
 }
 
+// The up-front key check of the structured loaders (deployments, maps,
+// controller files): a typo is reported as itself, with what was expected,
+// before a required field it was meant to be is found missing.
+TEST(MapReader, AllowListRefusesTyposDuplicatesAndNonNamesAtOnce) {
+  const Reader r("w.yaml");
+  auto refused = [&](const std::string& text) -> std::string {
+    const YAML::Node root = parse(text, "w.yaml");
+    try {
+      MapReader m(r, root["m"], "m", {"speed", "name"});
+      return "no error";
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+  };
+  EXPECT_EQ(refused("m:\n  speed: 1\n  name: x\n"), "no error");
+  EXPECT_EQ(refused("m:\n  sped: 1\n"), "w.yaml:2: m.sped: unknown key (expected one of: speed, name)");
+  EXPECT_EQ(refused("m:\n  speed: 1\n  speed: 2\n"), "w.yaml:3: m.speed: duplicate key");
+  EXPECT_EQ(refused("m: {speed: 1, [a]: 2}\n"), "w.yaml:1: m: expected a name as key");
+  EXPECT_EQ(refused("m: [1]\n"), "w.yaml:1: m: expected a mapping");
+}
+
+struct ColumnError : ConfigError {
+  ColumnError(std::string file, int line, int column, std::string field, const std::string& problem)
+      : ConfigError(std::move(file), line, column, std::move(field), problem) {}
+};
+struct LineError : ConfigError {
+  LineError(std::string file, int line, std::string field, const std::string& problem)
+      : ConfigError(std::move(file), line, std::move(field), problem) {}
+};
+
+// Columns only where a reader asks for them (the controller files); each
+// loader's own error type, with or without a column, through raise_as.
+TEST(Reader, MarksColumnsWhenAskedAndRaisesTheLoadersType) {
+  const YAML::Node root = parse("a: 1\nb: {c: x}\n", "w.yaml");
+  const Reader columns("w.yaml", &raise_as<ColumnError>, Marks::lines_and_columns);
+  try {
+    columns.number(root["b"]["c"], "b.c");
+    ADD_FAILURE();
+  } catch (const ColumnError& e) {
+    EXPECT_STREQ(e.what(), "w.yaml:2:8: b.c: expected a number, got 'x'");
+    EXPECT_EQ(e.column(), 8);
+  }
+  try {
+    columns.parse("a: [1\n", "syntax: ");
+    ADD_FAILURE();
+  } catch (const ColumnError& e) {
+    EXPECT_GT(e.column(), 0) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("w.yaml:", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": syntax: "), std::string::npos) << e.what();
+  }
+  const Reader lines("w.yaml", &raise_as<LineError>);
+  try {
+    lines.number(root["b"]["c"], "b.c");
+    ADD_FAILURE();
+  } catch (const LineError& e) {
+    EXPECT_STREQ(e.what(), "w.yaml:2: b.c: expected a number, got 'x'");
+    EXPECT_EQ(e.column(), 0);
+  }
+  try {
+    (void)read_text_as<ColumnError>("/nonexistent/p.yaml");
+    ADD_FAILURE();
+  } catch (const ColumnError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/p.yaml: cannot open the file");
+  }
+}
+
 TEST(ReadText, MissingFileNamed) {
   try {
     read_text("/nonexistent/p.yaml");

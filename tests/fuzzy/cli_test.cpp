@@ -49,7 +49,7 @@ TEST(FuzzyCli, EvalReportsBadRows) {
   std::istringstream none;
   std::ostringstream err3;
   EXPECT_EQ(eval_command("/nonexistent.yaml", none, out, err3), 1);
-  EXPECT_NE(err3.str().find("/nonexistent.yaml: cannot open file"), std::string::npos);
+  EXPECT_NE(err3.str().find("/nonexistent.yaml: cannot open the file"), std::string::npos);
 }
 
 TEST(FuzzyCli, ShowDescribesTheController) {

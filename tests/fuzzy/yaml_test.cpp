@@ -210,20 +210,30 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   return s.replace(at, from.size(), to);
 }
 
+// Since issue 13 the YAML reader is common/config's (Reader, MapReader): the
+// messages name the field as every loader's do, "file:line:column: field:
+// problem", and an unknown key lists the keys expected.
 TEST(YamlFormat, ErrorsNameFileLineAndProblem) {
   EXPECT_EQ(error_of(replace(kSmall, "hi: one", "hi: two")),
-            "ctl.yaml:23:13: 'z' has no term 'two' (terms: null, one)");
+            "ctl.yaml:23:13: rules[0].table.cells.hi: 'z' has no term 'two' (terms: null, one)");
   EXPECT_EQ(error_of(replace(kSmall, "lo: \"null\"", "lo: null")),
-            "ctl.yaml:22:13: YAML null here; quote the word if a name is meant (\"null\")");
-  EXPECT_EQ(error_of(replace(kSmall, "    default: nan\n", "")), "ctl.yaml:10:5: missing 'default'");
+            "ctl.yaml:22:13: rules[0].table.cells.lo: YAML null here; quote the word if a name is meant "
+            "(\"null\")");
+  EXPECT_EQ(error_of(replace(kSmall, "    default: nan\n", "")),
+            "ctl.yaml:10:5: outputs[0].default: missing");
   EXPECT_EQ(error_of(replace(kSmall, "left_shoulder: [0, 1]", "left_shoulder: [1, 0]")),
-            "ctl.yaml:7:35: left_shoulder needs mcr < mr");
+            "ctl.yaml:7:35: inputs[0].terms[0].left_shoulder: left_shoulder needs mcr < mr");
   EXPECT_EQ(error_of(replace(kSmall, "range: [0, 1]\n    terms", "rnge: [0, 1]\n    terms")),
-            "ctl.yaml:5:5: unknown key 'rnge'");
-  EXPECT_EQ(error_of(replace(kSmall, "rows: a", "rows: b")), "ctl.yaml:19:13: no input named 'b'");
+            "ctl.yaml:5:5: inputs[0].rnge: unknown key (expected one of: name, description, units, range, "
+            "lock_range, terms)");
+  EXPECT_EQ(error_of(replace(kSmall, "rows: a", "rows: b")),
+            "ctl.yaml:19:13: rules[0].table.rows: no input named 'b'");
   EXPECT_NE(error_of(replace(kSmall, "[0, 1]", "[0, 1")).find("ctl.yaml:"), std::string::npos);
   EXPECT_EQ(error_of(replace(kSmall, "type: sugeno", "type: fuzzy")),
-            "ctl.yaml:2:7: type is mamdani or sugeno");
+            "ctl.yaml:2:7: type: expected mamdani or sugeno");
+  // yaml-cpp would keep one of two equal keys silently.
+  EXPECT_EQ(error_of(replace(kSmall, "    default: nan\n", "    default: nan\n    default: 0\n")),
+            "ctl.yaml:14:5: outputs[0].default: duplicate key");
 }
 
 // Issue 15: a Sugeno constant outside its output range was accepted
@@ -231,15 +241,17 @@ TEST(YamlFormat, ErrorsNameFileLineAndProblem) {
 // the term's line.
 TEST(YamlFormat, TermsOutsideTheirRangeAreRefusedAtTheirLine) {
   EXPECT_EQ(error_of(replace(kSmall, "{name: one, constant: 1}", "{name: one, constant: 1.5}")),
-            "ctl.yaml:16:9: term 'one': constant 1.5 outside the output range [0, 1]");
-  EXPECT_EQ(error_of(replace(kSmall, "{name: one, constant: 1}", "{name: one, constant: -9.2e18}")),
-            "ctl.yaml:16:9: term 'one': constant -9.2e+18 outside the output range [0, 1]");
+            "ctl.yaml:16:9: outputs[0].terms[1]: term 'one': constant 1.5 outside the output range [0, 1]");
   EXPECT_EQ(
-      error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [5, 6]")),
-      "ctl.yaml:8:9: term 'hi': right_shoulder parameter 5 too far outside the range [0, 1] (at most one "
-      "range width past either end)");
-  EXPECT_EQ(error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [1.5, 1.8]")),
-            "ctl.yaml:8:9: term 'hi': right_shoulder is 0 everywhere inside the range [0, 1]");
+      error_of(replace(kSmall, "{name: one, constant: 1}", "{name: one, constant: -9.2e18}")),
+      "ctl.yaml:16:9: outputs[0].terms[1]: term 'one': constant -9.2e+18 outside the output range [0, 1]");
+  EXPECT_EQ(error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [5, 6]")),
+            "ctl.yaml:8:9: inputs[0].terms[1]: term 'hi': right_shoulder parameter 5 too far outside the "
+            "range [0, 1] (at most one "
+            "range width past either end)");
+  EXPECT_EQ(
+      error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [1.5, 1.8]")),
+      "ctl.yaml:8:9: inputs[0].terms[1]: term 'hi': right_shoulder is 0 everywhere inside the range [0, 1]");
   // Shoulders may reach past the ends (a common way to write them).
   EXPECT_EQ(error_of(replace(kSmall, "right_shoulder: [0, 1]", "right_shoulder: [0.5, 1.8]")), "no error");
 }
@@ -254,7 +266,9 @@ TEST(YamlFormat, TableRowsNeedOneCellPerColumnTerm) {
 outputs:)"),
               "        lo: \"null\"\n        hi: one\n", "        lo: [\"null\", one]\n        hi: [one]\n");
   const std::string fixed = replace(two_inputs, "rows: a", "rows: a\n      columns: b");
-  EXPECT_EQ(error_of(fixed), "ctl.yaml:29:13: row 'hi' needs 2 cells, one per term of 'b' in declared order");
+  EXPECT_EQ(error_of(fixed),
+            "ctl.yaml:29:13: rules[0].table.cells.hi: row 'hi' needs 2 cells, one per term of 'b' in "
+            "declared order");
 }
 
 TEST(YamlFormat, MissingFileIsALoadError) {

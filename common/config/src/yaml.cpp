@@ -13,6 +13,12 @@ int line_of(const YAML::Node& node) {
   return m.is_null() || m.line < 0 ? 0 : m.line + 1;
 }
 
+int column_of(const YAML::Node& node) {
+  if (!node.IsDefined()) return 0;
+  const YAML::Mark m = node.Mark();
+  return m.is_null() || m.column < 0 ? 0 : m.column + 1;
+}
+
 std::string join(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
@@ -31,11 +37,7 @@ std::string read_text(const std::filesystem::path& path) {
 }
 
 YAML::Node parse(std::string_view text, const std::string& file, const std::string& prefix) {
-  try {
-    return YAML::Load(std::string(text));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file, e.mark.is_null() ? 0 : e.mark.line + 1, "", prefix + e.msg);
-  }
+  return Reader(file).parse(text, prefix);
 }
 
 std::filesystem::path resolve(const std::filesystem::path& base, const std::string& path) {
@@ -44,9 +46,23 @@ std::filesystem::path resolve(const std::filesystem::path& base, const std::stri
   return p.lexically_normal();
 }
 
+void Reader::raise_at(int line, int column, const std::string& field, const std::string& problem) const {
+  if (raise_ != nullptr) raise_(file_, line, column, field, problem);
+  throw ConfigError(file_, line, column, field, problem);
+}
+
 void Reader::fail(const YAML::Node& at, const std::string& field, const std::string& problem) const {
-  if (raise_ != nullptr) raise_(file_, line_of(at), field, problem);
-  throw ConfigError(file_, line_of(at), field, problem);
+  raise_at(line_of(at), marks_ == Marks::lines_and_columns ? column_of(at) : 0, field, problem);
+}
+
+YAML::Node Reader::parse(std::string_view text, const std::string& prefix) const {
+  try {
+    return YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    const bool known = !e.mark.is_null();
+    raise_at(known ? e.mark.line + 1 : 0, known && marks_ == Marks::lines_and_columns ? e.mark.column + 1 : 0,
+             "", prefix + e.msg);
+  }
 }
 
 double Reader::number(const YAML::Node& n, const std::string& field) const {
@@ -112,6 +128,24 @@ void Reader::check_keys(const YAML::Node& map, const std::string& field,
 MapReader::MapReader(const Reader& reader, const YAML::Node& node, std::string path)
     : reader_(reader), node_(node), path_(std::move(path)) {
   if (!node_.IsMap()) fail(node_, path_, "expected a mapping");
+}
+
+MapReader::MapReader(const Reader& reader, const YAML::Node& node, std::string path,
+                     std::initializer_list<std::string_view> allowed)
+    : MapReader(reader, node, std::move(path)) {
+  std::set<std::string> seen;
+  for (const auto& kv : node_) {
+    // A key such as [a] would make Scalar() empty and the message a puzzle.
+    if (!kv.first.IsScalar()) fail(kv.first, path_, "expected a name as key");
+    const std::string key = kv.first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string list;
+      for (const std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      fail(kv.first, field(key), "unknown key (expected one of: " + list + ")");
+    }
+    // yaml-cpp keeps one of two equal keys silently.
+    if (!seen.insert(key).second) fail(kv.first, field(key), "duplicate key");
+  }
 }
 
 bool MapReader::has(const std::string& key) {

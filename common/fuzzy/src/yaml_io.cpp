@@ -1,53 +1,60 @@
-// The YAML controller format (docs/fuzzy.md). Every error names the file,
-// line and column of the offending node.
+// The YAML controller format (docs/fuzzy.md), read with common/config's
+// Reader and MapReader: every error is a LoadError
+// "file:line:column: field: problem" at the offending node, the style of the
+// project's other loaders plus the column (a term is often one flow-style line).
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <limits>
+#include <initializer_list>
 #include <set>
-#include <sstream>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <utility>
+#include <vector>
 
+#include "fzm/config/yaml.hpp"
 #include "fzm/fuzzy/io.hpp"
 
 namespace fzm::fuzzy {
 namespace {
 
+using config::item;
+using config::join;
+using config::MapReader;
+
 class YamlReader {
  public:
-  explicit YamlReader(std::string file) : file_(std::move(file)) {}
+  explicit YamlReader(const std::string& file)
+      : reader_(file, &config::raise_as<LoadError>, config::Marks::lines_and_columns) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& problem) const {
-    const YAML::Mark m = node.Mark();
-    if (m.is_null()) throw LoadError(file_, 0, 0, problem);
-    throw LoadError(file_, m.line + 1, m.column + 1, problem);
+  YAML::Node parse(std::string_view text) const { return reader_.parse(text); }
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& field, const std::string& problem) const {
+    reader_.fail(n, field, problem);
   }
 
-  void allow_keys(const YAML::Node& map, std::initializer_list<const char*> keys) const {
-    for (const auto& kv : map) {
-      const std::string key = kv.first.Scalar();
-      bool ok = false;
-      for (const char* k : keys) ok = ok || key == k;
-      if (!ok) fail(kv.first, "unknown key '" + key + "'");
-    }
+  // A mapping of these keys only, checked before any value is read (a typo
+  // is reported as itself); `what` is the hint when `n` is no mapping.
+  MapReader map(const YAML::Node& n, const std::string& field, const std::string& what,
+                std::initializer_list<std::string_view> allowed) const {
+    if (!n.IsMap()) fail(n, field, what);
+    return MapReader(reader_, n, field, allowed);
   }
 
-  YAML::Node require(const YAML::Node& map, const char* key) const {
-    const YAML::Node n = map[key];
-    if (!n) fail(map, std::string("missing '") + key + "'");
-    return n;
+  // A word. YAML reads a bare null or ~ as null, not as the word.
+  std::string string(const YAML::Node& n, const std::string& field) const {
+    if (n.IsNull()) fail(n, field, "YAML null here; quote the word if a name is meant (\"null\")");
+    return reader_.text(n, field);
   }
 
-  std::string string(const YAML::Node& n) const {
-    if (n.IsNull()) fail(n, "YAML null here; quote the word if a name is meant (\"null\")");
-    if (!n.IsScalar()) fail(n, "expected a string");
-    return n.Scalar();
-  }
-
-  double number(const YAML::Node& n) const {
-    if (!n.IsScalar()) fail(n, "expected a number");
+  // Any number strtod reads whole, NaN and the infinities in YAML's
+  // spellings too: `default: nan` is part of the format. Ranges, shapes,
+  // weights and resolutions check their own values below.
+  double number(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(n, field, "expected a number");
     std::string s = n.Scalar();
     if (s == ".inf" || s == ".Inf" || s == "+.inf") s = "inf";
     if (s == "-.inf" || s == "-.Inf") s = "-inf";
@@ -55,322 +62,349 @@ class YamlReader {
     errno = 0;
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0' || errno == ERANGE) fail(n, "'" + n.Scalar() + "' is not a number");
+    if (s.empty() || *end != '\0' || errno == ERANGE)
+      fail(n, field, "expected a number, got '" + n.Scalar() + "'");
     return v;
   }
 
-  bool boolean(const YAML::Node& n) const {
-    const std::string s = string(n);
-    if (s == "true") return true;
-    if (s == "false") return false;
-    fail(n, "expected true or false");
-  }
+  bool boolean(const YAML::Node& n, const std::string& field) const { return reader_.boolean(n, field); }
 
-  std::vector<double> numbers(const YAML::Node& n, std::size_t count, const std::string& what) const {
+  // A list of `count` numbers (any number of them for 0).
+  std::vector<double> numbers(const YAML::Node& n, std::size_t count, const std::string& field,
+                              const std::string& note = "") const {
     if (!n.IsSequence() || (count != 0 && n.size() != count))
-      fail(n, what + " takes a list of " + (count ? std::to_string(count) : std::string("several")) +
-                  " numbers");
+      fail(n, field,
+           "expected a list of " + (count ? std::to_string(count) : std::string("several")) + " numbers" +
+               note);
     std::vector<double> v;
-    for (const auto& e : n) v.push_back(number(e));
+    for (std::size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], item(field, i)));
     return v;
   }
 
-  std::pair<double, double> range(const YAML::Node& map) const {
-    const YAML::Node n = require(map, "range");
-    const auto v = numbers(n, 2, "range");
+  std::pair<double, double> range(MapReader& var) const {
+    const YAML::Node n = var.get("range");
+    const auto v = numbers(n, 2, var.field("range"));
     if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !(v[0] < v[1]))
-      fail(n, "range must be [min, max], min < max");
+      fail(n, var.field("range"), "must be [min, max], min < max");
     return {v[0], v[1]};
   }
 
-  Term term(const YAML::Node& n, std::size_t inputs) const {
-    if (!n.IsMap()) fail(n, "a term is a map such as {name: close, triangle: [0, 0.5, 1]}");
+  Term term(const YAML::Node& n, const std::string& field, std::size_t inputs) const {
+    MapReader m = map(n, field, "a term is a map such as {name: close, triangle: [0, 0.5, 1]}",
+                      {"name", "value", "trapezoid", "triangle", "left_shoulder", "right_shoulder", "ramp",
+                       "rectangle", "gaussian", "bell", "sigmoid", "constant", "linear"});
     Term t;
-    t.name = string(require(n, "name"));
+    t.name = string(m.get("name"), m.field("name"));
     int shapes = 0;
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       const YAML::Node& v = kv.second;
+      const std::string f = m.field(key);
       if (key == "name") continue;
       if (key == "value") {
-        t.value = number(v);
+        t.value = number(v, f);
         continue;
       }
       ++shapes;
       if (key == "trapezoid") {
-        const auto p = numbers(v, 4, key);
+        const auto p = numbers(v, 4, f);
         t.shape = Trapezoid{p[0], p[1], p[2], p[3]};
       } else if (key == "triangle") {
-        const auto p = numbers(v, 3, key);
+        const auto p = numbers(v, 3, f);
         t.shape = Triangle{p[0], p[1], p[2]};
       } else if (key == "left_shoulder") {
-        const auto p = numbers(v, 2, key);
+        const auto p = numbers(v, 2, f);
         t.shape = LeftShoulder{p[0], p[1]};
       } else if (key == "right_shoulder") {
-        const auto p = numbers(v, 2, key);
+        const auto p = numbers(v, 2, f);
         t.shape = RightShoulder{p[0], p[1]};
       } else if (key == "ramp") {  // fuzzylite's Ramp start end is one of the shoulders
-        const auto p = numbers(v, 2, key);
-        if (p[0] == p[1]) fail(v, "ramp needs start != end");
+        const auto p = numbers(v, 2, f);
+        if (p[0] == p[1]) fail(v, f, "ramp needs start != end");
         t.shape = p[0] < p[1] ? Shape{RightShoulder{p[0], p[1]}} : Shape{LeftShoulder{p[1], p[0]}};
       } else if (key == "rectangle") {
-        const auto p = numbers(v, 2, key);
+        const auto p = numbers(v, 2, f);
         t.shape = Rectangle{p[0], p[1]};
       } else if (key == "gaussian") {
-        const auto p = numbers(v, 2, key);
+        const auto p = numbers(v, 2, f);
         t.shape = Gaussian{p[0], p[1]};
       } else if (key == "bell") {
-        const auto p = numbers(v, 3, key);
+        const auto p = numbers(v, 3, f);
         t.shape = Bell{p[0], p[1], p[2]};
       } else if (key == "sigmoid") {
-        const auto p = numbers(v, 2, key);
+        const auto p = numbers(v, 2, f);
         t.shape = Sigmoid{p[0], p[1]};
       } else if (key == "constant") {
-        t.shape = Constant{number(v)};
-      } else if (key == "linear") {
-        const auto p = numbers(v, inputs + 1, "linear (one coefficient per input, then the constant)");
+        t.shape = Constant{number(v, f)};
+      } else {  // linear: the allow-list above admits no other key
+        const auto p = numbers(v, inputs + 1, f, " (one coefficient per input, then the constant)");
         t.shape = Linear{std::vector<double>(p.begin(), p.end() - 1), p.back()};
-      } else {
-        fail(kv.first, "unknown term shape '" + key + "'");
       }
-      if (std::string problem = check_shape(t.shape); !problem.empty()) fail(v, problem);
+      if (std::string problem = check_shape(t.shape); !problem.empty()) fail(v, f, problem);
     }
-    if (shapes != 1) fail(n, "term '" + t.name + "' needs exactly one shape (trapezoid, triangle, ...)");
+    if (shapes != 1)
+      fail(n, field, "term '" + t.name + "' needs exactly one shape (trapezoid, triangle, ...)");
     return t;
   }
 
   // A term that does not fit its variable's range, reported at its line.
-  void fit(const YAML::Node& n, const Term& t, double min, double max) const {
+  void fit(const YAML::Node& n, const std::string& field, const Term& t, double min, double max) const {
     if (std::string problem = term_range_problem(t, min, max); !problem.empty())
-      fail(n, "term '" + t.name + "': " + problem);
+      fail(n, field, "term '" + t.name + "': " + problem);
   }
 
-  std::vector<Term> terms(const YAML::Node& var, std::size_t inputs) const {
-    const YAML::Node n = require(var, "terms");
-    if (!n.IsSequence() || n.size() == 0) fail(n, "terms is a non-empty list");
+  std::vector<Term> terms(MapReader& var, std::size_t inputs) const {
+    const YAML::Node n = var.get("terms");
+    const std::string f = var.field("terms");
+    if (!n.IsSequence() || n.size() == 0) fail(n, f, "expected a non-empty list of terms");
     std::vector<Term> out;
     std::set<std::string> seen;
-    for (const auto& e : n) {
-      out.push_back(term(e, inputs));
-      if (!seen.insert(out.back().name).second) fail(e, "duplicate term '" + out.back().name + "'");
+    for (std::size_t k = 0; k < n.size(); ++k) {
+      out.push_back(term(n[k], item(f, k), inputs));
+      if (!seen.insert(out.back().name).second)
+        fail(n[k], item(f, k), "duplicate term '" + out.back().name + "'");
     }
     return out;
   }
 
-  std::size_t term_index(const std::vector<Term>& ts, const std::string& var, const YAML::Node& n) const {
-    const std::string name = string(n);
+  std::size_t term_index(const std::vector<Term>& ts, const std::string& var, const YAML::Node& n,
+                         const std::string& field) const {
+    const std::string name = string(n, field);
     const std::size_t k = find_term(ts, name);
     if (k == npos) {
       std::string known;
       for (const Term& t : ts) known += (known.empty() ? "" : ", ") + t.name;
-      fail(n, "'" + var + "' has no term '" + name + "' (terms: " + known + ")");
+      fail(n, field, "'" + var + "' has no term '" + name + "' (terms: " + known + ")");
     }
     return k;
   }
 
-  std::size_t input_index(const Model& m, const YAML::Node& n) const {
-    const std::size_t i = find_input(m, string(n));
-    if (i == npos) fail(n, "no input named '" + n.Scalar() + "'");
+  std::size_t input_index(const Model& m, const YAML::Node& n, const std::string& field) const {
+    const std::size_t i = find_input(m, string(n, field));
+    if (i == npos) fail(n, field, "no input named '" + n.Scalar() + "'");
     return i;
   }
 
-  std::size_t output_index(const Model& m, const YAML::Node& n) const {
-    const std::size_t o = find_output(m, string(n));
-    if (o == npos) fail(n, "no output named '" + n.Scalar() + "'");
+  std::size_t output_index(const Model& m, const YAML::Node& n, const std::string& field) const {
+    const std::size_t o = find_output(m, string(n, field));
+    if (o == npos) fail(n, field, "no output named '" + n.Scalar() + "'");
     return o;
   }
 
-  void add_antecedent(const Model& m, Rule& r, std::size_t input, const YAML::Node& term_node) const {
+  void add_antecedent(const Model& m, Rule& r, std::size_t input, const YAML::Node& term_node,
+                      const std::string& field) const {
     for (const Antecedent& a : r.antecedents) {
       if (a.input == input)
-        fail(term_node, "input '" + m.inputs[input].name + "' appears twice in this rule");
+        fail(term_node, field, "input '" + m.inputs[input].name + "' appears twice in this rule");
     }
-    r.antecedents.push_back({input, term_index(m.inputs[input].terms, m.inputs[input].name, term_node)});
+    r.antecedents.push_back(
+        {input, term_index(m.inputs[input].terms, m.inputs[input].name, term_node, field)});
   }
 
-  void table(Model& m, const YAML::Node& t) const {
-    allow_keys(t, {"rows", "columns", "where", "output", "cells", "weight"});
-    const std::size_t rows = input_index(m, require(t, "rows"));
-    const YAML::Node cols_node = t["columns"];
-    const std::size_t cols = cols_node ? input_index(m, cols_node) : npos;
-    if (cols == rows) fail(cols_node, "rows and columns must be different inputs");
-    const std::size_t out = output_index(m, require(t, "output"));
-    const double weight = t["weight"] ? number(t["weight"]) : 1.0;
+  void table(Model& m, const YAML::Node& node, const std::string& field) const {
+    MapReader t = map(node, field, "a table is a map {rows, columns, where, output, cells, weight}",
+                      {"rows", "columns", "where", "output", "cells", "weight"});
+    const std::size_t rows = input_index(m, t.get("rows"), t.field("rows"));
+    const YAML::Node cols_node = t.find("columns");
+    const std::size_t cols = cols_node ? input_index(m, cols_node, t.field("columns")) : npos;
+    if (cols == rows) fail(cols_node, t.field("columns"), "rows and columns must be different inputs");
+    const std::size_t out = output_index(m, t.get("output"), t.field("output"));
+    const YAML::Node weight = t.find("weight");
     Rule base;
-    base.weight = weight;
-    if (const YAML::Node where = t["where"]) {
-      if (!where.IsMap()) fail(where, "where is a map {input: term, ...}");
+    base.weight = weight ? number(weight, t.field("weight")) : 1.0;
+    if (const YAML::Node where = t.find("where")) {
+      const std::string fw = t.field("where");
+      if (!where.IsMap()) fail(where, fw, "expected a map {input: term, ...}");
       for (const auto& kv : where) {
-        const std::size_t i = input_index(m, kv.first);
+        const std::string f = join(fw, kv.first.Scalar());
+        const std::size_t i = input_index(m, kv.first, f);
         if (i == rows || i == cols)
-          fail(kv.first, "'" + kv.first.Scalar() + "' is already the rows or columns");
-        add_antecedent(m, base, i, kv.second);
+          fail(kv.first, f, "'" + kv.first.Scalar() + "' is already the rows or columns");
+        add_antecedent(m, base, i, kv.second, f);
       }
     }
-    const YAML::Node cells = require(t, "cells");
-    if (!cells.IsMap()) fail(cells, "cells is a map {row_term: [one output term per column term]}");
+    const YAML::Node cells = t.get("cells");
+    const std::string fc = t.field("cells");
+    if (!cells.IsMap()) fail(cells, fc, "expected a map {row_term: [one output term per column term]}");
     const OutputVariable& ov = m.outputs[out];
     for (const auto& kv : cells) {
+      const std::string f = join(fc, kv.first.Scalar());
       Rule row = base;
-      add_antecedent(m, row, rows, kv.first);
-      auto add_cell = [&](Rule r, const YAML::Node& cell) {
+      add_antecedent(m, row, rows, kv.first, f);
+      auto add_cell = [&](Rule r, const YAML::Node& cell, const std::string& cell_field) {
         if (cell.IsScalar() && cell.Scalar() == "_") return;  // no rule in this cell
-        r.consequents.push_back({out, term_index(ov.terms, ov.name, cell)});
+        r.consequents.push_back({out, term_index(ov.terms, ov.name, cell, cell_field)});
         m.rules.push_back(std::move(r));
       };
       if (cols == npos) {
-        add_cell(row, kv.second);
+        add_cell(row, kv.second, f);
         continue;
       }
       const auto& cterms = m.inputs[cols].terms;
       if (!kv.second.IsSequence() || kv.second.size() != cterms.size())
-        fail(kv.second, "row '" + kv.first.Scalar() + "' needs " + std::to_string(cterms.size()) +
-                            " cells, one per term of '" + m.inputs[cols].name + "' in declared order");
+        fail(kv.second, f,
+             "row '" + kv.first.Scalar() + "' needs " + std::to_string(cterms.size()) +
+                 " cells, one per term of '" + m.inputs[cols].name + "' in declared order");
       for (std::size_t c = 0; c < cterms.size(); ++c) {
         Rule r = row;
         r.antecedents.push_back({cols, c});
-        add_cell(r, kv.second[c]);
+        add_cell(r, kv.second[c], item(f, c));
       }
     }
   }
 
-  void rule(Model& m, const YAML::Node& n) const {
-    if (!n.IsMap()) fail(n, "a rule is {table: ...} or {if: {...}, then: {...}}");
-    if (n["table"]) {
-      allow_keys(n, {"table"});
-      table(m, n["table"]);
+  void rule(Model& m, const YAML::Node& n, const std::string& field) const {
+    const std::string what = "a rule is {table: ...} or {if: {...}, then: {...}}";
+    if (n.IsMap() && n["table"]) {
+      MapReader t = map(n, field, what, {"table"});
+      table(m, t.get("table"), t.field("table"));
       return;
     }
-    allow_keys(n, {"if", "then", "weight"});
+    MapReader rm = map(n, field, what, {"if", "then", "weight"});
     Rule r;
-    const YAML::Node ifs = require(n, "if"), thens = require(n, "then");
-    if (!ifs.IsMap() || ifs.size() == 0) fail(ifs, "if is a map {input: term, ...}");
-    if (!thens.IsMap() || thens.size() == 0) fail(thens, "then is a map {output: term, ...}");
-    for (const auto& kv : ifs) add_antecedent(m, r, input_index(m, kv.first), kv.second);
-    for (const auto& kv : thens) {
-      const std::size_t o = output_index(m, kv.first);
-      for (const Consequent& c : r.consequents) {
-        if (c.output == o) fail(kv.first, "output appears twice in this rule");
-      }
-      r.consequents.push_back({o, term_index(m.outputs[o].terms, m.outputs[o].name, kv.second)});
+    const YAML::Node ifs = rm.get("if"), thens = rm.get("then");
+    const std::string fi = rm.field("if"), ft = rm.field("then");
+    if (!ifs.IsMap() || ifs.size() == 0) fail(ifs, fi, "expected a map {input: term, ...}");
+    if (!thens.IsMap() || thens.size() == 0) fail(thens, ft, "expected a map {output: term, ...}");
+    for (const auto& kv : ifs) {
+      const std::string f = join(fi, kv.first.Scalar());
+      add_antecedent(m, r, input_index(m, kv.first, f), kv.second, f);
     }
-    if (n["weight"]) {
-      r.weight = number(n["weight"]);
-      if (!std::isfinite(r.weight) || r.weight < 0) fail(n["weight"], "weight must be finite and >= 0");
+    for (const auto& kv : thens) {
+      const std::string f = join(ft, kv.first.Scalar());
+      const std::size_t o = output_index(m, kv.first, f);
+      for (const Consequent& c : r.consequents) {
+        if (c.output == o) fail(kv.first, f, "output appears twice in this rule");
+      }
+      r.consequents.push_back({o, term_index(m.outputs[o].terms, m.outputs[o].name, kv.second, f)});
+    }
+    if (const YAML::Node w = rm.find("weight")) {
+      r.weight = number(w, rm.field("weight"));
+      if (!std::isfinite(r.weight) || r.weight < 0) fail(w, rm.field("weight"), "must be finite and >= 0");
     }
     m.rules.push_back(std::move(r));
   }
 
+  InputVariable input(const Model& m, const YAML::Node& n, const std::string& field) const {
+    MapReader in =
+        map(n, field, "an input is a map", {"name", "description", "units", "range", "lock_range", "terms"});
+    InputVariable v;
+    v.name = string(in.get("name"), in.field("name"));
+    if (find_input(m, v.name) != npos) fail(n, field, "duplicate input '" + v.name + "'");
+    if (const YAML::Node d = in.find("description")) v.description = string(d, in.field("description"));
+    if (const YAML::Node u = in.find("units")) v.units = string(u, in.field("units"));
+    std::tie(v.min, v.max) = range(in);
+    if (const YAML::Node l = in.find("lock_range")) v.lock_range = boolean(l, in.field("lock_range"));
+    v.terms = terms(in, 0);
+    const YAML::Node ts = in.get("terms");
+    for (std::size_t k = 0; k < v.terms.size(); ++k) {
+      const std::string f = item(in.field("terms"), k);
+      if (!is_membership(v.terms[k].shape)) fail(ts[k], f, "inputs take membership functions only");
+      fit(ts[k], f, v.terms[k], v.min, v.max);
+    }
+    return v;
+  }
+
+  OutputVariable output(const Model& m, const YAML::Node& n, const std::string& field) const {
+    MapReader out = map(n, field, "an output is a map",
+                        {"name", "description", "units", "range", "defuzzifier", "resolution", "default",
+                         "lock_range", "lock_previous", "terms"});
+    OutputVariable v;
+    v.name = string(out.get("name"), out.field("name"));
+    if (find_output(m, v.name) != npos || find_input(m, v.name) != npos)
+      fail(n, field, "duplicate name '" + v.name + "'");
+    if (const YAML::Node d = out.find("description")) v.description = string(d, out.field("description"));
+    if (const YAML::Node u = out.find("units")) v.units = string(u, out.field("units"));
+    std::tie(v.min, v.max) = range(out);
+    const YAML::Node d = out.get("defuzzifier");
+    const std::string fd = out.field("defuzzifier");
+    const std::string defuzzifier = string(d, fd);
+    if (defuzzifier == "weighted_average") {
+      v.defuzzifier = Defuzzifier::WeightedAverage;
+    } else if (defuzzifier == "centroid") {
+      v.defuzzifier = Defuzzifier::Centroid;
+      if (m.kind != EngineKind::Mamdani) fail(d, fd, "centroid needs type: mamdani");
+    } else {
+      fail(d, fd, "expected weighted_average or centroid");
+    }
+    if (const YAML::Node r = out.find("resolution")) {
+      const double res = number(r, out.field("resolution"));
+      if (!(res >= 1 && res <= 1e6) || res != std::floor(res))
+        fail(r, out.field("resolution"), "expected an integer in [1, 1000000]");
+      v.resolution = static_cast<int>(res);
+    }
+    // Explicit by design: no silent fallback.
+    v.default_value = number(out.get("default"), out.field("default"));
+    if (const YAML::Node l = out.find("lock_range")) v.lock_range = boolean(l, out.field("lock_range"));
+    if (const YAML::Node l = out.find("lock_previous"))
+      v.lock_previous = boolean(l, out.field("lock_previous"));
+    v.terms = terms(out, m.inputs.size());
+    const YAML::Node ts = out.get("terms");
+    for (std::size_t k = 0; k < v.terms.size(); ++k) {
+      const std::string f = item(out.field("terms"), k);
+      const bool mf = is_membership(v.terms[k].shape);
+      if (m.kind == EngineKind::Mamdani && !mf) fail(ts[k], f, "a mamdani output takes membership functions");
+      if (m.kind == EngineKind::Sugeno && mf)
+        fail(ts[k], f, "a sugeno output takes constant or linear terms");
+      fit(ts[k], f, v.terms[k], v.min, v.max);
+    }
+    return v;
+  }
+
+  // A non-empty list under `key`.
+  YAML::Node list(MapReader& top, const std::string& key) const {
+    const YAML::Node n = top.get(key);
+    if (!n.IsSequence() || n.size() == 0) fail(n, top.field(key), "expected a non-empty list");
+    return n;
+  }
+
   Model model(const YAML::Node& root) const {
-    if (!root.IsMap()) fail(root, "a controller file is a map with name, type, inputs, outputs, rules");
-    allow_keys(root,
-               {"name", "description", "type", "conjunction", "implication", "inputs", "outputs", "rules"});
+    MapReader top =
+        map(root, "", "a controller file is a map with name, type, inputs, outputs, rules",
+            {"name", "description", "type", "conjunction", "implication", "inputs", "outputs", "rules"});
     Model m;
-    m.name = string(require(root, "name"));
-    if (root["description"]) m.description = string(root["description"]);
-    const YAML::Node type = require(root, "type");
-    if (string(type) == "mamdani") {
+    m.name = string(top.get("name"), "name");
+    if (const YAML::Node d = top.find("description")) m.description = string(d, "description");
+    const YAML::Node type = top.get("type");
+    const std::string kind = string(type, "type");
+    if (kind == "mamdani") {
       m.kind = EngineKind::Mamdani;
-    } else if (string(type) == "sugeno") {
+    } else if (kind == "sugeno") {
       m.kind = EngineKind::Sugeno;
     } else {
-      fail(type, "type is mamdani or sugeno");
+      fail(type, "type", "expected mamdani or sugeno");
     }
-    auto norm = [&](const char* key, Norm fallback) {
-      const YAML::Node n = root[key];
+    auto norm = [&](const std::string& key, Norm fallback) {
+      const YAML::Node n = top.find(key);
       if (!n) return fallback;
-      if (string(n) == "product") return Norm::Product;
-      if (string(n) == "minimum") return Norm::Minimum;
-      fail(n, std::string(key) + " is product or minimum");
+      const std::string s = string(n, key);
+      if (s == "product") return Norm::Product;
+      if (s == "minimum") return Norm::Minimum;
+      fail(n, key, "expected product or minimum");
     };
     m.conjunction = norm("conjunction", Norm::Product);
     m.implication = norm("implication", Norm::Minimum);
 
-    const YAML::Node inputs = require(root, "inputs");
-    if (!inputs.IsSequence() || inputs.size() == 0) fail(inputs, "inputs is a non-empty list");
-    for (const auto& n : inputs) {
-      if (!n.IsMap()) fail(n, "an input is a map");
-      allow_keys(n, {"name", "description", "units", "range", "lock_range", "terms"});
-      InputVariable v;
-      v.name = string(require(n, "name"));
-      if (find_input(m, v.name) != npos) fail(n, "duplicate input '" + v.name + "'");
-      if (n["description"]) v.description = string(n["description"]);
-      if (n["units"]) v.units = string(n["units"]);
-      std::tie(v.min, v.max) = range(n);
-      if (n["lock_range"]) v.lock_range = boolean(n["lock_range"]);
-      v.terms = terms(n, 0);
-      for (std::size_t k = 0; k < v.terms.size(); ++k) {
-        if (!is_membership(v.terms[k].shape)) fail(n["terms"][k], "inputs take membership functions only");
-        fit(n["terms"][k], v.terms[k], v.min, v.max);
-      }
-      m.inputs.push_back(std::move(v));
-    }
-    const YAML::Node outputs = require(root, "outputs");
-    if (!outputs.IsSequence() || outputs.size() == 0) fail(outputs, "outputs is a non-empty list");
-    for (const auto& n : outputs) {
-      if (!n.IsMap()) fail(n, "an output is a map");
-      allow_keys(n, {"name", "description", "units", "range", "defuzzifier", "resolution", "default",
-                     "lock_range", "lock_previous", "terms"});
-      OutputVariable v;
-      v.name = string(require(n, "name"));
-      if (find_output(m, v.name) != npos || find_input(m, v.name) != npos)
-        fail(n, "duplicate name '" + v.name + "'");
-      if (n["description"]) v.description = string(n["description"]);
-      if (n["units"]) v.units = string(n["units"]);
-      std::tie(v.min, v.max) = range(n);
-      const YAML::Node d = require(n, "defuzzifier");
-      if (string(d) == "weighted_average") {
-        v.defuzzifier = Defuzzifier::WeightedAverage;
-      } else if (string(d) == "centroid") {
-        v.defuzzifier = Defuzzifier::Centroid;
-        if (m.kind != EngineKind::Mamdani) fail(d, "centroid needs type: mamdani");
-      } else {
-        fail(d, "defuzzifier is weighted_average or centroid");
-      }
-      if (const YAML::Node r = n["resolution"]) {
-        const double res = number(r);
-        if (!(res >= 1 && res <= 1e6) || res != std::floor(res))
-          fail(r, "resolution is an integer in [1, 1000000]");
-        v.resolution = static_cast<int>(res);
-      }
-      v.default_value = number(require(n, "default"));  // explicit by design: no silent fallback
-      if (n["lock_range"]) v.lock_range = boolean(n["lock_range"]);
-      if (n["lock_previous"]) v.lock_previous = boolean(n["lock_previous"]);
-      v.terms = terms(n, m.inputs.size());
-      for (std::size_t k = 0; k < v.terms.size(); ++k) {
-        const bool mf = is_membership(v.terms[k].shape);
-        if (m.kind == EngineKind::Mamdani && !mf)
-          fail(n["terms"][k], "a mamdani output takes membership functions");
-        if (m.kind == EngineKind::Sugeno && mf)
-          fail(n["terms"][k], "a sugeno output takes constant or linear terms");
-        fit(n["terms"][k], v.terms[k], v.min, v.max);
-      }
-      m.outputs.push_back(std::move(v));
-    }
-    const YAML::Node rules = require(root, "rules");
-    if (!rules.IsSequence() || rules.size() == 0) fail(rules, "rules is a non-empty list");
-    for (const auto& n : rules) rule(m, n);
+    const YAML::Node inputs = list(top, "inputs");
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+      m.inputs.push_back(input(m, inputs[i], item("inputs", i)));
+    const YAML::Node outputs = list(top, "outputs");
+    for (std::size_t o = 0; o < outputs.size(); ++o)
+      m.outputs.push_back(output(m, outputs[o], item("outputs", o)));
+    const YAML::Node rules = list(top, "rules");
+    for (std::size_t r = 0; r < rules.size(); ++r) rule(m, rules[r], item("rules", r));
     return m;
   }
 
-  const std::string& file() const { return file_; }
-
  private:
-  std::string file_;
+  config::Reader reader_;
 };
 
 }  // namespace
 
 Model parse_yaml(std::string_view text, const std::string& file) {
-  YamlReader reader(file);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(text));
-  } catch (const YAML::Exception& e) {
-    throw LoadError(file, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1,
-                    e.msg);
-  }
-  Model m = reader.model(root);
+  const YamlReader reader(file);
+  Model m = reader.model(reader.parse(text));
   try {
     validate(m);
   } catch (const ModelError& e) {
@@ -380,13 +414,9 @@ Model parse_yaml(std::string_view text, const std::string& file) {
 }
 
 Model load_model(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path.string(), 0, 0, "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw LoadError(path.string(), 0, 0, "read error");
-  if (path.extension() == ".fll") return parse_fll(text.str(), path.string());
-  return parse_yaml(text.str(), path.string());
+  const std::string text = config::read_text_as<LoadError>(path);
+  if (path.extension() == ".fll") return parse_fll(text, path.string());
+  return parse_yaml(text, path.string());
 }
 
 Controller load_controller(const std::filesystem::path& path, CompileOptions options) {

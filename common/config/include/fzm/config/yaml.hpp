@@ -18,6 +18,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -37,17 +38,6 @@ std::string item(const std::string& field, std::size_t index);
 /// or "read error").
 std::string read_text(const std::filesystem::path& path);
 
-/// read_text, its error rethrown as a loader's own type (file, line, field
-/// and problem kept), for loaders whose callers catch that type.
-template <class Error>
-std::string read_text_as(const std::filesystem::path& path) {
-  try {
-    return read_text(path);
-  } catch (const ConfigError& e) {
-    throw Error(e.file(), e.line(), e.field(), e.problem());
-  }
-}
-
 /// The YAML document in `text`, named `file` in errors: a syntax error is
 /// ConfigError at the parser's line, with no field, "<prefix>" + the parser's
 /// message (some loaders say "not valid YAML: ").
@@ -56,19 +46,33 @@ YAML::Node parse(std::string_view text, const std::string& file, const std::stri
 /// `path` relative to `base` unless absolute, normalised.
 std::filesystem::path resolve(const std::filesystem::path& base, const std::string& path);
 
+/// 1-based column of a node; 0 when it has none.
+int column_of(const YAML::Node& node);
+
+/// What an error points at: the line (every loader), or the line and the
+/// column (the controller files, whose flow-style terms put several fields
+/// on one line): "file:line:column: field: problem".
+enum class Marks { lines, lines_and_columns };
+
 /// One file being read: fails with its name, and converts scalars with the
 /// project's wording. Every conversion refuses what it cannot take whole
 /// ("1.5x" is not a number; NaN and infinities are not accepted numbers).
 class Reader {
  public:
-  /// How a loader raises its own error type (derived from ConfigError).
-  using Raise = void (*)(const std::string& file, int line, const std::string& field,
+  /// How a loader raises its own error type (derived from ConfigError);
+  /// `column` is 0 unless the reader marks columns.
+  using Raise = void (*)(const std::string& file, int line, int column, const std::string& field,
                          const std::string& problem);
   /// Errors are ConfigError, or what `raise` throws (e.g. &raise_as<MapError>).
-  explicit Reader(std::string file, Raise raise = nullptr) : file_(std::move(file)), raise_(raise) {}
+  explicit Reader(std::string file, Raise raise = nullptr, Marks marks = Marks::lines)
+      : file_(std::move(file)), raise_(raise), marks_(marks) {}
   const std::string& file() const noexcept { return file_; }
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& problem) const;
+
+  /// The YAML document in `text` (config::parse), a syntax error raised
+  /// as this reader's error type with its marks.
+  YAML::Node parse(std::string_view text, const std::string& prefix = "") const;
 
   /// "expected a number, got 'x'" / "expected a finite number, got '.inf'".
   double number(const YAML::Node& n, const std::string& field) const;
@@ -90,15 +94,36 @@ class Reader {
                   const std::vector<std::string>& allowed) const;
 
  private:
+  [[noreturn]] void raise_at(int line, int column, const std::string& field,
+                             const std::string& problem) const;
+
   std::string file_;
   Raise raise_ = nullptr;
+  Marks marks_ = Marks::lines;
 };
 
-/// Reader::Raise for a loader's error type E(file, line, field, problem).
+/// Reader::Raise for a loader's error type: E(file, line, column, field,
+/// problem) when E takes a column, else E(file, line, field, problem).
 template <class E>
-[[noreturn]] void raise_as(const std::string& file, int line, const std::string& field,
+[[noreturn]] void raise_as(const std::string& file, int line, int column, const std::string& field,
                            const std::string& problem) {
-  throw E(file, line, field, problem);
+  if constexpr (std::is_constructible_v<E, const std::string&, int, int, const std::string&,
+                                        const std::string&>) {
+    throw E(file, line, column, field, problem);
+  } else {
+    throw E(file, line, field, problem);
+  }
+}
+
+/// read_text, its error rethrown as a loader's own type (file, line, field
+/// and problem kept), for loaders whose callers catch that type.
+template <class Error>
+std::string read_text_as(const std::filesystem::path& path) {
+  try {
+    return read_text(path);
+  } catch (const ConfigError& e) {
+    raise_as<Error>(e.file(), e.line(), e.column(), e.field(), e.problem());
+  }
 }
 
 /// One YAML mapping being read: records the keys asked for, so finish() can
@@ -108,6 +133,13 @@ class MapReader {
   /// Fails unless `node` is a mapping ("expected a mapping"); `path` is the
   /// field name of the mapping itself ("" at the top).
   MapReader(const Reader& reader, const YAML::Node& node, std::string path);
+  /// The same, checking the keys at once, before any value is read: a key
+  /// that is not a name ("expected a name as key", at this mapping's field),
+  /// one not in `allowed` ("unknown key (expected one of: a, b, ...)") or
+  /// one given twice ("duplicate key") is refused at its line. A typo is then
+  /// reported as itself, not as the required field it was meant to be.
+  MapReader(const Reader& reader, const YAML::Node& node, std::string path,
+            std::initializer_list<std::string_view> allowed);
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& problem) const {
     reader_.fail(at, field, problem);

@@ -15,13 +15,17 @@
 
 namespace fzm::fuzzy {
 
-/// A controller file that cannot be read. what() is "file:line:column: problem"
-/// (line and column 1-based; omitted when unknown): one of the project's
-/// config::ConfigError, with file(), line(), column() and problem().
+/// A controller file that cannot be read. what() is
+/// "file:line:column: field: problem" (line and column 1-based, omitted when
+/// unknown; the field is the YAML path, e.g. outputs[0].default, and absent
+/// for FLL and for whole-model problems): one of the project's
+/// config::ConfigError, with file(), line(), column(), field() and problem().
 class LoadError : public config::ConfigError {
  public:
   LoadError(std::string file, int line, int column, const std::string& problem)
       : ConfigError(std::move(file), line, column, "", problem) {}
+  LoadError(std::string file, int line, int column, std::string field, const std::string& problem)
+      : ConfigError(std::move(file), line, column, std::move(field), problem) {}
 };
 
 /// Parses the YAML format; `file` only names the source in errors.
