@@ -275,7 +275,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "processes:\n  - name: a\n    command: sleep\n    working_dir: /nonexistent/dir\n", 4,
                 "processes[0] (a).working_dir", "no such directory"},
         BadCase{"duplicate_key", "processes:\n  - name: a\n    command: sleep\n    command: true\n", 4,
-                "processes[0].command", "twice"},
+                "processes[0].command", "duplicate key"},
         BadCase{"not_yaml", "processes: [\n  - name: a\n", 2, "", "not valid YAML"},
         BadCase{"top_not_map", "- a\n- b\n", 1, "", "mapping"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.label); });

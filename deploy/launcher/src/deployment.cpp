@@ -37,7 +37,8 @@ std::optional<std::string> default_find_executable(const std::string& command) {
   return process::find_executable(command, {process::self_dir()});
 }
 
-// Walks the YAML tree, naming every error with file, line and field path.
+// Walks the YAML tree with common/config's MapReader (keys checked up front),
+// naming every error with file, line and field path.
 class Parser {
  public:
   Parser(std::string file, const ParseOptions& options)
@@ -51,20 +52,24 @@ class Parser {
 
   Deployment parse(std::string_view text) {
     // Const: operator[] on a non-const node may add entries.
-    const YAML::Node root = load(text);
+    const YAML::Node root = reader_.parse(text, "not valid YAML: ");
     if (!root.IsMap()) fail(root, "", "expected a mapping with a 'processes' list");
-    check_keys(root, "", {"name", "domain", "profile", "env", "stop_grace_s", "processes"});
+    config::MapReader top(reader_, root, "",
+                          {"name", "domain", "profile", "env", "stop_grace_s", "processes"});
 
     Deployment d;
     d.file = file_;
-    d.name = root["name"] ? name_of(root["name"], "name") : fs::path(file_).stem().string();
-    const int domain = root["domain"] ? domain_of(root["domain"], "domain") : options_.default_domain;
-    const std::string profile = root["profile"] ? profile_of(root["profile"], "profile") : std::string();
-    const auto env = root["env"] ? env_of(root["env"], "env") : std::map<std::string, std::string>{};
-    const auto grace = root["stop_grace_s"] ? seconds_of(root["stop_grace_s"], "stop_grace_s", false)
-                                            : std::chrono::milliseconds(3000);
+    const YAML::Node name = top.find("name"), domain_node = top.find("domain"),
+                     profile_node = top.find("profile"), env_node = top.find("env"),
+                     grace_node = top.find("stop_grace_s");
+    d.name = name ? name_of(name, "name") : fs::path(file_).stem().string();
+    const int domain = domain_node ? domain_of(domain_node, "domain") : options_.default_domain;
+    const std::string profile = profile_node ? profile_of(profile_node, "profile") : std::string();
+    const auto env = env_node ? env_of(env_node, "env") : std::map<std::string, std::string>{};
+    const auto grace =
+        grace_node ? seconds_of(grace_node, "stop_grace_s", false) : std::chrono::milliseconds(3000);
 
-    const YAML::Node processes = root["processes"];
+    const YAML::Node processes = top.find("processes");
     if (!processes) fail(root, "processes", "missing: a deployment needs a list of processes");
     if (!processes.IsSequence() || processes.size() == 0) {
       fail(processes, "processes", "expected a non-empty list of processes");
@@ -72,7 +77,7 @@ class Parser {
     std::set<std::string> names;
     for (std::size_t i = 0; i < processes.size(); ++i) {
       const YAML::Node node = processes[i];
-      const std::string field = "processes[" + std::to_string(i) + "]";
+      const std::string field = config::item("processes", i);
       ProcessSpec p = process_of(node, field, domain, profile, env, grace);
       if (!names.insert(p.name).second)
         fail(node["name"], field + ".name", "duplicate process name '" + p.name + "'");
@@ -82,111 +87,102 @@ class Parser {
   }
 
  private:
-  YAML::Node load(std::string_view text) const {
-    try {
-      return config::parse(text, file_, "not valid YAML: ");
-    } catch (const config::ConfigError& e) {
-      throw DeploymentError(e.file(), e.line(), e.field(), e.problem());
-    }
-  }
-
   ProcessSpec process_of(const YAML::Node& node, const std::string& field, int domain,
                          const std::string& profile, const std::map<std::string, std::string>& env,
                          std::chrono::milliseconds grace) {
     if (!node.IsMap()) fail(node, field, "expected a mapping with at least 'name' and 'command'");
-    check_keys(node, field,
-               {"name", "command", "args", "env", "domain", "profile", "required", "service", "restart",
-                "stop_grace_s", "heartbeat_timeout_s", "working_dir"});
+    config::MapReader keys(reader_, node, field,
+                           {"name", "command", "args", "env", "domain", "profile", "required", "service",
+                            "restart", "stop_grace_s", "heartbeat_timeout_s", "working_dir"});
     ProcessSpec p;
     p.line = line_of(node);
-    if (!node["name"]) fail(node, field + ".name", "missing");
-    p.name = name_of(node["name"], field + ".name");
-    const std::string f = field + " (" + p.name + ")";
-    if (!node["command"]) fail(node, f + ".command", "missing");
-    p.command = string_of(node["command"], f + ".command");
-    if (p.command.empty()) fail(node["command"], f + ".command", "empty");
-    p.executable = resolve_command(node["command"], f + ".command", p.command);
-    if (const auto args = node["args"]) {
-      if (!args.IsSequence()) fail(args, f + ".args", "expected a list of strings");
-      for (std::size_t i = 0; i < args.size(); ++i) {
-        p.args.push_back(string_of(args[i], f + ".args[" + std::to_string(i) + "]"));
-      }
+    p.name = name_of(keys.get("name"), keys.field("name"));
+    // Past its name, a process's fields carry it: "processes[0] (sim).command".
+    config::MapReader m(reader_, node, field + " (" + p.name + ")");
+    const YAML::Node command = m.get("command");
+    p.command = string_of(command, m.field("command"));
+    if (p.command.empty()) fail(command, m.field("command"), "empty");
+    p.executable = resolve_command(command, m.field("command"), p.command);
+    if (const YAML::Node args = m.find("args")) {
+      if (!args.IsSequence()) fail(args, m.field("args"), "expected a list of strings");
+      for (std::size_t i = 0; i < args.size(); ++i)
+        p.args.push_back(string_of(args[i], config::item(m.field("args"), i)));
     }
     p.env = env;
-    if (node["env"]) {
-      for (auto& [k, v] : env_of(node["env"], f + ".env")) p.env[k] = v;
+    if (const YAML::Node n = m.find("env")) {
+      for (auto& [k, v] : env_of(n, m.field("env"))) p.env[k] = v;
     }
-    p.domain = node["domain"] ? domain_of(node["domain"], f + ".domain") : domain;
-    p.profile = node["profile"] ? profile_of(node["profile"], f + ".profile") : profile;
-    p.required = node["required"] ? bool_of(node["required"], f + ".required") : true;
-    p.service = node["service"] ? bool_of(node["service"], f + ".service") : true;
-    if (node["restart"]) p.restart = restart_of(node["restart"], f + ".restart");
-    p.stop_grace =
-        node["stop_grace_s"] ? seconds_of(node["stop_grace_s"], f + ".stop_grace_s", false) : grace;
-    if (node["heartbeat_timeout_s"]) {
-      p.heartbeat_timeout = seconds_of(node["heartbeat_timeout_s"], f + ".heartbeat_timeout_s", true);
+    const YAML::Node domain_node = m.find("domain"), profile_node = m.find("profile"),
+                     required = m.find("required"), service = m.find("service"),
+                     grace_node = m.find("stop_grace_s");
+    p.domain = domain_node ? domain_of(domain_node, m.field("domain")) : domain;
+    p.profile = profile_node ? profile_of(profile_node, m.field("profile")) : profile;
+    p.required = required ? bool_of(required, m.field("required")) : true;
+    p.service = service ? bool_of(service, m.field("service")) : true;
+    if (const YAML::Node n = m.find("restart")) p.restart = restart_of(n, m.field("restart"));
+    p.stop_grace = grace_node ? seconds_of(grace_node, m.field("stop_grace_s"), false) : grace;
+    if (const YAML::Node n = m.find("heartbeat_timeout_s")) {
+      p.heartbeat_timeout = seconds_of(n, m.field("heartbeat_timeout_s"), true);
       if (!p.service && p.heartbeat_timeout.count() > 0) {
-        fail(node["heartbeat_timeout_s"], f + ".heartbeat_timeout_s",
-             "only a service (service: true) sends heartbeats");
+        fail(n, m.field("heartbeat_timeout_s"), "only a service (service: true) sends heartbeats");
       }
     }
-    if (node["working_dir"]) {
-      const YAML::Node wd = node["working_dir"];
-      fs::path dir(string_of(wd, f + ".working_dir"));
+    if (const YAML::Node wd = m.find("working_dir")) {
+      fs::path dir(string_of(wd, m.field("working_dir")));
       if (dir.is_relative()) dir = base_dir_ / dir;
       std::error_code ec;
       if (!fs::is_directory(dir, ec))
-        fail(wd, f + ".working_dir", "no such directory '" + dir.string() + "'");
+        fail(wd, m.field("working_dir"), "no such directory '" + dir.string() + "'");
       p.working_dir = dir.lexically_normal().string();
     }
     return p;
   }
 
+  // `restart: never`, or a mapping with the policy and its back-off.
   RestartPolicy restart_of(const YAML::Node& node, const std::string& field) {
     RestartPolicy r;
-    if (node.IsMap()) {
-      check_keys(node, field, {"policy", "limit", "backoff_s", "backoff_factor", "backoff_max_s"});
-      if (!node["policy"]) fail(node, field + ".policy", "missing (never or on-failure)");
+    if (!node.IsMap()) {
+      r.kind = policy_of(node, field);
+      return r;
     }
-    // (No Node assignment here: yaml-cpp's operator= writes through to the node.)
-    const YAML::Node policy = node.IsMap() ? node["policy"] : node;
-    const std::string pf = node.IsMap() ? field + ".policy" : field;
-    const std::string kind = string_of(policy, pf);
-    if (kind == "never") {
-      r.kind = RestartKind::kNever;
-    } else if (kind == "on-failure") {
-      r.kind = RestartKind::kOnFailure;
-    } else {
-      fail(policy, pf, "unknown policy '" + kind + "' (expected never or on-failure)");
-    }
-    if (!node.IsMap()) return r;
+    config::MapReader m(reader_, node, field,
+                        {"policy", "limit", "backoff_s", "backoff_factor", "backoff_max_s"});
+    if (!m.has("policy")) fail(node, m.field("policy"), "missing (never or on-failure)");
+    r.kind = policy_of(m.get("policy"), m.field("policy"));
     if (r.kind == RestartKind::kNever) {
       for (const char* key : {"limit", "backoff_s", "backoff_factor", "backoff_max_s"}) {
-        if (node[key]) fail(node[key], field + "." + key, "only meaningful with policy on-failure");
+        if (const YAML::Node n = m.find(key)) fail(n, m.field(key), "only meaningful with policy on-failure");
       }
       return r;
     }
-    if (const auto n = node["limit"]) {
-      const double v = number_of(n, field + ".limit");
-      if (v < 0 || v != std::floor(v) || v > 1e6) fail(n, field + ".limit", "expected a whole number >= 0");
+    if (const YAML::Node n = m.find("limit")) {
+      const double v = number_of(n, m.field("limit"));
+      if (v < 0 || v != std::floor(v) || v > 1e6) fail(n, m.field("limit"), "expected a whole number >= 0");
       r.limit = static_cast<int>(v);
     }
-    if (const auto n = node["backoff_s"]) r.backoff = seconds_of(n, field + ".backoff_s", true);
-    if (const auto n = node["backoff_factor"]) {
-      r.backoff_factor = number_of(n, field + ".backoff_factor");
+    if (const YAML::Node n = m.find("backoff_s")) r.backoff = seconds_of(n, m.field("backoff_s"), true);
+    if (const YAML::Node n = m.find("backoff_factor")) {
+      r.backoff_factor = number_of(n, m.field("backoff_factor"));
       if (r.backoff_factor < 1.0 || r.backoff_factor > 100.0) {
-        fail(n, field + ".backoff_factor", "expected a number in [1, 100]");
+        fail(n, m.field("backoff_factor"), "expected a number in [1, 100]");
       }
     }
-    if (const auto n = node["backoff_max_s"]) {
-      r.backoff_max = seconds_of(n, field + ".backoff_max_s", true);
+    if (const YAML::Node n = m.find("backoff_max_s")) {
+      r.backoff_max = seconds_of(n, m.field("backoff_max_s"), true);
     } else {
       r.backoff_max = std::max(r.backoff_max, r.backoff);
     }
     if (r.backoff_max < r.backoff) {
-      fail(node["backoff_max_s"], field + ".backoff_max_s", "must not be less than backoff_s");
+      fail(m.at("backoff_max_s"), m.field("backoff_max_s"), "must not be less than backoff_s");
     }
     return r;
+  }
+
+  RestartKind policy_of(const YAML::Node& node, const std::string& field) {
+    const std::string kind = string_of(node, field);
+    if (kind == "never") return RestartKind::kNever;
+    if (kind == "on-failure") return RestartKind::kOnFailure;
+    fail(node, field, "unknown policy '" + kind + "' (expected never or on-failure)");
   }
 
   std::string resolve_command(const YAML::Node& node, const std::string& field, const std::string& command) {
@@ -276,21 +272,6 @@ class Parser {
     }
   }
 
-  void check_keys(const YAML::Node& node, const std::string& field,
-                  std::initializer_list<std::string_view> allowed) {
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
-      const std::string path = field.empty() ? key : field + "." + key;
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string list;
-        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(kv.first, path, "unknown key (expected one of: " + list + ")");
-      }
-      if (!seen.insert(key).second) fail(kv.first, path, "given twice");
-    }
-  }
-
   static int line_of(const YAML::Node& node) { return config::line_of(node); }
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& message) const {
@@ -374,13 +355,7 @@ Deployment parse_deployment(std::string_view text, const std::string& file, cons
 }
 
 Deployment load_deployment(const std::string& file, const ParseOptions& options) {
-  std::string text;
-  try {
-    text = config::read_text(file);
-  } catch (const config::ConfigError& e) {
-    throw DeploymentError(e.file(), e.line(), e.field(), e.problem());
-  }
-  return parse_deployment(text, file, options);
+  return parse_deployment(config::read_text_as<DeploymentError>(file), file, options);
 }
 
 }  // namespace fzm::launcher
