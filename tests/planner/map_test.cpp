@@ -130,7 +130,12 @@ TEST(PlannerMap, UnknownFieldIsATypo) {
   const MapError e = expect_error(replace(kTwoRooms, "    width: 1.0", "    widht: 1.0"));
   EXPECT_EQ(e.line(), 12);
   EXPECT_EQ(e.field(), "gateways[0].widht");
-  EXPECT_THAT(e.what(), HasSubstr("unknown field"));
+  EXPECT_THAT(e.what(), HasSubstr("unknown key (expected one of: id, kind, width, open, sides)"));
+  // yaml-cpp would keep one of the two silently.
+  const MapError twice = expect_error(replace(kTwoRooms, "    width: 1.0", "    width: 1.0\n    width: 2.0"));
+  EXPECT_EQ(twice.line(), 13);
+  EXPECT_EQ(twice.field(), "gateways[0].width");
+  EXPECT_THAT(twice.what(), HasSubstr("duplicate key"));
 }
 
 TEST(PlannerMap, MissingAndMistypedFields) {

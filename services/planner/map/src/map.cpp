@@ -38,10 +38,13 @@ constexpr double kInwardProbe = 0.1;
 // Every coordinate and size within 10 km, as the simulator's worlds (docs/sim.md).
 constexpr double kMaxCoordinate_m = 10000.0;
 
+using config::item;
 using config::line_of;
+using config::MapReader;
 
-// Walks the YAML tree, keeping the field path and the file for messages
-// (the scalar conversions are common/config's, raising MapError).
+// Walks the YAML tree, keeping the field path and the file for messages:
+// common/config's Reader (scalars, raising MapError) and MapReader (each
+// mapping's keys checked up front, "missing" for a required one).
 class Parser {
  public:
   explicit Parser(std::string source) : reader_(std::move(source), &config::raise_as<MapError>) {}
@@ -50,26 +53,11 @@ class Parser {
     reader_.fail(node, field, msg);
   }
 
-  void expect_map(const YAML::Node& node, const std::string& field,
-                  std::initializer_list<std::string_view> allowed) const {
-    if (!node.IsMap()) fail(node, field, "expected a mapping");
-    for (const auto& kv : node) {
-      // A key that is not a name ({[a]: 1}) made as<std::string>() throw
-      // YAML::TypedBadConversion out of the loader (found by fuzz_planner_map).
-      if (!kv.first.IsScalar()) fail(kv.first, field, "expected a name as key");
-      const std::string key = kv.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string list;
-        for (const auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(kv.first, join(field, key), "unknown field (expected one of: " + list + ")");
-      }
-    }
-  }
-
-  YAML::Node require(const YAML::Node& parent, const std::string& field, const std::string& key) const {
-    const YAML::Node child = parent[key];
-    if (!child) fail(parent, join(field, key), "missing");
-    return child;
+  // A mapping of these keys only (unknown key, duplicate key, a key that is
+  // not a name refused at its line).
+  MapReader map(const YAML::Node& node, const std::string& field,
+                std::initializer_list<std::string_view> allowed) const {
+    return MapReader(reader_, node, field, allowed);
   }
 
   double number(const YAML::Node& node, const std::string& field) const {
@@ -103,23 +91,19 @@ class Parser {
   }
 
   // Reads x, y and the optional theta_deg of a mapping (other keys are the caller's).
-  Pose2 pose_fields(const YAML::Node& node, const std::string& field) const {
+  Pose2 pose_fields(MapReader& m) const {
     Pose2 p;
-    p.x = coordinate(require(node, field, "x"), join(field, "x"));
-    p.y = coordinate(require(node, field, "y"), join(field, "y"));
-    if (node["theta_deg"]) {
-      const double deg = number(node["theta_deg"], join(field, "theta_deg"));
-      if (!(std::abs(deg) <= 3600.0)) fail(node["theta_deg"], join(field, "theta_deg"), "outside +-3600 deg");
+    p.x = coordinate(m.get("x"), m.field("x"));
+    p.y = coordinate(m.get("y"), m.field("y"));
+    if (const YAML::Node n = m.find("theta_deg")) {
+      const double deg = number(n, m.field("theta_deg"));
+      if (!(std::abs(deg) <= 3600.0)) fail(n, m.field("theta_deg"), "outside +-3600 deg");
       p.theta = geometry::wrap_angle(geometry::deg2rad(deg));
     }
     return p;
   }
 
-  static std::string join(const std::string& field, std::string_view key) {
-    return config::join(field, std::string(key));
-  }
-  static std::string index(const std::string& field, std::size_t i) { return config::item(field, i); }
-
+  YAML::Node parse_text(std::string_view text) const { return reader_.parse(text, "YAML syntax error: "); }
   TopologicalMap parse(const YAML::Node& root);
 
  private:
@@ -136,6 +120,14 @@ class Parser {
     }
   }
 
+  // The id of a sector, a gateway or a place (required).
+  std::string id_of(MapReader& m, std::string_view what) {
+    const YAML::Node n = m.get("id");
+    const std::string id = text(n, m.field("id"));
+    claim_id(n, m.field("id"), id, what);
+    return id;
+  }
+
   std::size_t sector_ref(const YAML::Node& node, const std::string& field,
                          const std::map<std::string, std::size_t>& sectors) const {
     const std::string id = text(node, field);
@@ -149,35 +141,36 @@ class Parser {
 };
 
 Obstacle parse_obstacle(const Parser& p, const YAML::Node& node, const std::string& field) {
-  p.expect_map(node, field, {"id", "shape", "x", "y", "theta_deg", "size", "radius"});
+  MapReader m = p.map(node, field, {"id", "shape", "x", "y", "theta_deg", "size", "radius"});
   Obstacle o;
-  if (node["id"]) o.id = p.text(node["id"], Parser::join(field, "id"));
-  const std::string shape = p.text(p.require(node, field, "shape"), Parser::join(field, "shape"));
-  o.pose = p.pose_fields(node, field);
+  if (const YAML::Node id = m.find("id")) o.id = p.text(id, m.field("id"));
+  const std::string shape = p.text(m.get("shape"), m.field("shape"));
+  o.pose = p.pose_fields(m);
+  const YAML::Node size = m.find("size"), radius = m.find("radius");
   if (shape == "box") {
     o.shape = Obstacle::Shape::kBox;
-    o.size = p.point(p.require(node, field, "size"), Parser::join(field, "size"));
-    if (o.size.x <= 0.0 || o.size.y <= 0.0)
-      p.fail(node["size"], Parser::join(field, "size"), "must be positive");
-    if (node["radius"]) p.fail(node["radius"], Parser::join(field, "radius"), "a box has no radius");
+    o.size = p.point(m.get("size"), m.field("size"));
+    if (o.size.x <= 0.0 || o.size.y <= 0.0) p.fail(size, m.field("size"), "must be positive");
+    if (radius) p.fail(radius, m.field("radius"), "a box has no radius");
   } else if (shape == "circle") {
     o.shape = Obstacle::Shape::kCircle;
-    o.radius = p.coordinate(p.require(node, field, "radius"), Parser::join(field, "radius"));
-    if (o.radius <= 0.0) p.fail(node["radius"], Parser::join(field, "radius"), "must be positive");
-    if (node["size"]) p.fail(node["size"], Parser::join(field, "size"), "a circle has no size");
+    o.radius = p.coordinate(m.get("radius"), m.field("radius"));
+    if (o.radius <= 0.0) p.fail(radius, m.field("radius"), "must be positive");
+    if (size) p.fail(size, m.field("size"), "a circle has no size");
   } else {
-    p.fail(node["shape"], Parser::join(field, "shape"), "expected 'box' or 'circle', got '" + shape + "'");
+    p.fail(m.at("shape"), m.field("shape"), "expected 'box' or 'circle', got '" + shape + "'");
   }
   return o;
 }
 
 TopologicalMap Parser::parse(const YAML::Node& root) {
   if (!root || root.IsNull()) fail(root, "", "the map is empty");
-  expect_map(root, "", {"name", "sectors", "gateways", "places"});
-  const std::string name = root["name"] ? text(root["name"], "name") : std::string("map");
+  MapReader top = map(root, "", {"name", "sectors", "gateways", "places"});
+  const YAML::Node name_node = top.find("name");
+  const std::string name = name_node ? text(name_node, "name") : std::string("map");
 
   // Sectors.
-  const YAML::Node sectors_node = require(root, "", "sectors");
+  const YAML::Node sectors_node = top.get("sectors");
   if (!sectors_node.IsSequence() || sectors_node.size() == 0) {
     fail(sectors_node, "sectors", "expected a non-empty list");
   }
@@ -191,13 +184,12 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
   std::vector<DefaultPlace> default_places;  // resolved after the places
   for (std::size_t i = 0; i < sectors_node.size(); ++i) {
     const YAML::Node n = sectors_node[i];
-    const std::string f = index("sectors", i);
-    expect_map(n, f, {"id", "kind", "frame", "outline", "obstacles", "default_place"});
+    MapReader m =
+        map(n, item("sectors", i), {"id", "kind", "frame", "outline", "obstacles", "default_place"});
     Sector s;
     s.line = line_of(n);
-    s.id = text(require(n, f, "id"), join(f, "id"));
-    claim_id(n["id"], join(f, "id"), s.id, "sector");
-    const std::string kind = text(require(n, f, "kind"), join(f, "kind"));
+    s.id = id_of(m, "sector");
+    const std::string kind = text(m.get("kind"), m.field("kind"));
     if (kind == "room") {
       s.kind = SectorKind::kRoom;
     } else if (kind == "corridor") {
@@ -205,84 +197,79 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
     } else if (kind == "junction") {
       s.kind = SectorKind::kJunction;
     } else {
-      fail(n["kind"], join(f, "kind"), "expected room, corridor or junction, got '" + kind + "'");
+      fail(m.at("kind"), m.field("kind"), "expected room, corridor or junction, got '" + kind + "'");
     }
-    if (n["frame"]) {
-      expect_map(n["frame"], join(f, "frame"), {"x", "y", "theta_deg"});
-      s.frame = pose_fields(n["frame"], join(f, "frame"));
+    if (const YAML::Node frame = m.find("frame")) {
+      MapReader fm = map(frame, m.field("frame"), {"x", "y", "theta_deg"});
+      s.frame = pose_fields(fm);
     }
-    const YAML::Node outline = require(n, f, "outline");
-    if (!outline.IsSequence() || outline.size() < 3) {
-      fail(outline, join(f, "outline"), "expected at least 3 points [x, y]");
-    }
-    for (std::size_t k = 0; k < outline.size(); ++k) {
-      s.outline.push_back(point(outline[k], index(join(f, "outline"), k)));
-    }
+    const YAML::Node outline = m.get("outline");
+    const std::string fo = m.field("outline");
+    if (!outline.IsSequence() || outline.size() < 3) fail(outline, fo, "expected at least 3 points [x, y]");
+    for (std::size_t k = 0; k < outline.size(); ++k) s.outline.push_back(point(outline[k], item(fo, k)));
     const double area = signed_area(s.outline);
-    if (std::abs(area) < 1e-9) fail(outline, join(f, "outline"), "the outline has no area");
+    if (std::abs(area) < 1e-9) fail(outline, fo, "the outline has no area");
     if (area < 0.0) std::reverse(s.outline.begin(), s.outline.end());  // keep counter-clockwise
-    if (const YAML::Node obs = n["obstacles"]) {
-      if (!obs.IsSequence()) fail(obs, join(f, "obstacles"), "expected a list");
+    if (const YAML::Node obs = m.find("obstacles")) {
+      if (!obs.IsSequence()) fail(obs, m.field("obstacles"), "expected a list");
       for (std::size_t k = 0; k < obs.size(); ++k) {
-        s.obstacles.push_back(parse_obstacle(*this, obs[k], index(join(f, "obstacles"), k)));
+        s.obstacles.push_back(parse_obstacle(*this, obs[k], item(m.field("obstacles"), k)));
       }
     }
-    if (n["default_place"])
-      default_places.push_back({sectors.size(), join(f, "default_place"), n["default_place"]});
+    if (const YAML::Node dp = m.find("default_place")) {
+      default_places.push_back({sectors.size(), m.field("default_place"), dp});
+    }
     sector_index.emplace(s.id, sectors.size());
     sectors.push_back(std::move(s));
   }
 
   // Gateways.
   std::vector<Gateway> gateways;
-  if (const YAML::Node gws = root["gateways"]) {
+  if (const YAML::Node gws = top.find("gateways")) {
     if (!gws.IsSequence()) fail(gws, "gateways", "expected a list");
     for (std::size_t i = 0; i < gws.size(); ++i) {
       const YAML::Node n = gws[i];
-      const std::string f = index("gateways", i);
-      expect_map(n, f, {"id", "kind", "width", "open", "sides"});
+      MapReader m = map(n, item("gateways", i), {"id", "kind", "width", "open", "sides"});
       Gateway g;
       g.line = line_of(n);
-      g.id = text(require(n, f, "id"), join(f, "id"));
-      claim_id(n["id"], join(f, "id"), g.id, "gateway");
-      const std::string kind = text(require(n, f, "kind"), join(f, "kind"));
+      g.id = id_of(m, "gateway");
+      const std::string kind = text(m.get("kind"), m.field("kind"));
       if (kind == "door") {
         g.kind = GatewayKind::kDoor;
       } else if (kind == "opening") {
         g.kind = GatewayKind::kOpening;
       } else {
-        fail(n["kind"], join(f, "kind"), "expected door or opening, got '" + kind + "'");
+        fail(m.at("kind"), m.field("kind"), "expected door or opening, got '" + kind + "'");
       }
-      g.width_m = coordinate(require(n, f, "width"), join(f, "width"));
-      if (g.width_m <= 0.0) fail(n["width"], join(f, "width"), "must be positive");
-      if (n["open"]) g.open = boolean(n["open"], join(f, "open"));
+      g.width_m = coordinate(m.get("width"), m.field("width"));
+      if (g.width_m <= 0.0) fail(m.at("width"), m.field("width"), "must be positive");
+      if (const YAML::Node open = m.find("open")) g.open = boolean(open, m.field("open"));
       if (g.kind == GatewayKind::kOpening && !g.open) {
-        fail(n["open"], join(f, "open"), "an opening is always open (make it a door to close it)");
+        fail(m.at("open"), m.field("open"), "an opening is always open (make it a door to close it)");
       }
-      const YAML::Node sides = require(n, f, "sides");
-      if (!sides.IsSequence() || sides.size() != 2) fail(sides, join(f, "sides"), "expected exactly 2 sides");
+      const YAML::Node sides = m.get("sides");
+      if (!sides.IsSequence() || sides.size() != 2) fail(sides, m.field("sides"), "expected exactly 2 sides");
       for (std::size_t k = 0; k < 2; ++k) {
         const YAML::Node sn = sides[k];
-        const std::string sf = index(join(f, "sides"), k);
-        expect_map(sn, sf, {"sector", "x", "y", "theta_deg"});
+        MapReader sm = map(sn, item(m.field("sides"), k), {"sector", "x", "y", "theta_deg"});
         GatewaySide& side = g.sides[k];
-        side.sector = sector_ref(require(sn, sf, "sector"), join(sf, "sector"), sector_index);
-        side.pose = pose_fields(sn, sf);
+        side.sector = sector_ref(sm.get("sector"), sm.field("sector"), sector_index);
+        side.pose = pose_fields(sm);
         const Sector& s = sectors[side.sector];
         const double off = distance_to_boundary(s.outline, side.pose.position());
         if (off > kGatewayOnOutlineTolerance) {
           std::ostringstream msg;
           msg << "the gateway centre lies " << off << " m from the outline of sector " << s.id
               << " (it must be on it, within " << kGatewayOnOutlineTolerance << " m)";
-          fail(sn, sf, msg.str());
+          fail(sn, sm.path(), msg.str());
         }
         if (!point_in_polygon(side.pose.position() + kInwardProbe * geometry::heading(side.pose.theta),
                               s.outline)) {
-          fail(sn, join(sf, "theta_deg"), "the heading must point into sector " + s.id);
+          fail(sn, sm.field("theta_deg"), "the heading must point into sector " + s.id);
         }
       }
       if (g.sides[0].sector == g.sides[1].sector) {
-        fail(sides, join(f, "sides"), "both sides are in sector " + sectors[g.sides[0].sector].id);
+        fail(sides, m.field("sides"), "both sides are in sector " + sectors[g.sides[0].sector].id);
       }
       for (const auto& side : g.sides) sectors[side.sector].gateways.push_back(gateways.size());
       gateways.push_back(std::move(g));
@@ -292,20 +279,18 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
   // Places.
   std::vector<Place> places;
   std::map<std::string, std::size_t> place_index;
-  if (const YAML::Node pls = root["places"]) {
+  if (const YAML::Node pls = top.find("places")) {
     if (!pls.IsSequence()) fail(pls, "places", "expected a list");
     for (std::size_t i = 0; i < pls.size(); ++i) {
       const YAML::Node n = pls[i];
-      const std::string f = index("places", i);
-      expect_map(n, f, {"id", "sector", "x", "y", "theta_deg"});
+      MapReader m = map(n, item("places", i), {"id", "sector", "x", "y", "theta_deg"});
       Place pl;
       pl.line = line_of(n);
-      pl.id = text(require(n, f, "id"), join(f, "id"));
-      claim_id(n["id"], join(f, "id"), pl.id, "place");
-      pl.sector = sector_ref(require(n, f, "sector"), join(f, "sector"), sector_index);
-      pl.pose = pose_fields(n, f);
+      pl.id = id_of(m, "place");
+      pl.sector = sector_ref(m.get("sector"), m.field("sector"), sector_index);
+      pl.pose = pose_fields(m);
       if (!point_in_polygon(pl.pose.position(), sectors[pl.sector].outline)) {
-        fail(n, f, "the place lies outside the outline of sector " + sectors[pl.sector].id);
+        fail(n, m.path(), "the place lies outside the outline of sector " + sectors[pl.sector].id);
       }
       place_index.emplace(pl.id, places.size());
       places.push_back(std::move(pl));
@@ -371,23 +356,12 @@ Pose2 TopologicalMap::across(std::size_t gateway, int from_side, const Pose2& po
 }
 
 TopologicalMap parse_map(std::string_view yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = config::parse(yaml_text, source, "YAML syntax error: ");
-  } catch (const config::ConfigError& e) {
-    throw MapError(e.file(), e.line(), e.field(), e.problem());
-  }
-  return Parser(source).parse(root);
+  Parser parser(source);
+  return parser.parse(parser.parse_text(yaml_text));
 }
 
 TopologicalMap load_map(const std::filesystem::path& file) {
-  std::string text;
-  try {
-    text = config::read_text(file);
-  } catch (const config::ConfigError& e) {
-    throw MapError(e.file(), e.line(), e.field(), e.problem());
-  }
-  return parse_map(text, file.string());
+  return parse_map(config::read_text_as<MapError>(file), file.string());
 }
 
 }  // namespace fzm::planner
