@@ -5,6 +5,8 @@
 #                                          vocabulary, the mission state machine (no DDS)
 #   geometric/    fzm_planner_geometric    inside a sector: potential-field sub-goals,
 #                                          step execution, blocked gateways (no DDS)
+#   levels/       fzm_planner_levels       the levels (--level) and the topics each writes,
+#                                          for tools that start fzm-planner (no DDS)
 #   dds/          fzm_planner_node         the DDS edge of both levels (--level)
 #   cli/          fzm_planner_cli          `fzm plan` and `fzm goal`
 #   watch/        fzm-mission-watch        a run's plan and progress, drawn by common/figures
@@ -26,6 +28,11 @@ fzm_library(fzm_planner_geometric INSTALL
   INCLUDE_DIRS geometric/include
   PUBLIC_LIBS fzm_planner_topological fzm_planner_map)
 
+fzm_library(fzm_planner_levels INSTALL
+  SOURCES levels/src/levels.cpp
+  INCLUDE_DIRS levels/include
+  PUBLIC_LIBS fzm_contract)
+
 # `fzm plan` and `fzm goal`, linked into the fzm CLI.
 fzm_library(fzm_planner_cli
   SOURCES cli/src/plan_command.cpp cli/src/goal_command.cpp cli/src/cli.cpp
@@ -35,7 +42,8 @@ fzm_library(fzm_planner_cli
 # fzm-planner: the DDS edge (both levels, topics only between them) and its thin main.
 fzm_library(fzm_planner_node INSTALL
   SOURCES dds/src/convert.cpp dds/src/node.cpp dds/src/service.cpp
-  PUBLIC_LIBS fzm_planner_geometric fzm_planner_topological fzm_app)
+  PUBLIC_LIBS fzm_planner_geometric fzm_planner_topological fzm_app
+  PRIVATE_LIBS fzm_planner_levels)
 target_include_directories(fzm_planner_node PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/dds/src>)
 fzm_executable(fzm-planner SOURCES main.cpp LIBS fzm_planner_node)
 

@@ -45,7 +45,7 @@ mapfile -t violations < <(
     function is_core(f) {
       if (f ~ /\/core\//) return 1
       if (f ~ /^common\/(fuzzy|config|geometry|process|contract|lockstep)\// && f !~ /\/cli\//) return 1
-      if (f ~ /^services\/planner\/(map|topological|geometric)\//) return 1
+      if (f ~ /^services\/planner\/(map|topological|geometric|levels)\//) return 1
       return 0
     }
     function is_dds(h) {

@@ -1,6 +1,7 @@
 # Planner libraries (map, topological, geometric) and `fzm plan`: unit tests, no DDS.
 fzm_gtest(planner_map_test SOURCES map_test.cpp potential_field_test.cpp params_test.cpp LIBS fzm_planner_geometric LABELS unit)
 fzm_gtest(planner_plan_test SOURCES plan_test.cpp LIBS fzm_planner_topological LABELS unit)
+fzm_gtest(planner_levels_test SOURCES levels_test.cpp LIBS fzm_planner_levels LABELS unit)
 fzm_gtest(planner_cli_test SOURCES cli_test.cpp LIBS fzm_planner_cli LABELS unit)
 if(TARGET Boost::graph)
   # Boost.Graph is the oracle here only; the product never links it.

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "fzm/dds/catalogue.hpp"
+#include "fzm/planner/levels.hpp"
 
 namespace fzm::cli {
 
@@ -10,34 +11,15 @@ namespace topics = dds::topics;
 
 namespace {
 
-// The levels a process runs, from its `--level` argument: the one option
-// that decides which of its writers exist ("both" when absent).
-std::string level_of(const std::vector<std::string>& args) {
-  std::string level = "both";
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--level" && i + 1 < args.size()) level = args[i + 1];
-    if (args[i].rfind("--level=", 0) == 0) level = args[i].substr(8);
-  }
-  return level;
-}
-
-// Whether the catalogue's publishers `column` names `process` running with
-// `args`: an entry "fzm-<process>", or "fzm-<process> (qualifier)" whose
-// qualifier holds (see run_record.hpp).
-bool column_names(std::string_view column, const std::string& process, const std::vector<std::string>& args) {
-  const std::string name = "fzm-" + process;
+// Whether the catalogue's publishers `column` names process `name`: an entry
+// "fzm-<name>", or "fzm-<name> (qualifier)" (a qualifier describes the
+// writer, e.g. "scenario goals").
+bool column_names(std::string_view column, const std::string& name) {
+  const std::string program = "fzm-" + name;
   std::istringstream in{std::string(column)};
   for (std::string entry; std::getline(in, entry, ',');) {
     entry.erase(0, entry.find_first_not_of(' '));
-    if (entry == name) return true;
-    if (entry.rfind(name + " (", 0) != 0 || entry.back() != ')') continue;
-    const std::string qualifier = entry.substr(name.size() + 2, entry.size() - name.size() - 3);
-    const std::string suffix = " level";
-    if (qualifier.size() <= suffix.size() ||
-        qualifier.compare(qualifier.size() - suffix.size(), suffix.size(), suffix) != 0)
-      return true;  // descriptive: the writer always exists
-    const std::string level = level_of(args);
-    if (level == "both" || level == qualifier.substr(0, qualifier.size() - suffix.size())) return true;
+    if (entry == program || (entry.rfind(program + " (", 0) == 0 && entry.back() == ')')) return true;
   }
   return false;
 }
@@ -46,9 +28,16 @@ bool column_names(std::string_view column, const std::string& process, const std
 
 std::vector<std::string> topics_written_by(const sim::ProcessRef& process) {
   std::vector<std::string> out;
+  if (process.name == "planner") {
+    // Its writers depend on the levels it runs, which it describes itself.
+    for (const std::string_view topic : planner::topics_written(planner::levels_in(process.args))) {
+      if (topic != topics::kHeartbeat.spec.name) out.emplace_back(topic);
+    }
+    return out;
+  }
   for (const auto& spec : dds::all_topic_specs()) {
     if (spec.name == topics::kHeartbeat.spec.name) continue;
-    if (column_names(spec.publishers, process.name, process.args)) out.emplace_back(spec.name);
+    if (column_names(spec.publishers, process.name)) out.emplace_back(spec.name);
   }
   return out;
 }

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fzm/app/params_option.hpp"
+#include "fzm/planner/levels.hpp"
 
 namespace fzm::planner {
 
@@ -11,7 +12,7 @@ void PlannerService::add_options(CLI::App& app) {
   app.add_option("--level", level_,
                  "which levels run here: both, topological (plans, mission status) or geometric "
                  "(execution: local goals, step status)")
-      ->check(CLI::IsMember({"both", "topological", "geometric"}))
+      ->check(CLI::IsMember(std::vector<std::string>(kLevelNames.begin(), kLevelNames.end())))
       ->capture_default_str();
   lockstep_name_ =
       app.add_option("--lockstep-name", options_.lockstep_name,
@@ -81,8 +82,9 @@ void PlannerService::configure(app::ServiceContext& context) {
   options_.sim_silence_s = params.sim_silence_s;
   options_.sim_exit_after_s = params.sim_exit_after_s;
   if (lockstep_name_->count() == 0 && level_ != "both") options_.lockstep_name = "planner/" + level_;
-  options_.topological = level_ != "geometric";
-  options_.geometric = level_ != "topological";
+  const Levels levels = levels_named(level_).value();  // --level is checked against kLevelNames
+  options_.topological = levels.topological;
+  options_.geometric = levels.geometric;
   options_.door_states = door_states_ == "world";
   try {
     options_.execution.validate();

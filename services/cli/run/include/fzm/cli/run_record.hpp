@@ -8,10 +8,11 @@
 // What each process writes is read from the topic catalogue's publishers
 // column (fzm::dds::all_topic_specs()), not from a table of its own: an
 // entry "fzm-<name>" or "fzm-<name> (qualifier)" says process <name> writes
-// the topic. A qualifier "<L> level" says the writer exists only while the
-// process runs level L: with `--level L` or `--level both` (the default;
-// fzm-planner is the one process with levels). Any other qualifier
-// ("scenario goals") describes the writer and does not condition it.
+// the topic (a qualifier such as "scenario goals" describes the writer).
+// fzm-planner, whose writers depend on the levels it runs, describes them
+// itself (fzm/planner/levels.hpp: the levels its arguments select and the
+// topics each level writes, kept equal to the catalogue by a test), so this
+// code reads no other program's options.
 
 #include <map>
 #include <string>
