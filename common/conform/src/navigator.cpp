@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -52,6 +53,25 @@ std::optional<std::uint64_t> step_until_goal_seen(FakeSim& sim, const std::strin
     if (st->goal_id() == goal_id && st->state() != msg::NAV_IDLE) return k;
   }
   return std::nullopt;
+}
+
+// Polls `condition` every 10 ms for up to `timeout`; true once it holds.
+bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+// The target ends, with status 0, within `timeout` of `cause`.
+void require_clean_exit(ClauseRun& run, std::chrono::milliseconds timeout, const std::string& cause) {
+  const auto status = run.child().wait_for(timeout);
+  run.check().require(status.has_value(),
+                      fmt::format("still running {} s after {}", timeout.count() / 1000, cause));
+  run.check().expect(status->success(),
+                     "after " + cause + ": " + status->describe() + " (expected exit status 0)");
 }
 
 void require_goal_seen(ClauseRun& run, FakeSim& sim, const std::string& id, std::uint32_t goal_id,
@@ -202,9 +222,7 @@ void silent_inputs_command_a_stop(ClauseRun& run) {
   require_goal_seen(run, sim, "r1", 4, {0, 0, 0, 0.3}, k);
   c.require(sim.command("r1", k, kAnswer).has_value(), "no command for the last complete step");
   // The answer to step k, then a second sample for k: the stop.
-  const auto deadline = std::chrono::steady_clock::now() + kAnswer;
-  while (sim.all_statuses("r1", k).size() < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(10ms);
+  eventually([&] { return sim.all_statuses("r1", k).size() >= 2; }, kAnswer);
   const auto cmds = sim.all_commands("r1", k);
   const auto sts = sim.all_statuses("r1", k);
   c.require(sts.size() >= 2, "inputs silent after a complete step: no second status (the stop) within 10 s");
@@ -226,9 +244,7 @@ void repeated_step_answered_again(ClauseRun& run) {
   require_goal_seen(run, sim, "r1", 5, {}, k);
   c.require(sim.command("r1", k, kAnswer).has_value(), "no command for the step");
   sim.step("r1", k, {});
-  const auto deadline = std::chrono::steady_clock::now() + kAnswer;
-  while (sim.commands_at("r1", k) < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(10ms);
+  eventually([&] { return sim.commands_at("r1", k) >= 2; }, kAnswer);
   const auto cmds = sim.all_commands("r1", k);
   c.require(cmds.size() >= 2, "a step sent again was not answered again within 10 s");
   c.expect(cmds[0].delta_heading_rad() == cmds[1].delta_heading_rad() &&
@@ -259,28 +275,21 @@ void exits_when_the_clock_ends(ClauseRun& run) {
   sim.step("r1", 0, {});
   c.require(sim.command("r1", 0, kAnswer).has_value(), "no command for step 0");
   sim.clock(1, false);
-  const auto status = run.child().wait_for(15s);
-  c.require(status.has_value(), "--exit-on-clock-end: still running 15 s after the clock's running = false");
-  c.expect(status->success(), "--exit-on-clock-end: " + status->describe() + " (expected exit status 0)");
+  require_clean_exit(run, 15s, "a clock with running = false (--exit-on-clock-end)");
 }
 
 void stops_on_sigterm(ClauseRun& run) {
   FakeSim sim(run.domain());
   start(run, sim);
-  auto& c = run.check();
   run.child().signal_group(SIGTERM);
-  const auto status = run.child().wait_for(5s);
-  c.require(status.has_value(), "still running 5 s after SIGTERM");
-  c.expect(status->success(), "after SIGTERM: " + status->describe() + " (expected exit status 0)");
+  require_clean_exit(run, 5s, "SIGTERM");
 }
 
 void heartbeat(ClauseRun& run) {
   FakeSim sim(run.domain());
   start(run, sim);
   auto& c = run.check();
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (sim.heartbeat_names().empty() && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(50ms);
+  eventually([&] { return !sim.heartbeat_names().empty(); }, 5s);
   const auto names = sim.heartbeat_names();
   c.expect(!names.empty(), "no fzm/system/heartbeat within 5 s (the contract: 2 Hz)");
   for (const auto& n : names) c.note("heartbeat from '" + n + "'");
