@@ -135,6 +135,32 @@ TEST(DeploymentParse, EnvironmentVariablesExpandInCommandAndArgs) {
   EXPECT_EQ(d.processes[0].args[0], "x42y");
 }
 
+// FZM_<NAME>_BIN swaps a project program named by its name, as in fzm run and
+// the tests: split as a shell would, its words before the file's args.
+TEST(DeploymentParse, ProjectProgramsTakeTheOverrideRule) {
+  const std::string text =
+      "processes:\n"
+      "  - name: nav\n"
+      "    command: fzm-navigator\n"
+      "    args: [--x]\n"
+      "  - name: other\n"
+      "    command: sleep\n"
+      "    args: ['1']\n";
+  const auto d =
+      parse(text, {{"FZM_NAVIGATOR_BIN", "\"/opt/fzm/bin/tool\" --name 'a b'"}, {"FZM_SLEEP_BIN", "x"}});
+  EXPECT_EQ(d.processes[0].executable, "/opt/fzm/bin/tool");
+  EXPECT_EQ(d.processes[0].args, (std::vector<std::string>{"--name", "a b", "--x"}));
+  EXPECT_EQ(d.processes[1].executable, "/bin/sleep") << "not a project program: no override";
+  EXPECT_EQ(parse(text, {{"FZM_NAVIGATOR_BIN", "  "}}).processes[0].executable, "/bin/fzm-navigator");
+  try {
+    parse(text, {{"FZM_NAVIGATOR_BIN", "'unterminated"}});
+    ADD_FAILURE() << "accepted an unterminated quote";
+  } catch (const DeploymentError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("$FZM_NAVIGATOR_BIN"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RestartPolicyDelay, GrowsByFactorAndCaps) {
   RestartPolicy r;
   r.kind = RestartKind::kOnFailure;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 namespace fzm::process {
 
@@ -23,12 +24,66 @@ std::string override_variable(std::string_view binary) {
   return var + "BIN";
 }
 
-std::optional<std::vector<std::string>> binary_override(std::string_view binary) {
-  const char* value = std::getenv(override_variable(binary).c_str());
-  if (value == nullptr || *value == '\0') return std::nullopt;
-  std::istringstream in(value);
+std::vector<std::string> split_command_line(std::string_view line) {
   std::vector<std::string> words;
-  for (std::string w; in >> w;) words.push_back(w);
+  std::string word;
+  bool in_word = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == ' ' || c == '\t' || c == '\n') {
+      if (in_word) words.push_back(std::move(word));
+      word.clear();
+      in_word = false;
+      continue;
+    }
+    in_word = true;
+    if (c == '\\') {
+      if (++i == line.size()) throw std::invalid_argument("a trailing backslash");
+      word += line[i];
+    } else if (c == '\'') {
+      const auto end = line.find('\'', i + 1);
+      if (end == std::string_view::npos) throw std::invalid_argument("an unterminated ' quote");
+      word += line.substr(i + 1, end - i - 1);
+      i = end;
+    } else if (c == '"') {
+      for (++i;; ++i) {
+        if (i >= line.size()) throw std::invalid_argument("an unterminated \" quote");
+        if (line[i] == '"') break;
+        if (line[i] == '\\' && i + 1 < line.size() &&
+            std::string_view("\"\\$`").find(line[i + 1]) != std::string_view::npos)
+          ++i;
+        word += line[i];
+      }
+    } else {
+      word += c;
+    }
+  }
+  if (in_word) words.push_back(std::move(word));
+  return words;
+}
+
+std::vector<std::string> override_command_line(std::string_view variable, std::string_view value) {
+  std::vector<std::string> words;
+  try {
+    words = split_command_line(value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("$" + std::string(variable) + ": " + e.what() + " in '" + std::string(value) +
+                                "'");
+  }
+  if (!words.empty() && words.front().find('/') != std::string::npos &&
+      fs::path(words.front()).is_relative()) {
+    std::error_code ec;
+    const fs::path cwd = fs::current_path(ec);
+    if (!ec) words.front() = (cwd / words.front()).lexically_normal().string();
+  }
+  return words;
+}
+
+std::optional<std::vector<std::string>> binary_override(std::string_view binary) {
+  const std::string variable = override_variable(binary);
+  const char* value = std::getenv(variable.c_str());
+  if (value == nullptr) return std::nullopt;
+  auto words = override_command_line(variable, value);
   if (words.empty()) return std::nullopt;
   return words;
 }

@@ -102,7 +102,26 @@ class Parser {
     const YAML::Node command = m.get("command");
     p.command = string_of(command, m.field("command"));
     if (p.command.empty()) fail(command, m.field("command"), "empty");
-    p.executable = resolve_command(command, m.field("command"), p.command);
+    // A project program named by its name is swapped by the one rule
+    // (FZM_<NAME>_BIN, fzm/process/binaries.hpp), as in fzm run and the tests:
+    // its words come first, the file's args after them.
+    std::string program = p.command;
+    if (program.find('/') == std::string::npos && program.rfind("fzm", 0) == 0) {
+      const std::string variable = process::override_variable(program);
+      if (const auto value = options_.getenv(variable)) {
+        std::vector<std::string> words;
+        try {
+          words = process::override_command_line(variable, *value);
+        } catch (const std::invalid_argument& e) {
+          fail(command, m.field("command"), e.what());
+        }
+        if (!words.empty()) {
+          program = words.front();
+          p.args.assign(words.begin() + 1, words.end());
+        }
+      }
+    }
+    p.executable = resolve_command(command, m.field("command"), program);
     if (const YAML::Node args = m.find("args")) {
       if (!args.IsSequence()) fail(args, m.field("args"), "expected a list of strings");
       for (std::size_t i = 0; i < args.size(); ++i)

@@ -7,7 +7,7 @@
 //   override_variable("fzm-navigator")  == "FZM_NAVIGATOR_BIN"
 //   override_variable("fzm-test-peer")  == "FZM_TEST_PEER_BIN"
 //   override_variable("fzm")            == "FZM_BIN"
-//   command_for("fzm-sim", {self_dir()}) -> $FZM_SIM_BIN split on spaces if set,
+//   command_for("fzm-sim", {self_dir()}) -> $FZM_SIM_BIN split as a shell would if set,
 //                                           else <self_dir>/fzm-sim if executable,
 //                                           else "fzm-sim" (left to $PATH at exec)
 
@@ -22,9 +22,24 @@ namespace fzm::process {
 // dropped, '-' -> '_', upper case, "_BIN" appended; "fzm" -> "FZM_BIN").
 std::string override_variable(std::string_view binary);
 
-// The override's command line ($VAR split on spaces), if the variable is set
-// and not empty.
+// Splits `line` into words as a POSIX shell does, without any expansion:
+// blanks separate words; '...' is literal; "..." is literal but for \" \\
+// \$ \`; a backslash outside quotes keeps the next character. So
+// `"/opt/my nav/bin" --speed 0.4` is two words plus one. Throws
+// std::invalid_argument on an unterminated quote or a trailing backslash.
+std::vector<std::string> split_command_line(std::string_view line);
+
+// The override's command line ($VAR split by split_command_line), if the
+// variable is set and not blank. A relative program path ("build/bin/x",
+// "./x") is made absolute against the current directory, so it names the
+// same file when the process is started elsewhere (`fzm run` starts them in
+// the scenario's folder). Throws std::invalid_argument, naming the
+// variable, on a malformed value.
 std::optional<std::vector<std::string>> binary_override(std::string_view binary);
+// The same rule for a value already read (the launcher reads the environment
+// through its own hook): `variable` only names it in errors; empty when
+// `value` is blank.
+std::vector<std::string> override_command_line(std::string_view variable, std::string_view value);
 
 // The directory of the running executable ("" if /proc/self/exe is unreadable).
 // Installed, every fzm program sits beside `fzm`.

@@ -9,7 +9,7 @@
 //   // leaving scope: every child is stopped (SIGTERM, then SIGKILL) and reaped
 //
 // command_for("fzm-navigator") resolves a project binary in the build tree,
-// unless $FZM_NAVIGATOR_BIN names another command (split on spaces): that is
+// unless $FZM_NAVIGATOR_BIN names another command (split as a shell would): that is
 // how a replacement component runs the same tests. The rule is
 // fzm::process::command_for (fzm/process/binaries.hpp), the same `fzm run`
 // and the launcher use.
