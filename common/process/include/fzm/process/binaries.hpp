@@ -23,9 +23,10 @@ namespace fzm::process {
 std::string override_variable(std::string_view binary);
 
 // Splits `line` into words as a POSIX shell does, without any expansion:
-// blanks separate words; '...' is literal; "..." is literal but for \" \\
-// \$ \`; a backslash outside quotes keeps the next character. So
-// `"/opt/my nav/bin" --speed 0.4` is two words plus one. Throws
+// blanks separate words; '...' is literal; "..." is literal except that a
+// backslash before " \ $ or ` keeps that character; a backslash outside
+// quotes keeps the next character. So `"/opt/my nav/bin" --speed 0.4` is
+// three words. Throws
 // std::invalid_argument on an unterminated quote or a trailing backslash.
 std::vector<std::string> split_command_line(std::string_view line);
 
