@@ -3,9 +3,16 @@
 // sets and tables in those files.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "fzm/navigator/navigator.hpp"
@@ -32,6 +39,37 @@ TEST(NavShipped, ParameterFileAndControllersLoad) {
   EXPECT_DOUBLE_EQ(c.velocity.distance_far_m(), 3.0);
   Navigator nav(p, c);
   EXPECT_EQ(nav.active_behavior(), "fuzzy");
+}
+
+// A broken controller file is reported at its own file, line, column and
+// field (the error used to lose the field and the column on the way).
+TEST(NavShipped, ABrokenControllerFileNamesItsOwnLineAndField) {
+  const auto dir = std::filesystem::temp_directory_path() / ("fzm-nav-ctl-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "steering.yaml";
+  NavigatorParams p = shipped();
+  // The shipped steering file with its first `range:` misspelt.
+  std::ifstream in(p.steering.file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto key = text.find("\n    range:");  // a key, not a comment
+  ASSERT_NE(key, std::string::npos);
+  const auto at = key + 5;
+  text.replace(at, 6, "rnge:");
+  const int line =
+      1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  std::ofstream(file) << text;
+  p.steering.file = file.string();
+  try {
+    load_controllers(p);
+    ADD_FAILURE() << "a controller file with an unknown key loaded";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.file(), file.string());
+    EXPECT_EQ(e.line(), line);
+    EXPECT_GT(e.column(), 0);
+    EXPECT_NE(e.field().find(".rnge"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // Steering, no obstacle (d = 3: very_far; gamma = far_left):

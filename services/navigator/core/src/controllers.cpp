@@ -99,7 +99,8 @@ ControllerSet load_controllers(const NavigatorParams& params) {
     try {
       return fuzzy::load_controller(path);
     } catch (const fuzzy::LoadError& e) {
-      throw ParamError(e.file(), e.line(), "", e.problem());
+      // The controller file's own place and field, not the parameter file's.
+      throw ParamError(e.file(), e.line(), e.column(), e.field(), e.problem());
     }
   };
   return ControllerSet{SteeringController(load(params.steering.file), params.steering),
