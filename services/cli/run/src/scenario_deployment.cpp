@@ -1,21 +1,9 @@
 #include "fzm/cli/scenario_deployment.hpp"
 
-#include <sstream>
-
 #include "fzm/cli/run_record.hpp"
+#include "fzm/process/binaries.hpp"
 
 namespace fzm::cli {
-
-namespace {
-
-std::vector<std::string> split(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
-  return out;
-}
-
-}  // namespace
 
 launcher::Deployment scenario_deployment(const sim::Scenario& scenario, const RunOptions& options,
                                          const RunSite& site) {
@@ -57,7 +45,7 @@ launcher::Deployment scenario_deployment(const sim::Scenario& scenario, const Ru
   }
   if (!options.controllers.empty()) {
     for (std::size_t i = 0; i < options.controllers.size(); ++i)
-      add("controller" + std::to_string(i + 1), split(options.controllers[i]));
+      add("controller" + std::to_string(i + 1), process::split_command_line(options.controllers[i]));
   } else {
     for (const auto& p : scenario.processes) {
       auto argv = resolve_process(p.name, site.self_dir);
