@@ -2,7 +2,8 @@
 # DDS against any program with the project's test double on the other side.
 # fzm_conform: the clauses and the runner; fzm_conform_cli: `fzm conform`.
 fzm_library(fzm_conform INSTALL
-  SOURCES src/clause.cpp src/navigator.cpp
+  SOURCES src/clause.cpp src/roles.cpp src/navigator.cpp src/arm.cpp src/planner.cpp
+    src/simulator.cpp src/logger.cpp
   PUBLIC_LIBS fzm_dds fzm_process fzm_lockstep spdlog::spdlog)
 
 add_library(fzm_conform_cli cli/conform_command.cpp)

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "fzm/conform/navigator.hpp"
+#include "fzm/conform/roles.hpp"
 #include "fzm/process/binaries.hpp"
 
 namespace fzm::conform {
@@ -24,13 +24,18 @@ struct ConformOptions {
 };
 
 int conform(const ConformOptions& o) {
-  if (o.role != "navigator") {
-    std::cerr << "fzm conform: the kit has the navigator's contract only so far; the other roles ("
-              << "arm, planner levels, simulator, logger) are tested by the project's own tests "
-                 "(docs/conformance.md)\n";
+  const Role* role = role_named(o.role);
+  if (role == nullptr) {
+    std::cerr << "fzm conform: no role '" << o.role << "' (fzm conform --help lists them)\n";
     return 2;
   }
-  const auto clauses = navigator_clauses();
+  const auto clauses = role->clauses();
+  if (clauses.empty()) {
+    // Refused rather than passed: a role with no clauses proves nothing.
+    std::cerr << "fzm conform: the kit has no clauses for the " << o.role << " role yet (" << role->contract
+              << "; docs/conformance.md)\n";
+    return 2;
+  }
   if (o.list) {
     for (const auto& c : clauses) std::cout << c.id << "\n    " << c.contract << "\n";
     return 0;
@@ -67,9 +72,15 @@ void add_conform_commands(CLI::App& root, app::CliContext& context) {
       "conform",
       "Test a program against a role's contract over DDS, clause by clause (docs/conformance.md): "
       "fzm conform navigator -- ./my-navigator --its-flags");
-  cmd->add_option("role", options->role, "the role the program plays (navigator)")
+  std::vector<std::string> names;
+  std::string described;
+  for (const auto& r : roles()) {
+    names.push_back(r.name);
+    described += (described.empty() ? "" : ", ") + r.name + " (" + r.program + ")";
+  }
+  cmd->add_option("role", options->role, "the role the program plays: " + described)
       ->required()
-      ->check(CLI::IsMember({"navigator", "arm", "planner", "simulator", "logger"}));
+      ->check(CLI::IsMember(names));
   cmd->add_option("command", options->command, "the program and its arguments, after --");
   // One value an occurrence: a vector option would otherwise end at `--`
   // and leave the program's own options to this parser.

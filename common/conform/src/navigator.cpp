@@ -1,4 +1,9 @@
-#include "fzm/conform/navigator.hpp"
+// The navigator's contract (docs/navigator.md, "Contract"), clause by clause.
+// The kit plays the simulator (fake_sim.hpp): legacy clauses send each
+// sample once and without the lockstep protocol, as a plain driver does;
+// `lockstep.*` clauses speak the protocol as fzm-sim does. Checks are on
+// signs, states and the protocol, never on one implementation's numbers.
+#include "fzm/conform/roles.hpp"
 
 #include <cmath>
 #include <csignal>
