@@ -74,7 +74,6 @@ TEST(FzmConform, ABrokenNavigatorFailsNamingTheClause) {
 TEST(FzmConform, UsageErrorsExit2) {
   EXPECT_EQ(fzm_conform({"navigator"}).code, 2);                                     // no program
   EXPECT_EQ(fzm_conform({"navigator", "--only", "nothing", "--", "true"}).code, 2);  // no clause
-  EXPECT_EQ(fzm_conform({"arm", "--", "true"}).code, 2);                             // not in the kit yet
   EXPECT_NE(fzm_conform({"pilot", "--", "true"}).code, 0);                           // not a role
   const CliRun list = fzm_conform({"navigator", "--list"});
   EXPECT_EQ(list.code, 0);
