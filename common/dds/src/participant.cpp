@@ -1,5 +1,7 @@
 #include "fzm/dds/participant.hpp"
 
+#include <unistd.h>
+
 #include <cstring>
 #include <thread>
 
@@ -8,6 +10,7 @@
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "fzm/dds/discovery.hpp"
 #include "fzm/dds/domain.hpp"
 #include "fzm/dds/shm_ports.hpp"
 
@@ -87,10 +90,21 @@ Participant::Participant(const ParticipantOptions& options)
       spdlog::debug("dds: participant '{}' on domain {} takes participant id {}", name_, domain_id_, *id);
     }
   }
+  // Which process a participant is, for the tools that show the domain.
+  qos.properties().properties().emplace_back(kPidProperty, std::to_string(::getpid()), true);
+  if (options.discovery != nullptr) discovery_ = std::make_unique<DiscoveryListener>(*options.discovery);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
+  // Discovery callbacks come whatever the mask; no status is taken from the
+  // endpoints' own listeners.
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos, discovery_.get(),
+                                             fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant '" + name_ + "' on domain " + std::to_string(domain_id_));
+  }
+  if (options.discovery != nullptr) {
+    GuidPrefix self{};
+    std::copy_n(participant_->guid().guidPrefix.value, self.size(), self.begin());
+    options.discovery->ignore(self);
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -104,6 +118,7 @@ Participant::~Participant() {
   // Writers and readers are owned by their wrappers, which must be gone by
   // now; delete whatever is left (topics, publisher, subscriber).
   participant_->delete_contained_entities();
+  participant_->set_listener(nullptr);
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
@@ -147,8 +162,9 @@ class WriterBase::Listener : public fdds::DataWriterListener {
   void on_offered_incompatible_qos(fdds::DataWriter* w,
                                    const fdds::OfferedIncompatibleQosStatus& s) override {
     count_lost(events_.incompatible_qos, s);
-    spdlog::warn("writer on {}: a reader requested incompatible QoS (policy id {})",
-                 w->get_topic()->get_name(), s.last_policy_id);
+    events_.last_incompatible_policy.store(static_cast<std::uint32_t>(s.last_policy_id));
+    spdlog::warn("writer on {}: a reader requested incompatible QoS ({}; fzm status --endpoints says whose)",
+                 w->get_topic()->get_name(), qos_policy_name(s.last_policy_id));
   }
 
  private:
@@ -230,8 +246,9 @@ class ReaderBase::Listener : public fdds::DataReaderListener {
   void on_requested_incompatible_qos(fdds::DataReader* r,
                                      const fdds::RequestedIncompatibleQosStatus& s) override {
     count_lost(owner_.events_.incompatible_qos, s);
-    spdlog::warn("reader on {}: a writer offers incompatible QoS (policy id {})",
-                 r->get_topicdescription()->get_name(), s.last_policy_id);
+    owner_.events_.last_incompatible_policy.store(static_cast<std::uint32_t>(s.last_policy_id));
+    spdlog::warn("reader on {}: a writer offers incompatible QoS ({}; fzm status --endpoints says whose)",
+                 r->get_topicdescription()->get_name(), qos_policy_name(s.last_policy_id));
   }
 
  private:

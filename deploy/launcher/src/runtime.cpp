@@ -184,6 +184,16 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
   supervisor.start(Clock::now());
   bool deadline_passed = false;
 
+  // What cannot connect, as last logged; checked once a second.
+  std::string connection_problems;
+  TimePoint next_connection_check = Clock::now();
+  const auto names_by_pid = [&supervisor] {
+    std::map<int, std::string> names;
+    for (const auto& p : supervisor.status())
+      if (p.pid > 0) names[static_cast<int>(p.pid)] = p.name;
+    return names;
+  };
+
   std::vector<pollfd> fds;
   std::vector<std::pair<std::size_t, bool>> owners;  // for pipe fds: (slot, is_stdout)
   while (!supervisor.finished()) {
@@ -219,7 +229,9 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
       const TimePoint now = Clock::now();
       if (sig == SIGUSR1) {
         out << "== fzm launch " << deployment.name << " (" << deployment.file << ") ==\n"
-            << launch_status_table(supervisor.status(), now) << std::flush;
+            << launch_status_table(supervisor.status(), now);
+        if (options.endpoints) out << "== endpoints ==\n" << options.endpoints(true, names_by_pid());
+        out << std::flush;
       } else if (sig != SIGCHLD) {
         supervisor.request_stop(now, "received " + signal_name(sig));
       }
@@ -250,6 +262,19 @@ int run_deployment(const Deployment& deployment, SignalFd& signals, const Runtim
     if (options.deadline && !deadline_passed && !supervisor.stopping() && Clock::now() >= *options.deadline) {
       deadline_passed = true;
       supervisor.request_stop(Clock::now(), "deadline passed");
+    }
+    if (options.endpoints && options.log && Clock::now() >= next_connection_check) {
+      next_connection_check = Clock::now() + std::chrono::seconds(1);
+      std::string problems = options.endpoints(false, names_by_pid());
+      if (problems != connection_problems) {
+        if (problems.empty()) {
+          err << "[fzm launch] every endpoint that has a peer matches it now\n" << std::flush;
+        } else {
+          err << "[fzm launch] endpoints that cannot connect (fzm status --endpoints shows all):\n"
+              << problems << std::flush;
+        }
+        connection_problems = std::move(problems);
+      }
     }
     supervisor.tick(Clock::now());
   }

@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "fzm/app/heartbeat.hpp"
@@ -24,6 +26,7 @@ static_assert(kMaxDomainId == dds::kMaxDomainId,
 // One participant per (domain, profile) the deployment's services use, each
 // with a heartbeat watch feeding the poll loop's queue.
 struct Watch {
+  std::unique_ptr<dds::EndpointGraph> graph;  // what its participant discovers
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<HeartbeatWatch> watch;
 };
@@ -62,8 +65,13 @@ int launch(const LaunchOptions& options, std::ostream& out, std::ostream& err) {
       for (const auto& key : keys) {
         if (watches.contains(key)) continue;
         Watch w;
-        w.participant = std::make_unique<dds::Participant>(dds::ParticipantOptions{
-            .domain_id = key.first, .name = "fzm-launch", .profile_file = key.second, .profile_name = {}});
+        w.graph = std::make_unique<dds::EndpointGraph>();
+        w.participant =
+            std::make_unique<dds::Participant>(dds::ParticipantOptions{.domain_id = key.first,
+                                                                       .name = "fzm-launch",
+                                                                       .profile_file = key.second,
+                                                                       .profile_name = {},
+                                                                       .discovery = w.graph.get()});
         w.watch = std::make_unique<HeartbeatWatch>(
             *w.participant, [&queue](const HeartbeatQueue::Event& e) { queue.push(e); });
         watches.emplace(key, std::move(w));
@@ -76,8 +84,19 @@ int launch(const LaunchOptions& options, std::ostream& out, std::ostream& err) {
         << (deployment.processes.size() == 1 ? "" : "es") << " from " << deployment.file << " (launcher pid "
         << ::getpid() << ")\n"
         << std::flush;
-    const int code = run_deployment(deployment, signals,
-                                    RuntimeOptions{&out, &err, options.heartbeats ? &queue : nullptr});
+    RuntimeOptions runtime{&out, &err, options.heartbeats ? &queue : nullptr};
+    if (options.heartbeats) {
+      runtime.endpoints = [&watches](bool all, const std::map<int, std::string>& names) {
+        std::ostringstream text;
+        for (const auto& [key, w] : watches) {
+          if (watches.size() > 1)
+            text << "domain " << key.first << (key.second.empty() ? "" : " " + key.second) << ":\n";
+          dds::print_endpoints(text, w.graph->snapshot(), !all, names);
+        }
+        return text.str();
+      };
+    }
+    const int code = run_deployment(deployment, signals, runtime);
     if (own) own->set_state(msg::SERVICE_STOPPING);
     err << "[fzm launch] " << deployment.name << ": done, exit code " << code << '\n' << std::flush;
     return code;
@@ -101,9 +120,13 @@ int status(const StatusOptions& options, std::ostream& out, std::ostream& err) {
   }
   std::mutex mutex;  // guards seen
   std::map<std::pair<std::string, pid_t>, HeartbeatSeen> seen;
+  dds::EndpointGraph graph;
   try {
-    dds::Participant participant(
-        {.domain_id = domain, .name = "fzm-status", .profile_file = options.profile, .profile_name = {}});
+    dds::Participant participant({.domain_id = domain,
+                                  .name = "fzm-status",
+                                  .profile_file = options.profile,
+                                  .profile_name = {},
+                                  .discovery = &graph});
     HeartbeatWatch watch(participant, [&](const HeartbeatQueue::Event& e) {
       std::lock_guard lock(mutex);
       if (e.lost) {
@@ -124,12 +147,33 @@ int status(const StatusOptions& options, std::ostream& out, std::ostream& err) {
   }
   std::vector<HeartbeatSeen> rows;
   for (auto& [key, h] : seen) rows.push_back(h);
-  if (rows.empty()) {
-    err << "fzm status: no heartbeat heard on domain " << domain << " in " << options.duration_s << " s\n";
+  if (!options.endpoints) {
+    if (rows.empty()) {
+      err << "fzm status: no heartbeat heard on domain " << domain << " in " << options.duration_s << " s\n";
+      return 1;
+    }
+    out << heartbeat_table(std::move(rows), Clock::now());
+    return 0;
+  }
+  // The endpoints: every participant discovered, a replacement on another
+  // DDS implementation included, heartbeat or not.
+  const auto views = graph.snapshot();
+  if (views.empty()) {
+    err << "fzm status: no participant discovered on domain " << domain << " in " << options.duration_s
+        << " s\n";
     return 1;
   }
-  out << heartbeat_table(std::move(rows), Clock::now());
-  return 0;
+  if (!rows.empty()) out << heartbeat_table(std::move(rows), Clock::now());
+  std::map<int, std::string> names;
+  for (const auto& [key, h] : seen) names[static_cast<int>(key.second)] = key.first;
+  out << "== endpoints on domain " << domain << " ==\n";
+  dds::print_endpoints(out, views, options.problems_only, names);
+  const bool broken = std::any_of(views.begin(), views.end(), [](const dds::ParticipantView& v) {
+    return std::any_of(v.endpoints.begin(), v.endpoints.end(),
+                       [](const dds::EndpointView& e) { return e.broken(); });
+  });
+  if (broken) err << "fzm status: some endpoints cannot connect (the reasons are above each)\n";
+  return broken ? 3 : 0;
 }
 
 void add_launch_commands(CLI::App& root, fzm::app::CliContext& context) {
@@ -156,6 +200,15 @@ void add_launch_commands(CLI::App& root, fzm::app::CliContext& context) {
                 "Fast DDS XML profile instead of the built-in loopback transport")
       ->check(CLI::ExistingFile);
   s->add_option("--duration", status_opts->duration_s, "seconds to listen")->capture_default_str();
+  s->add_flag("--endpoints", status_opts->endpoints,
+              "also show every participant's writers and readers, whom each matches, and why not (QoS, type "
+              "name, data representation, a topic not in the contract)");
+  s->add_flag("--problems", status_opts->problems_only,
+              "with --endpoints: only the endpoints that cannot connect");
+  s->footer(
+      "Exit codes: 0 heard; 1 nothing heard (no heartbeat; with --endpoints: no participant); 2 bad options; "
+      "3 "
+      "with --endpoints: an endpoint cannot connect to a peer on its topic; 4 DDS failed.");
   s->callback([status_opts, &context] { context.exit_code = status(*status_opts, std::cout, std::cerr); });
 }
 

@@ -46,6 +46,7 @@ struct WriterEvents {
   std::atomic<std::uint64_t> deadline_missed{0};  // offered deadline missed
   std::atomic<std::uint64_t> liveliness_lost{0};
   std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<std::uint32_t> last_incompatible_policy{0};  // a QosPolicyId_t; 0: none
 };
 
 struct ReaderEvents {
@@ -56,6 +57,7 @@ struct ReaderEvents {
   std::atomic<std::uint64_t> samples_lost{0};
   std::atomic<std::uint64_t> samples_rejected{0};
   std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<std::uint32_t> last_incompatible_policy{0};  // a QosPolicyId_t; 0: none
 };
 
 // Optional hooks, called on the listener thread after the counters change.

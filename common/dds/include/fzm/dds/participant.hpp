@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -36,6 +37,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "fzm/dds/domain.hpp"
+#include "fzm/dds/endpoint_graph.hpp"
 #include "fzm/dds/events.hpp"
 #include "fzm/dds/topics.hpp"
 
@@ -53,6 +55,9 @@ struct ParticipantOptions {
   // (optionally) the participant profile in it to use instead.
   std::string profile_file;
   std::string profile_name;
+  // Set: every participant and endpoint discovered on the domain is kept
+  // there (fzm/dds/discovery.hpp), from before the first announcement.
+  EndpointGraph* discovery = nullptr;
 };
 
 // Owns a DomainParticipant with one publisher and one subscriber. Not
@@ -84,6 +89,7 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> discovery_;
   std::mutex topics_mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
 };

@@ -32,9 +32,12 @@ struct StatusOptions {
   std::optional<int> domain;
   std::string profile;      // Fast DDS XML profile; empty: the built-in loopback transport
   double duration_s = 2.0;  // how long to listen
+  bool endpoints = false;   // also the discovered endpoints and their matches
+  bool problems_only = false;
 };
 // `fzm status`: 0 when at least one heartbeat was heard, 1 when none, 2 on
-// bad options, 4 when DDS failed.
+// bad options, 4 when DDS failed. With `endpoints`: 1 when no participant
+// was discovered, 3 when an endpoint cannot connect to a peer on its topic.
 int status(const StatusOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace fzm::launcher

@@ -8,10 +8,13 @@
 #include <signal.h>
 #include <sys/types.h>
 
+#include <functional>
 #include <initializer_list>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "fzm/launcher/deployment.hpp"
@@ -83,6 +86,11 @@ struct RuntimeOptions {
   // time (as on SIGTERM) and the report says so: `fzm run --timeout`.
   std::optional<TimePoint> deadline;
   RunReport* report = nullptr;  // filled before run_deployment returns, if given
+  // The domain's endpoints as text (fzm/dds/endpoint_graph.hpp), the
+  // processes named by pid: every endpoint (`all`), else only those that
+  // cannot connect ("" when none). Optional; the launcher logs the second
+  // whenever it changes and prints the first after SIGUSR1's table.
+  std::function<std::string(bool all, const std::map<int, std::string>& names)> endpoints;
 };
 
 // Runs the deployment until it is finished; returns the launcher's exit code
