@@ -115,9 +115,9 @@ std::optional<std::string> contract_problem(const Endpoint& endpoint) {
   if (endpoint.topic.rfind("fzm/", 0) != 0) return std::nullopt;
   for (const auto* spec : contract::topics::kAll) {
     if (spec->name != endpoint.topic) continue;
-    if (spec->type != endpoint.type)
-      return fmt::format("the contract's type for {} is {}, this endpoint's {}", endpoint.topic, spec->type,
-                         endpoint.type);
+    if (spec->type_name != endpoint.type)
+      return fmt::format("the contract's type for {} is {}, this endpoint's {}", endpoint.topic,
+                         spec->type_name, endpoint.type);
     return std::nullopt;
   }
   return fmt::format("{} is not a topic of the contract (fzm contracts lists them)", endpoint.topic);
