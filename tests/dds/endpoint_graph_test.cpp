@@ -27,7 +27,7 @@ GuidPrefix prefix(std::uint8_t participant) {
 // The project's command topic as the catalogue has it: reliable, volatile,
 // a 2 s deadline.
 Endpoint command(EndpointKind kind, std::uint8_t participant, std::uint8_t entity) {
-  Endpoint e{guid(participant, entity), kind, "fzm/nav/cmd", "fzm::msg::DriveCommand", {}};
+  Endpoint e{guid(participant, entity), kind, "fzm/mobile/drive_cmd", "fzm::msg::DriveCommand", {}};
   e.qos.reliable = true;
   e.qos.deadline = 2s;
   return e;
@@ -103,13 +103,13 @@ TEST(ContractProblem, TopicsOfTheContractMustCarryItsType) {
   EXPECT_FALSE(contract_problem(command(EndpointKind::kWriter, 1, 1)).has_value());
   auto e = command(EndpointKind::kWriter, 1, 1);
   e.type = "fzm_msg::DriveCommand";
-  EXPECT_EQ(
-      contract_problem(e).value_or(""),
-      "the contract's type for fzm/nav/cmd is fzm::msg::DriveCommand, this endpoint's fzm_msg::DriveCommand");
-  e = command(EndpointKind::kWriter, 1, 1);
-  e.topic = "fzm/nav/comand";
   EXPECT_EQ(contract_problem(e).value_or(""),
-            "fzm/nav/comand is not a topic of the contract (fzm contracts lists them)");
+            "the contract's type for fzm/mobile/drive_cmd is fzm::msg::DriveCommand, this endpoint's "
+            "fzm_msg::DriveCommand");
+  e = command(EndpointKind::kWriter, 1, 1);
+  e.topic = "fzm/mobile/drive_comand";
+  EXPECT_EQ(contract_problem(e).value_or(""),
+            "fzm/mobile/drive_comand is not a topic of the contract (fzm contracts lists them)");
   e.topic = "mycompany/diagnostics";  // not the project's namespace: not its business
   EXPECT_FALSE(contract_problem(e).has_value());
 }
@@ -149,10 +149,10 @@ TEST_F(Graph, LinksEachEndpointToThePeersOnItsTopic) {
   print_endpoints(text, views, false, {{100, "sim"}});
   EXPECT_EQ(text.str(),
             "sim = fzm-sim (pid 100): 1 endpoint(s), 1 that cannot connect\n"
-            "  reader fzm/nav/cmd [fzm::msg::DriveCommand]: matches NO writer\n"
+            "  reader fzm/mobile/drive_cmd [fzm::msg::DriveCommand]: matches NO writer\n"
             "    not my-navigator's writer: deadline: requested 0.1 s, offered 2 s;\n"
             "my-navigator: 1 endpoint(s), 1 that cannot connect\n"
-            "  writer fzm/nav/cmd [fzm::msg::DriveCommand]: matches NO reader\n"
+            "  writer fzm/mobile/drive_cmd [fzm::msg::DriveCommand]: matches NO reader\n"
             "    not fzm-sim (pid 100)'s reader: deadline: requested 0.1 s, offered 2 s;\n");
 }
 
