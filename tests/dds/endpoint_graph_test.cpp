@@ -150,10 +150,10 @@ TEST_F(Graph, LinksEachEndpointToThePeersOnItsTopic) {
   EXPECT_EQ(text.str(),
             "sim = fzm-sim (pid 100): 1 endpoint(s), 1 that cannot connect\n"
             "  reader fzm/mobile/drive_cmd [fzm::msg::DriveCommand]: matches NO writer\n"
-            "    not my-navigator's writer: deadline: requested 0.1 s, offered 2 s;\n"
+            "    not my-navigator's writer: deadline: requested 0.1 s, offered 2 s\n"
             "my-navigator: 1 endpoint(s), 1 that cannot connect\n"
             "  writer fzm/mobile/drive_cmd [fzm::msg::DriveCommand]: matches NO reader\n"
-            "    not fzm-sim (pid 100)'s reader: deadline: requested 0.1 s, offered 2 s;\n");
+            "    not sim = fzm-sim (pid 100)'s reader: deadline: requested 0.1 s, offered 2 s\n");
 }
 
 TEST_F(Graph, AnEndpointWithoutPeersIsNotBrokenAndAGoneParticipantTakesItsEndpoints) {

@@ -252,8 +252,8 @@ void print_endpoints(std::ostream& out, const std::vector<ParticipantView>& view
       if (e.contract_problem) out << "    contract: " << *e.contract_problem << "\n";
       for (const auto& p : e.peers) {
         if (p.matches) continue;
-        out << "    not " << who(p.participant, p.pid) << "'s " << (writer ? "reader" : "writer") << ":";
-        for (const auto& why : p.problems) out << " " << why << ";";
+        out << "    not " << who(p.participant, p.pid) << "'s " << (writer ? "reader" : "writer") << ": ";
+        for (std::size_t i = 0; i < p.problems.size(); ++i) out << (i == 0 ? "" : "; ") << p.problems[i];
         out << "\n";
       }
     }
