@@ -22,9 +22,9 @@ void say(const char* line) {
 class PeerService : public fzm::app::Service {
  public:
   void add_options(CLI::App& app) override {
-    app.add_option("--mode", mode_, "keyed | latched | silent-after | idle | listen")
+    app.add_option("--mode", mode_, "keyed | latched | silent-after | idle | listen | mismatched")
         ->required()
-        ->check(CLI::IsMember({"keyed", "latched", "silent-after", "idle", "listen"}));
+        ->check(CLI::IsMember({"keyed", "latched", "silent-after", "idle", "listen", "mismatched"}));
     app.add_option("--count", count_, "samples per robot (keyed)")->capture_default_str();
     app.add_option("--period-ms", period_ms_, "publishing period (silent-after)")->capture_default_str();
     app.add_option("--duration-ms", duration_ms_, "how long to publish before going silent")
@@ -53,6 +53,27 @@ class PeerService : public fzm::app::Service {
           });
     } else if (mode_ == "latched") {
       goal_ = std::make_unique<fzm::dds::Writer<msg::LocalGoal>>(ctx.participant, topics::kLocalGoal);
+    } else if (mode_ == "mismatched") {
+      // A replacement gone wrong in three ways a navigator's peers see:
+      // state offered best effort (the navigator asks for reliable), drive
+      // commands asked for within 10 ms (the navigator offers 2 s), and a
+      // topic name with a typo.
+      static const fzm::dds::Topic<msg::MobileState> best_effort_state{[] {
+        auto spec = topics::kMobileState.spec;
+        spec.qos.reliable = false;
+        return spec;
+      }()};
+      static const fzm::dds::Topic<msg::DriveCommand> misspelt{[] {
+        auto spec = topics::kDriveCommand.spec;
+        spec.name = "fzm/mobile/drive_comand";
+        return spec;
+      }()};
+      state_ = std::make_unique<fzm::dds::Writer<msg::MobileState>>(ctx.participant, best_effort_state);
+      strict_cmd_ = std::make_unique<fzm::dds::Reader<msg::DriveCommand>>(
+          ctx.participant, topics::kDriveCommand,
+          [](const msg::DriveCommand&, const fzm::dds::SampleMeta&) {},
+          fzm::dds::EndpointOptions{.deadline = std::chrono::milliseconds(10)});
+      misspelt_ = std::make_unique<fzm::dds::Writer<msg::DriveCommand>>(ctx.participant, misspelt);
     }
   }
 
@@ -100,6 +121,8 @@ class PeerService : public fzm::app::Service {
     state_.reset();
     goal_.reset();
     listen_.reset();
+    strict_cmd_.reset();
+    misspelt_.reset();
   }
 
  private:
@@ -112,6 +135,8 @@ class PeerService : public fzm::app::Service {
   std::unique_ptr<fzm::dds::Writer<msg::MobileState>> state_;
   std::unique_ptr<fzm::dds::Writer<msg::LocalGoal>> goal_;
   std::unique_ptr<fzm::dds::Reader<msg::MobileState>> listen_;
+  std::unique_ptr<fzm::dds::Reader<msg::DriveCommand>> strict_cmd_;
+  std::unique_ptr<fzm::dds::Writer<msg::DriveCommand>> misspelt_;
 };
 
 }  // namespace

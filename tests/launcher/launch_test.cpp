@@ -330,6 +330,18 @@ processes:
       30s, 100ms))
       << table;
   EXPECT_NE(table.find("running"), std::string::npos) << table;
+  // With --endpoints: every endpoint matches; the peer's heartbeat writer
+  // matches the launcher's reader.
+  fs::remove(status_out);
+  auto& with_endpoints =
+      start(command_for("fzm", {"status", "--endpoints", "--duration", "1.5"}), status_out);
+  const auto endpoints_code = with_endpoints.wait_for(20s);
+  ASSERT_TRUE(endpoints_code.has_value());
+  const std::string endpoints = slurp(status_out);
+  EXPECT_EQ(endpoints_code->shell_code(), 0) << endpoints;
+  EXPECT_NE(endpoints.find("writer fzm/system/heartbeat [fzm::msg::Heartbeat]: matches fzm-launch (pid "),
+            std::string::npos)
+      << endpoints;
 
   // SIGUSR1: the launcher prints its table, with the peer's heartbeat state.
   ::kill(launcher.pid(), SIGUSR1);
@@ -350,6 +362,54 @@ processes:
       },
       10s))
       << slurp(output_);
+  ::kill(launcher.pid(), SIGINT);
+  const auto status = launcher.wait_for(20s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->shell_code(), 0) << slurp(output_);
+}
+
+TEST_F(LaunchTest, EndpointsThatCannotConnectAreShownWithTheReasonByTheLauncherAndFzmStatus) {
+  // fzm-navigator and a peer that gets its side of three topics wrong
+  // (fzm-test-peer --mode mismatched): best-effort state, a 10 ms deadline
+  // on drive commands, a misspelt topic.
+  const auto file = write("mismatch.yaml", R"(name: mismatch
+processes:
+  - name: nav
+    command: )" + command_for("fzm-navigator")[0] +
+                                               R"(
+  - name: bad
+    command: )" + command_for("fzm-test-peer")[0] +
+                                               R"(
+    args: [--mode, mismatched]
+)");
+  auto& launcher = launch(file);
+  const auto mentions_every_reason = [](const std::string& text) {
+    return text.find("reader fzm/mobile/state [fzm::msg::MobileState]: matches NO writer") !=
+               std::string::npos &&
+           text.find("reliability: requested reliable, offered best effort") != std::string::npos &&
+           text.find("deadline: requested 0.01 s, offered 2 s") != std::string::npos &&
+           text.find("fzm/mobile/drive_comand is not a topic of the contract") != std::string::npos;
+  };
+  // The launcher says so by itself, naming its processes.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string out = slurp(output_);
+        return out.find("endpoints that cannot connect") != std::string::npos &&
+               out.find("nav = fzm-navigator (pid ") != std::string::npos && mentions_every_reason(out);
+      },
+      30s, 100ms))
+      << slurp(output_);
+  // fzm status --endpoints sees the same from outside, and exits 3.
+  const fs::path status_out = dir_ / "status.out";
+  auto& s = start(command_for("fzm", {"status", "--endpoints", "--problems", "--duration", "3"}), status_out);
+  const auto code = s.wait_for(30s);
+  ASSERT_TRUE(code.has_value());
+  const std::string report = slurp(status_out);
+  EXPECT_EQ(code->shell_code(), 3) << report;
+  EXPECT_TRUE(mentions_every_reason(report)) << report;
+  EXPECT_NE(report.find("fzm-navigator (pid "), std::string::npos) << report;
+  // The navigator's own status callbacks name the policy in its log.
+  EXPECT_NE(slurp(output_).find("incompatible QoS (RELIABILITY"), std::string::npos) << slurp(output_);
   ::kill(launcher.pid(), SIGINT);
   const auto status = launcher.wait_for(20s);
   ASSERT_TRUE(status.has_value());
