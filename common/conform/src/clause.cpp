@@ -1,6 +1,7 @@
 #include "fzm/conform/clause.hpp"
 
 #include <ostream>
+#include <sstream>
 #include <system_error>
 
 #include "fzm/dds/domain_lease.hpp"
@@ -21,6 +22,27 @@ void Check::require(bool ok, const std::string& what) {
 
 void Check::note(const std::string& evidence) {
   notes_.push_back(evidence);
+}
+
+ClauseRun::ClauseRun(const Target& target, std::string clause_id, int domain_id, Check& check)
+    : target_(target),
+      clause_id_(std::move(clause_id)),
+      domain_(domain_id),
+      check_(check),
+      graph_(std::make_unique<dds::EndpointGraph>()),
+      observer_(std::make_unique<dds::Participant>(dds::ParticipantOptions{
+          .domain_id = domain_id, .name = "fzm-conform-observer", .discovery = graph_.get()})) {}
+
+// The target first (it is stopped: SIGTERM, then SIGKILL), then the observer.
+ClauseRun::~ClauseRun() {
+  child_.reset();
+  observer_.reset();
+}
+
+std::string ClauseRun::connection_problems() const {
+  std::ostringstream out;
+  dds::print_endpoints(out, graph_->snapshot(), true);
+  return out.str();
 }
 
 process::Child& ClauseRun::start(const std::vector<std::string>& extra_args) {

@@ -37,6 +37,7 @@ void start(ClauseRun& run, FakeSim& sim, const std::vector<std::string>& args = 
   const bool matched = sim.wait_matched(kMatchTimeout);
   if (!matched) {
     run.check().note(sim.endpoint_report());
+    if (const auto why = run.connection_problems(); !why.empty()) run.check().note("cannot connect:\n" + why);
     run.check().note(run.describe_child());
   }
   run.check().require(matched, "the contract's topics were not all matched within 30 s");

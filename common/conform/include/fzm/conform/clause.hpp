@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "fzm/dds/endpoint_graph.hpp"
+#include "fzm/dds/participant.hpp"
 #include "fzm/process/child.hpp"
 
 namespace fzm::conform {
@@ -60,8 +62,10 @@ class Check {
 // A running clause: its own DDS domain (leased), the target started on it.
 class ClauseRun {
  public:
-  ClauseRun(const Target& target, std::string clause_id, int domain_id, Check& check)
-      : target_(target), clause_id_(std::move(clause_id)), domain_(domain_id), check_(check) {}
+  // Starts an observer on the domain first, so that it discovers every
+  // endpoint the double and the target create.
+  ClauseRun(const Target& target, std::string clause_id, int domain_id, Check& check);
+  ~ClauseRun();
   int domain() const { return domain_; }
   Check& check() { return check_; }
   // Starts the target with `extra_args` appended; FZM_DOMAIN set to this
@@ -70,6 +74,11 @@ class ClauseRun {
   process::Child& child();
   // The target's exit status if it has ended, for evidence.
   std::string describe_child();
+  // The endpoints on the domain that cannot connect to a peer on their
+  // topic, and why (fzm/dds/endpoint_graph.hpp), "" when none: the
+  // evidence for a target that never matched. Call it while the double
+  // still exists.
+  std::string connection_problems() const;
 
  private:
   const Target& target_;
@@ -77,6 +86,8 @@ class ClauseRun {
   int domain_;
   Check& check_;
   std::unique_ptr<process::Child> child_;
+  std::unique_ptr<dds::EndpointGraph> graph_;
+  std::unique_ptr<dds::Participant> observer_;
 };
 
 struct Clause {
