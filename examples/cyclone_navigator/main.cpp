@@ -62,11 +62,12 @@ struct Options {
   std::string lockstep_name = "navigator";  // what the scenario's `lockstep: {participants}` lists
   std::string name = "cyclone-navigator";   // heartbeat name
   std::string cyclone_config = FZM_CYCLONE_CONFIG;
-  double input_deadline_s = 0.5;   // wall clock, only without the lockstep protocol
-  double peer_timeout_s = 1.5;     // fzm-sim silent this long: every robot NAV_STOPPED
-  double peer_exit_after_s = 5.0;  // ... and with --exit-on-clock-end, exit status 3
-  double scan_radius_m = 1.5;      // the scan cylinder, as clearance from the sensor ring
-  double valid_for_s = 0.5;        // DriveCommand.valid_for_s
+  double input_deadline_s = 0.5;    // wall clock, only without the lockstep protocol
+  double peer_timeout_s = 1.5;      // fzm-sim silent this long: every robot NAV_STOPPED
+  double peer_exit_after_s = 5.0;   // ... and with --exit-on-clock-end, exit status 3
+  double scan_radius_m = 1.5;       // the scan cylinder, as clearance from the sensor ring
+  double valid_for_s = 0.5;         // DriveCommand.valid_for_s
+  double command_deadline_s = 2.0;  // offered on drive_cmd: the contract's 2 s
   bool verbose = false;
 };
 
@@ -84,6 +85,8 @@ void print_help(std::FILE* out) {
                "  --peer-timeout S       fzm-sim silent this long: NAV_STOPPED (default: 1.5)\n"
                "  --peer-exit-after S    ... and with --exit-on-clock-end exit 3 (default: 5)\n"
                "  --scan-radius M        scan cylinder, clearance from the ring (default: 1.5)\n"
+               "  --command-deadline S   deadline offered on fzm/mobile/drive_cmd (default: 2, the\n"
+               "                         contract's; a longer one breaks the contract: for the tests)\n"
                "  --cyclone-config FILE  Cyclone XML used when CYCLONEDDS_URI is unset\n"
                "                         (default: %s)\n"
                "  -v, --verbose          log every goal and state change\n"
@@ -140,6 +143,8 @@ int parse(int argc, char** argv, Options& o) {
       if (!number("--peer-exit-after", o.peer_exit_after_s, 1e-3)) return 2;
     } else if (a == "--scan-radius") {
       if (!number("--scan-radius", o.scan_radius_m, 1e-3)) return 2;
+    } else if (a == "--command-deadline") {
+      if (!number("--command-deadline", o.command_deadline_s, 1e-3)) return 2;
     } else if (a == "-v" || a == "--verbose") {
       o.verbose = true;
     } else {
@@ -883,7 +888,13 @@ int Navigator::run() {
     const std::string uri = "file://" + o_.cyclone_config;
     setenv("CYCLONEDDS_URI", uri.c_str(), 0);
   }
-  participant_ = dds_create_participant(static_cast<dds_domainid_t>(*o_.domain), nullptr, nullptr);
+  // Named, with its pid, as the project's participants are: `fzm status
+  // --endpoints` then shows whose endpoints these are.
+  dds_qos_t* pq = dds_create_qos();
+  dds_qset_entity_name(pq, o_.name.c_str());
+  dds_qset_prop(pq, "fzm.pid", std::to_string(::getpid()).c_str());
+  participant_ = dds_create_participant(static_cast<dds_domainid_t>(*o_.domain), pq, nullptr);
+  dds_delete_qos(pq);
   if (participant_ < 0) {
     std::fprintf(stderr, "cyclone-navigator: cannot create a participant on domain %d: %s\n", *o_.domain,
                  dds_strretcode(participant_));
@@ -925,7 +936,9 @@ int Navigator::run() {
     }
     if (phase == Phase::kInputs) {
       if (matched_publications(state_rd_) > 0 && matched_publications(scan_rd_) > 0) {
-        command_wr_ = writer(&fzm_msg_DriveCommand_desc, "fzm/mobile/drive_cmd", kCommand);
+        QosSpec command = kCommand;
+        command.deadline = static_cast<dds_duration_t>(o_.command_deadline_s * 1e9);
+        command_wr_ = writer(&fzm_msg_DriveCommand_desc, "fzm/mobile/drive_cmd", command);
         status_wr_ = writer(&fzm_msg_NavigationStatus_desc, kNavStatus, kStatus);
         ack_wr_ = writer(&fzm_msg_StepAck_desc, "fzm/sim/step_ack", kCommand);
         safety_wr_ = writer(&fzm_msg_SafetyEvent_desc, "fzm/system/safety_event", kEvent);

@@ -21,6 +21,16 @@ set_tests_properties(cyclone_navigator.conform_broken_variant_fails PROPERTIES
   PASS_REGULAR_EXPRESSION "FAIL  silence.half-step-stop"
   FAIL_REGULAR_EXPRESSION "pass  silence.half-step-stop")
 
+# ...and one that offers a 5 s deadline on drive_cmd where the contract's
+# readers ask for 2 s: it never matches, and the kit says why, from the
+# discovery data, within seconds rather than the 30 s match timeout.
+add_test(NAME cyclone_navigator.conform_wrong_qos_named
+  COMMAND fzm conform navigator --only heartbeat -- $<TARGET_FILE:cyclone-navigator> --command-deadline 5)
+set_tests_properties(cyclone_navigator.conform_wrong_qos_named PROPERTIES
+  LABELS integration TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "FAIL  heartbeat.*deadline: requested 2 s, offered 5 s"
+  FAIL_REGULAR_EXPRESSION "pass  heartbeat")
+
 # (c) Nothing leaves loopback: the fzm run of (a) under the capture of every
 # other interface (tests/dds/no_leak_test.sh; root only, else skipped).
 add_test(NAME cyclone_navigator.no_traffic_off_loopback
