@@ -118,6 +118,20 @@ Report run_clauses(const std::string& role, const std::vector<Clause>& clauses, 
   return report;
 }
 
+namespace {
+// A multi-line text under the table's column: continuation lines indented
+// to it, no trailing newline.
+std::string indented(std::string text) {
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  std::string out;
+  for (const char c : text) {
+    out += c;
+    if (c == '\n') out += "                ";
+  }
+  return out;
+}
+}  // namespace
+
 void print_table(std::ostream& out, const Report& report, bool markdown) {
   std::size_t passed = 0;
   if (markdown) {
@@ -134,8 +148,8 @@ void print_table(std::ostream& out, const Report& report, bool markdown) {
     } else {
       out << (v.passed ? "pass  " : "FAIL  ") << v.id << " (" << v.took.count() << " ms)\n"
           << "      contract: " << v.contract << "\n";
-      for (const auto& f : v.failures) out << "      failed:   " << f << "\n";
-      for (const auto& n : v.evidence) out << "      seen:     " << n << "\n";
+      for (const auto& f : v.failures) out << "      failed:   " << indented(f) << "\n";
+      for (const auto& n : v.evidence) out << "      seen:     " << indented(n) << "\n";
     }
   }
   out << (markdown ? "\n" : "") << report.role << ": " << passed << " of " << report.verdicts.size()
