@@ -143,6 +143,9 @@ void print_table(std::ostream& out, const Report& report, bool markdown) {
     for (const auto& f : v.failures) evidence += (evidence.empty() ? "" : "; ") + f;
     for (const auto& n : v.evidence) evidence += (evidence.empty() ? "" : "; ") + n;
     if (markdown) {
+      std::string cell;  // one table row: line breaks as <br>
+      for (const char c : indented(evidence)) cell += c == '\n' ? std::string("<br>") : std::string(1, c);
+      evidence = cell;
       out << "| `" << v.id << "` | " << (v.passed ? "pass" : "**FAIL**") << " | " << v.contract << " | "
           << evidence << " |\n";
     } else {
