@@ -1,5 +1,5 @@
 fzm_library(fzm_dds INSTALL
-  SOURCES src/participant.cpp src/discovery.cpp src/endpoint_graph.cpp src/qos.cpp src/domain.cpp src/domain_lease.cpp src/shm_ports.cpp
+  SOURCES src/participant.cpp src/discovery.cpp src/endpoint_graph.cpp src/profile.cpp src/qos.cpp src/domain.cpp src/domain_lease.cpp src/shm_ports.cpp
   PUBLIC_LIBS fzm_contract fzm_geometry fzm_lockstep fzm_msgs fastrtps fastcdr spdlog::spdlog)
 
 # `fzm contracts`: the catalogue on the command line.

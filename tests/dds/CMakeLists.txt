@@ -1,6 +1,6 @@
 fzm_executable(fzm-test-peer NOINSTALL SOURCES peer.cpp LIBS fzm_app)
 
-fzm_gtest(fzm_dds_unit_test SOURCES unit_test.cpp endpoint_graph_test.cpp LIBS fzm_dds LABELS unit)
+fzm_gtest(fzm_dds_unit_test SOURCES unit_test.cpp endpoint_graph_test.cpp profile_test.cpp LIBS fzm_dds LABELS unit)
 
 fzm_gtest(fzm_dds_integration_test SOURCES integration_test.cpp
   LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 60)

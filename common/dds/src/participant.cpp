@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <set>
 #include <thread>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -12,6 +15,7 @@
 
 #include "fzm/dds/discovery.hpp"
 #include "fzm/dds/domain.hpp"
+#include "fzm/dds/profile.hpp"
 #include "fzm/dds/shm_ports.hpp"
 
 namespace fzm::dds {
@@ -45,17 +49,53 @@ fdds::DomainParticipantQos loopback_qos(const std::string& name) {
   return qos;
 }
 
-fdds::DomainParticipantQos profile_qos(const ParticipantOptions& options) {
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
-    throw DdsError("cannot load Fast DDS profile file '" + options.profile_file + "'");
+// The participant profile a file means when none is named: the one marked
+// is_default_profile="true", else the first. Empty when it has none.
+std::string default_participant_profile(const std::string& xml) {
+  std::string first;
+  for (std::size_t at = xml.find("<participant"); at != std::string::npos;
+       at = xml.find("<participant", at + 1)) {
+    const std::size_t end = xml.find('>', at);
+    const std::string tag = xml.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    const std::size_t name = tag.find("profile_name=\"");
+    if (name == std::string::npos) continue;
+    const std::size_t from = name + 14;
+    const std::string profile = tag.substr(from, tag.find('"', from) - from);
+    if (tag.find("is_default_profile=\"true\"") != std::string::npos) return profile;
+    if (first.empty()) first = profile;
   }
+  return first;
+}
+
+fdds::DomainParticipantQos profile_qos(const ParticipantOptions& options) {
+  std::ifstream in(options.profile_file);
+  if (!in) throw DdsError("cannot read Fast DDS profile file '" + options.profile_file + "'");
+  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string xml;
+  try {
+    xml = expand_variables(raw, environment());
+  } catch (const ProfileError& e) {
+    throw DdsError("Fast DDS profile file '" + options.profile_file + "': " + e.what());
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  {
+    // Each text once per process: Fast DDS refuses a profile name twice.
+    static std::mutex mutex;
+    static std::set<std::string> loaded;
+    std::lock_guard lock(mutex);
+    if (!loaded.contains(xml)) {
+      if (factory->load_XML_profiles_string(xml.c_str(), xml.size()) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("Fast DDS refused the profile file '" + options.profile_file + "' (its log says why)");
+      }
+      loaded.insert(xml);
+    }
+  }
+  const std::string profile =
+      options.profile_name.empty() ? default_participant_profile(xml) : options.profile_name;
+  if (profile.empty()) throw DdsError("no <participant profile_name=...> in '" + options.profile_file + "'");
   fdds::DomainParticipantQos qos;
-  if (options.profile_name.empty()) {
-    factory->get_default_participant_qos(qos);
-  } else if (factory->get_participant_qos_from_profile(options.profile_name, qos) !=
-             ReturnCode_t::RETCODE_OK) {
-    throw DdsError("profile '" + options.profile_name + "' not found in '" + options.profile_file + "'");
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("profile '" + profile + "' not found in '" + options.profile_file + "'");
   }
   qos.name(options.name);
   return qos;

@@ -52,7 +52,9 @@ struct ParticipantOptions {
   std::optional<int> domain_id;  // default: $FZM_DOMAIN, else 0
   std::string name = "fzm";
   // Empty: the built-in loopback transport. Otherwise a Fast DDS XML file and
-  // (optionally) the participant profile in it to use instead.
+  // (optionally) the participant profile in it to use instead (default: its
+  // is_default_profile one, else its first); ${VAR} and ${VAR:-default} in
+  // the file are taken from the environment (fzm/dds/profile.hpp).
   std::string profile_file;
   std::string profile_name;
   // Set: every participant and endpoint discovered on the domain is kept
