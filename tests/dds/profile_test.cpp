@@ -29,6 +29,10 @@ TEST(ExpandVariables, FallbackWhenUnsetOrEmpty) {
   EXPECT_EQ(expand_variables("${PORT:-11811}", table({{"PORT", ""}})), "11811");
   EXPECT_EQ(expand_variables("${PORT:-11811}", table({{"PORT", "5"}})), "5");
   EXPECT_EQ(expand_variables("${PORT:-}", table({})), "");
+  // A fallback is itself expanded.
+  EXPECT_EQ(expand_variables("${BACKUP:-${SERVER}}:${P:-1}", table({{"SERVER", "10.0.0.1"}})), "10.0.0.1:1");
+  EXPECT_EQ(expand_variables("${BACKUP:-${SERVER}}", table({{"BACKUP", "10.0.0.9"}})), "10.0.0.9");
+  EXPECT_THROW((void)expand_variables("${BACKUP:-${SERVER}}", table({})), ProfileError);
 }
 
 TEST(ExpandVariables, AnUnsetVariableIsNamedWithItsLine) {

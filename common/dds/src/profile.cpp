@@ -30,8 +30,17 @@ std::string expand_variables(std::string_view text, const Lookup& lookup) {
       out += text[i++];
       continue;
     }
-    const std::size_t close = text.find('}', i + 2);
-    if (close == std::string_view::npos) throw ProfileError(line_of(text, i) + ": '${' without its '}'");
+    // The matching '}': a fallback may hold ${...} of its own.
+    std::size_t close = i + 2;
+    for (int depth = 1; close < text.size(); ++close) {
+      if (text[close] == '$' && close + 1 < text.size() && text[close + 1] == '{') {
+        ++depth;
+        ++close;
+      } else if (text[close] == '}' && --depth == 0) {
+        break;
+      }
+    }
+    if (close >= text.size()) throw ProfileError(line_of(text, i) + ": '${' without its '}'");
     const std::string_view inside = text.substr(i + 2, close - i - 2);
     const std::size_t dash = inside.find(":-");
     const std::string name(inside.substr(0, dash));
@@ -42,7 +51,7 @@ std::string expand_variables(std::string_view text, const Lookup& lookup) {
     if (value && !value->empty()) {
       out += *value;
     } else if (dash != std::string_view::npos) {
-      out += inside.substr(dash + 2);
+      out += expand_variables(inside.substr(dash + 2), lookup);
     } else {
       throw ProfileError(line_of(text, i) + ": ${" + name + "} is not set (and has no :-default)");
     }

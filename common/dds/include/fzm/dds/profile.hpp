@@ -20,7 +20,8 @@ class ProfileError : public std::runtime_error {
 using Lookup = std::function<std::optional<std::string>(const std::string& name)>;
 
 // `text` with every ${NAME} replaced by `lookup(NAME)` and every
-// ${NAME:-fallback} by it or, when unset or empty, by `fallback`. NAME is
+// ${NAME:-fallback} by it or, when unset or empty, by `fallback` (itself
+// expanded: ${BACKUP:-${SERVER}}). NAME is
 // [A-Za-z_][A-Za-z0-9_]*. Throws ProfileError naming the variable (and the
 // line) for an unset one without fallback, and for an unterminated or
 // malformed ${...}. `$` not followed by `{` is kept as it is.

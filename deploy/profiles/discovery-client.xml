@@ -1,0 +1,64 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  fuzzymotion as a client of a Discovery Server (docs/deploy.md): no
+  multicast at all. Every participant announces itself to the server at
+  $FZM_DISCOVERY_SERVER, port $FZM_DISCOVERY_PORT (default 11811; server id
+  0, as `fastdds discovery -i 0` starts it), and to a backup server (id 1)
+  at $FZM_DISCOVERY_BACKUP (default: the same address), port
+  $FZM_DISCOVERY_BACKUP_PORT (default 11812), if one runs. Data goes peer to
+  peer over UDPv4 on the interface whose address is in $FZM_DDS_ADDRESS; no
+  shared memory. Select it per process with the profile option of every
+  fzm program, or `profile:` in a deployment file.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>fzm_ds_udp</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>${FZM_DDS_ADDRESS}</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="fzm_discovery_client" is_default_profile="true">
+      <rtps>
+        <userTransports>
+          <transport_id>fzm_ds_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator>
+                    <udpv4>
+                      <address>${FZM_DISCOVERY_SERVER}</address>
+                      <port>${FZM_DISCOVERY_PORT:-11811}</port>
+                    </udpv4>
+                  </locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+              <RemoteServer prefix="44.53.01.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator>
+                    <udpv4>
+                      <address>${FZM_DISCOVERY_BACKUP:-${FZM_DISCOVERY_SERVER}}</address>
+                      <port>${FZM_DISCOVERY_BACKUP_PORT:-11812}</port>
+                    </udpv4>
+                  </locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <!-- How often a client pings a server it has not heard from. -->
+            <clientAnnouncementPeriod><nanosec>250000000</nanosec></clientAnnouncementPeriod>
+            <leaseDuration><sec>4</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
