@@ -2,7 +2,8 @@
 # between processes), system (whole scenarios through fzm-sim), architecture
 # (the layering rules of docs/architecture.md), determinism (issue 14: every
 # lockstep run of a scenario bit-identical, under load; tests/determinism),
-# faults (issue 15: processes SIGKILLed mid-run in real time; tests/faults).
-foreach(sub harness install architecture config geometry contract lockstep dds process launcher fuzzy figures sim arm navigator planner logger determinism faults conform)
+# faults (issue 15: processes SIGKILLed mid-run in real time; tests/faults),
+# multihost (issue 17: the system across network namespaces; tests/multihost).
+foreach(sub harness install architecture config geometry contract lockstep dds process launcher fuzzy figures sim arm navigator planner logger determinism faults conform multihost)
   add_subdirectory(${sub})
 endforeach()

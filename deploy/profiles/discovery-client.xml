@@ -18,6 +18,9 @@
         <type>UDPv4</type>
         <interfaceWhiteList>
           <address>${FZM_DDS_ADDRESS}</address>
+          <!-- Peers on the same host: Fast DDS sends to a local address
+               through loopback, so loopback must be allowed too. -->
+          <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

@@ -1,0 +1,7 @@
+# The system across "hosts" (issue 17): Linux network namespaces on a bridge
+# in a namespace of its own, so nothing touches this machine's interfaces;
+# skipped (exit 77, with the reason) where namespaces cannot be made.
+add_test(NAME multihost.exp3_discovery_server
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(multihost.exp3_discovery_server PROPERTIES
+  LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)
