@@ -4,8 +4,9 @@ fzm_gtest(arm_core_test SOURCES core_test.cpp LIBS fzm_arm_core LABELS unit)
 
 fzm_gtest(arm_figure_test SOURCES figure_test.cpp LIBS fzm_figures_msg LABELS unit)
 
-# fzm-arm over DDS as a black box (FZM_ARM_BIN may name a replacement).
-fzm_gtest(arm_node_test SOURCES node_test.cpp LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 90)
+# fzm-arm over DDS against its contract: one test per clause of the
+# conformance kit (`fzm conform arm`); FZM_ARM_BIN may name a replacement.
+fzm_gtest(arm_node_test SOURCES node_test.cpp LIBS fzm_test_harness fzm_conform LABELS integration TIMEOUT 90)
 add_dependencies(arm_node_test fzm-arm)
 
 # The controller closed around the simulator's core, in one process (no DDS).

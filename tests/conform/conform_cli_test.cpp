@@ -71,6 +71,34 @@ TEST(FzmConform, ABrokenNavigatorFailsNamingTheClause) {
   EXPECT_NE(run.out.find("navigator: 0 of 1 clauses pass"), std::string::npos) << run.out;
 }
 
+std::vector<std::string> arm_controller(std::vector<std::string> extra = {}) {
+  auto argv = command_for("fzm-arm");
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+TEST(FzmConform, TheProjectsArmControllerPasses) {
+  std::vector<std::string> args{"arm", "--only", "steps.answered-once", "--only", "exit.sigterm", "--"};
+  for (auto& a : arm_controller()) args.push_back(a);
+  const CliRun run = fzm_conform(args);
+  EXPECT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("pass  steps.answered-once"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("pass  exit.sigterm"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("arm: 2 of 2 clauses pass"), std::string::npos) << run.out;
+}
+
+// An arm controller that waits 100 s before it reports a silent simulator
+// (the contract: 1.5 s) fails the clause that says so, by name.
+TEST(FzmConform, ABrokenArmControllerFailsNamingTheClause) {
+  std::vector<std::string> args{"arm", "--only", "silence.peer-loss", "--"};
+  for (auto& a : arm_controller({"--peer-timeout", "100"})) args.push_back(a);
+  const CliRun run = fzm_conform(args);
+  EXPECT_EQ(run.code, 1) << run.out;
+  EXPECT_NE(run.out.find("FAIL  silence.peer-loss"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("no SAFETY_PEER_SILENT for subject arm/solo"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("arm: 0 of 1 clauses pass"), std::string::npos) << run.out;
+}
+
 TEST(FzmConform, UsageErrorsExit2) {
   EXPECT_EQ(fzm_conform({"navigator"}).code, 2);                                     // no program
   EXPECT_EQ(fzm_conform({"navigator", "--only", "nothing", "--", "true"}).code, 2);  // no clause
