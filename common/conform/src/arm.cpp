@@ -312,11 +312,22 @@ void silent_inputs_stop(ClauseRun& run) {
   const auto n_cmd = sim.commands_of("solo").size();
   const auto n_st = sim.statuses_of("solo").size();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto zeros_since = [&] {
-    std::vector<msg::JointCommand> z;
+  // Only "solo" falls silent: a second arm is stepped every 0.1 s, so the
+  // simulator is heard and no peer loss stands in for solo's own deadline.
+  std::uint64_t other_k = 0;
+  const auto feeding = [&](const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
+    return eventually(
+        [&] {
+          sim.step({"other", kZero3, {}}, other_k++);
+          if (condition()) return true;
+          std::this_thread::sleep_for(100ms);
+          return condition();
+        },
+        timeout);
+  };
+  const auto since_silence = [&] {
     const auto all = sim.commands_of("solo");
-    for (std::size_t i = n_cmd; i < all.size(); ++i) z.push_back(all[i]);
-    return z;
+    return std::vector<msg::JointCommand>(all.begin() + static_cast<std::ptrdiff_t>(n_cmd), all.end());
   };
   const auto stopped_since = [&] {
     const auto all = sim.statuses_of("solo");
@@ -324,14 +335,16 @@ void silent_inputs_stop(ClauseRun& run) {
       if (all[i].state() == msg::ARM_STOPPED) return true;
     return false;
   };
-  const bool stopped = eventually([&] { return !zeros_since().empty() && stopped_since(); }, 5s);
+  const bool stopped = feeding([&] { return !since_silence().empty() && stopped_since(); }, 5s);
   const auto took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.require(stopped,
-            "inputs silent: no JointCommand and ARM_STOPPED status within 5 s (input_deadline_s: 1 s)");
+            "inputs of arm solo silent (another arm's inputs go on): no JointCommand and ARM_STOPPED "
+            "status within 5 s (input_deadline_s: 1 s)");
   // "Repeated every deadline while silent": a second one.
-  c.expect(eventually([&] { return zeros_since().size() >= 2; }, 5s),
-           "inputs silent: the zero command was not repeated within 5 s");
-  for (const auto& z : zeros_since()) {
+  c.expect(feeding([&] { return since_silence().size() >= 2; }, 5s),
+           "inputs of arm solo silent: the zero command was not repeated within 5 s");
+  const auto zeros = since_silence();
+  for (const auto& z : zeros) {
     c.expect(all_zero(z.motor_command()) && z.motor_command().size() == 3,
              fmt::format("inputs silent, yet the command {}", show(z.motor_command())));
     c.expect(z.step() == last,
@@ -345,7 +358,7 @@ void silent_inputs_stop(ClauseRun& run) {
   c.expect(cmd.motor_command().size() == 3 && !all_zero(cmd.motor_command()),
            "inputs back: still zero motion");
   c.note(fmt::format("zero motion and ARM_STOPPED {:.2f} s after the last input; {} zero command(s)", took,
-                     zeros_since().size()));
+                     zeros.size()));
 }
 
 void peer_loss_reported(ClauseRun& run) {
@@ -551,7 +564,7 @@ void lockstep_waits_for_the_manifest(ClauseRun& run) {
       c.expect(again.motor_command() == cmd.motor_command(),
                fmt::format("step {}: a repeated answer differs", k));
   }
-  c.note("10 lockstep steps answered; step 0 waited for its clock and its target");
+  c.note("steps 1..9 played in lockstep after step 0");
 }
 
 void lockstep_resend_makes_up_a_lost_sample(ClauseRun& run) {
@@ -597,7 +610,8 @@ std::vector<Clause> arm_clauses() {
        "target",
        close_obstacle_repels},
       {"silence.inputs-stop",
-       "no state or proximity for input_deadline_s (1 s): a zero JointCommand stamped with the last step "
+       "no state or proximity of an arm for input_deadline_s (1 s): a zero JointCommand stamped with the "
+       "last step "
        "answered "
        "and ARM_STOPPED, repeated while silent; the next input resumes control",
        silent_inputs_stop},
