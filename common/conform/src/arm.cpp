@@ -39,14 +39,9 @@ const std::vector<double> kZero3{0.0, 0.0, 0.0};
 // implementation may not yet know a writer that reports it matched, and
 // most clauses send each sample once.
 void start(ClauseRun& run, FakeArmSim& sim, const std::vector<std::string>& args = {}) {
-  run.start(args);
-  const bool matched = sim.wait_matched(kMatchTimeout);
-  if (!matched) {
-    run.check().note(sim.endpoint_report());
-    run.check().note(run.describe_child());
-  }
-  run.check().require(matched, "the contract's topics were not all matched within 30 s");
-  std::this_thread::sleep_for(1s);
+  run.start_and_match(
+      args, [&sim](std::chrono::milliseconds poll) { return sim.wait_matched(poll); },
+      [&sim] { return sim.endpoint_report(); }, kMatchTimeout);
 }
 
 // Polls `condition` every 10 ms for up to `timeout`; true once it holds.

@@ -1,8 +1,10 @@
 #include "fzm/conform/clause.hpp"
 
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <system_error>
+#include <thread>
 
 #include "fzm/dds/domain_lease.hpp"
 
@@ -60,6 +62,38 @@ process::Child& ClauseRun::start(const std::vector<std::string>& extra_args) {
   }
   child_ = std::make_unique<process::Child>(process::Child::spawn(spec));
   return *child_;
+}
+
+void ClauseRun::start_and_match(const std::vector<std::string>& extra_args,
+                                const std::function<bool(std::chrono::milliseconds)>& matched,
+                                const std::function<std::string()>& report, std::chrono::milliseconds timeout,
+                                std::chrono::milliseconds settle) {
+  using Clock = std::chrono::steady_clock;
+  constexpr auto kBrokenFor = std::chrono::seconds(3);
+  start(extra_args);
+  const auto until = Clock::now() + timeout;
+  std::optional<Clock::time_point> broken_since;
+  bool ok = false;
+  while (!(ok = matched(std::chrono::milliseconds(200))) && Clock::now() < until) {
+    const auto now = Clock::now();
+    if (connection_problems().empty()) {
+      broken_since.reset();
+    } else if (!broken_since) {
+      broken_since = now;
+    } else if (now - *broken_since >= kBrokenFor) {
+      break;
+    }
+  }
+  if (!ok) {
+    if (report) check_.note(report());
+    if (const auto why = connection_problems(); !why.empty()) check_.note("cannot connect:\n" + why);
+    check_.note(describe_child());
+    check_.require(false, broken_since
+                              ? std::string("the contract's topics were not all matched: some cannot match")
+                              : "the contract's topics were not all matched within " +
+                                    std::to_string(timeout.count() / 1000) + " s");
+  }
+  std::this_thread::sleep_for(settle);
 }
 
 process::Child& ClauseRun::child() {

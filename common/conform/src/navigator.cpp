@@ -29,39 +29,13 @@ using Pose = FakeSim::Pose;
 // after the writer reported the match (docs/conformance.md).
 constexpr auto kMatchTimeout = 30s;
 constexpr auto kAnswer = 10s;  // for one step's answer
-// An incompatibility seen this long in the discovery data ends the wait.
-constexpr auto kBrokenFor = 3s;
 
 // Starts the target with `args` and waits until it matches every topic of
 // the contract this simulator plays.
 void start(ClauseRun& run, FakeSim& sim, const std::vector<std::string>& args = {}) {
-  run.start(args);
-  // Until every topic matches; no longer than kMatchTimeout, and not 30 s
-  // for an endpoint that the discovery data already shows cannot match.
-  const auto until = std::chrono::steady_clock::now() + kMatchTimeout;
-  std::optional<std::chrono::steady_clock::time_point> broken_since;
-  bool matched = false;
-  while (!(matched = sim.wait_matched(200ms)) && std::chrono::steady_clock::now() < until) {
-    const auto now = std::chrono::steady_clock::now();
-    if (run.connection_problems().empty()) {
-      broken_since.reset();
-    } else if (!broken_since) {
-      broken_since = now;
-    } else if (now - *broken_since >= kBrokenFor) {
-      break;
-    }
-  }
-  if (!matched) {
-    run.check().note(sim.endpoint_report());
-    if (const auto why = run.connection_problems(); !why.empty()) run.check().note("cannot connect:\n" + why);
-    run.check().note(run.describe_child());
-  }
-  run.check().require(matched, broken_since
-                                   ? "the contract's topics were not all matched: some cannot match (below)"
-                                   : "the contract's topics were not all matched within 30 s");
-  // A reader on another DDS implementation may not yet know a writer that
-  // reports it matched; the legacy clauses send each sample once.
-  std::this_thread::sleep_for(1s);
+  run.start_and_match(
+      args, [&sim](std::chrono::milliseconds poll) { return sim.wait_matched(poll); },
+      [&sim] { return sim.endpoint_report(); }, kMatchTimeout);
 }
 
 // Steps robot `id` (at `pose`, clear ring) until its status reports goal

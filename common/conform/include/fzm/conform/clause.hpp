@@ -72,6 +72,20 @@ class ClauseRun {
   // clause's domain. Throws std::system_error if it cannot be started.
   process::Child& start(const std::vector<std::string>& extra_args = {});
   process::Child& child();
+  // What every clause begins with: starts the target with `extra_args`,
+  // then waits until `matched(poll)` -- the double's own check that the
+  // target matched every topic it plays -- holds: up to `timeout`, less once
+  // the discovery data has shown for 3 s an endpoint that cannot match.
+  // Unmatched, it requires (ends the clause) with the evidence: `report()`
+  // (the double's view of its endpoints), the endpoints that cannot
+  // connect and why, the target's state. Matched, it waits `settle` more:
+  // a reader on another DDS implementation may learn a Fast DDS writer a
+  // second after the writer reported the match (docs/conformance.md).
+  void start_and_match(const std::vector<std::string>& extra_args,
+                       const std::function<bool(std::chrono::milliseconds poll)>& matched,
+                       const std::function<std::string()>& report,
+                       std::chrono::milliseconds timeout = std::chrono::seconds(30),
+                       std::chrono::milliseconds settle = std::chrono::seconds(1));
   // The target's exit status if it has ended, for evidence.
   std::string describe_child();
   // The endpoints on the domain that cannot connect to a peer on their
