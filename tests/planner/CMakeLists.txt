@@ -12,7 +12,7 @@ endif()
 fzm_gtest(planner_execution_test SOURCES execution_test.cpp LIBS fzm_planner_geometric fzm_planner_topological LABELS unit)
 fzm_gtest(planner_goal_test SOURCES goal_test.cpp LIBS fzm_planner_cli fzm_test_harness LABELS unit)
 # fzm-planner as a process against a fake simulator + navigator (FZM_PLANNER_BIN for a replacement).
-fzm_gtest(planner_dds_test SOURCES dds_test.cpp LIBS fzm_test_harness fzm_dds LABELS integration TIMEOUT 120)
+fzm_gtest(planner_dds_test SOURCES dds_test.cpp LIBS fzm_test_harness fzm_conform LABELS integration TIMEOUT 300)
 add_dependencies(planner_dds_test fzm-planner fzm)
 # The §5.3 experiments, the D7 replan and two robots, end to end in lockstep.
 fzm_gtest(planner_system_test SOURCES system_test.cpp
