@@ -80,18 +80,17 @@ TEST(FzmConform, UsageErrorsExit2) {
   EXPECT_NE(list.out.find("lockstep.resend"), std::string::npos) << list.out;
 }
 
-// The planner's geometric level passes its role's clauses (two of them, to
+// The planner's geometric level passes its role's clauses (one of them, to
 // keep it short); the same program told not to read door states
 // (`--door-states off`, a real option) fails the clause about closed doors,
 // by name, and only that one.
 TEST(FzmConform, TheGeometricPlannerPassesAndABrokenOneFailsNamingTheClause) {
-  std::vector<std::string> args{"planner-geometric", "--only", "plan.followed", "--only",
-                                "exit.sigterm",      "--"};
+  std::vector<std::string> args{"planner-geometric", "--only", "plan.followed", "--"};
   for (auto& a : command_for("fzm-planner", {"--level", "geometric"})) args.push_back(a);
   const CliRun run = fzm_conform(args);
   EXPECT_EQ(run.code, 0) << run.out;
   EXPECT_NE(run.out.find("pass  plan.followed"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("planner-geometric: 2 of 2 clauses pass"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("planner-geometric: 1 of 1 clauses pass"), std::string::npos) << run.out;
 
   std::vector<std::string> broken{"planner-geometric", "--only", "door.closed-blocks", "--"};
   for (auto& a : command_for("fzm-planner", {"--level", "geometric", "--door-states", "off"}))
@@ -99,7 +98,7 @@ TEST(FzmConform, TheGeometricPlannerPassesAndABrokenOneFailsNamingTheClause) {
   const CliRun bad = fzm_conform(broken);
   EXPECT_EQ(bad.code, 1) << bad.out;
   EXPECT_NE(bad.out.find("FAIL  door.closed-blocks"), std::string::npos) << bad.out;
-  EXPECT_NE(bad.out.find("no STEP_BLOCKED within 10 s"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("no STEP_BLOCKED within 5 s"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("planner-geometric: 0 of 1 clauses pass"), std::string::npos) << bad.out;
 }
 

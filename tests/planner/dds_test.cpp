@@ -9,6 +9,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include <poll.h>
 #include <unistd.h>
 
@@ -25,6 +29,19 @@ using conform::FakeRobots;
 using fzm::testing::command_for;
 using ::testing::HasSubstr;
 
+// The clauses of `role` but those in `skip`. fzm-planner runs one service
+// loop whatever its --level, so its exit and heartbeat clauses, and the
+// topological level's handling of an unknown place, are checked once, under
+// PlannerContract, to keep the suite's time down; `fzm conform
+// planner-topological|planner-geometric` runs every clause of its role.
+std::vector<std::string> clause_ids_but(const std::string& role, const std::vector<std::string>& skip) {
+  std::vector<std::string> out;
+  for (const auto& id : fzm::testing::clause_ids(role))
+    if (std::find(skip.begin(), skip.end(), id) == skip.end()) out.push_back(id);
+  return out;
+}
+const std::vector<std::string> kOncePerProcess{"exit.clock-end", "exit.sigterm", "heartbeat"};
+
 class PlannerContract : public fzm::testing::ClauseTest {};
 TEST_P(PlannerContract, Holds) {
   expect_clause_holds("planner", "fzm-planner");
@@ -37,7 +54,9 @@ TEST_P(TopologicalPlannerContract, Holds) {
   expect_clause_holds("planner-topological", "fzm-planner", {"--level", "topological"});
 }
 INSTANTIATE_TEST_SUITE_P(Clauses, TopologicalPlannerContract,
-                         ::testing::ValuesIn(fzm::testing::clause_ids("planner-topological")),
+                         ::testing::ValuesIn(clause_ids_but("planner-topological",
+                                                            {"exit.clock-end", "exit.sigterm", "heartbeat",
+                                                             "mission.unknown-place"})),
                          fzm::testing::clause_test_name);
 
 class GeometricPlannerContract : public fzm::testing::ClauseTest {};
@@ -45,7 +64,7 @@ TEST_P(GeometricPlannerContract, Holds) {
   expect_clause_holds("planner-geometric", "fzm-planner", {"--level", "geometric"});
 }
 INSTANTIATE_TEST_SUITE_P(Clauses, GeometricPlannerContract,
-                         ::testing::ValuesIn(fzm::testing::clause_ids("planner-geometric")),
+                         ::testing::ValuesIn(clause_ids_but("planner-geometric", kOncePerProcess)),
                          fzm::testing::clause_test_name);
 
 const std::string kMap = std::string(FZM_SOURCE_DIR) + "/scenarios/office/map.yaml";

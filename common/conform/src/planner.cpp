@@ -489,6 +489,11 @@ void blocked_step_replans(ClauseRun& run, Level level) {
             }),
             "STEP_BLOCKED naming D3: no new plan (revision + 1) within 10 s");
   const auto replan = b.plans("r1").back();
+  const auto status = b.fake.last_status("r1");
+  c.require(
+      !replan.steps().empty(),
+      fmt::format("STEP_BLOCKED naming D3: a plan with no steps (stop) instead of a replan; the mission: {}",
+                  status ? std::string(state_name(status->state())) + " " + status->reason() : "no status"));
   const auto steps = names(replan);
   const auto has = [&](const std::string& n) {
     return std::find(steps.begin(), steps.end(), n) != steps.end();
@@ -698,8 +703,9 @@ void geometric_closed_door_blocks(ClauseRun& run, Level level) {
       if (s.state() == msg::STEP_BLOCKED) return s;
     return std::nullopt;
   };
-  c.require(b.fake.run_until([&] { return blocked().has_value(); }, 10s, 20ms),
-            "D3 closed on fzm/sim/world ahead on the route: no STEP_BLOCKED within 10 s");
+  c.require(
+      b.fake.run_until([&] { return blocked().has_value(); }, 5s, 20ms),
+      "D3 closed on fzm/sim/world ahead on the route: no STEP_BLOCKED within 5 s (the contract: at once)");
   const auto s = *blocked();
   c.expect(s.blocked_gateway() == "D3",
            fmt::format("STEP_BLOCKED names gateway '{}', not D3", s.blocked_gateway().c_str()));
