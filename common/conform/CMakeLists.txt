@@ -4,7 +4,8 @@
 fzm_library(fzm_conform INSTALL
   SOURCES src/clause.cpp src/roles.cpp src/navigator.cpp src/arm.cpp src/planner.cpp
     src/simulator.cpp src/logger.cpp
-  PUBLIC_LIBS fzm_dds fzm_process fzm_lockstep spdlog::spdlog)
+  PUBLIC_LIBS fzm_dds fzm_process fzm_lockstep spdlog::spdlog
+  PRIVATE_LIBS SQLite::SQLite3)
 
 add_library(fzm_conform_cli cli/conform_command.cpp)
 fzm_target_defaults(fzm_conform_cli)

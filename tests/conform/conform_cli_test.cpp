@@ -81,3 +81,25 @@ TEST(FzmConform, UsageErrorsExit2) {
 }
 
 }  // namespace
+
+// The simulator's kit as a user runs it: fzm-sim passes a short clause; with
+// --participants none (a real option: await no participant's StepAck) it
+// fails `barrier.ack`, named, and only that clause.
+TEST(FzmConform, TheSimulatorPassesAndABrokenOneFailsNamingTheClause) {
+  const auto sim = command_for("fzm-sim");
+  std::vector<std::string> args{"simulator", "--only", "barrier.ack", "--"};
+  args.insert(args.end(), sim.begin(), sim.end());
+  const CliRun run = fzm_conform(args);
+  EXPECT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("pass  barrier.ack"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("simulator: 1 of 1 clauses pass"), std::string::npos) << run.out;
+
+  args.insert(args.end(), {"--participants", "none"});
+  const CliRun broken = fzm_conform(args);
+  EXPECT_EQ(broken.code, 1) << broken.out;
+  EXPECT_NE(broken.out.find("FAIL  barrier.ack"), std::string::npos) << broken.out;
+  EXPECT_NE(broken.out.find("its StepAck from the awaited participant 'navigator' was not"),
+            std::string::npos)
+      << broken.out;
+  EXPECT_NE(broken.out.find("simulator: 0 of 1 clauses pass"), std::string::npos) << broken.out;
+}

@@ -1,5 +1,10 @@
-// fzm-sim over DDS, as separate processes: the simulator and the scripted
-// controller in lockstep, the test watching the topics on the same domain.
+// fzm-sim over DDS, as separate processes. Its contract (docs/sim.md,
+// "Topic contract"): each clause of the conformance kit (common/conform, the
+// same clauses `fzm conform simulator` runs) is one test,
+// SimulatorContract/Holds/<clause>; FZM_SIM_BIN runs them against a
+// replacement. Then what is fzm-sim's own (the arm model's numbers, the
+// logger handshake, determinism): the simulator and the scripted controller
+// in lockstep, the test watching the topics on the same domain.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -14,6 +19,7 @@
 #include "fzm/dds/participant.hpp"
 #include "fzm/dds/topics.hpp"
 #include "fzm/sim/summary.hpp"
+#include "fzm/testing/conform.hpp"
 #include "fzm/testing/harness.hpp"
 
 namespace fzm::sim {
@@ -73,219 +79,15 @@ Run run_sim(testing::ProcessGroup& procs, const fs::path& scenario,
   return run;
 }
 
-TEST(SimNode, LockstepRunReachesTheGoal) {
-  testing::DomainLease domain;
-  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
-  std::mutex mutex;
-  std::vector<std::uint64_t> state_steps, scan_steps, cmd_steps;
-  std::vector<std::uint64_t> clock_steps;
-  bool last_clock_running = true;
-  // The test must see every sample, not only the newest.
-  dds::EndpointOptions keep_all;
-  keep_all.depth = 0;
-  dds::Reader<msg::MobileState> states(
-      participant, topics::kMobileState,
-      [&](const msg::MobileState& s, const dds::SampleMeta&) {
-        std::lock_guard lock(mutex);
-        state_steps.push_back(s.step());
-      },
-      keep_all);
-  dds::Reader<msg::RangeScan> scans(participant, topics::kRangeScan,
-                                    [&](const msg::RangeScan& s, const dds::SampleMeta&) {
-                                      std::lock_guard lock(mutex);
-                                      scan_steps.push_back(s.step());
-                                      EXPECT_EQ(s.ranges_m().size(), 8u);
-                                    });
-  dds::Reader<msg::Clock> clock(participant, topics::kClock,
-                                [&](const msg::Clock& c, const dds::SampleMeta&) {
-                                  std::lock_guard lock(mutex);
-                                  clock_steps.push_back(c.step());
-                                  last_clock_running = c.running();
-                                });
-  dds::Reader<msg::DriveCommand> cmds(
-      participant, topics::kDriveCommand,
-      [&](const msg::DriveCommand& c, const dds::SampleMeta&) {
-        std::lock_guard lock(mutex);
-        cmd_steps.push_back(c.step());
-      },
-      keep_all);
-  std::optional<msg::RobotDescription> description;
-  dds::Reader<msg::RobotDescription> descriptions(
-      participant, topics::kRobotDescription, [&](const msg::RobotDescription& d, const dds::SampleMeta&) {
-        std::lock_guard lock(mutex);
-        description = d;
-      });
-  // Created after every other reader of this participant: a heartbeat heard
-  // from the controller shows it had processed their announcements before
-  // it sent it, so its drive command writer had matched `cmds` on its side
-  // (the same argument as fzm-logger's --await-heartbeats, docs/logger.md).
-  std::set<std::string> heard;  // guarded by mutex
-  dds::Reader<msg::Heartbeat> heartbeats(participant, topics::kHeartbeat,
-                                         [&](const msg::Heartbeat& h, const dds::SampleMeta&) {
-                                           std::lock_guard lock(mutex);
-                                           heard.insert(h.name().to_string());
-                                         });
-  testing::ProcessGroup procs(domain.id());
-  // Two readers of the states: the controller and this test. fzm-sim
-  // starts once both ends of the controller's command writer's match with
-  // `cmds` are made, or commands of a run lasting milliseconds can go
-  // unseen (6 of 20 tries once, on a loaded machine).
-  auto commands_matched = [&] {
-    EXPECT_TRUE(cmds.wait_for_matched(1, 30s)) << "the controller's drive command writer";
-    EXPECT_TRUE(testing::wait_until(
-        [&] {
-          std::lock_guard lock(mutex);
-          return heard.count("fzm-test-controller") > 0;
-        },
-        30s))
-        << "no heartbeat from the controller";
-  };
-  const auto run = run_sim(procs, kData / "hall_goal.yaml", {"--mode", "goal"}, {"--min-subscribers", "2"},
-                           60s, commands_matched);
-  EXPECT_EQ(run.status.code, 0) << run.status.describe();
-  EXPECT_EQ(run.summary.end, EndReason::kGoalsMet);
-  EXPECT_TRUE(run.summary.goals_met);
-  EXPECT_EQ(run.summary.collisions, 0u);
-  EXPECT_EQ(run.summary.lockstep_timeouts, 0u);
-  ASSERT_EQ(run.summary.robots.size(), 1u);
-  EXPECT_NEAR(run.summary.robots[0].path_length_m, 1.9, 0.15);
-  EXPECT_GT(run.summary.steps, 50u);
-  EXPECT_LT(run.summary.steps, 400u);
-  std::this_thread::sleep_for(300ms);
-  std::lock_guard lock(mutex);
-  // States arrive in step order up to the final step. (The stream's QoS is
-  // KEEP_LAST 1: a reader that joined late or lagged may miss samples, so
-  // completeness is shown by the controller's side: no lockstep timeouts.)
-  ASSERT_FALSE(state_steps.empty());
-  EXPECT_EQ(state_steps.front(), 0u);
-  EXPECT_TRUE(std::is_sorted(state_steps.begin(), state_steps.end()));
-  EXPECT_EQ(state_steps.back(), run.summary.steps);
-  EXPECT_TRUE(std::is_sorted(scan_steps.begin(), scan_steps.end()));
-  EXPECT_FALSE(last_clock_running);
-  ASSERT_FALSE(clock_steps.empty());
-  EXPECT_EQ(clock_steps.back(), run.summary.steps);
-  // Commands answer the steps in order, and the last answered step is the
-  // one before the end.
-  ASSERT_FALSE(cmd_steps.empty());
-  EXPECT_TRUE(std::is_sorted(cmd_steps.begin(), cmd_steps.end()));
-  EXPECT_GE(cmd_steps.back(), run.summary.steps - 1);
-  // The robot's description, as the world file gives it (ring radius: the footprint's).
-  ASSERT_TRUE(description.has_value());
-  EXPECT_EQ(description->kind(), msg::ROBOT_MOBILE);
-  EXPECT_EQ(description->id(), "r1");
-  EXPECT_DOUBLE_EQ(description->mobile().footprint_radius_m(), 0.3);
-  EXPECT_DOUBLE_EQ(description->mobile().max_speed_mps(), 0.5);
-  EXPECT_DOUBLE_EQ(description->mobile().max_accel_mps2(), 1.0);
-  EXPECT_EQ(description->mobile().sensors().beam_count(), 8u);
-  EXPECT_DOUBLE_EQ(description->mobile().sensors().max_range_m(), 6.0);
-  EXPECT_DOUBLE_EQ(description->mobile().sensors().ring_radius_m(), 0.3);
-  EXPECT_TRUE(description->arm().link_length_m().empty());
+class SimulatorContract : public fzm::testing::ClauseTest {};
+
+TEST_P(SimulatorContract, Holds) {
+  expect_clause_holds("simulator", "fzm-sim");
 }
 
-TEST(SimNode, StepLimitAndCollisionEvents) {
-  testing::DomainLease domain;
-  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
-  std::mutex mutex;
-  std::vector<msg::CollisionEvent> events;
-  dds::Reader<msg::CollisionEvent> collisions(participant, topics::kCollision,
-                                              [&](const msg::CollisionEvent& e, const dds::SampleMeta&) {
-                                                std::lock_guard lock(mutex);
-                                                events.push_back(e);
-                                              });
-  // fzm-sim waits for this reader too (--min-subscribers 2), so the test has
-  // matched the simulator before its run of about a second begins: the
-  // collision events are kept for late joiners only while fzm-sim lives.
-  dds::Reader<msg::MobileState> states(participant, topics::kMobileState,
-                                       [](const msg::MobileState&, const dds::SampleMeta&) {});
-  testing::ProcessGroup procs(domain.id());
-  // 0.05 m/s more each step up to 0.5 m/s: the 1.15 m gap closes in < 100 steps.
-  const auto run =
-      run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.05"}, {"--min-subscribers", "2"});
-  EXPECT_EQ(run.status.code, 3) << run.status.describe();
-  EXPECT_EQ(run.summary.end, EndReason::kStepLimit);
-  EXPECT_EQ(run.summary.steps, 100u);
-  EXPECT_EQ(run.summary.collisions, 1u);
-  ASSERT_TRUE(testing::wait_until(
-      [&] {
-        std::lock_guard lock(mutex);
-        return !events.empty();
-      },
-      5s));
-  std::lock_guard lock(mutex);
-  EXPECT_EQ(events[0].body_a(), "robot/r1");
-  EXPECT_EQ(events[0].body_b(), "wall/east");
-  EXPECT_NEAR(events[0].position().x_m(), 1.45, 0.05);
-  EXPECT_EQ(events[0].total_count(), 1u);
-}
-
-TEST(SimNode, RefusedCommandsAreCounted) {
-  testing::DomainLease domain;
-  testing::ProcessGroup procs(domain.id());
-  const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.01", "--bad-at", "5"},
-                           {"--step-limit", "20"});
-  EXPECT_EQ(run.status.code, 3) << run.status.describe();
-  EXPECT_EQ(run.summary.refused_commands, 1u);
-  ASSERT_EQ(run.summary.robots.size(), 1u);
-  EXPECT_EQ(run.summary.robots[0].refused_commands, 1u);
-}
-
-TEST(SimNode, SilentControllerTimesOut) {
-  testing::DomainLease domain;
-  // The barrier's timeouts also time the robot's command out (docs/sim.md,
-  // "Safe stop": in lockstep the protocol's own rule): emergency braking,
-  // reported on fzm/system/safety_event.
-  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
-  std::mutex mutex;
-  std::vector<msg::SafetyEvent> events;
-  dds::Reader<msg::SafetyEvent> safety(participant, topics::kSafetyEvent,
-                                       [&](const msg::SafetyEvent& e, const dds::SampleMeta&) {
-                                         std::lock_guard lock(mutex);
-                                         events.push_back(e);
-                                       });
-  testing::ProcessGroup procs(domain.id());
-  const auto start = std::chrono::steady_clock::now();
-  const auto run = run_sim(procs, kData / "hall_wall.yaml", {"--delta-speed", "0.01", "--silent-from", "10"},
-                           {"--step-timeout", "0.2"});
-  EXPECT_EQ(run.status.code, 6) << run.status.describe();
-  EXPECT_EQ(run.summary.end, EndReason::kControllersSilent);
-  EXPECT_EQ(run.summary.steps, 10u + 25u - 1u);  // 25 timeouts in a row: the last one ends the run
-  EXPECT_EQ(run.summary.lockstep_timeouts, 25u);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 30s);
-  ASSERT_TRUE(testing::wait_until(
-      [&] {
-        std::lock_guard lock(mutex);
-        return events.size() >= 2;
-      },
-      5s));
-  std::lock_guard lock(mutex);
-  EXPECT_EQ(events[0].source().to_string(), "fzm-sim");
-  EXPECT_EQ(events[0].subject().to_string(), "robot/r1");
-  EXPECT_EQ(events[0].kind(), msg::SAFETY_COMMAND_TIMEOUT);
-  EXPECT_EQ(events[0].reason().to_string(), "lockstep step timed out without its command");
-  EXPECT_EQ(events[0].step(), 11u);  // step 10 timed out; step 11's state shows it
-  EXPECT_NEAR(events[0].speed(), 0.1, 1e-9);
-  // 0.1 m/s, 2.5 m/s^2, dt 0.05: at rest within that one step.
-  EXPECT_EQ(events[1].kind(), msg::SAFETY_AT_REST);
-  EXPECT_EQ(events[1].step(), 11u);
-}
-
-TEST(SimNode, NoControllerEndsAfterTheStartupTimeout) {
-  testing::DomainLease domain;
-  testing::ProcessGroup procs(domain.id());
-  // The scenario waits for a controller that never comes: 1 s startup timeout.
-  const auto scenario = temp_file("no_controller.yaml");
-  std::string text = read(kData / "hall_wall.yaml");
-  const std::string clock = "clock: {dt_s: 0.05, step_timeout_s: 5}";
-  text.replace(text.find(clock), clock.size(),
-               "clock: {dt_s: 0.05, step_timeout_s: 5, startup_timeout_s: 1}");
-  {
-    std::ofstream out(scenario);
-    out << text;
-  }
-  const auto run = run_sim(procs, scenario, {});
-  EXPECT_EQ(run.status.code, 6) << run.status.describe();
-  EXPECT_EQ(run.summary.steps, 0u);
-}
+INSTANTIATE_TEST_SUITE_P(Clauses, SimulatorContract,
+                         ::testing::ValuesIn(fzm::testing::clause_ids("simulator")),
+                         fzm::testing::clause_test_name);
 
 // --await-logger (fzm run --record): step 0 waits until the named logger
 // says ready and every writer of fzm-sim on a topic it records has matched
@@ -350,21 +152,6 @@ TEST(SimNode, AwaitedLoggerHoldsStepZeroUntilBothEndsAreMatched) {
   EXPECT_EQ(clock_steps.front(), 0U);
 }
 
-TEST(SimNode, BadScenarioIsAConfigurationError) {
-  testing::DomainLease domain;
-  testing::ProcessGroup procs(domain.id());
-  const auto scenario = temp_file("bad.yaml");
-  {
-    std::ofstream out(scenario);
-    out << "world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, wheels: 3}\n";
-  }
-  auto& sim = procs.start("sim", testing::command_for("fzm-sim", {"--scenario", scenario.string()}), {},
-                          process::Output::kPipe);
-  const auto status = sim.wait_for(20s);
-  ASSERT_TRUE(status);
-  EXPECT_EQ(status->code, 2);
-}
-
 TEST(SimNode, ArmStateAndProximity) {
   testing::DomainLease domain;
   dds::Participant participant({.domain_id = domain.id(), .name = "test"});
@@ -422,58 +209,6 @@ TEST(SimNode, ArmStateAndProximity) {
   EXPECT_DOUBLE_EQ(description->arm().scan_horizon_m(), 0.25);
   ASSERT_EQ(description->arm().max_joint_speed_radps().size(), 3u);
   EXPECT_NEAR(description->arm().max_joint_speed_radps()[1], std::numbers::pi / 2, 1e-12);
-}
-
-TEST(SimNode, WorldCommandsChangeTheWorldAndSigtermInterrupts) {
-  testing::DomainLease domain;
-  dds::Participant participant({.domain_id = domain.id(), .name = "test"});
-  dds::Writer<msg::WorldCommand> commands(participant, topics::kWorldCommand);
-  std::mutex mutex;
-  bool door_closed = false, crate = false;
-  dds::Reader<msg::WorldObstacles> world(participant, topics::kWorld,
-                                         [&](const msg::WorldObstacles& w, const dds::SampleMeta&) {
-                                           std::lock_guard lock(mutex);
-                                           for (const auto& g : w.gateways())
-                                             door_closed |= g.id() == "D" && !g.open();
-                                           for (const auto& o : w.obstacles())
-                                             crate |= o.id() == "obstacle/crate";
-                                         });
-  testing::ProcessGroup procs(domain.id());
-  // The robot stands still (fixed zero command) for as long as the test needs.
-  procs.start("controller", testing::command_for("fzm-test-controller", {"--log-level", "warn"}));
-  const auto summary = temp_file("world-summary.json");
-  auto& sim = procs.start(
-      "sim",
-      testing::command_for("fzm-sim", {"--scenario", (kData / "hall_goal.yaml").string(), "--step-limit",
-                                       "1000000", "--summary", summary.string(), "--log-level", "warn"}));
-  ASSERT_TRUE(commands.wait_for_matched(1, 20s));
-  msg::WorldCommand close;
-  close.command_id(1);
-  close.kind(msg::WORLD_CLOSE_GATEWAY);
-  close.target_id("D");
-  commands.write(close);
-  msg::WorldCommand add;
-  add.command_id(2);
-  add.kind(msg::WORLD_ADD_OBSTACLE);
-  add.body().id("crate");
-  add.body().shape(msg::SHAPE_BOX);
-  add.body().size_x_m(0.4);
-  add.body().size_y_m(0.4);
-  add.body().height_m(0.5);
-  add.body().pose().x_m(3.0);
-  add.body().pose().y_m(1.0);
-  commands.write(add);
-  EXPECT_TRUE(testing::wait_until(
-      [&] {
-        std::lock_guard lock(mutex);
-        return door_closed && crate;
-      },
-      20s));
-  sim.signal_group(SIGTERM);
-  const auto status = sim.wait_for(20s);
-  ASSERT_TRUE(status);
-  EXPECT_EQ(status->code, 5) << status->describe();
-  EXPECT_EQ(summary_from_json(read(summary)).end, EndReason::kInterrupted);
 }
 
 // Two lockstep runs of the same scenario give the same state stream.
