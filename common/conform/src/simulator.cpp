@@ -197,12 +197,16 @@ void steps_published(ClauseRun& run) {
 }
 
 void description_and_goal(ClauseRun& run) {
-  Ctl ctl(run.domain(), {});
+  Ctl::Options o;
+  o.hold_at = 1;  // the latched samples reach a late-matched reader while the simulator lives
+  Ctl ctl(run.domain(), o);
   ScratchDir dir(run.domain());
   Scenario sc;
   sc.step_limit = 3;
   start(run, ctl, dir, sc);
   auto& c = run.check();
+  ctl.wait_until([&] { return ctl.latched_locked(); }, 10s);
+  ctl.release();
   c.require(wait_final_clock(ctl, kRunTimeout), "no clock with running = false within 60 s of the start");
   const auto seen = ctl.snapshot();
   const msg::RobotDescription* d = nullptr;

@@ -8,7 +8,8 @@
 // DriveCommand{step = k} (Δθ = 0, Δv = `delta_speed`), and, once every robot
 // of step k is answered, a StepAck{participant, k} listing no outputs (a
 // participant that writes nothing still acknowledges). It records what the
-// simulator publishes, with the wall time it came. Runs in the calling
+// simulator publishes, with the wall time it came. Step 0 waits until both
+// ends of every topic it reads are matched (both_ends_matched_locked). Runs in the calling
 // process over the project's factory, on the caller's own domain.
 //
 // Faults, for the clauses that check what the simulator does about them:
@@ -202,6 +203,8 @@ class FakeControllers {
   const std::vector<msg::SafetyEvent>& safety_events_locked() const { return safety_events_; }
   const std::vector<msg::WorldObstacles>& worlds_locked() const { return worlds_; }
   const std::set<std::string>& heartbeats_locked() const { return heartbeats_; }
+  // A description and a goal have come (the latched topics).
+  bool latched_locked() const { return !descriptions_.empty() && !goals_.empty(); }
   bool clock_seen_locked(std::uint64_t k) const {
     for (const auto& c : clocks_)
       if (c.clock.step() >= k) return true;
@@ -239,6 +242,7 @@ class FakeControllers {
       std::lock_guard lock(m_);
       if (closed_) return;
       if (options_.silent_from && k >= *options_.silent_from) return;
+      if (k == 0 && !both_ends_matched_locked()) return;  // the re-send brings step 0 again
       bool clocked = false;
       for (const auto& seen : clocks_) clocked = clocked || seen.clock.step() == k;
       const auto st = states_.find({robot, k});
@@ -263,6 +267,18 @@ class FakeControllers {
       a.step(k);
       ack_.write(a);
     }
+  }
+
+  // Step 0 is answered once every reader here has matched the simulator's
+  // writer (this end) and a heartbeat has come from it: the heartbeat reader
+  // is created last, so its writer had processed every other reader's
+  // announcement and matched them (that end; docs/logger.md, "What `fzm
+  // run --record` does now"). Without it a run of a few milliseconds could
+  // end before a latched event reached this side.
+  bool both_ends_matched_locked() const {
+    return !heartbeats_.empty() && clock_.matched() > 0 && state_.matched() > 0 && scan_.matched() > 0 &&
+           goal_.matched() > 0 && description_.matched() > 0 && collision_.matched() > 0 &&
+           safety_.matched() > 0 && world_.matched() > 0;
   }
 
   Options options_;
