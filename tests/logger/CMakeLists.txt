@@ -6,7 +6,7 @@ fzm_gtest(fzm_logger_unit_test
 
 fzm_gtest(fzm_logger_integration_test
   SOURCES record_test.cpp replay_test.cpp
-  LIBS fzm_logger_core fzm_test_harness
+  LIBS fzm_logger_core fzm_test_harness fzm_conform
   LABELS integration
   TIMEOUT 180)
 add_dependencies(fzm_logger_integration_test fzm-logger fzm-logger-pub fzm)

@@ -1,6 +1,7 @@
 // fzm-logger as a process, over real DDS: several publisher processes at a
-// high rate, every sample in the database once and in order per writer; and
-// SIGKILL mid-run leaves a database holding every committed batch whole.
+// high rate, every sample in the database once and in order per writer;
+// SIGKILL mid-run leaves a database holding every committed batch whole; and
+// its contract, clause by clause (LoggerContract).
 #include <signal.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include "fzm/logger/contracts.hpp"
 #include "fzm/logger/progress.hpp"
 #include "fzm/logger/store.hpp"
+#include "fzm/testing/conform.hpp"
 #include "fzm/testing/harness.hpp"
 
 namespace {
@@ -209,52 +211,16 @@ TEST(LoggerRecord, SigkillLeavesEveryCommittedBatchWhole) {
   fs::remove_all(dir);
 }
 
-// --await-writers / --await-heartbeats: the status says ready only once the
-// awaited reader has matched its writer and heartbeats from enough
-// processes have arrived (fzm run --record; docs/logger.md).
-TEST(LoggerRecord, ReportsReadyOnceTheAwaitedWritersMatchAndHeartbeatsArrive) {
-  fzm::testing::DomainLease domain;
-  const auto dir = scratch("ready");
-  fzm::dds::Participant participant({.domain_id = domain.id(), .name = "test"});
-  std::mutex mutex;
-  std::optional<fzm::msg::LoggerStatus> last;  // guarded by mutex
-  fzm::dds::Reader<fzm::msg::LoggerStatus> status(
-      participant, fzm::dds::topics::kLoggerStatus,
-      [&](const fzm::msg::LoggerStatus& st, const fzm::dds::SampleMeta&) {
-        std::lock_guard lock(mutex);
-        if (st.name() == "ready-test") last = st;
-      });
-  auto latest = [&] {
-    std::lock_guard lock(mutex);
-    return last;
-  };
-  auto writers_on = [](const fzm::msg::LoggerStatus& st, const std::string& topic) {
-    for (const auto& t : st.topics()) {
-      if (t.topic() == topic) return static_cast<long>(t.writers());
-    }
-    return -1L;
-  };
-  fzm::testing::ProcessGroup procs(domain.id());
-  procs.start("logger", command_for("fzm-logger", {"-o", (dir / "ready.db").string(), "--name", "ready-test",
-                                                   "--await-writers", "fzm/mobile/scan=1",
-                                                   "--await-heartbeats", "2", "--log-level", "warn"}));
-  ASSERT_TRUE(fzm::testing::wait_until([&] { return latest().has_value(); }, 30s)) << "no status";
-  EXPECT_FALSE(latest()->ready());
-  EXPECT_EQ(writers_on(*latest(), "fzm/mobile/scan"), 0);
-  // The scan writer matched, but only the logger's own heartbeats came.
-  fzm::dds::Writer<fzm::msg::RangeScan> scan(participant, fzm::dds::topics::kRangeScan);
-  ASSERT_TRUE(scan.wait_for_matched(1, 30s));
-  EXPECT_FALSE(fzm::testing::wait_until([&] { return latest()->ready(); }, 1500ms));
-  // A second process's heartbeat: ready.
-  fzm::dds::Writer<fzm::msg::Heartbeat> heartbeat(participant, fzm::dds::topics::kHeartbeat);
-  ASSERT_TRUE(heartbeat.wait_for_matched(1, 30s));
-  fzm::msg::Heartbeat hb;
-  hb.name("test");
-  ASSERT_TRUE(heartbeat.write(hb));
-  ASSERT_TRUE(fzm::testing::wait_until([&] { return latest()->ready(); }, 30s));
-  EXPECT_EQ(writers_on(*latest(), "fzm/mobile/scan"), 1);
-  procs.stop_all();
-  fs::remove_all(dir);
+// The logger's contract (docs/logger.md, "Contract"): each clause of the
+// conformance kit (common/conform, the same clauses `fzm conform logger`
+// runs) is one test; FZM_LOGGER_BIN runs them against a replacement.
+class LoggerContract : public fzm::testing::ClauseTest {};
+
+TEST_P(LoggerContract, Holds) {
+  expect_clause_holds("logger", "fzm-logger");
 }
+
+INSTANTIATE_TEST_SUITE_P(Clauses, LoggerContract, ::testing::ValuesIn(fzm::testing::clause_ids("logger")),
+                         fzm::testing::clause_test_name);
 
 }  // namespace

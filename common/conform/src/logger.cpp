@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -310,13 +311,25 @@ void file_holds_every_sample(ClauseRun& run) {
            "a row's data is shorter than a CDR header and a key");
 }
 
-void bad_option_refused(ClauseRun& run) {
+void bad_usage_refused(ClauseRun& run) {
   ScratchDir dir(run.domain());
-  run.start({"-o", dir.file("bad.db"), "--name", kName, "--await-writers", "fzm/mobile/scan"});
-  const auto status = run.child().wait_for(20s);
-  run.check().require(status.has_value(), "still running 20 s after a bad --await-writers");
-  run.check().expect(!status->signaled && status->code == 2,
-                     "--await-writers without =N: " + status->describe() + " (the contract: exit status 2)");
+  auto& c = run.check();
+  const auto existing = dir.file("existing.db");
+  { std::ofstream(existing) << "a recording"; }
+  const auto refused = [&](const std::vector<std::string>& args, const std::string& what) {
+    run.start(args);
+    const auto status = run.child().wait_for(20s);
+    c.require(status.has_value(), "still running 20 s after " + what);
+    c.expect(!status->signaled && status->code == 2,
+             what + ": " + status->describe() + " (the contract: exit status 2)");
+  };
+  refused({"-o", existing, "--name", kName}, "-o naming a file that exists");
+  std::ifstream in(existing);
+  std::string text;
+  std::getline(in, text);
+  c.expect(text == "a recording", "the existing file was overwritten");
+  refused({"-o", dir.file("bad.db"), "--name", kName, "--await-writers", "fzm/mobile/scan=x"},
+          "--await-writers fzm/mobile/scan=x (no count)");
 }
 
 }  // namespace
@@ -338,7 +351,9 @@ std::vector<Clause> logger_clauses() {
        "after a clean stop the -o file is the documented SQLite schema (format fzm-logger, schema_version 1, "
        "ended_ns): one row per sample, counts equal, sequence numbers 1..n, the type's IDL",
        file_holds_every_sample},
-      {"exit.bad-usage", "a bad option (--await-writers without =N): exit status 2", bad_option_refused},
+      {"exit.bad-usage",
+       "-o naming a file that exists (left as it was) or a bad --await-writers count: exit status 2",
+       bad_usage_refused},
   };
 }
 
