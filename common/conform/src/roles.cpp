@@ -11,7 +11,7 @@ const std::vector<Role>& roles() {
        &topological_planner_clauses},
       {"planner-geometric", "fzm-planner --level geometric", "docs/planner.md, \"Contract\"",
        &geometric_planner_clauses},
-      {"simulator", "fzm-sim", "docs/sim.md, \"Contract\"", &simulator_clauses},
+      {"simulator", "fzm-sim", "docs/sim.md, \"Topic contract\"", &simulator_clauses},
       {"logger", "fzm-logger", "docs/logger.md, \"Contract\"", &logger_clauses},
   };
   return all;
