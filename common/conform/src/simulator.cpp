@@ -323,10 +323,11 @@ void silent_controller_times_out(ClauseRun& run) {
     if (st == seen.states.end() || next == nullptr) continue;
     const auto waited =
         std::chrono::duration_cast<std::chrono::milliseconds>(next->at - st->second.front().at);
-    c.expect(waited >= 200ms,
+    c.expect(waited >= 200ms && waited <= 2500ms,
              fmt::format("step {} unanswered: the next clock came {} ms after its state (step_timeout_s 0.3)",
                          k, waited.count()));
   }
+  c.expect(final_clock(seen) != nullptr, "no clock with running = false before the exit");
   const msg::SafetyEvent* timeout = nullptr;
   for (const auto& e : seen.safety_events)
     if (e.kind() == msg::SAFETY_COMMAND_TIMEOUT && e.subject() == "robot/r1" && !timeout) timeout = &e;
