@@ -43,6 +43,7 @@ struct Scenario {
   double startup_timeout_s = 20.0;
   int step_limit = 20;
   bool participant = true;
+  bool arm = false;  // and arm a1 (3 links from (2.5, 1), along +x), awaited too
 
   std::string yaml() const {
     return fmt::format(
@@ -58,12 +59,19 @@ struct Scenario {
         "  robots:\n"
         "    - {{id: r1, start: {{x: {}, y: {}}}, radius_m: 0.3, max_speed_mps: 0.5, max_accel_mps2: 1.0,\n"
         "       sensors: {{count: 8, max_range_m: 6}}}}\n"
+        "{}"
         "clock: {{dt_s: 0.05, step_timeout_s: {}, max_consecutive_timeouts: {}, startup_timeout_s: {}}}\n"
         "end: {{step_limit: {}}}\n"
-        "lockstep: {{robots: [r1]{}}}\n"
+        "lockstep: {{robots: [r1]{}{}}}\n"
         "goals:\n"
         "  - {{robot: r1, position: [{}, {}], tolerance_m: 0.3}}\n",
-        start_x, start_y, step_timeout_s, max_consecutive_timeouts, startup_timeout_s, step_limit,
+        start_x, start_y,
+        arm ? "  arms:\n"
+              "    - {id: a1, base: {x: 2.5, y: 1.0}, links_m: [0.425, 0.375, 0.1], link_radius_m: 0.03,\n"
+              "       scan_horizon_m: 0.25, max_joint_speed_dps: [60, 90, 120], motor_time_constant_s: 0,\n"
+              "       start_deg: [0, 0, 0]}\n"
+            : "",
+        step_timeout_s, max_consecutive_timeouts, startup_timeout_s, step_limit, arm ? ", arms: [a1]" : "",
         participant ? ", participants: [navigator]" : "", goal_x, goal_y);
   }
 };
@@ -194,6 +202,54 @@ void steps_published(ClauseRun& run) {
                fmt::format("Clock{{step = {}}} came before step {} was answered", k + 1, k));
   }
   c.note(fmt::format("steps 0..{} published, each with its clock, manifest, state and scan", last));
+}
+
+void arm_steps_published(ClauseRun& run) {
+  Ctl::Options o;
+  o.arms = {"a1"};
+  o.tau = 0.5;  // joint 1 turns CCW
+  Ctl ctl(run.domain(), o);
+  ScratchDir dir(run.domain());
+  Scenario sc;
+  sc.arm = true;
+  sc.step_limit = 20;
+  start(run, ctl, dir, sc);
+  auto& c = run.check();
+  c.require(wait_final_clock(ctl, kRunTimeout), "no clock with running = false within 60 s of the start");
+  const std::uint64_t last = final_clock(ctl.snapshot())->clock.step();
+  ctl.wait_until([&] { return ctl.arm_states_locked("a1", last) > 0; }, 2s);  // the final state
+  const auto seen = ctl.snapshot();
+  std::optional<double> first_joint, last_joint;
+  for (std::uint64_t k = 0; k <= last; ++k) {
+    const auto st = seen.arm_states.find({"a1", k});
+    if (!c.expect(st != seen.arm_states.end(), fmt::format("no ArmState of a1 for step {}", k))) continue;
+    const auto& s = st->second.front();
+    c.expect(s.origin().writer() == "sim" && s.origin().step() == k,
+             fmt::format("step {}: the arm state's origin is {}/{}/{}, expected sim/{}/seq", k,
+                         s.origin().writer().to_string(), s.origin().step(), s.origin().seq(), k));
+    if (!c.expect(s.joint_position_rad().size() == 3u,
+                  fmt::format("step {}: {} joint positions for 3 links", k, s.joint_position_rad().size())))
+      continue;
+    if (!first_joint) first_joint = s.joint_position_rad()[0];
+    last_joint = s.joint_position_rad()[0];
+    if (k == last) break;
+    const auto prox = seen.proximities.find({"a1", k});
+    if (c.expect(prox != seen.proximities.end(), fmt::format("no LinkProximity of a1 for step {}", k)))
+      c.expect(prox->second.front().links().size() == 3u,
+               fmt::format("step {}: LinkProximity has {} links, the arm 3", k,
+                           prox->second.front().links().size()));
+    const auto answered = seen.arm_answered.find({"a1", k});
+    const auto* next = first_clock(seen, k + 1);
+    if (answered != seen.arm_answered.end() && next != nullptr)
+      c.expect(next->at > answered->second,
+               fmt::format("Clock{{step = {}}} came before a1's JointCommand for step {}", k + 1, k));
+  }
+  c.require(first_joint && last_joint, "no joint positions of a1");
+  c.expect(*last_joint > *first_joint,
+           fmt::format("τ = +0.5 on joint 1 for {} steps: joint 1 went from {} to {} rad (CCW positive)",
+                       last, *first_joint, *last_joint));
+  c.note(fmt::format("a1's joint 1 from {:.4f} to {:.4f} rad over steps 0..{}", *first_joint, *last_joint,
+                     last));
 }
 
 void description_and_goal(ClauseRun& run) {
@@ -528,6 +584,11 @@ std::vector<Clause> simulator_clauses() {
        "(origin sim/k) and RangeScan{k} per robot each step; k + 1 only after step k is answered; the last "
        "clock running = false with the final state",
        steps_published},
+      {"steps.arm",
+       "lockstep, an arm: ArmState{k} (origin sim/k) and LinkProximity{k} (one entry per link) each step; k "
+       "+ 1 "
+       "only after the arm's JointCommand{k}; a positive motor command turns the joint CCW",
+       arm_steps_published},
       {"startup.description-goal",
        "at start: a RobotDescription per robot as the world file says; the scenario's goal on "
        "fzm/nav/local_goal (goal_id 1, stamped sim/0), named by Clock{0}'s manifest",

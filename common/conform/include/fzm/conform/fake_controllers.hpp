@@ -1,7 +1,9 @@
 #pragma once
 // The controllers' side of the simulator's contract, played by the
 // conformance kit (fzm conform simulator, tests/sim/test_sim_node.cpp): a
-// test-double navigator for each robot, and optionally a lockstep
+// test-double navigator for each robot, an arm controller for each arm
+// (JointCommand{k}: τ = `tau` on joint 1, 0 on the others, once it holds
+// Clock{k}, ArmState{k} and LinkProximity{k}), and optionally a lockstep
 // participant that acknowledges each step (docs/sim.md, "Lockstep
 // protocol"). It answers every step k (repeats included) once it holds
 // Clock{k}, MobileState{k} and RangeScan{k} of the robot, with a
@@ -39,6 +41,8 @@ class FakeControllers {
 
   struct Options {
     std::vector<std::string> robots{"r1"};
+    std::vector<std::string> arms;  // each answered with a JointCommand (τ of joint 1: `tau`)
+    double tau = 0.0;
     std::string participant = "navigator";  // its --lockstep-name; empty: no StepAck
     double delta_speed = 0.0;               // every command's Δv (m/s)
     std::optional<std::uint64_t> silent_from;
@@ -63,6 +67,10 @@ class FakeControllers {
         drive_(options_.controller ? std::make_unique<dds::Writer<msg::DriveCommand>>(
                                          participant_, dds::topics::kDriveCommand)
                                    : nullptr),
+        joint_(
+            options_.controller && !options_.arms.empty()
+                ? std::make_unique<dds::Writer<msg::JointCommand>>(participant_, dds::topics::kJointCommand)
+                : nullptr),
         world_command_(participant_, dds::topics::kWorldCommand),
         ack_(participant_, dds::topics::kStepAck),
         clock_(participant_, dds::topics::kClock,
@@ -73,6 +81,7 @@ class FakeControllers {
                    cv_.notify_all();
                  }
                  for (const auto& r : options_.robots) answer(r, c.step());
+                 for (const auto& a : options_.arms) answer_arm(a, c.step());
                },
                {.depth = 0}),
         state_(participant_, dds::topics::kMobileState,
@@ -96,6 +105,29 @@ class FakeControllers {
                 if (first) answer(s.robot_id().to_string(), s.step());
               },
               {.depth = 0}),
+        arm_state_(participant_, dds::topics::kArmState,
+                   [this](const msg::ArmState& s, const dds::SampleMeta&) {
+                     {
+                       std::lock_guard lock(m_);
+                       arm_states_[{s.arm_id().to_string(), s.step()}].push_back(s);
+                       cv_.notify_all();
+                     }
+                     answer_arm(s.arm_id().to_string(), s.step());
+                   },
+                   {.depth = 0}),
+        proximity_(participant_, dds::topics::kLinkProximity,
+                   [this](const msg::LinkProximity& p, const dds::SampleMeta&) {
+                     bool first = false;
+                     {
+                       std::lock_guard lock(m_);
+                       auto& v = proximities_[{p.arm_id().to_string(), p.step()}];
+                       first = v.empty();
+                       v.push_back(p);
+                       cv_.notify_all();
+                     }
+                     if (first) answer_arm(p.arm_id().to_string(), p.step());
+                   },
+                   {.depth = 0}),
         goal_(participant_, dds::topics::kLocalGoal,
               [this](const msg::LocalGoal& g, const dds::SampleMeta&) {
                 std::lock_guard lock(m_);
@@ -148,7 +180,10 @@ class FakeControllers {
   // and what it writes (the drive command, when there is a controller).
   bool wait_matched(std::chrono::milliseconds timeout) const {
     return clock_.wait_for_matched(1, timeout) && state_.wait_for_matched(1, timeout) &&
-           scan_.wait_for_matched(1, timeout) && (!drive_ || drive_->wait_for_matched(1, timeout));
+           scan_.wait_for_matched(1, timeout) && (!drive_ || drive_->wait_for_matched(1, timeout)) &&
+           (options_.arms.empty() ||
+            (arm_state_.wait_for_matched(1, timeout) && proximity_.wait_for_matched(1, timeout) &&
+             (!joint_ || joint_->wait_for_matched(1, timeout))));
   }
 
   // Answers the held step (or its ack).
@@ -161,6 +196,7 @@ class FakeControllers {
     }
     if (k)
       for (const auto& r : options_.robots) answer(r, *k);
+    for (const auto& a : options_.arms) answer_arm(a, *k);
   }
 
   // Polls nothing: waits on the samples' arrival for `pred` (called with the
@@ -177,7 +213,10 @@ class FakeControllers {
     std::map<std::pair<std::string, std::uint64_t>, std::vector<StateSeen>> states;
     std::map<std::pair<std::string, std::uint64_t>, int> scans;
     std::map<std::pair<std::string, std::uint64_t>, Clock::time_point> answered;  // first command
-    std::map<std::uint64_t, Clock::time_point> acked;                             // first ack
+    std::map<std::pair<std::string, std::uint64_t>, std::vector<msg::ArmState>> arm_states;
+    std::map<std::pair<std::string, std::uint64_t>, std::vector<msg::LinkProximity>> proximities;
+    std::map<std::pair<std::string, std::uint64_t>, Clock::time_point> arm_answered;  // first command
+    std::map<std::uint64_t, Clock::time_point> acked;                                 // first ack
     std::vector<std::pair<msg::LocalGoal, Clock::time_point>> goals;
     std::vector<std::pair<msg::RobotDescription, Clock::time_point>> descriptions;
     std::vector<msg::CollisionEvent> collisions;
@@ -187,14 +226,18 @@ class FakeControllers {
   };
   Seen snapshot() {
     std::lock_guard lock(m_);
-    return Seen{clocks_,       states_,     scans_,         answered_, acked_,     goals_,
-                descriptions_, collisions_, safety_events_, worlds_,   heartbeats_};
+    return Seen{clocks_, states_, scans_,        answered_,   arm_states_,    proximities_, arm_answered_,
+                acked_,  goals_,  descriptions_, collisions_, safety_events_, worlds_,      heartbeats_};
   }
   // Inside wait_until's predicate only.
   const std::vector<ClockSeen>& clocks_locked() const { return clocks_; }
   std::size_t states_locked(const std::string& robot, std::uint64_t k) const {
     const auto it = states_.find({robot, k});
     return it == states_.end() ? 0 : it->second.size();
+  }
+  std::size_t arm_states_locked(const std::string& arm, std::uint64_t k) const {
+    const auto it = arm_states_.find({arm, k});
+    return it == arm_states_.end() ? 0 : it->second.size();
   }
   bool answered_locked(const std::string& robot, std::uint64_t k) const {
     return answered_.count({robot, k}) > 0;
@@ -256,17 +299,58 @@ class FakeControllers {
       c.delta_heading_rad(options_.bad_at == k ? std::numeric_limits<double>::quiet_NaN() : 0.0);
       c.delta_speed_mps(options_.delta_speed);
       answered_.emplace(std::make_pair(robot, k), Clock::now());
-      ack = !options_.participant.empty() && !held;
-      for (const auto& r : options_.robots) ack = ack && answered_.count({r, k}) > 0;
-      if (ack) acked_.emplace(k, Clock::now());
+      ack = !held && all_answered_locked(k);
     }
     drive_->write(c);
-    if (ack) {
-      msg::StepAck a;
-      a.participant(options_.participant);
-      a.step(k);
-      ack_.write(a);
+    if (ack) acknowledge(k);
+  }
+
+  // The same for an arm: Clock{k}, its ArmState{k} and LinkProximity{k}.
+  void answer_arm(const std::string& arm, std::uint64_t k) {
+    if (!joint_) return;
+    bool ack = false;
+    msg::JointCommand c;
+    {
+      std::lock_guard lock(m_);
+      if (closed_) return;
+      if (options_.silent_from && k >= *options_.silent_from) return;
+      if (k == 0 && !both_ends_matched_locked()) return;
+      bool clocked = false;
+      for (const auto& seen : clocks_) clocked = clocked || seen.clock.step() == k;
+      const auto st = arm_states_.find({arm, k});
+      if (!clocked || st == arm_states_.end() || proximities_.count({arm, k}) == 0) return;
+      const bool held = options_.hold_at == k && !released_;
+      if (held && !options_.hold_only_ack) return;
+      std::vector<double> tau(st->second.back().joint_position_rad().size(), 0.0);
+      if (!tau.empty()) tau[0] = options_.tau;
+      c.arm_id(arm);
+      c.step(k);
+      c.stamp_ns(st->second.back().stamp_ns());
+      c.valid_for_s(0.5);
+      c.motor_command(tau);
+      arm_answered_.emplace(std::make_pair(arm, k), Clock::now());
+      ack = !held && all_answered_locked(k);
     }
+    joint_->write(c);
+    if (ack) acknowledge(k);
+  }
+
+  // Every robot and arm of step k answered, and a participant to ack it.
+  bool all_answered_locked(std::uint64_t k) {
+    if (options_.participant.empty()) return false;
+    for (const auto& r : options_.robots)
+      if (answered_.count({r, k}) == 0) return false;
+    for (const auto& a : options_.arms)
+      if (arm_answered_.count({a, k}) == 0) return false;
+    acked_.emplace(k, Clock::now());
+    return true;
+  }
+
+  void acknowledge(std::uint64_t k) {
+    msg::StepAck a;
+    a.participant(options_.participant);
+    a.step(k);
+    ack_.write(a);
   }
 
   // Step 0 is answered once every reader here has matched the simulator's
@@ -278,7 +362,8 @@ class FakeControllers {
   bool both_ends_matched_locked() const {
     return !heartbeats_.empty() && clock_.matched() > 0 && state_.matched() > 0 && scan_.matched() > 0 &&
            goal_.matched() > 0 && description_.matched() > 0 && collision_.matched() > 0 &&
-           safety_.matched() > 0 && world_.matched() > 0;
+           safety_.matched() > 0 && world_.matched() > 0 &&
+           (options_.arms.empty() || (arm_state_.matched() > 0 && proximity_.matched() > 0));
   }
 
   Options options_;
@@ -290,6 +375,9 @@ class FakeControllers {
   std::map<std::pair<std::string, std::uint64_t>, std::vector<StateSeen>> states_;
   std::map<std::pair<std::string, std::uint64_t>, int> scans_;
   std::map<std::pair<std::string, std::uint64_t>, Clock::time_point> answered_;
+  std::map<std::pair<std::string, std::uint64_t>, std::vector<msg::ArmState>> arm_states_;
+  std::map<std::pair<std::string, std::uint64_t>, std::vector<msg::LinkProximity>> proximities_;
+  std::map<std::pair<std::string, std::uint64_t>, Clock::time_point> arm_answered_;
   std::map<std::uint64_t, Clock::time_point> acked_;
   std::vector<std::pair<msg::LocalGoal, Clock::time_point>> goals_;
   std::vector<std::pair<msg::RobotDescription, Clock::time_point>> descriptions_;
@@ -300,11 +388,14 @@ class FakeControllers {
   dds::Participant participant_;
   // Writers before the readers whose callbacks use them.
   std::unique_ptr<dds::Writer<msg::DriveCommand>> drive_;
+  std::unique_ptr<dds::Writer<msg::JointCommand>> joint_;
   dds::Writer<msg::WorldCommand> world_command_;
   dds::Writer<msg::StepAck> ack_;
   dds::Reader<msg::Clock> clock_;
   dds::Reader<msg::MobileState> state_;
   dds::Reader<msg::RangeScan> scan_;
+  dds::Reader<msg::ArmState> arm_state_;
+  dds::Reader<msg::LinkProximity> proximity_;
   dds::Reader<msg::LocalGoal> goal_;
   dds::Reader<msg::RobotDescription> description_;
   dds::Reader<msg::CollisionEvent> collision_;
