@@ -16,10 +16,15 @@
 # namespaces cannot be made (not root, no ip(8), a container without
 # CAP_NET_ADMIN).
 #
-# Usage: multihost_test.sh BIN_DIR SOURCE_DIR
+# With LOSS (a probability, e.g. 0.05), every host drops that share of the
+# packets it sends (iptables statistic match; the kernel here has no netem),
+# and the run must still give the same hash.
+#
+# Usage: multihost_test.sh BIN_DIR SOURCE_DIR [LOSS]
 set -u
 BIN=$1
 SRC=$2
+LOSS=${3:-0}
 SCENARIO=$SRC/scenarios/office/exp3.yaml
 PROFILE=$SRC/deploy/profiles/discovery-client.xml
 EXPECTED=$(sed -n 's/.*"state_hash": *"\([0-9a-f]*\)".*/\1/p' "$SRC/scenarios/office/exp3.expected.json")
@@ -57,6 +62,15 @@ for h in a b c; do
   ip -n "$P-$h" link set lo up
   n=$((n + 1))
 done
+
+if [ "$LOSS" != 0 ]; then
+  command -v iptables >/dev/null || skip "no iptables for the packet loss"
+  for h in a b c; do
+    ip netns exec "$P-$h" iptables -A OUTPUT -o eth0 -m statistic --mode random --probability "$LOSS" -j DROP ||
+      skip "iptables cannot drop packets in a namespace here"
+  done
+  echo "every host drops $LOSS of the packets it sends"
+fi
 
 # Runs "$@" on host $1 in its own process group (setsid), output to $T/$2.log.
 on() {
@@ -106,4 +120,5 @@ kill -TERM -- "-${PIDS[1]}" 2>/dev/null
 for _ in $(seq 1 50); do kill -0 "${PIDS[1]}" 2>/dev/null || break; sleep 0.1; done
 "$BIN/fzm" log info "$T/run.db" >"$T/info.out" 2>&1 || fail "fzm log info: $(cat "$T/info.out")"
 grep -q "fzm/mobile/state" "$T/info.out" || fail "the logger on host c recorded no robot state: $(cat "$T/info.out")"
-echo "PASS: exp3 across three namespaces through a Discovery Server, hash $EXPECTED"
+echo "PASS: exp3 across three namespaces through a Discovery Server (loss $LOSS), hash $EXPECTED," \
+  "$(sed -n 's/.*"wall_time_s":\([0-9.]*\).*/\1/p' "$T/summary.json") s for 1240 steps"
