@@ -71,6 +71,18 @@ TEST(FzmConform, ABrokenNavigatorFailsNamingTheClause) {
   EXPECT_NE(run.out.find("navigator: 0 of 1 clauses pass"), std::string::npos) << run.out;
 }
 
+// Every role a user may replace has clauses: `--list` prints them, exit 0
+// (a role with none would be refused with exit 2).
+TEST(FzmConform, EveryRoleHasItsClauses) {
+  for (const char* role :
+       {"navigator", "arm", "planner", "planner-topological", "planner-geometric", "simulator", "logger"}) {
+    const CliRun run = fzm_conform({role, "--list"});
+    EXPECT_EQ(run.code, 0) << role << ": " << run.out;
+    EXPECT_NE(run.out.find("heartbeat"), std::string::npos)
+        << role << " has no heartbeat clause: " << run.out;
+  }
+}
+
 std::vector<std::string> arm_controller(std::vector<std::string> extra = {}) {
   auto argv = command_for("fzm-arm");
   argv.insert(argv.end(), extra.begin(), extra.end());
