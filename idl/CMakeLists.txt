@@ -11,20 +11,24 @@ foreach(idl ${FZM_IDL_FILES})
   list(APPEND idl_paths ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl)
 endforeach()
 
+# One fastddsgen run for every file: a run writes the code of the files its
+# file includes too (common.idl's from sim.idl's), so parallel runs, one per
+# file, could write the same header at once (seen in a fresh -j2 build).
+# One run is also one Java start instead of seven.
 set(gen_sources "")
+set(gen_outputs "")
 foreach(idl ${FZM_IDL_FILES})
-  set(outs ${gen_dir}/${idl}.h ${gen_dir}/${idl}.cxx
-           ${gen_dir}/${idl}PubSubTypes.h ${gen_dir}/${idl}PubSubTypes.cxx)
-  # Every file depends on all IDL files: includes are resolved by fastddsgen.
-  add_custom_command(
-    OUTPUT ${outs}
-    COMMAND ${FASTDDSGEN} -replace -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR}
-            ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl > ${CMAKE_CURRENT_BINARY_DIR}/${idl}.fastddsgen.log
-    DEPENDS ${idl_paths}
-    COMMENT "fastddsgen ${idl}.idl"
-    VERBATIM)
+  list(APPEND gen_outputs ${gen_dir}/${idl}.h ${gen_dir}/${idl}.cxx
+                          ${gen_dir}/${idl}PubSubTypes.h ${gen_dir}/${idl}PubSubTypes.cxx)
   list(APPEND gen_sources ${gen_dir}/${idl}.cxx ${gen_dir}/${idl}PubSubTypes.cxx)
 endforeach()
+add_custom_command(
+  OUTPUT ${gen_outputs}
+  COMMAND ${FASTDDSGEN} -replace -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_paths}
+          > ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen.log
+  DEPENDS ${idl_paths}
+  COMMENT "fastddsgen ${FZM_IDL_FILES}"
+  VERBATIM)
 
 add_library(fzm_msgs ${gen_sources})
 add_library(fuzzymotion::fzm_msgs ALIAS fzm_msgs)
