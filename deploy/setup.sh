@@ -10,8 +10,9 @@ PACKAGES=(
   build-essential cmake pkg-config git clang-format
   # the fuzz targets (tests/fuzz): clang's libFuzzer, ASan and UBSan runtimes
   clang-14 libclang-rt-14-dev
-  # the no-leak test captures on the non-loopback interfaces
-  tcpdump iproute2
+  # the no-leak test captures on the non-loopback interfaces; the multi-host
+  # tests make network namespaces (ip) and drop packets in them (iptables)
+  tcpdump iproute2 iptables
   # DDS: Fast DDS 2.9, its IDL generator and the `fastdds` tool
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # a second DDS implementation (examples/cyclone_navigator): Cyclone DDS 0.10

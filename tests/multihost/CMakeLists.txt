@@ -5,3 +5,9 @@ add_test(NAME multihost.exp3_discovery_server
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(multihost.exp3_discovery_server PROPERTIES
   LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)
+# ...and every host dropping 5 % of the packets it sends: the same hash (the
+# rate against the lossless run is measured by bench/multihost/loss_ratio.sh).
+add_test(NAME multihost.exp3_discovery_server_5pct_loss
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} 0.05)
+set_tests_properties(multihost.exp3_discovery_server_5pct_loss PROPERTIES
+  LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)

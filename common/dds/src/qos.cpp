@@ -40,6 +40,15 @@ fdds::DataWriterQos writer_qos(const QosSpec& spec) {
   q.data_sharing().off();
   // Writers reuse their history buffers instead of allocating per sample.
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // A lost sample of a reliable topic is repaired after the writer's next
+  // heartbeat (the reader answers it with a NACK): Fast DDS's default period
+  // of 3 s made every loss on a lossy link cost seconds. A writer sends
+  // periodic heartbeats only while a reader has not acknowledged a sample,
+  // so on a link without loss this costs nothing (docs/deploy.md, "Loss").
+  if (spec.reliable) {
+    q.reliable_writer_qos().times.heartbeatPeriod = to_duration(kHeartbeatPeriod);
+    q.reliable_writer_qos().times.nackResponseDelay = to_duration(std::chrono::milliseconds(0));
+  }
   return q;
 }
 
@@ -48,6 +57,11 @@ fdds::DataReaderQos reader_qos(const QosSpec& spec) {
   apply_common(q, spec);
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // Asks again for a lost sample as soon as a heartbeat shows the gap
+  // (Fast DDS waits 5 ms by default), the other half of writer_qos()'s repair.
+  if (spec.reliable) {
+    q.reliable_reader_qos().times.heartbeatResponseDelay = to_duration(std::chrono::milliseconds(0));
+  }
   return q;
 }
 
