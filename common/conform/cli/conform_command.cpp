@@ -51,8 +51,14 @@ int conform(const ConformOptions& o) {
                                            .string()
                                      : o.log_dir;
   std::filesystem::create_directories(target.log_dir);
-  std::cerr << "fzm conform " << o.role << ": " << clauses.size() << " clauses against '" << o.command.front()
-            << "'; its output in " << target.log_dir << "/\n";
+  std::size_t selected = 0;
+  for (const auto& c : clauses) {
+    bool wanted = o.only.empty();
+    for (const auto& prefix : o.only) wanted = wanted || c.id.rfind(prefix, 0) == 0;
+    selected += wanted ? 1 : 0;
+  }
+  std::cerr << "fzm conform " << o.role << ": " << selected << " of " << clauses.size()
+            << " clauses against '" << o.command.front() << "'; its output in " << target.log_dir << "/\n";
   const Report report = run_clauses(o.role, clauses, target, o.only, [](const Verdict& v) {
     std::cerr << "  " << (v.passed ? "pass " : "FAIL ") << v.id << " (" << v.took.count() << " ms)\n";
   });
