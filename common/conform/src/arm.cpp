@@ -44,25 +44,6 @@ void start(ClauseRun& run, FakeArmSim& sim, const std::vector<std::string>& args
       [&sim] { return sim.endpoint_report(); }, kMatchTimeout);
 }
 
-// Polls `condition` every 10 ms for up to `timeout`; true once it holds.
-bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!condition()) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
-
-// The target ends within `timeout` of `cause`, with status `code`.
-void require_exit(ClauseRun& run, std::chrono::milliseconds timeout, const std::string& cause, int code = 0) {
-  const auto status = run.child().wait_for(timeout);
-  run.check().require(status.has_value(),
-                      fmt::format("still running {} s after {}", timeout.count() / 1000, cause));
-  run.check().expect(status->shell_code() == code,
-                     fmt::format("after {}: {} (expected exit status {})", cause, status->describe(), code));
-}
-
 bool all_zero(const std::vector<double>& v) {
   for (double x : v)
     if (x != 0.0) return false;
@@ -494,7 +475,7 @@ void exits_when_the_clock_ends(ClauseRun& run) {
   sim.step({"solo", kZero3, {}}, 0);
   require_answer(run, sim, "solo", 0);
   sim.clock(1, false);
-  require_exit(run, 15s, "a clock with running = false (--exit-on-clock-end)");
+  run.require_exit(15s, "a clock with running = false (--exit-on-clock-end)");
 }
 
 void exits_when_the_simulator_is_lost(ClauseRun& run) {
@@ -502,14 +483,14 @@ void exits_when_the_simulator_is_lost(ClauseRun& run) {
   start(run, sim, {"--exit-on-clock-end", "--peer-timeout", "0.5", "--peer-exit-after", "1"});
   sim.step({"solo", kZero3, {}}, 0);
   require_answer(run, sim, "solo", 0);
-  require_exit(run, 10s, "1 s of the simulator's silence (--exit-on-clock-end --peer-exit-after 1)", 3);
+  run.require_exit(10s, "1 s of the simulator's silence (--exit-on-clock-end --peer-exit-after 1)", 3);
 }
 
 void stops_on_sigterm(ClauseRun& run) {
   FakeArmSim sim(run.domain());
   start(run, sim);
   run.child().signal_group(SIGTERM);
-  require_exit(run, 5s, "SIGTERM");
+  run.require_exit(5s, "SIGTERM");
 }
 
 void heartbeat(ClauseRun& run) {

@@ -107,6 +107,30 @@ std::string ClauseRun::describe_child() {
   return status ? "the target ended: " + status->describe() : "the target is running";
 }
 
+process::ExitStatus ClauseRun::require_end(std::chrono::milliseconds timeout, const std::string& cause) {
+  const auto status = child().wait_for(timeout);
+  check_.require(status.has_value(),
+                 "still running " + std::to_string(timeout.count() / 1000) + " s after " + cause);
+  check_.note("the target ended: " + status->describe());
+  return *status;
+}
+
+void ClauseRun::require_exit(std::chrono::milliseconds timeout, const std::string& cause, int code) {
+  const auto status = require_end(timeout, cause);
+  check_.expect(
+      !status.signaled && status.code == code,
+      "after " + cause + ": " + status.describe() + " (expected exit status " + std::to_string(code) + ")");
+}
+
+bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
 bool Report::passed() const {
   for (const auto& v : verdicts)
     if (!v.passed) return false;

@@ -53,25 +53,6 @@ std::optional<std::uint64_t> step_until_goal_seen(FakeSim& sim, const std::strin
   return std::nullopt;
 }
 
-// Polls `condition` every 10 ms for up to `timeout`; true once it holds.
-bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!condition()) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
-
-// The target ends, with status 0, within `timeout` of `cause`.
-void require_clean_exit(ClauseRun& run, std::chrono::milliseconds timeout, const std::string& cause) {
-  const auto status = run.child().wait_for(timeout);
-  run.check().require(status.has_value(),
-                      fmt::format("still running {} s after {}", timeout.count() / 1000, cause));
-  run.check().expect(status->success(),
-                     "after " + cause + ": " + status->describe() + " (expected exit status 0)");
-}
-
 void require_goal_seen(ClauseRun& run, FakeSim& sim, const std::string& id, std::uint32_t goal_id,
                        const Pose& pose, std::uint64_t& k) {
   run.check().require(step_until_goal_seen(sim, id, goal_id, pose, k).has_value(),
@@ -273,14 +254,14 @@ void exits_when_the_clock_ends(ClauseRun& run) {
   sim.step("r1", 0, {});
   c.require(sim.command("r1", 0, kAnswer).has_value(), "no command for step 0");
   sim.clock(1, false);
-  require_clean_exit(run, 15s, "a clock with running = false (--exit-on-clock-end)");
+  run.require_exit(15s, "a clock with running = false (--exit-on-clock-end)");
 }
 
 void stops_on_sigterm(ClauseRun& run) {
   FakeSim sim(run.domain());
   start(run, sim);
   run.child().signal_group(SIGTERM);
-  require_clean_exit(run, 5s, "SIGTERM");
+  run.require_exit(5s, "SIGTERM");
 }
 
 void heartbeat(ClauseRun& run) {

@@ -220,15 +220,6 @@ double distance(const FakeRobots::Pose& p, const Place& q) {
   return std::hypot(p.x - q.x, p.y - q.y);
 }
 
-// The target ends, with status `code`, within `timeout` of `cause`.
-void require_exit(ClauseRun& run, std::chrono::milliseconds timeout, const std::string& cause, int code = 0) {
-  const auto status = run.child().wait_for(timeout);
-  run.check().require(status.has_value(),
-                      fmt::format("still running {} s after {}", timeout.count() / 1000, cause));
-  run.check().expect(!status->signaled && status->code == code,
-                     fmt::format("after {}: {} (expected exit status {})", cause, status->describe(), code));
-}
-
 // ---- Missions: the whole planner and the topological level ----------------
 
 // A mission that ended ARRIVED: the statuses on the way, the plan along the
@@ -788,7 +779,7 @@ void exits_when_the_clock_ends(ClauseRun& run, Level level) {
   b.start({"--exit-on-clock-end"});
   b.fake.tick();
   b.fake.clock(3, false);
-  require_exit(run, 15s, "a clock with running = false (--exit-on-clock-end)");
+  run.require_exit(15s, "a clock with running = false (--exit-on-clock-end)");
 }
 
 void exits_when_the_simulator_is_gone(ClauseRun& run, Level level) {
@@ -799,14 +790,14 @@ void exits_when_the_simulator_is_gone(ClauseRun& run, Level level) {
     b.fake.tick();
     std::this_thread::sleep_for(20ms);
   }
-  require_exit(run, 15s, "the simulator's silence (--exit-on-clock-end)", 3);
+  run.require_exit(15s, "the simulator's silence (--exit-on-clock-end)", 3);
 }
 
 void stops_on_sigterm(ClauseRun& run, Level level) {
   Bench b(run, level);
   b.start();
   run.child().signal_group(SIGTERM);
-  require_exit(run, 5s, "SIGTERM");
+  run.require_exit(5s, "SIGTERM");
 }
 
 void heartbeat(ClauseRun& run, Level level) {

@@ -115,15 +115,6 @@ void start(ClauseRun& run, Ctl& ctl, const ScratchDir& dir, const Scenario& scen
       [&ctl] { return ctl.endpoint_report(); }, kMatchTimeout, std::chrono::milliseconds(0));
 }
 
-// The target ends within `timeout`; its status.
-process::ExitStatus require_exit(ClauseRun& run, std::chrono::milliseconds timeout, const std::string& what) {
-  const auto status = run.child().wait_for(timeout);
-  run.check().require(status.has_value(),
-                      fmt::format("still running {} s after {}", timeout.count() / 1000, what));
-  run.check().note("the target ended: " + status->describe());
-  return *status;
-}
-
 void expect_code(ClauseRun& run, const process::ExitStatus& status, int code, const std::string& why) {
   run.check().expect(!status.signaled && status.code == code,
                      fmt::format("{}: {} (the contract: exit status {})", why, status.describe(), code));
@@ -362,7 +353,7 @@ void silent_controller_times_out(ClauseRun& run) {
   sc.step_limit = 1000;
   start(run, ctl, dir, sc);
   auto& c = run.check();
-  const auto status = require_exit(run, 30s, "its controller fell silent at step 5");
+  const auto status = run.require_end(30s, "its controller fell silent at step 5");
   expect_code(run, status, 6, "4 lockstep timeouts in a row (max_consecutive_timeouts 4)");
   std::this_thread::sleep_for(200ms);  // the last events in flight
   const auto seen = ctl.snapshot();
@@ -404,7 +395,7 @@ void no_controller_ends(ClauseRun& run) {
   Scenario sc;
   sc.startup_timeout_s = 1.0;
   start(run, ctl, dir, sc, /*match=*/false);
-  const auto status = require_exit(run, 30s, "no controller came (startup_timeout_s 1)");
+  const auto status = run.require_end(30s, "no controller came (startup_timeout_s 1)");
   expect_code(run, status, 6, "no controller at start");
   const auto seen = ctl.snapshot();
   for (const auto& clock : seen.clocks)
@@ -478,7 +469,7 @@ void exits_at_the_step_limit(ClauseRun& run) {
   Scenario sc;
   sc.step_limit = 5;
   start(run, ctl, dir, sc);
-  const auto status = require_exit(run, kRunTimeout, "the start (step_limit 5)");
+  const auto status = run.require_end(kRunTimeout, "the start (step_limit 5)");
   expect_code(run, status, 3, "end.step_limit reached");
   std::this_thread::sleep_for(100ms);
   const auto seen = ctl.snapshot();
@@ -495,7 +486,7 @@ void exits_when_goals_are_met(ClauseRun& run) {
   sc.goal_x = 0.1;  // within the 0.3 m tolerance of the start
   sc.step_limit = 1000;
   start(run, ctl, dir, sc);
-  const auto status = require_exit(run, kRunTimeout, "the start (the goal is met where r1 stands)");
+  const auto status = run.require_end(kRunTimeout, "the start (the goal is met where r1 stands)");
   expect_code(run, status, 0, "every scenario goal met");
   std::this_thread::sleep_for(100ms);
   run.check().expect(final_clock(ctl.snapshot()) != nullptr, "no clock with running = false before the exit");
@@ -510,7 +501,7 @@ void stops_on_sigterm(ClauseRun& run) {
   run.check().require(ctl.wait_until([&] { return ctl.clock_seen_locked(5); }, kRunTimeout),
                       "no Clock{step = 5} within 60 s");
   run.child().signal_group(SIGTERM);
-  const auto status = require_exit(run, 5s, "SIGTERM");
+  const auto status = run.require_end(5s, "SIGTERM");
   expect_code(run, status, 5, "SIGTERM (interrupted)");
 }
 
@@ -531,7 +522,7 @@ void bad_scenario_refused(ClauseRun& run) {
       dir.write("bad.yaml", "world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, wheels: 3}\n");
   run.check().note("scenario: " + file + " (an unknown key)");
   run.start({"--scenario", file});
-  const auto status = require_exit(run, 20s, "the start with a bad scenario");
+  const auto status = run.require_end(20s, "the start with a bad scenario");
   expect_code(run, status, 2, "a scenario with an unknown key (bad_config)");
 }
 

@@ -88,6 +88,11 @@ class ClauseRun {
                        std::chrono::milliseconds settle = std::chrono::seconds(1));
   // The target's exit status if it has ended, for evidence.
   std::string describe_child();
+  // The target's end within `timeout` of `cause`: still running is a failed
+  // requirement (it ends the clause); its status is noted as evidence.
+  process::ExitStatus require_end(std::chrono::milliseconds timeout, const std::string& cause);
+  // ... and, expected, that it ended with exit status `code`.
+  void require_exit(std::chrono::milliseconds timeout, const std::string& cause, int code = 0);
   // The endpoints on the domain that cannot connect to a peer on their
   // topic, and why (fzm/dds/endpoint_graph.hpp), "" when none: the
   // evidence for a target that never matched. Call it while the double
@@ -103,6 +108,9 @@ class ClauseRun {
   std::unique_ptr<dds::EndpointGraph> graph_;
   std::unique_ptr<dds::Participant> observer_;
 };
+
+// Polls `condition` every 10 ms for up to `timeout`; true once it holds.
+bool eventually(const std::function<bool()>& condition, std::chrono::milliseconds timeout);
 
 struct Clause {
   std::string id;        // "steps.answered-once": what a user filters on
