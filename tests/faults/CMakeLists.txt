@@ -4,7 +4,7 @@
 # stop_* (the safe stop and peer loss: docs/sim.md "Safe stop",
 # docs/navigator.md and docs/arm.md "Peer loss"), planner_* (the planner's
 # levels, docs/planner.md "Restarts": experiment 3 with one planner level
-# killed in C2; three tests of about 70 s each). The logger's is
+# killed in C2, at twice the wall clock; three tests of about 35 s each). The logger's is
 # tests/logger/fault_test.cpp. The unit tests of the same logic (no DDS)
 # carry label unit.
 fzm_gtest(stop_peer_watch_test SOURCES stop_peer_watch_test.cpp LIBS fzm_app LABELS unit)

@@ -154,7 +154,9 @@ class PlannerFaults : public ::testing::Test {
   ~PlannerFaults() override { fs::remove_all(dir_); }
 
   // The deployment: the planner as `levels` (each restarted on failure),
-  // the navigator, fzm-sim in real time (the one required process).
+  // the navigator, fzm-sim in real time at twice the wall clock (the one
+  // required process). Twice: the mission's 62 simulated seconds in 31 s of
+  // CI's time, and still a 25 ms step for a navigator that needs < 1 ms.
   fs::path deployment(const std::vector<std::string>& levels) {
     std::ostringstream f;
     f << "name: planner-faults\nstop_grace_s: 3\nprocesses:\n";
@@ -173,7 +175,7 @@ class PlannerFaults : public ::testing::Test {
       // Step 0 waits for every planner level, the navigator and this test to read the states.
       << "  - name: sim\n"
       << "    command: fzm-sim\n"
-      << "    args: [--scenario, " << kOffice << "exp3.yaml, --mode, realtime, --step-limit, \"3000\", "
+      << "    args: [--scenario, " << kOffice << "exp3.yaml, --mode, realtime, --realtime-factor, \"2\", --step-limit, \"3000\", "
       << "--min-subscribers, \"" << levels.size() + 2 << "\", --summary, " << (dir_ / "summary.json").string()
       << ", --log-level, warn]\n";
     const fs::path file = dir_ / "deploy.yaml";
@@ -198,7 +200,7 @@ class PlannerFaults : public ::testing::Test {
       return std::nullopt;
     };
 
-    // Mid-mission: the robot in C2, some 30 s into experiment 3.
+    // Mid-mission: the robot in C2, some 30 simulated seconds into experiment 3.
     ASSERT_TRUE(fzm::testing::wait_until(
         [&] {
           look();
