@@ -32,7 +32,7 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
-            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryProtocol>${FZM_DISCOVERY_ROLE:-CLIENT}</discoveryProtocol>
             <discoveryServersList>
               <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
                 <metatrafficUnicastLocatorList>
