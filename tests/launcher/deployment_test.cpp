@@ -2,9 +2,11 @@
 // the file, the line and the field.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "fzm/launcher/deployment.hpp"
@@ -161,6 +163,115 @@ TEST(DeploymentParse, ProjectProgramsTakeTheOverrideRule) {
   }
 }
 
+// One file for the whole system: `host:` per process, each host's launcher
+// runs its own (fzm launch --host NAME, default $FZM_HOST).
+const std::string kHosted =
+    "processes:\n"
+    "  - name: ds\n"
+    "    host: a\n"
+    "    command: fastdds\n"
+    "    args: [discovery, -i, \"0\"]\n"
+    "    service: false\n"
+    "  - name: nav\n"
+    "    host: b\n"
+    "    command: fzm-navigator\n"
+    "  - name: sim\n"
+    "    host: a\n"
+    "    command: fzm-sim\n";
+
+TEST(DeploymentHosts, FileListsItsHostsInOrder) {
+  const auto d = parse(kHosted);
+  EXPECT_EQ(d.hosts, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(d.processes[0].host, "a");
+  EXPECT_EQ(d.processes[1].host, "b");
+  EXPECT_TRUE(d.host.empty());
+  EXPECT_EQ(d.file_processes, 3u);
+  // A file without host: keys names none, and its processes none.
+  const auto plain = parse("processes:\n  - name: sim\n    command: fzm-sim\n");
+  EXPECT_TRUE(plain.hosts.empty());
+  EXPECT_TRUE(plain.processes[0].host.empty());
+}
+
+TEST(DeploymentHosts, HostSelectsItsProcessesInFileOrder) {
+  const auto a = select_host(parse(kHosted), "a", "", false);
+  EXPECT_EQ(a.host, "a");
+  ASSERT_EQ(a.processes.size(), 2u);
+  EXPECT_EQ(a.processes[0].name, "ds");
+  EXPECT_EQ(a.processes[1].name, "sim");
+  EXPECT_EQ(a.file_processes, 3u);
+  const auto b = select_host(parse(kHosted), "b", "a", false);  // --host wins over $FZM_HOST
+  ASSERT_EQ(b.processes.size(), 1u);
+  EXPECT_EQ(b.processes[0].name, "nav");
+  // $FZM_HOST is the default.
+  const auto env = select_host(parse(kHosted), "", "b", false);
+  EXPECT_EQ(env.host, "b");
+  ASSERT_EQ(env.processes.size(), 1u);
+  // A process that is not a service (the Discovery Server) gets no --profile.
+  EXPECT_FALSE(a.processes[0].service);
+}
+
+TEST(DeploymentHosts, HostIsRequiredExceptForCheck) {
+  try {
+    select_host(parse(kHosted), "", "", false);
+    FAIL() << "a hosted file ran without a host";
+  } catch (const DeploymentError& e) {
+    EXPECT_EQ(e.file(), "/srv/d/test.yaml");
+    EXPECT_EQ(e.field(), "--host");
+    EXPECT_NE(e.problem().find("(a, b)"), std::string::npos) << e.what();
+    EXPECT_NE(e.problem().find("$FZM_HOST"), std::string::npos) << e.what();
+  }
+  // --check without a host: the whole plan, each process with its host.
+  const auto all = select_host(parse(kHosted), "", "", true);
+  EXPECT_EQ(all.processes.size(), 3u);
+  EXPECT_TRUE(all.host.empty());
+  const std::string plan = describe_deployment(all);
+  EXPECT_NE(plan.find("hosts: a, b"), std::string::npos) << plan;
+  EXPECT_NE(plan.find("ds (required), host a, line 2"), std::string::npos) << plan;
+  EXPECT_NE(plan.find("nav (required), host b, line 7"), std::string::npos) << plan;
+  // --check --host: that host's part, and how much of the file it is.
+  const std::string part = describe_deployment(select_host(parse(kHosted), "b", "", true));
+  EXPECT_NE(part.find("1 process on host b (of 3 processes)"), std::string::npos) << part;
+  EXPECT_EQ(part.find("sim"), std::string::npos) << part;
+}
+
+TEST(DeploymentHosts, UnknownHostListsTheFilesHosts) {
+  for (const auto& [option, env, field] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"d", "", "--host"}, {"", "d", "$FZM_HOST"}}) {
+    for (bool check : {false, true}) {
+      try {
+        select_host(parse(kHosted), option, env, check);
+        ADD_FAILURE() << "host d accepted";
+      } catch (const DeploymentError& e) {
+        EXPECT_EQ(e.field(), field);
+        EXPECT_NE(e.problem().find("unknown host 'd' (the file's hosts: a, b)"), std::string::npos)
+            << e.what();
+      }
+    }
+  }
+}
+
+TEST(DeploymentHosts, FileWithoutHostsRefusesHostOptionButIgnoresFzmHost) {
+  const std::string text = "processes:\n  - name: sim\n    command: fzm-sim\n";
+  try {
+    select_host(parse(text), "a", "", false);
+    FAIL() << "--host accepted for a file without hosts";
+  } catch (const DeploymentError& e) {
+    EXPECT_EQ(e.field(), "--host");
+    EXPECT_NE(e.problem().find("names no hosts"), std::string::npos) << e.what();
+  }
+  // $FZM_HOST set on a machine for its hosted files does not stop a plain one.
+  const auto d = select_host(parse(text), "", "a", false);
+  EXPECT_EQ(d.processes.size(), 1u);
+  EXPECT_TRUE(d.host.empty());
+  EXPECT_EQ(describe_deployment(d).find("host"), std::string::npos) << describe_deployment(d);
+}
+
+TEST(DeploymentHosts, HostTakesVariables) {
+  const auto d = parse("processes:\n  - name: sim\n    host: ${SIM_HOST:-a}\n    command: fzm-sim\n",
+                       {{"SIM_HOST", "robot-1"}});
+  EXPECT_EQ(d.hosts, std::vector<std::string>{"robot-1"});
+}
+
 TEST(RestartPolicyDelay, GrowsByFactorAndCaps) {
   RestartPolicy r;
   r.kind = RestartKind::kOnFailure;
@@ -302,6 +413,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "processes[0] (a).working_dir", "no such directory"},
         BadCase{"duplicate_key", "processes:\n  - name: a\n    command: sleep\n    command: true\n", 4,
                 "processes[0].command", "duplicate key"},
+        BadCase{
+            "host_missing_in_hosted_file",
+            "processes:\n  - name: a\n    host: h1\n    command: sleep\n  - name: b\n    command: sleep\n", 5,
+            "processes[1] (b).host", "hosts (h1)"},
+        BadCase{"host_bad_name", "processes:\n  - name: a\n    host: \"h 1\"\n    command: sleep\n", 3,
+                "processes[0] (a).host", "not a name"},
+        BadCase{"host_not_scalar", "processes:\n  - name: a\n    host: [h1]\n    command: sleep\n", 3,
+                "processes[0] (a).host", "string"},
+        BadCase{"host_at_top_level", "host: h1\nprocesses:\n  - name: a\n    command: sleep\n", 1, "host",
+                "unknown key"},
         BadCase{"not_yaml", "processes: [\n  - name: a\n", 2, "", "not valid YAML"},
         BadCase{"top_not_map", "- a\n- b\n", 1, "", "mapping"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.label); });
@@ -324,6 +445,14 @@ TEST(ShippedDeployments, EveryDeployYamlParses) {
     return "/bin/" + command;
   };
   o.is_executable = [](const std::string&) { return true; };
+  // What a user exports on each host for deploy/office-multihost.yaml; the
+  // rest from the environment (its ${NAME:-default}s take their defaults).
+  o.getenv = [](const std::string& name) -> std::optional<std::string> {
+    if (name == "FZM_DDS_ADDRESS") return std::string("10.0.0.2");
+    if (name == "FZM_DISCOVERY_SERVER") return std::string("10.0.0.1");
+    if (const char* value = std::getenv(name.c_str())) return std::string(value);
+    return std::nullopt;
+  };
   int files = 0;
   for (const auto& entry :
        std::filesystem::directory_iterator(std::filesystem::path(FZM_SOURCE_DIR) / "deploy")) {
@@ -332,9 +461,55 @@ TEST(ShippedDeployments, EveryDeployYamlParses) {
     EXPECT_NO_THROW({
       const auto d = load_deployment(entry.path().string(), o);
       EXPECT_FALSE(d.processes.empty()) << entry.path();
+      // A file that names hosts gives each host something to run.
+      for (const auto& host : d.hosts) EXPECT_FALSE(select_host(d, host, "", false).processes.empty());
     }) << entry.path();
   }
   EXPECT_GE(files, 1);
+}
+
+// The system split over hosts: each host's part, the Discovery Servers as
+// plain programs (no --profile; they send no heartbeat) on host a.
+TEST(ShippedDeployments, OfficeMultihostSplitsTheSystemOverThreeHosts) {
+  ParseOptions o;
+  o.find_executable = [](const std::string& command) -> std::optional<std::string> {
+    return "/bin/" + command;
+  };
+  o.is_executable = [](const std::string&) { return true; };
+  o.getenv = [](const std::string& name) -> std::optional<std::string> {
+    if (name == "FZM_DDS_ADDRESS") return std::string("10.0.0.2");
+    if (name == "FZM_DISCOVERY_SERVER") return std::string("10.0.0.1");
+    return std::nullopt;
+  };
+  const std::string file = std::string(FZM_SOURCE_DIR) + "/deploy/office-multihost.yaml";
+  const auto d = load_deployment(file, o);
+  EXPECT_EQ(d.hosts, (std::vector<std::string>{"a", "b", "c"}));
+  const auto names = [&](const std::string& host) {
+    std::vector<std::string> out;
+    for (const auto& p : select_host(d, host, "", false).processes) out.push_back(p.name);
+    return out;
+  };
+  EXPECT_EQ(names("a"), (std::vector<std::string>{"discovery", "discovery-backup", "sim"}));
+  EXPECT_EQ(names("b"), (std::vector<std::string>{"planner", "navigator"}));
+  EXPECT_EQ(names("c"), std::vector<std::string>{"logger"});
+  const auto& ds = d.processes[0];
+  EXPECT_FALSE(ds.service);
+  EXPECT_EQ(ds.argv(), (std::vector<std::string>{"/bin/fastdds", "discovery", "-i", "0", "-l", "10.0.0.1",
+                                                 "-p", "11811"}));
+  EXPECT_EQ(ds.restart.kind, RestartKind::kOnFailure);
+  EXPECT_EQ(d.processes[1].argv(), (std::vector<std::string>{"/bin/fastdds", "discovery", "-i", "1", "-l",
+                                                             "10.0.0.1", "-p", "11812"}));
+  for (const auto& p : d.processes) {
+    EXPECT_EQ(std::filesystem::path(p.profile).filename(), "discovery-client.xml") << p.name;
+    EXPECT_EQ(p.environment().at("FZM_DDS_ADDRESS"), "10.0.0.2") << p.name;
+    EXPECT_EQ(p.environment().at("FZM_DISCOVERY_SERVER"), "10.0.0.1") << p.name;
+    if (p.service) {
+      EXPECT_EQ(p.argv()[1], "--profile") << p.name;
+    }
+  }
+  // Without the addresses the file is refused before anything starts.
+  o.getenv = [](const std::string&) -> std::optional<std::string> { return std::nullopt; };
+  EXPECT_THROW(load_deployment(file, o), DeploymentError);
 }
 
 // Issue 15: `stop_grace_s: .nan` passed the "(0, 86400]" check (the plan

@@ -1,13 +1,18 @@
 # The system across "hosts" (issue 17): Linux network namespaces on a bridge
 # in a namespace of its own, so nothing touches this machine's interfaces;
-# skipped (exit 77, with the reason) where namespaces cannot be made.
-add_test(NAME multihost.exp3_discovery_server
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-set_tests_properties(multihost.exp3_discovery_server PROPERTIES
-  LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)
+# each namespace runs its own `fzm launch --host X deploy/office-multihost.yaml`.
+# Skipped (exit 77, with the reason) where namespaces cannot be made.
+set(multihost_script ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh)
+set(multihost_args ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+add_test(NAME multihost.exp3_discovery_server COMMAND ${multihost_script} ${multihost_args})
 # ...and every host dropping 5 % of the packets it sends: the same hash (the
 # rate against the lossless run is measured by bench/multihost/loss_ratio.sh).
-add_test(NAME multihost.exp3_discovery_server_5pct_loss
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} 0.05)
-set_tests_properties(multihost.exp3_discovery_server_5pct_loss PROPERTIES
-  LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)
+add_test(NAME multihost.exp3_discovery_server_5pct_loss COMMAND ${multihost_script} ${multihost_args} 0.05)
+# ...and the primary Discovery Server killed before hosts b and c start:
+# discovery through the backup alone, the same hash.
+add_test(NAME multihost.exp3_discovery_server_failover
+  COMMAND ${multihost_script} ${multihost_args} 0 failover)
+# One at a time: each runs seven processes on this machine's two cores.
+set_tests_properties(multihost.exp3_discovery_server multihost.exp3_discovery_server_5pct_loss
+  multihost.exp3_discovery_server_failover PROPERTIES
+  LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK multihost)

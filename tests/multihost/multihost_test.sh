@@ -1,49 +1,93 @@
 #!/bin/bash
 # The office system split across three "hosts" -- Linux network namespaces
 # on a bridge that lives in a namespace of its own, so nothing touches this
-# machine's interfaces -- with discovery through a Fast DDS Discovery Server
-# and the shipped profile deploy/profiles/discovery-client.xml (UDP only, no
-# shared memory):
+# machine's interfaces -- from one deployment file,
+# deploy/office-multihost.yaml: each host runs its own launcher,
+# `fzm launch --host X deploy/office-multihost.yaml`, which starts and
+# supervises that host's processes; discovery goes through a Fast DDS
+# Discovery Server and its backup (processes of host a's part), with the
+# profile deploy/profiles/discovery-client.xml (UDP only, no shared memory):
 #
-#   host a 10.77.0.1: the Discovery Server (fastdds discovery) and fzm-sim
+#   host a 10.77.0.1: fastdds discovery -i 0 (port 11811) and -i 1 (port 11812), fzm-sim
 #   host b 10.77.0.2: fzm-planner and fzm-navigator
 #   host c 10.77.0.3: fzm-logger, and fzm status
 #
-# Checks: fzm status on host c hears the heartbeats of every host; experiment
-# 3 (scenarios/office/exp3.yaml) arrives without collision with the state
-# hash of the single-host lockstep run (exp3.expected.json); the logger on
-# host c recorded the run. Exit 77 (skipped, with the reason) when network
-# namespaces cannot be made (not root, no ip(8), a container without
-# CAP_NET_ADMIN).
+# Checks: fzm status on host c hears the heartbeats of every host (fzm-sim,
+# fzm-planner, fzm-navigator, fzm-logger and the three launchers);
+# experiment 3 (scenarios/office/exp3.yaml) arrives without collision with
+# the state hash of the single-host lockstep run (exp3.expected.json); the
+# logger on host c recorded the run; every launcher ends with the expected
+# code (a and b by themselves, c when stopped). Exit 77 (skipped, with the
+# reason) when network namespaces cannot be made (not root, no ip(8), a
+# container without CAP_NET_ADMIN).
 #
-# With LOSS (a probability, e.g. 0.05), every host drops that share of the
+# LOSS (a probability, e.g. 0.05): every host drops that share of the
 # packets it sends (iptables statistic match; the kernel here has no netem),
 # and the run must still give the same hash.
 #
-# Usage: multihost_test.sh BIN_DIR SOURCE_DIR [LOSS]
+# MODE failover: the primary Discovery Server is killed (SIGKILL, its
+# launcher told not to restart it) before hosts b and c start, so every
+# participant but fzm-sim discovers the others through the backup only;
+# nothing may listen on the primary's port afterwards, and the run must give
+# the same hash.
+#
+# Usage: multihost_test.sh BIN_DIR SOURCE_DIR [LOSS [MODE]]   (KEEP=1 keeps the logs)
 set -u
 BIN=$1
 SRC=$2
 LOSS=${3:-0}
-SCENARIO=$SRC/scenarios/office/exp3.yaml
-PROFILE=$SRC/deploy/profiles/discovery-client.xml
+MODE=${4:-plain}
+DEPLOYMENT=$SRC/deploy/office-multihost.yaml
 EXPECTED=$(sed -n 's/.*"state_hash": *"\([0-9a-f]*\)".*/\1/p' "$SRC/scenarios/office/exp3.expected.json")
+LIMIT_S=240  # every launcher and fzm status end by then at the latest (timeout(1))
 
 skip() { echo "SKIP: $*"; exit 77; }
-fail() { echo "FAIL: $*"; exit 1; }
+fail() {
+  echo "FAIL: $*"
+  for f in "$T"/*.log; do echo "== $f (last lines)"; tail -15 "$f"; done
+  exit 1
+}
 [ "$(id -u)" = 0 ] || skip "network namespaces need root"
 command -v ip >/dev/null || skip "no ip(8) (iproute2)"
 command -v fastdds >/dev/null || skip "no fastdds tool (fastdds-tools)"
+case $MODE in plain | failover) ;; *) echo "unknown mode '$MODE' (plain or failover)"; exit 2 ;; esac
 
 P="fzmmh$$"  # namespace names: unique per run, so runs never collide
 T=$(mktemp -d /tmp/fzm-multihost-XXXXXX)
-PIDS=()
+declare -A ADDRESS=([a]=10.77.0.1 [b]=10.77.0.2 [c]=10.77.0.3)
+SERVER=10.77.0.1
+
+# The environment of every process on host $1, in one place: the launcher
+# passes it on to its processes, and deploy/office-multihost.yaml takes its
+# addresses, profile (FZM_DDS_PROFILE, default the Discovery Server client)
+# and files from it. A secured run adds its variables here.
+host_env() {
+  local host=$1
+  echo FZM_DOMAIN=0 FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
+    FZM_SUMMARY="$T/summary.json" FZM_RECORD="$T/run.db" FZM_LOG_STYLE=plain ${EXTRA_ENV:-}
+  [ "$MODE" = failover ] && echo FZM_DISCOVERY_RESTART=never
+}
+
+declare -A PID  # name -> pid of the process group started by on()
 cleanup() {
-  for pid in "${PIDS[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
-  sleep 0.5
-  for pid in "${PIDS[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
+  # The launchers stop their processes (SIGTERM, then SIGKILL after the
+  # grace); whatever is left in the namespaces after that is killed by id.
+  for pid in "${PID[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
+  for _ in $(seq 1 50); do
+    alive=""
+    for pid in "${PID[@]}"; do kill -0 "$pid" 2>/dev/null && alive=yes; done
+    [ -z "$alive" ] && break
+    sleep 0.1
+  done
+  for pid in "${PID[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
+  for ns in a b c br; do
+    for pid in $(ip netns pids "$P-$ns" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
+  done
   wait 2>/dev/null
   for ns in a b c br; do ip netns del "$P-$ns" 2>/dev/null; done
+  # A killed Discovery Server (it uses Fast DDS's default transports) leaves
+  # its shared-memory segments; this removes only segments nobody holds.
+  fastdds shm clean >/dev/null 2>&1
   if [ "${KEEP:-0}" = 1 ]; then echo "logs kept in $T"; else rm -rf "$T"; fi
 }
 trap cleanup EXIT
@@ -52,15 +96,13 @@ ip netns add "$P-br" 2>/dev/null || skip "cannot create a network namespace"
 ip -n "$P-br" link set lo up
 ip -n "$P-br" link add br0 type bridge
 ip -n "$P-br" link set br0 up
-n=1
 for h in a b c; do
   ip netns add "$P-$h"
   ip -n "$P-br" link add "v$h" type veth peer name eth0 netns "$P-$h"
   ip -n "$P-br" link set "v$h" master br0 up
-  ip -n "$P-$h" addr add "10.77.0.$n/24" dev eth0
+  ip -n "$P-$h" addr add "${ADDRESS[$h]}/24" dev eth0
   ip -n "$P-$h" link set eth0 up
   ip -n "$P-$h" link set lo up
-  n=$((n + 1))
 done
 
 if [ "$LOSS" != 0 ]; then
@@ -72,53 +114,104 @@ if [ "$LOSS" != 0 ]; then
   echo "every host drops $LOSS of the packets it sends"
 fi
 
-# Runs "$@" on host $1 in its own process group (setsid), output to $T/$2.log.
+# Runs "$@" on host $1 in a process group of its own (setsid), with the
+# host's environment, ended by timeout(1) after LIMIT_S at the latest;
+# output to $T/$2.log.
 on() {
-  local host=$1 name=$2 address
+  local host=$1 name=$2
   shift 2
-  case $host in a) address=10.77.0.1 ;; b) address=10.77.0.2 ;; c) address=10.77.0.3 ;; esac
-  setsid ip netns exec "$P-$host" env FZM_DOMAIN=0 FZM_DDS_ADDRESS=$address \
-    FZM_DISCOVERY_SERVER=10.77.0.1 "$@" >"$T/$name.log" 2>&1 &
-  PIDS+=($!)
+  # shellcheck disable=SC2046 # host_env's words are NAME=value pairs
+  setsid ip netns exec "$P-$host" env $(host_env "$host") timeout "$LIMIT_S" "$@" >"$T/$name.log" 2>&1 &
+  PID[$name]=$!
+}
+launch() { on "$1" "launch-$1" "$BIN/fzm" launch --host "$1" "$DEPLOYMENT"; }
+
+# Waits up to $2 s for the process group started as $1 to end; its exit code in $CODE.
+CODE=""
+await() {
+  local name=$1 limit=$2 pid=${PID[$1]}
+  for _ in $(seq 1 $((limit * 10))); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$pid" 2>/dev/null && fail "$name did not end within $limit s"
+  wait "$pid"
+  CODE=$?
 }
 
-on a discovery fastdds discovery -i 0 -l 10.77.0.1 -p 11811
-on c logger "$BIN/fzm-logger" --profile "$PROFILE" -o "$T/run.db" --await-heartbeats 3
-on b planner "$BIN/fzm-planner" --profile "$PROFILE" --map "$SRC/scenarios/office/map.yaml" --exit-on-clock-end
-on b navigator "$BIN/fzm-navigator" --profile "$PROFILE" --escape off --exit-on-clock-end
+# The launchers' plan, checked on host a before anything runs.
+# shellcheck disable=SC2046
+ip netns exec "$P-a" env $(host_env a) "$BIN/fzm" launch --check --host a "$DEPLOYMENT" >"$T/check.out" 2>&1 ||
+  fail "fzm launch --check --host a: $(cat "$T/check.out")"
+grep -q "3 processes on host a (of 6 processes)" "$T/check.out" || fail "the plan of host a: $(cat "$T/check.out")"
 
-# Every host's heartbeats, heard on host c through the server.
-heard=""
-for _ in $(seq 1 20); do
-  ip netns exec "$P-c" env FZM_DOMAIN=0 FZM_DDS_ADDRESS=10.77.0.3 FZM_DISCOVERY_SERVER=10.77.0.1 \
-    timeout 20 "$BIN/fzm" status --profile "$PROFILE" --duration 1.5 >"$T/status.out" 2>&1
-  if grep -q fzm-planner "$T/status.out" && grep -q fzm-navigator "$T/status.out" &&
-    grep -q fzm-logger "$T/status.out"; then
-    heard=yes
-    break
-  fi
-done
-cat "$T/status.out"
-[ -n "$heard" ] || fail "fzm status on host c did not hear every host's heartbeat (logs: KEEP=1)"
+# fzm status on host c listens from before the first process until after
+# the run, so it hears every heartbeat of the run, host a's fzm-sim included.
+on c status "$BIN/fzm" status --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 15
 
-# The run, on host a; fzm-sim waits for the planner and navigator (the
-# scenario's lockstep participants) before step 0.
-ip netns exec "$P-a" env FZM_DOMAIN=0 FZM_DDS_ADDRESS=10.77.0.1 FZM_DISCOVERY_SERVER=10.77.0.1 \
-  timeout 300 "$BIN/fzm-sim" --profile "$PROFILE" --scenario "$SCENARIO" --summary "$T/summary.json" \
-  >"$T/sim.log" 2>&1
-status=$?
+launch a
+if [ "$MODE" = failover ]; then
+  # Host a's launcher names its pid; the primary server is its child that
+  # runs `fastdds discovery -i 0`, leading a process group of its own (the
+  # Python tool and the fast-discovery-server it starts).
+  primary=""
+  for _ in $(seq 1 100); do
+    launcher=$(sed -n 's/.*(launcher pid \([0-9]*\)).*/\1/p' "$T/launch-a.log")
+    [ -n "$launcher" ] && primary=$(ps -o pid=,args= --ppid "$launcher" | awk '/discovery -i 0 /{print $1}')
+    [ -n "$primary" ] && ip netns exec "$P-a" ss -lun | grep -q "$SERVER:11811" && break
+    primary=""
+    sleep 0.1
+  done
+  [ -n "$primary" ] || fail "the primary Discovery Server did not start on host a"
+  kill -KILL -- "-$primary"
+  for _ in $(seq 1 50); do ip netns exec "$P-a" ss -lun | grep -q "$SERVER:11811" || break; sleep 0.1; done
+  ip netns exec "$P-a" ss -lun | grep -q "$SERVER:11811" && fail "the killed primary still listens on 11811"
+  echo "primary Discovery Server (process group $primary) killed; hosts b and c start with the backup only"
+fi
+launch c
+launch b
+
+# Host a's launcher ends when fzm-sim does (its one required process): 0
+# when the mission arrived; 3 in failover mode (the optional primary server
+# failed for good, as it was told).
+await launch-a "$LIMIT_S"
+code_a=$CODE
 cat "$T/summary.json" 2>/dev/null; echo
-tail -3 "$T/sim.log"
-[ "$status" = 0 ] || fail "fzm-sim exited $status (0: goals met)"
+grep -F "[sim]" "$T/launch-a.log" | tail -3
+want_a=0
+[ "$MODE" = failover ] && want_a=3
+[ "$code_a" = "$want_a" ] || fail "host a's launcher exited $code_a ($want_a expected: fzm-sim met the goals)"
 grep -q '"collisions":0' "$T/summary.json" || fail "collisions in the multi-host run"
 grep -q '"lockstep_timeouts":0' "$T/summary.json" || fail "lockstep timeouts in the multi-host run"
 grep -q "\"state_hash\":\"$EXPECTED\"" "$T/summary.json" ||
   fail "state hash differs from the single-host run's $EXPECTED"
+if [ "$MODE" = failover ]; then
+  # Started once each: the killed primary was not restarted, and the backup,
+  # which alone served hosts b and c, ran the whole time.
+  [ "$(grep -c '^\[fzm launch\] discovery: started' "$T/launch-a.log")" = 1 ] ||
+    fail "the killed primary was restarted"
+  grep -q '^\[fzm launch\] discovery: killed by signal 9.*restart policy: never' "$T/launch-a.log" ||
+    fail "host a's launcher did not report the primary killed"
+  [ "$(grep -c '^\[fzm launch\] discovery-backup: started' "$T/launch-a.log")" = 1 ] ||
+    fail "the backup Discovery Server was restarted during the run"
+fi
 
-# The logger on host c recorded the run: stop it, read the file.
-kill -TERM -- "-${PIDS[1]}" 2>/dev/null
-for _ in $(seq 1 50); do kill -0 "${PIDS[1]}" 2>/dev/null || break; sleep 0.1; done
+# Host b's launcher ends by itself: the planner and navigator exit 0 at the clock's end.
+await launch-b 30
+[ "$CODE" = 0 ] || fail "host b's launcher exited $CODE (0 expected: planner and navigator ended at the clock's end)"
+
+# Host c: stopping its launcher stops the logger, which closes its file.
+kill -TERM "$(sed -n 's/.*(launcher pid \([0-9]*\)).*/\1/p' "$T/launch-c.log")" 2>/dev/null
+await launch-c 15
+[ "$CODE" = 0 ] || fail "host c's launcher exited $CODE (0 expected: stopped on request)"
 "$BIN/fzm" log info "$T/run.db" >"$T/info.out" 2>&1 || fail "fzm log info: $(cat "$T/info.out")"
 grep -q "fzm/mobile/state" "$T/info.out" || fail "the logger on host c recorded no robot state: $(cat "$T/info.out")"
-echo "PASS: exp3 across three namespaces through a Discovery Server (loss $LOSS), hash $EXPECTED," \
+
+# Every host's heartbeats, heard on host c through the server(s).
+await status 30
+cat "$T/status.log"
+for name in fzm-sim fzm-planner fzm-navigator fzm-logger; do
+  grep -q "^$name " "$T/status.log" || fail "fzm status on host c did not hear $name's heartbeat"
+done
+[ "$(grep -c '^fzm-launch ' "$T/status.log")" = 3 ] || fail "fzm status on host c did not hear the three launchers"
+
+echo "PASS: exp3 across three namespaces, one launcher per host, through a Discovery Server" \
+  "(loss $LOSS, $MODE), hash $EXPECTED," \
   "$(sed -n 's/.*"wall_time_s":\([0-9.]*\).*/\1/p' "$T/summary.json") s for 1240 steps"

@@ -37,6 +37,12 @@ std::optional<std::string> default_find_executable(const std::string& command) {
   return process::find_executable(command, {process::self_dir()});
 }
 
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
 // Walks the YAML tree with common/config's MapReader (keys checked up front),
 // naming every error with file, line and field path.
 class Parser {
@@ -83,6 +89,21 @@ class Parser {
         fail(node["name"], field + ".name", "duplicate process name '" + p.name + "'");
       d.processes.push_back(std::move(p));
     }
+    // A file that puts one process on a host puts every process on one: a
+    // process without a host would run on no launcher, or on every one.
+    for (const auto& p : d.processes) {
+      if (!p.host.empty() && std::find(d.hosts.begin(), d.hosts.end(), p.host) == d.hosts.end())
+        d.hosts.push_back(p.host);
+    }
+    if (!d.hosts.empty()) {
+      for (std::size_t i = 0; i < d.processes.size(); ++i) {
+        if (!d.processes[i].host.empty()) continue;
+        fail(processes[i], config::item("processes", i) + " (" + d.processes[i].name + ").host",
+             "missing: this file places its processes on hosts (" + join(d.hosts) +
+                 "), so every process needs a host");
+      }
+    }
+    d.file_processes = d.processes.size();
     return d;
   }
 
@@ -92,13 +113,14 @@ class Parser {
                          std::chrono::milliseconds grace) {
     if (!node.IsMap()) fail(node, field, "expected a mapping with at least 'name' and 'command'");
     config::MapReader keys(reader_, node, field,
-                           {"name", "command", "args", "env", "domain", "profile", "required", "service",
-                            "restart", "stop_grace_s", "heartbeat_timeout_s", "working_dir"});
+                           {"name", "host", "command", "args", "env", "domain", "profile", "required",
+                            "service", "restart", "stop_grace_s", "heartbeat_timeout_s", "working_dir"});
     ProcessSpec p;
     p.line = line_of(node);
     p.name = name_of(keys.get("name"), keys.field("name"));
     // Past its name, a process's fields carry it: "processes[0] (sim).command".
     config::MapReader m(reader_, node, field + " (" + p.name + ")");
+    if (const YAML::Node host = m.find("host")) p.host = name_of(host, m.field("host"));
     const YAML::Node command = m.get("command");
     p.command = string_of(command, m.field("command"));
     if (p.command.empty()) fail(command, m.field("command"), "empty");
@@ -369,6 +391,32 @@ std::string expand_variables(std::string_view text, const Getenv& getenv) {
   return out;
 }
 
+Deployment select_host(Deployment d, const std::string& option, const std::string& fzm_host, bool check) {
+  d.file_processes = d.processes.size();
+  if (d.hosts.empty()) {
+    if (!option.empty()) {
+      throw DeploymentError(d.file, 0, "--host",
+                            "'" + option + "': this file names no hosts (no process has 'host:'); every " +
+                                "host runs all of it, so leave --host out");
+    }
+    return d;  // $FZM_HOST is a default for files that name hosts
+  }
+  const std::string& host = option.empty() ? fzm_host : option;
+  if (host.empty()) {
+    if (check) return d;  // the whole plan, every process with its host
+    throw DeploymentError(d.file, 0, "--host",
+                          "missing: this file places its processes on hosts (" + join(d.hosts) +
+                              "); say which this is with --host NAME or $FZM_HOST");
+  }
+  if (std::find(d.hosts.begin(), d.hosts.end(), host) == d.hosts.end()) {
+    throw DeploymentError(d.file, 0, option.empty() ? "$FZM_HOST" : "--host",
+                          "unknown host '" + host + "' (the file's hosts: " + join(d.hosts) + ")");
+  }
+  std::erase_if(d.processes, [&host](const ProcessSpec& p) { return p.host != host; });
+  d.host = host;
+  return d;
+}
+
 Deployment parse_deployment(std::string_view text, const std::string& file, const ParseOptions& options) {
   return Parser(file, options).parse(text);
 }
@@ -382,11 +430,17 @@ Deployment load_deployment(const std::string& file, const ParseOptions& options)
 namespace fzm::launcher {
 
 std::string describe_deployment(const Deployment& d) {
-  std::string out = "deployment " + d.name + " (" + d.file + "): " + std::to_string(d.processes.size()) +
-                    " process" + (d.processes.size() == 1 ? "" : "es") + "\n";
+  const auto plural = [](std::size_t n) { return std::to_string(n) + " process" + (n == 1 ? "" : "es"); };
+  std::string out = "deployment " + d.name + " (" + d.file + "): ";
+  if (d.host.empty()) {
+    out += plural(d.processes.size()) + "\n";
+  } else {
+    out += plural(d.processes.size()) + " on host " + d.host + " (of " + plural(d.file_processes) + ")\n";
+  }
+  if (!d.hosts.empty()) out += "  hosts: " + join(d.hosts) + "\n";
   for (const auto& p : d.processes) {
-    out += "  " + p.name + (p.required ? " (required)" : " (optional)") + ", line " + std::to_string(p.line) +
-           "\n";
+    out += "  " + p.name + (p.required ? " (required)" : " (optional)") +
+           (p.host.empty() ? "" : ", host " + p.host) + ", line " + std::to_string(p.line) + "\n";
     out += "    argv:";
     for (const auto& a : p.argv()) out += " " + a;
     out += "\n    domain: " + std::to_string(p.domain) +

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -38,7 +39,9 @@ int launch(const LaunchOptions& options, std::ostream& out, std::ostream& err) {
   Deployment deployment;
   try {
     parse.default_domain = dds::resolve_domain_id(options.domain);
-    deployment = load_deployment(options.file, parse);
+    const char* fzm_host = std::getenv("FZM_HOST");
+    deployment = select_host(load_deployment(options.file, parse), options.host,
+                             fzm_host == nullptr ? std::string() : std::string(fzm_host), options.check);
   } catch (const std::invalid_argument& e) {  // bad --domain or $FZM_DOMAIN
     err << "fzm launch: " << e.what() << '\n';
     return kExitBadDeployment;
@@ -76,13 +79,18 @@ int launch(const LaunchOptions& options, std::ostream& out, std::ostream& err) {
             *w.participant, [&queue](const HeartbeatQueue::Event& e) { queue.push(e); });
         watches.emplace(key, std::move(w));
       }
-      auto& first = watches.at(keys.front());
+      // The launcher's own heartbeat goes where its first service's do (on
+      // another host, fzm status with that profile hears it); with no
+      // service, on the default participant.
+      auto& first = watches.at(keys.size() > 1 ? keys[1] : keys.front());
       own = std::make_unique<app::HeartbeatPublisher>(*first.participant, "fzm-launch");
-      own->set_state(msg::SERVICE_RUNNING, "deployment " + deployment.name + " (" + deployment.file + ")");
+      own->set_state(msg::SERVICE_RUNNING, "deployment " + deployment.name + " (" + deployment.file + ")" +
+                                               (deployment.host.empty() ? "" : " host " + deployment.host));
     }
     err << "[fzm launch] " << deployment.name << ": " << deployment.processes.size() << " process"
-        << (deployment.processes.size() == 1 ? "" : "es") << " from " << deployment.file << " (launcher pid "
-        << ::getpid() << ")\n"
+        << (deployment.processes.size() == 1 ? "" : "es")
+        << (deployment.host.empty() ? "" : " on host " + deployment.host) << " from " << deployment.file
+        << " (launcher pid " << ::getpid() << ")\n"
         << std::flush;
     RuntimeOptions runtime{&out, &err, options.heartbeats ? &queue : nullptr};
     if (options.heartbeats) {
@@ -184,6 +192,9 @@ void add_launch_commands(CLI::App& root, fzm::app::CliContext& context) {
   l->add_option("--domain", launch_opts->domain,
                 "DDS domain of processes and files that name none (default: $FZM_DOMAIN, else 0)");
   l->add_flag("--check", launch_opts->check, "check the file and print what would be started, start nothing");
+  l->add_option("--host", launch_opts->host,
+                "start only the processes with this 'host:' (default: $FZM_HOST); required for a file that "
+                "names hosts, except with --check (then the whole plan is shown)");
   l->add_flag_callback(
       "--no-heartbeats", [launch_opts] { launch_opts->heartbeats = false; },
       "do not use DDS: no heartbeat watch, no launcher heartbeat");

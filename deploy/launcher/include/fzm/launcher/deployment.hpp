@@ -1,7 +1,7 @@
 #pragma once
 // A deployment file (deploy/*.yaml): the processes `fzm launch` starts, with
-// their command, arguments, environment, DDS domain and profile, whether each
-// is required, and a restart policy. The format is documented in
+// their command, arguments, environment, DDS domain and profile, the host
+// each runs on, whether each is required, and a restart policy. The format is documented in
 // docs/launch.md. Parsing checks everything before anything starts: an
 // unknown key, a missing command, a bad policy or value is a DeploymentError
 // naming the file, the line and the field.
@@ -57,7 +57,8 @@ struct ProcessSpec {
   std::chrono::milliseconds stop_grace{3000};      // SIGTERM -> SIGKILL
   std::chrono::milliseconds heartbeat_timeout{0};  // 0: heartbeats only reported
   std::string working_dir;                         // empty: the launcher's
-  int line = 0;                                    // where the entry starts in the file
+  std::string host;  // `host:`: the launcher (fzm launch --host) that runs it; empty: none named
+  int line = 0;      // where the entry starts in the file
 
   // Where the process's output goes. Deployment files: "[name] " prefixed
   // lines on the launcher's stdout/stderr. `fzm run` builds specs with one
@@ -78,6 +79,13 @@ struct Deployment {
   std::string file;
   std::string name;
   std::vector<ProcessSpec> processes;
+  // The hosts the file's processes name (`host:`), in the order they first
+  // appear; empty when the file names none (then it runs on any host).
+  std::vector<std::string> hosts;
+  // After select_host: the host whose processes `processes` holds (empty:
+  // all of the file's), and how many processes the whole file has.
+  std::string host;
+  std::size_t file_processes = 0;
   // A process that cannot be started (exec failed) stops the deployment as a
   // required failure would, required or not. Not a file key: `fzm run` sets
   // it, since a run missing one of its processes would only wait and fail.
@@ -104,6 +112,17 @@ Deployment parse_deployment(std::string_view text, const std::string& file, cons
 // Reads and parses a deployment file. Throws DeploymentError.
 Deployment load_deployment(const std::string& file, const ParseOptions& options = {});
 
+// Which processes this host's launcher runs (`fzm launch [--check] [--host
+// NAME]`, docs/launch.md "Hosts"). `option` is --host (empty: not given),
+// `fzm_host` is $FZM_HOST (empty: unset), its default. For a file that
+// names hosts: the chosen host's processes; an unknown name is an error
+// listing the file's hosts; no host at all is an error unless `check` (then
+// the whole file, every process with its host). For a file that names none:
+// every process; --host is an error there, $FZM_HOST is ignored (it is a
+// default for files that use hosts). Throws DeploymentError (field "--host").
+Deployment select_host(Deployment deployment, const std::string& option, const std::string& fzm_host,
+                       bool check);
+
 // Expands ${NAME} and ${NAME:-default} from `getenv`; "$$" is a literal '$'.
 // Throws std::invalid_argument for an undefined variable or a bad reference.
 std::string expand_variables(std::string_view text,
@@ -112,7 +131,8 @@ std::string expand_variables(std::string_view text,
 }  // namespace fzm::launcher
 
 namespace fzm::launcher {
-// What `fzm launch --check` prints: one block per process, its argv,
-// domain, profile, required and restart policy.
+// What `fzm launch --check` prints: the hosts (if the file names any), then
+// one block per process, its host, argv, domain, profile, required and
+// restart policy.
 std::string describe_deployment(const Deployment& deployment);
 }  // namespace fzm::launcher

@@ -22,6 +22,7 @@ struct LaunchOptions {
   std::string file;
   std::optional<int> domain;  // default for processes and files naming none; else $FZM_DOMAIN, else 0
   bool check = false;         // parse, print the plan, start nothing
+  std::string host;           // --host: run this host's processes (empty: $FZM_HOST; select_host)
   bool heartbeats = true;     // watch heartbeats and publish the launcher's own
 };
 // `fzm launch`: returns an ExitCode. Blocks the launcher's signals in the
