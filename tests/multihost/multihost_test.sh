@@ -155,14 +155,14 @@ if [ "$MODE" = failover ]; then
   for _ in $(seq 1 100); do
     launcher=$(sed -n 's/.*(launcher pid \([0-9]*\)).*/\1/p' "$T/launch-a.log")
     [ -n "$launcher" ] && primary=$(ps -o pid=,args= --ppid "$launcher" | awk '/discovery -i 0 /{print $1}')
-    [ -n "$primary" ] && ip netns exec "$P-a" ss -lun | grep -q "$SERVER:11811" && break
+    [ -n "$primary" ] && ip netns exec "$P-a" ss -lun | grep -q ":11811 " && break
     primary=""
     sleep 0.1
   done
   [ -n "$primary" ] || fail "the primary Discovery Server did not start on host a"
   kill -KILL -- "-$primary"
-  for _ in $(seq 1 50); do ip netns exec "$P-a" ss -lun | grep -q "$SERVER:11811" || break; sleep 0.1; done
-  ip netns exec "$P-a" ss -lun | grep -q "$SERVER:11811" && fail "the killed primary still listens on 11811"
+  for _ in $(seq 1 50); do ip netns exec "$P-a" ss -lun | grep -q ":11811 " || break; sleep 0.1; done
+  ip netns exec "$P-a" ss -lun | grep -q ":11811 " && fail "the killed primary still listens on 11811"
   echo "primary Discovery Server (process group $primary) killed; hosts b and c start with the backup only"
 fi
 launch c
