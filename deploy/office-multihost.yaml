@@ -65,13 +65,14 @@ processes:
     host: b
     command: fzm-navigator
     # Under the planner: stuck is reported upward and replanned, no local escape.
-    args: [--exit-on-clock-end, --escape, "off", --log-level, warn]
+    args: [--exit-on-clock-end, --escape, "off", --log-level, "${FZM_NAVIGATOR_LOG:-warn}"]
     working_dir: ..
     required: false
     restart: {policy: on-failure, limit: 2, backoff_s: 0.5}
   - name: logger
     host: c
     command: fzm-logger
-    args: [-o, "${FZM_RECORD:-/tmp/fzm-office.db}", --label, office-multihost, --log-level, warn]
+    args: [-o, "${FZM_RECORD:-/tmp/fzm-office.db}", --label, office-multihost, --log-level,
+           "${FZM_LOGGER_LOG:-warn}"]
     working_dir: ..
     restart: {policy: on-failure, limit: 2, backoff_s: 0.5}

@@ -203,6 +203,63 @@ TEST_F(LaunchTest, ProcessThatRecoversAfterRestartsKeepsRunningUntilSigterm) {
   expect_no_orphans({"flaky"});
 }
 
+// One file, two hosts: each `fzm launch --host X` starts only its own
+// processes (a's exits, b's ends with its launcher); an unknown host and a
+// missing one start nothing and exit 2.
+TEST_F(LaunchTest, EachHostsLauncherStartsOnlyItsOwnProcesses) {
+  const auto entry = [&](const std::string& name, const std::string& host, const std::string& more) {
+    return "  - name: " + name + "\n    host: " + host + "\n    command: " + launchee() +
+           "\n    args: [--record, " + record(name).string() + more + "]\n    service: false\n";
+  };
+  const auto file = write(
+      "hosts.yaml", "processes:\n" + entry("a1", "a", ", --exit-after-ms, \"100\", --code, \"0\"") +
+                        entry("b1", "b", "") + entry("a2", "a", ", --exit-after-ms, \"100\", --code, \"0\""));
+  // --host a: a1 and a2 run and exit 0 (required), so the launch ends with 0.
+  auto& a =
+      start(command_for("fzm", {"launch", "--no-heartbeats", "--host", "a", file.string()}), dir_ / "a.out");
+  const auto a_status = a.wait_for(20s);
+  ASSERT_TRUE(a_status.has_value()) << slurp(dir_ / "a.out");
+  EXPECT_EQ(a_status->shell_code(), 0) << slurp(dir_ / "a.out");
+  EXPECT_EQ(read_record(record("a1")).starts.size(), 1u);
+  EXPECT_EQ(read_record(record("a2")).starts.size(), 1u);
+  EXPECT_TRUE(read_record(record("b1")).starts.empty()) << "host a's launcher started host b's process";
+  EXPECT_NE(slurp(dir_ / "a.out").find("2 processes on host a from"), std::string::npos)
+      << slurp(dir_ / "a.out");
+
+  // $FZM_HOST=b: b1 alone, until its launcher is stopped.
+  fzm::process::Spec spec;
+  spec.argv = command_for("fzm", {"launch", "--no-heartbeats", file.string()});
+  spec.env = {{"FZM_DOMAIN", domain_.str()}, {"FZM_HOST", "b"}};
+  spec.output = fzm::process::Output::kFile;
+  spec.output_file = (dir_ / "b.out").string();
+  children_.push_back(std::make_unique<fzm::process::Child>(fzm::process::Child::spawn(spec)));
+  auto& b = *children_.back();
+  ASSERT_TRUE(wait_until([&] { return read_record(record("b1")).starts.size() == 1; }, 10s))
+      << slurp(dir_ / "b.out");
+  ::kill(b.pid(), SIGTERM);
+  const auto b_status = b.wait_for(20s);
+  ASSERT_TRUE(b_status.has_value());
+  EXPECT_EQ(b_status->shell_code(), 0) << slurp(dir_ / "b.out");
+  EXPECT_EQ(read_record(record("a1")).starts.size(), 1u) << "host b's launcher started host a's process";
+  expect_no_orphans({"a1", "a2", "b1"});
+
+  // An unknown host, and no host at all: refused, nothing started.
+  for (const auto& extra : std::vector<std::vector<std::string>>{{"--host", "c"}, {}}) {
+    auto argv = command_for("fzm", {"launch", "--no-heartbeats"});
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    argv.push_back(file.string());
+    auto& refused = start(argv, dir_ / "refused.out");
+    const auto code = refused.wait_for(20s);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(code->shell_code(), 2) << slurp(dir_ / "refused.out");
+    EXPECT_NE(slurp(dir_ / "refused.out").find(extra.empty() ? "hosts (a, b)" : "unknown host 'c'"),
+              std::string::npos)
+        << slurp(dir_ / "refused.out");
+  }
+  EXPECT_EQ(read_record(record("a1")).starts.size(), 1u);
+  EXPECT_EQ(read_record(record("b1")).starts.size(), 1u);
+}
+
 TEST_F(LaunchTest, SigtermStopsEveryGroupIncludingStubbornProcessesAndGrandchildren) {
   const auto file = write("stop.yaml", R"(stop_grace_s: 0.5
 processes:

@@ -12,7 +12,12 @@ add_test(NAME multihost.exp3_discovery_server_5pct_loss COMMAND ${multihost_scri
 # discovery through the backup alone, the same hash.
 add_test(NAME multihost.exp3_discovery_server_failover
   COMMAND ${multihost_script} ${multihost_args} 0 failover)
+# ...and the primary killed after hosts a and b discovered each other through
+# both servers: the late participants on host c (the logger, which fzm-sim
+# awaits, and fzm status) find everyone through the backup alone.
+add_test(NAME multihost.exp3_discovery_server_failover_late
+  COMMAND ${multihost_script} ${multihost_args} 0 failover-late)
 # One at a time: each runs seven processes on this machine's two cores.
 set_tests_properties(multihost.exp3_discovery_server multihost.exp3_discovery_server_5pct_loss
-  multihost.exp3_discovery_server_failover PROPERTIES
+  multihost.exp3_discovery_server_failover multihost.exp3_discovery_server_failover_late PROPERTIES
   LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK multihost)

@@ -29,7 +29,10 @@
 # launcher told not to restart it) before hosts b and c start, so every
 # participant but fzm-sim discovers the others through the backup only;
 # nothing may listen on the primary's port afterwards, and the run must give
-# the same hash.
+# the same hash. MODE failover-late: hosts a and b discover each other
+# through both servers first; then the primary is killed, and the late
+# participants on host c (the logger, awaited by fzm-sim before step 0, and
+# fzm status) must discover everyone through the backup alone.
 #
 # Usage: multihost_test.sh BIN_DIR SOURCE_DIR [LOSS [MODE]]   (KEEP=1 keeps the logs)
 set -u
@@ -50,7 +53,7 @@ fail() {
 [ "$(id -u)" = 0 ] || skip "network namespaces need root"
 command -v ip >/dev/null || skip "no ip(8) (iproute2)"
 command -v fastdds >/dev/null || skip "no fastdds tool (fastdds-tools)"
-case $MODE in plain | failover) ;; *) echo "unknown mode '$MODE' (plain or failover)"; exit 2 ;; esac
+case $MODE in plain | failover | failover-late) ;; *) echo "unknown mode '$MODE' (plain, failover, failover-late)"; exit 2 ;; esac
 
 P="fzmmh$$"  # namespace names: unique per run, so runs never collide
 T=$(mktemp -d /tmp/fzm-multihost-XXXXXX)
@@ -64,8 +67,9 @@ SERVER=10.77.0.1
 host_env() {
   local host=$1
   echo FZM_DOMAIN=0 FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
-    FZM_SUMMARY="$T/summary.json" FZM_RECORD="$T/run.db" FZM_LOG_STYLE=plain ${EXTRA_ENV:-}
-  [ "$MODE" = failover ] && echo FZM_DISCOVERY_RESTART=never
+    FZM_SUMMARY="$T/summary.json" FZM_RECORD="$T/run.db" FZM_LOG_STYLE=plain \
+    FZM_PLANNER_LOG=info FZM_NAVIGATOR_LOG=info FZM_LOGGER_LOG=info ${EXTRA_ENV:-}
+  [ "$MODE" != plain ] && echo FZM_DISCOVERY_RESTART=never
 }
 
 declare -A PID  # name -> pid of the process group started by on()
@@ -142,16 +146,13 @@ ip netns exec "$P-a" env $(host_env a) "$BIN/fzm" launch --check --host a "$DEPL
   fail "fzm launch --check --host a: $(cat "$T/check.out")"
 grep -q "3 processes on host a (of 6 processes)" "$T/check.out" || fail "the plan of host a: $(cat "$T/check.out")"
 
-# fzm status on host c listens from before the first process until after
-# the run, so it hears every heartbeat of the run, host a's fzm-sim included.
-on c status "$BIN/fzm" status --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 15
-
-launch a
-if [ "$MODE" = failover ]; then
-  # Host a's launcher names its pid; the primary server is its child that
-  # runs `fastdds discovery -i 0`, leading a process group of its own (the
-  # Python tool and the fast-discovery-server it starts).
-  primary=""
+# Kills the primary Discovery Server (SIGKILL; host a's launcher was told
+# not to restart it) once it listens, and checks that nothing listens on
+# its port any more. Host a's launcher names its pid; the primary is its
+# child running `fastdds discovery -i 0`, leading a process group of its own
+# (the Python tool and the fast-discovery-server it starts).
+kill_primary() {
+  local primary="" launcher
   for _ in $(seq 1 100); do
     launcher=$(sed -n 's/.*(launcher pid \([0-9]*\)).*/\1/p' "$T/launch-a.log")
     [ -n "$launcher" ] && primary=$(ps -o pid=,args= --ppid "$launcher" | awk '/discovery -i 0 /{print $1}')
@@ -163,10 +164,58 @@ if [ "$MODE" = failover ]; then
   kill -KILL -- "-$primary"
   for _ in $(seq 1 50); do ip netns exec "$P-a" ss -lun | grep -q ":11811 " || break; sleep 0.1; done
   ip netns exec "$P-a" ss -lun | grep -q ":11811 " && fail "the killed primary still listens on 11811"
-  echo "primary Discovery Server (process group $primary) killed; hosts b and c start with the backup only"
-fi
-launch c
-launch b
+  echo "primary Discovery Server (process group $primary) killed"
+}
+status_c() { on c status "$BIN/fzm" status --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 15; }
+
+case $MODE in
+  plain)
+    # fzm status on host c listens from before the first process until
+    # after the run, so it hears every heartbeat, host a's fzm-sim included.
+    # Hosts c and b first, host a (the servers, fzm-sim) once their
+    # processes are ready: fzm-sim's wall time then holds discovery and the
+    # 1240 steps, not the others' start-up (bench/multihost/loss_ratio.sh
+    # compares it with and without loss).
+    status_c
+    launch c
+    launch b
+    for _ in $(seq 1 300); do
+      [ "$(grep -c '^\[\(planner\|navigator\)\] .*ready on domain' "$T/launch-b.log")" = 2 ] &&
+        grep -q '^\[logger\] .*ready on domain' "$T/launch-c.log" && break
+      sleep 0.1
+    done
+    launch a
+    ;;
+  failover)
+    # b and c start with the backup only.
+    status_c
+    launch a
+    kill_primary
+    launch c
+    launch b
+    ;;
+  failover-late)
+    # Hosts a and b discover each other through both servers (fzm status
+    # on host b hears fzm-sim, fzm-planner and fzm-navigator); then the
+    # primary dies, and the late participants -- the logger (for which
+    # fzm-sim waits before step 0: --min-subscribers 3) and fzm status on
+    # host c -- find everyone through the backup alone.
+    launch a
+    launch b
+    heard=""
+    for _ in $(seq 1 20); do
+      # shellcheck disable=SC2046
+      ip netns exec "$P-b" env $(host_env b) timeout 20 "$BIN/fzm" status \
+        --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 1 >"$T/status-b.out" 2>&1
+      grep -q "^fzm-sim " "$T/status-b.out" && grep -q "^fzm-planner " "$T/status-b.out" &&
+        grep -q "^fzm-navigator " "$T/status-b.out" && heard=yes && break
+    done
+    [ -n "$heard" ] || fail "hosts a and b did not discover each other: $(cat "$T/status-b.out")"
+    kill_primary
+    status_c
+    launch c
+    ;;
+esac
 
 # Host a's launcher ends when fzm-sim does (its one required process): 0
 # when the mission arrived; 3 in failover mode (the optional primary server
@@ -176,13 +225,13 @@ code_a=$CODE
 cat "$T/summary.json" 2>/dev/null; echo
 grep -F "[sim]" "$T/launch-a.log" | tail -3
 want_a=0
-[ "$MODE" = failover ] && want_a=3
+[ "$MODE" != plain ] && want_a=3
 [ "$code_a" = "$want_a" ] || fail "host a's launcher exited $code_a ($want_a expected: fzm-sim met the goals)"
 grep -q '"collisions":0' "$T/summary.json" || fail "collisions in the multi-host run"
 grep -q '"lockstep_timeouts":0' "$T/summary.json" || fail "lockstep timeouts in the multi-host run"
 grep -q "\"state_hash\":\"$EXPECTED\"" "$T/summary.json" ||
   fail "state hash differs from the single-host run's $EXPECTED"
-if [ "$MODE" = failover ]; then
+if [ "$MODE" != plain ]; then
   # Started once each: the killed primary was not restarted, and the backup,
   # which alone served hosts b and c, ran the whole time.
   [ "$(grep -c '^\[fzm launch\] discovery: started' "$T/launch-a.log")" = 1 ] ||
