@@ -253,5 +253,29 @@ TEST(Lockstep, FractionalTimeoutsAndIntervals) {
   EXPECT_EQ(b.poll(kT0 + 100ms), Next::kTimeout);
 }
 
+// Real time: fzm-sim asks, as step k ends, whether every awaited controller
+// answered k (or later) in time; acknowledgements of participants do not count.
+TEST(Lockstep, ControllersAnsweredCountsOnlyRobotsAndArmsAndTheirLatestStep) {
+  auto config = two_robots_one_arm();
+  config.participants = {"planner"};
+  Lockstep b(config);
+  EXPECT_FALSE(b.controllers_answered(0));  // nobody has answered yet
+  b.answer(Lockstep::robot("r1"), 0);
+  b.answer(Lockstep::robot("r2"), 0);
+  EXPECT_FALSE(b.controllers_answered(0));  // the arm has not
+  b.answer(Lockstep::arm("a1"), 0);
+  EXPECT_TRUE(b.controllers_answered(0));   // the planner has not acknowledged: not a controller
+  EXPECT_FALSE(b.controllers_answered(1));  // late: step 1 not answered by its end
+  answer_all(b, 2);                         // a later answer covers the earlier step
+  EXPECT_TRUE(b.controllers_answered(1));
+  EXPECT_TRUE(b.controllers_answered(2));
+  b.answer(Lockstep::robot("r2"), 1);  // a late answer to an earlier step undoes it
+  EXPECT_FALSE(b.controllers_answered(2));
+  b.answer("someone-else", 5);  // not awaited: ignored
+  EXPECT_FALSE(b.controllers_answered(2));
+  // No controller awaited: every step is answered.
+  EXPECT_TRUE(Lockstep(Lockstep::Config{}).controllers_answered(7));
+}
+
 }  // namespace
 }  // namespace fzm::sim

@@ -817,9 +817,13 @@ TEST(Simulation, GoalsMetEndsTheRun) {
   EXPECT_TRUE(sim.goals()[0].met);
   EXPECT_EQ(sim.goals()[0].met_step, 19u);
   EXPECT_NEAR(sim.robots()[0].path_length(), 0.95, 1e-9);
-  const auto s = summarize(sim, *sim.end_reason());
+  auto s = summarize(sim, *sim.end_reason());
   EXPECT_TRUE(s.goals_met);
+  s.steps_answered = 17;  // the clock owner's counts
+  s.first_answered_step = 2;
   const auto back = summary_from_json(to_json(s));
+  EXPECT_EQ(back.steps_answered, 17u);
+  EXPECT_EQ(back.first_answered_step, 2u);
   EXPECT_EQ(back.state_hash, s.state_hash);
   EXPECT_EQ(back.steps, s.steps);
   EXPECT_EQ(back.end, EndReason::kGoalsMet);

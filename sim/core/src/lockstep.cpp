@@ -109,6 +109,15 @@ Lockstep::TimePoint Lockstep::wake_at() const {
   return std::min(deadline_, next_resend_);
 }
 
+bool Lockstep::controllers_answered(std::uint64_t step) const {
+  const std::size_t controllers = config_.robots.size() + config_.arms.size();
+  return std::all_of(participants_.begin(), participants_.begin() + static_cast<std::ptrdiff_t>(controllers),
+                     [&](const std::string& p) {
+                       auto it = answered_.find(p);
+                       return it != answered_.end() && it->second >= step;
+                     });
+}
+
 bool Lockstep::applies(std::string_view participant, std::uint64_t step) const {
   return step == step_ || !awaited(participant);
 }

@@ -63,7 +63,8 @@ std::string to_json(const Summary& s) {
   o << "],\"collisions\":" << s.collisions << ",\"steps\":" << s.steps
     << ",\"sim_time_s\":" << config::json_number(s.sim_time_s)
     << ",\"wall_time_s\":" << config::json_number(s.wall_time_s)
-    << ",\"lockstep_timeouts\":" << s.lockstep_timeouts << ",\"refused_commands\":" << s.refused_commands
+    << ",\"lockstep_timeouts\":" << s.lockstep_timeouts << ",\"steps_answered\":" << s.steps_answered
+    << ",\"first_answered_step\":" << s.first_answered_step << ",\"refused_commands\":" << s.refused_commands
     << ",\"robots\":[";
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
@@ -106,6 +107,8 @@ Summary summary_from_json(const std::string& json) {
     s.wall_time_s = n["wall_time_s"].as<double>();
     s.lockstep_timeouts = n["lockstep_timeouts"].as<std::uint64_t>();
     s.refused_commands = n["refused_commands"].as<std::uint64_t>();
+    if (n["steps_answered"]) s.steps_answered = n["steps_answered"].as<std::uint64_t>();
+    if (n["first_answered_step"]) s.first_answered_step = n["first_answered_step"].as<std::uint64_t>();
     for (const auto& r : n["robots"]) {
       const auto p = r["final_pose"];
       s.robots.push_back({r["id"].as<std::string>(),
@@ -151,6 +154,11 @@ std::string to_text(const Summary& s) {
       << "\n";
   }
   o << "timeouts     " << s.lockstep_timeouts << " lockstep step(s) timed out\n";
+  std::snprintf(buf, sizeof buf,
+                "answered     %llu of %llu steps by every awaited controller within the step (first: %llu)\n",
+                static_cast<unsigned long long>(s.steps_answered), static_cast<unsigned long long>(s.steps),
+                static_cast<unsigned long long>(s.first_answered_step));
+  o << buf;
   o << "state hash   " << s.state_hash << "\n";
   return o.str();
 }

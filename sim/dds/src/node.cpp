@@ -288,6 +288,8 @@ int SimNode::run(app::ServiceContext& context) {
       std::chrono::duration<double>(static_cast<double>(sim_->dt_ns()) * 1e-9 / sc.clock.realtime_factor));
   auto next_tick = Clock::now();
   std::uint64_t last_world_revision = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t steps_answered = 0;  // the summary's
+  std::optional<std::uint64_t> first_answered;
   while (!end) {
     drain_world_requests();
     std::vector<std::string> errors;
@@ -316,6 +318,11 @@ int SimNode::run(app::ServiceContext& context) {
       end = EndReason::kInterrupted;
       break;
     }
+    {
+      std::lock_guard lock(inbox_->mutex);
+      if (inbox_->lockstep->controllers_answered(sim_->step()) && steps_answered++ == 0)
+        first_answered = sim_->step();
+    }
     absorb_hierarchy(lockstep);
     apply_commands(lockstep);
     expire_missing_commands();
@@ -331,6 +338,8 @@ int SimNode::run(app::ServiceContext& context) {
     std::lock_guard lock(inbox_->mutex);
     summary.lockstep_timeouts = inbox_->lockstep->timeouts();
   }
+  summary.steps_answered = steps_answered;
+  summary.first_answered_step = first_answered.value_or(summary.steps);
   write_summary(summary);
   spdlog::info("run ended: {} after {} steps ({:.2f} s simulated, {:.2f} s wall), {} collision(s), hash {}",
                to_string(*end), summary.steps, summary.sim_time_s, summary.wall_time_s, summary.collisions,

@@ -97,6 +97,12 @@ class Lockstep {
   // kWait: the earlier of the timeout and the next resend.
   TimePoint wake_at() const;
 
+  // Whether every awaited robot and arm (the controllers; not the
+  // participants' acknowledgements) has answered `step` or a later one: in
+  // real time, asked as step `step` ends, it says the controllers answered
+  // within the step. True when the scenario awaits no controller.
+  bool controllers_answered(std::uint64_t step) const;
+
   // A command stamped `step` from `participant` may be applied to the
   // current step: it answers it, or its sender is not awaited.
   bool applies(std::string_view participant, std::uint64_t step) const;

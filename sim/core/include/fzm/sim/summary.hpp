@@ -36,6 +36,13 @@ struct Summary {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::uint64_t lockstep_timeouts = 0;
+  // Steps at whose end every controller the scenario awaits (`lockstep:
+  // {robots, arms}`) had answered them (Lockstep::controllers_answered): in
+  // real time, the steps answered within their step; the clock owner's.
+  std::uint64_t steps_answered = 0;
+  // The first of them (`steps` when none): before it the controllers were
+  // still starting (in real time fzm-sim does not wait for their first answer).
+  std::uint64_t first_answered_step = 0;
   std::uint64_t refused_commands = 0;
   std::vector<RobotSummary> robots;
   std::vector<ArmSummary> arms;
