@@ -12,7 +12,7 @@ add_test(NAME multihost.exp3_discovery_server_5pct_loss
 set_tests_properties(multihost.exp3_discovery_server_5pct_loss PROPERTIES
   LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)
 # Real time at 20 Hz with 5 % loss on every link: the share of steps the
-# navigator answered within their step (two runs of 400 steps, ~45 s).
+# navigator answered within their step (two systems of 400 steps at once, ~30 s).
 add_test(NAME multihost.realtime_20hz_5pct_loss
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_loss_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(multihost.realtime_20hz_5pct_loss PROPERTIES

@@ -169,10 +169,10 @@ done
 for h in c d; do
   ip netns exec "$P-$h" iptables -L OUTPUT -v -x -n | awk -v h="$h" 'NR == 3 {sent = $1} NR == 4 {printf "host %s dropped %d of the %d packets it sent\n", h, $1, sent}'
 done
-steps0=$(field '"steps"' "$T/summary-lossless.json")
+steps0=$(field '"steps' "$T/summary-lossless.json")
 ans0=$(field steps_answered "$T/summary-lossless.json")
 first0=$(field first_answered_step "$T/summary-lossless.json")
-steps1=$(field '"steps"' "$T/summary-lossy.json")
+steps1=$(field '"steps' "$T/summary-lossy.json")
 ans1=$(field steps_answered "$T/summary-lossy.json")
 first1=$(field first_answered_step "$T/summary-lossy.json")
 [ -n "$ans0" ] && [ -n "$ans1" ] && [ -n "$first0" ] && [ -n "$first1" ] || fail "the summaries have no steps_answered"
