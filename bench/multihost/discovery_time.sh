@@ -11,10 +11,11 @@
 #              DDS Discovery Server on host a (started before the clock)
 #   secure     only when SECURE_PROFILE=FILE is set (a deploy/profiles/secure*.xml):
 #              that profile, the same hosts; with a Discovery Server when the
-#              profile names FZM_DISCOVERY_SERVER. SECURE_ENV adds VAR=VALUE
-#              words to every process's environment; every process also
-#              gets FZM_ROLE (sim, planner, navigator, logger) to find its
-#              identity by.
+#              profile names FZM_DISCOVERY_SERVER (`fastdds discovery`, or the
+#              command line in SECURE_SERVER). SECURE_ENV adds VAR=VALUE words
+#              to every process's environment (e.g. FZM_SECURITY_DIR=DIR);
+#              every process also gets FZM_IDENTITY and FZM_ROLE set to its
+#              role (sim, planner, navigator, logger).
 #
 # What is timed: from starting the four processes together until fzm-sim
 # ends step 0 of a lockstep run. fzm-sim starts step 0 only when both ends
@@ -76,22 +77,25 @@ run() {
   [ "$v" = secure ] || extra=""
   local pids=()
   if [ -n "$server" ]; then
-    on a "ds-$v-$i" fastdds discovery -i 0 -l 10.77.0.1 -p 11811
+    local cmd=(fastdds discovery -i 0 -l 10.77.0.1 -p 11811)
+    # shellcheck disable=SC2206 # SECURE_SERVER: a command line
+    [ "$v" = secure ] && [ -n "${SECURE_SERVER:-}" ] && cmd=(${SECURE_SERVER})
+    on a "ds-$v-$i" "${cmd[@]}"
     pids+=("$NS_LAST")
     sleep 0.5
   fi
   local t0
   t0=$(now)
-  NS_ENV="$extra FZM_ROLE=logger" on "$hc" "logger-$v-$i" "$BIN/fzm-logger" "${opt[@]}" -o "$NS_TMP/$v-$i.db" \
+  NS_ENV="$extra FZM_ROLE=logger FZM_IDENTITY=logger" on "$hc" "logger-$v-$i" "$BIN/fzm-logger" "${opt[@]}" -o "$NS_TMP/$v-$i.db" \
     --name fzmbench "${AWAIT[@]}" --await-heartbeats 4
   pids+=("$NS_LAST")
-  NS_ENV="$extra FZM_ROLE=planner" on "$hb" "planner-$v-$i" "$BIN/fzm-planner" "${opt[@]}" --map "$MAP" \
+  NS_ENV="$extra FZM_ROLE=planner FZM_IDENTITY=planner" on "$hb" "planner-$v-$i" "$BIN/fzm-planner" "${opt[@]}" --map "$MAP" \
     --exit-on-clock-end
   pids+=("$NS_LAST")
-  NS_ENV="$extra FZM_ROLE=navigator" on "$hb" "navigator-$v-$i" "$BIN/fzm-navigator" "${opt[@]}" --escape off \
+  NS_ENV="$extra FZM_ROLE=navigator FZM_IDENTITY=navigator" on "$hb" "navigator-$v-$i" "$BIN/fzm-navigator" "${opt[@]}" --escape off \
     --exit-on-clock-end
   pids+=("$NS_LAST")
-  NS_ENV="$extra FZM_ROLE=sim" in_ns "$ha" timeout 60 "$BIN/fzm-sim" "${opt[@]}" --scenario "$SCENARIO" \
+  NS_ENV="$extra FZM_ROLE=sim FZM_IDENTITY=sim" in_ns "$ha" timeout 60 "$BIN/fzm-sim" "${opt[@]}" --scenario "$SCENARIO" \
     --step-limit 1 --await-logger fzmbench --min-subscribers 3 --summary "$NS_TMP/summary-$v-$i.json" \
     >"$NS_TMP/sim-$v-$i.log" 2>&1
   local status=$?
