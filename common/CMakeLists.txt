@@ -10,6 +10,7 @@
 #   figures/  figures of runs in world coordinates (Cairo, no DDS)
 #   lockstep/ the participant side of the lockstep protocol: stamps, manifests, held inputs (no DDS)
 #   conform/  the conformance kit: a role's contract as clauses, `fzm conform` (DDS)
-foreach(sub config geometry contract lockstep fuzzy dds process app figures conform)
+#   security/ DDS Security: roles' allow-lists, governance/permissions, `fzm security` (no DDS; openssl)
+foreach(sub config geometry contract lockstep fuzzy dds process app figures conform security)
   add_subdirectory(${sub})
 endforeach()

@@ -14,4 +14,5 @@ fzm_executable(fzm SOURCES main.cpp LIBS
   fzm_logger_cli
   fzm_planner_cli
   fzm_run_cli
+  fzm_security_cli
 )

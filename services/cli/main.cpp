@@ -10,6 +10,7 @@
 #include "fzm/launcher/launch_cli.hpp"
 #include "fzm/logger/cli.hpp"
 #include "fzm/planner/cli.hpp"
+#include "fzm/security/cli.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"fuzzymotion: hierarchical fuzzy motion planning over DDS", "fzm"};
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   fzm::planner::add_planner_commands(app, context);
   fzm::fuzzy::add_fuzzy_commands(app, context);
   fzm::cli::add_run_commands(app, context);
+  fzm::security::add_security_commands(app, context);
 
   CLI11_PARSE(app, argc, argv);
   return context.exit_code;

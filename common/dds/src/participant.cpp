@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -12,6 +13,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 
 #include "fzm/dds/discovery.hpp"
 #include "fzm/dds/domain.hpp"
@@ -67,6 +69,49 @@ std::string default_participant_profile(const std::string& xml) {
   return first;
 }
 
+// Fast DDS's log for a secured process: its errors, and the security
+// plugins' warnings -- where a refused certificate is reported ("certificate
+// has expired", "unable to get local issuer certificate") -- through spdlog.
+// Fast DDS's default shows errors only, and a refusal is a warning.
+class SecurityLog : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    using eprosima::fastdds::dds::Log;
+    const std::string category = entry.context.category != nullptr ? entry.context.category : "";
+    if (entry.kind == Log::Kind::Error) {
+      spdlog::error("Fast DDS [{}]: {}", category, entry.message);
+    } else if (entry.kind == Log::Kind::Warning && category.rfind("SECURITY", 0) == 0) {
+      spdlog::warn("Fast DDS [{}]: {}", category, entry.message);
+    }
+  }
+};
+
+// A profile with DDS Security (dds.sec.* properties): every file it names
+// must exist -- Fast DDS would only say the participant cannot be created --
+// and the security log is turned on (once per process).
+void prepare_security(const fdds::DomainParticipantQos& qos, const std::string& profile_file) {
+  bool secure = false;
+  for (const auto& property : qos.properties().properties()) {
+    if (property.name().rfind("dds.sec.", 0) != 0) continue;
+    secure = true;
+    if (property.value().rfind("file:", 0) != 0) continue;
+    std::string path = property.value().substr(5);
+    if (path.rfind("//", 0) == 0) path = path.substr(2);
+    if (!std::filesystem::is_regular_file(path)) {
+      throw DdsError("DDS Security: " + property.name() + " is '" + path + "', which is missing (profile '" +
+                     profile_file + "'; `fzm security init` writes these files: docs/deploy.md)");
+    }
+  }
+  if (!secure) return;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using eprosima::fastdds::dds::Log;
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<SecurityLog>());
+    Log::SetVerbosity(Log::Kind::Warning);
+  });
+}
+
 fdds::DomainParticipantQos profile_qos(const ParticipantOptions& options) {
   std::ifstream in(options.profile_file);
   if (!in) throw DdsError("cannot read Fast DDS profile file '" + options.profile_file + "'");
@@ -98,6 +143,7 @@ fdds::DomainParticipantQos profile_qos(const ParticipantOptions& options) {
     throw DdsError("profile '" + profile + "' not found in '" + options.profile_file + "'");
   }
   qos.name(options.name);
+  prepare_security(qos, options.profile_file);
   return qos;
 }
 

@@ -327,14 +327,18 @@ int SimNode::run(app::ServiceContext& context) {
   publish_step(true, false);
   auto summary = summarize(*sim_, *end);
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  std::uint64_t commands_received = 0;
   {
     std::lock_guard lock(inbox_->mutex);
     summary.lockstep_timeouts = inbox_->lockstep->timeouts();
+    commands_received = inbox_->received;
   }
   write_summary(summary);
   spdlog::info("run ended: {} after {} steps ({:.2f} s simulated, {:.2f} s wall), {} collision(s), hash {}",
                to_string(*end), summary.steps, summary.sim_time_s, summary.wall_time_s, summary.collisions,
                summary.state_hash);
+  // Every drive and joint command that reached fzm-sim (the intrusion tests count them: docs/deploy.md).
+  spdlog::info("commands received: {}", commands_received);
   // Give reliable writers a moment to deliver the last samples.
   context.shutdown.wait_for(std::chrono::milliseconds(200));
   return static_cast<int>(*end);
