@@ -53,15 +53,15 @@
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.identity_ca</name>
-              <value>file:${FZM_SECURITY_DIR}/ca.pem</value>
+              <value>file://${FZM_SECURITY_DIR}/ca.pem</value>
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name>
-              <value>file:${FZM_SECURITY_DIR}/identities/${FZM_IDENTITY}/cert.pem</value>
+              <value>file://${FZM_SECURITY_DIR}/identities/${FZM_IDENTITY}/cert.pem</value>
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.private_key</name>
-              <value>file:${FZM_SECURITY_DIR}/identities/${FZM_IDENTITY}/key.pem</value>
+              <value>file://${FZM_SECURITY_DIR}/identities/${FZM_IDENTITY}/key.pem</value>
             </property>
             <property>
               <name>dds.sec.access.plugin</name>
@@ -69,15 +69,15 @@
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name>
-              <value>file:${FZM_SECURITY_DIR}/ca.pem</value>
+              <value>file://${FZM_SECURITY_DIR}/ca.pem</value>
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.governance</name>
-              <value>file:${FZM_SECURITY_DIR}/governance.p7s</value>
+              <value>file://${FZM_SECURITY_DIR}/governance.p7s</value>
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.permissions</name>
-              <value>file:${FZM_SECURITY_DIR}/identities/${FZM_IDENTITY}/permissions.p7s</value>
+              <value>file://${FZM_SECURITY_DIR}/identities/${FZM_IDENTITY}/permissions.p7s</value>
             </property>
             <property>
               <name>dds.sec.crypto.plugin</name>

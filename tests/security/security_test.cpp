@@ -26,6 +26,7 @@ using namespace std::chrono_literals;
 using testing::command_for;
 
 const std::string kSecure = std::string(FZM_SOURCE_DIR) + "/deploy/profiles/secure.xml";
+constexpr int kStepLimit = 3;  // fzm-sim's exit status at its step limit (docs/sim.md)
 const std::string kRobuter = std::string(FZM_SOURCE_DIR) + "/scenarios/robuter/local_a.yaml";
 
 std::string slurp(const fs::path& p) {
@@ -57,9 +58,9 @@ class SecureSystem : public ::testing::Test {
     sign_document(real_ca(), governance_xml(), paths.governance_xml(), paths.governance_p7s());
     std::ostringstream out;
     std::ostringstream err;
-    for (const auto& [name, role] :
+    for (const auto& [id, role] :
          {std::pair{"fzm-sim", "sim"}, {"fzm-navigator", "navigator"}, {"fzm-tools", "tool"}})
-      ASSERT_EQ(add(dir(), name, role, 2, out, err), 0) << err.str();
+      ASSERT_EQ(add(dir(), id, role, 2, out, err), 0) << err.str();
   }
   void TearDown() override {
     children_.clear();  // terminated and reaped
@@ -88,7 +89,8 @@ class SecureSystem : public ::testing::Test {
     return {{"FZM_SECURITY_DIR", (security_dir.empty() ? dir() : security_dir).string()},
             {"FZM_IDENTITY", identity}};
   }
-  // fzm-sim secured, real time, `steps` steps of 50 ms, then it ends.
+  // fzm-sim secured, real time, `steps` steps of 50 ms, then it ends
+  // (exit status 3, kStepLimit: the scenario's goal is not the point here).
   process::Child& start_sim(int steps) {
     return start("sim",
                  command_for("fzm-sim", {"--scenario", kRobuter, "--mode", "realtime", "--step-limit",
@@ -157,12 +159,13 @@ class SecureSystem : public ::testing::Test {
     const fs::path file = root_ / "forger.xml";
     if (fs::exists(file)) return file.string();
     std::string xml = slurp(kSecure);
-    const std::string from = "permissions_ca</name>\n              <value>file:${FZM_SECURITY_DIR}/ca.pem";
+    const std::string from = "permissions_ca</name>\n              <value>file://${FZM_SECURITY_DIR}/ca.pem";
     const auto at = xml.find(from);
     EXPECT_NE(at, std::string::npos) << "secure.xml changed: update forger_profile()";
     if (at != std::string::npos)
-      xml.replace(at, from.size(),
-                  "permissions_ca</name>\n              <value>file:${FZM_SECURITY_DIR}/permissions-ca.pem");
+      xml.replace(
+          at, from.size(),
+          "permissions_ca</name>\n              <value>file://${FZM_SECURITY_DIR}/permissions-ca.pem");
     std::ofstream(file) << xml;
     return file.string();
   }
@@ -213,7 +216,7 @@ TEST_F(SecureSystem, ParticipantsWithoutAnIdentityOfTheCaSeeNothing) {
   EXPECT_EQ(wait_end(plain), 0);
   EXPECT_EQ(wait_end(own_ca), 0);
   EXPECT_EQ(wait_end(control), 0);
-  EXPECT_EQ(wait_end(sim), 0) << slurp(log("sim"));
+  EXPECT_EQ(wait_end(sim), kStepLimit) << slurp(log("sim"));
   const std::string p = slurp(log("plain"));
   const std::string o = slurp(log("own-ca"));
   const std::string c = slurp(log("control"));
@@ -245,7 +248,7 @@ TEST_F(SecureSystem, NoDriveCommandReachesTheSimulatorWithoutThePermission) {
   auto& sim = start_sim(70);
   EXPECT_EQ(wait_end(denied), 3) << slurp(log("denied"));
   EXPECT_EQ(wait_end(forger), 0) << slurp(log("forger"));
-  ASSERT_EQ(wait_end(sim), 0) << slurp(log("sim"));
+  ASSERT_EQ(wait_end(sim), kStepLimit) << slurp(log("sim"));
   EXPECT_NE(slurp(log("denied")).find("writer refused"), std::string::npos) << slurp(log("denied"));
   EXPECT_NE(slurp(log("forger")).find("writer created matched=0"), std::string::npos) << slurp(log("forger"));
   EXPECT_EQ(commands_received(), 0) << slurp(log("sim"));
@@ -257,7 +260,7 @@ TEST_F(SecureSystem, NoDriveCommandReachesTheSimulatorWithoutThePermission) {
             as("fzm-navigator"));
   auto& sim2 = start_sim(60);
   EXPECT_EQ(wait_end(nav), 0);
-  ASSERT_EQ(wait_end(sim2), 0) << slurp(log("sim"));
+  ASSERT_EQ(wait_end(sim2), kStepLimit) << slurp(log("sim"));
   EXPECT_NE(slurp(log("control")).find("matched=1"), std::string::npos) << slurp(log("control"));
   EXPECT_GT(commands_received(), 0) << slurp(log("sim"));
 }
@@ -286,7 +289,7 @@ TEST_F(SecureSystem, ExpiredAndForeignCertificatesAreRefusedAndLogged) {
             as(alien, foreign));
   std::this_thread::sleep_until(t + 4s);
   auto& sim = start_sim(60);
-  EXPECT_EQ(wait_end(sim), 0) << slurp(log("sim"));
+  EXPECT_EQ(wait_end(sim), kStepLimit) << slurp(log("sim"));
   EXPECT_EQ(wait_end(expired), 0) << slurp(log("expired"));
   EXPECT_EQ(wait_end(stranger), 0) << slurp(log("stranger"));
   const std::string s = slurp(log("sim"));

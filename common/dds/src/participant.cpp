@@ -80,7 +80,9 @@ class SecurityLog : public eprosima::fastdds::dds::LogConsumer {
     const std::string category = entry.context.category != nullptr ? entry.context.category : "";
     if (entry.kind == Log::Kind::Error) {
       spdlog::error("Fast DDS [{}]: {}", category, entry.message);
-    } else if (entry.kind == Log::Kind::Warning && category.rfind("SECURITY", 0) == 0) {
+    } else if (entry.kind == Log::Kind::Warning && category.rfind("SECURITY", 0) == 0 &&
+               entry.message.rfind("No key material yet", 0) !=
+                   0) {  // a handshake in progress, not a refusal
       spdlog::warn("Fast DDS [{}]: {}", category, entry.message);
     }
   }

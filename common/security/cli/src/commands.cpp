@@ -17,7 +17,7 @@ struct Options {
 std::string role_list() {
   std::string s;
   for (const auto& r : roles())
-    s += "\n  " + std::string(r.name) + " (" + std::string(r.identity) + "): " + std::string(r.what);
+    s += "\n  " + std::string(r.name) + " (identity " + std::string(r.identity) + "): " + std::string(r.what);
   return s;
 }
 
