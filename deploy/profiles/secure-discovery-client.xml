@@ -13,6 +13,14 @@
   With DDS Security on top (docs/deploy.md, "DDS Security"): the same
   plugins and files as secure.xml, from $FZM_SECURITY_DIR and
   $FZM_IDENTITY.
+
+  NOT WORKING with Debian's Fast DDS 2.9.1, as tried here (docs/deploy.md,
+  "Discovery Server and security"): with `fastdds discovery` unsecured, no
+  secured client matched another in 20 s and each aborted at exit on an
+  assertion in SecurityManager::encode_rtps_message; a secured server
+  (`fastdds discovery -x` with the same properties) takes the GUID prefix
+  PKI-DH derives from its certificate, not the one listed below, and
+  aborted on the same assertion. Use secure.xml (multicast discovery).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -29,7 +29,7 @@ FZM_IDENTITY=fzm-navigator "$bin/fzm-navigator" --escape off "${opt[@]}" >"$out/
 nav=$!
 start=$(date +%s.%N)
 rc=0
-FZM_IDENTITY=fzm-sim timeout 300 "$bin/fzm-sim" --scenario exp3.yaml --summary "$out/summary.json" "${opt[@]}" \
+FZM_IDENTITY=fzm-sim timeout ${FZM_RUN_TIMEOUT:-300} "$bin/fzm-sim" --scenario exp3.yaml --summary "$out/summary.json" "${opt[@]}" \
   >"$out/sim.log" 2>&1 || rc=$?
 end=$(date +%s.%N)
 kill "$planner" "$nav" 2>/dev/null || true
