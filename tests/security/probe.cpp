@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
     fzm::dds::EndpointGraph graph;
     fzm::dds::Participant participant(
         {.name = "fzm-security-probe", .profile_file = profile, .discovery = &graph});
+    std::printf("probe: participant created\n");  // the expired-certificate test waits for it
+    std::fflush(stdout);
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
     if (mode == "listen") {
       std::atomic<std::uint64_t> samples{0};

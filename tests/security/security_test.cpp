@@ -277,17 +277,21 @@ TEST_F(SecureSystem, ExpiredAndForeignCertificatesAreRefusedAndLogged) {
   ASSERT_EQ(add(dir(), late, "tool", 1, out, err), 0) << err.str();
   const auto now = std::chrono::system_clock::now();
   const auto foreign = forged_dir("foreign", alien, other_ca(), other_ca(), "tool", now - 1h, now + 24h);
-  // Valid for 3 more seconds: its own participant starts, then it expires.
+  // Valid for 5 more seconds: its own participant starts, then it expires.
   const auto t = std::chrono::system_clock::now();
-  make_identity(real_ca(), late, paths.cert(late), paths.key(late), t - 1h, t + 3s);
+  make_identity(real_ca(), late, paths.cert(late), paths.key(late), t - 1h, t + 5s);
   auto& expired =
-      start("expired", command_for("fzm-security-probe", {"listen", "--ms", "8000", "--profile", kSecure}),
+      start("expired", command_for("fzm-security-probe", {"listen", "--ms", "10000", "--profile", kSecure}),
             as(late));
   auto& stranger =
       start("stranger",
-            command_for("fzm-security-probe", {"listen", "--ms", "8000", "--profile", forger_profile()}),
+            command_for("fzm-security-probe", {"listen", "--ms", "10000", "--profile", forger_profile()}),
             as(alien, foreign));
-  std::this_thread::sleep_until(t + 4s);
+  ASSERT_TRUE(testing::wait_until(
+      [&] { return slurp(log("expired")).find("probe: participant created") != std::string::npos; },
+      std::chrono::duration_cast<std::chrono::milliseconds>(t + 4500ms - std::chrono::system_clock::now())))
+      << "the probe did not start before its certificate expired: " << slurp(log("expired"));
+  std::this_thread::sleep_until(t + 6s);
   auto& sim = start_sim(60);
   EXPECT_EQ(wait_end(sim), kStepLimit) << slurp(log("sim"));
   EXPECT_EQ(wait_end(expired), 0) << slurp(log("expired"));
