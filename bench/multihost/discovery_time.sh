@@ -14,8 +14,9 @@
 #              profile names FZM_DISCOVERY_SERVER (`fastdds discovery`, or the
 #              command line in SECURE_SERVER). SECURE_ENV adds VAR=VALUE words
 #              to every process's environment (e.g. FZM_SECURITY_DIR=DIR);
-#              every process also gets FZM_IDENTITY and FZM_ROLE set to its
-#              role (sim, planner, navigator, logger).
+#              every process also gets FZM_ROLE, its role (sim, planner,
+#              navigator, logger), and FZM_IDENTITY=fzm-ROLE (the identities
+#              `fzm security init` makes).
 #
 # What is timed: from starting the four processes together until fzm-sim
 # ends step 0 of a lockstep run. fzm-sim starts step 0 only when both ends
@@ -86,16 +87,16 @@ run() {
   fi
   local t0
   t0=$(now)
-  NS_ENV="$extra FZM_ROLE=logger FZM_IDENTITY=logger" on "$hc" "logger-$v-$i" "$BIN/fzm-logger" "${opt[@]}" -o "$NS_TMP/$v-$i.db" \
+  NS_ENV="$extra FZM_ROLE=logger FZM_IDENTITY=fzm-logger" on "$hc" "logger-$v-$i" "$BIN/fzm-logger" "${opt[@]}" -o "$NS_TMP/$v-$i.db" \
     --name fzmbench "${AWAIT[@]}" --await-heartbeats 4
   pids+=("$NS_LAST")
-  NS_ENV="$extra FZM_ROLE=planner FZM_IDENTITY=planner" on "$hb" "planner-$v-$i" "$BIN/fzm-planner" "${opt[@]}" --map "$MAP" \
+  NS_ENV="$extra FZM_ROLE=planner FZM_IDENTITY=fzm-planner" on "$hb" "planner-$v-$i" "$BIN/fzm-planner" "${opt[@]}" --map "$MAP" \
     --exit-on-clock-end
   pids+=("$NS_LAST")
-  NS_ENV="$extra FZM_ROLE=navigator FZM_IDENTITY=navigator" on "$hb" "navigator-$v-$i" "$BIN/fzm-navigator" "${opt[@]}" --escape off \
+  NS_ENV="$extra FZM_ROLE=navigator FZM_IDENTITY=fzm-navigator" on "$hb" "navigator-$v-$i" "$BIN/fzm-navigator" "${opt[@]}" --escape off \
     --exit-on-clock-end
   pids+=("$NS_LAST")
-  NS_ENV="$extra FZM_ROLE=sim FZM_IDENTITY=sim" in_ns "$ha" timeout 60 "$BIN/fzm-sim" "${opt[@]}" --scenario "$SCENARIO" \
+  NS_ENV="$extra FZM_ROLE=sim FZM_IDENTITY=fzm-sim" in_ns "$ha" timeout 60 "$BIN/fzm-sim" "${opt[@]}" --scenario "$SCENARIO" \
     --step-limit 1 --await-logger fzmbench --min-subscribers 3 --summary "$NS_TMP/summary-$v-$i.json" \
     >"$NS_TMP/sim-$v-$i.log" 2>&1
   local status=$?

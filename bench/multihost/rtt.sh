@@ -72,3 +72,17 @@ awk '{split($1, k, ","); key = k[1] " " $2; if (k[2] == "one-host") {m[key] = $3
   r2 = (k[2] != "one-host" && q[key] > 0) ? sprintf("%.2f", $4 / q[key]) : "1";
   where = (k[2] == "one-host") ? "one namespace (127.0.0.1)" : "two namespaces (veth bridge)";
   sub(/_/, " ", $2); printf "| %s | %s | %s | %.1f | %.1f | %.1f | %s | %s | %s |\n", k[1], where, $2, $3, $4, $5, $6, r1, r2}' "$NS_TMP/summary"
+if [ "${#PROFILES[@]}" = 2 ]; then
+  # The second profile against the first (e.g. secure against plain), same place, same size.
+  a=$(basename "${PROFILES[0]}" .xml)
+  b=$(basename "${PROFILES[1]}" .xml)
+  echo
+  echo "| where | payload | median $b / $a | p99 $b / $a |"
+  echo "|---|---|---|---|"
+  awk -v a="$a" -v b="$b" '{split($1, k, ","); key = k[2] " " $2; if (k[1] == a) {m[key] = $3; q[key] = $4; order[++n] = key}
+    if (k[1] == b) {mb[key] = $3; qb[key] = $4}}
+    END {for (i = 1; i <= n; i++) {key = order[i]; split(key, w, " "); size = w[2]; sub(/_/, " ", size);
+      where = (w[1] == "one-host") ? "one namespace (127.0.0.1)" : "two namespaces (veth bridge)";
+      if (m[key] > 0 && q[key] > 0 && (key in mb))
+        printf "| %s | %s | %.2f | %.2f |\n", where, size, mb[key] / m[key], qb[key] / q[key]}}' "$NS_TMP/summary"
+fi
