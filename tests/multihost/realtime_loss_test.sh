@@ -85,7 +85,7 @@ for h in c d; do
   # The first rule only counts what is sent; the second drops LOSS of it.
   ip netns exec "$P-$h" iptables -A OUTPUT -o eth0 || skip "iptables does not work in a namespace here"
   ip netns exec "$P-$h" iptables -A OUTPUT -o eth0 -m statistic --mode random --probability "$LOSS" -j DROP ||
-    skip "iptables cannot drop packets in a namespace here" >/dev/null 2>&1 || skip "iptables does not work in a namespace here"
+    skip "iptables cannot drop packets in a namespace here"
 done
 
 # Runs "$@" on host $1 in its own process group (setsid), output to $T/$2.log;
