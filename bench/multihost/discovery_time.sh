@@ -39,7 +39,7 @@ SRC=$2
 RUNS=${3:-5}
 SCENARIO=$SRC/scenarios/office/exp3.yaml
 MAP=$SRC/scenarios/office/map.yaml
-# shellcheck source=netns.sh
+# shellcheck source=bench/multihost/netns.sh
 . "$(dirname "$0")/netns.sh"
 command -v fastdds >/dev/null || { echo "SKIP: no fastdds tool (fastdds-tools)"; exit 77; }
 ns_setup a b c

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by the bench/multihost scripts: "hosts" as Linux network
 # namespaces, each with a veth (eth0, 10.77.0.N/24) into a bridge that lives
 # in a namespace of its own, so nothing touches this machine's interfaces

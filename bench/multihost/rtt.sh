@@ -26,7 +26,7 @@ WARMUP=${4:-500}
 ROUNDS=${5:-3}
 PROFILES=("${PROFILE:-$SRC/deploy/profiles/discovery-client.xml}")
 [ -n "${PROFILE2:-}" ] && PROFILES+=("$PROFILE2")
-# shellcheck source=netns.sh
+# shellcheck source=bench/multihost/netns.sh
 . "$(dirname "$0")/netns.sh"
 command -v fastdds >/dev/null || { echo "SKIP: no fastdds tool (fastdds-tools)"; exit 77; }
 ns_setup a b
@@ -48,7 +48,7 @@ pair() {
     print l, t, $4 + 0, $6 + 0, $7 + 0, $8 + 0}' "$NS_TMP/ping-$label.out" >>"$NS_TMP/rows"
 }
 
-for r in $(seq 1 "$ROUNDS"); do
+for _ in $(seq 1 "$ROUNDS"); do
   pair "default,one-host" a a ""
   for p in "${PROFILES[@]}"; do
     name=$(basename "$p" .xml)
