@@ -166,7 +166,15 @@ kill_primary() {
   ip netns exec "$P-a" ss -lun | grep -q ":11811 " && fail "the killed primary still listens on 11811"
   echo "primary Discovery Server (process group $primary) killed"
 }
-status_c() { on c status "$BIN/fzm" status --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 15; }
+# fzm status on host c, again and again (1.5 s windows, every table
+# appended to status.log) until stopped after the run: a process counts as
+# heard when any window heard it. (One 15 s window instead missed the
+# planner's and the navigator's heartbeats once in six failover runs, while
+# it heard host b's launcher throughout; see docs/deploy.md.)
+status_c() {
+  on c status bash -c "while :; do '$BIN/fzm' status --profile '$SRC/deploy/profiles/discovery-client.xml' \
+    --duration 1.5; done"
+}
 
 case $MODE in
   plain)
@@ -253,13 +261,16 @@ await launch-c 15
 "$BIN/fzm" log info "$T/run.db" >"$T/info.out" 2>&1 || fail "fzm log info: $(cat "$T/info.out")"
 grep -q "fzm/mobile/state" "$T/info.out" || fail "the logger on host c recorded no robot state: $(cat "$T/info.out")"
 
-# Every host's heartbeats, heard on host c through the server(s).
-await status 30
-cat "$T/status.log"
+# Every host's heartbeats, heard on host c through the server(s): one line
+# per process and pid in any of fzm status's tables.
+kill -TERM -- "-${PID[status]}" 2>/dev/null
+await status 10
+heard=$(grep '^fzm-' "$T/status.log" | awk '{print $1, $2}' | sort -u)
+echo "$heard"
 for name in fzm-sim fzm-planner fzm-navigator fzm-logger; do
-  grep -q "^$name " "$T/status.log" || fail "fzm status on host c did not hear $name's heartbeat"
+  echo "$heard" | grep -q "^$name " || fail "fzm status on host c did not hear $name's heartbeat"
 done
-[ "$(grep -c '^fzm-launch ' "$T/status.log")" = 3 ] || fail "fzm status on host c did not hear the three launchers"
+[ "$(echo "$heard" | grep -c '^fzm-launch ')" = 3 ] || fail "fzm status on host c did not hear the three launchers"
 
 echo "PASS: exp3 across three namespaces, one launcher per host, through a Discovery Server" \
   "(loss $LOSS, $MODE), hash $EXPECTED," \
