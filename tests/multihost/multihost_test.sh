@@ -210,11 +210,13 @@ case $MODE in
     # host c -- find everyone through the backup alone.
     launch a
     launch b
+    # Fresh 2 s windows, within fzm-sim's 20 s startup timeout (the late
+    # logger must still come in time).
     heard=""
-    for _ in $(seq 1 20); do
+    for _ in $(seq 1 6); do
       # shellcheck disable=SC2046
       ip netns exec "$P-b" env $(host_env b) timeout 20 "$BIN/fzm" status \
-        --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 1 >"$T/status-b.out" 2>&1
+        --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 2 >"$T/status-b.out" 2>&1
       grep -q "^fzm-sim " "$T/status-b.out" && grep -q "^fzm-planner " "$T/status-b.out" &&
         grep -q "^fzm-navigator " "$T/status-b.out" && heard=yes && break
     done
