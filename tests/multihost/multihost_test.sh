@@ -36,11 +36,14 @@
 #
 # Usage: multihost_test.sh BIN_DIR SOURCE_DIR [LOSS [MODE]]   (KEEP=1 keeps the logs)
 set -u
-BIN=$1
-SRC=$2
+BIN=$(cd "$1" && pwd)
+SRC=$(cd "$2" && pwd)
 LOSS=${3:-0}
 MODE=${4:-plain}
 DEPLOYMENT=$SRC/deploy/office-multihost.yaml
+# The Fast DDS profile of every fzm process and of fzm status (the file
+# takes it from FZM_DDS_PROFILE, see host_env).
+PROFILE=${MULTIHOST_PROFILE:-$SRC/deploy/profiles/discovery-client.xml}
 EXPECTED=$(sed -n 's/.*"state_hash": *"\([0-9a-f]*\)".*/\1/p' "$SRC/scenarios/office/exp3.expected.json")
 LIMIT_S=240  # every launcher and fzm status end by then at the latest (timeout(1))
 
@@ -62,11 +65,12 @@ SERVER=10.77.0.1
 
 # The environment of every process on host $1, in one place: the launcher
 # passes it on to its processes, and deploy/office-multihost.yaml takes its
-# addresses, profile (FZM_DDS_PROFILE, default the Discovery Server client)
-# and files from it. A secured run adds its variables here.
+# addresses, profile (FZM_DDS_PROFILE) and files from it. A secured run
+# sets MULTIHOST_PROFILE and adds its variables here (or in EXTRA_ENV).
 host_env() {
   local host=$1
-  echo FZM_DOMAIN=0 FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
+  # shellcheck disable=SC2086 # EXTRA_ENV: NAME=value words
+  echo FZM_DOMAIN=0 FZM_DDS_PROFILE="$PROFILE" FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
     FZM_SUMMARY="$T/summary.json" FZM_RECORD="$T/run.db" FZM_LOG_STYLE=plain \
     FZM_PLANNER_LOG=info FZM_NAVIGATOR_LOG=info FZM_LOGGER_LOG=info ${EXTRA_ENV:-}
   [ "$MODE" != plain ] && echo FZM_DISCOVERY_RESTART=never
@@ -95,6 +99,7 @@ cleanup() {
   if [ "${KEEP:-0}" = 1 ]; then echo "logs kept in $T"; else rm -rf "$T"; fi
 }
 trap cleanup EXIT
+trap "exit 1" INT TERM  # the EXIT trap cleans up then too
 
 ip netns add "$P-br" 2>/dev/null || skip "cannot create a network namespace"
 ip -n "$P-br" link set lo up
@@ -172,7 +177,7 @@ kill_primary() {
 # planner's and the navigator's heartbeats once in six failover runs, while
 # it heard host b's launcher throughout; see docs/deploy.md.)
 status_c() {
-  on c status bash -c "while :; do '$BIN/fzm' status --profile '$SRC/deploy/profiles/discovery-client.xml' \
+  on c status bash -c "while :; do '$BIN/fzm' status --profile '$PROFILE' \
     --duration 1.5; done"
 }
 
@@ -216,7 +221,7 @@ case $MODE in
     for _ in $(seq 1 6); do
       # shellcheck disable=SC2046
       ip netns exec "$P-b" env $(host_env b) timeout 20 "$BIN/fzm" status \
-        --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 2 >"$T/status-b.out" 2>&1
+        --profile "$PROFILE" --duration 2 >"$T/status-b.out" 2>&1
       grep -q "^fzm-sim " "$T/status-b.out" && grep -q "^fzm-planner " "$T/status-b.out" &&
         grep -q "^fzm-navigator " "$T/status-b.out" && heard=yes && break
     done
