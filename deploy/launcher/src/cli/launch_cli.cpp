@@ -200,7 +200,7 @@ void add_launch_commands(CLI::App& root, fzm::app::CliContext& context) {
       "do not use DDS: no heartbeat watch, no launcher heartbeat");
   l->footer(
       "Exit codes: 0 stopped on request or all ended successfully; 1 a required process failed; "
-      "2 bad deployment file or domain, nothing started; 3 an optional process failed for good; "
+      "2 bad deployment file, domain or host, nothing started; 3 an optional process failed for good; "
       "4 internal error.\nSIGUSR1 prints the status table; SIGINT/SIGTERM stop all (twice: kill at once).");
   l->callback([launch_opts, &context] { context.exit_code = launch(*launch_opts, std::cout, std::cerr); });
 
