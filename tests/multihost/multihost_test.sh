@@ -36,11 +36,14 @@
 #
 # Usage: multihost_test.sh BIN_DIR SOURCE_DIR [LOSS [MODE]]   (KEEP=1 keeps the logs)
 set -u
-BIN=$1
-SRC=$2
+BIN=$(cd "$1" && pwd)
+SRC=$(cd "$2" && pwd)
 LOSS=${3:-0}
 MODE=${4:-plain}
 DEPLOYMENT=$SRC/deploy/office-multihost.yaml
+# The Fast DDS profile of every fzm process and of fzm status (the file
+# takes it from FZM_DDS_PROFILE, see host_env).
+PROFILE=${MULTIHOST_PROFILE:-$SRC/deploy/profiles/discovery-client.xml}
 EXPECTED=$(sed -n 's/.*"state_hash": *"\([0-9a-f]*\)".*/\1/p' "$SRC/scenarios/office/exp3.expected.json")
 LIMIT_S=240  # every launcher and fzm status end by then at the latest (timeout(1))
 
@@ -62,11 +65,12 @@ SERVER=10.77.0.1
 
 # The environment of every process on host $1, in one place: the launcher
 # passes it on to its processes, and deploy/office-multihost.yaml takes its
-# addresses, profile (FZM_DDS_PROFILE, default the Discovery Server client)
-# and files from it. A secured run adds its variables here.
+# addresses, profile (FZM_DDS_PROFILE) and files from it. A secured run
+# sets MULTIHOST_PROFILE and adds its variables here (or in EXTRA_ENV).
 host_env() {
   local host=$1
-  echo FZM_DOMAIN=0 FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
+  # shellcheck disable=SC2086 # EXTRA_ENV: NAME=value words
+  echo FZM_DOMAIN=0 FZM_DDS_PROFILE="$PROFILE" FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
     FZM_SUMMARY="$T/summary.json" FZM_RECORD="$T/run.db" FZM_LOG_STYLE=plain \
     FZM_PLANNER_LOG=info FZM_NAVIGATOR_LOG=info FZM_LOGGER_LOG=info ${EXTRA_ENV:-}
   [ "$MODE" != plain ] && echo FZM_DISCOVERY_RESTART=never
@@ -95,6 +99,7 @@ cleanup() {
   if [ "${KEEP:-0}" = 1 ]; then echo "logs kept in $T"; else rm -rf "$T"; fi
 }
 trap cleanup EXIT
+trap "exit 1" INT TERM  # the EXIT trap cleans up then too
 
 ip netns add "$P-br" 2>/dev/null || skip "cannot create a network namespace"
 ip -n "$P-br" link set lo up
@@ -166,7 +171,15 @@ kill_primary() {
   ip netns exec "$P-a" ss -lun | grep -q ":11811 " && fail "the killed primary still listens on 11811"
   echo "primary Discovery Server (process group $primary) killed"
 }
-status_c() { on c status "$BIN/fzm" status --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 15; }
+# fzm status on host c, again and again (1.5 s windows, every table
+# appended to status.log) until stopped after the run: a process counts as
+# heard when any window heard it. (One 15 s window instead missed the
+# planner's and the navigator's heartbeats once in six failover runs, while
+# it heard host b's launcher throughout; see docs/deploy.md.)
+status_c() {
+  on c status bash -c "while :; do '$BIN/fzm' status --profile '$PROFILE' \
+    --duration 1.5; done"
+}
 
 case $MODE in
   plain)
@@ -202,11 +215,13 @@ case $MODE in
     # host c -- find everyone through the backup alone.
     launch a
     launch b
+    # Fresh 2 s windows, within fzm-sim's 20 s startup timeout (the late
+    # logger must still come in time).
     heard=""
-    for _ in $(seq 1 20); do
+    for _ in $(seq 1 6); do
       # shellcheck disable=SC2046
       ip netns exec "$P-b" env $(host_env b) timeout 20 "$BIN/fzm" status \
-        --profile "$SRC/deploy/profiles/discovery-client.xml" --duration 1 >"$T/status-b.out" 2>&1
+        --profile "$PROFILE" --duration 2 >"$T/status-b.out" 2>&1
       grep -q "^fzm-sim " "$T/status-b.out" && grep -q "^fzm-planner " "$T/status-b.out" &&
         grep -q "^fzm-navigator " "$T/status-b.out" && heard=yes && break
     done
@@ -253,13 +268,16 @@ await launch-c 15
 "$BIN/fzm" log info "$T/run.db" >"$T/info.out" 2>&1 || fail "fzm log info: $(cat "$T/info.out")"
 grep -q "fzm/mobile/state" "$T/info.out" || fail "the logger on host c recorded no robot state: $(cat "$T/info.out")"
 
-# Every host's heartbeats, heard on host c through the server(s).
-await status 30
-cat "$T/status.log"
+# Every host's heartbeats, heard on host c through the server(s): one line
+# per process and pid in any of fzm status's tables.
+kill -TERM -- "-${PID[status]}" 2>/dev/null
+await status 10
+heard=$(grep '^fzm-' "$T/status.log" | awk '{print $1, $2}' | sort -u)
+echo "$heard"
 for name in fzm-sim fzm-planner fzm-navigator fzm-logger; do
-  grep -q "^$name " "$T/status.log" || fail "fzm status on host c did not hear $name's heartbeat"
+  echo "$heard" | grep -q "^$name " || fail "fzm status on host c did not hear $name's heartbeat"
 done
-[ "$(grep -c '^fzm-launch ' "$T/status.log")" = 3 ] || fail "fzm status on host c did not hear the three launchers"
+[ "$(echo "$heard" | grep -c '^fzm-launch ')" = 3 ] || fail "fzm status on host c did not hear the three launchers"
 
 echo "PASS: exp3 across three namespaces, one launcher per host, through a Discovery Server" \
   "(loss $LOSS, $MODE), hash $EXPECTED," \
