@@ -13,6 +13,9 @@ PACKAGES=(
   # the no-leak test captures on the non-loopback interfaces; the multi-host
   # tests make network namespaces (ip) and drop packets in them (iptables)
   tcpdump iproute2 iptables
+  # DDS Security: `fzm security` makes and checks the CA, identities and
+  # signed documents with the openssl tool
+  openssl
   # DDS: Fast DDS 2.9, its IDL generator and the `fastdds` tool
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # a second DDS implementation (examples/cyclone_navigator): Cyclone DDS 0.10
