@@ -14,6 +14,13 @@
 # $FZM_DDS_PROFILE, relative to this directory), which lists both: the
 # primary (id 0, port 11811) and the backup (id 1, port 11812).
 #
+# Secured (docs/deploy.md, "DDS Security"): FZM_DDS_PROFILE=profiles/secure.xml
+# and FZM_SECURITY_DIR=<the host's copy of `fzm security init`'s directory>;
+# each process below names its identity (FZM_IDENTITY), and the launcher
+# itself and fzm status use the one in the host's environment (fzm-tools).
+# The secure profile discovers by multicast: Fast DDS 2.9 cannot secure a
+# Discovery Server (docs/deploy.md), so the servers then carry nothing.
+#
 # The run ends when fzm-sim does: host a's launcher then stops the servers;
 # host b's ends when the planner and the navigator have ended on the clock's
 # end; host c's logger records until its launcher is stopped (Ctrl-C,
@@ -53,11 +60,13 @@ processes:
     # logger), so the recording on host c starts at the beginning.
     args: [--scenario, "${FZM_SCENARIO:-scenarios/office/exp3.yaml}", --min-subscribers, "3",
            --summary, "${FZM_SUMMARY:-/tmp/fzm-office-summary.json}"]
+    env: {FZM_IDENTITY: fzm-sim}
     working_dir: ..
   - name: planner
     host: b
     command: fzm-planner
     args: [--map, scenarios/office/map.yaml, --exit-on-clock-end, --log-level, "${FZM_PLANNER_LOG:-warn}"]
+    env: {FZM_IDENTITY: fzm-planner}
     working_dir: ..
     required: false
     restart: {policy: on-failure, limit: 2, backoff_s: 0.5}
@@ -66,6 +75,7 @@ processes:
     command: fzm-navigator
     # Under the planner: stuck is reported upward and replanned, no local escape.
     args: [--exit-on-clock-end, --escape, "off", --log-level, "${FZM_NAVIGATOR_LOG:-warn}"]
+    env: {FZM_IDENTITY: fzm-navigator}
     working_dir: ..
     required: false
     restart: {policy: on-failure, limit: 2, backoff_s: 0.5}
@@ -74,5 +84,6 @@ processes:
     command: fzm-logger
     args: [-o, "${FZM_RECORD:-/tmp/fzm-office.db}", --label, office-multihost, --log-level,
            "${FZM_LOGGER_LOG:-warn}"]
+    env: {FZM_IDENTITY: fzm-logger}
     working_dir: ..
     restart: {policy: on-failure, limit: 2, backoff_s: 0.5}

@@ -17,9 +17,13 @@ add_test(NAME multihost.exp3_discovery_server_failover
 # awaits, and fzm status) find everyone through the backup alone.
 add_test(NAME multihost.exp3_discovery_server_failover_late
   COMMAND ${multihost_script} ${multihost_args} 0 failover-late)
+# ...and secured (DDS Security on every process, multicast discovery; the
+# capture on the bridge must hold none of the plain run's plain strings).
+add_test(NAME multihost.exp3_secure COMMAND ${multihost_script} ${multihost_args} 0 secure)
 # One at a time: each runs seven processes on this machine's two cores.
 set_tests_properties(multihost.exp3_discovery_server multihost.exp3_discovery_server_5pct_loss
-  multihost.exp3_discovery_server_failover multihost.exp3_discovery_server_failover_late PROPERTIES
+  multihost.exp3_discovery_server_failover multihost.exp3_discovery_server_failover_late
+  multihost.exp3_secure PROPERTIES
   LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK multihost)
 # Real time at 20 Hz with 5 % loss on every link: the share of steps the
 # navigator answered within their step (two systems of 400 steps at once, ~30 s).

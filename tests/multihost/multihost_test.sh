@@ -34,6 +34,19 @@
 # participants on host c (the logger, awaited by fzm-sim before step 0, and
 # fzm status) must discover everyone through the backup alone.
 #
+# MODE secure: DDS Security on every fzm process (deploy/profiles/secure.xml,
+# identities and signed permissions from `fzm security init`, each process
+# its own identity; the launchers and fzm status the tools' one). The secure
+# profile discovers by multicast on the bridge: Fast DDS 2.9.1 cannot secure
+# a Discovery Server (docs/deploy.md), so the servers run and carry nothing.
+#
+# In modes plain and secure, tcpdump captures everything on the bridge; the
+# capture is then searched for strings every run sends -- the goal place
+# ("bookcase", in the mission and its plan), the robot state's type name,
+# the logger's label. In the plain run
+# each must be there (so the search can find them); in the secure run none
+# may be, in several thousand RTPS packets.
+#
 # Usage: multihost_test.sh BIN_DIR SOURCE_DIR [LOSS [MODE]]   (KEEP=1 keeps the logs)
 set -u
 BIN=$(cd "$1" && pwd)
@@ -44,6 +57,7 @@ DEPLOYMENT=$SRC/deploy/office-multihost.yaml
 # The Fast DDS profile of every fzm process and of fzm status (the file
 # takes it from FZM_DDS_PROFILE, see host_env).
 PROFILE=${MULTIHOST_PROFILE:-$SRC/deploy/profiles/discovery-client.xml}
+[ "$MODE" = secure ] && PROFILE=$SRC/deploy/profiles/secure.xml
 EXPECTED=$(sed -n 's/.*"state_hash": *"\([0-9a-f]*\)".*/\1/p' "$SRC/scenarios/office/exp3.expected.json")
 LIMIT_S=240  # every launcher and fzm status end by then at the latest (timeout(1))
 
@@ -56,7 +70,18 @@ fail() {
 [ "$(id -u)" = 0 ] || skip "network namespaces need root"
 command -v ip >/dev/null || skip "no ip(8) (iproute2)"
 command -v fastdds >/dev/null || skip "no fastdds tool (fastdds-tools)"
-case $MODE in plain | failover | failover-late) ;; *) echo "unknown mode '$MODE' (plain, failover, failover-late)"; exit 2 ;; esac
+case $MODE in plain | failover | failover-late | secure) ;; *)
+  echo "unknown mode '$MODE' (plain, failover, failover-late, secure)"
+  exit 2
+  ;;
+esac
+CAPTURE=""
+case $MODE in plain | secure)
+  command -v tcpdump >/dev/null || skip "no tcpdump for the capture on the bridge"
+  CAPTURE=yes
+  ;;
+esac
+[ "${MULTIHOST_CAPTURE:-1}" = 0 ] && CAPTURE=""  # timing runs (bench/multihost)
 
 P="fzmmh$$"  # namespace names: unique per run, so runs never collide
 T=$(mktemp -d /tmp/fzm-multihost-XXXXXX)
@@ -73,7 +98,8 @@ host_env() {
   echo FZM_DOMAIN=0 FZM_DDS_PROFILE="$PROFILE" FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
     FZM_SUMMARY="$T/summary.json" FZM_RECORD="$T/run.db" FZM_LOG_STYLE=plain \
     FZM_PLANNER_LOG=info FZM_NAVIGATOR_LOG=info FZM_LOGGER_LOG=info ${EXTRA_ENV:-}
-  [ "$MODE" != plain ] && echo FZM_DISCOVERY_RESTART=never
+  [ "$MODE" = secure ] && echo FZM_SECURITY_DIR="$T/security" FZM_IDENTITY=fzm-tools
+  case $MODE in failover*) echo FZM_DISCOVERY_RESTART=never ;; esac
 }
 
 declare -A PID  # name -> pid of the process group started by on()
@@ -145,6 +171,24 @@ await() {
   CODE=$?
 }
 
+if [ "$MODE" = secure ]; then
+  # One CA, one identity per process (the deployment file names them), the
+  # governance and every permissions document signed; checked before use.
+  "$BIN/fzm" security init "$T/security" --days 1 >"$T/security.log" 2>&1 ||
+    fail "fzm security init: $(cat "$T/security.log")"
+  "$BIN/fzm" security check "$T/security" >>"$T/security.log" 2>&1 ||
+    fail "fzm security check: $(cat "$T/security.log")"
+fi
+if [ -n "$CAPTURE" ]; then
+  # Everything that crosses the bridge, whole packets, from before the
+  # first process starts.
+  setsid ip netns exec "$P-br" timeout "$LIMIT_S" tcpdump -i br0 -s 0 -U -w "$T/bridge.pcap" \
+    >"$T/tcpdump.log" 2>&1 &
+  PID[tcpdump]=$!
+  for _ in $(seq 1 50); do grep -q "listening on" "$T/tcpdump.log" && break; sleep 0.1; done
+  grep -q "listening on" "$T/tcpdump.log" || fail "tcpdump did not start on the bridge: $(cat "$T/tcpdump.log")"
+fi
+
 # The launchers' plan, checked on host a before anything runs.
 # shellcheck disable=SC2046
 ip netns exec "$P-a" env $(host_env a) "$BIN/fzm" launch --check --host a "$DEPLOYMENT" >"$T/check.out" 2>&1 ||
@@ -182,7 +226,7 @@ status_c() {
 }
 
 case $MODE in
-  plain)
+  plain | secure)
     # fzm status on host c listens from before the first process until
     # after the run, so it hears every heartbeat, host a's fzm-sim included.
     # Hosts c and b first, host a (the servers, fzm-sim) once their
@@ -240,13 +284,13 @@ code_a=$CODE
 cat "$T/summary.json" 2>/dev/null; echo
 grep -F "[sim]" "$T/launch-a.log" | tail -3
 want_a=0
-[ "$MODE" != plain ] && want_a=3
+case $MODE in failover*) want_a=3 ;; esac
 [ "$code_a" = "$want_a" ] || fail "host a's launcher exited $code_a ($want_a expected: fzm-sim met the goals)"
 grep -q '"collisions":0' "$T/summary.json" || fail "collisions in the multi-host run"
 grep -q '"lockstep_timeouts":0' "$T/summary.json" || fail "lockstep timeouts in the multi-host run"
 grep -q "\"state_hash\":\"$EXPECTED\"" "$T/summary.json" ||
   fail "state hash differs from the single-host run's $EXPECTED"
-if [ "$MODE" != plain ]; then
+if [ "$want_a" = 3 ]; then
   # Started once each: the killed primary was not restarted, and the backup,
   # which alone served hosts b and c, ran the whole time.
   [ "$(grep -c '^\[fzm launch\] discovery: started' "$T/launch-a.log")" = 1 ] ||
@@ -279,6 +323,27 @@ for name in fzm-sim fzm-planner fzm-navigator fzm-logger; do
 done
 [ "$(echo "$heard" | grep -c '^fzm-launch ')" = 3 ] || fail "fzm status on host c did not hear the three launchers"
 
-echo "PASS: exp3 across three namespaces, one launcher per host, through a Discovery Server" \
+if [ -n "$CAPTURE" ]; then
+  # The capture: stop tcpdump (it flushes), count the RTPS packets, and
+  # look for the plain strings.
+  kill -TERM -- "-${PID[tcpdump]}" 2>/dev/null
+  await tcpdump 10
+  rtps=$(tcpdump -r "$T/bridge.pcap" -A 2>/dev/null | grep -c "RTPS")
+  echo "capture on the bridge: $(stat -c %s "$T/bridge.pcap") bytes, $rtps RTPS packets"
+  [ "$rtps" -gt 2000 ] || fail "only $rtps RTPS packets on the bridge: the capture did not see the run"
+  for plain in bookcase "fzm::msg::MobileState" office-multihost; do
+    found=$(grep -a -o -F "$plain" "$T/bridge.pcap" | wc -l)
+    echo "  '$plain': $found times"
+    if [ "$MODE" = secure ]; then
+      [ "$found" = 0 ] || fail "'$plain' crossed the bridge in clear in the secure run"
+    else
+      [ "$found" -gt 0 ] || fail "'$plain' is not in the plain run's capture: the secure run's search would prove nothing"
+    fi
+  done
+fi
+
+via="through a Discovery Server"
+[ "$MODE" = secure ] && via="secured, by multicast"
+echo "PASS: exp3 across three namespaces, one launcher per host, $via" \
   "(loss $LOSS, $MODE), hash $EXPECTED," \
   "$(sed -n 's/.*"wall_time_s":\([0-9.]*\).*/\1/p' "$T/summary.json") s for 1240 steps"
