@@ -264,10 +264,15 @@ case $MODE in
     heard=""
     for _ in $(seq 1 6); do
       # shellcheck disable=SC2046
+      # --endpoints: fzm status a SUPER_CLIENT of the servers, so it sees
+      # fzm-sim's drive-command reader matched with the navigator (as a
+      # plain CLIENT it would see only the heartbeat writers).
       ip netns exec "$P-b" env $(host_env b) timeout 20 "$BIN/fzm" status \
-        --profile "$PROFILE" --duration 2 >"$T/status-b.out" 2>&1
+        --profile "$PROFILE" --duration 2 --endpoints >"$T/status-b.out" 2>&1
       grep -q "^fzm-sim " "$T/status-b.out" && grep -q "^fzm-planner " "$T/status-b.out" &&
-        grep -q "^fzm-navigator " "$T/status-b.out" && heard=yes && break
+        grep -q "^fzm-navigator " "$T/status-b.out" &&
+        grep -q "reader fzm/mobile/drive_cmd \[fzm::msg::DriveCommand\]: matches fzm-navigator" \
+          "$T/status-b.out" && heard=yes && break
     done
     [ -n "$heard" ] || fail "hosts a and b did not discover each other: $(cat "$T/status-b.out")"
     kill_primary

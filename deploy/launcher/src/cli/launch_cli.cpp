@@ -129,6 +129,11 @@ int status(const StatusOptions& options, std::ostream& out, std::ostream& err) {
   std::mutex mutex;  // guards seen
   std::map<std::pair<std::string, pid_t>, HeartbeatSeen> seen;
   dds::EndpointGraph graph;
+  // Under a Discovery Server a CLIENT hears only of the endpoints on its
+  // own topics; the whole graph needs a SUPER_CLIENT. The shipped
+  // discovery-client.xml takes its role from FZM_DISCOVERY_ROLE, so ask
+  // for it unless the user chose (docs/deploy.md, "Which discovery").
+  if (options.endpoints) ::setenv("FZM_DISCOVERY_ROLE", "SUPER_CLIENT", 0);
   try {
     dds::Participant participant({.domain_id = domain,
                                   .name = "fzm-status",
