@@ -175,7 +175,8 @@ class PlannerFaults : public ::testing::Test {
       // Step 0 waits for every planner level, the navigator and this test to read the states.
       << "  - name: sim\n"
       << "    command: fzm-sim\n"
-      << "    args: [--scenario, " << kOffice << "exp3.yaml, --mode, realtime, --realtime-factor, \"2\", --step-limit, \"3000\", "
+      << "    args: [--scenario, " << kOffice
+      << "exp3.yaml, --mode, realtime, --realtime-factor, \"2\", --step-limit, \"3000\", "
       << "--min-subscribers, \"" << levels.size() + 2 << "\", --summary, " << (dir_ / "summary.json").string()
       << ", --log-level, warn]\n";
     const fs::path file = dir_ / "deploy.yaml";
