@@ -2,7 +2,8 @@
 # Sourced by the bench/multihost scripts: "hosts" as Linux network
 # namespaces, each with a veth (eth0, 10.77.0.N/24) into a bridge that lives
 # in a namespace of its own, so nothing touches this machine's interfaces
-# (as tests/multihost/multihost_test.sh makes them). Needs root.
+# (made by tests/multihost/netns.sh, as the multi-host tests make them).
+# Needs root.
 #
 #   ns_setup a b c      hosts a=10.77.0.1, b=10.77.0.2, c=10.77.0.3; exits 77 when it cannot
 #   ns_loss P           every host drops the share P of the packets it sends (0: none)
@@ -14,6 +15,8 @@
 #   address HOST        the host's address
 # The namespaces, the processes and $NS_TMP go at exit (KEEP=1 keeps $NS_TMP).
 
+# shellcheck source=tests/multihost/netns.sh
+. "$(dirname "${BASH_SOURCE[0]}")/../../tests/multihost/netns.sh"
 NS_PREFIX="fzmb$$"
 NS_HOSTS=()
 NS_PIDS=()
@@ -35,7 +38,7 @@ ns_stop() {
 
 ns_cleanup() {
   ns_stop "${NS_PIDS[@]}"
-  for h in "${NS_HOSTS[@]}" br; do ip netns del "$NS_PREFIX-$h" 2>/dev/null; done
+  netns_delete "$NS_PREFIX" "${NS_HOSTS[@]}"
   if [ "${KEEP:-0}" = 1 ]; then echo "logs kept in $NS_TMP"; else rm -rf "$NS_TMP"; fi
 }
 trap ns_cleanup EXIT
@@ -51,20 +54,8 @@ address() {
 ns_setup() {
   [ "$(id -u)" = 0 ] || { echo "SKIP: network namespaces need root"; exit 77; }
   command -v ip >/dev/null || { echo "SKIP: no ip(8) (iproute2)"; exit 77; }
-  ip netns add "$NS_PREFIX-br" 2>/dev/null || { echo "SKIP: cannot create a network namespace"; exit 77; }
-  ip -n "$NS_PREFIX-br" link set lo up
-  ip -n "$NS_PREFIX-br" link add br0 type bridge
-  ip -n "$NS_PREFIX-br" link set br0 up
+  netns_bridge "$NS_PREFIX" "$@" || { echo "SKIP: cannot create a network namespace"; exit 77; }
   NS_HOSTS=("$@")
-  local h
-  for h in "$@"; do
-    ip netns add "$NS_PREFIX-$h"
-    ip -n "$NS_PREFIX-br" link add "v$h" type veth peer name eth0 netns "$NS_PREFIX-$h"
-    ip -n "$NS_PREFIX-br" link set "v$h" master br0 up
-    ip -n "$NS_PREFIX-$h" addr add "$(address "$h")/24" dev eth0
-    ip -n "$NS_PREFIX-$h" link set eth0 up
-    ip -n "$NS_PREFIX-$h" link set lo up
-  done
 }
 
 ns_loss() {

@@ -20,10 +20,15 @@ add_test(NAME multihost.exp3_discovery_server_failover_late
 # ...and secured (DDS Security on every process, multicast discovery; the
 # capture on the bridge must hold none of the plain run's plain strings).
 add_test(NAME multihost.exp3_secure COMMAND ${multihost_script} ${multihost_args} 0 secure)
+# ...and with the LAN profile (multicast discovery on each host's eth0; the
+# file's servers run and carry nothing).
+add_test(NAME multihost.exp3_lan_multicast COMMAND ${multihost_script} ${multihost_args})
+set_tests_properties(multihost.exp3_lan_multicast PROPERTIES
+  ENVIRONMENT MULTIHOST_PROFILE=${PROJECT_SOURCE_DIR}/deploy/profiles/lan.xml)
 # One at a time: each runs seven processes on this machine's two cores.
 set_tests_properties(multihost.exp3_discovery_server multihost.exp3_discovery_server_5pct_loss
   multihost.exp3_discovery_server_failover multihost.exp3_discovery_server_failover_late
-  multihost.exp3_secure PROPERTIES
+  multihost.exp3_secure multihost.exp3_lan_multicast PROPERTIES
   LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK multihost)
 # Real time at 20 Hz with 5 % loss on every link: the share of steps the
 # navigator answered within their step (two systems of 400 steps at once, ~30 s).

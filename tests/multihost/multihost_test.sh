@@ -83,6 +83,8 @@ case $MODE in plain | secure)
 esac
 [ "${MULTIHOST_CAPTURE:-1}" = 0 ] && CAPTURE=""  # timing runs (bench/multihost)
 
+# shellcheck source=tests/multihost/netns.sh
+. "$SRC/tests/multihost/netns.sh"
 P="fzmmh$$"  # namespace names: unique per run, so runs never collide
 T=$(mktemp -d /tmp/fzm-multihost-XXXXXX)
 declare -A ADDRESS=([a]=10.77.0.1 [b]=10.77.0.2 [c]=10.77.0.3)
@@ -114,11 +116,8 @@ cleanup() {
     sleep 0.1
   done
   for pid in "${PID[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
-  for ns in a b c br; do
-    for pid in $(ip netns pids "$P-$ns" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
-  done
+  netns_delete "$P" a b c
   wait 2>/dev/null
-  for ns in a b c br; do ip netns del "$P-$ns" 2>/dev/null; done
   # A killed Discovery Server (it uses Fast DDS's default transports) leaves
   # its shared-memory segments; this removes only segments nobody holds.
   fastdds shm clean >/dev/null 2>&1
@@ -127,18 +126,7 @@ cleanup() {
 trap cleanup EXIT
 trap "exit 1" INT TERM  # the EXIT trap cleans up then too
 
-ip netns add "$P-br" 2>/dev/null || skip "cannot create a network namespace"
-ip -n "$P-br" link set lo up
-ip -n "$P-br" link add br0 type bridge
-ip -n "$P-br" link set br0 up
-for h in a b c; do
-  ip netns add "$P-$h"
-  ip -n "$P-br" link add "v$h" type veth peer name eth0 netns "$P-$h"
-  ip -n "$P-br" link set "v$h" master br0 up
-  ip -n "$P-$h" addr add "${ADDRESS[$h]}/24" dev eth0
-  ip -n "$P-$h" link set eth0 up
-  ip -n "$P-$h" link set lo up
-done
+netns_bridge "$P" a b c || skip "cannot create a network namespace"  # a, b, c: 10.77.0.1-3
 
 if [ "$LOSS" != 0 ]; then
   command -v iptables >/dev/null || skip "no iptables for the packet loss"
@@ -347,8 +335,11 @@ if [ -n "$CAPTURE" ]; then
   done
 fi
 
-via="through a Discovery Server"
-[ "$MODE" = secure ] && via="secured, by multicast"
+case $(basename "$PROFILE") in
+  discovery-client.xml) via="through a Discovery Server" ;;
+  secure.xml) via="secured, by multicast" ;;
+  *) via="with $(basename "$PROFILE")" ;;
+esac
 echo "PASS: exp3 across three namespaces, one launcher per host, $via" \
   "(loss $LOSS, $MODE), hash $EXPECTED," \
   "$(sed -n 's/.*"wall_time_s":\([0-9.]*\).*/\1/p' "$T/summary.json") s for 1240 steps"

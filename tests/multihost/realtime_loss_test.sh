@@ -54,6 +54,8 @@ command -v ip >/dev/null || skip "no ip(8) (iproute2)"
 command -v fastdds >/dev/null || skip "no fastdds tool (fastdds-tools)"
 command -v iptables >/dev/null || skip "no iptables for the packet loss"
 
+# shellcheck source=tests/multihost/netns.sh
+. "$SRC/tests/multihost/netns.sh"
 P="fzmrt$$"  # namespace names: unique per run, so runs never collide
 T=$(mktemp -d /tmp/fzm-realtime-XXXXXX)
 PIDS=()
@@ -61,26 +63,13 @@ cleanup() {
   for pid in "${PIDS[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
   sleep 0.5
   for pid in "${PIDS[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
+  netns_delete "$P" a b c d
   wait 2>/dev/null
-  for ns in a b c d br; do ip netns del "$P-$ns" 2>/dev/null; done
   if [ "${KEEP:-0}" = 1 ]; then echo "logs kept in $T"; else rm -rf "$T"; fi
 }
 trap cleanup EXIT
 
-ip netns add "$P-br" 2>/dev/null || skip "cannot create a network namespace"
-ip -n "$P-br" link set lo up
-ip -n "$P-br" link add br0 type bridge
-ip -n "$P-br" link set br0 up
-n=1
-for h in a b c d; do
-  ip netns add "$P-$h"
-  ip -n "$P-br" link add "v$h" type veth peer name eth0 netns "$P-$h"
-  ip -n "$P-br" link set "v$h" master br0 up
-  ip -n "$P-$h" addr add "10.77.0.$n/24" dev eth0
-  ip -n "$P-$h" link set eth0 up
-  ip -n "$P-$h" link set lo up
-  n=$((n + 1))
-done
+netns_bridge "$P" a b c d || skip "cannot create a network namespace"  # a-d: 10.77.0.1-4
 for h in c d; do
   # The first rule only counts what is sent; the second drops LOSS of it.
   ip netns exec "$P-$h" iptables -A OUTPUT -o eth0 || skip "iptables does not work in a namespace here"
