@@ -12,6 +12,8 @@ BIN=$1
 SRC=$2
 LOSS=${3:-0.05}
 RUNS=${4:-5}
+# No tcpdump on the bridge (the plain mode's capture check): timing only.
+export MULTIHOST_CAPTURE=0
 wall() { sed -n 's/.* \([0-9.]*\) s for 1240 steps/\1/p'; }
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 clean=()
