@@ -29,9 +29,14 @@ using Tracer =
     std::function<void(std::uint64_t step, const std::vector<double>& q, const std::vector<LinkSense>& s,
                        const StepOutput& out, std::span<const UnitTrace> trace)>;
 
+/// scan_horizon_m > 0 replaces every arm's scan_horizon_m of the scenario
+/// (the horizon-against-universe runs of docs/arm.md).
 inline LoopResult run_closed_loop(const std::string& scenario_file, const ArmParams& params,
-                                  const Tracer& tracer = {}) {
+                                  const Tracer& tracer = {}, double scan_horizon_m = 0.0) {
   sim::Scenario scenario = sim::load_scenario_file(scenario_file);
+  if (scan_horizon_m > 0.0) {
+    for (auto& a : scenario.world.arms) a.scan_horizon_m = scan_horizon_m;
+  }
   const sim::ArmGoal goal = std::get<sim::ArmGoal>(scenario.goals.at(0));
   sim::Simulation simulation(std::move(scenario));
   ArmFactory factory(params);

@@ -1,17 +1,25 @@
 // fzm-arm-loop: runs a scenario with the arm controller in one process (no
 // DDS) and prints the result, or a per-step trace with --trace. A tuning aid.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "closed_loop.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
-    std::printf("usage: fzm-arm-loop SCENARIO [--params FILE] [--no-propagation] [--trace]\n");
+    std::printf("usage: fzm-arm-loop SCENARIO [--params FILE] [--no-propagation] [--distal-rules FORM]\n"
+                "       [--scan-horizon M] [--trace]\n"
+                "FORM: one_input, conjunctive or conjunctive_as_own (docs/arm.md); --scan-horizon M\n"
+                "replaces every arm's scan_horizon_m of the scenario\n");
     return argc < 2 ? 2 : 0;
   }
   std::string config = fzm::arm::default_params_file().string();
   bool propagation = true, trace = false;
+  const char* distal_rules = nullptr;
+  double scan_horizon_m = 0.0;  // 0: the scenario's
   for (int i = 2; i < argc; ++i) {
     if ((std::strcmp(argv[i], "--params") == 0 || std::strcmp(argv[i], "--config") == 0) && i + 1 < argc)
       config = argv[++i];
@@ -19,10 +27,29 @@ int main(int argc, char** argv) {
       propagation = false;
     else if (std::strcmp(argv[i], "--trace") == 0)
       trace = true;
+    else if (std::strcmp(argv[i], "--distal-rules") == 0 && i + 1 < argc)
+      distal_rules = argv[++i];
+    else if (std::strcmp(argv[i], "--scan-horizon") == 0 && i + 1 < argc)
+      scan_horizon_m = std::atof(argv[++i]);
+    else {
+      std::fprintf(stderr, "fzm-arm-loop: unknown or incomplete option %s\n", argv[i]);
+      return 2;
+    }
   }
   try {
     fzm::arm::ArmParams p = fzm::arm::load_params(config);
     if (!propagation) p.propagation = false;
+    if (distal_rules) {
+      if (std::strcmp(distal_rules, "conjunctive") == 0)
+        p.distal_rules = fzm::arm::DistalRules::kConjunctive;
+      else if (std::strcmp(distal_rules, "conjunctive_as_own") == 0)
+        p.distal_rules = fzm::arm::DistalRules::kConjunctiveAsOwn;
+      else if (std::strcmp(distal_rules, "one_input") == 0)
+        p.distal_rules = fzm::arm::DistalRules::kOneInput;
+      else
+        throw std::invalid_argument(std::string("--distal-rules: expected one_input, conjunctive or conjunctive_as_own, got ") +
+                                    distal_rules);
+    }
     const auto tracer = [&](std::uint64_t k, const std::vector<double>& q,
                             const std::vector<fzm::arm::LinkSense>& s, const fzm::arm::StepOutput& out,
                             std::span<const fzm::arm::UnitTrace> tr) {
@@ -37,7 +64,7 @@ int main(int argc, char** argv) {
         std::printf(" t%zu=%5.2f+%5.2f", j + 1, tr[j].left, tr[j].right);
       std::printf(" %s %.3f\n", fzm::arm::to_string(out.state), out.distance_rad);
     };
-    const auto r = fzm::arm::testing::run_closed_loop(argv[1], p, tracer);
+    const auto r = fzm::arm::testing::run_closed_loop(argv[1], p, tracer, scan_horizon_m);
     std::printf("goals_met=%d steps=%llu collisions=%u min_clearance=%.4f final_distance=%.4f state=%s\n",
                 r.goals_met, static_cast<unsigned long long>(r.steps), r.collisions, r.min_clearance_m,
                 r.final_distance_rad, fzm::arm::to_string(r.final_state));

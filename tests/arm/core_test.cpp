@@ -436,5 +436,141 @@ TEST(ArmShipped, DistalObstacleSlowsTheProximalLink) {
   EXPECT_NEAR(step3(off, {-1.0, 0.0, 0.0}, s)[0], 0.6, 1e-12);
 }
 
+// ---- the conjunctive distal rules (chapter §3.2's rule form) --------------
+
+ArmController shipped_form(DistalRules form, double range_m = 0.0) {
+  ArmParams p = load_params(std::filesystem::path(FZM_SOURCE_DIR) / "config" / "arm.yaml");
+  return ArmController(load_units(p.controllers), {.propagation = true,
+                                                   .propagation_range_m = range_m,
+                                                   .output_gain = p.output_gain,
+                                                   .distal_rules = form});
+}
+
+// Link 1 of 3 (two distal links), target far left (Δθ1 = -1: far_left 1).
+// Left pass: d1 = -0.21 in link 1's sets: left 0.5 (trapezoid -0.49 -0.35
+// -0.28 -0.14, (−0.14+0.21)/0.14), close_left 0.5; d2 = -0.12 in link 2's
+// sets: left 0.2 ((−0.1+0.12)/0.1), close_left 0.8 ((−0.12+0.2)/0.1); link 3
+// sees nothing: far left (-0.4), far_left 1. The conjunctive rules that
+// fire, product AND (d1, d2, d3, Δθ1), and their consequents:
+//   left       left       far_left far_left  0.5·0.2·1·1 = 0.1  own term wins (tie): T1[far_left][left] Rs -0.3
+//   left       close_left far_left far_left  0.5·0.8     = 0.4  d2's close_left wins:
+//        merged: (Rs -0.3 + the file's "d2 close_left -> Rb" -0.6) / 2 = -0.45, a tie
+//                between Rs and Rb, broken towards Rb: -0.6
+//        as own: T1[far_left][close_left] Rbb -1.0
+//   close_left left       far_left far_left  0.5·0.2     = 0.1  own close_left: Rbb -1.0
+//   close_left close_left far_left far_left  0.5·0.8     = 0.4  tie, own first: Rbb -1.0
+// Eq. (5), the firings sum to 1: merged 0.1·-0.3 + 0.4·-0.6 + 0.5·-1 = -0.77,
+// as own 0.1·-0.3 + 0.9·-1 = -0.93. Right pass: nothing on any right side,
+// all far_right: T1[far_left][far_right] = Ls 0.3. τ1 = -0.47 and -0.63.
+// The one-input form, no gate: Table 1 left 0.5 -> Rs, close_left 0.5 -> Rbb,
+// and "d2 close_left -> Rb" 0.8: (-0.15 - 0.5 - 0.48) / 1.8 = -0.62777...
+// With a 0.06 m gate d2 is "far" (-0.5) in every form: -0.65 + 0.3.
+TEST(ArmConjunctive, TwoDistalLinksHandComputed) {
+  const LinkSense none{};
+  const std::array<LinkSense, 3> s{LinkSense{true, -0.21, false, 0.0}, LinkSense{true, -0.12, false, 0.0},
+                                   none};
+  const std::array<double, 3> dtheta{-1.0, 0.0, 0.0};
+  std::array<double, 3> tau{};
+  std::array<UnitTrace, 3> trace{};
+  ArmController merged = shipped_form(DistalRules::kConjunctive);
+  merged.step(dtheta, s, tau, trace);
+  EXPECT_NEAR(trace[0].left, -0.77, 1e-12);
+  EXPECT_NEAR(trace[0].right, 0.3, 1e-12);
+  EXPECT_NEAR(tau[0], -0.47, 1e-12);
+  // The same LinkUnit evaluated alone, inputs as above.
+  LinkUnit unit = merged.unit(0);
+  EXPECT_NEAR(unit.evaluate(-1.0, std::array<double, 3>{-0.21, -0.12, -0.4}), -0.77, 1e-12);
+
+  ArmController as_own = shipped_form(DistalRules::kConjunctiveAsOwn);
+  as_own.step(dtheta, s, tau, trace);
+  EXPECT_NEAR(trace[0].left, -0.93, 1e-12);
+  EXPECT_NEAR(tau[0], -0.63, 1e-12);
+
+  ArmController one = shipped_form(DistalRules::kOneInput);
+  one.step(dtheta, s, tau, trace);
+  EXPECT_NEAR(trace[0].left, -1.13 / 1.8, 1e-12);
+  EXPECT_NEAR(tau[0], -1.13 / 1.8 + 0.3, 1e-12);
+  for (const DistalRules form : {DistalRules::kOneInput, DistalRules::kConjunctive, DistalRules::kConjunctiveAsOwn}) {
+    ArmController gated = shipped_form(form, 0.06);
+    gated.step(dtheta, s, tau, trace);
+    EXPECT_NEAR(tau[0], -0.35, 1e-12) << to_string(form);
+  }
+}
+
+// At its target (Δθ1 = 0: contact 1) with link 2 close on its left (-0.05,
+// close_left 1): the one-input rule "d2 close_left -> Rb" (-0.6, weight 1)
+// averages with Table 1's contact cell nil (weight 1) in the left pass:
+// -0.3; the right pass is nil: τ1 = -0.3, link 1 leaves its target. Merged:
+// one rule fires, nearest term to (nil + Rb) / 2 = -0.3: Rs, the same -0.3.
+// As own: the contact row's close_left cell, nil: τ1 = 0.
+TEST(ArmConjunctive, AtTheTargetWithADistalLinkClose) {
+  const LinkSense none{};
+  const std::array<LinkSense, 3> s{none, LinkSense{true, -0.05, false, 0.0}, none};
+  const std::array<double, 3> dtheta{0.0, 0.0, 0.0};
+  std::array<double, 3> tau{};
+  ArmController one = shipped_form(DistalRules::kOneInput);
+  one.step(dtheta, s, tau);
+  EXPECT_NEAR(tau[0], -0.3, 1e-12);
+  ArmController merged = shipped_form(DistalRules::kConjunctive);
+  merged.step(dtheta, s, tau);
+  EXPECT_NEAR(tau[0], -0.3, 1e-12);
+  ArmController as_own = shipped_form(DistalRules::kConjunctiveAsOwn);
+  as_own.step(dtheta, s, tau);
+  EXPECT_NEAR(tau[0], 0.0, 1e-12);
+}
+
+// Every distal link clear (nothing detected: far): the conjunctive unit is
+// Table 1 exactly, as the one-input unit is then.
+TEST(ArmConjunctive, WithTheDistalLinksClearItIsTableOne) {
+  for (const DistalRules form : {DistalRules::kConjunctive, DistalRules::kConjunctiveAsOwn}) {
+  ArmController conj = shipped_form(form);
+  ArmController one = shipped_form(DistalRules::kOneInput);
+  const LinkSense none{};
+  for (const double dt : {-1.0, -0.4, -0.1, 0.0, 0.05, 0.2, 0.45, 1.0}) {
+    for (const double d1 : {-0.6, -0.3, -0.2, -0.1, -0.01}) {
+      const std::array<LinkSense, 3> s{LinkSense{true, d1, true, -d1}, none, none};
+      std::array<double, 3> a{}, b{};
+      conj.step(std::array<double, 3>{dt, dt, dt}, s, a);
+      one.step(std::array<double, 3>{dt, dt, dt}, s, b);
+      for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(a[j], b[j], 1e-12) << dt << " " << d1 << " link " << j;
+    }
+  }
+  }
+}
+
+// One rule per (d_j, ..., d_n, Δθ_j) tuple: 6·6·6·5 for link 1, 6·6·5 for
+// link 2; link 3 (no distal link) keeps its 30 Table 1 cells.
+TEST(ArmConjunctive, RuleCountsAndShape) {
+  ArmController conj = shipped_form(DistalRules::kConjunctive);
+  EXPECT_EQ(conj.unit(0).controller().model().rules.size(), 1080u);
+  EXPECT_EQ(conj.unit(1).controller().model().rules.size(), 180u);
+  EXPECT_EQ(conj.unit(2).controller().model().rules.size(), 30u);
+  for (const auto& r : conj.unit(0).controller().model().rules) EXPECT_EQ(r.antecedents.size(), 4u);
+  EXPECT_EQ(conj.unit(0).controller().model().conjunction, fuzzy::Norm::Product);
+  // A table with a hole is refused, naming the source.
+  fuzzy::Model m = conj.unit(2).controller().model();  // link 3's Table 1 ...
+  m.inputs.push_back(m.inputs[fuzzy::find_input(m, "distance")]);
+  m.inputs.back().name = "distal_distance_2";  // ... as the proximal unit of a 2-link arm
+  m.rules.pop_back();
+  try {
+    conjunctive_model(m, 0, 2, "holey.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("holey.yaml: conjunctive distal rules: the full delta_theta x distance"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(ArmParamsFile, DistalRulesKey) {
+  EXPECT_EQ(load_params(write("controllers: [units/l1.yaml]\n")).distal_rules, DistalRules::kOneInput);
+  EXPECT_EQ(load_params(write("controllers: [units/l1.yaml]\ndistal_rules: conjunctive\n")).distal_rules,
+            DistalRules::kConjunctive);
+  EXPECT_EQ(load_params(write("controllers: [units/l1.yaml]\ndistal_rules: conjunctive_as_own\n")).distal_rules,
+            DistalRules::kConjunctiveAsOwn);
+  expect_error(write("controllers: [units/l1.yaml]\ndistal_rules: both\n"),
+               ":2: distal_rules: expected one_input, conjunctive or conjunctive_as_own");
+}
+
 }  // namespace
 }  // namespace fzm::arm

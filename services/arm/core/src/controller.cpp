@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 #include "fzm/fuzzy/io.hpp"
 
@@ -68,9 +70,140 @@ double LinkUnit::evaluate(double delta_theta_rad, std::span<const double> distan
   return std::isfinite(tau) ? tau : 0.0;
 }
 
+namespace {
+
+// Danger of a distance term: close > near (left/right) > far; -1: unknown.
+int danger(const std::string& term) {
+  if (term == "close_left" || term == "close_right") return 2;
+  if (term == "left" || term == "right") return 1;
+  if (term == "far_left" || term == "far_right") return 0;
+  return -1;
+}
+
+}  // namespace
+
+const char* to_string(DistalRules rules) noexcept {
+  switch (rules) {
+    case DistalRules::kConjunctive: return "conjunctive";
+    case DistalRules::kConjunctiveAsOwn: return "conjunctive_as_own";
+    case DistalRules::kOneInput: break;
+  }
+  return "one_input";
+}
+
+fuzzy::Model conjunctive_model(const fuzzy::Model& model, std::size_t link, std::size_t links,
+                               const std::string& source, ConjunctiveConsequent consequent) {
+  if (link + 1 >= links) return model;  // the most distal unit: Table 1 alone
+  const std::string what = source + ": conjunctive distal rules: ";
+  const auto find = [&](const std::string& name) {
+    const std::size_t i = fuzzy::find_input(model, name);
+    if (i == fuzzy::npos) throw std::invalid_argument(what + "no input named '" + name + "'");
+    return i;
+  };
+  const std::size_t dt = find("delta_theta");
+  std::vector<std::size_t> d{find("distance")};
+  for (std::size_t k = link + 2; k <= links; ++k) d.push_back(find("distal_distance_" + std::to_string(k)));
+  for (const std::size_t i : d) {
+    for (const auto& term : model.inputs[i].terms) {
+      if (danger(term.name) < 0) {
+        throw std::invalid_argument(what + "input '" + model.inputs[i].name + "' has term '" + term.name +
+                                    "' (expected far_left, left, close_left, close_right, right, far_right)");
+      }
+    }
+  }
+  if (model.outputs.size() != 1) throw std::invalid_argument(what + "one output (tau) expected");
+  const fuzzy::OutputVariable& tau = model.outputs[0];
+  // Table 1: cell[(Δθ term, distance term)] = output term; the one-input
+  // distal rules: distal[(input, term)] = output term.
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> cell, distal;
+  for (const fuzzy::Rule& r : model.rules) {
+    const bool is_distal = std::any_of(r.antecedents.begin(), r.antecedents.end(), [&](const auto& a) {
+      return std::find(d.begin() + 1, d.end(), a.input) != d.end();
+    });
+    if (r.consequents.size() != 1 || r.weight != 1.0)
+      throw std::invalid_argument(what + "every rule needs one consequent and weight 1");
+    if (is_distal) {
+      if (r.antecedents.size() != 1)
+        throw std::invalid_argument(what + "a rule on a distal distance must have that one antecedent");
+      distal[{r.antecedents[0].input, r.antecedents[0].term}] = r.consequents[0].term;
+      continue;
+    }
+    std::size_t b = fuzzy::npos, a = fuzzy::npos;
+    for (const auto& ant : r.antecedents) {
+      if (ant.input == dt) b = ant.term;
+      if (ant.input == d[0]) a = ant.term;
+    }
+    if (r.antecedents.size() != 2 || b == fuzzy::npos || a == fuzzy::npos)
+      throw std::invalid_argument(what + "a rule without a distal input must be one cell of the delta_theta x "
+                                         "distance table");
+    if (!cell.emplace(std::make_pair(b, a), r.consequents[0].term).second)
+      throw std::invalid_argument(what + "a delta_theta x distance cell twice");
+  }
+  const auto& dterms = model.inputs[d[0]].terms;
+  const std::size_t nb = model.inputs[dt].terms.size();
+  if (cell.size() != nb * dterms.size()) {
+    throw std::invalid_argument(what + "the full delta_theta x distance table is needed (" +
+                                std::to_string(nb * dterms.size()) + " cells), the file has " +
+                                std::to_string(cell.size()));
+  }
+  const auto value = [&](std::size_t term) { return fuzzy::representative_value(tau, term); };
+  // The output term nearest to v; on a tie the one nearest to `toward`.
+  const auto nearest = [&](double v, double toward) {
+    std::size_t best = 0;
+    for (std::size_t t = 1; t < tau.terms.size(); ++t) {
+      const double e = std::abs(value(t) - v), eb = std::abs(value(best) - v);
+      if (e < eb - 1e-9 || (std::abs(e - eb) <= 1e-9 && std::abs(value(t) - toward) < std::abs(value(best) - toward)))
+        best = t;
+    }
+    return best;
+  };
+  fuzzy::Model out = model;
+  out.rules.clear();
+  std::vector<std::size_t> tuple(d.size(), 0);  // a term of every distance input
+  const auto name = [&](std::size_t k) -> const std::string& { return model.inputs[d[k]].terms[tuple[k]].name; };
+  for (;;) {
+    // The most dangerous term of the tuple, the most proximal link's on ties.
+    std::size_t worst = 0;
+    for (std::size_t k = 1; k < d.size(); ++k) {
+      if (danger(name(k)) > danger(name(worst))) worst = k;
+    }
+    const std::size_t as_own = fuzzy::find_term(dterms, name(worst));
+    if (as_own == fuzzy::npos) throw std::invalid_argument(what + "'distance' has no term '" + name(worst) + "'");
+    const auto rule_of_file = distal.find({d[worst], tuple[worst]});
+    for (std::size_t b = 0; b < nb; ++b) {
+      std::size_t c = cell.at({b, tuple[0]});  // Table 1 on the unit's own distance
+      if (worst > 0) {
+        if (consequent == ConjunctiveConsequent::kAsOwn) {
+          c = cell.at({b, as_own});
+        } else if (rule_of_file != distal.end()) {
+          // kMerged: what the file's two rules give at full membership.
+          c = nearest(0.5 * (value(c) + value(rule_of_file->second)), value(rule_of_file->second));
+        }
+      }
+      fuzzy::Rule r;
+      for (std::size_t k = 0; k < d.size(); ++k) r.antecedents.push_back({d[k], tuple[k]});
+      r.antecedents.push_back({dt, b});
+      r.consequents.push_back({0, c});
+      out.rules.push_back(std::move(r));
+    }
+    std::size_t k = 0;  // next tuple, odometer order
+    while (k < d.size() && ++tuple[k] == model.inputs[d[k]].terms.size()) tuple[k++] = 0;
+    if (k == d.size()) break;
+  }
+  out.name = model.name + "-conjunctive";
+  return out;
+}
+
+LinkUnit LinkUnit::conjunctive(ConjunctiveConsequent consequent) const {
+  return LinkUnit(
+      fuzzy::Controller(conjunctive_model(controller_.model(), link_, link_ + distances_, source_, consequent)),
+      link_, link_ + distances_, source_);
+}
+
 ArmController::ArmController(std::vector<LinkUnit> units, ControllerOptions options)
     : units_(std::move(units)), options_(options) {
   if (units_.empty()) throw std::invalid_argument("an arm needs at least one link unit");
+
   for (std::size_t j = 0; j < units_.size(); ++j) {
     if (units_[j].link() != j || units_[j].distance_inputs() != units_.size() - j) {
       throw std::invalid_argument(units_[j].source() + ": unit is not for link " + std::to_string(j + 1) +
@@ -82,6 +215,11 @@ ArmController::ArmController(std::vector<LinkUnit> units, ControllerOptions opti
   }
   if (!std::isfinite(options_.output_gain) || options_.output_gain <= 0.0) {
     throw std::invalid_argument("output_gain must be a positive number");
+  }
+  if (options_.distal_rules != DistalRules::kOneInput) {
+    const auto c = options_.distal_rules == DistalRules::kConjunctiveAsOwn ? ConjunctiveConsequent::kAsOwn
+                                                                           : ConjunctiveConsequent::kMerged;
+    for (LinkUnit& u : units_) u = u.conjunctive(c);
   }
   scratch_.resize(units_.size());
 }

@@ -20,6 +20,13 @@ Table make_table() {
       .unit("m")
       .non_negative()
       .doc("pass a distal distance on only while |d_k| <= this (§3.2); 0: always");
+  t.choice<DistalRules>("distal_rules",
+                        {{"one_input", DistalRules::kOneInput},
+                         {"conjunctive", DistalRules::kConjunctive},
+                         {"conjunctive_as_own", DistalRules::kConjunctiveAsOwn}},
+                        &ArmParams::distal_rules)
+      .doc("proximal units' rule form: the files' one-input distal rules, or the chapter's conjunctive "
+           "form built from each file's rules (docs/arm.md, \"The two distal rule forms\")");
   t.param("arrival_tolerance_rad", &ArmParams::arrival_tolerance_rad)
       .unit("rad")
       .positive()

@@ -141,7 +141,8 @@ ArmFactory::ArmFactory(ArmParams params) : params_(std::move(params)) {
     units_ = load_units(params_.controllers);
     // Validates the set as a whole (indices, gain) once, here.
     ArmController check(
-        units_, ControllerOptions{params_.propagation, params_.propagation_range_m, params_.output_gain});
+        units_, ControllerOptions{params_.propagation, params_.propagation_range_m, params_.output_gain,
+                                         params_.distal_rules});
   } catch (const std::exception& e) {
     // Load errors already name the controller file and line.
     throw ParamError(params_.source, 0, "controllers", e.what());
@@ -151,7 +152,7 @@ ArmFactory::ArmFactory(ArmParams params) : params_(std::move(params)) {
 ArmSession ArmFactory::make_session() const {
   return ArmSession(params_,
                     ArmController(units_, ControllerOptions{params_.propagation, params_.propagation_range_m,
-                                                            params_.output_gain}));
+                                                            params_.output_gain, params_.distal_rules}));
 }
 
 }  // namespace fzm::arm

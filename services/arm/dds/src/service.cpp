@@ -20,6 +20,10 @@ void ArmService::add_options(CLI::App& app) {
   app.add_option("--arm", arms_, "serve only this arm id (repeatable; default: every arm)");
   app.add_flag("--no-propagation", no_propagation_,
                "do not feed distal links' distances to proximal units (overrides the file)");
+  app.add_option("--distal-rules", distal_rules_,
+                 "proximal units' rule form: one_input, conjunctive or conjunctive_as_own (overrides the "
+                 "file's distal_rules)")
+      ->check(CLI::IsMember({"one_input", "conjunctive", "conjunctive_as_own"}));
   app::add_peer_options(app, peer_, "clock, state, proximity, heartbeat",
                         "every arm is reported ARM_STOPPED");
 }
@@ -30,13 +34,18 @@ void ArmService::configure(app::ServiceContext& context) {
   try {
     ArmParams params = load_params(file);
     if (no_propagation_) params.propagation = false;
+    if (!distal_rules_.empty())
+      params.distal_rules = distal_rules_ == "conjunctive"          ? DistalRules::kConjunctive
+                            : distal_rules_ == "conjunctive_as_own" ? DistalRules::kConjunctiveAsOwn
+                                                                    : DistalRules::kOneInput;
     factory_ = std::make_unique<ArmFactory>(std::move(params));
   } catch (const ParamError& e) {
     throw app::ConfigError(e.what());
   }
   const ArmParams& p = factory_->params();
-  spdlog::info("{} link units from {}; propagation {}; input deadline {:.2f} s", factory_->links(), p.source,
-               p.propagation ? "on" : "off", p.input_deadline_s);
+  spdlog::info("{} link units from {}; propagation {}; distal rules {}; input deadline {:.2f} s",
+               factory_->links(), p.source, p.propagation ? "on" : "off", to_string(p.distal_rules),
+               p.input_deadline_s);
   NodeOptions options;
   options.arms = std::set<std::string>(arms_.begin(), arms_.end());
   options.exit_on_clock_end = peer_.exit_on_clock_end;

@@ -31,6 +31,8 @@ struct LinkSense {
 
 enum class Side { kLeft, kRight };
 
+enum class ConjunctiveConsequent;  // below
+
 /// One link's fuzzy unit: a controller with one output τ_j and inputs found
 /// by name, in any order (config/controllers/arm_link*.yaml):
 ///   `delta_theta`          Δθ_j [rad]
@@ -57,6 +59,12 @@ class LinkUnit {
   /// link()+k. Allocates nothing.
   double evaluate(double delta_theta_rad, std::span<const double> distances);
 
+  /// This unit with its rule base in the chapter's conjunctive form (§3.2,
+  /// after Table 1): conjunctive_model() of its model. The most distal unit
+  /// (no distal inputs) is returned unchanged.
+  LinkUnit conjunctive(ConjunctiveConsequent consequent) const;
+  const fuzzy::Controller& controller() const noexcept { return controller_; }
+
  private:
   fuzzy::Controller controller_;
   std::size_t link_;
@@ -68,11 +76,59 @@ class LinkUnit {
   std::vector<double> inputs_;  // scratch, sized once
 };
 
+/// How a proximal unit's rules use the distal links' distances
+/// (docs/arm.md, "The two distal rule forms").
+enum class DistalRules {
+  /// The files' rules as written: Table 1 on (Δθ_j, d_j) plus one-input
+  /// rules `IF distal_distance_k is close_left THEN ...` (don't-care on the
+  /// rest), averaged in by Eq. (5).
+  kOneInput,
+  /// The chapter's rule form, every rule `IF d_j is A_j AND ... AND d_n is
+  /// A_n AND Δθ_j is B THEN τ` (conjunctive_model(), ConjunctiveConsequent::kMerged).
+  kConjunctive,
+  /// The same form, ConjunctiveConsequent::kAsOwn.
+  kConjunctiveAsOwn,
+};
+
+/// The consequent of a conjunctive rule whose most dangerous distance term
+/// (close over left/right over far; ties: the most proximal link's, the
+/// unit's own first) is a distal link's.
+enum class ConjunctiveConsequent {
+  /// The Table 1 cell of the unit's own distance term averaged with the
+  /// file's one-input rule for that distal term (Rb for close_left, Lb for
+  /// close_right), rounded to the nearest output term (ties: towards the
+  /// distal rule's): the files' knowledge, in the chapter's form.
+  kMerged,
+  /// The Table 1 cell of the distal term itself: the proximal link reacts as
+  /// if it were itself that close.
+  kAsOwn,
+};
+
 struct ControllerOptions {
   bool propagation = true;
-  double propagation_range_m = 0.0;  ///< see ArmParams
+  double propagation_range_m = 0.0;  ///< see ArmParams (both forms)
   double output_gain = 1.0;
+  DistalRules distal_rules = DistalRules::kOneInput;
 };
+
+/// The conjunctive rule base of the unit of link `link` (0-based) of an arm
+/// of `links` links, built with the engine's types from the unit's own
+/// rules: its Table 1 (the rules on exactly delta_theta and distance, every
+/// cell once) and its one-input distal rules. For every Δθ term B and every
+/// tuple of distance terms (A_j, ..., A_n) one rule `IF d_j is A_j AND ...
+/// AND d_n is A_n AND Δθ_j is B THEN c`: c = Table1[B][A_j] when the tuple's
+/// most dangerous term is the unit's own (so with every distal link clear the
+/// unit is Table 1 exactly), else as `consequent` says. Product AND and Eq.
+/// (5) as the file says. The most distal unit is returned unchanged. Throws
+/// std::invalid_argument naming `source` if the table is incomplete, a rule
+/// has another shape, or a distance term is not one of far_left, left,
+/// close_left, close_right, right, far_right.
+fuzzy::Model conjunctive_model(const fuzzy::Model& model, std::size_t link, std::size_t links,
+                               const std::string& source,
+                               ConjunctiveConsequent consequent = ConjunctiveConsequent::kMerged);
+
+/// "one_input", "conjunctive", "conjunctive_as_own".
+const char* to_string(DistalRules rules) noexcept;
 
 /// What one unit computed in one step (for tests, figures and logs).
 struct UnitTrace {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fzm/arm/controller.hpp"
 #include "fzm/config/error.hpp"
 #include "fzm/config/listing.hpp"
 
@@ -26,6 +27,10 @@ struct ArmParams {
   /// collide" (chapter §3.2): |d_k| <= propagation_range_m; farther, the
   /// proximal unit is told "far". 0: always passed on.
   double propagation_range_m = 0.0;
+  /// The proximal units' rule form (docs/arm.md, "The two distal rule
+  /// forms"): the files' one-input distal rules, or the chapter's
+  /// conjunctive form built from each file's Table 1.
+  DistalRules distal_rules = DistalRules::kOneInput;
   /// Used when an ArmTarget carries tolerance_rad <= 0.
   double arrival_tolerance_rad = 0.035;
   /// Simulated time without progress after which the arm is ARM_STUCK.

@@ -24,6 +24,7 @@ class ArmService : public app::Service {
   std::string config_file_;
   std::vector<std::string> arms_;
   bool no_propagation_ = false;
+  std::string distal_rules_;  ///< "" = the file's
   app::PeerOptions peer_;
   std::unique_ptr<ArmFactory> factory_;
   std::unique_ptr<ArmNode> node_;
