@@ -11,15 +11,17 @@
 int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
     std::printf("usage: fzm-arm-loop SCENARIO [--params FILE] [--no-propagation] [--distal-rules FORM]\n"
-                "       [--scan-horizon M] [--trace]\n"
-                "FORM: one_input, conjunctive or conjunctive_as_own (docs/arm.md); --scan-horizon M\n"
-                "replaces every arm's scan_horizon_m of the scenario\n");
+                "       [--propagation-range M] [--scan-horizon M] [--trace]\n"
+                "FORM: one_input, conjunctive or conjunctive_as_own (docs/arm.md); --propagation-range M\n"
+                "replaces the file's propagation_range_m (0: no gate); --scan-horizon M replaces every\n"
+                "arm's scan_horizon_m of the scenario\n");
     return argc < 2 ? 2 : 0;
   }
   std::string config = fzm::arm::default_params_file().string();
   bool propagation = true, trace = false;
   const char* distal_rules = nullptr;
   double scan_horizon_m = 0.0;  // 0: the scenario's
+  double propagation_range_m = -1.0;  // < 0: the file's
   for (int i = 2; i < argc; ++i) {
     if ((std::strcmp(argv[i], "--params") == 0 || std::strcmp(argv[i], "--config") == 0) && i + 1 < argc)
       config = argv[++i];
@@ -29,6 +31,8 @@ int main(int argc, char** argv) {
       trace = true;
     else if (std::strcmp(argv[i], "--distal-rules") == 0 && i + 1 < argc)
       distal_rules = argv[++i];
+    else if (std::strcmp(argv[i], "--propagation-range") == 0 && i + 1 < argc)
+      propagation_range_m = std::atof(argv[++i]);
     else if (std::strcmp(argv[i], "--scan-horizon") == 0 && i + 1 < argc)
       scan_horizon_m = std::atof(argv[++i]);
     else {
@@ -39,6 +43,7 @@ int main(int argc, char** argv) {
   try {
     fzm::arm::ArmParams p = fzm::arm::load_params(config);
     if (!propagation) p.propagation = false;
+    if (propagation_range_m >= 0.0) p.propagation_range_m = propagation_range_m;
     if (distal_rules) {
       if (std::strcmp(distal_rules, "conjunctive") == 0)
         p.distal_rules = fzm::arm::DistalRules::kConjunctive;
