@@ -184,4 +184,59 @@ TEST_P(ArmPropagation, DisablingItLeadsToACollision) {
 
 INSTANTIATE_TEST_SUITE_P(Fig8, ArmPropagation, ::testing::Values("adept_a", "adept_b"));
 
+// The §5.1 runs with fzm-arm's proximal units in the chapter's conjunctive
+// rule form (`--distal-rules conjunctive`, docs/arm.md "The two distal rule
+// forms"). Expected as measured (in process: arm_closed_loop_test's
+// ArmClosedLoopForms, same lockstep): all four arrive; (b) touches the fence
+// (collisions > 0), the others keep one link radius.
+struct ConjunctiveCase {
+  const char* scenario;
+  bool collides;
+};
+
+class ArmScenarioConjunctive : public ::testing::TestWithParam<ConjunctiveCase> {};
+
+TEST_P(ArmScenarioConjunctive, OutcomeAsMeasured) {
+  const ConjunctiveCase c = GetParam();
+  const Outcome o = run(c.scenario, {"--distal-rules", "conjunctive"}, "_conjunctive");
+  ASSERT_TRUE(o.summary) << "no summary";
+  EXPECT_EQ(o.summary["end_reason"].as<std::string>(), "goals_met");
+  EXPECT_EQ(o.summary["lockstep_timeouts"].as<unsigned>(), 0u);
+  const auto steps = o.summary["steps"].as<std::uint64_t>();
+  EXPECT_GE(o.arm.proximity_samples, steps);
+  if (c.collides) {
+    EXPECT_GT(o.summary["collisions"].as<unsigned>(), 0u);
+  } else {
+    EXPECT_EQ(o.summary["collisions"].as<unsigned>(), 0u);
+    EXPECT_GE(o.arm.min_clearance_m, kClearance_m)
+        << "link " << o.arm.min_clearance_link << " at step " << o.arm.min_clearance_step;
+  }
+  ASSERT_TRUE(o.arm.last_answer);
+  EXPECT_EQ(o.arm.last_answer->state(), fzm::msg::ARM_ARRIVED);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fig8, ArmScenarioConjunctive,
+                         ::testing::Values(ConjunctiveCase{"adept_a", false}, ConjunctiveCase{"adept_b", true},
+                                           ConjunctiveCase{"adept_c", false},
+                                           ConjunctiveCase{"adept_moving", false}),
+                         [](const auto& info) { return std::string(info.param.scenario); });
+
+// The propagation test in the conjunctive form: off, (a) and (b) collide as
+// in the one-input form (every form is Table 1 alone then); on, (a) is
+// collision-free and (b) is not (above).
+class ArmPropagationConjunctive : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ArmPropagationConjunctive, DisablingItLeadsToACollision) {
+  const Outcome off =
+      run(GetParam(), {"--no-propagation", "--distal-rules", "conjunctive"}, "_conjunctive_no_propagation");
+  ASSERT_TRUE(off.summary) << "no summary";
+  EXPECT_GT(off.summary["collisions"].as<unsigned>(), 0u);
+  const Outcome on = run(GetParam(), {"--distal-rules", "conjunctive"}, "_conjunctive_propagation");
+  ASSERT_TRUE(on.summary) << "no summary";
+  EXPECT_EQ(on.summary["end_reason"].as<std::string>(), "goals_met");
+  EXPECT_EQ(on.summary["collisions"].as<unsigned>() > 0, std::string(GetParam()) == "adept_b");
+}
+
+INSTANTIATE_TEST_SUITE_P(Fig8, ArmPropagationConjunctive, ::testing::Values("adept_a", "adept_b"));
+
 }  // namespace
