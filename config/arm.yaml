@@ -14,6 +14,15 @@ propagation: true
 # (don't-care on delta_theta) hold links 1-2 in local minima in Fig. 8 (b)
 # and (c) (docs/arm.md, "Propagation range").
 propagation_range_m: 0.06
+# The proximal units' rule form (docs/arm.md, "The two distal rule forms"):
+# one_input = the controller files' rules as written (Table 1 plus one-input
+# "IF distal_distance_k is close_left THEN Rb" rules); conjunctive = the
+# chapter's form "IF d_j is A AND ... AND d_n is A AND delta_theta is B THEN
+# tau", built from the same files (their Table 1 and distal rules);
+# conjunctive_as_own = that form with a close distal link read as the unit's
+# own distance. The range above applies to every form. one_input: the
+# measurements of docs/arm.md favour it.
+distal_rules: one_input
 # Arrival tolerance [rad] when an ArmTarget's tolerance_rad is 0.
 arrival_tolerance_rad: 0.035
 # ARM_STUCK after this much simulated time [s] without the distance to the
