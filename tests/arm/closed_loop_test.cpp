@@ -79,30 +79,29 @@ std::string form_case_name(const ::testing::TestParamInfo<FormCase>& info) {
   return std::string(info.param.scenario) + "_" + to_string(info.param.form);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Fig8, ArmClosedLoopForms,
-    ::testing::Values(
-        // The files' knowledge in the conjunctive form ("merged" consequents).
-        FormCase{"adept_a", DistalRules::kConjunctive, true, false},
-        // (b): arrives, but with 4 collisions. A conjunctive rule has one
-        // consequent, the output term nearest to what the one-input rules
-        // average to at full membership: (Ls 0.3 + Rb -0.6) / 2 = -0.15 becomes
-        // Rss -0.1, and the product firings sum to 1, so a distal warning
-        // weighs less than the one-input rule's extra weight gives it. Links
-        // 1-2 are reversed less (the likely cause; not traced step by step).
-        FormCase{"adept_b", DistalRules::kConjunctive, true, true},
-        FormCase{"adept_c", DistalRules::kConjunctive, true, false},
-        FormCase{"adept_moving", DistalRules::kConjunctive, true, false},
-        // A distal link close makes the proximal unit act as if it were itself
-        // that close: never a contact, but (a) and (b) stall (ARM_STUCK) short
-        // of the target, links 1-2 balanced against the posts (the local
-        // minimum the gate of docs/arm.md, "Propagation", avoids for the
-        // one-input form).
-        FormCase{"adept_a", DistalRules::kConjunctiveAsOwn, false, false},
-        FormCase{"adept_b", DistalRules::kConjunctiveAsOwn, false, false},
-        FormCase{"adept_c", DistalRules::kConjunctiveAsOwn, true, false},
-        FormCase{"adept_moving", DistalRules::kConjunctiveAsOwn, true, false}),
-    form_case_name);
+INSTANTIATE_TEST_SUITE_P(Fig8, ArmClosedLoopForms,
+                         ::testing::Values(
+                             // The files' knowledge in the conjunctive form ("merged" consequents).
+                             FormCase{"adept_a", DistalRules::kConjunctive, true, false},
+                             // (b): arrives, but with 4 collisions. A conjunctive rule has one
+                             // consequent, the output term nearest to what the one-input rules
+                             // average to at full membership: (Ls 0.3 + Rb -0.6) / 2 = -0.15 becomes
+                             // Rss -0.1, and the product firings sum to 1, so a distal warning
+                             // weighs less than the one-input rule's extra weight gives it. Links
+                             // 1-2 are reversed less (the likely cause; not traced step by step).
+                             FormCase{"adept_b", DistalRules::kConjunctive, true, true},
+                             FormCase{"adept_c", DistalRules::kConjunctive, true, false},
+                             FormCase{"adept_moving", DistalRules::kConjunctive, true, false},
+                             // A distal link close makes the proximal unit act as if it were itself
+                             // that close: never a contact, but (a) and (b) stall (ARM_STUCK) short
+                             // of the target, links 1-2 balanced against the posts (the local
+                             // minimum the gate of docs/arm.md, "Propagation", avoids for the
+                             // one-input form).
+                             FormCase{"adept_a", DistalRules::kConjunctiveAsOwn, false, false},
+                             FormCase{"adept_b", DistalRules::kConjunctiveAsOwn, false, false},
+                             FormCase{"adept_c", DistalRules::kConjunctiveAsOwn, true, false},
+                             FormCase{"adept_moving", DistalRules::kConjunctiveAsOwn, true, false}),
+                         form_case_name);
 
 // The propagation test for both forms. Off, a proximal unit is told "far"
 // for every distal link, where every form is Table 1 alone

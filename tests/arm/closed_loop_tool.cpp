@@ -10,17 +10,18 @@
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
-    std::printf("usage: fzm-arm-loop SCENARIO [--params FILE] [--no-propagation] [--distal-rules FORM]\n"
-                "       [--propagation-range M] [--scan-horizon M] [--trace]\n"
-                "FORM: one_input, conjunctive or conjunctive_as_own (docs/arm.md); --propagation-range M\n"
-                "replaces the file's propagation_range_m (0: no gate); --scan-horizon M replaces every\n"
-                "arm's scan_horizon_m of the scenario\n");
+    std::printf(
+        "usage: fzm-arm-loop SCENARIO [--params FILE] [--no-propagation] [--distal-rules FORM]\n"
+        "       [--propagation-range M] [--scan-horizon M] [--trace]\n"
+        "FORM: one_input, conjunctive or conjunctive_as_own (docs/arm.md); --propagation-range M\n"
+        "replaces the file's propagation_range_m (0: no gate); --scan-horizon M replaces every\n"
+        "arm's scan_horizon_m of the scenario\n");
     return argc < 2 ? 2 : 0;
   }
   std::string config = fzm::arm::default_params_file().string();
   bool propagation = true, trace = false;
   const char* distal_rules = nullptr;
-  double scan_horizon_m = 0.0;  // 0: the scenario's
+  double scan_horizon_m = 0.0;        // 0: the scenario's
   double propagation_range_m = -1.0;  // < 0: the file's
   for (int i = 2; i < argc; ++i) {
     if ((std::strcmp(argv[i], "--params") == 0 || std::strcmp(argv[i], "--config") == 0) && i + 1 < argc)
@@ -52,8 +53,9 @@ int main(int argc, char** argv) {
       else if (std::strcmp(distal_rules, "one_input") == 0)
         p.distal_rules = fzm::arm::DistalRules::kOneInput;
       else
-        throw std::invalid_argument(std::string("--distal-rules: expected one_input, conjunctive or conjunctive_as_own, got ") +
-                                    distal_rules);
+        throw std::invalid_argument(
+            std::string("--distal-rules: expected one_input, conjunctive or conjunctive_as_own, got ") +
+            distal_rules);
     }
     const auto tracer = [&](std::uint64_t k, const std::vector<double>& q,
                             const std::vector<fzm::arm::LinkSense>& s, const fzm::arm::StepOutput& out,

@@ -452,8 +452,8 @@ ArmController shipped_form(DistalRules form, double range_m = 0.0) {
 // sets: left 0.2 ((−0.1+0.12)/0.1), close_left 0.8 ((−0.12+0.2)/0.1); link 3
 // sees nothing: far left (-0.4), far_left 1. The conjunctive rules that
 // fire, product AND (d1, d2, d3, Δθ1), and their consequents:
-//   left       left       far_left far_left  0.5·0.2·1·1 = 0.1  own term wins (tie): T1[far_left][left] Rs -0.3
-//   left       close_left far_left far_left  0.5·0.8     = 0.4  d2's close_left wins:
+//   left       left       far_left far_left  0.5·0.2·1·1 = 0.1  own term wins (tie): T1[far_left][left] Rs
+//   -0.3 left       close_left far_left far_left  0.5·0.8     = 0.4  d2's close_left wins:
 //        merged: (Rs -0.3 + the file's "d2 close_left -> Rb" -0.6) / 2 = -0.45, a tie
 //                between Rs and Rb, broken towards Rb: -0.6
 //        as own: T1[far_left][close_left] Rbb -1.0
@@ -490,7 +490,8 @@ TEST(ArmConjunctive, TwoDistalLinksHandComputed) {
   one.step(dtheta, s, tau, trace);
   EXPECT_NEAR(trace[0].left, -1.13 / 1.8, 1e-12);
   EXPECT_NEAR(tau[0], -1.13 / 1.8 + 0.3, 1e-12);
-  for (const DistalRules form : {DistalRules::kOneInput, DistalRules::kConjunctive, DistalRules::kConjunctiveAsOwn}) {
+  for (const DistalRules form :
+       {DistalRules::kOneInput, DistalRules::kConjunctive, DistalRules::kConjunctiveAsOwn}) {
     ArmController gated = shipped_form(form, 0.06);
     gated.step(dtheta, s, tau, trace);
     EXPECT_NEAR(tau[0], -0.35, 1e-12) << to_string(form);
@@ -523,18 +524,19 @@ TEST(ArmConjunctive, AtTheTargetWithADistalLinkClose) {
 // Table 1 exactly, as the one-input unit is then.
 TEST(ArmConjunctive, WithTheDistalLinksClearItIsTableOne) {
   for (const DistalRules form : {DistalRules::kConjunctive, DistalRules::kConjunctiveAsOwn}) {
-  ArmController conj = shipped_form(form);
-  ArmController one = shipped_form(DistalRules::kOneInput);
-  const LinkSense none{};
-  for (const double dt : {-1.0, -0.4, -0.1, 0.0, 0.05, 0.2, 0.45, 1.0}) {
-    for (const double d1 : {-0.6, -0.3, -0.2, -0.1, -0.01}) {
-      const std::array<LinkSense, 3> s{LinkSense{true, d1, true, -d1}, none, none};
-      std::array<double, 3> a{}, b{};
-      conj.step(std::array<double, 3>{dt, dt, dt}, s, a);
-      one.step(std::array<double, 3>{dt, dt, dt}, s, b);
-      for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(a[j], b[j], 1e-12) << dt << " " << d1 << " link " << j;
+    ArmController conj = shipped_form(form);
+    ArmController one = shipped_form(DistalRules::kOneInput);
+    const LinkSense none{};
+    for (const double dt : {-1.0, -0.4, -0.1, 0.0, 0.05, 0.2, 0.45, 1.0}) {
+      for (const double d1 : {-0.6, -0.3, -0.2, -0.1, -0.01}) {
+        const std::array<LinkSense, 3> s{LinkSense{true, d1, true, -d1}, none, none};
+        std::array<double, 3> a{}, b{};
+        conj.step(std::array<double, 3>{dt, dt, dt}, s, a);
+        one.step(std::array<double, 3>{dt, dt, dt}, s, b);
+        for (std::size_t j = 0; j < 3; ++j)
+          EXPECT_NEAR(a[j], b[j], 1e-12) << dt << " " << d1 << " link " << j;
+      }
     }
-  }
   }
 }
 
@@ -556,8 +558,9 @@ TEST(ArmConjunctive, RuleCountsAndShape) {
     conjunctive_model(m, 0, 2, "holey.yaml");
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("holey.yaml: conjunctive distal rules: the full delta_theta x distance"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("holey.yaml: conjunctive distal rules: the full delta_theta x distance"),
+        std::string::npos)
         << e.what();
   }
 }
@@ -566,8 +569,9 @@ TEST_F(ArmParamsFile, DistalRulesKey) {
   EXPECT_EQ(load_params(write("controllers: [units/l1.yaml]\n")).distal_rules, DistalRules::kOneInput);
   EXPECT_EQ(load_params(write("controllers: [units/l1.yaml]\ndistal_rules: conjunctive\n")).distal_rules,
             DistalRules::kConjunctive);
-  EXPECT_EQ(load_params(write("controllers: [units/l1.yaml]\ndistal_rules: conjunctive_as_own\n")).distal_rules,
-            DistalRules::kConjunctiveAsOwn);
+  EXPECT_EQ(
+      load_params(write("controllers: [units/l1.yaml]\ndistal_rules: conjunctive_as_own\n")).distal_rules,
+      DistalRules::kConjunctiveAsOwn);
   expect_error(write("controllers: [units/l1.yaml]\ndistal_rules: both\n"),
                ":2: distal_rules: expected one_input, conjunctive or conjunctive_as_own");
 }

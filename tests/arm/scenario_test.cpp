@@ -216,7 +216,8 @@ TEST_P(ArmScenarioConjunctive, OutcomeAsMeasured) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Fig8, ArmScenarioConjunctive,
-                         ::testing::Values(ConjunctiveCase{"adept_a", false}, ConjunctiveCase{"adept_b", true},
+                         ::testing::Values(ConjunctiveCase{"adept_a", false},
+                                           ConjunctiveCase{"adept_b", true},
                                            ConjunctiveCase{"adept_c", false},
                                            ConjunctiveCase{"adept_moving", false}),
                          [](const auto& info) { return std::string(info.param.scenario); });

@@ -84,9 +84,12 @@ int danger(const std::string& term) {
 
 const char* to_string(DistalRules rules) noexcept {
   switch (rules) {
-    case DistalRules::kConjunctive: return "conjunctive";
-    case DistalRules::kConjunctiveAsOwn: return "conjunctive_as_own";
-    case DistalRules::kOneInput: break;
+    case DistalRules::kConjunctive:
+      return "conjunctive";
+    case DistalRules::kConjunctiveAsOwn:
+      return "conjunctive_as_own";
+    case DistalRules::kOneInput:
+      break;
   }
   return "one_input";
 }
@@ -134,8 +137,9 @@ fuzzy::Model conjunctive_model(const fuzzy::Model& model, std::size_t link, std:
       if (ant.input == d[0]) a = ant.term;
     }
     if (r.antecedents.size() != 2 || b == fuzzy::npos || a == fuzzy::npos)
-      throw std::invalid_argument(what + "a rule without a distal input must be one cell of the delta_theta x "
-                                         "distance table");
+      throw std::invalid_argument(what +
+                                  "a rule without a distal input must be one cell of the delta_theta x "
+                                  "distance table");
     if (!cell.emplace(std::make_pair(b, a), r.consequents[0].term).second)
       throw std::invalid_argument(what + "a delta_theta x distance cell twice");
   }
@@ -152,7 +156,8 @@ fuzzy::Model conjunctive_model(const fuzzy::Model& model, std::size_t link, std:
     std::size_t best = 0;
     for (std::size_t t = 1; t < tau.terms.size(); ++t) {
       const double e = std::abs(value(t) - v), eb = std::abs(value(best) - v);
-      if (e < eb - 1e-9 || (std::abs(e - eb) <= 1e-9 && std::abs(value(t) - toward) < std::abs(value(best) - toward)))
+      if (e < eb - 1e-9 ||
+          (std::abs(e - eb) <= 1e-9 && std::abs(value(t) - toward) < std::abs(value(best) - toward)))
         best = t;
     }
     return best;
@@ -160,7 +165,9 @@ fuzzy::Model conjunctive_model(const fuzzy::Model& model, std::size_t link, std:
   fuzzy::Model out = model;
   out.rules.clear();
   std::vector<std::size_t> tuple(d.size(), 0);  // a term of every distance input
-  const auto name = [&](std::size_t k) -> const std::string& { return model.inputs[d[k]].terms[tuple[k]].name; };
+  const auto name = [&](std::size_t k) -> const std::string& {
+    return model.inputs[d[k]].terms[tuple[k]].name;
+  };
   for (;;) {
     // The most dangerous term of the tuple, the most proximal link's on ties.
     std::size_t worst = 0;
@@ -168,7 +175,8 @@ fuzzy::Model conjunctive_model(const fuzzy::Model& model, std::size_t link, std:
       if (danger(name(k)) > danger(name(worst))) worst = k;
     }
     const std::size_t as_own = fuzzy::find_term(dterms, name(worst));
-    if (as_own == fuzzy::npos) throw std::invalid_argument(what + "'distance' has no term '" + name(worst) + "'");
+    if (as_own == fuzzy::npos)
+      throw std::invalid_argument(what + "'distance' has no term '" + name(worst) + "'");
     const auto rule_of_file = distal.find({d[worst], tuple[worst]});
     for (std::size_t b = 0; b < nb; ++b) {
       std::size_t c = cell.at({b, tuple[0]});  // Table 1 on the unit's own distance
@@ -195,9 +203,9 @@ fuzzy::Model conjunctive_model(const fuzzy::Model& model, std::size_t link, std:
 }
 
 LinkUnit LinkUnit::conjunctive(ConjunctiveConsequent consequent) const {
-  return LinkUnit(
-      fuzzy::Controller(conjunctive_model(controller_.model(), link_, link_ + distances_, source_, consequent)),
-      link_, link_ + distances_, source_);
+  return LinkUnit(fuzzy::Controller(
+                      conjunctive_model(controller_.model(), link_, link_ + distances_, source_, consequent)),
+                  link_, link_ + distances_, source_);
 }
 
 ArmController::ArmController(std::vector<LinkUnit> units, ControllerOptions options)

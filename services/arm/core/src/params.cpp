@@ -25,8 +25,9 @@ Table make_table() {
                          {"conjunctive", DistalRules::kConjunctive},
                          {"conjunctive_as_own", DistalRules::kConjunctiveAsOwn}},
                         &ArmParams::distal_rules)
-      .doc("proximal units' rule form: the files' one-input distal rules, or the chapter's conjunctive "
-           "form built from each file's rules (docs/arm.md, \"The two distal rule forms\")");
+      .doc(
+          "proximal units' rule form: the files' one-input distal rules, or the chapter's conjunctive "
+          "form built from each file's rules (docs/arm.md, \"The two distal rule forms\")");
   t.param("arrival_tolerance_rad", &ArmParams::arrival_tolerance_rad)
       .unit("rad")
       .positive()

@@ -140,9 +140,8 @@ ArmFactory::ArmFactory(ArmParams params) : params_(std::move(params)) {
   try {
     units_ = load_units(params_.controllers);
     // Validates the set as a whole (indices, gain) once, here.
-    ArmController check(
-        units_, ControllerOptions{params_.propagation, params_.propagation_range_m, params_.output_gain,
-                                         params_.distal_rules});
+    ArmController check(units_, ControllerOptions{params_.propagation, params_.propagation_range_m,
+                                                  params_.output_gain, params_.distal_rules});
   } catch (const std::exception& e) {
     // Load errors already name the controller file and line.
     throw ParamError(params_.source, 0, "controllers", e.what());
