@@ -194,6 +194,10 @@ struct ConjunctiveCase {
   bool collides;
 };
 
+std::string conjunctive_case_name(const ::testing::TestParamInfo<ConjunctiveCase>& p) {
+  return p.param.scenario;
+}
+
 class ArmScenarioConjunctive : public ::testing::TestWithParam<ConjunctiveCase> {};
 
 TEST_P(ArmScenarioConjunctive, OutcomeAsMeasured) {
@@ -220,7 +224,7 @@ INSTANTIATE_TEST_SUITE_P(Fig8, ArmScenarioConjunctive,
                                            ConjunctiveCase{"adept_b", true},
                                            ConjunctiveCase{"adept_c", false},
                                            ConjunctiveCase{"adept_moving", false}),
-                         [](const auto& info) { return std::string(info.param.scenario); });
+                         conjunctive_case_name);
 
 // The propagation test in the conjunctive form: off, (a) and (b) collide as
 // in the one-input form (every form is Table 1 alone then); on, (a) is
