@@ -5,6 +5,9 @@
 // are in scenario_test.cpp.
 #include <gtest/gtest.h>
 
+#include <ostream>
+#include <string>
+
 #include "closed_loop.hpp"
 
 namespace fzm::arm {
@@ -56,6 +59,10 @@ struct FormCase {
   bool arrives;
   bool collides;
 };
+
+void PrintTo(const FormCase& c, std::ostream* os) {
+  *os << c.scenario << " " << to_string(c.form);
+}
 
 class ArmClosedLoopForms : public ::testing::TestWithParam<FormCase> {};
 

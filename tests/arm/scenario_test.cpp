@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -196,6 +197,10 @@ struct ConjunctiveCase {
 
 std::string conjunctive_case_name(const ::testing::TestParamInfo<ConjunctiveCase>& p) {
   return p.param.scenario;
+}
+
+void PrintTo(const ConjunctiveCase& c, std::ostream* os) {
+  *os << c.scenario << (c.collides ? " (collides)" : "");
 }
 
 class ArmScenarioConjunctive : public ::testing::TestWithParam<ConjunctiveCase> {};
