@@ -22,6 +22,7 @@ struct LoopResult {
   double min_clearance_m = std::numeric_limits<double>::infinity();
   double final_distance_rad = 0.0;
   MotionState final_state = MotionState::kIdle;
+  std::string state_hash;  ///< the simulation's, as fzm-sim's summary gives it
   std::vector<std::vector<double>> trajectory;
 };
 
@@ -66,6 +67,7 @@ inline LoopResult run_closed_loop(const std::string& scenario_file, const ArmPar
   r.goals_met = simulation.all_goals_met();
   r.steps = simulation.step();
   r.collisions = simulation.collision_count();
+  r.state_hash = sim::Simulation::hex(simulation.state_hash());
   return r;
 }
 

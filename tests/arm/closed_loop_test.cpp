@@ -5,6 +5,9 @@
 // are in scenario_test.cpp.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <ostream>
 #include <string>
 
@@ -35,6 +38,20 @@ TEST_P(ArmClosedLoop, ReachesTheTargetWithClearance) {
 
 INSTANTIATE_TEST_SUITE_P(Fig8, ArmClosedLoop,
                          ::testing::Values("adept_a", "adept_b", "adept_c", "adept_moving"));
+
+// The in-process lockstep reproduces fzm-sim + fzm-arm's state hash of
+// scenarios/arm/adept_a.expected.json with the shipped parameters
+// (distal_rules: one_input): the default form is today's, bit for bit.
+TEST(ArmClosedLoop, DefaultFormKeepsTheExpectedStateHash) {
+  std::ifstream in(std::filesystem::path(FZM_SOURCE_DIR) / "scenarios" / "arm" / "adept_a.expected.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"state_hash\": \"";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos) << text;
+  const std::string expected = text.substr(at + key.size(), 16);
+  EXPECT_EQ(shipped().distal_rules, DistalRules::kOneInput);
+  EXPECT_EQ(testing::run_closed_loop(scenario("adept_a"), shipped()).state_hash, expected);
+}
 
 TEST(ArmClosedLoopPropagation, WithoutItTheArmCollidesInAAndB) {
   for (const char* name : {"adept_a", "adept_b"}) {

@@ -72,9 +72,10 @@ int main(int argc, char** argv) {
       std::printf(" %s %.3f\n", fzm::arm::to_string(out.state), out.distance_rad);
     };
     const auto r = fzm::arm::testing::run_closed_loop(argv[1], p, tracer, scan_horizon_m);
-    std::printf("goals_met=%d steps=%llu collisions=%u min_clearance=%.4f final_distance=%.4f state=%s\n",
-                r.goals_met, static_cast<unsigned long long>(r.steps), r.collisions, r.min_clearance_m,
-                r.final_distance_rad, fzm::arm::to_string(r.final_state));
+    std::printf(
+        "goals_met=%d steps=%llu collisions=%u min_clearance=%.4f final_distance=%.4f state=%s hash=%s\n",
+        r.goals_met, static_cast<unsigned long long>(r.steps), r.collisions, r.min_clearance_m,
+        r.final_distance_rad, fzm::arm::to_string(r.final_state), r.state_hash.c_str());
     return r.goals_met && r.collisions == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fzm-arm-loop: %s\n", e.what());
