@@ -12,9 +12,12 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
+#include <variant>
 #include <sstream>
 
 #include "fzm/dds/participant.hpp"
+#include "fzm/sim/loader.hpp"
 #include "fzm/sim/summary.hpp"
 #include "fzm/testing/harness.hpp"
 
@@ -61,7 +64,13 @@ struct Watcher {
                [this](const msg::MobileState& s, const dds::SampleMeta&) {
                  std::lock_guard lock(mutex);
                  path[s.robot_id().to_string()].push_back({s.pose().x_m(), s.pose().y_m()});
+                 at_step[s.robot_id().to_string()][s.step()] = {s.pose().x_m(), s.pose().y_m()};
                }),
+        step_statuses(participant, dds::topics::kStepStatus,
+                      [this](const msg::StepStatus& s, const dds::SampleMeta&) {
+                        std::lock_guard lock(mutex);
+                        steps[s.robot_id().to_string()].push_back(s);
+                      }),
         world(participant, dds::topics::kWorld, [this](const msg::WorldObstacles& w, const dds::SampleMeta&) {
           std::lock_guard lock(mutex);
           for (const auto& o : w.obstacles()) obstacles[o.id()] = o;
@@ -72,10 +81,13 @@ struct Watcher {
   std::map<std::string, std::vector<msg::Plan>> plan;
   std::map<std::string, msg::MissionStatus> status;
   std::map<std::string, std::vector<std::pair<double, double>>> path;
+  std::map<std::string, std::map<unsigned long long, std::pair<double, double>>> at_step;  // sim step -> position
+  std::map<std::string, std::vector<msg::StepStatus>> steps;  // the geometric level's reports
   std::map<std::string, msg::Obstacle> obstacles;
   dds::Reader<msg::Plan> plans;
   dds::Reader<msg::MissionStatus> statuses;
   dds::Reader<msg::MobileState> states;
+  dds::Reader<msg::StepStatus> step_statuses;
   dds::Reader<msg::WorldObstacles> world;
 };
 
@@ -189,6 +201,146 @@ TEST_F(Experiments, Experiment4UnexpectedObstacleAvoided) {
   // It was on the way (the robot came near it) and never touched (robot radius 0.35 m).
   EXPECT_LT(nearest, 1.5);
   EXPECT_GT(nearest, 0.35);
+}
+
+// Experiment 4 as the chapter writes it (issue 18, item 2): what the hierarchy did about a box.
+struct Reaction {
+  std::size_t revisions = 0;  // distinct plan revisions published (1 = never replanned)
+  unsigned replans = 0;       // the mission status's count
+  std::vector<std::string> stuck;  // the geometric level's step statuses that name a stuck navigator
+  std::vector<std::string> blocked;  // gateways reported blocked
+};
+
+// The scenario's one timed add_obstacle: its step and the box.
+std::pair<std::uint64_t, sim::Obstacle> appearing_box(const sim::Scenario& sc) {
+  for (const auto& e : sc.events)
+    if (const auto* a = std::get_if<sim::AddObstacle>(&e.change)) return {e.at_step, a->obstacle};
+  ADD_FAILURE() << sc.source << ": no add_obstacle event";
+  return {};
+}
+
+// Distance from (x, y) to an axis-aligned box of half sizes hx, hy at (bx, by).
+double to_box(double x, double y, double bx, double by, double hx, double hy) {
+  return std::hypot(std::max(std::abs(x - bx) - hx, 0.0), std::max(std::abs(y - by) - hy, 0.0));
+}
+
+class Experiment4 : public Experiments {
+ protected:
+  // Runs the scenario and checks the box appeared with the robot in C2, out of its sensors' range.
+  RunResult run_appearing(const std::string& file) {
+    const sim::Scenario sc = sim::load_scenario_file(kOffice + file);
+    std::tie(appears_at_, box_) = appearing_box(sc);
+    EXPECT_EQ(box_.shape.kind, sim::ShapeKind::kBox);
+    half_ = {box_.shape.size_x_m / 2, box_.shape.size_y_m / 2};
+    EXPECT_GT(appears_at_, 0u) << "the box must appear on the way, not at step 0";
+    const RunResult r = run(kOffice + file);
+    std::lock_guard lock(watch_.mutex);
+    const auto& at = watch_.at_step["r1"];
+    const auto it = at.find(appears_at_);
+    EXPECT_NE(it, at.end()) << "no robot state at step " << appears_at_;
+    if (it != at.end()) {
+      const auto [x, y] = it->second;
+      EXPECT_TRUE(x > 8.0 && x < 20.0 && y > 7.0 && y < 9.0)
+          << "the robot is not in C2 when the box appears: (" << x << ", " << y << ")";
+      const double d = to_box(x, y, box_.pose.x, box_.pose.y, half_.first, half_.second);
+      EXPECT_GT(d, sc.world.robots.at(0).sensors.max_range_m) << "the box appeared within sensor range";
+      std::cout << file << ": box appears at step " << appears_at_ << ", robot at (" << x << ", " << y << "), "
+                << d << " m from it\n";
+    }
+    return r;
+  }
+
+  Reaction reaction() {
+    std::lock_guard lock(watch_.mutex);
+    Reaction out;
+    std::set<std::pair<unsigned long long, unsigned long>> revs;
+    for (const auto& p : watch_.plan["r1"]) revs.insert({p.epoch(), p.revision()});
+    out.revisions = revs.size();
+    out.replans = watch_.status["r1"].replans();
+    for (const auto& s : watch_.steps["r1"]) {
+      if (s.reason().find("stuck") != std::string::npos) out.stuck.push_back(s.reason());
+      if (s.state() == msg::STEP_BLOCKED && !s.blocked_gateway().empty()) out.blocked.push_back(s.blocked_gateway());
+    }
+    return out;
+  }
+
+  // The nearest the robot came to the box, after it appeared.
+  double clearance() {
+    std::lock_guard lock(watch_.mutex);
+    double nearest = INFINITY;
+    for (const auto& [step, xy] : watch_.at_step["r1"])
+      if (step >= appears_at_)
+        nearest = std::min(nearest, to_box(xy.first, xy.second, box_.pose.x, box_.pose.y, half_.first, half_.second));
+    return nearest;
+  }
+
+  std::uint64_t appears_at_ = 0;
+  sim::Obstacle box_;
+  std::pair<double, double> half_{0.0, 0.0};
+};
+
+// The box appears in R4 while the robot is in C2 and cannot see it; the reactive level alone goes round it:
+// the one plan is kept (0 replans), no step reports the navigator stuck (no via point skipped, no sub-goals
+// planned again), arrival without a collision.
+TEST_F(Experiment4, AsWrittenReactiveLevelAloneGoesRound) {
+  const RunResult r = run_appearing("exp4_as_written.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"), kExp3);
+  const Reaction h = reaction();
+  EXPECT_EQ(h.replans, 0u);
+  EXPECT_EQ(h.revisions, 1u) << "the plan was revised";
+  EXPECT_THAT(h.stuck, ::testing::IsEmpty()) << "the geometric level had to help";
+  EXPECT_THAT(h.blocked, ::testing::IsEmpty());
+  const double c = clearance();
+  // On the way (came within 1.0 m of the box) and never touched it (robot radius 0.35 m plus 0.1 m).
+  EXPECT_LT(c, 1.0);
+  EXPECT_GT(c, 0.45);
+  std::cout << "experiment 4 as written: " << r.summary.steps << " steps, clearance to the box " << c
+            << " m (robot centre), " << h.replans << " replans, " << h.stuck.size() << " stuck reports\n";
+}
+
+// exp4.yaml's box position, appearing the same way: it covers a via point of the geometric level's local path
+// across R4, which the reactive level cannot reach; the geometric level skips it (the counters see it) and
+// nothing is replanned.
+TEST_F(Experiment4, BoxOnAViaPointIsSkippedNotReplanned) {
+  const RunResult r = run_appearing("exp4_box_on_via_point.yaml");
+  expect_arrived(r);
+  const Reaction h = reaction();
+  EXPECT_EQ(h.replans, 0u);
+  EXPECT_EQ(h.revisions, 1u);
+  EXPECT_THAT(h.blocked, ::testing::IsEmpty());
+  EXPECT_THAT(h.stuck, ::testing::Not(::testing::IsEmpty()));
+  EXPECT_THAT(h.stuck, ::testing::Each(::testing::HasSubstr("traverse-room R4: stuck: via point skipped")));
+  const double c = clearance();
+  EXPECT_GT(c, 0.45);
+  std::cout << "experiment 4, box on a via point: " << r.summary.steps << " steps, clearance to the box " << c
+            << " m (robot centre), " << h.replans << " replans, " << h.stuck.size() << " via points skipped\n";
+}
+
+// A box across C2 between D5 and D7 (0.02 m to each wall): the reactive level cannot pass, the geometric level
+// reports D7 blocked and the topological level replans through D5, R3 and D6, and the robot arrives.
+TEST_F(Experiment4, CorridorBlockedIsReplannedAround) {
+  const RunResult r = run_appearing("exp4_corridor_blocked.yaml");
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"), kExp3);
+  const Reaction h = reaction();
+  EXPECT_GE(h.replans, 1u);
+  EXPECT_GE(h.revisions, 2u);
+  EXPECT_THAT(h.blocked, ::testing::Contains("D7"));
+  std::vector<std::string> last;
+  {
+    std::lock_guard lock(watch_.mutex);
+    ASSERT_FALSE(watch_.plan["r1"].empty());
+    last = names(watch_.plan["r1"].back());
+  }
+  EXPECT_THAT(last, ::testing::IsSupersetOf({"cross D5", "cross D6", "get-close-to bookcase"}));
+  EXPECT_THAT(last, ::testing::Not(::testing::Contains("cross D7")));
+  const double c = clearance();
+  EXPECT_GT(c, 0.35) << "touched the box";
+  std::cout << "experiment 4, corridor blocked: " << r.summary.steps << " steps, clearance to the box " << c
+            << " m (robot centre), " << h.replans << " replans, " << h.stuck.size() << " stuck reports, blocked:";
+  for (const auto& g : h.blocked) std::cout << " " << g;
+  std::cout << "\n";
 }
 
 // D7 closes while the robot is on its way: blocked, replanned, arrived through D5, R3 and D6.
