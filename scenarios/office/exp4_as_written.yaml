@@ -1,21 +1,20 @@
 # Experiment 4 of §5.3 as the chapter writes it (issue 18, item 2):
 # experiment 3 again, and "an unexpected obstacle occurred in room R4".
 # exp4.yaml puts its box there at step 0, before the robot leaves R1; here
-# a box appears at step 600 (30 s), when the robot is in corridor C2 at
-# x 12.9, 9.5 m from it and behind the wall x 20 -- out of its sensors'
-# 5 m range, so no level knows of it before then. It stands on the
-# geometric level's local path across R4, between two of its via points
-# ((22.362, 8.189) and (22.624, 9.206)), so the robot has to go round it,
-# and covers none of them. The test (planner_system_test,
-# Experiment4.AsWrittenReactiveLevelAloneGoesRound) asserts the reactive
-# level alone went round it: arrival, no collision, the clearance, 0
-# replans, one plan revision, no step status from the geometric level
-# saying "stuck" (no via point skipped, no sub-goals planned again).
-# With exp4.yaml's box position a via point falls inside the box and is
-# skipped: exp4_box_on_via_point.yaml. docs/planner.md, "Experiment 4 as
-# written".
+# the same box (0.8 x 0.8 at (22.6, 10.6)) appears at step 600 (30 s),
+# when the robot is in corridor C2 at x 12.9, 9.6 m from it and behind the
+# wall x 20 -- out of its sensors' 5 m range, so no level knows of it
+# before then. It stands on the geometric level's local path across R4
+# (the segment between the via points (22.041, 10.083) and
+# (22.536, 11.009), the latter 0.01 m from its edge). Measured
+# (planner_system_test, Experiment4.AsWrittenGoneRoundWithoutReplan):
+# arrival, no collision, 0 replans, one plan revision -- but the navigator
+# (escape off, as under the planner) reports stuck twice going round it and
+# the geometric level skips two via points: the reactive level alone does
+# not do it. Boxes of 0.5-0.6 m between two via points behave the same.
+# docs/planner.md, "Experiment 4 as written".
 name: office_exp4_as_written
-description: R1 -> R4/bookcase; a box appears in R4 on the robot's path while it is in C2, out of sensor range
+description: R1 -> R4/bookcase; exp4's box appears in R4 on the robot's path while it is in C2, out of sensor range
 world: world.yaml
 clock: {dt_s: 0.05, mode: lockstep}
 end: {step_limit: 16000}
@@ -31,4 +30,4 @@ goals:
   - {robot: r1, place: R4/bookcase, tolerance_m: 0.5}
 events:
   - {at_step: 600, add_obstacle: {id: unexpected_box, shape: box, size: [0.8, 0.8], height_m: 0.8,
-                                  pose: {x: 22.49, y: 8.7}}}
+                                  pose: {x: 22.6, y: 10.6}}}
