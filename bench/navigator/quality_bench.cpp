@@ -6,6 +6,10 @@
 // time to goal and path length over the reference shortest path (grid search
 // with line-of-sight shortening). Target: >= 95 % success and zero
 // collisions at the default density (0.10) over 200 seeds.
+// --ablation: the default row with the `chapter` configuration
+// (config/navigator_chapter.yaml), the chapter + each of the project's
+// additions alone (its fields taken from the shipped file), and the shipped
+// configuration, on the same seeds (docs/navigator.md, "Two configurations").
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -73,6 +77,71 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
   return s;
 }
 
+// One of the project's additions to the chapter's navigator: its fields
+// copied from `from` (the shipped parameters) into `to` (the chapter's).
+struct Addition {
+  std::string name;
+  void (*apply)(NavigatorParams& to, const NavigatorParams& from);
+};
+
+const std::vector<Addition>& additions() {
+  static const std::vector<Addition> list{
+      {"distance offset (`distance_offset_m`)",
+       [](NavigatorParams& to, const NavigatorParams& from) {
+         to.distance_offset_m = from.distance_offset_m;
+       }},
+      {"turn commitment (`commit`)",
+       [](NavigatorParams& to, const NavigatorParams& from) { to.commit = from.commit; }},
+      {"frontal sector for the velocity input (`velocity.obstacle_sector_deg`)",
+       [](NavigatorParams& to, const NavigatorParams& from) {
+         to.velocity.obstacle_sector_deg = from.velocity.obstacle_sector_deg;
+       }},
+      {"creep (`creep_speed_mps`, `creep_clearance_m`)",
+       [](NavigatorParams& to, const NavigatorParams& from) {
+         to.creep_speed_mps = from.creep_speed_mps;
+         to.creep_clearance_m = from.creep_clearance_m;
+       }},
+      {"escape (`escape`, `behaviors.escape`)",
+       [](NavigatorParams& to, const NavigatorParams& from) { to.escape = from.escape; }},
+  };
+  return list;
+}
+
+// Prints one table row per configuration; returns 0.
+int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter, int seeds,
+                 std::uint64_t first, bool verbose) {
+  std::vector<std::pair<std::string, NavigatorParams>> configs{{"`chapter`", chapter}};
+  for (const Addition& a : additions()) {
+    NavigatorParams p = chapter;
+    a.apply(p, shipped);
+    configs.emplace_back("`chapter` + " + a.name, p);
+  }
+  configs.emplace_back("`shipped`", shipped);
+  std::printf(
+      "| configuration (default density 0.10, static) | seeds | success | collisions (runs) | mean time to "
+      "goal | "
+      "path / shortest | min clearance |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  std::vector<std::pair<std::string, std::vector<std::uint64_t>>> failures;
+  for (const auto& [label, params] : configs) {
+    // Each configuration loads its own controller files (the same files in both shipped ones).
+    const ControllerSet controllers = load_controllers(params);
+    const Row row{"ablation", label, 0.10, 0, "", seeds};
+    const Stats s = run_row(row, params, controllers, first, verbose);
+    const double rate = 100.0 * s.success / std::max(1, s.runs);
+    std::printf("| %s | %d | %.1f %% | %u (%d) | %.1f s | %.2f | %.3f m |\n", label.c_str(), s.runs, rate,
+                s.collisions, s.collided_runs, s.success ? s.time_sum / s.success : 0.0,
+                s.success ? s.ratio_sum / s.success : 0.0, s.clearance_min);
+    std::fflush(stdout);
+    failures.emplace_back(label, s.failed);
+  }
+  for (const auto& [label, seeds_failed] : failures) {
+    std::printf("failed seeds, %s (%zu):", label.c_str(), seeds_failed.size());
+    for (auto s : seeds_failed) std::printf(" %llu", static_cast<unsigned long long>(s));
+    std::printf("\n");
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,30 +150,45 @@ int main(int argc, char** argv) {
   int seeds = 200;
   int other_seeds = 50;
   std::uint64_t first = 1;
-  app.add_option("--params", params_file, "navigator parameter file")->capture_default_str();
+  app.add_option("--params", params_file, "navigator parameter file (the `shipped` configuration)")
+      ->capture_default_str();
+  std::string chapter_file = std::string(FZM_SOURCE_DIR) + "/config/navigator_chapter.yaml";
+  bool ablation = false;
+  auto* ablation_flag = app.add_flag(
+      "--ablation", ablation,
+      "instead of the rows: the default row (--seeds) with the chapter configuration, the chapter + each "
+      "addition alone (taken from --params), and --params");
+  app.add_option("--chapter-params", chapter_file, "with --ablation: the `chapter` configuration")
+      ->capture_default_str();
   app.add_option("--seeds", seeds, "seeds for the default-density rows")->capture_default_str();
   app.add_option("--other-seeds", other_seeds, "seeds for the other rows")->capture_default_str();
   app.add_option("--first-seed", first, "first seed")->capture_default_str();
   std::vector<std::string> only;
   app.add_option(
-      "--rows", only,
-      "run only these rows: low, default, moving, plain, wall-follow, high, high-moving (default: all)");
+         "--rows", only,
+         "run only these rows: low, default, moving, plain, wall-follow, high, high-moving (default: all)")
+      ->excludes(ablation_flag);
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per room");
   std::string escape;
-  app.add_option("--escape", escape, std::string(kEscapeOptionHelp) + ", for every row");
+  app.add_option("--escape", escape, std::string(kEscapeOptionHelp) + ", for every row")
+      ->excludes(ablation_flag);
   std::uint64_t figure_seed = 0;
   std::string figure_file;
   double figure_density = 0.10;
   int figure_moving = 0;
   auto* fig = app.add_option("--figure", figure_file,
                              "draw one room's run (with --seed, --density, --moving) and exit");
+  fig->excludes(ablation_flag);
   app.add_option("--seed", figure_seed, "the room to draw")->needs(fig);
   app.add_option("--density", figure_density, "its density")->needs(fig);
   app.add_option("--moving", figure_moving, "its moving obstacles")->needs(fig);
   CLI11_PARSE(app, argc, argv);
   NavigatorParams params = load_params(params_file);
   if (!escape.empty()) apply_escape_option(params, escape);
+  if (ablation) {
+    return run_ablation(params, load_params(chapter_file), seeds, first, verbose);
+  }
   const ControllerSet controllers = load_controllers(params);
   if (!figure_file.empty()) {
     clutter::RoomSpec spec;

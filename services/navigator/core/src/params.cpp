@@ -297,6 +297,10 @@ std::vector<config::ParamInfo> param_list() {
   return File::list();
 }
 
+std::vector<config::ParamInfo> param_values(const NavigatorParams& values) {
+  return File::table().list(values);
+}
+
 std::string_view to_string(SpeedMode mode) noexcept {
   return mode == SpeedMode::kFuzzy ? "steering_velocity" : "steering_only";
 }

@@ -178,6 +178,10 @@ void validate(const NavigatorParams& params);
 /// Every field of the file: key, unit, range, default, meaning (the table in
 /// docs/navigator.md and `fzm-navigator --list-params`).
 std::vector<config::ParamInfo> param_list();
+/// The same rows with `values`' fields in place of the defaults
+/// (ParamInfo::fallback, as the file would write them): what two
+/// configurations differ in, key by key.
+std::vector<config::ParamInfo> param_values(const NavigatorParams& values);
 
 /// A program's --escape option: "on" or "off" set escape.enabled; any other
 /// value names the escape behaviour (behaviors.escape, e.g. "plan" or
