@@ -128,9 +128,14 @@ int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter,
     const Row row{"ablation", label, 0.10, 0, "", seeds};
     const Stats s = run_row(row, params, controllers, first, verbose);
     const double rate = 100.0 * s.success / std::max(1, s.runs);
-    std::printf("| %s | %d | %.1f %% | %u (%d) | %.1f s | %.2f | %.3f m |\n", label.c_str(), s.runs, rate,
-                s.collisions, s.collided_runs, s.success ? s.time_sum / s.success : 0.0,
-                s.success ? s.ratio_sum / s.success : 0.0, s.clearance_min);
+    // No successful room: no time or path ratio to average ("—").
+    char time_text[32] = "—", ratio_text[32] = "—";
+    if (s.success) {
+      std::snprintf(time_text, sizeof time_text, "%.1f s", s.time_sum / s.success);
+      std::snprintf(ratio_text, sizeof ratio_text, "%.2f", s.ratio_sum / s.success);
+    }
+    std::printf("| %s | %d | %.1f %% | %u (%d) | %s | %s | %.3f m |\n", label.c_str(), s.runs, rate,
+                s.collisions, s.collided_runs, time_text, ratio_text, s.clearance_min);
     std::fflush(stdout);
     failures.emplace_back(label, s.failed);
   }
@@ -243,7 +248,7 @@ int main(int argc, char** argv) {
       {"low", "low (0.05), static", 0.05, 0, "", other_seeds},
       {"default", "**default (0.10), static**", 0.10, 0, "", seeds},
       {"moving", "default (0.10), 2 moving", 0.10, 2, "", seeds},
-      {"plain", "default (0.10), static, escape off (the chapter's navigator)", 0.10, 0, "off", other_seeds},
+      {"plain", "default (0.10), static, escape off (shipped seek, no escape)", 0.10, 0, "off", other_seeds},
       {"wall-follow", "default (0.10), static, escape wall_follow (boundary following)", 0.10, 0,
        "wall_follow", seeds},
       {"high", "high (0.15), static", 0.15, 0, "", other_seeds},
