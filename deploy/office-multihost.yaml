@@ -59,7 +59,8 @@ processes:
     # navigator) and for 3 readers of the state topics (planner, navigator,
     # logger), so the recording on host c starts at the beginning.
     args: [--scenario, "${FZM_SCENARIO:-scenarios/office/exp3.yaml}", --min-subscribers, "3",
-           --summary, "${FZM_SUMMARY:-/tmp/fzm-office-summary.json}"]
+           --summary, "${FZM_SUMMARY:-/tmp/fzm-office-summary.json}",
+           --startup-timeout, "${FZM_SIM_STARTUP_TIMEOUT:-20}"]
     env: {FZM_IDENTITY: fzm-sim}
     working_dir: ..
   - name: planner

@@ -100,7 +100,10 @@ host_env() {
   echo FZM_DOMAIN=0 FZM_DDS_PROFILE="$PROFILE" FZM_DDS_ADDRESS="${ADDRESS[$host]}" FZM_DISCOVERY_SERVER=$SERVER \
     FZM_SUMMARY="$T/summary.json" FZM_RECORD="$T/run.db" FZM_LOG_STYLE=plain \
     FZM_PLANNER_LOG=info FZM_NAVIGATOR_LOG=info FZM_LOGGER_LOG=info ${EXTRA_ENV:-}
-  [ "$MODE" = secure ] && echo FZM_SECURITY_DIR="$T/security" FZM_IDENTITY=fzm-tools
+  # Secured, every new participant makes a PKI-DH handshake with every
+  # other: on a loaded 2-core machine the system took over 20 s (fzm-sim's
+  # default wait for its controllers) to match once (a fresh-clone suite).
+  [ "$MODE" = secure ] && echo FZM_SECURITY_DIR="$T/security" FZM_IDENTITY=fzm-tools FZM_SIM_STARTUP_TIMEOUT=120
   case $MODE in failover*) echo FZM_DISCOVERY_RESTART=never ;; esac
 }
 
@@ -208,9 +211,13 @@ kill_primary() {
 # heard when any window heard it. (One 15 s window instead missed the
 # planner's and the navigator's heartbeats once in six failover runs, while
 # it heard host b's launcher throughout; see docs/deploy.md.)
+# Secured, 5 s windows: each new fzm status is one more handshake with
+# every participant.
 status_c() {
+  local window=1.5
+  [ "$MODE" = secure ] && window=5
   on c status bash -c "while :; do '$BIN/fzm' status --profile '$PROFILE' \
-    --duration 1.5; done"
+    --duration $window; done"
 }
 
 case $MODE in

@@ -34,6 +34,11 @@ void SimNode::add_options(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   app.add_option("--step-timeout", options_.step_timeout_s, "lockstep: seconds to wait for a step's commands")
       ->check(CLI::PositiveNumber);
+  app.add_option(
+         "--startup-timeout", options_.startup_timeout_s,
+         "lockstep: seconds to wait before step 0 for the controllers and awaited readers (overrides the "
+         "scenario's clock.startup_timeout_s, default 20; a secured deployment's handshakes take longer)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--min-subscribers", options_.min_subscribers,
                  "before step 0, wait for this many readers of the state topics (a logger, a test)")
       ->check(CLI::NonNegativeNumber);
@@ -64,6 +69,7 @@ Scenario SimNode::load(const NodeOptions& options) {
   if (options.mode == "realtime") sc.clock.mode = ClockMode::kRealtime;
   if (options.step_limit) sc.end.step_limit = *options.step_limit;
   if (options.step_timeout_s) sc.clock.step_timeout_s = *options.step_timeout_s;
+  if (options.startup_timeout_s) sc.clock.startup_timeout_s = *options.startup_timeout_s;
   if (options.realtime_factor) sc.clock.realtime_factor = *options.realtime_factor;
   if (options.command_timeout_s) {
     for (auto& r : sc.world.robots) r.command_timeout_s = *options.command_timeout_s;

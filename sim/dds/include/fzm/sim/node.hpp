@@ -29,6 +29,7 @@ struct NodeOptions {
   std::string summary_file;
   std::optional<std::uint64_t> step_limit;
   std::optional<double> step_timeout_s;
+  std::optional<double> startup_timeout_s;
   std::optional<double> realtime_factor;
   // Replaces the scenario's `lockstep: {participants}`; {"none"}: none.
   std::vector<std::string> participants;
