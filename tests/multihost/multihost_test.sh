@@ -328,7 +328,8 @@ if [ -n "$CAPTURE" ]; then
   # look for the plain strings.
   kill -TERM -- "-${PID[tcpdump]}" 2>/dev/null
   await tcpdump 10
-  rtps=$(tcpdump -r "$T/bridge.pcap" -A 2>/dev/null | grep -c "RTPS")
+  # -n: no name lookups (they would go out on the host's own interface).
+  rtps=$(tcpdump -n -r "$T/bridge.pcap" -A 2>/dev/null | grep -c "RTPS")
   echo "capture on the bridge: $(stat -c %s "$T/bridge.pcap") bytes, $rtps RTPS packets"
   [ "$rtps" -gt 2000 ] || fail "only $rtps RTPS packets on the bridge: the capture did not see the run"
   for plain in bookcase "fzm::msg::MobileState" office-multihost; do
