@@ -1,4 +1,5 @@
 #include "fzm/security/documents.hpp"
+#include "text.hpp"
 
 #include <ctime>
 #include <set>
@@ -6,6 +7,8 @@
 
 namespace fzm::security {
 namespace {
+
+using detail::trimmed;
 
 // The inner text of every <tag ...>...</tag> in `xml`, in order (documents
 // are the plain XML this file writes: no CDATA, no nesting of a tag in itself).
@@ -26,13 +29,6 @@ std::vector<std::string> elements(const std::string& xml, const std::string& tag
     at = close;
   }
   return out;
-}
-
-std::string trimmed(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
 }
 
 std::string first(const std::string& xml, const std::string& tag) {

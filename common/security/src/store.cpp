@@ -9,9 +9,12 @@
 #include <sstream>
 
 #include "fzm/security/openssl.hpp"
+#include "text.hpp"
 
 namespace fzm::security {
 namespace {
+
+using detail::trimmed;
 
 using namespace std::chrono_literals;
 
@@ -57,13 +60,6 @@ std::string openssl_time(TimePoint t) {
   return buf;
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
 // openssl verify's reason ("certificate has expired"), or its whole output.
 std::string verify_reason(const std::string& output) {
   std::istringstream in(output);
@@ -74,7 +70,7 @@ std::string verify_reason(const std::string& output) {
     if (line.rfind("error ", 0) == 0 && at != std::string::npos)
       reasons += (reasons.empty() ? "" : "; ") + line.substr(at + 8);
   }
-  return reasons.empty() ? trim(output) : reasons;
+  return reasons.empty() ? trimmed(output) : reasons;
 }
 
 // The certificate chains to `ca` and is within its dates now.
@@ -169,7 +165,7 @@ std::string verified_content(const fs::path& ca_cert, const fs::path& p7s) {
   const auto r = run_openssl(
       {"smime", "-verify", "-text", "-in", p7s.string(), "-CAfile", ca_cert.string(), "-out", out.string()});
   if (r.exit_code != 0)
-    throw SecurityError("signature does not verify against " + ca_cert.string() + ": " + trim(r.output));
+    throw SecurityError("signature does not verify against " + ca_cert.string() + ": " + trimmed(r.output));
   return without_cr(read_file(out));
 }
 
@@ -292,7 +288,7 @@ std::vector<std::string> problems(const fs::path& dir) {
     if (!fs::exists(paths.role(name))) {
       note(paths.role(name), "missing: which role is this identity?");
     } else {
-      const std::string r = trim(read_file(paths.role(name)));
+      const std::string r = trimmed(read_file(paths.role(name)));
       role = find_role(r);
       if (role == nullptr) note(paths.role(name), "no role '" + r + "'");
     }
@@ -304,8 +300,8 @@ std::vector<std::string> problems(const fs::path& dir) {
       const auto subject = run_openssl(
           {"x509", "-in", paths.cert(name).string(), "-noout", "-subject", "-nameopt", "RFC2253"});
       const std::string want = "subject=" + subject_of(name);
-      if (subject.exit_code != 0 || trim(subject.output) != want)
-        note(paths.cert(name), "subject is '" + trim(subject.output) + "', must be " + subject_of(name));
+      if (subject.exit_code != 0 || trimmed(subject.output) != want)
+        note(paths.cert(name), "subject is '" + trimmed(subject.output) + "', must be " + subject_of(name));
       if (!fs::exists(paths.key(name))) {
         note(paths.key(name), "missing");
       } else {
