@@ -20,7 +20,7 @@ velocity:
   obstacle_sector_deg: 120
 
 behaviors:
-  seek: fuzzy                # the chapter's navigator
+  seek: fuzzy                # the chapter's two fuzzy controllers
   escape: plan               # used only when escape.enabled: plan or wall_follow
 
 # steering_velocity: both controllers (Fig. 9 (b)); steering_only: constant
@@ -69,7 +69,8 @@ stuck:
   halted_speed_mps: 0.02
 
 # Escape from local minima (docs/navigator.md, choices), entered when stuck.
-# Off = the chapter's plain navigator (`--escape off`).
+# Off (`--escape off`): no escape; the other additions stay on. The
+# chapter's navigator, every addition off, is config/navigator_chapter.yaml.
 escape:
   enabled: true
   # Both escapes:

@@ -16,7 +16,8 @@
 #   3. distal_distance_3 (d3)
 #   4. delta_theta (dtheta1)
 #   distance: signed distance [m] from link 1 to the nearest obstacle on one
-#     side, in [-0.7, 0.7] (the scan horizon); nothing in range: pass -0.7
+#     side, in [-0.7, 0.7] (the universe; the scenario's scan_horizon_m, 0.5 m
+#     shipped, may reach past it: there the far set is full); nothing in range: pass -0.7
 #     (far_left) in the left pass, +0.7 (far_right) in the right pass.
 #   distal_distance_2: the same quantity for link 2, with link 2's own
 #     sets (as in arm_link2.yaml), horizon 0.5 m. The chapter: proximal units

@@ -15,7 +15,8 @@
 #   2. distal_distance_3 (d3)
 #   3. delta_theta (dtheta2)
 #   distance: signed distance [m] from link 2 to the nearest obstacle on one
-#     side, in [-0.5, 0.5] (the scan horizon); nothing in range: pass -0.5
+#     side, in [-0.5, 0.5] (the universe; the scenario's scan_horizon_m, 0.5 m
+#     shipped, may reach past it: there the far set is full); nothing in range: pass -0.5
 #     (far_left) in the left pass, +0.5 (far_right) in the right pass.
 #   distal_distance_3: the same quantity for link 3, with link 3's own
 #     sets (as in arm_link3.yaml), horizon 0.4 m. The chapter: proximal units

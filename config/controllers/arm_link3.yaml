@@ -14,7 +14,8 @@
 #   1. distance (d3)
 #   2. delta_theta (dtheta3)
 #   distance: signed distance [m] from link 3 to the nearest obstacle on one
-#     side, in [-0.4, 0.4] (the scan horizon); nothing in range: pass -0.4
+#     side, in [-0.4, 0.4] (the universe; the scenario's scan_horizon_m, 0.5 m
+#     shipped, may reach past it: there the far set is full); nothing in range: pass -0.4
 #     (far_left) in the left pass, +0.4 (far_right) in the right pass.
 #   delta_theta: theta3 - theta3_target [rad], not wrapped: joint limits are below pi, and the short way round could cross one (docs/arm.md).
 # Output:

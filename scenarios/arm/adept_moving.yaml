@@ -13,7 +13,7 @@ world:
       joint_limits_deg: [[-150, 150], [-145, 145], [-170, 170]]
       max_joint_speed_dps: [60, 90, 120]
       motor_time_constant_s: 0.05
-      scan_horizon_m: 0.25
+      scan_horizon_m: 0.5
       start_deg: [-90, 90, 0]
   moving_obstacles:
     - {id: crossing_post, shape: cylinder, radius_m: 0.05, height_m: 0.6,

@@ -184,7 +184,7 @@ Table make_table() {
       .doc("halted = below this speed");
   // --- escape (both behaviours)
   t.choice<bool>("escape.enabled", kSwitch, &P::escape, &EscapeParams::enabled)
-      .doc("escape from local minima when stuck (off: the chapter's navigator)");
+      .doc("escape from local minima when stuck (off: no escape; config/navigator_chapter.yaml turns every addition off)");
   t.param("escape.speed_mps", &P::escape, &EscapeParams::speed_mps)
       .unit("m/s")
       .positive()
