@@ -1,7 +1,11 @@
-// fzm-bench-logger: recording throughput of fzm-logger against its peer, the
-// raw insert rate of the same SQLite schema, measured in the same run.
+// fzm-bench-logger: recording throughput of fzm-logger against its two
+// peers, measured in the same run: the DDS floor (fzm-bench-logger-bare-reader,
+// a reader of the same topic, QoS and type support that only counts its
+// samples, fed by the same publishers) and the raw insert rate of the same
+// SQLite schema.
 //
-// For each payload size: spawns fzm-logger and P fzm-logger-pub processes
+// For each payload size: spawns the bare reader and P fzm-logger-pub
+// processes, then fzm-logger and P fzm-logger-pub processes
 // (keep-all reliable writers on fzm/bench/ping), waits until every sample is
 // acknowledged, stops the logger, checks the database holds every sample and
 // no loss, and takes the logger's sustained rate from the first and last
@@ -124,6 +128,71 @@ struct LoggerRun {
   bool ok = false;
 };
 
+struct BareRun {
+  double rate = 0;
+  double cpu_s = 0;
+  std::uint64_t received = 0;
+  bool ok = false;
+};
+
+std::vector<fzm::process::Child> spawn_publishers(const std::string& bin,
+                                                  const std::map<std::string, std::string>& env,
+                                                  std::uint64_t per, int publishers, std::size_t payload,
+                                                  const std::vector<std::string>& pub_args) {
+  std::vector<fzm::process::Child> pubs;
+  for (int p = 0; p < publishers; ++p) {
+    std::vector<std::string> argv{bin + "/fzm-logger-pub",
+                                  "--count",
+                                  std::to_string(per),
+                                  "--payload",
+                                  std::to_string(payload),
+                                  "--wait",
+                                  "120",
+                                  "--log-level",
+                                  "warn"};
+    argv.insert(argv.end(), pub_args.begin(), pub_args.end());
+    pubs.push_back(fzm::process::Child::spawn({argv, env, "", fzm::process::Output::kDiscard, ""}));
+  }
+  return pubs;
+}
+
+// The floor: the same publishers into a reader that only counts.
+BareRun bare_rate(const std::string& bin, int domain, const fs::path& dir, std::uint64_t total,
+                  int publishers, std::size_t payload, const std::vector<std::string>& pub_args) {
+  using fzm::process::Child;
+  const fs::path out = dir / ("fzm-bench-logger-bare-" + std::to_string(::getpid()) + ".out");
+  fs::remove(out);
+  const std::map<std::string, std::string> env{{"FZM_DOMAIN", std::to_string(domain)}};
+  auto reader = Child::spawn({{bin + "/fzm-bench-logger-bare-reader", "--log-level", "warn"},
+                              env,
+                              "",
+                              fzm::process::Output::kFile,
+                              out.string()});
+  const auto per = total / static_cast<std::uint64_t>(publishers);
+  auto pubs = spawn_publishers(bin, env, per, publishers, payload, pub_args);
+  BareRun run;
+  run.ok = true;
+  for (auto& p : pubs) {
+    const auto s = p.wait_for(std::chrono::minutes(10));
+    if (!s || !s->success()) run.ok = false;
+  }
+  run.cpu_s = process_cpu_seconds(reader.pid());
+  if (!reader.terminate(std::chrono::seconds(30)).success()) run.ok = false;
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove(out);
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(R"(received (\d+) first_ns (\d+) last_ns (\d+) lost (\d+))"))) {
+    run.ok = false;
+    return run;
+  }
+  run.received = std::stoull(m[1].str());
+  const double seconds = static_cast<double>(std::stoll(m[3].str()) - std::stoll(m[2].str())) * 1e-9;
+  run.rate = seconds > 0 ? static_cast<double>(run.received - 1) / seconds : 0;
+  run.ok = run.ok && run.received == per * static_cast<std::uint64_t>(publishers) && m[4].str() == "0";
+  return run;
+}
+
 LoggerRun logger_rate(const std::string& bin, int domain, const fs::path& path, std::uint64_t total,
                       int publishers, std::size_t payload, int batch,
                       const std::vector<std::string>& pub_args) {
@@ -136,21 +205,8 @@ LoggerRun logger_rate(const std::string& bin, int domain, const fs::path& path, 
                               "",
                               fzm::process::Output::kDiscard,
                               ""});
-  std::vector<Child> pubs;
   const auto per = total / static_cast<std::uint64_t>(publishers);
-  for (int p = 0; p < publishers; ++p) {
-    std::vector<std::string> argv{bin + "/fzm-logger-pub",
-                                  "--count",
-                                  std::to_string(per),
-                                  "--payload",
-                                  std::to_string(payload),
-                                  "--wait",
-                                  "120",
-                                  "--log-level",
-                                  "warn"};
-    argv.insert(argv.end(), pub_args.begin(), pub_args.end());
-    pubs.push_back(Child::spawn({argv, env, "", fzm::process::Output::kDiscard, ""}));
-  }
+  auto pubs = spawn_publishers(bin, env, per, publishers, payload, pub_args);
   LoggerRun run;
   run.ok = true;
   const double children_before = children_cpu_seconds();
@@ -324,28 +380,34 @@ int main(int argc, char** argv) {
     return all_ok ? 0 : 1;
   }
   std::printf(
-      "| sample size | samples | publishers | logger (samples/s) | over (s) | raw SQLite (rows/s) | logger / "
-      "raw "
-      "| stored | lost | logger CPU µs/sample | raw CPU µs/row | publishers CPU µs/sample |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| sample size | samples | publishers | bare reader (samples/s) | logger (samples/s) | logger / bare | "
+      "over (s) | raw SQLite (rows/s) | logger / raw | stored | lost | bare CPU µs/sample | logger CPU "
+      "µs/sample | raw CPU µs/row | publishers CPU µs/sample |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool all_ok = true;
   for (const auto size : sizes) {
     if (size < kPingOverhead) {
       std::fprintf(stderr, "size %zu < %zu\n", size, kPingOverhead);
       return 2;
     }
+    const auto bare =
+        bare_rate(bin, domain, fs::path(dir), samples, publishers, size - kPingOverhead, pub_args);
     const auto logger = logger_rate(bin, domain, fs::path(dir) / "fzm-bench-logger.db", samples, publishers,
                                     size - kPingOverhead, batch, pub_args);
     const auto raw =
         raw_insert_rate(fs::path(dir) / "fzm-bench-raw.db", samples, size, static_cast<std::size_t>(batch));
     const double n = static_cast<double>(samples);
-    std::printf("| %zu B | %llu | %d | %.0f | %.2f | %.0f | %.2f | %llu | %llu | %.2f | %.2f | %.2f |%s\n",
-                size, static_cast<unsigned long long>(samples), publishers, logger.rate, logger.seconds,
-                raw.rate, logger.rate / raw.rate, static_cast<unsigned long long>(logger.stored),
-                static_cast<unsigned long long>(logger.lost), logger.logger_cpu_s * 1e6 / n, raw.cpu_us,
-                logger.publishers_cpu_s * 1e6 / n, logger.ok ? "" : " INCOMPLETE");
+    std::printf(
+        "| %zu B | %llu | %d | %.0f | %.0f | %.2f | %.2f | %.0f | %.2f | %llu | %llu | %.2f | %.2f | %.2f | "
+        "%.2f "
+        "|%s%s\n",
+        size, static_cast<unsigned long long>(samples), publishers, bare.rate, logger.rate,
+        bare.rate > 0 ? logger.rate / bare.rate : 0, logger.seconds, raw.rate, logger.rate / raw.rate,
+        static_cast<unsigned long long>(logger.stored), static_cast<unsigned long long>(logger.lost),
+        bare.cpu_s * 1e6 / n, logger.logger_cpu_s * 1e6 / n, raw.cpu_us, logger.publishers_cpu_s * 1e6 / n,
+        logger.ok ? "" : " INCOMPLETE", bare.ok ? "" : " BARE-INCOMPLETE");
     std::fflush(stdout);
-    all_ok = all_ok && logger.ok;
+    all_ok = all_ok && logger.ok && bare.ok;
     fs::remove(fs::path(dir) / "fzm-bench-logger.db");
     fs::remove(fs::path(dir) / "fzm-bench-raw.db");
   }
