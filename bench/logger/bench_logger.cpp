@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -30,6 +31,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fzm/dds/domain_lease.hpp"
 #include "fzm/logger/progress.hpp"
 #include "fzm/logger/store.hpp"
 #include "fzm/process/child.hpp"
@@ -333,7 +335,7 @@ int main(int argc, char** argv) {
   int publishers = 4;
   std::vector<std::size_t> sizes{64, 1024};
   int batch = 10000;
-  int domain = 200 + static_cast<int>(::getpid() % 30);
+  int domain = -1;
   std::string bin = fs::path(argv[0]).parent_path().string();
   std::string dir = fs::temp_directory_path().string();
   std::vector<std::string> pub_args;
@@ -344,7 +346,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64));
   app.add_option("--sizes", sizes, "serialized sample sizes in bytes (>= 24)")->capture_default_str();
   app.add_option("--batch", batch, "samples per transaction (logger and peer)")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default: a free one, leased as the tests do)");
   app.add_option("--bin", bin, "directory holding fzm-logger and fzm-logger-pub")->capture_default_str();
   app.add_option("--dir", dir, "where to put the databases")->capture_default_str();
   double kill_after = 0;
@@ -355,6 +357,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--kill-runs", kill_runs, "runs of --kill-after per size")->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
+  std::optional<fzm::dds::DomainLease> lease;
+  if (domain < 0) domain = lease.emplace().id();
   if (kill_after > 0) {
     std::printf(
         "| sample size | publishers | run | written | taken by the logger | committed (database) | never "

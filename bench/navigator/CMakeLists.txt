@@ -19,3 +19,10 @@ if(TARGET fzm_test_harness AND TARGET fzm_latency AND TARGET fzm-navigator)
     LIBS fzm_latency fzm_test_harness CLI11::CLI11)
   add_dependencies(fzm-bench-navigator-loop fzm-navigator fzm-bench-latency)
 endif()
+
+# CI smoke run (issue 20): a few hundred round trips of each kind; it fails
+# only when one is lost, never on timing.
+if(FZM_BUILD_TESTS AND TARGET fzm-bench-navigator-loop)
+  add_test(NAME bench.navigator_loop_smoke COMMAND fzm-bench-navigator-loop --count 300 --warmup 30 --smoke)
+  set_tests_properties(bench.navigator_loop_smoke PROPERTIES LABELS "bench;integration" TIMEOUT 120)
+endif()

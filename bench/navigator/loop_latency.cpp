@@ -118,8 +118,12 @@ int main(int argc, char** argv) {
   std::size_t count = 4000, warmup = 300;
   app.add_option("--count", count, "measured round trips of each kind")->capture_default_str();
   app.add_option("--warmup", warmup, "round trips of each kind before measuring")->capture_default_str();
+  bool smoke = false;
+  app.add_flag("--smoke", smoke,
+               "exit 0 whatever the ratios, 1 only if a round trip was lost (the CI smoke run; no timing "
+               "assertion)");
   CLI11_PARSE(app, argc, argv);
-  // The chapter's loop (escape off) is the one the targets are on.
+  // The loop with the escape off is the one the targets are on.
   // The shipped navigator (escape "plan") runs second: this benchmark's
   // robot never moves, so after 2 s it is "stuck" and the escape drives for
   // the rest of the run, searching its map every 0.5 s of simulated time
@@ -128,7 +132,7 @@ int main(int argc, char** argv) {
     const char* label;
     std::vector<std::string> args;
   };
-  const std::vector<Case> cases{{"escape off (the chapter's navigator)", {"--escape", "off"}},
+  const std::vector<Case> cases{{"escape off (the other additions on)", {"--escape", "off"}},
                                 {"shipped parameters (escape plan)", {}}};
   try {
     bool met = true;
@@ -182,14 +186,18 @@ int main(int argc, char** argv) {
           stepped.median_us, stepped.p90_us, stepped.p99_us, stepped.max_us, stepped.timeouts);
       const double rm = looped.median_us / raw.median_us, rp = looped.p99_us / raw.p99_us;
       const bool target = &c == &cases.front();
-      if (target) met = rm <= 1.5 && rp <= 2.0;
+      if (smoke) {
+        met = met && raw.timeouts == 0 && looped.timeouts == 0;
+      } else if (target) {
+        met = rm <= 1.5 && rp <= 2.0;
+      }
       std::printf("\nratio loop (scan -> command) / raw: median %.2fx%s, p99 %.2fx%s\n", rm,
                   target ? (rm <= 1.5 ? " (target <= 1.5x: met)" : " (target <= 1.5x: NOT met)") : "", rp,
                   target ? (rp <= 2.0 ? " (target <= 2x: met)" : " (target <= 2x: NOT met)") : "");
       std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx, p99 %.2fx\n",
                   stepped.median_us / raw.median_us, stepped.p99_us / raw.p99_us);
     }
-    return met ? 0 : 3;
+    return met ? 0 : (smoke ? 1 : 3);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fzm-bench-navigator-loop: %s\n", e.what());
     return 1;
