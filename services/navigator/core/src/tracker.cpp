@@ -27,14 +27,16 @@ bool sooner(const Threat& a, const Threat& b) noexcept {
   if (!b.found) return a.found;
   if (!a.found) return false;
   if (a.time_to_collision_s != b.time_to_collision_s) return a.time_to_collision_s < b.time_to_collision_s;
-  if (a.predicted_distance_m != b.predicted_distance_m) return a.predicted_distance_m < b.predicted_distance_m;
+  if (a.predicted_distance_m != b.predicted_distance_m)
+    return a.predicted_distance_m < b.predicted_distance_m;
   if (a.distance_m != b.distance_m) return a.distance_m < b.distance_m;
   return a.id < b.id;
 }
 
 }  // namespace
 
-Threat assess_point(const RobotMotion& robot, const Vector2d& p, const Vector2d& v, double horizon_s) noexcept {
+Threat assess_point(const RobotMotion& robot, const Vector2d& p, const Vector2d& v,
+                    double horizon_s) noexcept {
   Threat t;
   t.found = true;
   t.position = p;
@@ -77,6 +79,7 @@ Tracker::Tracker(const TrackerParams& p) : params_(p) {
   require(nonneg(p.line_tolerance_m), "line_tolerance_m");
   require(pos(p.accel_sigma_mps2), "accel_sigma_mps2");
   require(pos(p.range_sigma_m), "range_sigma_m");
+  require(nonneg(p.cross_beam_factor), "cross_beam_factor");
   require(pos(p.initial_speed_sigma_mps), "initial_speed_sigma_mps");
   require(pos(p.gate_chi2), "gate_chi2");
   require(pos(p.gate_max_m), "gate_max_m");
@@ -114,7 +117,8 @@ const Track* Tracker::find(std::uint32_t id) const noexcept {
   return nullptr;
 }
 
-void Tracker::update(const ScanView& scan, double x_m, double y_m, double heading_rad, double time_s) noexcept {
+void Tracker::update(const ScanView& scan, double x_m, double y_m, double heading_rad,
+                     double time_s) noexcept {
   if (check_scan(scan) != ScanProblem::kNone || !std::isfinite(time_s)) return;
   const double dt = have_time_ && time_s > last_time_s_ ? time_s - last_time_s_ : 0.0;
   if (!have_time_ || time_s > last_time_s_) last_time_s_ = time_s;
@@ -251,16 +255,21 @@ void Tracker::cluster_scan(const ScanView& scan, double x_m, double y_m, double 
 }
 
 Eigen::Matrix2d Tracker::measurement_noise(const Cluster& c) const noexcept {
-  // Along the line of sight: the range noise; across it: the arc between
-  // beams / sqrt(12) (where between two beams the body's centre lies).
+  // Along the line of sight: the range noise; across it: a fraction of the
+  // arc between beams (where between two beams the body's edge lies).
   const Vector2d los = c.centroid - sensor_;
   const double dist = los.norm();
   const Vector2d u = dist > 0.0 ? Vector2d(los / dist) : Vector2d(1.0, 0.0);
   const double sr = params_.range_sigma_m;
-  const double st = std::max(sr, dist * angle_increment_ / std::sqrt(12.0));
+  const double st = std::max(sr, params_.cross_beam_factor * dist * angle_increment_);
   Matrix2d rot;
   rot << u.x(), -u.y(), u.y(), u.x();
   return rot * Eigen::DiagonalMatrix<double, 2>(sr * sr, st * st) * rot.transpose();
+}
+
+double Tracker::size_bound(const Cluster& c) const noexcept {
+  const double arc = (params_.ring_radius_m + c.range_m) * angle_increment_;
+  return std::min(params_.max_object_extent_m, c.extent_m + 2.0 * arc);
 }
 
 void Tracker::associate() noexcept {
@@ -314,7 +323,8 @@ void Tracker::correct(Track& t, const Cluster& c) noexcept {
   ++t.hits;
   t.visible_misses = 0;
   t.last_seen_s = last_time_s_;
-  t.max_extent_m = std::max(t.max_extent_m, c.extent_m);
+  t.size_bound_m = std::max(t.size_bound_m, size_bound(c));
+  t.measured = c.centroid;
   if (t.hits >= params_.confirm_hits) t.confirmed = true;
 }
 
@@ -328,6 +338,15 @@ void Tracker::handle_misses(const ScanView& scan, double time_s) noexcept {
     const Vector2d rel = t.position - sensor_;
     const double s_pred = rel.norm();
     if (s_pred - body > ring + params_.max_range_m) return false;  // out of range: unobserved
+    // Where beams are farther apart than the body is wide it may hide
+    // between two of them: unobserved, not gone.
+    if (s_pred * angle_increment_ > 2.0 * body) return false;
+    // A return near the prediction (within the body and two sigmas): the
+    // object may be there, joined to something else (not a candidate).
+    const double sigma = std::sqrt(std::max(t.covariance(0, 0), t.covariance(1, 1)));
+    const double near2 = (body + 2.0 * sigma) * (body + 2.0 * sigma);
+    for (std::size_t i = 0; i < n; ++i)
+      if (points_[i].valid && (points_[i].p - t.position).squaredNorm() <= near2) return false;
     for (std::size_t i = 0; i < n; ++i) {
       const double raw = usable_range(scan.ranges_m[i], scan.range_min_m);
       if (std::isnan(raw)) continue;
@@ -379,7 +398,8 @@ void Tracker::birth(double time_s) noexcept {
     t.updated = true;
     t.hits = 1;
     t.last_seen_s = time_s;
-    t.max_extent_m = c.extent_m;
+    t.size_bound_m = size_bound(c);
+    t.measured = c.centroid;
     t.confirmed = params_.confirm_hits <= 1;
     c.track = static_cast<std::int32_t>(tracks_.size());
     tracks_.push_back(t);
@@ -400,8 +420,8 @@ void Tracker::classify() noexcept {
       // Hysteresis: a mover stays one until clearly slower.
       t.moving = speed > 0.5 * params_.moving_speed_mps;
     } else {
-      const double moved = (t.position - t.birth_position).norm();
-      t.moving = fast && moved > params_.moving_displacement_m + t.max_extent_m;
+      const double moved = (t.measured - t.birth_position).norm();
+      t.moving = fast && moved > params_.moving_displacement_m + t.size_bound_m;
     }
   }
 }

@@ -51,16 +51,19 @@ struct TrackerParams {
   double line_tolerance_m = 0.1;
   /// Kalman filter: white-acceleration process noise (m/s^2, 1 sigma) and
   /// the measurement's noise along the beam (m, 1 sigma). Across the beam
-  /// the noise is at least the arc between beams / sqrt(12) (the centroid
-  /// is quantised to the beams that hit).
-  double accel_sigma_mps2 = 1.5;
+  /// the noise is at least cross_beam_factor x the arc between beams: the
+  /// centroid is quantised to the beams that hit, and the error stays for
+  /// several scans (a staircase), so more than the arc / sqrt(12) of a
+  /// uniform error.
+  double accel_sigma_mps2 = 0.3;
   double range_sigma_m = 0.05;
+  double cross_beam_factor = 1.0;
   double initial_speed_sigma_mps = 1.5;  ///< a new track's velocity: unknown, this wide
   /// Association gate: squared Mahalanobis distance (2 dof; 13.8 = 99.9 %)
   /// and a Euclidean cap on the innovation.
   double gate_chi2 = 13.8;
   double gate_max_m = 1.0;
-  int confirm_hits = 3;  ///< hits that confirm a tentative track
+  int confirm_hits = 5;  ///< hits that confirm a tentative track
   /// Deletion: a track that should have been seen (a beam crossed where it
   /// is predicted and saw past it) and was not, this many times in a row;
   /// a tentative one after its first such miss.
@@ -69,11 +72,14 @@ struct TrackerParams {
   /// of range) is predicted on for at most this long.
   double max_coast_s = 3.0;
   double tentative_coast_s = 0.3;  ///< the same for a track not yet confirmed
-  double body_radius_m = 0.15;  ///< how near a beam must pass a track's prediction to have seen it
+  double body_radius_m = 0.15;     ///< how near a beam must pass a track's prediction to have seen it
   /// Moving: confirmed, speed above moving_speed_mps and above
-  /// moving_sigmas x its own standard deviation, and displaced from where
-  /// it was born by more than moving_displacement_m plus the widest extent
-  /// it showed (a static object's centroid wanders over its surface).
+  /// moving_sigmas x its own standard deviation, and its last measured
+  /// centroid displaced from where it was born by more than
+  /// moving_displacement_m plus a bound on its size: a static object's
+  /// returns wander over its surface as the robot moves, and a sparse ring
+  /// only bounds its width by the gap to the beams that saw past it (the
+  /// cluster's extent + 2 arcs between beams, capped at max_object_extent_m).
   double moving_speed_mps = 0.15;
   double moving_sigmas = 2.0;
   double moving_displacement_m = 0.3;
@@ -98,15 +104,16 @@ struct Track {
   int hits = 0;
   int visible_misses = 0;     ///< consecutive
   double last_seen_s = 0.0;   ///< time of the last associated scan
-  double max_extent_m = 0.0;  ///< widest cluster it was seen as
-  Eigen::Vector2d birth_position = Eigen::Vector2d::Zero();
+  double size_bound_m = 0.0;  ///< largest width its clusters allowed (see moving_displacement_m)
+  Eigen::Vector2d birth_position = Eigen::Vector2d::Zero();  ///< first measured centroid
+  Eigen::Vector2d measured = Eigen::Vector2d::Zero();        ///< last measured centroid
 };
 
 /// A cluster of neighbouring returns, world frame.
 struct Cluster {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  double range_m = 0.0;   ///< nearest clearance in the cluster
-  double extent_m = 0.0;  ///< first to last point
+  double range_m = 0.0;                   ///< nearest clearance in the cluster
+  double extent_m = 0.0;                  ///< first to last point
   std::size_t first_beam = 0, beams = 0;  ///< beam indices first_beam .. first_beam + beams - 1 (mod ring)
   bool candidate = false;                 ///< small and in the foreground: may be a tracked object
   std::int32_t track = -1;                ///< index into tracks() after the update, -1: none
@@ -122,8 +129,8 @@ struct RobotMotion {
 /// What the nearest (soonest) obstacle will do relative to the robot.
 struct Threat {
   bool found = false;
-  bool moving = false;     ///< a moving track (else a static return or a static track)
-  std::uint32_t id = 0;    ///< the track's id; 0 for a return of structure
+  bool moving = false;   ///< a moving track (else a static return or a static track)
+  std::uint32_t id = 0;  ///< the track's id; 0 for a return of structure
   double distance_m = std::numeric_limits<double>::infinity();  ///< clearance now
   /// Smallest clearance over [0, horizon] with both moving at constant
   /// velocity (0 when they touch).
@@ -192,13 +199,14 @@ class Tracker {
   void birth(double time_s) noexcept;
   void classify() noexcept;
   Eigen::Matrix2d measurement_noise(const Cluster& c) const noexcept;
+  double size_bound(const Cluster& c) const noexcept;
 
   TrackerParams params_;
   std::vector<Track> tracks_;
   std::vector<Cluster> clusters_;
   std::vector<Point> points_;
   std::vector<Pair> pairs_;
-  std::vector<unsigned char> point_used_;  // return explained by a moving track's cluster
+  std::vector<unsigned char> point_used_;             // return explained by a moving track's cluster
   Eigen::Vector2d sensor_ = Eigen::Vector2d::Zero();  // robot centre at the last scan
   double angle_increment_ = 0.0;
   double last_time_s_ = 0.0;
