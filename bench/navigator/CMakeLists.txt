@@ -19,3 +19,9 @@ if(TARGET fzm_test_harness AND TARGET fzm_latency AND TARGET fzm-navigator)
     LIBS fzm_latency fzm_test_harness CLI11::CLI11)
   add_dependencies(fzm-bench-navigator-loop fzm-navigator fzm-bench-latency)
 endif()
+
+# fzm-bench-navigator-track: one navigator step with the tracker of moving
+# obstacles (update + nearest threat + step) beside the step alone, same run.
+fzm_executable(fzm-bench-navigator-track NOINSTALL SOURCES track_bench.cpp
+  LIBS fzm_navigator_core benchmark::benchmark fzm_bench_common)
+target_compile_definitions(fzm-bench-navigator-track PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
