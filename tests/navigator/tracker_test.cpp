@@ -188,6 +188,8 @@ struct MotionCase {
   int scans;
   double tolerance_mps;      // |estimated - true velocity| over the last 20 scans
   double los_tolerance_mps;  // the same along the line of sight (the closing speed)
+  int moving_by;             // flagged moving from this scan on
+  Vector2d robot_velocity = Vector2d::Zero();
 };
 
 class NavTrackerMotion : public ::testing::TestWithParam<MotionCase> {};
@@ -199,13 +201,21 @@ TEST_P(NavTrackerMotion, EstimatesTheVelocity) {
   Tracker tr(TrackerParams{});
   Ring ring;
   ring.beams = mc.beams;
+  Robot robot;
+  robot.velocity = mc.robot_velocity;
   double worst = 0.0, worst_los = 0.0;
   for (int k = 0; k < mc.scans; ++k) {
-    run(tr, w, Robot{}, ring, 1, k);
-    if (k < mc.scans - 20) continue;
+    run(tr, w, robot, ring, 1, k);
     // The track stands on the body's near surface.
-    const Vector2d c = w.circles[0].at(k * kDt);
-    const Track* trk = near(tr, c - mc.radius * c.normalized(), 0.5);
+    const Vector2d c = w.circles[0].at(k * kDt) - robot.at(k * kDt);
+    const Vector2d surface = robot.at(k * kDt) + c - mc.radius * c.normalized();
+    if (k >= mc.moving_by && k < mc.scans - 20) {
+      const Track* trk = near(tr, surface, 0.5);
+      ASSERT_NE(trk, nullptr) << "scan " << k;
+      EXPECT_TRUE(trk->moving) << "scan " << k;
+    }
+    if (k < mc.scans - 20) continue;
+    const Track* trk = near(tr, surface, 0.5);
     ASSERT_NE(trk, nullptr) << "scan " << k;
     EXPECT_EQ(trk->id, 1u) << "one track from birth to the end";
     EXPECT_TRUE(trk->confirmed && trk->moving) << "scan " << k;
@@ -222,32 +232,46 @@ TEST_P(NavTrackerMotion, EstimatesTheVelocity) {
 
 // 16 beams are 22.5 deg apart: the range (and the closing speed) is
 // measured well, the bearing only in steps of a beam, so the velocity
-// across the line of sight is coarse; 64 beams do much better.
+// across the line of sight is coarse, and a body crossing 2.5 m out is
+// hidden between beams for most of each gap (then predicted at rest, see
+// Track): the 16-beam crossing is 1.2 m out; 64 beams do it at 2.5 m.
 INSTANTIATE_TEST_SUITE_P(
     Synthetic, NavTrackerMotion,
     ::testing::Values(
-        MotionCase{"approach16", 16, Vector2d(3.5, 0.1), Vector2d(-0.5, 0.0), 0.25, 90, 0.02, 0.02},
-        MotionCase{"crossing16", 16, Vector2d(2.5, -1.5), Vector2d(0.0, 0.6), 0.25, 120, 0.35, 0.35},
-        MotionCase{"diagonal16", 16, Vector2d(3.0, -2.0), Vector2d(-0.4, 0.4), 0.25, 115, 0.3, 0.3},
-        MotionCase{"crossing64", 64, Vector2d(2.5, -1.5), Vector2d(0.0, 0.6), 0.25, 80, 0.15, 0.1},
-        MotionCase{"receding64", 64, Vector2d(1.0, 1.0), Vector2d(0.5, 0.5), 0.2, 60, 0.25, 0.05}),
+        MotionCase{"approach16", 16, Vector2d(3.5, 0.1), Vector2d(-0.5, 0.0), 0.25, 90, 0.02, 0.02, 20},
+        MotionCase{"crossing16", 16, Vector2d(1.2, -1.5), Vector2d(0.0, 0.6), 0.25, 100, 0.35, 0.35, 20},
+        MotionCase{"diagonal16", 16, Vector2d(3.0, -2.0), Vector2d(-0.4, 0.4), 0.25, 115, 0.3, 0.3, 60},
+        MotionCase{"crossing64", 64, Vector2d(2.5, -1.5), Vector2d(0.0, 0.6), 0.25, 80, 0.15, 0.1, 25},
+        MotionCase{"receding64", 64, Vector2d(1.0, 1.0), Vector2d(0.5, 0.5), 0.2, 60, 0.25, 0.05, 15},
+        // The robot driving at 0.4 m/s, a body crossing its way 3 m ahead.
+        MotionCase{"robot_moving64", 64, Vector2d(3.0, -2.0), Vector2d(0.0, 0.6), 0.25, 100, 0.2, 0.2, 60,
+                   Vector2d(0.4, 0.0)}),
     [](const ::testing::TestParamInfo<MotionCase>& i) { return std::string(i.param.name); });
 
-// A body at rest seen by a robot that drives past it and turns: a track,
-// never moving, its velocity small.
-TEST(NavTracker, AStaticBodyIsNotMoving) {
-  for (int beams : {16, 64}) {
-    World w;
-    w.circles.push_back({Vector2d(3.0, 1.0), 0.3});
-    Robot r;
-    r.velocity = Vector2d(0.5, 0.0);
-    r.turn_rate = 0.3;
-    Tracker tr(TrackerParams{});
-    Ring ring;
-    ring.beams = beams;
-    for (int k = 0; k < 160; ++k) {
-      run(tr, w, r, ring, 1, k);
-      for (const Track& t : tr.tracks()) EXPECT_FALSE(t.moving) << beams << " beams, step " << k;
+// Bodies at rest (radius 0.15, 0.3, 0.5) seen by a robot that drives past
+// them, straight or turning: tracks, never moving, with 16, 32 or 64 beams.
+TEST(NavTracker, StaticBodiesAreNotMoving) {
+  for (int beams : {16, 32, 64}) {
+    for (double turn : {0.0, 0.3, -0.8}) {
+      World w;
+      w.circles.push_back({Vector2d(3.0, 1.0), 0.3});
+      w.circles.push_back({Vector2d(1.5, -1.2), 0.15});
+      w.circles.push_back({Vector2d(4.5, -0.8), 0.5});
+      Robot r;
+      r.velocity = Vector2d(0.5, 0.1);
+      r.turn_rate = turn;
+      Tracker tr(TrackerParams{});
+      Ring ring;
+      ring.beams = beams;
+      int tracked = 0;
+      for (int k = 0; k < 200; ++k) {
+        run(tr, w, r, ring, 1, k);
+        for (const Track& t : tr.tracks()) {
+          EXPECT_FALSE(t.moving) << beams << " beams, turn " << turn << ", step " << k << ", track " << t.id;
+          tracked += t.confirmed ? 1 : 0;
+        }
+      }
+      EXPECT_GT(tracked, 200) << "the bodies are tracked";
     }
   }
 }

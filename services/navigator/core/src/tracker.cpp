@@ -91,6 +91,9 @@ Tracker::Tracker(const TrackerParams& p) : params_(p) {
   require(nonneg(p.moving_speed_mps), "moving_speed_mps");
   require(nonneg(p.moving_sigmas), "moving_sigmas");
   require(nonneg(p.moving_displacement_m), "moving_displacement_m");
+  require(nonneg(p.free_space_radius_m), "free_space_radius_m");
+  require(nonneg(p.free_space_margin_m), "free_space_margin_m");
+  require(nonneg(p.free_space_view), "free_space_view");
   require(nonneg(p.horizon_s), "horizon_s");
   require(p.max_tracks >= 1, "max_tracks");
   require(p.max_beams >= 1, "max_beams");
@@ -128,6 +131,22 @@ void Tracker::update(const ScanView& scan, double x_m, double y_m, double headin
   associate();
   handle_misses(scan, time_s);
   birth(time_s);
+  // Free-space evidence against a reference seen from (nearly) here.
+  auto same_view = [&](const Track& t) {
+    return (t.birth_sensor - sensor_).norm() <= params_.free_space_view * t.birth_reach_m;
+  };
+  for (const Cluster& c : clusters_) {
+    if (c.track < 0) continue;
+    Track& t = tracks_[static_cast<std::size_t>(c.track)];
+    if (!same_view(t)) {
+      set_reference(t, c);
+    } else if (!t.free_space_evidence) {
+      t.free_space_evidence = free_space_evidence(t, &c);
+    }
+  }
+  for (Track& t : tracks_)
+    if (!t.updated && !t.free_space_evidence && same_view(t))
+      t.free_space_evidence = free_space_evidence(t, nullptr);
   classify();
   // Returns explained by a moving track are that track's, not structure's.
   point_used_.assign(points_.size(), 0);
@@ -215,7 +234,11 @@ void Tracker::cluster_scan(const ScanView& scan, double x_m, double y_m, double 
     if (open && has_prev(i) && prev(i) == last && joined(last, i)) {
       Cluster& c = clusters_.back();
       ++c.beams;
-      c.range_m = std::min(c.range_m, pt.range);
+      if (pt.range < c.range_m) {
+        c.range_m = pt.range;
+        c.nearest_beam = i;
+        c.nearest_beam = i;
+      }
       sum += pt.p;
       last = i;
       continue;
@@ -225,6 +248,7 @@ void Tracker::cluster_scan(const ScanView& scan, double x_m, double y_m, double 
     c.first_beam = i;
     c.beams = 1;
     c.range_m = pt.range;
+    c.nearest_beam = i;
     clusters_.push_back(c);
     sum = pt.p;
     last = i;
@@ -368,6 +392,13 @@ void Tracker::handle_misses(const ScanView& scan, double time_s) noexcept {
       const double coast = t.confirmed ? params_.max_coast_s : params_.tentative_coast_s;
       keep = t.visible_misses < allowed && time_s - t.last_seen_s <= coast;
     }
+    if (keep && !t.updated && !t.moving) {
+      t.velocity.setZero();
+      t.covariance.block<2, 2>(0, 2).setZero();
+      t.covariance.block<2, 2>(2, 0).setZero();
+      t.covariance.bottomRightCorner<2, 2>() =
+          Matrix2d::Identity() * params_.initial_speed_sigma_mps * params_.initial_speed_sigma_mps;
+    }
     if (keep) {
       if (out != i) {
         tracks_[out] = t;
@@ -400,6 +431,7 @@ void Tracker::birth(double time_s) noexcept {
     t.last_seen_s = time_s;
     t.size_bound_m = size_bound(c);
     t.measured = c.centroid;
+    set_reference(t, c);
     t.confirmed = params_.confirm_hits <= 1;
     c.track = static_cast<std::int32_t>(tracks_.size());
     tracks_.push_back(t);
@@ -421,9 +453,41 @@ void Tracker::classify() noexcept {
       t.moving = speed > 0.5 * params_.moving_speed_mps;
     } else {
       const double moved = (t.measured - t.birth_position).norm();
-      t.moving = fast && moved > params_.moving_displacement_m + t.size_bound_m;
+      const double bound = params_.moving_displacement_m + (t.free_space_evidence ? 0.0 : t.size_bound_m);
+      t.moving = fast && moved > bound;
     }
   }
+}
+
+void Tracker::set_reference(Track& t, const Cluster& c) const noexcept {
+  const Point& nb = points_[c.nearest_beam];
+  t.birth_sensor = sensor_;
+  t.birth_direction = Vector2d(std::cos(nb.angle), std::sin(nb.angle));
+  t.birth_reach_m = params_.ring_radius_m + nb.range;
+}
+
+bool Tracker::free_space_evidence(const Track& t, const Cluster* c) const noexcept {
+  const double eps = params_.free_space_radius_m, margin = params_.free_space_margin_m;
+  const double ring = params_.ring_radius_m;
+  // Left: a beam now passes by its first return and sees beyond it.
+  const Vector2d first = t.birth_sensor + t.birth_reach_m * t.birth_direction;
+  const Vector2d rel = first - sensor_;
+  for (const Point& pt : points_) {
+    if (std::isnan(pt.range)) continue;
+    const Vector2d u(std::cos(pt.angle), std::sin(pt.angle));
+    const double along = rel.dot(u);
+    if (along <= ring || std::abs(rel.x() * u.y() - rel.y() * u.x()) > eps) continue;
+    if (ring + pt.range > along + margin) return true;  // +inf passes
+  }
+  // Entered: its nearest return now lies on the first scan's nearest beam,
+  // short of where that beam's return was.
+  if (c != nullptr) {
+    const Vector2d q = points_[c->nearest_beam].p - t.birth_sensor;
+    const double along = q.dot(t.birth_direction);
+    const double off = std::abs(q.x() * t.birth_direction.y() - q.y() * t.birth_direction.x());
+    if (off <= eps && along > ring && along < t.birth_reach_m - margin) return true;
+  }
+  return false;
 }
 
 Threat Tracker::nearest_moving(const RobotMotion& robot) const noexcept {

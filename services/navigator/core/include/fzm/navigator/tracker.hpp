@@ -83,6 +83,21 @@ struct TrackerParams {
   double moving_speed_mps = 0.15;
   double moving_sigmas = 2.0;
   double moving_displacement_m = 0.3;
+  /// ... or by more than moving_displacement_m alone when the ring has seen
+  /// it leave or enter free space: a beam of this scan passes within
+  /// free_space_radius_m of its first return and sees beyond it by
+  /// free_space_margin_m (it left), or its nearest return now lies on its
+  /// first scan's nearest beam, nearer than that beam's return by the
+  /// margin (it came into space that beam saw through). The reference
+  /// return is renewed (from the track's cluster) once the ring's centre
+  /// has moved from where it was taken by more than free_space_view x the
+  /// distance to the return (an angle, radians): rays from (nearly) the
+  /// same point through a static body's return hit it again, whatever the
+  /// heading, while rays from elsewhere may graze its silhouette and see
+  /// past it.
+  double free_space_radius_m = 0.03;
+  double free_space_margin_m = 0.15;
+  double free_space_view = 0.05;
   /// Time to collision / predicted clearance are looked for this far ahead.
   double horizon_s = 3.0;
   std::size_t max_tracks = 32;
@@ -107,6 +122,15 @@ struct Track {
   double size_bound_m = 0.0;  ///< largest width its clusters allowed (see moving_displacement_m)
   Eigen::Vector2d birth_position = Eigen::Vector2d::Zero();  ///< first measured centroid
   Eigen::Vector2d measured = Eigen::Vector2d::Zero();        ///< last measured centroid
+  /// The reference return for free-space evidence: the nearest beam of a
+  /// cluster of this track — ring's centre, direction, distance from the
+  /// centre to the return.
+  Eigen::Vector2d birth_sensor = Eigen::Vector2d::Zero(), birth_direction = Eigen::Vector2d::UnitX();
+  double birth_reach_m = 0.0;
+  bool free_space_evidence = false;  ///< it was seen to leave or enter free space (latched)
+  /// Not moving and not seen in the last scan: predicted at rest (velocity
+  /// forgotten) so that a static body's noisy velocity does not carry its
+  /// track onto another body.
 };
 
 /// A cluster of neighbouring returns, world frame.
@@ -115,6 +139,7 @@ struct Cluster {
   double range_m = 0.0;                   ///< nearest clearance in the cluster
   double extent_m = 0.0;                  ///< first to last point
   std::size_t first_beam = 0, beams = 0;  ///< beam indices first_beam .. first_beam + beams - 1 (mod ring)
+  std::size_t nearest_beam = 0;           ///< the beam of range_m
   bool candidate = false;                 ///< small and in the foreground: may be a tracked object
   std::int32_t track = -1;                ///< index into tracks() after the update, -1: none
 };
@@ -198,6 +223,8 @@ class Tracker {
   void handle_misses(const ScanView& scan, double time_s) noexcept;
   void birth(double time_s) noexcept;
   void classify() noexcept;
+  bool free_space_evidence(const Track& t, const Cluster* c) const noexcept;
+  void set_reference(Track& t, const Cluster& c) const noexcept;
   Eigen::Matrix2d measurement_noise(const Cluster& c) const noexcept;
   double size_bound(const Cluster& c) const noexcept;
 
