@@ -185,7 +185,8 @@ void Tracker::cluster_scan(const ScanView& scan, double x_m, double y_m, double 
     pt.angle = heading_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
     pt.range = usable_range(scan.ranges_m[i], scan.range_min_m);
     pt.valid = std::isfinite(pt.range) && pt.range <= params_.max_range_m;
-    pt.p = sensor_ + (ring + (pt.valid ? pt.range : 0.0)) * Vector2d(std::cos(pt.angle), std::sin(pt.angle));
+    pt.u = Vector2d(std::cos(pt.angle), std::sin(pt.angle));
+    pt.p = sensor_ + (ring + (pt.valid ? pt.range : 0.0)) * pt.u;
   }
   const bool closed = n > 2 && std::abs(static_cast<double>(n) * angle_increment_ - 2.0 * std::numbers::pi) <
                                    0.5 * angle_increment_;
@@ -374,7 +375,7 @@ void Tracker::handle_misses(const ScanView& scan, double time_s) noexcept {
     for (std::size_t i = 0; i < n; ++i) {
       const double raw = usable_range(scan.ranges_m[i], scan.range_min_m);
       if (std::isnan(raw)) continue;
-      const Vector2d u(std::cos(points_[i].angle), std::sin(points_[i].angle));
+      const Vector2d& u = points_[i].u;
       const double along = rel.dot(u);
       if (along <= ring) continue;
       if (std::abs(rel.x() * u.y() - rel.y() * u.x()) > body) continue;
@@ -462,7 +463,7 @@ void Tracker::classify() noexcept {
 void Tracker::set_reference(Track& t, const Cluster& c) const noexcept {
   const Point& nb = points_[c.nearest_beam];
   t.birth_sensor = sensor_;
-  t.birth_direction = Vector2d(std::cos(nb.angle), std::sin(nb.angle));
+  t.birth_direction = nb.u;
   t.birth_reach_m = params_.ring_radius_m + nb.range;
 }
 
@@ -474,7 +475,7 @@ bool Tracker::free_space_evidence(const Track& t, const Cluster* c) const noexce
   const Vector2d rel = first - sensor_;
   for (const Point& pt : points_) {
     if (std::isnan(pt.range)) continue;
-    const Vector2d u(std::cos(pt.angle), std::sin(pt.angle));
+    const Vector2d& u = pt.u;
     const double along = rel.dot(u);
     if (along <= ring || std::abs(rel.x() * u.y() - rel.y() * u.x()) > eps) continue;
     if (ring + pt.range > along + margin) return true;  // +inf passes

@@ -208,6 +208,7 @@ class Tracker {
  private:
   struct Point {
     Eigen::Vector2d p;
+    Eigen::Vector2d u;  // the beam's direction, world frame
     double range;
     double angle;  // world frame
     bool valid;    // finite return within max_range_m
