@@ -1,6 +1,6 @@
 # Replanning: experiment 3 with door D7 closed after the robot has left R1
 # (at 40 s simulated); the planner finds it blocked and replans through
-# C2 -> D5 -> R3 -> D6 -> R4.
+# C2 -> D5 -> R3 -> D6 -> R4 (the first plan is experiment 3's, exp3.yaml).
 name: office_d7_closed
 description: R1 -> R4/bookcase; D7 closes on the way, forcing a replan through D5, R3, D6
 world: world.yaml

@@ -1,6 +1,11 @@
-# Experiment 1 of §5.3: from corridor C1 to the desk in R2. Expected plan:
-# follow-corridor C1 to J1, traverse-junction J1, follow-corridor C2 to D4,
-# get-close-to D4, cross D4, traverse-room R2, get-close-to desk.
+# Experiment 1 of §5.3: from corridor C1 to the desk in R2. Expected plan
+# (`fzm plan --map map.yaml --from start_c1 --to R2/desk`, docs/planner.md):
+# follow-corridor C1, traverse-junction J1, follow-corridor C2,
+# get-close-to D4, cross D4, traverse-room R2, get-close-to desk; in the
+# chapter's words (--prose): "first follow corridor C1 up to junction J1,
+# then traverse junction J1, then follow corridor C2 up to door D4,
+# get-close-to door D4, then cross it, then traverse room R2, and finally
+# get-close-to the desk."
 name: office_exp1
 description: C1 -> R2/desk through J1, C2 and D4
 world: world.yaml

@@ -1,6 +1,7 @@
 # Experiment 4 of §5.3: experiment 3 again, but an unexpected box (not in
 # the topological map) stands in R4 on the straight line from D7 to the
-# bookcase; the reactive level must go round it.
+# bookcase; the reactive level must go round it. Expected plan: experiment
+# 3's (exp3.yaml), as the chapter says.
 name: office_exp4
 description: R1 -> R4/bookcase with an unexpected obstacle in R4
 world: world.yaml

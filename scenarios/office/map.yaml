@@ -43,23 +43,28 @@ sectors:
     frame: {x: 8, y: 0, theta_deg: 90}
     outline: [[0, 0], [6, 0], [6, 2], [0, 2]]
 
-  - id: C2                       # global x 8..20, y 7..9
+  # The floor x 4..8, y 6..10 (walls: world.yaml) is shared by J1 and C2's
+  # west end, split along the diagonal O2 from D1's centre (6, 10) to C2's
+  # south-west corner (8, 7), so that D1 opens onto both (docs/planner.md,
+  # "A door onto two sectors"; docs/office.md).
+  - id: C2                       # global x 8..20, y 7..9, and the triangle (6, 10), (8, 7), (8, 10)
     kind: corridor
     frame: {x: 8, y: 7, theta_deg: 0}
-    outline: [[0, 0], [12, 0], [12, 2], [0, 2]]
+    outline: [[0, 0], [12, 0], [12, 2], [0, 2], [0, 3], [-2, 3]]
 
-  - id: J1                       # global x 4..8, y 6..10
+  - id: J1                       # global x 4..8, y 6..10 west of the diagonal (6, 10)-(8, 7)
     kind: junction
     frame: {x: 4, y: 6, theta_deg: 0}
-    outline: [[0, 0], [4, 0], [4, 4], [0, 4]]
+    outline: [[0, 0], [4, 0], [4, 1], [2, 4], [0, 4]]
 
 gateways:
-  - id: D1                       # global (6, 10), R1's south wall
+  - id: D1                       # global (6, 10), R1's south wall: R1 on one face; J1 and C2 meet on the other
     kind: door
     width: 1.4
     sides:
       - {sector: R1, x: 6, y: 0, theta_deg: 90}
       - {sector: J1, x: 2, y: 4, theta_deg: -90}
+      - {sector: C2, x: -2, y: 3, theta_deg: -90}
 
   - id: D2                       # global (17, 9)
     kind: door
@@ -110,12 +115,12 @@ gateways:
       - {sector: C1, x: 6, y: 1, theta_deg: 180}
       - {sector: J1, x: 3, y: 0, theta_deg: 90}
 
-  - id: O2                       # global (8, 8): C2's west end
+  - id: O2                       # global (6, 10)-(8, 7), centre (7, 8.5): the diagonal between J1 and C2
     kind: opening
-    width: 2.0
+    width: 3.606                 # the diagonal's length, sqrt(13)
     sides:
-      - {sector: J1, x: 4, y: 2, theta_deg: 180}
-      - {sector: C2, x: 0, y: 1, theta_deg: 0}
+      - {sector: J1, x: 3, y: 2.5, theta_deg: -146.31}
+      - {sector: C2, x: -1, y: 1.5, theta_deg: 33.69}
 
 places:
   - {id: desk, sector: R2, x: 4, y: 3.9, theta_deg: 90}          # global (12, 12.9), facing north

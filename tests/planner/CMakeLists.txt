@@ -16,5 +16,5 @@ fzm_gtest(planner_dds_test SOURCES dds_test.cpp LIBS fzm_test_harness fzm_confor
 add_dependencies(planner_dds_test fzm-planner fzm)
 # The §5.3 experiments, the D7 replan and two robots, end to end in lockstep.
 fzm_gtest(planner_system_test SOURCES system_test.cpp
-  LIBS fzm_test_harness fzm_dds fzm_sim_core LABELS system TIMEOUT 300)
+  LIBS fzm_test_harness fzm_dds fzm_sim_core fzm_planner_topological LABELS system TIMEOUT 300)
 add_dependencies(planner_system_test fzm-planner fzm-sim fzm-navigator)

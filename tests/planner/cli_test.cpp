@@ -36,6 +36,49 @@ TEST(PlannerCli, PrintsOneStepPerLine) {
   EXPECT_EQ(r.err, "");
 }
 
+// `fzm plan` on the shipped map gives the chapter's four plans (§5.3), one
+// step a line in its verbs, and with --prose in its words.
+TEST(PlannerCli, PrintsTheChaptersFourPlans) {
+  const CommandRun e2 = run({kOfficeMap, "R1/start_r1", "C1/c1_goal", {}, false});
+  EXPECT_EQ(e2.code, 0) << e2.err;
+  EXPECT_EQ(e2.out,
+            "traverse-room R1\nget-close-to D1\ncross D1\nreverse-junction J1\nfollow-corridor C1\n"
+            "get-close-to c1_goal\n");
+  const CommandRun e3 = run({kOfficeMap, "start_r1", "R4/bookcase", {}, false});
+  EXPECT_EQ(e3.code, 0) << e3.err;
+  EXPECT_EQ(e3.out,
+            "traverse-room R1\nget-close-to D1\ncross D1\ntraverse-corridor C2\nget-close-to D7\ncross D7\n"
+            "traverse-room R4\nget-close-to bookcase\n");
+  PlanCommandOptions prose{kOfficeMap, "start_r1", "R4/bookcase", {}, false};
+  prose.prose = true;
+  const CommandRun e3p = run(prose);
+  EXPECT_EQ(e3p.code, 0) << e3p.err;
+  EXPECT_EQ(e3p.out,
+            "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up "
+            "to door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to "
+            "the bookcase.\n");
+}
+
+TEST(PlannerCli, ProseFlagThroughTheSubcommand) {
+  CLI::App app{"test", "fzm"};
+  app::CliContext context;
+  planner::add_planner_commands(app, context);
+  std::vector<std::string> args{"--prose", "R2/desk", "--to", "start_c1", "--from", kOfficeMap, "--map", "plan"};
+  testing::internal::CaptureStdout();
+  app.parse(args);  // CLI11 takes a reversed vector
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(context.exit_code, 0);
+  EXPECT_EQ(out,
+            "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to "
+            "door D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the "
+            "desk.\n");
+  CLI::App both{"test", "fzm"};
+  planner::add_planner_commands(both, context);
+  std::vector<std::string> with_details{"--details", "--prose", "desk", "--to", "start_c1",
+                                        "--from",    kOfficeMap, "--map", "plan"};
+  EXPECT_THROW(both.parse(with_details), CLI::ExcludesError);
+}
+
 TEST(PlannerCli, BlockedGatewayReplansAndDetailsShowCosts) {
   const CommandRun r = run({kOfficeMap, "start_r1", "R4/bookcase", {"D7"}, true});
   EXPECT_EQ(r.code, 0) << r.err;

@@ -28,9 +28,11 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+// "<verb> <object>" in the chapter's verbs (chapter_verbs), as `fzm plan` prints them.
 std::vector<std::string> names(const std::vector<PlanStep>& steps) {
   std::vector<std::string> out;
-  for (const PlanStep& s : steps) out.push_back(std::string(to_string(s.action)) + " " + s.object);
+  const std::vector<Verb> verbs = chapter_verbs(steps);
+  for (std::size_t i = 0; i < steps.size(); ++i) out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
   return out;
 }
 
@@ -198,9 +200,9 @@ TEST_F(Execution, StepTargetsInTheWorldFrame) {
   ASSERT_EQ(ex.phase(), Executor::Phase::kFinished);
   // docs/office.md: D1 at (6, 10), D7 at (20, 8), bookcase place (24.6, 13).
   expect_near(target_of.at("get-close-to D1"), {6.0, 10.5});
-  expect_near(target_of.at("cross D1"), {6.0, 9.4});
-  expect_near(target_of.at("traverse-junction J1"), {8.0, 8.0});
-  expect_near(target_of.at("follow-corridor C2"), {19.0, 8.0});
+  expect_near(target_of.at("cross D1"), {6.0, 9.4});  // in C2's frame: D1 opens onto C2 and J1
+  expect_near(target_of.at("follow-corridor C2"), {19.0, 8.0});  // the wire's action (ACTION_FOLLOW_CORRIDOR)
+  EXPECT_EQ(target_of.count("traverse-junction J1"), 0u);
   expect_near(target_of.at("get-close-to D7"), {19.5, 8.0});
   expect_near(target_of.at("cross D7"), {20.6, 8.0});
   expect_near(target_of.at("traverse-room R4"), {23.6, 13.0});
@@ -258,7 +260,7 @@ TEST_F(Execution, Experiments2And3ArriveWithTheChaptersPlans) {
     ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
     EXPECT_EQ(
         names(l.plans.front().plan.steps),
-        (std::vector<std::string>{"traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+        (std::vector<std::string>{"traverse-room R1", "get-close-to D1", "cross D1", "reverse-junction J1",
                                   "follow-corridor C1", "get-close-to c1_goal"}));
     expect_near(l.pose_.position(), {7.0, 2.5}, ExecutionParams{}.final_tolerance_m);
     // follow-corridor C1 is already past on entering it: the robot is still
@@ -305,7 +307,7 @@ TEST_F(Execution, ClosedDoorOnTheRouteIsReplannedAround) {
   EXPECT_THAT(second.plan.blocked_gateways, ::testing::Contains("D7"));
   EXPECT_EQ(
       names(second.plan.steps),
-      (std::vector<std::string>{"follow-corridor C2", "get-close-to D5", "cross D5", "traverse-room R3",
+      (std::vector<std::string>{"traverse-corridor C2", "get-close-to D5", "cross D5", "traverse-room R3",
                                 "get-close-to D6", "cross D6", "traverse-room R4", "get-close-to bookcase"}));
   // The blocked report says where the robot was, in C2's frame.
   const auto blocked = std::find_if(l.reports.begin(), l.reports.end(),
@@ -358,7 +360,7 @@ TEST_F(Execution, RobotCarriedThroughASideDoorIsReplannedFromThatRoom) {
   ASSERT_TRUE(closed);
   ASSERT_EQ(l.plans.size(), 3u);
   // The second plan goes back to D5 from C2: the goal behind the robot.
-  EXPECT_EQ(names(l.plans[1].plan.steps).front(), "follow-corridor C2");
+  EXPECT_EQ(names(l.plans[1].plan.steps).front(), "traverse-corridor C2");
   const auto off = off_route(l.reports);
   ASSERT_EQ(off.size(), 1u);
   EXPECT_EQ(off[0].revision, 2u);
@@ -701,7 +703,7 @@ TEST_F(Execution, ArrivalNeedsTheRobotsOwnPoseAtTheGoal) {
   EXPECT_EQ(out.status->replans, 1u);
   ASSERT_TRUE(out.plan);
   EXPECT_EQ(out.plan->revision, 2u);
-  EXPECT_EQ(names(out.plan->plan.steps).front(), "follow-corridor C2");  // from the robot's pose
+  EXPECT_EQ(names(out.plan->plan.steps).front(), "traverse-corridor C2");  // from the robot's pose
   // At the goal: arrived.
   EXPECT_FALSE(m.on_pose(kAtBookcase).status);
   last.revision = 2;
@@ -778,9 +780,9 @@ TEST_F(Execution, RestartedGeometricLevelResumesAtTheStepTheRobotIsIn) {
   Pose2 pose{12.0, 8.0, 0.0};  // in C2
   ex.on_pose(pose);
   const auto started = ex.on_plan(plan("start_r1", "R4/bookcase"));
-  EXPECT_EQ(ex.resumed_at(), 4u);  // follow-corridor C2
+  EXPECT_EQ(ex.resumed_at(), 3u);  // traverse-corridor C2
   ASSERT_FALSE(started.reports.empty());
-  EXPECT_EQ(started.reports.front().step_index, 4u);
+  EXPECT_EQ(started.reports.front().step_index, 3u);
   ASSERT_FALSE(started.goals.empty());
   EXPECT_EQ(started.goals.front().goal_id, 5001u);
   // A point robot driven by its goals arrives, never back through R1.
@@ -795,7 +797,7 @@ TEST_F(Execution, RestartedGeometricLevelResumesAtTheStepTheRobotIsIn) {
   }
   ASSERT_EQ(ex.phase(), Executor::Phase::kFinished);
   for (const auto& r : reports) {
-    EXPECT_GE(r.step_index, 4u);
+    EXPECT_GE(r.step_index, 3u);
     EXPECT_NE(r.state, StepState::kFailed) << r.reason;
   }
   EXPECT_LE(distance(pose.position(), Vec2{24.6, 13.0}), 0.4);

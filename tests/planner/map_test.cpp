@@ -150,7 +150,32 @@ TEST(PlannerMap, MissingAndMistypedFields) {
   const MapError sides =
       expect_error(replace(kTwoRooms, "      - {sector: B, x: 0, y: 1.5, theta_deg: 0}\n", ""));
   EXPECT_EQ(sides.field(), "gateways[0].sides");
-  EXPECT_THAT(sides.what(), HasSubstr("exactly 2 sides"));
+  EXPECT_THAT(sides.what(), HasSubstr("expected 2 sides (or 3 for a door onto two sectors)"));
+}
+
+// A door onto two sectors: a near face (A) and a far face where B and C meet.
+TEST(PlannerMap, ADoorMayOpenOntoTwoSectors) {
+  const std::string three = replace(
+      replace(kTwoRooms, "    outline: [[0, 0], [4, 0], [4, 3], [0, 3]]\ngateways:",
+              "    outline: [[0, 0], [4, 0], [4, 1.5], [0, 1.5]]\n  - id: C\n    kind: junction\n"
+              "    outline: [[0, 1.5], [4, 1.5], [4, 3], [0, 3]]\ngateways:"),
+      "      - {sector: B, x: 0, y: 1.5, theta_deg: 0}\n",
+      "      - {sector: B, x: 0, y: 1.5, theta_deg: 10}\n      - {sector: C, x: 0, y: 1.5, theta_deg: 10}\n");
+  const TopologicalMap m = parse_map(three, "three.yaml");
+  ASSERT_EQ(m.gateways()[0].sides.size(), 3u);
+  EXPECT_EQ(m.gateways()[0].side_in(2), 2);  // C
+  EXPECT_EQ(m.sectors()[2].gateways.size(), 1u);
+  // The far face's heading (10 deg) points into C only: B's side is accepted
+  // because the probe lies in the far face's other sector.
+  const MapError opening = expect_error(replace(three, "kind: door", "kind: opening"));
+  EXPECT_EQ(opening.field(), "gateways[0].sides");
+  EXPECT_THAT(opening.what(), HasSubstr("only a door may have 3 sides"));
+  const MapError twice = expect_error(replace(three, "{sector: C, x: 0", "{sector: B, x: 0"));
+  EXPECT_THAT(twice.what(), HasSubstr("two sides are in sector B"));
+  const MapError outward = expect_error(replace(three, "{sector: C, x: 0, y: 1.5, theta_deg: 10}",
+                                                "{sector: C, x: 0, y: 1.5, theta_deg: 180}"));
+  EXPECT_EQ(outward.field(), "gateways[0].sides[2].theta_deg");
+  EXPECT_THAT(outward.what(), HasSubstr("must point into sector C (or B)"));
 }
 
 TEST(PlannerMap, GatewayMustSitOnTheOutlineAndFaceInwards) {
@@ -198,7 +223,7 @@ TEST(PlannerMap, ShippedOfficeMapMatchesTheFloorPlan) {
   // (docs/office.md gives the global centres).
   const std::map<std::string, Vec2> centres{{"D1", {6, 10}}, {"D2", {17, 9}}, {"D3", {8, 3}},
                                             {"D4", {12, 9}}, {"D5", {16, 7}}, {"D6", {20, 3}},
-                                            {"D7", {20, 8}}, {"O1", {7, 6}},  {"O2", {8, 8}}};
+                                            {"D7", {20, 8}}, {"O1", {7, 6}},  {"O2", {7, 8.5}}};
   for (const Gateway& g : m.gateways()) {
     SCOPED_TRACE(g.id);
     const Pose2 a = compose(m.sectors()[g.sides[0].sector].frame, g.sides[0].pose);
@@ -208,8 +233,34 @@ TEST(PlannerMap, ShippedOfficeMapMatchesTheFloorPlan) {
     EXPECT_NEAR(b.x, a.x, 1e-9);
     EXPECT_NEAR(b.y, a.y, 1e-9);
     EXPECT_NEAR(std::abs(geometry::wrap_angle(a.theta - b.theta)), std::numbers::pi, 1e-9);
-    EXPECT_EQ(g.width_m, g.kind == GatewayKind::kDoor ? 1.4 : 2.0);
+    if (g.sides.size() == 3) {  // D1's far face: J1 and C2, the same place and heading
+      const Pose2 c = compose(m.sectors()[g.sides[2].sector].frame, g.sides[2].pose);
+      EXPECT_NEAR(c.x, b.x, 1e-9);
+      EXPECT_NEAR(c.y, b.y, 1e-9);
+      EXPECT_NEAR(geometry::wrap_angle(c.theta - b.theta), 0.0, 1e-9);
+    }
+    EXPECT_NEAR(g.width_m, g.id == "O2" ? std::sqrt(13.0) : g.kind == GatewayKind::kDoor ? 1.4 : 2.0, 1e-3);
   }
+  const Gateway& d1 = m.gateways()[*m.find_gateway("D1")];
+  ASSERT_EQ(d1.sides.size(), 3u);
+  EXPECT_EQ(m.sectors()[d1.sides[1].sector].id, "J1");
+  EXPECT_EQ(m.sectors()[d1.sides[2].sector].id, "C2");
+  EXPECT_TRUE(d1.crosses(0, 1));
+  EXPECT_TRUE(d1.crosses(2, 0));
+  EXPECT_FALSE(d1.crosses(1, 2));
+  // Frame changes through D1: R1 -> C2 turns by a half turn, J1 -> C2 by none.
+  // A point 0.6 m south of D1, global (6, 9.4): R1 (6, -0.6), J1 (2, 3.4), C2 (-2, 2.4).
+  const Pose2 in_c2 = m.across(*m.find_gateway("D1"), 0, 2, Pose2{6.0, -0.6, 0.0});
+  EXPECT_NEAR(in_c2.x, -2.0, 1e-9);
+  EXPECT_NEAR(in_c2.y, 2.4, 1e-9);
+  const Pose2 from_j1 = m.across(*m.find_gateway("D1"), 1, 2, Pose2{2.0, 3.4, 0.3});
+  EXPECT_NEAR(from_j1.x, -2.0, 1e-9);
+  EXPECT_NEAR(from_j1.y, 2.4, 1e-9);
+  EXPECT_NEAR(from_j1.theta, 0.3, 1e-9);
+  const Pose2 back = m.across(*m.find_gateway("D1"), 2, Pose2{-2.0, 2.4, 0.0});  // a far side: to the near one
+  EXPECT_NEAR(back.x, 6.0, 1e-9);
+  EXPECT_NEAR(back.y, -0.6, 1e-9);
+  EXPECT_THROW((void)m.across(*m.find_gateway("D1"), 0, Pose2{}), std::logic_error);
   const Sector& c1 = m.sectors()[*m.find_sector("C1")];
   EXPECT_EQ(c1.kind, SectorKind::kCorridor);
   EXPECT_NEAR(c1.frame.theta, std::numbers::pi / 2, 1e-12);

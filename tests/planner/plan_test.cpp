@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <cmath>
 #include <numbers>
 
 #include "fzm/geometry/polygon.hpp"
@@ -27,10 +29,24 @@ class OfficePlans : public ::testing::Test {
       ADD_FAILURE() << r.error().message;
       return {};
     }
+    return names(r.value().steps);
+  }
+
+  // "<verb> <object>", the chapter's verbs (fzm plan's lines).
+  static std::vector<std::string> names(const std::vector<PlanStep>& steps) {
     std::vector<std::string> out;
-    for (const PlanStep& s : r.value().steps)
-      out.push_back(std::string(to_string(s.action)) + " " + s.object);
+    const std::vector<Verb> verbs = chapter_verbs(steps);
+    for (std::size_t i = 0; i < steps.size(); ++i) out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
     return out;
+  }
+
+  std::string prose(std::string_view from, std::string_view to) {
+    const auto r = planner_.plan(from, to);
+    if (!r) {
+      ADD_FAILURE() << r.error().message;
+      return {};
+    }
+    return plan_prose(r.value().steps, *map_);
   }
 
   std::shared_ptr<const TopologicalMap> map_;
@@ -46,15 +62,90 @@ TEST_F(OfficePlans, Experiment1CorridorC1ToTheDeskInR2) {
 
 TEST_F(OfficePlans, Experiment2RoomR1ToAPlaceInC1) {
   EXPECT_THAT(steps("R1/start_r1", "C1/c1_goal"),
-              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "reverse-junction J1",
                           "follow-corridor C1", "get-close-to c1_goal"));
 }
 
 TEST_F(OfficePlans, Experiments3And4RoomR1ToTheBookcaseInR4) {
+  // D1 opens onto C2 as well as J1 (a door onto two sectors): 8 steps, no junction.
   EXPECT_THAT(steps("start_r1", "R4/bookcase"),
-              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
-                          "follow-corridor C2", "get-close-to D7", "cross D7", "traverse-room R4",
-                          "get-close-to bookcase"));
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-corridor C2",
+                          "get-close-to D7", "cross D7", "traverse-room R4", "get-close-to bookcase"));
+}
+
+// The chapter's sentences (§5.3, /work/shared/seed/000_f32e7f5462e9febe.txt),
+// with its subscripts written out ($C_1$ -> C1). Compared word for word,
+// modulo hyphenation ("get-close-to" and "get close to" are the same words)
+// and punctuation; experiments 1, 3 and 4 also character for character.
+std::vector<std::string> words(std::string_view text) {
+  std::vector<std::string> out;
+  std::string w;
+  for (const char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)) != 0) {
+      w += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (!w.empty()) {
+      out.push_back(w);
+      w.clear();
+    }
+  }
+  if (!w.empty()) out.push_back(w);
+  return out;
+}
+
+const char* const kChapterExperiment1 =
+    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to door "
+    "D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the desk.";
+const char* const kChapterExperiment2 =
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, then "
+    "follow corridor C1 and finally get-close-to goal position.";
+const char* const kChapterExperiments3And4 =
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up to "
+    "door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to the "
+    "bookcase.";
+
+TEST(ChapterWords, WordsIgnoreHyphensAndPunctuation) {
+  EXPECT_EQ(words("get close to the desk."), words("get-close-to the desk"));
+  EXPECT_NE(words("then get-close-to door D7"), words("get-close-to door D7"));
+  EXPECT_NE(words("traverse corridor C2"), words("follow corridor C2"));
+}
+
+TEST_F(OfficePlans, Experiment1InTheChaptersWords) {
+  EXPECT_EQ(prose("start_c1", "R2/desk"), kChapterExperiment1);
+}
+
+TEST_F(OfficePlans, Experiment2InTheChaptersWords) {
+  const std::string got = prose("R1/start_r1", "C1/c1_goal");
+  EXPECT_EQ(words(got), words(kChapterExperiment2)) << got;
+  // The one difference: the chapter has no comma before "and finally" here (it has in 1 and 3).
+  EXPECT_EQ(got,
+            "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
+            "then follow corridor C1, and finally get-close-to goal position.");
+}
+
+TEST_F(OfficePlans, Experiments3And4InTheChaptersWords) {
+  EXPECT_EQ(prose("start_r1", "R4/bookcase"), kChapterExperiments3And4);
+}
+
+TEST_F(OfficePlans, FollowAndTraverseAreDecidedByTheNeighbouringSteps) {
+  // C2 entered through D1 and left through D5 (D7 blocked): door to door, traversed.
+  const auto d7 = planner_.plan("start_r1", "R4/bookcase", {"D7"});
+  ASSERT_TRUE(d7);
+  EXPECT_EQ(names(d7.value().steps)[3], "traverse-corridor C2");
+  // C2 entered from J1 (exp. 1): followed. C1 left at J1 (exp. 1) and entered from it (exp. 2): followed.
+  EXPECT_EQ(steps("start_c1", "desk")[0], "follow-corridor C1");
+  EXPECT_EQ(steps("start_c1", "desk")[2], "follow-corridor C2");
+  // J1 entered from a corridor: traversed; through a door: reversed. C2's
+  // start in the corridor, out by a door, is traversed.
+  EXPECT_THAT(steps("C2@2,1", "C1/c1_goal"),
+              ElementsAre("follow-corridor C2", "traverse-junction J1", "follow-corridor C1", "get-close-to c1_goal"));
+  EXPECT_THAT(steps("C2@2,1", "R2/desk"),
+              ElementsAre("traverse-corridor C2", "get-close-to D4", "cross D4", "traverse-room R2", "get-close-to desk"));
+  // A pose goal and a place not named after furniture are the chapter's "goal position".
+  EXPECT_EQ(prose("start_r1", "C1@2.5,1"),
+            "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
+            "then follow corridor C1, and finally get-close-to goal position.");
+  // Both in one room: one step and the goal.
+  EXPECT_EQ(prose("start_r1", "R1@6,3"), "first traverse room R1, and finally get-close-to goal position.");
 }
 
 TEST_F(OfficePlans, WithD7BlockedTheRouteGoesThroughR3) {
@@ -62,18 +153,20 @@ TEST_F(OfficePlans, WithD7BlockedTheRouteGoesThroughR3) {
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_THAT(r.value().blocked_gateways, ElementsAre("D7"));
   std::vector<std::string> got;
-  for (const PlanStep& s : r.value().steps) got.push_back(std::string(to_string(s.action)) + " " + s.object);
-  EXPECT_THAT(got, ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
-                               "follow-corridor C2", "get-close-to D5", "cross D5", "traverse-room R3",
-                               "get-close-to D6", "cross D6", "traverse-room R4", "get-close-to bookcase"));
-  EXPECT_GT(r.value().total_cost_m, 32.0);
+  got = names(r.value().steps);
+  EXPECT_THAT(got, ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-corridor C2",
+                               "get-close-to D5", "cross D5", "traverse-room R3", "get-close-to D6", "cross D6",
+                               "traverse-room R4", "get-close-to bookcase"));
+  // docs/office.md: 4.61 + 10.44 + 5.66 + 11.01.
+  EXPECT_NEAR(r.value().total_cost_m,
+              std::hypot(3.5, 3.0) + std::hypot(10.0, 3.0) + std::hypot(4.0, 4.0) + std::hypot(4.6, 10.0), 1e-9);
 }
 
 TEST_F(OfficePlans, CostsAreTheFloorPlansRouteLengths) {
-  // docs/office.md: 15.2 for experiment 1, 26.2 for experiment 3.
+  // docs/office.md: 16.42 for experiment 1, 25.54 for experiment 3.
   const auto e1 = planner_.plan("start_c1", "desk");
   ASSERT_TRUE(e1);
-  const double expected1 = 5.0 + std::hypot(1.0, 2.0) + std::hypot(4.0, 1.0) + 3.9;
+  const double expected1 = 5.0 + 2.5 + std::hypot(5.0, 0.5) + 3.9;
   EXPECT_NEAR(e1.value().total_cost_m, expected1, 1e-9);
   double sum = 0;
   for (const PlanStep& s : e1.value().steps) sum += s.cost_m;
@@ -81,7 +174,7 @@ TEST_F(OfficePlans, CostsAreTheFloorPlansRouteLengths) {
   const auto e3 = planner_.plan("start_r1", "bookcase");
   ASSERT_TRUE(e3);
   EXPECT_NEAR(e3.value().total_cost_m,
-              std::hypot(3.5, 3.0) + std::hypot(2.0, 2.0) + 12.0 + std::hypot(4.6, 5.0), 1e-9);
+              std::hypot(3.5, 3.0) + std::hypot(14.0, 2.0) + std::hypot(4.6, 5.0), 1e-9);
 }
 
 TEST_F(OfficePlans, StepTargetsAreInTheStepsSectorFrame) {
@@ -120,9 +213,8 @@ TEST_F(OfficePlans, StepTargetsAreInTheStepsSectorFrame) {
 TEST_F(OfficePlans, RequestsBySectorAndByPose) {
   // A sector with a default place goes there; one without goes to its outline's centroid.
   EXPECT_THAT(steps("start_r1", "R2"),
-              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
-                          "follow-corridor C2", "get-close-to D4", "cross D4", "traverse-room R2",
-                          "get-close-to desk"));
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-corridor C2",
+                          "get-close-to D4", "cross D4", "traverse-room R2", "get-close-to desk"));
   const auto c1 = resolve_location(*map_, "C1");
   ASSERT_TRUE(c1);
   EXPECT_EQ(c1.value().id, "C1");
@@ -133,7 +225,7 @@ TEST_F(OfficePlans, RequestsBySectorAndByPose) {
   EXPECT_EQ(pose.value().id, "C1@2.5,1,90");
   EXPECT_NEAR(pose.value().pose.theta, std::numbers::pi / 2, 1e-12);
   EXPECT_THAT(steps("start_r1", "C1@2.5,1"),
-              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-junction J1",
+              ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "reverse-junction J1",
                           "follow-corridor C1", "get-close-to C1@2.5,1"));
 }
 

@@ -91,10 +91,15 @@ TEST(PlannerPotentialField, OfficeSectorsHaveGapsAtTheirGateways) {
   // D4 (C2 (4, 2), 1.4 m wide) leaves a gap in the north wall: at the door's centre the
   // nearest wall is a jamb 0.7 m away, or the south wall 2 m away.
   EXPECT_NEAR(clearance(m, {4, 2}).distance_m, 0.7, 1e-9);
-  // O2 (C2 (0, 1), 2 m wide) opens the whole west end.
+  // O2 (the diagonal (-2, 3)-(0, 0), 3.61 m) opens the whole west end: at
+  // (0, 1) the nearest walls are the south wall's end (0, 0) and the stub
+  // (0, 2)-(0, 3) of R2's wall, 1 m away each.
   EXPECT_NEAR(clearance(m, {0, 1}).distance_m, 1.0, 1e-9);
-  // Plan the step "follow-corridor C2" of experiment 3: from O2 to 1 m before D7.
-  const SubgoalPlan plan = plan_subgoals(m, {0.3, 1}, {11, 1});
+  // D1 (C2 (-2, 3), 1.4 m) cuts its gap from the north edge: 0.7 m to the jamb.
+  EXPECT_NEAR(clearance(m, {-2, 3}).distance_m, 0.7, 1e-9);
+  // Plan the step "traverse-corridor C2" of experiment 3: from the cross D1
+  // target, 0.6 m past D1, round the stub to 1 m before D7.
+  const SubgoalPlan plan = plan_subgoals(m, {-2, 2.4}, {11, 1});
   ASSERT_TRUE(plan.reached) << plan.reason;
   EXPECT_GT(min_clearance(m, plan.path), 0.35);
 }

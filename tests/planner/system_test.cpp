@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,8 @@
 #include <variant>
 
 #include "fzm/dds/participant.hpp"
+#include "fzm/planner/map.hpp"
+#include "fzm/planner/planner.hpp"
 #include "fzm/sim/loader.hpp"
 #include "fzm/sim/summary.hpp"
 #include "fzm/testing/harness.hpp"
@@ -37,12 +40,58 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
+// The plan as published on fzm/mission/plan, read back into the planner's
+// steps (the idl's actions are in Action's order) on the shipped map.
+const TopologicalMap& office_map() {
+  static const TopologicalMap map = load_map(kOffice + "map.yaml");
+  return map;
+}
+
+std::vector<PlanStep> steps_of(const msg::Plan& p) {
+  std::vector<PlanStep> out;
+  for (const auto& s : p.steps()) {
+    PlanStep step;
+    step.action = static_cast<Action>(static_cast<int>(s.action()));
+    step.object = s.object_id();
+    const auto sector = office_map().find_sector(s.sector());
+    EXPECT_TRUE(sector) << s.sector();
+    step.sector = sector.value_or(0);
+    out.push_back(step);
+  }
+  return out;
+}
+
+// "<verb> <object>" in the chapter's verbs, as `fzm plan` prints them.
 std::vector<std::string> names(const msg::Plan& p) {
-  static const char* const kVerb[] = {"follow-corridor", "traverse-junction", "traverse-room", "get-close-to",
-                                      "cross"};
+  const std::vector<PlanStep> steps = steps_of(p);
+  const std::vector<Verb> verbs = chapter_verbs(steps);
   std::vector<std::string> out;
-  for (const auto& s : p.steps())
-    out.push_back(std::string(kVerb[static_cast<int>(s.action())]) + " " + s.object_id());
+  for (std::size_t i = 0; i < steps.size(); ++i) out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
+  return out;
+}
+
+// The chapter's sentences (§5.3), its subscripts written out, and the
+// comparison word for word (hyphens and punctuation are not words).
+const char* const kChapterExperiment1 =
+    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to door "
+    "D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the desk.";
+const char* const kChapterExperiment2 =
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, then "
+    "follow corridor C1 and finally get-close-to goal position.";
+const char* const kChapterExperiments3And4 =
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up to "
+    "door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to the "
+    "bookcase.";
+
+std::vector<std::string> words(std::string_view text) {
+  std::vector<std::string> out(1);
+  for (const char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)) != 0)
+      out.back() += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.back().empty())
+      out.emplace_back();
+  }
+  if (out.back().empty()) out.pop_back();
   return out;
 }
 
@@ -158,6 +207,13 @@ class Experiments : public ::testing::Test {
     return v.empty() ? std::vector<std::string>{} : names(v.front());
   }
 
+  // The first plan published for the robot, in the chapter's words.
+  std::string first_plan_prose(const std::string& robot) {
+    std::lock_guard lock(watch_.mutex);
+    const auto& v = watch_.plan[robot];
+    return v.empty() ? std::string{} : plan_prose(steps_of(v.front()), office_map());
+  }
+
   fzm::testing::DomainLease domain_;
   fzm::testing::ProcessGroup procs_{domain_.id()};
   Watcher watch_{domain_.id()};
@@ -170,6 +226,7 @@ TEST_F(Experiments, Experiment1CorridorToDesk) {
   EXPECT_EQ(first_plan("r1"), (std::vector<std::string>{"follow-corridor C1", "traverse-junction J1",
                                                         "follow-corridor C2", "get-close-to D4", "cross D4",
                                                         "traverse-room R2", "get-close-to desk"}));
+  EXPECT_EQ(first_plan_prose("r1"), kChapterExperiment1);
 }
 
 TEST_F(Experiments, Experiment2RoomToCorridor) {
@@ -177,17 +234,19 @@ TEST_F(Experiments, Experiment2RoomToCorridor) {
   expect_arrived(r);
   EXPECT_EQ(first_plan("r1"),
             (std::vector<std::string>{"traverse-room R1", "get-close-to D1", "cross D1",
-                                      "traverse-junction J1", "follow-corridor C1", "get-close-to c1_goal"}));
+                                      "reverse-junction J1", "follow-corridor C1", "get-close-to c1_goal"}));
+  EXPECT_EQ(words(first_plan_prose("r1")), words(kChapterExperiment2)) << first_plan_prose("r1");
 }
 
-const std::vector<std::string> kExp3 = {
-    "traverse-room R1", "get-close-to D1", "cross D1",         "traverse-junction J1", "follow-corridor C2",
-    "get-close-to D7",  "cross D7",        "traverse-room R4", "get-close-to bookcase"};
+const std::vector<std::string> kExp3 = {"traverse-room R1",     "get-close-to D1", "cross D1",
+                                        "traverse-corridor C2", "get-close-to D7", "cross D7",
+                                        "traverse-room R4",     "get-close-to bookcase"};
 
 TEST_F(Experiments, Experiment3RoomToBookcase) {
   const RunResult r = run(kOffice + "exp3.yaml");
   expect_arrived(r);
   EXPECT_EQ(first_plan("r1"), kExp3);
+  EXPECT_EQ(first_plan_prose("r1"), kChapterExperiments3And4);
   std::cout << "experiment 3: " << r.summary.steps << " steps, " << r.summary.sim_time_s << " s simulated, "
             << r.summary.wall_time_s << " s wall\n";
 }
@@ -197,6 +256,7 @@ TEST_F(Experiments, Experiment4UnexpectedObstacleAvoided) {
   const RunResult r = run(kOffice + "exp4.yaml");
   expect_arrived(r);
   EXPECT_EQ(first_plan("r1"), kExp3);
+  EXPECT_EQ(first_plan_prose("r1"), kChapterExperiments3And4);
   std::lock_guard lock(watch_.mutex);
   ASSERT_EQ(watch_.obstacles.count("obstacle/unexpected_box"), 1u)
       << "the scenario's box is not in the world";

@@ -24,8 +24,15 @@ int run_plan_command(const PlanCommandOptions& options, std::ostream& out, std::
     err << "fzm plan: " << result.error().message << '\n';
     return 2;
   }
-  for (const PlanStep& step : result.value().steps) {
-    out << to_string(step.action) << ' ' << step.object;
+  const std::vector<PlanStep>& steps = result.value().steps;
+  if (options.prose) {
+    out << plan_prose(steps, *map) << '\n';
+    return 0;
+  }
+  const std::vector<Verb> verbs = chapter_verbs(steps);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const PlanStep& step = steps[i];
+    out << to_string(verbs[i]) << ' ' << step.object;
     if (options.details) {
       out << std::fixed << std::setprecision(2) << "\tin " << map->sectors()[step.sector].id << " to ("
           << step.target.x << ", " << step.target.y << ", "

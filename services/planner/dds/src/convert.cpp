@@ -212,16 +212,20 @@ msg::TopologicalMap to_msg(const TopologicalMap& map) {
     m.sectors().push_back(std::move(ms));
   }
   for (const Gateway& g : map.gateways()) {
-    msg::MapGateway mg;
-    mg.id(g.id);
-    mg.kind(g.kind == GatewayKind::kDoor ? msg::GATEWAY_DOOR : msg::GATEWAY_OPENING);
-    mg.sector_a(map.sectors()[g.sides[0].sector].id);
-    mg.pose_a(to_msg(g.sides[0].pose));
-    mg.sector_b(map.sectors()[g.sides[1].sector].id);
-    mg.pose_b(to_msg(g.sides[1].pose));
-    mg.width_m(g.width_m);
-    mg.open(g.open);
-    m.gateways().push_back(std::move(mg));
+    // A door onto two sectors (three sides) is published as one entry per
+    // far side, both with its id: the message has two sides a gateway.
+    for (std::size_t far = 1; far < g.sides.size(); ++far) {
+      msg::MapGateway mg;
+      mg.id(g.id);
+      mg.kind(g.kind == GatewayKind::kDoor ? msg::GATEWAY_DOOR : msg::GATEWAY_OPENING);
+      mg.sector_a(map.sectors()[g.sides[0].sector].id);
+      mg.pose_a(to_msg(g.sides[0].pose));
+      mg.sector_b(map.sectors()[g.sides[far].sector].id);
+      mg.pose_b(to_msg(g.sides[far].pose));
+      mg.width_m(g.width_m);
+      mg.open(g.open);
+      m.gateways().push_back(std::move(mg));
+    }
   }
   for (const Place& p : map.places()) {
     msg::MapPlace mp;

@@ -322,11 +322,17 @@ void PlannerNode::on_world(const msg::WorldObstacles& w) {
 void PlannerNode::publish(const std::string& robot, const MissionOutput& out, bool stamped) {
   if (out.plan) {
     ++counters_.plans;
+    // In the chapter's verbs, then in its words (docs/planner.md, "The plan in the chapter's words").
+    const std::vector<PlanStep>& plan_steps = out.plan->plan.steps;
+    const std::vector<Verb> verbs = chapter_verbs(plan_steps);
     std::string steps;
-    for (const PlanStep& s : out.plan->plan.steps)
-      steps += (steps.empty() ? "" : ", ") + std::string(to_string(s.action)) + " " + s.object;
+    for (std::size_t i = 0; i < plan_steps.size(); ++i)
+      steps += (steps.empty() ? "" : ", ") + std::string(to_string(verbs[i])) + " " + plan_steps[i].object;
     spdlog::info("planner: {}: plan {} revision {}: {}", robot, out.plan->request_id, out.plan->revision,
                  steps.empty() ? "(stop)" : steps);
+    if (!plan_steps.empty())
+      spdlog::info("planner: {}: plan {} revision {} in words: {}", robot, out.plan->request_id,
+                   out.plan->revision, plan_prose(plan_steps, *map_));
     auto m = to_msg(robot, *out.plan, *map_);
     if (stamped) stamp(m, topics::kPlan.spec.name, robot);
     plan_writer_->write(m);

@@ -197,7 +197,7 @@ bool Executor::chain(std::size_t from, std::size_t sector, std::size_t hint_step
     return false;
   }
   // across() maps poses of `from` into `sector`: applied to from's origin it is T_sector<-from.
-  const Pose2 to_from = map_->across(*best, *side, Pose2{});
+  const Pose2 to_from = map_->across(*best, *side, *map_->gateways()[*best].side_in(sector), Pose2{});
   frames_[sector] = compose(frames_.at(from), inverse(to_from));
   return true;
 }
@@ -365,7 +365,17 @@ bool Executor::check_strayed(ExecutionOutput& out) {
   // may be skipped as already past), the step's sector (a cross's is the one
   // after the door) and the next step's.
   std::vector<std::size_t> route{*sector_, plan_.steps[step_].sector};
-  if (leaving_) route.push_back(*leaving_);
+  if (leaving_) {
+    route.push_back(*leaving_);
+    // Just through a door whose far face opens onto two sectors (D1 onto J1
+    // and C2): until the robot is wholly inside the one it entered, it may
+    // still stand in the other one.
+    for (const std::size_t g : map_->sectors()[*sector_].gateways) {
+      const Gateway& gw = map_->gateways()[g];
+      const auto side = gw.side_in(*sector_);
+      if (gw.sides.size() == 3 && side && *side > 0) route.push_back(gw.sides[static_cast<std::size_t>(3 - *side)].sector);
+    }
+  }
   if (!last_step()) route.push_back(plan_.steps[step_ + 1].sector);
   const auto on_route = [&](std::size_t s) {
     return std::find(route.begin(), route.end(), s) != route.end();
@@ -379,19 +389,22 @@ bool Executor::check_strayed(ExecutionOutput& out) {
     for (const std::size_t g : map_->sectors()[from].gateways) {
       const Gateway& gw = map_->gateways()[g];
       const auto side = gw.side_in(from);
-      const std::size_t other = gw.sides[1 - static_cast<std::size_t>(*side)].sector;
-      if (on_route(other)) continue;
-      // T_odom<-other, chained through this gateway (kept if the robot is there).
-      const Pose2 frame = compose(known->second, inverse(map_->across(g, *side, Pose2{})));
-      if (!deep_inside(other, frame)) continue;
-      // Two gateways may join the same sectors: the one nearest the robot is the way it went.
-      const double d = distance(
-          pose_->position(), apply(known->second, gw.sides[static_cast<std::size_t>(*side)].pose.position()));
-      if (d < best) {
-        best = d;
-        off = other;
-        through = g;
-        off_frame = frame;
+      for (std::size_t k = 0; k < gw.sides.size(); ++k) {
+        const std::size_t other = gw.sides[k].sector;
+        if (static_cast<int>(k) == *side || on_route(other)) continue;
+        // T_odom<-other, chained through this gateway (kept if the robot is there).
+        const Pose2 frame =
+            compose(known->second, inverse(map_->across(g, *side, static_cast<int>(k), Pose2{})));
+        if (!deep_inside(other, frame)) continue;
+        // Two gateways may join the same sectors: the one nearest the robot is the way it went.
+        const double d = distance(
+            pose_->position(), apply(known->second, gw.sides[static_cast<std::size_t>(*side)].pose.position()));
+        if (d < best) {
+          best = d;
+          off = other;
+          through = g;
+          off_frame = frame;
+        }
       }
     }
   }

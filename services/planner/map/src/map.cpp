@@ -248,8 +248,14 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
         fail(m.at("open"), m.field("open"), "an opening is always open (make it a door to close it)");
       }
       const YAML::Node sides = m.get("sides");
-      if (!sides.IsSequence() || sides.size() != 2) fail(sides, m.field("sides"), "expected exactly 2 sides");
-      for (std::size_t k = 0; k < 2; ++k) {
+      if (!sides.IsSequence() || sides.size() < 2 || sides.size() > 3) {
+        fail(sides, m.field("sides"), "expected 2 sides (or 3 for a door onto two sectors)");
+      }
+      if (sides.size() == 3 && g.kind != GatewayKind::kDoor) {
+        fail(sides, m.field("sides"), "only a door may have 3 sides (a near face and a far face onto two sectors)");
+      }
+      g.sides.resize(sides.size());
+      for (std::size_t k = 0; k < sides.size(); ++k) {
         const YAML::Node sn = sides[k];
         MapReader sm = map(sn, item(m.field("sides"), k), {"sector", "x", "y", "theta_deg"});
         GatewaySide& side = g.sides[k];
@@ -263,13 +269,29 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
               << " (it must be on it, within " << kGatewayOnOutlineTolerance << " m)";
           fail(sn, sm.path(), msg.str());
         }
-        if (!point_in_polygon(side.pose.position() + kInwardProbe * geometry::heading(side.pose.theta),
-                              s.outline)) {
-          fail(sn, sm.field("theta_deg"), "the heading must point into sector " + s.id);
+        for (std::size_t j = 0; j < k; ++j) {
+          if (g.sides[j].sector == side.sector) {
+            fail(sides, m.field("sides"), (sides.size() == 2 ? "both sides are in sector " : "two sides are in sector ") + s.id);
+          }
         }
       }
-      if (g.sides[0].sector == g.sides[1].sector) {
-        fail(sides, m.field("sides"), "both sides are in sector " + sectors[g.sides[0].sector].id);
+      const auto probe_inside = [&](const GatewaySide& side) {
+        const Vec2 probe = side.pose.position() + kInwardProbe * geometry::heading(side.pose.theta);
+        return point_in_polygon(probe, sectors[side.sector].outline);
+      };
+      for (std::size_t k = 0; k < g.sides.size(); ++k) {
+        const GatewaySide& side = g.sides[k];
+        bool inside = probe_inside(side);
+        // A far face onto two sectors: its centre is where they meet, so the
+        // heading may point into the other one (the far sides are one
+        // gateway frame: the same probe, seen from the other sector).
+        if (!inside && g.sides.size() == 3 && k > 0) inside = probe_inside(g.sides[3 - k]);
+        if (!inside) {
+          const MapReader sm = map(sides[k], item(m.field("sides"), k), {"sector", "x", "y", "theta_deg"});
+          fail(sides[k], sm.field("theta_deg"),
+               "the heading must point into sector " + sectors[side.sector].id +
+                   (g.sides.size() == 3 && k > 0 ? " (or " + sectors[g.sides[3 - k].sector].id + ")" : ""));
+        }
       }
       for (const auto& side : g.sides) sectors[side.sector].gateways.push_back(gateways.size());
       gateways.push_back(std::move(g));
@@ -313,8 +335,9 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
 }  // namespace
 
 std::optional<int> Gateway::side_in(std::size_t s) const {
-  if (sides[0].sector == s) return 0;
-  if (sides[1].sector == s) return 1;
+  for (std::size_t k = 0; k < sides.size(); ++k) {
+    if (sides[k].sector == s) return static_cast<int>(k);
+  }
   return std::nullopt;
 }
 
@@ -349,10 +372,20 @@ Pose2 TopologicalMap::across(std::size_t gateway, int from_side, const Pose2& po
   // Gateway frame seen from a side: origin at the centre, x along that side's
   // inward normal. The two sides' gateway frames differ by a half turn.
   const Gateway& g = gateways_.at(gateway);
+  if (g.sides.size() == 3 && from_side == 0) {
+    throw std::logic_error("TopologicalMap::across: gateway " + g.id + " has two far sides: name the one");
+  }
+  return across(gateway, from_side, from_side == 0 ? 1 : 0, pose_in_from);
+}
+
+Pose2 TopologicalMap::across(std::size_t gateway, int from_side, int to_side, const Pose2& pose_in_from) const {
+  const Gateway& g = gateways_.at(gateway);
   const Pose2& from = g.sides.at(static_cast<std::size_t>(from_side)).pose;
-  const Pose2& to = g.sides.at(static_cast<std::size_t>(1 - from_side)).pose;
-  const Pose2 half_turn{0.0, 0.0, std::numbers::pi};
-  return compose(compose(to, half_turn), compose(inverse(from), pose_in_from));
+  const Pose2& to = g.sides.at(static_cast<std::size_t>(to_side)).pose;
+  // The far sides of a three-sided door are one gateway frame (no half turn between them).
+  const bool opposite = g.crosses(from_side, to_side);
+  const Pose2 turn{0.0, 0.0, opposite ? std::numbers::pi : 0.0};
+  return compose(compose(to, turn), compose(inverse(from), pose_in_from));
 }
 
 TopologicalMap parse_map(std::string_view yaml_text, const std::string& source) {

@@ -29,6 +29,101 @@ std::string_view to_string(Action action) {
   return "?";
 }
 
+std::string_view to_string(Verb verb) {
+  switch (verb) {
+    case Verb::kFollowCorridor:
+      return "follow-corridor";
+    case Verb::kTraverseCorridor:
+      return "traverse-corridor";
+    case Verb::kTraverseJunction:
+      return "traverse-junction";
+    case Verb::kReverseJunction:
+      return "reverse-junction";
+    case Verb::kTraverseRoom:
+      return "traverse-room";
+    case Verb::kGetCloseTo:
+      return "get-close-to";
+    case Verb::kCross:
+      return "cross";
+  }
+  return "?";
+}
+
+std::vector<Verb> chapter_verbs(const std::vector<PlanStep>& steps) {
+  std::vector<Verb> out;
+  out.reserve(steps.size());
+  const auto is = [&](std::size_t i, Action a) { return i < steps.size() && steps[i].action == a; };
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    switch (steps[i].action) {
+      case Action::kFollowCorridor: {
+        const bool at_junction = (i > 0 && is(i - 1, Action::kTraverseJunction)) || is(i + 1, Action::kTraverseJunction);
+        out.push_back(at_junction ? Verb::kFollowCorridor : Verb::kTraverseCorridor);
+        break;
+      }
+      case Action::kTraverseJunction:
+        out.push_back(i > 0 && is(i - 1, Action::kCross) ? Verb::kReverseJunction : Verb::kTraverseJunction);
+        break;
+      case Action::kTraverseRoom:
+        out.push_back(Verb::kTraverseRoom);
+        break;
+      case Action::kGetCloseTo:
+        out.push_back(Verb::kGetCloseTo);
+        break;
+      case Action::kCross:
+        out.push_back(Verb::kCross);
+        break;
+    }
+  }
+  return out;
+}
+
+std::string plan_prose(const std::vector<PlanStep>& steps, const TopologicalMap& map) {
+  const std::vector<Verb> verbs = chapter_verbs(steps);
+  const auto sector_step = [&](std::size_t i) {
+    const Action a = steps[i].action;
+    return a == Action::kFollowCorridor || a == Action::kTraverseJunction || a == Action::kTraverseRoom;
+  };
+  const auto kind_of = [&](std::size_t i) {
+    return std::string(to_string(map.sectors().at(steps[i].sector).kind));
+  };
+  std::vector<std::string> phrases;
+  bool door_approached = false;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const PlanStep& step = steps[i];
+    std::string phrase;
+    if (sector_step(i)) {
+      const std::string_view verb = to_string(verbs[i]);
+      phrase = std::string(verb.substr(0, verb.find('-'))) + " " + kind_of(i) + " " + step.object;
+      // "up to" names where the step ends when that is a door or a junction.
+      if (i + 1 < steps.size() && steps[i + 1].action == Action::kGetCloseTo && i + 2 < steps.size()) {
+        phrase += " up to door " + steps[i + 1].object;
+      } else if (i + 1 < steps.size() && steps[i + 1].action == Action::kTraverseJunction) {
+        phrase += " up to junction " + steps[i + 1].object;
+      }
+      phrase = "then " + phrase;
+    } else if (step.action == Action::kCross) {
+      phrase = "then cross it";
+    } else if (i + 1 < steps.size()) {  // get-close-to a door: the first runs on from its approach
+      phrase = std::string(door_approached ? "then " : "") + "get-close-to door " + step.object;
+      door_approached = true;
+    } else {  // the goal: "the desk" when it is named after a piece of furniture of its sector
+      bool furniture = false;
+      for (const Obstacle& o : map.sectors().at(step.sector).obstacles) furniture = furniture || o.id == step.object;
+      phrase = furniture ? "get-close-to the " + step.object : "get-close-to goal position";
+    }
+    phrases.push_back(std::move(phrase));
+  }
+  std::string out;
+  for (std::size_t i = 0; i < phrases.size(); ++i) {
+    std::string p = phrases[i];
+    if (p.rfind("then ", 0) == 0 && (i == 0 || i + 1 == phrases.size())) p = p.substr(5);
+    if (i == 0) p = "first " + p;
+    if (i + 1 == phrases.size() && i > 0) p = "and finally " + p;
+    out += (i == 0 ? "" : ", ") + p;
+  }
+  return out + ".";
+}
+
 std::string_view to_string(StepState state) {
   switch (state) {
     case StepState::kActive:
@@ -80,6 +175,29 @@ Pose2 past(const Pose2& side, double d) {
   const Vec2 p = side.position() + d * geometry::heading(side.theta);
   return {p.x, p.y, side.theta};
 }
+
+// Vertex numbering: the sides of gateway g are vertices first[g] .. first[g+1)-1
+// (2g+s while every gateway has two sides), then the query's start and goal.
+struct SideVertices {
+  std::vector<std::uint32_t> first;  // per gateway, and one past the last
+  std::vector<std::pair<std::size_t, int>> side;  // per gateway-side vertex: (gateway, side)
+  explicit SideVertices(const TopologicalMap& m) {
+    for (std::size_t g = 0; g < m.gateways().size(); ++g) {
+      first.push_back(static_cast<std::uint32_t>(side.size()));
+      for (std::size_t k = 0; k < m.gateways()[g].sides.size(); ++k) side.emplace_back(g, static_cast<int>(k));
+    }
+    first.push_back(static_cast<std::uint32_t>(side.size()));
+  }
+  std::uint32_t count() const { return first.back(); }
+  std::uint32_t of(std::size_t g, int s) const { return first[g] + static_cast<std::uint32_t>(s); }
+  // The gateway whose crossing the edge u -> v is, if it is one.
+  std::optional<std::size_t> crossing(const TopologicalMap& m, std::uint32_t u, std::uint32_t v) const {
+    if (u >= count() || v >= count() || side[u].first != side[v].first) return std::nullopt;
+    const std::size_t g = side[u].first;
+    if (!m.gateways()[g].crosses(side[u].second, side[v].second)) return std::nullopt;
+    return g;
+  }
+};
 
 }  // namespace
 
@@ -178,12 +296,10 @@ TopologicalPlanner::TopologicalPlanner(std::shared_ptr<const TopologicalMap> map
 std::optional<TopologicalPlanner::Route> TopologicalPlanner::search(const Location& from, const Location& to,
                                                                     const std::vector<bool>& closed) const {
   const TopologicalMap& m = *map_;
-  const auto gateway_count = static_cast<VertexId>(m.gateways().size());
-  const VertexId start = 2 * gateway_count;
+  const SideVertices vertices(m);
+  const VertexId start = vertices.count();
   const VertexId goal = start + 1;
-  auto side_vertex = [](std::size_t g, int side) {
-    return static_cast<VertexId>(2 * g + static_cast<std::size_t>(side));
-  };
+  auto side_vertex = [&](std::size_t g, int side) { return static_cast<VertexId>(vertices.of(g, side)); };
 
   std::vector<WeightedEdge> edges;
   for (std::size_t s = 0; s < m.sectors().size(); ++s) {
@@ -210,8 +326,12 @@ std::optional<TopologicalPlanner::Route> TopologicalPlanner::search(const Locati
   for (std::size_t g = 0; g < m.gateways().size(); ++g) {
     if (closed[g]) continue;
     const double w = costs_->crossing(m.gateways()[g]);
-    edges.push_back({side_vertex(g, 0), side_vertex(g, 1), w});
-    edges.push_back({side_vertex(g, 1), side_vertex(g, 0), w});
+    const auto n = static_cast<int>(m.gateways()[g].sides.size());
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {
+        if (m.gateways()[g].crosses(a, b)) edges.push_back({side_vertex(g, a), side_vertex(g, b), w});
+      }
+    }
   }
 
   const CsrGraph graph(goal + 1, edges);
@@ -228,7 +348,7 @@ std::optional<TopologicalPlanner::Route> TopologicalPlanner::search(const Locati
 
 Plan TopologicalPlanner::build_plan(const Route& route, const Location& from, const Location& to) const {
   const TopologicalMap& m = *map_;
-  const auto gateway_vertices = static_cast<VertexId>(2 * m.gateways().size());
+  const SideVertices vertices(m);
   Plan plan;
   plan.total_cost_m = route.total;
   std::size_t sector = from.sector;
@@ -241,14 +361,14 @@ Plan TopologicalPlanner::build_plan(const Route& route, const Location& from, co
   for (std::size_t i = 0; i + 1 < route.vertices.size(); ++i) {
     const VertexId u = route.vertices[i];
     const VertexId v = route.vertices[i + 1];
-    const bool crossing = u < gateway_vertices && v < gateway_vertices && u / 2 == v / 2;
+    const auto crossing = vertices.crossing(m, u, v);
     if (!crossing) {
       acc += route.costs[i];
       continue;
     }
-    const Gateway& g = m.gateways()[u / 2];
-    const GatewaySide& here = g.sides[u % 2];
-    const GatewaySide& there = g.sides[v % 2];
+    const Gateway& g = m.gateways()[*crossing];
+    const GatewaySide& here = g.sides[static_cast<std::size_t>(vertices.side[u].second)];
+    const GatewaySide& there = g.sides[static_cast<std::size_t>(vertices.side[v].second)];
     assert(here.sector == sector);
     if (g.kind == GatewayKind::kDoor) {
       sector_step(in_front_of(here.pose, geometry_.approach_m));
@@ -297,12 +417,10 @@ Result<Plan> TopologicalPlanner::plan(const Location& from, const Location& to,
                            to.id + " (sector " + m.sectors()[to.sector].id + "): ";
   if (const auto open_route = search(from, to, std::vector<bool>(closed.size(), false))) {
     std::string on_route;
+    const SideVertices vertices(m);
     for (std::size_t i = 0; i + 1 < open_route->vertices.size(); ++i) {
-      const VertexId u = open_route->vertices[i];
-      const VertexId v = open_route->vertices[i + 1];
-      if (u < 2 * closed.size() && v < 2 * closed.size() && u / 2 == v / 2 && closed[u / 2]) {
-        on_route += (on_route.empty() ? "" : ", ") + m.gateways()[u / 2].id;
-      }
+      const auto g = vertices.crossing(m, open_route->vertices[i], open_route->vertices[i + 1]);
+      if (g && closed[*g]) on_route += (on_route.empty() ? "" : ", ") + m.gateways()[*g].id;
     }
     std::string all;
     for (const auto& id : closed_ids) all += (all.empty() ? "" : ", ") + id;

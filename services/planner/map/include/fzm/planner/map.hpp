@@ -61,11 +61,19 @@ struct Gateway {
   GatewayKind kind = GatewayKind::kDoor;
   double width_m = 0.0;
   bool open = true;
-  std::array<GatewaySide, 2> sides;
+  /// Two sides, or three for a door whose far face opens onto two sectors
+  /// at once (docs/planner.md, "A door onto two sectors"): sides[0] is then
+  /// the near face, alone on its side of the wall, and sides[1] and sides[2]
+  /// are the same place of the far face, seen from each of its two sectors.
+  std::vector<GatewaySide> sides;
   int line = 0;
 
-  /// The side (0 or 1) lying in sector s, if any.
+  /// The side lying in sector s, if any.
   std::optional<int> side_in(std::size_t s) const;
+  /// Whether sides a and b are joined by a crossing: a two-sided gateway's
+  /// two sides; a three-sided door's near face and either far side (the
+  /// two far sides are one place of the floor, not a crossing).
+  bool crosses(int a, int b) const { return a != b && (sides.size() == 2 || a == 0 || b == 0); }
 };
 
 struct Place {
@@ -98,8 +106,11 @@ class TopologicalMap {
   std::optional<std::size_t> find_place(std::string_view id) const;
 
   /// Maps a pose in the frame of gateway g's side `from_side` sector into the
-  /// frame of its other sector (the frame change at a gateway).
+  /// frame of its other sector (the frame change at a gateway). For a
+  /// three-sided door `from_side` must be a far side (the other is then the near one).
   Pose2 across(std::size_t gateway, int from_side, const Pose2& pose_in_from) const;
+  /// The same into the frame of side `to_side`'s sector (any two sides of a gateway).
+  Pose2 across(std::size_t gateway, int from_side, int to_side, const Pose2& pose_in_from) const;
 
  private:
   std::string name_;

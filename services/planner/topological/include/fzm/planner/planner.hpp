@@ -61,6 +61,37 @@ struct Plan {
   std::vector<std::string> blocked_gateways;  ///< excluded from this plan (closed in the map or requested)
 };
 
+/// The chapter's verbs (§5.3). The plan's steps carry one of the five
+/// actions above (idl/mission.idl's PlanAction); the verb refines a sector
+/// step from its neighbours in the plan, so every reader of a plan (the
+/// planner's log, `fzm plan`, a test watching fzm/mission/plan) derives the
+/// same one (docs/planner.md, "The chapter's verbs"):
+///   a corridor is *followed* when the step before or after it is a junction's
+///   (entered or left at a junction) and *traversed* otherwise (door to door);
+///   a junction is *reversed* when it is entered through a door and
+///   *traversed* otherwise (from a corridor, or from the start).
+enum class Verb {
+  kFollowCorridor,
+  kTraverseCorridor,
+  kTraverseJunction,
+  kReverseJunction,
+  kTraverseRoom,
+  kGetCloseTo,
+  kCross
+};
+
+/// follow-corridor, traverse-corridor, traverse-junction, reverse-junction, traverse-room, get-close-to, cross.
+std::string_view to_string(Verb verb);
+
+/// One verb per step of `steps` (a plan's, in order).
+std::vector<Verb> chapter_verbs(const std::vector<PlanStep>& steps);
+
+/// The plan told as the chapter tells its four plans, for example
+/// "first traverse room R1 up to door D1, get-close-to door D1, then cross it, ..., and finally get-close-to the
+/// bookcase." (docs/planner.md, "The plan in the chapter's words"). `map` names the sectors' kinds and the
+/// goal's furniture.
+std::string plan_prose(const std::vector<PlanStep>& steps, const TopologicalMap& map);
+
 /// A resolved start or goal.
 struct Location {
   std::string id;  ///< how plan steps name it
