@@ -174,8 +174,8 @@ TEST(PlannerMap, ADoorMayOpenOntoTwoSectors) {
   EXPECT_THAT(twice.what(), HasSubstr("two sides are in sector B"));
   const MapError outward = expect_error(replace(three, "{sector: C, x: 0, y: 1.5, theta_deg: 10}",
                                                 "{sector: C, x: 0, y: 1.5, theta_deg: 180}"));
-  EXPECT_EQ(outward.field(), "gateways[0].sides[2].theta_deg");
-  EXPECT_THAT(outward.what(), HasSubstr("must point into sector C (or B)"));
+  EXPECT_EQ(outward.field(), "gateways[0].sides[1].theta_deg");  // B's probe was in C only
+  EXPECT_THAT(outward.what(), HasSubstr("must point into sector B (or C)"));
 }
 
 TEST(PlannerMap, GatewayMustSitOnTheOutlineAndFaceInwards) {
