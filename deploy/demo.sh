@@ -44,8 +44,11 @@ case "$demo" in
   *) echo "demo.sh: unknown demo '$demo'" >&2; usage >&2; exit 2 ;;
 esac
 
-deploy/setup.sh >/dev/null
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFZM_BUILD_TESTS=OFF -DFZM_BUILD_BENCHMARKS=ON >/dev/null
+source deploy/progress.sh
+mkdir -p build
+progress_run setup build/setup.log deploy/setup.sh
+progress_run configure build/configure.log \
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFZM_BUILD_TESTS=OFF -DFZM_BUILD_BENCHMARKS=ON
 targets=(fzm)
 case "$demo" in
   latency|all) targets+=(fzm-bench-latency) ;;
@@ -54,7 +57,7 @@ case "$demo" in
   latency|contracts) ;;
   *) targets+=(fzm-sim fzm-navigator fzm-planner fzm-logger fzm-mission-watch) ;;
 esac
-cmake --build build -j "$(nproc)" --target "${targets[@]}" >/dev/null
+progress_run build build/build.log cmake --build build -j "$(nproc)" --target "${targets[@]}"
 export FZM_DOMAIN=${FZM_DOMAIN:-42}
 out=${FZM_DEMO_OUT:-/tmp/fzm-demo}
 

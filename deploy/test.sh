@@ -12,6 +12,9 @@
 # segments a crashed earlier run may have left in /dev/shm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The configure and build steps show a condensed progress line; their whole
+# output is in <build>/configure.log and <build>/build.log.
+source deploy/progress.sh
 
 deploy/setup.sh
 
@@ -27,8 +30,9 @@ if [[ "${FZM_SANITIZE:-0}" == 1 ]]; then
   export ASAN_OPTIONS=abort_on_error=1
 fi
 
-cmake -S . -B "$build" "${cmake_args[@]}"
-cmake --build "$build" -j "$jobs"
+mkdir -p "$build"
+progress_run configure "$build/configure.log" cmake -S . -B "$build" "${cmake_args[@]}"
+progress_run build "$build/build.log" cmake --build "$build" -j "$jobs"
 
 fastdds shm clean >/dev/null 2>&1 || true
 (cd "$build" && ctest --output-on-failure -j "${FZM_TEST_JOBS:-$jobs}" --timeout 600)
@@ -39,9 +43,10 @@ fastdds shm clean >/dev/null 2>&1 || true
 # the shipped files (ctest label fuzz). A finding leaves crash-*/timeout-*
 # in build-fuzz/tests/fuzz/.
 if [[ "${FZM_FUZZ:-1}" == 1 ]]; then
-  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
-    -DCMAKE_CXX_COMPILER=clang++-14 -DFZM_FUZZ=ON -DFZM_BUILD_TESTS=OFF -DFZM_BUILD_BENCHMARKS=OFF \
-    -DFZM_FUZZ_SECONDS="${FZM_FUZZ_SECONDS:-10}"
-  cmake --build build-fuzz -j "$jobs" --target fzm_fuzzers
+  mkdir -p build-fuzz
+  progress_run "configure (fuzz)" build-fuzz/configure.log cmake -S . -B build-fuzz \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DFZM_FUZZ=ON -DFZM_BUILD_TESTS=OFF -DFZM_BUILD_BENCHMARKS=OFF -DFZM_FUZZ_SECONDS="${FZM_FUZZ_SECONDS:-10}"
+  progress_run "build (fuzz)" build-fuzz/build.log cmake --build build-fuzz -j "$jobs" --target fzm_fuzzers
   (cd build-fuzz && ctest -L fuzz --output-on-failure -j "${FZM_TEST_JOBS:-$jobs}")
 fi

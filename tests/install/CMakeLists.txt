@@ -3,3 +3,8 @@
 add_test(NAME install.find_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(install.find_package PROPERTIES LABELS unit TIMEOUT 300)
+
+# deploy/progress.sh: the condensed build progress of deploy/test.sh and demo.sh.
+add_test(NAME install.progress_line
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.progress_line PROPERTIES LABELS unit TIMEOUT 30)
