@@ -301,6 +301,57 @@ TEST(NavTracker, WallsAreNotMoving) {
   }
 }
 
+// A room with pillars and two movers, the robot driving and turning: every
+// track flagged moving is on a mover, never on a pillar or a wall (16 and
+// 64 beams), and with 64 beams both movers are flagged within the 6 s. (16
+// beams flag neither here: bodies 3-4 m out fall between beams that turn
+// with the robot, and the size bound of 1.5 m is not reached.)
+TEST(NavTracker, MoversAmongPillarsAndWalls) {
+  for (int beams : {16, 64}) {
+    World w;
+    w.walls = {{Vector2d(-2, -3), Vector2d(8, -3)},
+               {Vector2d(8, -3), Vector2d(8, 4)},
+               {Vector2d(8, 4), Vector2d(-2, 4)},
+               {Vector2d(-2, 4), Vector2d(-2, -3)}};
+    w.circles = {{Vector2d(2.0, 1.5), 0.3}, {Vector2d(4.0, -1.5), 0.4}, {Vector2d(5.5, 2.0), 0.25}};
+    const std::size_t pillars = w.circles.size();
+    w.circles.push_back({Vector2d(3.0, -2.5), 0.25, Vector2d(0.0, 0.6)});  // crossing ahead
+    w.circles.push_back({Vector2d(7.0, 0.5), 0.2, Vector2d(-0.5, 0.0)});   // coming towards the robot
+    Robot r;
+    r.start = Vector2d(0.0, 0.3);
+    r.velocity = Vector2d(0.3, 0.0);
+    r.turn_rate = 0.2;
+    Tracker tr(TrackerParams{});
+    Ring ring;
+    ring.beams = beams;
+    std::vector<bool> flagged(w.circles.size(), false);
+    for (int k = 0; k < 120; ++k) {
+      run(tr, w, r, ring, 1, k);
+      const double t = k * kDt;
+      for (const Track& trk : tr.tracks()) {
+        if (!trk.moving || !trk.updated) continue;
+        // The body whose surface is nearest to the track's point.
+        std::size_t body = 0;
+        double best = kInf;
+        for (std::size_t i = 0; i < w.circles.size(); ++i) {
+          const double d = std::abs((trk.position - w.circles[i].at(t)).norm() - w.circles[i].radius);
+          if (d < best) {
+            best = d;
+            body = i;
+          }
+        }
+        EXPECT_LT(best, 0.3) << beams << " beams, step " << k << ": a moving track off every body (a wall?)";
+        EXPECT_GE(body, pillars) << beams << " beams, step " << k << ": pillar " << body << " flagged moving";
+        flagged[body] = true;
+      }
+    }
+    if (beams == 64) {
+      EXPECT_TRUE(flagged[pillars]) << "the crossing mover";
+      EXPECT_TRUE(flagged[pillars + 1]) << "the approaching mover";
+    }
+  }
+}
+
 // Two bodies on crossing courses (they meet at (3.5, 0) at t = 3.75 s and
 // are one cluster for a while): afterwards each track still follows its own
 // body.
