@@ -133,7 +133,7 @@ void Tracker::update(const ScanView& scan, double x_m, double y_m, double headin
   birth(time_s);
   // Free-space evidence against a reference seen from (nearly) here.
   auto same_view = [&](const Track& t) {
-    return (t.birth_sensor - sensor_).norm() <= params_.free_space_view * t.birth_reach_m;
+    return (t.reference_sensor - sensor_).norm() <= params_.free_space_view * t.reference_reach_m;
   };
   for (const Cluster& c : clusters_) {
     if (c.track < 0) continue;
@@ -462,16 +462,16 @@ void Tracker::classify() noexcept {
 
 void Tracker::set_reference(Track& t, const Cluster& c) const noexcept {
   const Point& nb = points_[c.nearest_beam];
-  t.birth_sensor = sensor_;
-  t.birth_direction = nb.u;
-  t.birth_reach_m = params_.ring_radius_m + nb.range;
+  t.reference_sensor = sensor_;
+  t.reference_direction = nb.u;
+  t.reference_reach_m = params_.ring_radius_m + nb.range;
 }
 
 bool Tracker::free_space_evidence(const Track& t, const Cluster* c) const noexcept {
   const double eps = params_.free_space_radius_m, margin = params_.free_space_margin_m;
   const double ring = params_.ring_radius_m;
   // Left: a beam now passes by its first return and sees beyond it.
-  const Vector2d first = t.birth_sensor + t.birth_reach_m * t.birth_direction;
+  const Vector2d first = t.reference_sensor + t.reference_reach_m * t.reference_direction;
   const Vector2d rel = first - sensor_;
   for (const Point& pt : points_) {
     if (std::isnan(pt.range)) continue;
@@ -483,10 +483,10 @@ bool Tracker::free_space_evidence(const Track& t, const Cluster* c) const noexce
   // Entered: its nearest return now lies on the first scan's nearest beam,
   // short of where that beam's return was.
   if (c != nullptr) {
-    const Vector2d q = points_[c->nearest_beam].p - t.birth_sensor;
-    const double along = q.dot(t.birth_direction);
-    const double off = std::abs(q.x() * t.birth_direction.y() - q.y() * t.birth_direction.x());
-    if (off <= eps && along > ring && along < t.birth_reach_m - margin) return true;
+    const Vector2d q = points_[c->nearest_beam].p - t.reference_sensor;
+    const double along = q.dot(t.reference_direction);
+    const double off = std::abs(q.x() * t.reference_direction.y() - q.y() * t.reference_direction.x());
+    if (off <= eps && along > ring && along < t.reference_reach_m - margin) return true;
   }
   return false;
 }

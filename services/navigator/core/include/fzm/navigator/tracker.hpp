@@ -106,7 +106,9 @@ struct TrackerParams {
 
 /// One tracked obstacle, world frame. Its position is the centroid of its
 /// returns (points on its near surface), so its clearance is comparable to
-/// the ring's readings.
+/// the ring's readings. A track that is not moving and was not seen in the
+/// last scan is predicted at rest (its velocity forgotten), so that a
+/// static body's noisy velocity does not carry its track onto another body.
 struct Track {
   std::uint32_t id = 0;  ///< 1, 2, ... in order of birth; never reused
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
@@ -125,12 +127,9 @@ struct Track {
   /// The reference return for free-space evidence: the nearest beam of a
   /// cluster of this track — ring's centre, direction, distance from the
   /// centre to the return.
-  Eigen::Vector2d birth_sensor = Eigen::Vector2d::Zero(), birth_direction = Eigen::Vector2d::UnitX();
-  double birth_reach_m = 0.0;
+  Eigen::Vector2d reference_sensor = Eigen::Vector2d::Zero(), reference_direction = Eigen::Vector2d::UnitX();
+  double reference_reach_m = 0.0;
   bool free_space_evidence = false;  ///< it was seen to leave or enter free space (latched)
-  /// Not moving and not seen in the last scan: predicted at rest (velocity
-  /// forgotten) so that a static body's noisy velocity does not carry its
-  /// track onto another body.
 };
 
 /// A cluster of neighbouring returns, world frame.
