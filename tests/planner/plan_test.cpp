@@ -148,6 +148,17 @@ TEST_F(OfficePlans, FollowAndTraverseAreDecidedByTheNeighbouringSteps) {
   EXPECT_EQ(prose("start_r1", "R1@6,3"), "first traverse room R1, and finally get-close-to goal position.");
 }
 
+// D1's far face touches J1 and C2 at one point: from J1 to C2 beside it the
+// way is O2, never through D1 into R1 and straight out again (which the
+// Euclidean costs would make 0.46 m against 3.35 m through O2's centre).
+TEST_F(OfficePlans, NoRoutePassesTheDoorOntoTwoSectorsTwice) {
+  EXPECT_THAT(steps("J1@1.9,3.9", "C2@-1.7,2.9"),
+              ElementsAre("traverse-junction J1", "follow-corridor C2", "get-close-to C2@-1.7,2.9"));
+  // R1's in-sector edges still reach D1 from both far sides and leave to both.
+  EXPECT_EQ(steps("J1@1.9,3.9", "R1")[2], "cross D1");
+  EXPECT_EQ(steps("C2@-1.7,2.9", "R1")[2], "cross D1");
+}
+
 TEST_F(OfficePlans, WithD7BlockedTheRouteGoesThroughR3) {
   const auto r = planner_.plan("start_r1", "R4/bookcase", {"D7"});
   ASSERT_TRUE(r) << r.error().message;
@@ -163,7 +174,7 @@ TEST_F(OfficePlans, WithD7BlockedTheRouteGoesThroughR3) {
 }
 
 TEST_F(OfficePlans, CostsAreTheFloorPlansRouteLengths) {
-  // docs/office.md: 16.42 for experiment 1, 25.54 for experiment 3.
+  // docs/office.md: 16.42 for experiment 1, 25.55 for experiment 3.
   const auto e1 = planner_.plan("start_c1", "desk");
   ASSERT_TRUE(e1);
   const double expected1 = 5.0 + 2.5 + std::hypot(5.0, 0.5) + 3.9;

@@ -176,20 +176,32 @@ Pose2 past(const Pose2& side, double d) {
   return {p.x, p.y, side.theta};
 }
 
-// Vertex numbering: the sides of gateway g are vertices first[g] .. first[g+1)-1
-// (2g+s while every gateway has two sides), then the query's start and goal.
+// Vertex numbering: the sides of gateway g are vertices first[g] ..
+// first[g+1)-1 (2g+s while every gateway has two sides), then the query's
+// start and goal. A door onto two sectors has a fourth vertex, its near
+// face once more: the near face is reached from the far sides on one
+// vertex ("in": it leads into the near sector) and left towards them from
+// another ("out": reached from the near sector), so no route goes from one
+// far sector through the door and straight out into the other (J1 -> D1 ->
+// C2 is O2's way, not a crossing of D1 twice).
 struct SideVertices {
-  std::vector<std::uint32_t> first;  // per gateway, and one past the last
+  std::vector<std::uint32_t> first;               // per gateway, and one past the last
   std::vector<std::pair<std::size_t, int>> side;  // per gateway-side vertex: (gateway, side)
   explicit SideVertices(const TopologicalMap& m) {
     for (std::size_t g = 0; g < m.gateways().size(); ++g) {
       first.push_back(static_cast<std::uint32_t>(side.size()));
       for (std::size_t k = 0; k < m.gateways()[g].sides.size(); ++k) side.emplace_back(g, static_cast<int>(k));
+      if (m.gateways()[g].sides.size() == 3) side.emplace_back(g, 0);  // the near face, "out"
     }
     first.push_back(static_cast<std::uint32_t>(side.size()));
   }
   std::uint32_t count() const { return first.back(); }
-  std::uint32_t of(std::size_t g, int s) const { return first[g] + static_cast<std::uint32_t>(s); }
+  // Side s of gateway g where a route arrives in s's sector (from the crossing).
+  std::uint32_t in(std::size_t g, int s) const { return first[g] + static_cast<std::uint32_t>(s); }
+  // Side s of gateway g where a route leaves s's sector (to the crossing).
+  std::uint32_t out(std::size_t g, int s) const {
+    return s == 0 && first[g + 1] - first[g] == 4 ? first[g] + 3 : in(g, s);
+  }
   // The gateway whose crossing the edge u -> v is, if it is one.
   std::optional<std::size_t> crossing(const TopologicalMap& m, std::uint32_t u, std::uint32_t v) const {
     if (u >= count() || v >= count() || side[u].first != side[v].first) return std::nullopt;
@@ -299,7 +311,6 @@ std::optional<TopologicalPlanner::Route> TopologicalPlanner::search(const Locati
   const SideVertices vertices(m);
   const VertexId start = vertices.count();
   const VertexId goal = start + 1;
-  auto side_vertex = [&](std::size_t g, int side) { return static_cast<VertexId>(vertices.of(g, side)); };
 
   std::vector<WeightedEdge> edges;
   for (std::size_t s = 0; s < m.sectors().size(); ++s) {
@@ -311,12 +322,12 @@ std::optional<TopologicalPlanner::Route> TopologicalPlanner::search(const Locati
         if (gb == ga) continue;
         const int sb = *m.gateways()[gb].side_in(s);
         const Vec2 pb = m.gateways()[gb].sides[static_cast<std::size_t>(sb)].pose.position();
-        edges.push_back({side_vertex(ga, sa), side_vertex(gb, sb), costs_->in_sector(sec, pa, pb)});
+        edges.push_back({vertices.in(ga, sa), vertices.out(gb, sb), costs_->in_sector(sec, pa, pb)});
       }
       if (s == from.sector)
-        edges.push_back({start, side_vertex(ga, sa), costs_->in_sector(sec, from.pose.position(), pa)});
+        edges.push_back({start, vertices.out(ga, sa), costs_->in_sector(sec, from.pose.position(), pa)});
       if (s == to.sector)
-        edges.push_back({side_vertex(ga, sa), goal, costs_->in_sector(sec, pa, to.pose.position())});
+        edges.push_back({vertices.in(ga, sa), goal, costs_->in_sector(sec, pa, to.pose.position())});
     }
   }
   if (from.sector == to.sector) {
@@ -329,7 +340,7 @@ std::optional<TopologicalPlanner::Route> TopologicalPlanner::search(const Locati
     const auto n = static_cast<int>(m.gateways()[g].sides.size());
     for (int a = 0; a < n; ++a) {
       for (int b = 0; b < n; ++b) {
-        if (m.gateways()[g].crosses(a, b)) edges.push_back({side_vertex(g, a), side_vertex(g, b), w});
+        if (m.gateways()[g].crosses(a, b)) edges.push_back({vertices.out(g, a), vertices.in(g, b), w});
       }
     }
   }
