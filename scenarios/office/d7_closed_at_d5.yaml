@@ -2,7 +2,8 @@
 # with D7 closing at 38.30 s (step 766) instead of 40 s, as the robot passes
 # D5's mouth at 0.5 m/s. The replan's first goal (1 m in front of D5) is then
 # 0.7 m behind it; the reactive level's U-turn carries it north through D2
-# into R2 (grazing D2's jamb: one collision). The geometric level reports it
+# into R2 (grazing D2's jamb: one collision; none since issue 18 item 1's
+# map, on which step 766 still carries it into R2 through D2). The geometric level reports it
 # off the route there and the topological level replans from R2 (through D2,
 # C2, D5, R3, D6). Before that fix the executor kept planning in C2's local
 # map from R2, drove into the wall, failed the mission, and the run went to

@@ -1,6 +1,9 @@
 # Issue 14 item 6, the d7_closed run that did not arrive (2): d7_closed.yaml
-# with D7 closing at 47.20 s (step 944) instead of 40 s, on the robot in the
-# doorway (crossing it, 0.06 m before the door's line; one collision). The
+# with D7 closing at 47.70 s (step 954) instead of 40 s, on the robot in the
+# doorway (one collision). (It was 47.20 s, step 944, before issue 18 item 1
+# changed experiment 3's route, D1 now opening straight into C2: the robot
+# reaches D7 ten steps later, and at step 944 it was no longer in the doorway,
+# so the run went round through D5, R3, D6 in 2826 steps.) The
 # plan is blocked and replanned from C2, but the leaf pushes the robot
 # through into R4. The geometric level reports it off the route there and the
 # topological level replans from R4, straight to the bookcase. Before that
@@ -21,4 +24,4 @@ starts:
 goals:
   - {robot: r1, place: R4/bookcase, tolerance_m: 0.5}
 events:
-  - {at_step: 944, close_gateway: D7}   # 47.20 s
+  - {at_step: 954, close_gateway: D7}   # 47.70 s
