@@ -20,8 +20,8 @@ world:
       radius_m: 0.35
       height_m: 0.6
       max_speed_mps: 0.6
-      max_accel_mps2: 0.5
-      max_turn_rate_dps: 90
+      kinematics: omni           # the velocity vector moves <= max_accel * dt a step (docs/sim.md)
+      max_accel_mps2: 1.0        # Table 3's largest grade, 1 m/s^2, reaches the robot
       sensors: {count: 16, fov_deg: 360, max_range_m: 5.0, min_range_m: 0.02, height_m: 0.3}
   obstacles:                     # the cup: 2.4 m deep, 3 m wide inside, open to the west
     - {id: cup_back, shape: box, size: [0.2, 3.4], height_m: 0.8, pose: {x: 7.0, y: 5.0}}

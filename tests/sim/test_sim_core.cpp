@@ -750,6 +750,34 @@ TEST(Loader, SafeStopLimits) {
                "world.arms[0].command_timeout_s");
 }
 
+TEST(Loader, KinematicsPerRobot) {
+  const Scenario sc = scenario_from(R"(world:
+  robots:
+    - {id: omni, start: {x: 0, y: 0}, kinematics: omni, max_accel_mps2: 1.0}
+    - {id: diff, start: {x: 5, y: 0}, kinematics: unicycle, max_turn_rate_dps: 45}
+    - {id: old, start: {x: 5, y: 5}}
+)");
+  EXPECT_EQ(sc.world.robots[0].kinematics, Kinematics::kOmni);
+  EXPECT_DOUBLE_EQ(sc.world.robots[0].max_turn_rate_radps, 0.0);  // none: described as 0
+  EXPECT_EQ(sc.world.robots[1].kinematics, Kinematics::kUnicycle);
+  EXPECT_NEAR(sc.world.robots[1].max_turn_rate_radps, std::numbers::pi / 4, 1e-12);
+  EXPECT_EQ(sc.world.robots[2].kinematics, Kinematics::kUnicycle);  // unset: the model before the key
+  expect_error("world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, kinematics: holonomic}\n", 3,
+               "world.robots[0].kinematics");
+  expect_error("world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, kinematics: 3}\n", 3,
+               "world.robots[0].kinematics");
+  expect_error(
+      "world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, kinematics: omni, max_turn_rate_dps: 90}\n", 3,
+      "world.robots[0].max_turn_rate_dps");
+  try {
+    scenario_from("world:\n  robots:\n    - {id: r1, start: {x: 0, y: 0}, kinematics: Omni}\n");
+    ADD_FAILURE();
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown kinematics 'Omni' (omni or unicycle)"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Loader, YamlSyntaxAndMissingFiles) {
   EXPECT_THROW(scenario_from("world: {\n"), LoadError);
   try {

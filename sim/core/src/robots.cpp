@@ -101,6 +101,38 @@ bool MobileRobot::command(const DriveInput& cmd, double now_s) {
   return true;
 }
 
+void MobileRobot::steer_omni(const DriveInput& cmd, double max_dv) {
+  // The commanded velocity: the new speed along the new direction of travel.
+  const double wanted_heading = pose_.theta + cmd.delta_heading_rad;
+  const double wanted_speed =
+      std::clamp(speed_ + cmd.delta_speed_mps, spec_.min_speed_mps, spec_.max_speed_mps);
+  const Vec2 wanted{wanted_speed * std::cos(wanted_heading), wanted_speed * std::sin(wanted_heading)};
+  const Vec2 now{speed_ * std::cos(pose_.theta), speed_ * std::sin(pose_.theta)};
+  // The reachable velocity nearest to it: the change of the vector is
+  // clamped to the disc of radius max_accel * dt (the drive's force limit),
+  // so a larger steering grade turns further and/or sheds more speed.
+  Vec2 change = wanted - now;
+  const double size = norm(change);
+  if (size > max_dv) change = change * (max_dv / size);
+  const Vec2 v = now + change;
+  const double s = norm(v);
+  if (s < kOmniRestSpeed_mps) {
+    // At rest the platform can set off in any direction: the direction of
+    // travel takes the command whole.
+    speed_ = 0.0;
+    pose_.theta = geometry::wrap_angle(wanted_heading);
+    return;
+  }
+  // The direction of travel is the velocity's, speed >= 0; a robot that
+  // may back up (min_speed < 0) reads it backwards, speed < 0, when that is
+  // nearer the commanded direction and within its backing speed.
+  bool backwards = spec_.min_speed_mps < 0.0 && -s >= spec_.min_speed_mps &&
+                   v.x * std::cos(wanted_heading) + v.y * std::sin(wanted_heading) < 0.0;
+  if (s > spec_.max_speed_mps && -s >= spec_.min_speed_mps) backwards = true;
+  pose_.theta = backwards ? std::atan2(-v.y, -v.x) : std::atan2(v.y, v.x);
+  speed_ = std::clamp(backwards ? -s : s, spec_.min_speed_mps, spec_.max_speed_mps);
+}
+
 void MobileRobot::integrate(double now_s, double dt_s) {
   const double max_turn = spec_.max_turn_rate_radps * dt_s;
   const double max_dv = spec_.max_accel_mps2 * dt_s;
@@ -109,10 +141,14 @@ void MobileRobot::integrate(double now_s, double dt_s) {
     speed_ = speed_ > 0.0 ? std::max(0.0, speed_ - dv) : std::min(0.0, speed_ + dv);
   };
   if (pending_) {
-    pose_.theta =
-        geometry::wrap_angle(pose_.theta + std::clamp(pending_->delta_heading_rad, -max_turn, max_turn));
-    speed_ = std::clamp(speed_ + std::clamp(pending_->delta_speed_mps, -max_dv, max_dv), spec_.min_speed_mps,
-                        spec_.max_speed_mps);
+    if (spec_.kinematics == Kinematics::kOmni) {
+      steer_omni(*pending_, max_dv);
+    } else {
+      pose_.theta =
+          geometry::wrap_angle(pose_.theta + std::clamp(pending_->delta_heading_rad, -max_turn, max_turn));
+      speed_ = std::clamp(speed_ + std::clamp(pending_->delta_speed_mps, -max_dv, max_dv),
+                          spec_.min_speed_mps, spec_.max_speed_mps);
+    }
     pending_.reset();
     path_at_command_ = path_length_;
   } else if (timed_out) {

@@ -18,6 +18,22 @@ const char* to_string(ShapeKind kind) {
   return "?";
 }
 
+const char* to_string(Kinematics kinematics) {
+  switch (kinematics) {
+    case Kinematics::kUnicycle:
+      return "unicycle";
+    case Kinematics::kOmni:
+      return "omni";
+  }
+  return "?";
+}
+
+std::optional<Kinematics> parse_kinematics(const std::string& text) {
+  if (text == "unicycle") return Kinematics::kUnicycle;
+  if (text == "omni") return Kinematics::kOmni;
+  return std::nullopt;
+}
+
 double Shape::bounding_radius() const {
   switch (kind) {
     case ShapeKind::kBox:

@@ -67,15 +67,32 @@ RobotSpec read_robot(Map& m) {
     m.fail(m.node()["start_speed_mps"], m.field("start_speed_mps"), "outside [min_speed_mps, max_speed_mps]");
   }
   r.max_accel_mps2 = m.positive_up_to("max_accel_mps2", r.max_accel_mps2, kMaxAccel_mps2, "m/s2");
-  r.max_turn_rate_radps = geometry::deg2rad(m.positive_up_to(
-      "max_turn_rate_dps", geometry::rad2deg(r.max_turn_rate_radps), kMaxTurnRate_dps, "deg/s"));
+  if (m.has("kinematics")) {
+    const auto text = m.req<std::string>("kinematics");
+    const auto kind = parse_kinematics(text);
+    if (!kind) {
+      m.fail(m.node()["kinematics"], m.field("kinematics"),
+             "unknown kinematics '" + text + "' (omni or unicycle)");
+    }
+    r.kinematics = *kind;
+  }
+  if (r.kinematics == Kinematics::kUnicycle) {
+    r.max_turn_rate_radps = geometry::deg2rad(m.positive_up_to(
+        "max_turn_rate_dps", geometry::rad2deg(r.max_turn_rate_radps), kMaxTurnRate_dps, "deg/s"));
+  } else if (m.has("max_turn_rate_dps")) {
+    // A key that would change nothing is refused rather than ignored.
+    m.fail(m.node()["max_turn_rate_dps"], m.field("max_turn_rate_dps"),
+           "an omni robot has no turn-rate limit (max_accel_mps2 bounds its velocity vector); "
+           "remove it or set kinematics: unicycle");
+  } else {
+    r.max_turn_rate_radps = 0.0;
+  }
   r.command_timeout_s = m.positive("command_timeout_s", r.command_timeout_s);
   if (r.command_timeout_s > kMaxCommandValidity_s)
     m.fail(m.node()["command_timeout_s"], m.field("command_timeout_s"), "must be <= 60 s");
   // Unset: the default, or the nominal deceleration when that is stronger.
-  r.emergency_decel_mps2 = m.positive_up_to("emergency_decel_mps2",
-                                            std::max(r.emergency_decel_mps2, r.max_accel_mps2), kMaxAccel_mps2,
-                                            "m/s2");
+  r.emergency_decel_mps2 = m.positive_up_to(
+      "emergency_decel_mps2", std::max(r.emergency_decel_mps2, r.max_accel_mps2), kMaxAccel_mps2, "m/s2");
   if (r.emergency_decel_mps2 < r.max_accel_mps2)
     m.fail(m.node()["emergency_decel_mps2"], m.field("emergency_decel_mps2"), "must be >= max_accel_mps2");
   if (m.has("sensors")) {

@@ -12,7 +12,9 @@ msg::RobotDescription to_description(const RobotSpec& robot) {
   m.max_speed_mps(robot.max_speed_mps);
   m.min_speed_mps(robot.min_speed_mps);
   m.max_accel_mps2(robot.max_accel_mps2);
-  m.max_turn_rate_radps(robot.max_turn_rate_radps);
+  // 0: no turn-rate limit of its own (an omni platform's direction of travel
+  // is bounded only by max_accel_mps2 on its velocity vector; docs/sim.md).
+  m.max_turn_rate_radps(robot.kinematics == Kinematics::kOmni ? 0.0 : robot.max_turn_rate_radps);
   const RangeSensorSpec& s = robot.sensors;
   msg::RangeSensorRing& ring = m.sensors();
   ring.beam_count(static_cast<std::uint32_t>(s.count));

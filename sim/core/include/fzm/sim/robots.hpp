@@ -1,6 +1,7 @@
 #pragma once
-// The simulated robots: an omnidirectional mobile platform (Robuter III-like)
-// driven by the navigator's per-iteration steering and speed changes, and a
+// The simulated robots: a mobile platform (omnidirectional, Robuter III-like,
+// or a differential-drive unicycle) driven by the navigator's per-iteration
+// steering and speed changes, and a
 // planar SCARA arm (Adept One-like) driven by one motor command per joint
 // through a first-order motor model. Commands are validated here: a refused
 // command is counted and never integrated.
@@ -18,6 +19,9 @@ namespace fzm::sim {
 
 // Longest validity a command may claim (s).
 inline constexpr double kMaxCommandValidity_s = 60.0;
+// An omni platform whose velocity after a step is below this (m/s) is at
+// rest: speed exactly 0 and the direction of travel as commanded.
+inline constexpr double kOmniRestSpeed_mps = 1e-9;
 // A timed-out arm's joint speed below this (rad/s) is set to exactly 0.
 inline constexpr double kJointRestThreshold_radps = 1e-3;
 
@@ -109,7 +113,9 @@ class MobileRobot {
   // when refused. An accepted command is applied at the next integrate().
   bool command(const DriveInput& cmd, double now_s);
   // Advances dt from now_s: a fresh command changes heading and speed within
-  // the turn-rate and acceleration limits; without one the heading and
+  // the robot's limits (unicycle: turn rate and acceleration, each on its
+  // own; omni: the velocity vector moves toward the commanded one by at most
+  // max_accel * dt, docs/sim.md "Mobile robot"); without one the heading and
   // speed hold while the last command is valid, then the robot brakes at
   // its maximum deceleration to a stop. Once the last command is older than
   // the command timeout (which caps its validity: the hold lasts
@@ -120,6 +126,8 @@ class MobileRobot {
   const CommandWatch& watch() const { return watch_; }
 
  private:
+  void steer_omni(const DriveInput& cmd, double max_dv);
+
   RobotSpec spec_;
   Pose2 pose_;
   double speed_ = 0.0;

@@ -38,6 +38,18 @@ inline constexpr std::uint64_t kMaxOctreeCost = 20'000'000;
 enum class ShapeKind { kBox, kCylinder, kPolygon };
 const char* to_string(ShapeKind kind);
 
+// How a mobile robot's drive turns the navigator's (delta heading, delta
+// speed) into motion (docs/sim.md, "Mobile robot"). The world file's
+// `kinematics:` key, per robot; unset: unicycle (every world written before
+// the key existed keeps its meaning).
+enum class Kinematics {
+  kUnicycle,  // differential drive: the direction of travel turns at most max_turn_rate_radps
+  kOmni,      // omnidirectional: the velocity vector moves at most max_accel_mps2 * dt per step
+};
+const char* to_string(Kinematics kinematics);
+// "unicycle" or "omni"; nullopt otherwise.
+std::optional<Kinematics> parse_kinematics(const std::string& text);
+
 // A prism standing on the floor (z from 0 to height_m), posed in the world.
 struct Shape {
   ShapeKind kind = ShapeKind::kBox;
@@ -128,8 +140,11 @@ struct RobotSpec {
   double height_m = 0.6;
   double max_speed_mps = 0.8;
   double min_speed_mps = 0.0;  // < 0 allows backing up
+  Kinematics kinematics = Kinematics::kUnicycle;
+  // Unicycle: the limit on speed changes. Omni: the limit on the change of
+  // the velocity vector (|v_k+1 - v_k| <= max_accel_mps2 * dt).
   double max_accel_mps2 = 0.8;
-  double max_turn_rate_radps = 1.5;
+  double max_turn_rate_radps = 1.5;  // unicycle only; an omni platform has none
   // The robot driver's own safe stop (docs/sim.md, "Safe stop"): a robot
   // whose last command is older than command_timeout_s (simulated time)
   // brakes at emergency_decel_mps2, a limit of its own, at least the
