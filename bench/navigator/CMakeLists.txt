@@ -16,6 +16,6 @@ target_compile_definitions(fzm-bench-navigator-quality PRIVATE FZM_SOURCE_DIR="$
 # fzm-navigator process, beside the raw round trip of bench/latency.
 if(TARGET fzm_test_harness AND TARGET fzm_latency AND TARGET fzm-navigator)
   fzm_executable(fzm-bench-navigator-loop NOINSTALL SOURCES loop_latency.cpp
-    LIBS fzm_latency fzm_test_harness CLI11::CLI11)
+    LIBS fzm_latency fzm_test_harness fzm_sim_core CLI11::CLI11)
   add_dependencies(fzm-bench-navigator-loop fzm-navigator fzm-bench-latency)
 endif()

@@ -14,10 +14,13 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fzm/dds/participant.hpp"
+#include "fzm/sim/robots.hpp"
 #include "fzm/testing/harness.hpp"
 #include "latency.hpp"
 
@@ -27,9 +30,24 @@ using namespace std::chrono_literals;
 namespace msg = fzm::msg;
 namespace topics = fzm::dds::topics;
 
+// The robot this side reports: none (a fixed pose, 0.2 m/s: the navigator's
+// work does not depend on where it is), or the simulator's model of one
+// kinematics driven by the navigator's commands, as fzm-sim integrates them.
+fzm::sim::RobotSpec loop_robot(fzm::sim::Kinematics kinematics) {
+  fzm::sim::RobotSpec r;
+  r.id = "r1";
+  r.start = {1.0, 1.0, 0.0};
+  r.max_speed_mps = 0.6;
+  r.kinematics = kinematics;
+  r.max_accel_mps2 = kinematics == fzm::sim::Kinematics::kOmni ? 1.0 : 0.5;
+  r.max_turn_rate_radps = kinematics == fzm::sim::Kinematics::kOmni ? 0.0 : std::numbers::pi / 2;
+  r.command_timeout_s = 10.0;  // a lost command here is counted, not braked for
+  return r;
+}
+
 class LoopSide {
  public:
-  explicit LoopSide(fzm::dds::Participant& p)
+  LoopSide(fzm::dds::Participant& p, std::optional<fzm::sim::Kinematics> kinematics)
       : goal_(p, topics::kLocalGoal),
         state_(p, topics::kMobileState),
         scan_(p, topics::kRangeScan),
@@ -40,9 +58,12 @@ class LoopSide {
             std::lock_guard lock(m_);
             last_ = c.step();
             last_at_ = t;
+            command_ = {c.step(), c.delta_heading_rad(), c.delta_speed_mps(), c.valid_for_s()};
           }
           cv_.notify_all();
-        }) {}
+        }) {
+    if (kinematics) robot_.emplace(loop_robot(*kinematics));
+  }
 
   bool ready(std::chrono::milliseconds t) {
     return state_.wait_for_matched(1, t) && scan_.wait_for_matched(1, t) && goal_.wait_for_matched(1, t) &&
@@ -77,6 +98,22 @@ class LoopSide {
     s.pose().x_m(1.0);
     s.pose().y_m(1.0);
     s.speed_mps(0.2);
+    if (robot_) {
+      // The previous step's command, integrated as fzm-sim does before it
+      // publishes step k (untimed: the simulator's work, not the loop's).
+      std::optional<fzm::sim::DriveInput> cmd;
+      {
+        std::lock_guard lock(m_);
+        cmd = std::exchange(command_, std::nullopt);
+      }
+      const double now = static_cast<double>(k) * kDt;
+      if (cmd) robot_->command(*cmd, now - kDt);
+      robot_->integrate(now - kDt, kDt);
+      s.pose().x_m(robot_->pose().x);
+      s.pose().y_m(robot_->pose().y);
+      s.pose().theta_rad(robot_->pose().theta);
+      s.speed_mps(robot_->speed());
+    }
     msg::RangeScan r;
     r.robot_id("r1");
     r.step(k);
@@ -100,6 +137,9 @@ class LoopSide {
   }
 
  private:
+  static constexpr double kDt = 0.05;
+  std::optional<fzm::sim::MobileRobot> robot_;
+  std::optional<fzm::sim::DriveInput> command_;  // guarded by m_
   fzm::dds::Writer<msg::LocalGoal> goal_;
   fzm::dds::Writer<msg::MobileState> state_;
   fzm::dds::Writer<msg::RangeScan> scan_;
@@ -124,12 +164,18 @@ int main(int argc, char** argv) {
   // robot never moves, so after 2 s it is "stuck" and the escape drives for
   // the rest of the run, searching its map every 0.5 s of simulated time
   // (one step in ten here): what that costs shows in its tail.
+  // Then the chapter's loop again with the robot moving as each of the
+  // simulator's models integrates the commands (issue 18, item 4).
   struct Case {
     const char* label;
     std::vector<std::string> args;
+    std::optional<fzm::sim::Kinematics> kinematics;
   };
-  const std::vector<Case> cases{{"escape off (the chapter's navigator)", {"--escape", "off"}},
-                                {"shipped parameters (escape plan)", {}}};
+  const std::vector<Case> cases{
+      {"escape off (the chapter's navigator)", {"--escape", "off"}, std::nullopt},
+      {"shipped parameters (escape plan)", {}, std::nullopt},
+      {"escape off, the robot moving: omni model", {"--escape", "off"}, fzm::sim::Kinematics::kOmni},
+      {"escape off, the robot moving: unicycle model", {"--escape", "off"}, fzm::sim::Kinematics::kUnicycle}};
   try {
     bool met = true;
     for (const Case& c : cases) {
@@ -141,7 +187,7 @@ int main(int argc, char** argv) {
       procs.start("navigator", fzm::testing::command_for("fzm-navigator", args));
       procs.start("pong",
                   fzm::testing::command_for("fzm-bench-latency", {"--role", "pong", "--log-level", "warn"}));
-      LoopSide loop(participant);
+      LoopSide loop(participant, c.kinematics);
       if (!loop.ready(30s)) throw std::runtime_error("fzm-navigator did not match");
       loop.send_goal();
       std::uint64_t k = 0;

@@ -41,12 +41,13 @@ struct Stats {
 };
 
 Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& controllers,
-              std::uint64_t first, bool verbose) {
+              std::uint64_t first, bool verbose, fzm::sim::Kinematics kinematics) {
   NavigatorParams params = base;
   if (!row.escape.empty()) apply_escape_option(params, row.escape);
   clutter::RoomSpec spec;
   spec.density = row.density;
   spec.moving = row.moving;
+  spec.kinematics = kinematics;
   Stats s;
   for (int i = 0; i < row.seeds; ++i) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
@@ -109,7 +110,8 @@ const std::vector<Addition>& additions() {
 
 // Prints one table row per configuration; returns 0.
 int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter, int seeds,
-                 std::uint64_t first, bool verbose) {
+                 std::uint64_t first, bool verbose, fzm::sim::Kinematics kinematics) {
+  std::printf("robot: %s\n", fzm::sim::to_string(kinematics));
   std::vector<std::pair<std::string, NavigatorParams>> configs{{"`chapter`", chapter}};
   for (const Addition& a : additions()) {
     NavigatorParams p = chapter;
@@ -126,7 +128,7 @@ int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter,
     // Each configuration loads its own controller files (the same files in both shipped ones).
     const ControllerSet controllers = load_controllers(params);
     const Row row{"ablation", label, 0.10, 0, "", seeds};
-    const Stats s = run_row(row, params, controllers, first, verbose);
+    const Stats s = run_row(row, params, controllers, first, verbose, kinematics);
     const double rate = 100.0 * s.success / std::max(1, s.runs);
     // No successful room: no time or path ratio to average ("—").
     char time_text[32] = "—", ratio_text[32] = "—";
@@ -175,6 +177,12 @@ int main(int argc, char** argv) {
       ->excludes(ablation_flag);
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per room");
+  std::string kinematics_text = "both";
+  app.add_option("--kinematics", kinematics_text,
+                 "the robot's drive: omni (the shipped Robuter, 1.0 m/s^2), unicycle (0.5 m/s^2, 90 deg/s: the "
+                 "model before issue 18) or both (each row for each; --figure and --ablation: the first, omni)")
+      ->check(CLI::IsMember({"omni", "unicycle", "both"}))
+      ->capture_default_str();
   std::string escape;
   app.add_option("--escape", escape, std::string(kEscapeOptionHelp) + ", for every row")
       ->excludes(ablation_flag);
@@ -189,16 +197,20 @@ int main(int argc, char** argv) {
   app.add_option("--density", figure_density, "its density")->needs(fig);
   app.add_option("--moving", figure_moving, "its moving obstacles")->needs(fig);
   CLI11_PARSE(app, argc, argv);
+  std::vector<fzm::sim::Kinematics> models;
+  if (kinematics_text != "unicycle") models.push_back(fzm::sim::Kinematics::kOmni);
+  if (kinematics_text != "omni") models.push_back(fzm::sim::Kinematics::kUnicycle);
   NavigatorParams params = load_params(params_file);
   if (!escape.empty()) apply_escape_option(params, escape);
   if (ablation) {
-    return run_ablation(params, load_params(chapter_file), seeds, first, verbose);
+    return run_ablation(params, load_params(chapter_file), seeds, first, verbose, models.front());
   }
   const ControllerSet controllers = load_controllers(params);
   if (!figure_file.empty()) {
     clutter::RoomSpec spec;
     spec.density = figure_density;
     spec.moving = figure_moving;
+    spec.kinematics = models.front();
     const clutter::Room room = clutter::make_room(spec, figure_seed);
     const simloop::RunResult r = simloop::run(room.scenario, params, controllers);
     simloop::draw_figure(figure_file, room.scenario, r);
@@ -255,29 +267,38 @@ int main(int argc, char** argv) {
       {"high-moving", "high (0.15), 2 moving", 0.15, 2, "", other_seeds},
   };
   std::printf(
-      "| density, obstacles | seeds | success | collisions (runs) | mean time to goal | "
-      "path / shortest | min clearance |\n|---|---:|---:|---:|---:|---:|---:|\n");
+      "| robot | density, obstacles | seeds | success | collisions (runs) | mean time to goal | "
+      "path / shortest | min clearance |\n|---|---|---:|---:|---:|---:|---:|---:|\n");
+  // The target is the shipped robot's (omni); the unicycle's default row is
+  // judged only when it is the one run.
   bool target = true, measured = false;
   std::vector<std::pair<std::string, std::vector<std::uint64_t>>> failures;
   std::vector<std::string> attribution;
-  for (const Row& row : rows) {
-    if (!only.empty() && std::find(only.begin(), only.end(), row.key) == only.end()) continue;
-    const Stats s = run_row(row, params, controllers, first, verbose);
-    const double rate = 100.0 * s.success / std::max(1, s.runs);
-    std::printf("| %s | %d | %.1f %% | %u (%d) | %.1f s | %.2f | %.3f m |\n", row.label.c_str(), s.runs, rate,
-                s.collisions, s.collided_runs, s.success ? s.time_sum / s.success : 0.0,
-                s.success ? s.ratio_sum / s.success : 0.0, s.clearance_min);
-    std::fflush(stdout);
-    if (row.key == "default") measured = true;
-    if (row.key == "default") target = rate >= 95.0 && s.collisions == 0;
-    failures.emplace_back(row.label, s.failed);
-    if (s.collisions_moving > 0) {
-      attribution.push_back(row.label + ": " + std::to_string(s.collisions_moving) + " of " +
-                            std::to_string(s.collisions) + " collision(s) with a moving obstacle, " +
-                            std::to_string(s.collisions_moving_halted) + " of them with the robot halted");
+  for (const fzm::sim::Kinematics model : models) {
+    const std::string robot = fzm::sim::to_string(model);
+    for (const Row& row : rows) {
+      if (!only.empty() && std::find(only.begin(), only.end(), row.key) == only.end()) continue;
+      const Stats s = run_row(row, params, controllers, first, verbose, model);
+      const double rate = 100.0 * s.success / std::max(1, s.runs);
+      std::printf("| %s | %s | %d | %.1f %% | %u (%d) | %.1f s | %.2f | %.3f m |\n", robot.c_str(),
+                  row.label.c_str(), s.runs, rate, s.collisions, s.collided_runs,
+                  s.success ? s.time_sum / s.success : 0.0, s.success ? s.ratio_sum / s.success : 0.0,
+                  s.clearance_min);
+      std::fflush(stdout);
+      if (row.key == "default" && model == models.front()) {
+        measured = true;
+        target = rate >= 95.0 && s.collisions == 0;
+      }
+      failures.emplace_back(robot + ", " + row.label, s.failed);
+      if (s.collisions_moving > 0) {
+        attribution.push_back(robot + ", " + row.label + ": " + std::to_string(s.collisions_moving) + " of " +
+                              std::to_string(s.collisions) + " collision(s) with a moving obstacle, " +
+                              std::to_string(s.collisions_moving_halted) + " of them with the robot halted");
+      }
     }
   }
-  std::printf("\ntarget (default density, static: >= 95 %% success, 0 collisions): %s\n",
+  std::printf("\ntarget (%s robot, default density, static: >= 95 %% success, 0 collisions): %s\n",
+              fzm::sim::to_string(models.front()),
               !measured ? "not measured (row not run)"
               : target  ? "met"
                         : "NOT met");

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <memory>
 #include <random>
 #include <string>
@@ -58,8 +59,13 @@ void BM_BareCastRay16(benchmark::State& state) {
 }
 BENCHMARK(BM_BareCastRay16);
 
-void BM_MobileStep(benchmark::State& state) {
-  Simulation sim(office());
+// The office's robot is omni (scenarios/office/world.yaml); the unicycle
+// row is the same robot with the model before issue 18 (90 deg/s).
+void BM_MobileStep(benchmark::State& state, Kinematics kinematics) {
+  Scenario sc = office();
+  sc.world.robots[0].kinematics = kinematics;
+  if (kinematics == Kinematics::kUnicycle) sc.world.robots[0].max_turn_rate_radps = std::numbers::pi / 2;
+  Simulation sim(sc);
   RangeScanData scan;
   std::size_t finite = 0;
   for (auto _ : state) {
@@ -72,7 +78,8 @@ void BM_MobileStep(benchmark::State& state) {
   state.counters["returns/ring"] = static_cast<double>(finite) / static_cast<double>(state.iterations());
   state.counters["collisions"] = sim.collision_count();
 }
-BENCHMARK(BM_MobileStep);
+BENCHMARK_CAPTURE(BM_MobileStep, omni, Kinematics::kOmni);
+BENCHMARK_CAPTURE(BM_MobileStep, unicycle, Kinematics::kUnicycle);
 
 void BM_FclCapsuleBoxDistance(benchmark::State& state) {
   fcl::CollisionObjectd capsule(std::make_shared<fcl::Capsuled>(0.03, 0.375));
@@ -206,10 +213,11 @@ int main(int argc, char** argv) {
   auto& s = rec.seconds;
   auto have = [&](const char* n) { return s.count(n) > 0; };
   std::printf("\n== ratios (same run) ==\n");
-  if (have("BM_MobileStep") && have("BM_BareCastRay16")) {
-    std::printf("mobile step / 16 bare castRay: %.2f us / %.2f us = %.2fx (target <= 1.30x); %.0f steps/s\n",
-                s["BM_MobileStep"] * 1e6, s["BM_BareCastRay16"] * 1e6,
-                s["BM_MobileStep"] / s["BM_BareCastRay16"], 1.0 / s["BM_MobileStep"]);
+  for (const char* n : {"BM_MobileStep/omni", "BM_MobileStep/unicycle"}) {
+    if (have(n) && have("BM_BareCastRay16")) {
+      std::printf("%s / 16 bare castRay: %.2f us / %.2f us = %.2fx (target <= 1.30x); %.0f steps/s\n", n,
+                  s[n] * 1e6, s["BM_BareCastRay16"] * 1e6, s[n] / s["BM_BareCastRay16"], 1.0 / s[n]);
+    }
   }
   for (const char* n :
        {"BM_ArmProximityCollision_a", "BM_ArmProximityCollision_b", "BM_ArmProximityCollision_c"}) {

@@ -233,8 +233,11 @@ INSTANTIATE_TEST_SUITE_P(Section52Chapter, NavScenarioChapter,
                                                 true, 0, "chapter", Outcome::kCollides, kDithers},
                                            Case{"b_steering_velocity", "local_b.yaml", "steering_velocity",
                                                 "off", false, 1200, "chapter", Outcome::kHalts, kHalts},
+                                           // Collided on the unicycle (90 deg/s); the omni platform at
+                                           // 0.3 m/s turns up to 0.167 rad a step and clears the posts
+                                           // (0.268 m measured, issue 18 item 4).
                                            Case{"c_steering_only", "local_c.yaml", "steering_only", "off",
-                                                true, 0, "chapter", Outcome::kCollides, kDithers},
+                                                true, 0, "chapter", Outcome::kArrives},
                                            Case{"c_steering_velocity", "local_c.yaml", "steering_velocity",
                                                 "off", false, 1200, "chapter", Outcome::kHalts, kHalts},
                                            Case{"d_steering_only", "local_d.yaml", "steering_only", "off",

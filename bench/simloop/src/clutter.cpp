@@ -16,15 +16,23 @@ namespace fzm::navigator::clutter {
 
 namespace {
 
-sim::RobotSpec robuter(const sim::Vec2 start, double heading, double radius) {
+// The shipped Robuter (scenarios/robuter/*.yaml): omni at 1.0 m/s^2; or the
+// differential-drive model it had before issue 18 (0.5 m/s^2, 90 deg/s).
+sim::RobotSpec robuter(const sim::Vec2 start, double heading, double radius, sim::Kinematics kinematics) {
   sim::RobotSpec r;
   r.id = "r1";
   r.start = {start.x, start.y, heading};
   r.radius_m = radius;
   r.height_m = 0.6;
   r.max_speed_mps = 0.6;
-  r.max_accel_mps2 = 0.5;
-  r.max_turn_rate_radps = std::numbers::pi / 2;
+  r.kinematics = kinematics;
+  if (kinematics == sim::Kinematics::kOmni) {
+    r.max_accel_mps2 = 1.0;
+    r.max_turn_rate_radps = 0.0;
+  } else {
+    r.max_accel_mps2 = 0.5;
+    r.max_turn_rate_radps = std::numbers::pi / 2;
+  }
   r.sensors.count = 16;
   r.sensors.max_range_m = 5.0;
   r.sensors.ring_radius_m = radius;  // the loader resolves "< 0: the footprint" the same way
@@ -216,7 +224,7 @@ Room make_room(const RoomSpec& spec, std::uint64_t seed) {
     const auto shortest = shortest_path(sc, start, goal, spec.robot_radius_m + 0.05);
     if (!shortest) continue;
     const double heading = angle(rng);
-    sc.world.robots = {robuter(start, heading, spec.robot_radius_m)};
+    sc.world.robots = {robuter(start, heading, spec.robot_radius_m, spec.kinematics)};
     sc.clock.dt_s = 0.05;
     sim::RobotGoal g;
     g.robot_id = "r1";

@@ -20,6 +20,9 @@ struct RoomSpec {
   double start_goal_min_m = 5.0;  ///< straight-line distance between start and goal, at least
   double free_radius_m = 0.9;     ///< start and goal this far (centre) from any obstacle
   double robot_radius_m = 0.35;
+  /// The robot's drive: omni (the shipped Robuter, 1.0 m/s^2) or unicycle
+  /// (0.5 m/s^2, 90 deg/s: the model before issue 18).
+  sim::Kinematics kinematics = sim::Kinematics::kOmni;
 };
 
 struct Room {
