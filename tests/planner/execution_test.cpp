@@ -518,6 +518,43 @@ TEST_F(Execution, StuckAwayFromDoorsRetriesThenFails) {
   EXPECT_EQ(ex.phase(), Executor::Phase::kFailed);
 }
 
+// A via point before another one counts as passed when the robot has gone by it (beyond the line across
+// the path through it, nearer the next one), not only within the via tolerance: the reactive level going
+// round an unmapped obstacle that a via point lies next to never comes that close (exp4_as_written).
+TEST_F(Execution, ViaPointGoneByCountsAsPassed) {
+  Executor ex(map_);
+  ex.on_pose({2.5, 13.0, 0.0});
+  ex.on_plan(plan("start_r1", "R4/bookcase"));
+  const std::size_t traverse_r4 = 7;
+  for (int i = 0; i < 500 && ex.step_index() < traverse_r4; ++i)
+    ex.on_pose({ex.active_goal()->position.x, ex.active_goal()->position.y, 0.0});
+  ASSERT_EQ(ex.step_index(), traverse_r4);
+  ASSERT_GE(ex.subgoals().size(), 2u) << "R4 is crossed through via points";
+  const Vec2 a = ex.subgoals()[0], b = ex.subgoals()[1];
+  const double tol = ex.active_goal()->tolerance_m;
+  const Vec2 u = (b - a) * (1.0 / norm(b - a));
+  const Vec2 n{-u.y, u.x};
+  const auto id = ex.active_goal()->goal_id;
+  // Beside it, before the line across the path: not passed.
+  const Vec2 before = a - 0.3 * u + 0.6 * n;
+  ASSERT_GT(distance(before, a), tol);
+  EXPECT_TRUE(ex.on_pose({before.x, before.y, 0.0}).goals.empty());
+  // Beyond the line but still nearer it than the next one: not passed.
+  const Vec2 beside = a + 0.1 * u + 0.6 * n;
+  ASSERT_LT(distance(beside, a), distance(beside, b));
+  EXPECT_TRUE(ex.on_pose({beside.x, beside.y, 0.0}).goals.empty());
+  EXPECT_EQ(ex.active_goal()->goal_id, id);
+  // Gone by: beyond the line and nearer the next via point, outside the tolerance of this one.
+  const Vec2 by = a + 0.6 * u + 0.4 * n;
+  ASSERT_GT(distance(by, a), tol);
+  ASSERT_LT(distance(by, b), distance(by, a));
+  const auto out = ex.on_pose({by.x, by.y, 0.0});
+  ASSERT_EQ(out.goals.size(), 1u);
+  expect_near(out.goals[0].position, b);
+  EXPECT_TRUE(out.reports.empty()) << "a via point passed is no step done";
+  EXPECT_EQ(ex.step_index(), traverse_r4);
+}
+
 TEST_F(Execution, NavigatorArrivalAdvancesOnlyForTheActiveGoal) {
   Executor ex(map_);
   ex.on_pose({2.5, 13.0, 0.0});

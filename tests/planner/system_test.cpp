@@ -319,11 +319,10 @@ class Experiment4 : public Experiments {
 };
 
 // Experiment 4 as the chapter writes it: the box appears in R4 on the geometric level's local path while the
-// robot is in C2 and cannot see it. Measured: the hierarchy keeps its one plan (0 replans, one revision) and
-// the robot arrives without touching the box, but the reactive level does not go round it alone: the
-// navigator reports stuck and the geometric level skips via points ("stuck: via point skipped"). The issue's
-// "0 skipped via points" is not met; this test pins what happens (docs/planner.md, "Experiment 4 as
-// written").
+// robot is in C2 and cannot see it. The hierarchy keeps its one plan (0 replans, one revision), the robot
+// arrives without touching the box, and the reactive level goes round it alone: 0 via points skipped. Two
+// via points lie 0.18 and 0.03 m from the box, nearer than the navigator goes; they count as passed when the
+// robot has gone by them (the geometric level's passing rule, docs/planner.md, "Experiment 4 as written").
 TEST_F(Experiment4, AsWrittenGoneRoundWithoutReplan) {
   const RunResult r = run_appearing("exp4_as_written.yaml");
   expect_arrived(r);
@@ -334,11 +333,9 @@ TEST_F(Experiment4, AsWrittenGoneRoundWithoutReplan) {
   EXPECT_THAT(h.blocked, ::testing::IsEmpty());
   EXPECT_TRUE(path_crosses_box()) << "the box is not on the geometric level's path: nothing to go round";
   EXPECT_FALSE(via_point_in_box());
-  // The geometric level's help, and nothing else: only via points skipped in R4 (no sub-goals planned again,
-  // no door approached again). When the reactive level goes round alone this becomes empty: update the test.
-  EXPECT_THAT(h.stuck, ::testing::Each(::testing::HasSubstr("traverse-room R4: stuck: via point skipped")));
-  EXPECT_THAT(h.stuck, ::testing::SizeIs(::testing::Le(2u)));
-  EXPECT_THAT(h.stuck, ::testing::Not(::testing::IsEmpty()));
+  // The reactive level alone went round it: the navigator never stuck, so no via point skipped, no sub-goals
+  // planned again, no door approached again (issue 18, item 2).
+  EXPECT_THAT(h.stuck, ::testing::IsEmpty());
   const double c = clearance();
   // On the way (came within 1.0 m of the box, robot centre to its surface) and never touched it (robot
   // radius 0.35 m plus 0.1 m).

@@ -474,6 +474,17 @@ ExecutionOutput Executor::on_gateway_state(std::string_view gateway, bool open) 
 bool Executor::reached(Vec2 p) const {
   const double d = distance(p, subgoals_.front());
   if (d <= goal_->tolerance_m) return true;
+  // A via point before another one is passed when the robot has gone by it:
+  // beyond the line through it across the path to the next one, and nearer
+  // that one than to it (already_past()'s rule for step targets). The
+  // reactive level going round an obstacle the map does not know keeps its
+  // clearance from it, and a via point planned on the map may lie closer to
+  // that obstacle than the via tolerance (exp4_as_written: 0.18 and 0.03 m
+  // from the box; the robot went all round it at 0.7 m, docs/planner.md).
+  if (subgoals_.size() > 1) {
+    const Vec2 along = subgoals_[1] - subgoals_.front();
+    if (dot(p - subgoals_.front(), along) >= 0.0 && distance(p, subgoals_[1]) < d) return true;
+  }
   // In front of a door: near the target and on the door's axis (the robot
   // may have come closer to the door than the target) is lined up too.
   const PlanStep& step = plan_.steps[step_];
