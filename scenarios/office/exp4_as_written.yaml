@@ -7,11 +7,11 @@
 # before then. It stands on the geometric level's local path across R4
 # (the segment between the via points (22.041, 10.083) and
 # (22.536, 11.009), the latter 0.01 m from its edge). Measured
-# (planner_system_test, Experiment4.AsWrittenGoneRoundWithoutReplan):
-# arrival, no collision, 0 replans, one plan revision -- but the navigator
-# (escape off, as under the planner) reports stuck twice going round it and
-# the geometric level skips two via points: the reactive level alone does
-# not do it. Boxes of 0.5-0.6 m between two via points behave the same.
+# (planner_system_test, Experiment4.AsWrittenGoneRoundWithoutReplan, the
+# omni Robuter): arrival, no collision, 0 replans, one plan revision and
+# 0 via points skipped: the reactive level goes round it alone, and the
+# geometric level counts the via points beside the box as passed once the
+# robot has gone by them.
 # docs/planner.md, "Experiment 4 as written".
 name: office_exp4_as_written
 description: R1 -> R4/bookcase; exp4's box appears in R4 on the robot's path while it is in C2, out of sensor range
