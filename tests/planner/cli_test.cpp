@@ -53,28 +53,32 @@ TEST(PlannerCli, PrintsTheChaptersFourPlans) {
   prose.prose = true;
   const CommandRun e3p = run(prose);
   EXPECT_EQ(e3p.code, 0) << e3p.err;
-  EXPECT_EQ(e3p.out,
-            "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up "
-            "to door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to "
-            "the bookcase.\n");
+  EXPECT_EQ(
+      e3p.out,
+      "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 "
+      "up "
+      "to door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to "
+      "the bookcase.\n");
 }
 
 TEST(PlannerCli, ProseFlagThroughTheSubcommand) {
   CLI::App app{"test", "fzm"};
   app::CliContext context;
   planner::add_planner_commands(app, context);
-  std::vector<std::string> args{"--prose", "R2/desk", "--to", "start_c1", "--from", kOfficeMap, "--map", "plan"};
+  std::vector<std::string> args{"--prose", "R2/desk",  "--to",  "start_c1",
+                                "--from",  kOfficeMap, "--map", "plan"};
   testing::internal::CaptureStdout();
   app.parse(args);  // CLI11 takes a reversed vector
   const std::string out = testing::internal::GetCapturedStdout();
   EXPECT_EQ(context.exit_code, 0);
-  EXPECT_EQ(out,
-            "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to "
-            "door D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the "
-            "desk.\n");
+  EXPECT_EQ(
+      out,
+      "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to "
+      "door D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the "
+      "desk.\n");
   CLI::App both{"test", "fzm"};
   planner::add_planner_commands(both, context);
-  std::vector<std::string> with_details{"--details", "--prose", "desk", "--to", "start_c1",
+  std::vector<std::string> with_details{"--details", "--prose",  "desk",  "--to", "start_c1",
                                         "--from",    kOfficeMap, "--map", "plan"};
   EXPECT_THROW(both.parse(with_details), CLI::ExcludesError);
 }

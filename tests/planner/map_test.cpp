@@ -257,7 +257,8 @@ TEST(PlannerMap, ShippedOfficeMapMatchesTheFloorPlan) {
   EXPECT_NEAR(from_j1.x, -2.0, 1e-9);
   EXPECT_NEAR(from_j1.y, 2.4, 1e-9);
   EXPECT_NEAR(from_j1.theta, 0.3, 1e-9);
-  const Pose2 back = m.across(*m.find_gateway("D1"), 2, Pose2{-2.0, 2.4, 0.0});  // a far side: to the near one
+  const Pose2 back =
+      m.across(*m.find_gateway("D1"), 2, Pose2{-2.0, 2.4, 0.0});  // a far side: to the near one
   EXPECT_NEAR(back.x, 6.0, 1e-9);
   EXPECT_NEAR(back.y, -0.6, 1e-9);
   EXPECT_THROW((void)m.across(*m.find_gateway("D1"), 0, Pose2{}), std::logic_error);

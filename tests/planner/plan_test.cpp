@@ -36,7 +36,8 @@ class OfficePlans : public ::testing::Test {
   static std::vector<std::string> names(const std::vector<PlanStep>& steps) {
     std::vector<std::string> out;
     const std::vector<Verb> verbs = chapter_verbs(steps);
-    for (std::size_t i = 0; i < steps.size(); ++i) out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
     return out;
   }
 
@@ -93,13 +94,16 @@ std::vector<std::string> words(std::string_view text) {
 }
 
 const char* const kChapterExperiment1 =
-    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to door "
+    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to "
+    "door "
     "D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the desk.";
 const char* const kChapterExperiment2 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, then "
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
+    "then "
     "follow corridor C1 and finally get-close-to goal position.";
 const char* const kChapterExperiments3And4 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up to "
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up "
+    "to "
     "door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to the "
     "bookcase.";
 
@@ -117,9 +121,10 @@ TEST_F(OfficePlans, Experiment2InTheChaptersWords) {
   const std::string got = prose("R1/start_r1", "C1/c1_goal");
   EXPECT_EQ(words(got), words(kChapterExperiment2)) << got;
   // The one difference: the chapter has no comma before "and finally" here (it has in 1 and 3).
-  EXPECT_EQ(got,
-            "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
-            "then follow corridor C1, and finally get-close-to goal position.");
+  EXPECT_EQ(
+      got,
+      "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
+      "then follow corridor C1, and finally get-close-to goal position.");
 }
 
 TEST_F(OfficePlans, Experiments3And4InTheChaptersWords) {
@@ -136,14 +141,15 @@ TEST_F(OfficePlans, FollowAndTraverseAreDecidedByTheNeighbouringSteps) {
   EXPECT_EQ(steps("start_c1", "desk")[2], "follow-corridor C2");
   // J1 entered from a corridor: traversed; through a door: reversed. C2's
   // start in the corridor, out by a door, is traversed.
-  EXPECT_THAT(steps("C2@2,1", "C1/c1_goal"),
-              ElementsAre("follow-corridor C2", "traverse-junction J1", "follow-corridor C1", "get-close-to c1_goal"));
-  EXPECT_THAT(steps("C2@2,1", "R2/desk"),
-              ElementsAre("traverse-corridor C2", "get-close-to D4", "cross D4", "traverse-room R2", "get-close-to desk"));
+  EXPECT_THAT(steps("C2@2,1", "C1/c1_goal"), ElementsAre("follow-corridor C2", "traverse-junction J1",
+                                                         "follow-corridor C1", "get-close-to c1_goal"));
+  EXPECT_THAT(steps("C2@2,1", "R2/desk"), ElementsAre("traverse-corridor C2", "get-close-to D4", "cross D4",
+                                                      "traverse-room R2", "get-close-to desk"));
   // A pose goal and a place not named after furniture are the chapter's "goal position".
-  EXPECT_EQ(prose("start_r1", "C1@2.5,1"),
-            "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
-            "then follow corridor C1, and finally get-close-to goal position.");
+  EXPECT_EQ(
+      prose("start_r1", "C1@2.5,1"),
+      "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
+      "then follow corridor C1, and finally get-close-to goal position.");
   // Both in one room: one step and the goal.
   EXPECT_EQ(prose("start_r1", "R1@6,3"), "first traverse room R1, and finally get-close-to goal position.");
 }
@@ -166,11 +172,12 @@ TEST_F(OfficePlans, WithD7BlockedTheRouteGoesThroughR3) {
   std::vector<std::string> got;
   got = names(r.value().steps);
   EXPECT_THAT(got, ElementsAre("traverse-room R1", "get-close-to D1", "cross D1", "traverse-corridor C2",
-                               "get-close-to D5", "cross D5", "traverse-room R3", "get-close-to D6", "cross D6",
-                               "traverse-room R4", "get-close-to bookcase"));
+                               "get-close-to D5", "cross D5", "traverse-room R3", "get-close-to D6",
+                               "cross D6", "traverse-room R4", "get-close-to bookcase"));
   // docs/office.md: 4.61 + 10.44 + 5.66 + 11.01.
   EXPECT_NEAR(r.value().total_cost_m,
-              std::hypot(3.5, 3.0) + std::hypot(10.0, 3.0) + std::hypot(4.0, 4.0) + std::hypot(4.6, 10.0), 1e-9);
+              std::hypot(3.5, 3.0) + std::hypot(10.0, 3.0) + std::hypot(4.0, 4.0) + std::hypot(4.6, 10.0),
+              1e-9);
 }
 
 TEST_F(OfficePlans, CostsAreTheFloorPlansRouteLengths) {
@@ -184,8 +191,8 @@ TEST_F(OfficePlans, CostsAreTheFloorPlansRouteLengths) {
   EXPECT_NEAR(sum, e1.value().total_cost_m, 1e-9);
   const auto e3 = planner_.plan("start_r1", "bookcase");
   ASSERT_TRUE(e3);
-  EXPECT_NEAR(e3.value().total_cost_m,
-              std::hypot(3.5, 3.0) + std::hypot(14.0, 2.0) + std::hypot(4.6, 5.0), 1e-9);
+  EXPECT_NEAR(e3.value().total_cost_m, std::hypot(3.5, 3.0) + std::hypot(14.0, 2.0) + std::hypot(4.6, 5.0),
+              1e-9);
 }
 
 TEST_F(OfficePlans, StepTargetsAreInTheStepsSectorFrame) {

@@ -66,20 +66,24 @@ std::vector<std::string> names(const msg::Plan& p) {
   const std::vector<PlanStep> steps = steps_of(p);
   const std::vector<Verb> verbs = chapter_verbs(steps);
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < steps.size(); ++i) out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
   return out;
 }
 
 // The chapter's sentences (§5.3), its subscripts written out, and the
 // comparison word for word (hyphens and punctuation are not words).
 const char* const kChapterExperiment1 =
-    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to door "
+    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to "
+    "door "
     "D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the desk.";
 const char* const kChapterExperiment2 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, then "
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
+    "then "
     "follow corridor C1 and finally get-close-to goal position.";
 const char* const kChapterExperiments3And4 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up to "
+    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up "
+    "to "
     "door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to the "
     "bookcase.";
 
@@ -238,8 +242,8 @@ TEST_F(Experiments, Experiment2RoomToCorridor) {
   EXPECT_EQ(words(first_plan_prose("r1")), words(kChapterExperiment2)) << first_plan_prose("r1");
 }
 
-const std::vector<std::string> kExp3 = {"traverse-room R1",     "get-close-to D1", "cross D1",
-                                        "traverse-corridor C2", "get-close-to D7", "cross D7",
+const std::vector<std::string> kExp3 = {"traverse-room R1",     "get-close-to D1",      "cross D1",
+                                        "traverse-corridor C2", "get-close-to D7",      "cross D7",
                                         "traverse-room R4",     "get-close-to bookcase"};
 
 TEST_F(Experiments, Experiment3RoomToBookcase) {

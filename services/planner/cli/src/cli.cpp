@@ -46,8 +46,9 @@ void add_planner_commands(CLI::App& root, app::CliContext& context) {
   plan->add_option("--to", options->to, "Goal, in the same forms as --from")->required();
   plan->add_option("--block", options->blocked, "Treat this gateway as closed (repeatable)");
   plan->add_flag("--details", options->details, "Also print each step's sector, target pose and cost");
-  plan->add_flag("--prose", options->prose,
-                 "Print the plan as one sentence in the chapter's words (section 5.3) instead of one step a line")
+  plan->add_flag(
+          "--prose", options->prose,
+          "Print the plan as one sentence in the chapter's words (section 5.3) instead of one step a line")
       ->excludes("--details");
   plan->callback(
       [options, &context] { context.exit_code = run_plan_command(*options, std::cout, std::cerr); });

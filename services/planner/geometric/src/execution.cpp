@@ -373,7 +373,8 @@ bool Executor::check_strayed(ExecutionOutput& out) {
     for (const std::size_t g : map_->sectors()[*sector_].gateways) {
       const Gateway& gw = map_->gateways()[g];
       const auto side = gw.side_in(*sector_);
-      if (gw.sides.size() == 3 && side && *side > 0) route.push_back(gw.sides[static_cast<std::size_t>(3 - *side)].sector);
+      if (gw.sides.size() == 3 && side && *side > 0)
+        route.push_back(gw.sides[static_cast<std::size_t>(3 - *side)].sector);
     }
   }
   if (!last_step()) route.push_back(plan_.steps[step_ + 1].sector);
@@ -397,8 +398,9 @@ bool Executor::check_strayed(ExecutionOutput& out) {
             compose(known->second, inverse(map_->across(g, *side, static_cast<int>(k), Pose2{})));
         if (!deep_inside(other, frame)) continue;
         // Two gateways may join the same sectors: the one nearest the robot is the way it went.
-        const double d = distance(
-            pose_->position(), apply(known->second, gw.sides[static_cast<std::size_t>(*side)].pose.position()));
+        const double d =
+            distance(pose_->position(),
+                     apply(known->second, gw.sides[static_cast<std::size_t>(*side)].pose.position()));
         if (d < best) {
           best = d;
           off = other;

@@ -252,7 +252,8 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
         fail(sides, m.field("sides"), "expected 2 sides (or 3 for a door onto two sectors)");
       }
       if (sides.size() == 3 && g.kind != GatewayKind::kDoor) {
-        fail(sides, m.field("sides"), "only a door may have 3 sides (a near face and a far face onto two sectors)");
+        fail(sides, m.field("sides"),
+             "only a door may have 3 sides (a near face and a far face onto two sectors)");
       }
       g.sides.resize(sides.size());
       for (std::size_t k = 0; k < sides.size(); ++k) {
@@ -271,7 +272,8 @@ TopologicalMap Parser::parse(const YAML::Node& root) {
         }
         for (std::size_t j = 0; j < k; ++j) {
           if (g.sides[j].sector == side.sector) {
-            fail(sides, m.field("sides"), (sides.size() == 2 ? "both sides are in sector " : "two sides are in sector ") + s.id);
+            fail(sides, m.field("sides"),
+                 (sides.size() == 2 ? "both sides are in sector " : "two sides are in sector ") + s.id);
           }
         }
       }
@@ -378,7 +380,8 @@ Pose2 TopologicalMap::across(std::size_t gateway, int from_side, const Pose2& po
   return across(gateway, from_side, from_side == 0 ? 1 : 0, pose_in_from);
 }
 
-Pose2 TopologicalMap::across(std::size_t gateway, int from_side, int to_side, const Pose2& pose_in_from) const {
+Pose2 TopologicalMap::across(std::size_t gateway, int from_side, int to_side,
+                             const Pose2& pose_in_from) const {
   const Gateway& g = gateways_.at(gateway);
   const Pose2& from = g.sides.at(static_cast<std::size_t>(from_side)).pose;
   const Pose2& to = g.sides.at(static_cast<std::size_t>(to_side)).pose;

@@ -56,7 +56,8 @@ std::vector<Verb> chapter_verbs(const std::vector<PlanStep>& steps) {
   for (std::size_t i = 0; i < steps.size(); ++i) {
     switch (steps[i].action) {
       case Action::kFollowCorridor: {
-        const bool at_junction = (i > 0 && is(i - 1, Action::kTraverseJunction)) || is(i + 1, Action::kTraverseJunction);
+        const bool at_junction =
+            (i > 0 && is(i - 1, Action::kTraverseJunction)) || is(i + 1, Action::kTraverseJunction);
         out.push_back(at_junction ? Verb::kFollowCorridor : Verb::kTraverseCorridor);
         break;
       }
@@ -108,7 +109,8 @@ std::string plan_prose(const std::vector<PlanStep>& steps, const TopologicalMap&
       door_approached = true;
     } else {  // the goal: "the desk" when it is named after a piece of furniture of its sector
       bool furniture = false;
-      for (const Obstacle& o : map.sectors().at(step.sector).obstacles) furniture = furniture || o.id == step.object;
+      for (const Obstacle& o : map.sectors().at(step.sector).obstacles)
+        furniture = furniture || o.id == step.object;
       phrase = furniture ? "get-close-to the " + step.object : "get-close-to goal position";
     }
     phrases.push_back(std::move(phrase));
@@ -190,7 +192,8 @@ struct SideVertices {
   explicit SideVertices(const TopologicalMap& m) {
     for (std::size_t g = 0; g < m.gateways().size(); ++g) {
       first.push_back(static_cast<std::uint32_t>(side.size()));
-      for (std::size_t k = 0; k < m.gateways()[g].sides.size(); ++k) side.emplace_back(g, static_cast<int>(k));
+      for (std::size_t k = 0; k < m.gateways()[g].sides.size(); ++k)
+        side.emplace_back(g, static_cast<int>(k));
       if (m.gateways()[g].sides.size() == 3) side.emplace_back(g, 0);  // the near face, "out"
     }
     first.push_back(static_cast<std::uint32_t>(side.size()));

@@ -80,16 +80,17 @@ enum class Verb {
   kCross
 };
 
-/// follow-corridor, traverse-corridor, traverse-junction, reverse-junction, traverse-room, get-close-to, cross.
+/// follow-corridor, traverse-corridor, traverse-junction, reverse-junction, traverse-room, get-close-to,
+/// cross.
 std::string_view to_string(Verb verb);
 
 /// One verb per step of `steps` (a plan's, in order).
 std::vector<Verb> chapter_verbs(const std::vector<PlanStep>& steps);
 
 /// The plan told as the chapter tells its four plans, for example
-/// "first traverse room R1 up to door D1, get-close-to door D1, then cross it, ..., and finally get-close-to the
-/// bookcase." (docs/planner.md, "The plan in the chapter's words"). `map` names the sectors' kinds and the
-/// goal's furniture.
+/// "first traverse room R1 up to door D1, get-close-to door D1, then cross it, ..., and finally get-close-to
+/// the bookcase." (docs/planner.md, "The plan in the chapter's words"). `map` names the sectors' kinds and
+/// the goal's furniture.
 std::string plan_prose(const std::vector<PlanStep>& steps, const TopologicalMap& map);
 
 /// A resolved start or goal.
