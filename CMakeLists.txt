@@ -47,6 +47,8 @@ find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# Function terms of the fuzzy engine (common/fuzzy).
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 if(FZM_BUILD_TESTS)

@@ -23,10 +23,12 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   # geometry and world model
   libeigen3-dev libfcl-dev liboctomap-dev
-  # configuration, logging, command line, storage, figures
-  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev libcairo2-dev
+  # configuration, logging, command line, storage, figures, fuzzy Function terms
+  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev libcairo2-dev libmuparser-dev
   # tests and benchmarks (fuzzylite and Boost.Graph are oracles/peers only)
   libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libboost-graph-dev
+  # fuzzylite's example engines (/usr/share/doc/fuzzylite/examples), oracle tests
+  fuzzylite
   # MCAP round-trip test runs the official TypeScript readers under Node
   nodejs
 )

@@ -1,8 +1,10 @@
 # fzm_fuzzy: the fuzzy inference engine of the chapter (terms, Mamdani and
-# Sugeno inference, YAML and FLL controller files). No DDS, no fuzzylite.
+# Sugeno inference, fuzzylite's FLL language, YAML). No DDS, no fuzzylite;
+# Function terms are parsed by muparser (libmuparser-dev).
 fzm_library(fzm_fuzzy INSTALL
-  SOURCES src/term.cpp src/model.cpp src/controller.cpp src/compile.cpp src/evaluate.cpp src/yaml_io.cpp src/fll_io.cpp
-  PRIVATE_LIBS yaml-cpp)
+  SOURCES src/term.cpp src/model.cpp src/controller.cpp src/compile.cpp src/evaluate.cpp src/general.cpp
+          src/yaml_io.cpp src/fll_io.cpp
+  PRIVATE_LIBS yaml-cpp PkgConfig::MUPARSER)
 # LoadError is one of the project's config::ConfigError.
 target_link_libraries(fzm_fuzzy PUBLIC fzm_config)
 

@@ -130,25 +130,68 @@ TEST(Fll, TinyEngineAndDefault) {
   EXPECT_DOUBLE_EQ(c.model().outputs[0].default_value, 0.5);
 }
 
-TEST(Fll, UnsupportedFeaturesAreRefusedWithTheirLine) {
+// Issue 21: fuzzylite's whole language is read; what is left to refuse is
+// what fuzzylite itself cannot evaluate, at its line.
+TEST(Fll, ProblemsAreRefusedWithTheirLine) {
+  EXPECT_EQ(error_of(edit(kTiny, "if a is lo then", "if a is lo and a is hi then")),
+            "x.fll:19:1: rule 1: uses 'and' but the conjunction is none");
   EXPECT_EQ(error_of(edit(kTiny, "if a is lo then", "if a is lo or a is hi then")),
-            "x.fll:19:1: rule: 'or' is not supported (AND rules without hedges only)");
-  EXPECT_EQ(error_of(edit(kTiny, "if a is lo then", "if a is very lo then")),
-            "x.fll:19:1: rule: 'very' is not supported (AND rules without hedges only)");
-  EXPECT_EQ(error_of(edit(kTiny, "term: hi Ramp 0 1", "term: hi Cosine 0.5 1")),
-            "x.fll:6:1: term type 'Cosine' is not supported");
-  EXPECT_EQ(error_of(edit(kTiny, "term: hi Ramp 0 1", "term: hi Ramp 0 1 0.5")),
-            "x.fll:6:1: term 'hi': heights other than 1 are not supported");
+            "x.fll:19:1: rule 1: uses 'or' but the disjunction is none");
+  EXPECT_EQ(error_of(edit(kTiny, "if a is lo then", "if a is lo or (a is hi then")),
+            "x.fll:19:1: rule: missing ')'");
+  EXPECT_EQ(error_of(edit(kTiny, "if a is lo then", "if a is quite lo then")),
+            "x.fll:19:1: rule: 'a' has no term 'quite'");
+  EXPECT_EQ(error_of(edit(kTiny, "term: hi Ramp 0 1", "term: hi Wave 0.5 1")),
+            "x.fll:6:1: term type 'Wave' is not one of fuzzylite's");
+  EXPECT_EQ(error_of(edit(kTiny, "term: hi Ramp 0 1", "term: hi Cosine 0.5 1 1 1")),
+            "x.fll:6:1: Cosine takes 2 parameters (and an optional height)");
   EXPECT_EQ(error_of(edit(kTiny, "then z is one", "then z is two")),
             "x.fll:20:1: rule: output 'z' has no term 'two'");
-  EXPECT_EQ(error_of(edit(kTiny, "activation: General", "activation: Highest 2")),
-            "x.fll:18:1: activation 'Highest 2' is not supported (General)");
+  EXPECT_EQ(error_of(edit(kTiny, "activation: General", "activation: Loudest 2")),
+            "x.fll:18:1: activation 'Loudest' is not one of fuzzylite's");
+  EXPECT_EQ(error_of(edit(kTiny, "conjunction: none", "conjunction: Average")),
+            "x.fll:17:1: conjunction 'Average' is not one of fuzzylite's t-norms");
   EXPECT_EQ(
       error_of(edit(edit(kTiny, "Constant 0", "Triangle 0 0.2 0.4"), "Constant 1", "Triangle 0.6 0.8 1")),
-      "x.fll:11:1: WeightedAverage on membership sets is Tsukamoto inference in fuzzylite, which is not "
-      "supported");
+      "x.fll:11:1: WeightedAverage TakagiSugeno on membership sets: use Tsukamoto or Automatic");
+  EXPECT_EQ(error_of(edit(edit(kTiny, "Constant 0", "Triangle 0 0.2 0.4"), "WeightedAverage TakagiSugeno",
+                          "Centroid 100")),
+            "x.fll:11:1: Centroid needs an aggregation");
   EXPECT_EQ(error_of(edit(kTiny, "range: 0 1\n  term: lo", "range: 1 0\n  term: lo")),
             "x.fll:4:1: range must be finite with min < max");
+}
+
+// Issue 21: the features beyond the chapter's are read into the model and
+// select the general path; the chapter's FLL keeps the fast path.
+TEST(Fll, WholeLanguageIsRead) {
+  EXPECT_NE(Controller(parse_fll(kTiny)).path(), EvalPath::General);
+  const Model m = parse_fll(
+      edit(edit(edit(kTiny, "conjunction: none", "conjunction: Minimum\n  disjunction: Maximum"),
+                "term: hi Ramp 0 1", "term: hi Cosine 0.5 1 0.8\n  term: mid Function 1 - abs(a - 0.5)"),
+           "if a is lo then z is zero",
+           "if (a is very lo or a is not mid) and a is any then z is somewhat zero with 0.5"),
+      "x.fll");
+  ASSERT_EQ(m.rules.size(), 2u);
+  const Rule& r = m.rules[0];
+  EXPECT_TRUE(r.antecedents.empty());
+  // postfix: a is very lo, a is not mid, or, a is any, and
+  ASSERT_EQ(r.expression.size(), 5u);
+  EXPECT_EQ(r.expression[0].hedges, std::vector<Hedge>{Hedge::Very});
+  EXPECT_EQ(r.expression[2].kind, RuleToken::Kind::Or);
+  EXPECT_EQ(r.expression[3].hedges, std::vector<Hedge>{Hedge::Any});
+  EXPECT_EQ(r.expression[4].kind, RuleToken::Kind::And);
+  EXPECT_EQ(r.consequents[0].hedges, std::vector<Hedge>{Hedge::Somewhat});
+  EXPECT_DOUBLE_EQ(r.weight, 0.5);
+  EXPECT_DOUBLE_EQ(m.inputs[0].terms[1].height, 0.8);
+  EXPECT_TRUE(std::holds_alternative<Function>(m.inputs[0].terms[2].shape));
+  Controller c(m);
+  EXPECT_EQ(c.path(), EvalPath::General);
+  // a = 0: lo = 1, very lo = 1; rule 1 fires 0.5 * 1, somewhat -> sqrt(0.5);
+  // hi (Cosine around 0.5, width 1) is 0 at 0: z = 0.
+  EXPECT_DOUBLE_EQ(c.evaluate({0.0}), 0.0);
+  // The export reads back to the same outputs.
+  Controller back(parse_fll(to_fll(m)));
+  for (double a : {0.1, 0.3, 0.5, 0.77, 1.0}) EXPECT_DOUBLE_EQ(back.evaluate({a}), c.evaluate({a})) << a;
 }
 
 // Issue 15: a Sugeno constant outside its output range, at its line.

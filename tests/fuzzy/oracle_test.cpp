@@ -5,6 +5,8 @@
 #include <fl/Headers.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -245,6 +247,73 @@ TEST_F(Oracle, RandomMamdaniCentroidControllers) {
     auto e = to_fuzzylite(m);
     ASSERT_LE(compare(m, *e, 1000, 200 + static_cast<std::uint64_t>(trial), 1e-6), 1e-6) << to_fll(m);
   }
+}
+
+// Issue 21: fzm and fuzzylite each read the same FLL file and are compared
+// on the same sequence of inputs (lock-previous carries state), output by
+// output, within 1e-9 of the output's range.
+void compare_file_engines(const std::string& text, const std::string& name, int samples, std::uint64_t seed) {
+  SCOPED_TRACE(name);
+  Model m;
+  try {
+    m = parse_fll(text, name);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "fzm does not read it: " << e.what();
+    return;
+  }
+  std::unique_ptr<fl::Engine> e(fl::FllImporter().fromString(text));
+  std::string why;
+  ASSERT_TRUE(e->isReady(&why)) << why;
+  Controller c(m);
+  std::mt19937_64 rng(seed);
+  std::vector<double> in(c.input_count()), out(c.output_count());
+  std::size_t finite = 0;
+  for (int k = 0; k < samples; ++k) {
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const double span = m.inputs[i].max - m.inputs[i].min;
+      in[i] = std::uniform_real_distribution<double>(m.inputs[i].min - 0.1 * span,
+                                                     m.inputs[i].max + 0.1 * span)(rng);
+      e->getInputVariable(i)->setValue(in[i]);
+    }
+    e->process();
+    for (std::size_t o = 0; o < out.size(); ++o) finite += std::isfinite(e->getOutputVariable(o)->getValue());
+    c.evaluate(in, out);
+    for (std::size_t o = 0; o < out.size(); ++o) {
+      const double want = e->getOutputVariable(o)->getValue();
+      const double tol = 1e-9 * std::max(1.0, m.outputs[o].max - m.outputs[o].min);
+      const bool same = (std::isnan(want) && std::isnan(out[o])) || std::abs(want - out[o]) <= tol;
+      if (!same) {
+        ADD_FAILURE() << "sample " << k << " output " << m.outputs[o].name << ": fuzzylite " << want
+                      << " fzm " << out[o] << " (path " << static_cast<int>(c.path()) << ")";
+        return;
+      }
+    }
+  }
+  // Most samples give a finite output: the comparison is not of NaNs.
+  EXPECT_GT(finite, out.size() * static_cast<std::size_t>(samples) / 2);
+  std::printf("%-70s %s path, %zu of %zu outputs finite\n", name.c_str(),
+              c.path() == EvalPath::General ? "general" : "fast", finite,
+              out.size() * static_cast<std::size_t>(samples));
+}
+
+std::vector<std::string> example_files() {
+  std::vector<std::string> files;
+  const std::filesystem::path root = "/usr/share/doc/fuzzylite/examples";
+  if (!std::filesystem::exists(root)) return files;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(root)) {
+    if (f.path().extension() == ".fll") files.push_back(f.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Every example engine Debian's fuzzylite package ships (31 FLL files in
+// fuzzylite 6.0+dfsg-6; deploy/setup.sh installs the package).
+TEST_F(Oracle, DebianExampleEngines) {
+  const auto files = example_files();
+  ASSERT_GE(files.size(), 31u) << "install Debian's fuzzylite package (deploy/setup.sh)";
+  std::uint64_t seed = 300;
+  for (const std::string& f : files) compare_file_engines(read(f), f, 2000, seed++);
 }
 
 }  // namespace

@@ -240,6 +240,10 @@ std::shared_ptr<const Compiled> compile(Model model, const CompileOptions& optio
   auto c = std::make_shared<Compiled>();
   c->model = std::move(model);
   const Model& m = c->model;
+  if (!fast_path_eligible(m)) {
+    c->interp = compile_general(m);
+    return c;
+  }
   c->product_and = m.conjunction == Norm::Product;
   c->product_impl = m.implication == Norm::Product;
   c->in.resize(m.inputs.size());
@@ -279,6 +283,10 @@ std::shared_ptr<const Compiled> compile(Model model, const CompileOptions& optio
 
 Workspace make_workspace(const Compiled& c) {
   Workspace w;
+  if (c.interp) {
+    w.general = GeneralStateHandle(make_general_state(*c.interp));
+    return w;
+  }
   const std::size_t n = c.in.size();
   w.x.assign(n, 0.0);
   w.act_term.assign(n * c.max_terms, 0);
@@ -297,6 +305,24 @@ Workspace make_workspace(const Compiled& c) {
   w.cell.assign(n, 0);
   w.samples.assign(static_cast<std::size_t>(c.max_resolution), 0.0);
   return w;
+}
+
+GeneralStateHandle::GeneralStateHandle(const GeneralStateHandle& o)
+    : s_(o.s_ ? clone_general_state(*o.s_) : nullptr) {}
+GeneralStateHandle& GeneralStateHandle::operator=(const GeneralStateHandle& o) {
+  if (this != &o) *this = GeneralStateHandle(o);
+  return *this;
+}
+GeneralStateHandle& GeneralStateHandle::operator=(GeneralStateHandle&& o) noexcept {
+  if (this != &o) {
+    destroy_general_state(s_);
+    s_ = o.s_;
+    o.s_ = nullptr;
+  }
+  return *this;
+}
+GeneralStateHandle::~GeneralStateHandle() {
+  destroy_general_state(s_);
 }
 
 }  // namespace fzm::fuzzy::detail

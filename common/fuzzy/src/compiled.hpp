@@ -11,6 +11,7 @@
 
 #include "fzm/fuzzy/controller.hpp"
 #include "fzm/fuzzy/model.hpp"
+#include "general.hpp"
 #include "mf.hpp"
 
 namespace fzm::fuzzy::detail {
@@ -84,8 +85,9 @@ struct Compiled {
     std::vector<double> cell_weight, cell_z;
   };
   std::vector<Group> groups;
-  bool table = false;             // every rule is in a group
-  std::vector<unsigned> general;  // rules evaluated through the buckets
+  bool table = false;                     // every rule is in a group
+  std::shared_ptr<const General> interp;  // set: the general path (nothing else is compiled)
+  std::vector<unsigned> general;          // rules evaluated through the buckets
 };
 
 // Validates (throws ModelError) and compiles.

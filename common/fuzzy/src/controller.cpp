@@ -20,17 +20,19 @@ const Model& Controller::model() const noexcept {
   return compiled_->model;
 }
 std::size_t Controller::input_count() const noexcept {
-  return compiled_->in.size();
+  return compiled_->model.inputs.size();
 }
 std::size_t Controller::output_count() const noexcept {
-  return compiled_->out.size();
+  return compiled_->model.outputs.size();
 }
 EvalPath Controller::path() const noexcept {
+  if (compiled_->interp) return EvalPath::General;
   return compiled_->table ? EvalPath::Table : EvalPath::Rules;
 }
 
 void Controller::reset() noexcept {
   std::fill(ws_.previous.begin(), ws_.previous.end(), std::numeric_limits<double>::quiet_NaN());
+  if (ws_.general.get()) detail::general_reset(*ws_.general.get());
 }
 
 }  // namespace fzm::fuzzy

@@ -311,6 +311,10 @@ void rules_pass(const Compiled& c, Workspace& w, Pass& pass) {
 
 void Controller::evaluate(std::span<const double> inputs, std::span<double> outputs) {
   const detail::Compiled& c = *compiled_;
+  if (c.interp) {
+    detail::general_evaluate(*c.interp, *ws_.general.get(), inputs, outputs);
+    return;
+  }
   assert(inputs.size() == c.in.size() && outputs.size() == c.out.size());
   detail::fuzzify(c, ws_, inputs);
   detail::Pass pass(c, ws_);
@@ -320,7 +324,7 @@ void Controller::evaluate(std::span<const double> inputs, std::span<double> outp
 }
 
 double Controller::evaluate(std::span<const double> inputs) {
-  assert(compiled_->out.size() == 1);
+  assert(output_count() == 1);
   double out = 0.0;
   evaluate(inputs, std::span<double>(&out, 1));
   return out;
@@ -328,6 +332,10 @@ double Controller::evaluate(std::span<const double> inputs) {
 
 void Controller::evaluate_exhaustive(std::span<const double> inputs, std::span<double> outputs) {
   const detail::Compiled& c = *compiled_;
+  if (c.interp) {
+    detail::general_evaluate(*c.interp, *ws_.general.get(), inputs, outputs);
+    return;
+  }
   assert(inputs.size() == c.in.size() && outputs.size() == c.out.size());
   for (std::size_t i = 0; i < c.in.size(); ++i) {
     double x = inputs[i];

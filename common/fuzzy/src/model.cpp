@@ -63,6 +63,7 @@ std::vector<double> vertices(const Shape& shape) {
     case detail::MfKind::Rectangle:
       return {f.p0, f.p1};
     default:
+      if (const auto* d = std::get_if<Discrete>(&shape)) return d->x;
       return {};
   }
 }
@@ -80,6 +81,16 @@ std::vector<double> positions(const Shape& shape) {
         if constexpr (std::is_same_v<S, Gaussian>) return {t.mean};
         if constexpr (std::is_same_v<S, Bell>) return {t.center};
         if constexpr (std::is_same_v<S, Sigmoid>) return {t.inflection};
+        if constexpr (std::is_same_v<S, ZShape> || std::is_same_v<S, SShape>) return {t.start, t.end};
+        if constexpr (std::is_same_v<S, PiShape>)
+          return {t.bottom_left, t.top_left, t.top_right, t.bottom_right};
+        if constexpr (std::is_same_v<S, Cosine> || std::is_same_v<S, Spike>) return {t.center};
+        if constexpr (std::is_same_v<S, Concave>) return {t.inflection, t.end};
+        if constexpr (std::is_same_v<S, Binary>) return {t.start};
+        if constexpr (std::is_same_v<S, SigmoidDifference> || std::is_same_v<S, SigmoidProduct>)
+          return {t.left, t.right};
+        if constexpr (std::is_same_v<S, GaussianProduct>) return {t.mean_a, t.mean_b};
+        if constexpr (std::is_same_v<S, Discrete>) return {t.x.front(), t.x.back()};
         return {};
       },
       shape);
@@ -128,18 +139,17 @@ double representative_value(const OutputVariable& output, std::size_t term) {
   for (double v : vertices(t.shape)) {
     if (v > output.min && v < output.max) cuts.push_back(v);
   }
-  if (cuts.size() == 2 && vertices(t.shape).empty()) {
+  if (cuts.size() == 2 && (vertices(t.shape).empty() || std::holds_alternative<Discrete>(t.shape))) {
     for (int i = 1; i < 4096; ++i) cuts.push_back(output.min + (output.max - output.min) * i / 4096.0);
   }
   std::sort(cuts.begin(), cuts.end());
-  const detail::Mf f = detail::flatten(t.shape);
   const double g = 1.0 / std::sqrt(3.0);
   double area = 0, moment = 0;
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
     const double h = (cuts[i + 1] - cuts[i]) / 2, m = (cuts[i + 1] + cuts[i]) / 2;
     if (h <= 0) continue;
     for (double x : {m - g * h, m + g * h}) {
-      const double y = detail::eval(f, x);
+      const double y = t.height * membership(t.shape, x);
       area += h * y;
       moment += h * y * x;
     }
@@ -171,7 +181,7 @@ void validate(const Model& model) {
     const std::string what = "input '" + in.name + "'";
     check_variable(what, in.name, in.min, in.max, in.terms, names);
     for (const Term& t : in.terms) {
-      if (!is_membership(t.shape))
+      if (!is_membership(t.shape) && !std::holds_alternative<Function>(t.shape))
         fail(what + ", term '" + t.name + "': inputs take membership functions only");
     }
   }
@@ -181,27 +191,62 @@ void validate(const Model& model) {
     for (std::size_t i = 0; i < out.terms.size(); ++i) {
       const Term& t = out.terms[i];
       const bool mf = is_membership(t.shape);
-      if (model.kind == EngineKind::Mamdani && !mf)
+      const bool function = std::holds_alternative<Function>(t.shape);
+      if (model.kind == EngineKind::Mamdani && !mf && !function)
         fail(what + ", term '" + t.name + "': a Mamdani output takes membership functions");
       if (model.kind == EngineKind::Sugeno && mf)
-        fail(what + ", term '" + t.name + "': a Sugeno output takes constant or linear terms");
+        fail(what + ", term '" + t.name + "': a Sugeno output takes constant, linear or function terms");
+      if (is_integral(out.defuzzifier) && !mf && !function)
+        fail(what + ", term '" + t.name + "': " + std::string(to_string(out.defuzzifier)) +
+             " needs membership functions");
       if (const auto* lin = std::get_if<Linear>(&t.shape);
           lin && lin->coefficients.size() != model.inputs.size())
         fail(what + ", term '" + t.name + "': linear needs one coefficient per input (" +
              std::to_string(model.inputs.size()) + ") plus the constant");
-      if (model.kind == EngineKind::Mamdani && out.defuzzifier == Defuzzifier::WeightedAverage)
+      if (mf && !is_integral(out.defuzzifier) && out.weighted == WeightedType::TakagiSugeno)
         (void)representative_value(out, i);
     }
-    if (out.defuzzifier == Defuzzifier::Centroid) {
-      if (model.kind != EngineKind::Mamdani) fail(what + ": centroid needs a Mamdani controller");
+    if (is_integral(out.defuzzifier)) {
+      if (model.kind == EngineKind::Sugeno)
+        fail(what + ": " + std::string(to_string(out.defuzzifier)) + " needs membership-set outputs");
       if (out.resolution < 1 || out.resolution > 1000000) fail(what + ": resolution must be in [1, 1000000]");
+      if (out.aggregation == SNorm::None)
+        fail(what + ": " + std::string(to_string(out.defuzzifier)) + " needs an aggregation");
     }
   }
   if (model.rules.empty()) fail("the controller has no rules");
   for (std::size_t r = 0; r < model.rules.size(); ++r) {
     const Rule& rule = model.rules[r];
     const std::string what = "rule " + std::to_string(r + 1);
-    if (rule.antecedents.empty()) fail(what + ": no antecedent");
+    if (rule.antecedents.empty() && rule.expression.empty()) fail(what + ": no antecedent");
+    if (!rule.antecedents.empty() && !rule.expression.empty())
+      fail(what + ": antecedents and an expression are exclusive");
+    const std::size_t blocks = std::max<std::size_t>(1, model.blocks.size());
+    if (rule.block >= blocks) fail(what + ": no rule block " + std::to_string(rule.block));
+    const Norm conj = model.blocks.empty() ? model.conjunction : model.blocks[rule.block].conjunction;
+    const Norm impl = model.blocks.empty() ? model.implication : model.blocks[rule.block].implication;
+    const SNorm disj = model.blocks.empty() ? SNorm::Maximum : model.blocks[rule.block].disjunction;
+    if (rule.antecedents.size() > 1 && conj == Norm::None)
+      fail(what + ": uses 'and' but the conjunction is none");
+    std::size_t depth = 0;
+    for (const RuleToken& t : rule.expression) {
+      if (t.kind == RuleToken::Kind::Proposition) {
+        const bool any = !t.hedges.empty() && t.hedges.back() == Hedge::Any;
+        if (t.output ? t.variable >= model.outputs.size() : t.variable >= model.inputs.size())
+          fail(what + ": proposition on a missing variable");
+        const auto& terms = t.output ? model.outputs[t.variable].terms : model.inputs[t.variable].terms;
+        if (!any && t.term >= terms.size()) fail(what + ": proposition on a missing term");
+        ++depth;
+        continue;
+      }
+      if (depth < 2) fail(what + ": operator without two operands");
+      --depth;
+      if (t.kind == RuleToken::Kind::And && conj == Norm::None)
+        fail(what + ": uses 'and' but the conjunction is none");
+      if (t.kind == RuleToken::Kind::Or && disj == SNorm::None)
+        fail(what + ": uses 'or' but the disjunction is none");
+    }
+    if (!rule.expression.empty() && depth != 1) fail(what + ": the antecedent is not one expression");
     if (rule.consequents.empty()) fail(what + ": no consequent");
     if (!std::isfinite(rule.weight) || rule.weight < 0) fail(what + ": weight must be finite and >= 0");
     std::vector<bool> seen_in(model.inputs.size()), seen_out(model.outputs.size());
@@ -216,8 +261,45 @@ void validate(const Model& model) {
         fail(what + ": consequent refers to a missing output or term");
       if (seen_out[c.output]) fail(what + ": output '" + model.outputs[c.output].name + "' appears twice");
       seen_out[c.output] = true;
+      if (is_integral(model.outputs[c.output].defuzzifier) && impl == Norm::None)
+        fail(what + ": output '" + model.outputs[c.output].name + "' needs an implication");
     }
   }
+}
+
+bool is_integral(Defuzzifier d) noexcept {
+  return d != Defuzzifier::WeightedAverage && d != Defuzzifier::WeightedSum;
+}
+
+bool fast_path_eligible(const Model& m) {
+  if (m.kind == EngineKind::Hybrid || !m.blocks.empty()) return false;
+  auto fast_norm = [](Norm n) { return n == Norm::Minimum || n == Norm::Product; };
+  if (!fast_norm(m.conjunction) || !fast_norm(m.implication)) return false;
+  auto fast_terms = [](const std::vector<Term>& terms) {
+    for (const Term& t : terms) {
+      if (t.shape.index() > 9 /* Linear: the chapter's shapes come first */ || t.height != 1.0) return false;
+    }
+    return true;
+  };
+  for (const InputVariable& in : m.inputs) {
+    if (!in.enabled || !fast_terms(in.terms)) return false;
+  }
+  for (const OutputVariable& out : m.outputs) {
+    if (!out.enabled || !fast_terms(out.terms)) return false;
+    if (out.defuzzifier == Defuzzifier::Centroid) {
+      if (out.aggregation != SNorm::Maximum) return false;
+    } else if (out.defuzzifier != Defuzzifier::WeightedAverage ||
+               out.weighted != WeightedType::TakagiSugeno) {
+      return false;
+    }
+  }
+  for (const Rule& r : m.rules) {
+    if (!r.expression.empty() || r.block != 0) return false;
+    for (const Consequent& c : r.consequents) {
+      if (!c.hedges.empty()) return false;
+    }
+  }
+  return true;
 }
 
 std::size_t find_input(const Model& model, std::string_view name) noexcept {
@@ -242,13 +324,43 @@ std::size_t find_term(const std::vector<Term>& terms, std::string_view name) noe
 }
 
 std::string_view to_string(EngineKind kind) noexcept {
-  return kind == EngineKind::Mamdani ? "mamdani" : "sugeno";
+  static constexpr std::string_view k[] = {"mamdani", "sugeno", "hybrid"};
+  return k[static_cast<int>(kind)];
 }
 std::string_view to_string(Norm norm) noexcept {
-  return norm == Norm::Minimum ? "minimum" : "product";
+  static constexpr std::string_view k[] = {
+      "minimum",          "product",          "bounded_difference", "drastic_product",
+      "einstein_product", "hamacher_product", "nilpotent_minimum",  "none"};
+  return k[static_cast<int>(norm)];
+}
+std::string_view to_string(SNorm norm) noexcept {
+  static constexpr std::string_view k[] = {
+      "none",         "maximum",      "algebraic_sum",     "bounded_sum",    "drastic_sum",
+      "einstein_sum", "hamacher_sum", "nilpotent_maximum", "normalized_sum", "unbounded_sum"};
+  return k[static_cast<int>(norm)];
 }
 std::string_view to_string(Defuzzifier d) noexcept {
-  return d == Defuzzifier::Centroid ? "centroid" : "weighted_average";
+  static constexpr std::string_view k[] = {"weighted_average",    "centroid",        "bisector",
+                                           "smallest_of_maximum", "mean_of_maximum", "largest_of_maximum",
+                                           "weighted_sum"};
+  return k[static_cast<int>(d)];
+}
+std::string_view to_string(Hedge h) noexcept {
+  static constexpr std::string_view k[] = {"any", "extremely", "not", "seldom", "somewhat", "very"};
+  return k[static_cast<int>(h)];
+}
+std::string_view to_string(WeightedType t) noexcept {
+  static constexpr std::string_view k[] = {"takagi_sugeno", "tsukamoto", "automatic"};
+  return k[static_cast<int>(t)];
+}
+std::string_view to_string(Activation::Kind a) noexcept {
+  static constexpr std::string_view k[] = {"general", "first",        "last",     "highest",
+                                           "lowest",  "proportional", "threshold"};
+  return k[static_cast<int>(a)];
+}
+std::string_view to_string(Activation::Comparison c) noexcept {
+  static constexpr std::string_view k[] = {"<", "<=", "==", "!=", ">=", ">"};
+  return k[static_cast<int>(c)];
 }
 
 }  // namespace fzm::fuzzy

@@ -42,9 +42,13 @@ std::string params(const Shape& shape) {
           o << "inflection=" << s.inflection << " slope=" << s.slope;
         } else if constexpr (std::is_same_v<T, Constant>) {
           o << s.value;
-        } else {
+        } else if constexpr (std::is_same_v<T, Linear>) {
           for (double c : s.coefficients) o << c << ' ';
           o << "+ " << s.constant;
+        } else {
+          // fuzzylite's other shapes: their FLL parameters.
+          const std::string fll = to_fll(Term{"t", s, {}});
+          o << fll.substr(fll.find(' ', 2) + 1);
         }
       },
       shape);

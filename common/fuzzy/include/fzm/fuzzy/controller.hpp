@@ -14,10 +14,28 @@ namespace fzm::fuzzy {
 
 namespace detail {
 struct Compiled;
+struct GeneralState;
+// The general path's state (values, fired terms, Function parsers); copies
+// are deep.
+class GeneralStateHandle {
+ public:
+  GeneralStateHandle() = default;
+  explicit GeneralStateHandle(GeneralState* s) noexcept : s_(s) {}
+  GeneralStateHandle(const GeneralStateHandle& o);
+  GeneralStateHandle& operator=(const GeneralStateHandle& o);
+  GeneralStateHandle(GeneralStateHandle&& o) noexcept : s_(o.s_) { o.s_ = nullptr; }
+  GeneralStateHandle& operator=(GeneralStateHandle&& o) noexcept;
+  ~GeneralStateHandle();
+  GeneralState* get() const noexcept { return s_; }
+
+ private:
+  GeneralState* s_ = nullptr;
+};
 // Scratch space sized once at compile time; evaluate() only indexes into it.
 struct Workspace {
   std::vector<double> x, mu, act_mu, prod, sum_wz, sum_w, fire, previous, samples;
   std::vector<unsigned> act_term, act_count, touched_mu, touched_term, sel, idx, cell;
+  GeneralStateHandle general;
 };
 }  // namespace detail
 
@@ -30,7 +48,10 @@ struct CompileOptions {
 
 /// Table: every rule is in a dense table. Rules: some (or all) rules are
 /// evaluated from the rule list, indexed by one antecedent term each.
-enum class EvalPath { Table, Rules };
+/// General: the model uses fuzzylite features beyond the chapter's
+/// (fast_path_eligible() is false): an interpreter of fuzzylite 6's
+/// semantics, slower, and allocating on the first calls only.
+enum class EvalPath { Table, Rules, General };
 
 /// Compiled from a Model. Copies share the immutable compiled model and get
 /// their own scratch space: evaluate() is not safe to call concurrently on one
@@ -61,6 +82,7 @@ class Controller {
 
   /// Reference evaluation of every rule with every term (no pruning). Same
   /// results as evaluate() up to summation order; for tests and debugging.
+  /// On the general path, the same as evaluate().
   void evaluate_exhaustive(std::span<const double> inputs, std::span<double> outputs);
 
   /// Forget the previous outputs used by lock_previous.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Controller files: the project's YAML format (docs/fuzzy.md) and
-/// fuzzylite's FLL language, for the features the engine supports.
+/// fuzzylite 6's FLL language.
 
 #include <filesystem>
 #include <stdexcept>
@@ -32,6 +32,9 @@ class LoadError : public config::ConfigError {
 Model parse_yaml(std::string_view text, const std::string& file = "<yaml>");
 /// Parses FLL; `file` only names the source in errors.
 Model parse_fll(std::string_view text, const std::string& file = "<fll>");
+
+/// One term as an FLL term line's value: "name Type parameters [height]".
+std::string to_fll(const Term& term);
 
 /// Writes FLL that fuzzylite 6 imports with the same outputs. A Mamdani
 /// output defuzzified by Eq. (5) is written as a Takagi-Sugeno output of

@@ -14,16 +14,71 @@
 
 namespace fzm::fuzzy {
 
-/// t-norm for AND (conjunction) and for Mamdani implication.
-enum class Norm { Minimum, Product };
+/// t-norm for AND (conjunction) and for Mamdani implication. Minimum and
+/// Product are the chapter's (fast path); the others are fuzzylite's, as is
+/// None (no operator: a rule needing one is refused).
+enum class Norm {
+  Minimum,
+  Product,
+  BoundedDifference,
+  DrasticProduct,
+  EinsteinProduct,
+  HamacherProduct,
+  NilpotentMinimum,
+  None
+};
+
+/// s-norm for OR (disjunction) and for aggregation; fuzzylite's set.
+enum class SNorm {
+  None,
+  Maximum,
+  AlgebraicSum,
+  BoundedSum,
+  DrasticSum,
+  EinsteinSum,
+  HamacherSum,
+  NilpotentMaximum,
+  NormalizedSum,
+  UnboundedSum
+};
 
 /// Weighted average: Eq. (5) for membership-set outputs (over each set's
-/// representative value), Eqs. (11) and (17) for Constant/Linear outputs.
-/// Centroid: sampled centroid of the max-aggregated implied output sets.
-enum class Defuzzifier { WeightedAverage, Centroid };
+/// representative value), Eqs. (11) and (17) for Constant/Linear outputs;
+/// with WeightedType::Tsukamoto, fuzzylite's Tsukamoto inference.
+/// Centroid: sampled centroid of the aggregated implied output sets. The
+/// others are fuzzylite's: Bisector, the smallest/mean/largest of the
+/// maximum (sampled like Centroid) and the weighted sum.
+enum class Defuzzifier {
+  WeightedAverage,
+  Centroid,
+  Bisector,
+  SmallestOfMaximum,
+  MeanOfMaximum,
+  LargestOfMaximum,
+  WeightedSum
+};
 
-/// Mamdani: outputs have membership sets. Sugeno: Constant/Linear outputs.
-enum class EngineKind { Mamdani, Sugeno };
+/// How WeightedAverage/WeightedSum read a term: its value (TakagiSugeno),
+/// fuzzylite's inverse of the set at the activation degree (Tsukamoto), or
+/// by the first activated term's type (Automatic, as fuzzylite).
+enum class WeightedType { TakagiSugeno, Tsukamoto, Automatic };
+
+/// Mamdani: outputs have membership sets. Sugeno: Constant/Linear/Function
+/// outputs. Hybrid: each output has its own kind (fuzzylite allows it).
+enum class EngineKind { Mamdani, Sugeno, Hybrid };
+
+/// fuzzylite's hedges; `any` makes a proposition 1 whatever the value.
+enum class Hedge { Any, Extremely, Not, Seldom, Somewhat, Very };
+
+/// fuzzylite's activation methods of a rule block.
+struct Activation {
+  enum class Kind { General, First, Last, Highest, Lowest, Proportional, Threshold };
+  enum class Comparison { Less, LessOrEqual, Equal, NotEqual, GreaterOrEqual, Greater };
+  Kind kind = Kind::General;
+  int rules = 1;         ///< First, Last, Highest, Lowest: how many rules may fire
+  double threshold = 0;  ///< First, Last: minimum degree; Threshold: the value compared with
+  Comparison comparison = Comparison::GreaterOrEqual;  ///< Threshold
+};
 
 struct InputVariable {
   std::string name;
@@ -33,6 +88,7 @@ struct InputVariable {
   double max = 1.0;
   bool lock_range = false;  ///< clamp the input into [min, max] before fuzzification
   std::vector<Term> terms;
+  bool enabled = true;  ///< a disabled input makes every proposition on it 0
 };
 
 struct OutputVariable {
@@ -48,6 +104,12 @@ struct OutputVariable {
   double default_value = std::numeric_limits<double>::quiet_NaN();
   bool lock_range = false;     ///< clamp the result into [min, max]
   bool lock_previous = false;  ///< when no rule fires, repeat the last finite output
+  bool enabled = true;         ///< a disabled output keeps its value and takes no rule
+  /// How the implied sets of the rules are combined (Centroid and the other
+  /// sampled defuzzifiers; None is fuzzylite's "none": the degrees are summed
+  /// where an output is read by a rule).
+  SNorm aggregation = SNorm::Maximum;
+  WeightedType weighted = WeightedType::TakagiSugeno;  ///< WeightedAverage and WeightedSum
   std::vector<Term> terms;
 };
 
@@ -59,14 +121,42 @@ struct Antecedent {
 struct Consequent {
   std::size_t output;
   std::size_t term;
+  std::vector<Hedge> hedges = {};  ///< applied right to left to the degree (fuzzylite)
+};
+
+/// One token of a rule's antecedent in postfix order: a proposition
+/// "variable is [hedges] term" (on an input, or on an output's rules fired
+/// so far), or AND/OR of the two values below it.
+struct RuleToken {
+  enum class Kind { Proposition, And, Or };
+  Kind kind = Kind::Proposition;
+  bool output = false;  ///< the variable is Model::outputs[variable]
+  std::size_t variable = 0;
+  std::size_t term = 0;            ///< ignored when the last hedge is Any
+  std::vector<Hedge> hedges = {};  ///< as written, applied right to left
 };
 
 /// IF a1 AND a2 AND ... THEN c1 AND c2 ... WITH weight. Inputs a rule does
-/// not mention do not restrict it ("don't care").
+/// not mention do not restrict it ("don't care"). A rule of fuzzylite's
+/// whole language (OR, hedges, parentheses, outputs in the antecedent) has
+/// its antecedent in `expression` instead, and `antecedents` is empty.
 struct Rule {
   std::vector<Antecedent> antecedents;
   std::vector<Consequent> consequents;
   double weight = 1.0;
+  std::vector<RuleToken> expression = {};  ///< postfix; empty: AND of `antecedents`
+  std::size_t block = 0;                   ///< index into Model::blocks (when it is not empty)
+};
+
+/// A fuzzylite rule block: its rules are those with Rule::block == its index.
+struct RuleBlock {
+  std::string name;
+  std::string description;
+  bool enabled = true;
+  Norm conjunction = Norm::Minimum;
+  SNorm disjunction = SNorm::Maximum;
+  Norm implication = Norm::Minimum;
+  Activation activation;
 };
 
 struct Model {
@@ -78,7 +168,18 @@ struct Model {
   std::vector<InputVariable> inputs;
   std::vector<OutputVariable> outputs;
   std::vector<Rule> rules;
+  /// Empty: one block of `conjunction` and `implication` (the chapter's).
+  /// Otherwise fuzzylite's rule blocks, evaluated in order; `conjunction`
+  /// and `implication` are then unused.
+  std::vector<RuleBlock> blocks = {};
 };
+
+/// True when the model uses only what the chapter's fast path evaluates
+/// (the shapes through Sigmoid, height 1, AND rules, one block of
+/// Minimum/Product, Centroid with Maximum or Eq. (5)/Takagi-Sugeno weighted
+/// averages); otherwise Controller evaluates it through the general
+/// interpreter of fuzzylite's semantics.
+bool fast_path_eligible(const Model& model);
 
 /// A controller that cannot be evaluated: bad parameters, dangling indices,
 /// output terms that do not fit the engine kind.
@@ -112,5 +213,13 @@ std::size_t find_term(const std::vector<Term>& terms, std::string_view name) noe
 std::string_view to_string(EngineKind kind) noexcept;
 std::string_view to_string(Norm norm) noexcept;
 std::string_view to_string(Defuzzifier defuzzifier) noexcept;
+std::string_view to_string(SNorm norm) noexcept;
+std::string_view to_string(Hedge hedge) noexcept;
+std::string_view to_string(WeightedType type) noexcept;
+std::string_view to_string(Activation::Kind kind) noexcept;
+std::string_view to_string(Activation::Comparison comparison) noexcept;
+
+/// True for the sampled defuzzifiers (Centroid, Bisector, *OfMaximum).
+bool is_integral(Defuzzifier defuzzifier) noexcept;
 
 }  // namespace fzm::fuzzy

@@ -62,6 +62,63 @@ struct Sigmoid {
   double inflection, slope;
 };
 
+/// fuzzylite 6's other shapes, with its definitions (docs/fuzzy.md, FLL).
+/// 1 up to start, an S-curve down to 0 at end.
+struct ZShape {
+  double start, end;
+};
+/// 0 up to start, an S-curve up to 1 at end.
+struct SShape {
+  double start, end;
+};
+/// SShape(bottom_left, top_left) * ZShape(top_right, bottom_right).
+struct PiShape {
+  double bottom_left, top_left, top_right, bottom_right;
+};
+/// Raised cosine of `width` around `center`, 0 outside.
+struct Cosine {
+  double center, width;
+};
+/// (end - inflection) / (2 end - inflection - x) before end (increasing when
+/// inflection <= end, mirrored otherwise), 1 beyond.
+struct Concave {
+  double inflection, end;
+};
+/// exp(-|10 (x - center) / width|).
+struct Spike {
+  double center, width;
+};
+/// Piecewise linear through points (x[i], y[i]), x ascending; constant
+/// beyond the ends.
+struct Discrete {
+  std::vector<double> x, y;
+};
+/// 1 on the side of `start` that `direction` points to (x >= start when
+/// direction > start, x <= start when direction < start), 0 elsewhere.
+struct Binary {
+  double start, direction;
+};
+/// |sigmoid(left, rising) - sigmoid(right, falling)|.
+struct SigmoidDifference {
+  double left, rising, falling, right;
+};
+/// sigmoid(left, rising) * sigmoid(right, falling).
+struct SigmoidProduct {
+  double left, rising, falling, right;
+};
+/// Left half of Gaussian(mean_a, sigma_a) below mean_a times the right half
+/// of Gaussian(mean_b, sigma_b) above mean_b (1 in between).
+struct GaussianProduct {
+  double mean_a, sigma_a, mean_b, sigma_b;
+};
+/// A formula (muparser syntax plus fuzzylite's function names) of x and of
+/// the controller's variables by name: the inputs, and the outputs' latest
+/// values. As a membership function x is the value being fuzzified; as a
+/// Takagi-Sugeno consequent x is the rule's activation degree.
+struct Function {
+  std::string formula;
+};
+
 /// Zero-order Sugeno consequent: a crisp value.
 struct Constant {
   double value;
@@ -75,7 +132,8 @@ struct Linear {
 };
 
 using Shape = std::variant<Trapezoid, Triangle, LeftShoulder, RightShoulder, Rectangle, Gaussian, Bell,
-                           Sigmoid, Constant, Linear>;
+                           Sigmoid, Constant, Linear, ZShape, SShape, PiShape, Cosine, Concave, Spike,
+                           Discrete, Binary, SigmoidDifference, SigmoidProduct, GaussianProduct, Function>;
 
 /// A named term of a variable. `value` is the representative value of an
 /// output membership set used by the Eq. (5) weighted average (default: the
@@ -84,14 +142,21 @@ struct Term {
   std::string name;
   Shape shape;
   std::optional<double> value;
+  /// fuzzylite's height: the membership is scaled by it (membership
+  /// functions only; 1 on the chapter's fast path).
+  double height = 1.0;
 };
 
-/// True for membership functions, false for Constant and Linear.
+/// True for membership functions, false for Constant, Linear and Function
+/// (a Function is both; it needs a Controller to be evaluated).
 bool is_membership(const Shape& shape) noexcept;
 
-/// Degree of membership of x. Precondition: is_membership(shape).
+/// Degree of membership of x (height 1). Precondition: is_membership(shape).
 /// NaN gives 0 (a NaN input fires no rule).
 double membership(const Shape& shape, double x) noexcept;
+
+/// fuzzylite's Discrete membership (membership() calls it).
+double discrete_membership(const Discrete& d, double x) noexcept;
 
 /// Closed interval outside which the membership is exactly 0 (possibly
 /// infinite ends).
