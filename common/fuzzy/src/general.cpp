@@ -195,12 +195,65 @@ void bind_parsers(GeneralState& s) {
   }
 }
 
+// A membership function times its height in fuzzylite's own order of
+// operations (the height multiplies the numerator of a ratio): equal to the
+// last bit, which discontinuous norms and MeanOfMaximum's plateaus need.
+double eval_height(const Mf& f, double h, double x) {
+  if (h == 1.0) return eval(f, x);
+  switch (f.kind) {
+    case MfKind::Trapezoid:
+      if (x < f.p0 || x > f.p3) return h * 0.0;
+      if (x < f.p1) return h * std::min(1.0, (x - f.p0) / (f.p1 - f.p0));
+      if (x <= f.p2) return h * 1.0;
+      if (x < f.p3) return h * (f.p3 - x) / (f.p3 - f.p2);
+      return h * 0.0;
+    case MfKind::Triangle:
+      if (x < f.p0 || x > f.p2) return h * 0.0;
+      if (x == f.p1) return h * 1.0;
+      if (x < f.p1) return h * (x - f.p0) / (f.p1 - f.p0);
+      return h * (f.p2 - x) / (f.p2 - f.p1);
+    case MfKind::LeftShoulder:  // Ramp mr mcr
+      if (x >= f.p1) return h * 0.0;
+      if (x <= f.p0) return h * 1.0;
+      return h * (f.p1 - x) / (f.p1 - f.p0);
+    case MfKind::RightShoulder:  // Ramp ml mcl
+      if (x <= f.p0) return h * 0.0;
+      if (x >= f.p1) return h * 1.0;
+      return h * (x - f.p0) / (f.p1 - f.p0);
+    case MfKind::Sigmoid:
+      return h * 1.0 / (1.0 + std::exp(-f.p1 * (x - f.p0)));
+    case MfKind::PiShape:
+      return h * (eval(Mf{MfKind::SShape, f.p0, f.p1, 0, 0}, x)) *
+             eval(Mf{MfKind::ZShape, f.p2, f.p3, 0, 0}, x);
+    case MfKind::Concave:
+      if (f.p0 <= f.p1) {
+        if (x < f.p1) return h * (f.p1 - f.p0) / (2.0 * f.p1 - f.p0 - x);
+      } else if (x > f.p1) {
+        return h * (f.p0 - f.p1) / (f.p0 - 2.0 * f.p1 + x);
+      }
+      return h * 1.0;
+    case MfKind::SigmoidProduct: {
+      const double a = 1.0 + std::exp(-f.p1 * (x - f.p0));
+      const double b = 1.0 + std::exp(-f.p2 * (x - f.p3));
+      return h * 1.0 / (a * b);
+    }
+    case MfKind::GaussianProduct: {
+      double a = 1.0, b = 1.0;
+      if (x < f.p0) a = std::exp((-(x - f.p0) * (x - f.p0)) / (2.0 * f.p1 * f.p1));
+      if (x > f.p2) b = std::exp((-(x - f.p2) * (x - f.p2)) / (2.0 * f.p3 * f.p3));
+      return h * a * b;
+    }
+    default:
+      return h * eval(f, x);
+  }
+}
+
 // Term::membership in fuzzylite, for the term kinds of the model.
 double membership(const General& g, GeneralState& s, const GTerm& t, double x) {
   switch (t.kind) {
     case GKind::Mf:
       if (std::isnan(x)) return kNan;
-      return t.height * eval(t.mf, x);
+      return eval_height(t.mf, t.height, x);
     case GKind::Discrete:
       if (std::isnan(x)) return kNan;
       return t.height * discrete_membership(g.discretes[static_cast<std::size_t>(t.index)], x);
