@@ -1,6 +1,9 @@
 // `fzm fuzzy eval|show|plot` through their plain functions and through CLI11.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -34,6 +37,108 @@ TEST(FuzzyCli, EvalWorksOnFllWrittenByFuzzyliteAndPrintsNaN) {
   std::ostringstream out, err;
   ASSERT_EQ(eval_command(kData + "fuzzylite_sugeno.fll", in, out, err), 0) << err.str();
   EXPECT_EQ(out.str(), "0.59999999999999998\nnan\n");
+}
+
+// Issue 21: every example engine of Debian's fuzzylite package that comes
+// with fuzzylite's own evaluation (an .fld table: inputs, then outputs, one
+// row per input vector, in order) gives the same table through
+// `fzm fuzzy eval`. The tables are printed with 9 decimals by fuzzylite at
+// its default tolerance (macheps 1e-6), hence the tolerance here. One
+// column is known to differ: tsukamoto.fld's Sigmoids, where fuzzylite's
+// Sigmoid::tsukamoto takes an activation within 1e-6 of 1 as 1 (the range
+// end) and fzm, comparing exactly like fuzzylite at macheps 0 (the oracle
+// tests), inverts the sigmoid; that column must still differ, so the
+// exception cannot go stale.
+TEST(FuzzyCli, EvalMatchesTheTablesFuzzyliteShipsWithItsExamples) {
+  const std::filesystem::path root = "/usr/share/doc/fuzzylite/examples";
+  std::vector<std::filesystem::path> tables;
+  if (std::filesystem::exists(root)) {
+    for (const auto& f : std::filesystem::recursive_directory_iterator(root)) {
+      if (f.path().extension() == ".fld") tables.push_back(f.path());
+    }
+  }
+  ASSERT_EQ(tables.size(), 18u) << "install Debian's fuzzylite package (deploy/setup.sh)";
+  std::size_t rows_checked = 0;
+  for (const auto& fld : tables) {
+    SCOPED_TRACE(fld.string());
+    std::filesystem::path fll = fld;
+    fll.replace_extension(".fll");
+    const Model m = load_model(fll);
+    std::ifstream table(fld);
+    std::string line;
+    std::getline(table, line);  // header: variable names
+    std::vector<std::vector<double>> want;
+    while (std::getline(table, line)) {
+      std::istringstream words(line);
+      std::vector<double> row;
+      for (std::string w; words >> w;) row.push_back(std::strtod(w.c_str(), nullptr));  // "nan" too
+      ASSERT_EQ(row.size(), m.inputs.size() + m.outputs.size()) << line;
+      want.emplace_back(row.begin() + static_cast<long>(m.inputs.size()), row.end());
+    }
+    // The inputs as fuzzylite printed them (9 decimals), not re-rounded.
+    std::ifstream again(fld);
+    std::getline(again, line);
+    std::ostringstream exact;
+    while (std::getline(again, line)) {
+      std::istringstream words(line);
+      std::string w;
+      for (std::size_t i = 0; i < m.inputs.size() && words >> w; ++i) exact << (i ? " " : "") << w;
+      exact << '\n';
+    }
+    std::istringstream in(exact.str());
+    std::ostringstream out, err;
+    ASSERT_EQ(eval_command(fll.string(), in, out, err), 0) << err.str();
+    std::istringstream got(out.str());
+    std::size_t mismatches = 0, known = 0;
+    const bool tsukamoto = fld.filename() == "tsukamoto.fld";
+    for (const auto& row : want) {
+      ASSERT_TRUE(std::getline(got, line));
+      std::istringstream words(line);
+      for (std::size_t o = 0; o < row.size(); ++o) {
+        std::string w;
+        ASSERT_TRUE(words >> w) << line;
+        const double v = std::strtod(w.c_str(), nullptr);
+        const double tol = 1e-6 * std::max(1.0, m.outputs[o].max - m.outputs[o].min);
+        if (!((std::isnan(v) && std::isnan(row[o])) || std::abs(v - row[o]) <= tol)) {
+          if (tsukamoto && m.outputs[o].name == "Sigmoids") {
+            ++known;
+            continue;
+          }
+          if (++mismatches <= 3)
+            ADD_FAILURE() << "row " << rows_checked << " output " << m.outputs[o].name << ": table " << row[o]
+                          << ", fzm " << v;
+        }
+      }
+      ++rows_checked;
+    }
+    EXPECT_EQ(mismatches, 0u) << mismatches << " of " << want.size() << " rows";
+    if (tsukamoto) {
+      EXPECT_GT(known, 0u);
+      std::printf("tsukamoto.fld: Sigmoids differs in %zu of %zu rows (macheps)\n", known, want.size());
+    }
+  }
+  std::printf("%zu tables, %zu rows\n", tables.size(), rows_checked);
+}
+
+// Issue 21: eval and show take all 31 example engines (13 have no table).
+TEST(FuzzyCli, EvalAndShowTakeEveryExampleEngine) {
+  std::size_t files = 0;
+  for (const auto& f : std::filesystem::recursive_directory_iterator("/usr/share/doc/fuzzylite/examples")) {
+    if (f.path().extension() != ".fll") continue;
+    SCOPED_TRACE(f.path().string());
+    ++files;
+    const Model m = load_model(f.path());
+    std::string row;
+    for (const InputVariable& v : m.inputs) row += std::to_string((v.min + v.max) / 2) + " ";
+    std::istringstream in(row + "\n" + row + "\n");
+    std::ostringstream out, err, shown;
+    ASSERT_EQ(eval_command(f.path().string(), in, out, err), 0) << err.str();
+    const std::string printed = out.str();
+    EXPECT_EQ(std::count(printed.begin(), printed.end(), '\n'), 2);
+    ASSERT_EQ(show_command(f.path().string(), shown, err), 0) << err.str();
+    EXPECT_NE(shown.str().find(m.name), std::string::npos);
+  }
+  EXPECT_EQ(files, 31u);
 }
 
 TEST(FuzzyCli, EvalReportsBadRows) {

@@ -108,7 +108,11 @@ int show_command(const std::string& file, std::ostream& out, std::ostream& err) 
       << " rules, AND = " << to_string(m.conjunction);
   if (m.kind == EngineKind::Mamdani)
     out << ", implication = " << to_string(m.implication) << ", aggregation = maximum";
-  out << ", evaluated by " << (ctl->path() == EvalPath::Table ? "dense rule tables" : "rule list") << '\n';
+  out << ", evaluated by "
+      << (ctl->path() == EvalPath::Table   ? "dense rule tables"
+          : ctl->path() == EvalPath::Rules ? "rule list"
+                                           : "the general path (fuzzylite's semantics)")
+      << '\n';
   if (!m.description.empty()) out << "  " << m.description << '\n';
   auto units = [](const std::string& u) { return u.empty() ? std::string() : " [" + u + "]"; };
   out << "inputs (in evaluation order):\n";
@@ -134,7 +138,8 @@ int show_command(const std::string& file, std::ostream& out, std::ostream& err) 
     for (std::size_t t = 0; t < v.terms.size(); ++t) {
       const Term& term = v.terms[t];
       out << "       " << term.name << ": " << shape_name(term.shape) << ' ' << params(term.shape);
-      if (is_membership(term.shape) && v.defuzzifier == Defuzzifier::WeightedAverage)
+      if (is_membership(term.shape) && !is_integral(v.defuzzifier) &&
+          v.weighted == WeightedType::TakagiSugeno)
         out << " (Eq. 5 value " << representative_value(v, t) << ")";
       out << '\n';
     }
