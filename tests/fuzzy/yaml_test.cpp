@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <map>
 #include <random>
 #include <string>
@@ -273,6 +275,79 @@ outputs:)"),
 
 TEST(YamlFormat, MissingFileIsALoadError) {
   EXPECT_THROW(load_controller("/nonexistent/ctl.yaml"), LoadError);
+}
+
+// Issue 21: YAML export. Same outputs, to the bit, after to_yaml and
+// parse_yaml; a second round trip writes the same text.
+void expect_same_outputs_exactly(const Model& a, const Model& b, std::uint64_t seed) {
+  Controller ca(a), cb(b);
+  ASSERT_EQ(ca.input_count(), cb.input_count());
+  ASSERT_EQ(ca.output_count(), cb.output_count());
+  std::mt19937_64 rng(seed);
+  std::vector<double> in(ca.input_count()), oa(ca.output_count()), ob(cb.output_count());
+  for (int k = 0; k < 2000; ++k) {
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const double span = a.inputs[i].max - a.inputs[i].min;
+      in[i] = std::uniform_real_distribution<double>(a.inputs[i].min - 0.1 * span,
+                                                     a.inputs[i].max + 0.1 * span)(rng);
+    }
+    ca.evaluate(in, oa);
+    cb.evaluate(in, ob);
+    for (std::size_t o = 0; o < oa.size(); ++o) {
+      if (std::isnan(oa[o])) {
+        ASSERT_TRUE(std::isnan(ob[o])) << k;
+      } else {
+        ASSERT_EQ(oa[o], ob[o]) << k;
+      }
+    }
+  }
+}
+
+TEST(YamlExport, ShippedControllersRoundTrip) {
+  for (const char* f :
+       {"steering.yaml", "velocity.yaml", "arm_link1.yaml", "arm_link2.yaml", "arm_link3.yaml"}) {
+    SCOPED_TRACE(f);
+    const Model m = load_model(kConfig + f);
+    const std::string text = to_yaml(m);
+    const Model back = parse_yaml(text, "exported.yaml");
+    EXPECT_EQ(back.rules.size(), m.rules.size());
+    EXPECT_EQ(back.inputs[0].description, m.inputs[0].description);
+    EXPECT_EQ(back.inputs[0].units, m.inputs[0].units);
+    expect_same_outputs_exactly(m, back, 31);
+    EXPECT_EQ(to_yaml(back), text);
+  }
+}
+
+TEST(YamlExport, FllFilesWithinTheFormatRoundTripOthersAreRefused) {
+  std::size_t exported = 0, refused = 0;
+  for (const auto& f : std::filesystem::recursive_directory_iterator("/usr/share/doc/fuzzylite/examples")) {
+    if (f.path().extension() != ".fll") continue;
+    SCOPED_TRACE(f.path().string());
+    const Model m = load_model(f.path());
+    if (!fast_path_eligible(m)) {
+      EXPECT_THROW((void)to_yaml(m), ModelError);
+      ++refused;
+      continue;
+    }
+    const Model back = parse_yaml(to_yaml(m), "exported.yaml");
+    expect_same_outputs_exactly(m, back, 32);
+    ++exported;
+  }
+  // 12 of Debian's 31 example engines stay within the YAML format.
+  EXPECT_EQ(exported, 12u);
+  EXPECT_EQ(refused, 19u);
+  std::printf("%zu exported, %zu refused\n", exported, refused);
+}
+
+TEST(YamlExport, NamesThatLookLikeOtherYamlAreQuoted) {
+  Model m = load_model(kConfig + "velocity.yaml");
+  m.name = "yes";
+  m.description = "a: b # not a comment";
+  m.outputs[0].terms[0].name = "null";
+  const Model back = parse_yaml(to_yaml(m), "exported.yaml");
+  EXPECT_EQ(back.name, "yes");
+  EXPECT_EQ(back.description, "a: b # not a comment");
+  EXPECT_EQ(back.outputs[0].terms[0].name, "null");
 }
 
 }  // namespace

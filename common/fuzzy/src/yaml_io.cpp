@@ -413,6 +413,129 @@ Model parse_yaml(std::string_view text, const std::string& file) {
   return m;
 }
 
+namespace {
+
+void emit_number(YAML::Emitter& e, double v) {
+  // yaml-cpp writes .nan/.inf, which number() reads back.
+  e << v;
+}
+
+void emit_term(YAML::Emitter& e, const Term& t) {
+  e << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << t.name;
+  auto list = [&](const char* key, std::initializer_list<double> v) {
+    e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) emit_number(e, x);
+    e << YAML::EndSeq;
+  };
+  std::visit(
+      [&](const auto& s) {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, Trapezoid>) {
+          list("trapezoid", {s.ml, s.mcl, s.mcr, s.mr});
+        } else if constexpr (std::is_same_v<T, Triangle>) {
+          list("triangle", {s.a, s.b, s.c});
+        } else if constexpr (std::is_same_v<T, LeftShoulder>) {
+          list("left_shoulder", {s.mcr, s.mr});
+        } else if constexpr (std::is_same_v<T, RightShoulder>) {
+          list("right_shoulder", {s.ml, s.mcl});
+        } else if constexpr (std::is_same_v<T, Rectangle>) {
+          list("rectangle", {s.start, s.end});
+        } else if constexpr (std::is_same_v<T, Gaussian>) {
+          list("gaussian", {s.mean, s.sigma});
+        } else if constexpr (std::is_same_v<T, Bell>) {
+          list("bell", {s.center, s.width, s.slope});
+        } else if constexpr (std::is_same_v<T, Sigmoid>) {
+          list("sigmoid", {s.inflection, s.slope});
+        } else if constexpr (std::is_same_v<T, Constant>) {
+          e << YAML::Key << "constant" << YAML::Value;
+          emit_number(e, s.value);
+        } else if constexpr (std::is_same_v<T, Linear>) {
+          e << YAML::Key << "linear" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+          for (double c : s.coefficients) emit_number(e, c);
+          emit_number(e, s.constant);
+          e << YAML::EndSeq;
+        }
+        // fuzzylite's other shapes: refused by to_yaml before this point.
+      },
+      t.shape);
+  if (t.value) {
+    e << YAML::Key << "value" << YAML::Value;
+    emit_number(e, *t.value);
+  }
+  e << YAML::EndMap;
+}
+
+void emit_variable_head(YAML::Emitter& e, const std::string& name, const std::string& description,
+                        const std::string& units, double min, double max, bool lock_range) {
+  e << YAML::Key << "name" << YAML::Value << name;
+  if (!description.empty()) e << YAML::Key << "description" << YAML::Value << description;
+  if (!units.empty()) e << YAML::Key << "units" << YAML::Value << units;
+  e << YAML::Key << "range" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  emit_number(e, min);
+  emit_number(e, max);
+  e << YAML::EndSeq;
+  if (lock_range) e << YAML::Key << "lock_range" << YAML::Value << true;
+}
+
+}  // namespace
+
+std::string to_yaml(const Model& m) {
+  validate(m);
+  if (!fast_path_eligible(m))
+    throw ModelError(
+        "the controller uses fuzzylite features beyond the YAML format's (terms other than trapezoid .. "
+        "sigmoid, heights, hedges, OR, several rule blocks, other norms or defuzzifiers); write it as FLL");
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << m.name;
+  if (!m.description.empty()) e << YAML::Key << "description" << YAML::Value << m.description;
+  e << YAML::Key << "type" << YAML::Value << std::string(to_string(m.kind));
+  e << YAML::Key << "conjunction" << YAML::Value << std::string(to_string(m.conjunction));
+  e << YAML::Key << "implication" << YAML::Value << std::string(to_string(m.implication));
+  e << YAML::Key << "inputs" << YAML::Value << YAML::BeginSeq;
+  for (const InputVariable& v : m.inputs) {
+    e << YAML::BeginMap;
+    emit_variable_head(e, v.name, v.description, v.units, v.min, v.max, v.lock_range);
+    e << YAML::Key << "terms" << YAML::Value << YAML::BeginSeq;
+    for (const Term& t : v.terms) emit_term(e, t);
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "outputs" << YAML::Value << YAML::BeginSeq;
+  for (const OutputVariable& v : m.outputs) {
+    e << YAML::BeginMap;
+    emit_variable_head(e, v.name, v.description, v.units, v.min, v.max, v.lock_range);
+    e << YAML::Key << "defuzzifier" << YAML::Value << std::string(to_string(v.defuzzifier));
+    if (v.defuzzifier == Defuzzifier::Centroid) e << YAML::Key << "resolution" << YAML::Value << v.resolution;
+    e << YAML::Key << "default" << YAML::Value;
+    emit_number(e, v.default_value);
+    if (v.lock_previous) e << YAML::Key << "lock_previous" << YAML::Value << true;
+    e << YAML::Key << "terms" << YAML::Value << YAML::BeginSeq;
+    for (const Term& t : v.terms) emit_term(e, t);
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "rules" << YAML::Value << YAML::BeginSeq;
+  for (const Rule& r : m.rules) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "if" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const Antecedent& a : r.antecedents)
+      e << YAML::Key << m.inputs[a.input].name << YAML::Value << m.inputs[a.input].terms[a.term].name;
+    e << YAML::EndMap << YAML::Key << "then" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const Consequent& c : r.consequents)
+      e << YAML::Key << m.outputs[c.output].name << YAML::Value << m.outputs[c.output].terms[c.term].name;
+    e << YAML::EndMap;
+    if (r.weight != 1.0) {
+      e << YAML::Key << "weight" << YAML::Value;
+      emit_number(e, r.weight);
+    }
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  if (!e.good()) throw ModelError("YAML export failed: " + e.GetLastError());
+  return std::string(e.c_str()) + "\n";
+}
+
 Model load_model(const std::filesystem::path& path) {
   const std::string text = config::read_text_as<LoadError>(path);
   if (path.extension() == ".fll") return parse_fll(text, path.string());

@@ -42,6 +42,12 @@ std::string to_fll(const Term& term);
 /// membership sets is Tsukamoto inference, not Eq. (5).
 std::string to_fll(const Model& model);
 
+/// Writes the YAML format, which parse_yaml reads back to the same model
+/// (rule tables come back as rule lists). The format has the chapter's
+/// features only: a model beyond them (fast_path_eligible() false) throws
+/// ModelError; write it with to_fll.
+std::string to_yaml(const Model& model);
+
 /// Reads a file: ".fll" as FLL, anything else as YAML. Throws LoadError.
 Model load_model(const std::filesystem::path& path);
 /// load_model + compile; model errors are reported as LoadError on the file.
