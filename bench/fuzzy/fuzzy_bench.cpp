@@ -4,15 +4,20 @@
 // volatile (not benchmark::DoNotOptimize on a double, which GCC 12
 // miscompiles here, see TOOLCHAIN.md) and both engines' checksums over the
 // same inputs are printed so the computed values are checked, not assumed.
+// The *_general cases are fuzzylite's example engines (Debian's fuzzylite
+// package) on fzm's general path; fuzzylite runs at its default macheps
+// (1e-6), so their checksums may differ in the last digits.
 //
 //   fzm-bench-fuzzy [--benchmark_min_time=1]
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
 
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,12 +36,21 @@ struct Case {
   std::string name;
   Model model;
   fzm::fuzzy::CompileOptions options;
+  std::string fll = {};  // fuzzylite reads this file's text (else our export)
 };
 
 Model with_centroid(Model m, int resolution) {
   m.outputs[0].defuzzifier = fzm::fuzzy::Defuzzifier::Centroid;
   m.outputs[0].resolution = resolution;
   return m;
+}
+
+Case example(const std::string& name, const std::string& file) {
+  const std::string path = "/usr/share/doc/fuzzylite/examples/" + file;
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return {name, fzm::fuzzy::parse_fll(text.str(), path), {}, text.str()};
 }
 
 std::vector<Case> cases() {
@@ -53,6 +67,13 @@ std::vector<Case> cases() {
       {"arm_link2_centroid100", with_centroid(arm2, 100), {}},
       {"arm_link3_centroid100", with_centroid(arm3, 100), {}},
       {"arm_link2_centroid1000", with_centroid(arm2, 1000), {}},
+      // fuzzylite's example engines on fzm's general path (issue 21): all
+      // term types with a centroid, two blocks with OR, Discrete sets with
+      // hedges and chained outputs, Function terms with lock-previous.
+      example("AllTerms_general", "mamdani/AllTerms.fll"),
+      example("tipper_2_blocks_general", "hybrid/tipper.fll"),
+      example("Laundry_general", "mamdani/Laundry.fll"),
+      example("approximation_general", "takagi-sugeno/approximation.fll"),
   };
 }
 
@@ -73,19 +94,27 @@ std::map<std::string, double> g_checksum;
 void bench_fzm(benchmark::State& state, const Case& c) {
   Controller ctl(c.model, c.options);
   const auto rows = inputs_for(c.model);
+  std::vector<double> out(ctl.output_count());  // the checksum is of output 0
+  auto eval = [&](const std::vector<double>& r) {
+    ctl.evaluate(r, out);
+    return out[0];
+  };
   double check = 0;
-  for (const auto& r : rows) check += ctl.evaluate(r);
+  for (const auto& r : rows) check += eval(r);
   g_checksum[c.name + "/fzm"] = check;
   std::size_t k = 0;
   for (auto _ : state) {
-    g_sink = ctl.evaluate(rows[k]);
+    g_sink = eval(rows[k]);
     k = (k + 1) & (kInputs - 1);
   }
-  state.SetLabel(ctl.path() == fzm::fuzzy::EvalPath::Table ? "table" : "rules");
+  state.SetLabel(ctl.path() == fzm::fuzzy::EvalPath::Table   ? "table"
+                 : ctl.path() == fzm::fuzzy::EvalPath::Rules ? "rules"
+                                                             : "general");
 }
 
 void bench_fuzzylite(benchmark::State& state, const Case& c) {
-  std::unique_ptr<fl::Engine> e(fl::FllImporter().fromString(fzm::fuzzy::to_fll(c.model)));
+  std::unique_ptr<fl::Engine> e(
+      fl::FllImporter().fromString(c.fll.empty() ? fzm::fuzzy::to_fll(c.model) : c.fll));
   const auto rows = inputs_for(c.model);
   const std::size_t n = c.model.inputs.size();
   std::vector<fl::InputVariable*> in(n);

@@ -477,6 +477,19 @@ double aggregated(const General& g, GeneralState& s, std::size_t o, double x) {
   return mu;
 }
 
+// The same at the forward sample j (x = min + (j + 0.5) dx), from the
+// memberships sampled at compile time when the output has them.
+double aggregated_at(const General& g, GeneralState& s, std::size_t o, int j, double x) {
+  const std::vector<double>& sampled = g.sampled[o];
+  if (sampled.empty()) return aggregated(g, s, o, x);
+  const SNorm agg = g.model->outputs[o].aggregation;
+  const std::size_t res = static_cast<std::size_t>(g.model->outputs[o].resolution);
+  double mu = 0.0;
+  for (const Fired& f : s.fired[o])
+    mu = snorm(agg, mu, tnorm(f.implication, sampled[f.term * res + static_cast<std::size_t>(j)], f.degree));
+  return mu;
+}
+
 double defuzzify(const General& g, GeneralState& s, std::size_t o) {
   const OutputVariable& v = g.model->outputs[o];
   const double min = v.min, max = v.max;
@@ -487,7 +500,7 @@ double defuzzify(const General& g, GeneralState& s, std::size_t o) {
       double area = 0, xc = 0;
       for (int i = 0; i < res; ++i) {
         const double x = min + (i + 0.5) * dx;
-        const double y = aggregated(g, s, o, x);
+        const double y = aggregated_at(g, s, o, i, x);
         xc += y * x;
         area += y;
       }
@@ -515,7 +528,7 @@ double defuzzify(const General& g, GeneralState& s, std::size_t o) {
       double ymax = -1.0, best = smallest ? min : max;
       for (int i = 0; i < res; ++i) {
         const double x = min + (i + 0.5) * dx;
-        const double y = aggregated(g, s, o, x);
+        const double y = aggregated_at(g, s, o, i, x);
         if (smallest ? y > ymax : (y == ymax || y > ymax)) {
           ymax = y;
           best = x;
@@ -528,7 +541,7 @@ double defuzzify(const General& g, GeneralState& s, std::size_t o) {
       bool plateau = false;
       for (int i = 0; i < res; ++i) {
         const double x = min + (i + 0.5) * dx;
-        const double y = aggregated(g, s, o, x);
+        const double y = aggregated_at(g, s, o, i, x);
         if (y > ymax) {
           ymax = y;
           xs = x;
@@ -665,6 +678,26 @@ std::shared_ptr<const General> compile_general(const Model& m) {
     } catch (const mu::Parser::exception_type& e) {
       destroy_general_state(s);
       throw ModelError("function '" + e.GetExpr() + "': " + e.GetMsg());
+    }
+    destroy_general_state(s);
+  }
+  // Sampled defuzzifiers other than Bisector (which also samples from the
+  // right end) read each set at the same points every time: sample them
+  // once (same function, same points: the same values), unless a Function
+  // (which reads the variables) or the size forbids.
+  g->sampled.resize(m.outputs.size());
+  for (std::size_t o = 0; o < m.outputs.size(); ++o) {
+    const OutputVariable& v = m.outputs[o];
+    if (!is_integral(v.defuzzifier) || v.defuzzifier == Defuzzifier::Bisector) continue;
+    bool function = false;
+    for (const GTerm& t : g->out_terms[o]) function = function || t.kind == GKind::Function;
+    const std::size_t res = static_cast<std::size_t>(v.resolution);
+    if (function || res * v.terms.size() > (std::size_t{1} << 22)) continue;
+    const double dx = (v.max - v.min) / v.resolution;
+    GeneralState* s = make_general_state(*g);  // no Function: the state is not read
+    for (const GTerm& t : g->out_terms[o]) {
+      for (std::size_t j = 0; j < res; ++j)
+        g->sampled[o].push_back(membership(*g, *s, t, v.min + (static_cast<double>(j) + 0.5) * dx));
     }
     destroy_general_state(s);
   }

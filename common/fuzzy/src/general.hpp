@@ -45,6 +45,9 @@ struct General {
   std::vector<std::vector<unsigned>> block_rules;
   std::vector<RuleBlock> blocks;  // effective blocks (one implicit when Model::blocks is empty)
   std::vector<double> weight;
+  // Per output of Centroid/*OfMaximum without Function terms: term t's
+  // membership at sample j, at [t * resolution + j]; else empty.
+  std::vector<std::vector<double>> sampled;
   std::size_t max_tokens = 0, max_activated = 0;
 };
 
