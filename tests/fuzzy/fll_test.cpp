@@ -159,6 +159,21 @@ TEST(Fll, ProblemsAreRefusedWithTheirLine) {
             "x.fll:11:1: Centroid needs an aggregation");
   EXPECT_EQ(error_of(edit(kTiny, "range: 0 1\n  term: lo", "range: 1 0\n  term: lo")),
             "x.fll:4:1: range must be finite with min < max");
+  EXPECT_EQ(error_of(edit(kTiny, "activation: General", "activation: Highest 1e300")),
+            "x.fll:18:1: '1e300' is not a number of rules (0 .. 1000000)");
+  EXPECT_EQ(error_of(edit(kTiny, "if a is lo then",
+                          "if " + std::string(101, '(') + "a is lo" + std::string(101, ')') + " then")),
+            "x.fll:19:1: rule: parentheses nested deeper than 100");
+  // A formula muparser cannot read, or naming no variable, when compiled.
+  for (const char* formula : {"1 +* a", "b + 1"}) {
+    const Model m = parse_fll(edit(kTiny, "term: hi Ramp 0 1", std::string("term: hi Function ") + formula));
+    try {
+      Controller c(m);
+      ADD_FAILURE() << formula;
+    } catch (const ModelError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(std::string("function '") + formula + "': ", 0), 0u) << e.what();
+    }
+  }
 }
 
 // Issue 21: the features beyond the chapter's are read into the model and

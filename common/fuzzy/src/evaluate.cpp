@@ -312,6 +312,7 @@ void rules_pass(const Compiled& c, Workspace& w, Pass& pass) {
 void Controller::evaluate(std::span<const double> inputs, std::span<double> outputs) {
   const detail::Compiled& c = *compiled_;
   if (c.interp) {
+    assert(inputs.size() == c.model.inputs.size() && outputs.size() == c.model.outputs.size());
     detail::general_evaluate(*c.interp, *ws_.general.get(), inputs, outputs);
     return;
   }

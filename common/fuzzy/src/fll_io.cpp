@@ -202,6 +202,7 @@ class FllReader {
     std::size_t i;
     std::size_t end;
     std::vector<RuleToken> out;
+    int depth = 0;
 
     void expr_or() {
       expr_and();
@@ -222,8 +223,10 @@ class FllReader {
     void primary() {
       if (i >= end) r.fail("rule: incomplete antecedent");
       if (w[i] == "(") {
+        if (++depth > 100) r.fail("rule: parentheses nested deeper than 100");
         ++i;
         expr_or();
+        --depth;
         if (i >= end || w[i] != ")") r.fail("rule: missing ')'");
         ++i;
         return;
@@ -343,6 +346,15 @@ class FllReader {
     m.rules.push_back(std::move(r));
   }
 
+  // A count of rules: an integer in [0, 1e6] (a cast of anything else to
+  // int would be undefined).
+  int rule_count(const std::string& s) const {
+    const double v = number(s);
+    if (!(v >= 0 && v <= 1e6) || v != std::floor(v))
+      fail("'" + s + "' is not a number of rules (0 .. 1000000)");
+    return static_cast<int>(v);
+  }
+
   Activation activation(const std::string& value) const {
     const auto w = split(value);
     Activation a;
@@ -355,14 +367,14 @@ class FllReader {
       case Activation::Kind::Last:
         if (w.size() == 1) break;
         if (w.size() != 3) fail(w[0] + " takes a number of rules and a threshold");
-        a.rules = static_cast<int>(number(w[1]));
+        a.rules = rule_count(w[1]);
         a.threshold = number(w[2]);
         break;
       case Activation::Kind::Highest:
       case Activation::Kind::Lowest:
         if (w.size() == 1) break;
         if (w.size() != 2) fail(w[0] + " takes a number of rules");
-        a.rules = static_cast<int>(number(w[1]));
+        a.rules = rule_count(w[1]);
         break;
       case Activation::Kind::Threshold: {
         if (w.size() == 1) break;

@@ -677,7 +677,9 @@ std::shared_ptr<const General> compile_general(const Model& m) {
       for (auto& p : s->parsers) (void)p->Eval();
     } catch (const mu::Parser::exception_type& e) {
       destroy_general_state(s);
-      throw ModelError("function '" + e.GetExpr() + "': " + e.GetMsg());
+      std::string expr = e.GetExpr();  // muparser appends a space
+      while (!expr.empty() && expr.back() == ' ') expr.pop_back();
+      throw ModelError("function '" + expr + "': " + e.GetMsg());
     }
     destroy_general_state(s);
   }

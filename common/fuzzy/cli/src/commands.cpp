@@ -104,10 +104,19 @@ int show_command(const std::string& file, std::ostream& out, std::ostream& err) 
     return 1;
   }
   const Model& m = ctl->model();
-  out << m.name << ": " << to_string(m.kind) << ", " << m.rules.size()
-      << " rules, AND = " << to_string(m.conjunction);
-  if (m.kind == EngineKind::Mamdani)
-    out << ", implication = " << to_string(m.implication) << ", aggregation = maximum";
+  out << m.name << ": " << to_string(m.kind) << ", " << m.rules.size() << " rules";
+  if (m.blocks.empty()) {
+    out << ", AND = " << to_string(m.conjunction);
+    if (m.kind == EngineKind::Mamdani)
+      out << ", implication = " << to_string(m.implication) << ", aggregation = maximum";
+  } else {
+    out << " in " << m.blocks.size() << " block" << (m.blocks.size() > 1 ? "s" : "");
+    for (const RuleBlock& b : m.blocks) {
+      out << " [" << (b.name.empty() ? "(unnamed)" : b.name) << ": AND = " << to_string(b.conjunction)
+          << ", OR = " << to_string(b.disjunction) << ", implication = " << to_string(b.implication)
+          << ", activation = " << to_string(b.activation.kind) << (b.enabled ? "" : ", disabled") << "]";
+    }
+  }
   out << ", evaluated by "
       << (ctl->path() == EvalPath::Table   ? "dense rule tables"
           : ctl->path() == EvalPath::Rules ? "rule list"
