@@ -42,9 +42,13 @@ std::string params(const Shape& shape) {
           o << "inflection=" << s.inflection << " slope=" << s.slope;
         } else if constexpr (std::is_same_v<T, Constant>) {
           o << s.value;
-        } else {
+        } else if constexpr (std::is_same_v<T, Linear>) {
           for (double c : s.coefficients) o << c << ' ';
           o << "+ " << s.constant;
+        } else {
+          // fuzzylite's other shapes: their FLL parameters.
+          const std::string fll = to_fll(Term{"t", s, {}});
+          o << fll.substr(fll.find(' ', 2) + 1);
         }
       },
       shape);
@@ -100,11 +104,24 @@ int show_command(const std::string& file, std::ostream& out, std::ostream& err) 
     return 1;
   }
   const Model& m = ctl->model();
-  out << m.name << ": " << to_string(m.kind) << ", " << m.rules.size()
-      << " rules, AND = " << to_string(m.conjunction);
-  if (m.kind == EngineKind::Mamdani)
-    out << ", implication = " << to_string(m.implication) << ", aggregation = maximum";
-  out << ", evaluated by " << (ctl->path() == EvalPath::Table ? "dense rule tables" : "rule list") << '\n';
+  out << m.name << ": " << to_string(m.kind) << ", " << m.rules.size() << " rules";
+  if (m.blocks.empty()) {
+    out << ", AND = " << to_string(m.conjunction);
+    if (m.kind == EngineKind::Mamdani)
+      out << ", implication = " << to_string(m.implication) << ", aggregation = maximum";
+  } else {
+    out << " in " << m.blocks.size() << " block" << (m.blocks.size() > 1 ? "s" : "");
+    for (const RuleBlock& b : m.blocks) {
+      out << " [" << (b.name.empty() ? "(unnamed)" : b.name) << ": AND = " << to_string(b.conjunction)
+          << ", OR = " << to_string(b.disjunction) << ", implication = " << to_string(b.implication)
+          << ", activation = " << to_string(b.activation.kind) << (b.enabled ? "" : ", disabled") << "]";
+    }
+  }
+  out << ", evaluated by "
+      << (ctl->path() == EvalPath::Table   ? "dense rule tables"
+          : ctl->path() == EvalPath::Rules ? "rule list"
+                                           : "the general path (fuzzylite's semantics)")
+      << '\n';
   if (!m.description.empty()) out << "  " << m.description << '\n';
   auto units = [](const std::string& u) { return u.empty() ? std::string() : " [" + u + "]"; };
   out << "inputs (in evaluation order):\n";
@@ -130,7 +147,8 @@ int show_command(const std::string& file, std::ostream& out, std::ostream& err) 
     for (std::size_t t = 0; t < v.terms.size(); ++t) {
       const Term& term = v.terms[t];
       out << "       " << term.name << ": " << shape_name(term.shape) << ' ' << params(term.shape);
-      if (is_membership(term.shape) && v.defuzzifier == Defuzzifier::WeightedAverage)
+      if (is_membership(term.shape) && !is_integral(v.defuzzifier) &&
+          v.weighted == WeightedType::TakagiSugeno)
         out << " (Eq. 5 value " << representative_value(v, t) << ")";
       out << '\n';
     }

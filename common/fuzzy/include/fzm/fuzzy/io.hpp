@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Controller files: the project's YAML format (docs/fuzzy.md) and
-/// fuzzylite's FLL language, for the features the engine supports.
+/// fuzzylite 6's FLL language.
 
 #include <filesystem>
 #include <stdexcept>
@@ -33,11 +33,20 @@ Model parse_yaml(std::string_view text, const std::string& file = "<yaml>");
 /// Parses FLL; `file` only names the source in errors.
 Model parse_fll(std::string_view text, const std::string& file = "<fll>");
 
+/// One term as an FLL term line's value: "name Type parameters [height]".
+std::string to_fll(const Term& term);
+
 /// Writes FLL that fuzzylite 6 imports with the same outputs. A Mamdani
 /// output defuzzified by Eq. (5) is written as a Takagi-Sugeno output of
 /// Constant terms (the representative values): fuzzylite's WeightedAverage on
 /// membership sets is Tsukamoto inference, not Eq. (5).
 std::string to_fll(const Model& model);
+
+/// Writes the YAML format, which parse_yaml reads back to the same model
+/// (rule tables come back as rule lists). The format has the chapter's
+/// features only: a model beyond them (fast_path_eligible() false) throws
+/// ModelError; write it with to_fll.
+std::string to_yaml(const Model& model);
 
 /// Reads a file: ".fll" as FLL, anything else as YAML. Throws LoadError.
 Model load_model(const std::filesystem::path& path);
