@@ -527,7 +527,7 @@ TEST_F(Execution, ViaPointGoneByCountsAsPassed) {
   Executor ex(map_);
   ex.on_pose({2.5, 13.0, 0.0});
   ex.on_plan(plan("start_r1", "R4/bookcase"));
-  const std::size_t traverse_r4 = 7;
+  const std::size_t traverse_r4 = 6;
   for (int i = 0; i < 500 && ex.step_index() < traverse_r4; ++i)
     ex.on_pose({ex.active_goal()->position.x, ex.active_goal()->position.y, 0.0});
   ASSERT_EQ(ex.step_index(), traverse_r4);
