@@ -25,6 +25,8 @@ PACKAGES=(
   libeigen3-dev libfcl-dev liboctomap-dev
   # configuration, logging, command line, storage, figures
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev libcairo2-dev
+  # fzm-foxglove's WebSocket server: Boost.Beast and Boost.Asio (header-only)
+  libboost-dev
   # tests and benchmarks (fuzzylite and Boost.Graph are oracles/peers only)
   libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libboost-graph-dev
   # MCAP round-trip test runs the official TypeScript readers under Node
@@ -69,4 +71,13 @@ if [[ -f "$mcap_check/package-lock.json" && ! -d "$mcap_check/node_modules/@mcap
   (cd "$mcap_check" && npm ci --no-audit --no-fund)
 else
   echo "setup: MCAP read-back test's npm packages present"
+fi
+# The same for fzm-foxglove's system test (tests/foxglove): Foxglove's own
+# client (@foxglove/ws-protocol over ws), decoders and schemas.
+foxglove_check="$repo_root/tests/foxglove"
+if [[ -f "$foxglove_check/package-lock.json" && ! -d "$foxglove_check/node_modules/@foxglove/ws-protocol" ]]; then
+  echo "setup: npm ci in tests/foxglove (Foxglove bridge test)"
+  (cd "$foxglove_check" && npm ci --no-audit --no-fund)
+else
+  echo "setup: Foxglove bridge test's npm packages present"
 fi

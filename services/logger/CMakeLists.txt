@@ -4,7 +4,8 @@
 #   dds/   fzm_logger_dds   raw-CDR type support, recorder, replayer, live echo/topics
 #   plot/  fzm_logger_plot  `fzm plot`: a recording drawn as the chapter's figures
 #                           (the generated types decode samples; no DDS entities)
-#   cli/   fzm_logger_cli   the `fzm record|log|echo|topics|replay|plot` subcommands
+#   cli/   fzm_logger_cli   the `fzm record|log|echo|topics|replay|plot|foxglove` subcommands
+#   foxglove/               fzm-foxglove: every topic live in Foxglove (foxglove/CMakeLists.txt)
 fzm_library(fzm_logger_core INSTALL
   SOURCES core/src/idl.cpp core/src/cdr.cpp core/src/contracts.cpp core/src/format.cpp core/src/mcap.cpp
           core/src/readback.cpp core/src/sqlite.cpp core/src/schema.cpp core/src/store_writer.cpp
@@ -29,8 +30,11 @@ fzm_library(fzm_logger_plot
   INCLUDE_DIRS plot/include
   PUBLIC_LIBS fzm_logger_core fzm_contract fzm_msgs fzm_figures_msg)
 
+# fzm-foxglove, the Foxglove WebSocket bridge (and `fzm foxglove`).
+add_subdirectory(foxglove)
+
 # The `fzm` subcommands (wired into services/cli/main.cpp).
 fzm_library(fzm_logger_cli
   SOURCES cli/src/commands.cpp
   INCLUDE_DIRS cli/include
-  PUBLIC_LIBS fzm_logger_dds fzm_logger_plot fzm_cli_api)
+  PUBLIC_LIBS fzm_logger_dds fzm_logger_plot fzm_foxglove_dds fzm_cli_api)

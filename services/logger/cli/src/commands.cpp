@@ -6,6 +6,7 @@
 
 #include "fzm/app/service.hpp"
 #include "fzm/logger/cli.hpp"
+#include "fzm/logger/foxglove/bridge.hpp"
 #include "fzm/logger/live.hpp"
 #include "fzm/logger/plot.hpp"
 #include "fzm/logger/progress.hpp"
@@ -324,6 +325,27 @@ void add_logger_commands(CLI::App& root, app::CliContext& context) {
             std::cout << "\n";
             return stats.refused > 0 ? 1 : 0;
           });
+    });
+  }
+
+  // ---- fzm foxglove [OPTIONS]: fzm-foxglove in this process, its own
+  // options (and --help) parsed by the service skeleton as the program's are.
+  {
+    auto* cmd = root.add_subcommand(
+        "foxglove",
+        "Serve every topic and the world's 3D scene to Foxglove (fzm-foxglove; docs/foxglove.md)");
+    cmd->prefix_command();
+    cmd->set_help_flag();  // `fzm foxglove --help` is the service's own help
+    cmd->callback([cmd, &context] {
+      std::vector<std::string> args{"fzm foxglove"};
+      for (const auto& a : cmd->remaining()) args.push_back(a);
+      std::vector<const char*> argv;
+      for (const auto& a : args) argv.push_back(a.c_str());
+      foxglove::BridgeService service;
+      context.exit_code = app::run_service(
+          static_cast<int>(argv.size()), argv.data(),
+          {"fzm foxglove", "Serves every fzm topic and the world's scene to Foxglove over WebSocket"},
+          service);
     });
   }
 }
