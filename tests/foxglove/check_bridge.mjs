@@ -18,7 +18,7 @@ import Ajv from "ajv";
 import wsProtocol from "@foxglove/ws-protocol";
 import omgidlParser from "@foxglove/omgidl-parser";
 import omgidlSerialization from "@foxglove/omgidl-serialization";
-import schemas from "@foxglove/schemas/jsonschema";
+import schemas from "@foxglove/schemas/jsonschema.js";
 import { isDeepStrictEqual } from "node:util";
 
 const { FoxgloveClient } = wsProtocol;
