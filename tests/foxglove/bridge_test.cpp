@@ -82,10 +82,10 @@ TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
   auto& run = procs.start(
       "run",
       command_for("fzm", {"run", kScenario.string(), "--domain", std::to_string(domain.id()), "--record",
-                          db.string(), "--timeout", "120", "--log-dir", (dir / "logs").string()}));
+                          db.string(), "--timeout", "120", "--logs", (dir / "logs").string()}));
   const auto ran = run.wait_for(150s);
   ASSERT_TRUE(ran.has_value());
-  EXPECT_TRUE(ran->success()) << ran->describe();
+  ASSERT_TRUE(ran->success()) << ran->describe();
   expect_client_passes(client);
 
   // The recording, replayed: the same topics and the same scene.
@@ -95,7 +95,7 @@ TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
                                                 "1", "--log-level", "warn"}));
   const auto replayed = replay.wait_for(150s);
   ASSERT_TRUE(replayed.has_value());
-  EXPECT_TRUE(replayed->success()) << replayed->describe();
+  ASSERT_TRUE(replayed->success()) << replayed->describe();
   expect_client_passes(again);
   fs::remove_all(dir);
 }
