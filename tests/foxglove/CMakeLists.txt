@@ -23,7 +23,7 @@ if(FZM_NODE AND FZM_NPM)
   # fzm_gtest's rules, with the npm fixture.
   add_executable(fzm_foxglove_system_test bridge_test.cpp)
   fzm_executable_defaults(fzm_foxglove_system_test)
-  target_link_libraries(fzm_foxglove_system_test PRIVATE fzm_test_harness GTest::gtest GTest::gtest_main)
+  target_link_libraries(fzm_foxglove_system_test PRIVATE fzm_logger_core fzm_test_harness GTest::gtest GTest::gtest_main)
   target_compile_definitions(fzm_foxglove_system_test PRIVATE
     FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FZM_NODE="${FZM_NODE}" FZM_FOXGLOVE_CHECK_DIR="${check_dir}")
   add_dependencies(fzm_foxglove_system_test fzm-foxglove fzm fzm-sim fzm-navigator fzm-logger)

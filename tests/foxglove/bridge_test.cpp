@@ -7,9 +7,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include <gtest/gtest.h>
 
+#include "fzm/logger/store.hpp"
 #include "fzm/testing/harness.hpp"
 
 namespace {
@@ -59,17 +61,46 @@ fzm::process::Child& start_client(fzm::testing::ProcessGroup& procs, int port) {
   return client;
 }
 
-// Waits for the client to end by itself; its report goes to the test's output.
-void expect_client_passes(fzm::process::Child& client) {
+// Waits for the client to end by itself; its report goes to the test's
+// output and is returned.
+std::string expect_client_passes(fzm::process::Child& client) {
   const auto status = client.wait_for(170s);
   std::vector<std::string> report;
   fzm::testing::wait_for_line(client, "\x01 never", 2s, &report);
   std::string text;
   for (const auto& l : report) text += l + "\n";
-  ASSERT_TRUE(status.has_value()) << "the client did not end\n" << text;
-  EXPECT_TRUE(status->success()) << status->describe() << "\n" << text;
+  EXPECT_TRUE(status.has_value()) << "the client did not end\n" << text;
+  if (status) {
+    EXPECT_TRUE(status->success()) << status->describe() << "\n" << text;
+  }
   std::cout << text;
+  return text;
 }
+
+// The samples a client's report counts on `topic` (-1: not in the report).
+long decoded(const std::string& report, const std::string& topic) {
+  std::smatch m;
+  if (!std::regex_search(report, m, std::regex("\"" + topic + "\": (\\d+)"))) return -1;
+  return std::stol(m[1].str());
+}
+
+// The steps of `topic`'s samples the client saw: first, last, distinct.
+struct Steps {
+  long first = -1, last = -1, distinct = -1;
+};
+Steps steps(const std::string& report, const std::string& topic) {
+  std::smatch m;
+  if (!std::regex_search(
+          report, m,
+          std::regex("\"" + topic +
+                     "\": \\{\\s*\"first\": (\\d+),\\s*\"last\": (\\d+),\\s*\"distinct\": (\\d+)")))
+    return {};
+  return {std::stol(m[1].str()), std::stol(m[2].str()), std::stol(m[3].str())};
+}
+
+// The per-step topics of the run.
+const char* const kPerStep[] = {"fzm/sim/clock", "fzm/mobile/state", "fzm/mobile/scan",
+                                "fzm/mobile/drive_cmd", "fzm/nav/status"};
 
 TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
   fzm::testing::DomainLease domain;
@@ -79,14 +110,31 @@ TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
   const int port = start_bridge(procs, dir);
   ASSERT_GT(port, 0);
   auto& client = start_client(procs, port);
-  auto& run = procs.start(
-      "run",
-      command_for("fzm", {"run", kScenario.string(), "--domain", std::to_string(domain.id()), "--record",
-                          db.string(), "--timeout", "120", "--logs", (dir / "logs").string()}));
+  auto& run = procs.start("run", command_for("fzm", {"run", kScenario.string(), "--domain",
+                                                     std::to_string(domain.id()), "--record", db.string(),
+                                                     "--timeout", "120", "--logs", (dir / "logs").string()}));
   const auto ran = run.wait_for(150s);
   ASSERT_TRUE(ran.has_value());
   ASSERT_TRUE(ran->success()) << ran->describe();
-  expect_client_passes(client);
+  const auto live = expect_client_passes(client);
+  // Live, the bridge sees every sample from the moment its readers matched
+  // the run's writers (fzm-sim waits for the logger, not for the bridge):
+  // every step from there to the last, once each, no gap.
+  std::uint64_t recorded_steps = 0;
+  {
+    fzm::logger::LogFile log(db.string());
+    const auto* clock = log.find_topic("fzm/sim/clock");
+    ASSERT_NE(clock, nullptr);
+    recorded_steps = clock->samples;
+  }
+  ASSERT_GT(recorded_steps, 100U);
+  for (const char* topic : kPerStep) {
+    const auto s = steps(live, topic);
+    EXPECT_EQ(s.last, static_cast<long>(recorded_steps) - 1) << topic;
+    EXPECT_EQ(s.distinct, s.last - s.first + 1) << topic << ": a gap";
+    EXPECT_EQ(decoded(live, topic), s.distinct) << topic << ": a step twice";
+    EXPECT_LE(s.first, 50) << topic << ": matched late";
+  }
 
   // The recording, replayed: the same topics and the same scene.
   auto& again = start_client(procs, port);
@@ -96,7 +144,14 @@ TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
   const auto replayed = replay.wait_for(150s);
   ASSERT_TRUE(replayed.has_value());
   ASSERT_TRUE(replayed->success()) << replayed->describe();
-  expect_client_passes(again);
+  const auto replay_report = expect_client_passes(again);
+  // Replayed, every recorded sample: the replay waited for the bridge's readers.
+  for (const char* topic : kPerStep) {
+    const auto s = steps(replay_report, topic);
+    EXPECT_EQ(s.first, 0) << topic;
+    EXPECT_EQ(s.last, static_cast<long>(recorded_steps) - 1) << topic;
+    EXPECT_EQ(decoded(replay_report, topic), static_cast<long>(recorded_steps)) << topic;
+  }
   fs::remove_all(dir);
 }
 

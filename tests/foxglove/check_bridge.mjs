@@ -44,6 +44,7 @@ const error = (m) => {
   if (errors.length < 50) errors.push(m);
 };
 const counts = {};        // topic -> samples decoded
+const steps = {};         // topic -> {first, last, distinct}: the `step` members seen
 const channels = new Map(); // channel id -> {topic, decode}
 const bySubscription = new Map();
 const entities = new Set();
@@ -111,6 +112,13 @@ client.on("message", ({ subscriptionId, data }) => {
     return error(`${ch.topic}: ${e.message}`);
   }
   counts[ch.topic] += 1;
+  if (msg !== null && typeof msg === "object" && msg.step !== undefined) {
+    const k = Number(msg.step);
+    const s = (steps[ch.topic] = steps[ch.topic] ?? { first: k, last: k, seen: new Set() });
+    s.first = Math.min(s.first, k);
+    s.last = Math.max(s.last, k);
+    s.seen.add(k);
+  }
   if (ch.topic === "foxglove/scene") for (const e of msg.entities) entities.add(e.id);
   if (ch.topic === "foxglove/scan") scanPoints = Math.max(scanPoints, Buffer.from(msg.data, "base64").length / msg.point_stride);
   if (ch.topic === "fzm/sim/clock" && msg.running === false && !clockEnded) {
@@ -130,7 +138,9 @@ function finish(why) {
   for (const t of args.expect) if (!(counts[t] > 0)) error(`no sample on ${t}`);
   for (const id of args.entity) if (!entities.has(id)) error(`no scene entity ${id}`);
   if (args.entity.length > 0 && scanPoints === 0) error("no scan point");
-  console.log(JSON.stringify({ why, server: serverInfo?.name, channels: channels.size, counts,
+  const stepRanges = {};
+  for (const [t, s] of Object.entries(steps)) stepRanges[t] = { first: s.first, last: s.last, distinct: s.seen.size };
+  console.log(JSON.stringify({ why, server: serverInfo?.name, channels: channels.size, counts, steps: stepRanges,
                                entities: [...entities].sort(), scanPoints, errors }, null, 1));
   try {
     client.close();
