@@ -261,6 +261,30 @@ TEST(FoxgloveScene, EntitiesFollowTheSamples) {
             (std::vector<std::string>{"walls", "obstacles", "gateways", "robot/r1", "plan/r1", "goal/r1"}));
 }
 
+TEST(FoxgloveScene, AnArmIsItsLinksFromItsDescriptionAndJoints) {
+  Scene scene;
+  const auto description = record({{"kind", text("ROBOT_ARM", Value::Kind::kEnum)},
+                                   {"id", text("adept")},
+                                   {"arm", record({{"base", pose(1, 1, 0)},
+                                                   {"link_length_m", seq({f64(0.4), f64(0.3)})},
+                                                   {"link_radius_m", f64(0.05)},
+                                                   {"link_z_m", f64(0.2)}})}});
+  EXPECT_EQ(scene.update("fzm/sim/robot_description", description).entities,
+            (std::vector<std::string>{"arm/adept"}));
+  const auto changed = scene.update(
+      "fzm/arm/state",
+      record({{"arm_id", text("adept")}, {"joint_position_rad", seq({f64(M_PI / 2), f64(-M_PI / 2)})}}));
+  ASSERT_EQ(changed.entities, (std::vector<std::string>{"arm/adept"}));
+  const auto arm = YAML::Load(scene.scene_update_json(changed.entities, 0))["entities"][0];
+  ASSERT_EQ(arm["cubes"].size(), 2U);  // one box per link
+  // Link 1 points up (+y) from the base, link 2 back along +x: the tip at (1.3, 1.4).
+  EXPECT_NEAR(arm["cubes"][0]["pose"]["position"]["x"].as<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(arm["cubes"][0]["pose"]["position"]["y"].as<double>(), 1.2, 1e-9);
+  EXPECT_NEAR(arm["spheres"][1]["pose"]["position"]["x"].as<double>(), 1.3, 1e-9);
+  EXPECT_NEAR(arm["spheres"][1]["pose"]["position"]["y"].as<double>(), 1.4, 1e-9);
+  EXPECT_NEAR(arm["cubes"][1]["size"]["x"].as<double>(), 0.3, 1e-12);
+}
+
 // ---- the server, with a Beast client on 127.0.0.1
 
 namespace asio = boost::asio;
