@@ -380,6 +380,31 @@ TEST(FoxgloveServer, GreetsSubscribesForwardsAndUnsubscribes) {
   server.stop();
 }
 
+TEST(FoxgloveServer, ASlowClientLosesDataNotTheServersMemory) {
+  ServerOptions options;
+  options.port = 0;
+  options.client_queue_bytes = 256 * 1024;
+  Server server(options, {{1, "fzm/a", "cdr", "A", "", "omgidl"}});
+  server.start();
+  Client c;
+  c.connect(server.port(), kSubprotocol);
+  c.read();  // serverInfo
+  c.read();  // advertise
+  c.send(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})");
+  ASSERT_TRUE(eventually([&] { return server.has_subscribers(1); }));
+  // 64 MB offered to a client that reads nothing: the socket's buffers take
+  // a few MB, the queue 256 kB, the rest is dropped and counted.
+  const auto payload = std::make_shared<const std::string>(64 * 1024, 'x');
+  for (int i = 0; i < 1024; ++i) server.publish(1, 1, payload);
+  ASSERT_TRUE(eventually([&] { return server.stats().messages + server.stats().dropped == 1024; }));
+  EXPECT_GT(server.stats().dropped, 800U);
+  EXPECT_GT(server.stats().messages, 0U);
+  // What was queued still arrives, in order, whole.
+  const auto [first, text] = c.read();
+  EXPECT_FALSE(text);
+  EXPECT_EQ(first.size(), 13U + payload->size());
+}
+
 TEST(FoxgloveServer, RefusesClientsWithoutTheSubprotocol) {
   ServerOptions options;
   options.port = 0;
