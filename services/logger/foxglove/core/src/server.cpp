@@ -40,6 +40,8 @@ bool offers(std::string_view header, std::string_view name) {
 
 class Session;
 
+constexpr std::size_t kMaxClientMessage = 1U << 20U;
+
 struct Server::Impl {
   ServerOptions options;
   std::vector<Channel> channels;
@@ -129,6 +131,9 @@ class Session : public std::enable_shared_from_this<Session> {
     }
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    // Client messages are small JSON requests: a larger one is refused (the
+    // connection closes) before it is buffered or parsed.
+    ws_.read_message_max(kMaxClientMessage);
     ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
       res.set(http::field::sec_websocket_protocol, kSubprotocol);
       res.set(http::field::server, "fzm-foxglove");
