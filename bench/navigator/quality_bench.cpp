@@ -178,9 +178,10 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per room");
   std::string kinematics_text = "both";
-  app.add_option("--kinematics", kinematics_text,
-                 "the robot's drive: omni (the shipped Robuter, 1.0 m/s^2), unicycle (0.5 m/s^2, 90 deg/s: the "
-                 "model before issue 18) or both (each row for each; --figure and --ablation: the first, omni)")
+  app.add_option(
+         "--kinematics", kinematics_text,
+         "the robot's drive: omni (the shipped Robuter, 1.0 m/s^2), unicycle (0.5 m/s^2, 90 deg/s: the "
+         "model before issue 18) or both (each row for each; --figure and --ablation: the first, omni)")
       ->check(CLI::IsMember({"omni", "unicycle", "both"}))
       ->capture_default_str();
   std::string escape;

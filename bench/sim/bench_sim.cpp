@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <numbers>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <string>
 

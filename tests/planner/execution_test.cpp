@@ -32,7 +32,8 @@ std::string read_text(const std::string& path) {
 std::vector<std::string> names(const std::vector<PlanStep>& steps) {
   std::vector<std::string> out;
   const std::vector<Verb> verbs = chapter_verbs(steps);
-  for (std::size_t i = 0; i < steps.size(); ++i) out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    out.push_back(std::string(to_string(verbs[i])) + " " + steps[i].object);
   return out;
 }
 
@@ -200,7 +201,7 @@ TEST_F(Execution, StepTargetsInTheWorldFrame) {
   ASSERT_EQ(ex.phase(), Executor::Phase::kFinished);
   // docs/office.md: D1 at (6, 10), D7 at (20, 8), bookcase place (24.6, 13).
   expect_near(target_of.at("get-close-to D1"), {6.0, 10.5});
-  expect_near(target_of.at("cross D1"), {6.0, 9.4});  // in C2's frame: D1 opens onto C2 and J1
+  expect_near(target_of.at("cross D1"), {6.0, 9.4});             // in C2's frame: D1 opens onto C2 and J1
   expect_near(target_of.at("follow-corridor C2"), {19.0, 8.0});  // the wire's action (ACTION_FOLLOW_CORRIDOR)
   EXPECT_EQ(target_of.count("traverse-junction J1"), 0u);
   expect_near(target_of.at("get-close-to D7"), {19.5, 8.0});
