@@ -226,7 +226,7 @@ case $MODE in
     # after the run, so it hears every heartbeat, host a's fzm-sim included.
     # Hosts c and b first, host a (the servers, fzm-sim) once their
     # processes are ready: fzm-sim's wall time then holds discovery and the
-    # 1240 steps, not the others' start-up (bench/multihost/loss_ratio.sh
+    # ~1230 steps, not the others' start-up (bench/multihost/loss_ratio.sh
     # compares it with and without loss).
     status_c
     launch c
@@ -350,4 +350,4 @@ case $(basename "$PROFILE") in
 esac
 echo "PASS: exp3 across three namespaces, one launcher per host, $via" \
   "(loss $LOSS, $MODE), hash $EXPECTED," \
-  "$(sed -n 's/.*"wall_time_s":\([0-9.]*\).*/\1/p' "$T/summary.json") s for 1240 steps"
+  "$(sed -n 's/.*"wall_time_s":\([0-9.]*\).*/\1/p' "$T/summary.json") s for the run's steps"

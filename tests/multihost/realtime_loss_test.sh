@@ -149,7 +149,7 @@ wait "$first" "$second"
 for label in lossless lossy; do
   status=$(cat "$T/status-$label" 2>/dev/null)
   [ "$status" != "not heard" ] || fail "$label: fzm status did not hear the planner and the navigator (logs: KEEP=1)"
-  # 3: the step limit (the goal needs ~1240 steps), 0: goals met.
+  # 3: the step limit (the goal needs ~1230 steps), 0: goals met.
   [ "$status" = 0 ] || [ "$status" = 3 ] || fail "$label: fzm-sim exited $status: $(tail -3 "$T/sim-$label.log")"
   [ -s "$T/summary-$label.json" ] || fail "$label: no summary"
   grep -q '"collisions":0' "$T/summary-$label.json" || fail "$label: collisions"
