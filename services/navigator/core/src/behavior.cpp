@@ -93,15 +93,19 @@ Motion FuzzySeek::compute(const Perception& p) noexcept {
     m.delta_speed_mps = std::min(constant_speed_, p.max_speed_mps) - p.speed_mps;
     return m;
   }
-  const double dv_obstacle =
+  double dv_obstacle =
       p.nearest_front.detected ? p.nearest_front.distance_m + offset_ : far_distance_velocity_;
+  // Tracking (the project's extension, docs/navigator.md): Table 3's rules
+  // fed where the nearest mover will be, not where it is.
+  dv_obstacle = std::min(dv_obstacle, p.predicted_front_m + offset_);
   m.delta_speed_mps = velocity_.delta_speed(dv_obstacle, p.goal_distance_m, p.dt_s);
   // The velocity rules slow the robot to a halt near the goal and near
   // obstacles; at a halt only turning remains, and turning changes neither
   // input, so a halted robot would stay halted short of its goal. A small
   // creep speed while the way ahead is clear avoids that dead end.
-  const double front =
-      p.nearest_front.detected ? p.nearest_front.distance_m : std::numeric_limits<double>::infinity();
+  const double front = std::min(
+      p.nearest_front.detected ? p.nearest_front.distance_m : std::numeric_limits<double>::infinity(),
+      p.predicted_front_m);
   if (std::isfinite(m.delta_speed_mps) && p.speed_mps + m.delta_speed_mps < creep_speed_ &&
       front > creep_clearance_) {
     m.delta_speed_mps = creep_speed_ - p.speed_mps;

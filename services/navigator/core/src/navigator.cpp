@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "fzm/navigator/conventions.hpp"
 
@@ -68,6 +69,81 @@ ScanReducer::Result ScanReducer::reduce(const ScanView& scan) {
 
 // ---------------------------------------------------------------- Navigator
 
+double Navigator::predicted_front(const Perception& p) const noexcept {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!threat_.found || !std::isfinite(threat_.predicted_distance_m)) return kInf;
+  const double present = p.nearest_front.detected ? p.nearest_front.distance_m : kInf;
+  if (!(threat_.predicted_distance_m < present)) return kInf;
+  // Closing, and the closest approach (or the contact) ahead of the robot.
+  const Eigen::Vector2d r0(threat_.position.x() - p.x_m, threat_.position.y() - p.y_m);
+  const Eigen::Vector2d w =
+      threat_.velocity - p.speed_mps * Eigen::Vector2d(std::cos(p.heading_rad), std::sin(p.heading_rad));
+  const double w2 = w.squaredNorm();
+  if (w2 <= 0.0 || r0.dot(w) >= 0.0) return kInf;
+  const double horizon = params_.tracking.tracker.horizon_s;
+  const double t = std::isfinite(threat_.time_to_collision_s) ? threat_.time_to_collision_s
+                                                              : std::clamp(-r0.dot(w) / w2, 0.0, horizon);
+  const Eigen::Vector2d at = r0 + w * t;
+  const double bearing = geometry::wrap_angle(std::atan2(at.y(), at.x()) - p.heading_rad);
+  return std::abs(bearing) <= std::numbers::pi / 2 ? threat_.predicted_distance_m : kInf;
+}
+
+std::optional<Motion> Navigator::yield(const Perception& p) noexcept {
+  const TrackingParams& k = params_.tracking;
+  const bool due = threat_.found && threat_.time_to_collision_s <= k.yield_ttc_s &&
+                   std::abs(p.speed_mps) < k.yield_below_speed_mps;
+  // Once begun, a yield goes on while the mover is still on a collision
+  // course within the horizon (the robot is no longer slow by then), for at
+  // most the horizon + yield_ttc_s.
+  const bool going_on = yielding_ && threat_.found && std::isfinite(threat_.time_to_collision_s) &&
+                        threat_.id == yield_id_ &&
+                        p.time_s - yield_started_s_ <= k.tracker.horizon_s + k.yield_ttc_s;
+  const double speed = threat_.velocity.norm();
+  if (!(due || going_on) || p.scan == nullptr || !(speed > 0.0)) {
+    yielding_ = false;
+    yield_turn_sign_ = 0;
+    return std::nullopt;
+  }
+  if (!yielding_) {
+    yielding_ = true;
+    yield_id_ = threat_.id;
+    yield_started_s_ = p.time_s;
+    yield_turn_sign_ = 0;
+  }
+  // Across the mover's path, on the side of it the robot is on (the side
+  // with more room when nearly on its line, or when that side is blocked).
+  const Eigen::Vector2d u = threat_.velocity / speed, n(-u.y(), u.x());
+  const double lateral = n.dot(Eigen::Vector2d(p.x_m - threat_.position.x(), p.y_m - threat_.position.y()));
+  const auto robot_frame = [&](const Eigen::Vector2d& d) {
+    return geometry::wrap_angle(std::atan2(d.y(), d.x()) - p.heading_rad);
+  };
+  FreeRunGeometry body;
+  body.ring_radius_m = params_.footprint_radius_m;
+  body.half_width_m = params_.footprint_radius_m + 0.05;
+  body.join_m = 2.0 * body.half_width_m;
+  constexpr double kLook = 1.0, kBlocked = 0.3, kNearLine = 0.05, kBrakeMps2 = 0.4, kStopMarginM = 0.05;
+  const double a_pos = robot_frame(n), a_neg = robot_frame(-n);
+  const double run_pos = free_run(*p.scan, body, a_pos, kLook),
+               run_neg = free_run(*p.scan, body, a_neg, kLook);
+  int side = lateral > kNearLine ? 1 : lateral < -kNearLine ? -1 : (run_pos >= run_neg ? 1 : -1);
+  const double run_side = side > 0 ? run_pos : run_neg, run_other = side > 0 ? run_neg : run_pos;
+  if (run_side < kBlocked && run_other > run_side) side = -side;
+  const double a = side > 0 ? a_pos : a_neg;
+  if (k.yield_reverse_mps > 0.0 && std::abs(a) > std::numbers::pi / 2) {
+    // Back off: the robot's rear towards the way aside.
+    Motion m;
+    const double turn = geometry::wrap_angle(a - std::numbers::pi);
+    const double behind = free_run(*p.scan, body, std::numbers::pi, kLook);
+    const double v = std::min(k.yield_reverse_mps * std::max(0.0, std::cos(turn)),
+                              std::sqrt(2.0 * kBrakeMps2 * std::max(0.0, behind - kStopMarginM)));
+    m.delta_heading_rad = turn;
+    m.delta_speed_mps = -v - p.speed_mps;
+    return m;
+  }
+  return drive_towards(a, std::min(k.yield_speed_mps, p.max_speed_mps), p, body, kStopMarginM,
+                       yield_turn_sign_);
+}
+
 Navigator::Navigator(const NavigatorParams& params, const ControllerSet& controllers,
                      const BehaviorRegistry& registry)
     : params_(params),
@@ -76,6 +152,11 @@ Navigator::Navigator(const NavigatorParams& params, const ControllerSet& control
   const BehaviorContext context{params_, controllers};
   seek_ = registry.create(params_.seek_behavior, context, "behaviors.seek");
   if (params_.escape.enabled) escape_ = registry.create(params_.escape.behavior, context, "behaviors.escape");
+  if (params_.tracking.enabled) {
+    TrackerParams t = params_.tracking.tracker;
+    t.ring_radius_m = params_.footprint_radius_m;  // readings are clearances from the ring
+    tracker_ = std::make_unique<Tracker>(t);
+  }
 }
 
 std::string_view Navigator::active_behavior() const noexcept {
@@ -115,7 +196,8 @@ StepOutput Navigator::stop(double speed_mps) const noexcept {
   return out;
 }
 
-StepOutput Navigator::finish(StepOutput out, const Motion& m, double speed, double max_speed) const noexcept {
+StepOutput Navigator::finish(StepOutput out, const Motion& m, double speed, double max_speed,
+                             double min_speed) const noexcept {
   const double dh = std::isfinite(m.delta_heading_rad) ? m.delta_heading_rad : 0.0;
   out.delta_heading_rad = std::clamp(dh, -params_.max_delta_heading_rad, params_.max_delta_heading_rad);
   if (!std::isfinite(m.delta_speed_mps)) {
@@ -123,8 +205,11 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, double speed, doub
     return out;
   }
   // Keep the speed in [0, max_speed] (no backing up: the scan ring is the
-  // only sensor and the controllers reason about the direction of travel).
-  double dv = std::clamp(m.delta_speed_mps, -speed, std::max(max_speed - speed, -speed));
+  // only sensor and the controllers reason about the direction of travel);
+  // the one exception is a yield's back-off (min_speed < 0,
+  // tracking.yield_reverse_mps).
+  double dv =
+      std::clamp(m.delta_speed_mps, min_speed - speed, std::max(max_speed - speed, min_speed - speed));
   out.delta_speed_mps = std::clamp(dv, -params_.max_delta_speed_mps, params_.max_delta_speed_mps);
   return out;
 }
@@ -137,6 +222,16 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     return stop(finite_state ? in.speed_mps : 0.0);
   }
   const ScanReducer::Result near = reducer_.reduce(in.scan);
+  if (tracker_) {
+    tracker_->update(in.scan, in.x_m, in.y_m, in.heading_rad, in.time_s);
+    RobotMotion robot;
+    robot.x_m = in.x_m;
+    robot.y_m = in.y_m;
+    robot.vx_mps = in.speed_mps * std::cos(in.heading_rad);
+    robot.vy_mps = in.speed_mps * std::sin(in.heading_rad);
+    robot.radius_m = params_.footprint_radius_m;
+    threat_ = tracker_->nearest_moving(robot);
+  }
   StepOutput out;
   out.nearest_obstacle_m = near.all.detected ? near.all.distance_m : std::numeric_limits<double>::infinity();
   out.obstacle_angle_rad = near.all.angle_rad;
@@ -168,6 +263,10 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
   const double tolerance = g.tolerance_m > 0.0 ? g.tolerance_m : params_.arrival_tolerance_m;
   out.distance_to_goal_m = p.goal_distance_m;
   out.theta_rad = p.theta_rad;
+  if (tracker_) {
+    p.tracks = tracker_->tracks();
+    if (params_.tracking.predicted_distance) p.predicted_front_m = predicted_front(p);
+  }
 
   seek_->observe(p);
   if (escape_) escape_->observe(p);
@@ -192,6 +291,14 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
       return out;
     }
     return finish(out, seek_->compute(p), in.speed_mps, p.max_speed_mps);
+  }
+
+  if (tracker_) {
+    if (const auto m = yield(p)) {
+      out.state = state_ = escaping_ ? NavState::kEscaping : NavState::kMoving;
+      out.yielding = true;
+      return finish(out, *m, in.speed_mps, p.max_speed_mps, -params_.tracking.yield_reverse_mps);
+    }
   }
 
   bool gave_up = false;

@@ -184,7 +184,9 @@ Table make_table() {
       .doc("halted = below this speed");
   // --- escape (both behaviours)
   t.choice<bool>("escape.enabled", kSwitch, &P::escape, &EscapeParams::enabled)
-      .doc("escape from local minima when stuck (off: no escape; config/navigator_chapter.yaml turns every addition off)");
+      .doc(
+          "escape from local minima when stuck (off: no escape; config/navigator_chapter.yaml turns every "
+          "addition off)");
   t.param("escape.speed_mps", &P::escape, &EscapeParams::speed_mps)
       .unit("m/s")
       .positive()
@@ -271,6 +273,156 @@ Table make_table() {
       .unit("m")
       .positive()
       .doc("back within this of the start after 2 m: follow the other side");
+
+  // --- tracking moving obstacles (issue 19; docs/navigator.md "Tracking moving obstacles")
+  t.choice<bool>("tracking.enabled", kSwitch, &P::tracking, &TrackingParams::enabled)
+      .doc(
+          "track moving returns, clear movers' trails from the map, predicted clearance to the velocity "
+          "controller, yield (off: none of it runs)");
+  t.choice<bool>("tracking.predicted_distance", kSwitch, &P::tracking, &TrackingParams::predicted_distance)
+      .doc(
+          "the nearest mover's predicted clearance (when smaller and its closest approach is ahead) is the "
+          "velocity controller's d");
+  t.param("tracking.yield_ttc_s", &P::tracking, &TrackingParams::yield_ttc_s)
+      .unit("s")
+      .non_negative()
+      .doc("yield to a mover whose time to collision is at most this ...");
+  t.param("tracking.yield_below_speed_mps", &P::tracking, &TrackingParams::yield_below_speed_mps)
+      .unit("m/s")
+      .non_negative()
+      .doc("... while the robot is slower than this (0: never yield)");
+  t.param("tracking.yield_speed_mps", &P::tracking, &TrackingParams::yield_speed_mps)
+      .unit("m/s")
+      .positive()
+      .doc("forward speed of the move aside");
+  t.param("tracking.yield_reverse_mps", &P::tracking, &TrackingParams::yield_reverse_mps)
+      .unit("m/s")
+      .non_negative()
+      .doc("> 0: back off at up to this speed when the way aside is behind (the one reverse); 0: never");
+  t.param("tracking.clear_radius_m", &P::tracking, &TrackingParams::clear_radius_m)
+      .unit("m")
+      .non_negative()
+      .doc("map cells this near a mover's trail and farther than this from it now are forgotten");
+  t.param("tracking.clear_trail_s", &P::tracking, &TrackingParams::clear_trail_s)
+      .unit("s")
+      .non_negative()
+      .doc("the trail: the mover's last this long of motion (0: no clearing)");
+  t.param("tracking.tracker.max_range_m", &P::tracking, &TrackingParams::tracker, &TrackerParams::max_range_m)
+      .unit("m")
+      .positive()
+      .doc("returns beyond this (clearance) are not clustered");
+  t.param("tracking.tracker.cluster_gap_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::cluster_gap_m)
+      .unit("m")
+      .non_negative()
+      .doc("neighbouring returns closer than this join one cluster ...");
+  t.param("tracking.tracker.cluster_arc_factor", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::cluster_arc_factor)
+      .non_negative()
+      .doc("... or than this × the arc between their beams (never across jump_m)");
+  t.param("tracking.tracker.jump_m", &P::tracking, &TrackingParams::tracker, &TrackerParams::jump_m)
+      .unit("m")
+      .positive()
+      .doc("a jump in range greater than this between neighbours splits a cluster");
+  t.param("tracking.tracker.max_object_extent_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::max_object_extent_m)
+      .unit("m")
+      .positive()
+      .doc("clusters wider than this are structure: never tracked");
+  t.param("tracking.tracker.foreground_margin_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::foreground_margin_m)
+      .unit("m")
+      .non_negative()
+      .doc("a candidate's neighbouring beams see past it by this (or see nothing)");
+  t.param("tracking.tracker.line_tolerance_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::line_tolerance_m)
+      .unit("m")
+      .non_negative()
+      .doc("a neighbour on the line through a cluster's ends (within this): a piece of a surface");
+  t.param("tracking.tracker.accel_sigma_mps2", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::accel_sigma_mps2)
+      .unit("m/s²")
+      .positive()
+      .doc("Kalman filter: white-acceleration noise (1 σ)");
+  t.param("tracking.tracker.range_sigma_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::range_sigma_m)
+      .unit("m")
+      .positive()
+      .doc("measurement noise along the beam (1 σ)");
+  t.param("tracking.tracker.cross_beam_factor", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::cross_beam_factor)
+      .non_negative()
+      .doc("across the beam: at least this × the arc between beams");
+  t.param("tracking.tracker.initial_speed_sigma_mps", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::initial_speed_sigma_mps)
+      .unit("m/s")
+      .positive()
+      .doc("a new track's velocity uncertainty (1 σ)");
+  t.param("tracking.tracker.gate_chi2", &P::tracking, &TrackingParams::tracker, &TrackerParams::gate_chi2)
+      .positive()
+      .doc("association gate, squared Mahalanobis distance (2 dof)");
+  t.param("tracking.tracker.gate_max_m", &P::tracking, &TrackingParams::tracker, &TrackerParams::gate_max_m)
+      .unit("m")
+      .positive()
+      .doc("association gate, Euclidean cap on the innovation");
+  t.param("tracking.tracker.confirm_hits", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::confirm_hits)
+      .at_least(1)
+      .doc("hits that confirm a tentative track");
+  t.param("tracking.tracker.max_visible_misses", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::max_visible_misses)
+      .at_least(1)
+      .doc("misses where the ring could have seen it that delete a track");
+  t.param("tracking.tracker.max_coast_s", &P::tracking, &TrackingParams::tracker, &TrackerParams::max_coast_s)
+      .unit("s")
+      .non_negative()
+      .doc("a hidden confirmed track is predicted on for at most this long");
+  t.param("tracking.tracker.tentative_coast_s", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::tentative_coast_s)
+      .unit("s")
+      .non_negative()
+      .doc("the same for a tentative track");
+  t.param("tracking.tracker.body_radius_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::body_radius_m)
+      .unit("m")
+      .positive()
+      .doc("a beam this near a track's prediction could have seen it");
+  t.param("tracking.tracker.moving_speed_mps", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::moving_speed_mps)
+      .unit("m/s")
+      .non_negative()
+      .doc("moving: speed above this ...");
+  t.param("tracking.tracker.moving_sigmas", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::moving_sigmas)
+      .non_negative()
+      .doc("... and above this × its own standard deviation ...");
+  t.param("tracking.tracker.moving_displacement_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::moving_displacement_m)
+      .unit("m")
+      .non_negative()
+      .doc("... and displaced from its birth by this + a bound on its size");
+  t.param("tracking.tracker.free_space_radius_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::free_space_radius_m)
+      .unit("m")
+      .non_negative()
+      .doc("free-space evidence: a beam this near the reference return ...");
+  t.param("tracking.tracker.free_space_margin_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::free_space_margin_m)
+      .unit("m")
+      .non_negative()
+      .doc("... sees beyond it by this (or the body comes this much nearer on its ray)");
+  t.param("tracking.tracker.free_space_view", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::free_space_view)
+      .unit("rad")
+      .non_negative()
+      .doc("the reference return is renewed when the ring moved more than this × its range");
+  t.param("tracking.tracker.horizon_s", &P::tracking, &TrackingParams::tracker, &TrackerParams::horizon_s)
+      .unit("s")
+      .positive()
+      .doc("predicted clearance and time to collision are looked for this far ahead");
+  t.param("tracking.tracker.max_tracks", &P::tracking, &TrackingParams::tracker, &TrackerParams::max_tracks)
+      .at_least(1)
+      .doc("tracks alive at most");
 
   // --- rules across fields
   t.check("escape.wall_distance_m", [](const P& p) {

@@ -41,6 +41,8 @@ PlanCosts plan_costs(const NavigatorParams& params) {
 
 PlannedEscape::PlannedEscape(const BehaviorContext& c)
     : params_(c.params.escape),
+      clear_radius_m_(c.params.tracking.enabled ? c.params.tracking.clear_radius_m : 0.0),
+      clear_trail_s_(c.params.tracking.enabled ? c.params.tracking.clear_trail_s : 0.0),
       footprint_m_(c.params.footprint_radius_m),
       costs_(plan_costs(c.params)),
       memory_(occupancy_params(c.params)),
@@ -50,6 +52,31 @@ void PlannedEscape::observe(const Perception& p) noexcept {
   if (p.scan == nullptr) return;
   memory_.follow(p.x_m, p.y_m);
   memory_.insert(*p.scan, p.x_m, p.y_m, p.heading_rad, footprint_m_);
+  if (clear_radius_m_ > 0.0 && clear_trail_s_ > 0.0) clear_trails(p);
+}
+
+// A mover's trail: the cells within clear_radius_m of the segment it
+// covered over the last clear_trail_s (at its estimated velocity) and
+// farther than that from where it is now. The track point is the centroid
+// of its returns (its near surface), so the radius covers the body behind it.
+void PlannedEscape::clear_trails(const Perception& p) noexcept {
+  const double r = clear_radius_m_, r2 = r * r;
+  for (const Track& t : p.tracks) {
+    if (!t.confirmed || !t.moving) continue;
+    const Eigen::Vector2d b = t.position, a = b - t.velocity * clear_trail_s_;
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const Cell lo = memory_.cell_of(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r);
+    const Cell hi = memory_.cell_of(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r);
+    for (int j = std::max(lo.j, 0); j <= std::min(hi.j, memory_.size() - 1); ++j) {
+      for (int i = std::max(lo.i, 0); i <= std::min(hi.i, memory_.size() - 1); ++i) {
+        const Eigen::Vector2d c(memory_.x_of(i), memory_.y_of(j));
+        if ((c - b).squaredNorm() <= r2) continue;  // where it is now: still occupied
+        const double u = len2 > 0.0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        if ((c - (a + u * ab)).squaredNorm() <= r2) memory_.forget({i, j});
+      }
+    }
+  }
 }
 
 void PlannedEscape::activate(const Perception& p) noexcept {

@@ -11,8 +11,10 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "fzm/navigator/controllers.hpp"
 #include "fzm/navigator/params.hpp"
 #include "fzm/navigator/scan.hpp"
+#include "fzm/navigator/tracker.hpp"
 
 namespace fzm::navigator {
 
@@ -37,6 +40,14 @@ struct Perception {
   double goal_distance_m = 0.0;  ///< d_g
   double theta_rad = 0.0;        ///< alpha - beta
   double max_speed_mps = 0.0;    ///< the goal's speed limit
+  /// Tracking on (tracking.enabled): the tracker's tracks after this step's
+  /// scan (empty otherwise) ...
+  std::span<const Track> tracks{};
+  /// ... and the nearest mover's smallest predicted clearance over the
+  /// tracker's horizon when it is smaller than the front's present one and
+  /// its closest approach lies ahead (+inf otherwise): the velocity
+  /// controller's d in its place (tracking.predicted_distance).
+  double predicted_front_m = std::numeric_limits<double>::infinity();
 };
 
 /// A behaviour's command for one step, before the navigator's limits.

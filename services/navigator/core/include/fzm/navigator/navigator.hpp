@@ -16,6 +16,7 @@
 #include "fzm/navigator/params.hpp"
 #include "fzm/navigator/progress.hpp"
 #include "fzm/navigator/scan.hpp"
+#include "fzm/navigator/tracker.hpp"
 
 namespace fzm::navigator {
 
@@ -49,6 +50,7 @@ struct StepOutput {
   double nearest_obstacle_m = 0.0;  ///< +inf when nothing in the scan cylinder
   double theta_rad = 0.0;           ///< alpha - beta (diagnostics)
   double obstacle_angle_rad = 0.0;  ///< gamma (diagnostics)
+  bool yielding = false;            ///< tracking: this step moves aside for a mover
 };
 
 /// Splits the ring once per geometry into the front sector the velocity
@@ -96,15 +98,31 @@ class Navigator {
   NavState state() const noexcept { return state_; }
   const NavigatorParams& params() const noexcept { return params_; }
   std::string_view active_behavior() const noexcept;
+  /// The tracker (tracking.enabled), or nullptr.
+  const Tracker* tracker() const noexcept { return tracker_.get(); }
+  /// Tracking: the nearest mover of the last step (found false when none).
+  const Threat& last_threat() const noexcept { return threat_; }
 
  private:
   double brake(double speed_mps) const noexcept;
-  StepOutput finish(StepOutput out, const Motion& m, double speed, double max_speed) const noexcept;
+  StepOutput finish(StepOutput out, const Motion& m, double speed, double max_speed,
+                    double min_speed = 0.0) const noexcept;
+  /// Tracking: the move aside from threat_ when it is due (else nullopt).
+  std::optional<Motion> yield(const Perception& p) noexcept;
+  /// Tracking: the nearest mover's predicted clearance for the velocity
+  /// controller (Perception::predicted_front_m).
+  double predicted_front(const Perception& p) const noexcept;
 
   const NavigatorParams params_;
   ScanReducer reducer_;
   std::unique_ptr<Behavior> seek_;
   std::unique_ptr<Behavior> escape_;  // null when the switch is off
+  std::unique_ptr<Tracker> tracker_;  // null when tracking is off
+  Threat threat_;
+  int yield_turn_sign_ = 0;
+  bool yielding_ = false;
+  std::uint32_t yield_id_ = 0;
+  double yield_started_s_ = 0.0;
   ProgressMonitor progress_;
   std::optional<Goal> goal_;
   bool goal_started_ = false;  // progress monitor reset for this goal

@@ -83,6 +83,13 @@ class OccupancyMemory {
   /// Marks one cell (for tests and for bodies known a priori).
   void mark(Cell c, bool occupied) noexcept;
 
+  /// Makes one cell unknown (log-odds 0: free, and a single hit occupies it
+  /// again): what a moving obstacle left (tracking.clear_*), so that a
+  /// static return wrongly forgotten comes back with the next scan.
+  void forget(Cell c) noexcept {
+    if (inside(c)) log_odds_[index(c)] = 0.0F;
+  }
+
   /// Recomputes clearance() (O(cells)).
   void update_clearance() noexcept;
 

@@ -14,6 +14,7 @@
 
 #include "fzm/config/error.hpp"
 #include "fzm/config/listing.hpp"
+#include "fzm/navigator/tracker.hpp"
 
 namespace fzm::navigator {
 
@@ -132,6 +133,36 @@ struct EscapeParams {
   PlanParams plan;
 };
 
+/// Moving obstacles (issue 19, docs/navigator.md "Tracking moving
+/// obstacles"): the tracker run every step, movers' trails cleared from the
+/// `plan` escape's map, the velocity controller fed the nearest mover's
+/// predicted clearance, and a yield manoeuvre. Off: none of it runs and the
+/// navigator is the one without tracking, command for command.
+struct TrackingParams {
+  bool enabled = false;
+  /// The tracker's own parameters; ring_radius_m is footprint_radius_m.
+  TrackerParams tracker;
+  /// Velocity: the nearest mover whose predicted clearance (over
+  /// tracker.horizon_s) is smaller than the front's present one, and whose
+  /// closest approach lies ahead (within +-90 deg of the heading), feeds its
+  /// predicted clearance as the velocity controller's d.
+  bool predicted_distance = true;
+  /// Yield: a mover's time to collision at most this ...
+  double yield_ttc_s = 2.0;
+  /// ... while the robot is slower than this: move aside, across the
+  /// mover's path, away from it. 0: no yield.
+  double yield_below_speed_mps = 0.2;
+  double yield_speed_mps = 0.4;  ///< forward speed of the move aside
+  /// > 0: back off at up to this speed when the aside direction is behind
+  /// (the one exception to speed in [0, max]); 0: never reverse.
+  double yield_reverse_mps = 0.0;
+  /// Map: cells within this of a moving track's trail (its last
+  /// clear_trail_s of motion) and farther than this from where it is now
+  /// are forgotten (made unknown) each step.
+  double clear_radius_m = 0.6;
+  double clear_trail_s = 1.0;
+};
+
 struct NavigatorParams {
   std::string source;  ///< the file it came from ("<defaults>" otherwise)
   SteeringBinding steering;
@@ -165,6 +196,7 @@ struct NavigatorParams {
   CommitParams commit;
   StuckParams stuck;
   EscapeParams escape;
+  TrackingParams tracking;
 };
 
 /// Reads and validates a parameter file. Throws ParamError.

@@ -49,7 +49,12 @@ class PlannedEscape final : public Behavior {
   /// from every known obstacle (up to the window's edge).
   bool line_clear(double x, double y, double gx, double gy, double clearance_m) const noexcept;
 
+  /// Forgets the cells moving tracks left (tracking.clear_radius_m,
+  /// clear_trail_s).
+  void clear_trails(const Perception& p) noexcept;
+
   EscapeParams params_;
+  double clear_radius_m_ = 0.0, clear_trail_s_ = 0.0;
   double footprint_m_;
   PlanCosts costs_;
   OccupancyMemory memory_;
