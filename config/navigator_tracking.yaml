@@ -112,9 +112,9 @@ escape:
 tracking:
   enabled: true
   predicted_distance: true
-  yield_ttc_s: 2.0           # yield to a mover this soon to collide ...
+  yield_ttc_s: 3.0           # yield to a mover this soon to collide ...
   yield_below_speed_mps: 0.2 # ... while slower than this
-  yield_speed_mps: 0.4       # forward speed of the move aside
+  yield_speed_mps: 0.5       # forward speed of the move aside
   yield_reverse_mps: 0       # > 0: back off when the way aside is behind (the rooms' robots cannot reverse)
   clear_radius_m: 0.6        # map cells this near a mover's trail (not where it is) are forgotten
   clear_trail_s: 1.0

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -79,10 +81,9 @@ struct RunLog {
 };
 
 // Closed loop: the navigator drives the unicycle towards `goal` among
-// `world` for `steps` steps; `hold_still` keeps the robot's speed at 0 (a
-// robot that was told nothing but is asked what it would do).
+// `world` for `steps` steps (or until it arrives, when stop_on_arrival).
 RunLog drive(const NavigatorParams& p, const std::vector<Circle>& world, Vector2d start, double heading,
-             Vector2d goal, int steps) {
+             Vector2d goal, int steps, bool stop_on_arrival = true) {
   const ControllerSet c = load_controllers(p);
   Navigator nav(p, c);
   Goal g;
@@ -109,6 +110,12 @@ RunLog drive(const NavigatorParams& p, const std::vector<Circle>& world, Vector2
     const StepOutput out = nav.step(in);
     log.steps.push_back({out, x, speed});
     log.yielded = log.yielded || out.yielding;
+    if (std::getenv("FZM_TRACKING_TRACE") != nullptr) {
+      const Threat& th = nav.last_threat();
+      std::printf("t %.2f x %.2f %.2f h %.2f v %.2f yield %d threat %d ttc %.2f d %.2f dv %.3f dh %.3f\n", t, x.x(),
+                  x.y(), heading, speed, out.yielding, th.found, th.time_to_collision_s, th.distance_m,
+                  out.delta_speed_mps, out.delta_heading_rad);
+    }
     for (const Circle& m : world) {
       if (m.velocity.norm() > 0)
         log.min_gap_m = std::min(log.min_gap_m, (m.at(t) - x).norm() - m.radius - kRobotRadius);
@@ -116,7 +123,7 @@ RunLog drive(const NavigatorParams& p, const std::vector<Circle>& world, Vector2
     speed = std::clamp(speed + std::clamp(out.delta_speed_mps, -0.1, 0.1), 0.0, 0.6);
     heading += out.delta_heading_rad;
     x += kDt * speed * Vector2d(std::cos(heading), std::sin(heading));
-    if (out.state == NavState::kArrived) break;
+    if (stop_on_arrival && out.state == NavState::kArrived) break;
   }
   return log;
 }
@@ -179,18 +186,19 @@ TEST(NavTracking, HeadOnMoverMakesTheVelocityDrop) {
   EXPECT_LT(v_on, v_off - 0.2) << "with tracking the robot brakes for where the mover will be";
 }
 
-// A mover crossing the robot's start from the side while the robot is
-// still slow: with tracking it yields (moves aside across the mover's
-// path) and is not touched; without, the mover reaches it.
-TEST(NavTracking, SlowRobotYieldsToAMoverOnACollisionCourse) {
-  // The goal is behind a pillar close ahead, so the robot sets off slowly.
-  const std::vector<Circle> world{{{0.0, 3.5}, 0.25, {0.0, -0.45}}, {{1.4, 0.0}, 0.3}};
-  const RunLog off = drive(params(false), world, {0, 0}, 0.0, {4.0, 0.0}, 200);
-  const RunLog on = drive(params(true), world, {0, 0}, 0.0, {4.0, 0.0}, 200);
+// A robot standing at its goal (arrived, halted) with a mover coming
+// straight at it: with tracking it yields (moves aside across the mover's
+// path) and is not touched; without, the mover runs into it.
+TEST(NavTracking, StationaryRobotYieldsToAMoverOnACollisionCourse) {
+  const std::vector<Circle> world{{{0.0, 3.8}, 0.25, {0.0, -0.45}}, {{-1.6, 0.4}, 0.3}};
+  const RunLog off = drive(params(false), world, {0, 0}, 0.0, {0.0, 0.0}, 200, false);
+  const RunLog on = drive(params(true), world, {0, 0}, 0.0, {0.0, 0.0}, 200, false);
   EXPECT_FALSE(off.yielded);
   EXPECT_LE(off.min_gap_m, 0.0) << "the scenario must be a collision course without tracking";
   EXPECT_TRUE(on.yielded);
   EXPECT_GT(on.min_gap_m, 0.0) << "tracking on: the robot moved aside in time";
+  // Aside: away from the pillar on its left-hand side (-x), so towards +x.
+  EXPECT_GT(on.steps.back().position.x(), 0.3);
 }
 
 }  // namespace

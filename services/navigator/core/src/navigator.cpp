@@ -90,13 +90,25 @@ double Navigator::predicted_front(const Perception& p) const noexcept {
 
 std::optional<Motion> Navigator::yield(const Perception& p) noexcept {
   const TrackingParams& k = params_.tracking;
-  const bool due = threat_.found && threat_.time_to_collision_s <= k.yield_ttc_s &&
-                   std::abs(p.speed_mps) < k.yield_below_speed_mps;
-  // Once begun, a yield goes on while the mover is still on a collision
-  // course within the horizon (the robot is no longer slow by then), for at
-  // most the horizon + yield_ttc_s.
-  const bool going_on = yielding_ && threat_.found && std::isfinite(threat_.time_to_collision_s) &&
-                        threat_.id == yield_id_ &&
+  // Where the mover goes whatever the robot does: its time to collision with
+  // the robot at rest here, grown by a margin (a robot that moves aside
+  // makes the time to collision with its own velocity infinite at once; a
+  // yield decided on that would stop, and start again, every other step).
+  constexpr double kYieldMarginM = 0.15;
+  double ttc_at_rest = std::numeric_limits<double>::infinity();
+  if (threat_.found) {
+    RobotMotion here;
+    here.x_m = p.x_m;
+    here.y_m = p.y_m;
+    here.radius_m = params_.footprint_radius_m + kYieldMarginM;
+    ttc_at_rest =
+        assess_point(here, threat_.position, threat_.velocity, k.tracker.horizon_s).time_to_collision_s;
+  }
+  const bool due = ttc_at_rest <= k.yield_ttc_s && std::abs(p.speed_mps) < k.yield_below_speed_mps;
+  // Once begun, a yield goes on while the mover would still reach the robot
+  // standing where it is (within the horizon; the robot is no longer slow by
+  // then), for at most the horizon + yield_ttc_s.
+  const bool going_on = yielding_ && std::isfinite(ttc_at_rest) && threat_.id == yield_id_ &&
                         p.time_s - yield_started_s_ <= k.tracker.horizon_s + k.yield_ttc_s;
   const double speed = threat_.velocity.norm();
   if (!(due || going_on) || p.scan == nullptr || !(speed > 0.0)) {
@@ -283,9 +295,17 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
       escaping_ = false;
     }
   }
+  // Tracking: a mover on a collision course with a slow robot (one at its
+  // goal included) is yielded to, whatever behaviour is in control.
+  const std::optional<Motion> aside = tracker_ ? yield(p) : std::nullopt;
+  const double min_speed = -params_.tracking.yield_reverse_mps;
   if (arrived_) {
     state_ = NavState::kArrived;
     out.state = state_;
+    if (aside) {
+      out.yielding = true;
+      return finish(out, *aside, in.speed_mps, p.max_speed_mps, min_speed);
+    }
     if (g.stop_at_goal) {
       out.delta_speed_mps = brake(in.speed_mps);
       return out;
@@ -293,12 +313,10 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     return finish(out, seek_->compute(p), in.speed_mps, p.max_speed_mps);
   }
 
-  if (tracker_) {
-    if (const auto m = yield(p)) {
-      out.state = state_ = escaping_ ? NavState::kEscaping : NavState::kMoving;
-      out.yielding = true;
-      return finish(out, *m, in.speed_mps, p.max_speed_mps, -params_.tracking.yield_reverse_mps);
-    }
+  if (aside) {
+    out.state = state_ = escaping_ ? NavState::kEscaping : NavState::kMoving;
+    out.yielding = true;
+    return finish(out, *aside, in.speed_mps, p.max_speed_mps, min_speed);
   }
 
   bool gave_up = false;

@@ -148,11 +148,11 @@ struct TrackingParams {
   /// predicted clearance as the velocity controller's d.
   bool predicted_distance = true;
   /// Yield: a mover's time to collision at most this ...
-  double yield_ttc_s = 2.0;
+  double yield_ttc_s = 3.0;
   /// ... while the robot is slower than this: move aside, across the
   /// mover's path, away from it. 0: no yield.
   double yield_below_speed_mps = 0.2;
-  double yield_speed_mps = 0.4;  ///< forward speed of the move aside
+  double yield_speed_mps = 0.5;  ///< forward speed of the move aside
   /// > 0: back off at up to this speed when the aside direction is behind
   /// (the one exception to speed in [0, max]); 0: never reverse.
   double yield_reverse_mps = 0.0;
