@@ -110,10 +110,10 @@ RunLog drive(const NavigatorParams& p, const std::vector<Circle>& world, Vector2
     const StepOutput out = nav.step(in);
     log.steps.push_back({out, x, speed});
     log.yielded = log.yielded || out.yielding;
-    if (std::getenv("FZM_TRACKING_TRACE") != nullptr) {
+    if (std::getenv("FZM_TRACKING_TRACE") != nullptr) {  // one line per step, to look at a failure
       const Threat& th = nav.last_threat();
-      std::printf("t %.2f x %.2f %.2f h %.2f v %.2f yield %d threat %d ttc %.2f d %.2f dv %.3f dh %.3f\n", t, x.x(),
-                  x.y(), heading, speed, out.yielding, th.found, th.time_to_collision_s, th.distance_m,
+      std::printf("t %.2f x %.2f %.2f h %.2f v %.2f yield %d threat %d ttc %.2f d %.2f dv %.3f dh %.3f\n", t,
+                  x.x(), x.y(), heading, speed, out.yielding, th.found, th.time_to_collision_s, th.distance_m,
                   out.delta_speed_mps, out.delta_heading_rad);
     }
     for (const Circle& m : world) {
