@@ -60,26 +60,24 @@ else
   echo "setup: all ${#PACKAGES[@]} Debian packages present"
 fi
 
-# ---------------------------------------------------------------- npm (logger)
-# The MCAP read-back test (tests/logger) runs the official TypeScript readers,
-# @mcap/core and @foxglove/omgidl-serialization, under Node. Install them from
-# the committed lock file into tests/logger/mcap/node_modules; this also fills
-# npm's cache, so the test's own `npm ci` in the build tree works offline.
-# Skipped when already installed.
+# ---------------------------------------------------------------- npm (tests)
+# Two tests run official TypeScript packages under Node: the MCAP read-back
+# test (tests/logger/mcap: @mcap/core, @foxglove/omgidl-serialization) and
+# fzm-foxglove's system test (tests/foxglove: Foxglove's own client
+# @foxglove/ws-protocol over ws, its decoders and schemas). Install each from
+# its committed lock file into its node_modules; this also fills npm's cache,
+# so the tests' own `npm ci` in the build tree works offline. Skipped when
+# already installed.
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-mcap_check="$repo_root/tests/logger/mcap"
-if [[ -f "$mcap_check/package-lock.json" && ! -d "$mcap_check/node_modules/@mcap/core" ]]; then
-  echo "setup: npm ci in tests/logger/mcap (MCAP read-back test)"
-  (cd "$mcap_check" && npm ci --no-audit --no-fund)
-else
-  echo "setup: MCAP read-back test's npm packages present"
-fi
-# The same for fzm-foxglove's system test (tests/foxglove): Foxglove's own
-# client (@foxglove/ws-protocol over ws), decoders and schemas.
-foxglove_check="$repo_root/tests/foxglove"
-if [[ -f "$foxglove_check/package-lock.json" && ! -d "$foxglove_check/node_modules/@foxglove/ws-protocol" ]]; then
-  echo "setup: npm ci in tests/foxglove (Foxglove bridge test)"
-  (cd "$foxglove_check" && npm ci --no-audit --no-fund)
-else
-  echo "setup: Foxglove bridge test's npm packages present"
-fi
+# npm_ci DIR PACKAGE WHAT: `npm ci` in DIR unless PACKAGE is installed there.
+npm_ci() {
+  local dir="$repo_root/$1"
+  if [[ -f "$dir/package-lock.json" && ! -d "$dir/node_modules/$2" ]]; then
+    echo "setup: npm ci in $1 ($3)"
+    (cd "$dir" && npm ci --no-audit --no-fund)
+  else
+    echo "setup: $3's npm packages present"
+  fi
+}
+npm_ci tests/logger/mcap @mcap/core "MCAP read-back test"
+npm_ci tests/foxglove @foxglove/ws-protocol "Foxglove bridge test"

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fzm/navigator/navigator.hpp"
+#include "moving_world.hpp"
 
 namespace fzm::navigator {
 namespace {
@@ -26,40 +27,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDt = 0.05;
 constexpr double kRobotRadius = 0.35;
 
-struct Circle {
-  Vector2d centre;
-  double radius;
-  Vector2d velocity = Vector2d::Zero();
-  Vector2d at(double t) const { return centre + t * velocity; }
-};
-
-double cast(const std::vector<Circle>& world, double t, const Vector2d& o, const Vector2d& u) {
-  double best = kInf;
-  for (const Circle& c : world) {
-    const Vector2d m = o - c.at(t);
-    const double b = m.dot(u), cc = m.squaredNorm() - c.radius * c.radius;
-    const double disc = b * b - cc;
-    if (disc < 0) continue;
-    const double s = -b - std::sqrt(disc);
-    if (s >= 0) best = std::min(best, s);
-  }
-  return best;
-}
+using namespace moving_world;
 
 // 16 beams from -pi, CCW, clearances from the ring, +inf beyond 5 m.
 void ring_scan(const std::vector<Circle>& world, double t, const Vector2d& robot, double heading,
                std::vector<float>& ranges, ScanView& view) {
-  constexpr int kBeams = 16;
-  ranges.resize(kBeams);
-  const double inc = 2 * kPi / kBeams;
-  for (int i = 0; i < kBeams; ++i) {
-    const double a = heading - kPi + i * inc;
-    const Vector2d u(std::cos(a), std::sin(a));
-    const double r = cast(world, t, robot + kRobotRadius * u, u);
-    ranges[static_cast<std::size_t>(i)] =
-        r <= 5.0 ? static_cast<float>(r) : std::numeric_limits<float>::infinity();
-  }
-  view = {-kPi, inc, 0.02, 5.0, ranges};
+  Scan s = scan(World{world, {}}, t, robot, heading, Ring{16, kRobotRadius, 5.0});
+  ranges = std::move(s.ranges);
+  view = {-kPi, 2 * kPi / 16, 0.02, 5.0, ranges};
 }
 
 NavigatorParams params(bool tracking) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "chapter_plans.hpp"
 #include "fzm/geometry/polygon.hpp"
 
 namespace fzm::planner {
@@ -78,34 +79,7 @@ TEST_F(OfficePlans, Experiments3And4RoomR1ToTheBookcaseInR4) {
 // with its subscripts written out ($C_1$ -> C1). Compared word for word,
 // modulo hyphenation ("get-close-to" and "get close to" are the same words)
 // and punctuation; experiments 1, 3 and 4 also character for character.
-std::vector<std::string> words(std::string_view text) {
-  std::vector<std::string> out;
-  std::string w;
-  for (const char c : text) {
-    if (std::isalnum(static_cast<unsigned char>(c)) != 0) {
-      w += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else if (!w.empty()) {
-      out.push_back(w);
-      w.clear();
-    }
-  }
-  if (!w.empty()) out.push_back(w);
-  return out;
-}
-
-const char* const kChapterExperiment1 =
-    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to "
-    "door "
-    "D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the desk.";
-const char* const kChapterExperiment2 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
-    "then "
-    "follow corridor C1 and finally get-close-to goal position.";
-const char* const kChapterExperiments3And4 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up "
-    "to "
-    "door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to the "
-    "bookcase.";
+using namespace chapter_text;
 
 TEST(ChapterWords, WordsIgnoreHyphensAndPunctuation) {
   EXPECT_EQ(words("get close to the desk."), words("get-close-to the desk"));

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <variant>
 
+#include "chapter_plans.hpp"
 #include "fzm/dds/participant.hpp"
 #include "fzm/planner/map.hpp"
 #include "fzm/planner/planner.hpp"
@@ -71,33 +72,7 @@ std::vector<std::string> names(const msg::Plan& p) {
   return out;
 }
 
-// The chapter's sentences (§5.3), its subscripts written out, and the
-// comparison word for word (hyphens and punctuation are not words).
-const char* const kChapterExperiment1 =
-    "first follow corridor C1 up to junction J1, then traverse junction J1, then follow corridor C2 up to "
-    "door "
-    "D4, get-close-to door D4, then cross it, then traverse room R2, and finally get-close-to the desk.";
-const char* const kChapterExperiment2 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then reverse junction J1, "
-    "then "
-    "follow corridor C1 and finally get-close-to goal position.";
-const char* const kChapterExperiments3And4 =
-    "first traverse room R1 up to door D1, get-close-to door D1, then cross it, then traverse corridor C2 up "
-    "to "
-    "door D7, then get-close-to door D7, then cross it, then traverse room R4, and finally get-close-to the "
-    "bookcase.";
-
-std::vector<std::string> words(std::string_view text) {
-  std::vector<std::string> out(1);
-  for (const char c : text) {
-    if (std::isalnum(static_cast<unsigned char>(c)) != 0)
-      out.back() += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    else if (!out.back().empty())
-      out.emplace_back();
-  }
-  if (out.back().empty()) out.pop_back();
-  return out;
-}
+using namespace chapter_text;
 
 // What the test sees on the topics during a run.
 struct Watcher {
