@@ -264,8 +264,8 @@ class PlannerFaults : public ::testing::Test {
       // The restarted topological level's own epoch, greater than the first one's.
       EXPECT_GT(last.epoch(), watch_.status.front().epoch()) << "the arrival came from the killed instance";
     } else {
-      // Resumed where the robot was (C2 onwards: step 4 of experiment 3's
-      // plan), not at R1: the reports on the plan in force at the kill (a
+      // Resumed where the robot was (C2 onwards: step 3, traverse-corridor
+      // C2, of experiment 3's eight-step plan), not at R1: the reports on the plan in force at the kill (a
       // replan after it, if any, counts its steps from 0 again).
       ASSERT_TRUE(watch_.before_kill.has_value());
       const auto& at_kill = *watch_.before_kill;
@@ -273,7 +273,7 @@ class PlannerFaults : public ::testing::Test {
         if (s.epoch() != at_kill.epoch() || s.request_id() != at_kill.request_id() ||
             s.revision() != at_kill.revision())
           continue;
-        EXPECT_GE(s.step_index(), 4u) << "after the restart: step " << s.step_index() << " " << s.reason();
+        EXPECT_GE(s.step_index(), 3u) << "after the restart: step " << s.step_index() << " " << s.reason();
       }
     }
     // Nothing left running: every process the launcher ever had, and its group.

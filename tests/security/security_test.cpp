@@ -194,7 +194,11 @@ TEST_F(SecureSystem, LockstepRunReachesTheGoalWithTheUnsecuredHash) {
   nav.terminate();
   const std::string summary = slurp(root_ / "summary.json");
   EXPECT_NE(summary.find("\"goals_met\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("68c3bf2abaef6851"), std::string::npos) << summary;
+  const std::string expected = slurp(fs::path(FZM_SOURCE_DIR) / "scenarios/robuter/local_a.expected.json");
+  const auto at = expected.find("\"state_hash\": \"");
+  ASSERT_NE(at, std::string::npos) << expected;
+  const std::string hash = expected.substr(at + 15, 16);
+  EXPECT_NE(summary.find("\"state_hash\":\"" + hash + "\""), std::string::npos) << summary;
 }
 
 // (a) Without an identity of the CA -- no security at all, or a CA of its
