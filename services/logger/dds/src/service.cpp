@@ -193,6 +193,12 @@ int record_until(dds::Participant& participant, app::ShutdownSignal& shutdown, c
     code = 1;
   }
   publish_status(*recorder, ready);  // the final counts, for late joiners too
+  // The final counts must reach the readers already matched before the
+  // participant goes: deleting it right after the write can drop a sample
+  // still unacknowledged (seen once in the conformance kit's exit.sigterm
+  // clause, which reads "the last status counts every sample"). Bounded, so
+  // a reader that vanished cannot hold the exit up.
+  status_writer.native().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   const auto stats = recorder->stats();
   summary << summary_table(recorder->topics(), stats);
   for (const auto& f : stats.files) summary << "file: " << f << "\n";
