@@ -103,7 +103,7 @@ host_env() {
   # Secured, every new participant makes a PKI-DH handshake with every
   # other: on a loaded 2-core machine the system took over 20 s (fzm-sim's
   # default wait for its controllers) to match once (a fresh-clone suite).
-  [ "$MODE" = secure ] && echo FZM_SECURITY_DIR="$T/security" FZM_IDENTITY=fzm-tools FZM_SIM_STARTUP_TIMEOUT=120
+  [ "$MODE" = secure ] && echo FZM_SECURITY_DIR="$T/security" FZM_IDENTITY=fzm-tools FZM_SIM_STARTUP_TIMEOUT=200
   case $MODE in failover*) echo FZM_DISCOVERY_RESTART=never ;; esac
 }
 
