@@ -1,11 +1,14 @@
 // Navigation quality, not speed: seeded cluttered rooms (random boxes and
-// cylinders, random start and goal, several densities, with and without
-// moving cylinders), each run in lockstep with the navigator driving the
-// simulator core in this process (fzm_navigator_simloop: the same step order
-// and wire types as fzm-sim, without DDS). Reports success rate, collisions,
-// time to goal and path length over the reference shortest path (grid search
-// with line-of-sight shortening). Target: >= 95 % success and zero
-// collisions at the default density (0.10) over 200 seeds.
+// cylinders, random start and goal, several densities), with and without
+// moving obstacles of three kinds (scripted cylinders, social-force
+// pedestrians, distracted walkers that do not see the robot), a doorway a
+// walker stands in, and a dense hall of small sharp obstacles whose goals
+// may be unreachable; each run in lockstep with the navigator driving the
+// simulator core in this process (fzm_navigator_simloop: the same step
+// order and wire types as fzm-sim, without DDS). Reports success, each
+// collision class (collision_class.hpp), time to goal and path length over
+// the reference shortest path (grid search with line-of-sight shortening).
+// Targets: docs/navigator.md, "Navigation quality".
 // --ablation: the default row with the `chapter` configuration
 // (config/navigator_chapter.yaml), the chapter + each of the project's
 // additions alone (its fields taken from the shipped file), and the shipped
@@ -24,43 +27,68 @@ namespace {
 
 using namespace fzm::navigator;
 
+enum class WorldKind { kRoom, kDoorway, kHall };
+
 struct Row {
   std::string key;  ///< for --rows
   std::string label;
-  double density;
-  int moving;
+  WorldKind world = WorldKind::kRoom;
+  double density = 0.10;
+  int moving = 0;
+  fzm::sim::MoverBehavior movers = fzm::sim::MoverBehavior::kScripted;
   std::string escape;  ///< empty: as the parameter file; else as --escape (off, on, a behaviour id)
-  int seeds;
+  int seeds = 0;
+  double target_success = -1.0;  ///< percent; < 0: no target for this row
 };
 
 struct Stats {
-  int runs = 0, success = 0, collided_runs = 0;
-  unsigned collisions = 0, collisions_moving = 0, collisions_moving_halted = 0;
+  int runs = 0, success = 0, arrived = 0, at_fault_runs = 0, unreachable = 0;
+  unsigned collisions = 0, at_fault = 0, not_at_fault = 0, unavoidable = 0;
   double time_sum = 0.0, ratio_sum = 0.0, clearance_min = 1e9;
-  std::vector<std::uint64_t> failed;
+  std::vector<std::uint64_t> failed;       ///< reachable rooms not succeeded
+  std::vector<std::uint64_t> at_fault_in;  ///< rooms with an at-fault collision
 };
 
+clutter::Room make(const Row& row, std::uint64_t seed, fzm::sim::Kinematics kinematics) {
+  if (row.world == WorldKind::kHall) {
+    clutter::HallSpec spec;
+    spec.kinematics = kinematics;
+    return clutter::make_hall(spec, seed);
+  }
+  clutter::RoomSpec spec;
+  spec.density = row.density;
+  spec.moving = row.moving;
+  spec.mover_behavior = row.movers;
+  spec.doorway = row.world == WorldKind::kDoorway;
+  spec.kinematics = kinematics;
+  return clutter::make_room(spec, seed);
+}
+
+// Success: the goal reached in time with no at-fault collision (a robot
+// rammed while standing still, or hit where no escape existed, has done
+// nothing wrong; those collisions are counted in their own columns).
 Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& controllers,
               std::uint64_t first, bool verbose, fzm::sim::Kinematics kinematics) {
   NavigatorParams params = base;
   if (!row.escape.empty()) apply_escape_option(params, row.escape);
-  clutter::RoomSpec spec;
-  spec.density = row.density;
-  spec.moving = row.moving;
-  spec.kinematics = kinematics;
   Stats s;
   for (int i = 0; i < row.seeds; ++i) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
-    const clutter::Room room = clutter::make_room(spec, seed);
+    const clutter::Room room = make(row, seed, kinematics);
     const simloop::RunResult r = simloop::run(room.scenario, params, controllers, {0, false});
     const auto& t = r.robots.at(0);
     ++s.runs;
     s.collisions += r.collisions;
-    s.collisions_moving += t.collisions_moving;
-    s.collisions_moving_halted += t.collisions_moving_halted;
-    s.collided_runs += r.collisions > 0 ? 1 : 0;
+    s.at_fault += t.collisions_at_fault;
+    s.not_at_fault += t.collisions_not_at_fault;
+    s.unavoidable += t.collisions_unavoidable;
+    s.at_fault_runs += t.collisions_at_fault > 0 ? 1 : 0;
+    if (t.collisions_at_fault > 0) s.at_fault_in.push_back(seed);
     s.clearance_min = std::min(s.clearance_min, t.min_clearance_m);
-    if (r.goals_met && r.collisions == 0) {
+    s.arrived += r.goals_met ? 1 : 0;
+    if (!room.reachable) {
+      ++s.unreachable;
+    } else if (r.goals_met && t.collisions_at_fault == 0) {
       ++s.success;
       s.time_sum += t.time_to_goal_s;
       s.ratio_sum += t.path_length_m / room.shortest_m;
@@ -69,10 +97,14 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
     }
     if (verbose) {
       std::printf(
-          "  seed %llu: %s, %u collision(s), %.1f s, min clearance %.3f m, stuck %llu, escaping %llu steps\n",
-          static_cast<unsigned long long>(seed), r.goals_met ? "arrived" : "not arrived", r.collisions,
-          r.goals_met ? t.time_to_goal_s : r.sim_time_s, t.min_clearance_m,
-          static_cast<unsigned long long>(t.stuck_steps), static_cast<unsigned long long>(t.escaping_steps));
+          "  seed %llu: %s%s, %u collision(s) (%u at fault, %u not, %u unavoidable), %.1f s, min clearance "
+          "%.3f "
+          "m, stuck %llu, escaping %llu steps\n",
+          static_cast<unsigned long long>(seed), r.goals_met ? "arrived" : "not arrived",
+          room.reachable ? "" : " (unreachable)", r.collisions, t.collisions_at_fault,
+          t.collisions_not_at_fault, t.collisions_unavoidable, r.goals_met ? t.time_to_goal_s : r.sim_time_s,
+          t.min_clearance_m, static_cast<unsigned long long>(t.stuck_steps),
+          static_cast<unsigned long long>(t.escaping_steps));
     }
   }
   return s;
@@ -127,7 +159,10 @@ int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter,
   for (const auto& [label, params] : configs) {
     // Each configuration loads its own controller files (the same files in both shipped ones).
     const ControllerSet controllers = load_controllers(params);
-    const Row row{"ablation", label, 0.10, 0, "", seeds};
+    Row row;
+    row.key = "ablation";
+    row.label = label;
+    row.seeds = seeds;
     const Stats s = run_row(row, params, controllers, first, verbose, kinematics);
     const double rate = 100.0 * s.success / std::max(1, s.runs);
     // No successful room: no time or path ratio to average ("—").
@@ -137,7 +172,7 @@ int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter,
       std::snprintf(ratio_text, sizeof ratio_text, "%.2f", s.ratio_sum / s.success);
     }
     std::printf("| %s | %d | %.1f %% | %u (%d) | %s | %s | %.3f m |\n", label.c_str(), s.runs, rate,
-                s.collisions, s.collided_runs, time_text, ratio_text, s.clearance_min);
+                s.collisions, s.at_fault_runs, time_text, ratio_text, s.clearance_min);
     std::fflush(stdout);
     failures.emplace_back(label, s.failed);
   }
@@ -171,9 +206,13 @@ int main(int argc, char** argv) {
   app.add_option("--other-seeds", other_seeds, "seeds for the other rows")->capture_default_str();
   app.add_option("--first-seed", first, "first seed")->capture_default_str();
   std::vector<std::string> only;
-  app.add_option(
-         "--rows", only,
-         "run only these rows: low, default, moving, plain, wall-follow, high, high-moving (default: all)")
+  app.add_option("--rows", only,
+                 "run only these rows: low, default, moving, pedestrians, distracted, doorway, plain, "
+                 "wall-follow, high, "
+                 "high-moving, high-pedestrians, high-distracted, hall (default: all)")
+      ->check(CLI::IsMember({"low", "default", "moving", "pedestrians", "distracted", "doorway", "plain",
+                             "wall-follow", "high", "high-moving", "high-pedestrians", "high-distracted",
+                             "hall"}))
       ->excludes(ablation_flag);
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per room");
@@ -197,7 +236,39 @@ int main(int argc, char** argv) {
   app.add_option("--seed", figure_seed, "the room to draw")->needs(fig);
   app.add_option("--density", figure_density, "its density")->needs(fig);
   app.add_option("--moving", figure_moving, "its moving obstacles")->needs(fig);
+  std::string figure_row;
+  app.add_option("--row", figure_row, "instead of --density and --moving: a room of this row (see --rows)")
+      ->needs(fig);
+  int hall_seeds = 30;
+  app.add_option("--hall-seeds", hall_seeds, "seeds for the dense hall")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  using fzm::sim::MoverBehavior;
+  const MoverBehavior kScripted = MoverBehavior::kScripted, kWalker = MoverBehavior::kPedestrian,
+                      kDistracted = MoverBehavior::kDistracted;
+  // Targets (issue 19): 95 % at the default density, 90 % at the high one,
+  // and no at-fault collision anywhere (the static default row: none at all).
+  const std::vector<Row> rows{
+      {"low", "low (0.05), static", WorldKind::kRoom, 0.05, 0, kScripted, "", other_seeds, -1},
+      {"default", "**default (0.10), static**", WorldKind::kRoom, 0.10, 0, kScripted, "", seeds, 95},
+      {"moving", "default (0.10), 2 scripted", WorldKind::kRoom, 0.10, 2, kScripted, "", seeds, 95},
+      {"pedestrians", "default (0.10), 2 pedestrians", WorldKind::kRoom, 0.10, 2, kWalker, "", seeds, 95},
+      {"distracted", "default (0.10), 2 distracted walkers", WorldKind::kRoom, 0.10, 2, kDistracted, "",
+       seeds, 95},
+      {"doorway", "default (0.10), a walker standing in the door", WorldKind::kDoorway, 0.10, 1, kScripted,
+       "", seeds, 95},
+      {"plain", "default (0.10), static, escape off (shipped seek, no escape)", WorldKind::kRoom, 0.10, 0,
+       kScripted, "off", other_seeds, -1},
+      {"wall-follow", "default (0.10), static, escape wall_follow (boundary following)", WorldKind::kRoom,
+       0.10, 0, kScripted, "wall_follow", seeds, -1},
+      {"high", "high (0.15), static", WorldKind::kRoom, 0.15, 0, kScripted, "", other_seeds, 90},
+      {"high-moving", "high (0.15), 2 scripted", WorldKind::kRoom, 0.15, 2, kScripted, "", other_seeds, 90},
+      {"high-pedestrians", "high (0.15), 2 pedestrians", WorldKind::kRoom, 0.15, 2, kWalker, "", other_seeds,
+       90},
+      {"high-distracted", "high (0.15), 2 distracted walkers", WorldKind::kRoom, 0.15, 2, kDistracted, "",
+       other_seeds, 90},
+      {"hall", "dense hall 14 x 10 m, 40 small sharp obstacles", WorldKind::kHall, 0.0, 0, kScripted, "",
+       hall_seeds, -1},
+  };
   std::vector<fzm::sim::Kinematics> models;
   if (kinematics_text != "unicycle") models.push_back(fzm::sim::Kinematics::kOmni);
   if (kinematics_text != "omni") models.push_back(fzm::sim::Kinematics::kUnicycle);
@@ -208,11 +279,20 @@ int main(int argc, char** argv) {
   }
   const ControllerSet controllers = load_controllers(params);
   if (!figure_file.empty()) {
-    clutter::RoomSpec spec;
-    spec.density = figure_density;
-    spec.moving = figure_moving;
-    spec.kinematics = models.front();
-    const clutter::Room room = clutter::make_room(spec, figure_seed);
+    Row row;
+    row.density = figure_density;
+    row.moving = figure_moving;
+    if (!figure_row.empty()) {
+      const auto it =
+          std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.key == figure_row; });
+      if (it == rows.end()) {
+        std::fprintf(stderr, "--row: no row '%s' (see --help)\n", figure_row.c_str());
+        return 2;
+      }
+      row = *it;
+    }
+    if (!row.escape.empty()) apply_escape_option(params, row.escape);
+    const clutter::Room room = make(row, figure_seed, models.front());
     const simloop::RunResult r = simloop::run(room.scenario, params, controllers);
     simloop::draw_figure(figure_file, room.scenario, r);
     const auto& path = r.robots.at(0).path;
@@ -257,58 +337,70 @@ int main(int argc, char** argv) {
                 r.collisions, room.shortest_m, r.robots.at(0).path_length_m, fzm::sim::to_string(r.end));
     return 0;
   }
-  const std::vector<Row> rows{
-      {"low", "low (0.05), static", 0.05, 0, "", other_seeds},
-      {"default", "**default (0.10), static**", 0.10, 0, "", seeds},
-      {"moving", "default (0.10), 2 moving", 0.10, 2, "", seeds},
-      {"plain", "default (0.10), static, escape off (shipped seek, no escape)", 0.10, 0, "off", other_seeds},
-      {"wall-follow", "default (0.10), static, escape wall_follow (boundary following)", 0.10, 0,
-       "wall_follow", seeds},
-      {"high", "high (0.15), static", 0.15, 0, "", other_seeds},
-      {"high-moving", "high (0.15), 2 moving", 0.15, 2, "", other_seeds},
-  };
   std::printf(
-      "| robot | density, obstacles | seeds | success | collisions (runs) | mean time to goal | "
-      "path / shortest | min clearance |\n|---|---|---:|---:|---:|---:|---:|---:|\n");
-  // The target is the shipped robot's (omni); the unicycle's default row is
+      "| robot | world, obstacles | seeds | success | at-fault collisions (runs) | not at fault | "
+      "unavoidable | "
+      "unreachable | mean time to goal | path / shortest | min clearance |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  // The targets are the shipped robot's (omni); the unicycle's rows are
   // judged only when it is the one run.
-  bool target = true, measured = false;
-  std::vector<std::pair<std::string, std::vector<std::uint64_t>>> failures;
-  std::vector<std::string> attribution;
+  std::vector<std::string> missed;
+  int judged = 0;
+  std::vector<std::pair<std::string, Stats>> results;
   for (const fzm::sim::Kinematics model : models) {
     const std::string robot = fzm::sim::to_string(model);
     for (const Row& row : rows) {
       if (!only.empty() && std::find(only.begin(), only.end(), row.key) == only.end()) continue;
       const Stats s = run_row(row, params, controllers, first, verbose, model);
-      const double rate = 100.0 * s.success / std::max(1, s.runs);
-      std::printf("| %s | %s | %d | %.1f %% | %u (%d) | %.1f s | %.2f | %.3f m |\n", robot.c_str(),
-                  row.label.c_str(), s.runs, rate, s.collisions, s.collided_runs,
-                  s.success ? s.time_sum / s.success : 0.0, s.success ? s.ratio_sum / s.success : 0.0,
-                  s.clearance_min);
+      const int reachable = s.runs - s.unreachable;
+      const double rate = 100.0 * s.success / std::max(1, reachable);
+      char time_text[32] = "—", ratio_text[32] = "—";
+      if (s.success) {
+        std::snprintf(time_text, sizeof time_text, "%.1f s", s.time_sum / s.success);
+        std::snprintf(ratio_text, sizeof ratio_text, "%.2f", s.ratio_sum / s.success);
+      }
+      std::printf("| %s | %s | %d | %.1f %% | %u (%d) | %u | %u | %d | %s | %s | %.3f m |\n", robot.c_str(),
+                  row.label.c_str(), s.runs, rate, s.at_fault, s.at_fault_runs, s.not_at_fault, s.unavoidable,
+                  s.unreachable, time_text, ratio_text, s.clearance_min);
       std::fflush(stdout);
-      if (row.key == "default" && model == models.front()) {
-        measured = true;
-        target = rate >= 95.0 && s.collisions == 0;
+      if (model == models.front() && row.escape.empty()) {  // the reference configurations are not judged
+        ++judged;
+        const bool rate_ok = row.target_success < 0.0 || rate >= row.target_success;
+        const bool faults_ok = row.key == "default" ? s.collisions == 0 : s.at_fault == 0;
+        if (!rate_ok || !faults_ok) {
+          char target_text[32] = "none";
+          if (row.target_success >= 0.0)
+            std::snprintf(target_text, sizeof target_text, "%.0f %%", row.target_success);
+          char why[200];
+          std::snprintf(why, sizeof why, "%s: %.1f %% (target %s), %u at-fault collision(s)",
+                        row.label.c_str(), rate, target_text, s.at_fault);
+          missed.emplace_back(why);
+        }
       }
-      failures.emplace_back(robot + ", " + row.label, s.failed);
-      if (s.collisions_moving > 0) {
-        attribution.push_back(robot + ", " + row.label + ": " + std::to_string(s.collisions_moving) + " of " +
-                              std::to_string(s.collisions) + " collision(s) with a moving obstacle, " +
-                              std::to_string(s.collisions_moving_halted) + " of them with the robot halted");
-      }
+      results.emplace_back(robot + ", " + row.label, s);
     }
   }
-  std::printf("\ntarget (%s robot, default density, static: >= 95 %% success, 0 collisions): %s\n",
-              fzm::sim::to_string(models.front()),
-              !measured ? "not measured (row not run)"
-              : target  ? "met"
-                        : "NOT met");
-  for (const auto& a : attribution) std::printf("%s\n", a.c_str());
-  for (const auto& [label, seeds_failed] : failures) {
-    if (seeds_failed.empty()) continue;
-    std::printf("failed seeds, %s:", label.c_str());
-    for (auto s : seeds_failed) std::printf(" %llu", static_cast<unsigned long long>(s));
-    std::printf("\n");
+  std::printf(
+      "\ntargets (%s robot: success >= 95 %% at the default density, >= 90 %% at the high one, of the "
+      "reachable rooms; no at-fault collision in any row, no collision at all in the static default row): "
+      "%s\n",
+      fzm::sim::to_string(models.front()),
+      judged == 0      ? "not measured (no row run)"
+      : missed.empty() ? "met"
+                       : "NOT met");
+  for (const auto& m : missed) std::printf("  missed: %s\n", m.c_str());
+  for (const auto& [label, s] : results) {
+    if (!s.failed.empty()) {
+      std::printf("failed seeds (navigator), %s:", label.c_str());
+      for (auto seed : s.failed) std::printf(" %llu", static_cast<unsigned long long>(seed));
+      std::printf("\n");
+    }
+    if (!s.at_fault_in.empty()) {
+      std::printf("at-fault collisions in seeds, %s:", label.c_str());
+      for (auto seed : s.at_fault_in) std::printf(" %llu", static_cast<unsigned long long>(seed));
+      std::printf("\n");
+    }
   }
+  const bool target = judged > 0 && missed.empty();
   return target ? 0 : 3;
 }

@@ -2,7 +2,7 @@
 # in-process (no DDS), for the navigation-quality benchmark, figures and the
 # system tests' reference runs. It joins two areas, so it lives here, with the
 # benchmarks, not inside either (docs/architecture.md).
-add_library(fzm_navigator_simloop src/simloop.cpp src/clutter.cpp src/figure.cpp)
+add_library(fzm_navigator_simloop src/simloop.cpp src/clutter.cpp src/collision_class.cpp src/figure.cpp)
 fzm_target_defaults(fzm_navigator_simloop)
 target_include_directories(fzm_navigator_simloop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fzm_navigator_simloop PUBLIC fzm_navigator_core fzm_sim_core PRIVATE PkgConfig::CAIRO)

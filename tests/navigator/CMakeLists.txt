@@ -4,6 +4,10 @@ fzm_gtest(navigator_core_test SOURCES core_test.cpp params_test.cpp shipped_test
   tracker_test.cpp tracking_test.cpp
   LIBS fzm_navigator_core LABELS unit)
 
+# The quality benchmark's worlds and collision classes (in-process, no DDS).
+fzm_gtest(navigator_bench_worlds_test SOURCES collision_class_test.cpp
+  LIBS fzm_navigator_simloop LABELS unit)
+
 fzm_gtest(navigator_dds_test SOURCES dds_test.cpp
   LIBS fzm_test_harness fzm_conform LABELS integration TIMEOUT 90)
 add_dependencies(navigator_dds_test fzm-navigator)

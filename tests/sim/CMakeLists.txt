@@ -1,6 +1,6 @@
 # Simulator tests: unit (core, no DDS), integration (fzm-sim with a scripted
 # controller over DDS, lockstep, determinism), system (`fzm run`).
-fzm_gtest(test_sim_core SOURCES test_sim_core.cpp test_limits.cpp test_kinematics.cpp LIBS fzm_sim_core yaml-cpp LABELS unit)
+fzm_gtest(test_sim_core SOURCES test_sim_core.cpp test_limits.cpp test_kinematics.cpp test_movers.cpp LIBS fzm_sim_core yaml-cpp LABELS unit)
 fzm_gtest(test_lockstep SOURCES test_lockstep.cpp LIBS fzm_sim_core spdlog::spdlog LABELS unit)
 fzm_gtest(test_sim_scenarios SOURCES test_scenarios.cpp LIBS fzm_sim_core LABELS unit TIMEOUT 120)
 fzm_executable(fzm-test-controller NOINSTALL SOURCES test_controller.cpp LIBS fzm_app)

@@ -74,6 +74,20 @@ void draw_figure(const std::string& file, const sim::Scenario& scenario, const R
     cairo_stroke(cr);
   }
   cairo_set_dash(cr, nullptr, 0, 0);
+  // Walkers' tracks as they walked them (their motion depends on the run).
+  cairo_set_line_width(cr, 0.02);
+  for (std::size_t j = 0; j < r.mover_paths.size() && j < scenario.world.moving_obstacles.size(); ++j) {
+    if (scenario.world.moving_obstacles[j].behavior == sim::MoverBehavior::kScripted) continue;
+    const auto& track = r.mover_paths[j];
+    for (std::size_t i = 0; i < track.size(); ++i) {
+      if (i == 0) {
+        cairo_move_to(cr, track[i].x, track[i].y);
+      } else {
+        cairo_line_to(cr, track[i].x, track[i].y);
+      }
+    }
+    cairo_stroke(cr);
+  }
   for (const auto& g : scenario.goals) {
     if (const auto* rg = std::get_if<sim::RobotGoal>(&g)) {
       cairo_set_source_rgb(cr, 0.1, 0.6, 0.1);

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "fzm/geometry/polygon.hpp"
+#include "fzm/navigator/collision_class.hpp"
 
 namespace fzm::navigator::simloop {
 
@@ -84,6 +85,26 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
   sim::RangeScanData scan;
   std::vector<float> ranges;
   RunResult result;
+  // Ground truth for the collision classes: every robot's and mover's
+  // position and velocity at every step.
+  struct MoverCollision {
+    std::size_t robot, mover, step;
+  };
+  std::vector<MoverCollision> mover_collisions;
+  std::vector<std::vector<sim::Vec2>> robot_positions(driven.size()), robot_velocities(driven.size());
+  result.mover_paths.resize(simulation.movers().size());
+  auto record = [&] {
+    for (std::size_t k = 0; k < driven.size(); ++k) {
+      const sim::MobileRobot& robot = simulation.robots()[driven[k].index];
+      const double h = robot.pose().theta;
+      robot_positions[k].push_back(robot.pose().position());
+      robot_velocities[k].push_back(sim::Vec2{std::cos(h), std::sin(h)} * robot.speed());
+    }
+    for (std::size_t j = 0; j < simulation.movers().size(); ++j) {
+      result.mover_paths[j].push_back(simulation.movers()[j].position);
+    }
+  };
+  record();
   std::optional<sim::EndReason> end;
   while (!end) {
     simulation.begin_step();
@@ -116,32 +137,54 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
       simulation.command_robot(
           d.index, {in.step, out.delta_heading_rad, out.delta_speed_mps, params.command_valid_for_s});
     }
-    std::vector<std::uint32_t> before;
-    for (const auto& d : driven) before.push_back(simulation.robots()[d.index].collisions());
-    simulation.advance();
-    for (std::size_t k = 0; k < driven.size(); ++k) {
-      auto& d = driven[k];
-      const sim::MobileRobot& robot = simulation.robots()[d.index];
-      if (robot.collisions() == before[k]) continue;
-      // Who was it: the nearest body, and was the robot moving?
-      const sim::Body* nearest = nullptr;
-      double best = std::numeric_limits<double>::infinity();
-      for (const sim::Body* b : simulation.model().bodies()) {
-        if (b->name == d.body) continue;
-        const double c = distance_to(*b, robot.pose().position());
-        if (c < best) {
-          best = c;
-          nearest = b;
+    const std::vector<sim::CollisionEventData> events = simulation.advance();
+    record();
+    for (const auto& e : events) {
+      for (std::size_t k = 0; k < driven.size(); ++k) {
+        const std::string& body = driven[k].body;
+        if (e.body_a != body && e.body_b != body) continue;
+        const std::string& other = e.body_a == body ? e.body_b : e.body_a;
+        const auto& movers = scenario.world.moving_obstacles;
+        const auto it = std::find_if(movers.begin(), movers.end(), [&](const sim::MovingObstacle& m) {
+          return other == "obstacle/" + m.id;
+        });
+        if (it == movers.end()) {
+          ++driven[k].trace.collisions_at_fault;  // a wall, a box, a door, a robot: the robot drove into it
+        } else {
+          ++driven[k].trace.collisions_moving;
+          mover_collisions.push_back({k, static_cast<std::size_t>(it - movers.begin()),
+                                      static_cast<std::size_t>(simulation.step())});
         }
-      }
-      if (nearest && nearest->kind == sim::BodyKind::kMovingObstacle) {
-        const std::uint32_t n = robot.collisions() - before[k];
-        d.trace.collisions_moving += n;
-        if (std::abs(robot.speed()) < 0.05) d.trace.collisions_moving_halted += n;
       }
     }
     end = simulation.end_reason();
     if (!end && simulation.step() >= limit) end = sim::EndReason::kStepLimit;
+  }
+  for (const MoverCollision& c : mover_collisions) {
+    const sim::MobileRobot& robot = simulation.robots()[driven[c.robot].index];
+    collision::RobotLimits limits;
+    limits.radius_m = robot.spec().radius_m;
+    limits.max_speed_mps = robot.spec().max_speed_mps;
+    limits.max_accel_mps2 = robot.spec().max_accel_mps2;
+    limits.sensor_range_m = robot.spec().sensors.max_range_m;
+    collision::MotionHistory h;
+    h.dt_s = dt;
+    h.robot_position = robot_positions[c.robot];
+    h.robot_velocity = robot_velocities[c.robot];
+    h.mover_position = result.mover_paths[c.mover];
+    h.mover_radius_m = scenario.world.moving_obstacles[c.mover].shape.bounding_radius();
+    auto& t = driven[c.robot].trace;
+    switch (collision::classify_mover_collision(h, c.step, limits)) {
+      case collision::CollisionClass::kAtFault:
+        ++t.collisions_at_fault;
+        break;
+      case collision::CollisionClass::kNotAtFault:
+        ++t.collisions_not_at_fault;
+        break;
+      case collision::CollisionClass::kUnavoidable:
+        ++t.collisions_unavoidable;
+        break;
+    }
   }
   result.end = *end;
   result.goals_met = simulation.all_goals_met();

@@ -104,13 +104,20 @@ Simulation::Simulation(Scenario scenario, std::stop_token stop)
   }
   for (const auto& o : w.obstacles) model_->add(obstacle_body(o, true));
   for (const auto& m : w.moving_obstacles) {
+    MoverState state = initial_mover_state(m);
+    if (m.behavior == MoverBehavior::kScripted) {
+      state.position = m.position_at(0.0);
+      state.velocity = m.velocity_at(0.0);
+    } else {
+      has_pedestrians_ = true;
+    }
+    movers_.push_back(state);
     Body b;
     b.name = "obstacle/" + m.id;
     b.kind = BodyKind::kMovingObstacle;
     b.shape = m.shape;
-    const Vec2 p = m.position_at(0.0);
-    b.pose = {p.x, p.y, m.theta};
-    b.velocity = m.velocity_at(0.0);
+    b.pose = {state.position.x, state.position.y, m.theta};
+    b.velocity = state.velocity;
     model_->add(b);
   }
   for (const auto& r : w.robots) {
@@ -323,10 +330,47 @@ void Simulation::place_arm(std::size_t arm, const std::vector<double>& joints_ra
 
 void Simulation::place_moving_obstacles() {
   const double t = time_s();
-  for (const auto& m : scenario_.world.moving_obstacles) {
-    const Vec2 p = m.position_at(t);
-    model_->move("obstacle/" + m.id, {p.x, p.y, m.theta}, m.velocity_at(t));
+  const auto& list = scenario_.world.moving_obstacles;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const MovingObstacle& m = list[i];
+    MoverState& s = movers_[i];
+    if (m.behavior == MoverBehavior::kScripted) {
+      s.position = m.position_at(t);
+      s.velocity = m.velocity_at(t);
+    }
+    model_->move("obstacle/" + m.id, {s.position.x, s.position.y, m.theta}, s.velocity);
   }
+}
+
+// Every walker's step is computed from the states at the start of the step
+// (robots, walkers and scripted movers as they stood), so the order of the
+// world file does not matter and the run stays a function of its inputs.
+void Simulation::walk_pedestrians(double now_s) {
+  if (!has_pedestrians_) return;
+  std::vector<const Body*> statics;
+  for (const Body* b : model_->bodies()) {
+    if (b->kind != BodyKind::kRobot && b->kind != BodyKind::kMovingObstacle) statics.push_back(b);
+  }
+  const auto& list = scenario_.world.moving_obstacles;
+  std::vector<MoverState> next = movers_;
+  std::vector<Neighbour> others;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].behavior == MoverBehavior::kScripted) continue;
+    others.clear();
+    for (std::size_t j = 0; j < list.size(); ++j) {
+      if (j != i)
+        others.push_back({movers_[j].position, list[j].shape.bounding_radius(), movers_[j].velocity});
+    }
+    if (list[i].behavior == MoverBehavior::kPedestrian) {
+      for (const auto& r : robots_) {
+        const double h = r.pose().theta;
+        others.push_back(
+            {r.pose().position(), r.spec().radius_m, Vec2{std::cos(h), std::sin(h)} * r.speed()});
+      }
+    }
+    step_pedestrian(list[i], next[i], now_s, dt_s_, others, statics);
+  }
+  movers_ = std::move(next);
 }
 
 void Simulation::expire_robot_command(std::size_t robot, std::string reason) {
@@ -344,6 +388,7 @@ void Simulation::set_command_timeout(double timeout_s) {
 
 std::vector<CollisionEventData> Simulation::advance() {
   const double now = time_s();
+  walk_pedestrians(now);
   for (auto& r : robots_) r.integrate(now, dt_s_);
   for (auto& a : arms_) a.integrate(now, dt_s_);
   ++step_;

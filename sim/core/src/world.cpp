@@ -34,6 +34,25 @@ std::optional<Kinematics> parse_kinematics(const std::string& text) {
   return std::nullopt;
 }
 
+const char* to_string(MoverBehavior behavior) {
+  switch (behavior) {
+    case MoverBehavior::kScripted:
+      return "scripted";
+    case MoverBehavior::kPedestrian:
+      return "pedestrian";
+    case MoverBehavior::kDistracted:
+      return "distracted";
+  }
+  return "?";
+}
+
+std::optional<MoverBehavior> parse_mover_behavior(const std::string& text) {
+  if (text == "scripted") return MoverBehavior::kScripted;
+  if (text == "pedestrian") return MoverBehavior::kPedestrian;
+  if (text == "distracted") return MoverBehavior::kDistracted;
+  return std::nullopt;
+}
+
 double Shape::bounding_radius() const {
   switch (kind) {
     case ShapeKind::kBox:
@@ -120,10 +139,40 @@ struct PathPoint {
   Vec2 position;
   Vec2 velocity;
 };
+// With standing times: walk the legs by time (travel, then stand at the
+// waypoint reached). Kept apart from the arc-length form below so that
+// scripts without dwell times move exactly as they always have.
+PathPoint locate_with_dwell(const MovingObstacle& o, double t) {
+  const std::size_t n = o.path.size();
+  const std::size_t segments = o.loop ? n : n - 1;
+  double cycle = 0.0;
+  for (std::size_t i = 0; i < segments; ++i) {
+    cycle += norm(o.path[(i + 1) % n] - o.path[i]) / o.speed_mps + o.dwell_at((i + 1) % n);
+  }
+  double tau = t - o.start_delay_s;
+  if (o.loop && cycle > 0.0) tau = std::fmod(tau, cycle);
+  for (std::size_t i = 0; i < segments; ++i) {
+    const Vec2 a = o.path[i], b = o.path[(i + 1) % n];
+    const double len = norm(b - a);
+    const double travel = len / o.speed_mps;
+    if (tau < travel && len > 0.0) {
+      const Vec2 u = (b - a) * (1.0 / len);
+      return {a + u * (o.speed_mps * tau), u * o.speed_mps};
+    }
+    tau -= travel;
+    if (tau < o.dwell_at((i + 1) % n)) return {b, {0.0, 0.0}};
+    tau -= o.dwell_at((i + 1) % n);
+  }
+  return {o.path.back(), {0.0, 0.0}};
+}
+
 PathPoint locate(const MovingObstacle& o, double t) {
   const double total = o.cycle_length_m();
   if (o.path.size() < 2 || total <= 0.0 || o.speed_mps <= 0.0 || t <= o.start_delay_s) {
     return {o.path.front(), {0.0, 0.0}};
+  }
+  if (std::any_of(o.dwell_s.begin(), o.dwell_s.end(), [](double d) { return d > 0.0; })) {
+    return locate_with_dwell(o, t);
   }
   double s = (t - o.start_delay_s) * o.speed_mps;
   if (o.loop) {

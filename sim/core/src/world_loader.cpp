@@ -317,6 +317,32 @@ World parse_world(const YAML::Node& root, const std::string& file, const std::st
     o.speed_mps = s.non_negative_up_to("speed_mps", 0.0, kMaxSpeed_mps, "m/s");
     o.loop = s.opt<bool>("loop", false);
     o.start_delay_s = s.non_negative_up_to("start_delay_s", 0.0, kMaxDuration_s, "s");
+    if (s.has("dwell_s")) {
+      o.dwell_s = s.req<std::vector<double>>("dwell_s");
+      if (o.dwell_s.size() != o.path.size()) {
+        s.fail(s.node()["dwell_s"], s.field("dwell_s"),
+               "needs one standing time per waypoint (" + std::to_string(o.path.size()) + "), has " +
+                   std::to_string(o.dwell_s.size()));
+      }
+      for (double d : o.dwell_s) {
+        if (!(d >= 0.0 && d <= kMaxDuration_s)) {
+          s.fail(s.node()["dwell_s"], s.field("dwell_s"),
+                 "standing times must be in [0, " + std::to_string(kMaxDuration_s) + "] s");
+        }
+      }
+    }
+    if (s.has("behavior")) {
+      const auto text = s.req<std::string>("behavior");
+      const auto behavior = parse_mover_behavior(text);
+      if (!behavior) {
+        s.fail(s.node()["behavior"], s.field("behavior"),
+               "unknown behavior '" + text + "' (scripted, pedestrian or distracted)");
+      }
+      o.behavior = *behavior;
+      if (o.behavior != MoverBehavior::kScripted && o.shape.kind != ShapeKind::kCylinder) {
+        s.fail(s.node()["shape"], s.field("shape"), "a pedestrian is a cylinder");
+      }
+    }
     w.moving_obstacles.push_back(std::move(o));
   });
   for_each_item(m, "robots", [&](Map& s) {

@@ -33,11 +33,12 @@ struct RobotTrace {
   std::vector<Sample> path;  ///< one per step, when recorded
   double path_length_m = 0.0;
   std::uint32_t collisions = 0;
-  /// Of those: the body nearest the robot when one was counted was a moving
-  /// obstacle; and the robot was (nearly) halted then (< 0.05 m/s) — a
-  /// moving obstacle ramming a halted robot.
+  /// Of those: with a moving obstacle; and each collision's class
+  /// (collision_class.hpp: at fault, not at fault, unavoidable).
   std::uint32_t collisions_moving = 0;
-  std::uint32_t collisions_moving_halted = 0;
+  std::uint32_t collisions_at_fault = 0;
+  std::uint32_t collisions_not_at_fault = 0;
+  std::uint32_t collisions_unavoidable = 0;
   std::uint32_t refused_commands = 0;
   double min_clearance_m = 0.0;  ///< smallest ground-truth clearance seen (surface to surface)
   bool goal_met = false;
@@ -53,6 +54,10 @@ struct RunResult {
   double sim_time_s = 0.0;
   std::uint32_t collisions = 0;
   std::vector<RobotTrace> robots;
+  /// Each moving obstacle's position at every step (index = step), in the
+  /// world file's order: walkers' motion depends on the run, so figures
+  /// draw it from here.
+  std::vector<std::vector<sim::Vec2>> mover_paths;
 };
 
 /// Runs `scenario` with one navigator per robot that has a goal in it.

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "fzm/sim/pedestrians.hpp"
 #include "fzm/sim/robots.hpp"
 #include "fzm/sim/scenario.hpp"
 #include "fzm/sim/world_model.hpp"
@@ -115,6 +116,9 @@ class Simulation {
   // Bumped whenever the world's bodies or gateways change.
   std::uint64_t world_revision() const { return world_revision_; }
   bool has_moving_obstacles() const { return !scenario_.world.moving_obstacles.empty(); }
+  // Each moving obstacle's state now, in the world file's order (scripted
+  // ones on their scripts, pedestrians as integrated).
+  const std::vector<MoverState>& movers() const { return movers_; }
 
   // Sensor data of the current step.
   void scan(std::size_t robot, RangeScanData& out) const;
@@ -165,6 +169,7 @@ class Simulation {
  private:
   void hash_state();
   void place_moving_obstacles();
+  void walk_pedestrians(double now_s);
   void update_goals();
   std::vector<CollisionEventData> detect_collisions();
 
@@ -177,6 +182,8 @@ class Simulation {
   std::vector<Arm> arms_;
   std::vector<Gateway> gateways_;
   std::vector<std::string> robot_bodies_;
+  std::vector<MoverState> movers_;
+  bool has_pedestrians_ = false;
   std::size_t next_event_ = 0;
   std::vector<WorldChange> requested_;
   std::uint64_t world_revision_ = 0;

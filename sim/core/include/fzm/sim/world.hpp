@@ -70,9 +70,26 @@ struct Obstacle {
   Pose2 pose;
 };
 
-// A scripted moving obstacle: it follows `path` (world frame) at `speed_mps`,
-// starting after `start_delay_s`; looping back to the first waypoint when
-// `loop`, else stopping at the last one. Its heading stays `pose.theta`.
+// How a moving obstacle moves (docs/sim.md, "Moving obstacles"; the world
+// file's `behavior:` key).
+enum class MoverBehavior {
+  kScripted,    // along `path` at `speed_mps` whatever is in the way (pure function of time)
+  kPedestrian,  // social force (Helbing & Molnar): walks its waypoints, avoids walkers, robots, walls
+  kDistracted,  // a pedestrian that does not see robots (avoids walkers and walls only)
+};
+const char* to_string(MoverBehavior behavior);
+// "scripted", "pedestrian" or "distracted"; nullopt otherwise.
+std::optional<MoverBehavior> parse_mover_behavior(const std::string& text);
+
+// A moving obstacle. Scripted: it follows `path` (world frame) at
+// `speed_mps`, starting after `start_delay_s`, standing `dwell_s[i]` seconds
+// at waypoint i each time it reaches it (none when empty; waypoint 0's only
+// when a loop brings it back); looping back to the first waypoint when
+// `loop`, else stopping at the last one. Its heading stays `theta`.
+// Pedestrian and distracted: the waypoints are its goals, in turn, at
+// desired speed `speed_mps`; its motion depends on what is around it, so
+// the simulation integrates it (Simulation::movers()) and position_at() is
+// only its script.
 struct MovingObstacle {
   std::string id;
   Shape shape;
@@ -81,10 +98,14 @@ struct MovingObstacle {
   double speed_mps = 0.0;
   bool loop = false;
   double start_delay_s = 0.0;
-  // Position and velocity at simulated time t.
+  std::vector<double> dwell_s;
+  MoverBehavior behavior = MoverBehavior::kScripted;
+  // Scripted position and velocity at simulated time t.
   Vec2 position_at(double t_s) const;
   Vec2 velocity_at(double t_s) const;
   double cycle_length_m() const;
+  // Standing time at waypoint i (0 when dwell_s is empty).
+  double dwell_at(std::size_t i) const { return i < dwell_s.size() ? dwell_s[i] : 0.0; }
 };
 
 struct Wall {
