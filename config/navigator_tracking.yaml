@@ -2,8 +2,9 @@
 # Paths are relative to this file.
 #
 # config/navigator.yaml (the shipped configuration) with tracking of moving
-# obstacles on (issue 19; docs/navigator.md, "Tracking moving obstacles"):
-# everything above the `tracking:` section is that file's, unchanged.
+# obstacles and the guard on (issue 19; docs/navigator.md, "Tracking moving
+# obstacles" and "The guard"): everything above the `tracking:` section is
+# that file's, unchanged.
 
 # The chapter's steering controller (section 4.2, Table 2): inputs d, theta, gamma.
 steering:
@@ -120,3 +121,16 @@ tracking:
   clear_trail_s: 1.0
   tracker:
     horizon_s: 3.0           # predicted clearance / time to collision looked for this far ahead
+
+# The guard: every behaviour's speed capped so that braking at brake_mps2
+# stops short of the ring's returns along the direction of travel, and of
+# the returns it saw in the last memory_s (between its beams); a tracked
+# mover's own approach counted in.
+guard:
+  enabled: true
+  margin_m: 0.03
+  brake_mps2: 0.5
+  stop_margin_m: 0.05
+  look_m: 3.0
+  join_m: 0.7
+  memory_s: 1.0

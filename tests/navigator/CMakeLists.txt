@@ -1,7 +1,7 @@
 # Navigator: core unit tests (no DDS), DDS tests against the real process
 # (or a replacement: FZM_NAVIGATOR_BIN), and the §5.2 scenarios with fzm-sim.
 fzm_gtest(navigator_core_test SOURCES core_test.cpp params_test.cpp shipped_test.cpp chapter_test.cpp map_test.cpp platform_test.cpp
-  tracker_test.cpp tracking_test.cpp
+  tracker_test.cpp tracking_test.cpp guard_test.cpp
   LIBS fzm_navigator_core LABELS unit)
 
 # The quality benchmark's worlds and collision classes (in-process, no DDS).

@@ -109,13 +109,15 @@ const std::vector<Circle> kPillars{
 TEST(NavTracking, ShippedFileHasTrackingOffAndTheTrackingFileOn) {
   const NavigatorParams shipped = load_params(FZM_SOURCE_DIR "/config/navigator.yaml");
   EXPECT_FALSE(shipped.tracking.enabled);
+  EXPECT_FALSE(shipped.guard.enabled);
   const NavigatorParams c = params(true);
   EXPECT_TRUE(c.tracking.enabled);
-  // Everything else as the shipped file: only tracking.* differs.
+  EXPECT_TRUE(c.guard.enabled);
+  // Everything else as the shipped file: only tracking.* and guard.* differ.
   const auto a = param_values(shipped), b = param_values(c);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i].key.rfind("tracking.", 0) == 0) continue;
+    if (a[i].key.rfind("tracking.", 0) == 0 || a[i].key.rfind("guard.", 0) == 0) continue;
     EXPECT_EQ(a[i].fallback, b[i].fallback) << a[i].key;
   }
   const ControllerSet cs = load_controllers(shipped);

@@ -130,7 +130,11 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
       if (options.record_path) {
         d.trace.path.push_back({in.time_s, in.x_m, in.y_m, in.heading_rad, in.speed_mps, out.state,
                                 out.delta_heading_rad, out.delta_speed_mps, out.nearest_obstacle_m,
-                                out.obstacle_angle_rad, out.theta_rad, clear});
+                                out.obstacle_angle_rad, out.theta_rad, clear,
+                                d.nav.last_threat().found && d.nav.last_threat().moving
+                                    ? d.nav.last_threat().distance_m
+                                    : std::numeric_limits<double>::infinity(),
+                                out.guarded});
       }
       d.trace.stuck_steps += out.state == NavState::kStuck ? 1 : 0;
       d.trace.escaping_steps += out.state == NavState::kEscaping ? 1 : 0;
@@ -150,6 +154,7 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
         });
         if (it == movers.end()) {
           ++driven[k].trace.collisions_at_fault;  // a wall, a box, a door, a robot: the robot drove into it
+          driven[k].trace.collision_log.push_back({simulation.time_s(), other, "at fault", simulation.robots()[driven[k].index].speed()});
         } else {
           ++driven[k].trace.collisions_moving;
           mover_collisions.push_back({k, static_cast<std::size_t>(it - movers.begin()),
@@ -174,7 +179,13 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
     h.mover_position = result.mover_paths[c.mover];
     h.mover_radius_m = scenario.world.moving_obstacles[c.mover].shape.bounding_radius();
     auto& t = driven[c.robot].trace;
-    switch (collision::classify_mover_collision(h, c.step, limits)) {
+    const collision::CollisionClass cls = collision::classify_mover_collision(h, c.step, limits);
+    const sim::Vec2 to = h.mover_position[c.step] - h.robot_position[c.step];
+    const double d = geometry::norm(to);
+    t.collision_log.push_back({static_cast<double>(c.step) * dt,
+                               "obstacle/" + scenario.world.moving_obstacles[c.mover].id, collision::to_string(cls),
+                               d > 0.0 ? geometry::dot(h.robot_velocity[c.step], to) / d : 0.0});
+    switch (cls) {
       case collision::CollisionClass::kAtFault:
         ++t.collisions_at_fault;
         break;

@@ -164,6 +164,7 @@ Navigator::Navigator(const NavigatorParams& params, const ControllerSet& control
   const BehaviorContext context{params_, controllers};
   seek_ = registry.create(params_.seek_behavior, context, "behaviors.seek");
   if (params_.escape.enabled) escape_ = registry.create(params_.escape.behavior, context, "behaviors.escape");
+  if (params_.guard.enabled && params_.guard.memory_s > 0.0) guard_memory_.resize(kGuardMemory);
   if (params_.tracking.enabled) {
     TrackerParams t = params_.tracking.tracker;
     t.ring_radius_m = params_.footprint_radius_m;  // readings are clearances from the ring
@@ -208,8 +209,40 @@ StepOutput Navigator::stop(double speed_mps) const noexcept {
   return out;
 }
 
-StepOutput Navigator::finish(StepOutput out, const Motion& m, double speed, double max_speed,
+void Navigator::remember_returns(const StepInput& in) noexcept {
+  if (guard_memory_.empty()) return;
+  const ScanView& scan = in.scan;
+  const double ring = params_.footprint_radius_m, far = params_.guard.look_m + ring;
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!std::isfinite(r) || ring + r > far) continue;
+    const double a = in.heading_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    guard_memory_[guard_next_] = {in.x_m + (ring + r) * std::cos(a), in.y_m + (ring + r) * std::sin(a), in.time_s};
+    guard_next_ = (guard_next_ + 1) % guard_memory_.size();
+  }
+}
+
+double Navigator::remembered_free_run(double x_m, double y_m, double direction_rad,
+                                      double now_s) const noexcept {
+  const GuardParams& g = params_.guard;
+  const double reach = params_.footprint_radius_m + g.margin_m;
+  const double ux = std::cos(direction_rad), uy = std::sin(direction_rad);
+  double best = g.look_m;
+  for (const SeenReturn& q : guard_memory_) {
+    if (now_s - q.t_s > g.memory_s) continue;
+    const double dx = q.x_m - x_m, dy = q.y_m - y_m;
+    const double along = dx * ux + dy * uy;
+    if (along <= 0.0) continue;  // behind the centre: moving away from it is free
+    const double across = -dx * uy + dy * ux;
+    if (std::abs(across) >= reach) continue;
+    best = std::min(best, std::max(0.0, along - std::sqrt(reach * reach - across * across)));
+  }
+  return best;
+}
+
+StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& p,
                              double min_speed) const noexcept {
+  const double speed = p.speed_mps, max_speed = p.max_speed_mps;
   const double dh = std::isfinite(m.delta_heading_rad) ? m.delta_heading_rad : 0.0;
   out.delta_heading_rad = std::clamp(dh, -params_.max_delta_heading_rad, params_.max_delta_heading_rad);
   if (!std::isfinite(m.delta_speed_mps)) {
@@ -222,6 +255,42 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, double speed, doub
   // tracking.yield_reverse_mps).
   double dv =
       std::clamp(m.delta_speed_mps, min_speed - speed, std::max(max_speed - speed, min_speed - speed));
+  // The guard (Nav2's collision monitor, "approach" mode): whatever the
+  // behaviour asked, never faster than stopping short of what the ring sees
+  // along the new direction of travel allows.
+  const GuardParams& g = params_.guard;
+  if (g.enabled && p.scan != nullptr && speed + dv > 0.0) {
+    const FreeRunGeometry body{params_.footprint_radius_m, params_.footprint_radius_m + g.margin_m, g.join_m};
+    double ahead = free_run(*p.scan, body, out.delta_heading_rad, g.look_m);
+    if (!guard_memory_.empty()) {
+      ahead = std::min(ahead, remembered_free_run(p.x_m, p.y_m, p.heading_rad + out.delta_heading_rad, p.time_s));
+    }
+    const double cap = std::sqrt(2.0 * g.brake_mps2 * std::max(0.0, ahead - g.stop_margin_m));
+    if (speed + dv > cap) {
+      dv = cap - speed;
+      out.guarded = true;
+    }
+    // A tracked mover closes in by itself: the robot's own speed toward it
+    // must be one it can shed before they meet. With c that speed, w the
+    // mover's, g the gap and a the deceleration: c <= a g / (c + w), i.e.
+    // c <= (sqrt(w^2 + 4 a g) - w) / 2.
+    if (tracker_ && threat_.found && threat_.moving && std::isfinite(threat_.distance_m) && speed + dv > 0.0) {
+      const Eigen::Vector2d to(threat_.position.x() - p.x_m, threat_.position.y() - p.y_m);
+      const double d = to.norm();
+      const double travel = p.heading_rad + out.delta_heading_rad;
+      const Eigen::Vector2d u(std::cos(travel), std::sin(travel));
+      const double cos_to = d > 0.0 ? u.dot(to) / d : 0.0;
+      if (cos_to > 0.0) {
+        const double w = d > 0.0 ? std::max(0.0, -threat_.velocity.dot(to) / d) : 0.0;
+        const double gap = std::max(0.0, threat_.distance_m - g.stop_margin_m);
+        const double bound = 0.5 * (std::sqrt(w * w + 4.0 * g.brake_mps2 * gap) - w);
+        if ((speed + dv) * cos_to > bound) {
+          dv = bound / cos_to - speed;
+          out.guarded = true;
+        }
+      }
+    }
+  }
   out.delta_speed_mps = std::clamp(dv, -params_.max_delta_speed_mps, params_.max_delta_speed_mps);
   return out;
 }
@@ -234,6 +303,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     return stop(finite_state ? in.speed_mps : 0.0);
   }
   const ScanReducer::Result near = reducer_.reduce(in.scan);
+  remember_returns(in);
   if (tracker_) {
     tracker_->update(in.scan, in.x_m, in.y_m, in.heading_rad, in.time_s);
     RobotMotion robot;
@@ -304,19 +374,19 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     out.state = state_;
     if (aside) {
       out.yielding = true;
-      return finish(out, *aside, in.speed_mps, p.max_speed_mps, min_speed);
+      return finish(out, *aside, p, min_speed);
     }
     if (g.stop_at_goal) {
       out.delta_speed_mps = brake(in.speed_mps);
       return out;
     }
-    return finish(out, seek_->compute(p), in.speed_mps, p.max_speed_mps);
+    return finish(out, seek_->compute(p), p);
   }
 
   if (aside) {
     out.state = state_ = escaping_ ? NavState::kEscaping : NavState::kMoving;
     out.yielding = true;
-    return finish(out, *aside, in.speed_mps, p.max_speed_mps, min_speed);
+    return finish(out, *aside, p, min_speed);
   }
 
   bool gave_up = false;
@@ -338,7 +408,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     } else {
       state_ = NavState::kEscaping;
       out.state = state_;
-      return finish(out, escape_->compute(p), in.speed_mps, p.max_speed_mps);
+      return finish(out, escape_->compute(p), p);
     }
   }
 
@@ -357,11 +427,11 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     escape_started_s_ = in.time_s;
     state_ = NavState::kEscaping;
     out.state = state_;
-    return finish(out, escape_->compute(p), in.speed_mps, p.max_speed_mps);
+    return finish(out, escape_->compute(p), p);
   }
   state_ = stuck || gave_up ? NavState::kStuck : NavState::kMoving;
   out.state = state_;
-  return finish(out, seek_->compute(p), in.speed_mps, p.max_speed_mps);
+  return finish(out, seek_->compute(p), p);
 }
 
 }  // namespace fzm::navigator

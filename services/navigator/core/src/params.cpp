@@ -274,6 +274,34 @@ Table make_table() {
       .positive()
       .doc("back within this of the start after 2 m: follow the other side");
 
+  // --- the guard (issue 19; docs/navigator.md "The guard")
+  t.choice<bool>("guard.enabled", kSwitch, &P::guard, &GuardParams::enabled)
+      .doc("cap every behaviour's speed so that braking stops short of the ring's returns ahead (off: untouched)");
+  t.param("guard.margin_m", &P::guard, &GuardParams::margin_m)
+      .unit("m")
+      .non_negative()
+      .doc("the footprint grown by this must not touch a return");
+  t.param("guard.brake_mps2", &P::guard, &GuardParams::brake_mps2)
+      .unit("m/s2")
+      .positive()
+      .doc("deceleration the cap assumes");
+  t.param("guard.stop_margin_m", &P::guard, &GuardParams::stop_margin_m)
+      .unit("m")
+      .non_negative()
+      .doc("stop this short of the first return along the direction of travel");
+  t.param("guard.look_m", &P::guard, &GuardParams::look_m)
+      .unit("m")
+      .positive()
+      .doc("returns farther along than this do not cap");
+  t.param("guard.join_m", &P::guard, &GuardParams::join_m)
+      .unit("m")
+      .non_negative()
+      .doc("neighbouring returns closer together than this are joined (no passing between them)");
+  t.param("guard.memory_s", &P::guard, &GuardParams::memory_s)
+      .unit("s")
+      .non_negative()
+      .doc("returns seen this recently count too, where they were seen (0: this step's only)");
+
   // --- tracking moving obstacles (issue 19; docs/navigator.md "Tracking moving obstacles")
   t.choice<bool>("tracking.enabled", kSwitch, &P::tracking, &TrackingParams::enabled)
       .doc(

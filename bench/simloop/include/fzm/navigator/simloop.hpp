@@ -7,6 +7,7 @@
 /// through the real processes over DDS.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@ struct Sample {
   NavState state;
   double delta_heading_rad, delta_speed_mps, nearest_m, gamma_rad, theta_rad;
   double clearance_m;  ///< ground truth: surface to surface to the nearest body, at this step
+  double threat_m = std::numeric_limits<double>::infinity();  ///< tracking: the nearest mover's clearance (inf: none)
+  bool guarded = false;                                        ///< the guard capped this step's speed
 };
 
 struct RobotTrace {
@@ -39,6 +42,15 @@ struct RobotTrace {
   std::uint32_t collisions_at_fault = 0;
   std::uint32_t collisions_not_at_fault = 0;
   std::uint32_t collisions_unavoidable = 0;
+  /// Each collision: when, with what, its class, and the robot's speed
+  /// toward the other body then (m/s, > 0: closing in).
+  struct Collision {
+    double t_s = 0.0;
+    std::string body;
+    std::string cls;
+    double closing_mps = 0.0;
+  };
+  std::vector<Collision> collision_log;
   std::uint32_t refused_commands = 0;
   double min_clearance_m = 0.0;  ///< smallest ground-truth clearance seen (surface to surface)
   bool goal_met = false;

@@ -51,6 +51,7 @@ struct StepOutput {
   double theta_rad = 0.0;           ///< alpha - beta (diagnostics)
   double obstacle_angle_rad = 0.0;  ///< gamma (diagnostics)
   bool yielding = false;            ///< tracking: this step moves aside for a mover
+  bool guarded = false;             ///< guard: this step's speed was capped to stop short of the ring's returns
 };
 
 /// Splits the ring once per geometry into the front sector the velocity
@@ -105,8 +106,7 @@ class Navigator {
 
  private:
   double brake(double speed_mps) const noexcept;
-  StepOutput finish(StepOutput out, const Motion& m, double speed, double max_speed,
-                    double min_speed = 0.0) const noexcept;
+  StepOutput finish(StepOutput out, const Motion& m, const Perception& p, double min_speed = 0.0) const noexcept;
   /// Tracking: the move aside from threat_ when it is due (else nullopt).
   std::optional<Motion> yield(const Perception& p) noexcept;
   /// Tracking: the nearest mover's predicted clearance for the velocity
@@ -123,6 +123,20 @@ class Navigator {
   bool yielding_ = false;
   std::uint32_t yield_id_ = 0;
   double yield_started_s_ = 0.0;
+  // The guard's memory of the ring's returns (world frame, when seen): a
+  // thin body that falls between two beams of this step was on one of the
+  // last steps'. A fixed ring, so that the step does not allocate.
+  struct SeenReturn {
+    double x_m = 0.0, y_m = 0.0, t_s = -1e300;
+  };
+  static constexpr std::size_t kGuardMemory = 4096;
+  std::vector<SeenReturn> guard_memory_;
+  std::size_t guard_next_ = 0;
+  void remember_returns(const StepInput& in) noexcept;
+  /// How far the footprint grown by guard.margin_m travels along
+  /// `direction_rad` (world) from (x, y) before it touches a remembered
+  /// return (capped at guard.look_m).
+  double remembered_free_run(double x_m, double y_m, double direction_rad, double now_s) const noexcept;
   ProgressMonitor progress_;
   std::optional<Goal> goal_;
   bool goal_started_ = false;  // progress monitor reset for this goal

@@ -163,6 +163,27 @@ struct TrackingParams {
   double clear_trail_s = 1.0;
 };
 
+/// The guard (docs/navigator.md, "The guard"): Nav2's collision monitor in
+/// its "approach" mode, after every behaviour — the commanded speed is
+/// capped so that braking at brake_mps2 stops the footprint (grown by
+/// margin_m) stop_margin_m short of the first return along the new
+/// direction of travel. Off: the commands are the behaviours', untouched.
+struct GuardParams {
+  bool enabled = false;
+  double margin_m = 0.03;       ///< the footprint grown by this must not touch a return
+  double brake_mps2 = 0.5;      ///< deceleration the cap assumes (below the robot's own limit)
+  double stop_margin_m = 0.05;  ///< stop this short
+  double look_m = 3.0;          ///< returns farther along than this do not cap
+  /// Neighbouring returns closer together than this are joined (free_run):
+  /// the footprint's diameter, so that a thin gap between two beams' returns
+  /// does not read as free.
+  double join_m = 0.7;
+  /// Returns seen during the last memory_s count too (where they were seen,
+  /// in the world): what the ring has seen counts between its beams. 0:
+  /// this step's returns only.
+  double memory_s = 1.0;
+};
+
 struct NavigatorParams {
   std::string source;  ///< the file it came from ("<defaults>" otherwise)
   SteeringBinding steering;
@@ -197,6 +218,7 @@ struct NavigatorParams {
   StuckParams stuck;
   EscapeParams escape;
   TrackingParams tracking;
+  GuardParams guard;
 };
 
 /// Reads and validates a parameter file. Throws ParamError.
