@@ -33,6 +33,8 @@ PACKAGES=(
   fuzzylite
   # MCAP round-trip test runs the official TypeScript readers under Node
   nodejs
+  # fzm-foxglove's page is tested in a real browser, headless (puppeteer-core)
+  chromium
 )
 
 missing=()
@@ -65,7 +67,8 @@ fi
 # test (tests/logger/mcap: @mcap/core, @foxglove/omgidl-serialization) and
 # fzm-foxglove's system test (tests/foxglove: Foxglove's own client
 # @foxglove/ws-protocol over ws, its decoders and schemas). Install each from
-# its committed lock file into its node_modules; this also fills npm's cache,
+# its committed lock file into its node_modules (tests/foxglove also holds
+# puppeteer-core, which drives Debian's chromium for the page test); this also fills npm's cache,
 # so the tests' own `npm ci` in the build tree works offline. Skipped when
 # already installed.
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -80,4 +83,4 @@ npm_ci() {
   fi
 }
 npm_ci tests/logger/mcap @mcap/core "MCAP read-back test"
-npm_ci tests/foxglove @foxglove/ws-protocol "Foxglove bridge test"
+npm_ci tests/foxglove puppeteer-core "Foxglove bridge and page tests"

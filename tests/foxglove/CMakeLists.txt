@@ -9,9 +9,12 @@ fzm_gtest(fzm_foxglove_unit_test
 
 find_program(FZM_NODE node)
 find_program(FZM_NPM npm)
+# The page test's browser; when it is missing the test fails and says so
+# (it also looks on the PATH at run time).
+find_program(FZM_CHROMIUM NAMES chromium chromium-browser)
 if(FZM_NODE AND FZM_NPM)
   set(check_dir ${CMAKE_CURRENT_BINARY_DIR}/check)
-  foreach(f package.json package-lock.json check_bridge.mjs)
+  foreach(f package.json package-lock.json check_bridge.mjs check_page.mjs)
     configure_file(${f} ${check_dir}/${f} COPYONLY)
   endforeach()
   add_test(NAME FoxgloveBridge.InstallOfficialClient
@@ -25,7 +28,8 @@ if(FZM_NODE AND FZM_NPM)
   fzm_executable_defaults(fzm_foxglove_system_test)
   target_link_libraries(fzm_foxglove_system_test PRIVATE fzm_logger_core fzm_test_harness GTest::gtest GTest::gtest_main)
   target_compile_definitions(fzm_foxglove_system_test PRIVATE
-    FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FZM_NODE="${FZM_NODE}" FZM_FOXGLOVE_CHECK_DIR="${check_dir}")
+    FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FZM_NODE="${FZM_NODE}" FZM_FOXGLOVE_CHECK_DIR="${check_dir}"
+    FZM_CHROMIUM="${FZM_CHROMIUM}" FZM_FOXGLOVE_PAGE_PNG="${CMAKE_CURRENT_BINARY_DIR}/foxglove_page.png")
   add_dependencies(fzm_foxglove_system_test fzm-foxglove fzm fzm-sim fzm-navigator fzm-logger)
   gtest_discover_tests(fzm_foxglove_system_test
     DISCOVERY_TIMEOUT 30

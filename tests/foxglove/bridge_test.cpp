@@ -2,7 +2,9 @@
 // program (check_bridge.mjs: @foxglove/ws-protocol, omgidl-serialization,
 // @foxglove/schemas) connects during an `fzm run` of a lockstep scenario,
 // subscribes to every channel and decodes every sample; then the run's
-// recording is replayed with `fzm replay` and shows the same way.
+// recording is replayed with `fzm replay` and shows the same way. And the
+// bridge's page in Chromium, driven by puppeteer-core (check_page.mjs).
+#include <signal.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -31,12 +33,40 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-// Starts fzm-foxglove on a free port of 127.0.0.1; returns the port.
-int start_bridge(fzm::testing::ProcessGroup& procs, const fs::path& dir) {
+// The bridge's name on fzm/logger/status, which fzm-sim awaits (fzm run --await).
+constexpr const char* kBridgeName = "test-bridge";
+
+// Starts fzm-foxglove on a free port of 127.0.0.1; returns the port. It
+// reports ready once one client is subscribed to every channel and its
+// readers have matched what a robuter run writes per step (fzm-sim's and
+// fzm-navigator's writers) and heard the heartbeats of the bridge, fzm-sim,
+// fzm-navigator and fzm-logger: the counts fzm run gives its own logger.
+int start_bridge(fzm::testing::ProcessGroup& procs, const fs::path& dir, int heartbeats = 4) {
   const auto port_file = dir / "port";
-  procs.start("bridge",
-              command_for("fzm-foxglove", {"--port", "0", "--port-file", port_file.string(), "--scenario",
-                                           kScenario.string(), "--log-level", "warn"}));
+  procs.start("bridge", command_for("fzm-foxglove", {"--port",
+                                                     "0",
+                                                     "--port-file",
+                                                     port_file.string(),
+                                                     "--scenario",
+                                                     kScenario.string(),
+                                                     "--name",
+                                                     kBridgeName,
+                                                     "--ready-when-clients",
+                                                     "1",
+                                                     "--await-writers",
+                                                     "fzm/sim/clock=1",
+                                                     "--await-writers",
+                                                     "fzm/mobile/state=1",
+                                                     "--await-writers",
+                                                     "fzm/mobile/scan=1",
+                                                     "--await-writers",
+                                                     "fzm/mobile/drive_cmd=1",
+                                                     "--await-writers",
+                                                     "fzm/nav/status=1",
+                                                     "--await-heartbeats",
+                                                     std::to_string(heartbeats),
+                                                     "--log-level",
+                                                     "warn"}));
   EXPECT_TRUE(fzm::testing::wait_until([&] { return fs::exists(port_file); }, 20s));
   int port = 0;
   std::ifstream(port_file) >> port;
@@ -111,16 +141,18 @@ TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
   const int port = start_bridge(procs, dir);
   ASSERT_GT(port, 0);
   auto& client = start_client(procs, port);
-  auto& run = procs.start("run", command_for("fzm", {"run", kScenario.string(), "--domain",
-                                                     std::to_string(domain.id()), "--record", db.string(),
-                                                     "--timeout", "120", "--logs", (dir / "logs").string()}));
+  auto& run = procs.start(
+      "run", command_for("fzm", {"run", kScenario.string(), "--domain", std::to_string(domain.id()),
+                                 "--record", db.string(), "--await", kBridgeName, "--timeout", "120",
+                                 "--logs", (dir / "logs").string()}));
   const auto ran = run.wait_for(150s);
   ASSERT_TRUE(ran.has_value());
   ASSERT_TRUE(ran->success()) << ran->describe();
   const auto live = expect_client_passes(client);
-  // Live, the bridge sees every sample from the moment its readers matched
-  // the run's writers (fzm-sim waits for the logger, not for the bridge):
-  // every step from there to the last, once each, no gap.
+  // Live, the bridge sees every sample: fzm-sim waited for it (fzm run
+  // --await) until the client was subscribed to every channel and the
+  // bridge's readers had matched the run's writers: every step from 0 to
+  // the last, once each, no gap.
   std::uint64_t recorded_steps = 0;
   {
     fzm::logger::LogFile log(db.string());
@@ -131,13 +163,10 @@ TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
   ASSERT_GT(recorded_steps, 100U);
   for (const char* topic : kPerStep) {
     const auto s = steps(live, topic);
+    EXPECT_EQ(s.first, 0) << topic;
     EXPECT_EQ(s.last, static_cast<long>(recorded_steps) - 1) << topic;
     EXPECT_EQ(s.distinct, s.last - s.first + 1) << topic << ": a gap";
-    EXPECT_EQ(decoded(live, topic), s.distinct) << topic << ": a step twice";
-    // fzm-sim does not await the bridge (docs/foxglove.md): under a loaded
-    // machine the client has been seen to match as late as step 359 of 376,
-    // so where it starts is reported, not asserted.
-    std::cout << "[test] " << topic << ": live from step " << s.first << "\n";
+    EXPECT_EQ(decoded(live, topic), static_cast<long>(recorded_steps)) << topic;
   }
 
   // The recording, replayed: the same topics and the same scene.
@@ -156,6 +185,72 @@ TEST(FoxgloveBridge, OfficialClientDecodesEverySampleOfALockstepRun) {
     EXPECT_EQ(s.last, static_cast<long>(recorded_steps) - 1) << topic;
     EXPECT_EQ(decoded(replay_report, topic), static_cast<long>(recorded_steps)) << topic;
   }
+  fs::remove_all(dir);
+}
+
+// Debian's chromium: where CMake found it, else on the PATH; "" if none.
+std::string chromium() {
+  if (const fs::path configured = FZM_CHROMIUM; configured.is_absolute() && fs::exists(configured))
+    return configured.string();
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "";
+  for (std::size_t at = 0; at <= dirs.size();) {
+    const auto end = std::min(dirs.find(':', at), dirs.size());
+    for (const char* name : {"chromium", "chromium-browser"}) {
+      const auto candidate = fs::path(dirs.substr(at, end - at)) / name;
+      if (!candidate.parent_path().empty() && ::access(candidate.c_str(), X_OK) == 0)
+        return candidate.string();
+    }
+    at = end + 1;
+  }
+  return "";
+}
+
+// The page at / in a real browser during a lockstep run that awaits the
+// bridge (fzm run --await): it connects, draws the robot where fzm/mobile/state
+// says it is at the step it shows, and the robot moves; a screenshot of it is
+// left in the build tree (docs/foxglove.md, "The page").
+TEST(FoxgloveBridge, PageInChromiumDrawsTheRobotWhereTheSimulatorSaysItIs) {
+  const auto browser = chromium();
+  ASSERT_FALSE(browser.empty()) << "chromium not found (FZM_CHROMIUM, PATH): the page test needs Debian's "
+                                   "chromium; deploy/setup.sh installs it (apt-get install chromium)";
+  fzm::testing::DomainLease domain;
+  const auto dir = scratch("page");
+  fzm::testing::ProcessGroup procs(domain.id());
+  // fzm-sim, fzm-navigator and the bridge itself send heartbeats (no logger: no --record).
+  const int port = start_bridge(procs, dir, 3);
+  ASSERT_GT(port, 0);
+  const fs::path png = FZM_FOXGLOVE_PAGE_PNG;
+  fs::remove(png);
+  auto& page =
+      procs.start("page",
+                  {FZM_NODE, (fs::path(FZM_FOXGLOVE_CHECK_DIR) / "check_page.mjs").string(), "--url",
+                   "http://127.0.0.1:" + std::to_string(port) + "/", "--chromium", browser, "--robot", "r1",
+                   "--screenshot", png.string(), "--timeout", "90", "--min-travel", "2"},
+                  {}, fzm::process::Output::kPipe);
+  std::vector<std::string> seen;
+  const bool subscribed = fzm::testing::wait_for_line(page, "subscribed", 40s, &seen);
+  if (!subscribed) {
+    fzm::testing::wait_for_line(page, "\x01 never", 2s, &seen);
+    std::string text;
+    for (const auto& l : seen) text += l + "\n";
+    FAIL() << "the page never subscribed\n" << text;
+  }
+  auto& run = procs.start("run", command_for("fzm", {"run", kScenario.string(), "--domain",
+                                                     std::to_string(domain.id()), "--await", kBridgeName,
+                                                     "--timeout", "60", "--logs", (dir / "logs").string()}));
+  const auto ran = run.wait_for(90s);
+  ASSERT_TRUE(ran.has_value());
+  ASSERT_TRUE(ran->success()) << ran->describe();
+  const auto report = expect_client_passes(page);
+  // Chromium (a process group of its own, puppeteer's) is gone too.
+  const long browser_pid = decoded(report, "browserPid");
+  ASSERT_GT(browser_pid, 0) << report;
+  EXPECT_TRUE(fzm::testing::wait_until([&] { return ::kill(static_cast<pid_t>(browser_pid), 0) != 0; }, 10s))
+      << "chromium " << browser_pid << " outlived the page test";
+  ASSERT_TRUE(fs::exists(png)) << png;
+  EXPECT_GT(fs::file_size(png), 1000U) << png;
+  std::cout << "[test] the page during the run: " << png.string() << "\n";
   fs::remove_all(dir);
 }
 

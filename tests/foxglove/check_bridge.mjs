@@ -139,7 +139,11 @@ function finish(why) {
   for (const id of args.entity) if (!entities.has(id)) error(`no scene entity ${id}`);
   if (args.entity.length > 0 && scanPoints === 0) error("no scan point");
   const stepRanges = {};
-  for (const [t, s] of Object.entries(steps)) stepRanges[t] = { first: s.first, last: s.last, distinct: s.seen.size };
+  for (const [t, s] of Object.entries(steps)) {
+    const missing = [];
+    for (let k = s.first; k <= s.last && missing.length < 20; ++k) if (!s.seen.has(k)) missing.push(k);
+    stepRanges[t] = { first: s.first, last: s.last, distinct: s.seen.size, missing };
+  }
   console.log(JSON.stringify({ why, server: serverInfo?.name, channels: channels.size, counts, steps: stepRanges,
                                entities: [...entities].sort(), scanPoints, errors }, null, 1));
   try {

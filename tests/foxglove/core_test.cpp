@@ -11,12 +11,14 @@
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
 #include "fzm/logger/foxglove/channels.hpp"
 #include "fzm/logger/foxglove/protocol.hpp"
 #include "fzm/logger/foxglove/scene.hpp"
 #include "fzm/logger/foxglove/server.hpp"
+#include "fzm/logger/foxglove/web.hpp"
 
 namespace fzm::logger::foxglove {
 namespace {
@@ -199,6 +201,8 @@ TEST(FoxgloveScene, EntitiesFollowTheSamples) {
   EXPECT_EQ(robot["id"].as<std::string>(), "robot/r1");
   EXPECT_DOUBLE_EQ(robot["cylinders"][0]["pose"]["position"]["y"].as<double>(), 2.0);
   EXPECT_DOUBLE_EQ(robot["cylinders"][0]["size"]["x"].as<double>(), 0.7);  // the default radius 0.35
+  EXPECT_EQ(robot["metadata"][0]["key"].as<std::string>(), "step");  // the state's step (0 here: none given)
+  EXPECT_EQ(robot["metadata"][0]["value"].as<std::string>(), "0");
 
   // A box, a cylinder, a closed door and an open one.
   const auto box = record({{"id", text("box")},
@@ -259,6 +263,30 @@ TEST(FoxgloveScene, EntitiesFollowTheSamples) {
   for (const auto& e : full["entities"]) ids.push_back(e["id"].as<std::string>());
   EXPECT_EQ(ids,
             (std::vector<std::string>{"walls", "obstacles", "gateways", "robot/r1", "plan/r1", "goal/r1"}));
+
+  // The mission's status: a text above the robot, its fields as metadata;
+  // it moves with the robot.
+  EXPECT_TRUE(Scene::wants("fzm/mission/status"));
+  changed =
+      scene.update("fzm/mission/status", record({{"robot_id", text("r1")},
+                                                 {"state", text("MISSION_EXECUTING", Value::Kind::kEnum)},
+                                                 {"current_step", f64(2)},
+                                                 {"step_count", f64(5)},
+                                                 {"current_sector", text("C1")},
+                                                 {"reason", text("")}}));
+  EXPECT_EQ(changed.entities, (std::vector<std::string>{"mission/r1"}));
+  upd = YAML::Load(scene.scene_update_json(changed.entities, 0));
+  const auto mission = upd["entities"][0];
+  EXPECT_EQ(mission["texts"][0]["text"].as<std::string>(), "EXECUTING 2/5");
+  EXPECT_DOUBLE_EQ(mission["texts"][0]["pose"]["position"]["x"].as<double>(), 1.0);
+  std::map<std::string, std::string> meta;
+  for (const auto& kv : mission["metadata"])
+    meta[kv["key"].as<std::string>()] = kv["value"].as<std::string>();
+  EXPECT_EQ(meta["state"], "EXECUTING");
+  EXPECT_EQ(meta["steps"], "5");
+  EXPECT_EQ(meta["sector"], "C1");
+  changed = scene.update("fzm/mobile/state", record({{"robot_id", text("r1")}, {"pose", pose(3, 2, 0)}}));
+  EXPECT_EQ(changed.entities, (std::vector<std::string>{"robot/r1", "mission/r1"}));
 }
 
 TEST(FoxgloveScene, AnArmIsItsLinksFromItsDescriptionAndJoints) {
@@ -432,6 +460,73 @@ TEST(FoxgloveServer, ServesLoopbackByDefaultAndNamesABadAddress) {
   ServerOptions b;
   b.port = first.port();
   EXPECT_THROW(Server(b, {}), ServerError);  // the port is taken
+}
+
+// One plain HTTP request on 127.0.0.1: the status and the body.
+std::pair<int, std::string> http_get(std::uint16_t port, const std::string& target,
+                                     beast::http::verb verb = beast::http::verb::get) {
+  asio::io_context io;
+  tcp::socket socket(io);
+  tcp::resolver resolver(io);
+  asio::connect(socket, resolver.resolve("127.0.0.1", std::to_string(port)));
+  beast::http::request<beast::http::empty_body> req(verb, target, 11);
+  req.set(beast::http::field::host, "127.0.0.1");
+  beast::http::write(socket, req);
+  beast::flat_buffer b;
+  beast::http::response<beast::http::string_body> res;
+  beast::http::read(socket, b, res);
+  return {static_cast<int>(res.result_int()), res.body()};
+}
+
+TEST(FoxgloveServer, ServesItsPageOverPlainHttpBesideTheWebSocket) {
+  ServerOptions options;
+  options.port = 0;
+  options.files["/"] = {"text/html; charset=utf-8", "<p>page</p>"};
+  options.files["/app.js"] = {"text/javascript", "let x = 1;"};
+  Server server(options, {{1, "fzm/a", "cdr", "A", "", "omgidl"}});
+  server.start();
+  EXPECT_EQ(http_get(server.port(), "/"), (std::pair<int, std::string>{200, "<p>page</p>"}));
+  EXPECT_EQ(http_get(server.port(), "/app.js?v=2").second, "let x = 1;");  // the query is not the path
+  EXPECT_EQ(http_get(server.port(), "/nothing").first, 404);
+  EXPECT_EQ(http_get(server.port(), "/", beast::http::verb::post).first, 400);
+  EXPECT_EQ(server.stats().files, 2U);
+  // The WebSocket on the same port is as before.
+  Client c;
+  c.connect(server.port(), kSubprotocol);
+  EXPECT_EQ(YAML::Load(c.read().first)["op"].as<std::string>(), "serverInfo");
+}
+
+TEST(FoxgloveServer, CountsTheClientsSubscribedToEveryChannel) {
+  ServerOptions options;
+  options.port = 0;
+  Server server(options, {{1, "fzm/a", "cdr", "A", "", "omgidl"}, {2, "fzm/b", "cdr", "B", "", "omgidl"}});
+  server.start();
+  Client c;
+  c.connect(server.port(), kSubprotocol);
+  c.read();  // serverInfo
+  c.read();  // advertise
+  c.send(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})");
+  ASSERT_TRUE(eventually([&] { return server.has_subscribers(1); }));
+  EXPECT_EQ(server.stats().complete, 0U);  // one channel of two
+  c.send(R"({"op":"subscribe","subscriptions":[{"id":2,"channelId":2}]})");
+  ASSERT_TRUE(eventually([&] { return server.stats().complete == 1; }));
+  c.send(R"({"op":"unsubscribe","subscriptionIds":[1]})");
+  ASSERT_TRUE(eventually([&] { return server.stats().complete == 0; }));
+  c.send(R"({"op":"subscribe","subscriptions":[{"id":3,"channelId":1}]})");
+  ASSERT_TRUE(eventually([&] { return server.stats().complete == 1; }));
+  c.ws.close(websocket::close_code::normal);
+  ASSERT_TRUE(eventually([&] { return server.stats().clients == 0; }));
+  EXPECT_EQ(server.stats().complete, 0U);
+}
+
+TEST(FoxgloveWeb, ThePageIsCompiledInWithItsScriptAndStyle) {
+  const auto& files = web_files();
+  ASSERT_EQ(files.size(), 3U);
+  EXPECT_EQ(files[0].path, "/");
+  EXPECT_NE(files[0].body.find("app.js"), std::string_view::npos);
+  EXPECT_NE(files[0].body.find("style.css"), std::string_view::npos);
+  EXPECT_NE(files[1].body.find("foxglove.websocket.v1"), std::string_view::npos);
+  EXPECT_FALSE(files[2].body.empty());
 }
 
 }  // namespace

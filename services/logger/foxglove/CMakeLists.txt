@@ -13,9 +13,24 @@ string(STRIP "${FZM_FOXGLOVE_SCENE_UPDATE_SCHEMA}" FZM_FOXGLOVE_SCENE_UPDATE_SCH
 string(STRIP "${FZM_FOXGLOVE_POINT_CLOUD_SCHEMA}" FZM_FOXGLOVE_POINT_CLOUD_SCHEMA)
 configure_file(core/src/schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp @ONLY)
 
+# The page served at `/` (web/: HTML, one script, one style sheet), compiled
+# in; the files must not hold the raw string's delimiter `)fzmweb"`.
+foreach(part HTML:index.html JS:app.js CSS:style.css)
+  string(REPLACE ":" ";" part ${part})
+  list(GET part 0 var)
+  list(GET part 1 file)
+  set(path ${CMAKE_CURRENT_SOURCE_DIR}/web/${file})
+  file(READ ${path} FZM_FOXGLOVE_WEB_${var})
+  if(FZM_FOXGLOVE_WEB_${var} MATCHES "\\)fzmweb\"")
+    message(FATAL_ERROR "${path} holds the delimiter )fzmweb\"")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
+endforeach()
+configure_file(core/src/web.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/web.cpp @ONLY)
+
 fzm_library(fzm_foxglove_core
   SOURCES core/src/protocol.cpp core/src/server.cpp core/src/scene.cpp core/src/channels.cpp
-          ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp ${CMAKE_CURRENT_BINARY_DIR}/web.cpp
   INCLUDE_DIRS core/include
   PUBLIC_LIBS fzm_logger_core fzm_config fzm_contract Boost::headers Threads::Threads)
 

@@ -29,7 +29,7 @@ void observe(SimNode::Inbox& inbox, const dds::Topic<T>& topic, const T& sample,
 
 }  // namespace
 
-SimNode::Endpoints::Endpoints(dds::Participant& p, Inbox& inbox, const std::string& await_logger)
+SimNode::Endpoints::Endpoints(dds::Participant& p, Inbox& inbox, const std::vector<std::string>& await_logger)
     : clock(p, topics::kClock),
       world(p, topics::kWorld),
       collision(p, topics::kCollision),
@@ -102,13 +102,15 @@ SimNode::Endpoints::Endpoints(dds::Participant& p, Inbox& inbox, const std::stri
   if (await_logger.empty()) return;
   logger_status = std::make_unique<dds::Reader<msg::LoggerStatus>>(
       p, topics::kLoggerStatus, [&inbox, await_logger](const msg::LoggerStatus& s, const dds::SampleMeta& m) {
-        if (s.name() != await_logger) return;
+        const auto name = s.name().to_string();
+        if (std::find(await_logger.begin(), await_logger.end(), name) == await_logger.end()) return;
         std::lock_guard lock(inbox.mutex);
-        inbox.logger.seen = true;
-        inbox.logger.ready = s.ready();
-        std::copy_n(m.writer_guid.begin(), inbox.logger.participant.size(), inbox.logger.participant.begin());
-        inbox.logger.topics.clear();
-        for (const auto& t : s.topics()) inbox.logger.topics.push_back(t.topic());
+        auto& logger = inbox.loggers[name];
+        logger.seen = true;
+        logger.ready = s.ready();
+        std::copy_n(m.writer_guid.begin(), logger.participant.size(), logger.participant.begin());
+        logger.topics.clear();
+        for (const auto& t : s.topics()) logger.topics.push_back(t.topic());
       });
 }
 

@@ -48,19 +48,20 @@ struct SimNode::Inbox {
     std::string arrived;       // robot whose mission (request 1) arrived, or ""
   };
   lockstep::HeldInputs<Observed> hierarchy{contract::topic_rank, contract::keeps_newest_only};
-  // The awaited logger's latest status (--await-logger).
+  // Each awaited logger's latest status (--await-logger), by name.
   struct Logger {
     bool seen = false;
     bool ready = false;
     dds::GuidPrefix participant{};
     std::vector<std::string> topics;  // recorded
-  } logger;
+  };
+  std::map<std::string, Logger, std::less<>> loggers;
 };
 
 struct SimNode::Endpoints {
   // The readers write into `inbox`; with `await_logger` not empty, also a
-  // reader of that logger's status.
-  Endpoints(dds::Participant& p, Inbox& inbox, const std::string& await_logger);
+  // reader of those loggers' statuses.
+  Endpoints(dds::Participant& p, Inbox& inbox, const std::vector<std::string>& await_logger);
 
   // Every writer of this node with its topic's name.
   std::vector<std::pair<std::string_view, const dds::WriterBase*>> writers() const;

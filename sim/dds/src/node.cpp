@@ -42,9 +42,12 @@ void SimNode::add_options(CLI::App& app) {
   app.add_option("--min-subscribers", options_.min_subscribers,
                  "before step 0, wait for this many readers of the state topics (a logger, a test)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--await-logger", options_.await_logger,
-                 "before step 0, wait until the fzm-logger of this name reports ready and has matched every "
-                 "writer of fzm-sim it records (fzm run --record)");
+  app.add_option(
+         "--await-logger", options_.await_logger,
+         "before step 0, wait until the fzm-logger of this name reports ready and has matched every "
+         "writer of fzm-sim it records (fzm run --record); repeatable; an fzm-foxglove reports as one "
+         "(docs/foxglove.md)")
+      ->allow_extra_args(false);  // one name per --await-logger
   app.add_option("--participants", options_.participants,
                  "override the scenario's lockstep participants (comma-separated; \"none\": none), e.g. "
                  "when other processes replace the scenario's")
@@ -127,17 +130,25 @@ void SimNode::drain_world_requests() {
 
 std::string SimNode::logger_waiting() const {
   std::lock_guard lock(inbox_->mutex);
-  const auto& l = inbox_->logger;
-  if (!l.seen) return "no status from fzm-logger '" + options_.await_logger + "'";
-  // Both halves of each match: the logger's readers have matched the
-  // writers it awaits (its `ready`), and each writer here has matched the
-  // logger's reader (this side), else step 0 could go to a reader that does
-  // not know it yet and be lost.
-  std::string out = l.ready ? "" : "fzm-logger '" + options_.await_logger + "' not ready";
-  for (const auto& [topic, writer] : endpoints_->writers()) {
-    if (std::find(l.topics.begin(), l.topics.end(), topic) == l.topics.end()) continue;
-    if (!writer->events().readers.any_of_participant(l.participant))
-      out += (out.empty() ? "" : ", ") + std::string(topic) + " writer not matched by the logger";
+  std::string out;
+  auto add = [&out](const std::string& what) { out += (out.empty() ? "" : ", ") + what; };
+  for (const auto& name : options_.await_logger) {
+    const auto it = inbox_->loggers.find(name);
+    if (it == inbox_->loggers.end() || !it->second.seen) {
+      add("no status from fzm-logger '" + name + "'");
+      continue;
+    }
+    const auto& l = it->second;
+    // Both halves of each match: the logger's readers have matched the
+    // writers it awaits (its `ready`), and each writer here has matched the
+    // logger's reader (this side), else step 0 could go to a reader that
+    // does not know it yet and be lost.
+    if (!l.ready) add("fzm-logger '" + name + "' not ready");
+    for (const auto& [topic, writer] : endpoints_->writers()) {
+      if (std::find(l.topics.begin(), l.topics.end(), topic) == l.topics.end()) continue;
+      if (!writer->events().readers.any_of_participant(l.participant))
+        add(std::string(topic) + " writer not matched by '" + name + "'");
+    }
   }
   return out;
 }

@@ -72,6 +72,7 @@ launcher::Deployment scenario_deployment(const sim::Scenario& scenario, const Ru
   }
   if (subscribers > 0) argv.insert(argv.end(), {"--min-subscribers", std::to_string(subscribers)});
   if (!site.recording.empty()) argv.insert(argv.end(), {"--await-logger", kRunLogger});
+  for (const auto& name : options.await) argv.insert(argv.end(), {"--await-logger", name});
   auto& sim = add("sim", argv);
   sim.required = true;                               // its end ends the run
   sim.stop_grace = std::chrono::milliseconds(5000);  // time to write its summary when stopped

@@ -119,10 +119,14 @@ std::string join(const std::vector<std::string>& items) {
   return s + "]";
 }
 
-std::string entity(const std::string& id, std::int64_t stamp_ns, const Primitives& p) {
+std::string entity(const std::string& id, std::int64_t stamp_ns, const Primitives& p,
+                   const std::vector<std::pair<std::string, std::string>>& metadata = {}) {
+  std::string meta;
+  for (const auto& [k, v] : metadata)
+    meta += (meta.empty() ? "" : ",") + ("{\"key\":" + json_string(k) + ",\"value\":" + json_string(v) + "}");
   return "{\"timestamp\":" + time_json(stamp_ns) + ",\"frame_id\":" + json_string(kFrame) +
          ",\"id\":" + json_string(id) +
-         ",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":false,\"metadata\":[]" +
+         ",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":false,\"metadata\":[" + meta + "]" +
          ",\"arrows\":" + join(p.arrows) + ",\"cubes\":" + join(p.cubes) + ",\"spheres\":" + join(p.spheres) +
          ",\"cylinders\":" + join(p.cylinders) + ",\"lines\":" + join(p.lines) + ",\"triangles\":[]" +
          ",\"texts\":" + join(p.texts) + ",\"models\":[]}";
@@ -215,7 +219,8 @@ bool Scene::wants(std::string_view topic) {
   return topic == topics::kWorld.name || topic == topics::kRobotDescription.name ||
          topic == topics::kMobileState.name || topic == topics::kRangeScan.name ||
          topic == topics::kPlan.name || topic == topics::kLocalGoal.name ||
-         topic == topics::kTopologicalMap.name || topic == topics::kArmState.name;
+         topic == topics::kTopologicalMap.name || topic == topics::kArmState.name ||
+         topic == topics::kMissionStatus.name;
 }
 
 Scene::Changed Scene::update(std::string_view topic, const Value& v) {
@@ -250,8 +255,10 @@ Scene::Changed Scene::update(std::string_view topic, const Value& v) {
     auto& r = robots_[id];
     r.pose = {num(path(v, {"pose", "x_m"})), num(path(v, {"pose", "y_m"})),
               num(path(v, {"pose", "theta_rad"}))};
+    r.step = static_cast<std::uint64_t>(num(v.field("step")));
     r.seen = true;
     c.entities = {"robot/" + id};
+    if (missions_.count(id) != 0) c.entities.push_back("mission/" + id);  // its text follows the robot
   } else if (topic == topics::kArmState.name) {
     const auto id = str(v.field("arm_id"));
     auto& a = arms_[id];
@@ -288,6 +295,10 @@ Scene::Changed Scene::update(std::string_view topic, const Value& v) {
     const auto id = str(v.field("robot_id"));
     goals_[id] = v;
     c.entities = {"goal/" + id};
+  } else if (topic == topics::kMissionStatus.name) {
+    const auto id = str(v.field("robot_id"));
+    missions_[id] = v;
+    c.entities = {"mission/" + id};
   } else if (topic == topics::kTopologicalMap.name) {
     sector_frames_.clear();
     if (const auto* sectors = v.field("sectors")) {
@@ -310,11 +321,13 @@ std::vector<std::string> Scene::all_ids() const {
     if (!a.joints.empty()) ids.push_back("arm/" + id);
   for (const auto& [id, p] : plans_) ids.push_back("plan/" + id);
   for (const auto& [id, g] : goals_) ids.push_back("goal/" + id);
+  for (const auto& [id, m] : missions_) ids.push_back("mission/" + id);
   return ids;
 }
 
 std::string Scene::entity_json(const std::string& id, std::int64_t stamp_ns) const {
   Primitives p;
+  std::vector<std::pair<std::string, std::string>> metadata;
   if (id == "walls") {
     for (const auto& w : walls_) {
       const double dx = w.x1 - w.x0, dy = w.y1 - w.y0;
@@ -368,6 +381,7 @@ std::string Scene::entity_json(const std::string& id, std::int64_t stamp_ns) con
       p.arrows.push_back(
           arrow(r.pose.x, r.pose.y, r.height + 0.05, r.pose.theta, 1.5 * r.radius, kTextColor));
       p.texts.push_back(text(r.pose.x, r.pose.y, r.height + 0.3, it->first, kTextColor));
+      metadata = {{"step", std::to_string(r.step)}};
     }
   } else if (id.rfind("arm/", 0) == 0) {
     const auto it = arms_.find(id.substr(4));
@@ -416,8 +430,33 @@ std::string Scene::entity_json(const std::string& id, std::int64_t stamp_ns) con
       p.spheres.push_back(sphere(num(path(it->second, {"position", "x_m"})),
                                  num(path(it->second, {"position", "y_m"})), 0.05, 2 * tol, kGoalColor));
     }
+  } else if (id.rfind("mission/", 0) == 0) {
+    const auto it = missions_.find(id.substr(8));
+    if (it != missions_.end()) {
+      const auto& m = it->second;
+      auto state = str(m.field("state"));
+      if (state.rfind("MISSION_", 0) == 0) state = state.substr(8);
+      const auto step = std::to_string(static_cast<long long>(num(m.field("current_step"))));
+      const auto steps = std::to_string(static_cast<long long>(num(m.field("step_count"))));
+      const auto reason = str(m.field("reason"));
+      metadata = {{"robot", it->first},
+                  {"state", state},
+                  {"step", step},
+                  {"steps", steps},
+                  {"sector", str(m.field("current_sector"))},
+                  {"reason", reason}};
+      // Above the robot when its pose is known, else at the origin.
+      double x = 0, y = 0, z = 1.2;
+      if (const auto r = robots_.find(it->first); r != robots_.end() && r->second.seen) {
+        x = r->second.pose.x;
+        y = r->second.pose.y;
+        z = r->second.height + 0.7;
+      }
+      p.texts.push_back(text(
+          x, y, z, state + " " + step + "/" + steps + (reason.empty() ? "" : ": " + reason), kPlanColor));
+    }
   }
-  return entity(id, stamp_ns, p);
+  return entity(id, stamp_ns, p, metadata);
 }
 
 std::string Scene::scene_update_json(const std::vector<std::string>& ids, std::int64_t stamp_ns) const {

@@ -51,7 +51,8 @@ struct Server::Impl {
   std::thread thread;
   std::set<std::shared_ptr<Session>> sessions;  // I/O thread only
   std::vector<std::atomic<int>> subscribers;    // per channel index: clients subscribed
-  std::atomic<std::uint64_t> clients{0}, accepted{0}, rejected{0}, messages{0}, dropped{0};
+  std::atomic<std::uint64_t> clients{0}, accepted{0}, rejected{0}, messages{0}, dropped{0}, complete{0},
+      files{0};
   std::mutex stop_mutex;
   bool stopped = false;
 
@@ -102,6 +103,7 @@ class Session : public std::enable_shared_from_this<Session> {
     for (const auto& c : server_.channels)
       if (subscriptions_.for_channel(c.id))
         --server_.subscribers[static_cast<std::size_t>(server_.index_of(c.id))];
+    count_subscribed(-subscribed_);
     --server_.clients;
     beast::error_code ignored;
     beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ignored);
@@ -114,10 +116,56 @@ class Session : public std::enable_shared_from_this<Session> {
     bool text;
   };
 
+  // Keeps stats().complete: the clients subscribed to every channel.
+  void count_subscribed(int delta) {
+    const bool was = subscribed_ > 0 && static_cast<std::size_t>(subscribed_) == server_.channels.size();
+    subscribed_ += delta;
+    const bool is = subscribed_ > 0 && static_cast<std::size_t>(subscribed_) == server_.channels.size();
+    if (is && !was) ++server_.complete;
+    if (was && !is) --server_.complete;
+  }
+
+  // A plain HTTP request: one of the served files, or why not; then close.
+  void answer_http() {
+    auto self = shared_from_this();
+    const auto target = std::string(request_.target().substr(0, request_.target().find('?')));
+    const auto file = server_.options.files.find(target);
+    const bool get = request_.method() == http::verb::get;
+    auto res = std::make_shared<http::response<http::string_body>>(
+        get && file != server_.options.files.end() ? http::status::ok
+        : get && !server_.options.files.empty()    ? http::status::not_found
+                                                   : http::status::bad_request,
+        request_.version());
+    res->set(http::field::server, "fzm-foxglove");
+    res->keep_alive(false);
+    if (res->result() == http::status::ok) {
+      res->set(http::field::content_type, file->second.content_type);
+      res->set(http::field::cache_control, "no-store");
+      res->body() = file->second.body;
+      ++server_.files;
+    } else {
+      res->set(http::field::content_type, "text/plain");
+      res->body() = std::string("fzm-foxglove speaks the WebSocket subprotocol ") + kSubprotocol +
+                    (server_.options.files.empty() ? "" : "; its page is at /") + "\n";
+    }
+    res->prepare_payload();
+    const bool served = res->result() == http::status::ok;
+    http::async_write(ws_.next_layer(), *res, [self, res, served](beast::error_code, std::size_t) {
+      if (served) return self->end_http();
+      self->reject();
+    });
+  }
+
+  void end_http() {
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ignored);
+    server_.sessions.erase(shared_from_this());
+  }
+
   void on_request(beast::error_code ec) {
     if (ec) return reject();
-    if (!websocket::is_upgrade(request_) ||
-        !offers(std::string(request_[http::field::sec_websocket_protocol]), kSubprotocol)) {
+    if (!websocket::is_upgrade(request_)) return answer_http();
+    if (!offers(std::string(request_[http::field::sec_websocket_protocol]), kSubprotocol)) {
       // Not a Foxglove client: an HTTP 400 that says why, then close.
       auto self = shared_from_this();
       auto res =
@@ -194,6 +242,7 @@ class Session : public std::enable_shared_from_this<Session> {
         const auto id = subscriptions_.for_channel(channel);
         if (!id) continue;
         ++server_.subscribers[static_cast<std::size_t>(server_.index_of(channel))];
+        count_subscribed(1);
         if (server_.first_message) {
           if (auto first = server_.first_message(channel))
             send(std::make_shared<const std::string>(
@@ -208,8 +257,10 @@ class Session : public std::enable_shared_from_this<Session> {
         if (subscriptions_.for_channel(c.id)) channels.push_back(c.id);
       for (const auto& e : subscriptions_.unsubscribe(*unsub)) status(StatusLevel::kError, e);
       for (const auto channel : channels)
-        if (!subscriptions_.for_channel(channel))
+        if (!subscriptions_.for_channel(channel)) {
           --server_.subscribers[static_cast<std::size_t>(server_.index_of(channel))];
+          count_subscribed(-1);
+        }
     } else if (const auto* other = std::get_if<UnsupportedOp>(&message)) {
       status(StatusLevel::kWarning, "op \"" + other->op + "\" is not supported by fzm-foxglove");
     } else {
@@ -247,6 +298,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::size_t queued_bytes_ = 0;
   bool writing_ = false;
   bool open_ = false;
+  int subscribed_ = 0;  // channels this client is subscribed to
   Subscriptions subscriptions_;
 };
 
@@ -334,7 +386,8 @@ bool Server::has_subscribers(std::uint32_t channel) const {
 }
 
 ServerStats Server::stats() const {
-  return {impl_->clients, impl_->accepted, impl_->rejected, impl_->messages, impl_->dropped};
+  return {impl_->clients, impl_->accepted, impl_->rejected, impl_->messages,
+          impl_->dropped, impl_->complete, impl_->files};
 }
 
 }  // namespace fzm::logger::foxglove

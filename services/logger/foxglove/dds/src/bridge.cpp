@@ -1,5 +1,6 @@
 #include "fzm/logger/foxglove/bridge.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fzm/logger/contracts.hpp"
+#include "fzm/logger/foxglove/web.hpp"
 
 namespace fzm::logger::foxglove {
 
@@ -36,6 +38,16 @@ void BridgeService::add_options(CLI::App& app) {
                  "unsent data per client beyond which its samples are dropped (counted)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--await-writers", settings_.await_writers,
+                 "TOPIC=N: report ready (fzm/logger/status, under --name) only once the reader of TOPIC has "
+                 "matched N writers (repeatable; as fzm-logger's, docs/logger.md)");
+  app.add_option("--await-heartbeats", settings_.await_heartbeats,
+                 "report ready only once heartbeats from this many processes have arrived (as fzm-logger's)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--ready-when-clients", settings_.ready_when_clients,
+                 "report ready only while this many WebSocket clients are subscribed to every channel, so "
+                 "fzm-sim --await-logger NAME (fzm run --await NAME) starts once they see everything")
+      ->check(CLI::NonNegativeNumber);
 }
 
 void BridgeService::configure(app::ServiceContext& context) {
@@ -48,15 +60,27 @@ void BridgeService::configure(app::ServiceContext& context) {
     }
   }
   scene_ = Scene(std::move(walls));
-  for (const auto& t : catalogue_topics()) topics_.push_back(t.info);
+  for (const auto& t : catalogue_topics()) {
+    topics_.push_back(t.info);
+    topic_names_.push_back(t.info.name);
+  }
+  try {
+    awaited_ = parse_awaited_writers(settings_.await_writers, topic_names_);
+  } catch (const std::invalid_argument& e) {
+    throw app::ConfigError(e.what());
+  }
+  read_ = std::make_unique<std::atomic<std::uint64_t>[]>(topics_.size());
   table_ = channel_table(topics_, types_for(topics_));
   ServerOptions options;
   options.address = settings_.address;
   options.port = static_cast<std::uint16_t>(settings_.port);
   options.name = context.participant.name();
+  name_ = context.participant.name();
   options.session_id = std::to_string(wall_ns());
   options.metadata = {{"domain", std::to_string(context.participant.domain_id())}};
   options.client_queue_bytes = static_cast<std::size_t>(std::llround(settings_.client_queue_mb * 1e6));
+  for (const auto& f : web_files())
+    options.files[std::string(f.path)] = {std::string(f.content_type), std::string(f.body)};
   const auto scene_channel = table_.scene, scan_channel = table_.scan;
   try {
     server_ = std::make_unique<Server>(
@@ -70,21 +94,87 @@ void BridgeService::configure(app::ServiceContext& context) {
   } catch (const ServerError& e) {
     throw app::ConfigError(e.what());
   }
-  for (std::size_t i = 0; i < topics_.size(); ++i) {
-    readers_.push_back(std::make_unique<RawReader>(
-        context.participant, topics_[i], recording_qos(topics_[i]),
-        [this, i](std::vector<std::uint8_t>&& bytes, const dds::SampleMeta& meta) {
-          on_sample(i, std::move(bytes), meta);
-        }));
+  // Before the raw readers: this process then owns the generated type of
+  // the status topic, and reads its own status through it (as fzm-logger).
+  // A secured deployment whose permissions do not let the bridge write it
+  // (the logger role does) gets a bridge nobody can await, unless asked to.
+  try {
+    status_writer_ =
+        std::make_unique<dds::Writer<msg::LoggerStatus>>(context.participant, dds::topics::kLoggerStatus);
+  } catch (const std::exception& e) {
+    if (!settings_.await_writers.empty() || settings_.await_heartbeats > 0 ||
+        settings_.ready_when_clients > 0)
+      throw app::ConfigError(std::string("cannot write fzm/logger/status, which readiness is reported on: ") +
+                             e.what());
+    spdlog::warn("cannot write fzm/logger/status ({}): fzm-sim cannot await this bridge", e.what());
+  }
+  // The readers only say that data came (Drain, as the recorder's): the
+  // samples are taken, decoded and sent by the bridge's own thread
+  // (drain_loop), so the middleware's receive thread never waits on the
+  // scene or a socket. A listener that did (the first bridge's) fell behind
+  // under load, and the stream topics' writers, which keep one sample,
+  // replaced steps it had not yet received. The heartbeat reader comes last,
+  // so a heartbeat heard from a process shows it had matched every other
+  // reader here (as fzm-logger's --await-heartbeats; docs/logger.md).
+  readers_.resize(topics_.size());
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < topics_.size(); ++i)
+    if (topics_[i].name != dds::topics::kHeartbeat.spec.name) order.push_back(i);
+  for (std::size_t i = 0; i < topics_.size(); ++i)
+    if (topics_[i].name == dds::topics::kHeartbeat.spec.name) order.push_back(i);
+  lost_ = std::make_unique<std::atomic<std::uint64_t>[]>(topics_.size());
+  for (const auto i : order) {
+    dds::EndpointOptions endpoint;
+    endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) { lost_[i] = total; };
+    readers_[i] = std::make_unique<RawReader>(context.participant, topics_[i], recording_qos(topics_[i]),
+                                              RawReader::Drain{[this] { notify(); }}, std::move(endpoint));
   }
 }
 
-void BridgeService::on_sample(std::size_t topic, std::vector<std::uint8_t>&& bytes,
-                              const dds::SampleMeta& meta) {
-  // A DDS listener: nothing may escape it.
+void BridgeService::notify() {
+  // Only the first arrival after a drain began takes the lock.
+  if (pending_.exchange(true, std::memory_order_acq_rel)) return;
+  { std::lock_guard lock(wake_mutex_); }
+  wake_cv_.notify_one();
+}
+
+void BridgeService::drain_loop() {
+  std::vector<Sample> batch;
+  for (;;) {
+    {
+      std::unique_lock lock(wake_mutex_);
+      // The timeout only bounds a missed wake-up; arrivals notify.
+      wake_cv_.wait_for(lock, std::chrono::milliseconds(50),
+                        [&] { return stopping_ || pending_.load(std::memory_order_acquire); });
+      if (stopping_) return;
+    }
+    pending_.store(false, std::memory_order_release);
+    std::size_t with_data = 0;
+    for (std::uint32_t i = 0; i < readers_.size(); ++i) with_data += readers_[i]->drain(i, batch) > 0;
+    // Each reader's run is in reception order; merge the runs (stable: a
+    // writer's samples keep their order).
+    if (with_data > 1)
+      std::stable_sort(batch.begin(), batch.end(),
+                       [](const Sample& a, const Sample& b) { return a.log_time_ns < b.log_time_ns; });
+    for (auto& s : batch) on_sample(s);
+    batch.clear();
+  }
+}
+
+void BridgeService::on_sample(Sample& sample) {
+  // The drain thread's: nothing may escape it.
+  const auto topic = sample.topic;
+  const auto& bytes = sample.data;
   try {
-    const auto stamp = meta.reception_timestamp_ns > 0 ? meta.reception_timestamp_ns : wall_ns();
+    const auto stamp = sample.log_time_ns > 0 ? sample.log_time_ns : wall_ns();
     const auto& info = topics_[topic];
+    ++read_[topic];
+    if (info.name == dds::topics::kHeartbeat.spec.name) {
+      dds::GuidPrefix p{};
+      std::copy_n(sample.writer_guid.begin(), p.size(), p.begin());
+      std::lock_guard lock(heard_mutex_);
+      heartbeats_heard_.insert(p);
+    }
     if (Scene::wants(info.name)) {
       const auto decoded = decode_cdr(contract_registry(), info.type_name, bytes.data(), bytes.size());
       if (decoded) {
@@ -105,13 +195,62 @@ void BridgeService::on_sample(std::size_t topic, std::vector<std::uint8_t>&& byt
     if (server_->has_subscribers(channel))
       server_->publish(channel, static_cast<std::uint64_t>(stamp),
                        std::make_shared<const std::string>(bytes.begin(), bytes.end()));
+    sample.data = {};
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", topics_[topic].name, e.what());
   }
 }
 
+std::string BridgeService::still_waiting() const {
+  std::vector<std::size_t> matched;
+  for (const auto& r : readers_) matched.push_back(r->matched());
+  auto out = still_awaited(awaited_, topic_names_, matched);
+  auto add = [&out](const std::string& what) { out += (out.empty() ? "" : ", ") + what; };
+  const auto wanted = static_cast<std::size_t>(settings_.await_heartbeats);
+  std::size_t heard = 0;
+  {
+    std::lock_guard lock(heard_mutex_);
+    heard = heartbeats_heard_.size();
+  }
+  if (heard < wanted)
+    add("heartbeats from " + std::to_string(heard) + " of " + std::to_string(wanted) + " processes");
+  const auto clients = server_->stats().complete;
+  if (clients < static_cast<std::uint64_t>(settings_.ready_when_clients))
+    add(std::to_string(clients) + " of " + std::to_string(settings_.ready_when_clients) +
+        " clients subscribed to every channel");
+  return out;
+}
+
+// The logger's status message, filled as a bridge means it: `committed`
+// counts the samples read from DDS (each forwarded to the clients
+// subscribed to it), `lost` the samples DDS reports lost, as the logger's;
+// `file` is empty (nothing is stored).
+void BridgeService::publish_status(bool ready) {
+  if (!status_writer_) return;
+  msg::LoggerStatus status;
+  status.name(name_);
+  status.label("fzm-foxglove ws://" + settings_.address + ":" + std::to_string(server_->port()));
+  status.stamp_ns(wall_ns());
+  status.ready(ready);
+  std::uint64_t total = 0, lost = 0;
+  status.topics().resize(topics_.size());
+  for (std::size_t i = 0; i < topics_.size(); ++i) {
+    auto& t = status.topics()[i];
+    t.topic(topics_[i].name);
+    t.samples(read_[i]);
+    t.writers(static_cast<std::uint32_t>(readers_[i]->matched()));
+    t.lost(lost_[i]);
+    total += read_[i];
+    lost += lost_[i];
+  }
+  status.committed(total);
+  status.lost(lost);
+  status_writer_->write(status);
+}
+
 int BridgeService::run(app::ServiceContext& context) {
   server_->start();
+  drain_thread_ = std::thread([this] { drain_loop(); });
   const auto port = server_->port();
   if (!settings_.port_file.empty()) {
     // Written whole under another name, then renamed: a reader never sees half a number.
@@ -124,14 +263,35 @@ int BridgeService::run(app::ServiceContext& context) {
   }
   spdlog::info("listening on ws://{}:{} ({} channels: {} topics, the scene and the scan)", settings_.address,
                port, table_.channels.size(), topics_.size());
-  auto last = std::chrono::steady_clock::now();
-  while (!context.shutdown.wait_for(std::chrono::milliseconds(200))) {
-    if (std::chrono::steady_clock::now() - last >= std::chrono::seconds(10)) {
-      last = std::chrono::steady_clock::now();
+  // Readiness is checked every 10 ms and the status goes out the moment it
+  // changes, so fzm-sim (--await-logger) starts at once; else once a second.
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start, last_status = start;
+  bool ready = still_waiting().empty();
+  publish_status(ready);
+  while (!context.shutdown.wait_for(std::chrono::milliseconds(10))) {
+    const auto now = std::chrono::steady_clock::now();
+    const auto waiting = still_waiting();
+    if (waiting.empty() != ready) {
+      ready = waiting.empty();
+      if (ready)
+        spdlog::info("ready after {:.3f} s", std::chrono::duration<double>(now - start).count());
+      else
+        spdlog::info("not ready: waiting for {}", waiting);
+      publish_status(ready);
+      last_status = now;
+    } else if (now - last_status >= std::chrono::seconds(1)) {
+      publish_status(ready);
+      last_status = now;
+    }
+    if (now - last >= std::chrono::seconds(10)) {
+      last = now;
       const auto s = server_->stats();
-      spdlog::info("{} clients, {} messages sent, {} dropped", s.clients, s.messages, s.dropped);
+      spdlog::info("{} clients, {} messages sent, {} dropped{}{}", s.clients, s.messages, s.dropped,
+                   ready ? "" : "; not ready: waiting for ", ready ? "" : waiting);
     }
   }
+  publish_status(false);  // stopping: not a bridge to wait for any more
   const auto s = server_->stats();
   spdlog::info("stopping: {} clients served, {} messages sent, {} dropped", s.accepted, s.messages,
                s.dropped);
@@ -139,7 +299,16 @@ int BridgeService::run(app::ServiceContext& context) {
 }
 
 void BridgeService::cleanup() {
-  readers_.clear();  // no callback runs after this
+  if (drain_thread_.joinable()) {
+    {
+      std::lock_guard lock(wake_mutex_);
+      stopping_ = true;
+    }
+    wake_cv_.notify_one();
+    drain_thread_.join();
+  }
+  readers_.clear();  // no notification comes after this
+  status_writer_.reset();
   if (server_) server_->stop();
   server_.reset();
 }

@@ -36,11 +36,12 @@ struct NodeOptions {
   // Before step 0, wait (up to the startup timeout) until the state topics
   // have this many readers: a logger or a test that must see the whole run.
   int min_subscribers = 0;
-  // Before step 0, also wait until the fzm-logger of this name reports ready
-  // on fzm/logger/status (its readers have matched every writer it was told
-  // to await) and each of this node's writers on a topic it records has
-  // matched that logger's reader. Empty: no logger is awaited.
-  std::string await_logger;
+  // Before step 0, also wait until each fzm-logger of these names reports
+  // ready on fzm/logger/status (its readers have matched every writer it was
+  // told to await) and each of this node's writers on a topic it records has
+  // matched that logger's reader. An fzm-foxglove reports there too, under
+  // its own name (docs/foxglove.md). Empty: no logger is awaited.
+  std::vector<std::string> await_logger;
   double resend_interval_s = 0.25;  // lockstep: republish a step's data while waiting this long
   // Replaces every robot's and arm's command_timeout_s (docs/sim.md, "Safe stop").
   std::optional<double> command_timeout_s;
@@ -87,7 +88,7 @@ class SimNode : public app::Service {
   lockstep::Manifest step_manifest() const;
   void drain_world_requests();
   bool wait_for_controllers(app::ServiceContext& context);
-  // --await-logger: what the logger still lacks before step 0; empty: ready.
+  // --await-logger: what the loggers still lack before step 0; empty: ready.
   std::string logger_waiting() const;
   void write_summary(const Summary& summary) const;
 

@@ -40,6 +40,10 @@ struct RunOptions {
   int repeat = 0;
   bool check_expected = false;  // compare every run with <stem>.expected.json (expected.hpp)
   bool write_expected = false;  // write <stem>.expected.json from the runs (all hashes equal)
+  // --await NAME: fzm-sim also waits before step 0 for the fzm/logger/status
+  // of these processes started outside the run (an fzm-foxglove with
+  // --ready-when-clients, docs/foxglove.md; another fzm-logger).
+  std::vector<std::string> await;
 };
 
 // The command that runs a scenario's logical process `name` ("navigator",

@@ -6,10 +6,10 @@
 // (fzm/sim/world), each robot (fzm/mobile/state and its description), each
 // arm (fzm/arm/state and its description), each robot's plan and local goal
 // (fzm/mission/plan through the sector frames of fzm/map/topological,
-// fzm/nav/local_goal); and one `foxglove.PointCloud` channel with the
-// latest scan of every robot as points in the world frame. Everything is in
-// frame "world" (the simulator's, z up, metres). No DDS: samples come in as
-// decoded values (fzm::logger::decode_cdr).
+// fzm/nav/local_goal), each robot's mission status (fzm/mission/status: a
+// text above the robot, the fields also as the entity's metadata); and one `foxglove.PointCloud` channel with
+// the latest scan of every robot as points in the world frame. Everything is in frame "world" (the
+// simulator's, z up, metres). No DDS: samples come in as decoded values (fzm::logger::decode_cdr).
 
 #include <cstdint>
 #include <filesystem>
@@ -66,6 +66,7 @@ class Scene {
   };
   struct Robot {
     Pose pose;
+    std::uint64_t step = 0;  // of the latest state (the entity's metadata "step")
     bool seen = false;
     double radius = 0.35, height = 0.6;
     double ring_radius = 0.0, sensor_height = 0.3;
@@ -89,6 +90,7 @@ class Scene {
   std::map<std::string, Arm> arms_;
   std::map<std::string, Value> plans_;         // by robot
   std::map<std::string, Value> goals_;         // by robot
+  std::map<std::string, Value> missions_;      // fzm/mission/status, by robot
   std::map<std::string, Pose> sector_frames_;  // fzm/map/topological
   std::map<std::string, ScanPoints> scans_;    // by robot, world frame
 };

@@ -11,6 +11,11 @@
 // unsent data pass `client_queue_bytes` loses message data (counted in
 // stats().dropped) rather than growing memory; its control messages are
 // always queued.
+//
+// Plain HTTP: a GET (no WebSocket upgrade) of one of `files` is answered
+// with that file, then the connection closes; any other plain request gets
+// HTTP 400 (404 for a GET of a path not served). The page served at `/`
+// (docs/foxglove.md, "The page") is such a file.
 
 #include <atomic>
 #include <cstdint>
@@ -32,6 +37,12 @@ class ServerError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A file served over plain HTTP GET.
+struct StaticFile {
+  std::string content_type;  // e.g. "text/html; charset=utf-8"
+  std::string body;
+};
+
 struct ServerOptions {
   std::string address = "127.0.0.1";  // the loopback interface only, unless asked otherwise
   std::uint16_t port = 8765;          // Foxglove's default; 0: any free port (see port())
@@ -39,6 +50,7 @@ struct ServerOptions {
   std::string session_id;             // serverInfo's sessionId
   std::map<std::string, std::string> metadata;
   std::size_t client_queue_bytes = 32U << 20U;
+  std::map<std::string, StaticFile> files;  // by request path ("/", "/app.js"); none: no page
 };
 
 struct ServerStats {
@@ -47,6 +59,8 @@ struct ServerStats {
   std::uint64_t rejected = 0;  // connections refused (no upgrade, wrong subprotocol)
   std::uint64_t messages = 0;  // message data frames queued to clients
   std::uint64_t dropped = 0;   // message data frames dropped (a client's queue was full)
+  std::uint64_t complete = 0;  // connected clients subscribed to every channel now
+  std::uint64_t files = 0;     // plain HTTP GETs answered with a file
 };
 
 class Server {
