@@ -9,4 +9,4 @@ fzm_library(fzm_run_cli
   SOURCES src/run.cpp src/scenario_deployment.cpp src/run_figure.cpp src/run_record.cpp src/repeat.cpp
           src/expected.cpp
   PUBLIC_LIBS fzm_cli_api fzm_figures fzm_sim_core fzm_launcher
-  PRIVATE_LIBS fzm_process fzm_dds fzm_planner_levels yaml-cpp)
+  PRIVATE_LIBS fzm_process fzm_dds fzm_app fzm_planner_levels yaml-cpp)

@@ -11,11 +11,14 @@
 #include <memory>
 #include <sstream>
 
+#include "fzm/app/progress.hpp"
 #include "fzm/cli/expected.hpp"
 #include "fzm/cli/repeat.hpp"
 #include "fzm/cli/run_figure.hpp"
 #include "fzm/cli/scenario_deployment.hpp"
 #include "fzm/dds/domain_lease.hpp"
+#include "fzm/dds/participant.hpp"
+#include "fzm/dds/topics.hpp"
 #include "fzm/launcher/runtime.hpp"
 #include "fzm/process/binaries.hpp"
 #include "fzm/sim/loader.hpp"
@@ -55,6 +58,45 @@ std::optional<std::string> report_processes(const launcher::RunReport& report, c
   }
   return not_started;
 }
+
+// On a terminal (and not under --json or --verbose): the run's step of its
+// step limit as one line rewritten in place, from fzm/sim/clock read on the
+// run's domain (app/progress.hpp). Nothing at all elsewhere: no participant
+// is made, so a run in a log or a test is exactly as it was.
+class RunProgress {
+ public:
+  RunProgress(const RunOptions& options, const sim::Scenario& scenario, int domain)
+      : line_("fzm run " + scenario.name, !options.json && !options.verbose),
+        limit_(options.step_limit.value_or(scenario.end.step_limit)) {
+    if (!line_.active()) return;
+    try {
+      participant_ = std::make_unique<dds::Participant>(
+          dds::ParticipantOptions{.domain_id = domain, .name = "fzm-run-progress"});
+      clock_ = std::make_unique<dds::Reader<msg::Clock>>(
+          *participant_, dds::topics::kClock, [this](const msg::Clock& c, const dds::SampleMeta&) {
+            char detail[64];
+            std::snprintf(detail, sizeof detail, "steps, sim %.1f s",
+                          static_cast<double>(c.sim_time_ns()) * 1e-9);
+            line_.update(c.step() + 1, limit_, detail);
+          });
+    } catch (const std::exception&) {
+      clock_.reset();  // no progress line is no reason to fail the run
+      participant_.reset();
+    }
+  }
+  ~RunProgress() {
+    clock_.reset();  // no callback after this
+    line_.clear();
+  }
+  RunProgress(const RunProgress&) = delete;
+  RunProgress& operator=(const RunProgress&) = delete;
+
+ private:
+  app::ProgressLine line_;
+  std::uint64_t limit_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Reader<msg::Clock>> clock_;
+};
 
 // After the run: how its processes ended, then fzm-sim's summary and the
 // figure. Returns fzm run's exit status. A repetition (`captured` set)
@@ -184,6 +226,7 @@ int run_loaded(const RunOptions& options, const sim::Scenario& scenario, launche
                                                     std::chrono::duration<double>(options.timeout_s));
   }
   try {
+    const RunProgress progress(options, scenario, site.domain);
     launcher::run_deployment(scenario_deployment(scenario, options, site), signals, runtime);
   } catch (const std::exception& e) {
     err << "fzm run: " << e.what() << "\n";
@@ -350,6 +393,11 @@ void add_run_commands(CLI::App& root, app::CliContext& context) {
   cmd->add_option("--figure-region", options->figure_region,
                   "mobile figures: the world rectangle shown, X0,Y0,X1,Y1 in metres (default: everything)");
   cmd->add_flag("-v,--verbose", options->verbose, "let the processes write to this terminal");
+  cmd->add_option("--await", options->await,
+                  "before step 0, fzm-sim also waits until the process of this name started outside the run "
+                  "reports ready on fzm/logger/status (fzm-foxglove --ready-when-clients, docs/foxglove.md; "
+                  "another fzm-logger); repeatable")
+      ->allow_extra_args(false);  // one name each: SCENARIO may follow
   cmd->add_option("--repeat", options->repeat,
                   "run the scenario N times in a row; print a line per run and the distinct state hashes "
                   "(exit 9 when they differ; docs/cli.md)")

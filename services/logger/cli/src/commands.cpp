@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "fzm/app/progress.hpp"
 #include "fzm/app/service.hpp"
 #include "fzm/logger/cli.hpp"
 #include "fzm/logger/foxglove/bridge.hpp"
@@ -158,15 +159,26 @@ void add_logger_commands(CLI::App& root, app::CliContext& context) {
         }
         LogFile f(*file);
         std::unique_ptr<std::ofstream> stream;
+        // A progress line on a terminal (app/progress.hpp), only when the
+        // export goes to a file: on stdout it would mix with the data.
+        const bool to_file = !mcap->empty() || !out->empty();
+        app::ProgressLine line("fzm log export", to_file);
+        const ExportProgress on_progress = [&line](std::uint64_t done, std::uint64_t total) {
+          line.update(done, total, "samples");
+        };
         if (!mcap->empty()) {
           std::ofstream m(*mcap, std::ios::binary | std::ios::trunc);
           if (!m) throw std::invalid_argument(*mcap + ": cannot create");
-          const auto c = export_mcap(f, *include, *exclude, m);
+          const auto c = export_mcap(f, *include, *exclude, m, on_progress);
+          line.clear();
           std::cerr << "fzm: wrote " << c.samples << " messages to " << *mcap << "\n";
           return 0;
         }
         auto& os = output(*out, stream);
-        report(!csv->empty() ? export_csv(f, *csv, os) : export_json(f, *json, os), "the export");
+        const auto counts =
+            !csv->empty() ? export_csv(f, *csv, os, on_progress) : export_json(f, *json, os, on_progress);
+        line.clear();
+        report(counts, "the export");
         os.flush();
         return os ? 0 : 1;
       });

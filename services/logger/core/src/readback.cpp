@@ -116,8 +116,11 @@ const StoredTopic& require_topic(LogFile& log, const std::string& topic) {
   throw std::invalid_argument(log.path() + ": no topic '" + topic + "' (recorded: " + known + ")");
 }
 
+// `progress` is told done + this pass's samples of `total`.
 template <class F>
-ExportCounts for_each_decoded(LogFile& log, const StoredTopic& topic, std::uint64_t limit, F&& f) {
+ExportCounts for_each_decoded(LogFile& log, const StoredTopic& topic, std::uint64_t limit, F&& f,
+                              const ExportProgress& progress = {}, std::uint64_t done = 0,
+                              std::uint64_t total = 0) {
   StoredDecoders decoders(log.types());
   ExportCounts counts;
   log.for_each_sample({topic.id}, [&](const StoredSample& s) {
@@ -125,6 +128,7 @@ ExportCounts for_each_decoded(LogFile& log, const StoredTopic& topic, std::uint6
     ++counts.samples;
     if (!decoded) ++counts.undecodable;
     f(s, decoded);
+    if (progress) progress(done + counts.samples, total);
     return limit == 0 || counts.samples < limit;
   });
   return counts;
@@ -145,48 +149,62 @@ ExportCounts echo_topic(LogFile& log, const std::string& topic, std::ostream& ou
   });
 }
 
-ExportCounts export_json(LogFile& log, const std::string& topic, std::ostream& out) {
+ExportCounts export_json(LogFile& log, const std::string& topic, std::ostream& out,
+                         const ExportProgress& progress) {
   const auto& t = require_topic(log, topic);
   bool first = true;
   out << "[\n";
-  auto counts = for_each_decoded(log, t, 0, [&](const StoredSample& s, const DecodeResult& d) {
-    if (!d) return;
-    out << (first ? "" : ",\n") << "{\"log_time_ns\":" << s.log_time_ns
-        << ",\"source_time_ns\":" << s.source_time_ns << ",\"writer_guid\":\"" << guid_text(s.writer_guid)
-        << "\",\"sequence_number\":" << s.sequence_number << ",\"data\":";
-    write_json(out, *d.value);
-    out << '}';
-    first = false;
-  });
+  auto counts = for_each_decoded(
+      log, t, 0,
+      [&](const StoredSample& s, const DecodeResult& d) {
+        if (!d) return;
+        out << (first ? "" : ",\n") << "{\"log_time_ns\":" << s.log_time_ns
+            << ",\"source_time_ns\":" << s.source_time_ns << ",\"writer_guid\":\"" << guid_text(s.writer_guid)
+            << "\",\"sequence_number\":" << s.sequence_number << ",\"data\":";
+        write_json(out, *d.value);
+        out << '}';
+        first = false;
+      },
+      progress, 0, t.samples);
   out << (first ? "" : "\n") << "]\n";
   return counts;
 }
 
-ExportCounts export_csv(LogFile& log, const std::string& topic, std::ostream& out) {
+ExportCounts export_csv(LogFile& log, const std::string& topic, std::ostream& out,
+                        const ExportProgress& progress) {
   const auto& t = require_topic(log, topic);
   CsvLayout layout;
-  for_each_decoded(log, t, 0, [&](const StoredSample&, const DecodeResult& d) {
-    if (d) layout.add(*d.value);
-  });
+  // Two passes (the columns, then the rows): 2 x the samples to do.
+  for_each_decoded(
+      log, t, 0,
+      [&](const StoredSample&, const DecodeResult& d) {
+        if (d) layout.add(*d.value);
+      },
+      progress, 0, 2 * t.samples);
   out << "log_time_ns,source_time_ns,writer_guid,sequence_number";
   for (const auto& h : layout.header()) out << ',' << csv_cell(h);
   out << '\n';
-  return for_each_decoded(log, t, 0, [&](const StoredSample& s, const DecodeResult& d) {
-    if (!d) return;
-    out << s.log_time_ns << ',' << s.source_time_ns << ',' << guid_text(s.writer_guid) << ','
-        << s.sequence_number;
-    for (const auto& c : layout.row(*d.value)) out << ',' << c;
-    out << '\n';
-  });
+  return for_each_decoded(
+      log, t, 0,
+      [&](const StoredSample& s, const DecodeResult& d) {
+        if (!d) return;
+        out << s.log_time_ns << ',' << s.source_time_ns << ',' << guid_text(s.writer_guid) << ','
+            << s.sequence_number;
+        for (const auto& c : layout.row(*d.value)) out << ',' << c;
+        out << '\n';
+      },
+      progress, t.samples, 2 * t.samples);
 }
 
 ExportCounts export_mcap(LogFile& log, const std::vector<std::string>& include,
-                         const std::vector<std::string>& exclude, std::ostream& out) {
+                         const std::vector<std::string>& exclude, std::ostream& out,
+                         const ExportProgress& progress) {
   McapWriter mcap(out, "");
   std::map<std::string, std::uint16_t> schema_ids;
   std::map<std::int64_t, std::uint16_t> channel_ids;
   std::map<std::int64_t, std::uint32_t> sequences;
   std::vector<std::int64_t> selected;
+  std::uint64_t total = 0;
   for (const auto& t : log.topics()) {
     if (t.samples == 0 || !topic_selected(t.info.name, include, exclude)) continue;
     const auto* type = log.find_type(t.info.type_name);
@@ -196,6 +214,7 @@ ExportCounts export_mcap(LogFile& log, const std::vector<std::string>& include,
     channel_ids[t.id] =
         mcap.add_channel(it->second, t.info.name, "cdr", {{"qos", t.info.qos}, {"type", t.info.type_name}});
     selected.push_back(t.id);
+    total += t.samples;
   }
   ExportCounts counts;
   if (!selected.empty()) {
@@ -204,6 +223,7 @@ ExportCounts export_mcap(LogFile& log, const std::vector<std::string>& include,
                        static_cast<std::uint64_t>(s.log_time_ns),
                        static_cast<std::uint64_t>(s.source_time_ns), s.data, s.size);
       ++counts.samples;
+      if (progress) progress(counts.samples, total);
       return true;
     });
   }

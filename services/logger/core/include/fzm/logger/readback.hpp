@@ -4,6 +4,7 @@
 // the contracts change.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <string>
@@ -44,14 +45,21 @@ struct ExportCounts {
 ExportCounts echo_topic(LogFile& log, const std::string& topic, std::ostream& out, std::uint64_t limit = 0);
 // One header row (log_time_ns, source_time_ns, writer_guid, sequence_number,
 // then the fields, see CsvLayout), one row per sample.
-ExportCounts export_csv(LogFile& log, const std::string& topic, std::ostream& out);
+//
+// The exports call `progress` (if set) as they go with the samples done of
+// the total to do (fzm log export draws its progress line with it).
+using ExportProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;
+ExportCounts export_csv(LogFile& log, const std::string& topic, std::ostream& out,
+                        const ExportProgress& progress = {});
 // A JSON array, one object per line: {"log_time_ns", "source_time_ns",
 // "writer_guid", "sequence_number", "data": {...}}.
-ExportCounts export_json(LogFile& log, const std::string& topic, std::ostream& out);
+ExportCounts export_json(LogFile& log, const std::string& topic, std::ostream& out,
+                         const ExportProgress& progress = {});
 // MCAP: one omgidl schema per type (the stored IDL), one cdr channel per
 // topic with samples (metadata: qos, type), every selected sample with
 // log_time = reception and publish_time = source timestamp.
 ExportCounts export_mcap(LogFile& log, const std::vector<std::string>& include,
-                         const std::vector<std::string>& exclude, std::ostream& out);
+                         const std::vector<std::string>& exclude, std::ostream& out,
+                         const ExportProgress& progress = {});
 
 }  // namespace fzm::logger
