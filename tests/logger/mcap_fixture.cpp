@@ -136,7 +136,20 @@ int main(int argc, char** argv) {
   expected << "\n}\n";
   LogFile log(options.path);
   std::ofstream mcap(dir / "all.mcap", std::ios::binary | std::ios::trunc);
-  const auto counts = export_mcap(log, {}, {}, mcap);
+  // The progress callback (fzm log export's line): once per sample, in
+  // order, ending at the total.
+  std::uint64_t calls = 0, last_done = 0, last_total = 0;
+  bool in_order = true;
+  const auto counts = export_mcap(log, {}, {}, mcap, [&](std::uint64_t done, std::uint64_t total) {
+    in_order = in_order && done == last_done + 1;
+    ++calls;
+    last_done = done;
+    last_total = total;
+  });
   std::cout << "exported " << counts.samples << " messages to " << (dir / "all.mcap").string() << "\n";
+  if (!in_order || calls != counts.samples || last_done != last_total || last_total != counts.samples) {
+    std::cerr << "progress: " << calls << " calls, last " << last_done << " of " << last_total << "\n";
+    return 1;
+  }
   return counts.samples == 4 * topics.size() ? 0 : 1;
 }
