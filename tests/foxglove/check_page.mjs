@@ -14,8 +14,8 @@
 //                       [--screenshot FILE] [--timeout S] [--min-travel M]
 //
 // Prints "subscribed" once both clients are subscribed; when the clock's
-// last sample (running: false) has come and 1 s more has passed, or at the
-// timeout, saves the screenshot and prints a JSON report. Exit 0 only if:
+// last sample (running: false) has come and the page shows the run's last
+// step (at most 10 s more), or at the timeout, saves the screenshot and prints a JSON report. Exit 0 only if:
 // the page drew the robot at every recorded step within 1 cm of the state
 // the simulator published for that step, on a pixel of the robot's colour,
 // at >= half the run's steps, over >= --min-travel metres, and last at the
@@ -236,7 +236,17 @@ client.on("message", ({ subscriptionId, data }) => {
     lastStep = Math.max(lastStep, step);
   } else if (d.topic === "fzm/sim/clock" && msg.running === false && !clockEnded) {
     clockEnded = true;
-    setTimeout(() => finish("clock ended"), 1000);
+    // The page may still be drawing what came before (a loaded machine):
+    // wait, up to 10 s, until it shows the run's last step.
+    (async () => {
+      const until = Date.now() + 10000;
+      while (!finished && Date.now() < until) {
+        const s = await sample().catch(() => null);
+        if (s?.robot && s.robot.step >= lastStep) break;
+        await new Promise((r) => setTimeout(r, 100));
+      }
+      finish("clock ended");
+    })();
   }
 });
 
