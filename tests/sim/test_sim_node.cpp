@@ -91,7 +91,8 @@ INSTANTIATE_TEST_SUITE_P(Clauses, SimulatorContract,
 
 // --await-logger (fzm run --record): step 0 waits until the named logger
 // says ready and every writer of fzm-sim on a topic it records has matched
-// a reader of the logger's participant. This participant plays the logger.
+// a reader of the logger's participant. This participant plays the logger,
+// and a second awaited name (fzm run --await).
 TEST(SimNode, AwaitedLoggerHoldsStepZeroUntilBothEndsAreMatched) {
   testing::DomainLease domain;
   dds::Participant participant({.domain_id = domain.id(), .name = "fake-logger"});
@@ -128,13 +129,14 @@ TEST(SimNode, AwaitedLoggerHoldsStepZeroUntilBothEndsAreMatched) {
   procs.start("controller",
               testing::command_for("fzm-test-controller", {"--delta-speed", "0.01", "--log-level", "warn"}));
   const auto summary = temp_file("await-logger.json");
-  auto& sim =
-      procs.start("sim", testing::command_for("fzm-sim", {"--scenario", (kData / "hall_wall.yaml").string(),
-                                                          "--summary", summary.string(), "--step-limit", "20",
-                                                          "--await-logger", "fake", "--log-level", "warn"}));
+  auto& sim = procs.start(
+      "sim", testing::command_for("fzm-sim", {"--scenario", (kData / "hall_wall.yaml").string(), "--summary",
+                                              summary.string(), "--step-limit", "20", "--await-logger",
+                                              "fake", "--await-logger", "bridge", "--log-level", "warn"}));
   ASSERT_TRUE(clock.wait_for_matched(1, 30s));
   ASSERT_TRUE(state.wait_for_matched(1, 30s));
   // Not ready yet (and another logger's readiness is not this one's).
+  status("bridge", false, {"fzm/sim/clock"});
   status("other", true, {"fzm/sim/clock"});
   status("fake", false, {"fzm/sim/clock", "fzm/mobile/state"});
   EXPECT_FALSE(stepped(1500ms)) << "stepped before the logger was ready";
@@ -143,6 +145,10 @@ TEST(SimNode, AwaitedLoggerHoldsStepZeroUntilBothEndsAreMatched) {
   status("fake", true, {"fzm/sim/clock", "fzm/mobile/state", "fzm/arm/state"});
   EXPECT_FALSE(stepped(1500ms)) << "stepped before its arm state writer matched the logger";
   dds::Reader<msg::ArmState> arm_state(participant, topics::kArmState);
+  // Everything 'fake' needs is there; the second awaited name (an
+  // fzm-foxglove, say: docs/foxglove.md) still holds step 0.
+  EXPECT_FALSE(stepped(1500ms)) << "stepped before 'bridge' was ready";
+  status("bridge", true, {"fzm/sim/clock"});
   EXPECT_TRUE(stepped(30s));
   const auto end = sim.wait_for(60s);
   ASSERT_TRUE(end.has_value());
