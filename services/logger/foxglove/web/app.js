@@ -297,9 +297,12 @@ function draw() {
   ctx.fillStyle = "#ff4fa3";
   for (const [x, y] of state.scan) ctx.fillRect(t.px(x) - 2, t.py(y) - 2, 4, 4);
   for (const e of byKind("arm/")) drawEntity(t, e);
+  // Labels under the robots (a plan's step names where a robot passes),
+  // the mission's status above them (it is offset clear of the robot).
+  for (const e of state.entities.values()) if (!e.id.startsWith("mission/")) drawTexts(t, e);
   const drawn = new Map();
   for (const e of byKind("robot/")) if (e.cylinders.length > 0) drawn.set(e.id.slice(6), { e, at: drawRobot(t, e) });
-  for (const e of state.entities.values()) drawTexts(t, e);
+  for (const e of byKind("mission/")) drawTexts(t, e);
   state.frames += 1;
   expose(t, drawn);
 }
