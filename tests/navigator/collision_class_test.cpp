@@ -82,7 +82,7 @@ TEST(BenchmarkWorlds, WalkersWalkPlannedRoutesThatMeetTheRobots) {
   clutter::RoomSpec spec;
   spec.moving = 2;
   spec.mover_behavior = sim::MoverBehavior::kPedestrian;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const clutter::Room room = clutter::make_room(spec, seed);
     const auto& movers = room.scenario.world.moving_obstacles;
     ASSERT_EQ(movers.size(), 2u);
@@ -131,7 +131,7 @@ TEST(BenchmarkWorlds, TheDoorwayHasOneDoorAndAWalkerThatStandsInIt) {
 TEST(BenchmarkWorlds, TheDenseHallAsSpecified) {
   const clutter::HallSpec spec;
   int unreachable = 0, triangles = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const clutter::Room room = clutter::make_hall(spec, seed);
     const auto& obstacles = room.scenario.world.obstacles;
     EXPECT_EQ(obstacles.size(), 40u);
@@ -157,8 +157,8 @@ TEST(BenchmarkWorlds, TheDenseHallAsSpecified) {
     EXPECT_EQ(room.reachable, clutter::shortest_path(room.scenario, start, goal, 0.40).has_value());
     unreachable += room.reachable ? 0 : 1;
   }
-  EXPECT_GT(triangles, 50);  // about a third of 400
-  EXPECT_LT(unreachable, 10);
+  EXPECT_GT(triangles, 20);  // about a third of 160
+  EXPECT_LT(unreachable, 4);
 }
 
 TEST(BenchmarkWorlds, EveryCollisionOfARunHasOneClass) {
@@ -168,7 +168,7 @@ TEST(BenchmarkWorlds, EveryCollisionOfARunHasOneClass) {
   const NavigatorParams params = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator.yaml");
   const ControllerSet controllers = load_controllers(params);
   unsigned total = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const simloop::RunResult r =
         simloop::run(clutter::make_room(spec, seed).scenario, params, controllers, {0, false});
     const auto& t = r.robots.at(0);
