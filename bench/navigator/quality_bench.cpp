@@ -320,7 +320,8 @@ int main(int argc, char** argv) {
         for (std::size_t i = closest > 20 ? closest - 20 : 0; i < std::min(path.size(), closest + 3); ++i) {
           const auto& w = path[i];
           std::printf(
-              "  t %.2f (%.3f, %.3f) h %.3f v %.3f %s dh %.3f dv %.3f clear %.3f ring %.3f @ %.3f mover %.3f%s\n",
+              "  t %.2f (%.3f, %.3f) h %.3f v %.3f %s dh %.3f dv %.3f clear %.3f ring %.3f @ %.3f mover "
+              "%.3f%s\n",
               w.t_s, w.x_m, w.y_m, w.heading_rad, w.speed_mps, std::string(to_string(w.state)).c_str(),
               w.delta_heading_rad, w.delta_speed_mps, w.clearance_m, w.nearest_m, w.gamma_rad, w.threat_m,
               w.guarded ? " guarded" : "");
@@ -334,8 +335,8 @@ int main(int argc, char** argv) {
                   q.delta_heading_rad, q.delta_speed_mps, q.nearest_m, q.gamma_rad, q.theta_rad);
     }
     for (const auto& c : r.robots.at(0).collision_log) {
-      std::printf("collision: t %.2f with %s, %s, robot closing at %.3f m/s\n", c.t_s, c.body.c_str(), c.cls.c_str(),
-                  c.closing_mps);
+      std::printf("collision: t %.2f with %s, %s, robot closing at %.3f m/s\n", c.t_s, c.body.c_str(),
+                  c.cls.c_str(), c.closing_mps);
     }
     std::printf("seed %llu: %s, %u collision(s), shortest %.2f m, path %.2f m, %s\n",
                 static_cast<unsigned long long>(figure_seed), r.goals_met ? "arrived" : "not arrived",

@@ -60,7 +60,7 @@ TEST(NavGuard, CapsTheSpeedShortOfAReturnAhead) {
   EXPECT_TRUE(b.guarded);
   EXPECT_LE(b.delta_speed_mps, a.delta_speed_mps);
   EXPECT_DOUBLE_EQ(b.delta_speed_mps, -on_p.max_delta_speed_mps);  // braking as hard as a step allows
-  EXPECT_DOUBLE_EQ(b.delta_heading_rad, a.delta_heading_rad);       // the direction is the behaviour's
+  EXPECT_DOUBLE_EQ(b.delta_heading_rad, a.delta_heading_rad);      // the direction is the behaviour's
 }
 
 TEST(NavGuard, LeavesAFreeWayAlone) {
@@ -71,7 +71,8 @@ TEST(NavGuard, LeavesAFreeWayAlone) {
   off.set_goal(ahead());
   on.set_goal(ahead());
   for (int k = 0; k < 20; ++k) {
-    const StepOutput a = off.step(at(0.05 * k, 0.0, 0.3, ranges)), b = on.step(at(0.05 * k, 0.0, 0.3, ranges));
+    const StepOutput a = off.step(at(0.05 * k, 0.0, 0.3, ranges)),
+                     b = on.step(at(0.05 * k, 0.0, 0.3, ranges));
     EXPECT_FALSE(b.guarded);
     EXPECT_EQ(a.delta_speed_mps, b.delta_speed_mps);
     EXPECT_EQ(a.delta_heading_rad, b.delta_heading_rad);
@@ -99,8 +100,9 @@ TEST(NavGuard, WhatTheRingSawBetweenItsBeamsCounts) {
 TEST(NavGuard, ParametersAreReadAndChecked) {
   std::ifstream in(FZM_SOURCE_DIR "/config/navigator.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const NavigatorParams p = parse_params(text + "\nguard:\n  enabled: true\n  brake_mps2: 0.8\n  memory_s: 0.5\n",
-                                         "guard.yaml", FZM_SOURCE_DIR "/config");
+  const NavigatorParams p =
+      parse_params(text + "\nguard:\n  enabled: true\n  brake_mps2: 0.8\n  memory_s: 0.5\n", "guard.yaml",
+                   FZM_SOURCE_DIR "/config");
   EXPECT_TRUE(p.guard.enabled);
   EXPECT_DOUBLE_EQ(p.guard.brake_mps2, 0.8);
   EXPECT_DOUBLE_EQ(p.guard.memory_s, 0.5);

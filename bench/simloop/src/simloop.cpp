@@ -154,7 +154,8 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
         });
         if (it == movers.end()) {
           ++driven[k].trace.collisions_at_fault;  // a wall, a box, a door, a robot: the robot drove into it
-          driven[k].trace.collision_log.push_back({simulation.time_s(), other, "at fault", simulation.robots()[driven[k].index].speed()});
+          driven[k].trace.collision_log.push_back(
+              {simulation.time_s(), other, "at fault", simulation.robots()[driven[k].index].speed()});
         } else {
           ++driven[k].trace.collisions_moving;
           mover_collisions.push_back({k, static_cast<std::size_t>(it - movers.begin()),
@@ -182,9 +183,9 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
     const collision::CollisionClass cls = collision::classify_mover_collision(h, c.step, limits);
     const sim::Vec2 to = h.mover_position[c.step] - h.robot_position[c.step];
     const double d = geometry::norm(to);
-    t.collision_log.push_back({static_cast<double>(c.step) * dt,
-                               "obstacle/" + scenario.world.moving_obstacles[c.mover].id, collision::to_string(cls),
-                               d > 0.0 ? geometry::dot(h.robot_velocity[c.step], to) / d : 0.0});
+    t.collision_log.push_back(
+        {static_cast<double>(c.step) * dt, "obstacle/" + scenario.world.moving_obstacles[c.mover].id,
+         collision::to_string(cls), d > 0.0 ? geometry::dot(h.robot_velocity[c.step], to) / d : 0.0});
     switch (cls) {
       case collision::CollisionClass::kAtFault:
         ++t.collisions_at_fault;

@@ -217,7 +217,8 @@ void Navigator::remember_returns(const StepInput& in) noexcept {
     const double r = scan.ranges_m[i];
     if (!std::isfinite(r) || ring + r > far) continue;
     const double a = in.heading_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    guard_memory_[guard_next_] = {in.x_m + (ring + r) * std::cos(a), in.y_m + (ring + r) * std::sin(a), in.time_s};
+    guard_memory_[guard_next_] = {in.x_m + (ring + r) * std::cos(a), in.y_m + (ring + r) * std::sin(a),
+                                  in.time_s};
     guard_next_ = (guard_next_ + 1) % guard_memory_.size();
   }
 }
@@ -263,7 +264,8 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     const FreeRunGeometry body{params_.footprint_radius_m, params_.footprint_radius_m + g.margin_m, g.join_m};
     double ahead = free_run(*p.scan, body, out.delta_heading_rad, g.look_m);
     if (!guard_memory_.empty()) {
-      ahead = std::min(ahead, remembered_free_run(p.x_m, p.y_m, p.heading_rad + out.delta_heading_rad, p.time_s));
+      ahead =
+          std::min(ahead, remembered_free_run(p.x_m, p.y_m, p.heading_rad + out.delta_heading_rad, p.time_s));
     }
     const double cap = std::sqrt(2.0 * g.brake_mps2 * std::max(0.0, ahead - g.stop_margin_m));
     if (speed + dv > cap) {
@@ -274,7 +276,8 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     // must be one it can shed before they meet. With c that speed, w the
     // mover's, g the gap and a the deceleration: c <= a g / (c + w), i.e.
     // c <= (sqrt(w^2 + 4 a g) - w) / 2.
-    if (tracker_ && threat_.found && threat_.moving && std::isfinite(threat_.distance_m) && speed + dv > 0.0) {
+    if (tracker_ && threat_.found && threat_.moving && std::isfinite(threat_.distance_m) &&
+        speed + dv > 0.0) {
       const Eigen::Vector2d to(threat_.position.x() - p.x_m, threat_.position.y() - p.y_m);
       const double d = to.norm();
       const double travel = p.heading_rad + out.delta_heading_rad;

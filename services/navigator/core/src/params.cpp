@@ -276,7 +276,9 @@ Table make_table() {
 
   // --- the guard (issue 19; docs/navigator.md "The guard")
   t.choice<bool>("guard.enabled", kSwitch, &P::guard, &GuardParams::enabled)
-      .doc("cap every behaviour's speed so that braking stops short of the ring's returns ahead (off: untouched)");
+      .doc(
+          "cap every behaviour's speed so that braking stops short of the ring's returns ahead (off: "
+          "untouched)");
   t.param("guard.margin_m", &P::guard, &GuardParams::margin_m)
       .unit("m")
       .non_negative()

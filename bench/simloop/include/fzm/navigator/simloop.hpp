@@ -27,8 +27,9 @@ struct Sample {
   NavState state;
   double delta_heading_rad, delta_speed_mps, nearest_m, gamma_rad, theta_rad;
   double clearance_m;  ///< ground truth: surface to surface to the nearest body, at this step
-  double threat_m = std::numeric_limits<double>::infinity();  ///< tracking: the nearest mover's clearance (inf: none)
-  bool guarded = false;                                        ///< the guard capped this step's speed
+  double threat_m =
+      std::numeric_limits<double>::infinity();  ///< tracking: the nearest mover's clearance (inf: none)
+  bool guarded = false;                         ///< the guard capped this step's speed
 };
 
 struct RobotTrace {

@@ -51,7 +51,7 @@ struct StepOutput {
   double theta_rad = 0.0;           ///< alpha - beta (diagnostics)
   double obstacle_angle_rad = 0.0;  ///< gamma (diagnostics)
   bool yielding = false;            ///< tracking: this step moves aside for a mover
-  bool guarded = false;             ///< guard: this step's speed was capped to stop short of the ring's returns
+  bool guarded = false;  ///< guard: this step's speed was capped to stop short of the ring's returns
 };
 
 /// Splits the ring once per geometry into the front sector the velocity
@@ -106,7 +106,8 @@ class Navigator {
 
  private:
   double brake(double speed_mps) const noexcept;
-  StepOutput finish(StepOutput out, const Motion& m, const Perception& p, double min_speed = 0.0) const noexcept;
+  StepOutput finish(StepOutput out, const Motion& m, const Perception& p,
+                    double min_speed = 0.0) const noexcept;
   /// Tracking: the move aside from threat_ when it is due (else nullopt).
   std::optional<Motion> yield(const Perception& p) noexcept;
   /// Tracking: the nearest mover's predicted clearance for the velocity
