@@ -2,7 +2,7 @@
 # The project's test command (CI runs exactly this through .ci/run):
 # install what is missing, configure, build, run the whole test suite.
 #
-#   deploy/test.sh                 # Release-with-debug-info build in build/
+#   deploy/test.sh                 # Release-with-debug-info (line tables) build in build/
 #   FZM_SANITIZE=1 deploy/test.sh  # ASan+UBSan build in build-asan/
 #   FZM_TEST_JOBS=4 deploy/test.sh # ctest parallelism (default: nproc)
 #   FZM_FUZZ=0 deploy/test.sh      # without the fuzz targets (build-fuzz/, clang)
@@ -20,7 +20,11 @@ deploy/setup.sh
 
 jobs=$(nproc)
 build=build
-cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFZM_BUILD_TESTS=ON -DFZM_BUILD_BENCHMARKS=ON -DFZM_WERROR=ON)
+# -g1 (line tables: backtraces and sanitizer reports keep file:line, no
+# variable info): measured, a Fast DDS-heavy file compiles in 13.7 s instead
+# of 19.1 s with -g, and the whole build must fit CI's 30 minutes.
+cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
+  -DFZM_BUILD_TESTS=ON -DFZM_BUILD_BENCHMARKS=ON -DFZM_WERROR=ON)
 if [[ "${FZM_SANITIZE:-0}" == 1 ]]; then
   build=build-asan
   cmake_args+=(-DFZM_SANITIZE=ON -DFZM_BUILD_BENCHMARKS=OFF)
