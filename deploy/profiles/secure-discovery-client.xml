@@ -69,7 +69,8 @@
             </discoveryServersList>
             <!-- How often a client pings a server it has not heard from. -->
             <clientAnnouncementPeriod><nanosec>250000000</nanosec></clientAnnouncementPeriod>
-            <leaseDuration><sec>4</sec></leaseDuration>
+            <!-- 30 s as in secure.xml (docs/deploy.md, "Leases under DDS Security"). -->
+            <leaseDuration><sec>30</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>

@@ -40,8 +40,14 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
-            <!-- A crashed peer is forgotten within seconds, as on loopback. -->
-            <leaseDuration><sec>4</sec></leaseDuration>
+            <!-- 30 s, not the 4 s of lan.xml: Fast DDS drops a peer whose
+                 lease ran out and, secured, never authenticates it again
+                 while it runs, so a peer that stalled past its lease (a
+                 loaded machine) would stay unmatched for good
+                 (docs/deploy.md, "Leases under DDS Security"). A crashed
+                 peer is forgotten after 30 s; a restarted one is a new
+                 participant and matches at once. -->
+            <leaseDuration><sec>30</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>

@@ -4,6 +4,7 @@
 // simulator runs a bounded number of steps, each probe a bounded time.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -199,6 +200,31 @@ TEST_F(SecureSystem, LockstepRunReachesTheGoalWithTheUnsecuredHash) {
   ASSERT_NE(at, std::string::npos) << expected;
   const std::string hash = expected.substr(at + 15, 16);
   EXPECT_NE(summary.find("\"state_hash\":\"" + hash + "\""), std::string::npos) << summary;
+}
+
+// A secured peer that stalls for 8 s -- longer than the 4 s lease the
+// profile had -- and runs on is still heard afterwards. Fast DDS drops a
+// peer whose lease ran out and, secured, never authenticates it again while
+// it runs (docs/deploy.md, "Leases under DDS Security"): with the old lease
+// the listener received nothing after its pause (as fzm-sim once heard no
+// navigator in CI's run of multihost.exp3_secure). The drop, were it to
+// happen, is named in fzm-sim's log.
+TEST_F(SecureSystem, APeerThatStallsLongerThanTheOldLeaseIsStillHeardAfterwards) {
+  auto& listener = start("listener",
+                         command_for("fzm-security-probe",
+                                     {"listen", "--ms", "16000", "--late-ms", "3000", "--profile", kSecure}),
+                         as("fzm-tools"));
+  auto& sim = start_sim(400);  // 20 s of real time
+  std::this_thread::sleep_for(4s);
+  listener.signal_group(SIGSTOP);
+  std::this_thread::sleep_for(8s);
+  listener.signal_group(SIGCONT);
+  EXPECT_EQ(wait_end(listener, 30s), 0);
+  EXPECT_EQ(wait_end(sim, 30s), kStepLimit) << slurp(log("sim"));
+  const std::string l = slurp(log("listener"));
+  EXPECT_NE(l.find("matched=1"), std::string::npos) << l;
+  EXPECT_EQ(l.find("late=0\n"), std::string::npos) << l << slurp(log("sim"));
+  EXPECT_EQ(slurp(log("sim")).find("lost participant"), std::string::npos) << slurp(log("sim"));
 }
 
 // (a) Without an identity of the CA -- no security at all, or a CA of its

@@ -9,6 +9,7 @@
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <spdlog/spdlog.h>
 
 namespace fzm::dds {
 namespace {
@@ -58,6 +59,16 @@ Endpoint endpoint_of(const ProxyData& data, EndpointKind kind) {
 
 void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant* /*participant*/,
                                                  rtps::ParticipantDiscoveryInfo&& info) {
+  if (warn_on_drop_ && info.status == rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+    spdlog::warn(
+        "dds: lost participant '{}': its lease ran out. Secured, Fast DDS does not authenticate it again "
+        "while it "
+        "runs: if it is alive, the two stay unmatched until one of them restarts (docs/deploy.md, \"Leases "
+        "under "
+        "DDS Security\")",
+        info.info.m_participantName.to_string());
+  }
+  if (graph_ == nullptr) return;
   const auto prefix = prefix_of(info.info.m_guid.guidPrefix);
   switch (info.status) {
     case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
@@ -70,29 +81,31 @@ void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant* /*part
         int pid = 0;
         if (std::from_chars(value.data(), value.data() + value.size(), pid).ec == std::errc{}) p.pid = pid;
       }
-      graph_.participant_seen(p);
+      graph_->participant_seen(p);
       break;
     }
     default:  // removed or dropped (its lease ran out)
-      graph_.participant_gone(prefix);
+      graph_->participant_gone(prefix);
   }
 }
 
 void DiscoveryListener::on_subscriber_discovery(fdds::DomainParticipant* /*participant*/,
                                                 rtps::ReaderDiscoveryInfo&& info) {
+  if (graph_ == nullptr) return;
   if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
-    graph_.endpoint_gone(guid_of(info.info.guid()));
+    graph_->endpoint_gone(guid_of(info.info.guid()));
   } else {
-    graph_.endpoint_seen(endpoint_of(info.info, EndpointKind::kReader));
+    graph_->endpoint_seen(endpoint_of(info.info, EndpointKind::kReader));
   }
 }
 
 void DiscoveryListener::on_publisher_discovery(fdds::DomainParticipant* /*participant*/,
                                                rtps::WriterDiscoveryInfo&& info) {
+  if (graph_ == nullptr) return;
   if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
-    graph_.endpoint_gone(guid_of(info.info.guid()));
+    graph_->endpoint_gone(guid_of(info.info.guid()));
   } else {
-    graph_.endpoint_seen(endpoint_of(info.info, EndpointKind::kWriter));
+    graph_->endpoint_seen(endpoint_of(info.info, EndpointKind::kWriter));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -114,6 +115,12 @@ void prepare_security(const fdds::DomainParticipantQos& qos, const std::string& 
   });
 }
 
+bool secured(const fdds::DomainParticipantQos& qos) {
+  const auto& properties = qos.properties().properties();
+  return std::any_of(properties.begin(), properties.end(),
+                     [](const auto& p) { return p.name() == "dds.sec.auth.plugin"; });
+}
+
 fdds::DomainParticipantQos profile_qos(const ParticipantOptions& options) {
   std::ifstream in(options.profile_file);
   if (!in) throw DdsError("cannot read Fast DDS profile file '" + options.profile_file + "'");
@@ -180,7 +187,9 @@ Participant::Participant(const ParticipantOptions& options)
   }
   // Which process a participant is, for the tools that show the domain.
   qos.properties().properties().emplace_back(kPidProperty, std::to_string(::getpid()), true);
-  if (options.discovery != nullptr) discovery_ = std::make_unique<DiscoveryListener>(*options.discovery);
+  if (options.discovery != nullptr || secured(qos)) {
+    discovery_ = std::make_unique<DiscoveryListener>(options.discovery, secured(qos));
+  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Discovery callbacks come whatever the mask; no status is taken from the
   // endpoints' own listeners.

@@ -1,7 +1,8 @@
 #pragma once
 // Fills an EndpointGraph from Fast DDS's discovery callbacks. The factory
 // installs it when ParticipantOptions::discovery is set, so that nothing
-// discovered before the first callback is missed:
+// discovered before the first callback is missed, and on every secured
+// participant, to say when a peer's lease ran out (see warn_on_drop):
 //
 //   fzm::dds::EndpointGraph graph;
 //   fzm::dds::Participant p({.name = "fzm status", .discovery = &graph});
@@ -17,7 +18,12 @@ namespace fzm::dds {
 
 class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
-  explicit DiscoveryListener(EndpointGraph& graph) : graph_(graph) {}
+  // graph: filled when not null. warn_on_drop: log a warning when a peer is
+  // dropped because its lease ran out. Under DDS Security that matters:
+  // Fast DDS (2.9, and upstream's SecurityManager still) never authenticates
+  // again a peer that is still running, so the two stay unmatched until one
+  // restarts (docs/deploy.md, "Leases under DDS Security").
+  DiscoveryListener(EndpointGraph* graph, bool warn_on_drop) : graph_(graph), warn_on_drop_(warn_on_drop) {}
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
@@ -26,7 +32,8 @@ class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListen
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
 
  private:
-  EndpointGraph& graph_;
+  EndpointGraph* graph_;
+  bool warn_on_drop_;
 };
 
 // The name of a QoS policy id, as DDS status callbacks report it
