@@ -16,3 +16,9 @@ add_dependencies(navigator_dds_test fzm-navigator)
 fzm_gtest(navigator_scenario_test SOURCES scenario_test.cpp
   LIBS fzm_test_harness fzm_dds fzm_navigator_simloop LABELS system TIMEOUT 420)
 add_dependencies(navigator_scenario_test fzm-navigator fzm-sim)
+
+# Moving obstacles (issue 19, item 4): a head-on pedestrian, a crossing cart,
+# a walker standing in the door; scenarios/movers/, lockstep over DDS.
+fzm_gtest(navigator_movers_dds_test SOURCES movers_dds_test.cpp
+  LIBS fzm_test_harness fzm_dds fzm_navigator_simloop LABELS system TIMEOUT 300)
+add_dependencies(navigator_movers_dds_test fzm-navigator fzm-sim)
