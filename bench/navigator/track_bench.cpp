@@ -68,6 +68,17 @@ const NavigatorParams& params() {
   return p;
 }
 
+// config/navigator_tracking.yaml: the navigator's own tracker and the guard
+// (its memory of returns included), as fzm-navigator runs with that file.
+const NavigatorParams& tracking_params() {
+  static const NavigatorParams p = [] {
+    NavigatorParams q = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml");
+    q.escape.enabled = false;
+    return q;
+  }();
+  return p;
+}
+
 struct Body {
   Vector2d c;
   double r;
@@ -189,13 +200,15 @@ const std::vector<Scene>& scenes(int beams, bool random) {
   return s;
 }
 
-// range(0): beams; range(1): 0 step only, 1 tracker + step, 2 tracker only;
+// range(0): beams; range(1): 0 step only, 1 tracker + step, 2 tracker only,
+// 3 the step of the tracking file (tracker and guard inside the navigator);
 // range(2): 1 random rings.
 void bench(benchmark::State& state) {
   const int beams = static_cast<int>(state.range(0));
   const int mode = static_cast<int>(state.range(1));
   const auto& all = scenes(beams, state.range(2) == 1);
-  Navigator nav(params(), load_controllers(params()));
+  const NavigatorParams& np = mode == 3 ? tracking_params() : params();
+  Navigator nav(np, load_controllers(np));
   nav.set_goal(goal());
   Tracker tracker(tracker_params());
   std::size_t k = 0;
@@ -206,7 +219,7 @@ void bench(benchmark::State& state) {
     StepInput in = s.in;
     in.time_s += static_cast<double>(lap) * kDt * kSteps;  // time keeps going over laps
     double sink = 0.0;
-    if (mode >= 1) {
+    if (mode == 1 || mode == 2) {
       tracker.update(in.scan, in.x_m, in.y_m, in.heading_rad, in.time_s);
       const RobotMotion robot{in.x_m, in.y_m, in.speed_mps * std::cos(in.heading_rad),
                               in.speed_mps * std::sin(in.heading_rad), params().footprint_radius_m};
@@ -215,7 +228,7 @@ void bench(benchmark::State& state) {
       tracks += tracker.tracks().size();
       for (const Track& tr : tracker.tracks()) moving += tr.moving ? 1 : 0;
     }
-    if (mode <= 1) {
+    if (mode != 2) {
       const StepOutput out = nav.step(in);
       sink += out.delta_heading_rad + out.delta_speed_mps;
     }
@@ -260,10 +273,10 @@ void check(int beams) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* modes[] = {"step", "step_with_tracking", "tracker_only"};
+  const char* modes[] = {"step", "step_with_tracking", "tracker_only", "step_tracking_file"};
   for (int random : {0, 1}) {
     for (int beams : {16, 64}) {
-      for (int mode : {0, 1, 2}) {
+      for (int mode : {0, 1, 2, 3}) {
         const std::string name = std::string("navigator_track/") + (random ? "random_rings/" : "room/") +
                                  std::to_string(beams) + "_beams/" + modes[mode];
         benchmark::RegisterBenchmark(name.c_str(), bench)
@@ -277,9 +290,11 @@ int main(int argc, char** argv) {
   const std::map<std::string, double>& ns = *measured;
   int missed = 0;
   for (int random : {0, 1}) {
-    std::printf("\n| %s | step ns | step + tracking ns | tracker alone ns | ratio | target |\n",
-                random ? "random rings (stress)" : "room with 4 movers");
-    std::printf("|---|---:|---:|---:|---:|---:|\n");
+    std::printf(
+        "\n| %s | step ns | step + tracking ns | tracker alone ns | ratio | target | step, tracking file "
+        "(guard on) ns |\n",
+        random ? "random rings (stress)" : "room with 4 movers");
+    std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
     for (int beams : {16, 64}) {
       auto get = [&](int mode) {
         const std::string key = std::string("navigator_track/") + (random ? "random_rings/" : "room/") +
@@ -289,12 +304,12 @@ int main(int argc, char** argv) {
         const auto it = ns.find(key);
         return it == ns.end() ? -1.0 : it->second;
       };
-      const double s = get(0), w = get(1), t = get(2);
+      const double s = get(0), w = get(1), t = get(2), f = get(3);
       if (s < 0 || w < 0) continue;  // filtered
       const double target = beams == 16 ? 20000.0 : 60000.0;
       missed += w > target ? 1 : 0;
-      std::printf("| %d beams | %.0f | %.0f | %.0f | %.1fx | <= %.0f (%s) |\n", beams, s, w, t, w / s, target,
-                  w <= target ? "met" : "NOT met");
+      std::printf("| %d beams | %.0f | %.0f | %.0f | %.1fx | <= %.0f (%s) | %.0f |\n", beams, s, w, t, w / s,
+                  target, w <= target ? "met" : "NOT met", f);
     }
   }
   std::printf("\n");

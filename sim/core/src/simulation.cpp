@@ -347,12 +347,17 @@ void Simulation::place_moving_obstacles() {
 // world file does not matter and the run stays a function of its inputs.
 void Simulation::walk_pedestrians(double now_s) {
   if (!has_pedestrians_) return;
-  std::vector<const Body*> statics;
-  for (const Body* b : model_->bodies()) {
-    if (b->kind != BodyKind::kRobot && b->kind != BodyKind::kMovingObstacle) statics.push_back(b);
+  if (walker_statics_revision_ != world_revision_) {
+    walker_statics_.clear();
+    for (const Body* b : model_->bodies()) {
+      if (b->kind != BodyKind::kRobot && b->kind != BodyKind::kMovingObstacle) walker_statics_.push_back(b);
+    }
+    walker_statics_revision_ = world_revision_;
   }
+  const std::vector<const Body*>& statics = walker_statics_;
   const auto& list = scenario_.world.moving_obstacles;
-  std::vector<MoverState> next = movers_;
+  std::vector<MoverState>& next = walker_next_;
+  next = movers_;
   std::vector<Neighbour> others;
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (list[i].behavior == MoverBehavior::kScripted) continue;
@@ -370,7 +375,7 @@ void Simulation::walk_pedestrians(double now_s) {
     }
     step_pedestrian(list[i], next[i], now_s, dt_s_, others, statics);
   }
-  movers_ = std::move(next);
+  movers_.swap(next);
 }
 
 void Simulation::expire_robot_command(std::size_t robot, std::string reason) {

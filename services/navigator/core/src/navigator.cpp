@@ -229,8 +229,14 @@ double Navigator::remembered_free_run(double x_m, double y_m, double direction_r
   const double reach = params_.footprint_radius_m + g.margin_m;
   const double ux = std::cos(direction_rad), uy = std::sin(direction_rad);
   double best = g.look_m;
-  for (const SeenReturn& q : guard_memory_) {
-    if (now_s - q.t_s > g.memory_s) continue;
+  // Newest first: the ring is written in time order, so the first entry
+  // older than memory_s ends the walk (a step reads the last second's
+  // returns, a few hundred, not the whole ring; never-written slots are
+  // infinitely old).
+  const std::size_t n = guard_memory_.size();
+  for (std::size_t k = 1; k <= n; ++k) {
+    const SeenReturn& q = guard_memory_[(guard_next_ + n - k) % n];
+    if (now_s - q.t_s > g.memory_s) break;
     const double dx = q.x_m - x_m, dy = q.y_m - y_m;
     const double along = dx * ux + dy * uy;
     if (along <= 0.0) continue;  // behind the centre: moving away from it is free

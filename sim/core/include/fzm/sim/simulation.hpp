@@ -184,6 +184,12 @@ class Simulation {
   std::vector<std::string> robot_bodies_;
   std::vector<MoverState> movers_;
   bool has_pedestrians_ = false;
+  // What walkers avoid besides each other and the robots (walls, obstacles,
+  // closed doors, arm links): the body set changes only with the world's
+  // revision, so it is gathered again only then. Scratch of walk_pedestrians.
+  std::vector<const Body*> walker_statics_;
+  std::optional<std::uint64_t> walker_statics_revision_;
+  std::vector<MoverState> walker_next_;
   std::size_t next_event_ = 0;
   std::vector<WorldChange> requested_;
   std::uint64_t world_revision_ = 0;
