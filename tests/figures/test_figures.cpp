@@ -210,5 +210,59 @@ TEST(FiguresFromMsg, BuilderKeepsTheNewestWorldTracesAndOneSamplePerStep) {
   EXPECT_EQ(s.title, "t");
 }
 
+// fzm/nav/tracks in a figure: the moving tracks of every 10th step, drawn
+// teal where the scene says (the ring's stroke 3.5 px from its centre).
+TEST(FiguresFromMsg, MovingTracksOfEveryTenthStepAreDrawnTeal) {
+  MobileRunBuilder run;
+  run.set_robot("r1", 0.35);
+  for (std::uint64_t step = 0; step < 25; ++step) {
+    msg::MobileState m;
+    m.robot_id("r1");
+    m.step(step);
+    m.pose().x_m(0.1 * static_cast<double>(step));
+    m.pose().y_m(1.0);
+    run.add(m);
+    msg::TrackedObstacles t;
+    t.robot_id("r1");
+    t.step(step);
+    msg::TrackedObstacle walker;
+    walker.id(7);
+    walker.position().x_m(4.0 - 0.1 * static_cast<double>(step));
+    walker.position().y_m(3.0);
+    walker.vx_mps(-2.0);
+    walker.moving(true);
+    msg::TrackedObstacle wall;  // a track that does not move: not drawn
+    wall.id(2);
+    wall.position().x_m(1.0);
+    wall.position().y_m(4.0);
+    t.tracks().push_back(walker);
+    t.tracks().push_back(wall);
+    run.add(t);
+  }
+  const MobileScene s = run.scene("tracks");
+  ASSERT_EQ(s.tracks.size(), 3u);  // steps 0, 10, 20; the walker only
+  EXPECT_EQ(s.tracks[1].step, 10u);
+  EXPECT_EQ(s.tracks[1].id, 7u);
+  EXPECT_DOUBLE_EQ(s.tracks[1].position.x, 3.0);
+  EXPECT_DOUBLE_EQ(s.tracks[1].velocity.x, -2.0);
+  MobileOptions o;
+  o.region = Bounds{};
+  o.region->add({-1, -1});
+  o.region->add({6, 5});
+  const auto file = temp_png("tracks");
+  write_png(s, file, o);
+  const Png png(file);
+  const Viewport v = viewport(s, o);
+  // The velocity line runs 2 m west of the step-10 mark: its midpoint.
+  const Point mid = v.to_pixel({2.0, 3.0});
+  const auto c = png.at(mid.x, mid.y);
+  EXPECT_GT(c.g, c.r + 40) << c.r << "," << c.g << "," << c.b;
+  EXPECT_GT(c.b, c.r + 40) << c.r << "," << c.g << "," << c.b;
+  // Nothing where the static track was.
+  const Point wall = v.to_pixel({1.0, 4.0});
+  EXPECT_TRUE(png.at(wall.x, wall.y).white());
+  fs::remove(file);
+}
+
 }  // namespace
 }  // namespace fzm::figures

@@ -37,6 +37,15 @@ struct Point {
   double x, y;
 };
 
+// A track of fzm/nav/tracks as the test keeps it.
+struct SeenTrack {
+  std::uint32_t id;
+  Point position;
+  double vx, vy;
+  bool moving;
+  double var_x;  // covariance (0, 0)
+};
+
 struct MoverRun {
   sim::Summary summary;
   int sim_exit = -1;
@@ -45,6 +54,8 @@ struct MoverRun {
       movers;  // by step and id ("obstacle/<id>"), from fzm/sim/world
   double min_clearance = std::numeric_limits<double>::infinity();  // oracle: statics and scripted movers
   double min_static_clearance = std::numeric_limits<double>::infinity();  // oracle: statics only
+  std::map<std::uint64_t, std::vector<SeenTrack>> tracks;                 // by step, fzm/nav/tracks
+  std::size_t track_writers = 0;                                          // most matched at once
   double dt_s = 0.05;
 
   // The smallest centre distance between the robot and `mover` over the
@@ -71,7 +82,10 @@ std::string scenario_path(const std::string& name) {
   return std::string(FZM_SOURCE_DIR) + "/scenarios/movers/" + name + ".yaml";
 }
 
-MoverRun run_scenario(const std::string& name) {
+// `params`: fzm-navigator's parameter file (empty: its default, the shipped
+// one, which does not track).
+MoverRun run_scenario(const std::string& name,
+                      const std::string& params = std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml") {
   const std::string path = scenario_path(name);
   const sim::Scenario scenario = sim::load_scenario_file(path);
   const simloop::ClearanceOracle oracle(scenario);
@@ -110,15 +124,33 @@ MoverRun run_scenario(const std::string& name) {
                                              if (o.moving()) at[o.id()] = {o.pose().x_m(), o.pose().y_m()};
                                          },
                                          {.depth = 100});
+  dds::Reader<msg::TrackedObstacles> tracks(
+      participant, topics::kTracks,
+      [&](const msg::TrackedObstacles& t, const dds::SampleMeta&) {
+        std::vector<SeenTrack> seen;
+        for (const auto& o : t.tracks())
+          seen.push_back({o.id(), {o.position().x_m(), o.position().y_m()}, o.vx_mps(), o.vy_mps(), o.moving(),
+                          o.covariance().empty() ? 0.0 : o.covariance()[0]});
+        std::lock_guard lock(m);
+        run.tracks[t.step()] = std::move(seen);
+      },
+      {.depth = 1000});
   fzm::testing::ProcessGroup procs(domain.id());
-  procs.start("navigator",
-              command_for("fzm-navigator",
-                          {"--params", std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml",
-                           "--exit-on-clock-end", "--log-level", "warn"}));
+  std::vector<std::string> nav_args{"--exit-on-clock-end", "--log-level", "warn"};
+  if (!params.empty()) {
+    nav_args.push_back("--params");
+    nav_args.push_back(params);
+  }
+  procs.start("navigator", command_for("fzm-navigator", nav_args));
+  const auto started = std::chrono::steady_clock::now();
   auto& simulator =
       procs.start("sim", command_for("fzm-sim", {"--scenario", path, "--summary", summary_file,
                                                  "--min-subscribers", "2", "--log-level", "warn"}));
-  const auto ended = simulator.wait_for(300s);
+  std::optional<process::ExitStatus> ended;
+  while (!(ended = simulator.wait_for(100ms))) {
+    run.track_writers = std::max(run.track_writers, tracks.matched());
+    if (std::chrono::steady_clock::now() - started > 300s) break;
+  }
   run.sim_exit = ended ? ended->shell_code() : -1;
   std::ifstream in(summary_file);
   std::stringstream text;
@@ -151,6 +183,52 @@ TEST(MoversOverDds, AHeadOnPedestrianAndTheRobotPassEachOther) {
   EXPECT_GE(r.min_static_clearance, 0.1);  // the walls
   std::printf("[ movers ] head-on pedestrian: %llu steps, closest reported centre distance %.2f m\n",
               static_cast<unsigned long long>(r.summary.steps), closest);
+}
+
+// The same run on the wire (item 3): fzm/nav/tracks carries, at the steps
+// where fzm/sim/world reported the walker, a moving track within 0.4 m of
+// it, coming at the robot (its velocity points west, the walker's way) with
+// a finite covariance.
+TEST(MoversOverDds, TheNavigatorPublishesItsTrackOfThePedestrian) {
+  const MoverRun r = run_scenario("head_on_pedestrian");
+  expect_clean_arrival(r);
+  ASSERT_FALSE(r.tracks.empty()) << "no fzm/nav/tracks sample";
+  EXPECT_GT(r.tracks.size(), r.summary.steps / 2);
+  std::size_t compared = 0, matched = 0, westward = 0;
+  for (const auto& [step, bodies] : r.movers) {
+    const auto w = bodies.find("obstacle/walker");
+    const auto t = r.tracks.find(step);
+    const auto robot = r.robot.find(step);
+    if (w == bodies.end() || t == r.tracks.end() || robot == r.robot.end()) continue;
+    if (w->second.x < robot->second.x) continue;  // passed: behind the robot
+    if (std::hypot(w->second.x - robot->second.x, w->second.y - robot->second.y) > 4.0) continue;  // in range
+    ++compared;
+    for (const SeenTrack& k : t->second) {
+      if (!k.moving || std::hypot(k.position.x - w->second.x, k.position.y - w->second.y) > 0.4) continue;
+      ++matched;
+      if (k.vx < -0.3) ++westward;
+      EXPECT_TRUE(std::isfinite(k.var_x) && k.var_x > 0.0) << k.var_x;
+      break;
+    }
+  }
+  ASSERT_GT(compared, 3u);
+  // The tracker confirms a mover after a few scans and calls it moving
+  // once it has moved enough (docs/navigator.md): most, not all, of the
+  // compared steps.
+  EXPECT_GE(matched * 2, compared) << matched << " of " << compared;
+  EXPECT_GE(westward * 10, matched * 8) << westward << " of " << matched;
+  std::printf("[ movers ] tracks: %zu samples, the walker tracked as moving at %zu of %zu compared steps\n",
+              r.tracks.size(), matched, compared);
+}
+
+// A navigator that does not track (the shipped file) has no writer of
+// fzm/nav/tracks at all.
+TEST(MoversOverDds, TheShippedNavigatorPublishesNoTracks) {
+  const MoverRun r = run_scenario("crossing_cart", "");
+  ASSERT_FALSE(r.summary.scenario.empty()) << "no summary from fzm-sim (exit " << r.sim_exit << ")";
+  EXPECT_GT(r.summary.steps, 0u);
+  EXPECT_TRUE(r.tracks.empty());
+  EXPECT_EQ(r.track_writers, 0u);
 }
 
 TEST(MoversOverDds, ACrossingCartIsLetPassWithClearance) {

@@ -86,6 +86,11 @@ TEST(SecurityRoles, TheIssuesLeastPrivilegeRules) {
   EXPECT_EQ(join(allowed("fzm/nav/local_goal", true)), "planner, sim");
   EXPECT_EQ(join(allowed_publish(*find_role("logger"))), "fzm/logger/status, fzm/system/heartbeat");
   EXPECT_EQ(allowed_subscribe(*find_role("logger")).size(), contract::all_topic_specs().size());
+  // The bridge reads everything and says it is ready as a logger does.
+  EXPECT_EQ(join(allowed_publish(*find_role("foxglove"))), "fzm/logger/status, fzm/system/heartbeat");
+  EXPECT_EQ(allowed_subscribe(*find_role("foxglove")).size(), contract::all_topic_specs().size());
+  // Only the navigator writes its tracks.
+  EXPECT_EQ(join(allowed("fzm/nav/tracks", true)), "navigator");
   for (const auto& r : roles())
     EXPECT_EQ(std::count(r.publishes.begin(), r.publishes.end(), "fzm/system/heartbeat"), 1) << r.name;
 }

@@ -88,6 +88,21 @@ void MobileRunBuilder::add(const msg::CollisionEvent& event) {
   collisions_.push_back({event.position().x_m(), event.position().y_m()});
 }
 
+void MobileRunBuilder::add(const msg::TrackedObstacles& tracks) {
+  if (tracks.step() % track_every != 0) return;
+  std::vector<TrackMark> marks;
+  for (const auto& t : tracks.tracks()) {
+    if (!t.moving()) continue;
+    marks.push_back({tracks.robot_id().to_string(),
+                     t.id(),
+                     tracks.step(),
+                     {t.position().x_m(), t.position().y_m()},
+                     {t.vx_mps(), t.vy_mps()}});
+  }
+  // A step sent again replaces the first.
+  tracks_[{tracks.robot_id().to_string(), tracks.step()}] = std::move(marks);
+}
+
 void MobileRunBuilder::add(const msg::TopologicalMap& map) {
   if (map_ && map.revision() < map_->revision()) return;
   map_ = map;
@@ -134,6 +149,7 @@ MobileScene MobileRunBuilder::scene(const std::string& title, const std::string&
     s.robots.push_back(std::move(p));
   }
   s.collisions = collisions_;
+  for (const auto& [key, marks] : tracks_) s.tracks.insert(s.tracks.end(), marks.begin(), marks.end());
   std::map<std::string, msg::Pose2D> frames;
   if (map_) {
     for (const auto& sector : map_->sectors()) {

@@ -155,6 +155,20 @@ void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, c
     dashed_polyline(
         cr, v, n, [&](std::size_t i) { return t.footprints[i].centre; }, 1.5, 3.0, 3.0);
   }
+  // The navigators' moving tracks: a teal ring where each was believed to
+  // be, a line to where its velocity would take it in 1 s.
+  for (const TrackMark& t : scene.tracks) {
+    const Point p = v.to_pixel(t.position);
+    const Point q = v.to_pixel({t.position.x + t.velocity.x, t.position.y + t.velocity.y});
+    set(cr, {0.0, 0.55, 0.55}, 0.8);
+    cairo_set_line_width(cr, 1.2);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, p.x, p.y, 3.5, 0, 2 * kPi);
+    cairo_stroke(cr);
+    cairo_move_to(cr, p.x, p.y);
+    cairo_line_to(cr, q.x, q.y);
+    cairo_stroke(cr);
+  }
   // Plans: each revision's step targets joined by a dashed purple line
   // (superseded revisions faded), a dot at every target.
   for (const Route& route : scene.routes) {
@@ -250,7 +264,8 @@ void draw(cairo_t* cr, const MobileScene& scene, const MobileOptions& options, c
   text(cr, 70 + metre, h - 6,
        "path coloured by speed; footprint at " + std::to_string(options.footprints) +
            " instants; start green, goal red cross; moving obstacles orange" +
-           (scene.routes.empty() ? "" : "; plan dashed purple"),
+           (scene.routes.empty() ? "" : "; plan dashed purple") +
+           (scene.tracks.empty() ? "" : "; tracks teal, their velocity 1 s ahead"),
        10);
 }
 

@@ -81,6 +81,7 @@ constexpr Wanted kWanted[] = {
     {PlotTopics::kArmTarget, "fzm::msg::ArmTarget"},
     {PlotTopics::kArmProximity, "fzm::msg::LinkProximity"},
     {PlotTopics::kDescription, "fzm::msg::RobotDescription"},
+    {PlotTopics::kTracks, "fzm::msg::TrackedObstacles"},
 };
 
 // "arm/adept/link2" -> "adept"; "robot/r1" -> "r1" (with `prefix` "robot/"); else empty.
@@ -200,6 +201,10 @@ RecordedRun extract(LogFile& log, const PlotOptions& options) {
             note_state(m.step(), m.stamp_ns());
           }
         }
+      } else if (topic == PlotTopics::kTracks) {
+        msg::TrackedObstacles t;
+        if ((ok = decode_generated(s, t)) && selected(t.robot_id().to_string()) && in_window(t.stamp_ns()))
+          mobile.add(t);
       } else if (topic == PlotTopics::kCollision) {
         msg::CollisionEvent e;
         if ((ok = decode_generated(s, e)) && in_window(e.stamp_ns())) collisions.push_back(e);

@@ -81,6 +81,10 @@ NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParam
               std::chrono::duration<double>(options_.peer_exit_after_s))) {
   command_ = std::make_unique<dds::Writer<msg::DriveCommand>>(participant, topics::kDriveCommand);
   status_ = std::make_unique<dds::Writer<msg::NavigationStatus>>(participant, topics::kNavStatus);
+  // Only a navigator that tracks has a writer: a reader's deadline then
+  // watches a stream that exists.
+  if (params_.tracking.enabled)
+    tracks_ = std::make_unique<dds::Writer<msg::TrackedObstacles>>(participant, topics::kTracks);
   ack_ = std::make_unique<dds::Writer<msg::StepAck>>(participant, topics::kStepAck);
   safety_ = std::make_unique<dds::Writer<msg::SafetyEvent>>(participant, topics::kSafetyEvent);
   goal_reader_ = std::make_unique<dds::Reader<msg::LocalGoal>>(
@@ -114,6 +118,7 @@ NavigatorNode::~NavigatorNode() {
   goal_reader_.reset();
   safety_.reset();
   ack_.reset();
+  tracks_.reset();
   status_.reset();
   command_.reset();
 }
@@ -313,6 +318,7 @@ void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
   in.scan.ranges_m = std::span<const float>(sc.ranges_m().data(), sc.ranges_m().size());
   const StepOutput out = r.nav.step(in);
   publish_locked(r, step, sc.stamp_ns(), out);
+  if (tracks_ && r.nav.tracker() != nullptr) publish_tracks_locked(r, step, sc.stamp_ns(), *r.nav.tracker());
   ++counters_.steps;
   acknowledge_locked(step);
 }
@@ -352,6 +358,33 @@ void NavigatorNode::publish_locked(Robot& r, std::uint64_t step, std::int64_t st
   if (manifest_.active()) status.origin(dds::to_msg(ledger_.stamp(topics::kNavStatus.spec.name, r.id, step)));
   if (!status_->write(status)) ++counters_.write_failures;
   if (remember) r.last_status = status;
+}
+
+void NavigatorNode::publish_tracks_locked(const Robot& r, std::uint64_t step, std::int64_t stamp_ns,
+                                          const Tracker& tracker) {
+  msg::TrackedObstacles out;
+  out.robot_id(r.id);
+  out.step(step);
+  out.stamp_ns(stamp_ns);
+  for (const Track& t : tracker.tracks()) {
+    if (!t.confirmed) continue;  // a birth not yet seen again is noise, not an obstacle
+    msg::TrackedObstacle o;
+    o.id(t.id);
+    o.position().x_m(t.position.x());
+    o.position().y_m(t.position.y());
+    o.vx_mps(t.velocity.x());
+    o.vy_mps(t.velocity.y());
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) o.covariance().push_back(t.covariance(i, j));
+    o.moving(t.moving);
+    o.size_m(t.size_bound_m);
+    o.last_seen_s(t.last_seen_s);
+    out.tracks().push_back(std::move(o));
+  }
+  // No lockstep origin: no process takes the tracks as an input of a step,
+  // and a mark in the step's acknowledgement would have fzm-sim wait for a
+  // sample it does not read (docs/sim.md, "Lockstep").
+  if (!tracks_->write(out)) ++counters_.write_failures;
 }
 
 namespace {

@@ -63,6 +63,9 @@ inline constexpr TopicSpec kLocalGoal{"fzm/nav/local_goal", "fzm::msg::LocalGoal
 inline constexpr TopicSpec kNavStatus{"fzm/nav/status", "fzm::msg::NavigationStatus",
     "mobile", true, qos::kStatus, "once per step per robot", "fzm-navigator",
     "fzm-planner, fzm-sim (goal check), fzm-logger"};
+inline constexpr TopicSpec kTracks{"fzm/nav/tracks", "fzm::msg::TrackedObstacles",
+    "mobile", true, qos::kStream, "once per step per robot, while tracking is on", "fzm-navigator",
+    "fzm-logger, tests"};
 
 inline constexpr TopicSpec kArmState{"fzm/arm/state", "fzm::msg::ArmState", "arm", true,
     qos::kStream, "once per step per arm", "fzm-sim", "fzm-arm, fzm-logger"};
@@ -99,7 +102,8 @@ inline constexpr TopicSpec kPong{"fzm/bench/pong", "fzm::msg::PingSample", "syst
     qos::kBench, "as fast as answered", "fzm-bench-latency (pong side)", "fzm-bench-latency (ping side)"};
 
 inline constexpr TopicSpec kLoggerStatus{"fzm/logger/status", "fzm::msg::LoggerStatus", "system", true,
-    qos::kLatched, "1 Hz per recording logger, and when it becomes ready", "fzm-logger, fzm record",
+    qos::kLatched, "1 Hz per recording logger, and when it becomes ready",
+    "fzm-logger, fzm record, fzm-foxglove (--ready-when-clients)",
     "fzm status, tests, fzm-logger, fzm-sim (--await-logger)"};
 inline constexpr TopicSpec kSafetyEvent{"fzm/system/safety_event", "fzm::msg::SafetyEvent", "system", true,
     qos::kEvent, "on each safe-stop transition", "fzm-sim (command timeouts), fzm-navigator, fzm-arm (simulator silent)",
@@ -108,9 +112,9 @@ inline constexpr TopicSpec kSafetyEvent{"fzm/system/safety_event", "fzm::msg::Sa
 
 // Every topic, in catalogue order (the order of docs/topics.md). The DDS
 // binding's for_each_topic() is checked at compile time to run in this order.
-inline constexpr std::array<const TopicSpec*, 26> kAll{
+inline constexpr std::array<const TopicSpec*, 27> kAll{
     &kClock,         &kStepAck,       &kWorld,          &kWorldCommand, &kCollision,  &kRobotDescription,
-    &kMobileState,   &kRangeScan,     &kDriveCommand,   &kLocalGoal,    &kNavStatus,  &kArmState,
+    &kMobileState,   &kRangeScan,     &kDriveCommand,   &kLocalGoal,    &kNavStatus,  &kTracks,  &kArmState,
     &kLinkProximity, &kArmTarget,     &kJointCommand,   &kArmStatus,    &kNavRequest, &kPlan,
     &kStepStatus,    &kMissionStatus, &kTopologicalMap, &kHeartbeat,    &kPing,       &kPong,
     &kLoggerStatus,  &kSafetyEvent};

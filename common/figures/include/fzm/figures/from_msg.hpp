@@ -49,6 +49,9 @@ class MobileRunBuilder {
   /// One sample per step and robot (a step the simulator sent again replaces the first).
   void add(const msg::MobileState& state);
   void add(const msg::CollisionEvent& event);
+  /// A navigator's tracks: its moving ones, every `track_every` steps.
+  void add(const msg::TrackedObstacles& tracks);
+  static constexpr std::uint64_t track_every = 10;
   /// The topological map's sectors, placed in the world by their
   /// (informative) frames; the highest revision wins.
   void add(const msg::TopologicalMap& map);
@@ -77,6 +80,7 @@ class MobileRunBuilder {
   std::map<std::string, Gateway> gateways_;
   std::map<std::string, std::map<std::uint64_t, Shape>> moving_;  // id -> step -> footprint
   std::vector<Point> collisions_;
+  std::map<std::pair<std::string, std::uint64_t>, std::vector<TrackMark>> tracks_;  // (robot, step)
   std::optional<msg::TopologicalMap> map_;
   // robot -> (epoch, revision) -> plan: a restarted planner's revision 1
   // comes after, and does not replace, its predecessor's (docs/planner.md).

@@ -48,6 +48,16 @@ struct MovingTrace {
   std::vector<Shape> footprints;  ///< one per step
 };
 
+/// Where a robot's navigator believed a moving obstacle was (fzm/nav/tracks):
+/// a moving, confirmed track at one step.
+struct TrackMark {
+  std::string robot_id;
+  std::uint32_t id = 0;
+  std::uint64_t step = 0;
+  Point position;
+  Point velocity;  ///< m/s, world frame
+};
+
 struct PathSample {
   std::uint64_t step = 0;
   Point position;
@@ -85,6 +95,7 @@ struct MobileScene {
   std::vector<Body> bodies;
   std::vector<Gateway> gateways;
   std::vector<MovingTrace> moving;
+  std::vector<TrackMark> tracks;  ///< drawn as rings with their velocity (1 s ahead)
   std::vector<RobotPath> robots;
   std::vector<Point> collisions;  ///< where contacts began (red crosses)
 };

@@ -66,6 +66,7 @@ struct PlotTopics {
   static constexpr const char* kArmTarget = contract::topics::kArmTarget.name.data();
   static constexpr const char* kArmProximity = contract::topics::kLinkProximity.name.data();
   static constexpr const char* kDescription = contract::topics::kRobotDescription.name.data();
+  static constexpr const char* kTracks = contract::topics::kTracks.name.data();
 };
 
 // What a recording holds for its figures, after the robot and time filters.
