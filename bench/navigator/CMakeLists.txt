@@ -11,6 +11,16 @@ endif()
 fzm_executable(fzm-bench-navigator-quality NOINSTALL SOURCES quality_bench.cpp
   LIBS fzm_navigator_simloop CLI11::CLI11)
 target_compile_definitions(fzm-bench-navigator-quality PRIVATE FZM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its progress line (fzm/app/progress.hpp) is header-only and DDS-free: the
+# include root only, not fzm_app (which brings DDS).
+target_include_directories(fzm-bench-navigator-quality PRIVATE ${PROJECT_SOURCE_DIR}/common/app/include)
+if(FZM_BUILD_TESTS)
+  # Its progress line: on a terminal only; the results the same in a log.
+  add_test(NAME bench.navigator_quality_progress
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/quality_progress_test.sh $<TARGET_FILE:fzm-bench-navigator-quality>
+            ${CMAKE_CURRENT_BINARY_DIR}/quality_progress_test)
+  set_tests_properties(bench.navigator_quality_progress PROPERTIES LABELS "bench;unit" TIMEOUT 120)
+endif()
 
 # fzm-bench-navigator-loop: the control loop over DDS against the real
 # fzm-navigator process, beside the raw round trip of bench/latency.

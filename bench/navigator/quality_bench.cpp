@@ -13,6 +13,9 @@
 // (config/navigator_chapter.yaml), the chapter + each of the project's
 // additions alone (its fields taken from the shipped file), and the shipped
 // configuration, on the same seeds (docs/navigator.md, "Two configurations").
+// On a terminal, standard error shows a condensed progress line (rooms run
+// of all, elapsed, ETA, the row: fzm/app/progress.hpp); in a log or a pipe it
+// shows nothing, and standard output is the same either way.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -20,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "fzm/app/progress.hpp"
 #include "fzm/navigator/clutter.hpp"
 #include "fzm/navigator/simloop.hpp"
 
@@ -64,11 +68,23 @@ clutter::Room make(const Row& row, std::uint64_t seed, fzm::sim::Kinematics kine
   return clutter::make_room(spec, seed);
 }
 
+// The rooms run of all rooms this invocation runs, on the progress line.
+// clear() before anything is printed, so a line of output never starts
+// behind it (stdout and stderr on the same terminal).
+struct Progress {
+  fzm::app::ProgressLine line{"fzm-bench-navigator-quality"};
+  std::uint64_t done = 0;
+  std::uint64_t total = 0;
+  void room(const std::string& detail) { line.update(++done, total, detail); }
+  void clear() { line.clear(); }
+};
+
 // Success: the goal reached in time with no at-fault collision (a robot
 // rammed while standing still, or hit where no escape existed, has done
 // nothing wrong; those collisions are counted in their own columns).
 Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& controllers,
-              std::uint64_t first, bool verbose, fzm::sim::Kinematics kinematics) {
+              std::uint64_t first, bool verbose, fzm::sim::Kinematics kinematics, Progress& progress,
+              const std::string& what) {
   NavigatorParams params = base;
   if (!row.escape.empty()) apply_escape_option(params, row.escape);
   Stats s;
@@ -76,6 +92,7 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
     const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
     const clutter::Room room = make(row, seed, kinematics);
     const simloop::RunResult r = simloop::run(room.scenario, params, controllers, {0, false});
+    progress.room(what);
     const auto& t = r.robots.at(0);
     ++s.runs;
     s.collisions += r.collisions;
@@ -96,6 +113,7 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
       s.failed.push_back(seed);
     }
     if (verbose) {
+      progress.clear();
       std::printf(
           "  seed %llu: %s%s, %u collision(s) (%u at fault, %u not, %u unavoidable), %.1f s, min clearance "
           "%.3f "
@@ -156,6 +174,9 @@ int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter,
       "goal | "
       "path / shortest | min clearance |\n|---|---:|---:|---:|---:|---:|---:|\n");
   std::vector<std::pair<std::string, std::vector<std::uint64_t>>> failures;
+  Progress progress;
+  progress.total = static_cast<std::uint64_t>(std::max(0, seeds)) * configs.size();
+  std::size_t index = 0;
   for (const auto& [label, params] : configs) {
     // Each configuration loads its own controller files (the same files in both shipped ones).
     const ControllerSet controllers = load_controllers(params);
@@ -163,7 +184,10 @@ int run_ablation(const NavigatorParams& shipped, const NavigatorParams& chapter,
     row.key = "ablation";
     row.label = label;
     row.seeds = seeds;
-    const Stats s = run_row(row, params, controllers, first, verbose, kinematics);
+    const Stats s =
+        run_row(row, params, controllers, first, verbose, kinematics, progress,
+                "configuration " + std::to_string(++index) + "/" + std::to_string(configs.size()));
+    progress.clear();
     const double rate = 100.0 * s.success / std::max(1, s.runs);
     // No successful room: no time or path ratio to average ("—").
     char time_text[32] = "—", ratio_text[32] = "—";
@@ -353,11 +377,24 @@ int main(int argc, char** argv) {
   std::vector<std::string> missed;
   int judged = 0;
   std::vector<std::pair<std::string, Stats>> results;
+  const auto selected = [&only](const Row& row) {
+    return only.empty() || std::find(only.begin(), only.end(), row.key) != only.end();
+  };
+  Progress progress;
+  std::size_t row_count = 0, row_index = 0;
+  for (const Row& row : rows) {
+    if (!selected(row)) continue;
+    progress.total += static_cast<std::uint64_t>(std::max(0, row.seeds)) * models.size();
+    row_count += models.size();
+  }
   for (const fzm::sim::Kinematics model : models) {
     const std::string robot = fzm::sim::to_string(model);
     for (const Row& row : rows) {
-      if (!only.empty() && std::find(only.begin(), only.end(), row.key) == only.end()) continue;
-      const Stats s = run_row(row, params, controllers, first, verbose, model);
+      if (!selected(row)) continue;
+      const Stats s = run_row(row, params, controllers, first, verbose, model, progress,
+                              "row " + std::to_string(++row_index) + "/" + std::to_string(row_count) + " " +
+                                  row.key + ", " + robot);
+      progress.clear();
       const int reachable = s.runs - s.unreachable;
       const double rate = 100.0 * s.success / std::max(1, reachable);
       char time_text[32] = "—", ratio_text[32] = "—";
