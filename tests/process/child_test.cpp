@@ -39,6 +39,25 @@ TEST(Child, ExitCodeAndSignalFollowTheShellConvention) {
   EXPECT_EQ(s->shell_code(), 128 + SIGKILL);
 }
 
+TEST(Child, ExitStatusCarriesTheChildsCpuTime) {
+  // A shell loop burns user time; a sleep burns next to none.
+  auto busy = Child::spawn({.argv = {"sh", "-c", "i=0; while [ $i -lt 300000 ]; do i=$((i+1)); done"}});
+  auto s = busy.wait_for(60s);
+  ASSERT_TRUE(s);
+  EXPECT_TRUE(s->success());
+  EXPECT_GT(s->user_cpu_s + s->sys_cpu_s, 0.02);
+  auto idle = Child::spawn({.argv = {"sleep", "0.3"}});
+  s = idle.wait_for(10s);
+  ASSERT_TRUE(s);
+  EXPECT_LT(s->user_cpu_s + s->sys_cpu_s, 0.2);
+  // And after terminate(), too (its reaping path is wait4's as well).
+  auto looping = Child::spawn({.argv = {"sh", "-c", "while :; do :; done"}});
+  std::this_thread::sleep_for(300ms);
+  const auto t = looping.terminate(1000ms);
+  EXPECT_TRUE(t.signaled);
+  EXPECT_GT(t.user_cpu_s + t.sys_cpu_s, 0.05);
+}
+
 TEST(Child, ExecFailureIsAnErrorAtSpawn) {
   EXPECT_THROW(Child::spawn({.argv = {"/nonexistent/fzm-no-such-binary"}}), std::system_error);
   EXPECT_THROW(Child::spawn({.argv = {}}), std::system_error);

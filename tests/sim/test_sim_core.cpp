@@ -849,9 +849,15 @@ TEST(Simulation, GoalsMetEndsTheRun) {
   EXPECT_TRUE(s.goals_met);
   s.steps_answered = 17;  // the clock owner's counts
   s.first_answered_step = 2;
+  s.startup_wall_s = 0.75;  // and its wall times
+  s.stepping_wall_s = 1.5;
+  s.barrier_wait_s = 0.25;
   const auto back = summary_from_json(to_json(s));
   EXPECT_EQ(back.steps_answered, 17u);
   EXPECT_EQ(back.first_answered_step, 2u);
+  EXPECT_DOUBLE_EQ(back.startup_wall_s, 0.75);
+  EXPECT_DOUBLE_EQ(back.stepping_wall_s, 1.5);
+  EXPECT_DOUBLE_EQ(back.barrier_wait_s, 0.25);
   EXPECT_EQ(back.state_hash, s.state_hash);
   EXPECT_EQ(back.steps, s.steps);
   EXPECT_EQ(back.end, EndReason::kGoalsMet);

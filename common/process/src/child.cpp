@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,8 +23,12 @@ namespace {
   ::_exit(127);
 }
 
-ExitStatus decode(int raw) {
+ExitStatus decode(int raw, const struct rusage& usage) {
   ExitStatus s;
+  s.user_cpu_s =
+      static_cast<double>(usage.ru_utime.tv_sec) + 1e-6 * static_cast<double>(usage.ru_utime.tv_usec);
+  s.sys_cpu_s =
+      static_cast<double>(usage.ru_stime.tv_sec) + 1e-6 * static_cast<double>(usage.ru_stime.tv_usec);
   if (WIFSIGNALED(raw)) {
     s.signaled = true;
     s.code = WTERMSIG(raw);
@@ -41,7 +46,8 @@ void set_nonblocking_cloexec(int fd) {
 }  // namespace
 
 std::string ExitStatus::describe() const {
-  if (signaled) return std::string("killed by signal ") + std::to_string(code) + " (" + ::strsignal(code) + ")";
+  if (signaled)
+    return std::string("killed by signal ") + std::to_string(code) + " (" + ::strsignal(code) + ")";
   return "exited with code " + std::to_string(code);
 }
 
@@ -178,8 +184,9 @@ void Child::close_fds() {
 std::optional<ExitStatus> Child::poll() {
   if (status_ || pid_ <= 0) return status_;
   int raw = 0;
-  const pid_t r = ::waitpid(pid_, &raw, WNOHANG);
-  if (r == pid_) status_ = decode(raw);
+  struct rusage usage {};
+  const pid_t r = ::wait4(pid_, &raw, WNOHANG, &usage);
+  if (r == pid_) status_ = decode(raw, usage);
   return status_;
 }
 
@@ -210,8 +217,9 @@ ExitStatus Child::terminate(std::chrono::milliseconds grace) {
   }
   ::kill(-pid_, SIGKILL);
   int raw = 0;
-  ::waitpid(pid_, &raw, 0);
-  status_ = decode(raw);
+  struct rusage usage {};
+  ::wait4(pid_, &raw, 0, &usage);
+  status_ = decode(raw, usage);
   return *status_;
 }
 

@@ -64,8 +64,11 @@ std::string to_json(const Summary& s) {
     << ",\"sim_time_s\":" << config::json_number(s.sim_time_s)
     << ",\"wall_time_s\":" << config::json_number(s.wall_time_s)
     << ",\"lockstep_timeouts\":" << s.lockstep_timeouts << ",\"steps_answered\":" << s.steps_answered
-    << ",\"first_answered_step\":" << s.first_answered_step << ",\"refused_commands\":" << s.refused_commands
-    << ",\"robots\":[";
+    << ",\"first_answered_step\":" << s.first_answered_step
+    << ",\"startup_wall_s\":" << config::json_number(s.startup_wall_s)
+    << ",\"stepping_wall_s\":" << config::json_number(s.stepping_wall_s)
+    << ",\"barrier_wait_s\":" << config::json_number(s.barrier_wait_s)
+    << ",\"refused_commands\":" << s.refused_commands << ",\"robots\":[";
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
     o << (i ? "," : "") << "{\"id\":" << config::json_string(r.id)
@@ -109,6 +112,9 @@ Summary summary_from_json(const std::string& json) {
     s.refused_commands = n["refused_commands"].as<std::uint64_t>();
     if (n["steps_answered"]) s.steps_answered = n["steps_answered"].as<std::uint64_t>();
     if (n["first_answered_step"]) s.first_answered_step = n["first_answered_step"].as<std::uint64_t>();
+    if (n["startup_wall_s"]) s.startup_wall_s = n["startup_wall_s"].as<double>();
+    if (n["stepping_wall_s"]) s.stepping_wall_s = n["stepping_wall_s"].as<double>();
+    if (n["barrier_wait_s"]) s.barrier_wait_s = n["barrier_wait_s"].as<double>();
     for (const auto& r : n["robots"]) {
       const auto p = r["final_pose"];
       s.robots.push_back({r["id"].as<std::string>(),
@@ -159,6 +165,13 @@ std::string to_text(const Summary& s) {
                 static_cast<unsigned long long>(s.steps_answered), static_cast<unsigned long long>(s.steps),
                 static_cast<unsigned long long>(s.first_answered_step));
   o << buf;
+  if (s.mode == "lockstep") {
+    std::snprintf(
+        buf, sizeof buf,
+        "wall         %.2f s to the end of step 0, %.2f s for the rest, %.2f s of it in the barrier\n",
+        s.startup_wall_s, s.stepping_wall_s, s.barrier_wait_s);
+    o << buf;
+  }
   o << "state hash   " << s.state_hash << "\n";
   return o.str();
 }

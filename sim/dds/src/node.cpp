@@ -307,6 +307,10 @@ int SimNode::run(app::ServiceContext& context) {
   std::uint64_t last_world_revision = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t steps_answered = 0;  // the summary's
   std::optional<std::uint64_t> first_answered;
+  // Wall time only (the summary's startup_wall_s, stepping_wall_s,
+  // barrier_wait_s): nothing here reaches the simulation or its hash.
+  std::optional<Clock::time_point> stepping_start;
+  Clock::duration barrier_wait{0};
   while (!end) {
     drain_world_requests();
     std::vector<std::string> errors;
@@ -319,7 +323,18 @@ int SimNode::run(app::ServiceContext& context) {
     }
     publish_step(true, true);
     if (lockstep) {
-      if (!wait_for_commands(context)) {
+      const auto waiting = Clock::now();
+      const bool go_on = wait_for_commands(context);
+      const auto answered = Clock::now();
+      if (!stepping_start) {
+        stepping_start = answered;  // step 0's barrier includes the controllers' start: not a step's wait
+        // fzm-bench-fleet starts its CPU count of the steps at this line.
+        spdlog::info("step 0 answered, stepping from {:.3f} s after the start",
+                     std::chrono::duration<double>(answered - wall_start).count());
+      } else {
+        barrier_wait += answered - waiting;
+      }
+      if (!go_on) {
         end = EndReason::kControllersSilent;
         break;
       }
@@ -347,10 +362,18 @@ int SimNode::run(app::ServiceContext& context) {
     publish_safety_events(sim_->safety_events());
     end = sim_->end_reason();
   }
+  const auto stepping_end = Clock::now();
+  // And ends it here, before the final clock lets the other processes exit.
+  if (stepping_start) spdlog::info("stepping ended after step {}", sim_->step());
   // The final state, and a clock sample saying the run is over.
   publish_step(true, false);
   auto summary = summarize(*sim_, *end);
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  if (stepping_start) {
+    summary.startup_wall_s = std::chrono::duration<double>(*stepping_start - wall_start).count();
+    summary.stepping_wall_s = std::chrono::duration<double>(stepping_end - *stepping_start).count();
+    summary.barrier_wait_s = std::chrono::duration<double>(barrier_wait).count();
+  }
   std::uint64_t commands_received = 0;
   {
     std::lock_guard lock(inbox_->mutex);

@@ -42,6 +42,9 @@ struct Spec {
 struct ExitStatus {
   bool signaled = false;
   int code = 0;  // exit code, or the signal number when signaled
+  // CPU time the child and the descendants it reaped used (wait4's rusage).
+  double user_cpu_s = 0.0;
+  double sys_cpu_s = 0.0;
   int shell_code() const { return signaled ? 128 + code : code; }
   bool success() const { return !signaled && code == 0; }
   std::string describe() const;

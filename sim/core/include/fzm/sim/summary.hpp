@@ -43,6 +43,16 @@ struct Summary {
   // The first of them (`steps` when none): before it the controllers were
   // still starting (in real time fzm-sim does not wait for their first answer).
   std::uint64_t first_answered_step = 0;
+  // Where the clock owner's wall time went (lockstep; never hashed, never
+  // compared): `startup_wall_s` from the start of the run to the end of step
+  // 0's barrier (discovery, the wait for the controllers, their first
+  // answers); `stepping_wall_s` from there to the end of the last step; and
+  // `barrier_wait_s`, the part of the latter spent in the lockstep barrier
+  // waiting for the steps' answers (steps 1.., so a step's barrier share is
+  // barrier_wait_s / stepping_wall_s). Real time: the barrier is 0.
+  double startup_wall_s = 0.0;
+  double stepping_wall_s = 0.0;
+  double barrier_wait_s = 0.0;
   std::uint64_t refused_commands = 0;
   std::vector<RobotSummary> robots;
   std::vector<ArmSummary> arms;
