@@ -63,7 +63,7 @@ std::string list(const std::vector<std::string>& names) {
 }  // namespace
 
 std::string scenario_yaml(int robots, std::uint64_t steps, Deployment d, double startup_timeout_s,
-                          const Layout& layout) {
+                          double step_timeout_s, const Layout& layout) {
   const auto placed = place(robots, steps, layout);
   double x_max = 0, y_max = 0;
   for (const auto& p : placed) {
@@ -96,7 +96,8 @@ std::string scenario_yaml(int robots, std::uint64_t steps, Deployment d, double 
   std::vector<std::string> ids;
   for (const auto& p : placed) ids.push_back(p.id);
   o << "clock: {dt_s: " << num(layout.dt_s)
-    << ", mode: lockstep, startup_timeout_s: " << num(startup_timeout_s) << "}\n"
+    << ", mode: lockstep, startup_timeout_s: " << num(startup_timeout_s)
+    << ", step_timeout_s: " << num(step_timeout_s) << "}\n"
     << "end: {step_limit: " << steps << "}\n"
     << "lockstep: {robots: " << list(ids) << ", participants: " << list(participants(d, robots)) << "}\n"
     << "goals:\n";

@@ -47,8 +47,10 @@ std::vector<Placement> place(int robots, std::uint64_t steps, const Layout& layo
 // The scenario (docs/sim.md): a hall with walls around the grid, omni
 // Robuter III-like robots with a 16-beam ring, lockstep with
 // `lockstep: {robots: [r1..rN], participants}`, `end: {step_limit: steps}`.
+// `step_timeout_s`: the scenario's clock.step_timeout_s (how long the
+// barrier waits for one step's answers).
 std::string scenario_yaml(int robots, std::uint64_t steps, Deployment d, double startup_timeout_s,
-                          const Layout& layout = {});
+                          double step_timeout_s, const Layout& layout = {});
 
 // One run's figures. CPU is user + sys of every process of the run.
 struct Figures {

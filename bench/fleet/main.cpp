@@ -49,6 +49,7 @@ struct Options {
   std::string work_dir;  // empty: a temporary one, removed when every run succeeded
   double run_timeout_s = 900;
   double startup_timeout_s = 180;
+  double step_timeout_s = 10;  // fzm-sim's default when participants are named
   std::string navigator_args;
 };
 
@@ -113,7 +114,8 @@ class Run {
     const fs::path scenario = dir_ / "scenario.yaml", summary = dir_ / "summary.json";
     {
       std::ofstream out(scenario);
-      out << fleet::scenario_yaml(f_.robots, opt_.steps, f_.deployment, opt_.startup_timeout_s);
+      out << fleet::scenario_yaml(f_.robots, opt_.steps, f_.deployment, opt_.startup_timeout_s,
+                                  opt_.step_timeout_s);
       if (!out) throw std::runtime_error("cannot write " + scenario.string());
     }
     // Loaded here first, so that a bad scenario is this program's error, named.
@@ -295,6 +297,12 @@ int main(int argc, char** argv) {
   app.add_option(
          "--startup-timeout", opt.startup_timeout_s,
          "the scenario's clock.startup_timeout_s: how long fzm-sim waits for the navigators before step 0")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option(
+         "--step-timeout", opt.step_timeout_s,
+         "the scenario's clock.step_timeout_s: how long fzm-sim waits for one step's answers (a run with a "
+         "timed-out step fails)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option(
