@@ -173,7 +173,7 @@ class Run {
     bool stepped = false;  // its last step is done: the navigators may end now
     std::ofstream log(dir_ / "fzm-sim.log");
     auto on_line = [&](std::string_view line) {
-      log << line << "\n";
+      log << line << std::endl;  // flushed: a run in progress can be followed
       if (line.find(kSteppingStarts) != std::string_view::npos) sample(&Proc::cpu_at_start);
       if (line.find(kSteppingEnds) != std::string_view::npos) {
         sample(&Proc::cpu_at_end);
