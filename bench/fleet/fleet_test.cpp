@@ -46,7 +46,9 @@ TEST(FleetScenario, RobotsApartAndGoalsOutOfReachAndOffEveryPath) {
       const auto& b = placed[j];
       EXPECT_GE(std::hypot(a.x - b.x, a.y - b.y), layout.row_spacing_m - 1e-9) << a.id << " " << b.id;
       // The next robot of a row starts beyond this one's goal.
-      if (a.y == b.y) EXPECT_GT(std::abs(b.x - a.x), a.goal_x - a.x + 1.0) << a.id << " " << b.id;
+      if (a.y == b.y) {
+        EXPECT_GT(std::abs(b.x - a.x), a.goal_x - a.x + 1.0) << a.id << " " << b.id;
+      }
     }
   }
 }
