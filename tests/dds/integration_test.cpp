@@ -46,6 +46,34 @@ TEST_F(Fixture, KeyedSamplesCrossProcessesPerInstance) {
   EXPECT_EQ(xs["r2"], (std::vector<double>{-1, -2, -3, -4, -5}));
 }
 
+// A fleet's worth of keys: Fast DDS's default allows 10 instances per
+// writer and reader, and an 11th robot's samples were refused
+// (fzm-bench-fleet at 16 robots); the factory lifts the limit.
+TEST_F(Fixture, SixtyFourRobotsKeysAllArrive) {
+  std::mutex m;
+  std::set<std::string> seen;
+  fzm::dds::Reader<msg::MobileState> reader(participant, topics::kMobileState,
+                                            [&](const msg::MobileState& s, const fzm::dds::SampleMeta&) {
+                                              std::lock_guard lock(m);
+                                              seen.insert(s.robot_id().to_string());
+                                            });
+  fzm::dds::Participant sender({.domain_id = domain.id(), .name = "integration-test-fleet"});
+  fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState);
+  ASSERT_TRUE(wait_until([&] { return writer.matched() == 1; }, 20s));
+  for (int k = 1; k <= 64; ++k) {
+    msg::MobileState s;
+    s.robot_id("r" + std::to_string(k));
+    s.step(1);
+    EXPECT_TRUE(writer.write(s)) << "robot r" << k;
+  }
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(m);
+        return seen.size() == 64;
+      },
+      20s));
+}
+
 TEST_F(Fixture, TransientLocalSampleReachesLateJoiner) {
   auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "latched"}), {},
                            fzm::process::Output::kPipe);

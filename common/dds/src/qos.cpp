@@ -30,11 +30,24 @@ void apply_common(Q& q, const QosSpec& spec) {
   }
 }
 
+// Fast DDS's default ResourceLimits allow 10 instances (keys) per endpoint:
+// an 11th robot's state, scan, goal, command or status is refused by the
+// writer and never reaches a reader (fzm-bench-fleet, 16 robots). Keys are
+// robot and arm ids, as many as the fleet has: no limit on instances (0),
+// and so none on samples in all (Fast DDS 2.9 requires max_samples
+// infinite when max_instances is); max_samples_per_instance stays 400.
+template <class Q>
+void lift_instance_limit(Q& q) {
+  q.resource_limits().max_instances = 0;
+  q.resource_limits().max_samples = 0;
+}
+
 }  // namespace
 
 fdds::DataWriterQos writer_qos(const QosSpec& spec) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, spec);
+  lift_instance_limit(q);
   // Data sharing stays off: with it on, plain types bypass the configured
   // transports, so an XML profile would no longer say how data travels.
   q.data_sharing().off();
@@ -55,6 +68,7 @@ fdds::DataWriterQos writer_qos(const QosSpec& spec) {
 fdds::DataReaderQos reader_qos(const QosSpec& spec) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_common(q, spec);
+  lift_instance_limit(q);
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   // Asks again for a lost sample as soon as a heartbeat shows the gap
