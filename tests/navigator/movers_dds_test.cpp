@@ -85,7 +85,8 @@ std::string scenario_path(const std::string& name) {
 // `params`: fzm-navigator's parameter file (empty: its default, the shipped
 // one, which does not track).
 MoverRun run_scenario(const std::string& name,
-                      const std::string& params = std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml") {
+                      const std::string& params = std::string(FZM_SOURCE_DIR) +
+                                                  "/config/navigator_tracking.yaml") {
   const std::string path = scenario_path(name);
   const sim::Scenario scenario = sim::load_scenario_file(path);
   const simloop::ClearanceOracle oracle(scenario);
@@ -129,7 +130,11 @@ MoverRun run_scenario(const std::string& name,
       [&](const msg::TrackedObstacles& t, const dds::SampleMeta&) {
         std::vector<SeenTrack> seen;
         for (const auto& o : t.tracks())
-          seen.push_back({o.id(), {o.position().x_m(), o.position().y_m()}, o.vx_mps(), o.vy_mps(), o.moving(),
+          seen.push_back({o.id(),
+                          {o.position().x_m(), o.position().y_m()},
+                          o.vx_mps(),
+                          o.vy_mps(),
+                          o.moving(),
                           o.covariance().empty() ? 0.0 : o.covariance()[0]});
         std::lock_guard lock(m);
         run.tracks[t.step()] = std::move(seen);
@@ -221,14 +226,14 @@ TEST(MoversOverDds, TheNavigatorPublishesItsTrackOfThePedestrian) {
               r.tracks.size(), matched, compared);
 }
 
-// A navigator that does not track (the shipped file) has no writer of
-// fzm/nav/tracks at all.
+// A navigator that does not track (the shipped file) has the writer of
+// fzm/nav/tracks (a recording logger awaits it) but writes nothing on it.
 TEST(MoversOverDds, TheShippedNavigatorPublishesNoTracks) {
   const MoverRun r = run_scenario("crossing_cart", "");
   ASSERT_FALSE(r.summary.scenario.empty()) << "no summary from fzm-sim (exit " << r.sim_exit << ")";
   EXPECT_GT(r.summary.steps, 0u);
   EXPECT_TRUE(r.tracks.empty());
-  EXPECT_EQ(r.track_writers, 0u);
+  EXPECT_EQ(r.track_writers, 1u);
 }
 
 TEST(MoversOverDds, ACrossingCartIsLetPassWithClearance) {

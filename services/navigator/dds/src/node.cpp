@@ -81,10 +81,12 @@ NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParam
               std::chrono::duration<double>(options_.peer_exit_after_s))) {
   command_ = std::make_unique<dds::Writer<msg::DriveCommand>>(participant, topics::kDriveCommand);
   status_ = std::make_unique<dds::Writer<msg::NavigationStatus>>(participant, topics::kNavStatus);
-  // Only a navigator that tracks has a writer: a reader's deadline then
-  // watches a stream that exists.
-  if (params_.tracking.enabled)
-    tracks_ = std::make_unique<dds::Writer<msg::TrackedObstacles>>(participant, topics::kTracks);
+  // The writer exists whether or not the navigator tracks: the catalogue
+  // names fzm-navigator its publisher, and a recording logger awaits one
+  // writer per topic per process that the catalogue says writes it
+  // (docs/logger.md). Without tracking it never writes (a reader's deadline
+  // is per instance: nothing is missed).
+  tracks_ = std::make_unique<dds::Writer<msg::TrackedObstacles>>(participant, topics::kTracks);
   ack_ = std::make_unique<dds::Writer<msg::StepAck>>(participant, topics::kStepAck);
   safety_ = std::make_unique<dds::Writer<msg::SafetyEvent>>(participant, topics::kSafetyEvent);
   goal_reader_ = std::make_unique<dds::Reader<msg::LocalGoal>>(

@@ -94,7 +94,8 @@ class NavigatorNode {
   // names has answered it (lockstep participants only).
   void acknowledge_locked(std::uint64_t step);
   // `remember`: the answer a repeat of this step gets (not for silence stops).
-  void publish_tracks_locked(const Robot& r, std::uint64_t step, std::int64_t stamp_ns, const Tracker& tracker);
+  void publish_tracks_locked(const Robot& r, std::uint64_t step, std::int64_t stamp_ns,
+                             const Tracker& tracker);
   void publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out,
                       bool remember = true);
   template <class F>
@@ -133,7 +134,7 @@ class NavigatorNode {
   // runs against a destroyed writer.
   std::unique_ptr<dds::Writer<msg::DriveCommand>> command_;
   std::unique_ptr<dds::Writer<msg::NavigationStatus>> status_;
-  std::unique_ptr<dds::Writer<msg::TrackedObstacles>> tracks_;  // null when tracking is off
+  std::unique_ptr<dds::Writer<msg::TrackedObstacles>> tracks_;  // writes only when tracking is on
   std::unique_ptr<dds::Writer<msg::StepAck>> ack_;
   std::unique_ptr<dds::Writer<msg::SafetyEvent>> safety_;
   std::unique_ptr<dds::Reader<msg::Heartbeat>> heartbeat_reader_;

@@ -113,11 +113,11 @@ inline constexpr TopicSpec kSafetyEvent{"fzm/system/safety_event", "fzm::msg::Sa
 // Every topic, in catalogue order (the order of docs/topics.md). The DDS
 // binding's for_each_topic() is checked at compile time to run in this order.
 inline constexpr std::array<const TopicSpec*, 27> kAll{
-    &kClock,         &kStepAck,       &kWorld,          &kWorldCommand, &kCollision,  &kRobotDescription,
-    &kMobileState,   &kRangeScan,     &kDriveCommand,   &kLocalGoal,    &kNavStatus,  &kTracks,  &kArmState,
-    &kLinkProximity, &kArmTarget,     &kJointCommand,   &kArmStatus,    &kNavRequest, &kPlan,
-    &kStepStatus,    &kMissionStatus, &kTopologicalMap, &kHeartbeat,    &kPing,       &kPong,
-    &kLoggerStatus,  &kSafetyEvent};
+    &kClock,       &kStepAck,       &kWorld,         &kWorldCommand,   &kCollision, &kRobotDescription,
+    &kMobileState, &kRangeScan,     &kDriveCommand,  &kLocalGoal,      &kNavStatus, &kTracks,
+    &kArmState,    &kLinkProximity, &kArmTarget,     &kJointCommand,   &kArmStatus, &kNavRequest,
+    &kPlan,        &kStepStatus,    &kMissionStatus, &kTopologicalMap, &kHeartbeat, &kPing,
+    &kPong,        &kLoggerStatus,  &kSafetyEvent};
 
 }  // namespace topics
 }  // namespace fzm::contract
