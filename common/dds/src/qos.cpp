@@ -36,8 +36,14 @@ void apply_common(Q& q, const QosSpec& spec) {
 // robot and arm ids, as many as the fleet has: no limit on instances (0),
 // and so none on samples in all (Fast DDS 2.9 requires max_samples
 // infinite when max_instances is); max_samples_per_instance stays 400.
+// Keep-last endpoints only (every catalogue topic): their history is
+// bounded by the depth per key anyway. A keep-all one (depth 0: the
+// logger's readers, the throughput publishers of the benches) keeps Fast
+// DDS's limits, which bound its memory -- lifted, the logger's record test
+// saw a keep-all writer's samples acknowledged too late (40 s).
 template <class Q>
-void lift_instance_limit(Q& q) {
+void lift_instance_limit(Q& q, const QosSpec& spec) {
+  if (spec.depth == 0) return;
   q.resource_limits().max_instances = 0;
   q.resource_limits().max_samples = 0;
 }
@@ -47,7 +53,7 @@ void lift_instance_limit(Q& q) {
 fdds::DataWriterQos writer_qos(const QosSpec& spec) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, spec);
-  lift_instance_limit(q);
+  lift_instance_limit(q, spec);
   // Data sharing stays off: with it on, plain types bypass the configured
   // transports, so an XML profile would no longer say how data travels.
   q.data_sharing().off();
@@ -68,7 +74,7 @@ fdds::DataWriterQos writer_qos(const QosSpec& spec) {
 fdds::DataReaderQos reader_qos(const QosSpec& spec) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_common(q, spec);
-  lift_instance_limit(q);
+  lift_instance_limit(q, spec);
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   // Asks again for a lost sample as soon as a heartbeat shows the gap
