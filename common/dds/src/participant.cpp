@@ -187,8 +187,8 @@ Participant::Participant(const ParticipantOptions& options)
   }
   // Which process a participant is, for the tools that show the domain.
   qos.properties().properties().emplace_back(kPidProperty, std::to_string(::getpid()), true);
-  if (options.discovery != nullptr || secured(qos)) {
-    discovery_ = std::make_unique<DiscoveryListener>(options.discovery, secured(qos));
+  if (const bool warn_on_drop = secured(qos); options.discovery != nullptr || warn_on_drop) {
+    discovery_ = std::make_unique<DiscoveryListener>(options.discovery, warn_on_drop);
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Discovery callbacks come whatever the mask; no status is taken from the

@@ -358,7 +358,7 @@ void Simulation::walk_pedestrians(double now_s) {
   const auto& list = scenario_.world.moving_obstacles;
   std::vector<MoverState>& next = walker_next_;
   next = movers_;
-  std::vector<Neighbour> others;
+  std::vector<Neighbour>& others = walker_others_;
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (list[i].behavior == MoverBehavior::kScripted) continue;
     others.clear();

@@ -320,7 +320,7 @@ void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
   in.scan.ranges_m = std::span<const float>(sc.ranges_m().data(), sc.ranges_m().size());
   const StepOutput out = r.nav.step(in);
   publish_locked(r, step, sc.stamp_ns(), out);
-  if (tracks_ && r.nav.tracker() != nullptr) publish_tracks_locked(r, step, sc.stamp_ns(), *r.nav.tracker());
+  if (r.nav.tracker() != nullptr) publish_tracks_locked(r, step, sc.stamp_ns(), *r.nav.tracker());
   ++counters_.steps;
   acknowledge_locked(step);
 }

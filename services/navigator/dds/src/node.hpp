@@ -93,9 +93,10 @@ class NavigatorNode {
   // Acknowledges `step` once every robot it serves that the step's manifest
   // names has answered it (lockstep participants only).
   void acknowledge_locked(std::uint64_t step);
-  // `remember`: the answer a repeat of this step gets (not for silence stops).
+  // The robot's confirmed tracks on fzm/nav/tracks (tracking on only).
   void publish_tracks_locked(const Robot& r, std::uint64_t step, std::int64_t stamp_ns,
                              const Tracker& tracker);
+  // `remember`: the answer a repeat of this step gets (not for silence stops).
   void publish_locked(Robot& r, std::uint64_t step, std::int64_t stamp_ns, const StepOutput& out,
                       bool remember = true);
   template <class F>

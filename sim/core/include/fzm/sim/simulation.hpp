@@ -190,6 +190,7 @@ class Simulation {
   std::vector<const Body*> walker_statics_;
   std::optional<std::uint64_t> walker_statics_revision_;
   std::vector<MoverState> walker_next_;
+  std::vector<Neighbour> walker_others_;
   std::size_t next_event_ = 0;
   std::vector<WorldChange> requested_;
   std::uint64_t world_revision_ = 0;
