@@ -345,10 +345,10 @@ int main(int argc, char** argv) {
           const auto& w = path[i];
           std::printf(
               "  t %.2f (%.3f, %.3f) h %.3f v %.3f %s dh %.3f dv %.3f clear %.3f ring %.3f @ %.3f mover "
-              "%.3f%s\n",
+              "%.3f approach %.3f%s\n",
               w.t_s, w.x_m, w.y_m, w.heading_rad, w.speed_mps, std::string(to_string(w.state)).c_str(),
               w.delta_heading_rad, w.delta_speed_mps, w.clearance_m, w.nearest_m, w.gamma_rad, w.threat_m,
-              w.guarded ? " guarded" : "");
+              w.approach_m, w.guarded ? " guarded" : "");
         }
       }
     }

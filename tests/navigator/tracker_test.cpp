@@ -456,6 +456,92 @@ TEST(NavTrackerCollision, TheTrackersNearestThreat) {
   EXPECT_NEAR(b.time_to_collision_s, 3.3, 0.01);
 }
 
+// ------------------------------------------------------------ approach cue
+
+// A walker (r 0.25) at 1 m/s straight at a still robot, from 1.4 m of
+// clearance (inside approach_range_m): the approach cue names it scans
+// before the displacement test lets its track be moving, with its closing
+// speed (1 m/s) and time to collision.
+TEST(NavTrackerApproach, AWalkerComingAtTheRobotIsCuedBeforeItIsMoving) {
+  World w;
+  w.circles.push_back({Vector2d(2.0, 0.05), 0.25, Vector2d(-1.0, 0.0)});
+  Tracker tr(TrackerParams{});
+  Ring ring;
+  const RobotMotion still{0, 0, 0, 0, 0.35};
+  int cued_at = -1, moving_at = -1;
+  for (int k = 0; k < 30 && moving_at < 0; ++k) {
+    run(tr, w, Robot{}, ring, 1, k);
+    const Threat a = tr.nearest_approaching(still);
+    if (a.found && cued_at < 0) {
+      cued_at = k;
+      EXPECT_EQ(a.id, 1u);
+      EXPECT_FALSE(a.moving);
+      EXPECT_NEAR(-a.velocity.x(), 1.0, 0.35) << "its closing speed";
+      // Clearance between the ring and the walker's near surface, closing at 1 m/s.
+      const double gap = w.circles[0].at(k * kDt).x() - 0.25 - 0.35;
+      EXPECT_NEAR(a.distance_m, gap, 0.06);
+      EXPECT_NEAR(a.time_to_collision_s, gap / 1.0, 0.35);
+    }
+    if (tr.nearest_moving(still).found) moving_at = k;
+  }
+  ASSERT_GE(cued_at, 0) << "never cued";
+  EXPECT_LE(cued_at, TrackerParams{}.approach_hits) << "cued at its approach_hits-th hit";
+  EXPECT_TRUE(moving_at < 0 || cued_at < moving_at) << "cued at " << cued_at << ", moving at " << moving_at;
+}
+
+// Walkers going away from a still robot at 1 m/s, one from its front and
+// one from its side, are never cued (a crosser is: it closes until it is
+// abeam). Bodies at rest, the robot driving past them at 0.5 m/s until it
+// reaches the first (138 steps): never cued with 64 beams, nor with 16 while
+// it drives straight. Turning, 16 beams sweep over a body 22.5 deg apart and
+// its returns slide over its surface toward the robot as well as across:
+// the cue fires on some steps (measured: 19 at 0.3 rad/s, 12 at 0.8 rad/s).
+// That costs caution, not safety (the guard caps the speed toward the body
+// a little more); bounded here at 25 so that it does not grow unseen.
+TEST(NavTrackerApproach, RecedingAndStaticBodiesAreNotCued) {
+  {
+    World w;
+    w.circles.push_back({Vector2d(0.8, 0.8), 0.25, Vector2d(0.7, 0.7)});
+    w.circles.push_back({Vector2d(0.2, -0.9), 0.25, Vector2d(0.0, -1.0)});
+    Tracker tr(TrackerParams{});
+    Ring ring;
+    for (int k = 0; k < 40; ++k) {
+      run(tr, w, Robot{}, ring, 1, k);
+      const Threat a = tr.nearest_approaching(RobotMotion{0, 0, 0, 0, 0.35});
+      EXPECT_FALSE(a.found) << "scan " << k << ": track " << a.id << " at (" << a.position.x() << ", "
+                            << a.position.y() << ") v (" << a.velocity.x() << ", " << a.velocity.y() << ")";
+    }
+  }
+  for (int beams : {16, 64}) {
+    for (double turn : {0.0, 0.3, -0.8}) {
+      World w;
+      w.circles.push_back({Vector2d(3.0, 1.0), 0.3});
+      w.circles.push_back({Vector2d(1.5, -1.2), 0.15});
+      w.circles.push_back({Vector2d(4.5, -0.8), 0.5});
+      Robot r;
+      r.velocity = Vector2d(0.5, 0.1);
+      r.turn_rate = turn;
+      Tracker tr(TrackerParams{});
+      Ring ring;
+      ring.beams = beams;
+      int cued = 0;
+      for (int k = 0; k < 200; ++k) {
+        run(tr, w, r, ring, 1, k);
+        const Vector2d at = r.at(k * kDt);
+        // Until the robot's path runs into the first body (at k = 138).
+        if ((at - w.circles[0].centre).norm() < 0.3 + 0.35 + 0.1) break;
+        cued += tr.nearest_approaching(RobotMotion{at.x(), at.y(), 0.5, 0.1, 0.35}).found ? 1 : 0;
+      }
+      std::printf("%d beams, turn %.1f rad/s: cued on %d steps\n", beams, turn, cued);
+      if (beams == 64 || turn == 0.0) {
+        EXPECT_EQ(cued, 0) << beams << " beams, turn " << turn;
+      } else {
+        EXPECT_LE(cued, 25) << beams << " beams, turn " << turn;
+      }
+    }
+  }
+}
+
 // ------------------------------------------------------------- determinism
 
 // The same inputs give bit-identical tracks, in two trackers and after reset().

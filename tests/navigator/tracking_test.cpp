@@ -37,9 +37,10 @@ void ring_scan(const std::vector<Circle>& world, double t, const Vector2d& robot
   view = {-kPi, 2 * kPi / 16, 0.02, 5.0, ranges};
 }
 
-NavigatorParams params(bool tracking) {
+NavigatorParams params(bool tracking, bool approach_cue = true) {
   NavigatorParams p = load_params(FZM_SOURCE_DIR "/config/navigator_tracking.yaml");
   p.tracking.enabled = tracking;
+  p.tracking.approach_cue = approach_cue;
   return p;
 }
 
@@ -126,10 +127,13 @@ TEST(NavTracking, ShippedFileHasTrackingOffAndTheTrackingFileOn) {
 }
 
 // Nothing moves: the same commands with tracking on as off, step for step
-// (no pillar is taken for a mover, so nothing of the wiring acts).
+// (no pillar is taken for a mover, so nothing of the wiring acts). The
+// approach cue is off here: it acts on bodies not yet classified, and a
+// pillar's returns seen by a sparse ring may slide toward the robot (see
+// the next test).
 TEST(NavTracking, StaticWorldSameCommandsAsOff) {
   const RunLog off = drive(params(false), kPillars, {0, 0}, 0.0, {7.0, 0.3}, 600);
-  const RunLog on = drive(params(true), kPillars, {0, 0}, 0.0, {7.0, 0.3}, 600);
+  const RunLog on = drive(params(true, false), kPillars, {0, 0}, 0.0, {7.0, 0.3}, 600);
   ASSERT_EQ(off.steps.size(), on.steps.size());
   ASSERT_GT(off.steps.size(), 50U);
   EXPECT_EQ(off.steps.back().out.state, NavState::kArrived);
@@ -137,6 +141,17 @@ TEST(NavTracking, StaticWorldSameCommandsAsOff) {
     ASSERT_EQ(off.steps[k].out.delta_speed_mps, on.steps[k].out.delta_speed_mps) << "step " << k;
     ASSERT_EQ(off.steps[k].out.delta_heading_rad, on.steps[k].out.delta_heading_rad) << "step " << k;
   }
+  EXPECT_FALSE(on.yielded);
+}
+
+// The same pillars with the approach cue on: it may slow the robot near a
+// pillar, but it arrives, within 5 % of the steps, and never yields.
+TEST(NavTracking, StaticWorldWithTheApproachCueStillArrives) {
+  const RunLog off = drive(params(false), kPillars, {0, 0}, 0.0, {7.0, 0.3}, 600);
+  const RunLog on = drive(params(true, true), kPillars, {0, 0}, 0.0, {7.0, 0.3}, 600);
+  ASSERT_EQ(off.steps.back().out.state, NavState::kArrived);
+  EXPECT_EQ(on.steps.back().out.state, NavState::kArrived);
+  EXPECT_LE(on.steps.size(), off.steps.size() * 105 / 100);
   EXPECT_FALSE(on.yielded);
 }
 

@@ -134,7 +134,9 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
                                 d.nav.last_threat().found && d.nav.last_threat().moving
                                     ? d.nav.last_threat().distance_m
                                     : std::numeric_limits<double>::infinity(),
-                                out.guarded});
+                                out.guarded,
+                                d.nav.last_approach().found ? d.nav.last_approach().distance_m
+                                                            : std::numeric_limits<double>::infinity()});
       }
       d.trace.stuck_steps += out.state == NavState::kStuck ? 1 : 0;
       d.trace.escaping_steps += out.state == NavState::kEscaping ? 1 : 0;

@@ -156,6 +156,29 @@ std::optional<Motion> Navigator::yield(const Perception& p) noexcept {
                        yield_turn_sign_);
 }
 
+void Navigator::update_approach(const RobotMotion& robot, double time_s) noexcept {
+  const Threat fresh = tracker_->nearest_approaching(robot);
+  if (fresh.found) {
+    approach_ = fresh;
+    approach_id_ = fresh.id;
+    approach_position_ = fresh.position;
+    approach_velocity_ = fresh.velocity;
+    approach_seen_s_ = time_s;
+    return;
+  }
+  // Missed for a scan or two (between beams, its velocity forgotten by the
+  // tracker meanwhile): carried on where it was going.
+  const double age = time_s - approach_seen_s_;
+  if (approach_id_ != 0 && age >= 0.0 && age <= params_.tracking.approach_hold_s) {
+    approach_ = assess_point(robot, approach_position_ + approach_velocity_ * age, approach_velocity_,
+                             params_.tracking.tracker.horizon_s);
+    approach_.id = approach_id_;
+    return;
+  }
+  approach_ = Threat{};
+  approach_id_ = 0;
+}
+
 Navigator::Navigator(const NavigatorParams& params, const ControllerSet& controllers,
                      const BehaviorRegistry& registry)
     : params_(params),
@@ -281,23 +304,27 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     // A tracked mover closes in by itself: the robot's own speed toward it
     // must be one it can shed before they meet. With c that speed, w the
     // mover's, g the gap and a the deceleration: c <= a g / (c + w), i.e.
-    // c <= (sqrt(w^2 + 4 a g) - w) / 2.
-    if (tracker_ && threat_.found && threat_.moving && std::isfinite(threat_.distance_m) &&
-        speed + dv > 0.0) {
-      const Eigen::Vector2d to(threat_.position.x() - p.x_m, threat_.position.y() - p.y_m);
+    // c <= (sqrt(w^2 + 4 a g) - w) / 2. The approach cue's body counts the
+    // same way, before its track is classified moving.
+    const auto shed_before_meeting = [&](const Threat& th) {
+      if (!th.found || !std::isfinite(th.distance_m) || !(speed + dv > 0.0)) return;
+      const Eigen::Vector2d to(th.position.x() - p.x_m, th.position.y() - p.y_m);
       const double d = to.norm();
       const double travel = p.heading_rad + out.delta_heading_rad;
       const Eigen::Vector2d u(std::cos(travel), std::sin(travel));
       const double cos_to = d > 0.0 ? u.dot(to) / d : 0.0;
-      if (cos_to > 0.0) {
-        const double w = d > 0.0 ? std::max(0.0, -threat_.velocity.dot(to) / d) : 0.0;
-        const double gap = std::max(0.0, threat_.distance_m - g.stop_margin_m);
-        const double bound = 0.5 * (std::sqrt(w * w + 4.0 * g.brake_mps2 * gap) - w);
-        if ((speed + dv) * cos_to > bound) {
-          dv = bound / cos_to - speed;
-          out.guarded = true;
-        }
+      if (!(cos_to > 0.0)) return;
+      const double w = d > 0.0 ? std::max(0.0, -th.velocity.dot(to) / d) : 0.0;
+      const double gap = std::max(0.0, th.distance_m - g.stop_margin_m);
+      const double bound = 0.5 * (std::sqrt(w * w + 4.0 * g.brake_mps2 * gap) - w);
+      if ((speed + dv) * cos_to > bound) {
+        dv = bound / cos_to - speed;
+        out.guarded = true;
       }
+    };
+    if (tracker_ && threat_.moving) shed_before_meeting(threat_);
+    if (tracker_ && approach_.found && !(threat_.found && threat_.id == approach_.id)) {
+      shed_before_meeting(approach_);
     }
   }
   out.delta_speed_mps = std::clamp(dv, -params_.max_delta_speed_mps, params_.max_delta_speed_mps);
@@ -322,6 +349,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
     robot.vy_mps = in.speed_mps * std::sin(in.heading_rad);
     robot.radius_m = params_.footprint_radius_m;
     threat_ = tracker_->nearest_moving(robot);
+    if (params_.tracking.approach_cue) update_approach(robot, in.time_s);
   }
   StepOutput out;
   out.nearest_obstacle_m = near.all.detected ? near.all.distance_m : std::numeric_limits<double>::infinity();

@@ -337,6 +337,14 @@ Table make_table() {
       .unit("s")
       .non_negative()
       .doc("the trail: the mover's last this long of motion (0: no clearing)");
+  t.choice<bool>("tracking.approach_cue", kSwitch, &P::tracking, &TrackingParams::approach_cue)
+      .doc(
+          "a body closing on the robot before its track is classified moving caps the robot's speed toward "
+          "it in the guard, as a mover does");
+  t.param("tracking.approach_hold_s", &P::tracking, &TrackingParams::approach_hold_s)
+      .unit("s")
+      .non_negative()
+      .doc("the approach cue is held this long after its track was last seen closing");
   t.param("tracking.tracker.max_range_m", &P::tracking, &TrackingParams::tracker, &TrackerParams::max_range_m)
       .unit("m")
       .positive()
@@ -446,6 +454,28 @@ Table make_table() {
       .unit("rad")
       .non_negative()
       .doc("the reference return is renewed when the ring moved more than this × its range");
+  t.param("tracking.tracker.approach_hits", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::approach_hits)
+      .at_least(1)
+      .doc("the approach cue: hits a track needs before its closing speed counts ...");
+  t.param("tracking.tracker.approach_max_hits", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::approach_max_hits)
+      .at_least(1)
+      .doc("... and at most (more: a body at rest the ring has long seen)");
+  t.param("tracking.tracker.approach_speed_mps", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::approach_speed_mps)
+      .unit("m/s")
+      .non_negative()
+      .doc("... the speed toward the robot it must exceed ...");
+  t.param("tracking.tracker.approach_sigmas", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::approach_sigmas)
+      .non_negative()
+      .doc("... and that many standard deviations of it");
+  t.param("tracking.tracker.approach_range_m", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::approach_range_m)
+      .unit("m")
+      .non_negative()
+      .doc("the approach cue looks this far (clearance from the ring)");
   t.param("tracking.tracker.horizon_s", &P::tracking, &TrackingParams::tracker, &TrackerParams::horizon_s)
       .unit("s")
       .positive()

@@ -94,6 +94,11 @@ Tracker::Tracker(const TrackerParams& p) : params_(p) {
   require(nonneg(p.free_space_radius_m), "free_space_radius_m");
   require(nonneg(p.free_space_margin_m), "free_space_margin_m");
   require(nonneg(p.free_space_view), "free_space_view");
+  require(p.approach_hits >= 1, "approach_hits");
+  require(p.approach_max_hits >= p.approach_hits, "approach_max_hits");
+  require(nonneg(p.approach_speed_mps), "approach_speed_mps");
+  require(nonneg(p.approach_sigmas), "approach_sigmas");
+  require(nonneg(p.approach_range_m), "approach_range_m");
   require(nonneg(p.horizon_s), "horizon_s");
   require(p.max_tracks >= 1, "max_tracks");
   require(p.max_beams >= 1, "max_beams");
@@ -497,6 +502,27 @@ Threat Tracker::nearest_moving(const RobotMotion& robot) const noexcept {
     if (!t.confirmed || !t.moving) continue;
     Threat th = assess_point(robot, t.position, t.velocity, params_.horizon_s);
     th.moving = true;
+    th.id = t.id;
+    if (sooner(th, best)) best = th;
+  }
+  return best;
+}
+
+Threat Tracker::nearest_approaching(const RobotMotion& robot) const noexcept {
+  Threat best;
+  const Vector2d centre(robot.x_m, robot.y_m);
+  for (const Track& t : tracks_) {
+    if (t.moving || !t.updated || t.hits < params_.approach_hits || t.hits > params_.approach_max_hits)
+      continue;
+    const Vector2d to_robot = centre - t.position;
+    const double d = to_robot.norm();
+    if (!(d > 0.0)) continue;
+    const Vector2d u = to_robot / d;
+    const double closing = t.velocity.dot(u);
+    const double sigma = std::sqrt(std::max(0.0, u.dot(t.covariance.bottomRightCorner<2, 2>() * u)));
+    if (!(closing > params_.approach_speed_mps && closing > params_.approach_sigmas * sigma)) continue;
+    Threat th = assess_point(robot, t.position, t.velocity, params_.horizon_s);
+    if (!(th.distance_m <= params_.approach_range_m)) continue;
     th.id = t.id;
     if (sooner(th, best)) best = th;
   }

@@ -30,6 +30,8 @@ struct Sample {
   double threat_m =
       std::numeric_limits<double>::infinity();  ///< tracking: the nearest mover's clearance (inf: none)
   bool guarded = false;                         ///< the guard capped this step's speed
+  double approach_m =
+      std::numeric_limits<double>::infinity();  ///< tracking: the approach cue's clearance (inf: none)
 };
 
 struct RobotTrace {

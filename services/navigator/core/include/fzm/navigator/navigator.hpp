@@ -103,6 +103,9 @@ class Navigator {
   const Tracker* tracker() const noexcept { return tracker_.get(); }
   /// Tracking: the nearest mover of the last step (found false when none).
   const Threat& last_threat() const noexcept { return threat_; }
+  /// Tracking, approach cue: the body closing on the robot that the guard
+  /// counted in the last step (found false when none).
+  const Threat& last_approach() const noexcept { return approach_; }
 
  private:
   double brake(double speed_mps) const noexcept;
@@ -120,6 +123,13 @@ class Navigator {
   std::unique_ptr<Behavior> escape_;  // null when the switch is off
   std::unique_ptr<Tracker> tracker_;  // null when tracking is off
   Threat threat_;
+  // The approach cue: the threat the guard counts, and the track it came
+  // from when last seen closing (held tracking.approach_hold_s).
+  Threat approach_;
+  Eigen::Vector2d approach_position_ = Eigen::Vector2d::Zero(), approach_velocity_ = Eigen::Vector2d::Zero();
+  std::uint32_t approach_id_ = 0;
+  double approach_seen_s_ = -1e300;
+  void update_approach(const RobotMotion& robot, double time_s) noexcept;
   int yield_turn_sign_ = 0;
   bool yielding_ = false;
   std::uint32_t yield_id_ = 0;

@@ -161,6 +161,13 @@ struct TrackingParams {
   /// are forgotten (made unknown) each step.
   double clear_radius_m = 0.6;
   double clear_trail_s = 1.0;
+  /// The approach cue (Tracker::nearest_approaching): a body closing on
+  /// the robot before its track is classified moving counts in the guard
+  /// as a mover does (the robot's speed toward it one it can shed before
+  /// they meet). Held this long after it was last seen, carried on at its
+  /// velocity (a one-scan miss does not lift the cap).
+  bool approach_cue = false;
+  double approach_hold_s = 0.25;
 };
 
 /// The guard (docs/navigator.md, "The guard"): Nav2's collision monitor in

@@ -98,6 +98,28 @@ struct TrackerParams {
   double free_space_radius_m = 0.03;
   double free_space_margin_m = 0.15;
   double free_space_view = 0.05;
+  /// The approach cue (nearest_approaching): a track not (yet) classified
+  /// moving — tentative or confirmed — counts as approaching once it has
+  /// this many hits, was seen in this scan, and its velocity's component
+  /// toward the robot exceeds approach_speed_mps and approach_sigmas x that
+  /// component's standard deviation. Static bodies' velocities (the
+  /// aperture problem) slide along their surfaces, across the line of
+  /// sight, not along it; a walker coming at the robot closes along it.
+  /// Only tracks whose clearance from the ring is within approach_range_m
+  /// count: farther out a sparse ring hits a body with one beam, whose
+  /// return slides over its surface as the ring turns, toward the robot as
+  /// well as across (measured: 0.6-1.3 m/s of apparent closing speed on
+  /// bodies at rest 2.5-3.6 m away, 16 beams); and a mover that far has
+  /// time to be classified moving.
+  /// A track with more than approach_max_hits hits that is still not
+  /// moving is a body at rest that the ring has long seen (a walker coming
+  /// at the robot is classified moving by then, or has met it): its
+  /// apparent velocity is the ring's sampling of its surface, not motion.
+  int approach_hits = 3;
+  int approach_max_hits = 40;
+  double approach_speed_mps = 0.3;
+  double approach_sigmas = 2.0;
+  double approach_range_m = 2.5;
   /// Time to collision / predicted clearance are looked for this far ahead.
   double horizon_s = 3.0;
   std::size_t max_tracks = 32;
@@ -199,6 +221,10 @@ class Tracker {
   Threat nearest_threat(const RobotMotion& robot) const noexcept;
   /// The same over confirmed moving tracks only.
   Threat nearest_moving(const RobotMotion& robot) const noexcept;
+  /// The approach cue: the soonest of the tracks that close on the robot
+  /// before they are classified moving (see TrackerParams::approach_hits),
+  /// at their velocity; found false when none. Its `moving` is false.
+  Threat nearest_approaching(const RobotMotion& robot) const noexcept;
 
   /// Births refused because max_tracks were alive (diagnostics).
   std::uint64_t refused_births() const noexcept { return refused_; }
