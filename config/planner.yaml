@@ -12,6 +12,12 @@ max_retries: 6             # stuck elsewhere: skip a via point or re-plan, this 
 door_tolerance_m: 0.2      # get-close-to a door: this close (lined up before crossing)
 door_retries: 1            # stuck before a door: approach it again this often before it counts as blocked
 opening_approach_m: 0.8    # a step ending at an opening lines up this far in front of it
+# A tracked obstacle (fzm/nav/tracks) standing in the next door (docs/planner.md, "Blocked").
+obstacle_dwell_s: 3.0      # standing in it this long (simulated time) blocks the door
+obstacle_speed_mps: 0.1    # standing: not flagged moving and slower than this
+obstacle_depth_m: 0.6      # in the door: within this of its line, on either side
+obstacle_radius_m: 0.2     # a track's body spans at least this about its position
+passage_margin_m: 0.1      # obstructed: less than 2 x robot radius + this of the width free
 
 # The topological level.
 max_replans: 10            # replans per mission before it fails

@@ -850,5 +850,217 @@ TEST_F(Execution, FreshPlanFromTheRobotsSectorStartsAtStepZero) {
   EXPECT_EQ(ex.step_index(), 0u);
 }
 
+// Issue 19 item 3: tracked obstacles standing in the next door (on_tracks).
+// The robot moves 0.05 m per tick and the tracks' clock 0.1 s per tick
+// (0.5 m/s), so the 3 s dwell passes while the robot is on its way.
+class Obstacles : public Execution {
+ protected:
+  static constexpr double kDt = 0.1;
+  // Runs the levels with `tracks(time)` delivered every tick before the pose.
+  void run(Levels& l, int ticks, const std::function<std::vector<TrackedObstacle>(double)>& tracks) {
+    l.stride = 0.05;
+    int tick = 0;
+    l.run(ticks, [&](Levels& lv) {
+      const double t = kDt * tick++;
+      lv.deliver_exec(lv.executor_.on_tracks(t, tracks(t)));
+    });
+  }
+  static TrackedObstacle standing(std::uint32_t id, Vec2 at) {
+    TrackedObstacle t;
+    t.id = id;
+    t.position = at;
+    t.size_m = 0.4;
+    return t;
+  }
+  static std::vector<StepReport> blocked(const Levels& l) {
+    std::vector<StepReport> out;
+    for (const StepReport& r : l.reports)
+      if (r.state == StepState::kBlocked) out.push_back(r);
+    return out;
+  }
+  // Where D7 and D1 are in the world (docs/office.md).
+  static constexpr Vec2 kD7{20.0, 8.0};
+  static constexpr Vec2 kD1{6.0, 10.0};
+};
+
+TEST_F(Obstacles, StandingInTheNextDoorBlocksItAndTheRouteGoesAround) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  // A walker stands in D7 (the first plan's door into R4), a little off its middle.
+  run(l, 20000, [](double) { return std::vector<TrackedObstacle>{standing(4, {20.1, 8.2})}; });
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  const auto b = blocked(l);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].blocked_gateway, "D7");
+  EXPECT_TRUE(b[0].obstacle);
+  EXPECT_THAT(b[0].reason, HasSubstr("obstacle in D7: track 4 has stood at (20.10, 8.20) for 3.0 s"));
+  EXPECT_EQ(l.mission_.status().replans, 1u);
+  ASSERT_EQ(l.plans.size(), 2u);
+  EXPECT_THAT(l.plans.back().plan.blocked_gateways, ::testing::Contains("D7"));
+  EXPECT_THAT(names(l.plans.back().plan.steps), ::testing::Contains("cross D5"));
+  EXPECT_THAT(l.mission_.obstacle_blocked(), ::testing::ElementsAre("D7"));
+  EXPECT_TRUE(l.mission_.blocked().empty());
+  // The robot never went through D7: it is in R4 by D6 (global x = 20, y 0..7).
+  for (const Vec2& p : l.path) EXPECT_FALSE(std::abs(p.x - 20.0) < 0.3 && p.y > 7.0) << p.x << ", " << p.y;
+}
+
+TEST_F(Obstacles, WithNoOtherRouteTheRobotWaitsBeforeTheDoorThenGoesOn) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  // A walker stands in D1, R1's only door, for 30 s, then walks off south-west.
+  const auto walker = [](double t) {
+    if (t < 30.0) return std::vector<TrackedObstacle>{standing(7, kD1)};
+    TrackedObstacle w = standing(7, {kD1.x - 0.6 * (t - 30.0), kD1.y - 0.6 * (t - 30.0)});
+    w.velocity = {-0.6, -0.6};
+    w.moving = true;
+    return std::vector<TrackedObstacle>{w};
+  };
+  std::vector<Executor::Phase> phases;
+  std::vector<Pose2> held_at;
+  l.stride = 0.05;
+  int tick = 0;
+  l.run(20000, [&](Levels& lv) {
+    const double t = kDt * tick++;
+    lv.deliver_exec(lv.executor_.on_tracks(t, walker(t)));
+    phases.push_back(lv.executor_.phase());
+    if (lv.executor_.phase() == Executor::Phase::kHolding) held_at.push_back(lv.pose_);
+    // The mission must never fail while it waits.
+    ASSERT_NE(lv.mission_.status().state, MissionState::kFailed) << lv.mission_.status().reason;
+  });
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  // Blocked once, by the obstacle; the replan found no other way and took D1 again.
+  const auto b = blocked(l);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].blocked_gateway, "D1");
+  EXPECT_TRUE(b[0].obstacle);
+  ASSERT_EQ(l.plans.size(), 2u);
+  EXPECT_THAT(names(l.plans.back().plan.steps), ::testing::Contains("cross D1"));
+  EXPECT_TRUE(l.plans.back().plan.blocked_gateways.empty());
+  EXPECT_THAT(l.statuses, ::testing::Contains(::testing::Field(&MissionStatusReport::reason,
+                                                               HasSubstr("no route avoids D1"))));
+  EXPECT_TRUE(l.mission_.obstacle_blocked().empty());  // retried
+  // It held still before the door, about approach_m (1 m) in front of it,
+  // from its get-close-to step until the walker left (30 s: 300 ticks).
+  ASSERT_GT(held_at.size(), 100u);
+  for (const Pose2& p : held_at) {
+    EXPECT_NEAR(p.x, held_at.front().x, 1e-9);
+    EXPECT_NEAR(p.y, held_at.front().y, 1e-9);
+  }
+  // (the sector step ends within the via tolerance, 0.5 m, of its target)
+  EXPECT_GT(distance(held_at.front().position(), kD1), 0.9);
+  EXPECT_LT(distance(held_at.front().position(), kD1), 1.6);
+  EXPECT_GT(held_at.front().y, kD1.y);  // on R1's side
+  const auto holding = std::count(phases.begin(), phases.end(), Executor::Phase::kHolding);
+  EXPECT_EQ(static_cast<std::size_t>(holding), held_at.size());
+  EXPECT_THAT(l.reports, ::testing::Contains(::testing::Field(
+                             &StepReport::reason, HasSubstr("waiting before D1: track 7 stands in it"))));
+  EXPECT_THAT(l.reports,
+              ::testing::Contains(::testing::Field(&StepReport::reason, HasSubstr("D1 is clear: going on"))));
+}
+
+TEST_F(Obstacles, ATrackThatIsNoLongerConfirmedEndsTheWait) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  bool seen_holding = false;
+  double left_at = -1.0;
+  l.stride = 0.05;
+  int tick = 0;
+  l.run(20000, [&](Levels& lv) {
+    const double t = kDt * tick++;
+    // Deleted (absent from the sample) 5 s after the robot started waiting.
+    if (lv.executor_.phase() == Executor::Phase::kHolding && !seen_holding) {
+      seen_holding = true;
+      left_at = t + 5.0;
+    }
+    std::vector<TrackedObstacle> tracks;
+    if (left_at < 0.0 || t < left_at) tracks.push_back(standing(2, {kD1.x + 0.2, kD1.y + 0.1}));
+    lv.deliver_exec(lv.executor_.on_tracks(t, tracks));
+  });
+  EXPECT_TRUE(seen_holding);
+  EXPECT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_EQ(blocked(l).size(), 1u);
+}
+
+TEST_F(Obstacles, AMovingTrackPassingThroughTheDoorDoesNothing) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  // Someone walks slowly to and fro through D7 (north-south, 0.3 m/s): in
+  // the doorway often, never standing. A second one is slow but flagged moving.
+  run(l, 20000, [](double t) {
+    const double phase = std::fmod(t, 20.0);
+    const double y = phase < 10.0 ? 6.5 + 0.3 * phase : 9.5 - 0.3 * (phase - 10.0);
+    TrackedObstacle w = standing(1, {kD7.x, y});
+    w.velocity = {0.0, phase < 10.0 ? 0.3 : -0.3};
+    w.moving = true;
+    TrackedObstacle slow = standing(2, {kD7.x - 0.2, kD7.y});
+    slow.velocity = {0.05, 0.0};
+    slow.moving = true;
+    return std::vector<TrackedObstacle>{w, slow};
+  });
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_TRUE(blocked(l).empty());
+  EXPECT_EQ(l.plans.size(), 1u);
+  EXPECT_TRUE(l.executor_.obstacle_doors().empty());
+}
+
+TEST_F(Obstacles, AStandingTrackElsewhereDoesNothing) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  run(l, 20000, [](double) {
+    return std::vector<TrackedObstacle>{
+        standing(1, {12.0, 8.0}),            // in C2, in the way but in no door
+        standing(2, {20.0, 3.0}),            // in D6: a door of another route
+        standing(3, {kD7.x, kD7.y + 0.55}),  // against D7's jamb: 1.05 m of the 1.4 m left free
+        standing(4, {kD7.x - 1.2, kD7.y}),   // 1.2 m in front of D7: beyond obstacle_depth_m
+    };
+  });
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_TRUE(blocked(l).empty());
+  EXPECT_EQ(l.plans.size(), 1u);
+  EXPECT_THAT(names(l.plans.back().plan.steps), ::testing::Contains("cross D7"));
+}
+
+TEST_F(Obstacles, AShortStopInTheDoorDoesNotBlockIt) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  // Standing in D7 2.5 s out of every 5 (a walker that stops and goes on, and comes back).
+  run(l, 20000, [](double t) {
+    if (std::fmod(t, 5.0) < 2.5) return std::vector<TrackedObstacle>{standing(1, kD7)};
+    TrackedObstacle w = standing(1, {kD7.x, kD7.y + 1.0});
+    w.velocity = {0.0, 0.5};
+    w.moving = true;
+    return std::vector<TrackedObstacle>{w};
+  });
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_TRUE(blocked(l).empty());
+}
+
+TEST_F(Execution, MissionRetriesObstacleDoorsWhenNoOtherRouteRemains) {
+  Mission m("r1", planner_);
+  auto out = m.on_request({"r1", 1, "R4/bookcase", false, {}, false}, Pose2{2.5, 13.0, 0.0});
+  ASSERT_TRUE(out.plan);
+  // An obstacle stands in D7: around it, through D5.
+  StepReport d7{1, 1, 2, StepState::kBlocked, "D7", "obstacle in D7: track 1", "C2", {4.0, 1.0, 0.0}};
+  d7.obstacle = true;
+  out = m.on_step(d7);
+  ASSERT_TRUE(out.plan);
+  EXPECT_THAT(names(out.plan->plan.steps), ::testing::Contains("cross D5"));
+  EXPECT_THAT(out.plan->plan.blocked_gateways, ::testing::ElementsAre("D7"));
+  // D6, R4's other door, is closed: no route avoids D7 and D6; D7 is tried again, D6 stays out.
+  out = m.on_step({1, 2, 1, StepState::kBlocked, "D6", "D6 is closed", "C2", {6.0, 1.0, 0.0}});
+  ASSERT_TRUE(out.plan);
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kExecuting);
+  EXPECT_THAT(out.status->reason, HasSubstr("no route avoids D7"));
+  EXPECT_THAT(names(out.plan->plan.steps), ::testing::Contains("cross D7"));
+  EXPECT_THAT(out.plan->plan.blocked_gateways, ::testing::ElementsAre("D6"));
+  EXPECT_TRUE(m.obstacle_blocked().empty());
+  // Closed doors are not retried: D7 closed too leaves no route at all.
+  out = m.on_step({1, 3, 1, StepState::kBlocked, "D7", "D7 is closed", "C2", {8.0, 1.0, 0.0}});
+  ASSERT_TRUE(out.status);
+  EXPECT_EQ(out.status->state, MissionState::kFailed);
+  EXPECT_THAT(out.status->reason, HasSubstr("no route"));
+}
+
 }  // namespace
 }  // namespace fzm::planner

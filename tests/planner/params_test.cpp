@@ -24,6 +24,11 @@ TEST(PlannerParams, ShippedFileIsTheDefaults) {
   EXPECT_EQ(p.execution.door_tolerance_m, d.execution.door_tolerance_m);
   EXPECT_EQ(p.execution.door_retries, d.execution.door_retries);
   EXPECT_EQ(p.execution.opening_approach_m, d.execution.opening_approach_m);
+  EXPECT_EQ(p.execution.obstacle_dwell_s, d.execution.obstacle_dwell_s);
+  EXPECT_EQ(p.execution.obstacle_speed_mps, d.execution.obstacle_speed_mps);
+  EXPECT_EQ(p.execution.obstacle_depth_m, d.execution.obstacle_depth_m);
+  EXPECT_EQ(p.execution.obstacle_radius_m, d.execution.obstacle_radius_m);
+  EXPECT_EQ(p.execution.passage_margin_m, d.execution.passage_margin_m);
   EXPECT_EQ(p.max_replans, d.max_replans);
   const auto& f = p.execution.field;
   const auto& g = d.execution.field;

@@ -91,6 +91,9 @@ TEST(SecurityRoles, TheIssuesLeastPrivilegeRules) {
   EXPECT_EQ(allowed_subscribe(*find_role("foxglove")).size(), contract::all_topic_specs().size());
   // Only the navigator writes its tracks.
   EXPECT_EQ(join(allowed("fzm/nav/tracks", true)), "navigator");
+  // The planner's geometric level reads them (an obstacle standing in a door, docs/planner.md "Blocked").
+  const auto& planner_reads = find_role("planner")->subscribes;
+  EXPECT_EQ(std::count(planner_reads.begin(), planner_reads.end(), "fzm/nav/tracks"), 1);
   for (const auto& r : roles())
     EXPECT_EQ(std::count(r.publishes.begin(), r.publishes.end(), "fzm/system/heartbeat"), 1) << r.name;
 }

@@ -135,16 +135,23 @@ msg::StepStatus to_msg(const std::string& robot, const StepReport& r) {
   m.step_index(r.step_index);
   m.state(to_msg(r.state));
   m.blocked_gateway(r.blocked_gateway);
-  m.reason(r.reason);
+  // StepStatus has no field for "blocked by an obstacle": its reason says it (docs/planner.md, "Blocked").
+  const std::string prefix = obstacle_reason_prefix(r.blocked_gateway);
+  const bool marked = r.reason.compare(0, prefix.size(), prefix) == 0;
+  m.reason(r.obstacle && !marked ? prefix + ": " + r.reason : r.reason);
   m.sector(r.sector);
   m.pose(to_msg(r.pose));
   return m;
 }
 
 StepReport from_msg(const msg::StepStatus& m) {
-  return {m.request_id(),      m.revision(),        m.step_index(),
-          from_msg(m.state()), m.blocked_gateway(), m.reason(),
-          m.sector(),          from_msg(m.pose()),  m.epoch()};
+  StepReport r{m.request_id(),      m.revision(),        m.step_index(),
+               from_msg(m.state()), m.blocked_gateway(), m.reason(),
+               m.sector(),          from_msg(m.pose()),  m.epoch()};
+  const std::string prefix = obstacle_reason_prefix(r.blocked_gateway);
+  r.obstacle = r.state == StepState::kBlocked && !r.blocked_gateway.empty() &&
+               r.reason.compare(0, prefix.size(), prefix) == 0;
+  return r;
 }
 
 msg::MissionStatus to_msg(const MissionStatusReport& s) {
@@ -235,6 +242,14 @@ msg::TopologicalMap to_msg(const TopologicalMap& map) {
     m.places().push_back(std::move(mp));
   }
   return m;
+}
+
+std::vector<TrackedObstacle> from_msg(const msg::TrackedObstacles& m) {
+  std::vector<TrackedObstacle> out;
+  out.reserve(m.tracks().size());
+  for (const msg::TrackedObstacle& t : m.tracks())
+    out.push_back({t.id(), from_msg(t.position()), {t.vx_mps(), t.vy_mps()}, t.moving(), t.size_m()});
+  return out;
 }
 
 }  // namespace fzm::planner::dds_edge

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fzm/dds/geometry_msg.hpp"
 #include "fzm/msg/mission.h"
@@ -28,6 +29,7 @@ MissionRequest from_msg(const msg::NavigationRequest& request);
 
 msg::LocalGoal to_msg(const std::string& robot, const LocalGoalCommand& goal);
 NavFeedback from_msg(msg::NavState state);
+std::vector<TrackedObstacle> from_msg(const msg::TrackedObstacles& tracks);
 
 msg::TopologicalMap to_msg(const TopologicalMap& map);
 

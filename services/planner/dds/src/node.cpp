@@ -41,6 +41,7 @@ PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const To
     reader(plan_reader_, topics::kPlan);
     reader(nav_reader_, topics::kNavStatus);
     if (options_.door_states) reader(world_reader_, topics::kWorld);
+    if (options_.tracks) reader(tracks_reader_, topics::kTracks);
   }
   reader(state_reader_, topics::kMobileState);
   reader(clock_reader_, topics::kClock);
@@ -49,6 +50,7 @@ PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const To
 PlannerNode::~PlannerNode() {
   // Readers first: no callback may run once the queue goes.
   clock_reader_.reset();
+  tracks_reader_.reset();
   world_reader_.reset();
   nav_reader_.reset();
   state_reader_.reset();
@@ -152,6 +154,7 @@ void PlannerNode::hold(const Event& event) {
           if constexpr (std::is_same_v<T, msg::Plan>) topic = topics::kPlan.spec.name;
           if constexpr (std::is_same_v<T, msg::MobileState>) topic = topics::kMobileState.spec.name;
           if constexpr (std::is_same_v<T, msg::NavigationStatus>) topic = topics::kNavStatus.spec.name;
+          if constexpr (std::is_same_v<T, msg::TrackedObstacles>) topic = topics::kTracks.spec.name;
           if constexpr (std::is_same_v<T, msg::WorldObstacles>) {
             topic = topics::kWorld.spec.name;
           } else {
@@ -228,6 +231,7 @@ void PlannerNode::handle(const Event& event) {
         if constexpr (std::is_same_v<T, msg::MobileState>) on_state(m);
         if constexpr (std::is_same_v<T, msg::NavigationStatus>) on_nav_status(m);
         if constexpr (std::is_same_v<T, msg::WorldObstacles>) on_world(m);
+        if constexpr (std::is_same_v<T, msg::TrackedObstacles>) on_tracks(m);
         if constexpr (std::is_same_v<T, msg::Clock>) {
         }  // hold() keeps the clock
       },
@@ -317,6 +321,14 @@ void PlannerNode::on_world(const msg::WorldObstacles& w) {
     spdlog::info("planner: gateway {} is {}", g.id(), g.open() ? "open" : "closed");
     for (auto& [robot, ex] : executors_) publish(robot, ex->on_gateway_state(g.id(), g.open()));
   }
+}
+
+void PlannerNode::on_tracks(const msg::TrackedObstacles& t) {
+  // Unstamped (the navigator marks no step with them, docs/navigator.md): a
+  // sample counts when it arrives, and its own stamp is the dwell's clock.
+  const std::string robot = t.robot_id().to_string();
+  if (auto it = executors_.find(robot); it != executors_.end())
+    publish(robot, it->second->on_tracks(static_cast<double>(t.stamp_ns()) * 1e-9, from_msg(t)));
 }
 
 void PlannerNode::publish(const std::string& robot, const MissionOutput& out, bool stamped) {

@@ -6,7 +6,8 @@
 //
 //   topological level   in: fzm/mission/request, fzm/mission/step_status, fzm/mobile/state
 //                       out: fzm/mission/plan, fzm/mission/status, fzm/map/topological
-//   geometric level     in: fzm/mission/plan, fzm/mobile/state, fzm/nav/status, fzm/sim/world
+//   geometric level     in: fzm/mission/plan, fzm/mobile/state, fzm/nav/status, fzm/sim/world,
+//                           fzm/nav/tracks
 //                       out: fzm/nav/local_goal, fzm/mission/step_status
 //
 // Lockstep (docs/sim.md, "Lockstep protocol"): every sample is held until the
@@ -59,6 +60,7 @@ struct NodeOptions {
   bool topological = true;                ///< run the topological level
   bool geometric = true;                  ///< run the geometric level
   bool door_states = true;                ///< the geometric level reads door states from fzm/sim/world
+  bool tracks = true;                     ///< ... and the navigator's tracks from fzm/nav/tracks
   ExecutionParams execution;
   std::uint32_t max_replans = 10;
   double arrival_tolerance_m = 0.5;  ///< the topological level's arrival check
@@ -94,7 +96,7 @@ class PlannerNode {
 
  private:
   using Event = std::variant<msg::NavigationRequest, msg::StepStatus, msg::Plan, msg::MobileState,
-                             msg::NavigationStatus, msg::WorldObstacles, msg::Clock>;
+                             msg::NavigationStatus, msg::WorldObstacles, msg::TrackedObstacles, msg::Clock>;
   void hold(const Event& event);
   // Lockstep: handles the current step once its manifest's samples are in,
   // and acknowledges it; without a manifest, handles everything held.
@@ -111,6 +113,7 @@ class PlannerNode {
   void on_state(const msg::MobileState& s);
   void on_nav_status(const msg::NavigationStatus& s);
   void on_world(const msg::WorldObstacles& w);
+  void on_tracks(const msg::TrackedObstacles& t);
   void publish(const std::string& robot, const MissionOutput& out, bool stamped = true);
   void publish(const std::string& robot, const ExecutionOutput& out);
   Mission& mission(const std::string& robot);
@@ -165,6 +168,7 @@ class PlannerNode {
   std::unique_ptr<dds::Reader<msg::MobileState>> state_reader_;
   std::unique_ptr<dds::Reader<msg::NavigationStatus>> nav_reader_;
   std::unique_ptr<dds::Reader<msg::WorldObstacles>> world_reader_;
+  std::unique_ptr<dds::Reader<msg::TrackedObstacles>> tracks_reader_;
 };
 
 }  // namespace fzm::planner

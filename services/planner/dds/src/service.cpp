@@ -28,6 +28,11 @@ void PlannerService::add_options(CLI::App& app) {
                  "door only by the navigator getting stuck before it")
       ->check(CLI::IsMember({"world", "off"}))
       ->capture_default_str();
+  app.add_option("--tracks", tracks_,
+                 "on: the geometric level reads the navigator's tracks (fzm/nav/tracks) and counts a door "
+                 "blocked by an obstacle standing in it for obstacle_dwell_s; off: it does not read them")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app.add_option("--params", params_file_,
                  "parameter file (YAML: config/planner.yaml, docs/planner.md; default: the built-in values "
                  "it lists); the options below override it");
@@ -58,6 +63,9 @@ void PlannerService::add_options(CLI::App& app) {
       "--max-retries", [](PlannerParams & p) -> auto& { return p.execution.max_retries; },
       "stuck away from doors: retries per step before it fails");
   add(
+      "--obstacle-dwell", [](PlannerParams & p) -> auto& { return p.execution.obstacle_dwell_s; },
+      "a tracked obstacle standing in the next door this long blocks it (s, simulated time)");
+  add(
       "--max-replans", [](PlannerParams & p) -> auto& { return p.max_replans; },
       "replans per mission before it fails");
 }
@@ -86,6 +94,7 @@ void PlannerService::configure(app::ServiceContext& context) {
   options_.topological = levels.topological;
   options_.geometric = levels.geometric;
   options_.door_states = door_states_ == "world";
+  options_.tracks = tracks_ == "on";
   try {
     options_.execution.validate();
     node_ = std::make_unique<PlannerNode>(context.participant, map, options_);
@@ -94,9 +103,9 @@ void PlannerService::configure(app::ServiceContext& context) {
   }
   spdlog::info(
       "planner: map '{}' ({} sectors, {} gateways, {} places) from {}; levels: {}; door states: {}; "
-      "parameters: {}",
+      "tracks: {}; parameters: {}",
       map->name(), map->sectors().size(), map->gateways().size(), map->places().size(), map_file_, level_,
-      door_states_, params.source);
+      door_states_, tracks_, params.source);
 }
 
 int PlannerService::run(app::ServiceContext& context) {

@@ -25,6 +25,7 @@ class PlannerService : public app::Service {
   bool exit_on_clock_end_ = false;
   CLI::Option* lockstep_name_ = nullptr;
   std::string door_states_ = "world";
+  std::string tracks_ = "on";
   std::string params_file_;  // --params; empty: the built-in defaults
   PlannerParams cli_;        // what the overriding options parse into
   std::vector<std::function<void(PlannerParams&)>> overrides_;

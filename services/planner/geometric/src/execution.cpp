@@ -41,6 +41,15 @@ void ExecutionParams::validate() const {
   positive(blocked_radius_m, "blocked_radius_m");
   positive(opening_approach_m, "opening_approach_m");
   positive(door_tolerance_m, "door_tolerance_m");
+  positive(obstacle_dwell_s, "obstacle_dwell_s");
+  positive(obstacle_speed_mps, "obstacle_speed_mps");
+  positive(obstacle_depth_m, "obstacle_depth_m");
+  auto non_negative = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("ExecutionParams.") + name + " must not be negative");
+  };
+  non_negative(obstacle_radius_m, "obstacle_radius_m");
+  non_negative(passage_margin_m, "passage_margin_m");
   if (door_retries < 0) throw std::invalid_argument("ExecutionParams.door_retries must not be negative");
   if (max_retries < 0) throw std::invalid_argument("ExecutionParams.max_retries must not be negative");
 }
@@ -88,10 +97,12 @@ ExecutionOutput Executor::on_plan(const ExecPlan& plan) {
   retries_ = 0;
   door_tries_ = 0;
   subgoals_.clear();
+  holding_.reset();
   if (new_request) {
     frames_.clear();
     sector_.reset();
     leaving_.reset();
+    obstacle_reported_.clear();
   }
   // Without a chain (a new request, or this level restarted mid-plan) the
   // robot may be anywhere along the plan: start where it is, not at step 0.
@@ -212,6 +223,7 @@ void Executor::enter_step(ExecutionOutput& out) {
   // Past an opening the robot is in the step's sector; a cross moves it there when done.
   if (step.action != Action::kCross) enter_sector(step.sector);
   if (check_closed(out)) return;
+  if (check_obstacle(out)) return;
   if (already_past()) {
     // Nearer the next step's end than this one's (after a replan from a
     // doorway, or a goal short of the sector's approach point): nothing to do here.
@@ -482,7 +494,7 @@ ExecutionOutput Executor::on_gateway_state(std::string_view gateway, bool open) 
     return out;
   }
   closed_.emplace(gateway);
-  if (phase_ == Phase::kExecuting) check_closed(out);
+  if (running()) check_closed(out);
   return out;
 }
 
@@ -539,6 +551,12 @@ void Executor::handle_stuck(ExecutionOutput& out) {
   const Vec2 here = pose_ ? pose_->position() : goal_->position;
   if (const auto door = next_door()) {
     const Gateway& gw = map_->gateways()[*door];
+    // Stuck before a door the route must take although an obstacle stands
+    // in it (no other route): wait for it, do not count it blocked again.
+    if (obstacle_reported_.count(gw.id) != 0 && obstructed(*door) && !in_doorway(*door)) {
+      hold(out, *door);
+      return;
+    }
     for (const GatewaySide& side : gw.sides) {
       const auto frame = frames_.find(side.sector);
       if (frame == frames_.end()) continue;
@@ -587,6 +605,142 @@ void Executor::handle_stuck(ExecutionOutput& out) {
   }
   send_current(out);
   report(out, StepState::kActive, step_name() + ": " + note);
+}
+
+}  // namespace fzm::planner
+
+namespace fzm::planner {
+
+std::optional<Pose2> Executor::door_frame(std::size_t gateway) const {
+  // The door's pose in the odometry frame, from a side whose sector is
+  // placed (the robot's first): x along the normal into that sector, y along the door.
+  const Gateway& gw = map_->gateways()[gateway];
+  std::optional<Pose2> out;
+  for (const GatewaySide& side : gw.sides) {
+    const auto frame = frames_.find(side.sector);
+    if (frame == frames_.end()) continue;
+    if (!out || (sector_ && side.sector == *sector_)) out = compose(frame->second, side.pose);
+  }
+  return out;
+}
+
+bool Executor::obstructs(std::size_t gateway, const TrackedObstacle& track) const {
+  // Standing: by the tracker's flag and by its speed (a walker slowing down
+  // keeps the flag until it is under half the tracker's threshold).
+  if (track.moving || norm(track.velocity) > params_.obstacle_speed_mps) return false;
+  const auto frame = door_frame(gateway);
+  if (!frame) return false;
+  const Vec2 local = apply(inverse(*frame), track.position);
+  if (std::abs(local.x) > params_.obstacle_depth_m) return false;
+  // In the opening, and leaving less of it free, on either side, than the robot needs to pass.
+  const double half = 0.5 * map_->gateways()[gateway].width_m;
+  const double r = std::max(params_.obstacle_radius_m, 0.5 * track.size_m);
+  if (local.y - r >= half || local.y + r <= -half) return false;
+  const double free = std::max(half - (local.y + r), (local.y - r) + half);
+  return free < 2.0 * params_.field.robot_radius_m + params_.passage_margin_m;
+}
+
+bool Executor::in_doorway(std::size_t gateway) const {
+  // The robot straddling the door's line: it is crossing, neither blocked nor held now.
+  if (!pose_) return false;
+  const auto frame = door_frame(gateway);
+  if (!frame) return false;
+  const Vec2 local = apply(inverse(*frame), pose_->position());
+  return std::abs(local.x) < params_.field.robot_radius_m &&
+         std::abs(local.y) <= 0.5 * map_->gateways()[gateway].width_m;
+}
+
+bool Executor::obstructed(std::size_t gateway) const {
+  return std::any_of(standing_.begin(), standing_.end(),
+                     [gateway](const auto& s) { return s.second.gateway == gateway; });
+}
+
+void Executor::hold(ExecutionOutput& out, std::size_t gateway) {
+  const bool already = phase_ == Phase::kHolding && holding_ == gateway;
+  if (goal_ && goal_->active) cancel(out);
+  subgoals_.clear();
+  holding_ = gateway;
+  phase_ = Phase::kHolding;
+  if (already) return;
+  const Gateway& gw = map_->gateways()[gateway];
+  std::uint32_t id = 0;
+  for (const auto& [track, s] : standing_)
+    if (s.gateway == gateway) {
+      id = track;
+      break;
+    }
+  report(out, StepState::kActive,
+         step_name() + ": waiting before " + gw.id + ": track " + std::to_string(id) +
+             " stands in it and the route has no other way");
+}
+
+bool Executor::check_obstacle(ExecutionOutput& out) {
+  const auto door = next_door();
+  if (!door) return false;
+  const Gateway& gw = map_->gateways()[*door];
+  const PlanStep& step = plan_.steps[step_];
+  if (obstacle_reported_.count(gw.id) != 0) {
+    // Reported once and routed through again: the topological level has
+    // no other way. Wait before it (from its get-close-to step on: the
+    // robot stops about approach_m in front of the door) while a standing
+    // track is in it, then go on.
+    if (phase_ == Phase::kHolding) {
+      if (obstructed(*door)) return true;
+      holding_.reset();
+      phase_ = Phase::kExecuting;
+      report(out, StepState::kActive, step_name() + ": " + gw.id + " is clear: going on");
+      enter_step(out);
+      return true;
+    }
+    const bool at_door = step.object == gw.id && is_door_step(*map_, step);
+    if (!at_door || !obstructed(*door) || in_doorway(*door)) return false;
+    hold(out, *door);
+    return true;
+  }
+  if (in_doorway(*door)) return false;
+  const Standing* longest = nullptr;
+  std::uint32_t longest_id = 0;
+  for (const auto& [id, s] : standing_) {
+    if (s.gateway != *door) continue;
+    if (!longest || s.since_s < longest->since_s) {
+      longest = &s;
+      longest_id = id;
+    }
+  }
+  if (!longest || tracks_time_s_ - longest->since_s < params_.obstacle_dwell_s) return false;
+  std::ostringstream why;
+  why.setf(std::ios::fixed);
+  why.precision(1);
+  why << obstacle_reason_prefix(gw.id) << ": track " << longest_id << " has stood at "
+      << format_point(longest->position) << " for " << tracks_time_s_ - longest->since_s << " s ("
+      << step_name() << ")";
+  obstacle_reported_.insert(gw.id);
+  block(out, gw.id, why.str());
+  out.reports.back().obstacle = true;
+  return true;
+}
+
+ExecutionOutput Executor::on_tracks(double time_s, const std::vector<TrackedObstacle>& tracks) {
+  ExecutionOutput out;
+  tracks_time_s_ = time_s;
+  // Waiting for a replan (or done): what stood where is kept as it was.
+  if (!running()) return out;
+  const auto door = next_door();
+  // Only tracks standing in the next door are kept, each with the time it
+  // was first seen standing there; one that moved, left or was deleted starts again.
+  std::map<std::uint32_t, Standing> now;
+  if (door) {
+    for (const TrackedObstacle& t : tracks) {
+      if (!obstructs(*door, t)) continue;
+      const auto before = standing_.find(t.id);
+      const double since =
+          before != standing_.end() && before->second.gateway == *door ? before->second.since_s : time_s;
+      now[t.id] = Standing{*door, since, t.position};
+    }
+  }
+  standing_ = std::move(now);
+  check_obstacle(out);
+  return out;
 }
 
 }  // namespace fzm::planner

@@ -50,6 +50,26 @@ Table make_table() {
       .unit("m")
       .positive()
       .doc("a step ending at an opening lines up this far in front of it");
+  t.param("obstacle_dwell_s", &P::execution, &E::obstacle_dwell_s)
+      .unit("s")
+      .positive()
+      .doc("a tracked obstacle standing in the next door this long (simulated time) blocks it");
+  t.param("obstacle_speed_mps", &P::execution, &E::obstacle_speed_mps)
+      .unit("m/s")
+      .positive()
+      .doc("standing: a track not flagged moving and slower than this");
+  t.param("obstacle_depth_m", &P::execution, &E::obstacle_depth_m)
+      .unit("m")
+      .positive()
+      .doc("in the door: a track within this of the door's line, on either side");
+  t.param("obstacle_radius_m", &P::execution, &E::obstacle_radius_m)
+      .unit("m")
+      .non_negative()
+      .doc("a track's body spans at least this about its position (or half its size)");
+  t.param("passage_margin_m", &P::execution, &E::passage_margin_m)
+      .unit("m")
+      .non_negative()
+      .doc("the door is obstructed when less than 2 x robot radius + this of its width is free");
   t.param("max_replans", &P::max_replans).doc("replans per mission before it fails");
   t.param("arrival_tolerance_m", &P::arrival_tolerance_m)
       .unit("m")

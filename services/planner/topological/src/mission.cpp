@@ -130,6 +130,7 @@ MissionOutput Mission::handle_request(const MissionRequest& request, const std::
   request_ = request;
   goal_.reset();
   blocked_.clear();
+  obstacle_blocked_.clear();
   revision_ = 0;
   waiting_for_pose_ = false;
   arrival_pending_ = false;
@@ -170,7 +171,20 @@ MissionOutput Mission::start_at(const Pose2& odom) {
 }
 
 MissionOutput Mission::plan_from(const Location& from, std::string why) {
-  auto plan = planner_.plan(from, *goal_, blocked_);
+  std::vector<std::string> avoid = blocked_;
+  avoid.insert(avoid.end(), obstacle_blocked_.begin(), obstacle_blocked_.end());
+  auto plan = planner_.plan(from, *goal_, avoid);
+  if (!plan && plan.error().code == PlanError::Code::kNoRoute && !obstacle_blocked_.empty()) {
+    // Obstacles leave; closed doors do not. With no route around them, the
+    // doors obstacles stood in are tried again: the geometric level waits
+    // before one that is still obstructed.
+    std::string doors;
+    for (const std::string& g : obstacle_blocked_) doors += (doors.empty() ? "" : ", ") + g;
+    obstacle_blocked_.clear();
+    plan = planner_.plan(from, *goal_, blocked_);
+    why += (why.empty() ? "" : "; ") + std::string("no route avoids ") + doors +
+           ": through it again, waiting while the obstacle stands";
+  }
   if (!plan) return finish(MissionState::kFailed, plan.error().message, true);
   ++revision_;
   arrival_pending_ = false;
@@ -287,9 +301,9 @@ MissionOutput Mission::handle_step(const StepReport& u) {
     case StepState::kBlocked:
       break;
   }
-  if (!u.blocked_gateway.empty() &&
-      std::find(blocked_.begin(), blocked_.end(), u.blocked_gateway) == blocked_.end())
-    blocked_.push_back(u.blocked_gateway);
+  std::vector<std::string>& list = u.obstacle ? obstacle_blocked_ : blocked_;
+  if (!u.blocked_gateway.empty() && std::find(list.begin(), list.end(), u.blocked_gateway) == list.end())
+    list.push_back(u.blocked_gateway);
   if (status_.replans >= options_.max_replans)
     return finish(
         MissionState::kFailed,

@@ -65,7 +65,7 @@ inline constexpr TopicSpec kNavStatus{"fzm/nav/status", "fzm::msg::NavigationSta
     "fzm-planner, fzm-sim (goal check), fzm-logger"};
 inline constexpr TopicSpec kTracks{"fzm/nav/tracks", "fzm::msg::TrackedObstacles",
     "mobile", true, qos::kStream, "once per step per robot, while tracking is on", "fzm-navigator",
-    "fzm-logger, tests"};
+    "fzm-planner (geometric level), fzm-logger, tests"};
 
 inline constexpr TopicSpec kArmState{"fzm/arm/state", "fzm::msg::ArmState", "arm", true,
     qos::kStream, "once per step per arm", "fzm-sim", "fzm-arm, fzm-logger"};

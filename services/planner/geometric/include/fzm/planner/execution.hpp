@@ -9,6 +9,11 @@
 // found wholly inside a sector its plan does not take it through (carried
 // through a side door by a turn, or through a door closing on it) makes the
 // step BLOCKED without a gateway: the topological level replans from there.
+// A tracked obstacle that stands in the next door long enough (on_tracks)
+// makes the step BLOCKED by an obstacle: the topological level routes
+// around the door if it can, and if it sends the route through that door
+// again (no other way) the robot waits before it until it is clear
+// (docs/planner.md, "Blocked").
 //
 // Frames (docs/planner.md, "Frames"): the start sector's frame is placed in
 // the odometry frame by its map `frame` (the robot's initial localisation);
@@ -45,6 +50,12 @@ struct ExecutionParams {
   double door_tolerance_m = 0.2;   ///< get-close-to a door: this close (lined up before crossing)
   int door_retries = 1;  ///< stuck before a door: approach it again this often before it counts as blocked
   double opening_approach_m = 0.8;  ///< a step ending at an opening lines up this far in front of it
+  /// A tracked obstacle standing in the next door this long (tracks' clock) blocks it; 0: never.
+  double obstacle_dwell_s = 3.0;
+  double obstacle_speed_mps = 0.1;  ///< standing: not flagged moving, and slower than this
+  double obstacle_depth_m = 0.6;    ///< in the door: within this of its line, before or behind it
+  double obstacle_radius_m = 0.2;   ///< a track's body spans at least this about its position
+  double passage_margin_m = 0.1;    ///< the robot needs 2 x its radius + this of the opening free
   PotentialFieldParams field;       ///< sub-goal planning inside a sector
 
   /// Throws std::invalid_argument naming the field.
@@ -53,6 +64,15 @@ struct ExecutionParams {
 
 /// Mirrors fzm::msg::NavState (same order).
 enum class NavFeedback { kIdle, kMoving, kArrived, kStuck, kEscaping, kStopped };
+
+/// A confirmed track of the robot's navigator (fzm/nav/tracks), odometry frame.
+struct TrackedObstacle {
+  std::uint32_t id = 0;
+  Vec2 position;
+  Vec2 velocity;        ///< m/s
+  bool moving = false;  ///< the tracker's flag: seen to move, and not slowed down since
+  double size_m = 0.0;  ///< the widest its clusters have been
+};
 
 /// A plan as the geometric level receives it (fzm/mission/plan). An empty
 /// step list means "stop": the mission was cancelled or has failed.
@@ -88,6 +108,7 @@ class Executor {
     kWaitingForPose,  ///< a plan, but no pose of the robot yet
     kExecuting,
     kWaitingForPlan,  ///< a step reported blocked: waiting for the replan
+    kHolding,         ///< before a door an obstacle stands in, with no other route: waiting for it to clear
     kFinished,        ///< the last step is done
     kFailed,          ///< a step failed
   };
@@ -112,6 +133,12 @@ class Executor {
   /// A gateway's state as observed (fzm/sim/world, a door sensor): a closed
   /// door on the rest of the route blocks the current step.
   ExecutionOutput on_gateway_state(std::string_view gateway, bool open);
+  /// The robot's confirmed tracks at simulated time `time_s` (fzm/nav/tracks):
+  /// each sample replaces the last. A track standing in the next door for
+  /// `obstacle_dwell_s` blocks it by an obstacle (once per door and request);
+  /// a door so reported that a later plan still takes is waited before
+  /// (Phase::kHolding) while any standing track is in it.
+  ExecutionOutput on_tracks(double time_s, const std::vector<TrackedObstacle>& tracks);
 
   Phase phase() const { return phase_; }
   std::size_t step_index() const { return step_; }
@@ -125,6 +152,8 @@ class Executor {
   const std::vector<Vec2>& subgoals() const { return subgoals_; }
   /// The last goal sent.
   const std::optional<LocalGoalCommand>& active_goal() const { return goal_; }
+  /// Doors reported blocked by an obstacle in this request.
+  const std::set<std::string, std::less<>>& obstacle_doors() const { return obstacle_reported_; }
 
  private:
   void start(ExecutionOutput& out);
@@ -139,6 +168,13 @@ class Executor {
   void handle_stuck(ExecutionOutput& out);
   bool check_closed(ExecutionOutput& out);
   bool check_strayed(ExecutionOutput& out);
+  bool running() const { return phase_ == Phase::kExecuting || phase_ == Phase::kHolding; }
+  std::optional<Pose2> door_frame(std::size_t gateway) const;
+  bool obstructs(std::size_t gateway, const TrackedObstacle& track) const;
+  bool in_doorway(std::size_t gateway) const;
+  bool obstructed(std::size_t gateway) const;
+  bool check_obstacle(ExecutionOutput& out);
+  void hold(ExecutionOutput& out, std::size_t gateway);
   void enter_sector(std::size_t sector);
   bool chain_to(std::size_t sector, std::string& error);
   bool chain(std::size_t from, std::size_t sector, std::size_t hint_step, std::string& error);
@@ -171,6 +207,16 @@ class Executor {
   std::optional<LocalGoalCommand> goal_;
   std::uint32_t next_goal_id_ = 1;
   std::set<std::string, std::less<>> closed_;  // doors observed closed
+  // Tracks standing in the next door: since when (tracks' clock), by track id.
+  struct Standing {
+    std::size_t gateway = 0;
+    double since_s = 0.0;
+    Vec2 position;
+  };
+  std::map<std::uint32_t, Standing> standing_;
+  double tracks_time_s_ = 0.0;
+  std::set<std::string, std::less<>> obstacle_reported_;  // this request's doors blocked by obstacles
+  std::optional<std::size_t> holding_;                    // the door waited before (Phase::kHolding)
 };
 
 }  // namespace fzm::planner

@@ -14,6 +14,13 @@
 // the robot's own pose (fzm/mobile/state) is within `arrival_tolerance_m` of
 // the goal: a last step reported done elsewhere makes it plan again from
 // where the robot is.
+//
+// A gateway blocked by an obstacle (StepReport::obstacle: a tracked body
+// standing in a door, which may leave) is not a closed door: it is kept out
+// of the mission's routes only while another route exists. A replan that
+// finds none without it plans with every such gateway again (they are
+// retried), and the geometric level waits before one still obstructed
+// (docs/planner.md, "Blocked"): the mission does not fail for it.
 
 #include <cstdint>
 #include <memory>
@@ -117,6 +124,8 @@ class Mission {
   const MissionStatusReport& status() const { return status_; }
   const std::optional<PlanRelease>& plan() const { return plan_; }
   const std::vector<std::string>& blocked() const { return blocked_; }
+  /// Gateways blocked by obstacles, avoided while another route exists.
+  const std::vector<std::string>& obstacle_blocked() const { return obstacle_blocked_; }
 
  private:
   MissionOutput start_at(const Pose2& odom);
@@ -143,7 +152,8 @@ class Mission {
   std::optional<Location> goal_;
   std::optional<PlanRelease> plan_;
   std::uint32_t revision_ = 0;
-  std::vector<std::string> blocked_;
+  std::vector<std::string> blocked_;           // closed doors, doors the navigator was stuck at
+  std::vector<std::string> obstacle_blocked_;  // doors obstacles stood in
   bool waiting_for_pose_ = false;
   MissionStatusReport status_;
 };

@@ -45,7 +45,17 @@ struct StepReport {
   /// The plan's epoch (its topological instance, docs/planner.md "Epochs"):
   /// with request_id and revision it names the plan the report is about.
   std::uint64_t epoch = 0;
+  /// STEP_BLOCKED by an obstacle standing in `blocked_gateway` (a tracked
+  /// obstacle that may leave), not by a closed door. On the wire the reason
+  /// begins with obstacle_reason_prefix(blocked_gateway) (docs/planner.md, "Blocked").
+  bool obstacle = false;
 };
+
+/// "obstacle in D5": how a STEP_BLOCKED's reason begins when an obstacle,
+/// not a closed door, blocks the gateway (StepStatus has no field for it).
+inline std::string obstacle_reason_prefix(std::string_view gateway) {
+  return "obstacle in " + std::string(gateway);
+}
 
 struct PlanStep {
   Action action = Action::kTraverseRoom;
