@@ -985,7 +985,8 @@ TEST_F(Obstacles, AMovingTrackPassingThroughTheDoorDoesNothing) {
   Levels l(map_, {2.5, 13.0, 0.0});
   l.request("R4/bookcase");
   // Someone walks slowly to and fro through D7 (north-south, 0.3 m/s): in
-  // the doorway often, never standing. A second one is slow but flagged moving.
+  // the doorway often, never standing. A second one is slow but flagged
+  // moving; a third, not flagged, walks east-west through the door at 0.4 m/s.
   run(l, 20000, [](double t) {
     const double phase = std::fmod(t, 20.0);
     const double y = phase < 10.0 ? 6.5 + 0.3 * phase : 9.5 - 0.3 * (phase - 10.0);
@@ -995,7 +996,10 @@ TEST_F(Obstacles, AMovingTrackPassingThroughTheDoorDoesNothing) {
     TrackedObstacle slow = standing(2, {kD7.x - 0.2, kD7.y});
     slow.velocity = {0.05, 0.0};
     slow.moving = true;
-    return std::vector<TrackedObstacle>{w, slow};
+    // Not flagged moving (yet), but faster than obstacle_speed_mps: east-west through the door.
+    TrackedObstacle fast = standing(3, {kD7.x - 0.6 + 0.4 * std::fmod(t, 3.0), kD7.y});
+    fast.velocity = {0.4, 0.0};
+    return std::vector<TrackedObstacle>{w, slow, fast};
   });
   ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
   EXPECT_TRUE(blocked(l).empty());

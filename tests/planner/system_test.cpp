@@ -142,15 +142,18 @@ class Experiments : public ::testing::Test {
   }
   ~Experiments() override { fs::remove_all(dir_); }
 
-  // Runs `scenario` to its end; planner arguments beyond --map may be added.
-  RunResult run(const fs::path& scenario, std::vector<std::string> planner_args = {}) {
+  // Runs `scenario` to its end; planner arguments beyond --map, and navigator ones, may be added.
+  RunResult run(const fs::path& scenario, std::vector<std::string> planner_args = {},
+                std::vector<std::string> navigator_args = {}) {
     std::vector<std::string> args{"--map", kOffice + "map.yaml"};
     args.insert(args.end(), planner_args.begin(), planner_args.end());
     procs_.start("planner", command_for("fzm-planner", args));
     // As in the office scenarios: under the planner, stuck is replanned and
     // the navigator's own escape stays off (with it on, experiment 4 failed
     // in 2 of 3 runs: the escape and the replanning fought).
-    procs_.start("navigator", command_for("fzm-navigator", {"--exit-on-clock-end", "--escape", "off"}));
+    std::vector<std::string> nav{"--exit-on-clock-end", "--escape", "off"};
+    nav.insert(nav.end(), navigator_args.begin(), navigator_args.end());
+    procs_.start("navigator", command_for("fzm-navigator", nav));
     const fs::path summary = dir_ / "summary.json";
     // Step 0 waits for the navigator, the planner and this test to read the states.
     auto& sim = procs_.start("sim", command_for("fzm-sim", {"--scenario", scenario.string(), "--summary",
@@ -425,6 +428,31 @@ TEST_F(Experiments, ClosedDoorOnTheWayIsReplannedAround) {
   EXPECT_THAT(last, ::testing::Not(::testing::Contains("cross D7")));
   for (const auto& [x, y] : watch_.path["r1"])
     EXPECT_FALSE(std::abs(x - 20.0) < 0.3 && std::abs(y - 8.0) < 0.7);
+}
+
+// Issue 19 item 3: a walker stands in D7 all along. The navigator (tracking
+// on) tracks it; standing in the next door for 3 s it blocks D7 by an
+// obstacle, and the robot is routed round through D5, R3 and D6.
+TEST_F(Experiments, WalkerStandingInADoorIsRoutedAround) {
+  const RunResult r = run(kOffice + "d7_walker.yaml", {},
+                          {"--params", std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml"});
+  expect_arrived(r);
+  EXPECT_EQ(first_plan("r1"), kExp3);
+  std::lock_guard lock(watch_.mutex);
+  const auto& reports = watch_.steps["r1"];
+  const auto blocked = std::find_if(reports.begin(), reports.end(), [](const msg::StepStatus& s) {
+    return s.state() == msg::STEP_BLOCKED && s.blocked_gateway() == "D7";
+  });
+  ASSERT_NE(blocked, reports.end()) << "D7 was never reported blocked";
+  EXPECT_EQ(blocked->reason().rfind("obstacle in D7", 0), 0u) << blocked->reason();
+  std::cout << "walker in D7: " << blocked->reason() << "; " << r.summary.steps << " steps, "
+            << r.summary.sim_time_s << " s simulated, " << watch_.status["r1"].replans() << " replan(s)\n";
+  ASSERT_GE(watch_.plan["r1"].size(), 2u);
+  const auto last = names(watch_.plan["r1"].back());
+  EXPECT_THAT(last, ::testing::IsSupersetOf({"cross D5", "cross D6", "get-close-to bookcase"}));
+  EXPECT_THAT(last, ::testing::Not(::testing::Contains("cross D7")));
+  for (const auto& [x, y] : watch_.path["r1"])
+    EXPECT_FALSE(std::abs(x - 20.0) < 0.3 && std::abs(y - 8.0) < 0.7) << x << ", " << y;
 }
 
 // Two robots sent to different goals at once, on routes that share J1 and C2.

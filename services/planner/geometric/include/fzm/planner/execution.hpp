@@ -52,11 +52,11 @@ struct ExecutionParams {
   double opening_approach_m = 0.8;  ///< a step ending at an opening lines up this far in front of it
   /// A tracked obstacle standing in the next door this long (tracks' clock) blocks it; 0: never.
   double obstacle_dwell_s = 3.0;
-  double obstacle_speed_mps = 0.1;  ///< standing: not flagged moving, and slower than this
-  double obstacle_depth_m = 0.6;    ///< in the door: within this of its line, before or behind it
-  double obstacle_radius_m = 0.2;   ///< a track's body spans at least this about its position
-  double passage_margin_m = 0.1;    ///< the robot needs 2 x its radius + this of the opening free
-  PotentialFieldParams field;       ///< sub-goal planning inside a sector
+  double obstacle_speed_mps = 0.35;  ///< standing: not flagged moving, and slower than this
+  double obstacle_depth_m = 0.6;     ///< in the door: within this of its line, before or behind it
+  double obstacle_radius_m = 0.2;    ///< a track's body spans at least this about its position
+  double passage_margin_m = 0.1;     ///< the robot needs 2 x its radius + this of the opening free
+  PotentialFieldParams field;        ///< sub-goal planning inside a sector
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
