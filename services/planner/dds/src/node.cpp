@@ -136,6 +136,13 @@ std::uint64_t PlannerNode::instance_epoch() {
 }
 
 void PlannerNode::hold(const Event& event) {
+  if (const auto* t = std::get_if<msg::TrackedObstacles>(&event); t && manifest_.active()) {
+    const std::string robot = t->robot_id().to_string();
+    auto [newest, fresh] = tracks_newest_.try_emplace(robot, t->step());
+    if (!fresh) newest->second = std::max(newest->second, t->step());
+    tracks_held_[robot].push_back(*t);
+    return;
+  }
   if (const auto* c = std::get_if<msg::Clock>(&event)) {
     clock_step_ = c->step();
     manifest_ = dds::manifest_of(*c);
@@ -196,8 +203,10 @@ void PlannerNode::advance() {
                                   (options_.door_states && topic == topics::kWorld.spec.name));
   };
   if (!held_.missing(manifest_, reads).empty()) return;  // the rest of step k's inputs is on its way
+  if (tracks_pending(*clock_step_)) return;
   step_ = *clock_step_;
   handle_all(held_.release(manifest_));
+  handle_tracks(step_);
   acked_ = step_;
   ack_writer_->write(dds::step_ack(ledger_, step_));
 }
@@ -323,9 +332,51 @@ void PlannerNode::on_world(const msg::WorldObstacles& w) {
   }
 }
 
+bool PlannerNode::tracks_pending(std::uint64_t k) {
+  // The navigator writes step k - 1's tracks before its acknowledgement of
+  // k - 1, so before step k begins; they may still be on their way. A
+  // robot whose tracks were never seen (a navigator without tracking) is
+  // not waited for; a navigator gone silent only for tracks_wait_s.
+  if (!options_.geometric || k == 0) return false;
+  bool late = false;
+  for (const auto& [robot, newest] : tracks_newest_) late = late || newest + 1 < k;
+  if (!late) {
+    tracks_since_.reset();
+    return false;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (!tracks_since_) tracks_since_ = now;
+  if (now - *tracks_since_ < std::chrono::duration<double>(options_.tracks_wait_s)) return true;
+  if (tracks_gave_up_++ == 0)
+    spdlog::warn("planner: step {}: no tracks of step {} after {:.1f} s: answered without them", k, k - 1,
+                 options_.tracks_wait_s);
+  tracks_since_.reset();
+  return false;
+}
+
+void PlannerNode::handle_tracks(std::uint64_t k) {
+  for (auto& [robot, held] : tracks_held_) {
+    // A sample replaces the last: only the newest measured before step k counts now.
+    const msg::TrackedObstacles* newest = nullptr;
+    for (const auto& t : held)
+      if (t.step() < k && (!newest || t.step() >= newest->step())) newest = &t;
+    if (!newest) continue;
+    const msg::TrackedObstacles sample = *newest;
+    std::erase_if(held, [k](const msg::TrackedObstacles& t) { return t.step() < k; });
+    ++counters_.events;
+    try {
+      on_tracks(sample);
+    } catch (const std::exception& ex) {
+      ++counters_.errors;
+      spdlog::error("planner: {}", ex.what());
+    }
+  }
+}
+
 void PlannerNode::on_tracks(const msg::TrackedObstacles& t) {
-  // Unstamped (the navigator marks no step with them, docs/navigator.md): a
-  // sample counts when it arrives, and its own stamp is the dwell's clock.
+  // Unstamped (the navigator marks no step with them, docs/navigator.md):
+  // in a lockstep run held for the step after their own (handle_tracks),
+  // else taken as they come; their own stamp is the dwell's clock.
   const std::string robot = t.robot_id().to_string();
   if (auto it = executors_.find(robot); it != executors_.end())
     publish(robot, it->second->on_tracks(static_cast<double>(t.stamp_ns()) * 1e-9, from_msg(t)));

@@ -17,7 +17,11 @@
 // on what was written before step k began, never on delivery order — a
 // plan written at step k reaches the geometric level at step k + 1, in this
 // process as in another one. Without a manifest (real time, an older
-// driver) samples are handled as they come.
+// driver) samples are handled as they come. The navigator's tracks are no
+// step's input (unstamped): in a lockstep run those measured at step k - 1
+// are waited for (at most `tracks_wait_s` of wall clock, once a robot's
+// tracks have been seen) and handled at step k, after the manifest's
+// samples, so the run does not depend on when they arrive either.
 //
 // Threads: reader callbacks only push the sample onto one event queue
 // (guarded by `mutex_`); process() runs on the service's thread, pops the
@@ -66,6 +70,7 @@ struct NodeOptions {
   double arrival_tolerance_m = 0.5;  ///< the topological level's arrival check
   double sim_silence_s = 1.5;        ///< no clock or state this long: missions paused
   double sim_exit_after_s = 5.0;     ///< ... this long: sim_gone() (exit with --exit-on-clock-end)
+  double tracks_wait_s = 1.0;        ///< lockstep: wait this long (wall clock) for step k - 1's tracks
 };
 
 struct NodeCounters {
@@ -114,6 +119,10 @@ class PlannerNode {
   void on_nav_status(const msg::NavigationStatus& s);
   void on_world(const msg::WorldObstacles& w);
   void on_tracks(const msg::TrackedObstacles& t);
+  // Lockstep: whether step `k` still waits for tracks measured at k - 1.
+  bool tracks_pending(std::uint64_t k);
+  // Lockstep: each robot's newest held tracks measured before step `k`.
+  void handle_tracks(std::uint64_t k);
   void publish(const std::string& robot, const MissionOutput& out, bool stamped = true);
   void publish(const std::string& robot, const ExecutionOutput& out);
   Mission& mission(const std::string& robot);
@@ -137,6 +146,11 @@ class PlannerNode {
   std::optional<std::uint64_t> acked_;       // the newest step acknowledged
   std::uint64_t step_ = 0;                   // the step being answered: its outputs' origin
   bool resent_ = false;                      // a state of the acknowledged step came again
+  // Lockstep: the navigator's tracks by robot, held until the step after the one they were measured at.
+  std::map<std::string, std::vector<msg::TrackedObstacles>> tracks_held_;
+  std::map<std::string, std::uint64_t> tracks_newest_;  // the newest measuring step received, per robot
+  std::optional<std::chrono::steady_clock::time_point> tracks_since_;  // the current step waits since
+  std::uint64_t tracks_gave_up_ = 0;                                   // steps answered without them
   bool clock_ended_ = false;
   lockstep::OutputLedger ledger_;
   struct FirstClock {
