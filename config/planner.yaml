@@ -14,6 +14,7 @@ door_retries: 1            # stuck before a door: approach it again this often b
 opening_approach_m: 0.8    # a step ending at an opening lines up this far in front of it
 # A tracked obstacle (fzm/nav/tracks) standing in the next door (docs/planner.md, "Blocked").
 obstacle_dwell_s: 3.0      # standing in it this long (simulated time) blocks the door
+obstacle_clear_s: 1.0      # waiting before such a door: held once a track stood in it this long, on once none has
 obstacle_speed_mps: 0.35   # standing: not flagged moving and slower than this (a standing walker's estimate: up to 0.26)
 obstacle_depth_m: 0.6      # in the door: within this of its line, on either side
 obstacle_radius_m: 0.2     # a track's body spans at least this about its position

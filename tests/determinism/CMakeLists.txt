@@ -33,6 +33,7 @@ set(FZM_DETERMINISM_SCENARIOS
   office_d7_closed_at_d5 office/d7_closed_at_d5.yaml 300
   office_d7_closed_in_doorway office/d7_closed_in_doorway.yaml 300
   office_d7_walker office/d7_walker.yaml 300
+  office_d1_walker office/d1_walker.yaml 300
   office_exp3_split_levels office/exp3_split_levels.yaml 240
   office_two_robots office/two_robots.yaml 300
   arm_adept_a      arm/adept_a.yaml        120

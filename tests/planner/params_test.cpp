@@ -25,6 +25,7 @@ TEST(PlannerParams, ShippedFileIsTheDefaults) {
   EXPECT_EQ(p.execution.door_retries, d.execution.door_retries);
   EXPECT_EQ(p.execution.opening_approach_m, d.execution.opening_approach_m);
   EXPECT_EQ(p.execution.obstacle_dwell_s, d.execution.obstacle_dwell_s);
+  EXPECT_EQ(p.execution.obstacle_clear_s, d.execution.obstacle_clear_s);
   EXPECT_EQ(p.execution.obstacle_speed_mps, d.execution.obstacle_speed_mps);
   EXPECT_EQ(p.execution.obstacle_depth_m, d.execution.obstacle_depth_m);
   EXPECT_EQ(p.execution.obstacle_radius_m, d.execution.obstacle_radius_m);

@@ -455,6 +455,49 @@ TEST_F(Experiments, WalkerStandingInADoorIsRoutedAround) {
     EXPECT_FALSE(std::abs(x - 20.0) < 0.3 && std::abs(y - 8.0) < 0.7) << x << ", " << y;
 }
 
+// Issue 19 item 3: a walker stands 25 s in D1, R1's only door (from 1.6 s
+// to 26.6 s simulated). D1 is blocked by an obstacle, no route avoids it,
+// the same route comes back and the robot waits before D1 until the walker
+// has gone; the mission never fails and arrives.
+TEST_F(Experiments, WalkerStandingInTheOnlyDoorIsWaitedFor) {
+  const RunResult r = run(kOffice + "d1_walker.yaml", {},
+                          {"--params", std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml"});
+  expect_arrived(r);
+  std::lock_guard lock(watch_.mutex);
+  const auto& reports = watch_.steps["r1"];
+  const auto has = [&](const std::string& text) {
+    return std::find_if(reports.begin(), reports.end(),
+                        [&](const msg::StepStatus& s) { return s.reason().find(text) != std::string::npos; });
+  };
+  const auto blocked = has("obstacle in D1");
+  ASSERT_NE(blocked, reports.end()) << "D1 was never reported blocked by an obstacle";
+  EXPECT_EQ(blocked->state(), msg::STEP_BLOCKED);
+  const auto waiting = has("waiting before D1");
+  const auto clear = has("D1 is clear: going on");
+  ASSERT_NE(waiting, reports.end());
+  ASSERT_NE(clear, reports.end());
+  // It went on only after the walker had left (26.6 s = step 532), and held still till then.
+  const double dt = 0.05;
+  EXPECT_GE(static_cast<double>(clear->origin().step()) * dt, 26.6) << clear->origin().step();
+  const auto& at = watch_.at_step["r1"];
+  const auto from = at.lower_bound(waiting->origin().step() + 20);  // stopping from door speed takes < 1 s
+  const auto to = at.lower_bound(clear->origin().step());
+  ASSERT_NE(from, at.end());
+  for (auto it = from; it != to; ++it) {
+    EXPECT_NEAR(it->second.first, from->second.first, 0.05) << it->first;
+    EXPECT_NEAR(it->second.second, from->second.second, 0.05) << it->first;
+  }
+  EXPECT_GT(from->second.second, 10.3) << "held on R1's side, in front of D1";
+  std::cout << "walker in D1: blocked at step " << blocked->origin().step() << ", waited at ("
+            << from->second.first << ", " << from->second.second << ") from step " << waiting->origin().step()
+            << " to " << clear->origin().step() << "; " << r.summary.steps << " steps, "
+            << watch_.status["r1"].replans() << " replan(s)\n";
+  // The replan took D1 again.
+  ASSERT_GE(watch_.plan["r1"].size(), 2u);
+  EXPECT_THAT(names(watch_.plan["r1"].back()), ::testing::Contains("cross D1"));
+  EXPECT_EQ(watch_.status["r1"].replans(), 1u);
+}
+
 // Two robots sent to different goals at once, on routes that share J1 and C2.
 TEST_F(Experiments, TwoRobotsToDifferentGoals) {
   // The office world with a second robot, and a scenario for both.

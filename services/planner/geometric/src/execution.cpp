@@ -42,6 +42,7 @@ void ExecutionParams::validate() const {
   positive(opening_approach_m, "opening_approach_m");
   positive(door_tolerance_m, "door_tolerance_m");
   positive(obstacle_dwell_s, "obstacle_dwell_s");
+  positive(obstacle_clear_s, "obstacle_clear_s");
   positive(obstacle_speed_mps, "obstacle_speed_mps");
   positive(obstacle_depth_m, "obstacle_depth_m");
   auto non_negative = [](double v, const char* name) {
@@ -651,8 +652,11 @@ bool Executor::in_doorway(std::size_t gateway) const {
 }
 
 bool Executor::obstructed(std::size_t gateway) const {
-  return std::any_of(standing_.begin(), standing_.end(),
-                     [gateway](const auto& s) { return s.second.gateway == gateway; });
+  // A standing track in it for obstacle_clear_s: a return that stands out
+  // for a scan or two (a jamb seen from a new angle) does not stop the robot.
+  return std::any_of(standing_.begin(), standing_.end(), [this, gateway](const auto& s) {
+    return s.second.gateway == gateway && tracks_time_s_ - s.second.since_s >= params_.obstacle_clear_s;
+  });
 }
 
 void Executor::hold(ExecutionOutput& out, std::size_t gateway) {
@@ -661,6 +665,7 @@ void Executor::hold(ExecutionOutput& out, std::size_t gateway) {
   subgoals_.clear();
   holding_ = gateway;
   phase_ = Phase::kHolding;
+  obstructed_at_s_ = tracks_time_s_;
   if (already) return;
   const Gateway& gw = map_->gateways()[gateway];
   std::uint32_t id = 0;
@@ -685,7 +690,9 @@ bool Executor::check_obstacle(ExecutionOutput& out) {
     // robot stops about approach_m in front of the door) while a standing
     // track is in it, then go on.
     if (phase_ == Phase::kHolding) {
-      if (obstructed(*door)) return true;
+      // Clear for obstacle_clear_s: a track lost for a scan or two is no way through.
+      if (obstructed(*door)) obstructed_at_s_ = tracks_time_s_;
+      if (tracks_time_s_ - obstructed_at_s_ < params_.obstacle_clear_s) return true;
       holding_.reset();
       phase_ = Phase::kExecuting;
       report(out, StepState::kActive, step_name() + ": " + gw.id + " is clear: going on");

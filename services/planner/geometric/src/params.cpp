@@ -54,6 +54,10 @@ Table make_table() {
       .unit("s")
       .positive()
       .doc("a tracked obstacle standing in the next door this long (simulated time) blocks it");
+  t.param("obstacle_clear_s", &P::execution, &E::obstacle_clear_s)
+      .unit("s")
+      .positive()
+      .doc("waiting before such a door: held once a track stood in it this long, gone on once none has");
   t.param("obstacle_speed_mps", &P::execution, &E::obstacle_speed_mps)
       .unit("m/s")
       .positive()

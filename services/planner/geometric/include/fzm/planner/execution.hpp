@@ -52,6 +52,9 @@ struct ExecutionParams {
   double opening_approach_m = 0.8;  ///< a step ending at an opening lines up this far in front of it
   /// A tracked obstacle standing in the next door this long (tracks' clock) blocks it; 0: never.
   double obstacle_dwell_s = 3.0;
+  /// Waiting before such a door: held once a track has stood in it this long, gone on once
+  /// none has for this long (the tracks' clock; a track's brief loss or a passing return is no change).
+  double obstacle_clear_s = 1.0;
   double obstacle_speed_mps = 0.35;  ///< standing: not flagged moving, and slower than this
   double obstacle_depth_m = 0.6;     ///< in the door: within this of its line, before or behind it
   double obstacle_radius_m = 0.2;    ///< a track's body spans at least this about its position
@@ -215,6 +218,7 @@ class Executor {
   };
   std::map<std::uint32_t, Standing> standing_;
   double tracks_time_s_ = 0.0;
+  double obstructed_at_s_ = 0.0;                          // the held door was last seen obstructed then
   std::set<std::string, std::less<>> obstacle_reported_;  // this request's doors blocked by obstacles
   std::optional<std::size_t> holding_;                    // the door waited before (Phase::kHolding)
 };
