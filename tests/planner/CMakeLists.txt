@@ -11,6 +11,8 @@ else()
 endif()
 fzm_gtest(planner_execution_test SOURCES execution_test.cpp LIBS fzm_planner_geometric fzm_planner_topological LABELS unit)
 fzm_gtest(planner_goal_test SOURCES goal_test.cpp LIBS fzm_planner_cli fzm_test_harness LABELS unit)
+# The DDS edge's conversions (the obstacle mark in StepStatus.reason, the tracks).
+fzm_gtest(planner_convert_test SOURCES convert_test.cpp LIBS fzm_planner_node LABELS unit)
 # fzm-planner as a process against a fake simulator + navigator (FZM_PLANNER_BIN for a replacement).
 fzm_gtest(planner_dds_test SOURCES dds_test.cpp LIBS fzm_test_harness fzm_conform LABELS integration TIMEOUT 300)
 add_dependencies(planner_dds_test fzm-planner fzm)
