@@ -41,6 +41,7 @@ PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const To
     reader(plan_reader_, topics::kPlan);
     reader(nav_reader_, topics::kNavStatus);
     if (options_.door_states) reader(world_reader_, topics::kWorld);
+    if (options_.tracks) reader(tracks_reader_, topics::kTracks);
   }
   reader(state_reader_, topics::kMobileState);
   reader(clock_reader_, topics::kClock);
@@ -49,6 +50,7 @@ PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const To
 PlannerNode::~PlannerNode() {
   // Readers first: no callback may run once the queue goes.
   clock_reader_.reset();
+  tracks_reader_.reset();
   world_reader_.reset();
   nav_reader_.reset();
   state_reader_.reset();
@@ -134,6 +136,13 @@ std::uint64_t PlannerNode::instance_epoch() {
 }
 
 void PlannerNode::hold(const Event& event) {
+  if (const auto* t = std::get_if<msg::TrackedObstacles>(&event); t && manifest_.active()) {
+    const std::string robot = t->robot_id().to_string();
+    auto [newest, fresh] = tracks_newest_.try_emplace(robot, t->step());
+    if (!fresh) newest->second = std::max(newest->second, t->step());
+    tracks_held_[robot].push_back(*t);
+    return;
+  }
   if (const auto* c = std::get_if<msg::Clock>(&event)) {
     clock_step_ = c->step();
     manifest_ = dds::manifest_of(*c);
@@ -152,6 +161,7 @@ void PlannerNode::hold(const Event& event) {
           if constexpr (std::is_same_v<T, msg::Plan>) topic = topics::kPlan.spec.name;
           if constexpr (std::is_same_v<T, msg::MobileState>) topic = topics::kMobileState.spec.name;
           if constexpr (std::is_same_v<T, msg::NavigationStatus>) topic = topics::kNavStatus.spec.name;
+          if constexpr (std::is_same_v<T, msg::TrackedObstacles>) topic = topics::kTracks.spec.name;
           if constexpr (std::is_same_v<T, msg::WorldObstacles>) {
             topic = topics::kWorld.spec.name;
           } else {
@@ -193,8 +203,10 @@ void PlannerNode::advance() {
                                   (options_.door_states && topic == topics::kWorld.spec.name));
   };
   if (!held_.missing(manifest_, reads).empty()) return;  // the rest of step k's inputs is on its way
+  if (tracks_pending(*clock_step_)) return;
   step_ = *clock_step_;
   handle_all(held_.release(manifest_));
+  handle_tracks(step_);
   acked_ = step_;
   ack_writer_->write(dds::step_ack(ledger_, step_));
 }
@@ -228,6 +240,7 @@ void PlannerNode::handle(const Event& event) {
         if constexpr (std::is_same_v<T, msg::MobileState>) on_state(m);
         if constexpr (std::is_same_v<T, msg::NavigationStatus>) on_nav_status(m);
         if constexpr (std::is_same_v<T, msg::WorldObstacles>) on_world(m);
+        if constexpr (std::is_same_v<T, msg::TrackedObstacles>) on_tracks(m);
         if constexpr (std::is_same_v<T, msg::Clock>) {
         }  // hold() keeps the clock
       },
@@ -317,6 +330,56 @@ void PlannerNode::on_world(const msg::WorldObstacles& w) {
     spdlog::info("planner: gateway {} is {}", g.id(), g.open() ? "open" : "closed");
     for (auto& [robot, ex] : executors_) publish(robot, ex->on_gateway_state(g.id(), g.open()));
   }
+}
+
+bool PlannerNode::tracks_pending(std::uint64_t k) {
+  // The navigator writes step k - 1's tracks before its acknowledgement of
+  // k - 1, so before step k begins; they may still be on their way. A
+  // robot whose tracks were never seen (a navigator without tracking) is
+  // not waited for; a navigator gone silent only for tracks_wait_s.
+  if (!options_.geometric || k == 0) return false;
+  bool late = false;
+  for (const auto& [robot, newest] : tracks_newest_) late = late || newest + 1 < k;
+  if (!late) {
+    tracks_since_.reset();
+    return false;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (!tracks_since_) tracks_since_ = now;
+  if (now - *tracks_since_ < std::chrono::duration<double>(options_.tracks_wait_s)) return true;
+  if (tracks_gave_up_++ == 0)
+    spdlog::warn("planner: step {}: no tracks of step {} after {:.1f} s: answered without them", k, k - 1,
+                 options_.tracks_wait_s);
+  tracks_since_.reset();
+  return false;
+}
+
+void PlannerNode::handle_tracks(std::uint64_t k) {
+  for (auto& [robot, held] : tracks_held_) {
+    // A sample replaces the last: only the newest measured before step k counts now.
+    const msg::TrackedObstacles* newest = nullptr;
+    for (const auto& t : held)
+      if (t.step() < k && (!newest || t.step() >= newest->step())) newest = &t;
+    if (!newest) continue;
+    const msg::TrackedObstacles sample = *newest;
+    std::erase_if(held, [k](const msg::TrackedObstacles& t) { return t.step() < k; });
+    ++counters_.events;
+    try {
+      on_tracks(sample);
+    } catch (const std::exception& ex) {
+      ++counters_.errors;
+      spdlog::error("planner: {}", ex.what());
+    }
+  }
+}
+
+void PlannerNode::on_tracks(const msg::TrackedObstacles& t) {
+  // Unstamped (the navigator marks no step with them, docs/navigator.md):
+  // in a lockstep run held for the step after their own (handle_tracks),
+  // else taken as they come; their own stamp is the dwell's clock.
+  const std::string robot = t.robot_id().to_string();
+  if (auto it = executors_.find(robot); it != executors_.end())
+    publish(robot, it->second->on_tracks(static_cast<double>(t.stamp_ns()) * 1e-9, from_msg(t)));
 }
 
 void PlannerNode::publish(const std::string& robot, const MissionOutput& out, bool stamped) {

@@ -6,7 +6,8 @@
 //
 //   topological level   in: fzm/mission/request, fzm/mission/step_status, fzm/mobile/state
 //                       out: fzm/mission/plan, fzm/mission/status, fzm/map/topological
-//   geometric level     in: fzm/mission/plan, fzm/mobile/state, fzm/nav/status, fzm/sim/world
+//   geometric level     in: fzm/mission/plan, fzm/mobile/state, fzm/nav/status, fzm/sim/world,
+//                           fzm/nav/tracks
 //                       out: fzm/nav/local_goal, fzm/mission/step_status
 //
 // Lockstep (docs/sim.md, "Lockstep protocol"): every sample is held until the
@@ -16,7 +17,11 @@
 // on what was written before step k began, never on delivery order — a
 // plan written at step k reaches the geometric level at step k + 1, in this
 // process as in another one. Without a manifest (real time, an older
-// driver) samples are handled as they come.
+// driver) samples are handled as they come. The navigator's tracks are no
+// step's input (unstamped): in a lockstep run those measured at step k - 1
+// are waited for (at most `tracks_wait_s` of wall clock, once a robot's
+// tracks have been seen) and handled at step k, after the manifest's
+// samples, so the run does not depend on when they arrive either.
 //
 // Threads: reader callbacks only push the sample onto one event queue
 // (guarded by `mutex_`); process() runs on the service's thread, pops the
@@ -59,11 +64,13 @@ struct NodeOptions {
   bool topological = true;                ///< run the topological level
   bool geometric = true;                  ///< run the geometric level
   bool door_states = true;                ///< the geometric level reads door states from fzm/sim/world
+  bool tracks = true;                     ///< ... and the navigator's tracks from fzm/nav/tracks
   ExecutionParams execution;
   std::uint32_t max_replans = 10;
   double arrival_tolerance_m = 0.5;  ///< the topological level's arrival check
   double sim_silence_s = 1.5;        ///< no clock or state this long: missions paused
   double sim_exit_after_s = 5.0;     ///< ... this long: sim_gone() (exit with --exit-on-clock-end)
+  double tracks_wait_s = 1.0;        ///< lockstep: wait this long (wall clock) for step k - 1's tracks
 };
 
 struct NodeCounters {
@@ -94,7 +101,7 @@ class PlannerNode {
 
  private:
   using Event = std::variant<msg::NavigationRequest, msg::StepStatus, msg::Plan, msg::MobileState,
-                             msg::NavigationStatus, msg::WorldObstacles, msg::Clock>;
+                             msg::NavigationStatus, msg::WorldObstacles, msg::TrackedObstacles, msg::Clock>;
   void hold(const Event& event);
   // Lockstep: handles the current step once its manifest's samples are in,
   // and acknowledges it; without a manifest, handles everything held.
@@ -111,6 +118,11 @@ class PlannerNode {
   void on_state(const msg::MobileState& s);
   void on_nav_status(const msg::NavigationStatus& s);
   void on_world(const msg::WorldObstacles& w);
+  void on_tracks(const msg::TrackedObstacles& t);
+  // Lockstep: whether step `k` still waits for tracks measured at k - 1.
+  bool tracks_pending(std::uint64_t k);
+  // Lockstep: each robot's newest held tracks measured before step `k`.
+  void handle_tracks(std::uint64_t k);
   void publish(const std::string& robot, const MissionOutput& out, bool stamped = true);
   void publish(const std::string& robot, const ExecutionOutput& out);
   Mission& mission(const std::string& robot);
@@ -134,6 +146,11 @@ class PlannerNode {
   std::optional<std::uint64_t> acked_;       // the newest step acknowledged
   std::uint64_t step_ = 0;                   // the step being answered: its outputs' origin
   bool resent_ = false;                      // a state of the acknowledged step came again
+  // Lockstep: the navigator's tracks by robot, held until the step after the one they were measured at.
+  std::map<std::string, std::vector<msg::TrackedObstacles>> tracks_held_;
+  std::map<std::string, std::uint64_t> tracks_newest_;  // the newest measuring step received, per robot
+  std::optional<std::chrono::steady_clock::time_point> tracks_since_;  // the current step waits since
+  std::uint64_t tracks_gave_up_ = 0;                                   // steps answered without them
   bool clock_ended_ = false;
   lockstep::OutputLedger ledger_;
   struct FirstClock {
@@ -165,6 +182,7 @@ class PlannerNode {
   std::unique_ptr<dds::Reader<msg::MobileState>> state_reader_;
   std::unique_ptr<dds::Reader<msg::NavigationStatus>> nav_reader_;
   std::unique_ptr<dds::Reader<msg::WorldObstacles>> world_reader_;
+  std::unique_ptr<dds::Reader<msg::TrackedObstacles>> tracks_reader_;
 };
 
 }  // namespace fzm::planner
