@@ -182,26 +182,33 @@ TEST(BenchmarkWorlds, EveryCollisionOfARunHasOneClass) {
   RecordProperty("collisions", static_cast<int>(total));
 }
 
-// The approach cue (tracking.approach_cue) on the room of the benchmark's
-// distracted row, seed 1: a walker blind to the robot comes out from behind
-// a box at 1 m/s, 0.76 m from the ring, and the robot meets it before its
-// track is classified moving. Without the cue the robot is still closing
-// on it when they touch (at fault); with it, the robot arrives with no
-// at-fault collision.
-TEST(BenchmarkWorlds, TheApproachCueTakesTheAtFaultCollisionOutOfADistractedRoom) {
+// The approach cue (tracking.approach_cue) on rooms of the benchmark's
+// distracted row, where walkers blind to the robot come out from behind
+// boxes at up to 1 m/s and meet the robot before their tracks are
+// classified moving. Four short rooms (14-15 s to the goal) that had an
+// at-fault collision each without the cue, on the 100-room run that
+// measured it (docs/navigator.md, "Navigation quality"): with it, none has.
+// The rooms are few and a navigator's run in a room with movers is
+// sensitive to small changes, so this guards the mechanism, not the rate;
+// the benchmark measures the rate.
+TEST(BenchmarkWorlds, TheApproachCueTakesAtFaultCollisionsOutOfDistractedRooms) {
   clutter::RoomSpec spec;
   spec.moving = 2;
   spec.mover_behavior = sim::MoverBehavior::kDistracted;
-  const clutter::Room room = clutter::make_room(spec, 1);
-  NavigatorParams params = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml");
-  ASSERT_TRUE(params.tracking.approach_cue) << "the tracking file ships the cue on";
-  const ControllerSet controllers = load_controllers(params);
-  const simloop::RunResult on = simloop::run(room.scenario, params, controllers, {0, false});
-  params.tracking.approach_cue = false;
-  const simloop::RunResult off = simloop::run(room.scenario, params, controllers, {0, false});
-  EXPECT_GE(off.robots.at(0).collisions_at_fault, 1u) << "the room must hold the encounter";
-  EXPECT_EQ(on.robots.at(0).collisions_at_fault, 0u);
-  EXPECT_TRUE(on.goals_met);
+  NavigatorParams with = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml");
+  ASSERT_TRUE(with.tracking.approach_cue) << "the tracking file ships the cue on";
+  NavigatorParams without = with;
+  without.tracking.approach_cue = false;
+  const ControllerSet controllers = load_controllers(with);
+  for (const std::uint64_t seed : {10u, 44u, 55u, 92u}) {
+    const clutter::Room room = clutter::make_room(spec, seed);
+    const simloop::RunResult off = simloop::run(room.scenario, without, controllers, {0, false});
+    const simloop::RunResult on = simloop::run(room.scenario, with, controllers, {0, false});
+    EXPECT_GE(off.robots.at(0).collisions_at_fault, 1u)
+        << "seed " << seed << ": the room must hold the encounter";
+    EXPECT_EQ(on.robots.at(0).collisions_at_fault, 0u) << "seed " << seed;
+    EXPECT_TRUE(on.goals_met) << "seed " << seed;
+  }
 }
 
 }  // namespace
