@@ -74,6 +74,35 @@ TEST_F(Fixture, SixtyFourRobotsKeysAllArrive) {
       20s));
 }
 
+// The same with keep-all endpoints on both sides (the logger's readers, the
+// benches' publishers): Fast DDS's default of 10 instances refused the
+// 11th robot here too (the writer's write failed).
+TEST_F(Fixture, SixtyFourRobotsKeysAllArriveKeepAll) {
+  std::mutex m;
+  std::set<std::string> seen;
+  fzm::dds::Reader<msg::MobileState> reader(participant, topics::kMobileState,
+                                            [&](const msg::MobileState& s, const fzm::dds::SampleMeta&) {
+                                              std::lock_guard lock(m);
+                                              seen.insert(s.robot_id().to_string());
+                                            },
+                                            {.depth = 0});
+  fzm::dds::Participant sender({.domain_id = domain.id(), .name = "integration-test-fleet-all"});
+  fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState, {.depth = 0});
+  ASSERT_TRUE(wait_until([&] { return writer.matched() == 1; }, 20s));
+  for (int k = 1; k <= 64; ++k) {
+    msg::MobileState s;
+    s.robot_id("r" + std::to_string(k));
+    s.step(1);
+    EXPECT_TRUE(writer.write(s)) << "robot r" << k;
+  }
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(m);
+        return seen.size() == 64;
+      },
+      20s));
+}
+
 TEST_F(Fixture, TransientLocalSampleReachesLateJoiner) {
   auto& peer = procs.start("peer", command_for("fzm-test-peer", {"--mode", "latched"}), {},
                            fzm::process::Output::kPipe);

@@ -117,6 +117,26 @@ TEST(Qos, SpecMapsToFastDdsPolicies) {
   EXPECT_EQ(r.data_sharing().kind(), fdds::OFF);
 }
 
+// Resource limits: keep-last endpoints have no limit on keys; keep-all ones
+// finite limits, consistent for a keyed type (max_samples = max_instances x
+// max_samples_per_instance, which Fast DDS 2.9 checks) and Fast DDS's 5000
+// samples for an unkeyed one.
+TEST(Qos, ResourceLimitsPerHistoryKindAndKeyness) {
+  const auto last = fzm::dds::reader_qos(fzm::dds::qos::kHeartbeat, fzm::dds::Keyed::kYes);
+  EXPECT_EQ(last.resource_limits().max_instances, 0);
+  EXPECT_EQ(last.resource_limits().max_samples, 0);
+  const fzm::dds::QosSpec all{.reliable = true, .depth = 0};
+  for (const auto& limits : {fzm::dds::reader_qos(all, fzm::dds::Keyed::kYes).resource_limits(),
+                             fzm::dds::writer_qos(all, fzm::dds::Keyed::kYes).resource_limits()}) {
+    EXPECT_EQ(limits.max_instances, 256);
+    EXPECT_EQ(limits.max_samples_per_instance, 400);
+    EXPECT_EQ(limits.max_samples, 256 * 400);
+    EXPECT_EQ(limits.allocated_samples, 100) << "a bound, not a preallocation";
+  }
+  EXPECT_EQ(fzm::dds::reader_qos(all, fzm::dds::Keyed::kNo).resource_limits().max_samples, 5000);
+  EXPECT_EQ(fzm::dds::writer_qos(all, fzm::dds::Keyed::kNo).resource_limits().max_samples, 5000);
+}
+
 // The catalogue's type names and key-ness must be what fastddsgen generated,
 // or readers and writers on the topic would never match.
 TEST(Catalogue, MatchesGeneratedTypes) {

@@ -144,6 +144,65 @@ TEST(LoggerRecord, EverySampleFromSeveralProcessesIsStoredOnceInOrder) {
   fs::remove_all(dir);
 }
 
+// A fleet of more than 10 robots (Fast DDS's default of 10 instances per
+// endpoint refused the 11th robot on; the logger's readers are keep-all):
+// 24 robots' scans from a keep-all writer and 24 more from a keep-last one
+// writing in rounds, as the services do (each round acknowledged before the
+// next). Every robot and every sample is stored, in order per writer.
+TEST(LoggerRecord, TwentyFourRobotsPerWriterEveryKeyAndSampleStored) {
+  fzm::testing::DomainLease domain;
+  const auto dir = scratch("keys");
+  const auto db = (dir / "keys.db").string();
+  constexpr int kRobots = 24;
+  constexpr int kAllRounds = 150;  // keep-all writer: samples per robot
+  constexpr int kLastRounds = 40;  // keep-last writer: samples per robot
+  fzm::testing::ProcessGroup procs(domain.id());
+  auto& logger = procs.start(
+      "logger", command_for("fzm-logger", {"-o", db, "--include", "fzm/mobile/scan", "--log-level", "warn"}));
+  const auto robots = std::to_string(kRobots);
+  auto& all = procs.start(
+      "scan-all", command_for("fzm-logger-pub", {"--topic", "scan", "--id", "a", "--keys", robots, "--count",
+                                                 std::to_string(kRobots * kAllRounds), "--payload", "16",
+                                                 "--wait", "30", "--log-level", "warn"}));
+  auto& last = procs.start(
+      "scan-last", command_for("fzm-logger-pub", {"--topic", "scan", "--id", "b", "--keys", robots, "--depth",
+                                                  "1", "--count", std::to_string(kRobots * kLastRounds),
+                                                  "--payload", "16", "--wait", "30", "--log-level", "warn"}));
+  for (auto* p : {&all, &last}) {
+    const auto status = p->wait_for(60s);
+    ASSERT_TRUE(status.has_value()) << "publisher did not finish";
+    ASSERT_TRUE(status->success()) << status->describe();
+  }
+  const auto status = logger.terminate(10s);
+  ASSERT_TRUE(status.success()) << status.describe();
+
+  LogFile log(db);
+  const auto* scan = log.find_topic("fzm/mobile/scan");
+  ASSERT_NE(scan, nullptr);
+  EXPECT_EQ(scan->samples, std::uint64_t{kRobots} * (kAllRounds + kLastRounds));
+  EXPECT_EQ(scan->lost, 0U);
+  std::map<std::string, int> per_robot;
+  log.for_each_sample({scan->id}, [&](const StoredSample& s) {
+    const auto decoded = decode_cdr(contract_registry(), scan->info.type_name, s.data, s.size);
+    EXPECT_TRUE(decoded) << decoded.error;
+    if (decoded && decoded.value->field("robot_id") != nullptr)
+      ++per_robot[decoded.value->field("robot_id")->s];
+    return true;
+  });
+  EXPECT_EQ(per_robot.size(), 2U * kRobots);
+  for (int k = 1; k <= kRobots; ++k) {
+    EXPECT_EQ(per_robot["a" + std::to_string(k)], kAllRounds) << "robot a" << k;
+    EXPECT_EQ(per_robot["b" + std::to_string(k)], kLastRounds) << "robot b" << k;
+  }
+  const auto writers = rows_by_writer(log);
+  ASSERT_EQ(writers.size(), 2U);
+  for (const auto& [guid, w] : writers) {
+    EXPECT_TRUE(consecutive_from_one(w.sequence)) << "RTPS sequence numbers not 1..N in insertion order";
+    EXPECT_TRUE(consecutive_from_one(w.payload_seq)) << "steps not 1..N";
+  }
+  fs::remove_all(dir);
+}
+
 TEST(LoggerRecord, SigkillLeavesEveryCommittedBatchWhole) {
   fzm::testing::DomainLease domain;
   const auto dir = scratch("kill");

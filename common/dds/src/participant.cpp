@@ -276,8 +276,8 @@ WriterBase::WriterBase(Participant& participant, fdds::Topic& topic, const QosSp
   if (options.deadline) effective.deadline = *options.deadline;
   if (options.depth) effective.depth = *options.depth;
   if (options.transient_local) effective.transient_local = *options.transient_local;
-  writer_ = participant_.publisher().create_datawriter(&topic, writer_qos(effective), listener_.get(),
-                                                       fdds::StatusMask::all());
+  writer_ = participant_.publisher().create_datawriter(&topic, writer_qos(effective, keyed_of(topic)),
+                                                       listener_.get(), fdds::StatusMask::all());
   if (writer_ == nullptr) throw DdsError("cannot create writer on " + topic.get_name());
 }
 
@@ -362,7 +362,7 @@ void ReaderBase::start(const QosSpec& qos, const EndpointOptions& options) {
   if (options.deadline) effective.deadline = *options.deadline;
   if (options.depth) effective.depth = *options.depth;
   if (options.transient_local) effective.transient_local = *options.transient_local;
-  auto native_qos = reader_qos(effective);
+  auto native_qos = reader_qos(effective, keyed_of(topic_));
   if (options.max_samples_per_read) {
     native_qos.reader_resource_limits().max_samples_per_read = *options.max_samples_per_read;
   }

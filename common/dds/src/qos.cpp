@@ -1,5 +1,7 @@
 #include "fzm/dds/qos.hpp"
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+
 namespace fzm::dds {
 namespace {
 
@@ -32,28 +34,52 @@ void apply_common(Q& q, const QosSpec& spec) {
 
 // Fast DDS's default ResourceLimits allow 10 instances (keys) per endpoint:
 // an 11th robot's state, scan, goal, command or status is refused by the
-// writer and never reaches a reader (fzm-bench-fleet, 16 robots). Keys are
-// robot and arm ids, as many as the fleet has: no limit on instances (0),
-// and so none on samples in all (Fast DDS 2.9 requires max_samples
-// infinite when max_instances is); max_samples_per_instance stays 400.
-// Keep-last endpoints only (every catalogue topic): their history is
-// bounded by the depth per key anyway. A keep-all one (depth 0: the
-// logger's readers, the throughput publishers of the benches) keeps Fast
-// DDS's limits, which bound its memory -- lifted, the logger's record test
-// saw a keep-all writer's samples acknowledged too late (40 s).
+// writer (write fails) or by the reader (REJECTED_BY_INSTANCES_LIMIT, never
+// acknowledged) and never stored (fzm-bench-fleet, 16 robots; a recording
+// logger, whose readers are keep-all). Keys are robot and arm ids.
+//  - keep-last (every catalogue topic): no limit on instances (0), and so
+//    none on samples in all (Fast DDS 2.9 requires max_samples infinite when
+//    max_instances is); the depth per key bounds the history.
+//  - keep-all (the logger's readers, replay and the benches' publishers):
+//    finite limits, kKeepAllMaxInstances keys of kKeepAllSamplesPerInstance
+//    samples, max_samples their product (the consistency Fast DDS 2.9
+//    checks for keyed types). Unlimited would leave a keep-all reader's
+//    memory unbounded, and any caller that then sets a finite max_samples
+//    (fzm-logger-pub's --history did) makes Fast DDS refuse the keyed
+//    endpoint: "max_samples should be infinite when max_instances or
+//    max_samples_per_instance are infinite" (docs/logger.md, "Keys").
+//    Unkeyed: max_samples stays Fast DDS's 5000 (a deeper cache would only
+//    let a reader fall further behind, and Fast DDS erases taken samples
+//    from the front of a vector).
 template <class Q>
-void lift_instance_limit(Q& q, const QosSpec& spec) {
-  if (spec.depth == 0) return;
-  q.resource_limits().max_instances = 0;
-  q.resource_limits().max_samples = 0;
+void set_resource_limits(Q& q, const QosSpec& spec, Keyed keyed) {
+  auto& limits = q.resource_limits();
+  if (spec.depth != 0) {
+    limits.max_instances = 0;
+    limits.max_samples = 0;
+  } else if (keyed == Keyed::kYes) {
+    limits.max_instances = kKeepAllMaxInstances;
+    limits.max_samples_per_instance = kKeepAllSamplesPerInstance;
+    limits.max_samples = kKeepAllMaxSamplesKeyed;
+  } else {
+    limits.max_samples = kKeepAllMaxSamplesUnkeyed;
+  }
 }
 
 }  // namespace
 
-fdds::DataWriterQos writer_qos(const QosSpec& spec) {
+Keyed keyed_of(const fdds::TopicDescription& topic) {
+  const auto* participant = topic.get_participant();
+  if (participant == nullptr) return Keyed::kYes;
+  const fdds::TypeSupport type = participant->find_type(topic.get_type_name());
+  if (type.empty()) return Keyed::kYes;
+  return type->m_isGetKeyDefined ? Keyed::kYes : Keyed::kNo;
+}
+
+fdds::DataWriterQos writer_qos(const QosSpec& spec, Keyed keyed) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, spec);
-  lift_instance_limit(q, spec);
+  set_resource_limits(q, spec, keyed);
   // Data sharing stays off: with it on, plain types bypass the configured
   // transports, so an XML profile would no longer say how data travels.
   q.data_sharing().off();
@@ -71,10 +97,10 @@ fdds::DataWriterQos writer_qos(const QosSpec& spec) {
   return q;
 }
 
-fdds::DataReaderQos reader_qos(const QosSpec& spec) {
+fdds::DataReaderQos reader_qos(const QosSpec& spec, Keyed keyed) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply_common(q, spec);
-  lift_instance_limit(q, spec);
+  set_resource_limits(q, spec, keyed);
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   // Asks again for a lost sample as soon as a heartbeat shows the gap

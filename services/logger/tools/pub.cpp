@@ -1,18 +1,25 @@
 // fzm-logger-pub: a load generator for the logger's tests and benchmark.
 // Publishes --count samples on fzm/bench/ping (PingSample: seq 1..N, a
 // payload whose bytes are (seq + i) mod 256) or fzm/mobile/scan (RangeScan
-// of robot --id), from a keep-all reliable writer so the writer itself never
-// drops one, then waits until the readers have acknowledged everything.
+// of robot --id, or of --keys robots in turn), from a keep-all reliable
+// writer so the writer itself never drops one, then waits until the readers
+// have acknowledged everything. With --depth D, a keep-last writer instead
+// (as the services write), which waits after each round of --keys samples
+// until they are acknowledged, so none is replaced before it is delivered.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include "fzm/app/service.hpp"
 #include "fzm/dds/participant.hpp"
+#include "fzm/dds/qos.hpp"
 
 namespace {
 
@@ -25,20 +32,28 @@ std::int64_t monotonic_ns() {
 // A keep-all reliable writer tuned for throughput: a deep history and a
 // short heartbeat period, so acknowledgements free the history quickly
 // (Fast DDS's default heartbeat period is 3 s; a full keep-all history
-// would otherwise stall the writer until the next heartbeat).
+// would otherwise stall the writer until the next heartbeat). --history is
+// the whole history of an unkeyed (ping) writer; a keyed (scan) writer keeps
+// the factory's keep-all limits (fzm::dds::kKeepAllSamplesPerInstance per
+// robot, kKeepAllMaxInstances robots): Fast DDS 2.9 refuses a keyed writer
+// whose max_samples is below max_instances x max_samples_per_instance.
 template <class T>
 class FastWriter {
  public:
   FastWriter(fzm::dds::Participant& participant, const fzm::dds::Topic<T>& topic, std::int32_t history,
-             int heartbeat_ms)
+             int heartbeat_ms, int depth)
       : participant_(participant) {
     auto spec = topic.spec.qos;
-    spec.depth = 0;
-    auto qos = fzm::dds::writer_qos(spec);
+    spec.depth = depth;
+    using PubSub = typename fzm::dds::Topic<T>::PubSubType;
+    const auto keyed = PubSub().m_isGetKeyDefined ? fzm::dds::Keyed::kYes : fzm::dds::Keyed::kNo;
+    auto qos = fzm::dds::writer_qos(spec, keyed);
     qos.reliable_writer_qos().times.heartbeatPeriod =
         eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(heartbeat_ms) * 1'000'000u);
-    qos.resource_limits().max_samples = history;
-    qos.resource_limits().allocated_samples = history;
+    if (depth == 0) {
+      if (keyed == fzm::dds::Keyed::kNo) qos.resource_limits().max_samples = history;
+      qos.resource_limits().allocated_samples = std::min(history, qos.resource_limits().max_samples);
+    }
     qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
     writer_ = participant.publisher().create_datawriter(&participant.topic(topic), qos);
     if (writer_ == nullptr) throw fzm::dds::DdsError("cannot create writer");
@@ -58,10 +73,13 @@ class FastWriter {
     }
     return true;
   }
-  // A full history blocks, then times out: retry until written.
-  bool write(const T& sample, const fzm::app::ShutdownSignal& shutdown) {
+  // A full history blocks, then times out (max_blocking_time 1 s): retry
+  // until written, or until `give_up` has passed without a write succeeding
+  // (a writer refusing the sample for good: an instance limit).
+  bool write(const T& sample, const fzm::app::ShutdownSignal& shutdown, std::chrono::milliseconds give_up) {
+    const auto until = std::chrono::steady_clock::now() + give_up;
     while (!writer_->write(const_cast<T*>(&sample))) {
-      if (shutdown.requested()) return false;
+      if (shutdown.requested() || std::chrono::steady_clock::now() >= until) return false;
     }
     return true;
   }
@@ -87,6 +105,8 @@ int main(int argc, char** argv) {
   std::string id = "pub";
   std::int32_t history = 20000;
   int heartbeat_ms = 20;
+  int depth = 0;
+  std::uint32_t keys = 1;
   app.add_option("--heartbeat-ms", heartbeat_ms, "writer heartbeat period")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
@@ -104,6 +124,16 @@ int main(int argc, char** argv) {
   app.add_option("--wait", wait_s, "seconds to wait for readers and for acknowledgements")
       ->capture_default_str();
   app.add_option("--id", id, "robot id (scan)")->capture_default_str();
+  app.add_option(
+         "--keys", keys,
+         "robots (scan): with N > 1, sample k goes to robot <id><1 + (k-1) mod N> (keys of the topic)")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 100000u));
+  app.add_option("--depth", depth,
+                 "0: a keep-all writer; D > 0: keep-last D per key, waiting for every round of --keys "
+                 "samples to be acknowledged before the next")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000));
   CLI11_PARSE(app, argc, argv);
   fzm::app::ShutdownSignal shutdown;
   try {
@@ -122,8 +152,19 @@ int main(int argc, char** argv) {
       for (std::uint64_t seq = 1; seq <= count && !shutdown.requested(); ++seq) {
         if (period.count() > 0)
           std::this_thread::sleep_until(start + period * static_cast<std::int64_t>(seq - 1));
-        if (!writer.write(make(seq), shutdown)) break;
+        if (!writer.write(make(seq), shutdown, wait)) break;
         written = seq;
+        if (depth > 0 && (seq % keys == 0 || seq == count) &&
+            writer.native().wait_for_acknowledgments(
+                eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(wait_s), 0)) !=
+                eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+          spdlog::error("sample {} (a round of {}) not acknowledged within {} s", seq, keys, wait_s);
+          std::_Exit(1);  // unacknowledged samples: see the note on a stop below
+        }
+      }
+      if (written < count && !shutdown.requested()) {
+        spdlog::error("sample {} not written within {} s (refused by the writer)", written + 1, wait_s);
+        std::_Exit(1);  // unacknowledged samples: see the note on a stop below
       }
       if (written < count) {
         // Stopped by SIGINT/SIGTERM: say how far it got (fzm-bench-logger
@@ -149,7 +190,8 @@ int main(int argc, char** argv) {
       return 0;
     };
     if (topic == "ping") {
-      FastWriter<fzm::msg::PingSample> writer(participant, fzm::dds::topics::kPing, history, heartbeat_ms);
+      FastWriter<fzm::msg::PingSample> writer(participant, fzm::dds::topics::kPing, history, heartbeat_ms,
+                                              depth);
       fzm::msg::PingSample sample;
       sample.payload().resize(payload);
       return run(writer, [&](std::uint64_t seq) -> const fzm::msg::PingSample& {
@@ -160,11 +202,15 @@ int main(int argc, char** argv) {
         return sample;
       });
     }
-    FastWriter<fzm::msg::RangeScan> writer(participant, fzm::dds::topics::kRangeScan, history, heartbeat_ms);
+    FastWriter<fzm::msg::RangeScan> writer(participant, fzm::dds::topics::kRangeScan, history, heartbeat_ms,
+                                           depth);
     fzm::msg::RangeScan scan;
     scan.robot_id(id);
+    std::vector<std::string> robots;
+    for (std::uint32_t k = 1; keys > 1 && k <= keys; ++k) robots.push_back(id + std::to_string(k));
     scan.ranges_m().resize(payload);
     return run(writer, [&](std::uint64_t seq) -> const fzm::msg::RangeScan& {
+      if (!robots.empty()) scan.robot_id(robots[(seq - 1) % robots.size()]);
       scan.step(seq);
       scan.stamp_ns(static_cast<std::int64_t>(seq) * 50'000'000);
       for (std::size_t i = 0; i < payload; ++i)

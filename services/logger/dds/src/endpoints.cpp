@@ -3,6 +3,7 @@
 #include <fastdds/dds/core/LoanableSequence.hpp>
 
 #include <algorithm>
+#include <iterator>
 #include <set>
 
 #include "fzm/dds/topics.hpp"
@@ -163,11 +164,9 @@ std::size_t RawReader::drain(std::uint32_t topic, std::vector<Sample>& out) {
   const auto before = out.size();
   auto add = [&](std::vector<std::uint8_t>&& bytes, const fdds::SampleInfo& info) {
     const auto meta = meta_of(info);
-    const auto received = meta.reception_timestamp_ns > 0 ? meta.reception_timestamp_ns : now_ns();
-    last_log_time_ns_ = std::max(last_log_time_ns_, received);
     Sample& s = out.emplace_back();
     s.topic = topic;
-    s.log_time_ns = last_log_time_ns_;
+    s.log_time_ns = meta.reception_timestamp_ns > 0 ? meta.reception_timestamp_ns : now_ns();
     s.source_time_ns = meta.source_timestamp_ns;
     s.writer_guid = meta.writer_guid;
     s.sequence_number = meta.sequence_number;
@@ -184,6 +183,7 @@ std::size_t RawReader::drain(std::uint32_t topic, std::vector<Sample>& out) {
       }
       reader.return_loan(data, infos);
     }
+    finish_drained(out, before);
     return out.size() - before;
   }
   fdds::SampleInfo info;
@@ -193,7 +193,35 @@ std::size_t RawReader::drain(std::uint32_t topic, std::vector<Sample>& out) {
     if (auto bytes = serialize(sample)) add(std::move(*bytes), info);
   }
   handle_.type->deleteData(sample);
+  finish_drained(out, before);
   return out.size() - before;
+}
+
+void RawReader::finish_drained(std::vector<Sample>& out, std::size_t before) {
+  const auto first = out.begin() + static_cast<std::ptrdiff_t>(before);
+  if (handle_.type->m_isGetKeyDefined && out.size() - before > 1) {
+    // A take of a keyed topic returns its samples instance by instance
+    // (Fast DDS walks the keys), not in the order they arrived: a writer of
+    // several robots' samples would be stored robot by robot, its sequence
+    // numbers out of order. Back to arrival order, never reordering a
+    // writer's own samples: each writer's in sequence order with its time
+    // the latest arrival so far, then all by that time (stable).
+    std::stable_sort(first, out.end(), [](const Sample& a, const Sample& b) {
+      return a.writer_guid != b.writer_guid ? a.writer_guid < b.writer_guid
+                                            : a.sequence_number < b.sequence_number;
+    });
+    for (auto it = std::next(first); it != out.end(); ++it) {
+      const auto prev = std::prev(it);
+      if (prev->writer_guid == it->writer_guid)
+        it->log_time_ns = std::max(it->log_time_ns, prev->log_time_ns);
+    }
+    std::stable_sort(first, out.end(),
+                     [](const Sample& a, const Sample& b) { return a.log_time_ns < b.log_time_ns; });
+  }
+  for (auto it = first; it != out.end(); ++it) {
+    last_log_time_ns_ = std::max(last_log_time_ns_, it->log_time_ns);
+    it->log_time_ns = last_log_time_ns_;
+  }
 }
 
 RawWriter::RawWriter(dds::Participant& participant, const TopicInfo& info, const dds::QosSpec& qos,

@@ -4,9 +4,11 @@
 // and topic QoS for the endpoints built from the catalogue.
 
 #include <chrono>
+#include <cstdint>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/TopicDescription.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 
 #include "fzm/contract/qos.hpp"
@@ -25,8 +27,29 @@ namespace qos = contract::qos;
 // with 5 % loss at two thirds of its lossless rate (docs/deploy.md, "Loss").
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{2};
 
-eprosima::fastdds::dds::DataWriterQos writer_qos(const QosSpec& spec);
-eprosima::fastdds::dds::DataReaderQos reader_qos(const QosSpec& spec);
+// Resource limits of a keep-all endpoint (depth 0) of a keyed type: up to
+// kKeepAllMaxInstances keys (robot and arm ids; the largest fleet the
+// project runs is 64 robots), Fast DDS's default of 400 samples held per key
+// (kKeepAllSamplesPerInstance), and max_samples their product -- Fast DDS
+// 2.9 refuses to create a keyed endpoint whose max_samples is below
+// max_instances x max_samples_per_instance, or finite while either is
+// unlimited. These are bounds, not preallocations (allocated_samples stays
+// 100). A keep-all endpoint of a type without a key keeps Fast DDS's
+// max_samples of 5000 (its whole history; instances do not apply), and a
+// keep-last one has no limit on keys or samples (depth per key bounds it).
+inline constexpr std::int32_t kKeepAllMaxInstances = 256;
+inline constexpr std::int32_t kKeepAllSamplesPerInstance = 400;
+inline constexpr std::int32_t kKeepAllMaxSamplesKeyed = kKeepAllMaxInstances * kKeepAllSamplesPerInstance;
+inline constexpr std::int32_t kKeepAllMaxSamplesUnkeyed = 5000;
+
+// Whether a topic's type has a key (only keep-all limits depend on it).
+enum class Keyed : bool { kNo = false, kYes = true };
+// The key-ness of the type registered for `topic` in its participant
+// (kYes when the type is not found: the limits that are consistent for both).
+Keyed keyed_of(const eprosima::fastdds::dds::TopicDescription& topic);
+
+eprosima::fastdds::dds::DataWriterQos writer_qos(const QosSpec& spec, Keyed keyed = Keyed::kYes);
+eprosima::fastdds::dds::DataReaderQos reader_qos(const QosSpec& spec, Keyed keyed = Keyed::kYes);
 eprosima::fastdds::dds::TopicQos topic_qos(const QosSpec& spec);
 
 }  // namespace fzm::dds

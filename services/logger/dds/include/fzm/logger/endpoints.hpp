@@ -62,7 +62,8 @@ class RawReader : public dds::ReaderBase {
   // Drain mode: appends every sample waiting to `out` (topic index `topic`);
   // returns how many. Log time = the sample's reception stamp, kept from
   // going backwards (a retransmitted sample is received after later ones
-  // but delivered in order), so it is monotone per reader.
+  // but delivered in order), so it is monotone per reader. Samples are in
+  // arrival order, each writer's in sequence order (also with many keys).
   std::size_t drain(std::uint32_t topic, std::vector<Sample>& out);
 
   // Samples one take may return in drain mode.
@@ -74,6 +75,10 @@ class RawReader : public dds::ReaderBase {
  private:
   RawReader(dds::Participant& participant, TopicHandle handle, const dds::QosSpec& qos, Callback callback,
             Drain drain, dds::EndpointOptions options);
+  // Drain mode: orders the samples appended from `before` on by arrival
+  // (a keyed topic's take returns them by key) and keeps their log time
+  // from going backwards.
+  void finish_drained(std::vector<Sample>& out, std::size_t before);
   // A sample of the generated type as serialized CDR (nullopt if it fails).
   std::optional<std::vector<std::uint8_t>> serialize(void* sample) const;
   TopicHandle handle_;
