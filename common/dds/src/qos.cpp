@@ -35,8 +35,9 @@ void apply_common(Q& q, const QosSpec& spec) {
 // Fast DDS's default ResourceLimits allow 10 instances (keys) per endpoint:
 // an 11th robot's state, scan, goal, command or status is refused by the
 // writer (write fails) or by the reader (REJECTED_BY_INSTANCES_LIMIT, which
-// Fast DDS 2.9 marks irrelevant: acknowledged as if delivered, dropped) (fzm-bench-fleet, 16 robots; a recording
-// logger, whose readers are keep-all). Keys are robot and arm ids.
+// Fast DDS 2.9 marks irrelevant: acknowledged as if delivered, and dropped)
+// and never stored (fzm-bench-fleet, 16 robots; a recording logger, whose
+// readers are keep-all). Keys are robot and arm ids.
 //  - keep-last (every catalogue topic): no limit on instances (0), and so
 //    none on samples in all (Fast DDS 2.9 requires max_samples infinite when
 //    max_instances is); the depth per key bounds the history.
