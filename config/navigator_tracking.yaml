@@ -119,10 +119,12 @@ tracking:
   yield_reverse_mps: 0       # > 0: back off when the way aside is behind (the rooms' robots cannot reverse)
   clear_radius_m: 0.6        # map cells this near a mover's trail (not where it is) are forgotten
   clear_trail_s: 1.0
-  # A body closing on the robot before its track is classified moving (3
-  # hits, > 0.3 m/s toward the robot) caps the robot's speed toward it, as a
-  # mover does in the guard; held 0.25 s.
-  approach_cue: true
+  # The approach cue (docs/navigator.md, "The guard"): a body closing on the
+  # robot before its track is classified moving caps the robot's speed
+  # toward it, as a mover does. Off: measured on the quality benchmark it
+  # halves the at-fault collisions with distracted walkers (21 -> 10 in 100
+  # rooms) but costs the doorway row (94 -> 85 %, 0 -> 2 at fault).
+  approach_cue: false
   tracker:
     horizon_s: 3.0           # predicted clearance / time to collision looked for this far ahead
 

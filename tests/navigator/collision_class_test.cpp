@@ -196,7 +196,7 @@ TEST(BenchmarkWorlds, TheApproachCueTakesAtFaultCollisionsOutOfDistractedRooms) 
   spec.moving = 2;
   spec.mover_behavior = sim::MoverBehavior::kDistracted;
   NavigatorParams with = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml");
-  ASSERT_TRUE(with.tracking.approach_cue) << "the tracking file ships the cue on";
+  with.tracking.approach_cue = true;  // off in the file (docs/navigator.md, "The guard")
   NavigatorParams without = with;
   without.tracking.approach_cue = false;
   const ControllerSet controllers = load_controllers(with);

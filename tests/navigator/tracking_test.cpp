@@ -37,7 +37,7 @@ void ring_scan(const std::vector<Circle>& world, double t, const Vector2d& robot
   view = {-kPi, 2 * kPi / 16, 0.02, 5.0, ranges};
 }
 
-NavigatorParams params(bool tracking, bool approach_cue = true) {
+NavigatorParams params(bool tracking, bool approach_cue = false) {
   NavigatorParams p = load_params(FZM_SOURCE_DIR "/config/navigator_tracking.yaml");
   p.tracking.enabled = tracking;
   p.tracking.approach_cue = approach_cue;
