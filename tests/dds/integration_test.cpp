@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -46,19 +47,19 @@ TEST_F(Fixture, KeyedSamplesCrossProcessesPerInstance) {
   EXPECT_EQ(xs["r2"], (std::vector<double>{-1, -2, -3, -4, -5}));
 }
 
-// A fleet's worth of keys: Fast DDS's default allows 10 instances per
-// writer and reader, and an 11th robot's samples were refused
-// (fzm-bench-fleet at 16 robots); the factory lifts the limit.
-TEST_F(Fixture, SixtyFourRobotsKeysAllArrive) {
+// Sixty-four robots' states from another participant, written with this
+// history (nullopt: the topic's keep-last; 0: keep-all): every key arrives.
+void sixty_four_robots_arrive(Fixture& f, std::optional<int> depth) {
   std::mutex m;
   std::set<std::string> seen;
-  fzm::dds::Reader<msg::MobileState> reader(participant, topics::kMobileState,
+  fzm::dds::Reader<msg::MobileState> reader(f.participant, topics::kMobileState,
                                             [&](const msg::MobileState& s, const fzm::dds::SampleMeta&) {
                                               std::lock_guard lock(m);
                                               seen.insert(s.robot_id().to_string());
-                                            });
-  fzm::dds::Participant sender({.domain_id = domain.id(), .name = "integration-test-fleet"});
-  fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState);
+                                            },
+                                            {.depth = depth});
+  fzm::dds::Participant sender({.domain_id = f.domain.id(), .name = "integration-test-fleet"});
+  fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState, {.depth = depth});
   ASSERT_TRUE(wait_until([&] { return writer.matched() == 1; }, 20s));
   for (int k = 1; k <= 64; ++k) {
     msg::MobileState s;
@@ -74,33 +75,18 @@ TEST_F(Fixture, SixtyFourRobotsKeysAllArrive) {
       20s));
 }
 
+// A fleet's worth of keys: Fast DDS's default allows 10 instances per
+// writer and reader, and an 11th robot's samples were refused
+// (fzm-bench-fleet at 16 robots); the factory lifts the limit.
+TEST_F(Fixture, SixtyFourRobotsKeysAllArrive) {
+  sixty_four_robots_arrive(*this, std::nullopt);
+}
+
 // The same with keep-all endpoints on both sides (the logger's readers, the
 // benches' publishers): Fast DDS's default of 10 instances refused the
 // 11th robot here too (the writer's write failed).
 TEST_F(Fixture, SixtyFourRobotsKeysAllArriveKeepAll) {
-  std::mutex m;
-  std::set<std::string> seen;
-  fzm::dds::Reader<msg::MobileState> reader(participant, topics::kMobileState,
-                                            [&](const msg::MobileState& s, const fzm::dds::SampleMeta&) {
-                                              std::lock_guard lock(m);
-                                              seen.insert(s.robot_id().to_string());
-                                            },
-                                            {.depth = 0});
-  fzm::dds::Participant sender({.domain_id = domain.id(), .name = "integration-test-fleet-all"});
-  fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState, {.depth = 0});
-  ASSERT_TRUE(wait_until([&] { return writer.matched() == 1; }, 20s));
-  for (int k = 1; k <= 64; ++k) {
-    msg::MobileState s;
-    s.robot_id("r" + std::to_string(k));
-    s.step(1);
-    EXPECT_TRUE(writer.write(s)) << "robot r" << k;
-  }
-  ASSERT_TRUE(wait_until(
-      [&] {
-        std::lock_guard lock(m);
-        return seen.size() == 64;
-      },
-      20s));
+  sixty_four_robots_arrive(*this, 0);
 }
 
 TEST_F(Fixture, TransientLocalSampleReachesLateJoiner) {

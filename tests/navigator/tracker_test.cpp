@@ -185,18 +185,29 @@ INSTANTIATE_TEST_SUITE_P(
                    Vector2d(0.4, 0.0)}),
     [](const ::testing::TestParamInfo<MotionCase>& i) { return std::string(i.param.name); });
 
+// Bodies at rest (radius 0.3, 0.15, 0.5), and the robot driving past them
+// at 0.5 m/s, turning at turn_rate.
+World bodies_at_rest() {
+  World w;
+  w.circles.push_back({Vector2d(3.0, 1.0), 0.3});
+  w.circles.push_back({Vector2d(1.5, -1.2), 0.15});
+  w.circles.push_back({Vector2d(4.5, -0.8), 0.5});
+  return w;
+}
+Robot driving_past(double turn_rate) {
+  Robot r;
+  r.velocity = Vector2d(0.5, 0.1);
+  r.turn_rate = turn_rate;
+  return r;
+}
+
 // Bodies at rest (radius 0.15, 0.3, 0.5) seen by a robot that drives past
 // them, straight or turning: tracks, never moving, with 16, 32 or 64 beams.
 TEST(NavTracker, StaticBodiesAreNotMoving) {
   for (int beams : {16, 32, 64}) {
     for (double turn : {0.0, 0.3, -0.8}) {
-      World w;
-      w.circles.push_back({Vector2d(3.0, 1.0), 0.3});
-      w.circles.push_back({Vector2d(1.5, -1.2), 0.15});
-      w.circles.push_back({Vector2d(4.5, -0.8), 0.5});
-      Robot r;
-      r.velocity = Vector2d(0.5, 0.1);
-      r.turn_rate = turn;
+      const World w = bodies_at_rest();
+      const Robot r = driving_past(turn);
       Tracker tr(TrackerParams{});
       Ring ring;
       ring.beams = beams;
@@ -514,13 +525,8 @@ TEST(NavTrackerApproach, RecedingAndStaticBodiesAreNotCued) {
   }
   for (int beams : {16, 64}) {
     for (double turn : {0.0, 0.3, -0.8}) {
-      World w;
-      w.circles.push_back({Vector2d(3.0, 1.0), 0.3});
-      w.circles.push_back({Vector2d(1.5, -1.2), 0.15});
-      w.circles.push_back({Vector2d(4.5, -0.8), 0.5});
-      Robot r;
-      r.velocity = Vector2d(0.5, 0.1);
-      r.turn_rate = turn;
+      const World w = bodies_at_rest();
+      const Robot r = driving_past(turn);
       Tracker tr(TrackerParams{});
       Ring ring;
       ring.beams = beams;

@@ -608,10 +608,6 @@ void Executor::handle_stuck(ExecutionOutput& out) {
   report(out, StepState::kActive, step_name() + ": " + note);
 }
 
-}  // namespace fzm::planner
-
-namespace fzm::planner {
-
 std::optional<Pose2> Executor::door_frame(std::size_t gateway) const {
   // The door's pose in the odometry frame, from a side whose sector is
   // placed (the robot's first): x along the normal into that sector, y along the door.
