@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -120,3 +122,61 @@ TEST(HeldInputs, OfAKeepLastOneTopicOnlyTheNewestOfEachWriterAndKeyIsHandedOver)
 }
 
 }  // namespace
+
+using fzm::lockstep::AwaitedStreams;
+using namespace std::chrono_literals;
+
+TEST(AwaitedStreams, NothingIsAwaitedBeforeAKeyIsSeen) {
+  AwaitedStreams streams(1s);
+  const auto t0 = AwaitedStreams::Clock::time_point{};
+  EXPECT_FALSE(streams.check(5, t0).wait);
+  EXPECT_TRUE(streams.awaited().empty());
+}
+
+TEST(AwaitedStreams, StepKWaitsForTheSampleOfStepKMinusOne) {
+  AwaitedStreams streams(1s);
+  const auto t0 = AwaitedStreams::Clock::time_point{};
+  streams.seen("r1", 3);
+  EXPECT_FALSE(streams.check(4, t0).wait);  // step 3's sample is there
+  EXPECT_TRUE(streams.check(5, t0).wait);   // step 4's is not yet
+  EXPECT_TRUE(streams.check(5, t0 + 900ms).wait);
+  streams.seen("r1", 4);
+  const auto answer = streams.check(5, t0 + 950ms);
+  EXPECT_FALSE(answer.wait);
+  EXPECT_TRUE(answer.late.empty());
+  EXPECT_EQ(streams.gave_up(), 0u);
+}
+
+TEST(AwaitedStreams, AStoppedSourceCostsOneWaitNotOnePerStep) {
+  AwaitedStreams streams(1s);
+  const auto t0 = AwaitedStreams::Clock::time_point{};
+  streams.seen("r1", 9);
+  streams.seen("r2", 9);
+  streams.seen("r2", 10);
+  EXPECT_TRUE(streams.check(11, t0).wait);  // r1's step 10 is missing
+  const auto answer = streams.check(11, t0 + 1s);
+  EXPECT_FALSE(answer.wait);
+  EXPECT_EQ(answer.late, std::vector<std::string>{"r1"});
+  EXPECT_EQ(streams.awaited(), std::vector<std::string>{"r2"});
+  // r1 is no longer awaited; r2 still is.
+  streams.seen("r2", 11);
+  EXPECT_FALSE(streams.check(12, t0 + 1s).wait);
+  EXPECT_TRUE(streams.check(13, t0 + 1s).wait);
+  EXPECT_EQ(streams.gave_up(), 1u);
+}
+
+TEST(AwaitedStreams, AForgottenKeyIsAwaitedAgainOnceItComesBack) {
+  AwaitedStreams streams(500ms);
+  const auto t0 = AwaitedStreams::Clock::time_point{};
+  streams.seen("r1", 1);
+  EXPECT_TRUE(streams.check(3, t0).wait);
+  EXPECT_FALSE(streams.check(3, t0 + 500ms).wait);
+  EXPECT_FALSE(streams.check(4, t0 + 600ms).wait);  // forgotten: no wait
+  streams.seen("r1", 4);
+  EXPECT_FALSE(streams.check(5, t0 + 700ms).wait);
+  EXPECT_TRUE(streams.check(6, t0 + 700ms).wait);  // awaited again
+  // The wait of a new step starts at its own first check.
+  EXPECT_TRUE(streams.check(6, t0 + 1100ms).wait);
+  EXPECT_FALSE(streams.check(6, t0 + 1200ms).wait);
+  EXPECT_EQ(streams.gave_up(), 2u);
+}

@@ -50,4 +50,36 @@ std::vector<Mark> Manifest::marks() const {
   return out;
 }
 
+void AwaitedStreams::seen(const std::string& key, std::uint64_t step) {
+  auto [it, fresh] = newest_.try_emplace(key, step);
+  if (!fresh) it->second = std::max(it->second, step);
+}
+
+AwaitedStreams::Answer AwaitedStreams::check(std::uint64_t k, Clock::time_point now) {
+  Answer answer;
+  const auto late = [k](const auto& entry) { return k > 0 && entry.second + 1 < k; };
+  if (std::none_of(newest_.begin(), newest_.end(), late)) {
+    since_.reset();
+    return answer;
+  }
+  if (!since_) since_ = now;
+  if (now - *since_ < patience_) {
+    answer.wait = true;
+    return answer;
+  }
+  for (const auto& entry : newest_)
+    if (late(entry)) answer.late.push_back(entry.first);
+  std::erase_if(newest_, late);
+  ++gave_up_;
+  since_.reset();
+  return answer;
+}
+
+std::vector<std::string> AwaitedStreams::awaited() const {
+  std::vector<std::string> out;
+  out.reserve(newest_.size());
+  for (const auto& entry : newest_) out.push_back(entry.first);
+  return out;
+}
+
 }  // namespace fzm::lockstep

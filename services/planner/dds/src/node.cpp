@@ -1,5 +1,6 @@
 #include "node.hpp"
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -14,7 +15,12 @@ using namespace dds_edge;
 
 PlannerNode::PlannerNode(dds::Participant& participant, std::shared_ptr<const TopologicalMap> map,
                          NodeOptions options)
-    : map_(std::move(map)), options_(std::move(options)), planner_(map_), ledger_(options_.lockstep_name) {
+    : map_(std::move(map)),
+      options_(std::move(options)),
+      planner_(map_),
+      tracks_awaited_(std::chrono::duration_cast<lockstep::AwaitedStreams::Clock::duration>(
+          std::chrono::duration<double>(options_.tracks_wait_s))),
+      ledger_(options_.lockstep_name) {
   // Fail at start-up on bad execution parameters, not on the first plan.
   if (options_.geometric) Executor probe(map_, options_.execution);
   auto reader = [this, &participant](auto& slot, const auto& topic) {
@@ -138,8 +144,7 @@ std::uint64_t PlannerNode::instance_epoch() {
 void PlannerNode::hold(const Event& event) {
   if (const auto* t = std::get_if<msg::TrackedObstacles>(&event); t && manifest_.active()) {
     const std::string robot = t->robot_id().to_string();
-    auto [newest, fresh] = tracks_newest_.try_emplace(robot, t->step());
-    if (!fresh) newest->second = std::max(newest->second, t->step());
+    tracks_awaited_.seen(robot, t->step());
     tracks_held_[robot].push_back(*t);
     return;
   }
@@ -336,22 +341,16 @@ bool PlannerNode::tracks_pending(std::uint64_t k) {
   // The navigator writes step k - 1's tracks before its acknowledgement of
   // k - 1, so before step k begins; they may still be on their way. A
   // robot whose tracks were never seen (a navigator without tracking) is
-  // not waited for; a navigator gone silent only for tracks_wait_s.
-  if (!options_.geometric || k == 0) return false;
-  bool late = false;
-  for (const auto& [robot, newest] : tracks_newest_) late = late || newest + 1 < k;
-  if (!late) {
-    tracks_since_.reset();
-    return false;
-  }
-  const auto now = std::chrono::steady_clock::now();
-  if (!tracks_since_) tracks_since_ = now;
-  if (now - *tracks_since_ < std::chrono::duration<double>(options_.tracks_wait_s)) return true;
-  if (tracks_gave_up_++ == 0)
-    spdlog::warn("planner: step {}: no tracks of step {} after {:.1f} s: answered without them", k, k - 1,
-                 options_.tracks_wait_s);
-  tracks_since_.reset();
-  return false;
+  // not waited for; one whose tracks stop is waited for once, then
+  // forgotten until they come again.
+  if (!options_.geometric) return false;
+  const auto answer = tracks_awaited_.check(k, std::chrono::steady_clock::now());
+  if (!answer.late.empty())
+    spdlog::warn(
+        "planner: step {}: no tracks of step {} from {} after {:.1f} s: answered without them, "
+        "and not waited for again until they come",
+        k, k - 1, fmt::join(answer.late, ", "), options_.tracks_wait_s);
+  return answer.wait;
 }
 
 void PlannerNode::handle_tracks(std::uint64_t k) {

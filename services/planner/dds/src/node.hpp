@@ -148,9 +148,7 @@ class PlannerNode {
   bool resent_ = false;                      // a state of the acknowledged step came again
   // Lockstep: the navigator's tracks by robot, held until the step after the one they were measured at.
   std::map<std::string, std::vector<msg::TrackedObstacles>> tracks_held_;
-  std::map<std::string, std::uint64_t> tracks_newest_;  // the newest measuring step received, per robot
-  std::optional<std::chrono::steady_clock::time_point> tracks_since_;  // the current step waits since
-  std::uint64_t tracks_gave_up_ = 0;                                   // steps answered without them
+  lockstep::AwaitedStreams tracks_awaited_;  // by robot: waited for once seen
   bool clock_ended_ = false;
   lockstep::OutputLedger ledger_;
   struct FirstClock {

@@ -13,9 +13,11 @@
 ///   step whose manifest covers it, then hands them over in one canonical
 ///   order (producing step, topic, writer, key, seq), so an answer to step k
 ///   depends on what was written up to step k and never on the order or the
-///   moment DDS delivered it.
+///   moment DDS delivered it;
+/// - an `AwaitedStreams` waits, boundedly, for a stream no manifest names.
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -222,6 +224,41 @@ class HeldInputs {
   std::vector<Held> held_;
   std::uint64_t arrival_ = 0;
   std::map<std::tuple<std::string, std::string, std::string>, std::uint64_t, std::less<>> received_;
+};
+
+/// Streams a participant waits for although no manifest names them (the
+/// navigator's tracks at the planner: written for step j before the
+/// navigator acknowledges j, so due before step j + 1 begins). A key is
+/// awaited only once a sample of it has been seen, and at most `patience`
+/// of wall clock per step. A key a step gives up on is forgotten until its
+/// next sample, so a source that stops (a navigator restarted without
+/// tracking) costs one wait, not one on every later step.
+class AwaitedStreams {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit AwaitedStreams(Clock::duration patience) : patience_(patience) {}
+
+  /// A sample of `key` measured at `step` has arrived.
+  void seen(const std::string& key, std::uint64_t step);
+
+  struct Answer {
+    bool wait = false;              ///< step k must wait for more samples
+    std::vector<std::string> late;  ///< keys given up on now (and forgotten), in key order
+  };
+  /// Whether step `k` may go on at `now`: every awaited key has a sample
+  /// measured at k - 1 or later, or the step has waited `patience`.
+  Answer check(std::uint64_t k, Clock::time_point now);
+
+  /// Steps that went on without an awaited key's sample.
+  std::uint64_t gave_up() const { return gave_up_; }
+  /// The keys awaited now.
+  std::vector<std::string> awaited() const;
+
+ private:
+  Clock::duration patience_;
+  std::map<std::string, std::uint64_t> newest_;  // newest measuring step per awaited key
+  std::optional<Clock::time_point> since_;       // the step waiting now waits since
+  std::uint64_t gave_up_ = 0;
 };
 
 }  // namespace fzm::lockstep
