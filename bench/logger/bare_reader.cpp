@@ -62,12 +62,16 @@ int main(int argc, char** argv) {
   std::string topic_name = "fzm/bench/ping";
   std::uint64_t count = 0;
   double timeout_s = 600;
+  int ack_delay_ms = static_cast<int>(RawReader::kDrainAckDelay.count());
   app.add_option("--topic", topic_name, "catalogue topic to read")->capture_default_str();
   app.add_option("--count", count, "exit once this many samples have arrived (0: run until stopped)")
       ->capture_default_str();
   app.add_option("--timeout", timeout_s, "give up after this many seconds")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--ack-delay-ms", ack_delay_ms, "as fzm-logger's --ack-delay-ms")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   CLI11_PARSE(app, argc, argv);
   fzm::app::ShutdownSignal shutdown;
   try {
@@ -84,6 +88,7 @@ int main(int argc, char** argv) {
     std::atomic<bool> pending{false};
     std::atomic<std::uint64_t> lost{0};
     fzm::dds::EndpointOptions endpoint;
+    endpoint.heartbeat_response_delay = std::chrono::milliseconds(ack_delay_ms);
     endpoint.hooks.on_sample_lost = [&](std::uint64_t total) { lost.store(total); };
     // The logger's own notify: only the first arrival after a drain began
     // takes the lock.

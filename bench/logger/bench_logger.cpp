@@ -160,12 +160,14 @@ std::vector<fzm::process::Child> spawn_publishers(const std::string& bin,
 
 // The floor: the same publishers into a reader that only counts.
 BareRun bare_rate(const std::string& bin, int domain, const fs::path& dir, std::uint64_t total,
-                  int publishers, std::size_t payload, const std::vector<std::string>& pub_args) {
+                  int publishers, std::size_t payload, int ack_delay_ms,
+                  const std::vector<std::string>& pub_args) {
   using fzm::process::Child;
   const fs::path out = dir / ("fzm-bench-logger-bare-" + std::to_string(::getpid()) + ".out");
   fs::remove(out);
   const std::map<std::string, std::string> env{{"FZM_DOMAIN", std::to_string(domain)}};
-  auto reader = Child::spawn({{bin + "/fzm-bench-logger-bare-reader", "--log-level", "warn"},
+  auto reader = Child::spawn({{bin + "/fzm-bench-logger-bare-reader", "--log-level", "warn", "--ack-delay-ms",
+                               std::to_string(ack_delay_ms)},
                               env,
                               "",
                               fzm::process::Output::kFile,
@@ -196,17 +198,18 @@ BareRun bare_rate(const std::string& bin, int domain, const fs::path& dir, std::
 }
 
 LoggerRun logger_rate(const std::string& bin, int domain, const fs::path& path, std::uint64_t total,
-                      int publishers, std::size_t payload, int batch,
+                      int publishers, std::size_t payload, int batch, int ack_delay_ms,
                       const std::vector<std::string>& pub_args) {
   using fzm::process::Child;
   fs::remove(path);
   const std::map<std::string, std::string> env{{"FZM_DOMAIN", std::to_string(domain)}};
-  auto logger = Child::spawn({{bin + "/fzm-logger", "-o", path.string(), "--include", "fzm/bench/ping",
-                               "--batch-samples", std::to_string(batch), "--log-level", "warn"},
-                              env,
-                              "",
-                              fzm::process::Output::kDiscard,
-                              ""});
+  auto logger = Child::spawn(
+      {{bin + "/fzm-logger", "-o", path.string(), "--include", "fzm/bench/ping", "--batch-samples",
+        std::to_string(batch), "--ack-delay-ms", std::to_string(ack_delay_ms), "--log-level", "warn"},
+       env,
+       "",
+       fzm::process::Output::kDiscard,
+       ""});
   const auto per = total / static_cast<std::uint64_t>(publishers);
   auto pubs = spawn_publishers(bin, env, per, publishers, payload, pub_args);
   LoggerRun run;
@@ -356,6 +359,13 @@ int main(int argc, char** argv) {
                  "recording and split what it cost (written / taken / committed), --kill-runs times")
       ->check(CLI::PositiveNumber);
   app.add_option("--kill-runs", kill_runs, "runs of --kill-after per size")->check(CLI::Range(1, 100));
+  std::vector<int> ack_delays{20};  // fzm-logger's --ack-delay-ms default (RawReader::kDrainAckDelay)
+  app.add_option(
+         "--ack-delays", ack_delays,
+         "the readers' --ack-delay-ms (logger and bare reader): a row per value, alternated per size, "
+         "so a change is measured beside the default in one run")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   CLI11_PARSE(app, argc, argv);
   std::optional<fzm::dds::DomainLease> lease;
   if (domain < 0) domain = lease.emplace().id();
@@ -384,36 +394,38 @@ int main(int argc, char** argv) {
     return all_ok ? 0 : 1;
   }
   std::printf(
-      "| sample size | samples | publishers | bare reader (samples/s) | logger (samples/s) | logger / bare | "
+      "| sample size | samples | publishers | ack delay (ms) | bare reader (samples/s) | logger (samples/s) "
+      "| logger / bare | "
       "over (s) | raw SQLite (rows/s) | logger / raw | stored | lost | bare CPU µs/sample | logger CPU "
       "µs/sample | raw CPU µs/row | publishers CPU µs/sample |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool all_ok = true;
   for (const auto size : sizes) {
     if (size < kPingOverhead) {
       std::fprintf(stderr, "size %zu < %zu\n", size, kPingOverhead);
       return 2;
     }
-    const auto bare =
-        bare_rate(bin, domain, fs::path(dir), samples, publishers, size - kPingOverhead, pub_args);
-    const auto logger = logger_rate(bin, domain, fs::path(dir) / "fzm-bench-logger.db", samples, publishers,
-                                    size - kPingOverhead, batch, pub_args);
-    const auto raw =
-        raw_insert_rate(fs::path(dir) / "fzm-bench-raw.db", samples, size, static_cast<std::size_t>(batch));
-    const double n = static_cast<double>(samples);
-    std::printf(
-        "| %zu B | %llu | %d | %.0f | %.0f | %.2f | %.2f | %.0f | %.2f | %llu | %llu | %.2f | %.2f | %.2f | "
-        "%.2f "
-        "|%s%s\n",
-        size, static_cast<unsigned long long>(samples), publishers, bare.rate, logger.rate,
-        bare.rate > 0 ? logger.rate / bare.rate : 0, logger.seconds, raw.rate, logger.rate / raw.rate,
-        static_cast<unsigned long long>(logger.stored), static_cast<unsigned long long>(logger.lost),
-        bare.cpu_s * 1e6 / n, logger.logger_cpu_s * 1e6 / n, raw.cpu_us, logger.publishers_cpu_s * 1e6 / n,
-        logger.ok ? "" : " INCOMPLETE", bare.ok ? "" : " BARE-INCOMPLETE");
-    std::fflush(stdout);
-    all_ok = all_ok && logger.ok && bare.ok;
-    fs::remove(fs::path(dir) / "fzm-bench-logger.db");
-    fs::remove(fs::path(dir) / "fzm-bench-raw.db");
+    for (const int ack : ack_delays) {
+      const auto bare =
+          bare_rate(bin, domain, fs::path(dir), samples, publishers, size - kPingOverhead, ack, pub_args);
+      const auto logger = logger_rate(bin, domain, fs::path(dir) / "fzm-bench-logger.db", samples, publishers,
+                                      size - kPingOverhead, batch, ack, pub_args);
+      const auto raw =
+          raw_insert_rate(fs::path(dir) / "fzm-bench-raw.db", samples, size, static_cast<std::size_t>(batch));
+      const double n = static_cast<double>(samples);
+      std::printf(
+          "| %zu B | %llu | %d | %d | %.0f | %.0f | %.2f | %.2f | %.0f | %.2f | %llu | %llu | %.2f | %.2f | "
+          "%.2f | %.2f |%s%s\n",
+          size, static_cast<unsigned long long>(samples), publishers, ack, bare.rate, logger.rate,
+          bare.rate > 0 ? logger.rate / bare.rate : 0, logger.seconds, raw.rate, logger.rate / raw.rate,
+          static_cast<unsigned long long>(logger.stored), static_cast<unsigned long long>(logger.lost),
+          bare.cpu_s * 1e6 / n, logger.logger_cpu_s * 1e6 / n, raw.cpu_us, logger.publishers_cpu_s * 1e6 / n,
+          logger.ok ? "" : " INCOMPLETE", bare.ok ? "" : " BARE-INCOMPLETE");
+      std::fflush(stdout);
+      all_ok = all_ok && logger.ok && bare.ok;
+      fs::remove(fs::path(dir) / "fzm-bench-logger.db");
+      fs::remove(fs::path(dir) / "fzm-bench-raw.db");
+    }
   }
   return all_ok ? 0 : 1;
 }

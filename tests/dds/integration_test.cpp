@@ -2,6 +2,7 @@
 // samples, late joiners, deadlines, liveliness. Each test has its own domain.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <csignal>
 #include <mutex>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <thread>
 
 #include "fzm/dds/participant.hpp"
+#include "fzm/dds/qos.hpp"
 #include "fzm/testing/harness.hpp"
 
 namespace {
@@ -87,6 +89,46 @@ TEST_F(Fixture, SixtyFourRobotsKeysAllArrive) {
 // 11th robot here too (the writer's write failed).
 TEST_F(Fixture, SixtyFourRobotsKeysAllArriveKeepAll) {
   sixty_four_robots_arrive(*this, 0);
+}
+
+// More robots than a keep-all reader's key limit (the logger's readers):
+// Fast DDS 2.9 acknowledges the extra keys' samples and drops them; the
+// reader counts them as dropped for the limit, so the logger can count them
+// as lost instead of losing them silently.
+TEST_F(Fixture, SamplesOfKeysBeyondAKeepAllReadersLimitAreCountedAsDropped) {
+  constexpr int kRobots = fzm::dds::kKeepAllMaxInstances + 8;
+  std::mutex m;
+  std::set<std::string> seen;
+  std::atomic<std::uint64_t> hooked{0};
+  fzm::dds::EndpointOptions options{.depth = 0};
+  options.hooks.on_instance_limit_drop = [&](std::uint64_t total) { hooked.store(total); };
+  fzm::dds::Reader<msg::MobileState> reader(
+      participant, topics::kMobileState,
+      [&](const msg::MobileState& s, const fzm::dds::SampleMeta&) {
+        std::lock_guard lock(m);
+        seen.insert(s.robot_id().to_string());
+      },
+      options);
+  fzm::dds::Participant sender({.domain_id = domain.id(), .name = "integration-test-fleet"});
+  fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState);  // keep-last: no key limit
+  ASSERT_TRUE(wait_until([&] { return writer.matched() == 1; }, 20s));
+  for (int k = 1; k <= kRobots; ++k) {
+    msg::MobileState s;
+    s.robot_id("r" + std::to_string(k));
+    s.step(1);
+    ASSERT_TRUE(writer.write(s)) << "robot r" << k;
+  }
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(m);
+        return seen.size() + reader.events().instance_limit_drops.load() == static_cast<std::size_t>(kRobots);
+      },
+      20s))
+      << "delivered " << seen.size() << ", dropped " << reader.events().instance_limit_drops.load();
+  std::lock_guard lock(m);
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(fzm::dds::kKeepAllMaxInstances));
+  EXPECT_EQ(reader.events().instance_limit_drops.load(), 8u);
+  EXPECT_EQ(hooked.load(), 8u);
 }
 
 TEST_F(Fixture, TransientLocalSampleReachesLateJoiner) {

@@ -203,6 +203,37 @@ TEST(LoggerRecord, TwentyFourRobotsPerWriterEveryKeyAndSampleStored) {
   fs::remove_all(dir);
 }
 
+// More robots than the logger's readers keep keys for (256): Fast DDS
+// acknowledges the extra robots' samples to their writer and drops them.
+// They are counted as lost, never lost silently.
+TEST(LoggerRecord, SamplesOfRobotsBeyondTheKeyLimitAreCountedLost) {
+  fzm::testing::DomainLease domain;
+  const auto dir = scratch("key-limit");
+  const auto db = (dir / "keys.db").string();
+  constexpr int kRobots = 256 + 8;  // fzm::dds::kKeepAllMaxInstances + 8
+  constexpr int kRounds = 2;
+  fzm::testing::ProcessGroup procs(domain.id());
+  auto& logger = procs.start("logger", command_for("fzm-logger", {"-o", db, "--include", "fzm/mobile/scan",
+                                                                  "--await-writers", "fzm/mobile/scan=1",
+                                                                  "--log-level", "warn"}));
+  auto& pub = procs.start(
+      "scan", command_for("fzm-logger-pub", {"--topic", "scan", "--id", "r", "--keys", std::to_string(kRobots),
+                                             "--depth", "1", "--count", std::to_string(kRobots * kRounds),
+                                             "--payload", "16", "--wait", "30", "--log-level", "warn"}));
+  const auto published = pub.wait_for(60s);
+  ASSERT_TRUE(published.has_value()) << "publisher did not finish";
+  ASSERT_TRUE(published->success()) << published->describe();
+  const auto status = logger.terminate(10s);
+  ASSERT_TRUE(status.success()) << status.describe();
+
+  LogFile log(db);
+  const auto* scan = log.find_topic("fzm/mobile/scan");
+  ASSERT_NE(scan, nullptr);
+  EXPECT_EQ(scan->samples, std::uint64_t{256} * kRounds);
+  EXPECT_EQ(scan->lost, std::uint64_t{8} * kRounds);
+  fs::remove_all(dir);
+}
+
 TEST(LoggerRecord, SigkillLeavesEveryCommittedBatchWhole) {
   fzm::testing::DomainLease domain;
   const auto dir = scratch("kill");

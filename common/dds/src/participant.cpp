@@ -339,6 +339,17 @@ class ReaderBase::Listener : public fdds::DataReaderListener {
   }
   void on_sample_rejected(fdds::DataReader*, const fdds::SampleRejectedStatus& s) override {
     count_lost(owner_.events_.samples_rejected, s);
+    if (s.last_reason != fdds::REJECTED_BY_INSTANCES_LIMIT || s.total_count_change <= 0) return;
+    const auto total =
+        owner_.events_.instance_limit_drops.fetch_add(static_cast<std::uint64_t>(s.total_count_change)) +
+        static_cast<std::uint64_t>(s.total_count_change);
+    if (hooks_.on_instance_limit_drop) {
+      try {
+        hooks_.on_instance_limit_drop(total);
+      } catch (const std::exception& e) {
+        spdlog::error("instance-limit hook threw: {}", e.what());
+      }
+    }
   }
   void on_requested_incompatible_qos(fdds::DataReader* r,
                                      const fdds::RequestedIncompatibleQosStatus& s) override {
@@ -365,6 +376,11 @@ void ReaderBase::start(const QosSpec& qos, const EndpointOptions& options) {
   auto native_qos = reader_qos(effective, keyed_of(topic_));
   if (options.max_samples_per_read) {
     native_qos.reader_resource_limits().max_samples_per_read = *options.max_samples_per_read;
+  }
+  if (options.heartbeat_response_delay && effective.reliable) {
+    const auto ms = options.heartbeat_response_delay->count();
+    native_qos.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(
+        static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1'000'000));
   }
   reader_ = participant_.subscriber().create_datareader(&topic_, native_qos, listener_.get(),
                                                         fdds::StatusMask::all());

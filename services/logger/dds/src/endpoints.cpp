@@ -114,6 +114,7 @@ RawReader::RawReader(dds::Participant& participant, const TopicInfo& info, const
                      Drain drain, dds::EndpointOptions options)
     : RawReader(participant, raw_topic(participant, info), qos, {}, std::move(drain), [&] {
         options.max_samples_per_read = kDrainTake;
+        if (!options.heartbeat_response_delay) options.heartbeat_response_delay = kDrainAckDelay;
         return std::move(options);
       }()) {}
 

@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "fzm/dds/qos.hpp"
 #include "fzm/logger/select.hpp"
 
 namespace fzm::logger {
@@ -32,9 +33,22 @@ Recorder::Recorder(dds::Participant& participant, const RecorderOptions& options
   }
   if (heartbeat_topic_) order.push_back(*heartbeat_topic_);
   readers_.resize(selected.size());
+  losses_ = std::make_unique<Losses[]>(selected.size());
   for (const std::uint32_t i : order) {
     dds::EndpointOptions endpoint;
-    endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) { store_->note_lost(i, total); };
+    endpoint.heartbeat_response_delay = options.ack_delay;
+    endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) {
+      losses_[i].lost.store(total);
+      store_->note_lost(i, total + losses_[i].dropped.load());
+    };
+    endpoint.hooks.on_instance_limit_drop = [this, i](std::uint64_t total) {
+      const bool first = losses_[i].dropped.exchange(total) == 0;
+      store_->note_lost(i, losses_[i].lost.load() + total);
+      if (first)
+        spdlog::warn(
+            "logger: {}: samples of more keys than the reader's limit of {} dropped (counted as lost)",
+            store_->topics()[i].name, dds::kKeepAllMaxInstances);
+    };
     readers_[i] = std::make_unique<RawReader>(participant, selected[i], recording_qos(selected[i]),
                                               RawReader::Drain{[this] { notify(); }}, std::move(endpoint));
   }

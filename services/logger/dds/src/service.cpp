@@ -35,6 +35,11 @@ void add_record_options(CLI::App& app, RecordSettings& s) {
   app.add_option("--batch-ms", s.batch_ms, "commit a sample at most this many ms after it arrived")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
+  app.add_option("--ack-delay-ms", s.ack_delay_ms,
+                 "acknowledge writers' heartbeats after gathering them this long (0: at once, the project's "
+                 "default for its other readers; docs/logger.md \"Benchmark\")")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   app.add_option("--if-exists", s.if_exists,
                  "when the output exists (a restarted logger's): fail, or next: keep it and record into the "
                  "first free run.1.db, run.2.db, ... (docs/logger.md)")
@@ -69,6 +74,7 @@ RecorderOptions recorder_options(const RecordSettings& s) {
     throw app::ConfigError("--split-s must be >= 1 when set");
   o.include = s.include;
   o.exclude = s.exclude;
+  o.ack_delay = std::chrono::milliseconds(s.ack_delay_ms);
   return o;
 }
 

@@ -56,6 +56,10 @@ struct ReaderEvents {
   std::atomic<std::int32_t> alive_writers{0};
   std::atomic<std::uint64_t> samples_lost{0};
   std::atomic<std::uint64_t> samples_rejected{0};
+  // Of those, the samples of a key beyond max_instances: Fast DDS 2.9
+  // acknowledges them to the writer and drops them, so unlike a sample
+  // refused for a full history (it is sent again) they are lost for good.
+  std::atomic<std::uint64_t> instance_limit_drops{0};
   std::atomic<std::uint64_t> incompatible_qos{0};
   std::atomic<std::uint32_t> last_incompatible_policy{0};  // a QosPolicyId_t; 0: none
 };
@@ -66,6 +70,8 @@ struct EventHooks {
   std::function<void()> on_deadline_missed;
   std::function<void()> on_liveliness_lost;
   std::function<void(std::uint64_t total_lost)> on_sample_lost;
+  std::function<void(std::uint64_t total_dropped)>
+      on_instance_limit_drop;  // ReaderEvents::instance_limit_drops
 };
 
 }  // namespace fzm::dds

@@ -104,6 +104,12 @@ struct EndpointOptions {
   // Readers: how many samples one take() may return at most (Fast DDS's
   // default is 32); a reader drained in bulk wants many.
   std::optional<std::int32_t> max_samples_per_read;
+  // Reliable readers: how long to wait before answering a writer's
+  // heartbeat (the project's default is 0, qos.cpp: a loss is repaired at
+  // once). A reader drained in bulk from writers that outrun it wants its
+  // acknowledgements gathered: answering every heartbeat at once cost the
+  // logger two thirds of its throughput (docs/logger.md, "Benchmark").
+  std::optional<std::chrono::milliseconds> heartbeat_response_delay;
   EventHooks hooks;
 };
 

@@ -2,6 +2,7 @@
 // DDS edge of the logger: the catalogue as stored topic/type records, and
 // readers/writers that move serialized CDR through RawPubSubType.
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -68,6 +69,12 @@ class RawReader : public dds::ReaderBase {
 
   // Samples one take may return in drain mode.
   static constexpr std::int32_t kDrainTake = 4096;
+  // How long a drained reader gathers writers' heartbeats before it
+  // acknowledges them. The project's readers answer at once (a loss is
+  // repaired quickest); for a recorder of writers that outrun it that cost
+  // two thirds of its throughput (fzm-bench-logger, docs/logger.md
+  // "Benchmark"): 20 ms gave 3-5x the rate of 0, 50 ms no more than 20.
+  static constexpr std::chrono::milliseconds kDrainAckDelay{20};
 
  protected:
   void on_data(eprosima::fastdds::dds::DataReader& reader) override;

@@ -23,6 +23,9 @@ struct RecorderOptions {
   StoreOptions store;
   std::vector<std::string> include;  // patterns; empty: every topic
   std::vector<std::string> exclude;
+  // How long the readers gather heartbeats before they answer them
+  // (RawReader::kDrainAckDelay).
+  std::chrono::milliseconds ack_delay = RawReader::kDrainAckDelay;
 };
 
 class Recorder {
@@ -58,6 +61,14 @@ class Recorder {
 
   std::unique_ptr<StoreWriter> store_;
   std::vector<std::unique_ptr<RawReader>> readers_;
+  // Per topic: samples Fast DDS reported lost, and samples it dropped for
+  // the key limit (acknowledged to their writers, never delivered); the
+  // recording's `lost` is their sum.
+  struct Losses {
+    std::atomic<std::uint64_t> lost{0};
+    std::atomic<std::uint64_t> dropped{0};
+  };
+  std::unique_ptr<Losses[]> losses_;
   std::atomic<bool> pending_{false};  // data arrived since the last drain began
   std::mutex wake_mutex_;
   std::condition_variable wake_cv_;

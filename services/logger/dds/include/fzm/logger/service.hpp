@@ -26,6 +26,7 @@ struct RecordSettings {
   double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
   int batch_samples = 10000;
   int batch_ms = 20;
+  int ack_delay_ms = 20;           // RecorderOptions::ack_delay
   std::string if_exists = "fail";  // or "next": keep an existing file, record into run.1.db…
   std::string progress_file;       // empty: none (docs/logger.md "What a crash can lose")
 };
