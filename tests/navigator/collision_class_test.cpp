@@ -211,5 +211,42 @@ TEST(BenchmarkWorlds, TheApproachCueTakesAtFaultCollisionsOutOfDistractedRooms) 
   }
 }
 
+// Doorway rooms the approach cue used to lose (docs/navigator.md, "With
+// the approach cue"): driving at the door, the 16 beams hit the divider's
+// face near a jamb with one beam, the next seeing through the door; the
+// return slides along the face toward the opening as the ring comes nearer,
+// and its track's filter reads 0.8-1.5 m/s of closing that its measured
+// centroid never made (seed 13: jamb tracks of 36-40 hits born on the face
+// at x 4.95 cued at 0.9-0.4 m from 2.45 s; the guard took the robot from
+// 0.6 to 0.3 m/s short of the door, it came to a halt there and the walker
+// stepped into the door and into it; without the cue it is through at
+// 4.3 s). With tracking.tracker.approach_mean_speed_mps the jambs are not
+// cued: every one of these arrives without a collision, as without the cue.
+TEST(BenchmarkWorlds, TheApproachCueDoesNotHoldTheRobotShortOfTheDoor) {
+  clutter::RoomSpec spec;
+  spec.doorway = true;
+  NavigatorParams with = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml");
+  with.tracking.approach_cue = true;
+  ASSERT_GT(with.tracking.tracker.approach_mean_speed_mps, 0.0);
+  NavigatorParams without = with;
+  without.tracking.approach_cue = false;
+  NavigatorParams unchecked = with;  // the cue as it was: the filter's closing speed alone
+  unchecked.tracking.tracker.approach_mean_speed_mps = 0.0;
+  const ControllerSet controllers = load_controllers(with);
+  for (const std::uint64_t seed : {13u, 49u, 58u, 60u}) {
+    const clutter::Room room = clutter::make_room(spec, seed);
+    const simloop::RunResult off = simloop::run(room.scenario, without, controllers, {0, false});
+    const simloop::RunResult before = simloop::run(room.scenario, unchecked, controllers, {0, false});
+    const simloop::RunResult on = simloop::run(room.scenario, with, controllers, {0, false});
+    ASSERT_TRUE(off.goals_met) << "seed " << seed
+                               << ": the room must be one the robot passes without the cue";
+    EXPECT_EQ(off.robots.at(0).collisions, 0u) << "seed " << seed;
+    EXPECT_FALSE(before.goals_met && before.robots.at(0).collisions == 0)
+        << "seed " << seed << ": the room must hold the jambs' cue";
+    EXPECT_TRUE(on.goals_met) << "seed " << seed;
+    EXPECT_EQ(on.robots.at(0).collisions, 0u) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace fzm::navigator

@@ -548,6 +548,40 @@ TEST(NavTrackerApproach, RecedingAndStaticBodiesAreNotCued) {
   }
 }
 
+// A body the ring has seen at rest for 1.6 s whose return then slides
+// toward the robot at 0.5 m/s for 12 scans (as a door jamb's does along the
+// wall's face when a 16-beam ring comes nearer: quality benchmark, `--row
+// doorway --seed 13`): the filter's velocity closes, but the measured
+// centroid has come 0.3 m in 2.2 s, slower than approach_mean_speed_mps
+// (0.2 m/s): not cued. With the check off (0) the same track is cued — the cue as it
+// was, which braked the robot short of the door. A walker coming at the
+// robot from where it was first seen is still cued (the test above).
+TEST(NavTrackerApproach, AReturnSlidingOnABodyLongAtRestIsNotCued) {
+  for (double mean_speed : {TrackerParams{}.approach_mean_speed_mps, 0.0}) {
+    TrackerParams p;
+    p.approach_mean_speed_mps = mean_speed;
+    Tracker tr(p);
+    Ring ring;
+    const RobotMotion still{0, 0, 0, 0, 0.35};
+    int cued = 0;
+    for (int k = 0; k < 45; ++k) {
+      World w;
+      const double slide = k < 33 ? 0.0 : 0.025 * (k - 32);  // 0.5 m/s toward the robot from scan 33
+      w.circles.push_back({Vector2d(1.6 - slide, 0.05), 0.15});
+      const Scan s = scan(w, k * kDt, Vector2d::Zero(), 0.0, ring);
+      tr.update(s.view, 0, 0, 0, k * kDt);
+      ASSERT_EQ(tr.tracks().size(), 1u) << "scan " << k;
+      if (tr.nearest_approaching(still).found) ++cued;
+    }
+    std::printf("approach_mean_speed_mps %.1f: cued on %d scans\n", mean_speed, cued);
+    if (mean_speed > 0.0) {
+      EXPECT_EQ(cued, 0);
+    } else {
+      EXPECT_GT(cued, 0) << "the slide must look like closing to the filter";
+    }
+  }
+}
+
 // ------------------------------------------------------------- determinism
 
 // The same inputs give bit-identical tracks, in two trackers and after reset().

@@ -462,6 +462,13 @@ Table make_table() {
           &TrackerParams::approach_max_hits)
       .at_least(1)
       .doc("... and at most (more: a body at rest the ring has long seen)");
+  t.param("tracking.tracker.approach_mean_speed_mps", &P::tracking, &TrackingParams::tracker,
+          &TrackerParams::approach_mean_speed_mps)
+      .unit("m/s")
+      .non_negative()
+      .doc(
+          "... its measured centroid must have come toward the robot this fast since its birth (a jamb's "
+          "sliding return has not; 0: not checked) ...");
   t.param("tracking.tracker.approach_speed_mps", &P::tracking, &TrackingParams::tracker,
           &TrackerParams::approach_speed_mps)
       .unit("m/s")

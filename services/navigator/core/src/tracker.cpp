@@ -96,6 +96,7 @@ Tracker::Tracker(const TrackerParams& p) : params_(p) {
   require(nonneg(p.free_space_view), "free_space_view");
   require(p.approach_hits >= 1, "approach_hits");
   require(p.approach_max_hits >= p.approach_hits, "approach_max_hits");
+  require(nonneg(p.approach_mean_speed_mps), "approach_mean_speed_mps");
   require(nonneg(p.approach_speed_mps), "approach_speed_mps");
   require(nonneg(p.approach_sigmas), "approach_sigmas");
   require(nonneg(p.approach_range_m), "approach_range_m");
@@ -435,6 +436,7 @@ void Tracker::birth(double time_s) noexcept {
     t.updated = true;
     t.hits = 1;
     t.last_seen_s = time_s;
+    t.born_s = time_s;
     t.size_bound_m = size_bound(c);
     t.measured = c.centroid;
     set_reference(t, c);
@@ -521,6 +523,11 @@ Threat Tracker::nearest_approaching(const RobotMotion& robot) const noexcept {
     const double closing = t.velocity.dot(u);
     const double sigma = std::sqrt(std::max(0.0, u.dot(t.covariance.bottomRightCorner<2, 2>() * u)));
     if (!(closing > params_.approach_speed_mps && closing > params_.approach_sigmas * sigma)) continue;
+    // Closing over its life, measured, not only in the filter's velocity.
+    const double came = (t.measured - t.birth_position).dot(u);
+    if (params_.approach_mean_speed_mps > 0.0 &&
+        !(came >= params_.approach_mean_speed_mps * (t.last_seen_s - t.born_s)))
+      continue;
     Threat th = assess_point(robot, t.position, t.velocity, params_.horizon_s);
     if (!(th.distance_m <= params_.approach_range_m)) continue;
     th.id = t.id;

@@ -115,8 +115,18 @@ struct TrackerParams {
   /// moving is a body at rest that the ring has long seen (a walker coming
   /// at the robot is classified moving by then, or has met it): its
   /// apparent velocity is the ring's sampling of its surface, not motion.
+  /// The track's own history must close too: its last measured centroid
+  /// nearer the robot (along the line to the robot's centre now) than its
+  /// first by approach_mean_speed_mps x the time since its birth. A sparse
+  /// ring's return on the end of a wall — a door's jamb — slides along the
+  /// wall as the robot comes nearer, toward the opening and so toward the
+  /// robot's line: the filter's velocity says 0.8-1.5 m/s of closing, but
+  /// the returns stay on the jamb (drawn run `--row doorway --seed 13`,
+  /// docs/navigator.md). A walker coming at the robot has come that far.
+  /// 0: not checked (the cue as it was before).
   int approach_hits = 3;
   int approach_max_hits = 40;
+  double approach_mean_speed_mps = 0.2;
   double approach_speed_mps = 0.3;
   double approach_sigmas = 2.0;
   double approach_range_m = 2.5;
@@ -143,6 +153,7 @@ struct Track {
   int hits = 0;
   int visible_misses = 0;     ///< consecutive
   double last_seen_s = 0.0;   ///< time of the last associated scan
+  double born_s = 0.0;        ///< time of the scan that gave its birth
   double size_bound_m = 0.0;  ///< largest width its clusters allowed (see moving_displacement_m)
   Eigen::Vector2d birth_position = Eigen::Vector2d::Zero();  ///< first measured centroid
   Eigen::Vector2d measured = Eigen::Vector2d::Zero();        ///< last measured centroid
