@@ -121,10 +121,13 @@ tracking:
   clear_trail_s: 1.0
   # The approach cue (docs/navigator.md, "The guard"): a body closing on the
   # robot before its track is classified moving caps the robot's speed
-  # toward it, as a mover does. Off: measured on the quality benchmark it
-  # halves the at-fault collisions with distracted walkers (21 -> 10 in 100
-  # rooms) but costs the doorway row (94 -> 85 %, 0 -> 2 at fault).
-  approach_cue: false
+  # toward it, as a mover does; only a track whose measured centroid has
+  # come toward the robot at tracking.tracker.approach_mean_speed_mps
+  # (0.2 m/s, the default) since its birth (a door jamb's sliding return
+  # has not). On: measured on the quality benchmark, distracted walkers
+  # 78 -> 85 % and 21 -> 13 at-fault collisions in 100 rooms, the doorway
+  # 94 % and 0 at fault as without it, the other rows within a room.
+  approach_cue: true
   tracker:
     horizon_s: 3.0           # predicted clearance / time to collision looked for this far ahead
 
