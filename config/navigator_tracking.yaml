@@ -124,10 +124,13 @@ tracking:
   # toward it, as a mover does; only a track whose measured centroid has
   # come toward the robot at tracking.tracker.approach_mean_speed_mps
   # (0.2 m/s, the default) since its birth (a door jamb's sliding return
-  # has not). On: measured on the quality benchmark, distracted walkers
-  # 78 -> 85 % and 21 -> 13 at-fault collisions in 100 rooms, the doorway
-  # 94 % and 0 at fault as without it, the other rows within a room.
-  approach_cue: true
+  # has not). Measured on the quality benchmark, it takes distracted
+  # walkers 78 -> 85 % and 21 -> 13 at-fault collisions in 100 rooms, the
+  # doorway 94 % and 0 at fault as without it, the other rows within a
+  # room; off because with it the planner's system test
+  # Experiments.WalkerStandingInTheOnlyDoorIsWaitedFor (which runs this
+  # file) fails: the robot waits before D1 to the end (docs/navigator.md).
+  approach_cue: false
   tracker:
     horizon_s: 3.0           # predicted clearance / time to collision looked for this far ahead
 
