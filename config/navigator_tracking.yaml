@@ -127,10 +127,8 @@ tracking:
   # has not). Measured on the quality benchmark, it takes distracted
   # walkers 78 -> 85 % and 21 -> 13 at-fault collisions in 100 rooms, the
   # doorway 94 % and 0 at fault as without it, the other rows within a
-  # room; off because with it the planner's system test
-  # Experiments.WalkerStandingInTheOnlyDoorIsWaitedFor (which runs this
-  # file) fails: the robot waits before D1 to the end (docs/navigator.md).
-  approach_cue: false
+  # room (docs/navigator.md, "With the approach cue").
+  approach_cue: true
   tracker:
     horizon_s: 3.0           # predicted clearance / time to collision looked for this far ahead
 

@@ -1024,6 +1024,49 @@ TEST_F(Obstacles, AStandingTrackElsewhereDoesNothing) {
   EXPECT_THAT(names(l.plans.back().plan.steps), ::testing::Contains("cross D7"));
 }
 
+// A door's jamb, tracked as a body at rest where the ring sees it edge-on:
+// its cluster takes in the wall's face, so it is as large as the tracker
+// makes anything (1.2 m), centred on the door's edge (as fzm-navigator
+// tracked D1's east jamb in office d1_walker: at (6.68, 10.02), then
+// (6.70, 10.04)). It is the frame the map already knows, not an obstacle in
+// the opening.
+TEST_F(Obstacles, AJambTrackedAsALargeBodyAtTheDoorsEdgeDoesNothing) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  run(l, 20000, [](double) {
+    TrackedObstacle east = standing(6, {kD1.x + 0.68, kD1.y + 0.02});
+    east.size_m = 1.2;
+    TrackedObstacle west = standing(8, {kD1.x - 0.72, kD1.y + 0.05});
+    west.size_m = 1.2;
+    return std::vector<TrackedObstacle>{east, west};
+  });
+  ASSERT_EQ(l.mission_.status().state, MissionState::kArrived) << l.mission_.status().reason;
+  EXPECT_TRUE(blocked(l).empty());
+  EXPECT_EQ(l.plans.size(), 1u);
+}
+
+// A body centred inside the opening still blocks it when it leaves too
+// little room, however close to the edge: 1.2 m wide, centred 0.5 m off
+// D1's middle, it leaves 0.6 m (the robot needs 0.8).
+TEST_F(Obstacles, ALargeBodyCentredInsideTheOpeningNearItsEdgeStillBlocks) {
+  Levels l(map_, {2.5, 13.0, 0.0});
+  l.request("R4/bookcase");
+  std::vector<Executor::Phase> phases;
+  l.stride = 0.05;
+  int tick = 0;
+  l.run(3000, [&](Levels& lv) {
+    const double t = kDt * tick++;
+    TrackedObstacle cart = standing(5, {kD1.x + 0.5, kD1.y});
+    cart.size_m = 1.2;
+    lv.deliver_exec(lv.executor_.on_tracks(t, {cart}));
+    phases.push_back(lv.executor_.phase());
+  });
+  const auto b = blocked(l);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].blocked_gateway, "D1");
+  EXPECT_THAT(phases, ::testing::Contains(Executor::Phase::kHolding));
+}
+
 TEST_F(Obstacles, AShortStopInTheDoorDoesNotBlockIt) {
   Levels l(map_, {2.5, 13.0, 0.0});
   l.request("R4/bookcase");

@@ -629,8 +629,14 @@ bool Executor::obstructs(std::size_t gateway, const TrackedObstacle& track) cons
   if (!frame) return false;
   const Vec2 local = apply(inverse(*frame), track.position);
   if (std::abs(local.x) > params_.obstacle_depth_m) return false;
-  // In the opening, and leaving less of it free, on either side, than the robot needs to pass.
+  // Centred in the opening: a track centred on the door's edge or beyond is
+  // the frame or the wall beside it, which the map already has (a jamb the
+  // ring sees edge-on is tracked as a body at rest, and its cluster takes
+  // in the wall's face and with it a wall's size: office d1_walker with the
+  // navigator's approach cue held the robot before D1 for good on one).
   const double half = 0.5 * map_->gateways()[gateway].width_m;
+  if (std::abs(local.y) >= half - params_.passage_margin_m) return false;
+  // And leaving less of the opening free, on either side, than the robot needs to pass.
   const double r = std::max(params_.obstacle_radius_m, 0.5 * track.size_m);
   if (local.y - r >= half || local.y + r <= -half) return false;
   const double free = std::max(half - (local.y + r), (local.y - r) + half);
