@@ -49,6 +49,16 @@ TEST_F(Fixture, KeyedSamplesCrossProcessesPerInstance) {
   EXPECT_EQ(xs["r2"], (std::vector<double>{-1, -2, -3, -4, -5}));
 }
 
+// One state each of robots r1..rN.
+void write_states_of_robots(fzm::dds::Writer<msg::MobileState>& writer, int robots) {
+  for (int k = 1; k <= robots; ++k) {
+    msg::MobileState s;
+    s.robot_id("r" + std::to_string(k));
+    s.step(1);
+    EXPECT_TRUE(writer.write(s)) << "robot r" << k;
+  }
+}
+
 // Sixty-four robots' states from another participant, written with this
 // history (nullopt: the topic's keep-last; 0: keep-all): every key arrives.
 void sixty_four_robots_arrive(Fixture& f, std::optional<int> depth) {
@@ -63,12 +73,7 @@ void sixty_four_robots_arrive(Fixture& f, std::optional<int> depth) {
   fzm::dds::Participant sender({.domain_id = f.domain.id(), .name = "integration-test-fleet"});
   fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState, {.depth = depth});
   ASSERT_TRUE(wait_until([&] { return writer.matched() == 1; }, 20s));
-  for (int k = 1; k <= 64; ++k) {
-    msg::MobileState s;
-    s.robot_id("r" + std::to_string(k));
-    s.step(1);
-    EXPECT_TRUE(writer.write(s)) << "robot r" << k;
-  }
+  write_states_of_robots(writer, 64);
   ASSERT_TRUE(wait_until(
       [&] {
         std::lock_guard lock(m);
@@ -112,12 +117,7 @@ TEST_F(Fixture, SamplesOfKeysBeyondAKeepAllReadersLimitAreCountedAsDropped) {
   fzm::dds::Participant sender({.domain_id = domain.id(), .name = "integration-test-fleet"});
   fzm::dds::Writer<msg::MobileState> writer(sender, topics::kMobileState);  // keep-last: no key limit
   ASSERT_TRUE(wait_until([&] { return writer.matched() == 1; }, 20s));
-  for (int k = 1; k <= kRobots; ++k) {
-    msg::MobileState s;
-    s.robot_id("r" + std::to_string(k));
-    s.step(1);
-    ASSERT_TRUE(writer.write(s)) << "robot r" << k;
-  }
+  write_states_of_robots(writer, kRobots);
   ASSERT_TRUE(wait_until(
       [&] {
         std::lock_guard lock(m);
