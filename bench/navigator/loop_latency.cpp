@@ -167,7 +167,9 @@ int main(int argc, char** argv) {
   // The shipped navigator (escape "plan") runs second: this benchmark's
   // robot never moves, so after 2 s it is "stuck" and the escape drives for
   // the rest of the run, searching its map every 0.5 s of simulated time
-  // (one step in ten here): what that costs shows in its tail.
+  // (one step in ten here) on its worker thread (escape.plan.background);
+  // third, the same with each search inside the step that asks for it,
+  // whose cost shows in the tail: the peer of the worker.
   // Then the chapter's loop again with the robot moving as each of the
   // simulator's models integrates the commands (issue 18, item 4).
   struct Case {
@@ -178,6 +180,7 @@ int main(int argc, char** argv) {
   const std::vector<Case> cases{
       {"escape off (the other additions on)", {"--escape", "off"}, std::nullopt},
       {"shipped parameters (escape plan)", {}, std::nullopt},
+      {"shipped parameters, the escape's search inside the step", {"--plan-search", "in-step"}, std::nullopt},
       {"escape off, the robot moving: omni model", {"--escape", "off"}, fzm::sim::Kinematics::kOmni},
       {"escape off, the robot moving: unicycle model", {"--escape", "off"}, fzm::sim::Kinematics::kUnicycle}};
   try {
@@ -231,11 +234,13 @@ int main(int argc, char** argv) {
           "| whole step: state + scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
           stepped.median_us, stepped.p90_us, stepped.p99_us, stepped.max_us, stepped.timeouts);
       const double rm = looped.median_us / raw.median_us, rp = looped.p99_us / raw.p99_us;
-      const bool target = &c == &cases.front();
+      // Targets: the chapter's loop (issue 2) and the shipped escape driving
+      // the whole run (issue 20); the rest are reported beside them.
+      const bool target = &c == &cases[0] || &c == &cases[1];
       if (smoke) {
         met = met && raw.timeouts == 0 && looped.timeouts == 0;
       } else if (target) {
-        met = rm <= 1.5 && rp <= 2.0;
+        met = met && rm <= 1.5 && rp <= 2.0;
       }
       std::printf("\nratio loop (scan -> command) / raw: median %.2fx%s, p99 %.2fx%s\n", rm,
                   target ? (rm <= 1.5 ? " (target <= 1.5x: met)" : " (target <= 1.5x: NOT met)") : "", rp,

@@ -182,9 +182,11 @@ void bench_fzm(benchmark::State& state) {
   step_through(state, params(), all);
 }
 
-// What the escape does every replan_s: the distance transform of the whole
-// window and an A* search, on a map that saw a lap of the path's scans, from
-// a point of the path to the goal.
+// On a map that saw a lap of the path's scans, from a point of the path to
+// the goal: an A* search on clearances already up to date (Arg 1: what a
+// search costs when nothing changed since the last), or the distance
+// transform of the whole window alone (Arg 0: what every search cost before
+// the map was incremental, and what one costs after the window moved).
 void bench_search(benchmark::State& state) {
   const auto all = path_scenes(16);
   OccupancyMemory memory(occupancy_params(shipped()));
@@ -198,13 +200,84 @@ void bench_search(benchmark::State& state) {
   std::size_t expanded = 0;
   const bool transform_only = state.range(0) == 0;
   for (auto _ : state) {
-    memory.update_clearance();
-    if (transform_only) continue;
+    if (transform_only) {
+      memory.invalidate_clearance();  // the whole window, every time
+      memory.update_clearance();
+      continue;
+    }
+    memory.update_clearance();  // nothing changed: nothing to do
     g_sink = static_cast<double>(planner.plan(memory, costs, from.in.x_m, from.in.y_m, 10.5, 5.0));
     expanded = planner.expanded();
   }
   state.counters["cells_expanded"] = static_cast<double>(expanded);
   state.counters["window_cells"] = static_cast<double>(memory.size()) * memory.size();
+}
+
+// A world the ring sees as a robot would: the 12 x 10 m hall's walls and 24
+// posts (radius 0.15-0.4 m, seeded), 16 beams cast from the same circular
+// path; readings are clearances from the 0.35 m ring, +inf beyond 5 m.
+std::vector<Scene> world_scenes() {
+  struct Post {
+    double x, y, r;
+  };
+  std::vector<Post> posts;
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> x(0.8, 11.2), y(0.8, 9.2), r(0.15, 0.4);
+  while (posts.size() < 24) {
+    const Post q{x(rng), y(rng), r(rng)};
+    if (std::abs(std::hypot(q.x - 6.0, q.y - 5.0) - 4.0) > q.r + 0.6) posts.push_back(q);  // off the path
+  }
+  std::vector<Scene> out = path_scenes(16);
+  for (Scene& s : out) {
+    for (std::size_t b = 0; b < 16; ++b) {
+      const double a = s.in.heading_rad + s.in.scan.angle_min_rad + static_cast<double>(b) * s.in.scan.angle_increment_rad;
+      const double dx = std::cos(a), dy = std::sin(a);
+      double t = std::numeric_limits<double>::infinity();
+      // Walls x = 0, 12, y = 0, 10.
+      if (dx > 1e-12) t = std::min(t, (12.0 - s.in.x_m) / dx);
+      if (dx < -1e-12) t = std::min(t, -s.in.x_m / dx);
+      if (dy > 1e-12) t = std::min(t, (10.0 - s.in.y_m) / dy);
+      if (dy < -1e-12) t = std::min(t, -s.in.y_m / dy);
+      for (const Post& q : posts) {
+        const double ox = s.in.x_m - q.x, oy = s.in.y_m - q.y;
+        const double bq = ox * dx + oy * dy, c = ox * ox + oy * oy - q.r * q.r;
+        const double disc = bq * bq - c;
+        if (disc >= 0.0 && -bq - std::sqrt(disc) > 0.0) t = std::min(t, -bq - std::sqrt(disc));
+      }
+      const double clearance = t - 0.35;
+      s.ranges[b] = clearance <= 5.0 ? static_cast<float>(std::max(clearance, 0.02))
+                                     : std::numeric_limits<float>::infinity();
+    }
+    s.in.scan.ranges_m = s.ranges;
+  }
+  return out;
+}
+
+// One replan interval (replan_s 0.5 s: ten scans) of the escape's map along
+// the path in the world above: ten inserts and the clearances brought up to
+// date — the whole window (Arg 0, as before the map was incremental) or
+// only what the scans changed (Arg 1). The peer in the same run.
+void bench_replan_interval(benchmark::State& state) {
+  static const auto all = world_scenes();
+  const bool whole = state.range(0) == 0;
+  OccupancyMemory memory(occupancy_params(shipped()));
+  const double ring = shipped().footprint_radius_m;
+  std::size_t k = 0;
+  const auto insert = [&] {
+    const Scene& s = all[k];
+    memory.follow(s.in.x_m, s.in.y_m);
+    memory.insert(s.in.scan, s.in.x_m, s.in.y_m, s.in.heading_rad, ring);
+    k = (k + 1) % all.size();
+  };
+  for (std::size_t i = 0; i < all.size(); ++i) insert();  // a lap: the map has seen the world
+  memory.update_clearance();
+  for (auto _ : state) {
+    for (int i = 0; i < 10; ++i) insert();
+    if (whole) memory.invalidate_clearance();
+    memory.update_clearance();
+    g_sink = static_cast<double>(memory.clearances()[0]);
+  }
+  state.counters["window_moves"] = static_cast<double>(memory.moves());
 }
 
 void bench_fuzzylite(benchmark::State& state) {
@@ -253,6 +326,12 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("plan_escape_transform/16_beams", bench_search)
       ->Arg(0)
       ->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("plan_escape_replan_interval/whole", bench_replan_interval)
+      ->Arg(0)
+      ->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("plan_escape_replan_interval/incremental", bench_replan_interval)
+      ->Arg(1)
+      ->Unit(benchmark::kNanosecond);
   for (int beams : {16, 64}) {
     benchmark::RegisterBenchmark(("navigator_step/" + std::to_string(beams) + "_beams/fzm").c_str(),
                                  bench_fzm)
@@ -300,8 +379,19 @@ int main(int argc, char** argv) {
     std::printf("| %d beams | %.0f | %.1fx |\n", beams, m->second, m->second / f->second);
   }
   if (const auto s = ns.find("plan_escape_search/16_beams/1"); s != ns.end()) {
-    std::printf("\nthe escape's search (distance transform + A*, every replan_s while escaping): %.0f us\n",
-                s->second / 1000.0);
+    std::printf(
+        "\nthe escape's search on an unchanged map (clearances up to date + A*, every replan_s while "
+        "escaping): %.0f us\n",
+        s->second / 1000.0);
+  }
+  const auto whole = ns.find("plan_escape_replan_interval/whole/0");
+  const auto incremental = ns.find("plan_escape_replan_interval/incremental/1");
+  if (whole != ns.end() && incremental != ns.end()) {
+    std::printf(
+        "\n| one replan interval along the path in a hall of posts: 10 scans + clearances | us | x whole |\n"
+        "|---|---:|---:|\n| the whole window transformed (before) | %.0f | 1.00x |\n"
+        "| incremental (shipped) | %.0f | %.2fx |\n",
+        whole->second / 1000.0, incremental->second / 1000.0, incremental->second / whole->second);
   }
   std::printf("\nmax |fzm - fuzzylite| over the scenes (delta_theta rad, delta_v m/s): %.3g\n", worst);
   return worst < 1e-9 && missed == 0 ? 0 : 3;

@@ -5,10 +5,12 @@
 // by hand in the comments.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "fzm/navigator/grid_planner.hpp"
@@ -312,6 +314,108 @@ TEST(NavGridPlanner, UnreachableGoalGivesThePathToTheNearestReachableCell) {
   EXPECT_TRUE(g.path().empty());
 }
 
+// The incremental distance transform is the whole window's, bit for bit:
+// a robot wanders (random poses, random readings: returns, no returns, NaN,
+// 16 or 64 beams), with cells forgotten and marked between scans, and a jump
+// that moves the window; after 1-4 changes, the map brought up to date
+// incrementally and a copy recomputed whole agree on every cell. Fails if a
+// column, a row or a moved point is missed.
+class NavOccupancyHorizon : public ::testing::TestWithParam<double> {};
+
+TEST_P(NavOccupancyHorizon, IncrementalClearanceIsTheWholeTransform) {
+  OccupancyParams p = tenth(8.0);
+  p.join_m = 0.7;
+  p.max_range_m = 2.5;
+  p.max_clearance_m = GetParam();
+  OccupancyMemory m(p);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), turn(-kPi, kPi), range(0.0, 3.0), u(0.0, 1.0);
+  std::size_t rows_checked = 0, incremental_runs = 0;
+  for (int round = 0; round < 300; ++round) {
+    const int changes = 1 + static_cast<int>(u(rng) * 4.0);
+    for (int k = 0; k < changes; ++k) {
+      const double x = round == 150 ? 3.5 : pos(rng), y = pos(rng);  // round 150: the window moves
+      const std::size_t n = u(rng) < 0.5 ? 16 : 64;
+      std::vector<float> r(n);
+      for (float& v : r) {
+        const double w = u(rng);
+        v = w < 0.1 ? kInfF : w < 0.15 ? kNaNF : static_cast<float>(range(rng));
+      }
+      m.insert(beams(r, 0.0, 2.0 * kPi / static_cast<double>(n)), x, y, turn(rng), 0.35);
+      const Cell c = m.cell_of(x + pos(rng), y + pos(rng));
+      if (u(rng) < 0.3) m.forget(c);
+      if (u(rng) < 0.2) m.mark(m.cell_of(x + pos(rng), y + pos(rng)), u(rng) < 0.5);
+    }
+    m.update_clearance();
+    ++incremental_runs;
+    OccupancyMemory whole = m;
+    whole.invalidate_clearance();
+    whole.update_clearance();
+    const auto a = m.clearances(), b = whole.clearances();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i], b[i]) << "round " << round << ", cell " << i % static_cast<std::size_t>(m.size()) << ", "
+                            << i / static_cast<std::size_t>(m.size());
+    }
+    rows_checked += static_cast<std::size_t>(m.size());
+  }
+  EXPECT_EQ(incremental_runs, 300U);
+  EXPECT_GT(rows_checked, 0U);
+}
+
+INSTANTIATE_TEST_SUITE_P(Horizons, NavOccupancyHorizon, ::testing::Values(0.0, 0.5, 0.92));
+
+// Below the horizon less a cell's diagonal, clearances are the unbounded
+// transform's, bit for bit; above it, kFar or the same. The random map of
+// the test above (horizon 0.5 m = 5 cells of 0.1 m).
+TEST(NavOccupancy, AHorizonChangesNoClearanceBelowIt) {
+  OccupancyParams p = tenth(8.0);
+  p.join_m = 0.7;
+  p.max_range_m = 2.5;
+  OccupancyMemory unbounded(p);
+  p.max_clearance_m = 0.5;
+  OccupancyMemory bounded(p);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), turn(-kPi, kPi), range(0.0, 3.0);
+  std::size_t below = 0, cut = 0;
+  for (int round = 0; round < 40; ++round) {
+    std::vector<float> r(16);
+    for (float& v : r) v = static_cast<float>(range(rng));
+    const double x = pos(rng), y = pos(rng), a = turn(rng);
+    unbounded.insert(beams(r, 0.0, kPi / 8), x, y, a, 0.35);
+    bounded.insert(beams(r, 0.0, kPi / 8), x, y, a, 0.35);
+    unbounded.update_clearance();
+    bounded.update_clearance();
+    const auto u = unbounded.clearances(), b = bounded.clearances();
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      if (u[i] < 0.5F - 0.0708F) {
+        ASSERT_EQ(b[i], u[i]) << i;
+        ++below;
+      } else if (b[i] == OccupancyMemory::kFar) {
+        ++cut;
+      } else {
+        ASSERT_EQ(b[i], u[i]) << i;
+      }
+    }
+  }
+  EXPECT_GT(below, 1000U);
+  EXPECT_GT(cut, 1000U);
+}
+
+// Nothing changed: no row is computed again, and the clearances stand.
+TEST(NavOccupancy, AnUnchangedMapKeepsItsClearances) {
+  OccupancyMemory m(tenth(8.0));
+  m.mark(m.cell_of(0.5, 0.5), true);
+  m.update_clearance();
+  const Cell c = m.cell_of(1.5, 0.5);
+  EXPECT_NEAR(m.clearance(c), 1.0, 1e-6);
+  m.update_clearance();
+  EXPECT_NEAR(m.clearance(c), 1.0, 1e-6);
+  m.forget(m.cell_of(0.5, 0.5));
+  m.update_clearance();
+  EXPECT_EQ(m.clearance(c), OccupancyMemory::kFar);
+}
+
 // ------------------------------------------------------------ the behaviour
 
 NavigatorParams plan_params() {
@@ -342,18 +446,124 @@ TEST(NavPlannedEscape, PlansRoundAWallAndLeavesPastIt) {
   per.max_speed_mps = 0.5;
   per.goal_x_m = 5.0;
   per.goal_distance_m = 5.0;
+  per.speed_mps = 0.2;
   e.observe(per);
   e.activate(per);
+  // The search runs in the background: this step brakes, blind to the way ...
+  EXPECT_TRUE(e.searching());
+  const Motion first = e.compute(per);
+  EXPECT_EQ(first.delta_heading_rad, 0.0);
+  EXPECT_DOUBLE_EQ(first.delta_speed_mps, -0.2);
+  EXPECT_FALSE(e.done(per));
+  // ... and the next takes it up (waited for: no live clock).
+  e.observe(per);
+  EXPECT_FALSE(e.searching());
+  EXPECT_EQ(e.plans(), 1U);
   EXPECT_EQ(e.last_result(), PlanResult::kReached);
   EXPECT_TRUE(e.memory().occupied(e.memory().cell_of(0.85, 0.0)));
   const Motion m = e.compute(per);
   EXPECT_GT(std::abs(m.delta_heading_rad), 0.3);
   EXPECT_FALSE(e.done(per));
   EXPECT_FALSE(e.failed(per));
-  for (const Cell& cell : e.planner().path()) EXPECT_GE(e.memory().clearance(cell), 0.37f - 1e-6f);
+  ASSERT_FALSE(e.search().path.empty());
+  for (const WorldCell& w : e.search().path) EXPECT_GE(e.clearance(e.memory().window(w)), 0.37f - 1e-6f);
   per.x_m = 3.0;
   per.goal_distance_m = 2.0;
   EXPECT_TRUE(e.done(per));
+}
+
+// The wall ahead of PlansRoundAWallAndLeavesPastIt, seen from (x, 0).
+std::vector<float> wall_ranges(double x_m) {
+  std::vector<float> r(16, kInfF);
+  for (int b : {0, 1, 2, 14, 15})
+    r[static_cast<std::size_t>(b)] =
+        static_cast<float>((0.85 - x_m) / std::cos(b < 8 ? b * kPi / 8 : (16 - b) * kPi / 8) - 0.35);
+  return r;
+}
+
+// The background search is the search the step that asked for it would
+// have run itself: the same path and the same clearances, on the map as of
+// that step — though the map has taken more scans, and its window has
+// moved, by the time the search is taken up. Scans come from five poses;
+// the escape begins at the third; the robot then jumps 4 m (more than a
+// quarter of the 12 m window), which moves the window.
+TEST(NavPlannedEscape, ABackgroundSearchIsTheSearchOfTheStepThatAskedForIt) {
+  NavigatorParams p = plan_params();
+  const ControllerSet c = testing::seek_controllers();
+  PlannedEscape background(BehaviorContext{p, c});
+  p.escape.plan.background = false;
+  PlannedEscape in_step(BehaviorContext{p, c});
+  Perception per;
+  per.max_speed_mps = 0.5;
+  per.goal_x_m = 5.0;
+  std::vector<std::vector<float>> ranges;
+  for (double x : {-0.4, -0.2, 0.0, 0.0, 4.0}) ranges.push_back(wall_ranges(x));
+  ranges.back().assign(16, kInfF);
+  const double xs[] = {-0.4, -0.2, 0.0, 0.0, 4.0};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const ScanView s = beams(ranges[k], 0.0, kPi / 8);
+    per.scan = &s;
+    per.x_m = xs[k];
+    per.goal_distance_m = 5.0 - xs[k];
+    background.observe(per);
+    in_step.observe(per);
+  }
+  background.activate(per);
+  in_step.activate(per);
+  EXPECT_TRUE(background.searching());
+  EXPECT_EQ(background.plans(), 0U);
+  EXPECT_EQ(in_step.plans(), 1U);
+  const EscapeSearch asked = in_step.search();
+  const auto seen = in_step.memory().clearances();
+  const std::vector<float> asked_clearance(seen.begin(), seen.end());
+  ASSERT_EQ(asked.result, PlanResult::kReached);
+  ASSERT_FALSE(asked.path.empty());
+  for (std::size_t k = 3; k < 5; ++k) {
+    const ScanView s = beams(ranges[k], 0.0, kPi / 8);
+    per.scan = &s;
+    per.x_m = xs[k];
+    background.observe(per);
+  }
+  EXPECT_FALSE(background.searching());
+  EXPECT_EQ(background.plans(), 1U);
+  EXPECT_EQ(background.search().id, asked.id);
+  EXPECT_EQ(background.search().result, asked.result);
+  EXPECT_EQ(background.search().path, asked.path);
+  EXPECT_EQ(background.search().moves, asked.moves);
+  EXPECT_TRUE(background.search().clearance == asked_clearance);
+  // The window has moved since: the search's clearances no longer apply
+  // (kFar), the path's world cells still do.
+  EXPECT_NE(background.memory().moves(), asked.moves);
+  EXPECT_EQ(background.clearance(background.memory().cell_of(0.0, 0.0)), OccupancyMemory::kFar);
+}
+
+// Under a live clock the step never waits for the search: it brakes until a
+// later step finds the search done and takes it up.
+TEST(NavPlannedEscape, UnderALiveClockTheSearchIsTakenUpOnceReady) {
+  const NavigatorParams p = plan_params();
+  const ControllerSet c = testing::seek_controllers();
+  PlannedEscape e(BehaviorContext{p, c});
+  const std::vector<float> r = wall_ranges(0.0);
+  const ScanView s = beams(r, 0.0, kPi / 8);
+  Perception per;
+  per.realtime = true;
+  per.scan = &s;
+  per.speed_mps = 0.1;
+  per.max_speed_mps = 0.5;
+  per.goal_x_m = 5.0;
+  per.goal_distance_m = 5.0;
+  e.observe(per);
+  e.activate(per);
+  int steps = 0;
+  while (e.searching() && steps < 2000) {
+    EXPECT_DOUBLE_EQ(e.compute(per).delta_speed_mps, -0.1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    e.observe(per);
+    ++steps;
+  }
+  ASSERT_FALSE(e.searching()) << "not taken up in 10 s";
+  EXPECT_EQ(e.last_result(), PlanResult::kReached);
+  EXPECT_GT(std::abs(e.compute(per).delta_heading_rad), 0.3);
 }
 
 // Registered under "plan"; the navigator runs it and reports escaping.

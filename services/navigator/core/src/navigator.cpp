@@ -366,6 +366,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
   Perception p;
   p.time_s = in.time_s;
   p.dt_s = in.dt_s > 0.0 ? in.dt_s : params_.default_dt_s;
+  p.realtime = in.realtime;
   p.x_m = in.x_m;
   p.y_m = in.y_m;
   p.heading_rad = in.heading_rad;

@@ -15,6 +15,7 @@ namespace {
 // enough that adding q^2 to it stays exact in a double.
 constexpr double kUnreached = 1.0e12;
 constexpr std::uint16_t kCentre = 0x8080;  // (128, 128) / 256: the centre
+constexpr float kUnreachedRows = 1.0e6F;    // first pass: no occupied cell in the column
 }  // namespace
 
 OccupancyMemory::OccupancyMemory(const OccupancyParams& params) : params_(params), res_(params.resolution_m) {
@@ -38,12 +39,37 @@ OccupancyMemory::OccupancyMemory(const OccupancyParams& params) : params_(params
   point_.assign(total, kCentre);
   point_scratch_.assign(total, kCentre);
   nearest_row_.assign(total, 0);
+  first_rows_.assign(total, kUnreachedRows);
+  nearest_column_.assign(total, kNoColumn);
+  column_dirty_.assign(static_cast<std::size_t>(n_), 0);
+  changed_lo_.assign(static_cast<std::size_t>(n_), n_);
+  changed_hi_.assign(static_cast<std::size_t>(n_), -1);
+  points_lo_.assign(static_cast<std::size_t>(n_), n_);
+  points_hi_.assign(static_cast<std::size_t>(n_), -1);
+  if (params.max_clearance_m > 0.0 && std::isfinite(params.max_clearance_m)) {
+    horizon_ = static_cast<int>(std::min(std::ceil(params.max_clearance_m / res_), static_cast<double>(n_)));
+    horizon2_ = static_cast<double>(horizon_) * static_cast<double>(horizon_);
+  } else {
+    horizon_ = n_;
+    horizon2_ = std::numeric_limits<double>::infinity();
+  }
+  column_rows_.assign(static_cast<std::size_t>(n_), 0.0F);
+  column_nearest_.assign(static_cast<std::size_t>(n_), 0);
+  moved_.reserve(kMovedPoints);
 }
 
 void OccupancyMemory::clear() noexcept {
   std::fill(log_odds_.begin(), log_odds_.end(), 0.0F);
   std::fill(clearance_.begin(), clearance_.end(), kFar);
   anchored_ = false;
+  whole_dirty_ = true;
+}
+
+void OccupancyMemory::forget(Cell c) noexcept {
+  if (!inside(c)) return;
+  float& l = log_odds_[index(c)];
+  if (l > 0.0F) column_dirty_[static_cast<std::size_t>(c.i)] = 1;
+  l = 0.0F;
 }
 
 Cell OccupancyMemory::cell_of(double x_m, double y_m) const noexcept {
@@ -82,6 +108,7 @@ void OccupancyMemory::follow(double x_m, double y_m) noexcept {
   origin_j_ += dj;
   ++moves_;
   std::fill(clearance_.begin(), clearance_.end(), kFar);  // stale until the next update_clearance()
+  whole_dirty_ = true;
 }
 
 void OccupancyMemory::update(Cell c, float delta) noexcept {
@@ -89,6 +116,7 @@ void OccupancyMemory::update(Cell c, float delta) noexcept {
   const bool was = l > 0.0F;
   l = std::clamp(l + delta, static_cast<float>(params_.min_log_odds),
                  static_cast<float>(params_.max_log_odds));
+  if (was != (l > 0.0F)) column_dirty_[static_cast<std::size_t>(c.i)] = 1;
   if (!was && l > 0.0F) {
     if (newly_count_ < newly_.size()) {
       newly_[newly_count_++] = c;
@@ -103,13 +131,29 @@ void OccupancyMemory::record_point(Cell c, double x_m, double y_m) noexcept {
     const double u = (v / res_ - static_cast<double>(origin + cell)) * 256.0;
     return static_cast<std::uint16_t>(std::clamp(std::round(u), 0.0, 255.0));
   };
-  point_[index(c)] = static_cast<std::uint16_t>(sub(x_m, origin_i_, c.i) << 8 | sub(y_m, origin_j_, c.j));
+  set_point(c, static_cast<std::uint16_t>(sub(x_m, origin_i_, c.i) << 8 | sub(y_m, origin_j_, c.j)));
+}
+
+void OccupancyMemory::set_point(Cell c, std::uint16_t point) noexcept {
+  std::uint16_t& p = point_[index(c)];
+  if (p == point) return;
+  p = point;
+  // Only an occupied cell's point is ever read (a free one's is read again
+  // once it turns occupied, which dirties its column anyway).
+  if (log_odds_[index(c)] <= 0.0F) return;
+  if (moved_.size() < kMovedPoints) {
+    moved_.push_back(c);
+  } else {
+    whole_dirty_ = true;
+  }
 }
 
 void OccupancyMemory::mark(Cell c, bool occupied) noexcept {
   if (!inside(c)) return;
-  point_[index(c)] = kCentre;
-  log_odds_[index(c)] = static_cast<float>(occupied ? params_.max_log_odds : params_.min_log_odds);
+  float& l = log_odds_[index(c)];
+  if ((l > 0.0F) != occupied) column_dirty_[static_cast<std::size_t>(c.i)] = 1;
+  l = static_cast<float>(occupied ? params_.max_log_odds : params_.min_log_odds);
+  set_point(c, kCentre);
 }
 
 void OccupancyMemory::trace(Cell from, Cell to, float on_way, float at_end) noexcept {
@@ -227,64 +271,157 @@ void OccupancyMemory::transform_1d(std::size_t count) noexcept {
   }
 }
 
-void OccupancyMemory::update_clearance() noexcept {
+// The first pass of the transform for one column (along j): the distance in
+// rows to the nearest occupied cell of the column, and which row it is —
+// for a binary map two sweeps, down then up (ties: the upper row); none
+// beyond the horizon. Rows as floats (exact: at most 4096); kUnreachedRows:
+// none. Where an entry changed, its row is marked for the second pass.
+void OccupancyMemory::column_pass(std::size_t i) noexcept {
   const auto n = static_cast<std::size_t>(n_);
-  // Columns (along j): the distance in rows to the nearest occupied cell of
-  // each column, and which row it is — the first pass of the transform,
-  // which for a binary map is two sweeps (down, then up) over whole rows at
-  // a time instead of a lower envelope per column. Rows as floats in
-  // scratch_ (exact: at most 4096); kUnreachedRows: none in the column.
-  constexpr float kUnreachedRows = 1.0e6F;
+  float above = kUnreachedRows;
+  std::uint32_t above_row = 0;
   for (std::size_t j = 0; j < n; ++j) {
-    const float* above = j > 0 ? &scratch_[(j - 1) * n] : nullptr;
-    const std::uint32_t* above_row = j > 0 ? &nearest_row_[(j - 1) * n] : nullptr;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t c = j * n + i;
-      if (log_odds_[c] > 0.0F) {
-        scratch_[c] = 0.0F;
-        nearest_row_[c] = static_cast<std::uint32_t>(j);
-      } else if (above != nullptr && above[i] < kUnreachedRows) {
-        scratch_[c] = above[i] + 1.0F;
-        nearest_row_[c] = above_row[i];
-      } else {
-        scratch_[c] = kUnreachedRows;
-        nearest_row_[c] = 0;
-      }
+    if (log_odds_[j * n + i] > 0.0F) {
+      column_rows_[j] = 0.0F;
+      column_nearest_[j] = static_cast<std::uint32_t>(j);
+    } else if (above < kUnreachedRows) {
+      column_rows_[j] = above + 1.0F;
+      column_nearest_[j] = above_row;
+    } else {
+      column_rows_[j] = kUnreachedRows;
+      column_nearest_[j] = 0;
     }
+    above = column_rows_[j];
+    above_row = column_nearest_[j];
   }
   for (std::size_t j = n - 1; j-- > 0;) {
-    const float* below = &scratch_[(j + 1) * n];
-    const std::uint32_t* below_row = &nearest_row_[(j + 1) * n];
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t c = j * n + i;
-      if (below[i] + 1.0F < scratch_[c]) {
-        scratch_[c] = below[i] + 1.0F;
-        nearest_row_[c] = below_row[i];
-      }
+    if (column_rows_[j + 1] + 1.0F < column_rows_[j]) {
+      column_rows_[j] = column_rows_[j + 1] + 1.0F;
+      column_nearest_[j] = column_nearest_[j + 1];
     }
   }
-  // Rows (along i): the nearest occupied cell overall is (column arg_[i],
-  // the row nearest in that column); the clearance is measured to the
-  // return recorded in it.
+  const auto horizon = static_cast<float>(horizon_);
+  const int column = static_cast<int>(i);
   for (std::size_t j = 0; j < n; ++j) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double rows = static_cast<double>(scratch_[j * n + i]);
-      f_[i] = rows >= 1.0e6 ? kUnreached : rows * rows;
+    if (column_rows_[j] > horizon) {
+      column_rows_[j] = kUnreachedRows;
+      column_nearest_[j] = 0;
     }
-    transform_1d(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (d_[i] >= 0.5 * kUnreached) {
-        clearance_[j * n + i] = kFar;
-        continue;
-      }
-      const std::size_t oi = arg_[i], oj = nearest_row_[j * n + oi];
-      const std::uint16_t pt = point_[oj * n + oi];
-      const double px = static_cast<double>(oi) + static_cast<double>(pt >> 8) / 256.0;
-      const double py = static_cast<double>(oj) + static_cast<double>(pt & 0xFF) / 256.0;
-      const double dx = static_cast<double>(i) + 0.5 - px, dy = static_cast<double>(j) + 0.5 - py;
-      clearance_[j * n + i] = static_cast<float>(std::sqrt(dx * dx + dy * dy) * res_);
+    const std::size_t c = j * n + i;
+    if (first_rows_[c] != column_rows_[j] || nearest_row_[c] != column_nearest_[j]) {
+      first_rows_[c] = column_rows_[j];
+      nearest_row_[c] = column_nearest_[j];
+      changed_lo_[j] = std::min(changed_lo_[j], column);
+      changed_hi_[j] = std::max(changed_hi_[j], column);
     }
   }
+}
+
+// The second pass (along i) for the cells [from, to] of row j: the nearest
+// occupied cell is (column arg, the row nearest in that column), found on
+// the lower envelope of the columns within the horizon of those cells —
+// the candidates that can be nearest within it (farther ones are kFar
+// anyway); the clearance is measured to the return recorded in it.
+void OccupancyMemory::row_pass(std::size_t j, int from, int to) noexcept {
+  const auto n = static_cast<std::size_t>(n_);
+  const auto first = static_cast<std::size_t>(std::max(0, from - horizon_));
+  const auto last = static_cast<std::size_t>(std::min(n_ - 1, to + horizon_));
+  const std::size_t count = last - first + 1;
+  for (std::size_t q = 0; q < count; ++q) {
+    const double rows = static_cast<double>(first_rows_[j * n + first + q]);
+    f_[q] = rows >= 1.0e6 ? kUnreached : rows * rows;
+  }
+  transform_1d(count);
+  for (auto i = static_cast<std::size_t>(from); i <= static_cast<std::size_t>(to); ++i) {
+    const std::size_t q = i - first;
+    nearest_column_[j * n + i] =
+        d_[q] > horizon2_ || d_[q] >= 0.5 * kUnreached ? kNoColumn : static_cast<std::uint16_t>(first + arg_[q]);
+  }
+  row_points(j, from, to);
+}
+
+// The clearances of the cells [from, to] of row j from the nearest cells
+// the second pass found: all they need when only the points recorded in
+// those cells moved.
+void OccupancyMemory::row_points(std::size_t j, int from, int to) noexcept {
+  const auto n = static_cast<std::size_t>(n_);
+  for (auto i = static_cast<std::size_t>(from); i <= static_cast<std::size_t>(to); ++i) {
+    const std::uint16_t oi = nearest_column_[j * n + i];
+    if (oi == kNoColumn) {
+      clearance_[j * n + i] = kFar;
+      continue;
+    }
+    const std::size_t oj = nearest_row_[j * n + oi];
+    const std::uint16_t pt = point_[oj * n + oi];
+    const double px = static_cast<double>(oi) + static_cast<double>(pt >> 8) / 256.0;
+    const double py = static_cast<double>(oj) + static_cast<double>(pt & 0xFF) / 256.0;
+    const double dx = static_cast<double>(i) + 0.5 - px, dy = static_cast<double>(j) + 0.5 - py;
+    clearance_[j * n + i] = static_cast<float>(std::sqrt(dx * dx + dy * dy) * res_);
+  }
+}
+
+// Incremental: only what the changes since the last call can reach. A
+// column is passed again when one of its cells turned occupied or free; in
+// a row whose first-pass entries changed, the cells within the horizon of
+// those columns get the second pass again; a cell that kept its state but
+// recorded a new point is remeasured from the cells within the horizon of
+// it that may have it as their nearest (the rows whose nearest in its
+// column is that cell). Each piece is the computation the whole window
+// does, on the same inputs — the nearest cell within the horizon is among
+// the columns each piece looks at — so the result is the whole transform's,
+// bit for bit (NavOccupancy.IncrementalClearanceIsTheWholeTransform).
+void OccupancyMemory::update_clearance() noexcept {
+  const auto n = static_cast<std::size_t>(n_);
+  const bool whole = whole_dirty_;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (whole || column_dirty_[i] != 0) column_pass(i);
+    column_dirty_[i] = 0;
+  }
+  if (!whole) {
+    for (const Cell& c : moved_) {
+      if (!occupied(c)) continue;  // turned free: its column was passed again
+      const auto oi = static_cast<std::size_t>(c.i);
+      const auto oj = static_cast<std::uint32_t>(c.j);
+      const int lo = std::max(0, c.i - horizon_), hi = std::min(n_ - 1, c.i + horizon_);
+      const auto mark = [&](std::size_t j) {
+        points_lo_[j] = std::min(points_lo_[j], lo);
+        points_hi_[j] = std::max(points_hi_[j], hi);
+      };
+      // Within the horizon the column's entries are reached, so "nearest
+      // row is oj" is not the unreached entry's 0.
+      for (std::size_t j = oj; j < n && nearest_row_[j * n + oi] == oj && first_rows_[j * n + oi] < kUnreachedRows;
+           ++j) {
+        mark(j);
+      }
+      for (std::size_t j = oj; j-- > 0 && nearest_row_[j * n + oi] == oj && first_rows_[j * n + oi] < kUnreachedRows;) {
+        mark(j);
+      }
+    }
+  }
+  moved_.clear();
+  for (std::size_t j = 0; j < n; ++j) {
+    if (whole) {
+      row_pass(j, 0, n_ - 1);
+    } else {
+      int from = n_, to = -1;
+      if (changed_lo_[j] <= changed_hi_[j]) {
+        from = std::max(0, changed_lo_[j] - horizon_);
+        to = std::min(n_ - 1, changed_hi_[j] + horizon_);
+        row_pass(j, from, to);
+      }
+      // Points moved outside what the second pass just remeasured.
+      const int lo = points_lo_[j], hi = points_hi_[j];
+      if (lo <= hi && to < from) {
+        row_points(j, lo, hi);
+      } else if (lo <= hi) {
+        if (lo < from) row_points(j, lo, std::min(hi, from - 1));
+        if (hi > to) row_points(j, std::max(lo, to + 1), hi);
+      }
+    }
+    changed_lo_[j] = points_lo_[j] = n_;
+    changed_hi_[j] = points_hi_[j] = -1;
+  }
+  whole_dirty_ = false;
 }
 
 }  // namespace fzm::navigator

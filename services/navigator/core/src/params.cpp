@@ -244,6 +244,8 @@ Table make_table() {
       .unit("m")
       .non_negative()
       .doc("leave when the map's straight line to the goal keeps inscribed + this");
+  t.choice<bool>("escape.plan.background", kSwitch, &P::escape, &EscapeParams::plan, &Q::background)
+      .doc("search on a worker thread; the next step takes the path up (false: inside the step)");
   // --- escape wall_follow: boundary following
   t.choice<int>("escape.side", {{"auto", 0}, {"left", +1}, {"right", -1}}, &P::escape, &EscapeParams::side)
       .doc("auto: the side the free space towards the goal says");

@@ -1,9 +1,15 @@
 #include "fzm/navigator/planned_escape.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cmath>
+#include <atomic>
 #include <limits>
 #include <numbers>
+#include <thread>
+#include <utility>
 
 #include "fzm/navigator/conventions.hpp"
 
@@ -27,6 +33,14 @@ OccupancyParams occupancy_params(const NavigatorParams& params) {
   m.resolution_m = q.resolution_m;
   m.window_m = q.window_m;
   m.max_range_m = q.max_range_m;
+  // The search reads clearances only against inscribed + inflation (its
+  // costs), inscribed + leave_clearance_m (leaving) and inscribed + half a
+  // cell (the start's floor); beyond the largest of them, plus a cell's
+  // diagonal (clearances are measured to the recorded return, cells are
+  // found by their centres) and a cell to spare, they need not be known.
+  const PlanCosts k = plan_costs(params);
+  m.max_clearance_m = k.inscribed_m + std::max({k.inflation_m, q.leave_clearance_m, 0.5 * q.resolution_m}) +
+                      (std::numbers::sqrt2 / 2.0 + 1.0) * q.resolution_m;
   return m;
 }
 
@@ -39,6 +53,230 @@ PlanCosts plan_costs(const NavigatorParams& params) {
   return k;
 }
 
+namespace {
+
+// A mover's trail: the cells within `radius_m` of the segment it covered over
+// the last `trail_s` (at its estimated velocity) and farther than that from
+// where it is now. The track point is the centroid of its returns (its near
+// surface), so the radius covers the body behind it.
+void clear_trails(OccupancyMemory& memory, std::span<const Trail> trails, double radius_m,
+                  double trail_s) noexcept {
+  const double r = radius_m, r2 = r * r;
+  for (const Trail& t : trails) {
+    const Eigen::Vector2d b = t.position, a = b - t.velocity * trail_s;
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const Cell lo = memory.cell_of(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r);
+    const Cell hi = memory.cell_of(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r);
+    for (int j = std::max(lo.j, 0); j <= std::min(hi.j, memory.size() - 1); ++j) {
+      for (int i = std::max(lo.i, 0); i <= std::min(hi.i, memory.size() - 1); ++i) {
+        const Eigen::Vector2d c(memory.x_of(i), memory.y_of(j));
+        if ((c - b).squaredNorm() <= r2) continue;  // where it is now: still occupied
+        const double u = len2 > 0.0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        if ((c - (a + u * ab)).squaredNorm() <= r2) memory.forget({i, j});
+      }
+    }
+  }
+}
+
+struct SearchRequest {
+  std::uint64_t id = 0;
+  double x_m = 0.0, y_m = 0.0, goal_x_m = 0.0, goal_y_m = 0.0;
+  bool realtime = false;  // Perception::realtime of the step that asked
+};
+
+// The search itself, wherever it runs, into `out`; with `keep_clearances`
+// (a worker's search, whose map goes on changing) a copy of the clearances
+// it was planned on.
+void run_search(OccupancyMemory& map, GridPlanner& planner, const PlanCosts& costs, const SearchRequest& q,
+                EscapeSearch& out, bool keep_clearances) noexcept {
+  map.update_clearance();
+  out.id = q.id;
+  out.result = planner.plan(map, costs, q.x_m, q.y_m, q.goal_x_m, q.goal_y_m);
+  out.path.clear();
+  for (const Cell& c : planner.path()) out.path.push_back(map.world(c));
+  out.moves = map.moves();
+  if (keep_clearances) std::ranges::copy(map.clearances(), out.clearance.begin());
+}
+
+void size_search(EscapeSearch& s, int cells, bool keep_clearances) {
+  const auto total = static_cast<std::size_t>(cells) * static_cast<std::size_t>(cells);
+  s.path.reserve(total);
+  if (keep_clearances) s.clearance.assign(total, OccupancyMemory::kFar);
+}
+
+}  // namespace
+
+// The worker's queue holds what the step did to its map (a scan with the
+// trails it cleared) and the searches it asked for, in order; the worker
+// replays them on its own map, so its map at a search is the step's map when
+// the search was asked — whatever the worker's timing — and a search's
+// result is the one the step would have computed itself. One search at a
+// time: the escape asks for the next only once it has taken the last up.
+//
+// No lock is shared with the step: a single-producer, single-consumer ring
+// and C++20 atomic waits. A mutex would let the worker, which runs at the
+// lowest priority under a live clock, hold up the step whenever it was
+// preempted inside a critical section (priority inversion).
+class EscapeSearchWorker {
+ public:
+  EscapeSearchWorker(const OccupancyParams& map, const PlanCosts& costs, double ring_radius_m,
+                     double clear_radius_m, double clear_trail_s)
+      : costs_(costs),
+        ring_radius_m_(ring_radius_m),
+        clear_radius_m_(clear_radius_m),
+        clear_trail_s_(clear_trail_s),
+        map_(map),
+        planner_(map_.size()),
+        queue_(kQueue) {
+    for (Op& op : queue_) {
+      op.ranges.reserve(64);
+      op.trails.reserve(16);
+    }
+    size_search(result_, map_.size(), true);
+    thread_ = std::thread([this] { run(); });
+  }
+
+  ~EscapeSearchWorker() {
+    stop_.store(true, std::memory_order_release);
+    wake();
+    thread_.join();
+  }
+
+  EscapeSearchWorker(const EscapeSearchWorker&) = delete;
+  EscapeSearchWorker& operator=(const EscapeSearchWorker&) = delete;
+
+  void push_scan(const Perception& p, std::span<const Trail> trails) noexcept {
+    Op& op = slot();
+    op.search = false;
+    op.x_m = p.x_m;
+    op.y_m = p.y_m;
+    op.heading_rad = p.heading_rad;
+    op.scan = *p.scan;
+    op.ranges.assign(p.scan->ranges_m.begin(), p.scan->ranges_m.end());
+    op.trails.assign(trails.begin(), trails.end());
+    // Scans alone are replayed in bursts, not one wake-up per step: the
+    // worker is woken for a search, or when the queue is half full.
+    if (publish() - applied_.load(std::memory_order_acquire) >= kQueue / 2) wake();
+  }
+
+  void push_search(const SearchRequest& q) noexcept {
+    Op& op = slot();
+    op.search = true;
+    op.request = q;
+    publish();
+    wake();
+  }
+
+  // Search `id` into `into` (the buffers exchanged) once it is done: false
+  // when it is not yet and `wait` is false.
+  bool take(std::uint64_t id, EscapeSearch& into, bool wait) noexcept {
+    std::uint64_t done = done_.load(std::memory_order_acquire);
+    while (done != id) {
+      if (!wait) return false;
+      done_.wait(done, std::memory_order_acquire);
+      done = done_.load(std::memory_order_acquire);
+    }
+    std::swap(result_, into);  // the worker writes result_ again only for the next search
+    return true;
+  }
+
+ private:
+  struct Op {
+    bool search = false;
+    double x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
+    ScanView scan;  // geometry only: its ranges are `ranges`
+    std::vector<float> ranges;
+    std::vector<Trail> trails;
+    SearchRequest request;
+  };
+  // Steps the worker may fall behind before a step waits for room: a
+  // search is 1-2 ms, a step 50 ms of a live clock.
+  static constexpr std::size_t kQueue = 64;
+
+  // The next free slot (waits while the ring is full).
+  Op& slot() noexcept {
+    const std::size_t w = written_.load(std::memory_order_relaxed);
+    std::size_t a = applied_.load(std::memory_order_acquire);
+    while (w - a >= kQueue) {
+      wake();
+      applied_.wait(a, std::memory_order_acquire);
+      a = applied_.load(std::memory_order_acquire);
+    }
+    return queue_[w % kQueue];
+  }
+  // Hands the slot over; returns the count of ops written.
+  std::size_t publish() noexcept {
+    const std::size_t w = written_.load(std::memory_order_relaxed) + 1;
+    written_.store(w, std::memory_order_release);
+    return w;
+  }
+  void wake() noexcept {
+    wakes_.fetch_add(1, std::memory_order_release);
+    wakes_.notify_one();
+  }
+
+  void run() noexcept {
+    std::size_t a = 0;
+    while (true) {
+      // Read the wake count before looking for work, so that a wake-up
+      // between the look and the wait is not lost.
+      const std::uint32_t seen = wakes_.load(std::memory_order_acquire);
+      const std::size_t w = written_.load(std::memory_order_acquire);
+      if (a == w) {
+        if (stop_.load(std::memory_order_acquire)) return;
+        wakes_.wait(seen, std::memory_order_acquire);
+        continue;
+      }
+      for (; a != w; ++a) {
+        Op& op = queue_[a % kQueue];
+        if (op.search) {
+          if (op.request.realtime && !yielding_cpu_) yield_cpu();
+          run_search(map_, planner_, costs_, op.request, result_, true);
+          done_.store(op.request.id, std::memory_order_release);
+          done_.notify_one();
+        } else {
+          ScanView scan = op.scan;
+          scan.ranges_m = op.ranges;
+          map_.follow(op.x_m, op.y_m);
+          map_.insert(scan, op.x_m, op.y_m, op.heading_rad, ring_radius_m_);
+          if (!op.trails.empty()) clear_trails(map_, op.trails, clear_radius_m_, clear_trail_s_);
+        }
+        applied_.store(a + 1, std::memory_order_release);
+        applied_.notify_one();
+      }
+    }
+  }
+
+  // Under a live clock the control loop comes first: the worker drops to
+  // SCHED_IDLE, which any other thread preempts the moment it wakes (a nice
+  // value only weighs its share: measured, nice 19 left the loop's p99 at
+  // the in-step search's). Once: an unprivileged thread cannot leave
+  // SCHED_IDLE, and a navigator's clock does not change kind. Under a
+  // lockstep clock it keeps the process's policy, since a step waits for it.
+  // (Lowering one's own policy is always allowed; were it not, the search
+  // would only compete harder.)
+  void yield_cpu() noexcept {
+    yielding_cpu_ = true;
+    const sched_param none{};
+    (void)pthread_setschedparam(pthread_self(), SCHED_IDLE, &none);
+  }
+
+  const PlanCosts costs_;
+  const double ring_radius_m_, clear_radius_m_, clear_trail_s_;
+  bool yielding_cpu_ = false;  // worker thread only
+  OccupancyMemory map_;
+  GridPlanner planner_;
+  EscapeSearch result_;  // written by the worker until done_ names it, then the step's
+
+  std::vector<Op> queue_;
+  std::atomic<std::size_t> written_{0}, applied_{0};  // ops handed over, ops replayed
+  std::atomic<std::uint64_t> done_{0};                // id of the last search finished
+  std::atomic<std::uint32_t> wakes_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 PlannedEscape::PlannedEscape(const BehaviorContext& c)
     : params_(c.params.escape),
       clear_radius_m_(c.params.tracking.enabled ? c.params.tracking.clear_radius_m : 0.0),
@@ -46,37 +284,30 @@ PlannedEscape::PlannedEscape(const BehaviorContext& c)
       footprint_m_(c.params.footprint_radius_m),
       costs_(plan_costs(c.params)),
       memory_(occupancy_params(c.params)),
-      planner_(memory_.size()) {}
+      planner_(params_.plan.background ? 1 : memory_.size()) {
+  trails_.reserve(16);
+  size_search(search_, memory_.size(), params_.plan.background);
+  if (params_.plan.background) {
+    worker_ = std::make_unique<EscapeSearchWorker>(occupancy_params(c.params), costs_, footprint_m_,
+                                                   clear_radius_m_, clear_trail_s_);
+  }
+}
+
+PlannedEscape::~PlannedEscape() = default;
 
 void PlannedEscape::observe(const Perception& p) noexcept {
+  take_up(p);
   if (p.scan == nullptr) return;
   memory_.follow(p.x_m, p.y_m);
   memory_.insert(*p.scan, p.x_m, p.y_m, p.heading_rad, footprint_m_);
-  if (clear_radius_m_ > 0.0 && clear_trail_s_ > 0.0) clear_trails(p);
-}
-
-// A mover's trail: the cells within clear_radius_m of the segment it
-// covered over the last clear_trail_s (at its estimated velocity) and
-// farther than that from where it is now. The track point is the centroid
-// of its returns (its near surface), so the radius covers the body behind it.
-void PlannedEscape::clear_trails(const Perception& p) noexcept {
-  const double r = clear_radius_m_, r2 = r * r;
-  for (const Track& t : p.tracks) {
-    if (!t.confirmed || !t.moving) continue;
-    const Eigen::Vector2d b = t.position, a = b - t.velocity * clear_trail_s_;
-    const Eigen::Vector2d ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const Cell lo = memory_.cell_of(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r);
-    const Cell hi = memory_.cell_of(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r);
-    for (int j = std::max(lo.j, 0); j <= std::min(hi.j, memory_.size() - 1); ++j) {
-      for (int i = std::max(lo.i, 0); i <= std::min(hi.i, memory_.size() - 1); ++i) {
-        const Eigen::Vector2d c(memory_.x_of(i), memory_.y_of(j));
-        if ((c - b).squaredNorm() <= r2) continue;  // where it is now: still occupied
-        const double u = len2 > 0.0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-        if ((c - (a + u * ab)).squaredNorm() <= r2) memory_.forget({i, j});
-      }
+  trails_.clear();
+  if (clear_radius_m_ > 0.0 && clear_trail_s_ > 0.0) {
+    for (const Track& t : p.tracks) {
+      if (t.confirmed && t.moving) trails_.push_back({t.position, t.velocity});
     }
+    clear_trails(memory_, trails_, clear_radius_m_, clear_trail_s_);
   }
+  if (worker_) worker_->push_scan(p, trails_);
 }
 
 void PlannedEscape::activate(const Perception& p) noexcept {
@@ -85,16 +316,41 @@ void PlannedEscape::activate(const Perception& p) noexcept {
   stall_x_ = p.x_m;
   stall_y_ = p.y_m;
   stall_t_ = p.time_s;
-  replan(p);
+  activation_floor_ = next_id_ + 1;
+  ask(p);
 }
 
-void PlannedEscape::replan(const Perception& p) noexcept {
-  memory_.update_clearance();
-  result_ = planner_.plan(memory_, costs_, p.x_m, p.y_m, p.goal_x_m, p.goal_y_m);
+void PlannedEscape::ask(const Perception& p) noexcept {
+  if (pending_id_ != 0) {
+    ask_again_ = true;
+    return;
+  }
+  ask_again_ = false;
+  asked_at_s_ = p.time_s;
+  asked_moves_ = memory_.moves();
+  const SearchRequest q{++next_id_, p.x_m, p.y_m, p.goal_x_m, p.goal_y_m, p.realtime};
+  if (worker_) {
+    worker_->push_search(q);
+    pending_id_ = q.id;
+    return;
+  }
+  run_search(memory_, planner_, costs_, q, search_, false);
   ++plans_;
-  planned_at_s_ = p.time_s;
-  planned_moves_ = memory_.moves();
   along_ = 0;
+}
+
+void PlannedEscape::take_up(const Perception& p) noexcept {
+  if (pending_id_ == 0 || !worker_->take(pending_id_, search_, !p.realtime)) return;
+  pending_id_ = 0;
+  ++plans_;
+  along_ = 0;
+}
+
+float PlannedEscape::clearance(Cell c) const noexcept {
+  if (search_.id == 0 || search_.moves != memory_.moves() || !memory_.inside(c)) return OccupancyMemory::kFar;
+  if (!worker_) return memory_.clearance(c);  // no update_clearance() since the search
+  return search_.clearance[static_cast<std::size_t>(c.j) * static_cast<std::size_t>(memory_.size()) +
+                           static_cast<std::size_t>(c.i)];
 }
 
 // A cell the last scan found occupied lies within the inscribed radius of
@@ -103,13 +359,14 @@ bool PlannedEscape::path_blocked(std::size_t from) const noexcept {
   if (memory_.newly_occupied_overflow()) return true;
   const auto fresh = memory_.newly_occupied();
   if (fresh.empty()) return false;
-  const auto& path = planner_.path();
+  const auto& path = search_.path;
   const auto cells = static_cast<std::size_t>(kBlockedAheadM / memory_.resolution_m());
   const double r = costs_.inscribed_m / memory_.resolution_m();
   const double r2 = r * r;
   for (std::size_t k = from; k < path.size() && k < from + cells; ++k) {
     for (const Cell& c : fresh) {
-      const double di = c.i - path[k].i, dj = c.j - path[k].j;
+      const WorldCell w = memory_.world(c);
+      const auto di = static_cast<double>(w.i - path[k].i), dj = static_cast<double>(w.j - path[k].j);
       if (di * di + dj * dj < r2) return true;
     }
   }
@@ -123,13 +380,19 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
     stall_y_ = p.y_m;
     stall_t_ = p.time_s;
   }
-  if (p.time_s - planned_at_s_ >= params_.plan.replan_s || memory_.moves() != planned_moves_ ||
-      path_blocked(along_)) {
-    replan(p);
+  if (ask_again_ || (current() && (p.time_s - asked_at_s_ >= params_.plan.replan_s ||
+                                   memory_.moves() != asked_moves_ || path_blocked(along_)))) {
+    ask(p);
   }
-  const auto& path = planner_.path();
   Motion m;
-  if (result_ == PlanResult::kNone || path.empty()) {
+  if (!current()) {
+    // The escape's first search is under way (the next step takes it up):
+    // stop where the robot got stuck rather than drive on blind.
+    m.delta_speed_mps = -p.speed_mps;
+    return m;
+  }
+  const auto& path = search_.path;
+  if (search_.result == PlanResult::kNone || path.empty()) {
     // Nowhere to go on the map: stand and look round (the ring sees more
     // as it turns; failed() hands back after stall_s).
     m.delta_heading_rad = std::numbers::pi / 8.0;
@@ -140,7 +403,7 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
   double best = std::numeric_limits<double>::infinity();
   const std::size_t from = along_;
   for (std::size_t k = from; k < path.size() && k < from + kNearestSearch; ++k) {
-    const double d = std::hypot(memory_.x_of(path[k].i) - p.x_m, memory_.y_of(path[k].j) - p.y_m);
+    const double d = std::hypot(memory_.x_of(path[k]) - p.x_m, memory_.y_of(path[k]) - p.y_m);
     if (d < best) {
       best = d;
       along_ = k;
@@ -148,13 +411,13 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
   }
   // The look-ahead point: the first cell carrot_m from the robot, else the
   // path's end (or the goal itself, when the path reaches it).
-  double cx = memory_.x_of(path.back().i), cy = memory_.y_of(path.back().j);
-  if (result_ == PlanResult::kReached) {
+  double cx = memory_.x_of(path.back()), cy = memory_.y_of(path.back());
+  if (search_.result == PlanResult::kReached) {
     cx = p.goal_x_m;
     cy = p.goal_y_m;
   }
   for (std::size_t k = along_; k < path.size(); ++k) {
-    const double x = memory_.x_of(path[k].i), y = memory_.y_of(path[k].j);
+    const double x = memory_.x_of(path[k]), y = memory_.y_of(path[k]);
     if (std::hypot(x - p.x_m, y - p.y_m) >= params_.plan.carrot_m) {
       cx = x;
       cy = y;
@@ -192,25 +455,25 @@ bool PlannedEscape::line_clear(double x, double y, double gx, double gy, double 
     const double t = steps == 0 ? 1.0 : static_cast<double>(k) / static_cast<double>(steps);
     const Cell c = memory_.cell_of(x + t * (gx - x), y + t * (gy - y));
     if (!memory_.inside(c)) return true;  // beyond what the map knows
-    if (memory_.occupied(c) || static_cast<double>(memory_.clearance(c)) < clearance_m) return false;
+    if (memory_.occupied(c) || static_cast<double>(clearance(c)) < clearance_m) return false;
   }
   return true;
 }
 
 bool PlannedEscape::done(const Perception& p) const noexcept {
   if (!(p.goal_distance_m < hit_distance_ - params_.leave_margin_m)) return false;
-  // The clearances are those of the last search; a window that has moved
-  // since holds none (the next step searches again).
-  if (memory_.moves() != planned_moves_) return false;
+  // The clearances are those of the search in use; a window that has moved
+  // since holds none (a search is asked again).
+  if (!current() || memory_.moves() != search_.moves) return false;
   return line_clear(p.x_m, p.y_m, p.goal_x_m, p.goal_y_m,
                     costs_.inscribed_m + params_.plan.leave_clearance_m);
 }
 
 bool PlannedEscape::failed(const Perception& p) const noexcept {
   if (params_.stall_s > 0.0 && p.time_s - stall_t_ >= params_.stall_s) return true;
-  if (result_ == PlanResult::kClosest && !planner_.path().empty()) {
-    const Cell end = planner_.path().back();
-    return std::hypot(memory_.x_of(end.i) - p.x_m, memory_.y_of(end.j) - p.y_m) <
+  if (current() && search_.result == PlanResult::kClosest && !search_.path.empty()) {
+    const WorldCell end = search_.path.back();
+    return std::hypot(memory_.x_of(end) - p.x_m, memory_.y_of(end) - p.y_m) <
            2.0 * memory_.resolution_m();
   }
   return false;

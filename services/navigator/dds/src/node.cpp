@@ -309,6 +309,8 @@ void NavigatorNode::try_step_locked(Robot& r, Clock::time_point now) {
   in.step = step;
   in.time_s = static_cast<double>(st.stamp_ns()) * 1e-9;
   in.dt_s = dt;
+  // No lockstep origin: a live clock, which must never wait on a search.
+  in.realtime = st.origin().writer().size() == 0;
   in.x_m = st.pose().x_m();
   in.y_m = st.pose().y_m();
   in.heading_rad = st.pose().theta_rad();

@@ -159,6 +159,7 @@ class NavigatorService final : public app::Service {
   std::string params_file_;
   std::string speed_mode_;
   std::string escape_;
+  std::string plan_search_;
   double input_deadline_s_ = 0;  // 0: the file's
   std::vector<std::string> robots_;
   app::PeerOptions peer_;

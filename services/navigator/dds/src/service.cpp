@@ -22,6 +22,10 @@ void NavigatorService::add_options(CLI::App& app) {
                  "(constant speed)")
       ->check(CLI::IsMember({"steering_velocity", "steering_only"}));
   app.add_option("--escape", escape_, kEscapeOptionHelp);
+  app.add_option("--plan-search", plan_search_,
+                 "override escape.plan.background: the plan escape's searches on a worker thread "
+                 "(background) or inside the step that asks for them (in-step)")
+      ->check(CLI::IsMember({"background", "in-step"}));
   app.add_option("--input-deadline", input_deadline_s_,
                  "override input_deadline_s: wall-clock seconds without a step's state + scan before "
                  "commanding a stop (longer for a slowed-down replay)")
@@ -40,6 +44,7 @@ void NavigatorService::configure(app::ServiceContext& context) {
     params = load_params(params_file_);
     if (!speed_mode_.empty()) params.speed_mode = *parse_speed_mode(speed_mode_);
     if (!escape_.empty()) apply_escape_option(params, escape_);
+    if (!plan_search_.empty()) params.escape.plan.background = plan_search_ == "background";
     if (input_deadline_s_ > 0) params.input_deadline_s = input_deadline_s_;
     const ControllerSet controllers = load_controllers(params);
     // Build one navigator now so unknown behaviour ids fail at start-up.

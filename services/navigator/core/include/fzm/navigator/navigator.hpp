@@ -29,6 +29,12 @@ struct StepInput {
   std::uint64_t step = 0;
   double time_s = 0.0;  ///< simulated time
   double dt_s = 0.0;    ///< step length; <= 0: the parameters' default_dt_s
+  /// The inputs come from a live clock, not a lockstep one: work handed off
+  /// the control path (escape.plan.background) is taken up once it is ready
+  /// and never waited for. false (lockstep, simulations, tests): it is taken
+  /// up exactly one step after it was asked for, waited for if need be, so
+  /// that a run repeats.
+  bool realtime = false;
   double x_m = 0.0, y_m = 0.0, heading_rad = 0.0, speed_mps = 0.0;
   ScanView scan;
 };

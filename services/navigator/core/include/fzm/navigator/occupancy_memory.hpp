@@ -40,12 +40,26 @@ struct OccupancyParams {
   /// (OctoMap's maxrange): far returns say little about where the robot can
   /// go next, and the cost of a scan grows with the traced length.
   double max_range_m = 3.0;
+  /// Clearances beyond this are not computed: clearance() gives kFar for a
+  /// cell whose nearest occupied cell (centre to centre) is farther (0: no
+  /// bound). A consumer that compares clearances only with thresholds below
+  /// this less a cell's diagonal sees no difference; what it buys is that a
+  /// change reaches only the cells within this of it, which is what keeps
+  /// the incremental update small.
+  double max_clearance_m = 0.0;
 };
 
 /// Integer cell coordinates inside the window.
 struct Cell {
   int i = 0, j = 0;
   friend bool operator==(const Cell&, const Cell&) = default;
+};
+
+/// A cell by its world index (floor(x / resolution), floor(y / resolution)):
+/// what stays the same when the window moves.
+struct WorldCell {
+  long i = 0, j = 0;
+  friend bool operator==(const WorldCell&, const WorldCell&) = default;
 };
 
 class OccupancyMemory {
@@ -86,12 +100,15 @@ class OccupancyMemory {
   /// Makes one cell unknown (log-odds 0: free, and a single hit occupies it
   /// again): what a moving obstacle left (tracking.clear_*), so that a
   /// static return wrongly forgotten comes back with the next scan.
-  void forget(Cell c) noexcept {
-    if (inside(c)) log_odds_[index(c)] = 0.0F;
-  }
+  void forget(Cell c) noexcept;
 
-  /// Recomputes clearance() (O(cells)).
+  /// Brings clearance() up to date: the whole window after the window moved
+  /// (O(cells)), else only the columns and rows the changes since the last
+  /// call can reach — the same values, bit for bit.
   void update_clearance() noexcept;
+  /// Makes the next update_clearance() recompute the whole window (for
+  /// benchmarks and tests that compare the two).
+  void invalidate_clearance() noexcept { whole_dirty_ = true; }
 
   int size() const noexcept { return n_; }
   double resolution_m() const noexcept { return res_; }
@@ -102,6 +119,13 @@ class OccupancyMemory {
   bool inside(Cell c) const noexcept { return c.i >= 0 && c.j >= 0 && c.i < n_ && c.j < n_; }
   /// The window cell that holds (x, y); may be outside the window.
   Cell cell_of(double x_m, double y_m) const noexcept;
+  WorldCell world(Cell c) const noexcept { return {origin_i_ + c.i, origin_j_ + c.j}; }
+  Cell window(WorldCell w) const noexcept {
+    return {static_cast<int>(w.i - origin_i_), static_cast<int>(w.j - origin_j_)};
+  }
+  /// Centre of a world cell.
+  double x_of(WorldCell w) const noexcept { return (static_cast<double>(w.i) + 0.5) * res_; }
+  double y_of(WorldCell w) const noexcept { return (static_cast<double>(w.j) + 0.5) * res_; }
   /// Centre of a window cell, world frame.
   double x_of(int i) const noexcept { return (static_cast<double>(origin_i_ + i) + 0.5) * res_; }
   double y_of(int j) const noexcept { return (static_cast<double>(origin_j_ + j) + 0.5) * res_; }
@@ -117,6 +141,8 @@ class OccupancyMemory {
   /// margin the robot keeps in a gap it barely fits through.
   float clearance(Cell c) const noexcept { return clearance_[index(c)]; }
   static constexpr float kFar = 1.0e9F;
+  /// All clearances, window order (size() * size() of them).
+  std::span<const float> clearances() const noexcept { return clearance_; }
 
  private:
   std::size_t index(Cell c) const noexcept {
@@ -124,6 +150,12 @@ class OccupancyMemory {
   }
   void update(Cell c, float delta) noexcept;
   void record_point(Cell c, double x_m, double y_m) noexcept;
+  void set_point(Cell c, std::uint16_t point) noexcept;
+  void column_pass(std::size_t i) noexcept;
+  /// The second pass for the cells [from, to] of row j: the lower envelope
+  /// over the columns that can be their nearest within the horizon.
+  void row_pass(std::size_t j, int from, int to) noexcept;
+  void row_points(std::size_t j, int from, int to) noexcept;
   /// Bresenham from `from` to `to`, clipped at the window: `on_way` for the
   /// cells before `to`, `at_end` for `to`.
   void trace(Cell from, Cell to, float on_way, float at_end) noexcept;
@@ -138,10 +170,30 @@ class OccupancyMemory {
   std::size_t newly_count_ = 0;
   bool newly_overflow_ = false;
   long origin_i_ = 0, origin_j_ = 0;  // world cell index of window cell (0, 0)
-  std::vector<float> log_odds_, scratch_, clearance_;
+  std::vector<float> log_odds_, scratch_, clearance_;  // scratch_: follow()'s shifted copy
   // Where in each cell its last return fell: x and y in 1/256 of a cell.
   std::vector<std::uint16_t> point_, point_scratch_;
-  std::vector<std::uint32_t> nearest_row_;  // distance transform: nearest occupied row per column
+  // Distance transform, first pass: rows to the nearest occupied cell of the
+  // column, and its row.
+  std::vector<float> first_rows_;
+  std::vector<std::uint32_t> nearest_row_;
+  // ... and the column of the nearest occupied cell (kNoColumn: none).
+  static constexpr std::uint16_t kNoColumn = 0xFFFF;
+  std::vector<std::uint16_t> nearest_column_;
+  // What changed since the last update_clearance(): columns with a cell
+  // that turned occupied or free, occupied cells whose point moved, or
+  // everything (the window moved).
+  static constexpr std::size_t kMovedPoints = 4096;
+  bool whole_dirty_ = true;
+  std::vector<std::uint8_t> column_dirty_;
+  // Per row, the columns whose first-pass entry changed, and the columns a
+  // moved point may be the nearest of ([lo, hi]; lo > hi: none).
+  std::vector<int> changed_lo_, changed_hi_, points_lo_, points_hi_;
+  int horizon_ = 0;          // max_clearance_m in cells (the window when unbounded)
+  double horizon2_ = 0.0;    // its square (unbounded: +inf)
+  std::vector<Cell> moved_;
+  std::vector<float> column_rows_;              // one column's first pass
+  std::vector<std::uint32_t> column_nearest_;
   // Distance-transform scratch (Felzenszwalb & Huttenlocher's lower envelope).
   std::vector<double> f_, d_, z_;
   std::vector<std::size_t> v_, arg_;

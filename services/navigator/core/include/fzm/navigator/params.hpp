@@ -100,6 +100,13 @@ struct PlanParams {
   /// began by leave_margin_m and the map's straight line to the goal keeps
   /// this much more than the inscribed radius from every known obstacle.
   double leave_clearance_m = 0.2;
+  /// Search on a worker thread, off the control path: the step that asks
+  /// for a search goes on with the path it has (or brakes, when the escape
+  /// has just begun), and the next step takes the new one up — waited for
+  /// under a lockstep clock, so that runs repeat; never waited for under a
+  /// live clock (StepInput::realtime), where it is taken up once ready.
+  /// false: the search runs inside the step that asks (a 1-2 ms step).
+  bool background = true;
 };
 
 /// Escape by boundary following (behavior.hpp, WallFollow) or by planning
