@@ -537,6 +537,42 @@ TEST(NavPlannedEscape, ABackgroundSearchIsTheSearchOfTheStepThatAskedForIt) {
   EXPECT_EQ(background.clearance(background.memory().cell_of(0.0, 0.0)), OccupancyMemory::kFar);
 }
 
+// Hundreds of scans before a search (the queue of 64 wraps round many
+// times, the worker replays them in bursts): the search is still the one
+// the step would have run. Random rings at random poses round the origin.
+TEST(NavPlannedEscape, AQueueThatWrapsRoundLosesNoScan) {
+  NavigatorParams p = plan_params();
+  const ControllerSet c = testing::seek_controllers();
+  PlannedEscape background(BehaviorContext{p, c});
+  p.escape.plan.background = false;
+  PlannedEscape in_step(BehaviorContext{p, c});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> pos(-1.5, 1.5), turn(-kPi, kPi), range(0.1, 2.5), u(0.0, 1.0);
+  Perception per;
+  per.max_speed_mps = 0.5;
+  per.goal_x_m = 5.0;
+  std::vector<float> r(16);
+  for (int k = 0; k < 700; ++k) {
+    for (float& v : r) v = u(rng) < 0.3 ? static_cast<float>(range(rng)) : kInfF;
+    const ScanView s = beams(r, 0.0, kPi / 8);
+    per.scan = &s;
+    per.x_m = pos(rng);
+    per.y_m = pos(rng);
+    per.heading_rad = turn(rng);
+    per.goal_distance_m = std::hypot(5.0 - per.x_m, per.y_m);
+    background.observe(per);
+    in_step.observe(per);
+  }
+  background.activate(per);
+  in_step.activate(per);
+  background.observe(per);
+  ASSERT_EQ(background.plans(), 1U);
+  EXPECT_EQ(background.search().result, in_step.search().result);
+  EXPECT_EQ(background.search().path, in_step.search().path);
+  const auto seen = in_step.memory().clearances();
+  EXPECT_TRUE(background.search().clearance == std::vector<float>(seen.begin(), seen.end()));
+}
+
 // Under a live clock the step never waits for the search: it brakes until a
 // later step finds the search done and takes it up.
 TEST(NavPlannedEscape, UnderALiveClockTheSearchIsTakenUpOnceReady) {

@@ -199,10 +199,16 @@ class EscapeSearchWorker {
     const std::size_t w = written_.load(std::memory_order_relaxed);
     std::size_t a = applied_.load(std::memory_order_acquire);
     while (w - a >= kQueue) {
+      // Dekker-style with the worker's store of applied_ and load of
+      // room_wanted_ (both seq_cst): one of the two sees the other.
+      room_wanted_.store(true);
+      a = applied_.load();
+      if (w - a < kQueue) break;
       wake();
-      applied_.wait(a, std::memory_order_acquire);
-      a = applied_.load(std::memory_order_acquire);
+      applied_.wait(a);
+      a = applied_.load();
     }
+    room_wanted_.store(false, std::memory_order_relaxed);
     return queue_[w % kQueue];
   }
   // Hands the slot over; returns the count of ops written.
@@ -242,8 +248,8 @@ class EscapeSearchWorker {
           map_.insert(scan, op.x_m, op.y_m, op.heading_rad, ring_radius_m_);
           if (!op.trails.empty()) clear_trails(map_, op.trails, clear_radius_m_, clear_trail_s_);
         }
-        applied_.store(a + 1, std::memory_order_release);
-        applied_.notify_one();
+        applied_.store(a + 1);
+        if (room_wanted_.load()) applied_.notify_one();  // no wake-up call per op when nobody waits
       }
     }
   }
@@ -274,6 +280,7 @@ class EscapeSearchWorker {
   std::atomic<std::uint64_t> done_{0};                // id of the last search finished
   std::atomic<std::uint32_t> wakes_{0};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> room_wanted_{false};  // the step waits for room in the queue
   std::thread thread_;
 };
 
@@ -317,6 +324,7 @@ void PlannedEscape::activate(const Perception& p) noexcept {
   stall_y_ = p.y_m;
   stall_t_ = p.time_s;
   activation_floor_ = next_id_ + 1;
+  blocked_at_id_ = 0;
   ask(p);
 }
 
@@ -380,14 +388,18 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
     stall_y_ = p.y_m;
     stall_t_ = p.time_s;
   }
-  if (ask_again_ || (current() && (p.time_s - asked_at_s_ >= params_.plan.replan_s ||
-                                   memory_.moves() != asked_moves_ || path_blocked(along_)))) {
+  if (current() && path_blocked(along_)) {
+    blocked_at_id_ = next_id_ + 1;  // the next search asked (this one, or the next if one is under way)
+    ask(p);
+  } else if (ask_again_ ||
+             (current() && (p.time_s - asked_at_s_ >= params_.plan.replan_s || memory_.moves() != asked_moves_))) {
     ask(p);
   }
   Motion m;
-  if (!current()) {
-    // The escape's first search is under way (the next step takes it up):
-    // stop where the robot got stuck rather than drive on blind.
+  if (!current() || search_.id < blocked_at_id_) {
+    // The escape's first search, or one round what the ring has just found
+    // on the way, is under way (the next step takes it up): stop rather
+    // than drive on blind or into it.
     m.delta_speed_mps = -p.speed_mps;
     return m;
   }

@@ -4,7 +4,9 @@
 /// log-odds occupancy cells that rolls with the robot (Nav2's rolling local
 /// costmap), updated each step by the ring's beams (hit: the cell of the
 /// return; miss: the cells the beam crossed), and the distance from every
-/// cell to the nearest occupied one (an exact Euclidean distance transform).
+/// cell to the nearest occupied one (an exact Euclidean distance transform,
+/// Felzenszwalb & Huttenlocher's, kept up to date incrementally: only the
+/// columns and rows a change can reach are computed again).
 ///
 /// Why not OctoMap: the planner reads every cell of the window per search,
 /// which a dense array does in O(1) and an octree in O(depth); the map is

@@ -111,6 +111,7 @@ class PlannedEscape final : public Behavior {
   EscapeSearch search_;
   std::uint64_t plans_ = 0;
   std::uint64_t next_id_ = 0, pending_id_ = 0, activation_floor_ = 1;
+  std::uint64_t blocked_at_id_ = 0;  // the path in use is blocked until the search of this id
   bool ask_again_ = false;
   double asked_at_s_ = 0.0;
   std::uint64_t asked_moves_ = 0;
