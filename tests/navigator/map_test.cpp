@@ -354,8 +354,8 @@ TEST_P(NavOccupancyHorizon, IncrementalClearanceIsTheWholeTransform) {
     const auto a = m.clearances(), b = whole.clearances();
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
-      ASSERT_EQ(a[i], b[i]) << "round " << round << ", cell " << i % static_cast<std::size_t>(m.size()) << ", "
-                            << i / static_cast<std::size_t>(m.size());
+      ASSERT_EQ(a[i], b[i]) << "round " << round << ", cell " << i % static_cast<std::size_t>(m.size())
+                            << ", " << i / static_cast<std::size_t>(m.size());
     }
     rows_checked += static_cast<std::size_t>(m.size());
   }

@@ -15,7 +15,7 @@ namespace {
 // enough that adding q^2 to it stays exact in a double.
 constexpr double kUnreached = 1.0e12;
 constexpr std::uint16_t kCentre = 0x8080;  // (128, 128) / 256: the centre
-constexpr float kUnreachedRows = 1.0e6F;    // first pass: no occupied cell in the column
+constexpr float kUnreachedRows = 1.0e6F;   // first pass: no occupied cell in the column
 }  // namespace
 
 OccupancyMemory::OccupancyMemory(const OccupancyParams& params) : params_(params), res_(params.resolution_m) {
@@ -334,8 +334,9 @@ void OccupancyMemory::row_pass(std::size_t j, int from, int to) noexcept {
   transform_1d(count);
   for (auto i = static_cast<std::size_t>(from); i <= static_cast<std::size_t>(to); ++i) {
     const std::size_t q = i - first;
-    nearest_column_[j * n + i] =
-        d_[q] > horizon2_ || d_[q] >= 0.5 * kUnreached ? kNoColumn : static_cast<std::uint16_t>(first + arg_[q]);
+    nearest_column_[j * n + i] = d_[q] > horizon2_ || d_[q] >= 0.5 * kUnreached
+                                     ? kNoColumn
+                                     : static_cast<std::uint16_t>(first + arg_[q]);
   }
   row_points(j, from, to);
 }
@@ -389,11 +390,12 @@ void OccupancyMemory::update_clearance() noexcept {
       };
       // Within the horizon the column's entries are reached, so "nearest
       // row is oj" is not the unreached entry's 0.
-      for (std::size_t j = oj; j < n && nearest_row_[j * n + oi] == oj && first_rows_[j * n + oi] < kUnreachedRows;
-           ++j) {
+      for (std::size_t j = oj;
+           j < n && nearest_row_[j * n + oi] == oj && first_rows_[j * n + oi] < kUnreachedRows; ++j) {
         mark(j);
       }
-      for (std::size_t j = oj; j-- > 0 && nearest_row_[j * n + oi] == oj && first_rows_[j * n + oi] < kUnreachedRows;) {
+      for (std::size_t j = oj;
+           j-- > 0 && nearest_row_[j * n + oi] == oj && first_rows_[j * n + oi] < kUnreachedRows;) {
         mark(j);
       }
     }

@@ -4,8 +4,8 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <thread>
@@ -391,8 +391,8 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
   if (current() && path_blocked(along_)) {
     blocked_at_id_ = next_id_ + 1;  // the next search asked (this one, or the next if one is under way)
     ask(p);
-  } else if (ask_again_ ||
-             (current() && (p.time_s - asked_at_s_ >= params_.plan.replan_s || memory_.moves() != asked_moves_))) {
+  } else if (ask_again_ || (current() && (p.time_s - asked_at_s_ >= params_.plan.replan_s ||
+                                          memory_.moves() != asked_moves_))) {
     ask(p);
   }
   Motion m;
@@ -485,8 +485,7 @@ bool PlannedEscape::failed(const Perception& p) const noexcept {
   if (params_.stall_s > 0.0 && p.time_s - stall_t_ >= params_.stall_s) return true;
   if (current() && search_.result == PlanResult::kClosest && !search_.path.empty()) {
     const WorldCell end = search_.path.back();
-    return std::hypot(memory_.x_of(end) - p.x_m, memory_.y_of(end) - p.y_m) <
-           2.0 * memory_.resolution_m();
+    return std::hypot(memory_.x_of(end) - p.x_m, memory_.y_of(end) - p.y_m) < 2.0 * memory_.resolution_m();
   }
   return false;
 }

@@ -28,8 +28,8 @@ namespace fzm::navigator {
 
 /// What a behaviour sees each step. Angles per conventions.hpp.
 struct Perception {
-  double time_s = 0.0;  ///< simulated time of the step
-  double dt_s = 0.05;   ///< step length
+  double time_s = 0.0;    ///< simulated time of the step
+  double dt_s = 0.05;     ///< step length
   bool realtime = false;  ///< StepInput::realtime
   double x_m = 0.0, y_m = 0.0;
   double heading_rad = 0.0;  ///< alpha

@@ -171,7 +171,7 @@ class OccupancyMemory {
   std::array<Cell, kNewlyOccupied> newly_{};
   std::size_t newly_count_ = 0;
   bool newly_overflow_ = false;
-  long origin_i_ = 0, origin_j_ = 0;  // world cell index of window cell (0, 0)
+  long origin_i_ = 0, origin_j_ = 0;                   // world cell index of window cell (0, 0)
   std::vector<float> log_odds_, scratch_, clearance_;  // scratch_: follow()'s shifted copy
   // Where in each cell its last return fell: x and y in 1/256 of a cell.
   std::vector<std::uint16_t> point_, point_scratch_;
@@ -191,10 +191,10 @@ class OccupancyMemory {
   // Per row, the columns whose first-pass entry changed, and the columns a
   // moved point may be the nearest of ([lo, hi]; lo > hi: none).
   std::vector<int> changed_lo_, changed_hi_, points_lo_, points_hi_;
-  int horizon_ = 0;          // max_clearance_m in cells (the window when unbounded)
-  double horizon2_ = 0.0;    // its square (unbounded: +inf)
+  int horizon_ = 0;        // max_clearance_m in cells (the window when unbounded)
+  double horizon2_ = 0.0;  // its square (unbounded: +inf)
   std::vector<Cell> moved_;
-  std::vector<float> column_rows_;              // one column's first pass
+  std::vector<float> column_rows_;  // one column's first pass
   std::vector<std::uint32_t> column_nearest_;
   // Distance-transform scratch (Felzenszwalb & Huttenlocher's lower envelope).
   std::vector<double> f_, d_, z_;

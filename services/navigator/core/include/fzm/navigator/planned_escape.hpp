@@ -45,11 +45,11 @@ struct Trail {
 struct EscapeSearch {
   std::uint64_t id = 0;  ///< 1, 2, ... in the order asked; 0: none yet
   PlanResult result = PlanResult::kNone;
-  std::vector<WorldCell> path;   ///< start first
+  std::vector<WorldCell> path;  ///< start first
   /// A worker's search: OccupancyMemory::clearance() of its window, window
   /// order (a search in the step reads the escape's map instead).
   std::vector<float> clearance;
-  std::uint64_t moves = 0;       ///< OccupancyMemory::moves() of that window
+  std::uint64_t moves = 0;  ///< OccupancyMemory::moves() of that window
 };
 
 /// Searches on a worker thread (escape.plan.background): its own copy of the
@@ -105,9 +105,9 @@ class PlannedEscape final : public Behavior {
   double footprint_m_;
   PlanCosts costs_;
   OccupancyMemory memory_;
-  GridPlanner planner_;                        // without a worker
+  GridPlanner planner_;                         // without a worker
   std::unique_ptr<EscapeSearchWorker> worker_;  // escape.plan.background
-  std::vector<Trail> trails_;                  // this step's moving tracks
+  std::vector<Trail> trails_;                   // this step's moving tracks
   EscapeSearch search_;
   std::uint64_t plans_ = 0;
   std::uint64_t next_id_ = 0, pending_id_ = 0, activation_floor_ = 1;
