@@ -428,6 +428,27 @@ NavigatorParams plan_params() {
   return p;
 }
 
+// A wall 0.5 m ahead of the ring of a robot at (x, 0) facing +x, seen by 5
+// of 16 beams (0, +-22.5, +-45 deg).
+std::vector<float> wall_ranges(double x_m) {
+  std::vector<float> r(16, kInfF);
+  for (int b : {0, 1, 2, 14, 15})
+    r[static_cast<std::size_t>(b)] =
+        static_cast<float>((0.85 - x_m) / std::cos(b < 8 ? b * kPi / 8 : (16 - b) * kPi / 8) - 0.35);
+  return r;
+}
+
+// What the escape sees of it from the origin, heading for a goal at (5, 0).
+Perception wall_perception(const ScanView& s, double speed_mps) {
+  Perception per;
+  per.scan = &s;
+  per.speed_mps = speed_mps;
+  per.max_speed_mps = 0.5;
+  per.goal_x_m = 5.0;
+  per.goal_distance_m = 5.0;
+  return per;
+}
+
 // A wall 0.5 m ahead of a robot at the origin facing a goal at (5, 0),
 // seen by 5 of 16 beams (0, +-22.5, +-45 deg): the plan goes round it, so
 // the first motion turns away from straight ahead; not done (no closer to
@@ -436,17 +457,9 @@ TEST(NavPlannedEscape, PlansRoundAWallAndLeavesPastIt) {
   const NavigatorParams p = plan_params();
   const ControllerSet c = testing::seek_controllers();
   PlannedEscape e(BehaviorContext{p, c});
-  std::vector<float> r(16, kInfF);
-  for (int b : {0, 1, 2, 14, 15})
-    r[static_cast<std::size_t>(b)] =
-        static_cast<float>(0.85 / std::cos(b < 8 ? b * kPi / 8 : (16 - b) * kPi / 8) - 0.35);
+  const std::vector<float> r = wall_ranges(0.0);
   const ScanView s = beams(r, 0.0, kPi / 8);
-  Perception per;
-  per.scan = &s;
-  per.max_speed_mps = 0.5;
-  per.goal_x_m = 5.0;
-  per.goal_distance_m = 5.0;
-  per.speed_mps = 0.2;
+  Perception per = wall_perception(s, 0.2);
   e.observe(per);
   e.activate(per);
   // The search runs in the background: this step brakes, blind to the way ...
@@ -470,15 +483,6 @@ TEST(NavPlannedEscape, PlansRoundAWallAndLeavesPastIt) {
   per.x_m = 3.0;
   per.goal_distance_m = 2.0;
   EXPECT_TRUE(e.done(per));
-}
-
-// The wall ahead of PlansRoundAWallAndLeavesPastIt, seen from (x, 0).
-std::vector<float> wall_ranges(double x_m) {
-  std::vector<float> r(16, kInfF);
-  for (int b : {0, 1, 2, 14, 15})
-    r[static_cast<std::size_t>(b)] =
-        static_cast<float>((0.85 - x_m) / std::cos(b < 8 ? b * kPi / 8 : (16 - b) * kPi / 8) - 0.35);
-  return r;
 }
 
 // The background search is the search the step that asked for it would
@@ -581,13 +585,8 @@ TEST(NavPlannedEscape, UnderALiveClockTheSearchIsTakenUpOnceReady) {
   PlannedEscape e(BehaviorContext{p, c});
   const std::vector<float> r = wall_ranges(0.0);
   const ScanView s = beams(r, 0.0, kPi / 8);
-  Perception per;
+  Perception per = wall_perception(s, 0.1);
   per.realtime = true;
-  per.scan = &s;
-  per.speed_mps = 0.1;
-  per.max_speed_mps = 0.5;
-  per.goal_x_m = 5.0;
-  per.goal_distance_m = 5.0;
   e.observe(per);
   e.activate(per);
   int steps = 0;
