@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
+#include <stdexcept>
 
 namespace fzm::bench {
 namespace {
@@ -21,7 +22,29 @@ double rank(const std::vector<double>& sorted, double q) {
   return sorted[std::min(idx, sorted.size() - 1)];
 }
 
+// kLoop's endpoints (latency.hpp): the ping as state and scan, the pong
+// as the command.
+dds::EndpointOptions ping_writer(RawQos qos) {
+  dds::EndpointOptions o;
+  if (qos == RawQos::kLoop) o.deadline = dds::topics::kMobileState.spec.qos.deadline;
+  return o;
+}
+dds::EndpointOptions ping_reader(RawQos) {
+  return {};  // kLoop: as fzm-navigator's input readers, no deadline
+}
+dds::EndpointOptions pong_endpoint(RawQos qos) {
+  dds::EndpointOptions o;
+  if (qos == RawQos::kLoop) o.deadline = dds::topics::kDriveCommand.spec.qos.deadline;
+  return o;
+}
+
 }  // namespace
+
+RawQos parse_raw_qos(const std::string& name) {
+  if (name == "bench") return RawQos::kBench;
+  if (name == "loop") return RawQos::kLoop;
+  throw std::invalid_argument("latency: unknown QoS '" + name + "' (bench or loop)");
+}
 
 LatencyStats summarize(std::vector<double> rtt_us, std::size_t timeouts) {
   std::sort(rtt_us.begin(), rtt_us.end());
@@ -35,12 +58,12 @@ LatencyStats summarize(std::vector<double> rtt_us, std::size_t timeouts) {
   return s;
 }
 
-void run_pong(dds::Participant& participant, const std::function<bool()>& stop) {
-  dds::Writer<msg::PingSample> pong(participant, dds::topics::kPong);
+void run_pong(dds::Participant& participant, const std::function<bool()>& stop, RawQos qos) {
+  dds::Writer<msg::PingSample> pong(participant, dds::topics::kPong, pong_endpoint(qos));
   // Echo from the listener thread: no extra hand-off on the measured path.
   dds::Reader<msg::PingSample> ping(
       participant, dds::topics::kPing,
-      [&pong](const msg::PingSample& s, const dds::SampleMeta&) { pong.write(s); });
+      [&pong](const msg::PingSample& s, const dds::SampleMeta&) { pong.write(s); }, ping_reader(qos));
   while (!stop()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
@@ -54,21 +77,24 @@ struct Pinger::State {
   dds::Writer<msg::PingSample> ping;
   dds::Reader<msg::PingSample> pong;
 
-  explicit State(dds::Participant& participant)
-      : ping(participant, dds::topics::kPing),
-        pong(participant, dds::topics::kPong, [this](const msg::PingSample& s, const dds::SampleMeta&) {
-          const auto t = now_ns();
-          {
-            std::lock_guard lock(m);
-            echoed = s.seq();
-            echoed_at = t;
-          }
-          cv.notify_one();
-        }) {}
+  State(dds::Participant& participant, RawQos qos)
+      : ping(participant, dds::topics::kPing, ping_writer(qos)),
+        pong(
+            participant, dds::topics::kPong,
+            [this](const msg::PingSample& s, const dds::SampleMeta&) {
+              const auto t = now_ns();
+              {
+                std::lock_guard lock(m);
+                echoed = s.seq();
+                echoed_at = t;
+              }
+              cv.notify_one();
+            },
+            pong_endpoint(qos)) {}
 };
 
-Pinger::Pinger(dds::Participant& participant, std::size_t payload_bytes)
-    : state_(std::make_unique<State>(participant)) {
+Pinger::Pinger(dds::Participant& participant, std::size_t payload_bytes, RawQos qos)
+    : state_(std::make_unique<State>(participant, qos)) {
   if (!state_->ping.wait_for_matched(1, std::chrono::seconds(20)) ||
       !state_->pong.wait_for_matched(1, std::chrono::seconds(20))) {
     throw std::runtime_error("latency: the pong side was not discovered within 20 s");
@@ -91,8 +117,8 @@ double Pinger::round_trip_us(std::chrono::milliseconds timeout) {
 }
 
 LatencyStats run_ping(dds::Participant& participant, std::size_t payload_bytes, std::size_t warmup,
-                      std::size_t count, std::chrono::milliseconds timeout) {
-  Pinger pinger(participant, payload_bytes);
+                      std::size_t count, RawQos qos, std::chrono::milliseconds timeout) {
+  Pinger pinger(participant, payload_bytes, qos);
   std::vector<double> rtt;
   rtt.reserve(count);
   std::size_t timeouts = 0;

@@ -22,25 +22,40 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "measured round trips per size")->capture_default_str();
   app.add_option("--warmup", warmup, "round trips before measuring")->capture_default_str();
   app.add_option("--sizes", sizes, "payload sizes in bytes")->capture_default_str();
+  std::string qos = "bench";
+  app.add_option("--qos", qos,
+                 "bench: fzm/bench/ping and pong as the catalogue has them; loop: with the navigator loop's "
+                 "deadlines endpoint by endpoint (both sides must agree; bench/latency/latency.hpp)")
+      ->check(CLI::IsMember({"bench", "loop"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fzm::app::ShutdownSignal shutdown;
   try {
     fzm::app::apply_logging(common, "fzm-bench-latency");
     fzm::dds::Participant participant(fzm::app::participant_options(common, "fzm-bench-latency-" + role));
     if (role == "pong") {
-      fzm::bench::run_pong(participant, [&] { return shutdown.requested(); });
+      fzm::bench::run_pong(
+          participant, [&] { return shutdown.requested(); }, fzm::bench::parse_raw_qos(qos));
       return 0;
     }
     std::optional<fzm::process::Child> pong;
     if (role == "both") {
       fzm::process::Spec spec;
-      spec.argv = {"/proc/self/exe", "--role", "pong", "--domain", std::to_string(participant.domain_id())};
+      spec.argv = {"/proc/self/exe",
+                   "--role",
+                   "pong",
+                   "--qos",
+                   qos,
+                   "--domain",
+                   std::to_string(participant.domain_id())};
       pong.emplace(fzm::process::Child::spawn(spec));
     }
-    std::cout << "| payload                | samples | median us |    p90 us |    p99 us |    max us | lost  |\n"
-              << "|------------------------|---------|-----------|-----------|-----------|-----------|-------|\n";
+    std::cout
+        << "| payload                | samples | median us |    p90 us |    p99 us |    max us | lost  |\n"
+        << "|------------------------|---------|-----------|-----------|-----------|-----------|-------|\n";
     for (auto size : sizes) {
-      const auto stats = fzm::bench::run_ping(participant, size, warmup, count);
+      const auto stats =
+          fzm::bench::run_ping(participant, size, warmup, count, fzm::bench::parse_raw_qos(qos));
       std::cout << fzm::bench::format_row(std::to_string(size) + " B payload", stats) << std::endl;
     }
     if (pong) pong->terminate();

@@ -4,9 +4,12 @@
 // step k arrives (stamped on the thread that receives it). It reports the loop as the issue defines it (the
 // scan written -> the command received; the state of the step was written just before, as fzm-sim does) and
 // the whole step (from the state's write). Interleaved with it, round trip by round trip, the foundation's
-// raw ping-pong (fzm_latency's Pinger, pong side in its own process). Targets: loop median <= 1.5x and p99 <=
-// 2x the raw round trip, on the chapter's navigator (escape off); the shipped
-// navigator (escape "plan") is measured second, reported without a target.
+// raw ping-pong (fzm_latency's Pinger, pong side in its own process): on fzm/bench/ping and pong's own QoS,
+// or with --raw-qos loop on the loop's QoS endpoint by endpoint (fzm_latency's RawQos::kLoop: the deadlines
+// the loop's topics carry, which Fast DDS pays for on every sample). Targets: loop median <= 1.5x and p99 <=
+// 2x the raw round trip, on the chapter's navigator (escape off); whole step median <= 1.2x and p99 <= 1.5x
+// (issue 20, reported, not asserted); the shipped navigator (escape "plan") is measured second, reported
+// without a target.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
@@ -158,6 +161,12 @@ int main(int argc, char** argv) {
   std::size_t count = 4000, warmup = 300;
   app.add_option("--count", count, "measured round trips of each kind")->capture_default_str();
   app.add_option("--warmup", warmup, "round trips of each kind before measuring")->capture_default_str();
+  std::string raw_qos = "bench";
+  app.add_option("--raw-qos", raw_qos,
+                 "the raw ping-pong's QoS: bench (fzm/bench/ping and pong as the catalogue has them) or loop "
+                 "(the loop's deadlines endpoint by endpoint: bench/latency/latency.hpp)")
+      ->check(CLI::IsMember({"bench", "loop"}))
+      ->capture_default_str();
   bool smoke = false;
   app.add_flag("--smoke", smoke,
                "exit 0 whatever the ratios, 1 only if a round trip was lost (the CI smoke run; no timing "
@@ -189,14 +198,14 @@ int main(int argc, char** argv) {
       std::vector<std::string> args{"--log-level", "warn"};
       args.insert(args.end(), c.args.begin(), c.args.end());
       procs.start("navigator", fzm::testing::command_for("fzm-navigator", args));
-      procs.start("pong",
-                  fzm::testing::command_for("fzm-bench-latency", {"--role", "pong", "--log-level", "warn"}));
+      procs.start("pong", fzm::testing::command_for("fzm-bench-latency", {"--role", "pong", "--qos", raw_qos,
+                                                                          "--log-level", "warn"}));
       LoopSide loop(participant, c.kinematics);
       if (!loop.ready(30s)) throw std::runtime_error("fzm-navigator did not match");
       loop.send_goal();
       std::uint64_t k = 0;
       for (std::size_t i = 0; i < warmup; ++i) loop.round_trip(k++);
-      fzm::bench::Pinger pinger(participant, 64);
+      fzm::bench::Pinger pinger(participant, 64, fzm::bench::parse_raw_qos(raw_qos));
       for (std::size_t i = 0; i < warmup; ++i) pinger.round_trip_us();
       // Interleaved, one raw round trip then one loop step, so both see the
       // same load on this shared machine.
@@ -223,8 +232,9 @@ int main(int argc, char** argv) {
       std::printf("\nfzm-navigator, %s\n\n", c.label);
       std::printf("| round trip (%zu samples) | median us | p90 us | p99 us | max us | lost |\n", count);
       std::printf("|---|---:|---:|---:|---:|---:|\n");
-      std::printf("| raw DDS ping-pong, 64 B (fzm_latency) | %.1f | %.1f | %.1f | %.1f | %zu |\n",
-                  raw.median_us, raw.p90_us, raw.p99_us, raw.max_us, raw.timeouts);
+      std::printf("| raw DDS ping-pong, 64 B (fzm_latency, %s) | %.1f | %.1f | %.1f | %.1f | %zu |\n",
+                  raw_qos == "loop" ? "the loop's QoS" : "fzm/bench QoS", raw.median_us, raw.p90_us,
+                  raw.p99_us, raw.max_us, raw.timeouts);
       std::printf("| control loop: scan -> fzm-navigator -> command | %.1f | %.1f | %.1f | %.1f | %zu |\n",
                   looped.median_us, looped.p90_us, looped.p99_us, looped.max_us, looped.timeouts);
       std::printf(
@@ -240,8 +250,10 @@ int main(int argc, char** argv) {
       std::printf("\nratio loop (scan -> command) / raw: median %.2fx%s, p99 %.2fx%s\n", rm,
                   target ? (rm <= 1.5 ? " (target <= 1.5x: met)" : " (target <= 1.5x: NOT met)") : "", rp,
                   target ? (rp <= 2.0 ? " (target <= 2x: met)" : " (target <= 2x: NOT met)") : "");
-      std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx, p99 %.2fx\n",
-                  stepped.median_us / raw.median_us, stepped.p99_us / raw.p99_us);
+      const double wm = stepped.median_us / raw.median_us, wp = stepped.p99_us / raw.p99_us;
+      std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx%s, p99 %.2fx%s\n", wm,
+                  target ? (wm <= 1.2 ? " (target <= 1.2x: met)" : " (target <= 1.2x: NOT met)") : "", wp,
+                  target ? (wp <= 1.5 ? " (target <= 1.5x: met)" : " (target <= 1.5x: NOT met)") : "");
     }
     return met ? 0 : (smoke ? 1 : 3);
   } catch (const std::exception& e) {

@@ -95,12 +95,22 @@ NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParam
   clock_reader_ = std::make_unique<dds::Reader<msg::Clock>>(
       participant, topics::kClock,
       [this](const msg::Clock& c, const dds::SampleMeta& m) { guarded([&] { on_clock(c, m); }); });
+  // The step's inputs are read without a requested deadline (a reader may
+  // loosen the catalogue's; the simulator's writers still offer it): Fast
+  // DDS re-arms a reader's deadline timer on every sample, which wakes its
+  // event thread twice a step on the way to the command. The navigator
+  // notices silence itself (input_deadline_s, peer loss), and nothing read
+  // these readers' deadline events. fzm-bench-navigator-loop, whole step /
+  // raw round trip at the median: 1.40-1.60x with the deadline, 1.26-1.37x
+  // without (docs/measured.md, "Control loop over DDS").
+  const dds::EndpointOptions inputs{.deadline = std::chrono::milliseconds(0)};
   state_reader_ = std::make_unique<dds::Reader<msg::MobileState>>(
       participant, topics::kMobileState,
-      [this](const msg::MobileState& s, const dds::SampleMeta& m) { guarded([&] { on_state(s, m); }); });
+      [this](const msg::MobileState& s, const dds::SampleMeta& m) { guarded([&] { on_state(s, m); }); },
+      inputs);
   scan_reader_ = std::make_unique<dds::Reader<msg::RangeScan>>(
       participant, topics::kRangeScan,
-      [this](const msg::RangeScan& s, const dds::SampleMeta& m) { guarded([&] { on_scan(s, m); }); });
+      [this](const msg::RangeScan& s, const dds::SampleMeta& m) { guarded([&] { on_scan(s, m); }); }, inputs);
   heartbeat_reader_ = std::make_unique<dds::Reader<msg::Heartbeat>>(
       participant, topics::kHeartbeat,
       [this](const msg::Heartbeat&, const dds::SampleMeta& m) { guarded([&] { on_heartbeat(m); }); });
