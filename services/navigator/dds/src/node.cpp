@@ -101,8 +101,9 @@ NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParam
   // event thread twice a step on the way to the command. The navigator
   // notices silence itself (input_deadline_s, peer loss), and nothing read
   // these readers' deadline events. fzm-bench-navigator-loop, whole step /
-  // raw round trip at the median: 1.40-1.60x with the deadline, 1.26-1.37x
-  // without (docs/measured.md, "Control loop over DDS").
+  // raw round trip at the median, load average <= 2.6: 1.40-1.60x with the
+  // deadline, 1.26-1.37x without (docs/measured.md, "Control loop over
+  // DDS"; under a heavier load the difference is within the noise).
   const dds::EndpointOptions inputs{.deadline = std::chrono::milliseconds(0)};
   state_reader_ = std::make_unique<dds::Reader<msg::MobileState>>(
       participant, topics::kMobileState,
