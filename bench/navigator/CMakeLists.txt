@@ -41,4 +41,9 @@ target_compile_definitions(fzm-bench-navigator-track PRIVATE FZM_SOURCE_DIR="${P
 if(FZM_BUILD_TESTS AND TARGET fzm-bench-navigator-loop)
   add_test(NAME bench.navigator_loop_smoke COMMAND fzm-bench-navigator-loop --count 300 --warmup 30 --smoke)
   set_tests_properties(bench.navigator_loop_smoke PROPERTIES LABELS "bench;integration" TIMEOUT 120)
+  # The raw ping-pong on the loop's QoS (--raw-qos loop): its two sides
+  # match, and the loop still answers every step beside it.
+  add_test(NAME bench.navigator_loop_smoke_loop_qos
+    COMMAND fzm-bench-navigator-loop --count 300 --warmup 30 --smoke --raw-qos loop)
+  set_tests_properties(bench.navigator_loop_smoke_loop_qos PROPERTIES LABELS "bench;integration" TIMEOUT 120)
 endif()
