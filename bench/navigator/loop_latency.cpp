@@ -8,8 +8,8 @@
 // or with --raw-qos loop on the loop's QoS endpoint by endpoint (fzm_latency's RawQos::kLoop: the deadlines
 // the loop's topics carry, which Fast DDS pays for on every sample). Targets: loop median <= 1.5x and p99 <=
 // 2x the raw round trip, on the chapter's navigator (escape off); whole step median <= 1.2x and p99 <= 1.5x
-// (issue 20, reported, not asserted); the shipped navigator (escape "plan") is measured second, reported
-// without a target.
+// (issue 20, reported, not asserted); the same with best-effort inputs (fzm-navigator --inputs best-effort)
+// second and the shipped navigator (escape "plan") third, reported without a target.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
@@ -173,7 +173,10 @@ int main(int argc, char** argv) {
                "assertion)");
   CLI11_PARSE(app, argc, argv);
   // The loop with the escape off is the one the issue's targets are on.
-  // The shipped navigator (escape "plan") runs second: this benchmark's
+  // The same loop with state and scan read best-effort comes second
+  // (fzm-navigator --inputs best-effort: no repair of a lost input, for a
+  // navigator on the simulator's host), reported without a target.
+  // The shipped navigator (escape "plan") runs third: this benchmark's
   // robot never moves, so after 2 s it is "stuck" and the escape drives for
   // the rest of the run, searching its map every 0.5 s of simulated time
   // (one step in ten here): what that costs shows in its tail.
@@ -186,6 +189,9 @@ int main(int argc, char** argv) {
   };
   const std::vector<Case> cases{
       {"escape off (the other additions on)", {"--escape", "off"}, std::nullopt},
+      {"escape off, best-effort inputs (--inputs best-effort)",
+       {"--escape", "off", "--inputs", "best-effort"},
+       std::nullopt},
       {"shipped parameters (escape plan)", {}, std::nullopt},
       {"escape off, the robot moving: omni model", {"--escape", "off"}, fzm::sim::Kinematics::kOmni},
       {"escape off, the robot moving: unicycle model", {"--escape", "off"}, fzm::sim::Kinematics::kUnicycle}};

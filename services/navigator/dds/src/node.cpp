@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "fzm/dds/lockstep_msg.hpp"
@@ -32,6 +33,47 @@ msg::NavState to_msg(NavState s) {
   }
   return msg::NAV_STOPPED;
 }
+
+// A step input's reader: the catalogue's QoS, no requested deadline, and
+// best-effort when NodeOptions::best_effort_inputs says so (what
+// dds::Reader's options cannot say). Samples go to the callback on the
+// middleware's thread, as dds::Reader's do.
+template <class T>
+class InputReader final : public dds::ReaderBase {
+ public:
+  using Callback = std::function<void(const T&, const dds::SampleMeta&)>;
+  InputReader(dds::Participant& participant, const dds::Topic<T>& topic, bool best_effort, Callback callback)
+      : ReaderBase(participant, participant.topic(topic), qos_of(topic, best_effort), options()),
+        callback_(std::move(callback)) {
+    start(qos_of(topic, best_effort), options());
+  }
+  ~InputReader() override { stop(); }
+
+ private:
+  static dds::QosSpec qos_of(const dds::Topic<T>& topic, bool best_effort) {
+    dds::QosSpec q = topic.spec.qos;
+    if (best_effort) q.reliable = false;
+    return q;
+  }
+  // No requested deadline (a reader may loosen the catalogue's; the
+  // simulator's writers still offer it): Fast DDS re-arms a reader's
+  // deadline timer on every sample, which wakes its event thread twice a
+  // step on the way to the command. The navigator notices silence itself
+  // (input_deadline_s, peer loss), and nothing read these readers' deadline
+  // events. fzm-bench-navigator-loop, whole step / raw round trip at the
+  // median, load average <= 2.6: 1.40-1.60x with the deadline, 1.26-1.37x
+  // without (docs/measured.md, "Control loop over DDS"; under a heavier
+  // load the difference is within the noise).
+  static dds::EndpointOptions options() { return {.deadline = std::chrono::milliseconds(0)}; }
+  void on_data(eprosima::fastdds::dds::DataReader& reader) override {
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader.take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) callback_(sample, meta_of(info));
+    }
+  }
+  Callback callback_;
+};
 
 }  // namespace
 
@@ -95,23 +137,12 @@ NavigatorNode::NavigatorNode(dds::Participant& participant, const NavigatorParam
   clock_reader_ = std::make_unique<dds::Reader<msg::Clock>>(
       participant, topics::kClock,
       [this](const msg::Clock& c, const dds::SampleMeta& m) { guarded([&] { on_clock(c, m); }); });
-  // The step's inputs are read without a requested deadline (a reader may
-  // loosen the catalogue's; the simulator's writers still offer it): Fast
-  // DDS re-arms a reader's deadline timer on every sample, which wakes its
-  // event thread twice a step on the way to the command. The navigator
-  // notices silence itself (input_deadline_s, peer loss), and nothing read
-  // these readers' deadline events. fzm-bench-navigator-loop, whole step /
-  // raw round trip at the median, load average <= 2.6: 1.40-1.60x with the
-  // deadline, 1.26-1.37x without (docs/measured.md, "Control loop over
-  // DDS"; under a heavier load the difference is within the noise).
-  const dds::EndpointOptions inputs{.deadline = std::chrono::milliseconds(0)};
-  state_reader_ = std::make_unique<dds::Reader<msg::MobileState>>(
-      participant, topics::kMobileState,
-      [this](const msg::MobileState& s, const dds::SampleMeta& m) { guarded([&] { on_state(s, m); }); },
-      inputs);
-  scan_reader_ = std::make_unique<dds::Reader<msg::RangeScan>>(
-      participant, topics::kRangeScan,
-      [this](const msg::RangeScan& s, const dds::SampleMeta& m) { guarded([&] { on_scan(s, m); }); }, inputs);
+  state_reader_ = std::make_unique<InputReader<msg::MobileState>>(
+      participant, topics::kMobileState, options_.best_effort_inputs,
+      [this](const msg::MobileState& s, const dds::SampleMeta& m) { guarded([&] { on_state(s, m); }); });
+  scan_reader_ = std::make_unique<InputReader<msg::RangeScan>>(
+      participant, topics::kRangeScan, options_.best_effort_inputs,
+      [this](const msg::RangeScan& s, const dds::SampleMeta& m) { guarded([&] { on_scan(s, m); }); });
   heartbeat_reader_ = std::make_unique<dds::Reader<msg::Heartbeat>>(
       participant, topics::kHeartbeat,
       [this](const msg::Heartbeat&, const dds::SampleMeta& m) { guarded([&] { on_heartbeat(m); }); });

@@ -41,6 +41,14 @@ struct NodeOptions {
   /// and, with exit_on_clock_end, before the process exits (status 3).
   double peer_timeout_s = 1.5;
   double peer_exit_after_s = 5.0;
+  /// Read state and scan best-effort (the simulator's writers stay
+  /// reliable; a best-effort reader matches them): no heartbeat,
+  /// acknowledgement or writer-proxy work per sample, the step near one
+  /// round trip (docs/measured.md, "Control loop over DDS"), but a lost
+  /// input is not repaired: in real time the step is answered with a stop
+  /// past input_deadline_s, in lockstep the simulator's resend answers it.
+  /// For a navigator on the simulator's host only; off by default.
+  bool best_effort_inputs = false;
 };
 
 struct NodeCounters {
@@ -139,8 +147,8 @@ class NavigatorNode {
   std::unique_ptr<dds::Writer<msg::StepAck>> ack_;
   std::unique_ptr<dds::Writer<msg::SafetyEvent>> safety_;
   std::unique_ptr<dds::Reader<msg::Heartbeat>> heartbeat_reader_;
-  std::unique_ptr<dds::Reader<msg::MobileState>> state_reader_;
-  std::unique_ptr<dds::Reader<msg::RangeScan>> scan_reader_;
+  std::unique_ptr<dds::ReaderBase> state_reader_;  // node.cpp's InputReader
+  std::unique_ptr<dds::ReaderBase> scan_reader_;
   std::unique_ptr<dds::Reader<msg::LocalGoal>> goal_reader_;
   std::unique_ptr<dds::Reader<msg::Clock>> clock_reader_;
   std::unique_ptr<dds::Reader<msg::RobotDescription>> description_reader_;
@@ -163,6 +171,7 @@ class NavigatorService final : public app::Service {
   std::vector<std::string> robots_;
   app::PeerOptions peer_;
   std::string lockstep_name_ = "navigator";
+  std::string inputs_ = "reliable";
   std::unique_ptr<NavigatorNode> node_;
 };
 

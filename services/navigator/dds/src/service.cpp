@@ -31,6 +31,12 @@ void NavigatorService::add_options(CLI::App& app) {
                  "its name in the lockstep: what a scenario's `lockstep: {participants}` lists and its "
                  "fzm/sim/step_ack carries")
       ->capture_default_str();
+  app.add_option(
+         "--inputs", inputs_,
+         "how state and scan are read: reliable, or best-effort (a navigator on the simulator's host: "
+         "the step nearer one round trip, a lost input not repaired; docs/navigator.md)")
+      ->check(CLI::IsMember({"reliable", "best-effort"}))
+      ->capture_default_str();
   app::add_peer_options(app, peer_, "clock, state, scan, heartbeat", "every robot is reported NAV_STOPPED");
 }
 
@@ -50,6 +56,7 @@ void NavigatorService::configure(app::ServiceContext& context) {
     options.lockstep_name = lockstep_name_;
     options.peer_timeout_s = peer_.timeout_s;
     options.peer_exit_after_s = peer_.exit_after_or_timeout_s();
+    options.best_effort_inputs = inputs_ == "best-effort";
     node_ = std::make_unique<NavigatorNode>(context.participant, params, controllers, std::move(options),
                                             &context.shutdown);
   } catch (const ParamError& e) {
