@@ -97,7 +97,7 @@ escape:
     replan_s: 0.5            # and whenever a newly seen obstacle is on the way
     carrot_m: 0.3            # steer at the path point this far ahead
     leave_clearance_m: 0.2   # leave when the map's straight line to the goal keeps inscribed + this
-    background: true         # search on a worker thread: the next step takes the path up
+    background: false        # true: search on a worker thread, the next step takes the path up
   # wall_follow: boundary following, left by a Bug-like rule.
   side: auto                 # auto: the side the free space towards the goal says; left; right
   pass_clearance_m: 0.1      # passable = the footprint grown by this is free (gaps >= 0.9 m)

@@ -179,9 +179,9 @@ int main(int argc, char** argv) {
   // The shipped navigator (escape "plan") runs third: this benchmark's
   // robot never moves, so after 2 s it is "stuck" and the escape drives for
   // the rest of the run, searching its map every 0.5 s of simulated time
-  // (one step in ten here) on its worker thread (escape.plan.background);
-  // fourth, the same with each search inside the step that asks for it,
-  // whose cost shows in the tail: the peer of the worker.
+  // (one step in ten here) inside the step that asks for it, whose cost
+  // shows in the tail; fourth, the same with the searches on the escape's
+  // worker thread (escape.plan.background), off the control path.
   // Then the chapter's loop again with the robot moving as each of the
   // simulator's models integrates the commands (issue 18, item 4).
   struct Case {
@@ -194,8 +194,10 @@ int main(int argc, char** argv) {
       {"escape off, best-effort inputs (--inputs best-effort)",
        {"--escape", "off", "--inputs", "best-effort"},
        std::nullopt},
-      {"shipped parameters (escape plan)", {}, std::nullopt},
-      {"shipped parameters, the escape's search inside the step", {"--plan-search", "in-step"}, std::nullopt},
+      {"shipped parameters (escape plan, its searches inside the step)", {}, std::nullopt},
+      {"shipped parameters, the escape's searches on its worker thread (--plan-search background)",
+       {"--plan-search", "background"},
+       std::nullopt},
       {"escape off, the robot moving: omni model", {"--escape", "off"}, fzm::sim::Kinematics::kOmni},
       {"escape off, the robot moving: unicycle model", {"--escape", "off"}, fzm::sim::Kinematics::kUnicycle}};
   try {

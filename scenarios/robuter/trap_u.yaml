@@ -3,7 +3,9 @@
 # (10.5, 5). Goal seeking leads into the cup; its back wall hides the goal.
 # The plain reactive navigator is caught there (a local minimum, as the
 # chapter admits); with escape on (wall following) it gets out and round.
-# Format: docs/sim.md. Used by tests/navigator (escape on and off).
+# Format: docs/sim.md. Used by tests/navigator (escape on and off) and
+# tests/determinism (its sibling trap_u_background.yaml: the same with the
+# plan escape's searches on its worker thread).
 name: robuter_trap_u
 description: Robuter III, U-shaped trap between start and goal
 world:

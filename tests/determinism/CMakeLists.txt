@@ -38,7 +38,8 @@ set(FZM_DETERMINISM_SCENARIOS
   office_two_robots office/two_robots.yaml 300
   arm_adept_a      arm/adept_a.yaml        120
   robuter_local_a  robuter/local_a.yaml    120
-  robuter_trap_u   robuter/trap_u.yaml     180)
+  robuter_trap_u   robuter/trap_u.yaml     180
+  robuter_trap_u_background robuter/trap_u_background.yaml 180)
 list(LENGTH FZM_DETERMINISM_SCENARIOS n)
 math(EXPR last "${n} - 1")
 foreach(i RANGE 0 ${last} 3)

@@ -454,7 +454,8 @@ Perception wall_perception(const ScanView& s, double speed_mps) {
 // the first motion turns away from straight ahead; not done (no closer to
 // the goal), not failed. From (3, 0), past it with a clear line: done.
 TEST(NavPlannedEscape, PlansRoundAWallAndLeavesPastIt) {
-  const NavigatorParams p = plan_params();
+  NavigatorParams p = plan_params();
+  p.escape.plan.background = true;
   const ControllerSet c = testing::seek_controllers();
   PlannedEscape e(BehaviorContext{p, c});
   const std::vector<float> r = wall_ranges(0.0);
@@ -485,6 +486,24 @@ TEST(NavPlannedEscape, PlansRoundAWallAndLeavesPastIt) {
   EXPECT_TRUE(e.done(per));
 }
 
+// The shipped choice, searches inside the step: the step that activates the
+// escape has the path at once and turns away from the wall.
+TEST(NavPlannedEscape, InTheStepThePathIsUsedAtOnce) {
+  const NavigatorParams p = plan_params();
+  ASSERT_FALSE(p.escape.plan.background);
+  const ControllerSet c = testing::seek_controllers();
+  PlannedEscape e(BehaviorContext{p, c});
+  const std::vector<float> r = wall_ranges(0.0);
+  const ScanView s = beams(r, 0.0, kPi / 8);
+  const Perception per = wall_perception(s, 0.2);
+  e.observe(per);
+  e.activate(per);
+  EXPECT_FALSE(e.searching());
+  EXPECT_EQ(e.plans(), 1U);
+  EXPECT_EQ(e.last_result(), PlanResult::kReached);
+  EXPECT_GT(std::abs(e.compute(per).delta_heading_rad), 0.3);
+}
+
 // The background search is the search the step that asked for it would
 // have run itself: the same path and the same clearances, on the map as of
 // that step — though the map has taken more scans, and its window has
@@ -493,6 +512,7 @@ TEST(NavPlannedEscape, PlansRoundAWallAndLeavesPastIt) {
 // quarter of the 12 m window), which moves the window.
 TEST(NavPlannedEscape, ABackgroundSearchIsTheSearchOfTheStepThatAskedForIt) {
   NavigatorParams p = plan_params();
+  p.escape.plan.background = true;
   const ControllerSet c = testing::seek_controllers();
   PlannedEscape background(BehaviorContext{p, c});
   p.escape.plan.background = false;
@@ -546,6 +566,7 @@ TEST(NavPlannedEscape, ABackgroundSearchIsTheSearchOfTheStepThatAskedForIt) {
 // the step would have run. Random rings at random poses round the origin.
 TEST(NavPlannedEscape, AQueueThatWrapsRoundLosesNoScan) {
   NavigatorParams p = plan_params();
+  p.escape.plan.background = true;
   const ControllerSet c = testing::seek_controllers();
   PlannedEscape background(BehaviorContext{p, c});
   p.escape.plan.background = false;
@@ -580,7 +601,8 @@ TEST(NavPlannedEscape, AQueueThatWrapsRoundLosesNoScan) {
 // Under a live clock the step never waits for the search: it brakes until a
 // later step finds the search done and takes it up.
 TEST(NavPlannedEscape, UnderALiveClockTheSearchIsTakenUpOnceReady) {
-  const NavigatorParams p = plan_params();
+  NavigatorParams p = plan_params();
+  p.escape.plan.background = true;
   const ControllerSet c = testing::seek_controllers();
   PlannedEscape e(BehaviorContext{p, c});
   const std::vector<float> r = wall_ranges(0.0);

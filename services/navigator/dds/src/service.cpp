@@ -24,7 +24,7 @@ void NavigatorService::add_options(CLI::App& app) {
   app.add_option("--escape", escape_, kEscapeOptionHelp);
   app.add_option("--plan-search", plan_search_,
                  "override escape.plan.background: the plan escape's searches on a worker thread "
-                 "(background) or inside the step that asks for them (in-step)")
+                 "(background) or inside the step that asks for them (in-step, the shipped files' choice)")
       ->check(CLI::IsMember({"background", "in-step"}));
   app.add_option("--input-deadline", input_deadline_s_,
                  "override input_deadline_s: wall-clock seconds without a step's state + scan before "

@@ -105,8 +105,11 @@ struct PlanParams {
   /// has just begun), and the next step takes the new one up — waited for
   /// under a lockstep clock, so that runs repeat; never waited for under a
   /// live clock (StepInput::realtime), where it is taken up once ready.
-  /// false: the search runs inside the step that asks (a 1-2 ms step).
-  bool background = true;
+  /// false (shipped): the search runs inside the step that asks for it and
+  /// the path is used at once (the incremental distance field keeps it to
+  /// the A* search's cost). Off by default because the one-step delay
+  /// changes trajectories: docs/navigator.md, the `plan` escape.
+  bool background = false;
 };
 
 /// Escape by boundary following (behavior.hpp, WallFollow) or by planning
