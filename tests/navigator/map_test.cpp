@@ -258,6 +258,27 @@ TEST(NavGridPlanner, EmptyMapPathsAreStraight) {
   EXPECT_NEAR(g.cost(), std::sqrt(2.0), 1e-5);
 }
 
+// An empty 16 m window of 5 cm cells, from (1, 1) towards (9, 3) — 160
+// cells east, 40 north: every path of 120 straight and 40 diagonal moves in
+// any order is shortest, so with ties left to the heap the search expanded
+// the whole parallelogram between them (4,813 cells in the loop benchmark's
+// scene). Ties broken towards the goal (kTieBreak, grid_planner.cpp): the
+// way and little more. The cost stays the shortest.
+TEST(NavGridPlanner, AnOpenFieldSearchExpandsTheWayNotTheField) {
+  OccupancyParams p;
+  p.resolution_m = 0.05;
+  p.window_m = 16.0;
+  OccupancyMemory m(p);
+  m.follow(4.0, 2.0);
+  m.update_clearance();
+  GridPlanner g(m.size());
+  const PlanCosts k;
+  ASSERT_EQ(g.plan(m, k, 1.025, 1.025, 9.025, 3.025), PlanResult::kReached);
+  EXPECT_NEAR(g.cost(), 0.05 * (120.0 + 40.0 * std::sqrt(2.0)), 1e-4);
+  EXPECT_EQ(g.path().size(), 161U);
+  EXPECT_LT(g.expanded(), 400U);
+}
+
 // A wall across x = 1 m with one gap 1.2 m wide (y 0.9 .. 2.1): the path
 // from (0, 0) to (2, 0) goes through the gap's middle row band, keeping the
 // inscribed radius from both sides.

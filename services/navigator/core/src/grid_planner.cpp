@@ -8,6 +8,18 @@
 
 namespace fzm::navigator {
 
+namespace {
+// The heuristic weighs 0.1 % more than the way behind (keys g + 1.001 h):
+// of cells whose f = g + h tie, the one nearer the goal comes out first.
+// On an open 8-connected grid every order of the straight and diagonal
+// moves is shortest, and with ties left to the heap A* expanded the whole
+// parallelogram between start and goal (4,813 cells for a path of 160 in
+// fzm-bench-navigator-loop's scene: 0.5 ms). A path found is at most 0.1 %
+// longer than the shortest (weighted A*), and of equal-cost paths a
+// different one may be chosen.
+constexpr double kTieBreak = 1.001;
+}  // namespace
+
 GridPlanner::GridPlanner(int size_cells) : n_(size_cells) {
   if (size_cells <= 0) throw std::invalid_argument("grid planner: the window must have cells");
   const auto total = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
@@ -130,7 +142,7 @@ PlanResult GridPlanner::plan(const OccupancyMemory& map, const PlanCosts& costs,
   seen_[s] = search_;
   g_[s] = 0.0F;
   parent_[s] = -1;
-  push(s, static_cast<float>(h(start)));
+  push(s, static_cast<float>(kTieBreak * h(start)));
   std::uint32_t best = s;
   double best_h = h(start);
   bool reached = false;
@@ -166,7 +178,7 @@ PlanResult GridPlanner::plan(const OccupancyMemory& map, const PlanCosts& costs,
       seen_[nk] = search_;
       g_[nk] = static_cast<float>(g);
       parent_[nk] = static_cast<std::int32_t>(k);
-      push(nk, static_cast<float>(g + h(nb)));
+      push(nk, static_cast<float>(g + kTieBreak * h(nb)));
     }
   }
   const std::uint32_t end = reached ? gk : best;
