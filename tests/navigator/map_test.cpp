@@ -582,8 +582,8 @@ TEST(NavPlannedEscape, ABackgroundSearchIsTheSearchOfTheStepThatAskedForIt) {
   EXPECT_EQ(background.clearance(background.memory().cell_of(0.0, 0.0)), OccupancyMemory::kFar);
 }
 
-// Hundreds of scans before a search (the queue of 64 wraps round many
-// times, the worker replays them in bursts): the search is still the one
+// Thousands of scans before a search (the queue of 1024 wraps round
+// twice, the worker replays them in bursts): the search is still the one
 // the step would have run. Random rings at random poses round the origin.
 TEST(NavPlannedEscape, AQueueThatWrapsRoundLosesNoScan) {
   NavigatorParams p = plan_params();
@@ -598,7 +598,7 @@ TEST(NavPlannedEscape, AQueueThatWrapsRoundLosesNoScan) {
   per.max_speed_mps = 0.5;
   per.goal_x_m = 5.0;
   std::vector<float> r(16);
-  for (int k = 0; k < 700; ++k) {
+  for (int k = 0; k < 2500; ++k) {
     for (float& v : r) v = u(rng) < 0.3 ? static_cast<float>(range(rng)) : kInfF;
     const ScanView s = beams(r, 0.0, kPi / 8);
     per.scan = &s;

@@ -156,8 +156,8 @@ class EscapeSearchWorker {
     op.ranges.assign(p.scan->ranges_m.begin(), p.scan->ranges_m.end());
     op.trails.assign(trails.begin(), trails.end());
     // Scans alone are replayed in bursts, not one wake-up per step: the
-    // worker is woken for a search, or when the queue is half full.
-    if (publish() - applied_.load(std::memory_order_acquire) >= kQueue / 2) wake();
+    // worker is woken for a search, or once kBurst scans wait.
+    if (publish() - applied_.load(std::memory_order_acquire) >= kBurst) wake();
   }
 
   void push_search(const SearchRequest& q) noexcept {
@@ -190,9 +190,13 @@ class EscapeSearchWorker {
     std::vector<Trail> trails;
     SearchRequest request;
   };
-  // Steps the worker may fall behind before a step waits for room: a
-  // search is 1-2 ms, a step 50 ms of a live clock.
-  static constexpr std::size_t kQueue = 64;
+  // Steps the worker may fall behind before a step waits for room (a
+  // search is well under a millisecond, a step 50 ms of a live clock): 51 s
+  // at 20 Hz, so that only a machine saturated that long by busier threads
+  // than an idle-priority one makes a step wait for it (measured: with a
+  // ring of 64 and both cores busy, the loop's p99 went to 40 ms).
+  static constexpr std::size_t kQueue = 1024;
+  static constexpr std::size_t kBurst = 32;
 
   // The next free slot (waits while the ring is full).
   Op& slot() noexcept {
