@@ -233,7 +233,9 @@ TEST(BenchmarkWorlds, TheApproachCueDoesNotHoldTheRobotShortOfTheDoor) {
   NavigatorParams unchecked = with;  // the cue as it was: the filter's closing speed alone
   unchecked.tracking.tracker.approach_mean_speed_mps = 0.0;
   const ControllerSet controllers = load_controllers(with);
-  for (const std::uint64_t seed : {13u, 49u, 58u, 60u}) {
+  // (Seed 58 was a fourth until the escape's planner broke its ties
+  // towards the goal: its robot no longer comes to that jamb.)
+  for (const std::uint64_t seed : {13u, 49u, 60u}) {
     const clutter::Room room = clutter::make_room(spec, seed);
     const simloop::RunResult off = simloop::run(room.scenario, without, controllers, {0, false});
     const simloop::RunResult before = simloop::run(room.scenario, unchecked, controllers, {0, false});
