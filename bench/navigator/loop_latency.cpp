@@ -270,7 +270,8 @@ int main(int argc, char** argv) {
                   target ? (rp <= 2.0 ? " (target <= 2x: met)" : " (target <= 2x: NOT met)") : "");
       const double wm = stepped.median_us / raw.median_us, wp = stepped.p99_us / raw.p99_us;
       std::printf("ratio whole step (state + scan -> command) / raw: median %.2fx%s, p99 %.2fx%s\n", wm,
-                  step_target ? (wm <= 1.2 ? " (target <= 1.2x: met)" : " (target <= 1.2x: NOT met)") : "", wp,
+                  step_target ? (wm <= 1.2 ? " (target <= 1.2x: met)" : " (target <= 1.2x: NOT met)") : "",
+                  wp,
                   step_target ? (wp <= 1.5 ? " (target <= 1.5x: met)" : " (target <= 1.5x: NOT met)") : "");
     }
     return met ? 0 : (smoke ? 1 : 3);
