@@ -598,10 +598,10 @@ TEST(NavPlannedEscape, AQueueThatWrapsRoundLosesNoScan) {
   per.max_speed_mps = 0.5;
   per.goal_x_m = 5.0;
   std::vector<float> r(16);
+  const ScanView s = beams(r, 0.0, kPi / 8);  // a view of r, alive as long as per uses it
+  per.scan = &s;
   for (int k = 0; k < 2500; ++k) {
     for (float& v : r) v = u(rng) < 0.3 ? static_cast<float>(range(rng)) : kInfF;
-    const ScanView s = beams(r, 0.0, kPi / 8);
-    per.scan = &s;
     per.x_m = pos(rng);
     per.y_m = pos(rng);
     per.heading_rad = turn(rng);
