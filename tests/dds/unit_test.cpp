@@ -104,12 +104,19 @@ TEST(Qos, SpecMapsToFastDdsPolicies) {
   EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(w.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
   EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
-  EXPECT_EQ(w.history().depth, 1);
+  // A reliable volatile stream's writer keeps a backlog to repair losses;
+  // its readers keep the contract's depth.
+  EXPECT_EQ(w.history().depth, fzm::dds::kWriterBacklog);
+  EXPECT_EQ(fzm::dds::reader_qos(fzm::dds::qos::kHeartbeat).history().depth, 1);
   EXPECT_EQ(w.deadline().period.seconds, 1);
   EXPECT_EQ(w.deadline().period.nanosec, 500'000'000u);
   EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_EQ(w.liveliness().lease_duration.seconds, 1);
   EXPECT_EQ(w.data_sharing().kind(), fdds::OFF);
+
+  // Latched and best-effort writers keep the contract's depth.
+  EXPECT_EQ(fzm::dds::writer_qos(fzm::dds::qos::kLatched).history().depth, 1);
+  EXPECT_EQ(fzm::dds::writer_qos({.reliable = false, .transient_local = false, .depth = 1}).history().depth, 1);
 
   const auto r = fzm::dds::reader_qos({.reliable = true, .transient_local = true, .depth = 0});
   EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);

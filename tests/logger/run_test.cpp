@@ -161,9 +161,9 @@ TEST(LoggerReplay, DrivesAFreshNavigatorThatAnswersEveryReplayedStepAsRecorded) 
   ASSERT_TRUE(replayed.has_value());
   ASSERT_TRUE(replayed->success()) << replayed->describe();
   // Every replayed step should be answered. The navigator's command writer
-  // is keep-last 1 (the contract), so when a loaded machine delays this
-  // reader while steps come back to back, a command can be replaced before
-  // it is taken: ask for 90 %, and name the steps missing.
+  // keeps a backlog of kWriterBacklog (32) samples (fzm/dds/qos.hpp), so a
+  // reader a loaded machine delays has its losses repaired, but no further
+  // back: ask for 90 %, and name the steps missing.
   const std::size_t wanted = states.size() * 9 / 10;
   const bool enough = fzm::testing::wait_until(
       [&] {

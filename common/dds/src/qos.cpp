@@ -1,5 +1,7 @@
 #include "fzm/dds/qos.hpp"
 
+#include <algorithm>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 
 namespace fzm::dds {
@@ -81,6 +83,8 @@ fdds::DataWriterQos writer_qos(const QosSpec& spec, Keyed keyed) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(q, spec);
   set_resource_limits(q, spec, keyed);
+  if (spec.reliable && !spec.transient_local && spec.depth > 0)
+    q.history().depth = std::max(spec.depth, kWriterBacklog);
   // Data sharing stays off: with it on, plain types bypass the configured
   // transports, so an XML profile would no longer say how data travels.
   q.data_sharing().off();

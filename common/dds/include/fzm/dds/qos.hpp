@@ -27,6 +27,20 @@ namespace qos = contract::qos;
 // with 5 % loss at two thirds of its lossless rate (docs/deploy.md, "Loss").
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{2};
 
+// The history a reliable, volatile keep-last writer keeps, at least: a
+// catalogue stream (state, scan, commands, heartbeats) promises readers the
+// newest sample (keep-last 1), and a reader's own depth keeps that promise,
+// but a writer that kept only its newest sample could not repair a loss: a
+// recorder or bridge that fell a few steps behind on a loaded machine (its
+// shared-memory port flooded while its receive thread waited for the CPU)
+// had holes no NACK could fill -- the Foxglove bridge missed steps 316 and
+// 325-333 of a 362-step run under ctest -j2, and recordings were retaken
+// (docs/logger.md, "What it does not cover"). Sent samples are kept, not
+// re-sent to readers that acknowledged them, so a reader that keeps up
+// costs nothing more; transient-local writers keep their depth (a late
+// joiner gets the newest value, not a backlog).
+inline constexpr std::int32_t kWriterBacklog = 32;
+
 // Resource limits of a keep-all endpoint (depth 0) of a keyed type: up to
 // kKeepAllMaxInstances keys (robot and arm ids; the largest fleet the
 // project runs is 64 robots), Fast DDS's default of 400 samples held per key

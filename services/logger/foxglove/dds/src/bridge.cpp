@@ -125,7 +125,14 @@ void BridgeService::configure(app::ServiceContext& context) {
   lost_ = std::make_unique<std::atomic<std::uint64_t>[]>(topics_.size());
   for (const auto i : order) {
     dds::EndpointOptions endpoint;
-    endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) { lost_[i] = total; };
+    // Said once per topic (the count goes on fzm/logger/status): a client
+    // then misses samples, and the cause is upstream of the bridge.
+    endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) {
+      if (lost_[i].exchange(total) == 0 && total > 0)
+        spdlog::warn("{}: DDS lost {} sample(s) before this bridge read them (a writer replaced them); clients "
+                     "miss them",
+                     topics_[i].name, total);
+    };
     readers_[i] = std::make_unique<RawReader>(context.participant, topics_[i], recording_qos(topics_[i]),
                                               RawReader::Drain{[this] { notify(); }}, std::move(endpoint));
   }
