@@ -340,8 +340,12 @@ int main(int argc, char** argv) {
           "at gamma %.3f\n",
           q.t_s, q.x_m, q.y_m, q.heading_rad, q.speed_mps, std::string(to_string(q.state)).c_str(),
           q.clearance_m, q.nearest_m, q.gamma_rad);
-      if (std::getenv("FZM_BENCH_AROUND") != nullptr) {
-        for (std::size_t i = closest > 20 ? closest - 20 : 0; i < std::min(path.size(), closest + 3); ++i) {
+      if (const char* around = std::getenv("FZM_BENCH_AROUND"); around != nullptr) {
+        // FZM_BENCH_AROUND=N: the N steps before the closest (any other value: 20).
+        const std::size_t back = std::max<std::size_t>(1, std::strtoul(around, nullptr, 10));
+        const std::size_t before = back > 1 ? back : 20;
+        for (std::size_t i = closest > before ? closest - before : 0; i < std::min(path.size(), closest + 3);
+             ++i) {
           const auto& w = path[i];
           std::printf(
               "  t %.2f (%.3f, %.3f) h %.3f v %.3f %s dh %.3f dv %.3f clear %.3f ring %.3f @ %.3f mover "

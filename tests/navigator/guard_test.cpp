@@ -97,6 +97,33 @@ TEST(NavGuard, WhatTheRingSawBetweenItsBeamsCounts) {
   EXPECT_FALSE(remembering.step(at(1.2, 0.025, 0.5, unseen)).guarded);
 }
 
+TEST(NavGuard, WhatIsAheadMayCloseByItself) {
+  // A return 0.6 m ahead of the ring (0.95 m from the centre) at 0.3 m/s.
+  // Standing still it leaves the speed alone; closing at w = 1 m/s the
+  // robot must stop before they meet: with c its speed, a = 0.5 m/s^2 and
+  // the gap g, c^2 / 2a + w c / a <= g, i.e. c <= sqrt(w^2 + 2 a g) - w.
+  std::vector<float> ranges(16, kInfF);
+  ranges[0] = 0.6F;
+  NavigatorParams still_p = with_guard(true), closing_p = with_guard(true);
+  closing_p.guard.ahead_closing_mps = 1.0;
+  const ControllerSet c = load_controllers(still_p);
+  Navigator still(still_p, c), closing(closing_p, c);
+  still.set_goal(ahead());
+  closing.set_goal(ahead());
+  const StepOutput a = still.step(at(0.0, 0.0, 0.3, ranges)), b = closing.step(at(0.0, 0.0, 0.3, ranges));
+  EXPECT_FALSE(a.guarded);
+  ASSERT_TRUE(b.guarded);
+  EXPECT_DOUBLE_EQ(b.delta_heading_rad, a.delta_heading_rad);  // the direction is the behaviour's
+  // Where the footprint + 3 cm meets the return along the new direction.
+  const double dh = b.delta_heading_rad, centre = 0.35 + static_cast<double>(ranges[0]), reach = 0.38;
+  const double across = centre * std::sin(dh);
+  ASSERT_LT(std::abs(across), reach);
+  const double gap = centre * std::cos(dh) - std::sqrt(reach * reach - across * across) - 0.05;
+  const double cap = std::sqrt(1.0 + 2.0 * 0.5 * gap) - 1.0;
+  EXPECT_NEAR(b.delta_speed_mps, cap - 0.3, 1e-9);
+  EXPECT_GT(b.delta_speed_mps, -closing_p.max_delta_speed_mps);  // within one step's braking
+}
+
 TEST(NavGuard, ParametersAreReadAndChecked) {
   std::ifstream in(FZM_SOURCE_DIR "/config/navigator.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -107,8 +134,12 @@ TEST(NavGuard, ParametersAreReadAndChecked) {
   EXPECT_DOUBLE_EQ(p.guard.brake_mps2, 0.8);
   EXPECT_DOUBLE_EQ(p.guard.memory_s, 0.5);
   EXPECT_DOUBLE_EQ(p.guard.margin_m, 0.03);  // the default
+  EXPECT_DOUBLE_EQ(p.guard.ahead_closing_mps, 0.0);  // the default: what is ahead stands still
   EXPECT_THROW(parse_params(text + "\nguard:\n  brake_mps2: -1\n", "guard.yaml", FZM_SOURCE_DIR "/config"),
                ParamError);
+  EXPECT_THROW(
+      parse_params(text + "\nguard:\n  ahead_closing_mps: -0.5\n", "guard.yaml", FZM_SOURCE_DIR "/config"),
+      ParamError);
 }
 
 }  // namespace

@@ -305,6 +305,10 @@ Table make_table() {
       .unit("s")
       .non_negative()
       .doc("returns seen this recently count too, where they were seen (0: this step's only)");
+  t.param("guard.ahead_closing_mps", &P::guard, &GuardParams::ahead_closing_mps)
+      .unit("m/s")
+      .non_negative()
+      .doc("the speed at which what is ahead may come closer by itself (0: it stands still)");
 
   // --- tracking moving obstacles (issue 19; docs/navigator.md "Tracking moving obstacles")
   t.choice<bool>("tracking.enabled", kSwitch, &P::tracking, &TrackingParams::enabled)

@@ -199,6 +199,11 @@ struct GuardParams {
   /// in the world): what the ring has seen counts between its beams. 0:
   /// this step's returns only.
   double memory_s = 1.0;
+  /// Whatever is ahead may itself come closer at this speed (a walker that
+  /// does not see the robot): the cap is the one that sheds the robot's
+  /// speed before they meet (as for a tracked mover). 0: what is ahead
+  /// stands still.
+  double ahead_closing_mps = 0.0;
 };
 
 struct NavigatorParams {
