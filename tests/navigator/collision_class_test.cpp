@@ -196,7 +196,11 @@ TEST(BenchmarkWorlds, TheApproachCueTakesAtFaultCollisionsOutOfDistractedRooms) 
   spec.moving = 2;
   spec.mover_behavior = sim::MoverBehavior::kDistracted;
   NavigatorParams with = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml");
-  with.tracking.approach_cue = true;  // off in the file (docs/navigator.md, "The guard")
+  with.tracking.approach_cue = true;
+  // The cue alone: the guard's assumption that what is ahead closes by
+  // itself (guard.ahead_closing_mps, on in the file) takes these rooms'
+  // collisions out too, with or without the cue.
+  with.guard.ahead_closing_mps = 0.0;
   NavigatorParams without = with;
   without.tracking.approach_cue = false;
   const ControllerSet controllers = load_controllers(with);
@@ -227,6 +231,7 @@ TEST(BenchmarkWorlds, TheApproachCueDoesNotHoldTheRobotShortOfTheDoor) {
   spec.doorway = true;
   NavigatorParams with = load_params(std::string(FZM_SOURCE_DIR) + "/config/navigator_tracking.yaml");
   with.tracking.approach_cue = true;
+  with.guard.ahead_closing_mps = 0.0;  // the cue alone, as it was measured
   ASSERT_GT(with.tracking.tracker.approach_mean_speed_mps, 0.0);
   NavigatorParams without = with;
   without.tracking.approach_cue = false;
