@@ -145,3 +145,10 @@ guard:
   look_m: 3.0
   join_m: 0.7
   memory_s: 1.0
+  # What is ahead may itself close at 0.75 m/s (a walker that does not see
+  # the robot: 0.5-1.0 m/s on the quality benchmark): the robot keeps a
+  # speed it can shed before they meet, not only before it reaches the
+  # return. Measured (docs/navigator.md, "The guard"): distracted walkers
+  # 84 -> 95 % and 12 -> 1 at-fault collisions in 100 rooms; 1.0 m/s gave
+  # 96 % and 1 but cost the doorway (88 %) and the high static rooms (98 %).
+  ahead_closing_mps: 0.75
