@@ -116,7 +116,8 @@ TEST(Qos, SpecMapsToFastDdsPolicies) {
 
   // Latched and best-effort writers keep the contract's depth.
   EXPECT_EQ(fzm::dds::writer_qos(fzm::dds::qos::kLatched).history().depth, 1);
-  EXPECT_EQ(fzm::dds::writer_qos({.reliable = false, .transient_local = false, .depth = 1}).history().depth, 1);
+  EXPECT_EQ(fzm::dds::writer_qos({.reliable = false, .transient_local = false, .depth = 1}).history().depth,
+            1);
 
   const auto r = fzm::dds::reader_qos({.reliable = true, .transient_local = true, .depth = 0});
   EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);

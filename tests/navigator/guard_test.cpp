@@ -133,7 +133,7 @@ TEST(NavGuard, ParametersAreReadAndChecked) {
   EXPECT_TRUE(p.guard.enabled);
   EXPECT_DOUBLE_EQ(p.guard.brake_mps2, 0.8);
   EXPECT_DOUBLE_EQ(p.guard.memory_s, 0.5);
-  EXPECT_DOUBLE_EQ(p.guard.margin_m, 0.03);  // the default
+  EXPECT_DOUBLE_EQ(p.guard.margin_m, 0.03);          // the default
   EXPECT_DOUBLE_EQ(p.guard.ahead_closing_mps, 0.0);  // the default: what is ahead stands still
   EXPECT_THROW(parse_params(text + "\nguard:\n  brake_mps2: -1\n", "guard.yaml", FZM_SOURCE_DIR "/config"),
                ParamError);

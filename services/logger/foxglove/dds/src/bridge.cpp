@@ -129,9 +129,10 @@ void BridgeService::configure(app::ServiceContext& context) {
     // then misses samples, and the cause is upstream of the bridge.
     endpoint.hooks.on_sample_lost = [this, i](std::uint64_t total) {
       if (lost_[i].exchange(total) == 0 && total > 0)
-        spdlog::warn("{}: DDS lost {} sample(s) before this bridge read them (a writer replaced them); clients "
-                     "miss them",
-                     topics_[i].name, total);
+        spdlog::warn(
+            "{}: DDS lost {} sample(s) before this bridge read them (a writer replaced them); clients "
+            "miss them",
+            topics_[i].name, total);
     };
     readers_[i] = std::make_unique<RawReader>(context.participant, topics_[i], recording_qos(topics_[i]),
                                               RawReader::Drain{[this] { notify(); }}, std::move(endpoint));
