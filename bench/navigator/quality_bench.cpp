@@ -341,9 +341,10 @@ int main(int argc, char** argv) {
           q.t_s, q.x_m, q.y_m, q.heading_rad, q.speed_mps, std::string(to_string(q.state)).c_str(),
           q.clearance_m, q.nearest_m, q.gamma_rad);
       if (const char* around = std::getenv("FZM_BENCH_AROUND"); around != nullptr) {
-        // FZM_BENCH_AROUND=N: the N steps before the closest (any other value: 20).
-        const std::size_t back = std::max<std::size_t>(1, std::strtoul(around, nullptr, 10));
-        const std::size_t before = back > 1 ? back : 20;
+        // FZM_BENCH_AROUND=N: the N steps before the closest; 1 (the old
+        // on-switch) or not a number: 20.
+        const unsigned long n = std::strtoul(around, nullptr, 10);
+        const std::size_t before = n > 1 ? n : 20;
         for (std::size_t i = closest > before ? closest - before : 0; i < std::min(path.size(), closest + 3);
              ++i) {
           const auto& w = path[i];

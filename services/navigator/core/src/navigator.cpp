@@ -296,14 +296,12 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
       ahead =
           std::min(ahead, remembered_free_run(p.x_m, p.y_m, p.heading_rad + out.delta_heading_rad, p.time_s));
     }
-    double cap = std::sqrt(2.0 * g.brake_mps2 * std::max(0.0, ahead - g.stop_margin_m));
-    if (g.ahead_closing_mps > 0.0) {
-      // What is ahead may itself close at w (a walker that does not see the
-      // robot): stopped before they meet, with c the speed and a the
-      // deceleration, c^2 / 2a + w c / a <= gap.
-      const double w = g.ahead_closing_mps, run = std::max(0.0, ahead - g.stop_margin_m);
-      cap = std::min(cap, std::sqrt(w * w + 2.0 * g.brake_mps2 * run) - w);
-    }
+    // Stopped before what is ahead is met, which may itself close at w =
+    // guard.ahead_closing_mps (a walker that does not see the robot): with c
+    // the speed and a the deceleration, c^2 / 2a + w c / a <= gap. w = 0 is
+    // a body at rest, c <= sqrt(2 a gap).
+    const double closing = g.ahead_closing_mps, run = std::max(0.0, ahead - g.stop_margin_m);
+    const double cap = std::sqrt(closing * closing + 2.0 * g.brake_mps2 * run) - closing;
     if (speed + dv > cap) {
       dv = cap - speed;
       out.guarded = true;
