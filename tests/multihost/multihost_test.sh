@@ -67,6 +67,29 @@ fail() {
   for f in "$T"/*.log; do echo "== $f (last lines)"; tail -15 "$f"; done
   exit 1
 }
+
+# Secured, Debian's Fast DDS 2.9.1 now and then leaves one pair of
+# participants unmatched for good when many handshakes run at once on a
+# loaded machine (docs/deploy.md, "A pair that never matches"): measured, 3
+# runs in 35 beside two busy loops, each a different pair. The run is then
+# not a verdict on the system, so it is made once more, and says so; a
+# second such run fails. Only that failure is retried, recognised by what
+# the processes report: fzm-sim's controllers never matching it before
+# step 0 (end reason controllers_silent), or fzm-planner waiting on an input
+# whose reader matches no writer.
+if [ "$MODE" = secure ] && [ -z "${MULTIHOST_ATTEMPT:-}" ]; then
+  MULTIHOST_ATTEMPT=1 "$0" "$@"
+  code=$?
+  [ "$code" = 75 ] || exit "$code"
+  echo "RETRY: a pair of secured participants never matched (Fast DDS 2.9.1); the run is made again"
+  MULTIHOST_ATTEMPT=2 exec "$0" "$@"
+fi
+unmatched() {
+  [ "${MULTIHOST_ATTEMPT:-}" = 1 ] || fail "$* (in the second run as well)"
+  echo "UNMATCHED: $*"
+  for f in "$T"/launch-*.log; do echo "== $f (last lines)"; tail -8 "$f"; done
+  exit 75
+}
 [ "$(id -u)" = 0 ] || skip "network namespaces need root"
 command -v ip >/dev/null || skip "no ip(8) (iproute2)"
 command -v fastdds >/dev/null || skip "no fastdds tool (fastdds-tools)"
@@ -103,7 +126,8 @@ host_env() {
   # Secured, every new participant makes a PKI-DH handshake with every
   # other: on a loaded 2-core machine the system took over 20 s (fzm-sim's
   # default wait for its controllers) to match once (a fresh-clone suite).
-  [ "$MODE" = secure ] && echo FZM_SECURITY_DIR="$T/security" FZM_IDENTITY=fzm-tools FZM_SIM_STARTUP_TIMEOUT=200
+  # 60 s: a pair that has not matched by then never does (see unmatched).
+  [ "$MODE" = secure ] && echo FZM_SECURITY_DIR="$T/security" FZM_IDENTITY=fzm-tools FZM_SIM_STARTUP_TIMEOUT=60
   case $MODE in failover*) echo FZM_DISCOVERY_RESTART=never ;; esac
 }
 
@@ -153,10 +177,18 @@ on() {
 launch() { on "$1" "launch-$1" "$BIN/fzm" launch --host "$1" "$DEPLOYMENT"; }
 
 # Waits up to $2 s for the process group started as $1 to end; its exit code in $CODE.
+# Secured, a planner stuck on an input no writer of which it matches ends the wait.
 CODE=""
 await() {
   local name=$1 limit=$2 pid=${PID[$1]}
-  for _ in $(seq 1 $((limit * 10))); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  for _ in $(seq 1 $((limit * 10))); do
+    kill -0 "$pid" 2>/dev/null || break
+    if [ "$MODE" = secure ] && [ -f "$T/launch-b.log" ] &&
+      grep -q "still waiting after .*this reader matches 0 writer" "$T/launch-b.log"; then
+      unmatched "$(grep -m1 "still waiting after" "$T/launch-b.log")"
+    fi
+    sleep 0.1
+  done
   kill -0 "$pid" 2>/dev/null && fail "$name did not end within $limit s"
   wait "$pid"
   CODE=$?
@@ -283,6 +315,8 @@ await launch-a "$LIMIT_S"
 code_a=$CODE
 cat "$T/summary.json" 2>/dev/null; echo
 grep -F "[sim]" "$T/launch-a.log" | tail -3
+[ "$MODE" = secure ] && grep -q '"end_reason":"controllers_silent"' "$T/summary.json" 2>/dev/null &&
+  unmatched "$(grep -m1 "no controller appeared" "$T/launch-a.log")"
 want_a=0
 case $MODE in failover*) want_a=3 ;; esac
 [ "$code_a" = "$want_a" ] || fail "host a's launcher exited $code_a ($want_a expected: fzm-sim met the goals)"

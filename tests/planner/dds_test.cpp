@@ -178,5 +178,27 @@ TEST_F(PlannerDds, FzmGoalFollowsTheMissionToArrival) {
   EXPECT_THAT(output, HasSubstr("arrived"));
 }
 
+// Lockstep: a step whose manifest lists an input that never comes is not
+// answered, and the planner says which input it waits for and how many
+// writers its reader of that topic matches (docs/deploy.md, "A pair that
+// never matches": 0 there).
+TEST(PlannerLockstep, NamesTheInputAStepStillWaitsFor) {
+  fzm::testing::DomainLease domain;
+  fzm::testing::ProcessGroup procs{domain.id()};
+  FakeRobots fake{domain.id(), FakeRobots::Target::kBoth, FakeRobots::Protocol::kLockstep};
+  fake.add_robot("r1", 2.5, 13.0, 0.0);
+  auto& planner =
+      procs.start("planner", command_for("fzm-planner", {"--map", kMap}), {}, process::Output::kPipe);
+  ASSERT_TRUE(fake.wait_matched(30s)) << "the planner did not match the contract's topics";
+  ASSERT_TRUE(fake.lockstep_step(0, 10s)) << "step 0 (nothing listed) was not acknowledged";
+  fake.list_output({"navigator", std::string(dds::topics::kNavStatus.spec.name), "r1", 1});
+  EXPECT_FALSE(fake.lockstep_step(1, 4s)) << "step 1 was answered without the status its manifest lists";
+  std::vector<std::string> log;
+  ASSERT_TRUE(fzm::testing::wait_for_log(planner, "still waiting", 5s, &log))
+      << "no word of the missing input in the planner's log";
+  EXPECT_THAT(log.back(), HasSubstr("planner: step 1: still waiting after 2.0 s for fzm/nav/status from "
+                                    "navigator (key 'r1', seq 1; this reader matches 1 writer(s))"));
+}
+
 }  // namespace
 }  // namespace fzm::planner

@@ -63,28 +63,48 @@ bool wait_until(const std::function<bool()>& condition, std::chrono::millisecond
   }
 }
 
-bool wait_for_line(process::Child& child, const std::string& line, std::chrono::milliseconds timeout,
-                   std::vector<std::string>* seen) {
-  if (child.stdout_fd() < 0) throw std::logic_error("wait_for_line needs a child started with Output::kPipe");
+namespace {
+
+// Reads lines from `fd` until `match` holds for one, the stream ends or the
+// timeout passes.
+bool read_lines_until(int fd, const std::function<bool(std::string_view)>& match,
+                      std::chrono::milliseconds timeout, std::vector<std::string>* seen) {
   bool found = false;
   process::LineSplitter splitter([&](std::string_view l) {
     if (seen != nullptr) seen->emplace_back(l);
-    if (l == line) found = true;
+    if (match(l)) found = true;
   });
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (!found) {
     const auto left =
         std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
-    pollfd pfd{child.stdout_fd(), POLLIN, 0};
+    pollfd pfd{fd, POLLIN, 0};
     if (::poll(&pfd, 1, static_cast<int>(left.count())) > 0) {
-      if (!splitter.read_from(child.stdout_fd())) {
+      if (!splitter.read_from(fd)) {
         splitter.flush();
         return found;
       }
     }
   }
   return true;
+}
+
+}  // namespace
+
+bool wait_for_line(process::Child& child, const std::string& line, std::chrono::milliseconds timeout,
+                   std::vector<std::string>* seen) {
+  if (child.stdout_fd() < 0) throw std::logic_error("wait_for_line needs a child started with Output::kPipe");
+  return read_lines_until(
+      child.stdout_fd(), [&line](std::string_view l) { return l == line; }, timeout, seen);
+}
+
+bool wait_for_log(process::Child& child, const std::string& text, std::chrono::milliseconds timeout,
+                  std::vector<std::string>* seen) {
+  if (child.stderr_fd() < 0) throw std::logic_error("wait_for_log needs a child started with Output::kPipe");
+  return read_lines_until(
+      child.stderr_fd(), [&text](std::string_view l) { return l.find(text) != std::string_view::npos; },
+      timeout, seen);
 }
 
 }  // namespace fzm::testing

@@ -1,5 +1,6 @@
 #include "node.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -93,6 +94,7 @@ struct NavigatorNode::Robot {
   Clock::time_point pending_since{};
   Clock::time_point last_input{};
   bool silent_stop_sent = false;
+  std::optional<std::uint64_t> wait_reported;  // lockstep: the step whose missing inputs were logged
 };
 
 template <class F>
@@ -520,7 +522,10 @@ void NavigatorNode::poll(Clock::time_point now) {
   // In lockstep simulated time stands still while the simulator waits, and
   // the simulator itself counts a silent controller: a wall-clock stop would
   // only make the run depend on how loaded the machine is.
-  if (manifest_.active() || protocol_) return;
+  if (manifest_.active() || protocol_) {
+    report_waits_locked(now);
+    return;
+  }
   const auto deadline =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params_.input_deadline_s));
   for (auto& [id, rp] : robots_) {
@@ -541,6 +546,40 @@ void NavigatorNode::poll(Clock::time_point now) {
       ++counters_.silence_stops;
       spdlog::warn("navigator: {}: inputs silent for {:.2f} s: stop", id, params_.input_deadline_s);
     }
+  }
+}
+
+void NavigatorNode::report_waits_locked(Clock::time_point now) {
+  // The simulator names only who did not answer; this says why, once per
+  // step: which of the step's inputs have not come, and how many writers
+  // the reader of each matches (0: the two processes never matched).
+  constexpr std::chrono::seconds kReportAfter{2};
+  for (auto& [id, rp] : robots_) {
+    Robot& r = *rp;
+    if (!r.pending || now - r.pending_since < kReportAfter) continue;
+    const std::uint64_t step = std::max(r.state ? r.state->step() : 0, r.scan ? r.scan->step() : 0);
+    if (r.wait_reported == step) continue;
+    r.wait_reported = step;
+    std::string what;
+    const auto add = [&what](const std::string& item) { what += (what.empty() ? "" : ", ") + item; };
+    if (!r.state || r.state->step() != step)
+      add(fmt::format("{} of step {} (this reader matches {} writer(s))", topics::kMobileState.spec.name,
+                      step, state_reader_->matched()));
+    if (!r.scan || r.scan->step() != step)
+      add(fmt::format("{} of step {} (this reader matches {} writer(s))", topics::kRangeScan.spec.name, step,
+                      scan_reader_->matched()));
+    if (!clock_step_ || *clock_step_ < step)
+      add(fmt::format("{} of step {} (this reader matches {} writer(s))", topics::kClock.spec.name, step,
+                      clock_reader_->matched()));
+    const auto reads = [this, &id](std::string_view topic, std::string_view key) {
+      return topic == topics::kLocalGoal.spec.name && key == id;
+    };
+    for (const auto& m : goals_.missing(manifest_, reads))
+      add(fmt::format("{} from {} (key '{}', seq {}; this reader matches {} writer(s))", m.topic, m.writer,
+                      m.key, m.seq, goal_reader_->matched()));
+    const std::chrono::duration<double> waited = now - r.pending_since;
+    spdlog::warn("navigator: {}: step {}: still waiting after {:.1f} s for {}", id, step, waited.count(),
+                 what.empty() ? std::string("its answer to be due") : what);
   }
 }
 

@@ -96,6 +96,8 @@ class NavigatorNode {
   void on_clock(const msg::Clock& c, const dds::SampleMeta& meta);
   void on_description(const msg::RobotDescription& d);
   void try_step_locked(Robot& r, Clock::time_point now);
+  // Lockstep: logs, once per step, what a robot's pending step still lacks.
+  void report_waits_locked(Clock::time_point now);
   bool serves(std::string_view id) const;
   void apply_goal_locked(const msg::LocalGoal& g);
   // Acknowledges `step` once every robot it serves that the step's manifest

@@ -207,13 +207,47 @@ void PlannerNode::advance() {
     return options_.geometric && (topic == topics::kPlan.spec.name || topic == topics::kNavStatus.spec.name ||
                                   (options_.door_states && topic == topics::kWorld.spec.name));
   };
-  if (!held_.missing(manifest_, reads).empty()) return;  // the rest of step k's inputs is on its way
+  if (const auto missing = held_.missing(manifest_, reads); !missing.empty()) {
+    report_wait(missing);  // the rest of step k's inputs is on its way
+    return;
+  }
   if (tracks_pending(*clock_step_)) return;
   step_ = *clock_step_;
   handle_all(held_.release(manifest_));
   handle_tracks(step_);
   acked_ = step_;
   ack_writer_->write(dds::step_ack(ledger_, step_));
+}
+
+std::size_t PlannerNode::matched_writers(std::string_view topic) const {
+  const auto count = [](const auto& reader) { return reader ? reader->matched() : 0; };
+  if (topic == topics::kMobileState.spec.name) return count(state_reader_);
+  if (topic == topics::kNavRequest.spec.name) return count(request_reader_);
+  if (topic == topics::kStepStatus.spec.name) return count(step_reader_);
+  if (topic == topics::kPlan.spec.name) return count(plan_reader_);
+  if (topic == topics::kNavStatus.spec.name) return count(nav_reader_);
+  if (topic == topics::kWorld.spec.name) return count(world_reader_);
+  if (topic == topics::kTracks.spec.name) return count(tracks_reader_);
+  return 0;
+}
+
+void PlannerNode::report_wait(const std::vector<lockstep::Mark>& missing) {
+  // The simulator names only who did not answer; this says why, once per
+  // step: the samples step k's manifest lists that have not come.
+  const auto now = std::chrono::steady_clock::now();
+  if (waiting_step_ != clock_step_) {
+    waiting_step_ = clock_step_;
+    waiting_since_ = now;
+    wait_reported_ = false;
+  }
+  const std::chrono::duration<double> waited = now - waiting_since_;
+  if (wait_reported_ || waited.count() < options_.input_wait_report_s) return;
+  wait_reported_ = true;
+  std::string what;
+  for (const auto& m : missing)
+    what += fmt::format("{}{} from {} (key '{}', seq {}; this reader matches {} writer(s))",
+                        what.empty() ? "" : ", ", m.topic, m.writer, m.key, m.seq, matched_writers(m.topic));
+  spdlog::warn("planner: step {}: still waiting after {:.1f} s for {}", *clock_step_, waited.count(), what);
 }
 
 template <class M>

@@ -71,6 +71,7 @@ struct NodeOptions {
   double sim_silence_s = 1.5;        ///< no clock or state this long: missions paused
   double sim_exit_after_s = 5.0;     ///< ... this long: sim_gone() (exit with --exit-on-clock-end)
   double tracks_wait_s = 1.0;        ///< lockstep: wait this long (wall clock) for step k - 1's tracks
+  double input_wait_report_s = 2.0;  ///< lockstep: say which inputs a step still lacks after this long
 };
 
 struct NodeCounters {
@@ -129,6 +130,10 @@ class PlannerNode {
   Executor& executor(const std::string& robot);
   std::uint64_t instance_epoch();
   void check_silence(bool heard_now);
+  // Lockstep: logs, once per step, the manifest's samples that have not come.
+  void report_wait(const std::vector<lockstep::Mark>& missing);
+  // How many writers the reader of `topic` has matched.
+  std::size_t matched_writers(std::string_view topic) const;
 
   std::shared_ptr<const TopologicalMap> map_;
   NodeOptions options_;
@@ -141,11 +146,14 @@ class PlannerNode {
   std::map<std::string, Pose2> poses_;        // newest odometry pose per robot
   std::map<std::string, bool> gateway_open_;  // as last seen on fzm/sim/world
   lockstep::HeldInputs<Event> held_{contract::topic_rank, contract::keeps_newest_only};
-  lockstep::Manifest manifest_;              // of the newest clock
-  std::optional<std::uint64_t> clock_step_;  // the newest clock's step
-  std::optional<std::uint64_t> acked_;       // the newest step acknowledged
-  std::uint64_t step_ = 0;                   // the step being answered: its outputs' origin
-  bool resent_ = false;                      // a state of the acknowledged step came again
+  lockstep::Manifest manifest_;                // of the newest clock
+  std::optional<std::uint64_t> clock_step_;    // the newest clock's step
+  std::optional<std::uint64_t> acked_;         // the newest step acknowledged
+  std::uint64_t step_ = 0;                     // the step being answered: its outputs' origin
+  bool resent_ = false;                        // a state of the acknowledged step came again
+  std::optional<std::uint64_t> waiting_step_;  // the step whose missing inputs are being timed
+  std::chrono::steady_clock::time_point waiting_since_;
+  bool wait_reported_ = false;
   // Lockstep: the navigator's tracks by robot, held until the step after the one they were measured at.
   std::map<std::string, std::vector<msg::TrackedObstacles>> tracks_held_;
   lockstep::AwaitedStreams tracks_awaited_;  // by robot: waited for once seen

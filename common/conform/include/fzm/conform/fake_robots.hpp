@@ -177,6 +177,13 @@ class FakeRobots {
     world_.write(w);
   }
 
+  // Lockstep: the next clocks' manifests list `mark` as written, whether or
+  // not anything was (a participant's output that never arrives).
+  void list_output(const lockstep::Mark& mark) {
+    std::lock_guard lock(mutex);
+    outputs_.merge({mark});
+  }
+
   void clock(std::uint64_t step, bool running = true) {
     msg::Clock c;
     c.step(step);

@@ -89,6 +89,13 @@ class FakeSim {
            status_.wait_for_matched(1, timeout) && (!lockstep() || ack_.wait_for_matched(1, timeout));
   }
 
+  // Lockstep: the next clocks' manifests list `mark` as written, whether or
+  // not anything was (a participant's output that never arrives).
+  void list_output(const lockstep::Mark& mark) {
+    std::lock_guard lock(m_);
+    outputs_.merge({mark});
+  }
+
   void clock(std::uint64_t step, bool running = true) {
     msg::Clock c;
     c.step(step);

@@ -72,4 +72,9 @@ bool wait_until(const std::function<bool()>& condition, std::chrono::millisecond
 bool wait_for_line(process::Child& child, const std::string& line, std::chrono::milliseconds timeout,
                    std::vector<std::string>* seen = nullptr);
 
+// Reads lines from a piped child's stderr (its log) until one contains
+// `text` or the timeout passes (lines read are appended to `seen` if given).
+bool wait_for_log(process::Child& child, const std::string& text, std::chrono::milliseconds timeout,
+                  std::vector<std::string>* seen = nullptr);
+
 }  // namespace fzm::testing
