@@ -30,6 +30,9 @@ set_tests_properties(multihost.exp3_discovery_server multihost.exp3_discovery_se
   multihost.exp3_discovery_server_failover multihost.exp3_discovery_server_failover_late
   multihost.exp3_secure multihost.exp3_lan_multicast PROPERTIES
   LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK multihost)
+# Secured, a run where Fast DDS 2.9.1 left a pair unmatched is made again
+# (at most three runs, each such run ends within about 75 s).
+set_tests_properties(multihost.exp3_secure PROPERTIES TIMEOUT 420)
 # Real time at 20 Hz with 5 % loss on every link: the share of steps the
 # navigator answered within their step (two systems of 400 steps at once, ~30 s).
 add_test(NAME multihost.realtime_20hz_5pct_loss

@@ -69,23 +69,25 @@ fail() {
 }
 
 # Secured, Debian's Fast DDS 2.9.1 now and then leaves one pair of
-# participants unmatched for good when many handshakes run at once on a
-# loaded machine (docs/deploy.md, "A pair that never matches"): measured, 3
-# runs in 35 beside two busy loops, each a different pair. The run is then
-# not a verdict on the system, so it is made once more, and says so; a
-# second such run fails. Only that failure is retried, recognised by what
-# the processes report: fzm-sim's controllers never matching it before
-# step 0 (end reason controllers_silent), or fzm-planner waiting on an input
-# whose reader matches no writer.
+# participants unmatched for good when several handshakes complete at once
+# on a loaded machine (docs/deploy.md, "A pair that never matches"). Such a
+# run is no verdict on the system, so it is made again, at most three runs
+# in all, each retry said in the output; any other failure fails at once.
+# The defect is recognised by what the processes report: fzm-sim's
+# controllers never matching it before step 0 (end reason
+# controllers_silent), or fzm-planner waiting on an input whose reader
+# matches no writer.
 if [ "$MODE" = secure ] && [ -z "${MULTIHOST_ATTEMPT:-}" ]; then
-  MULTIHOST_ATTEMPT=1 "$0" "$@"
-  code=$?
-  [ "$code" = 75 ] || exit "$code"
-  echo "RETRY: a pair of secured participants never matched (Fast DDS 2.9.1); the run is made again"
-  MULTIHOST_ATTEMPT=2 exec "$0" "$@"
+  for attempt in 1 2 3; do
+    MULTIHOST_ATTEMPT=$attempt "$0" "$@"
+    code=$?
+    [ "$code" = 75 ] || exit "$code"
+    echo "RETRY: run $attempt: a pair of secured participants never matched (Fast DDS 2.9.1)"
+  done
+  exit 1
 fi
 unmatched() {
-  [ "${MULTIHOST_ATTEMPT:-}" = 1 ] || fail "$* (in the second run as well)"
+  [ "${MULTIHOST_ATTEMPT:-3}" -lt 3 ] || fail "$* (in the third run as well)"
   echo "UNMATCHED: $*"
   for f in "$T"/launch-*.log; do echo "== $f (last lines)"; tail -8 "$f"; done
   exit 75
