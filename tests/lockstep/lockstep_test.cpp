@@ -75,6 +75,16 @@ TEST(HeldInputs, MissingNamesWhatTheManifestPromisesAndHasNotArrived) {
   EXPECT_TRUE(in.missing(m, r1_only).empty());
 }
 
+TEST(DescribeMissing, NamesEachMarkAndTheWritersItsReaderMatches) {
+  const std::vector<Mark> missing{{"navigator", "fzm/nav/status", "r1", 1},
+                                  {"sim", "fzm/mobile/state", "r1", 7}};
+  const auto matched = [](std::string_view topic) { return topic == "fzm/nav/status" ? 0u : 2u; };
+  EXPECT_EQ(fzm::lockstep::describe_missing(missing, matched),
+            "fzm/nav/status from navigator (key 'r1', seq 1; this reader matches 0 writer(s)), "
+            "fzm/mobile/state from sim (key 'r1', seq 7; this reader matches 2 writer(s))");
+  EXPECT_EQ(fzm::lockstep::describe_missing({}, matched), "");
+}
+
 TEST(HeldInputs, ReleasesWhatTheManifestCoversInCanonicalOrderAndHoldsTheRest) {
   HeldInputs<std::string> in(rank);
   // Interleaved on purpose: DDS orders one writer's samples, not two writers'.

@@ -4,6 +4,17 @@
 
 namespace fzm::lockstep {
 
+std::string describe_missing(const std::vector<Mark>& missing,
+                             const std::function<std::size_t(std::string_view topic)>& matched) {
+  std::string out;
+  for (const Mark& m : missing) {
+    if (!out.empty()) out += ", ";
+    out += m.topic + " from " + m.writer + " (key '" + m.key + "', seq " + std::to_string(m.seq) +
+           "; this reader matches " + std::to_string(matched(m.topic)) + " writer(s))";
+  }
+  return out;
+}
+
 Origin OutputLedger::stamp(std::string_view topic, std::string_view key, std::uint64_t step) {
   auto& seq = newest_[{std::string(topic), std::string(key)}];
   return Origin{writer_, step, ++seq};

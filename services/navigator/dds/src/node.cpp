@@ -553,10 +553,9 @@ void NavigatorNode::report_waits_locked(Clock::time_point now) {
   // The simulator names only who did not answer; this says why, once per
   // step: which of the step's inputs have not come, and how many writers
   // the reader of each matches (0: the two processes never matched).
-  constexpr std::chrono::seconds kReportAfter{2};
   for (auto& [id, rp] : robots_) {
     Robot& r = *rp;
-    if (!r.pending || now - r.pending_since < kReportAfter) continue;
+    if (!r.pending || now - r.pending_since < lockstep::kReportMissingAfter) continue;
     const std::uint64_t step = std::max(r.state ? r.state->step() : 0, r.scan ? r.scan->step() : 0);
     if (r.wait_reported == step) continue;
     r.wait_reported = step;
@@ -574,9 +573,8 @@ void NavigatorNode::report_waits_locked(Clock::time_point now) {
     const auto reads = [this, &id](std::string_view topic, std::string_view key) {
       return topic == topics::kLocalGoal.spec.name && key == id;
     };
-    for (const auto& m : goals_.missing(manifest_, reads))
-      add(fmt::format("{} from {} (key '{}', seq {}; this reader matches {} writer(s))", m.topic, m.writer,
-                      m.key, m.seq, goal_reader_->matched()));
+    if (const auto missing = goals_.missing(manifest_, reads); !missing.empty())
+      add(lockstep::describe_missing(missing, [this](std::string_view) { return goal_reader_->matched(); }));
     const std::chrono::duration<double> waited = now - r.pending_since;
     spdlog::warn("navigator: {}: step {}: still waiting after {:.1f} s for {}", id, step, waited.count(),
                  what.empty() ? std::string("its answer to be due") : what);

@@ -241,12 +241,10 @@ void PlannerNode::report_wait(const std::vector<lockstep::Mark>& missing) {
     wait_reported_ = false;
   }
   const std::chrono::duration<double> waited = now - waiting_since_;
-  if (wait_reported_ || waited.count() < options_.input_wait_report_s) return;
+  if (wait_reported_ || waited < lockstep::kReportMissingAfter) return;
   wait_reported_ = true;
-  std::string what;
-  for (const auto& m : missing)
-    what += fmt::format("{}{} from {} (key '{}', seq {}; this reader matches {} writer(s))",
-                        what.empty() ? "" : ", ", m.topic, m.writer, m.key, m.seq, matched_writers(m.topic));
+  const std::string what =
+      lockstep::describe_missing(missing, [this](std::string_view topic) { return matched_writers(topic); });
   spdlog::warn("planner: step {}: still waiting after {:.1f} s for {}", *clock_step_, waited.count(), what);
 }
 

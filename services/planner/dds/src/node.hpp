@@ -71,7 +71,6 @@ struct NodeOptions {
   double sim_silence_s = 1.5;        ///< no clock or state this long: missions paused
   double sim_exit_after_s = 5.0;     ///< ... this long: sim_gone() (exit with --exit-on-clock-end)
   double tracks_wait_s = 1.0;        ///< lockstep: wait this long (wall clock) for step k - 1's tracks
-  double input_wait_report_s = 2.0;  ///< lockstep: say which inputs a step still lacks after this long
 };
 
 struct NodeCounters {

@@ -113,6 +113,17 @@ class Manifest {
   bool gate_all_ = false;
 };
 
+/// How long a step may stay incomplete (wall clock) before a participant
+/// says what it still lacks (docs/sim.md, "Lockstep protocol", item 8).
+inline constexpr std::chrono::seconds kReportMissingAfter{2};
+
+/// The missing marks as a participant logs them, comma-separated:
+/// "TOPIC from WRITER (key 'K', seq N; this reader matches M writer(s))",
+/// M = `matched(topic)`, the writers its reader of that topic matches (0:
+/// the two processes never matched).
+std::string describe_missing(const std::vector<Mark>& missing,
+                             const std::function<std::size_t(std::string_view topic)>& matched);
+
 /// Which samples a participant reads: by topic, and optionally by key.
 using Interest = std::function<bool(std::string_view topic, std::string_view key)>;
 
