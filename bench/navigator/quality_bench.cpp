@@ -341,11 +341,29 @@ int main(int argc, char** argv) {
           q.t_s, q.x_m, q.y_m, q.heading_rad, q.speed_mps, std::string(to_string(q.state)).c_str(),
           q.clearance_m, q.nearest_m, q.gamma_rad);
       if (const char* around = std::getenv("FZM_BENCH_AROUND"); around != nullptr) {
-        // FZM_BENCH_AROUND=N: the N steps before the closest; 1 (the old
-        // on-switch) or not a number: 20.
+        // FZM_BENCH_AROUND=N: the N steps before the first at-fault
+        // collision, or without one the closest, or FZM_BENCH_AT; 1 (the
+        // old on-switch) or not a number: 20.
         const unsigned long n = std::strtoul(around, nullptr, 10);
         const std::size_t before = n > 1 ? n : 20;
-        for (std::size_t i = closest > before ? closest - before : 0; i < std::min(path.size(), closest + 3);
+        std::size_t centre = closest;
+        const auto& log = r.robots.at(0).collision_log;
+        const auto fault =
+            std::find_if(log.begin(), log.end(), [](const auto& c) { return c.cls == "at fault"; });
+        if (const char* at_text = std::getenv("FZM_BENCH_AT"); at_text != nullptr) {
+          // FZM_BENCH_AT=T: the steps before simulated time T instead.
+          const double t = std::strtod(at_text, nullptr);
+          const auto at =
+              std::find_if(path.begin(), path.end(), [&](const auto& w) { return w.t_s >= t - 1e-9; });
+          centre = at != path.end() ? static_cast<std::size_t>(at - path.begin()) : path.size() - 1;
+          std::printf("steps before t %.2f:\n", t);
+        } else if (fault != log.end()) {
+          const auto at = std::find_if(path.begin(), path.end(),
+                                       [&](const auto& w) { return w.t_s >= fault->t_s - 1e-9; });
+          if (at != path.end()) centre = static_cast<std::size_t>(at - path.begin());
+          std::printf("steps before the first at-fault collision (t %.2f):\n", fault->t_s);
+        }
+        for (std::size_t i = centre > before ? centre - before : 0; i < std::min(path.size(), centre + 3);
              ++i) {
           const auto& w = path[i];
           std::printf(

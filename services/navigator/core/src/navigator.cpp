@@ -188,6 +188,11 @@ Navigator::Navigator(const NavigatorParams& params, const ControllerSet& control
   seek_ = registry.create(params_.seek_behavior, context, "behaviors.seek");
   if (params_.escape.enabled) escape_ = registry.create(params_.escape.behavior, context, "behaviors.escape");
   if (params_.guard.enabled && params_.guard.memory_s > 0.0) guard_memory_.resize(kGuardMemory);
+  if (params_.guard.enabled && params_.guard.measured_closing_min_mps > 0.0) {
+    for (auto* v : {&last_ranges_, &beam_closing_, &last_closing_, &pending_closing_}) {
+      v->reserve(params_.tracking.tracker.max_beams);
+    }
+  }
   if (params_.tracking.enabled) {
     TrackerParams t = params_.tracking.tracker;
     t.ring_radius_m = params_.footprint_radius_m;  // readings are clearances from the ring
@@ -246,6 +251,100 @@ void Navigator::remember_returns(const StepInput& in) noexcept {
   }
 }
 
+void Navigator::measure_closing(const StepInput& in) noexcept {
+  const GuardParams& g = params_.guard;
+  if (!g.enabled || !(g.measured_closing_min_mps > 0.0)) return;
+  const ScanView& scan = in.scan;
+  const std::size_t n = scan.ranges_m.size();
+  beam_closing_.assign(n, 0.0F);
+  pending_closing_.assign(n, 0.0F);
+  if (last_closing_.size() != n) last_closing_.assign(n, 0.0F);
+  const double dt = in.time_s - last_time_s_;
+  if (have_last_scan_ && last_ranges_.size() == n && dt > 0.0 && last_angle_increment_rad_ > 0.0) {
+    // A point is compared only along the same direction in the world as a
+    // beam of the last scan (within an eighth of the beams' spacing: a
+    // turning ring's beams point elsewhere); a surface, from any direction
+    // between two of the last scan's beams.
+    const double tolerance = 0.125 * last_angle_increment_rad_;
+    const double ring = params_.footprint_radius_m;
+    const Eigen::Vector2d centre(in.x_m, in.y_m);
+    const auto wrap = [n](long long b) {
+      const auto m = static_cast<long long>(n);
+      return static_cast<std::size_t>((b % m + m) % m);
+    };
+    const auto last_point = [&](long long k, Eigen::Vector2d& q) {
+      const std::size_t b = wrap(k);
+      const double rk = last_ranges_[b];
+      if (!std::isfinite(rk)) return false;
+      const double ak =
+          last_heading_rad_ + last_angle_min_rad_ + static_cast<double>(b) * last_angle_increment_rad_;
+      q = {last_x_m_ + (ring + rk) * std::cos(ak), last_y_m_ + (ring + rk) * std::sin(ak)};
+      return true;
+    };
+    const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return a.x() * b.y() - a.y() * b.x();
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = scan.ranges_m[i];
+      if (!std::isfinite(r) || r > g.look_m) continue;
+      const double a =
+          in.heading_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+      const double k =
+          geometry::wrap_angle(a - last_heading_rad_ - last_angle_min_rad_) / last_angle_increment_rad_;
+      const auto j0 = static_cast<long long>(std::floor(k));
+      const double f = k - static_cast<double>(j0);
+      // Where this beam would meet what the last scan's beams hit, were it
+      // at rest, taken as the nearest of the explanations: a point (an
+      // isolated return, along the same direction: nearer by the robot's
+      // displacement along the beam), or the surface through two
+      // neighbouring returns of the last scan (a wall seen at a grazing
+      // angle comes much nearer along a beam that has moved a few
+      // centimetres sideways with the robot, and did not move). The
+      // nearest: what a body at rest could explain is not taken for motion.
+      // None (the beam between two returns that are not one surface, or
+      // nothing seen there): not measured.
+      const Eigen::Vector2d u(std::cos(a), std::sin(a));
+      double at_rest = std::numeric_limits<double>::infinity();
+      Eigen::Vector2d q, q2;
+      if (f * last_angle_increment_rad_ <= tolerance && last_point(j0, q)) {
+        at_rest = std::min(at_rest, (q - centre).dot(u) - ring);
+      }
+      if ((1.0 - f) * last_angle_increment_rad_ <= tolerance && last_point(j0 + 1, q)) {
+        at_rest = std::min(at_rest, (q - centre).dot(u) - ring);
+      }
+      for (long long s = j0 - 1; s <= j0 + 1; ++s) {
+        if (!last_point(s, q) || !last_point(s + 1, q2)) continue;
+        const Eigen::Vector2d e = q2 - q, w0 = q - centre;
+        const double den = cross(u, e);
+        if (std::abs(den) < 1e-12) continue;
+        const double t = cross(w0, e) / den, along = cross(w0, u) / den;
+        if (t > 0.0 && along >= 0.0 && along <= 1.0) at_rest = std::min(at_rest, t - ring);
+      }
+      if (!std::isfinite(at_rest)) continue;
+      const double closing = (at_rest - r) / dt;
+      if (!(closing > g.measured_closing_min_mps) || closing > g.measured_closing_max_mps) continue;
+      // Only a closing that the last scan measured too, along its beams on
+      // either side of this direction: a walker closes scan after scan,
+      // while an edge or a slide over a surface that no explanation above
+      // caught reads as a closing on one scan (measured in the doorway
+      // rooms).
+      bool before = false;
+      for (long long s = j0 - 1; s <= j0 + 2; ++s) before = before || last_closing_[wrap(s)] > 0.0F;
+      pending_closing_[i] = static_cast<float>(closing);
+      if (before) beam_closing_[i] = static_cast<float>(closing);
+    }
+  }
+  last_closing_.swap(pending_closing_);
+  last_ranges_.assign(scan.ranges_m.begin(), scan.ranges_m.end());
+  last_x_m_ = in.x_m;
+  last_y_m_ = in.y_m;
+  last_heading_rad_ = in.heading_rad;
+  last_time_s_ = in.time_s;
+  last_angle_min_rad_ = scan.angle_min_rad;
+  last_angle_increment_rad_ = scan.angle_increment_rad;
+  have_last_scan_ = true;
+}
+
 double Navigator::remembered_free_run(double x_m, double y_m, double direction_rad,
                                       double now_s) const noexcept {
   const GuardParams& g = params_.guard;
@@ -289,6 +388,32 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
   // behaviour asked, never faster than stopping short of what the ring sees
   // along the new direction of travel allows.
   const GuardParams& g = params_.guard;
+  // No turn toward what closes on the robot from near by (a tracked mover,
+  // a return closing by itself) while moving: the behaviour's turn is
+  // withheld when it would bring the direction of travel nearer to it.
+  // Braking is all the guard does otherwise, and a turn toward a walker at
+  // the side makes the robot the one that closes.
+  if (g.enabled && g.closing_turn_m > 0.0 && speed > 0.0 && out.delta_heading_rad != 0.0 &&
+      p.scan != nullptr) {
+    const auto turns_toward = [&](double bearing) {
+      const double after = geometry::wrap_angle(bearing - out.delta_heading_rad);
+      return std::abs(after) < std::abs(bearing) && std::abs(after) < 0.5 * std::numbers::pi;
+    };
+    bool withhold = false;
+    if (tracker_ && threat_.moving && threat_.distance_m <= g.closing_turn_m) {
+      withhold = turns_toward(geometry::wrap_angle(
+          std::atan2(threat_.position.y() - p.y_m, threat_.position.x() - p.x_m) - p.heading_rad));
+    }
+    for (std::size_t i = 0; !withhold && i < beam_closing_.size() && i < p.scan->ranges_m.size(); ++i) {
+      if (beam_closing_[i] > 0.0F && p.scan->ranges_m[i] <= g.closing_turn_m) {
+        withhold = turns_toward(p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad);
+      }
+    }
+    if (withhold) {
+      out.delta_heading_rad = 0.0;
+      out.guarded = true;
+    }
+  }
   if (g.enabled && p.scan != nullptr && speed + dv > 0.0) {
     const FreeRunGeometry body{params_.footprint_radius_m, params_.footprint_radius_m + g.margin_m, g.join_m};
     double ahead = free_run(*p.scan, body, out.delta_heading_rad, g.look_m);
@@ -327,6 +452,23 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
         out.guarded = true;
       }
     };
+    // A return closing by itself (guard.measured_closing_min_mps), wherever
+    // it is: the robot's speed toward it, c = v cos(beta), is one it sheds
+    // before they meet with the return coming at its measured w.
+    for (std::size_t i = 0; i < beam_closing_.size() && i < p.scan->ranges_m.size(); ++i) {
+      const double w = beam_closing_[i];
+      if (!(w > 0.0)) continue;
+      const double beta = p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad -
+                          out.delta_heading_rad;
+      const double cos_to = std::cos(beta);
+      if (!(cos_to > 0.0) || !(speed + dv > 0.0)) continue;
+      const double gap = std::max(0.0, static_cast<double>(p.scan->ranges_m[i]) - g.stop_margin_m);
+      const double bound = std::sqrt(w * w + 2.0 * g.brake_mps2 * gap) - w;
+      if ((speed + dv) * cos_to > bound) {
+        dv = bound / cos_to - speed;
+        out.guarded = true;
+      }
+    }
     if (tracker_ && threat_.moving) shed_before_meeting(threat_);
     if (tracker_ && approach_.found && !(threat_.found && threat_.id == approach_.id)) {
       shed_before_meeting(approach_);
@@ -345,6 +487,7 @@ StepOutput Navigator::step(const StepInput& in) noexcept {
   }
   const ScanReducer::Result near = reducer_.reduce(in.scan);
   remember_returns(in);
+  measure_closing(in);
   if (tracker_) {
     tracker_->update(in.scan, in.x_m, in.y_m, in.heading_rad, in.time_s);
     RobotMotion robot;

@@ -309,6 +309,22 @@ Table make_table() {
       .unit("m/s")
       .non_negative()
       .doc("the speed at which what is ahead may come closer by itself (0: it stands still)");
+  t.param("guard.measured_closing_min_mps", &P::guard, &GuardParams::measured_closing_min_mps)
+      .unit("m/s")
+      .non_negative()
+      .doc(
+          "a return closing between two scans faster than the robot's own motion explains, by more than "
+          "this, caps the robot's speed toward it, wherever it is (0: off)");
+  t.param("guard.measured_closing_max_mps", &P::guard, &GuardParams::measured_closing_max_mps)
+      .unit("m/s")
+      .positive()
+      .doc("a closing faster than this is an edge or the ring's sampling of a surface, not a walker");
+  t.param("guard.closing_turn_m", &P::guard, &GuardParams::closing_turn_m)
+      .unit("m")
+      .non_negative()
+      .doc(
+          "within this clearance a tracked mover or a return closing by itself is not turned toward while "
+          "moving (0: off)");
 
   // --- tracking moving obstacles (issue 19; docs/navigator.md "Tracking moving obstacles")
   t.choice<bool>("tracking.enabled", kSwitch, &P::tracking, &TrackingParams::enabled)

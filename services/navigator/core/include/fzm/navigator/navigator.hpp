@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -112,6 +113,12 @@ class Navigator {
   /// Tracking, approach cue: the body closing on the robot that the guard
   /// counted in the last step (found false when none).
   const Threat& last_approach() const noexcept { return approach_; }
+  /// guard.measured_closing_min_mps: each beam's closing speed of the last
+  /// step beyond what the robot's own motion explains (0 where none was
+  /// measured or it is below the threshold); empty when off.
+  std::span<const float> beam_closing() const noexcept {
+    return {beam_closing_.data(), beam_closing_.size()};
+  }
 
  private:
   double brake(double speed_mps) const noexcept;
@@ -154,6 +161,20 @@ class Navigator {
   /// `direction_rad` (world) from (x, y) before it touches a remembered
   /// return (capped at guard.look_m).
   double remembered_free_run(double x_m, double y_m, double direction_rad, double now_s) const noexcept;
+  // guard.measured_closing_min_mps: the last scan (ranges and the pose it
+  // was taken from) and each beam's measured closing speed this step (0
+  // where nothing closes by itself or it could not be measured). Reserved
+  // for tracking.tracker.max_beams beams: the step does not allocate.
+  std::vector<float> last_ranges_, beam_closing_;
+  // Each of the last scan's beams' closing before the persistence check,
+  // and this scan's (swapped in at its end).
+  std::vector<float> last_closing_, pending_closing_;
+  double last_x_m_ = 0.0, last_y_m_ = 0.0, last_heading_rad_ = 0.0, last_time_s_ = 0.0;
+  double last_angle_min_rad_ = 0.0, last_angle_increment_rad_ = 0.0;
+  bool have_last_scan_ = false;
+  /// Each beam's closing speed beyond the robot's own motion (beam_closing_),
+  /// then this scan kept as the last one.
+  void measure_closing(const StepInput& in) noexcept;
   ProgressMonitor progress_;
   std::optional<Goal> goal_;
   bool goal_started_ = false;  // progress monitor reset for this goal

@@ -204,6 +204,25 @@ struct GuardParams {
   /// speed before they meet (as for a tracked mover). 0: what is ahead
   /// stands still.
   double ahead_closing_mps = 0.0;
+  /// A return whose range along its beam shrank between the last two scans
+  /// faster than the robot's own displacement explains, by more than this,
+  /// is taken to close by itself at the speed measured: wherever it is (not
+  /// only ahead), the robot's speed toward it is capped so that it is shed
+  /// before they meet. A walker coming from the side beside a wall or a box
+  /// is not a track candidate (it does not stand out against its
+  /// background) and is outside the corridor ahead until it is in reach.
+  /// 0: off.
+  double measured_closing_min_mps = 0.0;
+  /// A closing faster than this is another surface that came into the beam
+  /// (an edge) or the ring's sampling of a surface, not a walker. A
+  /// closing counts only when the last scan measured one too, along a
+  /// neighbouring direction.
+  double measured_closing_max_mps = 1.5;
+  /// Within this clearance, a tracked mover or a return closing by itself
+  /// (measured_closing_min_mps) is not turned toward while the robot moves:
+  /// a behaviour's turn that would bring the direction of travel nearer to
+  /// it is withheld. 0: off.
+  double closing_turn_m = 0.0;
 };
 
 struct NavigatorParams {
