@@ -152,3 +152,14 @@ guard:
   # 84 -> 95 % and 12 -> 1 at-fault collisions in 100 rooms; 1.0 m/s gave
   # 96 % and 1 but cost the doorway (88 %) and the high static rooms (98 %).
   ahead_closing_mps: 0.75
+  # Opt-in, off here (docs/navigator.md, "A return that closes by
+  # itself"): a return that comes nearer between scans by more than the
+  # robot's own motion explains caps the robot's speed toward it wherever
+  # it is, and closing_turn_m withholds turns toward it (or a tracked
+  # mover) within that clearance. Measured with 0.2 and 0.5 (200 rooms,
+  # docs/measured.md): pedestrians 3 -> 0 and distracted walkers 2 -> 0
+  # at-fault collisions, but the doorway 94.5 -> 89.5 % and the
+  # high-density static rooms 100 -> 96 %.
+  measured_closing_min_mps: 0
+  measured_closing_max_mps: 1.5
+  closing_turn_m: 0
