@@ -189,9 +189,9 @@ Navigator::Navigator(const NavigatorParams& params, const ControllerSet& control
   if (params_.escape.enabled) escape_ = registry.create(params_.escape.behavior, context, "behaviors.escape");
   if (params_.guard.enabled && params_.guard.memory_s > 0.0) guard_memory_.resize(kGuardMemory);
   if (params_.guard.enabled && params_.guard.measured_closing_min_mps > 0.0) {
-    for (auto* v : {&last_ranges_, &beam_closing_, &last_closing_, &pending_closing_}) {
+    for (auto* v : {&beam_closing_, &last_closing_, &pending_closing_})
       v->reserve(params_.tracking.tracker.max_beams);
-    }
+    last_points_.reserve(params_.tracking.tracker.max_beams);
   }
   if (params_.tracking.enabled) {
     TrackerParams t = params_.tracking.tracker;
@@ -260,7 +260,7 @@ void Navigator::measure_closing(const StepInput& in) noexcept {
   pending_closing_.assign(n, 0.0F);
   if (last_closing_.size() != n) last_closing_.assign(n, 0.0F);
   const double dt = in.time_s - last_time_s_;
-  if (have_last_scan_ && last_ranges_.size() == n && dt > 0.0 && last_angle_increment_rad_ > 0.0) {
+  if (have_last_scan_ && last_points_.size() == n && dt > 0.0 && last_angle_increment_rad_ > 0.0) {
     // A point is compared only along the same direction in the world as a
     // beam of the last scan (within an eighth of the beams' spacing: a
     // turning ring's beams point elsewhere); a surface, from any direction
@@ -273,13 +273,8 @@ void Navigator::measure_closing(const StepInput& in) noexcept {
       return static_cast<std::size_t>((b % m + m) % m);
     };
     const auto last_point = [&](long long k, Eigen::Vector2d& q) {
-      const std::size_t b = wrap(k);
-      const double rk = last_ranges_[b];
-      if (!std::isfinite(rk)) return false;
-      const double ak =
-          last_heading_rad_ + last_angle_min_rad_ + static_cast<double>(b) * last_angle_increment_rad_;
-      q = {last_x_m_ + (ring + rk) * std::cos(ak), last_y_m_ + (ring + rk) * std::sin(ak)};
-      return true;
+      q = last_points_[wrap(k)];
+      return std::isfinite(q.x());
     };
     const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
       return a.x() * b.y() - a.y() * b.x();
@@ -335,9 +330,17 @@ void Navigator::measure_closing(const StepInput& in) noexcept {
     }
   }
   last_closing_.swap(pending_closing_);
-  last_ranges_.assign(scan.ranges_m.begin(), scan.ranges_m.end());
-  last_x_m_ = in.x_m;
-  last_y_m_ = in.y_m;
+  // This scan's returns in the world, once: the next step compares up to
+  // five of them with each of its beams.
+  const double ring = params_.footprint_radius_m;
+  last_points_.resize(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    const double rb = scan.ranges_m[b];
+    const double ab = in.heading_rad + scan.angle_min_rad + static_cast<double>(b) * scan.angle_increment_rad;
+    last_points_[b] = std::isfinite(rb) ? Eigen::Vector2d(in.x_m + (ring + rb) * std::cos(ab),
+                                                          in.y_m + (ring + rb) * std::sin(ab))
+                                        : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
   last_heading_rad_ = in.heading_rad;
   last_time_s_ = in.time_s;
   last_angle_min_rad_ = scan.angle_min_rad;
@@ -436,6 +439,14 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     // mover's, g the gap and a the deceleration: c <= a g / (c + w), i.e.
     // c <= (sqrt(w^2 + 4 a g) - w) / 2. The approach cue's body counts the
     // same way, before its track is classified moving.
+    // The robot's speed toward a body at cos_to of the direction of travel
+    // capped at `bound`.
+    const auto cap_toward = [&](double cos_to, double bound) {
+      if ((speed + dv) * cos_to > bound) {
+        dv = bound / cos_to - speed;
+        out.guarded = true;
+      }
+    };
     const auto shed_before_meeting = [&](const Threat& th) {
       if (!th.found || !std::isfinite(th.distance_m) || !(speed + dv > 0.0)) return;
       const Eigen::Vector2d to(th.position.x() - p.x_m, th.position.y() - p.y_m);
@@ -446,11 +457,7 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
       if (!(cos_to > 0.0)) return;
       const double w = d > 0.0 ? std::max(0.0, -th.velocity.dot(to) / d) : 0.0;
       const double gap = std::max(0.0, th.distance_m - g.stop_margin_m);
-      const double bound = 0.5 * (std::sqrt(w * w + 4.0 * g.brake_mps2 * gap) - w);
-      if ((speed + dv) * cos_to > bound) {
-        dv = bound / cos_to - speed;
-        out.guarded = true;
-      }
+      cap_toward(cos_to, 0.5 * (std::sqrt(w * w + 4.0 * g.brake_mps2 * gap) - w));
     };
     // A return closing by itself (guard.measured_closing_min_mps), wherever
     // it is: the robot's speed toward it, c = v cos(beta), is one it sheds
@@ -463,11 +470,7 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
       const double cos_to = std::cos(beta);
       if (!(cos_to > 0.0) || !(speed + dv > 0.0)) continue;
       const double gap = std::max(0.0, static_cast<double>(p.scan->ranges_m[i]) - g.stop_margin_m);
-      const double bound = std::sqrt(w * w + 2.0 * g.brake_mps2 * gap) - w;
-      if ((speed + dv) * cos_to > bound) {
-        dv = bound / cos_to - speed;
-        out.guarded = true;
-      }
+      cap_toward(cos_to, std::sqrt(w * w + 2.0 * g.brake_mps2 * gap) - w);
     }
     if (tracker_ && threat_.moving) shed_before_meeting(threat_);
     if (tracker_ && approach_.found && !(threat_.found && threat_.id == approach_.id)) {

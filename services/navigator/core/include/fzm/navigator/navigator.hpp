@@ -161,15 +161,16 @@ class Navigator {
   /// `direction_rad` (world) from (x, y) before it touches a remembered
   /// return (capped at guard.look_m).
   double remembered_free_run(double x_m, double y_m, double direction_rad, double now_s) const noexcept;
-  // guard.measured_closing_min_mps: the last scan (ranges and the pose it
-  // was taken from) and each beam's measured closing speed this step (0
+  // guard.measured_closing_min_mps: the last scan (its returns in the
+  // world, and its beams' directions) and each beam's measured closing speed this step (0
   // where nothing closes by itself or it could not be measured). Reserved
   // for tracking.tracker.max_beams beams: the step does not allocate.
-  std::vector<float> last_ranges_, beam_closing_;
+  std::vector<Eigen::Vector2d> last_points_;  // the last scan's returns, world frame (NaN: none)
+  std::vector<float> beam_closing_;
   // Each of the last scan's beams' closing before the persistence check,
   // and this scan's (swapped in at its end).
   std::vector<float> last_closing_, pending_closing_;
-  double last_x_m_ = 0.0, last_y_m_ = 0.0, last_heading_rad_ = 0.0, last_time_s_ = 0.0;
+  double last_heading_rad_ = 0.0, last_time_s_ = 0.0;
   double last_angle_min_rad_ = 0.0, last_angle_increment_rad_ = 0.0;
   bool have_last_scan_ = false;
   /// Each beam's closing speed beyond the robot's own motion (beam_closing_),
