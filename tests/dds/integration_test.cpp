@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -217,6 +220,80 @@ TEST_F(Fixture, ProcessRestartedAfterSigkillHearsItsPeers) {
   }
   stop = true;
   flood.join();
+}
+
+// Deleting a writer whose reader has died (SIGKILL: still matched until its
+// participant's lease runs out) ends. Fast DDS 2.9 hands a deleted writer's
+// samples back to its pool one by one while the writer's periodic heartbeat
+// (every 2 ms while a reader has not acknowledged, qos.cpp) still runs; a
+// heartbeat between two hand-backs read a recycled sample's sequence number
+// and counted gaps up to it for ever, holding the lock the deleting thread
+// waits on (a hang in CI, of the test above, at its end). A hundred writers
+// with 500 samples each (a long hand-back) written beside a dead reader and
+// deleted; a deletion that has not ended in 20 s ends the test with a
+// message.
+TEST_F(Fixture, WriterBesideADeadReaderIsDeletedInTime) {
+  auto& listener = procs.start("listener", command_for("fzm-test-peer", {"--mode", "listen"}), {},
+                               fzm::process::Output::kPipe);
+  {
+    fzm::dds::Writer<msg::MobileState> first(participant, topics::kMobileState);
+    ASSERT_TRUE(first.wait_for_matched(1, 20s));
+    std::atomic<bool> heard{false};
+    std::thread waiter([&] { heard = fzm::testing::wait_for_line(listener, "heard", 15s); });
+    for (std::uint64_t step = 0; step < 15'000 && !heard.load(); ++step) {
+      msg::MobileState s;
+      s.robot_id("r1");
+      s.step(step);
+      first.write(s);
+      std::this_thread::sleep_for(1ms);
+    }
+    waiter.join();
+    ASSERT_TRUE(heard.load()) << "the listener heard nothing in 15 s";
+  }
+  ::kill(listener.pid(), SIGKILL);
+  ASSERT_TRUE(listener.wait_for(5s).has_value());
+
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  int deleting = -1;
+  std::thread watchdog([&] {
+    std::unique_lock lock(m);
+    int seen = -2;
+    while (!done) {
+      if (!cv.wait_for(lock, 20s, [&] { return done || deleting != seen; })) {
+        std::fprintf(stderr, "deleting writer %d beside a dead reader has not ended in 20 s\n", deleting);
+        std::_Exit(1);
+      }
+      seen = deleting;
+    }
+  });
+  for (int k = 0; k < 100; ++k) {
+    auto writer = std::make_unique<fzm::dds::Writer<msg::MobileState>>(
+        participant, topics::kMobileState, fzm::dds::EndpointOptions{.depth = 500});
+    // The dead participant's reader is matched at once: its lease (20 s) has
+    // not run out.
+    EXPECT_TRUE(writer->wait_for_matched(1, 5s)) << "writer " << k;
+    for (std::uint64_t step = 0; step < 500; ++step) {
+      msg::MobileState s;
+      s.robot_id("r1");
+      s.step(step);
+      writer->write(s);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500 + 37 * (k % 50)));
+    {
+      std::lock_guard lock(m);
+      deleting = k;
+    }
+    cv.notify_all();
+    writer.reset();
+  }
+  {
+    std::lock_guard lock(m);
+    done = true;
+  }
+  cv.notify_all();
+  watchdog.join();
 }
 
 TEST_F(Fixture, ServiceStopsCleanlyOnSigterm) {

@@ -269,6 +269,25 @@ class WriterBase::Listener : public fdds::DataWriterListener {
   EventHooks hooks_;
 };
 
+// Fast DDS 2.9's StatefulWriter destructor hands the history's samples back
+// to the pool one at a time, each under the writer's lock, while the
+// writer's periodic heartbeat (2 ms here while a reader has not acknowledged,
+// qos.cpp) is still scheduled. A heartbeat that runs between two hand-backs
+// walks a history whose next sample is already recycled (sequence number
+// reset) and adds a gap for every number up to it: 2^64 of them, under the
+// lock the destructor waits on. A reader that died, still matched until its
+// lease runs out, never acknowledges, so this caught a service stopped after
+// its peer was killed (Fixture.WriterBesideADeadReaderIsDeletedInTime).
+// clear_history() takes the samples out under the lock in one go, leaving
+// the destructor nothing to hand back; the samples were already sent, and a
+// deleted writer could not have repaired a loss either.
+void Participant::delete_writer(fdds::DataWriter* writer) {
+  if (writer == nullptr) return;
+  std::size_t removed = 0;
+  writer->clear_history(&removed);  // RETCODE_ERROR when it was empty
+  publisher_->delete_datawriter(writer);
+}
+
 WriterBase::WriterBase(Participant& participant, fdds::Topic& topic, const QosSpec& qos,
                        const EndpointOptions& options)
     : participant_(participant), listener_(std::make_unique<Listener>(events_, options.hooks)) {
@@ -283,7 +302,7 @@ WriterBase::WriterBase(Participant& participant, fdds::Topic& topic, const QosSp
 
 WriterBase::~WriterBase() {
   writer_->set_listener(nullptr);
-  participant_.publisher().delete_datawriter(writer_);
+  participant_.delete_writer(writer_);
 }
 
 bool WriterBase::write_erased(void* sample) {

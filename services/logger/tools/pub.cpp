@@ -58,7 +58,7 @@ class FastWriter {
     writer_ = participant.publisher().create_datawriter(&participant.topic(topic), qos);
     if (writer_ == nullptr) throw fzm::dds::DdsError("cannot create writer");
   }
-  ~FastWriter() { participant_.publisher().delete_datawriter(writer_); }
+  ~FastWriter() { participant_.delete_writer(writer_); }
   FastWriter(const FastWriter&) = delete;
   FastWriter& operator=(const FastWriter&) = delete;
 

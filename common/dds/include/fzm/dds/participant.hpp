@@ -77,6 +77,12 @@ class Participant {
   eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
   eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
 
+  // Deletes a writer of publisher(), its history emptied first: deleting a
+  // Fast DDS 2.9 writer with samples a reader has not acknowledged can hang
+  // for ever (participant.cpp says how). Writer<T> deletes its own this way;
+  // a tool that makes a raw DataWriter deletes it here.
+  void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
+
   // The topic for `spec`, created on first use; registers the type support.
   eprosima::fastdds::dds::Topic& topic(const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type);
 
