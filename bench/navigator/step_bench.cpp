@@ -230,8 +230,7 @@ std::vector<Scene> world_scenes() {
   std::vector<Scene> out = path_scenes(16);
   for (Scene& s : out) {
     for (std::size_t b = 0; b < 16; ++b) {
-      const double a =
-          s.in.heading_rad + s.in.scan.angle_min_rad + static_cast<double>(b) * s.in.scan.angle_increment_rad;
+      const double a = s.in.scan.beam_angle_rad(b, s.in.heading_rad);
       const double dx = std::cos(a), dy = std::sin(a);
       double t = std::numeric_limits<double>::infinity();
       // Walls x = 0, 12, y = 0, 10.

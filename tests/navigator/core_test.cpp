@@ -64,6 +64,19 @@ TEST(NavScan, AnglesWrapped) {
   EXPECT_NEAR(nearest_obstacle(ring(left, -kPi), 1.5).angle_rad, kPi / 2, 1e-12);
 }
 
+// A beam's direction, unwrapped: 8 beams from -pi, 45 deg apart, beam 5 at
+// -pi + 225 deg = +45 deg in the robot's frame; with the robot heading 90
+// deg, +135 deg in the world's. Heading first, so (h + min) + i inc to the bit.
+TEST(NavScan, BeamAngleInTheRobotsAndTheWorldsFrame) {
+  const std::vector<float> r(8, kInfF);
+  const ScanView s = ring(r, -kPi);
+  EXPECT_NEAR(s.beam_angle_rad(5), kPi / 4, 1e-12);
+  EXPECT_NEAR(s.beam_angle_rad(5, kPi / 2), 3 * kPi / 4, 1e-12);
+  EXPECT_EQ(s.beam_angle_rad(0), -kPi);
+  const double h = 0.1;
+  EXPECT_EQ(s.beam_angle_rad(3, h), h + s.angle_min_rad + 3.0 * s.angle_increment_rad);
+}
+
 // A contact the sensor cannot resolve (below range_min) counts as range_min.
 TEST(NavScan, BelowMinimumCountsAsMinimum) {
   const std::vector<float> r{0.0f, 1.0f};

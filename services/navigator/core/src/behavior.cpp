@@ -240,8 +240,7 @@ Motion WallFollow::compute(const Perception& p) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const double r = usable_range(p.scan->ranges_m[i], p.scan->range_min_m);
     if (!(r <= params_.follow_radius_m) || !(r < wall_range)) continue;
-    const double a =
-        geometry::wrap_angle(p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad);
+    const double a = geometry::wrap_angle(p.scan->beam_angle_rad(i));
     if (s * a < -std::numbers::pi / 6.0) continue;
     wall_range = r;
     wall_angle = a;

@@ -34,7 +34,7 @@ void ScanReducer::prepare(const ScanView& scan) {
   angle_.resize(n);
   front_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    angle_[i] = geometry::wrap_angle(scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad);
+    angle_[i] = geometry::wrap_angle(scan.beam_angle_rad(i));
     front_[i] = std::abs(angle_[i]) <= half_front_ + 1e-12 ? 1 : 0;
   }
   cached_n_ = n;
@@ -244,7 +244,7 @@ void Navigator::remember_returns(const StepInput& in) noexcept {
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const double r = scan.ranges_m[i];
     if (!std::isfinite(r) || ring + r > far) continue;
-    const double a = in.heading_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const double a = scan.beam_angle_rad(i, in.heading_rad);
     guard_memory_[guard_next_] = {in.x_m + (ring + r) * std::cos(a), in.y_m + (ring + r) * std::sin(a),
                                   in.time_s};
     guard_next_ = (guard_next_ + 1) % guard_memory_.size();
@@ -282,8 +282,7 @@ void Navigator::measure_closing(const StepInput& in) noexcept {
     for (std::size_t i = 0; i < n; ++i) {
       const double r = scan.ranges_m[i];
       if (!std::isfinite(r) || r > g.look_m) continue;
-      const double a =
-          in.heading_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+      const double a = scan.beam_angle_rad(i, in.heading_rad);
       const double k =
           geometry::wrap_angle(a - last_heading_rad_ - last_angle_min_rad_) / last_angle_increment_rad_;
       const auto j0 = static_cast<long long>(std::floor(k));
@@ -336,7 +335,7 @@ void Navigator::measure_closing(const StepInput& in) noexcept {
   last_points_.resize(n);
   for (std::size_t b = 0; b < n; ++b) {
     const double rb = scan.ranges_m[b];
-    const double ab = in.heading_rad + scan.angle_min_rad + static_cast<double>(b) * scan.angle_increment_rad;
+    const double ab = scan.beam_angle_rad(b, in.heading_rad);
     last_points_[b] = std::isfinite(rb) ? Eigen::Vector2d(in.x_m + (ring + rb) * std::cos(ab),
                                                           in.y_m + (ring + rb) * std::sin(ab))
                                         : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -409,7 +408,7 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     }
     for (std::size_t i = 0; !withhold && i < beam_closing_.size() && i < p.scan->ranges_m.size(); ++i) {
       if (beam_closing_[i] > 0.0F && p.scan->ranges_m[i] <= g.closing_turn_m) {
-        withhold = turns_toward(p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad);
+        withhold = turns_toward(p.scan->beam_angle_rad(i));
       }
     }
     if (withhold) {
@@ -465,8 +464,7 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     for (std::size_t i = 0; i < beam_closing_.size() && i < p.scan->ranges_m.size(); ++i) {
       const double w = beam_closing_[i];
       if (!(w > 0.0)) continue;
-      const double beta = p.scan->angle_min_rad + static_cast<double>(i) * p.scan->angle_increment_rad -
-                          out.delta_heading_rad;
+      const double beta = p.scan->beam_angle_rad(i) - out.delta_heading_rad;
       const double cos_to = std::cos(beta);
       if (!(cos_to > 0.0) || !(speed + dv > 0.0)) continue;
       const double gap = std::max(0.0, static_cast<double>(p.scan->ranges_m[i]) - g.stop_margin_m);

@@ -200,7 +200,7 @@ void OccupancyMemory::insert(const ScanView& scan, double x_m, double y_m, doubl
     const double range =
         returned ? std::max(raw, scan.range_min_m) : std::min(scan.range_max_m, params_.max_range_m);
     if (!(range >= 0.0) || !std::isfinite(range)) return r;
-    const double a = heading_rad + scan.angle_min_rad + static_cast<double>(b) * scan.angle_increment_rad;
+    const double a = scan.beam_angle_rad(b, heading_rad);
     const double ca = std::cos(a), sa = std::sin(a);
     r.x = x_m + (ring_radius_m + range) * ca;
     r.y = y_m + (ring_radius_m + range) * sa;

@@ -454,7 +454,7 @@ Motion PlannedEscape::compute(const Perception& p) noexcept {
   for (std::size_t b = 0; b < n; ++b) {
     const double r = usable_range(p.scan->ranges_m[b], p.scan->range_min_m);
     if (!(r < 1.0)) continue;
-    const double c = std::cos(p.scan->angle_min_rad + static_cast<double>(b) * p.scan->angle_increment_rad);
+    const double c = std::cos(p.scan->beam_angle_rad(b));
     if (c <= 0.0) continue;
     v_cap = std::min(v_cap, std::sqrt(2.0 * kBrakeMps2 * std::max(0.0, r - kBubbleM)) / c);
   }

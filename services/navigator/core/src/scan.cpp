@@ -25,8 +25,7 @@ NearestObstacle nearest_obstacle(const ScanView& scan, double radius_m) noexcept
   best.detected = true;
   best.distance_m = best_r;
   best.beam = best_i;
-  best.angle_rad =
-      geometry::wrap_angle(scan.angle_min_rad + static_cast<double>(best_i) * scan.angle_increment_rad);
+  best.angle_rad = geometry::wrap_angle(scan.beam_angle_rad(best_i));
   return best;
 }
 
@@ -44,7 +43,7 @@ double min_range_in_sector(const ScanView& scan, double direction_rad, double ha
   double best = std::numeric_limits<double>::infinity();
   const std::size_t n = scan.ranges_m.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const double a = scan.beam_angle_rad(i);
     if (std::abs(geometry::wrap_angle(a - direction_rad)) > half_width_rad) continue;
     const double r = usable_range(scan.ranges_m[i], scan.range_min_m);
     if (r < best) best = r;
@@ -89,7 +88,7 @@ double free_run(const ScanView& scan, const FreeRunGeometry& g, double direction
       have_prev = false;
       continue;
     }
-    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const double a = scan.beam_angle_rad(i);
     const double rho = g.ring_radius_m + r;
     const double x = rho * std::cos(a), y = rho * std::sin(a);
     const double f = x * c + y * s, l = -x * s + y * c;  // rotated into the direction frame

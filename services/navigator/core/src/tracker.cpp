@@ -188,7 +188,7 @@ void Tracker::cluster_scan(const ScanView& scan, double x_m, double y_m, double 
   points_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     Point& pt = points_[i];
-    pt.angle = heading_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    pt.angle = scan.beam_angle_rad(i, heading_rad);
     pt.range = usable_range(scan.ranges_m[i], scan.range_min_m);
     pt.valid = std::isfinite(pt.range) && pt.range <= params_.max_range_m;
     pt.u = Vector2d(std::cos(pt.angle), std::sin(pt.angle));

@@ -20,6 +20,13 @@ struct ScanView {
   double range_min_m = 0.0;
   double range_max_m = 0.0;
   std::span<const float> ranges_m;  ///< +inf: no return within range_max_m; NaN: no reading
+
+  /// Beam i's direction, unwrapped: in the robot's frame, or in the world's
+  /// given the robot's heading (added first, as every caller did before, so
+  /// the results are the same to the bit).
+  double beam_angle_rad(std::size_t i, double heading_rad = 0.0) const noexcept {
+    return heading_rad + angle_min_rad + static_cast<double>(i) * angle_increment_rad;
+  }
 };
 
 /// The nearest obstacle, or "none" (the chapter's "far").
