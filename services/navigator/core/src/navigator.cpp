@@ -260,13 +260,13 @@ void Navigator::measure_closing(const StepInput& in) noexcept {
   pending_closing_.assign(n, 0.0F);
   if (last_closing_.size() != n) last_closing_.assign(n, 0.0F);
   const double dt = in.time_s - last_time_s_;
+  const double ring = params_.footprint_radius_m;
   if (have_last_scan_ && last_points_.size() == n && dt > 0.0 && last_angle_increment_rad_ > 0.0) {
     // A point is compared only along the same direction in the world as a
     // beam of the last scan (within an eighth of the beams' spacing: a
     // turning ring's beams point elsewhere); a surface, from any direction
     // between two of the last scan's beams.
     const double tolerance = 0.125 * last_angle_increment_rad_;
-    const double ring = params_.footprint_radius_m;
     const Eigen::Vector2d centre(in.x_m, in.y_m);
     const auto wrap = [n](long long b) {
       const auto m = static_cast<long long>(n);
@@ -331,7 +331,6 @@ void Navigator::measure_closing(const StepInput& in) noexcept {
   last_closing_.swap(pending_closing_);
   // This scan's returns in the world, once: the next step compares up to
   // five of them with each of its beams.
-  const double ring = params_.footprint_radius_m;
   last_points_.resize(n);
   for (std::size_t b = 0; b < n; ++b) {
     const double rb = scan.ranges_m[b];

@@ -162,9 +162,10 @@ class Navigator {
   /// return (capped at guard.look_m).
   double remembered_free_run(double x_m, double y_m, double direction_rad, double now_s) const noexcept;
   // guard.measured_closing_min_mps: the last scan (its returns in the
-  // world, and its beams' directions) and each beam's measured closing speed this step (0
-  // where nothing closes by itself or it could not be measured). Reserved
-  // for tracking.tracker.max_beams beams: the step does not allocate.
+  // world, its heading and beam geometry) and each beam's measured closing
+  // speed this step (0 where nothing closes by itself or it could not be
+  // measured). Reserved for tracking.tracker.max_beams beams: the step does
+  // not allocate.
   std::vector<Eigen::Vector2d> last_points_;  // the last scan's returns, world frame (NaN: none)
   std::vector<float> beam_closing_;
   // Each of the last scan's beams' closing before the persistence check,
