@@ -51,6 +51,9 @@ struct Stats {
   double time_sum = 0.0, ratio_sum = 0.0, clearance_min = 1e9;
   std::vector<std::uint64_t> failed;       ///< reachable rooms not succeeded
   std::vector<std::uint64_t> at_fault_in;  ///< rooms with an at-fault collision
+  /// The tracker against ground truth (simloop.hpp), when tracking is on.
+  std::uint64_t steps = 0, phantom_steps = 0, mover_near_steps = 0, mover_tracked_steps = 0;
+  int phantom_rooms = 0;
 };
 
 clutter::Room make(const Row& row, std::uint64_t seed, fzm::sim::Kinematics kinematics) {
@@ -102,6 +105,11 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
     s.at_fault_runs += t.collisions_at_fault > 0 ? 1 : 0;
     if (t.collisions_at_fault > 0) s.at_fault_in.push_back(seed);
     s.clearance_min = std::min(s.clearance_min, t.min_clearance_m);
+    s.steps += r.steps;
+    s.phantom_steps += t.phantom_steps;
+    s.phantom_rooms += t.phantom_steps > 0 ? 1 : 0;
+    s.mover_near_steps += t.mover_near_steps;
+    s.mover_tracked_steps += t.mover_tracked_steps;
     s.arrived += r.goals_met ? 1 : 0;
     if (!room.reachable) {
       ++s.unreachable;
@@ -117,12 +125,14 @@ Stats run_row(const Row& row, const NavigatorParams& base, const ControllerSet& 
       std::printf(
           "  seed %llu: %s%s, %u collision(s) (%u at fault, %u not, %u unavoidable), %.1f s, min clearance "
           "%.3f "
-          "m, stuck %llu, escaping %llu steps\n",
+          "m, stuck %llu, escaping %llu, phantom mover %llu steps, mover near %llu tracked %llu steps\n",
           static_cast<unsigned long long>(seed), r.goals_met ? "arrived" : "not arrived",
           room.reachable ? "" : " (unreachable)", r.collisions, t.collisions_at_fault,
           t.collisions_not_at_fault, t.collisions_unavoidable, r.goals_met ? t.time_to_goal_s : r.sim_time_s,
           t.min_clearance_m, static_cast<unsigned long long>(t.stuck_steps),
-          static_cast<unsigned long long>(t.escaping_steps));
+          static_cast<unsigned long long>(t.escaping_steps), static_cast<unsigned long long>(t.phantom_steps),
+          static_cast<unsigned long long>(t.mover_near_steps),
+          static_cast<unsigned long long>(t.mover_tracked_steps));
     }
   }
   return s;
@@ -464,6 +474,28 @@ int main(int argc, char** argv) {
     if (!s.at_fault_in.empty()) {
       std::printf("at-fault collisions in seeds, %s:", label.c_str());
       for (auto seed : s.at_fault_in) std::printf(" %llu", static_cast<unsigned long long>(seed));
+      std::printf("\n");
+    }
+  }
+  if (params.tracking.enabled) {
+    // What the tracker called moving, against where the movers were: the
+    // false movers the robot reacted to, and how much of the motion near it
+    // it saw.
+    for (const auto& [label, s] : results) {
+      std::printf(
+          "tracker, %s: a phantom mover (> %.1f m from every mover) in %llu of %llu steps (%.1f %%, %d "
+          "rooms)",
+          label.c_str(), simloop::kPhantomDistanceM, static_cast<unsigned long long>(s.phantom_steps),
+          static_cast<unsigned long long>(s.steps),
+          100.0 * static_cast<double>(s.phantom_steps) /
+              static_cast<double>(std::max<std::uint64_t>(1, s.steps)),
+          s.phantom_rooms);
+      if (s.mover_near_steps > 0)
+        std::printf(
+            "; a mover within %.1f m tracked moving in %llu of %llu steps (%.1f %%)", simloop::kNearMoverM,
+            static_cast<unsigned long long>(s.mover_tracked_steps),
+            static_cast<unsigned long long>(s.mover_near_steps),
+            100.0 * static_cast<double>(s.mover_tracked_steps) / static_cast<double>(s.mover_near_steps));
       std::printf("\n");
     }
   }

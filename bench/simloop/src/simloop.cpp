@@ -138,6 +138,30 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
                                 d.nav.last_approach().found ? d.nav.last_approach().distance_m
                                                             : std::numeric_limits<double>::infinity()});
       }
+      if (const Tracker* tracker = d.nav.tracker(); tracker != nullptr) {
+        const auto phantom = [&](const Track& t) {
+          if (!t.confirmed || !t.moving) return false;
+          for (const auto& m : simulation.movers())
+            if (std::hypot(t.position.x() - m.position.x, t.position.y() - m.position.y) <= kPhantomDistanceM)
+              return false;
+          return true;
+        };
+        const auto tracks = tracker->tracks();
+        d.trace.phantom_steps += std::any_of(tracks.begin(), tracks.end(), phantom) ? 1 : 0;
+        for (const auto& m : simulation.movers()) {
+          if (std::hypot(in.x_m - m.position.x, in.y_m - m.position.y) > kNearMoverM) continue;
+          ++d.trace.mover_near_steps;
+          d.trace.mover_tracked_steps +=
+              std::any_of(tracks.begin(), tracks.end(),
+                          [&](const Track& t) {
+                            return t.confirmed && t.moving &&
+                                   std::hypot(t.position.x() - m.position.x, t.position.y() - m.position.y) <=
+                                       kPhantomDistanceM;
+                          })
+                  ? 1
+                  : 0;
+        }
+      }
       d.trace.stuck_steps += out.state == NavState::kStuck ? 1 : 0;
       d.trace.escaping_steps += out.state == NavState::kEscaping ? 1 : 0;
       simulation.command_robot(

@@ -60,7 +60,23 @@ struct RobotTrace {
   double time_to_goal_s = 0.0;  ///< when the goal was met
   std::uint64_t stuck_steps = 0;
   std::uint64_t escaping_steps = 0;
+  /// Steps with a track the tracker calls moving that is more than
+  /// kPhantomDistanceM from every moving obstacle's centre (ground truth):
+  /// its false movers, what the robot reacts to that is not there.
+  std::uint64_t phantom_steps = 0;
+  /// Steps with a moving obstacle (its centre) within kNearMoverM of the
+  /// robot's centre, and of those the steps where it has a moving track
+  /// within kPhantomDistanceM: how much of the motion near it the tracker
+  /// sees. (Summed over movers.)
+  std::uint64_t mover_near_steps = 0;
+  std::uint64_t mover_tracked_steps = 0;
 };
+
+inline constexpr double kNearMoverM = 2.0;
+
+/// How far from a moving obstacle's centre a moving track is a phantom: a
+/// walker's radius (<= 0.3 m) and the tracker's error while coasting.
+inline constexpr double kPhantomDistanceM = 0.8;
 
 struct RunResult {
   sim::EndReason end = sim::EndReason::kError;
