@@ -8,8 +8,9 @@
 // or with --raw-qos loop on the loop's QoS endpoint by endpoint (fzm_latency's RawQos::kLoop: the deadlines
 // the loop's topics carry, which Fast DDS pays for on every sample). Targets: loop median <= 1.5x and p99 <=
 // 2x the raw round trip, on the chapter's navigator (escape off); whole step median <= 1.2x and p99 <= 1.5x
-// (issue 20, reported, not asserted); the same with best-effort inputs (fzm-navigator --inputs best-effort)
-// second and the shipped navigator (escape "plan") third, reported without a target.
+// (issue 20, reported, not asserted), with the navigator's default inputs (auto: best-effort on the built-in
+// loopback transport); the same with reliable inputs (--inputs reliable) second and the shipped navigator
+// (escape "plan") third, reported without a target.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
@@ -172,10 +173,11 @@ int main(int argc, char** argv) {
                "exit 0 whatever the ratios, 1 only if a round trip was lost (the CI smoke run; no timing "
                "assertion)");
   CLI11_PARSE(app, argc, argv);
-  // The loop with the escape off is the one the issue's targets are on.
-  // The same loop with state and scan read best-effort comes second
-  // (fzm-navigator --inputs best-effort: no repair of a lost input, for a
-  // navigator on the simulator's host), reported without a target.
+  // The loop with the escape off is the one the issue's targets are on,
+  // with the navigator's default inputs: `auto`, best-effort here, on the
+  // built-in loopback transport (no repair of a lost input; the simulator on
+  // this host). The same loop with state and scan read reliably comes second
+  // (--inputs reliable: what a deployment's profile file gets by default).
   // The shipped navigator (escape "plan") runs third: this benchmark's
   // robot never moves, so after 2 s it is "stuck" and the escape drives for
   // the rest of the run, searching its map every 0.5 s of simulated time
@@ -190,9 +192,11 @@ int main(int argc, char** argv) {
     std::optional<fzm::sim::Kinematics> kinematics;
   };
   const std::vector<Case> cases{
-      {"escape off (the other additions on)", {"--escape", "off"}, std::nullopt},
-      {"escape off, best-effort inputs (--inputs best-effort)",
-       {"--escape", "off", "--inputs", "best-effort"},
+      {"escape off (the other additions on; inputs auto: best-effort on this transport)",
+       {"--escape", "off"},
+       std::nullopt},
+      {"escape off, reliable inputs (--inputs reliable, the default under a profile file)",
+       {"--escape", "off", "--inputs", "reliable"},
        std::nullopt},
       {"shipped parameters (escape plan, its searches inside the step)", {}, std::nullopt},
       {"shipped parameters, the escape's searches on its worker thread (--plan-search background)",
@@ -254,8 +258,8 @@ int main(int argc, char** argv) {
       const double rm = looped.median_us / raw.median_us, rp = looped.p99_us / raw.p99_us;
       // Targets: the loop of the chapter's navigator (issue 2, the exit
       // status) and of the shipped escape driving the whole run (issue 20,
-      // item 2); the whole step of the chapter's navigator, reliable and
-      // best-effort inputs (issue 20, item 3, printed). The rest are
+      // item 2); the whole step of the chapter's navigator, default (auto:
+      // best-effort) and reliable inputs (issue 20, item 3, printed). The rest are
       // reported beside them.
       const auto index = &c - cases.data();
       const bool target = index == 0 || index == 2;

@@ -428,12 +428,15 @@ processes:
 TEST_F(LaunchTest, EndpointsThatCannotConnectAreShownWithTheReasonByTheLauncherAndFzmStatus) {
   // fzm-navigator and a peer that gets its side of three topics wrong
   // (fzm-test-peer --mode mismatched): best-effort state, a 10 ms deadline
-  // on drive commands, a misspelt topic.
+  // on drive commands, a misspelt topic. The navigator reads its state
+  // reliably, as under any profile file (on this built-in transport it
+  // would read it best-effort by default, and match: docs/navigator.md).
   const auto file = write("mismatch.yaml", R"(name: mismatch
 processes:
   - name: nav
     command: )" + command_for("fzm-navigator")[0] +
                                                R"(
+    args: [--inputs, reliable]
   - name: bad
     command: )" + command_for("fzm-test-peer")[0] +
                                                R"(

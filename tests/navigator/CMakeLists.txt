@@ -11,13 +11,14 @@ fzm_gtest(navigator_bench_worlds_test SOURCES collision_class_test.cpp
 fzm_gtest(navigator_dds_test SOURCES dds_test.cpp
   LIBS fzm_test_harness fzm_conform LABELS integration TIMEOUT 90)
 add_dependencies(navigator_dds_test fzm-navigator)
-# The same contract clauses against fzm-navigator --inputs best-effort
-# (state and scan read best-effort: docs/navigator.md).
-add_test(NAME NavigatorContract.BestEffortInputs
+# The same contract clauses against fzm-navigator --inputs reliable (its
+# default here, on the built-in loopback transport, is best-effort:
+# docs/navigator.md; with a profile file, reliable).
+add_test(NAME NavigatorContract.ReliableInputs
   COMMAND navigator_dds_test --gtest_filter=Clauses/*)
-set_tests_properties(NavigatorContract.BestEffortInputs PROPERTIES
+set_tests_properties(NavigatorContract.ReliableInputs PROPERTIES
   LABELS integration TIMEOUT 120 RUN_SERIAL TRUE
-  ENVIRONMENT "FZM_NAVIGATOR_BIN=$<TARGET_FILE:fzm-navigator> --inputs best-effort")
+  ENVIRONMENT "FZM_NAVIGATOR_BIN=$<TARGET_FILE:fzm-navigator> --inputs reliable")
 
 # §5.2 scenarios and the U trap: fzm-sim + fzm-navigator in lockstep.
 fzm_gtest(navigator_scenario_test SOURCES scenario_test.cpp

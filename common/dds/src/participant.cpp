@@ -173,7 +173,9 @@ void call_hook(const std::function<void()>& hook, const char* what) {
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options)
-    : domain_id_(resolve_domain_id(options.domain_id)), name_(options.name) {
+    : domain_id_(resolve_domain_id(options.domain_id)),
+      name_(options.name),
+      loopback_only_(options.profile_file.empty()) {
   auto qos = options.profile_file.empty() ? loopback_qos(options.name) : profile_qos(options);
   if (qos.wire_protocol().participant_id < 0) {
     // Never on a port a killed process left behind (shm_ports.hpp).

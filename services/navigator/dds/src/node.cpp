@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "fzm/dds/lockstep_msg.hpp"
 
@@ -579,6 +580,13 @@ void NavigatorNode::report_waits_locked(Clock::time_point now) {
     spdlog::warn("navigator: {}: step {}: still waiting after {:.1f} s for {}", id, step, waited.count(),
                  what.empty() ? std::string("its answer to be due") : what);
   }
+}
+
+bool inputs_best_effort(std::string_view inputs, bool loopback_only) {
+  if (inputs == "best-effort") return true;
+  if (inputs == "reliable") return false;
+  if (inputs == "auto") return loopback_only;
+  throw std::invalid_argument("--inputs: '" + std::string(inputs) + "' is not auto, reliable or best-effort");
 }
 
 }  // namespace fzm::navigator

@@ -19,6 +19,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 
 #include "fzm/app/peer_options.hpp"
 #include "fzm/app/peer_watch.hpp"
@@ -47,9 +48,18 @@ struct NodeOptions {
   /// round trip (docs/measured.md, "Control loop over DDS"), but a lost
   /// input is not repaired: in real time the step is answered with a stop
   /// past input_deadline_s, in lockstep the simulator's resend answers it.
-  /// For a navigator on the simulator's host only; off by default.
+  /// For a navigator on the simulator's host only (inputs_best_effort()).
   bool best_effort_inputs = false;
 };
+
+/// `--inputs`: reliable, best-effort, or auto — best-effort exactly when the
+/// participant's transport is the built-in loopback one (every writer is on
+/// this host, over shared memory, where nothing is lost but to a full port
+/// queue), reliable when a profile file decides the transport (it may cross
+/// lossy links, where a lockstep run would wait 0.25 s for each lost input's
+/// resend: docs/deploy.md, "Loss"). Throws std::invalid_argument on another
+/// word.
+bool inputs_best_effort(std::string_view inputs, bool loopback_only);
 
 struct NodeCounters {
   std::atomic<std::uint64_t> steps{0};          ///< commands answering a complete step
@@ -174,7 +184,8 @@ class NavigatorService final : public app::Service {
   std::vector<std::string> robots_;
   app::PeerOptions peer_;
   std::string lockstep_name_ = "navigator";
-  std::string inputs_ = "reliable";
+  std::string inputs_ = "auto";
+  bool best_effort_inputs_ = false;  // what inputs_ resolved to
   std::unique_ptr<NavigatorNode> node_;
 };
 

@@ -35,11 +35,11 @@ void NavigatorService::add_options(CLI::App& app) {
                  "its name in the lockstep: what a scenario's `lockstep: {participants}` lists and its "
                  "fzm/sim/step_ack carries")
       ->capture_default_str();
-  app.add_option(
-         "--inputs", inputs_,
-         "how state and scan are read: reliable, or best-effort (a navigator on the simulator's host: "
-         "the step nearer one round trip, a lost input not repaired; docs/navigator.md)")
-      ->check(CLI::IsMember({"reliable", "best-effort"}))
+  app.add_option("--inputs", inputs_,
+                 "how state and scan are read: reliable, best-effort (the step nearer one round trip, a "
+                 "lost input not repaired), or auto: best-effort on the built-in loopback transport (the "
+                 "simulator on this host), reliable with --profile (docs/navigator.md)")
+      ->check(CLI::IsMember({"auto", "reliable", "best-effort"}))
       ->capture_default_str();
   app::add_peer_options(app, peer_, "clock, state, scan, heartbeat", "every robot is reported NAV_STOPPED");
 }
@@ -61,15 +61,17 @@ void NavigatorService::configure(app::ServiceContext& context) {
     options.lockstep_name = lockstep_name_;
     options.peer_timeout_s = peer_.timeout_s;
     options.peer_exit_after_s = peer_.exit_after_or_timeout_s();
-    options.best_effort_inputs = inputs_ == "best-effort";
+    options.best_effort_inputs = inputs_best_effort(inputs_, context.participant.loopback_only());
+    best_effort_inputs_ = options.best_effort_inputs;
     node_ = std::make_unique<NavigatorNode>(context.participant, params, controllers, std::move(options),
                                             &context.shutdown);
   } catch (const ParamError& e) {
     throw app::ConfigError(e.what());
   }
-  spdlog::info("navigator: {} ({}, escape {}), scan radius {:.2f} m", params.source,
+  spdlog::info("navigator: {} ({}, escape {}), scan radius {:.2f} m, inputs {}{}", params.source,
                to_string(params.speed_mode), params.escape.enabled ? params.escape.behavior : "off",
-               params.scan_radius_m);
+               params.scan_radius_m, best_effort_inputs_ ? "best-effort" : "reliable",
+               inputs_ == "auto" ? " (auto)" : "");
 }
 
 int NavigatorService::run(app::ServiceContext& context) {

@@ -73,6 +73,11 @@ class Participant {
 
   int domain_id() const { return domain_id_; }
   const std::string& name() const { return name_; }
+  // True when the participant uses the built-in loopback transport (no
+  // profile file): 127.0.0.1 and shared memory only, so every peer it can
+  // hear runs on this host. A profile file may reach other hosts, over links
+  // that lose packets.
+  bool loopback_only() const noexcept { return loopback_only_; }
   eprosima::fastdds::dds::DomainParticipant& native() { return *participant_; }
   eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
   eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
@@ -94,6 +99,7 @@ class Participant {
  private:
   int domain_id_ = 0;
   std::string name_;
+  bool loopback_only_ = true;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
