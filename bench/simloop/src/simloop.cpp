@@ -139,27 +139,27 @@ RunResult run(const sim::Scenario& scenario, const NavigatorParams& params, cons
                                                             : std::numeric_limits<double>::infinity()});
       }
       if (const Tracker* tracker = d.nav.tracker(); tracker != nullptr) {
-        const auto phantom = [&](const Track& t) {
-          if (!t.confirmed || !t.moving) return false;
-          for (const auto& m : simulation.movers())
-            if (std::hypot(t.position.x() - m.position.x, t.position.y() - m.position.y) <= kPhantomDistanceM)
-              return false;
-          return true;
+        // A track the tracker calls moving, on this mover (ground truth).
+        const auto on = [](const Track& t, const sim::MoverState& m) {
+          return t.confirmed && t.moving &&
+                 std::hypot(t.position.x() - m.position.x, t.position.y() - m.position.y) <=
+                     kPhantomDistanceM;
         };
         const auto tracks = tracker->tracks();
-        d.trace.phantom_steps += std::any_of(tracks.begin(), tracks.end(), phantom) ? 1 : 0;
-        for (const auto& m : simulation.movers()) {
+        const auto& movers = simulation.movers();
+        d.trace.phantom_steps += std::any_of(tracks.begin(), tracks.end(),
+                                             [&](const Track& t) {
+                                               return t.confirmed && t.moving &&
+                                                      std::none_of(movers.begin(), movers.end(),
+                                                                   [&](const auto& m) { return on(t, m); });
+                                             })
+                                     ? 1
+                                     : 0;
+        for (const auto& m : movers) {
           if (std::hypot(in.x_m - m.position.x, in.y_m - m.position.y) > kNearMoverM) continue;
           ++d.trace.mover_near_steps;
           d.trace.mover_tracked_steps +=
-              std::any_of(tracks.begin(), tracks.end(),
-                          [&](const Track& t) {
-                            return t.confirmed && t.moving &&
-                                   std::hypot(t.position.x() - m.position.x, t.position.y() - m.position.y) <=
-                                       kPhantomDistanceM;
-                          })
-                  ? 1
-                  : 0;
+              std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) { return on(t, m); }) ? 1 : 0;
         }
       }
       d.trace.stuck_steps += out.state == NavState::kStuck ? 1 : 0;

@@ -185,7 +185,6 @@ class NavigatorService final : public app::Service {
   app::PeerOptions peer_;
   std::string lockstep_name_ = "navigator";
   std::string inputs_ = "auto";
-  bool best_effort_inputs_ = false;  // what inputs_ resolved to
   std::unique_ptr<NavigatorNode> node_;
 };
 

@@ -46,6 +46,7 @@ void NavigatorService::add_options(CLI::App& app) {
 
 void NavigatorService::configure(app::ServiceContext& context) {
   NavigatorParams params;
+  bool best_effort = false;  // what --inputs resolved to, for the log
   try {
     params = load_params(params_file_);
     if (!speed_mode_.empty()) params.speed_mode = *parse_speed_mode(speed_mode_);
@@ -61,8 +62,8 @@ void NavigatorService::configure(app::ServiceContext& context) {
     options.lockstep_name = lockstep_name_;
     options.peer_timeout_s = peer_.timeout_s;
     options.peer_exit_after_s = peer_.exit_after_or_timeout_s();
-    options.best_effort_inputs = inputs_best_effort(inputs_, context.participant.loopback_only());
-    best_effort_inputs_ = options.best_effort_inputs;
+    options.best_effort_inputs = best_effort =
+        inputs_best_effort(inputs_, context.participant.loopback_only());
     node_ = std::make_unique<NavigatorNode>(context.participant, params, controllers, std::move(options),
                                             &context.shutdown);
   } catch (const ParamError& e) {
@@ -70,7 +71,7 @@ void NavigatorService::configure(app::ServiceContext& context) {
   }
   spdlog::info("navigator: {} ({}, escape {}), scan radius {:.2f} m, inputs {}{}", params.source,
                to_string(params.speed_mode), params.escape.enabled ? params.escape.behavior : "off",
-               params.scan_radius_m, best_effort_inputs_ ? "best-effort" : "reliable",
+               params.scan_radius_m, best_effort ? "best-effort" : "reliable",
                inputs_ == "auto" ? " (auto)" : "");
 }
 
