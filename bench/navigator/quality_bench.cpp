@@ -18,8 +18,10 @@
 // shows nothing, and standard output is the same either way.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -376,12 +378,23 @@ int main(int argc, char** argv) {
         for (std::size_t i = centre > before ? centre - before : 0; i < std::min(path.size(), centre + 3);
              ++i) {
           const auto& w = path[i];
+          // The nearest moving obstacle's centre (ground truth), if any.
+          char truth[64] = "";
+          double best = std::numeric_limits<double>::infinity();
+          for (const auto& mover : r.mover_paths) {
+            if (i >= mover.size()) continue;
+            const double d = std::hypot(mover[i].x - w.x_m, mover[i].y - w.y_m);
+            if (d < best) {
+              best = d;
+              std::snprintf(truth, sizeof truth, " walker (%.2f, %.2f)", mover[i].x, mover[i].y);
+            }
+          }
           std::printf(
               "  t %.2f (%.3f, %.3f) h %.3f v %.3f %s dh %.3f dv %.3f clear %.3f ring %.3f @ %.3f mover "
-              "%.3f approach %.3f%s\n",
+              "%.3f approach %.3f%s%s\n",
               w.t_s, w.x_m, w.y_m, w.heading_rad, w.speed_mps, std::string(to_string(w.state)).c_str(),
               w.delta_heading_rad, w.delta_speed_mps, w.clearance_m, w.nearest_m, w.gamma_rad, w.threat_m,
-              w.approach_m, w.guarded ? " guarded" : "");
+              w.approach_m, w.guarded ? " guarded" : "", truth);
         }
       }
     }

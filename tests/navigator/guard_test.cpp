@@ -125,6 +125,33 @@ TEST(NavGuard, WhatIsAheadMayCloseByItself) {
   EXPECT_GT(b.delta_speed_mps, -closing_p.max_delta_speed_mps);  // within one step's braking
 }
 
+TEST(NavGuard, NeverOutrunsWhatTheRingMayNotHaveSeen) {
+  // A free ring at 0.5 m/s. With guard.unseen_clearance_m = 0.2 a body may
+  // lie between the beams until 0.2 m near: the speed is capped at
+  // sqrt(2 * 0.5 * 0.2) = 0.447 m/s, whatever the ring reads. Below the cap
+  // the commands are untouched. (0.5 - 0.447 is within one step's 0.1 m/s.)
+  const std::vector<float> free_way(16, kInfF);
+  NavigatorParams blind_p = with_guard(true);
+  blind_p.guard.unseen_clearance_m = 0.2;
+  const ControllerSet c = load_controllers(blind_p);
+  Navigator seeing(with_guard(true), c), blind(blind_p, c);
+  seeing.set_goal(ahead());
+  blind.set_goal(ahead());
+  const StepOutput a = seeing.step(at(0.0, 0.0, 0.5, free_way)), b = blind.step(at(0.0, 0.0, 0.5, free_way));
+  EXPECT_FALSE(a.guarded);
+  ASSERT_TRUE(b.guarded);
+  EXPECT_NEAR(0.5 + b.delta_speed_mps, std::sqrt(2.0 * 0.5 * 0.2), 1e-12);
+  EXPECT_DOUBLE_EQ(b.delta_heading_rad, a.delta_heading_rad);  // the direction is the behaviour's
+  Navigator seeing_slow(with_guard(true), c), blind_slow(blind_p, c);
+  seeing_slow.set_goal(ahead());
+  blind_slow.set_goal(ahead());
+  const StepOutput d = seeing_slow.step(at(0.0, 0.0, 0.3, free_way)),
+                   e = blind_slow.step(at(0.0, 0.0, 0.3, free_way));
+  ASSERT_LT(0.3 + d.delta_speed_mps, std::sqrt(2.0 * 0.5 * 0.2));
+  EXPECT_FALSE(e.guarded);
+  EXPECT_EQ(e.delta_speed_mps, d.delta_speed_mps);
+}
+
 // guard.measured_closing_min_mps: a return whose range shrinks between
 // scans by more than the robot's own displacement explains. A closing
 // counts from the second scan that measures it.
@@ -328,6 +355,10 @@ TEST(NavGuard, ParametersAreReadAndChecked) {
   EXPECT_DOUBLE_EQ(p.guard.margin_m, 0.03);                 // the default
   EXPECT_DOUBLE_EQ(p.guard.ahead_closing_mps, 0.0);         // the default: what is ahead stands still
   EXPECT_DOUBLE_EQ(p.guard.measured_closing_min_mps, 0.0);  // the default: off
+  EXPECT_DOUBLE_EQ(p.guard.unseen_clearance_m, 0.0);        // the default: off
+  EXPECT_THROW(
+      parse_params(text + "\nguard:\n  unseen_clearance_m: -0.2\n", "guard.yaml", FZM_SOURCE_DIR "/config"),
+      ParamError);
   EXPECT_THROW(parse_params(text + "\nguard:\n  measured_closing_min_mps: -0.1\n", "guard.yaml",
                             FZM_SOURCE_DIR "/config"),
                ParamError);

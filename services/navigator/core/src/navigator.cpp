@@ -428,8 +428,13 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     // a body at rest, c <= sqrt(2 a gap).
     const double closing = g.ahead_closing_mps, run = std::max(0.0, ahead - g.stop_margin_m);
     const double cap = std::sqrt(closing * closing + 2.0 * g.brake_mps2 * run) - closing;
-    if (speed + dv > cap) {
-      dv = cap - speed;
+    // What the ring cannot have seen yet (guard.unseen_clearance_m): a
+    // body between its beams shows only once it is that near, and the
+    // speed must be one that stops within it.
+    const double blind_cap = g.unseen_clearance_m > 0.0 ? std::sqrt(2.0 * g.brake_mps2 * g.unseen_clearance_m)
+                                                        : std::numeric_limits<double>::infinity();
+    if (speed + dv > std::min(cap, blind_cap)) {
+      dv = std::min(cap, blind_cap) - speed;
       out.guarded = true;
     }
     // A tracked mover closes in by itself: the robot's own speed toward it

@@ -325,6 +325,12 @@ Table make_table() {
       .doc(
           "within this clearance a tracked mover or a return closing by itself is not turned toward while "
           "moving (0: off)");
+  t.param("guard.unseen_clearance_m", &P::guard, &GuardParams::unseen_clearance_m)
+      .unit("m")
+      .non_negative()
+      .doc(
+          "a body may lie unseen between the ring's beams until this near: never faster than braking at "
+          "brake_mps2 sheds within it (0: off)");
 
   // --- tracking moving obstacles (issue 19; docs/navigator.md "Tracking moving obstacles")
   t.choice<bool>("tracking.enabled", kSwitch, &P::tracking, &TrackingParams::enabled)

@@ -223,6 +223,12 @@ struct GuardParams {
   /// a behaviour's turn that would bring the direction of travel nearer to
   /// it is withheld. 0: off.
   double closing_turn_m = 0.0;
+  /// A body may lie between the ring's beams, unseen, until its clearance
+  /// is this small (a triangle's tip or a thin post between 16 beams): the
+  /// speed is never more than braking at brake_mps2 sheds within it,
+  /// sqrt(2 brake_mps2 unseen_clearance_m), wherever the ring reads free.
+  /// 0: off (only what the ring has seen caps the speed).
+  double unseen_clearance_m = 0.0;
 };
 
 struct NavigatorParams {
