@@ -12,9 +12,17 @@ extern "C" const char* __asan_default_options() {
 
 // Libraries that keep allocations for the life of the process on purpose.
 // Fontconfig, under Cairo's text (figures, fzm plot, fzm fuzzy plot), caches
-// its configuration and font lists until exit.
+// its configuration and font lists until exit. OpenSSL's libcrypto: no
+// project code calls it (nothing includes <openssl/...>); Fast DDS 2.9.1's
+// security plugins do, and when a remote participant's certificate fails
+// to verify ("unable to get local issuer certificate": an identity of
+// another CA, an expired one) they leave its X509 objects behind
+// (SecureSystem.ParticipantsWithoutAnIdentityOfTheCaSeeNothing and
+// ExpiredAndForeignCertificatesAreRefusedAndLogged: 1-2 KB direct per
+// process, every stack ending in libcrypto, whose frames do not unwind).
 extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libfontconfig.so\n";
+  return "leak:libfontconfig.so\n"
+         "leak:libcrypto.so\n";
 }
 
 extern "C" const char* __ubsan_default_options() {

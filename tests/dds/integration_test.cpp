@@ -268,12 +268,16 @@ TEST_F(Fixture, WriterBesideADeadReaderIsDeletedInTime) {
       seen = deleting;
     }
   });
+  // Writers deleted beside the dead reader. The dead participant's reader
+  // is matched at once while its lease (20 s from the kill) lasts; on a slow
+  // machine (a sanitizer build beside other tests: 66 of the hundred in
+  // 20 s, measured) the lease runs out first, and the loop ends at the first
+  // writer that matches nothing rather than wait 5 s for each of the rest.
+  int beside_dead = 0;
   for (int k = 0; k < 100; ++k) {
     auto writer = std::make_unique<fzm::dds::Writer<msg::MobileState>>(
         participant, topics::kMobileState, fzm::dds::EndpointOptions{.depth = 500});
-    // The dead participant's reader is matched at once: its lease (20 s) has
-    // not run out.
-    EXPECT_TRUE(writer->wait_for_matched(1, 5s)) << "writer " << k;
+    if (!writer->wait_for_matched(1, 5s)) break;
     for (std::uint64_t step = 0; step < 500; ++step) {
       msg::MobileState s;
       s.robot_id("r1");
@@ -287,6 +291,7 @@ TEST_F(Fixture, WriterBesideADeadReaderIsDeletedInTime) {
     }
     cv.notify_all();
     writer.reset();
+    ++beside_dead;
   }
   {
     std::lock_guard lock(m);
@@ -294,6 +299,7 @@ TEST_F(Fixture, WriterBesideADeadReaderIsDeletedInTime) {
   }
   cv.notify_all();
   watchdog.join();
+  EXPECT_GE(beside_dead, 10) << "only " << beside_dead << " writers were deleted beside the dead reader";
 }
 
 TEST_F(Fixture, ServiceStopsCleanlyOnSigterm) {

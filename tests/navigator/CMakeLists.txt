@@ -5,8 +5,10 @@ fzm_gtest(navigator_core_test SOURCES core_test.cpp params_test.cpp shipped_test
   LIBS fzm_navigator_core LABELS unit)
 
 # The quality benchmark's worlds and collision classes (in-process, no DDS).
+# TIMEOUT: the dense halls' reference paths take 43 s in the sanitizer build
+# alone, and ran past the default 60 s beside other tests there.
 fzm_gtest(navigator_bench_worlds_test SOURCES collision_class_test.cpp
-  LIBS fzm_navigator_simloop LABELS unit)
+  LIBS fzm_navigator_simloop LABELS unit TIMEOUT 180)
 
 fzm_gtest(navigator_dds_test SOURCES dds_test.cpp
   LIBS fzm_test_harness fzm_conform LABELS integration TIMEOUT 90)
