@@ -386,7 +386,7 @@ int main(int argc, char** argv) {
             const double d = std::hypot(mover[i].x - w.x_m, mover[i].y - w.y_m);
             if (d < best) {
               best = d;
-              std::snprintf(truth, sizeof truth, " walker (%.2f, %.2f)", mover[i].x, mover[i].y);
+              std::snprintf(truth, sizeof truth, " nearest mover at (%.2f, %.2f)", mover[i].x, mover[i].y);
             }
           }
           std::printf(

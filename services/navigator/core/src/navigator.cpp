@@ -433,8 +433,9 @@ StepOutput Navigator::finish(StepOutput out, const Motion& m, const Perception& 
     // speed must be one that stops within it.
     const double blind_cap = g.unseen_clearance_m > 0.0 ? std::sqrt(2.0 * g.brake_mps2 * g.unseen_clearance_m)
                                                         : std::numeric_limits<double>::infinity();
-    if (speed + dv > std::min(cap, blind_cap)) {
-      dv = std::min(cap, blind_cap) - speed;
+    const double limit = std::min(cap, blind_cap);
+    if (speed + dv > limit) {
+      dv = limit - speed;
       out.guarded = true;
     }
     // A tracked mover closes in by itself: the robot's own speed toward it
